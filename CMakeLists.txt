@@ -1,0 +1,81 @@
+cmake_minimum_required(VERSION 3.22)
+project(quadfsw VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(FSW_BENCH_DIR ${CMAKE_BINARY_DIR}/bench)
+set(FSW_SOURCE_ROOT ${CMAKE_SOURCE_DIR})
+
+option(FSW_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+set(FSW_SANITIZE "" CACHE STRING "Comma-separated sanitizers, e.g. address,undefined")
+set(FSW_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzzer runs under make fuzz")
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(FSW_SANITIZE)
+  add_compile_options(-fsanitize=${FSW_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${FSW_SANITIZE})
+  add_compile_definitions(FSW_SANITIZED=1)
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d video videoio)
+find_package(benchmark REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+pkg_check_modules(CPPUTEST REQUIRED IMPORTED_TARGET cpputest)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+pkg_check_modules(GPIOD REQUIRED IMPORTED_TARGET libgpiod)
+
+include(cmake/fsw_helpers.cmake)
+include(CTest)
+
+# Each component owns its CMakeLists.txt; the root only visits them in dependency order.
+set(FSW_COMPONENT_DIRS
+  fsw
+  platform/sim
+  platform/linux
+  apps
+  ground)
+foreach(dir ${FSW_COMPONENT_DIRS})
+  if(EXISTS ${CMAKE_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+add_subdirectory(unit_tests)
+
+add_custom_target(run_benchmarks)
+get_property(_benches GLOBAL PROPERTY FSW_BENCHMARKS)
+foreach(entry ${_benches})
+  string(REPLACE "|" ";" parts ${entry})
+  list(GET parts 0 bench_target)
+  list(GET parts 1 bench_json)
+  add_custom_target(run_${bench_target}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${FSW_BENCH_DIR}
+    COMMAND $<TARGET_FILE:${bench_target}> --benchmark_out=${FSW_BENCH_DIR}/${bench_json} --benchmark_out_format=json
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+    DEPENDS ${bench_target} USES_TERMINAL)
+  add_dependencies(run_benchmarks run_${bench_target})
+endforeach()
+
+if(FSW_FUZZ)
+  add_custom_target(fuzz_targets)
+  add_custom_target(run_fuzz)
+  get_property(_fuzzers GLOBAL PROPERTY FSW_FUZZERS)
+  foreach(fz ${_fuzzers})
+    add_dependencies(fuzz_targets ${fz})
+    add_custom_target(run_${fz}
+      COMMAND $<TARGET_FILE:${fz}> -max_total_time=${FSW_FUZZ_SECONDS} -print_final_stats=1
+      DEPENDS ${fz} USES_TERMINAL)
+    add_dependencies(run_fuzz run_${fz})
+  endforeach()
+endif()

@@ -1,0 +1,67 @@
+# Entry point. Everything builds through CMake into build/ (or build-san/ for sanitizer runs).
+#   make deps   install the Debian packages the product needs (idempotent; needs root)
+#   make        release build
+#   make test   build and run every CppUTest suite through CTest
+#   make sim    run the default software-in-the-loop mission
+#   make bench  Google Benchmark suites, JSON under build/bench/
+#   make clean  remove build trees
+SHELL := /bin/bash
+JOBS ?= $(shell nproc)
+SANITIZE ?=
+BUILD_TYPE ?= Release
+
+ifeq ($(strip $(SANITIZE)),)
+BUILD_DIR := build
+else
+BUILD_DIR := build-san
+BUILD_TYPE := Debug
+endif
+
+DEB_PACKAGES := build-essential cmake pkg-config \
+	libcpputest-dev libtomlplusplus-dev libcli11-dev libsodium-dev \
+	libopencv-dev libeigen3-dev libgpiod-dev libbenchmark-dev \
+	opencv-doc clang libclang-rt-14-dev tshark
+
+.PHONY: all deps build test sim bench clean campaign fuzz hil flight check-deps
+
+all: build
+
+# Installs only what is missing, so it is cheap to call before every build.
+deps:
+	@missing=""; for p in $(DEB_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -z "$$missing" ]; then echo "deps: all Debian packages present"; exit 0; fi; \
+	if [ "$$(id -u)" != "0" ]; then \
+	  echo "deps: missing packages:$$missing"; \
+	  echo "deps: run 'sudo make deps' (installing Debian packages needs root)"; exit 1; fi; \
+	echo "deps: installing$$missing"; \
+	export DEBIAN_FRONTEND=noninteractive; \
+	apt-get update -q && apt-get install -y -q --no-install-recommends $$missing
+
+$(BUILD_DIR)/CMakeCache.txt:
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DFSW_SANITIZE="$(SANITIZE)"
+
+build: deps $(BUILD_DIR)/CMakeCache.txt
+	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+test: build
+	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 600
+
+sim: build
+	./$(BUILD_DIR)/bin/fsw --scenario tables/scenarios/landing_a.toml --report $(BUILD_DIR)/sim_report.json --summary
+
+campaign: build
+	./$(BUILD_DIR)/bin/campaign --runs 100 --out $(BUILD_DIR)/campaign
+
+bench: build
+	mkdir -p $(BUILD_DIR)/bench
+	cmake --build $(BUILD_DIR) --target run_benchmarks
+
+fuzz: deps
+	cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DFSW_FUZZ=ON
+	cmake --build build-fuzz -j $(JOBS) --target fuzz_targets
+	cmake --build build-fuzz --target run_fuzz
+
+clean:
+	rm -rf build build-san build-fuzz

@@ -1,0 +1,43 @@
+# Shared build helpers. One way to add a test, a benchmark, a fuzzer.
+
+# fsw_add_cpputest(NAME <name> SOURCES <files...> LIBS <targets...> [TIMEOUT s] [LABELS l...])
+# Builds a CppUTest executable (with the shared main in unit_tests/support) and registers it
+# with CTest. Tests run from the source root so relative paths to tables/ resolve.
+function(fsw_add_cpputest)
+  cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE fsw_test_support ${T_LIBS})
+  set_target_properties(${T_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  add_test(NAME ${T_NAME} COMMAND ${T_NAME} -v WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  set_tests_properties(${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT}
+    ENVIRONMENT "FSW_SOURCE_ROOT=${CMAKE_SOURCE_DIR};FSW_BUILD_DIR=${CMAKE_BINARY_DIR}")
+  if(T_LABELS)
+    set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}")
+  endif()
+endfunction()
+
+# fsw_add_benchmark(NAME <target> JSON <file.json> SOURCES <files...> LIBS <targets...>)
+# 'make bench' runs every registered benchmark and writes build/bench/<file.json>.
+function(fsw_add_benchmark)
+  cmake_parse_arguments(B "" "NAME;JSON" "SOURCES;LIBS" ${ARGN})
+  add_executable(${B_NAME} ${B_SOURCES})
+  target_link_libraries(${B_NAME} PRIVATE benchmark::benchmark ${B_LIBS})
+  set_target_properties(${B_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/benchmarks)
+  set_property(GLOBAL APPEND PROPERTY FSW_BENCHMARKS "${B_NAME}|${B_JSON}")
+endfunction()
+
+# fsw_add_fuzzer(NAME <target> SOURCES <files...> LIBS <targets...>)
+function(fsw_add_fuzzer)
+  cmake_parse_arguments(F "" "NAME" "SOURCES;LIBS" ${ARGN})
+  if(NOT FSW_FUZZ)
+    return()
+  endif()
+  add_executable(${F_NAME} ${F_SOURCES})
+  target_compile_options(${F_NAME} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(${F_NAME} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(${F_NAME} PRIVATE ${F_LIBS})
+  set_property(GLOBAL APPEND PROPERTY FSW_FUZZERS ${F_NAME})
+endfunction()

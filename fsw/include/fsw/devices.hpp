@@ -1,0 +1,104 @@
+// Device interfaces: the only way flight apps reach sensors and actuators.
+//
+// The simulated world (platform/sim), the bench links (platform/linux over UDP/CAN) and the
+// real drivers (platform/linux) all implement these, so the same apps run in simulation, on
+// the bench and in flight. Frames and units are fixed in docs/conventions.md.
+//
+// Rules for every implementation: no exceptions escape, no heap allocation after open(),
+// no blocking longer than the call's documented bound; failures are returned as DevStatus.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace fsw::dev {
+
+enum class DevStatus : std::uint8_t {
+  kOk = 0,       // a new sample/frame was produced or the command was accepted
+  kNoData = 1,   // nothing new since the last call (not an error)
+  kStale = 2,    // data present but older than the source's staleness bound
+  kError = 3,    // device reported an error (bad frame, bus-off, I/O error)
+  kNotOpen = 4,  // device missing or not initialised
+};
+
+const char* to_string(DevStatus s);
+
+// Motion-capture (or other external) pose. World frame, z up, metres.
+struct PoseSample {
+  std::uint64_t time_us = 0;       // time of validity on the mission clock
+  std::uint32_t frame_number = 0;  // source's own sequence number (detects loss/reorder)
+  double position_m[3] = {0, 0, 0};
+  double quat_wxyz[4] = {1, 0, 0, 0};  // body-to-world rotation, unit quaternion
+};
+
+class PoseSource {
+ public:
+  virtual ~PoseSource() = default;
+  // Newest sample since the last call (kNoData if none). Never blocks.
+  virtual DevStatus poll(PoseSample& out) = 0;
+};
+
+// Accelerometer (and optional gyro), body frame FLU. Specific force: at rest on the ground
+// the accelerometer reads +9.81 m/s^2 on body z.
+struct ImuSample {
+  std::uint64_t time_us = 0;
+  float specific_force_mps2[3] = {0, 0, 0};
+  float angular_rate_radps[3] = {0, 0, 0};
+  bool has_gyro = false;
+};
+
+class ImuSource {
+ public:
+  virtual ~ImuSource() = default;
+  // Copies every sample produced since the last call, oldest first, up to capacity.
+  // Returns the number copied; samples beyond capacity are dropped and counted by the source.
+  virtual std::size_t drain(ImuSample* out, std::size_t capacity) = 0;
+  virtual std::uint32_t dropped_count() const = 0;
+};
+
+// Setpoint for the aircraft's inner attitude loop (the low-level autopilot).
+struct AttitudeCommand {
+  std::uint64_t time_us = 0;
+  float roll_rad = 0;
+  float pitch_rad = 0;
+  float yaw_rad = 0;                // used when yaw_rate_mode is false
+  float yaw_rate_radps = 0;         // used when yaw_rate_mode is true
+  bool yaw_rate_mode = false;
+  float collective_thrust_n = 0;    // total thrust of the four rotors, newtons
+};
+
+class AttitudeSink {
+ public:
+  virtual ~AttitudeSink() = default;
+  virtual DevStatus send(const AttitudeCommand& cmd) = 0;
+};
+
+// Motor enable/kill line (GPIO on the aircraft, simulated in SIL). cut() must always work
+// and is latched until arm() is called again from a safe state.
+class MotorSwitch {
+ public:
+  virtual ~MotorSwitch() = default;
+  virtual DevStatus arm() = 0;
+  virtual DevStatus cut() = 0;
+  virtual bool armed() const = 0;
+};
+
+struct CameraFrameMeta {
+  std::uint64_t exposure_mid_us = 0;  // mid-exposure time on the mission clock
+  std::uint32_t exposure_us = 0;
+  std::uint32_t sequence = 0;         // source's frame counter (detects drops)
+  std::uint16_t width = 0;
+  std::uint16_t height = 0;
+};
+
+// 8-bit monochrome camera. grab() fills a caller-owned buffer (a frame-pool slot).
+class CameraSource {
+ public:
+  virtual ~CameraSource() = default;
+  virtual std::uint16_t width() const = 0;
+  virtual std::uint16_t height() const = 0;
+  // Copies the newest frame into pixels (row stride = width bytes). kNoData if no new frame.
+  virtual DevStatus grab(std::uint8_t* pixels, std::size_t capacity_bytes, CameraFrameMeta& meta) = 0;
+};
+
+}  // namespace fsw::dev
