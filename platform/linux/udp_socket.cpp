@@ -1,0 +1,169 @@
+#include "plat/udp_socket.hpp"
+
+#include <arpa/inet.h>
+#include <cerrno>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cstring>
+
+namespace plat {
+
+const char* to_string(NetStatus s) {
+  switch (s) {
+    case NetStatus::kOk: return "ok";
+    case NetStatus::kWouldBlock: return "would_block";
+    case NetStatus::kTruncated: return "truncated";
+    case NetStatus::kError: return "error";
+    case NetStatus::kNotOpen: return "not_open";
+    case NetStatus::kInvalidArg: return "invalid_arg";
+  }
+  return "unknown";
+}
+
+bool Endpoint::parse(const char* dotted_quad, std::uint16_t port, Endpoint& out) {
+  if (dotted_quad == nullptr) return false;
+  in_addr a{};
+  if (inet_pton(AF_INET, dotted_quad, &a) != 1) return false;
+  out.addr = ntohl(a.s_addr);
+  out.port = port;
+  return true;
+}
+
+namespace {
+sockaddr_in to_sockaddr(const Endpoint& ep) {
+  sockaddr_in sa{};
+  sa.sin_family = AF_INET;
+  sa.sin_addr.s_addr = htonl(ep.addr);
+  sa.sin_port = htons(ep.port);
+  return sa;
+}
+}  // namespace
+
+UdpSocket::~UdpSocket() { close(); }
+
+UdpSocket::UdpSocket(UdpSocket&& other) noexcept
+    : fd_(other.fd_), last_errno_(other.last_errno_), local_port_(other.local_port_),
+      counters_(other.counters_) {
+  other.fd_ = -1;
+}
+
+UdpSocket& UdpSocket::operator=(UdpSocket&& other) noexcept {
+  if (this != &other) {
+    close();
+    fd_ = other.fd_;
+    last_errno_ = other.last_errno_;
+    local_port_ = other.local_port_;
+    counters_ = other.counters_;
+    other.fd_ = -1;
+  }
+  return *this;
+}
+
+void UdpSocket::close() {
+  if (fd_ >= 0) {
+    (void)::close(fd_);  // nothing useful to do if close fails: the fd is gone either way
+    fd_ = -1;
+  }
+  local_port_ = 0;
+}
+
+NetStatus UdpSocket::open(const Endpoint& bind_to, bool reuse_addr) {
+  close();
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  if (fd < 0) {
+    last_errno_ = errno;
+    return NetStatus::kError;
+  }
+  if (reuse_addr) {
+    const int one = 1;
+    if (::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one) != 0) {
+      last_errno_ = errno;
+      (void)::close(fd);
+      return NetStatus::kError;
+    }
+  }
+  const sockaddr_in sa = to_sockaddr(bind_to);
+  if (::bind(fd, reinterpret_cast<const sockaddr*>(&sa), sizeof sa) != 0) {
+    last_errno_ = errno;
+    (void)::close(fd);
+    return NetStatus::kError;
+  }
+  sockaddr_in bound{};
+  socklen_t bl = sizeof bound;
+  if (::getsockname(fd, reinterpret_cast<sockaddr*>(&bound), &bl) != 0) {
+    last_errno_ = errno;
+    (void)::close(fd);
+    return NetStatus::kError;
+  }
+  fd_ = fd;
+  local_port_ = ntohs(bound.sin_port);
+  last_errno_ = 0;
+  return NetStatus::kOk;
+}
+
+NetStatus UdpSocket::set_broadcast(bool enable) {
+  if (fd_ < 0) return NetStatus::kNotOpen;
+  const int v = enable ? 1 : 0;
+  if (::setsockopt(fd_, SOL_SOCKET, SO_BROADCAST, &v, sizeof v) != 0) {
+    last_errno_ = errno;
+    return NetStatus::kError;
+  }
+  return NetStatus::kOk;
+}
+
+NetStatus UdpSocket::send_to(const Endpoint& to, const void* data, std::size_t len) {
+  if (fd_ < 0) return NetStatus::kNotOpen;
+  if (data == nullptr && len != 0) return NetStatus::kInvalidArg;
+  const sockaddr_in sa = to_sockaddr(to);
+  const ssize_t n = ::sendto(fd_, data, len, MSG_DONTWAIT | MSG_NOSIGNAL,
+                             reinterpret_cast<const sockaddr*>(&sa), sizeof sa);
+  if (n < 0) {
+    last_errno_ = errno;
+    ++counters_.tx_errors;
+    return (errno == EAGAIN || errno == EWOULDBLOCK) ? NetStatus::kWouldBlock : NetStatus::kError;
+  }
+  ++counters_.tx_datagrams;
+  return NetStatus::kOk;
+}
+
+NetStatus UdpSocket::recv_from(void* buf, std::size_t capacity, std::size_t& len, Endpoint* from) {
+  len = 0;
+  if (fd_ < 0) return NetStatus::kNotOpen;
+  if (buf == nullptr && capacity != 0) return NetStatus::kInvalidArg;
+  sockaddr_in sa{};
+  socklen_t sl = sizeof sa;
+  // MSG_TRUNC makes the kernel report the datagram's real size so an oversize packet is
+  // reported instead of being silently cut.
+  const ssize_t n = ::recvfrom(fd_, buf, capacity, MSG_DONTWAIT | MSG_TRUNC,
+                               reinterpret_cast<sockaddr*>(&sa), &sl);
+  if (n < 0) {
+    last_errno_ = errno;
+    if (errno == EAGAIN || errno == EWOULDBLOCK) return NetStatus::kWouldBlock;
+    ++counters_.rx_errors;
+    return NetStatus::kError;
+  }
+  if (from != nullptr) {
+    from->addr = ntohl(sa.sin_addr.s_addr);
+    from->port = ntohs(sa.sin_port);
+  }
+  ++counters_.rx_datagrams;
+  if (static_cast<std::size_t>(n) > capacity) {
+    len = capacity;
+    ++counters_.rx_truncated;
+    return NetStatus::kTruncated;
+  }
+  len = static_cast<std::size_t>(n);
+  return NetStatus::kOk;
+}
+
+bool UdpSocket::wait_readable(std::uint32_t timeout_us) const {
+  if (fd_ < 0) return false;
+  pollfd p{fd_, POLLIN, 0};
+  const int timeout_ms = static_cast<int>((timeout_us + 999u) / 1000u);
+  return ::poll(&p, 1, timeout_ms) > 0 && (p.revents & POLLIN) != 0;
+}
+
+}  // namespace plat
