@@ -1,6 +1,11 @@
 # platform/linux: the real drivers (UDP, SocketCAN, libgpiod, V4L2 camera, pose over UDP).
 # Target platform_linux, namespace plat. No simulator is linked here: flight builds use it.
 add_library(platform_linux STATIC
-  udp_socket.cpp)
+  clock.cpp
+  udp_socket.cpp
+  can_signal.cpp
+  quadfsw_can.cpp
+  can_channel.cpp
+  can_bus.cpp)
 target_include_directories(platform_linux PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(platform_linux PUBLIC fsw_devices Threads::Threads)
