@@ -1,0 +1,11 @@
+# apps/to: telemetry output. to_logic is pure (routing with per-id rate limits, image
+# segmentation and the ground's reassembly); to_app wires it to the bus and UDP.
+add_library(to_logic STATIC
+  to_router.cpp
+  to_image.cpp)
+target_include_directories(to_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+if(TARGET fsw_core)
+  target_link_libraries(to_logic PUBLIC fsw_core)
+else()
+  target_link_libraries(to_logic PUBLIC fsw_devices)
+endif()

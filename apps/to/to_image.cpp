@@ -1,0 +1,107 @@
+#include "to_image.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+namespace to {
+
+bool ImageSegmenter::begin(std::uint32_t image_id, const std::uint8_t* jpeg, std::size_t len) {
+  if (jpeg == nullptr || len == 0 || len > buf_.size()) {
+    ++rejected_;
+    return false;
+  }
+  std::memcpy(buf_.data(), jpeg, len);
+  len_ = len;
+  image_id_ = image_id;
+  count_ = static_cast<std::uint16_t>((len + kSegmentDataBytes - 1) / kSegmentDataBytes);
+  next_ = 0;
+  ++started_;
+  return true;
+}
+
+bool ImageSegmenter::next(ImageSegmentPkt& pkt) {
+  if (!busy()) return false;
+  const std::size_t offset = static_cast<std::size_t>(next_) * kSegmentDataBytes;
+  const std::size_t n = std::min(kSegmentDataBytes, len_ - offset);
+  pkt.image_id = image_id_;
+  pkt.image_bytes = static_cast<std::uint32_t>(len_);
+  pkt.segment_index = next_;
+  pkt.segment_count = count_;
+  pkt.data_bytes = static_cast<std::uint16_t>(n);
+  pkt.spare = 0;
+  std::memcpy(pkt.data, buf_.data() + offset, n);
+  if (n < kSegmentDataBytes) std::memset(pkt.data + n, 0, kSegmentDataBytes - n);
+  ++next_;
+  return true;
+}
+
+namespace {
+
+bool consistent(const ImageSegmentPkt& p) {
+  if (p.segment_count == 0 || p.segment_count > kMaxSegments) return false;
+  if (p.segment_index >= p.segment_count) return false;
+  if (p.image_bytes == 0 || p.image_bytes > kMaxImageBytes) return false;
+  const std::size_t expected_count = (p.image_bytes + kSegmentDataBytes - 1) / kSegmentDataBytes;
+  if (expected_count != p.segment_count) return false;
+  const std::size_t offset = static_cast<std::size_t>(p.segment_index) * kSegmentDataBytes;
+  const std::size_t expected_bytes = std::min(kSegmentDataBytes, p.image_bytes - offset);
+  return p.data_bytes == expected_bytes;
+}
+
+}  // namespace
+
+ImageReassembler::Slot* ImageReassembler::slot_for(const ImageSegmentPkt& pkt) {
+  Slot* free_slot = nullptr;
+  Slot* oldest = &slots_[0];
+  for (Slot& s : slots_) {
+    if (s.used && s.id == pkt.image_id) {
+      // Same id but a different shape: a new image reusing the id (e.g. after a restart).
+      if (s.bytes == pkt.image_bytes && s.count == pkt.segment_count) return &s;
+      ++lost_;
+      s.used = false;
+    }
+    if (!s.used && free_slot == nullptr) free_slot = &s;
+    if (s.age < oldest->age) oldest = &s;
+  }
+  Slot* s = free_slot;
+  if (s == nullptr) {
+    s = oldest;
+    ++lost_;  // the oldest incomplete image will never finish now
+  }
+  s->used = true;
+  s->id = pkt.image_id;
+  s->bytes = pkt.image_bytes;
+  s->count = pkt.segment_count;
+  s->received = 0;
+  s->data.assign(pkt.image_bytes, 0);
+  return s;
+}
+
+SegmentResult ImageReassembler::add(const ImageSegmentPkt& pkt) {
+  if (!consistent(pkt)) return SegmentResult::kMalformed;
+  Slot* s = slot_for(pkt);
+  s->age = ++clock_;
+  const std::uint64_t bit = 1ull << pkt.segment_index;
+  if ((s->received & bit) != 0) return SegmentResult::kDuplicate;
+  s->received |= bit;
+  std::memcpy(s->data.data() + static_cast<std::size_t>(pkt.segment_index) * kSegmentDataBytes,
+              pkt.data, pkt.data_bytes);
+  const std::uint64_t all = s->count == 64 ? ~0ull : ((1ull << s->count) - 1);
+  if (s->received != all) return SegmentResult::kStored;
+  done_.swap(s->data);
+  done_data_ = done_.data();
+  done_len_ = done_.size();
+  done_id_ = s->id;
+  s->used = false;
+  ++complete_;
+  return SegmentResult::kComplete;
+}
+
+void ImageReassembler::flush() {
+  for (Slot& s : slots_) {
+    if (s.used) ++lost_;
+    s.used = false;
+  }
+}
+
+}  // namespace to

@@ -1,0 +1,99 @@
+// Diagnostic-image downlink: a JPEG split into sequenced telemetry segments, and the
+// reassembly the ground does. A lost segment loses that image only: every segment says
+// which image it belongs to, where it goes and how many there are, so the next image
+// reassembles on its own.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <fsw/msg.hpp>
+
+namespace to {
+
+constexpr std::size_t kSegmentDataBytes = 960;
+constexpr std::size_t kMaxSegments = 64;  // one bit each in a 64-bit received mask
+constexpr std::size_t kMaxImageBytes = kSegmentDataBytes * kMaxSegments;
+
+// TO.IMAGE_SEGMENT payload (host byte order, like every payload; see fsw/msg.hpp).
+struct ImageSegmentPkt {
+  fsw::TlmHeader hdr;
+  std::uint32_t image_id;
+  std::uint32_t image_bytes;     // size of the whole JPEG
+  std::uint16_t segment_index;   // 0 .. segment_count-1
+  std::uint16_t segment_count;
+  std::uint16_t data_bytes;      // valid bytes in data[]
+  std::uint16_t spare;
+  std::uint8_t data[kSegmentDataBytes];
+};
+static_assert(sizeof(ImageSegmentPkt) <= fsw::kMaxPacketSize, "segment fits a bus packet");
+
+// Flight side: holds one JPEG (copied into a buffer reserved at start-up) and hands out its
+// segments a few per cycle, so an image never bursts the downlink.
+class ImageSegmenter {
+ public:
+  ImageSegmenter() = default;
+  // False (image skipped, counted) if empty or larger than kMaxImageBytes.
+  bool begin(std::uint32_t image_id, const std::uint8_t* jpeg, std::size_t len);
+  bool busy() const { return next_ < count_; }
+  // Fills the next segment's payload (header left to the caller: mid and time stamp).
+  bool next(ImageSegmentPkt& pkt);
+  std::uint32_t images_started() const { return started_; }
+  std::uint32_t images_rejected() const { return rejected_; }
+
+ private:
+  std::array<std::uint8_t, kMaxImageBytes> buf_{};
+  std::size_t len_ = 0;
+  std::uint32_t image_id_ = 0;
+  std::uint16_t count_ = 0;
+  std::uint16_t next_ = 0;
+  std::uint32_t started_ = 0;
+  std::uint32_t rejected_ = 0;
+};
+
+enum class SegmentResult : std::uint8_t {
+  kStored,     // kept; image not complete yet
+  kComplete,   // this segment completed an image: call image()
+  kDuplicate,  // already had it
+  kMalformed,  // index/count/size inconsistent: dropped
+};
+
+// Ground side. A few images can be in flight at once; when a new one needs a slot, the
+// oldest incomplete image is given up and counted as lost.
+class ImageReassembler {
+ public:
+  static constexpr std::size_t kSlots = 4;
+  SegmentResult add(const ImageSegmentPkt& pkt);
+  // The image completed by the last kComplete result.
+  const std::uint8_t* image() const { return done_data_; }
+  std::size_t image_bytes() const { return done_len_; }
+  std::uint32_t image_id() const { return done_id_; }
+  std::uint32_t images_complete() const { return complete_; }
+  std::uint32_t images_lost() const { return lost_; }
+  // Counts every image still incomplete as lost (end of a recording or session).
+  void flush();
+
+ private:
+  struct Slot {
+    bool used = false;
+    std::uint32_t id = 0;
+    std::uint32_t bytes = 0;
+    std::uint16_t count = 0;
+    std::uint64_t received = 0;
+    std::uint64_t age = 0;
+    std::vector<std::uint8_t> data;
+  };
+  Slot* slot_for(const ImageSegmentPkt& pkt);
+  std::array<Slot, kSlots> slots_{};
+  std::vector<std::uint8_t> done_;
+  const std::uint8_t* done_data_ = nullptr;
+  std::size_t done_len_ = 0;
+  std::uint32_t done_id_ = 0;
+  std::uint32_t complete_ = 0;
+  std::uint32_t lost_ = 0;
+  std::uint64_t clock_ = 0;
+};
+
+}  // namespace to
