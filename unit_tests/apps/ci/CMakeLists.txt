@@ -2,3 +2,11 @@ fsw_add_cpputest(NAME ci_logic_tests
   SOURCES test_ci_validator.cpp test_ci_auth.cpp
   LIBS ci_logic
   TIMEOUT 60)
+
+# Bounded fuzz run of the ingest parser inside make test (libFuzzer needs clang).
+find_program(FSW_CLANGXX clang++)
+if(FSW_CLANGXX)
+  add_test(NAME ci_ingest_fuzz_bounded
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_ci_fuzz.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/fuzz-ci 20)
+  set_tests_properties(ci_ingest_fuzz_bounded PROPERTIES TIMEOUT 180 LABELS fuzz)
+endif()
