@@ -1,0 +1,27 @@
+# Vision: pure logic library (no bus), tools, benchmark; the app shell is added once the
+# framework API exists (see docs/vision.md).
+set(_vision_logic_src
+  features.cpp
+  matcher.cpp
+  homography.cpp)
+foreach(_f geometry.cpp ingress.cpp pipeline.cpp synth_scene.cpp vision_table.cpp)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_f})
+    list(APPEND _vision_logic_src ${_f})
+  endif()
+endforeach()
+add_library(vision_logic STATIC ${_vision_logic_src})
+target_include_directories(vision_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(vision_logic PUBLIC Eigen3::Eigen ${OpenCV_LIBS} PkgConfig::TOMLPP)
+target_include_directories(vision_logic SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/vision_tool.cpp)
+  add_executable(vision_tool tools/vision_tool.cpp)
+  target_link_libraries(vision_tool PRIVATE vision_logic CLI11::CLI11)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/vision_eval.cpp)
+  add_executable(vision_eval tools/vision_eval.cpp)
+  target_link_libraries(vision_eval PRIVATE vision_logic CLI11::CLI11)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/vision_bench.cpp)
+  fsw_add_benchmark(NAME vision_bench JSON vision.json SOURCES bench/vision_bench.cpp LIBS vision_logic)
+endif()

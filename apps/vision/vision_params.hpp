@@ -1,0 +1,87 @@
+// Parameters of the vision pipeline. The table loader (vision_table.cpp) fills these from
+// tables/vision.toml and validates them; the logic classes take them by value at start-up.
+#pragma once
+
+#include <cstdint>
+
+namespace vision {
+
+enum class DetectorKind : std::uint8_t { kCenSurE = 0, kOrb = 1, kFast = 2 };
+enum class DescriptorKind : std::uint8_t { kRingBinary = 0, kOrb = 1 };
+
+struct DetectorParams {
+  DetectorKind kind = DetectorKind::kCenSurE;
+  int num_scales = 4;               // centre-surround box scales n = 1..num_scales
+  float response_threshold = 6.0f;  // |inner mean - surround mean|, grey levels
+  float harris_ratio_max = 10.0f;   // line suppression: reject if tr^2/det >= (r+1)^2/r
+  int max_features = 600;           // strongest kept after spatial bucketing
+  int bucket_cols = 8;              // bucketing grid: spreads features over the image
+  int bucket_rows = 6;
+  int border_px = 24;               // no features this close to the image edge
+};
+
+struct MatcherParams {
+  int max_hamming = 60;             // of 256 bits
+  float ratio = 0.8f;               // best / second-best distance
+  bool mutual = true;               // cross-check
+  float track_radius_px = 48.0f;    // frame-to-frame search radius (tracking)
+  int max_scale_diff = 1;           // scale levels a match may jump
+};
+
+struct RansacParams {
+  double threshold_px = 1.5;        // reprojection threshold
+  int max_iterations = 400;
+  double confidence = 0.999;
+  int refine_rounds = 3;            // inlier re-selection + least-squares rounds
+  std::uint32_t seed = 12345u;
+};
+
+struct TrackerParams {
+  int min_tracked = 60;             // reference frame: oldest with >= this many continuous tracks
+  int history = 20;                 // frames kept for reference selection
+  double min_baseline_m = 0.05;     // camera-centre separation needed for a usable pair
+};
+
+struct LandingParams {
+  int min_matches = 40;             // fewer: kTooFewFeatures
+  int min_floor_inliers = 30;
+  int min_platform_inliers = 12;    // support on the second plane that means "platform"
+  double min_floor_inlier_ratio = 0.25;
+  bool align_homographies = true;   // the paper's accuracy step
+  double max_rotation_disagreement_rad = 0.15;  // vs pose-source relative rotation
+  double max_normal_angle_rad = 0.35;           // platform normal vs floor normal
+};
+
+struct IngressParams {
+  int min_opening_outliers = 8;
+  int max_inliers_in_opening = 0;
+  double line_angle_tol_rad = 0.12;       // near-vertical / near-horizontal filter
+  int hough_threshold = 60;
+  double min_line_length_frac = 0.12;     // of the image height / width
+  int canny_low = 40;
+  int canny_high = 120;
+  int max_lines = 24;                     // per orientation
+  double min_opening_frac = 0.06;         // block side, fraction of the image
+};
+
+struct CameraModel {
+  double fx = 400, fy = 400, cx = 319.5, cy = 239.5;
+  double k1 = 0, k2 = 0;
+  // camera-to-body rotation R_c (row-major) and lever arm t_c (camera centre, body frame, m)
+  double r_cb[9] = {0, -1, 0, -1, 0, 0, 0, 0, -1};  // down camera (conventions.md)
+  double t_cb_m[3] = {0, 0, -0.05};
+  int width = 640, height = 480;
+};
+
+struct VisionParams {
+  DetectorParams detector;
+  DescriptorKind descriptor = DescriptorKind::kRingBinary;
+  MatcherParams matcher;
+  RansacParams ransac;
+  TrackerParams tracker;
+  LandingParams landing;
+  IngressParams ingress;
+  CameraModel camera;
+};
+
+}  // namespace vision
