@@ -6,6 +6,10 @@ add_library(platform_linux STATIC
   can_signal.cpp
   quadfsw_can.cpp
   can_channel.cpp
-  can_bus.cpp)
+  can_bus.cpp
+  gpio.cpp
+  motor_switch.cpp
+  pose_udp.cpp
+  camera.cpp)
 target_include_directories(platform_linux PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(platform_linux PUBLIC fsw_devices Threads::Threads)
+target_link_libraries(platform_linux PUBLIC fsw_devices Threads::Threads PRIVATE PkgConfig::GPIOD ${OpenCV_LIBS})

@@ -1,2 +1,5 @@
 fsw_add_cpputest(NAME test_linux_udp SOURCES test_udp_socket.cpp LIBS platform_linux TIMEOUT 30)
 fsw_add_cpputest(NAME test_linux_can SOURCES test_can_dbc.cpp test_can_bus.cpp LIBS platform_linux TIMEOUT 30)
+fsw_add_cpputest(NAME test_linux_gpio SOURCES test_motor_switch.cpp LIBS platform_linux TIMEOUT 30)
+fsw_add_cpputest(NAME test_linux_pose SOURCES test_pose_udp.cpp LIBS platform_linux TIMEOUT 30)
+fsw_add_cpputest(NAME test_linux_camera SOURCES test_camera.cpp LIBS platform_linux ${OpenCV_LIBS} TIMEOUT 60)

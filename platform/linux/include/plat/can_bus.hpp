@@ -17,6 +17,7 @@
 #include "fsw/devices.hpp"
 #include "plat/can_channel.hpp"
 #include "plat/clock.hpp"
+#include "plat/motor_switch.hpp"
 
 namespace plat {
 
@@ -58,7 +59,7 @@ struct EscStatus {
   std::uint64_t time_us = 0;
 };
 
-class CanBus final : public fsw::dev::ImuSource, public fsw::dev::AttitudeSink {
+class CanBus final : public fsw::dev::ImuSource, public fsw::dev::AttitudeSink, public EscCommander {
  public:
   static constexpr std::size_t kImuRing = 256;
 
@@ -77,8 +78,8 @@ class CanBus final : public fsw::dev::ImuSource, public fsw::dev::AttitudeSink {
   fsw::dev::DevStatus send(const fsw::dev::AttitudeCommand& cmd) override;
 
   // ESC_KILL is sent even on bus-off (the controller may recover); the result says if it left.
-  fsw::dev::DevStatus esc_kill();
-  fsw::dev::DevStatus esc_arm();
+  fsw::dev::DevStatus esc_kill() override;
+  fsw::dev::DevStatus esc_arm() override;
 
   CanBusState state() const { return state_; }
   const CanBusCounters& counters() const { return counters_; }
