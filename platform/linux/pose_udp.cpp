@@ -74,15 +74,15 @@ void encode_pose_packet(const PosePacket& p, std::uint8_t* out) {
   put_u32(out + 12, 0);
   put_u64(out + 16, p.source_time_us);
   for (int i = 0; i < 3; ++i) put_f64(out + 24 + 8 * i, p.position_m[i]);
-  for (int i = 0; i < 4; ++i) put_f64(out + 40 + 8 * i, p.quat_wxyz[i]);
-  put_u32(out + 72, crc32_ieee(out, 72));
+  for (int i = 0; i < 4; ++i) put_f64(out + 48 + 8 * i, p.quat_wxyz[i]);
+  put_u32(out + 80, crc32_ieee(out, 80));
 }
 
 PoseDecode decode_pose_packet(const std::uint8_t* in, std::size_t len, PosePacket& p) {
   if (in == nullptr || len != kPosePacketBytes) return PoseDecode::kBadSize;
   if (std::memcmp(in, kMagic, 4) != 0) return PoseDecode::kBadMagic;
   if (get_u16(in + 4) != kPosePacketVersion) return PoseDecode::kBadVersion;
-  if (get_u32(in + 72) != crc32_ieee(in, 72)) return PoseDecode::kBadCrc;
+  if (get_u32(in + 80) != crc32_ieee(in, 80)) return PoseDecode::kBadCrc;
   PosePacket q;
   q.tracking_valid = (get_u16(in + 6) & 1u) != 0;
   q.frame_number = get_u32(in + 8);
@@ -93,7 +93,7 @@ PoseDecode decode_pose_packet(const std::uint8_t* in, std::size_t len, PosePacke
     if (!std::isfinite(q.position_m[i]) || std::fabs(q.position_m[i]) > 1e4) return PoseDecode::kBadValue;
   }
   for (int i = 0; i < 4; ++i) {
-    q.quat_wxyz[i] = get_f64(in + 40 + 8 * i);
+    q.quat_wxyz[i] = get_f64(in + 48 + 8 * i);
     if (!std::isfinite(q.quat_wxyz[i])) return PoseDecode::kBadValue;
     n2 += q.quat_wxyz[i] * q.quat_wxyz[i];
   }

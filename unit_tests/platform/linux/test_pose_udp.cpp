@@ -40,6 +40,16 @@ TEST(PosePacket, RoundTripsAndMatchesZlibCrc) {
   DOUBLES_EQUAL(std::sin(0.25), out.quat_wxyz[3], 1e-12);
   CHECK_EQUAL('Q', buf[0]);
   CHECK_EQUAL(42, buf[8]);  // little-endian frame number at offset 8
+  // Layout pinned to the documented offsets: position x at 24, qw at 48, CRC at 80.
+  double x = 0, qw = 0;
+  std::memcpy(&x, buf + 24, 8);
+  std::memcpy(&qw, buf + 48, 8);
+  DOUBLES_EQUAL(1.0, x, 0);
+  DOUBLES_EQUAL(std::cos(0.25), qw, 0);
+  std::uint32_t crc = 0;
+  std::memcpy(&crc, buf + 80, 4);
+  CHECK_EQUAL(crc32_ieee(buf, 80), crc);
+  CHECK_EQUAL(84u, kPosePacketBytes);
 }
 
 TEST(PosePacket, MalformedPacketsAreRejectedByReason) {

@@ -1,6 +1,6 @@
 // Motion-capture pose over UDP (packet layout: docs/operations.md, "Pose packet").
 //
-// 76-byte little-endian datagram, one per mocap frame:
+// 84-byte little-endian datagram, one per mocap frame:
 //   off size field
 //    0   4  magic 'Q','P','S','E'
 //    4   2  version (1)
@@ -9,8 +9,8 @@
 //   12   4  reserved, 0
 //   16   8  source_time_us (mocap clock, time of validity)
 //   24  24  position_m x, y, z (float64, world frame z up)
-//   40  32  quaternion w, x, y, z (float64, body-to-world)
-//   72   4  CRC-32 (IEEE 802.3, as zlib's crc32) of bytes 0..71
+//   48  32  quaternion w, x, y, z (float64, body-to-world)
+//   80   4  CRC-32 (IEEE 802.3, as zlib's crc32) of bytes 0..79
 //
 // UdpPoseSource implements fsw::dev::PoseSource: it drains the socket each poll (bounded),
 // rejects malformed packets by reason, drops reordered/duplicate frames, counts lost frames
@@ -27,7 +27,7 @@
 
 namespace plat {
 
-constexpr std::size_t kPosePacketBytes = 76;
+constexpr std::size_t kPosePacketBytes = 84;
 constexpr std::uint16_t kPosePacketVersion = 1;
 
 struct PosePacket {
