@@ -19,3 +19,8 @@ fsw_add_fuzzer(NAME ci_ingest_fuzzer
 if(TARGET ci_ingest_fuzzer)
   target_include_directories(ci_ingest_fuzzer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
+
+if(TARGET fsw_core AND TARGET platform_linux)
+  add_library(ci_app STATIC ci_app.cpp ci_table.cpp)
+  target_link_libraries(ci_app PUBLIC ci_logic fsw_core platform_linux)
+endif()

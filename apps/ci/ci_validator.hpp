@@ -97,6 +97,8 @@ class CommandValidator {
   // caller must then refuse authenticated commands rather than risk accepting a replay.
   bool init(const ValidatorConfig& config, std::string* error);
   void set_config(const ValidatorConfig& config) { config_ = config; }
+  // Start-up only, before init(): where the last accepted counter is kept.
+  void set_counter_file(const CounterFile* counter_file) { counter_file_ = counter_file; }
 
   // Validates one datagram. On success writes the command without its trailer (auth flag
   // cleared, length and checksum rewritten) to out, which must hold max_packet_bytes.

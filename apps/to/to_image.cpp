@@ -105,3 +105,46 @@ void ImageReassembler::flush() {
 }
 
 }  // namespace to
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "to_msgs.hpp"
+
+namespace to {
+
+bool ImageDownlink::offer(const std::uint8_t* gray, int width, int height, int quality) {
+  if (gray == nullptr || width <= 0 || height <= 0 || quality < 1 || quality > 100) {
+    ++encode_failures_;
+    return false;
+  }
+  try {
+    const cv::Mat img(height, width, CV_8UC1, const_cast<std::uint8_t*>(gray));
+    jpeg_.reserve(kMaxImageBytes);
+    if (!cv::imencode(".jpg", img, jpeg_, {cv::IMWRITE_JPEG_QUALITY, quality})) {
+      ++encode_failures_;
+      return false;
+    }
+  } catch (...) {
+    ++encode_failures_;
+    return false;
+  }
+  if (!segmenter_.begin(++next_id_, jpeg_.data(), jpeg_.size())) {
+    ++encode_failures_;
+    return false;
+  }
+  return true;
+}
+
+bool ImageDownlink::next_segment(ImageSegmentPkt& pkt, std::uint64_t now_us) {
+  if (!segmenter_.next(pkt)) return false;
+  // init_packet zeroes the whole packet, so write the header into a copy of the payload.
+  const ImageSegmentPkt payload = pkt;
+  fsw::init_tlm(pkt, kToImageSegmentMid);
+  std::memcpy(reinterpret_cast<std::uint8_t*>(&pkt) + sizeof(fsw::TlmHeader),
+              reinterpret_cast<const std::uint8_t*>(&payload) + sizeof(fsw::TlmHeader),
+              sizeof(ImageSegmentPkt) - sizeof(fsw::TlmHeader));
+  fsw::set_timestamp_us(&pkt, now_us);
+  return true;
+}
+
+}  // namespace to

@@ -97,3 +97,27 @@ class ImageReassembler {
 };
 
 }  // namespace to
+
+namespace to {
+
+// Diagnostic-image producer side: JPEG-encodes an 8-bit gray image (OpenCV, wrapped: no
+// exception escapes) and feeds the segmenter. Encoding allocates inside OpenCV, so call
+// offer() from the vision worker, never from a fixed-rate slot; next_segment() is cheap.
+class ImageDownlink {
+ public:
+  // quality 1..100. Returns false (counted) if encoding failed or the JPEG is too big.
+  bool offer(const std::uint8_t* gray, int width, int height, int quality);
+  // Fills the next segment (payload and header: mid kToImageSegmentMid, time stamp).
+  bool next_segment(ImageSegmentPkt& pkt, std::uint64_t now_us);
+  bool busy() const { return segmenter_.busy(); }
+  std::uint32_t encode_failures() const { return encode_failures_; }
+  std::uint32_t images_offered() const { return next_id_; }
+
+ private:
+  ImageSegmenter segmenter_;
+  std::vector<std::uint8_t> jpeg_;
+  std::uint32_t next_id_ = 0;
+  std::uint32_t encode_failures_ = 0;
+};
+
+}  // namespace to

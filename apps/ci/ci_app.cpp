@@ -1,0 +1,275 @@
+#include "ci_app.hpp"
+
+#include <sys/socket.h>
+
+#include <cstdio>
+#include <cstring>
+
+namespace ci {
+
+namespace {
+
+const fsw::FieldDesc kHkFields[] = {
+    FSW_FIELD(CiHkPkt, common.cmd_count, kU16, "", "ci commands accepted"),
+    FSW_FIELD(CiHkPkt, common.cmd_error_count, kU16, "", "ci commands rejected"),
+    FSW_FIELD(CiHkPkt, common.table_crc, kU32, "", "CRC-32 of the active ci table"),
+    FSW_FIELD(CiHkPkt, packets_received, kU32, "", "uplink datagrams read"),
+    FSW_FIELD(CiHkPkt, commands_accepted, kU32, "", "uplink commands validated and published"),
+    FSW_FIELD(CiHkPkt, commands_rejected, kU32, "", "uplink datagrams rejected (all reasons)"),
+    FSW_FIELD(CiHkPkt, rej_too_short, kU32, "", "rejected: shorter than a command header"),
+    FSW_FIELD(CiHkPkt, rej_too_long, kU32, "", "rejected: longer than max_packet_bytes"),
+    FSW_FIELD(CiHkPkt, rej_bad_header, kU32, "", "rejected: not a CCSDS command header"),
+    FSW_FIELD(CiHkPkt, rej_length_mismatch, kU32, "", "rejected: length field vs bytes received"),
+    FSW_FIELD(CiHkPkt, rej_unknown_msg_id, kU32, "", "rejected: unknown message id"),
+    FSW_FIELD(CiHkPkt, rej_bad_checksum, kU32, "", "rejected: checksum"),
+    FSW_FIELD(CiHkPkt, rej_not_authenticated, kU32, "", "rejected: no authentication trailer"),
+    FSW_FIELD(CiHkPkt, rej_unknown_key, kU32, "", "rejected: unknown key id"),
+    FSW_FIELD(CiHkPkt, rej_bad_mac, kU32, "", "rejected: wrong HMAC"),
+    FSW_FIELD(CiHkPkt, rej_replay, kU32, "", "rejected: replayed or old counter"),
+    FSW_FIELD(CiHkPkt, rej_bad_function_code, kU32, "", "rejected: unknown function code"),
+    FSW_FIELD(CiHkPkt, rej_bad_arg_length, kU32, "", "rejected: argument length"),
+    FSW_FIELD(CiHkPkt, publish_errors, kU32, "", "validated commands the bus refused"),
+    FSW_FIELD(CiHkPkt, socket_errors, kU32, "", "socket open/receive errors"),
+    FSW_FIELD(CiHkPkt, counter_persist_errors, kU32, "", "failures saving the anti-replay counter"),
+    FSW_FIELD(CiHkPkt, cycle_budget_hits, kU32, "", "cycles that hit max_packets_per_cycle"),
+    FSW_FIELD(CiHkPkt, last_auth_counter, kU64, "", "last accepted authentication counter"),
+    FSW_FIELD(CiHkPkt, port, kU16, "", "UDP command port"),
+    FSW_FIELD(CiHkPkt, auth_required, kU8, "", "1 if every command must be signed"),
+    FSW_FIELD(CiHkPkt, socket_open, kU8, "", "1 if the command socket is open"),
+    FSW_FIELD(CiHkPkt, keys_loaded, kU8, "", "number of authentication keys loaded"),
+};
+
+std::uint32_t* reason_slot(CiHkPkt& hk, Reject r) {
+  switch (r) {
+    case Reject::kTooShort: return &hk.rej_too_short;
+    case Reject::kTooLong: return &hk.rej_too_long;
+    case Reject::kBadHeader: return &hk.rej_bad_header;
+    case Reject::kLengthMismatch: return &hk.rej_length_mismatch;
+    case Reject::kUnknownMsgId: return &hk.rej_unknown_msg_id;
+    case Reject::kBadChecksum: return &hk.rej_bad_checksum;
+    case Reject::kNotAuthenticated: return &hk.rej_not_authenticated;
+    case Reject::kUnknownKey: return &hk.rej_unknown_key;
+    case Reject::kBadMac: return &hk.rej_bad_mac;
+    case Reject::kReplay: return &hk.rej_replay;
+    case Reject::kBadFunctionCode: return &hk.rej_bad_function_code;
+    case Reject::kBadArgLength: return &hk.rej_bad_arg_length;
+    default: return nullptr;
+  }
+}
+
+}  // namespace
+
+CiApp::CiApp() : fsw::App("CI"), table_(kCiTableSchema), validator_(catalog_, keys_, nullptr) {}
+
+std::unique_ptr<fsw::App> make_ci_app() { return std::unique_ptr<fsw::App>(new CiApp()); }
+
+void CiApp::register_messages(fsw::MessageDictionary& dict) const {
+  fsw::MessageDesc noop;
+  noop.name = "CI.NOOP";
+  noop.mid = kCiCmdMid;
+  noop.kind = fsw::MsgKind::kCommand;
+  noop.function_code = kFcNoop;
+  noop.size = sizeof(CiNoArgCmd);
+  noop.description = "No-op: increments the ci command counter";
+  dict.add(noop);
+  fsw::MessageDesc reset = noop;
+  reset.name = "CI.RESET_COUNTERS";
+  reset.function_code = kFcResetCounters;
+  reset.description = "Zero ci's command and rejection counters (not the anti-replay counter)";
+  dict.add(reset);
+  fsw::MessageDesc hk;
+  hk.name = "CI.HK";
+  hk.mid = kCiHkMid;
+  hk.kind = fsw::MsgKind::kTelemetry;
+  hk.size = sizeof(CiHkPkt);
+  hk.description = "Command ingest housekeeping: rejection counters by reason";
+  hk.fields = kHkFields;
+  hk.field_count = sizeof(kHkFields) / sizeof(kHkFields[0]);
+  dict.add(hk);
+}
+
+void CiApp::register_tables(fsw::TableCatalog& cat) const { cat.add(&kCiTableSchema); }
+
+std::size_t CiApp::command_length(std::uint8_t fc) const {
+  return (fc == kFcNoop || fc == kFcResetCounters) ? sizeof(CiNoArgCmd) : 0;
+}
+
+bool CiApp::handle_command(std::uint8_t, const void*, std::size_t) { return false; }
+
+void CiApp::on_reset_counters() {
+  validator_.reset_counters();
+  packets_received_ = 0;
+  publish_errors_ = 0;
+  socket_errors_ = 0;
+  budget_hits_ = 0;
+}
+
+bool CiApp::load_table() {
+  fsw::TableStatus st;
+  if (table_text_ != nullptr) {
+    st = table_.load_string(table_text_, "ci.toml(test)", ctx_->events, name());
+  } else {
+    char path[256];
+    if (!table_path(kCiTableSchema.file, path, sizeof path)) return false;
+    st = table_.load(path, ctx_->events, name());
+  }
+  if (st != fsw::TableStatus::kOk || !table_.activate()) return false;
+  params_ = read_params(table_.active());
+#ifdef FSW_FLIGHT_BUILD
+  if (params_.mode != "flight") {
+    event(kEvtTableError, fsw::EventType::kCritical, "flight build refuses ci mode '%s'", params_.mode.c_str());
+    return false;
+  }
+#endif
+  return true;
+}
+
+void CiApp::load_keys() {
+  std::string err;
+  const std::string path = params_.key_file.empty() ? default_key_path() : expand_home(params_.key_file);
+  const KeyFileStatus st = params_.create_dev_key ? load_or_create_dev_key(path, keys_, &err)
+                                                  : load_key_file(path, keys_, &err);
+  if (st != KeyFileStatus::kOk) {
+    keys_.clear();
+    event(kEvtKeyError, params_.allow_unauthenticated ? fsw::EventType::kInfo : fsw::EventType::kError,
+          "no command key: %s", err.c_str());
+  }
+}
+
+void CiApp::open_socket() {
+  plat::Endpoint ep;
+  if (!plat::Endpoint::parse(params_.bind_address.c_str(), params_.port, ep)) return;
+  const plat::NetStatus st = socket_.open(ep, true);
+  if (st != plat::NetStatus::kOk) {
+    ++socket_errors_;
+    event(kEvtSocketError, fsw::EventType::kError, "cannot bind command port %s:%u: %s (errno %d)",
+          params_.bind_address.c_str(), params_.port, plat::to_string(st), socket_.last_errno());
+    return;
+  }
+  // A bigger kernel buffer rides out floods and bursts between 50 Hz cycles; failure is
+  // harmless (the default buffer still works), so it is only reported.
+  const int rcvbuf = static_cast<int>(params_.socket_rcvbuf_bytes);
+  if (::setsockopt(socket_.fd(), SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf) != 0) {
+    event(kEvtSocketError, fsw::EventType::kInfo, "SO_RCVBUF %d refused; using the default", rcvbuf);
+  }
+}
+
+fsw::Status CiApp::init(fsw::AppContext& ctx) {
+  ctx_ = &ctx;
+  set_command_mid(kCiCmdMid);
+  if (!crypto_init()) return fsw::Status::kError;
+  if (!load_table()) return fsw::Status::kError;
+  load_keys();
+  ValidatorConfig vc;
+  vc.max_packet_bytes = params_.max_packet_bytes;
+  vc.allow_unauthenticated = params_.allow_unauthenticated;
+  const std::string counter_path =
+      params_.counter_file.empty() ? default_flight_counter_path() : expand_home(params_.counter_file);
+  counter_file_.reset(new CounterFile(counter_path));
+  validator_.set_counter_file(counter_file_.get());
+  std::string err;
+  if (!validator_.init(vc, &err)) {
+    event(kEvtCounterError, fsw::EventType::kCritical, "%s: signed commands refused", err.c_str());
+  }
+  if (ctx.sb->create_pipe("CI_CMD", 8, pipe_) != fsw::SbStatus::kOk ||
+      ctx.sb->subscribe(pipe_, kCiCmdMid, 8) != fsw::SbStatus::kOk) {
+    return fsw::Status::kError;
+  }
+  open_socket();
+  if (params_.allow_unauthenticated) {
+    event(kEvtBenchUnauthenticated, fsw::EventType::kInfo,
+          "BENCH: unauthenticated commands accepted (mode %s)", params_.mode.c_str());
+  }
+  event(kEvtStarted, fsw::EventType::kInfo, "ci listening on %s:%u, %zu key(s), auth %s",
+        params_.bind_address.c_str(), socket_.local_port(), keys_.size(),
+        params_.allow_unauthenticated ? "optional (bench)" : "required");
+  return fsw::Status::kOk;
+}
+
+void CiApp::refresh_catalog() {
+  // Apps register their messages before the first cycle; rebuilding when the dictionary
+  // grew keeps ci independent of start-up order. Bounded by the dictionary's capacity.
+  if (ctx_->dict == nullptr || ctx_->dict->size() == catalog_dict_size_) return;
+  catalog_ = CommandCatalog{};
+  const std::size_t failed = catalog_.add_all(*ctx_->dict);
+  catalog_dict_size_ = ctx_->dict->size();
+  if (failed > 0) {
+    event(kEvtCatalogOverflow, fsw::EventType::kError, "%zu commands not in the ingest catalog", failed);
+  }
+}
+
+void CiApp::handle_verdict(const Verdict& v, std::size_t len) {
+  if (v.ok()) {
+    if (ctx_->sb->publish(cmd_.data(), v.command_bytes) != fsw::SbStatus::kOk) {
+      // kNoRoute (nobody subscribed) lands here too: the command did not reach an app.
+      ++publish_errors_;
+      event(kEvtPublishError, fsw::EventType::kError, "command 0x%04X fc %u not delivered by the bus",
+            v.mid, v.function_code);
+    }
+    return;
+  }
+  event(static_cast<std::uint16_t>(kEvtRejectBase + static_cast<std::uint16_t>(v.reason)),
+        fsw::EventType::kError, "uplink rejected: %s (mid 0x%04X fc %u, %zu bytes)", describe(v.reason),
+        v.mid, v.function_code, len);
+}
+
+void CiApp::ingest_datagrams() {
+  if (!socket_.is_open()) return;
+  std::uint32_t n = 0;
+  for (; n < params_.max_packets_per_cycle; ++n) {
+    std::size_t len = 0;
+    const plat::NetStatus st = socket_.recv_from(rx_.data(), params_.max_packet_bytes + 1, len, nullptr);
+    if (st == plat::NetStatus::kWouldBlock) break;
+    if (st != plat::NetStatus::kOk && st != plat::NetStatus::kTruncated) {
+      ++socket_errors_;
+      break;
+    }
+    ++packets_received_;
+    // A truncated read holds max_packet_bytes + 1 bytes: the validator calls it too long.
+    const Verdict v = validator_.validate(rx_.data(), len, cmd_.data(), cmd_.size());
+    handle_verdict(v, len);
+  }
+  if (n == params_.max_packets_per_cycle) ++budget_hits_;
+}
+
+void CiApp::publish_hk(std::uint64_t now_us) {
+  fsw::init_tlm(hk_, kCiHkMid);
+  fsw::set_timestamp_us(&hk_, now_us);
+  fill_hk_common(hk_.common, table_.crc());
+  const IngestCounters& c = validator_.counters();
+  hk_.packets_received = packets_received_;
+  hk_.commands_accepted = c.accepted;
+  hk_.commands_rejected = c.rejected;
+  for (std::size_t r = 1; r < kRejectReasons; ++r) {
+    std::uint32_t* slot = reason_slot(hk_, static_cast<Reject>(r));
+    if (slot != nullptr) *slot = c.by_reason[r];
+  }
+  hk_.publish_errors = publish_errors_;
+  hk_.socket_errors = socket_errors_;
+  hk_.counter_persist_errors = c.counter_persist_errors;
+  hk_.cycle_budget_hits = budget_hits_;
+  hk_.last_auth_counter = validator_.last_counter();
+  hk_.port = socket_.local_port();
+  hk_.auth_required = params_.allow_unauthenticated ? 0 : 1;
+  hk_.socket_open = socket_.is_open() ? 1 : 0;
+  hk_.keys_loaded = static_cast<std::uint8_t>(keys_.size());
+  ctx_->sb->publish(&hk_, sizeof hk_);
+}
+
+void CiApp::cycle(std::uint64_t now_us) {
+  process_commands(pipe_);
+  refresh_catalog();
+  if (!socket_.is_open() && now_us >= next_socket_retry_us_) {
+    next_socket_retry_us_ = now_us + 1000000;  // retry once a second, not every cycle
+    open_socket();
+  }
+  ingest_datagrams();
+  if (now_us >= next_hk_us_) {
+    next_hk_us_ = now_us + params_.hk_period_us;
+    publish_hk(now_us);
+  }
+}
+
+void CiApp::shutdown() { socket_.close(); }
+
+}  // namespace ci

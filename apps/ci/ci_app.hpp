@@ -1,0 +1,73 @@
+// ci app shell: reads uplink datagrams, runs them through CommandValidator and publishes
+// what passes onto the software bus. Nothing malformed reaches another app.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include <fsw/app.hpp>
+#include <plat/udp_socket.hpp>
+
+#include "ci_auth.hpp"
+#include "ci_msgs.hpp"
+#include "ci_table.hpp"
+#include "ci_validator.hpp"
+
+namespace ci {
+
+class CiApp final : public fsw::App {
+ public:
+  CiApp();
+  void register_messages(fsw::MessageDictionary& dict) const override;
+  void register_tables(fsw::TableCatalog& cat) const override;
+  fsw::Status init(fsw::AppContext& ctx) override;
+  void cycle(std::uint64_t now_us) override;
+  void shutdown() override;
+
+  // For tests and the ground tool's confirmation logic.
+  std::uint16_t bound_port() const { return socket_.local_port(); }
+  const IngestCounters& ingest_counters() const { return validator_.counters(); }
+  const CiHkPkt& last_hk() const { return hk_; }
+  // Loads the table from text instead of tables/ci.toml (tests); call before init().
+  void use_table_text(const char* toml) { table_text_ = toml; }
+
+ protected:
+  std::size_t command_length(std::uint8_t fc) const override;
+  bool handle_command(std::uint8_t fc, const void* packet, std::size_t len) override;
+  void on_reset_counters() override;
+
+ private:
+  bool load_table();
+  void load_keys();
+  void open_socket();
+  void refresh_catalog();
+  void ingest_datagrams();
+  void handle_verdict(const Verdict& v, std::size_t len);
+  void publish_hk(std::uint64_t now_us);
+
+  fsw::Table table_;
+  CiParams params_;
+  CommandCatalog catalog_;
+  std::size_t catalog_dict_size_ = 0;
+  KeyRing keys_;
+  std::unique_ptr<CounterFile> counter_file_;
+  CommandValidator validator_;
+  plat::UdpSocket socket_;
+  fsw::PipeId pipe_ = fsw::kInvalidPipe;
+  std::uint64_t next_hk_us_ = 0;
+  std::uint64_t next_socket_retry_us_ = 0;
+  std::uint32_t packets_received_ = 0;
+  std::uint32_t publish_errors_ = 0;
+  std::uint32_t socket_errors_ = 0;
+  std::uint32_t budget_hits_ = 0;
+  const char* table_text_ = nullptr;
+  CiHkPkt hk_{};
+  alignas(8) std::array<std::uint8_t, fsw::kMaxPacketSize + 1> rx_{};
+  alignas(8) std::array<std::uint8_t, fsw::kMaxPacketSize> cmd_{};
+};
+
+std::unique_ptr<fsw::App> make_ci_app();
+
+}  // namespace ci

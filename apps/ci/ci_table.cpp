@@ -1,0 +1,92 @@
+#include "ci_table.hpp"
+
+#include <cstdio>
+#include <cstring>
+
+namespace ci {
+
+namespace {
+
+bool is_mode(const char* m) {
+  return std::strcmp(m, "sim") == 0 || std::strcmp(m, "bench") == 0 || std::strcmp(m, "flight") == 0;
+}
+
+bool rule_mode(const fsw::TableImage& t, char* msg, std::size_t cap) {
+  if (is_mode(t.get_string("mode"))) return true;
+  std::snprintf(msg, cap, "mode must be \"sim\", \"bench\" or \"flight\"");
+  return false;
+}
+
+// The bench switches are refused in flight, whatever else the table says.
+bool rule_flight(const fsw::TableImage& t, char* msg, std::size_t cap) {
+  const bool flight = std::strcmp(t.get_string("mode"), "flight") == 0;
+  if (flight && t.get_bool("allow_unauthenticated")) {
+    std::snprintf(msg, cap, "allow_unauthenticated is bench-only; flight requires signed commands");
+    return false;
+  }
+  if (flight && t.get_bool("create_dev_key")) {
+    std::snprintf(msg, cap, "create_dev_key is sim/bench-only; flight needs an installed key");
+    return false;
+  }
+  return true;
+}
+
+bool rule_address(const fsw::TableImage& t, char* msg, std::size_t cap) {
+  unsigned a, b, c, d;
+  char extra;
+  if (std::sscanf(t.get_string("bind_address"), "%u.%u.%u.%u%c", &a, &b, &c, &d, &extra) == 4 &&
+      a < 256 && b < 256 && c < 256 && d < 256) {
+    return true;
+  }
+  std::snprintf(msg, cap, "bind_address must be a dotted quad such as 127.0.0.1");
+  return false;
+}
+
+const fsw::ParamDesc kParams[] = {
+    {"mode", fsw::ParamType::kString, "", 3, 6, true, "sim, bench or flight (flight refuses the bench switches)"},
+    {"bind_address", fsw::ParamType::kString, "", 7, 15, false, "address the command socket binds", 0, "0.0.0.0"},
+    {"port", fsw::ParamType::kInt, "", 0, 65535, false, "UDP command port (CI_LAB uses 1234; 0 = any free port, tests only)", 1234},
+    {"max_packets_per_cycle", fsw::ParamType::kInt, "", 1, 4096, false,
+     "datagrams read per 50 Hz cycle; bounds the cycle's time under a flood", 512},
+    {"max_packet_bytes", fsw::ParamType::kInt, "bytes", 8, 1024, false, "largest datagram accepted", 1024},
+    {"socket_rcvbuf_bytes", fsw::ParamType::kInt, "bytes", 65536, 16777216, false,
+     "kernel receive buffer: absorbs bursts between cycles", 4194304},
+    {"allow_unauthenticated", fsw::ParamType::kBool, "", 0, 1, false,
+     "bench only: accept commands without an authentication trailer", 0},
+    {"create_dev_key", fsw::ParamType::kBool, "", 0, 1, false,
+     "sim/bench only: create a development key on first use if none exists", 0},
+    {"key_file", fsw::ParamType::kString, "", 0, 63, false, "key file; empty = ~/.local/share/quadfsw/dev.key", 0, ""},
+    {"counter_file", fsw::ParamType::kString, "", 0, 63, false,
+     "last accepted counter; empty = ~/.local/share/quadfsw/ci_last_counter", 0, ""},
+    {"hk_period_us", fsw::ParamType::kInt, "us", 100000, 10000000, false, "housekeeping period", 1000000},
+};
+
+const fsw::CrossRule kRules[] = {
+    {"mode_known", "mode is sim, bench or flight", rule_mode},
+    {"flight_refuses_bench_switches", "flight: no unauthenticated commands, no dev key", rule_flight},
+    {"bind_address_dotted_quad", "bind_address parses as IPv4", rule_address},
+};
+
+}  // namespace
+
+const fsw::TableSchema kCiTableSchema = {
+    "ci", "ci.toml", "Command ingest: UDP port, limits, authentication",
+    kParams, sizeof(kParams) / sizeof(kParams[0]), kRules, sizeof(kRules) / sizeof(kRules[0])};
+
+CiParams read_params(const fsw::TableImage& t) {
+  CiParams p;
+  p.mode = t.get_string("mode");
+  p.bind_address = t.get_string("bind_address");
+  p.port = static_cast<std::uint16_t>(t.get_int("port", 1234));
+  p.max_packets_per_cycle = static_cast<std::uint32_t>(t.get_int("max_packets_per_cycle", 512));
+  p.max_packet_bytes = static_cast<std::uint32_t>(t.get_int("max_packet_bytes", 1024));
+  p.socket_rcvbuf_bytes = static_cast<std::uint32_t>(t.get_int("socket_rcvbuf_bytes", 4194304));
+  p.allow_unauthenticated = t.get_bool("allow_unauthenticated");
+  p.create_dev_key = t.get_bool("create_dev_key");
+  p.key_file = t.get_string("key_file");
+  p.counter_file = t.get_string("counter_file");
+  p.hk_period_us = static_cast<std::uint64_t>(t.get_int("hk_period_us", 1000000));
+  return p;
+}
+
+}  // namespace ci

@@ -1,0 +1,199 @@
+#include "to_app.hpp"
+
+#include <cstring>
+
+namespace to {
+
+namespace {
+
+const fsw::FieldDesc kHkFields[] = {
+    FSW_FIELD(ToHkPkt, common.cmd_count, kU16, "", "to commands accepted"),
+    FSW_FIELD(ToHkPkt, common.cmd_error_count, kU16, "", "to commands rejected"),
+    FSW_FIELD(ToHkPkt, common.table_crc, kU32, "", "CRC-32 of the active to table"),
+    FSW_FIELD(ToHkPkt, packets_forwarded, kU32, "", "packets sent to the ground"),
+    FSW_FIELD(ToHkPkt, rate_dropped, kU32, "", "packets held back by a route's rate limit"),
+    FSW_FIELD(ToHkPkt, unrouted, kU32, "", "packets received that no route takes"),
+    FSW_FIELD(ToHkPkt, send_errors, kU32, "", "datagrams the socket refused"),
+    FSW_FIELD(ToHkPkt, pipe_packets, kU32, "", "packets read from the bus"),
+    FSW_FIELD(ToHkPkt, route_count, kU16, "", "active routes"),
+    FSW_FIELD(ToHkPkt, ground_port, kU16, "", "ground UDP port"),
+    FSW_FIELD(ToHkPkt, ground_address, kU32, "", "ground IPv4 address (host order)"),
+    FSW_FIELD(ToHkPkt, socket_open, kU8, "", "1 if the telemetry socket is open"),
+};
+
+const fsw::FieldDesc kImageFields[] = {
+    FSW_FIELD(ImageSegmentPkt, image_id, kU32, "", "diagnostic image number"),
+    FSW_FIELD(ImageSegmentPkt, image_bytes, kU32, "bytes", "size of the whole JPEG"),
+    FSW_FIELD(ImageSegmentPkt, segment_index, kU16, "", "this segment, 0-based"),
+    FSW_FIELD(ImageSegmentPkt, segment_count, kU16, "", "segments in the image"),
+    FSW_FIELD(ImageSegmentPkt, data_bytes, kU16, "bytes", "valid bytes in data"),
+};
+
+bool ends_with_hk(const char* name) {
+  const std::size_t n = std::strlen(name);
+  return n > 3 && std::strcmp(name + n - 3, ".HK") == 0;
+}
+
+}  // namespace
+
+ToApp::ToApp() : fsw::App("TO"), table_(kToTableSchema) {}
+
+std::unique_ptr<fsw::App> make_to_app() { return std::unique_ptr<fsw::App>(new ToApp()); }
+
+void ToApp::register_messages(fsw::MessageDictionary& dict) const {
+  fsw::MessageDesc noop;
+  noop.name = "TO.NOOP";
+  noop.mid = kToCmdMid;
+  noop.kind = fsw::MsgKind::kCommand;
+  noop.function_code = kFcNoop;
+  noop.size = sizeof(ToNoArgCmd);
+  noop.description = "No-op: increments the to command counter";
+  dict.add(noop);
+  fsw::MessageDesc reset = noop;
+  reset.name = "TO.RESET_COUNTERS";
+  reset.function_code = kFcResetCounters;
+  reset.description = "Zero to's counters";
+  dict.add(reset);
+  fsw::MessageDesc hk;
+  hk.name = "TO.HK";
+  hk.mid = kToHkMid;
+  hk.kind = fsw::MsgKind::kTelemetry;
+  hk.size = sizeof(ToHkPkt);
+  hk.description = "Telemetry output housekeeping";
+  hk.fields = kHkFields;
+  hk.field_count = sizeof(kHkFields) / sizeof(kHkFields[0]);
+  dict.add(hk);
+  fsw::MessageDesc img = hk;
+  img.name = "TO.IMAGE_SEGMENT";
+  img.mid = kToImageSegmentMid;
+  img.size = sizeof(ImageSegmentPkt);
+  img.description = "One segment of a downlinked diagnostic JPEG (gnd images reassembles)";
+  img.fields = kImageFields;
+  img.field_count = sizeof(kImageFields) / sizeof(kImageFields[0]);
+  dict.add(img);
+}
+
+void ToApp::register_tables(fsw::TableCatalog& cat) const { cat.add(&kToTableSchema); }
+
+std::size_t ToApp::command_length(std::uint8_t fc) const {
+  return (fc == kFcNoop || fc == kFcResetCounters) ? sizeof(ToNoArgCmd) : 0;
+}
+
+void ToApp::on_reset_counters() {
+  router_.reset_counters();
+  forwarded_ = 0;
+  send_errors_ = 0;
+  pipe_packets_ = 0;
+}
+
+bool ToApp::load_table() {
+  fsw::TableStatus st;
+  if (table_text_ != nullptr) {
+    st = table_.load_string(table_text_, "to.toml(test)", ctx_->events, name());
+  } else {
+    char path[256];
+    if (!table_path(kToTableSchema.file, path, sizeof path)) return false;
+    st = table_.load(path, ctx_->events, name());
+  }
+  if (st != fsw::TableStatus::kOk || !table_.activate()) return false;
+  params_ = read_params(table_.active());
+  return plat::Endpoint::parse(params_.ground_address.c_str(), params_.ground_port, ground_);
+}
+
+fsw::Status ToApp::init(fsw::AppContext& ctx) {
+  ctx_ = &ctx;
+  set_command_mid(kToCmdMid);
+  if (!load_table()) return fsw::Status::kError;
+  if (ctx.sb->create_pipe("TO_CMD", 8, cmd_pipe_) != fsw::SbStatus::kOk ||
+      ctx.sb->subscribe(cmd_pipe_, kToCmdMid, 8) != fsw::SbStatus::kOk ||
+      ctx.sb->create_pipe("TO_TLM", params_.pipe_depth, tlm_pipe_) != fsw::SbStatus::kOk) {
+    return fsw::Status::kError;
+  }
+  // Source port: any free one; the ground listens on ground_port.
+  const plat::NetStatus st = socket_.open(plat::Endpoint::any(0), false);
+  if (st != plat::NetStatus::kOk) {
+    event(kEvtSocketError, fsw::EventType::kError, "cannot open telemetry socket: %s (errno %d)",
+          plat::to_string(st), socket_.last_errno());
+  }
+  build_routes();
+  event(kEvtStarted, fsw::EventType::kInfo, "to sending to %s:%u, %zu routes",
+        params_.ground_address.c_str(), params_.ground_port, router_.route_count());
+  return fsw::Status::kOk;
+}
+
+void ToApp::build_routes() {
+  // Table routes first (they win), then every *.HK in the dictionary if asked. Called again
+  // when the dictionary grows, so apps started after to are covered too.
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < params_.route_count && n < routes_.size(); ++i) routes_[n++] = params_.routes[i];
+  if (params_.downlink_all_hk && ctx_->dict != nullptr) {
+    const std::uint32_t hk_interval = interval_from_rate(params_.hk_max_rate_hz);
+    for (std::size_t i = 0; i < ctx_->dict->size() && n < routes_.size(); ++i) {
+      const fsw::MessageDesc& d = ctx_->dict->at(i);
+      if (d.kind != fsw::MsgKind::kTelemetry || !ends_with_hk(d.name)) continue;
+      bool dup = false;
+      for (std::size_t j = 0; j < n && !dup; ++j) dup = routes_[j].mid == d.mid;
+      if (!dup) routes_[n++] = Route{d.mid, hk_interval};
+    }
+    dict_size_seen_ = ctx_->dict->size();
+  }
+  if (!router_.set_routes(routes_.data(), n)) {
+    event(kEvtRouteError, fsw::EventType::kError, "route table refused (%zu routes)", n);
+    return;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const fsw::SbStatus s = ctx_->sb->subscribe(tlm_pipe_, routes_[i].mid, params_.pipe_depth);
+    if (s != fsw::SbStatus::kOk && s != fsw::SbStatus::kDuplicate) {
+      event(kEvtRouteError, fsw::EventType::kError, "cannot subscribe 0x%04X: %s", routes_[i].mid,
+            fsw::to_string(s));
+    }
+  }
+}
+
+void ToApp::forward_packets(std::uint64_t now_us) {
+  for (std::uint32_t i = 0; i < params_.max_packets_per_cycle; ++i) {
+    std::size_t len = 0;
+    if (ctx_->sb->receive(tlm_pipe_, buf_.data(), buf_.size(), len, 0) != fsw::SbStatus::kOk) break;
+    ++pipe_packets_;
+    if (len < fsw::kPrimaryHeaderSize || !router_.admit(fsw::get_msg_id(buf_.data()), now_us)) continue;
+    if (!socket_.is_open()) continue;
+    const plat::NetStatus st = socket_.send_to(ground_, buf_.data(), len);
+    if (st == plat::NetStatus::kOk) {
+      ++forwarded_;
+    } else {
+      ++send_errors_;
+    }
+  }
+}
+
+void ToApp::publish_hk(std::uint64_t now_us) {
+  fsw::init_tlm(hk_, kToHkMid);
+  fsw::set_timestamp_us(&hk_, now_us);
+  fill_hk_common(hk_.common, table_.crc());
+  hk_.packets_forwarded = forwarded_;
+  std::uint32_t rate_dropped = 0;
+  for (std::size_t i = 0; i < router_.route_count(); ++i) rate_dropped += router_.stats(i).rate_dropped;
+  hk_.rate_dropped = rate_dropped;
+  hk_.unrouted = router_.unrouted();
+  hk_.send_errors = send_errors_;
+  hk_.pipe_packets = pipe_packets_;
+  hk_.route_count = static_cast<std::uint16_t>(router_.route_count());
+  hk_.ground_port = ground_.port;
+  hk_.ground_address = ground_.addr;
+  hk_.socket_open = socket_.is_open() ? 1 : 0;
+  ctx_->sb->publish(&hk_, sizeof hk_);
+}
+
+void ToApp::cycle(std::uint64_t now_us) {
+  process_commands(cmd_pipe_);
+  if (ctx_->dict != nullptr && ctx_->dict->size() != dict_size_seen_ && params_.downlink_all_hk) build_routes();
+  if (now_us >= next_hk_us_) {
+    next_hk_us_ = now_us + params_.hk_period_us;
+    publish_hk(now_us);
+  }
+  forward_packets(now_us);
+}
+
+void ToApp::shutdown() { socket_.close(); }
+
+}  // namespace to
