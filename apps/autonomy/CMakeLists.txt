@@ -1,0 +1,4 @@
+# autonomy: mission state machine (pure logic + app shell).
+add_library(autonomy_logic STATIC refinement.cpp state_machine.cpp)
+target_include_directories(autonomy_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR})
+target_link_libraries(autonomy_logic PUBLIC fsw_devices)

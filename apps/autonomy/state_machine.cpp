@@ -1,0 +1,515 @@
+#include "state_machine.hpp"
+
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+
+namespace autonomy {
+
+const char* to_string(Mode m) {
+  switch (m) {
+    case Mode::kIdle: return "idle";
+    case Mode::kTakeoff: return "takeoff";
+    case Mode::kHold: return "hold";
+    case Mode::kDetection: return "detection";
+    case Mode::kRefinement: return "refinement";
+    case Mode::kApproach: return "approach";
+    case Mode::kFinalDescent: return "final_descent";
+    case Mode::kTouchdown: return "touchdown";
+    case Mode::kMotorsOff: return "motors_off";
+    case Mode::kAbort: return "abort";
+    case Mode::kEmergencyLand: return "emergency_land";
+    case Mode::kLandHere: return "land_here";
+    case Mode::kIngressAlign: return "ingress_align";
+    case Mode::kIngressTransit: return "ingress_transit";
+    case Mode::kIngressDone: return "ingress_done";
+  }
+  return "?";
+}
+
+const char* to_string(Outcome o) {
+  switch (o) {
+    case Outcome::kNone: return "none";
+    case Outcome::kLanded: return "landed";
+    case Outcome::kAborted: return "aborted";
+    case Outcome::kNoTarget: return "no_target";
+    case Outcome::kRefused: return "refused";
+    case Outcome::kPassed: return "passed";
+    case Outcome::kTimeout: return "timeout";
+    case Outcome::kEmergency: return "emergency";
+  }
+  return "?";
+}
+
+namespace {
+double hdist(const double a[3], const double b[3]) {
+  const double dx = a[0] - b[0], dy = a[1] - b[1];
+  return std::sqrt(dx * dx + dy * dy);
+}
+}  // namespace
+
+StateMachine::StateMachine(const AutonomyConfig& cfg) { configure(cfg); }
+
+void StateMachine::configure(const AutonomyConfig& cfg) {
+  cfg_ = cfg;
+  rng_.seed(cfg.rng_seed);
+}
+
+bool StateMachine::config_valid(const AutonomyConfig& c, const char** why) {
+  const char* w = nullptr;
+  if (c.takeoff_alt_m < 0.3 || c.takeoff_alt_m > 10) w = "takeoff_alt_m out of [0.3, 10]";
+  else if (c.search_count < 1 || c.search_count > kMaxSearchPoints) w = "search pattern needs 1..16 points";
+  else if (c.refine.n_min < 2) w = "n_min must be >= 2";
+  else if (c.refine.eps_horz_m <= 0 || c.refine.eps_vert_m <= 0) w = "eps thresholds must be > 0";
+  else if (c.refine.cutoff_m <= 0 || c.refine.min_sigma_m < 0 || c.refine.max_sigma_m < c.refine.min_sigma_m)
+    w = "cutoff/sigma inconsistent";
+  else if (c.refine.max_draws < 1 || c.refine.max_draws > 64) w = "max_draws out of [1, 64]";
+  else if (c.v_des_mps <= 0 || c.v_des_mps > 1.0) w = "v_des_mps out of (0, 1]";
+  else if (c.radial_tol_m <= 0) w = "radial_tol_m must be > 0";
+  else if (c.threshold_height_m <= 0 || c.threshold_height_m >= c.refine_height_m)
+    w = "threshold_height_m must be in (0, refine_height_m)";
+  else if (c.drop_speed_mps < c.v_des_mps) w = "drop_speed_mps must be >= v_des_mps";
+  else if (c.takeoff_timeout_s <= 0 || c.detection_timeout_s <= 0 || c.refinement_timeout_s <= 0 ||
+           c.approach_timeout_s <= 0 || c.final_descent_timeout_s <= 0 || c.abort_timeout_s <= 0 ||
+           c.ingress_timeout_s <= 0)
+    w = "every phase timeout must be > 0";
+  else if (c.pose_loss_timeout_s <= 0 || c.vision_loss_timeout_s <= 0) w = "loss timeouts must be > 0";
+  else if (c.vehicle_width_m <= 0 || c.vehicle_height_m <= 0 || c.fit_margin_m < 0) w = "vehicle size invalid";
+  else if (c.wall_standoff_m <= 0.3 || c.beyond_m <= 0 || c.transit_speed_mps <= 0) w = "ingress geometry invalid";
+  if (why) *why = w;
+  return w == nullptr;
+}
+
+void StateMachine::emit(std::uint16_t id, std::uint8_t sev, const char* fmt, ...) {
+  if (ev_count_ >= kEventQueue) {
+    ++ev_dropped_;
+    return;
+  }
+  AutonomyEvent& e = ev_[(ev_head_ + ev_count_) % kEventQueue];
+  e.id = id;
+  e.severity = sev;
+  va_list ap;
+  va_start(ap, fmt);
+  const int n = std::vsnprintf(e.text, sizeof(e.text), fmt, ap);
+  va_end(ap);
+  if (n < 0) e.text[0] = '\0';
+  ++ev_count_;
+}
+
+bool StateMachine::pop_event(AutonomyEvent& e) {
+  if (ev_count_ == 0) return false;
+  e = ev_[ev_head_];
+  ev_head_ = (ev_head_ + 1) % kEventQueue;
+  --ev_count_;
+  return true;
+}
+
+void StateMachine::finish(Outcome o) {
+  outcome_ = o;
+  emit(kEvOutcome, o == Outcome::kLanded || o == Outcome::kPassed ? 1 : 2, "outcome %s", to_string(o));
+}
+
+void StateMachine::enter(Mode m, const AutonomyInput& in, const char* why) {
+  emit(kEvTransition, 1, "%s -> %s (%s)", to_string(out_.mode), to_string(m), why);
+  out_.mode = m;
+  mode_entry_us_ = in.now_us;
+  out_.touchdown_armed = (m == Mode::kFinalDescent || m == Mode::kEmergencyLand || m == Mode::kLandHere);
+  out_.blind_descent = (m == Mode::kEmergencyLand);
+  out_.max_speed_z_mps = 0;
+  const bool on_ground = (m == Mode::kIdle || m == Mode::kMotorsOff || m == Mode::kTouchdown);
+  out_.motors_enabled = !on_ground;
+  out_.control_active = !on_ground && m != Mode::kEmergencyLand;
+}
+
+double StateMachine::mode_time_s(const AutonomyInput& in) const {
+  return in.now_us > mode_entry_us_ ? static_cast<double>(in.now_us - mode_entry_us_) * 1e-6 : 0.0;
+}
+
+bool StateMachine::arrived(const AutonomyInput& in, double tol_m) const {
+  double d2 = 0;
+  for (int i = 0; i < 3; ++i) {
+    const double d = in.position_m[i] - out_.setpoint_m[i];
+    d2 += d * d;
+  }
+  return std::sqrt(d2) <= tol_m;
+}
+
+void StateMachine::set_sp(double x, double y, double z, double yaw) {
+  out_.setpoint_m[0] = x;
+  out_.setpoint_m[1] = y;
+  out_.setpoint_m[2] = z;
+  out_.yaw_rad = yaw;
+}
+
+bool StateMachine::airborne() const {
+  return !(out_.mode == Mode::kIdle || out_.mode == Mode::kMotorsOff || out_.mode == Mode::kTouchdown);
+}
+
+bool StateMachine::final_estimate(double o[3]) const {
+  if (!have_final_) return false;
+  for (int i = 0; i < 3; ++i) o[i] = final_m_[i];
+  return true;
+}
+
+bool StateMachine::command(Command c, const AutonomyInput& in) {
+  const Mode m = out_.mode;
+  switch (c) {
+    case Command::kTakeoff:
+      if ((m == Mode::kIdle || m == Mode::kMotorsOff) && in.pose_valid) {
+        outcome_ = Outcome::kNone;
+        have_final_ = false;
+        stats_.reset();
+        set_sp(in.position_m[0], in.position_m[1], in.position_m[2] + cfg_.takeoff_alt_m, in.yaw_rad);
+        enter(Mode::kTakeoff, in, "takeoff command");
+        return true;
+      }
+      break;
+    case Command::kStart:
+      if (m == Mode::kHold && in.pose_valid && outcome_ != Outcome::kPassed) {
+        stats_.reset();
+        width_.reset();
+        height_.reset();
+        have_final_ = false;
+        outcome_ = Outcome::kNone;
+        search_idx_ = 0;
+        set_sp(cfg_.search_m[0][0], cfg_.search_m[0][1], cfg_.search_m[0][2],
+               cfg_.mission == Mission::kIngress ? cfg_.ingress_yaw_rad : cfg_.search_yaw_rad);
+        enter(Mode::kDetection, in, "start command");
+        return true;
+      }
+      break;
+    case Command::kAbort:
+      if (airborne() && m != Mode::kAbort && m != Mode::kEmergencyLand) {
+        finish(Outcome::kAborted);
+        const double z = std::fmax(in.position_m[2] + cfg_.abort_climb_m, cfg_.safe_alt_m);
+        set_sp(in.position_m[0], in.position_m[1], z, out_.yaw_rad);
+        enter(Mode::kAbort, in, "operator abort");
+        return true;
+      }
+      break;
+    case Command::kHold:
+      if (airborne() && m != Mode::kEmergencyLand && in.pose_valid) {
+        set_sp(in.position_m[0], in.position_m[1], in.position_m[2], out_.yaw_rad);
+        enter(Mode::kHold, in, "operator hold");
+        return true;
+      }
+      break;
+    case Command::kLandHere:
+      if (airborne() && m != Mode::kEmergencyLand && m != Mode::kFinalDescent && in.pose_valid) {
+        set_sp(in.position_m[0], in.position_m[1], in.position_m[2], out_.yaw_rad);
+        enter(Mode::kLandHere, in, "operator land here");
+        return true;
+      }
+      break;
+  }
+  emit(kEvCmdRejected, 2, "command %u rejected in mode %s", static_cast<unsigned>(c), to_string(m));
+  return false;
+}
+
+void StateMachine::on_waypoint(const VisionWaypoint& w, std::uint64_t now_us) {
+  const Mode m = out_.mode;
+  if (m != Mode::kDetection && m != Mode::kRefinement) {
+    ++waypoints_ignored_;  // estimate is frozen outside detection/refinement
+    return;
+  }
+  const double age_s = now_us > w.time_us ? static_cast<double>(now_us - w.time_us) * 1e-6 : 0.0;
+  if (age_s > cfg_.waypoint_max_age_s) {
+    ++waypoints_ignored_;
+    emit(kEvWaypointRejected, 0, "waypoint too old (%.2f s)", age_s);
+    return;
+  }
+  if (cfg_.mission == Mission::kIngress && !w.has_size) {
+    ++waypoints_ignored_;
+    return;
+  }
+  if (!stats_.add(w.position_m, cfg_.refine)) {
+    emit(kEvWaypointRejected, 0, "waypoint gated out (%.2f %.2f %.2f)", w.position_m[0], w.position_m[1],
+         w.position_m[2]);
+    return;
+  }
+  if (w.has_size) {
+    width_.add(w.width_m);
+    height_.add(w.height_m);
+  }
+  last_waypoint_us_ = now_us;
+  new_waypoint_ = true;
+}
+
+bool StateMachine::check_pose(const AutonomyInput& in) {
+  if (in.pose_valid) {
+    if (pose_lost_) {
+      pose_lost_ = false;
+      if (out_.mode == Mode::kEmergencyLand) {
+        set_sp(in.position_m[0], in.position_m[1], in.position_m[2], out_.yaw_rad);
+        enter(Mode::kHold, in, "pose regained");
+      }
+    }
+    return true;
+  }
+  if (!pose_lost_) {
+    pose_lost_ = true;
+    pose_lost_since_us_ = in.now_us;
+  }
+  const double lost_s = static_cast<double>(in.now_us - pose_lost_since_us_) * 1e-6;
+  if (airborne() && out_.mode != Mode::kEmergencyLand && lost_s >= cfg_.pose_loss_timeout_s) {
+    emit(kEvPoseLost, 3, "pose lost for %.2f s in %s", lost_s, to_string(out_.mode));
+    if (outcome_ == Outcome::kNone) outcome_ = Outcome::kEmergency;
+    enter(Mode::kEmergencyLand, in, "pose lost");
+  }
+  return false;
+}
+
+const AutonomyOutput& StateMachine::tick(const AutonomyInput& in) {
+  const bool pose_ok = check_pose(in);
+  if (in.touchdown_detected && out_.touchdown_armed) {
+    if (out_.mode == Mode::kFinalDescent || out_.mode == Mode::kLandHere) finish(Outcome::kLanded);
+    enter(Mode::kTouchdown, in, "touchdown detected");
+  }
+  if (!pose_ok && out_.mode != Mode::kEmergencyLand && out_.mode != Mode::kTouchdown) {
+    // Hold the last setpoint until the pose-loss timeout decides; nothing to steer with.
+    last_tick_us_ = in.now_us;
+    new_waypoint_ = false;
+    return out_;
+  }
+  switch (out_.mode) {
+    case Mode::kIdle: break;
+    case Mode::kTakeoff: run_takeoff(in); break;
+    case Mode::kHold: break;
+    case Mode::kDetection: run_detection(in); break;
+    case Mode::kRefinement: run_refinement(in); break;
+    case Mode::kApproach: run_approach(in); break;
+    case Mode::kFinalDescent: run_final_descent(in); break;
+    case Mode::kTouchdown: enter(Mode::kMotorsOff, in, "motors cut"); break;
+    case Mode::kMotorsOff: break;
+    case Mode::kAbort: run_abort(in); break;
+    case Mode::kEmergencyLand: run_emergency(in); break;
+    case Mode::kLandHere: run_land_here(in); break;
+    case Mode::kIngressAlign: run_align(in); break;
+    case Mode::kIngressTransit: run_transit(in); break;
+    case Mode::kIngressDone: break;
+  }
+  last_tick_us_ = in.now_us;
+  new_waypoint_ = false;
+  return out_;
+}
+
+void StateMachine::run_takeoff(const AutonomyInput& in) {
+  if (arrived(in, cfg_.arrive_tol_m)) {
+    enter(Mode::kHold, in, "takeoff complete");
+  } else if (mode_time_s(in) > cfg_.takeoff_timeout_s) {
+    emit(kEvTimeout, 2, "takeoff timeout");
+    set_sp(in.position_m[0], in.position_m[1], in.position_m[2], out_.yaw_rad);
+    enter(Mode::kHold, in, "takeoff timeout");
+  }
+}
+
+void StateMachine::run_detection(const AutonomyInput& in) {
+  if (stats_.n() >= 1) {
+    emit(kEvEstimate, 1, "first waypoint %.3f %.3f %.3f", stats_.mean()[0], stats_.mean()[1], stats_.mean()[2]);
+    vision_strikes_ = 0;
+    enter(Mode::kRefinement, in, "target detected");
+    next_vantage(in);
+    return;
+  }
+  if (mode_time_s(in) > cfg_.detection_timeout_s) {
+    emit(kEvTimeout, 2, "detection timeout after %.1f s: no target", mode_time_s(in));
+    finish(Outcome::kNoTarget);
+    set_sp(in.position_m[0], in.position_m[1], in.position_m[2], out_.yaw_rad);
+    enter(Mode::kHold, in, "no target");
+    return;
+  }
+  if (arrived(in, cfg_.arrive_tol_m)) {
+    search_idx_ = (search_idx_ + 1) % cfg_.search_count;
+    const double* p = cfg_.search_m[search_idx_];
+    set_sp(p[0], p[1], p[2], out_.yaw_rad);
+  }
+}
+
+void StateMachine::next_vantage(const AutonomyInput& in) {
+  const double* mu = stats_.mean();
+  std::uint32_t discarded = 0;
+  if (cfg_.mission == Mission::kLanding) {
+    double xy[2];
+    discarded = draw_vantage_xy(stats_, cfg_.refine, rng_, xy);
+    set_sp(xy[0], xy[1], mu[2] + cfg_.refine_height_m, out_.yaw_rad);
+  } else {
+    // Along the wall: tangent is the heading rotated +90 deg; stand off along the normal.
+    const double c = std::cos(cfg_.ingress_yaw_rad), s = std::sin(cfg_.ingress_yaw_rad);
+    const double tx = -s, ty = c;
+    const double var_t = stats_.cov(0, 0) * tx * tx + 2 * stats_.cov(0, 1) * tx * ty + stats_.cov(1, 1) * ty * ty;
+    const double o = draw_vantage_along(var_t, cfg_.refine, rng_, &discarded);
+    set_sp(mu[0] - c * cfg_.wall_standoff_m + o * tx, mu[1] - s * cfg_.wall_standoff_m + o * ty, mu[2],
+           cfg_.ingress_yaw_rad);
+  }
+  vantage_arrived_ = false;
+  if (discarded > 0) emit(kEvEstimate, 0, "vantage draw: %u discarded past cutoff", discarded);
+}
+
+void StateMachine::run_refinement(const AutonomyInput& in) {
+  if (new_waypoint_) {
+    vision_strikes_ = 0;
+    if (stats_.converged(cfg_.refine)) {
+      for (int i = 0; i < 3; ++i) final_m_[i] = stats_.mean()[i];
+      have_final_ = true;
+      emit(kEvEstimate, 1, "estimate stable n=%u: %.3f %.3f %.3f", stats_.n(), final_m_[0], final_m_[1], final_m_[2]);
+      begin_approach(in);
+      return;
+    }
+  }
+  if (mode_time_s(in) > cfg_.refinement_timeout_s) {
+    emit(kEvTimeout, 2, "refinement timeout (n=%u)", stats_.n());
+    finish(Outcome::kTimeout);
+    set_sp(in.position_m[0], in.position_m[1], std::fmax(in.position_m[2], cfg_.safe_alt_m), out_.yaw_rad);
+    enter(Mode::kAbort, in, "refinement timeout");
+    return;
+  }
+  const double since_wp_s = static_cast<double>(in.now_us - last_waypoint_us_) * 1e-6;
+  if (since_wp_s > cfg_.vision_loss_timeout_s * (vision_strikes_ + 1)) {
+    ++vision_strikes_;
+    emit(kEvVisionLost, 2, "no waypoint for %.1f s (strike %u)", since_wp_s, vision_strikes_);
+    if (vision_strikes_ >= 2) {
+      finish(Outcome::kAborted);
+      set_sp(in.position_m[0], in.position_m[1], std::fmax(in.position_m[2] + cfg_.abort_climb_m, cfg_.safe_alt_m),
+             out_.yaw_rad);
+      enter(Mode::kAbort, in, "vision lost");
+      return;
+    }
+    // Go back over the running mean where the target was last seen.
+    const double* mu = stats_.mean();
+    if (cfg_.mission == Mission::kLanding) {
+      set_sp(mu[0], mu[1], mu[2] + cfg_.refine_height_m, out_.yaw_rad);
+    } else {
+      set_sp(mu[0] - std::cos(cfg_.ingress_yaw_rad) * cfg_.wall_standoff_m,
+             mu[1] - std::sin(cfg_.ingress_yaw_rad) * cfg_.wall_standoff_m, mu[2], cfg_.ingress_yaw_rad);
+    }
+    vantage_arrived_ = false;
+    return;
+  }
+  if (!vantage_arrived_ && arrived(in, cfg_.arrive_tol_m)) {
+    vantage_arrived_ = true;
+    vantage_arrive_us_ = in.now_us;
+  }
+  if (vantage_arrived_ && static_cast<double>(in.now_us - vantage_arrive_us_) * 1e-6 >= cfg_.refine_dwell_s) {
+    next_vantage(in);
+  }
+}
+
+void StateMachine::begin_approach(const AutonomyInput& in) {
+  if (cfg_.mission == Mission::kLanding) {
+    set_sp(final_m_[0], final_m_[1], in.position_m[2], out_.yaw_rad);
+    enter(Mode::kApproach, in, "estimate stable");
+    return;
+  }
+  const double need_w = cfg_.vehicle_width_m + 2 * cfg_.fit_margin_m;
+  const double need_h = cfg_.vehicle_height_m + 2 * cfg_.fit_margin_m;
+  if (width_.mean() < need_w || height_.mean() < need_h) {
+    emit(kEvNoFit, 2, "opening %.3f x %.3f m < needed %.3f x %.3f m", width_.mean(), height_.mean(), need_w, need_h);
+    finish(Outcome::kRefused);
+    set_sp(in.position_m[0], in.position_m[1], in.position_m[2], out_.yaw_rad);
+    enter(Mode::kHold, in, "opening too small");
+    return;
+  }
+  const double c = std::cos(cfg_.ingress_yaw_rad), s = std::sin(cfg_.ingress_yaw_rad);
+  set_sp(final_m_[0] - c * cfg_.wall_standoff_m, final_m_[1] - s * cfg_.wall_standoff_m, final_m_[2],
+         cfg_.ingress_yaw_rad);
+  enter(Mode::kIngressAlign, in, "estimate stable, opening fits");
+}
+
+void StateMachine::run_approach(const AutonomyInput& in) {
+  if (mode_time_s(in) > cfg_.approach_timeout_s) {
+    emit(kEvTimeout, 2, "approach timeout");
+    finish(Outcome::kTimeout);
+    set_sp(in.position_m[0], in.position_m[1], std::fmax(in.position_m[2] + cfg_.abort_climb_m, cfg_.safe_alt_m),
+           out_.yaw_rad);
+    enter(Mode::kAbort, in, "approach timeout");
+    return;
+  }
+  const double dt_s = in.now_us > last_tick_us_ ? static_cast<double>(in.now_us - last_tick_us_) * 1e-6 : 0.0;
+  const double e_r = hdist(in.position_m, final_m_);
+  const double floor_z = final_m_[2] + cfg_.threshold_height_m;
+  if (e_r <= cfg_.radial_tol_m && out_.setpoint_m[2] > floor_z) {
+    // Descend only inside the radial tolerance (the paper's prescribed volume).
+    out_.setpoint_m[2] = std::fmax(out_.setpoint_m[2] - cfg_.v_des_mps * dt_s, floor_z);
+  }
+  out_.max_speed_z_mps = cfg_.v_des_mps;
+  if (in.position_m[2] - final_m_[2] <= cfg_.threshold_height_m + 0.02 && e_r <= cfg_.radial_tol_m) {
+    set_sp(final_m_[0], final_m_[1], final_m_[2] - cfg_.drop_below_m, out_.yaw_rad);
+    enter(Mode::kFinalDescent, in, "threshold height reached");
+    out_.max_speed_z_mps = cfg_.drop_speed_mps;
+  }
+}
+
+void StateMachine::run_final_descent(const AutonomyInput& in) {
+  out_.max_speed_z_mps = cfg_.drop_speed_mps;
+  if (mode_time_s(in) > cfg_.final_descent_timeout_s) {
+    emit(kEvTimeout, 3, "final descent timeout: no touchdown detected");
+    finish(Outcome::kTimeout);
+    set_sp(in.position_m[0], in.position_m[1], std::fmax(in.position_m[2] + cfg_.abort_climb_m, cfg_.safe_alt_m),
+           out_.yaw_rad);
+    enter(Mode::kAbort, in, "final descent timeout");
+  }
+}
+
+void StateMachine::run_abort(const AutonomyInput& in) {
+  if (arrived(in, cfg_.arrive_tol_m) || mode_time_s(in) > cfg_.abort_timeout_s) {
+    set_sp(in.position_m[0], in.position_m[1], in.position_m[2], out_.yaw_rad);
+    enter(Mode::kHold, in, "abort climb complete");
+  }
+}
+
+void StateMachine::run_emergency(const AutonomyInput& in) {
+  // Nothing to steer: control flies level at reduced thrust; touchdown cuts the motors.
+}
+
+void StateMachine::run_land_here(const AutonomyInput& in) {
+  const double dt_s = in.now_us > last_tick_us_ ? static_cast<double>(in.now_us - last_tick_us_) * 1e-6 : 0.0;
+  // Keep the setpoint a bounded distance below the vehicle so contact stops it there.
+  const double z = out_.setpoint_m[2] - cfg_.v_des_mps * dt_s;
+  out_.setpoint_m[2] = std::fmax(z, in.position_m[2] - 0.5);
+  out_.max_speed_z_mps = cfg_.v_des_mps;
+}
+
+void StateMachine::run_align(const AutonomyInput& in) {
+  if (mode_time_s(in) > cfg_.ingress_timeout_s) {
+    emit(kEvTimeout, 2, "ingress align timeout");
+    finish(Outcome::kTimeout);
+    set_sp(in.position_m[0], in.position_m[1], in.position_m[2], out_.yaw_rad);
+    enter(Mode::kHold, in, "align timeout");
+    return;
+  }
+  if (arrived(in, cfg_.corridor_tol_m)) {
+    transit_s_m_ = 0;
+    enter(Mode::kIngressTransit, in, "aligned with opening");
+  }
+}
+
+void StateMachine::run_transit(const AutonomyInput& in) {
+  const double c = std::cos(cfg_.ingress_yaw_rad), s = std::sin(cfg_.ingress_yaw_rad);
+  const double total_m = cfg_.wall_standoff_m + cfg_.beyond_m;
+  if (mode_time_s(in) > cfg_.ingress_timeout_s) {
+    emit(kEvTimeout, 2, "ingress transit timeout");
+    finish(Outcome::kTimeout);
+    set_sp(in.position_m[0], in.position_m[1], in.position_m[2], out_.yaw_rad);
+    enter(Mode::kHold, in, "transit timeout");
+    return;
+  }
+  // Cross-track error from the centre line through the opening.
+  const double sx = final_m_[0] - c * cfg_.wall_standoff_m, sy = final_m_[1] - s * cfg_.wall_standoff_m;
+  const double rx = in.position_m[0] - sx, ry = in.position_m[1] - sy;
+  const double along = rx * c + ry * s;
+  const double cross = -rx * s + ry * c;
+  const double vert = in.position_m[2] - final_m_[2];
+  const double dt_s = in.now_us > last_tick_us_ ? static_cast<double>(in.now_us - last_tick_us_) * 1e-6 : 0.0;
+  // Advance the carrot only while inside the corridor and not too far ahead of the vehicle.
+  if (std::fabs(cross) <= cfg_.corridor_tol_m && std::fabs(vert) <= cfg_.corridor_tol_m &&
+      transit_s_m_ - along < 0.3) {
+    transit_s_m_ = std::fmin(transit_s_m_ + cfg_.transit_speed_mps * dt_s, total_m);
+  }
+  set_sp(sx + c * transit_s_m_, sy + s * transit_s_m_, final_m_[2], cfg_.ingress_yaw_rad);
+  if (transit_s_m_ >= total_m && arrived(in, cfg_.arrive_tol_m)) {
+    finish(Outcome::kPassed);
+    enter(Mode::kIngressDone, in, "through the opening");
+  }
+}
+
+}  // namespace autonomy

@@ -1,0 +1,227 @@
+// Autonomy state machine (paper section 3.4): detection, refinement, approach, for landing
+// on an elevated platform and for flying through a wall opening (ingress).
+//
+// Pure logic. The autonomy app calls tick() at 20 Hz with the vehicle state, feeds vision
+// waypoints through on_waypoint() and operator commands through command(); it publishes the
+// output (setpoint, motor and touchdown-monitor requests) and drains the event queue.
+//
+// Safe responses (docs/autonomy.md):
+//   operator abort        -> kAbort: climb abort_climb_m (at least to safe_alt_m) over the
+//                            present position, then kHold. outcome = aborted.
+//   pose lost (airborne)  -> kEmergencyLand: control flies level at a reduced thrust (blind
+//                            descent) with the touchdown monitor armed; the motors are cut at
+//                            contact. If the pose returns first: kHold.
+//   vision lost (refine)  -> back over the running mean to regain the view; a second loss
+//                            in a row -> kAbort.
+//   phase timeout         -> kAbort (detection timeout: kHold with outcome no_target).
+//   final-descent timeout -> kAbort (no contact seen: never cut the motors blind in the air).
+#pragma once
+
+#include <cstdint>
+
+#include "refinement.hpp"
+
+namespace autonomy {
+
+enum class Mode : std::uint8_t {
+  kIdle = 0,          // on the ground, motors off
+  kTakeoff = 1,
+  kHold = 2,          // hover at a held point, waiting for a command
+  kDetection = 3,     // flying the search pattern
+  kRefinement = 4,
+  kApproach = 5,      // landing: above the estimate, descending inside the radial tolerance
+  kFinalDescent = 6,  // landing: fast drop, touchdown monitor armed
+  kTouchdown = 7,     // touchdown detected, motors being cut
+  kMotorsOff = 8,     // landed, motors off (terminal until a new takeoff)
+  kAbort = 9,
+  kEmergencyLand = 10,
+  kLandHere = 11,     // operator "land here": descend at v_des, monitor armed
+  kIngressAlign = 12, // ingress: in front of the opening on its normal
+  kIngressTransit = 13,
+  kIngressDone = 14,  // holding beyond the opening
+};
+const char* to_string(Mode m);
+
+enum class Mission : std::uint8_t { kLanding = 0, kIngress = 1 };
+
+enum class Outcome : std::uint8_t {
+  kNone = 0,
+  kLanded = 1,
+  kAborted = 2,
+  kNoTarget = 3,
+  kRefused = 4,   // ingress: the opening does not fit the vehicle
+  kPassed = 5,    // ingress: through the opening and holding beyond
+  kTimeout = 6,
+  kEmergency = 7, // landed blind after pose loss
+};
+const char* to_string(Outcome o);
+
+enum class Command : std::uint8_t { kTakeoff = 2, kStart = 3, kAbort = 4, kHold = 5, kLandHere = 6 };
+
+constexpr std::uint32_t kMaxSearchPoints = 16;
+
+struct AutonomyConfig {
+  Mission mission = Mission::kLanding;
+  double takeoff_alt_m = 1.5;
+  double takeoff_timeout_s = 15;
+  double arrive_tol_m = 0.10;
+  // Search pattern: world-frame points flown in order (and repeated) until a detection.
+  std::uint32_t search_count = 0;
+  double search_m[kMaxSearchPoints][3] = {};
+  double search_yaw_rad = 0;
+  double detection_timeout_s = 60;
+  // Refinement.
+  RefineConfig refine;
+  double refine_height_m = 1.0;  // landing: vantage height above the estimate
+  double refine_dwell_s = 1.0;   // time at a vantage point before the next draw
+  double refinement_timeout_s = 60;
+  double vision_loss_timeout_s = 5;
+  double waypoint_max_age_s = 1.0;
+  std::uint64_t rng_seed = 1;
+  // Approach (landing).
+  double radial_tol_m = 0.05;
+  double v_des_mps = 0.3;
+  double threshold_height_m = 0.25;  // above the estimate: start of the fast final drop
+  double drop_speed_mps = 1.5;
+  double drop_below_m = 0.5;         // final setpoint this far below the estimated top
+  double approach_timeout_s = 40;
+  double final_descent_timeout_s = 5;
+  // Abort and pose loss.
+  double abort_climb_m = 0.5;
+  double safe_alt_m = 1.0;
+  double abort_timeout_s = 15;
+  double pose_loss_timeout_s = 0.3;
+  // Ingress.
+  double ingress_yaw_rad = 0;        // heading with the forward camera facing the wall
+  double wall_standoff_m = 1.5;      // refinement / alignment distance in front of the wall
+  double vehicle_width_m = 0.45;
+  double vehicle_height_m = 0.20;
+  double fit_margin_m = 0.05;        // each side
+  double beyond_m = 1.0;             // hold point past the wall plane
+  double transit_speed_mps = 0.4;
+  double corridor_tol_m = 0.05;      // lateral/vertical error allowed while advancing
+  double ingress_timeout_s = 40;
+};
+
+struct AutonomyInput {
+  std::uint64_t now_us = 0;
+  bool pose_valid = false;
+  double position_m[3] = {0, 0, 0};
+  double yaw_rad = 0;
+  bool touchdown_detected = false;
+};
+
+struct VisionWaypoint {
+  std::uint64_t time_us = 0;  // exposure time of the frame it came from
+  double position_m[3] = {0, 0, 0};
+  bool has_size = false;      // ingress: opening size measured
+  double width_m = 0;
+  double height_m = 0;
+};
+
+struct AutonomyOutput {
+  Mode mode = Mode::kIdle;
+  bool motors_enabled = false;   // false: motors off / cut
+  bool control_active = false;   // position control engaged (else idle thrust)
+  bool blind_descent = false;    // pose lost: level attitude at reduced thrust
+  bool touchdown_armed = false;
+  double setpoint_m[3] = {0, 0, 0};
+  double yaw_rad = 0;
+  double max_speed_z_mps = 0;    // 0 = controller default
+};
+
+struct AutonomyEvent {
+  std::uint16_t id = 0;
+  std::uint8_t severity = 0;  // 0 debug, 1 info, 2 error, 3 critical
+  char text[96] = {0};
+};
+
+// Event ids (also in autonomy_msgs.hpp's docs).
+enum EventId : std::uint16_t {
+  kEvTransition = 10,
+  kEvCmdRejected = 11,
+  kEvWaypointRejected = 12,
+  kEvTimeout = 13,
+  kEvPoseLost = 14,
+  kEvVisionLost = 15,
+  kEvEstimate = 16,
+  kEvNoFit = 17,
+  kEvOutcome = 18,
+};
+
+class StateMachine {
+ public:
+  static constexpr std::uint32_t kEventQueue = 16;
+
+  explicit StateMachine(const AutonomyConfig& cfg = AutonomyConfig{});
+  void configure(const AutonomyConfig& cfg);
+  static bool config_valid(const AutonomyConfig& cfg, const char** why);
+
+  // Returns false (and queues an event) if the command is not allowed in this mode.
+  bool command(Command c, const AutonomyInput& in);
+  void on_waypoint(const VisionWaypoint& w, std::uint64_t now_us);
+  const AutonomyOutput& tick(const AutonomyInput& in);
+
+  Mode mode() const { return out_.mode; }
+  Outcome outcome() const { return outcome_; }
+  const AutonomyOutput& output() const { return out_; }
+  const WaypointStats& stats() const { return stats_; }
+  const ScalarMean& width() const { return width_; }
+  const ScalarMean& height() const { return height_; }
+  // Final estimate frozen at the end of refinement (valid once approach started).
+  bool final_estimate(double out_m[3]) const;
+  std::uint64_t mode_entry_us() const { return mode_entry_us_; }
+  std::uint32_t waypoints_ignored() const { return waypoints_ignored_; }
+
+  std::uint32_t pending_events() const { return ev_count_; }
+  bool pop_event(AutonomyEvent& e);
+  std::uint32_t events_dropped() const { return ev_dropped_; }
+
+ private:
+  void enter(Mode m, const AutonomyInput& in, const char* why);
+  void emit(std::uint16_t id, std::uint8_t sev, const char* fmt, ...);
+  void finish(Outcome o);
+  double mode_time_s(const AutonomyInput& in) const;
+  bool arrived(const AutonomyInput& in, double tol_m) const;
+  void set_sp(double x, double y, double z, double yaw);
+  bool airborne() const;
+
+  void run_takeoff(const AutonomyInput& in);
+  void run_detection(const AutonomyInput& in);
+  void run_refinement(const AutonomyInput& in);
+  void run_approach(const AutonomyInput& in);
+  void run_final_descent(const AutonomyInput& in);
+  void run_abort(const AutonomyInput& in);
+  void run_emergency(const AutonomyInput& in);
+  void run_land_here(const AutonomyInput& in);
+  void run_align(const AutonomyInput& in);
+  void run_transit(const AutonomyInput& in);
+  void next_vantage(const AutonomyInput& in);
+  void begin_approach(const AutonomyInput& in);
+  bool check_pose(const AutonomyInput& in);
+
+  AutonomyConfig cfg_;
+  AutonomyOutput out_;
+  Outcome outcome_ = Outcome::kNone;
+  WaypointStats stats_;
+  ScalarMean width_, height_;
+  Rng rng_;
+  std::uint64_t mode_entry_us_ = 0;
+  std::uint64_t last_tick_us_ = 0;
+  std::uint64_t last_waypoint_us_ = 0;  // arrival (mission time) of the last accepted waypoint
+  std::uint64_t pose_lost_since_us_ = 0;
+  bool pose_lost_ = false;
+  std::uint32_t search_idx_ = 0;
+  std::uint64_t vantage_arrive_us_ = 0;
+  bool vantage_arrived_ = false;
+  std::uint32_t vision_strikes_ = 0;
+  bool new_waypoint_ = false;
+  bool have_final_ = false;
+  double final_m_[3] = {0, 0, 0};
+  double transit_s_m_ = 0;   // progress along the ingress line
+  std::uint32_t waypoints_ignored_ = 0;
+  AutonomyEvent ev_[kEventQueue];
+  std::uint32_t ev_head_ = 0, ev_count_ = 0, ev_dropped_ = 0;
+};
+
+}  // namespace autonomy

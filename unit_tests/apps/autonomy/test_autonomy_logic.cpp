@@ -1,0 +1,400 @@
+// Autonomy: waypoint statistics, refinement draws, and the mission state machine flown
+// against a kinematic vehicle (position follows the setpoint at bounded speed).
+#include <CppUTest/TestHarness.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "state_machine.hpp"
+
+using namespace autonomy;
+
+namespace {
+AutonomyConfig landing_cfg() {
+  AutonomyConfig c;
+  c.mission = Mission::kLanding;
+  c.search_count = 4;
+  const double pts[4][3] = {{0, 0, 1.5}, {2, 0, 1.5}, {2, 2, 1.5}, {0, 2, 1.5}};
+  std::memcpy(c.search_m, pts, sizeof(pts));
+  c.refine.n_min = 8;
+  c.refine.eps_horz_m = 0.01;
+  c.refine.eps_vert_m = 0.02;
+  c.detection_timeout_s = 30;
+  c.refine_dwell_s = 0.2;
+  return c;
+}
+
+struct Sim {
+  StateMachine sm;
+  double p[3] = {0, 0, 0};
+  double yaw = 0;
+  bool pose_ok = true;
+  bool touch = false;
+  std::uint64_t t_us = 0;
+  double target[3] = {1.5, 1.2, 0.219};
+  double wp_noise = 0.01;
+  bool vision_on = true;
+  bool vision_needs_proximity = true;
+  Rng noise{99};
+  std::uint32_t transitions = 0;
+  bool has_size = false;
+  double width = 0.6, height = 0.6;
+
+  explicit Sim(const AutonomyConfig& c) : sm(c) {}
+  AutonomyInput in() const {
+    AutonomyInput i;
+    i.now_us = t_us;
+    i.pose_valid = pose_ok;
+    for (int k = 0; k < 3; ++k) i.position_m[k] = p[k];
+    i.yaw_rad = yaw;
+    i.touchdown_detected = touch;
+    return i;
+  }
+  void step_vehicle(double dt) {
+    const AutonomyOutput& o = sm.output();
+    if (!o.motors_enabled) return;
+    if (o.blind_descent) {
+      p[2] = std::fmax(0.0, p[2] - 0.3 * dt);
+      return;
+    }
+    const double vmax = 1.0;
+    double d[3], n = 0;
+    for (int k = 0; k < 3; ++k) {
+      d[k] = o.setpoint_m[k] - p[k];
+      n += d[k] * d[k];
+    }
+    n = std::sqrt(n);
+    const double step = std::fmin(n, vmax * dt);
+    for (int k = 0; k < 3; ++k) p[k] += n > 1e-12 ? d[k] / n * step : 0;
+    if (p[2] < target[2] && std::fabs(p[0] - target[0]) < 0.2 && std::fabs(p[1] - target[1]) < 0.2) {
+      p[2] = target[2];
+      if (o.touchdown_armed) touch = true;
+    }
+    yaw = o.yaw_rad;
+  }
+  // Run at 20 Hz for up to seconds, with a waypoint every 4th tick when the target is in view.
+  void run(double seconds) {
+    const int n = static_cast<int>(seconds * 20);
+    for (int k = 0; k < n; ++k) {
+      t_us += 50000;
+      step_vehicle(0.05);
+      const double dx = p[0] - target[0], dy = p[1] - target[1];
+      const bool in_view = !vision_needs_proximity || std::sqrt(dx * dx + dy * dy) < 1.0;
+      if (vision_on && in_view && k % 4 == 0) {
+        VisionWaypoint w;
+        w.time_us = t_us - 20000;
+        for (int i = 0; i < 3; ++i) w.position_m[i] = target[i] + wp_noise * noise.normal();
+        w.has_size = has_size;
+        w.width_m = width + 0.005 * noise.normal();
+        w.height_m = height + 0.005 * noise.normal();
+        sm.on_waypoint(w, t_us);
+      }
+      sm.tick(in());
+      AutonomyEvent e;
+      while (sm.pop_event(e)) transitions += (e.id == kEvTransition);
+      if (sm.mode() == Mode::kMotorsOff) return;
+    }
+  }
+  bool cmd(Command c) { return sm.command(c, in()); }
+  void fly_to_hold() {
+    CHECK(cmd(Command::kTakeoff));
+    run(6);
+    CHECK(sm.mode() == Mode::kHold);
+  }
+};
+}  // namespace
+
+TEST_GROUP(WaypointStats) {};
+
+TEST(WaypointStats, MeanAndCovarianceMatchClosedForm) {
+  WaypointStats st;
+  RefineConfig cfg;
+  cfg.gate_m = 100;
+  const double pts[4][3] = {{1, 2, 0}, {3, 2, 1}, {1, 4, 0}, {3, 4, 1}};
+  for (auto& p : pts) CHECK(st.add(p, cfg));
+  DOUBLES_EQUAL(2.0, st.mean()[0], 1e-12);
+  DOUBLES_EQUAL(3.0, st.mean()[1], 1e-12);
+  DOUBLES_EQUAL(4.0 / 3.0, st.cov(0, 0), 1e-12);  // sum of squares 4, n-1 = 3
+  DOUBLES_EQUAL(0.0, st.cov(0, 1), 1e-12);
+  DOUBLES_EQUAL(2.0 / 3.0, st.cov(0, 2), 1e-12);
+}
+
+TEST(WaypointStats, StoppingRuleNeedsNminAndSmallChange) {
+  WaypointStats st;
+  RefineConfig cfg;
+  cfg.n_min = 5;
+  cfg.eps_horz_m = 0.01;
+  cfg.eps_vert_m = 0.01;
+  const double p[3] = {1, 1, 0.2};
+  for (int k = 0; k < 4; ++k) st.add(p, cfg);
+  CHECK_FALSE(st.converged(cfg));  // n < n_min
+  st.add(p, cfg);
+  CHECK(st.converged(cfg));
+  const double far[3] = {1.3, 1, 0.2};  // moves the mean by 0.05 m
+  st.add(far, cfg);
+  CHECK_FALSE(st.converged(cfg));
+}
+
+TEST(WaypointStats, OutlierGatedAfterGateMinN) {
+  WaypointStats st;
+  RefineConfig cfg;
+  cfg.gate_m = 0.3;
+  const double p[3] = {0, 0, 0};
+  const double out[3] = {2, 0, 0};
+  CHECK(st.add(p, cfg));
+  CHECK(st.add(p, cfg));
+  CHECK(st.add(p, cfg));
+  CHECK_FALSE(st.add(out, cfg));
+  CHECK_EQUAL(1u, st.rejected());
+  DOUBLES_EQUAL(0.0, st.mean()[0], 1e-12);
+}
+
+TEST(WaypointStats, VantageDrawsStayInsideCutoffAndAreSeeded) {
+  WaypointStats st;
+  RefineConfig cfg;
+  cfg.cutoff_m = 0.3;
+  cfg.min_sigma_m = 0.25;
+  const double p[3] = {1, -1, 0};
+  st.add(p, cfg);
+  Rng a(7), b(7);
+  double sumx = 0;
+  for (int k = 0; k < 500; ++k) {
+    double xa[2], xb[2];
+    draw_vantage_xy(st, cfg, a, xa);
+    draw_vantage_xy(st, cfg, b, xb);
+    CHECK(std::hypot(xa[0] - 1, xa[1] + 1) <= 0.3 + 1e-12);
+    DOUBLES_EQUAL(xa[0], xb[0], 0);
+    sumx += xa[0] - 1;
+  }
+  DOUBLES_EQUAL(0.0, sumx / 500, 0.03);  // centred on the mean
+}
+
+TEST_GROUP(StateMachine) {};
+
+TEST(StateMachine, ConfigValidationNamesTheRule) {
+  AutonomyConfig c = landing_cfg();
+  const char* why = nullptr;
+  CHECK(StateMachine::config_valid(c, &why));
+  c.threshold_height_m = 2.0;
+  CHECK_FALSE(StateMachine::config_valid(c, &why));
+  CHECK(std::strstr(why, "threshold_height_m") != nullptr);
+  c = landing_cfg();
+  c.search_count = 0;
+  CHECK_FALSE(StateMachine::config_valid(c, &why));
+}
+
+TEST(StateMachine, FullLandingSequence) {
+  Sim s(landing_cfg());
+  CHECK(s.sm.mode() == Mode::kIdle);
+  CHECK_FALSE(s.sm.output().motors_enabled);
+  s.fly_to_hold();
+  DOUBLES_EQUAL(1.5, s.p[2], 0.11);
+  CHECK(s.cmd(Command::kStart));
+  CHECK(s.sm.mode() == Mode::kDetection);
+  s.run(120);
+  CHECK(s.sm.mode() == Mode::kMotorsOff);
+  CHECK(s.sm.outcome() == Outcome::kLanded);
+  double est[3];
+  CHECK(s.sm.final_estimate(est));
+  CHECK(std::hypot(est[0] - s.target[0], est[1] - s.target[1]) < 0.02);
+  CHECK(s.sm.stats().n() >= 8);
+  CHECK(std::hypot(s.p[0] - s.target[0], s.p[1] - s.target[1]) < 0.06);
+  CHECK(s.transitions >= 7);  // takeoff, hold, detection, refinement, approach, final, touchdown, off
+  CHECK_FALSE(s.sm.output().motors_enabled);
+}
+
+TEST(StateMachine, TouchdownMonitorArmedOnlyInFinalDescent) {
+  Sim s(landing_cfg());
+  s.fly_to_hold();
+  s.cmd(Command::kStart);
+  bool armed_outside_final = false, armed_in_final = false;
+  for (int k = 0; k < 2400 && s.sm.mode() != Mode::kMotorsOff; ++k) {
+    s.run(0.05);
+    const bool armed = s.sm.output().touchdown_armed;
+    if (s.sm.mode() == Mode::kFinalDescent) armed_in_final |= armed;
+    else if (s.sm.mode() != Mode::kTouchdown) armed_outside_final |= armed;
+  }
+  CHECK(armed_in_final);
+  CHECK_FALSE(armed_outside_final);
+}
+
+TEST(StateMachine, DescendsOnlyInsideRadialTolerance) {
+  Sim s(landing_cfg());
+  s.fly_to_hold();
+  s.cmd(Command::kStart);
+  for (int k = 0; k < 2400 && s.sm.mode() != Mode::kApproach; ++k) s.run(0.05);
+  CHECK(s.sm.mode() == Mode::kApproach);
+  // Freeze the vehicle 0.3 m off the estimate laterally: the altitude setpoint must not drop.
+  s.p[0] += 0.3;
+  AutonomyInput in = s.in();
+  const double z0 = s.sm.output().setpoint_m[2];
+  for (int k = 0; k < 40; ++k) {
+    in.now_us += 50000;
+    s.sm.tick(in);
+  }
+  DOUBLES_EQUAL(z0, s.sm.output().setpoint_m[2], 1e-12);
+}
+
+TEST(StateMachine, CommandsRejectedInWrongModeWithEvent) {
+  Sim s(landing_cfg());
+  CHECK_FALSE(s.cmd(Command::kStart));
+  CHECK_FALSE(s.cmd(Command::kAbort));
+  AutonomyEvent e;
+  CHECK(s.sm.pop_event(e));
+  CHECK_EQUAL(kEvCmdRejected, e.id);
+  s.pose_ok = false;
+  CHECK_FALSE(s.cmd(Command::kTakeoff));  // no takeoff without pose
+}
+
+TEST(StateMachine, DetectionTimeoutEndsInNoTargetHold) {
+  AutonomyConfig c = landing_cfg();
+  c.detection_timeout_s = 10;
+  Sim s(c);
+  s.vision_on = false;
+  s.fly_to_hold();
+  s.cmd(Command::kStart);
+  s.run(12);
+  CHECK(s.sm.mode() == Mode::kHold);
+  CHECK(s.sm.outcome() == Outcome::kNoTarget);
+  CHECK(s.sm.output().motors_enabled);
+}
+
+TEST(StateMachine, PoseLossGivesEmergencyLandWithMonitorArmed) {
+  Sim s(landing_cfg());
+  s.fly_to_hold();
+  s.cmd(Command::kStart);
+  s.run(1);
+  s.pose_ok = false;
+  s.run(0.2);
+  CHECK(s.sm.mode() == Mode::kDetection);  // within the pose-loss timeout: keep going
+  s.run(0.3);
+  CHECK(s.sm.mode() == Mode::kEmergencyLand);
+  CHECK(s.sm.output().blind_descent);
+  CHECK(s.sm.output().touchdown_armed);
+  s.touch = true;
+  s.run(0.2);
+  CHECK(s.sm.mode() == Mode::kMotorsOff);
+  CHECK(s.sm.outcome() == Outcome::kEmergency);
+}
+
+TEST(StateMachine, PoseRegainedDuringEmergencyHolds) {
+  Sim s(landing_cfg());
+  s.fly_to_hold();
+  s.pose_ok = false;
+  s.run(0.5);
+  CHECK(s.sm.mode() == Mode::kEmergencyLand);
+  s.pose_ok = true;
+  s.run(0.1);
+  CHECK(s.sm.mode() == Mode::kHold);
+}
+
+TEST(StateMachine, VisionLossReturnsThenAborts) {
+  AutonomyConfig c = landing_cfg();
+  c.refine.n_min = 1000;  // never converges
+  c.vision_loss_timeout_s = 2;
+  Sim s(c);
+  s.fly_to_hold();
+  s.cmd(Command::kStart);
+  for (int k = 0; k < 2400 && s.sm.mode() != Mode::kRefinement; ++k) s.run(0.05);
+  CHECK(s.sm.mode() == Mode::kRefinement);
+  s.vision_on = false;
+  s.run(2.5);
+  CHECK(s.sm.mode() == Mode::kRefinement);  // first strike: back over the mean
+  const double z_before = s.p[2];
+  s.run(2.0);
+  // Second strike: abort (climb), which completes into a hold within this window.
+  CHECK(s.sm.mode() == Mode::kAbort || s.sm.mode() == Mode::kHold);
+  CHECK(s.sm.outcome() == Outcome::kAborted);
+  CHECK(s.p[2] > z_before + 0.2);
+}
+
+TEST(StateMachine, OperatorAbortClimbsThenHolds) {
+  Sim s(landing_cfg());
+  s.fly_to_hold();
+  s.cmd(Command::kStart);
+  s.run(2);
+  const double z0 = s.p[2];
+  CHECK(s.cmd(Command::kAbort));
+  CHECK(s.sm.mode() == Mode::kAbort);
+  DOUBLES_EQUAL(z0 + 0.5, s.sm.output().setpoint_m[2], 1e-9);
+  s.run(3);
+  CHECK(s.sm.mode() == Mode::kHold);
+  CHECK(s.sm.outcome() == Outcome::kAborted);
+}
+
+TEST(StateMachine, LandHereArmsMonitorAndLands) {
+  Sim s(landing_cfg());
+  s.fly_to_hold();
+  s.target[0] = s.p[0];
+  s.target[1] = s.p[1];
+  CHECK(s.cmd(Command::kLandHere));
+  CHECK(s.sm.output().touchdown_armed);
+  s.run(20);
+  CHECK(s.sm.mode() == Mode::kMotorsOff);
+}
+
+TEST(StateMachine, SameSeedSameVantageSequence) {
+  Sim a(landing_cfg()), b(landing_cfg());
+  for (Sim* s : {&a, &b}) {
+    s->fly_to_hold();
+    s->cmd(Command::kStart);
+    s->run(30);
+  }
+  DOUBLES_EQUAL(a.p[0], b.p[0], 0);
+  DOUBLES_EQUAL(a.sm.stats().mean()[1], b.sm.stats().mean()[1], 0);
+}
+
+namespace {
+AutonomyConfig ingress_cfg() {
+  AutonomyConfig c = landing_cfg();
+  c.mission = Mission::kIngress;
+  c.ingress_yaw_rad = M_PI / 2;  // wall ahead along +y
+  c.search_count = 2;
+  const double pts[2][3] = {{-1, 0, 1.2}, {3, 0, 1.2}};
+  std::memcpy(c.search_m, pts, sizeof(pts));
+  return c;
+}
+}  // namespace
+
+TEST(StateMachine, IngressFlyThroughWhenOpeningFits) {
+  Sim s(ingress_cfg());
+  s.target[0] = 1.0;
+  s.target[1] = 1.5;
+  s.target[2] = 1.2;
+  s.has_size = true;
+  s.vision_needs_proximity = false;
+  s.fly_to_hold();
+  s.cmd(Command::kStart);
+  s.run(120);
+  CHECK(s.sm.outcome() == Outcome::kPassed);
+  CHECK(s.sm.mode() == Mode::kIngressDone);
+  CHECK(s.p[1] > s.target[1] + 0.9);  // beyond the wall plane
+  DOUBLES_EQUAL(s.target[0], s.p[0], 0.12);
+  DOUBLES_EQUAL(0.6, s.sm.width().mean(), 0.01);
+}
+
+TEST(StateMachine, IngressRefusesOpeningTooSmall) {
+  Sim s(ingress_cfg());
+  s.target[1] = 1.5;
+  s.target[2] = 1.2;
+  s.has_size = true;
+  s.width = 0.40;  // vehicle 0.45 + 2 x 0.05
+  s.vision_needs_proximity = false;
+  s.fly_to_hold();
+  s.cmd(Command::kStart);
+  s.run(60);
+  CHECK(s.sm.outcome() == Outcome::kRefused);
+  CHECK(s.sm.mode() == Mode::kHold);
+  CHECK(s.p[1] < 1.0);  // never went near the wall plane
+}
+
+TEST(StateMachine, IngressPlainWallIsNoTarget) {
+  AutonomyConfig c = ingress_cfg();
+  c.detection_timeout_s = 8;
+  Sim s(c);
+  s.vision_on = false;
+  s.fly_to_hold();
+  s.cmd(Command::kStart);
+  s.run(10);
+  CHECK(s.sm.outcome() == Outcome::kNoTarget);
+}

@@ -1,0 +1,1 @@
+fsw_add_cpputest(NAME ut_control_logic SOURCES test_control_logic.cpp LIBS control_logic TIMEOUT 60)

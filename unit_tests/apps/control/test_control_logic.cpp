@@ -1,0 +1,171 @@
+// PositionController against a point-mass model of the vehicle and its inner loop.
+#include <CppUTest/TestHarness.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "position_controller.hpp"
+
+using control::ControlGains;
+using control::ControlInput;
+using control::PositionController;
+using control::Setpoint;
+
+namespace {
+// Point mass driven by the commanded attitude and thrust (ideal inner loop), ZYX, FLU.
+struct PointMass {
+  double p[3] = {0, 0, 1};
+  double v[3] = {0, 0, 0};
+  double mass_kg = 1.2;
+  double g = 9.80665;
+  double wind_accel[3] = {0, 0, 0};
+  void step(const fsw::dev::AttitudeCommand& c, double dt) {
+    const double r = c.roll_rad, pt = c.pitch_rad, y = c.yaw_rad;
+    // body z in world = Rz(y) * (cos r sin p, -sin r, cos r cos p)
+    const double bx = std::cos(r) * std::sin(pt), by = -std::sin(r), bz = std::cos(r) * std::cos(pt);
+    const double wx = std::cos(y) * bx - std::sin(y) * by, wy = std::sin(y) * bx + std::cos(y) * by;
+    const double f = c.collective_thrust_n / mass_kg;
+    const double a[3] = {f * wx + wind_accel[0], f * wy + wind_accel[1], f * bz - g + wind_accel[2]};
+    for (int i = 0; i < 3; ++i) {
+      v[i] += a[i] * dt;
+      p[i] += v[i] * dt;
+    }
+  }
+  ControlInput input(std::uint64_t t_us, double yaw) const {
+    ControlInput in;
+    in.time_us = t_us;
+    for (int i = 0; i < 3; ++i) {
+      in.position_m[i] = p[i];
+      in.velocity_mps[i] = v[i];
+    }
+    in.yaw_rad = yaw;
+    return in;
+  }
+};
+
+double fly(PositionController& pc, PointMass& pm, const Setpoint& sp, double seconds, double yaw,
+           double* max_tilt = nullptr, double* max_speed = nullptr) {
+  const double dt = 0.01;
+  const int n = static_cast<int>(seconds / dt);
+  double tilt_max = 0, speed_max = 0;
+  for (int k = 0; k < n; ++k) {
+    const auto cmd = pc.step(pm.input(k * 10000, yaw), sp, dt);
+    tilt_max = std::fmax(tilt_max, std::acos(std::cos(cmd.roll_rad) * std::cos(cmd.pitch_rad)));
+    speed_max = std::fmax(speed_max, std::hypot(pm.v[0], pm.v[1]));
+    pm.step(cmd, dt);
+  }
+  if (max_tilt) *max_tilt = tilt_max;
+  if (max_speed) *max_speed = speed_max;
+  return std::sqrt(std::pow(pm.p[0] - sp.position_m[0], 2) + std::pow(pm.p[1] - sp.position_m[1], 2) +
+                   std::pow(pm.p[2] - sp.position_m[2], 2));
+}
+}  // namespace
+
+TEST_GROUP(PositionController) {
+  PositionController pc;
+  PointMass pm;
+};
+
+TEST(PositionController, HoverAtSetpointGivesHoverThrustLevel) {
+  Setpoint sp;
+  sp.position_m[2] = 1.0;
+  const auto cmd = pc.step(pm.input(0, 0), sp, 0.01);
+  DOUBLES_EQUAL(1.2 * 9.80665, cmd.collective_thrust_n, 1e-3);
+  DOUBLES_EQUAL(0.0, cmd.roll_rad, 1e-9);
+  DOUBLES_EQUAL(0.0, cmd.pitch_rad, 1e-9);
+}
+
+TEST(PositionController, ForwardDemandPitchesNoseDownAtYawZero) {
+  Setpoint sp;
+  sp.position_m[0] = 0.5;  // ahead along world x
+  sp.position_m[2] = 1.0;
+  pc.reset(pm.input(0, 0));
+  const auto cmd = pc.step(pm.input(0, 0), sp, 0.01);
+  CHECK(cmd.pitch_rad > 0.0);  // positive pitch about body y (left) tilts thrust forward
+  DOUBLES_EQUAL(0.0, cmd.roll_rad, 1e-9);
+}
+
+TEST(PositionController, DemandRotatedByYaw) {
+  // Facing world +y (yaw 90 deg), a target along world +x is to the vehicle's right:
+  // roll positive (right side down in FLU, body z tilts toward -y_body), no pitch.
+  Setpoint sp;
+  sp.position_m[0] = 0.5;
+  sp.position_m[2] = 1.0;
+  sp.yaw_rad = M_PI / 2;
+  pc.reset(pm.input(0, M_PI / 2));
+  const auto cmd = pc.step(pm.input(0, M_PI / 2), sp, 0.01);
+  CHECK(cmd.roll_rad > 0.0);
+  DOUBLES_EQUAL(0.0, cmd.pitch_rad, 1e-6);
+}
+
+TEST(PositionController, StepConvergesWithoutExceedingLimits) {
+  Setpoint sp;
+  sp.position_m[0] = 2.0;
+  sp.position_m[1] = -1.0;
+  sp.position_m[2] = 1.5;
+  pc.reset(pm.input(0, 0));
+  double tilt = 0, speed = 0;
+  const double err = fly(pc, pm, sp, 12.0, 0.0, &tilt, &speed);
+  CHECK(err < 0.01);
+  CHECK(tilt <= pc.gains().max_tilt_rad + 1e-6);
+  CHECK(speed < pc.gains().max_speed_xy_mps * 1.25);  // slew limit bounds the cruise speed
+}
+
+TEST(PositionController, IntegratorRemovesSteadyWindOffset) {
+  Setpoint sp;
+  sp.position_m[2] = 1.0;
+  pm.wind_accel[0] = 0.5;  // steady push along +x
+  pc.reset(pm.input(0, 0));
+  const double err = fly(pc, pm, sp, 25.0, 0.0);
+  CHECK(err < 0.005);
+}
+
+TEST(PositionController, TiltLimitHoldsForLargeError) {
+  Setpoint sp;
+  sp.position_m[0] = 50.0;
+  sp.position_m[2] = 1.0;
+  pc.reset(pm.input(0, 0));
+  double tilt = 0;
+  fly(pc, pm, sp, 5.0, 0.0, &tilt);
+  CHECK(tilt <= pc.gains().max_tilt_rad + 1e-6);
+}
+
+TEST(PositionController, ThrustClampedAndIntegratorDoesNotWindUp) {
+  // Setpoint far below while the "ground" holds the vehicle: thrust must sit at the minimum
+  // and, once the setpoint returns, the integrator must not keep it pinned.
+  ControlGains g;
+  pc.set_gains(g);
+  Setpoint down;
+  down.position_m[2] = -5.0;
+  ControlInput on_ground = pm.input(0, 0);
+  on_ground.position_m[2] = 0.0;
+  pc.reset(on_ground);
+  fsw::dev::AttitudeCommand cmd{};
+  for (int k = 0; k < 1000; ++k) cmd = pc.step(on_ground, down, 0.01);  // 10 s pinned
+  DOUBLES_EQUAL(g.thrust_min_n, cmd.collective_thrust_n, 1e-6);
+  CHECK(std::fabs(pc.diag().integrator_mps2[2]) <= g.i_limit_z_mps2 + 1e-9);
+  Setpoint level;
+  level.position_m[2] = 0.0;
+  for (int k = 0; k < 1000; ++k) cmd = pc.step(on_ground, level, 0.01);  // slew back takes 8.3 s
+  // Back at the setpoint: near hover thrust within the integrator clamp, not at the floor.
+  CHECK(cmd.collective_thrust_n > g.mass_kg * (g.gravity_mps2 - g.i_limit_z_mps2) - 1e-6);
+}
+
+TEST(PositionController, BlindDescentIsLevelAndBelowHover) {
+  const auto cmd = pc.blind_descent(5, 0.7, 0.9);
+  DOUBLES_EQUAL(0.0, cmd.roll_rad, 0);
+  DOUBLES_EQUAL(0.0, cmd.pitch_rad, 0);
+  DOUBLES_EQUAL(0.7, cmd.yaw_rad, 1e-6);
+  CHECK(cmd.collective_thrust_n < pc.hover_thrust_n());
+}
+
+TEST(PositionController, YawSlewedAndWrapped) {
+  Setpoint sp;
+  sp.position_m[2] = 1.0;
+  sp.yaw_rad = -3.0;  // from +3.0 the short way is +0.283 rad through pi
+  pc.reset(pm.input(0, 3.0));
+  auto cmd = pc.step(pm.input(0, 3.0), sp, 0.01);
+  CHECK(cmd.yaw_rad > 3.0 || cmd.yaw_rad < -3.0);
+  for (int k = 0; k < 100; ++k) cmd = pc.step(pm.input(0, 3.0), sp, 0.01);
+  DOUBLES_EQUAL(-3.0, cmd.yaw_rad, 1e-6);
+}
