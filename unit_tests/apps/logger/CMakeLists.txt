@@ -1,0 +1,1 @@
+fsw_add_cpputest(NAME test_logger_logic SOURCES test_log_store.cpp LIBS logger_logic platform_linux ${OpenCV_LIBS} TIMEOUT 60)
