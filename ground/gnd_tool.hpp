@@ -1,0 +1,45 @@
+// The ground tool's subcommands as plain functions (gnd_main.cpp only parses arguments).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <fsw/msg.hpp>
+
+namespace gnd {
+
+struct LinkOptions {
+  std::string host = "127.0.0.1";   // flight computer (command ingest)
+  std::uint16_t cmd_port = 1234;
+  std::uint16_t tlm_port = 1235;    // where telemetry arrives on this machine
+  std::string key_file;             // "" = ci::default_key_path()
+  std::string counter_file;         // "" = ci::default_ground_counter_path()
+  bool unsigned_cmd = false;        // bench only: send a plain cFS command without a trailer
+  bool create_dev_key = true;       // sim/bench: create the development key on first use
+  double timeout_s = 3.0;
+};
+
+// Fills dict with every message of the flight configuration (the apps' own descriptions).
+void build_dictionary(fsw::MessageDictionary& dict);
+
+int cmd_dict(const fsw::MessageDictionary& dict);
+int cmd_keygen(const LinkOptions& opt, std::uint16_t key_id);
+int cmd_send(const fsw::MessageDictionary& dict, const LinkOptions& opt, const std::string& name,
+             const std::vector<std::string>& args, bool wait);
+int cmd_tlm(const fsw::MessageDictionary& dict, const LinkOptions& opt, bool events_only, double duration_s);
+int cmd_record(const LinkOptions& opt, const std::string& file, double duration_s);
+int cmd_replay(const fsw::MessageDictionary& dict, const std::string& file, const std::string& to_host,
+               std::uint16_t to_port, double speed, bool print);
+int cmd_plot(const fsw::MessageDictionary& dict, const std::string& file, const std::vector<std::string>& fields,
+             const std::string& out_dir);
+int cmd_images(const LinkOptions& opt, const std::string& dir, double duration_s, const std::string& from_file);
+int cmd_table(const fsw::MessageDictionary& dict, const LinkOptions& opt, const std::string& action,
+              const std::string& app, const std::string& file);
+
+// Builds, signs (unless opt.unsigned_cmd) and returns the datagram for a command; used by
+// cmd_send and by tests. error gets operator text on failure.
+bool build_uplink(const fsw::MessageDictionary& dict, const LinkOptions& opt, const std::string& name,
+                  const std::vector<std::string>& args, std::vector<std::uint8_t>& datagram, std::string& error);
+
+}  // namespace gnd
