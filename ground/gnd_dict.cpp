@@ -7,7 +7,7 @@
 
 #ifdef GND_HAVE_REGISTRY
 #include <fsw/executive.hpp>
-#include "registry.hpp"
+#include "app_registry.hpp"
 #else
 #include "ci_app.hpp"
 #include "to_app.hpp"
@@ -17,8 +17,10 @@ namespace gnd {
 
 void build_dictionary(fsw::MessageDictionary& dict) {
 #ifdef GND_HAVE_REGISTRY
+  fsw::AppRegistry registry;
+  register_all_apps(registry);
   fsw::TableCatalog cat;
-  fsw::describe_all(GND_REGISTRY_EXPR, dict, cat);
+  fsw::describe_all(registry, dict, cat);
 #else
   // Registry not built yet: the framework's own messages plus ground's apps.
   fsw::EventService::describe(dict);

@@ -34,6 +34,7 @@ class KeyRing {
   bool add(const Key& key);  // false if full or the id is already present
   const Key* find(std::uint16_t id) const;
   std::size_t size() const { return count_; }
+  const Key* at(std::size_t i) const { return i < count_ ? &keys_[i] : nullptr; }
   void clear() { count_ = 0; }
 
  private:
