@@ -49,7 +49,7 @@ test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 600
 
 sim: build
-	./$(BUILD_DIR)/bin/fsw --scenario tables/scenarios/landing_a.toml --report $(BUILD_DIR)/sim_report.json --summary
+	./$(BUILD_DIR)/bin/fsw --lockstep-seconds 5
 
 campaign: build
 	./$(BUILD_DIR)/bin/campaign --runs 100 --out $(BUILD_DIR)/campaign

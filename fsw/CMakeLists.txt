@@ -1,3 +1,41 @@
-# Placeholder until the framework core lands: the device interfaces every component shares.
+# Framework core. Targets:
+#   fsw_devices      INTERFACE: device interfaces only (fsw/devices.hpp)
+#   fsw_core         the framework library every app links
+#   fsw_alloc_probe  heap-allocation counter for tests and benchmarks
+#   fsw              the flight executable (build/bin/fsw)
+#   fsw_dict         writes the message dictionary (JSON), docs/icd.md and docs/tables.md
+#   fsw_bench        Google Benchmark suite (build/bench/fsw.json)
 add_library(fsw_devices INTERFACE)
 target_include_directories(fsw_devices INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
+add_library(fsw_core STATIC
+  src/msg.cpp
+  src/sb.cpp
+  src/clock.cpp
+  src/event.cpp
+  src/table.cpp
+  src/frame_pool.cpp
+  src/worker.cpp
+  src/app.cpp
+  src/scheduler.cpp
+  src/executive.cpp)
+target_include_directories(fsw_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(fsw_core PUBLIC fsw_devices Threads::Threads PRIVATE PkgConfig::TOMLPP)
+
+add_library(fsw_alloc_probe STATIC testsupport/alloc_probe.cpp)
+target_include_directories(fsw_alloc_probe PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/testsupport)
+
+# The flight executable. Another component adds a run mode (e.g. --scenario) by adding a
+# source file that registers a fsw::exec::RunMode: target_sources(fsw PRIVATE <file>) and
+# target_link_libraries(fsw PRIVATE <its lib>) from its own CMakeLists.txt (see
+# fsw/exec/run_mode.hpp).
+add_executable(fsw exec/main.cpp exec/run_mode.cpp)
+target_include_directories(fsw PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/exec)
+target_link_libraries(fsw PRIVATE fsw_core app_registry CLI11::CLI11)
+
+add_executable(fsw_dict exec/dict_main.cpp)
+target_link_libraries(fsw_dict PRIVATE fsw_core app_registry CLI11::CLI11)
+
+fsw_add_benchmark(NAME fsw_bench JSON fsw.json
+  SOURCES bench/fsw_bench.cpp
+  LIBS fsw_core fsw_alloc_probe Threads::Threads)

@@ -1,0 +1,205 @@
+#include "heartbeat_app.hpp"
+
+#include <cstdio>
+#include <cstring>
+
+namespace heartbeat {
+
+void register_messages(fsw::MessageDictionary& dict) {
+  using fsw::FieldDesc;
+  using fsw::MessageDesc;
+  using fsw::MsgKind;
+  static const FieldDesc kHk[] = {
+      FSW_FIELD(HkPacket, common.cmd_count, kU16, "", "commands accepted"),
+      FSW_FIELD(HkPacket, common.cmd_error_count, kU16, "", "commands rejected"),
+      FSW_FIELD(HkPacket, common.table_crc, kU32, "", "CRC-32 of the active heartbeat table"),
+      FSW_FIELD(HkPacket, cycles, kU32, "", "scheduled cycles run"),
+      FSW_FIELD(HkPacket, beats, kU32, "", "beats published"),
+      FSW_FIELD(HkPacket, late_cycles, kU32, "", "cycles later than the table's tolerance"),
+      FSW_FIELD(HkPacket, last_interval_us, kU32, "us", "interval between the last two cycles"),
+      FSW_FIELD(HkPacket, max_interval_us, kU32, "us", "largest interval since reset"),
+      FSW_FIELD(HkPacket, table_loads, kU32, "", "tables validated"),
+      FSW_FIELD(HkPacket, table_rejects, kU32, "", "tables rejected"),
+  };
+  static const FieldDesc kBeat[] = {
+      FSW_FIELD(BeatPacket, beat_number, kU32, "", "beat counter"),
+      FSW_FIELD(BeatPacket, interval_us, kU32, "us", "interval since the previous cycle"),
+      FSW_FIELD(BeatPacket, label, kChar, "", "label from the table"),
+  };
+  static const FieldDesc kLoad[] = {FSW_FIELD(LoadTableCmd, file, kChar, "", "table file, relative to tables/")};
+  static const FieldDesc kDump[] = {FSW_FIELD(DumpTableCmd, path, kChar, "", "output file path")};
+  static const FieldDesc kLabel[] = {FSW_FIELD(SetLabelCmd, label, kChar, "", "new label, 1..31 characters")};
+
+  MessageDesc d;
+  d.name = "HEARTBEAT.HK";
+  d.mid = kHkMid;
+  d.size = sizeof(HkPacket);
+  d.description = "Heartbeat housekeeping";
+  d.fields = kHk;
+  d.field_count = sizeof kHk / sizeof kHk[0];
+  (void)dict.add(d);
+  d.name = "HEARTBEAT.BEAT";
+  d.mid = kBeatMid;
+  d.size = sizeof(BeatPacket);
+  d.description = "One beat (every beat_divisor cycles)";
+  d.fields = kBeat;
+  d.field_count = sizeof kBeat / sizeof kBeat[0];
+  (void)dict.add(d);
+
+  struct Cmd {
+    const char* name;
+    std::uint8_t fc;
+    std::uint16_t size;
+    const char* desc;
+    const FieldDesc* f;
+    std::uint16_t n;
+  };
+  const Cmd cmds[] = {
+      {"HEARTBEAT.NOOP", fsw::kFcNoop, sizeof(NoArgsCmd), "No-op: counts and raises an INFO event", nullptr, 0},
+      {"HEARTBEAT.RESET_COUNTERS", fsw::kFcResetCounters, sizeof(NoArgsCmd), "Reset command and lateness counters",
+       nullptr, 0},
+      {"HEARTBEAT.LOAD_TABLE", kFcLoadTable, sizeof(LoadTableCmd),
+       "Load and validate a table file; it becomes active at the next cycle", kLoad, 1},
+      {"HEARTBEAT.DUMP_TABLE", kFcDumpTable, sizeof(DumpTableCmd), "Write the active table as TOML", kDump, 1},
+      {"HEARTBEAT.SET_LABEL", kFcSetLabel, sizeof(SetLabelCmd), "Change the beat label", kLabel, 1},
+  };
+  for (const Cmd& c : cmds) {
+    MessageDesc m;
+    m.name = c.name;
+    m.mid = kCmdMid;
+    m.kind = MsgKind::kCommand;
+    m.function_code = c.fc;
+    m.size = c.size;
+    m.description = c.desc;
+    m.fields = c.f;
+    m.field_count = c.n;
+    (void)dict.add(m);
+  }
+}
+
+HeartbeatApp::HeartbeatApp() : fsw::App("heartbeat"), table_(kTableSchema) {}
+
+void HeartbeatApp::register_messages(fsw::MessageDictionary& dict) const { heartbeat::register_messages(dict); }
+void HeartbeatApp::register_tables(fsw::TableCatalog& cat) const { (void)cat.add(&kTableSchema); }
+
+fsw::Status HeartbeatApp::init(fsw::AppContext& ctx) {
+  set_command_mid(kCmdMid);
+  if (ctx.sb->create_pipe("HB_CMD", 8, cmd_pipe_) != fsw::SbStatus::kOk) return fsw::Status::kError;
+  if (ctx.sb->subscribe(cmd_pipe_, kCmdMid, 8) != fsw::SbStatus::kOk) return fsw::Status::kError;
+  char path[160];
+  if (!table_path(kTableSchema.file, path, sizeof path)) return fsw::Status::kError;
+  // A bad start-up table means the app cannot run safely: fail init (the executive reports
+  // it and schedules the rest).
+  if (table_.load(path, ctx.events, name()) != fsw::TableStatus::kOk) return fsw::Status::kError;
+  activate_pending_table();
+  event(kEvtInit, fsw::EventType::kInfo, "initialized, %.3g Hz, beat every %lld cycle(s), table crc 0x%08X",
+        logic_.params().nominal_rate_hz, static_cast<long long>(logic_.params().beat_divisor), table_.crc());
+  return fsw::Status::kOk;
+}
+
+void HeartbeatApp::activate_pending_table() {
+  // The safe point: between cycles, so a cycle never sees half a table.
+  if (!table_.activate()) return;
+  Params p;
+  if (!params_from_table(table_.active(), p)) return;
+  logic_.configure(p);
+  event(kEvtTableActivated, fsw::EventType::kInfo, "table activated, crc 0x%08X", table_.crc());
+}
+
+void HeartbeatApp::cycle(std::uint64_t now_us) {
+  activate_pending_table();
+  process_commands(cmd_pipe_);
+  const StepResult r = logic_.step(now_us);
+  if (r.late) {
+    event(kEvtLate, fsw::EventType::kError, "late cycle: %u us since the previous one", r.interval_us);
+  }
+  if (r.beat) publish_beat(now_us, r);
+  if (r.send_hk) publish_hk(now_us);
+}
+
+void HeartbeatApp::publish_beat(std::uint64_t now_us, const StepResult& r) {
+  fsw::init_tlm(beat_, kBeatMid);
+  fsw::set_timestamp_us(&beat_, now_us);
+  beat_.beat_number = logic_.beats();
+  beat_.interval_us = r.interval_us;
+  std::snprintf(beat_.label, sizeof beat_.label, "%s", logic_.params().label);
+  (void)ctx_->sb->publish(&beat_, sizeof beat_);
+  if (logic_.params().beat_events) {
+    event(kEvtBeat, fsw::EventType::kInfo, "%s beat %u", logic_.params().label, logic_.beats());
+  }
+}
+
+void HeartbeatApp::publish_hk(std::uint64_t now_us) {
+  fsw::init_tlm(hk_, kHkMid);
+  fsw::set_timestamp_us(&hk_, now_us);
+  fill_hk_common(hk_.common, table_.crc());
+  hk_.cycles = logic_.cycles();
+  hk_.beats = logic_.beats();
+  hk_.late_cycles = logic_.late_cycles();
+  hk_.last_interval_us = logic_.last_interval_us();
+  hk_.max_interval_us = logic_.max_interval_us();
+  hk_.table_loads = table_.load_count();
+  hk_.table_rejects = table_.reject_count();
+  (void)ctx_->sb->publish(&hk_, sizeof hk_);
+}
+
+std::size_t HeartbeatApp::command_length(std::uint8_t fc) const {
+  switch (fc) {
+    case kFcLoadTable: return sizeof(LoadTableCmd);
+    case kFcDumpTable: return sizeof(DumpTableCmd);
+    case kFcSetLabel: return sizeof(SetLabelCmd);
+    default: return 0;
+  }
+}
+
+namespace {
+// String arguments must be NUL-terminated inside their field and non-empty.
+bool arg_string(const char* field, std::size_t cap) { return field[0] != '\0' && std::memchr(field, '\0', cap) != nullptr; }
+}  // namespace
+
+bool HeartbeatApp::handle_command(std::uint8_t fc, const void* packet, std::size_t len) {
+  switch (fc) {
+    case kFcLoadTable: {
+      LoadTableCmd c;
+      std::memcpy(&c, packet, sizeof c);
+      if (!arg_string(c.file, sizeof c.file) || std::strstr(c.file, "..") != nullptr || c.file[0] == '/') {
+        event(kEvtTableLoadFailed, fsw::EventType::kError, "load table: file name must be relative, no '..'");
+        return false;
+      }
+      char path[160];
+      if (!table_path(c.file, path, sizeof path)) return false;
+      // Parsing allocates (toml++): acceptable for a ground-commanded maintenance action.
+      if (table_.load(path, ctx_->events, name()) != fsw::TableStatus::kOk) return false;
+      return true;
+    }
+    case kFcDumpTable: {
+      DumpTableCmd c;
+      std::memcpy(&c, packet, sizeof c);
+      if (!arg_string(c.path, sizeof c.path) || !table_.dump(c.path)) {
+        event(kEvtTableDumpFailed, fsw::EventType::kError, "dump table failed");
+        return false;
+      }
+      event(kEvtTableDumped, fsw::EventType::kInfo, "table dumped to %s", c.path);
+      return true;
+    }
+    case kFcSetLabel: {
+      SetLabelCmd c;
+      std::memcpy(&c, packet, sizeof c);
+      if (!arg_string(c.label, sizeof c.label)) {
+        event(kEvtLabel, fsw::EventType::kError, "set label: empty or unterminated");
+        return false;
+      }
+      Params p = logic_.params();
+      std::snprintf(p.label, sizeof p.label, "%s", c.label);
+      logic_.configure(p);
+      event(kEvtLabel, fsw::EventType::kInfo, "label set to '%s'", p.label);
+      return true;
+    }
+    default:
+      return false;
+  }
+}
+
+std::unique_ptr<fsw::App> make_app() { return std::make_unique<HeartbeatApp>(); }
+
+}  // namespace heartbeat

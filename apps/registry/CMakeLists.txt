@@ -1,0 +1,5 @@
+# Registry of every app (one line per app in app_registry.cpp + its target here).
+add_library(app_registry STATIC app_registry.cpp)
+target_include_directories(app_registry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(app_registry PUBLIC fsw_core
+  heartbeat_app)

@@ -1,0 +1,51 @@
+// build/bin/fsw: the flight executable.
+//   fsw                          start-up table apps on the real clock until SIGINT/SIGTERM
+//   fsw --lockstep-seconds 5     same apps on the lockstep clock, 5 simulated s, flat out
+//   fsw --quiet                  no console events (they are still published on the bus)
+// Further run modes register themselves (see run_mode.hpp).
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "app_registry.hpp"
+#include "run_mode.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App cli{"quadfsw flight software executive"};
+  std::string tables_dir = "tables";
+  std::string startup = "startup.toml";
+  std::string schedule = "schedule.toml";
+  double lockstep_s = -1;
+  bool quiet = false;
+  cli.add_option("--tables", tables_dir, "directory holding the TOML tables")->capture_default_str();
+  cli.add_option("--startup", startup, "start-up table, relative to --tables")->capture_default_str();
+  cli.add_option("--schedule", schedule, "schedule table, relative to --tables")->capture_default_str();
+  cli.add_option("--lockstep-seconds", lockstep_s, "run on the lockstep clock for N simulated seconds")
+      ->check(CLI::Range(0.0, 86400.0));
+  cli.add_flag("--quiet", quiet, "do not print events on the console");
+  for (std::size_t i = 0; i < fsw::exec::run_mode_count(); ++i) fsw::exec::run_mode_at(i)->add_options(cli);
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli.exit(e);
+  }
+
+  fsw::AppRegistry registry;
+  register_all_apps(registry);
+  fsw::ExecOptions opt;
+  opt.tables_dir = tables_dir.c_str();
+  opt.startup_file = startup.c_str();
+  opt.schedule_file = schedule.c_str();
+  opt.events.console = !quiet;
+
+  for (std::size_t i = 0; i < fsw::exec::run_mode_count(); ++i) {
+    fsw::exec::RunMode* m = fsw::exec::run_mode_at(i);
+    if (m->selected()) return m->run(registry, opt);
+  }
+  if (lockstep_s >= 0) {
+    const auto us = static_cast<std::uint64_t>(std::llround(lockstep_s * 1e6));
+    return fsw::exec::run_lockstep(registry, opt, us);
+  }
+  return fsw::exec::run_real(registry, opt);
+}

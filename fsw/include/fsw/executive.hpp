@@ -1,0 +1,176 @@
+// Executive: builds the configuration from tables/startup.toml and tables/schedule.toml,
+// starts the apps, runs the schedule on the chosen clock and shuts down cleanly.
+//
+// Start-up: every app listed (and enabled) in startup.toml is created from the AppRegistry,
+// its messages and tables are registered into the dictionary/catalog, then init() runs. An
+// app whose init fails (or that is not in the registry) is reported by an ERROR event and
+// not scheduled; the others run. Schedule entries naming apps that did not start are
+// skipped with an INFO event.
+//
+// The executive's own app "exec" (commands 0x1800, EXEC.HK 0x0800, SB.STATS 0x0803,
+// SCHED.HK 0x0802) is always created; schedule it at 1 Hz to get its telemetry.
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+
+#include "fsw/app.hpp"
+#include "fsw/clock.hpp"
+#include "fsw/event.hpp"
+#include "fsw/frame_pool.hpp"
+#include "fsw/msg.hpp"
+#include "fsw/sb.hpp"
+#include "fsw/scheduler.hpp"
+#include "fsw/table.hpp"
+#include "fsw/worker.hpp"
+
+namespace fsw {
+
+using AppFactory = std::unique_ptr<App> (*)();
+
+class AppRegistry {
+ public:
+  static constexpr std::size_t kCapacity = 32;
+  bool add(const char* name, AppFactory f);  // false if full or duplicate
+  AppFactory find(const char* name) const;
+  std::size_t size() const { return count_; }
+  const char* name_at(std::size_t i) const { return names_[i]; }
+  AppFactory factory_at(std::size_t i) const { return factories_[i]; }
+
+ private:
+  const char* names_[kCapacity] = {nullptr};
+  AppFactory factories_[kCapacity] = {nullptr};
+  std::size_t count_ = 0;
+};
+
+struct ExecOptions {
+  const char* tables_dir = "tables";
+  const char* startup_file = "startup.toml";    // relative to tables_dir
+  const char* schedule_file = "schedule.toml";  // relative to tables_dir
+  bool lockstep = false;
+  EventConfig events;
+  SbConfig sb;
+  FramePoolConfig frames;  // startup.toml [frame_pool] overrides
+  SchedulerOptions sched;
+};
+
+constexpr std::size_t kExecMaxApps = 24;
+
+// EXEC.HK (0x0800)
+constexpr MsgId kExecCmdMid = make_cmd_mid(0x000);
+constexpr MsgId kExecHkMid = make_tlm_mid(0x000);
+constexpr MsgId kSbStatsMid = make_tlm_mid(0x003);
+constexpr std::uint8_t kExecFcResetSchedStats = 2;
+constexpr std::uint8_t kExecFcResetEventFilters = 3;
+
+struct ExecHkPacket {
+  TlmHeader hdr;
+  AppHkCommon common;
+  std::uint64_t uptime_us;
+  std::uint16_t apps_started;
+  std::uint16_t apps_failed;
+  std::uint32_t events_sent;
+  std::uint32_t events_suppressed;
+  std::uint32_t spare;
+};
+
+constexpr std::size_t kSbStatsPipes = 32;
+constexpr std::size_t kSbStatsMids = 48;
+struct SbStatsPacket {
+  TlmHeader hdr;
+  std::uint32_t publish_count;
+  std::uint32_t no_route_count;
+  std::uint32_t drop_count;
+  std::uint32_t bad_packet_count;
+  std::uint32_t buffers_in_use;
+  std::uint32_t buffers_high_water;
+  std::uint16_t pipe_count;
+  std::uint16_t mid_count;
+  std::uint32_t spare;
+  std::uint16_t pipe_depth[kSbStatsPipes];
+  std::uint16_t pipe_in_use[kSbStatsPipes];
+  std::uint16_t pipe_high_water[kSbStatsPipes];
+  std::uint32_t pipe_drops[kSbStatsPipes];
+  std::uint16_t mid[kSbStatsMids];            // ids with traffic, ascending
+  std::uint32_t mid_publish_count[kSbStatsMids];
+  std::uint32_t mid_drop_count[kSbStatsMids];
+};
+
+enum ExecEventId : std::uint16_t {
+  kEvtExecAppStarted = 40,
+  kEvtExecAppFailed = 41,
+  kEvtExecAppUnknown = 42,
+  kEvtExecStartupTable = 43,
+  kEvtExecShutdown = 44,
+  kEvtExecStarted = 45,
+};
+
+class Executive : public WorkerHost {
+ public:
+  Executive(const AppRegistry& registry, const ExecOptions& opt);
+  ~Executive() override;
+
+  void set_devices(const DeviceSet& d) { ctx_.devices = d; }  // before start()
+  void set_world(LockstepWorld* w);
+  // Reads the start-up and schedule tables, creates + inits apps, builds the scheduler.
+  // kError only if the schedule or start-up table itself is unusable.
+  Status start();
+  // Real clock until stop (or SIGINT/SIGTERM when install_signal_handlers() was called).
+  void run_real(const std::atomic<bool>* stop = nullptr);
+  std::uint64_t run_lockstep(std::uint64_t duration_us, Scheduler::StopPredicate stop = nullptr,
+                             void* user = nullptr);
+  void shutdown();  // idempotent: stops workers, calls every app's shutdown()
+
+  Worker* create_worker(WorkerTask& task, const WorkerConfig& cfg) override;
+
+  SoftwareBus& sb() { return *sb_; }
+  EventService& events() { return *events_; }
+  Clock& clock() { return *clock_; }
+  LockstepClock* lockstep_clock() { return lockstep_clock_; }
+  FramePool& frames() { return *frames_; }
+  MessageDictionary& dict() { return *dict_; }
+  TableCatalog& tables() { return catalog_; }
+  Scheduler* scheduler() { return sched_.get(); }
+  AppContext& context() { return ctx_; }
+  App* find_app(const char* name) const;
+  std::size_t apps_started() const { return started_count_; }
+  std::size_t apps_failed() const { return failed_count_; }
+
+  static void install_signal_handlers();
+  static std::atomic<bool>& signal_stop_flag();
+
+ private:
+  Status read_startup(char names[][kAppNameMax], std::size_t& n);
+  void start_app(const char* name);
+
+  const AppRegistry& registry_;
+  ExecOptions opt_;
+  std::unique_ptr<Clock> clock_owner_;
+  Clock* clock_ = nullptr;
+  LockstepClock* lockstep_clock_ = nullptr;
+  std::unique_ptr<SoftwareBus> sb_;
+  std::unique_ptr<EventService> events_;
+  std::unique_ptr<FramePool> frames_;
+  std::unique_ptr<MessageDictionary> dict_;
+  TableCatalog catalog_;
+  std::unique_ptr<ScheduleTable> sched_table_;
+  std::unique_ptr<Scheduler> sched_;
+  std::unique_ptr<App> exec_app_;
+  std::unique_ptr<App> apps_[kExecMaxApps];
+  std::size_t app_count_ = 0;
+  std::size_t started_count_ = 0;
+  std::size_t failed_count_ = 0;
+  std::unique_ptr<Worker> workers_[kSchedMaxWorkers];
+  std::size_t worker_count_ = 0;
+  LockstepWorld* world_ = nullptr;
+  AppContext ctx_;
+  bool shut_down_ = false;
+};
+
+// Offline helper for fsw_dict: instantiate every registered app (without init) and collect
+// its messages and table schemas, plus the framework's own.
+void describe_all(const AppRegistry& registry, MessageDictionary& dict, TableCatalog& cat);
+
+}  // namespace fsw

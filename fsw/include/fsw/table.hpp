@@ -1,0 +1,160 @@
+// Parameter tables: TOML files checked against a schema, double-buffered.
+//
+//   Table t(kMySchema);
+//   t.load("tables/my.toml", &events, "MYAPP");   // parse + validate into the inactive buffer
+//   ...at the app's safe point:  if (t.activate()) copy_params(t.active());
+//
+// A table that fails (syntax, wrong type, out of range, missing required key, unknown key,
+// cross-field rule, empty or oversized file) is rejected with an ERROR event naming the file,
+// the key and the rule; the active table is unchanged.
+//
+// Keys may be dotted ("gains.kp") for TOML sub-tables. Array parameters hold numbers only.
+// Parsing (toml++) allocates: loading is a start-up or ground-commanded maintenance action,
+// never the fixed-rate path. activate() and the getters do not allocate.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace fsw {
+
+class EventService;
+
+enum class ParamType : std::uint8_t { kBool, kInt, kFloat, kString, kFloatArray, kIntArray };
+const char* to_string(ParamType t);
+
+constexpr std::size_t kTableMaxParams = 64;
+constexpr std::size_t kTableMaxArray = 32;
+constexpr std::size_t kTableMaxString = 64;
+constexpr std::size_t kTableMaxFileBytes = 64 * 1024;
+
+struct ParamDesc {
+  const char* key = "";
+  ParamType type = ParamType::kFloat;
+  const char* unit = "";
+  double min = 0;            // numbers and array elements; strings: min length
+  double max = 0;            // strings: max length
+  bool required = true;      // optional keys take default_value / default_str
+  const char* description = "";
+  double default_value = 0;
+  const char* default_str = "";
+  std::uint16_t min_len = 1;  // arrays: allowed element counts
+  std::uint16_t max_len = 1;
+};
+
+struct ParamValue {
+  bool present = false;
+  bool b = false;
+  std::int64_t i = 0;
+  double f = 0;
+  char s[kTableMaxString] = {0};
+  std::uint16_t len = 0;       // arrays
+  double arr[kTableMaxArray] = {0};
+};
+
+class TableImage;
+
+// A cross-field rule: returns false and writes why into msg (<= 80 chars) if violated.
+struct CrossRule {
+  const char* name = "";
+  const char* description = "";
+  bool (*check)(const TableImage& t, char* msg, std::size_t msg_cap) = nullptr;
+};
+
+struct TableSchema {
+  const char* name = "";         // e.g. "heartbeat"
+  const char* file = "";         // default file under tables/, e.g. "heartbeat.toml"
+  const char* description = "";
+  const ParamDesc* params = nullptr;
+  std::size_t param_count = 0;
+  const CrossRule* rules = nullptr;
+  std::size_t rule_count = 0;
+};
+
+// The values of one table, indexed like schema.params.
+class TableImage {
+ public:
+  const TableSchema* schema() const { return schema_; }
+  int index_of(const char* key) const;  // -1 if not in the schema
+  // Getters by key: return the fallback if the key is unknown (a programming error, which
+  // the unit tests of each app catch) or the wrong type.
+  double get_float(const char* key, double fallback = 0) const;  // kFloat or kInt
+  std::int64_t get_int(const char* key, std::int64_t fallback = 0) const;
+  bool get_bool(const char* key, bool fallback = false) const;
+  const char* get_string(const char* key) const;  // "" if unknown
+  // Array: copies up to cap elements, returns the count copied (0 if unknown).
+  std::size_t get_array(const char* key, double* out, std::size_t cap) const;
+  const ParamValue& value(std::size_t idx) const { return values_[idx]; }
+
+ private:
+  friend class Table;
+  const TableSchema* schema_ = nullptr;
+  ParamValue values_[kTableMaxParams];
+};
+
+enum class TableStatus : std::uint8_t {
+  kOk = 0, kNoFile, kEmpty, kTooLarge, kSyntax, kWrongType, kOutOfRange, kMissingKey,
+  kUnknownKey, kRuleFailed, kBadSchema, kIoError,
+};
+const char* to_string(TableStatus s);
+
+class Table {
+ public:
+  explicit Table(const TableSchema& schema);
+
+  // Parse + validate into the inactive buffer. On failure the inactive buffer is discarded,
+  // an ERROR event is sent (if events != nullptr) and last_error() says file, key and rule.
+  TableStatus load(const char* path, EventService* events = nullptr, const char* app = "TBL");
+  TableStatus load_string(const char* toml_text, const char* source_name,
+                          EventService* events = nullptr, const char* app = "TBL");
+  // Fill the inactive buffer from schema defaults (for optional-only tables / tests).
+  TableStatus load_defaults();
+
+  bool pending() const { return pending_; }
+  // Owning app's safe point: swap the validated inactive buffer in. True if swapped.
+  bool activate();
+  bool has_active() const { return has_active_; }
+  const TableImage& active() const { return bufs_[active_idx_]; }
+  std::uint32_t crc() const { return crc_; }  // CRC-32 (IEEE) of the active table's dump
+  std::uint32_t load_count() const { return loads_; }
+  std::uint32_t reject_count() const { return rejects_; }
+  const char* last_error() const { return last_error_; }
+
+  // Write the active table as TOML. Returns false on I/O error or no active table.
+  bool dump(const char* path) const;
+  // Canonical TOML text of the active table into buf; returns length (0 if none/too small).
+  std::size_t dump_to(char* buf, std::size_t cap) const;
+
+  const TableSchema& schema() const { return schema_; }
+
+ private:
+  TableStatus reject(TableStatus st, const char* src, const char* key, const char* rule,
+                     EventService* ev, const char* app);
+  const TableSchema& schema_;
+  TableImage bufs_[2];
+  int active_idx_ = 0;
+  bool has_active_ = false;
+  bool pending_ = false;
+  std::uint32_t crc_ = 0;
+  std::uint32_t loads_ = 0;
+  std::uint32_t rejects_ = 0;
+  char last_error_[200] = {0};
+};
+
+std::uint32_t crc32(const void* data, std::size_t len, std::uint32_t seed = 0);
+
+// Catalog of every table schema in the configuration, for docs/tables.md.
+class TableCatalog {
+ public:
+  static constexpr std::size_t kCapacity = 64;
+  bool add(const TableSchema* s);  // false if full; duplicates (same pointer) ignored
+  std::size_t size() const { return count_; }
+  const TableSchema* at(std::size_t i) const { return schemas_[i]; }
+
+ private:
+  const TableSchema* schemas_[kCapacity] = {nullptr};
+  std::size_t count_ = 0;
+};
+bool write_tables_markdown(const TableCatalog& cat, const char* path);
+
+}  // namespace fsw

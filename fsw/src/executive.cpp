@@ -1,0 +1,430 @@
+#include "fsw/executive.hpp"
+
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <string_view>
+#include <toml++/toml.h>
+
+namespace fsw {
+
+// ---------------- AppRegistry ----------------
+bool AppRegistry::add(const char* name, AppFactory f) {
+  if (name == nullptr || f == nullptr || count_ >= kCapacity) return false;
+  if (find(name) != nullptr) return false;
+  names_[count_] = name;
+  factories_[count_] = f;
+  ++count_;
+  return true;
+}
+
+AppFactory AppRegistry::find(const char* name) const {
+  if (name == nullptr) return nullptr;
+  for (std::size_t i = 0; i < count_; ++i) {
+    if (std::strcmp(names_[i], name) == 0) return factories_[i];
+  }
+  return nullptr;
+}
+
+// ---------------- the executive's own app ----------------
+namespace {
+
+void describe_exec(MessageDictionary& dict) {
+  static const FieldDesc kHk[] = {
+      FSW_FIELD(ExecHkPacket, common.cmd_count, kU16, "", "commands accepted"),
+      FSW_FIELD(ExecHkPacket, common.cmd_error_count, kU16, "", "commands rejected"),
+      FSW_FIELD(ExecHkPacket, common.table_crc, kU32, "", "unused (0)"),
+      FSW_FIELD(ExecHkPacket, uptime_us, kU64, "us", "mission time"),
+      FSW_FIELD(ExecHkPacket, apps_started, kU16, "", "apps whose init succeeded"),
+      FSW_FIELD(ExecHkPacket, apps_failed, kU16, "", "apps that failed to start (not scheduled)"),
+      FSW_FIELD(ExecHkPacket, events_sent, kU32, "", "events emitted"),
+      FSW_FIELD(ExecHkPacket, events_suppressed, kU32, "", "events suppressed by rate limit"),
+  };
+  static const FieldDesc kSb[] = {
+      FSW_FIELD(SbStatsPacket, publish_count, kU32, "", "packets published"),
+      FSW_FIELD(SbStatsPacket, no_route_count, kU32, "", "published with no subscriber"),
+      FSW_FIELD(SbStatsPacket, drop_count, kU32, "", "deliveries dropped (pipe full, limit, no buffer)"),
+      FSW_FIELD(SbStatsPacket, bad_packet_count, kU32, "", "publish calls rejected for bad length"),
+      FSW_FIELD(SbStatsPacket, buffers_in_use, kU32, "", "pool buffers in use"),
+      FSW_FIELD(SbStatsPacket, buffers_high_water, kU32, "", "pool buffers high-water mark"),
+      FSW_FIELD(SbStatsPacket, pipe_count, kU16, "", "pipes created"),
+      FSW_FIELD(SbStatsPacket, mid_count, kU16, "", "valid entries in mid[]"),
+      FSW_FIELD(SbStatsPacket, pipe_depth, kU16, "", "depth per pipe (pipe id order)"),
+      FSW_FIELD(SbStatsPacket, pipe_in_use, kU16, "", "messages queued per pipe"),
+      FSW_FIELD(SbStatsPacket, pipe_high_water, kU16, "", "high-water mark per pipe"),
+      FSW_FIELD(SbStatsPacket, pipe_drops, kU32, "", "drops per pipe"),
+      FSW_FIELD(SbStatsPacket, mid, kU16, "", "message ids with traffic, ascending"),
+      FSW_FIELD(SbStatsPacket, mid_publish_count, kU32, "", "publish count per listed mid"),
+      FSW_FIELD(SbStatsPacket, mid_drop_count, kU32, "", "drop count per listed mid"),
+  };
+  MessageDesc d;
+  d.name = "EXEC.HK";
+  d.mid = kExecHkMid;
+  d.size = sizeof(ExecHkPacket);
+  d.description = "Executive housekeeping";
+  d.fields = kHk;
+  d.field_count = sizeof kHk / sizeof kHk[0];
+  (void)dict.add(d);
+  d.name = "SB.STATS";
+  d.mid = kSbStatsMid;
+  d.size = sizeof(SbStatsPacket);
+  d.description = "Software bus statistics: per pipe depth, high-water mark, drops; per msg id counts";
+  d.fields = kSb;
+  d.field_count = sizeof kSb / sizeof kSb[0];
+  (void)dict.add(d);
+  static const char* const kNames[] = {"EXEC.NOOP", "EXEC.RESET_COUNTERS", "EXEC.RESET_SCHED_STATS",
+                                       "EXEC.RESET_EVENT_FILTERS"};
+  static const char* const kDesc[] = {"No-op: increments the command counter, raises an INFO event",
+                                      "Reset exec command counters, event counters and bus statistics",
+                                      "Reset scheduler statistics (lateness, slips, max times)",
+                                      "Clear event rate-limit filters"};
+  for (std::uint8_t fc = 0; fc < 4; ++fc) {
+    MessageDesc c;
+    c.name = kNames[fc];
+    c.mid = kExecCmdMid;
+    c.kind = MsgKind::kCommand;
+    c.function_code = fc;
+    c.size = kCmdHeaderSize;
+    c.description = kDesc[fc];
+    (void)dict.add(c);
+  }
+}
+
+class ExecApp final : public App {
+ public:
+  explicit ExecApp(Executive& exec) : App("exec"), exec_(exec) {}
+  void register_messages(MessageDictionary& dict) const override { describe_exec(dict); }
+  Status init(AppContext& ctx) override {
+    set_command_mid(kExecCmdMid);
+    if (ctx.sb->create_pipe("EXEC_CMD", 8, pipe_) != SbStatus::kOk) return Status::kError;
+    if (ctx.sb->subscribe(pipe_, kExecCmdMid, 8) != SbStatus::kOk) return Status::kError;
+    return Status::kOk;
+  }
+  void cycle(std::uint64_t now_us) override {
+    process_commands(pipe_);
+    send_hk(now_us);
+    send_sb_stats(now_us);
+    Scheduler* s = exec_.scheduler();
+    if (s != nullptr) {
+      init_tlm(sched_, kSchedHkMid);
+      set_timestamp_us(&sched_, now_us);
+      s->fill_hk(sched_);
+      (void)ctx_->sb->publish(&sched_, sizeof sched_);
+    }
+  }
+
+ protected:
+  std::size_t command_length(std::uint8_t fc) const override {
+    return (fc == kExecFcResetSchedStats || fc == kExecFcResetEventFilters) ? kCmdHeaderSize : 0;
+  }
+  bool handle_command(std::uint8_t fc, const void*, std::size_t) override {
+    if (fc == kExecFcResetSchedStats && exec_.scheduler()) {
+      exec_.scheduler()->reset_stats();
+      event(46, EventType::kInfo, "scheduler statistics reset");
+      return true;
+    }
+    if (fc == kExecFcResetEventFilters) {
+      ctx_->events->reset_filters();
+      event(47, EventType::kInfo, "event filters reset");
+      return true;
+    }
+    return false;
+  }
+  void on_reset_counters() override {
+    ctx_->events->reset_counters();
+    ctx_->sb->reset_stats();
+  }
+
+ private:
+  void send_hk(std::uint64_t now_us) {
+    init_tlm(hk_, kExecHkMid);
+    set_timestamp_us(&hk_, now_us);
+    fill_hk_common(hk_.common);
+    hk_.uptime_us = now_us;
+    hk_.apps_started = static_cast<std::uint16_t>(exec_.apps_started());
+    hk_.apps_failed = static_cast<std::uint16_t>(exec_.apps_failed());
+    hk_.events_sent = ctx_->events->sent_count();
+    hk_.events_suppressed = ctx_->events->suppressed_count();
+    (void)ctx_->sb->publish(&hk_, sizeof hk_);
+  }
+  void send_sb_stats(std::uint64_t now_us) {
+    SoftwareBus& sb = *ctx_->sb;
+    init_tlm(sbs_, kSbStatsMid);
+    set_timestamp_us(&sbs_, now_us);
+    const SbTotals t = sb.totals();
+    sbs_.publish_count = t.publish_count;
+    sbs_.no_route_count = t.no_route_count;
+    sbs_.drop_count = t.drop_count;
+    sbs_.bad_packet_count = t.bad_packet_count;
+    sbs_.buffers_in_use = t.buffers_in_use;
+    sbs_.buffers_high_water = t.buffers_high_water;
+    const std::uint16_t np = sb.pipe_count();
+    sbs_.pipe_count = np;
+    for (std::uint16_t p = 0; p < np && p < kSbStatsPipes; ++p) {
+      PipeStats ps;
+      if (!sb.pipe_stats(p, ps)) continue;
+      sbs_.pipe_depth[p] = ps.depth;
+      sbs_.pipe_in_use[p] = ps.in_use;
+      sbs_.pipe_high_water[p] = ps.high_water;
+      sbs_.pipe_drops[p] = ps.drops;
+    }
+    // Scan the dictionary's ids (bounded by its capacity) rather than all 8192 ids.
+    std::uint16_t n = 0;
+    const MessageDictionary& d = exec_.dict();
+    for (std::size_t i = 0; i < d.size() && n < kSbStatsMids; ++i) {
+      const MsgId mid = d.at(i).mid;
+      bool dup = false;
+      for (std::uint16_t j = 0; j < n && !dup; ++j) dup = sbs_.mid[j] == mid;
+      if (dup) continue;
+      const std::uint32_t c = sb.publish_count(mid);
+      if (c == 0) continue;
+      // Insertion keeps mid[] ascending.
+      std::uint16_t at = n;
+      while (at > 0 && sbs_.mid[at - 1] > mid) {
+        sbs_.mid[at] = sbs_.mid[at - 1];
+        sbs_.mid_publish_count[at] = sbs_.mid_publish_count[at - 1];
+        sbs_.mid_drop_count[at] = sbs_.mid_drop_count[at - 1];
+        --at;
+      }
+      sbs_.mid[at] = mid;
+      sbs_.mid_publish_count[at] = c;
+      sbs_.mid_drop_count[at] = sb.drop_count(mid);
+      ++n;
+    }
+    sbs_.mid_count = n;
+    (void)sb.publish(&sbs_, sizeof sbs_);
+  }
+
+  Executive& exec_;
+  PipeId pipe_ = kInvalidPipe;
+  ExecHkPacket hk_{};
+  SbStatsPacket sbs_{};
+  SchedHkPacket sched_{};
+};
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+}  // namespace
+
+// ---------------- Executive ----------------
+Executive::Executive(const AppRegistry& registry, const ExecOptions& opt) : registry_(registry), opt_(opt) {
+  if (opt_.lockstep) {
+    auto* lc = new LockstepClock(0);
+    lockstep_clock_ = lc;
+    clock_owner_.reset(lc);
+  } else {
+    clock_owner_.reset(new RealClock());
+  }
+  clock_ = clock_owner_.get();
+  sb_.reset(new SoftwareBus(opt_.sb));
+  events_.reset(new EventService(sb_.get(), clock_, opt_.events));
+  dict_.reset(new MessageDictionary());
+  sched_table_.reset(new ScheduleTable());
+  ctx_.sb = sb_.get();
+  ctx_.events = events_.get();
+  ctx_.clock = clock_;
+  ctx_.tables_dir = opt_.tables_dir;
+  ctx_.workers = this;
+  ctx_.dict = dict_.get();
+}
+
+Executive::~Executive() { shutdown(); }
+
+void Executive::set_world(LockstepWorld* w) {
+  world_ = w;
+  if (sched_) sched_->set_world(w);
+}
+
+Status Executive::read_startup(char names[][kAppNameMax], std::size_t& n) {
+  n = 0;
+  char path[256];
+  std::snprintf(path, sizeof path, "%s/%s", opt_.tables_dir, opt_.startup_file);
+  toml::table doc;
+  try {
+    doc = toml::parse_file(std::string_view(path));
+  } catch (const toml::parse_error& e) {
+    events_->send("EXEC", kEvtExecStartupTable, EventType::kCritical, "start-up table %s: %.80s", path,
+                  std::string(e.description()).c_str());
+    return Status::kError;
+  } catch (...) {
+    events_->send("EXEC", kEvtExecStartupTable, EventType::kCritical, "start-up table %s unreadable", path);
+    return Status::kError;
+  }
+  for (const auto& kv : doc) {
+    const std::string_view k = kv.first.str();
+    if (k != "app" && k != "frame_pool") {
+      events_->send("EXEC", kEvtExecStartupTable, EventType::kCritical, "start-up table %s: unknown key '%.40s'", path,
+                    std::string(k).c_str());
+      return Status::kError;
+    }
+  }
+  if (const toml::table* fp = doc["frame_pool"].as_table()) {
+    const std::int64_t slots = fp->get("slots") ? (*fp)["slots"].value_or<std::int64_t>(-1) : opt_.frames.slots;
+    const std::int64_t w = fp->get("width") ? (*fp)["width"].value_or<std::int64_t>(-1) : opt_.frames.width;
+    const std::int64_t h = fp->get("height") ? (*fp)["height"].value_or<std::int64_t>(-1) : opt_.frames.height;
+    if (slots < 1 || slots > 64 || w < 16 || w > 4096 || h < 16 || h > 4096) {
+      events_->send("EXEC", kEvtExecStartupTable, EventType::kCritical,
+                    "start-up table %s: frame_pool needs slots 1..64, width/height 16..4096", path);
+      return Status::kError;
+    }
+    opt_.frames.slots = static_cast<std::uint16_t>(slots);
+    opt_.frames.width = static_cast<std::uint16_t>(w);
+    opt_.frames.height = static_cast<std::uint16_t>(h);
+  }
+  const toml::array* apps = doc["app"].as_array();
+  if (apps == nullptr || !apps->is_array_of_tables()) {
+    events_->send("EXEC", kEvtExecStartupTable, EventType::kCritical, "start-up table %s: needs [[app]] entries", path);
+    return Status::kError;
+  }
+  for (std::size_t i = 0; i < apps->size() && n < kExecMaxApps; ++i) {
+    const toml::table& t = *(*apps)[i].as_table();
+    const std::optional<std::string> name = t["name"].value<std::string>();
+    if (!name || name->empty() || name->size() >= kAppNameMax) {
+      events_->send("EXEC", kEvtExecStartupTable, EventType::kError, "start-up table: app[%zu] has no valid name", i);
+      continue;
+    }
+    if (!t["enabled"].value_or(true)) continue;
+    std::snprintf(names[n++], kAppNameMax, "%s", name->c_str());
+  }
+  if (apps->size() > kExecMaxApps) {
+    events_->send("EXEC", kEvtExecStartupTable, EventType::kError, "start-up table: only the first %zu apps start",
+                  kExecMaxApps);
+  }
+  return Status::kOk;
+}
+
+void Executive::start_app(const char* name) {
+  if (app_count_ >= kExecMaxApps) return;
+  const AppFactory f = registry_.find(name);
+  if (f == nullptr) {
+    ++failed_count_;
+    events_->send("EXEC", kEvtExecAppUnknown, EventType::kError, "app '%s' is not in the registry; not started", name);
+    return;
+  }
+  std::unique_ptr<App> app;
+  try {
+    app = f();
+  } catch (...) {
+    app.reset();
+  }
+  if (!app) {
+    ++failed_count_;
+    events_->send("EXEC", kEvtExecAppFailed, EventType::kError, "app '%s' could not be created; not started", name);
+    return;
+  }
+  app->register_messages(*dict_);
+  app->register_tables(catalog_);
+  app->attach(ctx_);
+  Status st = Status::kError;
+  try {
+    st = app->init(ctx_);
+  } catch (...) {
+    st = Status::kError;
+  }
+  if (st != Status::kOk) {
+    ++failed_count_;
+    events_->send("EXEC", kEvtExecAppFailed, EventType::kError, "app '%s' init failed; not scheduled", name);
+    app->shutdown();
+    return;
+  }
+  const std::size_t slots = sched_->bind(app.get());
+  ++started_count_;
+  events_->send("EXEC", kEvtExecAppStarted, EventType::kInfo, "app '%s' started (%zu schedule entr%s)", name, slots,
+                slots == 1 ? "y" : "ies");
+  apps_[app_count_++] = std::move(app);
+}
+
+Status Executive::start() {
+  EventService::describe(*dict_);
+  Scheduler::describe(*dict_);
+  char path[256];
+  char err[200];
+  std::snprintf(path, sizeof path, "%s/%s", opt_.tables_dir, opt_.schedule_file);
+  if (!load_schedule(path, *sched_table_, events_.get(), err, sizeof err)) return Status::kError;
+  char names[kExecMaxApps][kAppNameMax];
+  std::size_t n = 0;
+  if (read_startup(names, n) != Status::kOk) return Status::kError;
+  frames_.reset(new FramePool(opt_.frames));
+  ctx_.frames = frames_.get();
+  sched_.reset(new Scheduler(*sched_table_, *clock_, events_.get(), opt_.sched));
+  sched_->set_world(world_);
+  exec_app_.reset(new ExecApp(*this));
+  exec_app_->register_messages(*dict_);
+  exec_app_->attach(ctx_);
+  if (exec_app_->init(ctx_) != Status::kOk) {
+    events_->send("EXEC", kEvtExecAppFailed, EventType::kCritical, "executive app init failed");
+    return Status::kError;
+  }
+  sched_->bind(exec_app_.get());
+  for (std::size_t i = 0; i < n; ++i) start_app(names[i]);
+  sched_->report_unbound();
+  events_->send("EXEC", kEvtExecStarted, EventType::kInfo, "started %zu app(s), %zu failed, %s clock", started_count_,
+                failed_count_, opt_.lockstep ? "lockstep" : "real");
+  return Status::kOk;
+}
+
+Worker* Executive::create_worker(WorkerTask& task, const WorkerConfig& cfg) {
+  if (worker_count_ >= kSchedMaxWorkers || !sched_) return nullptr;
+  std::unique_ptr<Worker> w(new Worker(task, *sb_, *clock_, cfg));
+  if (!w->start()) return nullptr;
+  if (!sched_->add_worker(w.get())) return nullptr;
+  workers_[worker_count_] = std::move(w);
+  return workers_[worker_count_++].get();
+}
+
+void Executive::run_real(const std::atomic<bool>* stop) {
+  if (!sched_ || opt_.lockstep) return;
+  sched_->run_real(stop ? *stop : g_stop);
+}
+
+std::uint64_t Executive::run_lockstep(std::uint64_t duration_us, Scheduler::StopPredicate stop, void* user) {
+  if (!sched_ || !opt_.lockstep) return 0;
+  return sched_->run_lockstep(duration_us, stop, user);
+}
+
+void Executive::shutdown() {
+  if (shut_down_) return;
+  shut_down_ = true;
+  for (std::size_t i = 0; i < worker_count_; ++i) workers_[i]->stop();
+  for (std::size_t i = app_count_; i > 0; --i) apps_[i - 1]->shutdown();
+  if (sched_) {
+    events_->send("EXEC", kEvtExecShutdown, EventType::kInfo, "shutdown at %.3f s after %llu minor frames",
+                  static_cast<double>(clock_->now_us()) / 1e6,
+                  static_cast<unsigned long long>(sched_->minor_cycles()));
+  }
+  // Workers reference app-owned tasks: destroy them before the apps.
+  for (std::size_t i = 0; i < worker_count_; ++i) workers_[i].reset();
+  worker_count_ = 0;
+}
+
+App* Executive::find_app(const char* name) const {
+  for (std::size_t i = 0; i < app_count_; ++i) {
+    if (std::strcmp(apps_[i]->name(), name) == 0) return apps_[i].get();
+  }
+  return nullptr;
+}
+
+void Executive::install_signal_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  (void)sigaction(SIGINT, &sa, nullptr);
+  (void)sigaction(SIGTERM, &sa, nullptr);
+}
+
+std::atomic<bool>& Executive::signal_stop_flag() { return g_stop; }
+
+void describe_all(const AppRegistry& registry, MessageDictionary& dict, TableCatalog& cat) {
+  EventService::describe(dict);
+  Scheduler::describe(dict);
+  describe_exec(dict);
+  for (std::size_t i = 0; i < registry.size(); ++i) {
+    std::unique_ptr<App> app = registry.factory_at(i)();
+    if (!app) continue;
+    app->register_messages(dict);
+    app->register_tables(cat);
+  }
+}
+
+}  // namespace fsw
