@@ -10,6 +10,8 @@ add_library(platform_linux STATIC
   gpio.cpp
   motor_switch.cpp
   pose_udp.cpp
-  camera.cpp)
+  camera.cpp
+  camera_udp.cpp
+  bench_can.cpp)
 target_include_directories(platform_linux PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(platform_linux PUBLIC fsw_devices Threads::Threads PRIVATE PkgConfig::GPIOD ${OpenCV_LIBS})

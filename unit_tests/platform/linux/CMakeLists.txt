@@ -3,3 +3,4 @@ fsw_add_cpputest(NAME test_linux_can SOURCES test_can_dbc.cpp test_can_bus.cpp L
 fsw_add_cpputest(NAME test_linux_gpio SOURCES test_motor_switch.cpp LIBS platform_linux TIMEOUT 30)
 fsw_add_cpputest(NAME test_linux_pose SOURCES test_pose_udp.cpp LIBS platform_linux TIMEOUT 30)
 fsw_add_cpputest(NAME test_linux_camera SOURCES test_camera.cpp LIBS platform_linux ${OpenCV_LIBS} TIMEOUT 60)
+fsw_add_cpputest(NAME test_linux_bench_link SOURCES test_bench_link.cpp LIBS platform_linux TIMEOUT 30)
