@@ -1,0 +1,90 @@
+// Two-view plane geometry: homography decomposition, two-plane alignment, scale from the
+// pose source, ray-plane intersection and the world waypoint (paper eq. 1-6).
+//
+// Conventions (camera frames, OpenCV axes): X2 = R X1 + T; a plane is N^T X1 = d with unit N
+// pointing from camera 1 into the plane (d > 0). The Euclidean homography in normalised image
+// coordinates is H = R + T N^T / d (paper: R21 (I - t12 n~1^T), i.e. T = -R21 t12).
+#pragma once
+
+#include <cstdint>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "homography.hpp"
+#include "vision_params.hpp"
+
+namespace vision {
+
+struct PlaneMotion {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // camera 1 -> camera 2
+  Eigen::Vector3d t_over_d = Eigen::Vector3d::Zero();  // T / d
+  Eigen::Vector3d n = Eigen::Vector3d::UnitZ();         // unit plane normal in camera 1
+};
+
+// Normalises H to unit second singular value with the sign that gives positive depths for
+// the given correspondences (normalised coordinates). False if H is degenerate.
+bool normalise_homography(const Eigen::Matrix3d& H, const Point2* x1, const Point2* x2, const std::uint8_t* mask,
+                          int n, Eigen::Matrix3d& Hn);
+// Analytic decomposition (SVD of H^T H, Ma-Soatto-Kosecka-Sastry / Zhang). Writes the
+// solutions that put the masked points in front of camera 1 (at most 4, usually 2).
+// Returns their count; 0 means degenerate (e.g. no translation).
+int decompose_homography(const Eigen::Matrix3d& Hn, const Point2* x1, const std::uint8_t* mask, int n,
+                         PlaneMotion out[4]);
+// Chooses the solution whose rotation is nearest the pose source's relative rotation and
+// (if t_prior is non-zero) whose translation points the same way. -1 if none is within tol.
+int choose_solution(const PlaneMotion* sols, int count, const Eigen::Matrix3d& R_prior, const Eigen::Vector3d& t_prior,
+                    double max_rot_err_rad, double* rot_err_rad);
+double rotation_angle(const Eigen::Matrix3d& R);
+
+// Two planes seen under one camera motion: H_k = R + tau m_k^T with |tau| = 1.
+struct TwoPlaneMotion {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d tau = Eigen::Vector3d::UnitX();  // unit translation direction (camera 2 frame)
+  Eigen::Vector3d m1 = Eigen::Vector3d::Zero();    // N1 |T| / d1
+  Eigen::Vector3d m2 = Eigen::Vector3d::Zero();    // N2 |T| / d2
+  double rms_before = 0, rms_after = 0;            // normalised-coordinate residuals
+  int iterations = 0;
+};
+
+// Joint maximum-likelihood alignment of the two homographies: one R and one translation
+// direction, two plane vectors, Levenberg-Marquardt on the transfer errors of both inlier
+// sets (this enforces the common epipole the epipolar-constraint alignment relies on).
+// Inputs are normalised coordinates. Bounded iterations, no heap.
+bool align_two_planes(const Point2* x1, const Point2* x2, const std::uint8_t* in_a, const std::uint8_t* in_b, int n,
+                      const PlaneMotion& init_a, const Eigen::Matrix3d& Hn_b, TwoPlaneMotion& out);
+
+// Vehicle pose in the world (mocap) frame.
+struct VehiclePose {
+  Eigen::Vector3d p_w = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_wb = Eigen::Quaterniond::Identity();  // body-to-world
+};
+
+// Mount (R_c camera-to-body, t_c lever arm) from the camera model.
+Eigen::Matrix3d mount_rotation(const CameraModel& cam);
+Eigen::Vector3d mount_lever(const CameraModel& cam);
+// Camera centre in the world: P_V + R_V t_c.
+Eigen::Vector3d camera_centre_w(const VehiclePose& v, const CameraModel& cam);
+// Relative camera motion the pose source implies (X2 = R X1 + T, metres).
+void relative_motion(const VehiclePose& v1, const VehiclePose& v2, const CameraModel& cam, Eigen::Matrix3d& R,
+                     Eigen::Vector3d& T_m);
+// Paper eq. 3: metric length of the camera translation.
+double scale_from_pose(const VehiclePose& v1, const VehiclePose& v2, const CameraModel& cam);
+
+// Plane in camera 2 coordinates: N2^T X = d2.
+struct CamPlane {
+  Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
+  double d_m = 1;
+};
+// Metric plane in camera 2 from the motion and scale s = |T| (eq. 4).
+CamPlane plane_in_cam2(const Eigen::Matrix3d& R, const Eigen::Vector3d& tau_unit, const Eigen::Vector3d& m, double s_m);
+// Ray through normalised point (x, y) intersected with the plane (eq. 5). False if parallel/behind.
+bool ray_plane(const CamPlane& pl, double x, double y, Eigen::Vector3d& X_c);
+// Camera-2 point to world (eq. 6).
+Eigen::Vector3d cam_to_world(const VehiclePose& v2, const CameraModel& cam, const Eigen::Vector3d& X_c);
+
+// Pixel <-> normalised coordinates with radial distortion k1, k2 (fixed-point undistortion).
+Point2 undistort_normalise(const CameraModel& cam, double u, double v);
+Point2 project_normalised(const CameraModel& cam, double x, double y);
+
+}  // namespace vision

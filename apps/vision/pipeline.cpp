@@ -1,0 +1,384 @@
+#include "pipeline.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+namespace vision {
+
+const char* to_string(Reject r) {
+  switch (r) {
+    case Reject::kNone: return "none";
+    case Reject::kBadImage: return "bad_image";
+    case Reject::kNoPose: return "no_pose";
+    case Reject::kTooFewFeatures: return "too_few_features";
+    case Reject::kNoReference: return "no_reference";
+    case Reject::kSmallBaseline: return "small_baseline";
+    case Reject::kTooFewMatches: return "too_few_matches";
+    case Reject::kNoDominantPlane: return "no_dominant_plane";
+    case Reject::kDegenerateHomography: return "degenerate_homography";
+    case Reject::kNoPlatform: return "no_platform";
+    case Reject::kNoDecomposition: return "no_decomposition";
+    case Reject::kInconsistentMotion: return "inconsistent_motion";
+    case Reject::kBadGeometry: return "bad_geometry";
+    case Reject::kNoOpening: return "no_opening";
+    case Reject::kCount: break;
+  }
+  return "unknown";
+}
+
+namespace {
+
+void alloc_slot(std::vector<Feature>& f, std::vector<std::int32_t>& p, std::vector<std::int32_t>& t, int n) {
+  f.assign(static_cast<std::size_t>(n), Feature{});
+  p.assign(static_cast<std::size_t>(n), -1);
+  t.assign(static_cast<std::size_t>(n), 0);
+}
+
+VisionResult reject(VisionResult r, Reject why) {
+  r.valid = false;
+  r.reason = why;
+  return r;
+}
+
+}  // namespace
+
+bool VisionPipeline::init(const VisionParams& p, Mode mode) {
+  p_ = p;
+  mode_ = mode;
+  const int nf = p.detector.max_features;
+  if (nf < 16 || p.tracker.history < 1 || p.tracker.history > 120) return false;
+  if (!extractor_.init(p) || !matcher_.init(nf, p.matcher) || !ransac_.init(nf, p.ransac)) return false;
+  if (!opening_.init(p.camera.width, p.camera.height, p.ingress)) return false;
+  slots_.resize(static_cast<std::size_t>(p.tracker.history + 1));
+  for (Slot& s : slots_) alloc_slot(s.feats, s.prev, s.track, nf);
+  alloc_slot(pair_a_.feats, pair_a_.prev, pair_a_.track, nf);
+  alloc_slot(pair_b_.feats, pair_b_.prev, pair_b_.track, nf);
+  const auto n = static_cast<std::size_t>(nf);
+  matches_.assign(n, Match{});
+  x1_.assign(n, Point2{}); x2_.assign(n, Point2{}); px2_.assign(n, Point2{});
+  sub1_.assign(n, Point2{}); sub2_.assign(n, Point2{});
+  sub_idx_.assign(n, 0);
+  in1_.assign(n, 0); in2_.assign(n, 0); sub_in_.assign(n, 0);
+  reset();
+  return true;
+}
+
+void VisionPipeline::reset() {
+  head_ = -1;
+  frames_ = 0;
+  for (Slot& s : slots_) s.used = false;
+}
+
+bool VisionPipeline::extract(const FrameIn& in, Slot& s) {
+  s.n = 0;
+  s.time_us = in.time_us;
+  s.pose = in.pose;
+  s.pose_valid = in.pose_valid;
+  s.used = true;
+  if (in.gray == nullptr || in.gray->empty() || in.gray->type() != CV_8UC1 || in.gray->cols != p_.camera.width ||
+      in.gray->rows != p_.camera.height)
+    return false;
+  s.n = extractor_.extract(*in.gray, s.feats.data(), static_cast<int>(s.feats.size()));
+  return true;
+}
+
+int VisionPipeline::build_pairs_from_matches(const Slot& a, const Slot& b, int nm) {
+  int np = 0;
+  for (int k = 0; k < nm; ++k) {
+    const Feature& fa = a.feats[matches_[k].a];
+    const Feature& fb = b.feats[matches_[k].b];
+    x1_[np] = undistort_normalise(p_.camera, fa.x, fa.y);
+    x2_[np] = undistort_normalise(p_.camera, fb.x, fb.y);
+    px2_[np] = Point2{fb.x, fb.y};
+    ++np;
+  }
+  return np;
+}
+
+VisionResult VisionPipeline::process_pair(const FrameIn& ref, const FrameIn& cur, bool align) {
+  VisionResult r;
+  r.mode = mode_;
+  r.frame_time_us = cur.time_us;
+  r.ref_time_us = ref.time_us;
+  if (!extract(ref, pair_a_) || !extract(cur, pair_b_)) return reject(r, Reject::kBadImage);
+  const int nm = matcher_.match(pair_a_.feats.data(), pair_a_.n, pair_b_.feats.data(), pair_b_.n, 0.f,
+                                matches_.data(), static_cast<int>(matches_.size()));
+  const int np = build_pairs_from_matches(pair_a_, pair_b_, nm);
+  VisionResult out = solve(pair_a_, pair_b_, *cur.gray, np, align);
+  return out;
+}
+
+void VisionPipeline::process_pair_both(const FrameIn& ref, const FrameIn& cur, VisionResult& aligned,
+                                       VisionResult& single) {
+  aligned = process_pair(ref, cur, true);
+  // Re-solve the same matches without alignment (extraction and matching are deterministic).
+  const int nm = matcher_.match(pair_a_.feats.data(), pair_a_.n, pair_b_.feats.data(), pair_b_.n, 0.f,
+                                matches_.data(), static_cast<int>(matches_.size()));
+  const int np = build_pairs_from_matches(pair_a_, pair_b_, nm);
+  single = (aligned.reason == Reject::kBadImage) ? aligned : solve(pair_a_, pair_b_, *cur.gray, np, false);
+}
+
+VisionResult VisionPipeline::process_frame(const FrameIn& in) {
+  VisionResult r;
+  r.mode = mode_;
+  r.frame_time_us = in.time_us;
+  const int ns = static_cast<int>(slots_.size());
+  const int cur_i = (head_ + 1) % ns;
+  Slot& cur = slots_[static_cast<std::size_t>(cur_i)];
+  if (!extract(in, cur)) {
+    cur.used = false;
+    return reject(r, Reject::kBadImage);
+  }
+  // Track against the previous frame inside a search radius.
+  const bool has_prev = head_ >= 0 && slots_[static_cast<std::size_t>(head_)].used;
+  for (int j = 0; j < cur.n; ++j) { cur.prev[j] = -1; cur.track[j] = 0; }
+  if (has_prev) {
+    const Slot& prev = slots_[static_cast<std::size_t>(head_)];
+    const int nm = matcher_.match(prev.feats.data(), prev.n, cur.feats.data(), cur.n, p_.matcher.track_radius_px,
+                                  matches_.data(), static_cast<int>(matches_.size()));
+    for (int k = 0; k < nm; ++k) {
+      cur.prev[matches_[k].b] = matches_[k].a;
+      cur.track[matches_[k].b] = prev.track[matches_[k].a] + 1;
+    }
+  }
+  head_ = cur_i;
+  frames_ = std::min(frames_ + 1, ns);
+  r.n_features = cur.n;
+  if (cur.n < p_.landing.min_matches) return reject(r, Reject::kTooFewFeatures);
+  if (!in.pose_valid) return reject(r, Reject::kNoPose);
+  // Oldest past frame with enough continuous tracks and enough baseline.
+  int back = -1;
+  for (int k = frames_ - 1; k >= 1; --k) {
+    const Slot& ref = slots_[static_cast<std::size_t>((cur_i - k + ns) % ns)];
+    if (!ref.used || !ref.pose_valid) continue;
+    int tracked = 0;
+    for (int j = 0; j < cur.n; ++j) tracked += cur.track[j] >= k ? 1 : 0;
+    if (tracked < p_.tracker.min_tracked) continue;
+    if (scale_from_pose(ref.pose, in.pose, p_.camera) < p_.tracker.min_baseline_m) continue;
+    back = k;
+    break;
+  }
+  if (back < 0) return reject(r, frames_ < 2 ? Reject::kNoReference : Reject::kNoReference);
+  const Slot& ref = slots_[static_cast<std::size_t>((cur_i - back + ns) % ns)];
+  // Correspondences: follow each continuous track back 'back' frames.
+  int nm = 0;
+  for (int j = 0; j < cur.n && nm < static_cast<int>(matches_.size()); ++j) {
+    if (cur.track[j] < back) continue;
+    int idx = j;
+    for (int k = 0; k < back && idx >= 0; ++k) {
+      idx = slots_[static_cast<std::size_t>((cur_i - k + ns) % ns)].prev[idx];
+    }
+    if (idx < 0) continue;
+    matches_[nm++] = Match{idx, j, 0};
+  }
+  const int np = build_pairs_from_matches(ref, cur, nm);
+  VisionResult out = solve(ref, cur, *in.gray, np, p_.landing.align_homographies);
+  out.ref_time_us = ref.time_us;
+  return out;
+}
+
+bool VisionPipeline::choose_motion(const Slot& ref, const Slot& cur, const Eigen::Matrix3d& H, const std::uint8_t* mask,
+                                   int np, PlaneMotion& out, Eigen::Matrix3d& Hn, VisionResult& r) {
+  if (!normalise_homography(H, x1_.data(), x2_.data(), mask, np, Hn)) {
+    r.reason = Reject::kDegenerateHomography;
+    return false;
+  }
+  PlaneMotion sols[4];
+  const int ns = decompose_homography(Hn, x1_.data(), mask, np, sols);
+  if (ns == 0) {
+    r.reason = Reject::kNoDecomposition;
+    return false;
+  }
+  Eigen::Matrix3d Rp;
+  Eigen::Vector3d Tp;
+  relative_motion(ref.pose, cur.pose, p_.camera, Rp, Tp);
+  double rot_err = 0;
+  const int k = choose_solution(sols, ns, Rp, Tp, p_.landing.max_rotation_disagreement_rad, &rot_err);
+  r.rot_err_rad = rot_err;
+  if (k < 0) {
+    r.reason = Reject::kInconsistentMotion;
+    return false;
+  }
+  out = sols[k];
+  return true;
+}
+
+VisionResult VisionPipeline::solve(const Slot& ref, const Slot& cur, const cv::Mat& cur_gray, int np, bool align) {
+  VisionResult r;
+  r.mode = mode_;
+  r.frame_time_us = cur.time_us;
+  r.ref_time_us = ref.time_us;
+  r.n_features = cur.n;
+  r.n_matches = np;
+  last_np_ = 0;
+  if (ref.n < p_.landing.min_matches || cur.n < p_.landing.min_matches) return reject(r, Reject::kTooFewFeatures);
+  if (!ref.pose_valid || !cur.pose_valid) return reject(r, Reject::kNoPose);
+  r.baseline_m = scale_from_pose(ref.pose, cur.pose, p_.camera);
+  if (r.baseline_m < p_.tracker.min_baseline_m) return reject(r, Reject::kSmallBaseline);
+  if (np < p_.landing.min_matches) return reject(r, Reject::kTooFewMatches);
+  const double thr = p_.ransac.threshold_px / p_.camera.fx;
+  Eigen::Matrix3d& H1 = h1_;
+  int n1 = 0;
+  const HomographyStatus st = ransac_.estimate(x1_.data(), x2_.data(), np, thr, H1, in1_.data(), n1);
+  if (st == HomographyStatus::kDegenerate) return reject(r, Reject::kDegenerateHomography);
+  r.n_plane1_inliers = n1;
+  r.plane1_inlier_ratio = static_cast<double>(n1) / np;
+  if (st != HomographyStatus::kOk || n1 < p_.landing.min_floor_inliers ||
+      r.plane1_inlier_ratio < p_.landing.min_floor_inlier_ratio)
+    return reject(r, Reject::kNoDominantPlane);
+  for (int i = 0; i < np; ++i) in2_[i] = 0;
+  last_np_ = np;
+  const bool ok = mode_ == Mode::kLanding ? solve_landing(ref, cur, np, align, r) : solve_ingress(ref, cur, cur_gray, np, r);
+  r.valid = ok;
+  if (ok) r.reason = Reject::kNone;
+  return r;
+}
+
+bool VisionPipeline::solve_landing(const Slot& ref, const Slot& cur, int np, bool align, VisionResult& r) {
+  // Second plane among the off-floor features.
+  int ns = 0;
+  for (int i = 0; i < np; ++i) {
+    if (in1_[i]) continue;
+    sub1_[ns] = x1_[i];
+    sub2_[ns] = x2_[i];
+    sub_idx_[ns] = i;
+    ++ns;
+  }
+  if (ns < p_.landing.min_platform_inliers) { r.reason = Reject::kNoPlatform; return false; }
+  Eigen::Matrix3d H2;
+  int n2 = 0;
+  const HomographyStatus st =
+      ransac_.estimate(sub1_.data(), sub2_.data(), ns, p_.ransac.threshold_px / p_.camera.fx, H2, sub_in_.data(), n2);
+  if (st != HomographyStatus::kOk || n2 < p_.landing.min_platform_inliers) { r.reason = Reject::kNoPlatform; return false; }
+  for (int k = 0; k < ns; ++k) in2_[sub_idx_[k]] = sub_in_[k];
+  r.n_plane2_inliers = n2;
+  r.plane2_inlier_ratio = static_cast<double>(n2) / ns;
+
+  // Floor motion, consistent with the pose source.
+  PlaneMotion floor_m;
+  Eigen::Matrix3d Hn1, Hn2;
+  if (!choose_motion(ref, cur, h1_, in1_.data(), np, floor_m, Hn1, r)) return false;
+  const double s_m = r.baseline_m;
+  Eigen::Matrix3d R;
+  Eigen::Vector3d tau_f, tau_p, m_f, m_p;
+  if (align) {
+    if (!normalise_homography(H2, x1_.data(), x2_.data(), in2_.data(), np, Hn2)) {
+      r.reason = Reject::kDegenerateHomography;
+      return false;
+    }
+    TwoPlaneMotion tm;
+    if (!align_two_planes(x1_.data(), x2_.data(), in1_.data(), in2_.data(), np, floor_m, Hn2, tm)) {
+      r.reason = Reject::kNoDecomposition;
+      return false;
+    }
+    R = tm.R;
+    tau_f = tau_p = tm.tau;
+    m_f = tm.m1;
+    m_p = tm.m2;
+    r.align_rms_before = tm.rms_before;
+    r.align_rms_after = tm.rms_after;
+  } else {
+    // Each plane decomposed on its own: two estimates of one motion that need not agree.
+    PlaneMotion plat_m;
+    if (!choose_motion(ref, cur, H2, in2_.data(), np, plat_m, Hn2, r)) return false;
+    R = floor_m.R;
+    tau_f = floor_m.t_over_d.normalized();
+    m_f = floor_m.n * floor_m.t_over_d.norm();
+    tau_p = plat_m.t_over_d.normalized();
+    m_p = plat_m.n * plat_m.t_over_d.norm();
+  }
+  const CamPlane floor_c = plane_in_cam2(R, tau_f, m_f, s_m);
+  const CamPlane plat_c = plane_in_cam2(R, tau_p, m_p, s_m);
+  // Aim point: centre of the platform's features in the current frame.
+  double ax = 0, ay = 0, au = 0, av = 0;
+  for (int i = 0; i < np; ++i) {
+    if (!in2_[i]) continue;
+    ax += x2_[i].x; ay += x2_[i].y; au += px2_[i].x; av += px2_[i].y;
+  }
+  const int n_plat = r.n_plane2_inliers;
+  ax /= n_plat; ay /= n_plat; au /= n_plat; av /= n_plat;
+  r.aim_px = Eigen::Vector3d(au, av, 1.0);
+  last_aim_px_ = r.aim_px;
+  Eigen::Vector3d X_c;
+  if (!ray_plane(plat_c, ax, ay, X_c) || floor_c.d_m <= 0) { r.reason = Reject::kBadGeometry; return false; }
+  r.platform_height_m = floor_c.d_m - floor_c.n.dot(X_c);
+  const double normal_angle = std::acos(std::clamp(floor_c.n.dot(plat_c.n), -1.0, 1.0));
+  // A platform is above the floor, in front of the camera, and roughly parallel to it.
+  if (!(r.platform_height_m > 0.0) || r.platform_height_m > floor_c.d_m || X_c.z() > 50.0 ||
+      normal_angle > p_.landing.max_normal_angle_rad) {
+    r.reason = Reject::kBadGeometry;
+    return false;
+  }
+  r.waypoint_w = cam_to_world(cur.pose, p_.camera, X_c);
+  const double support = std::min(1.0, static_cast<double>(n2) / (3.0 * p_.landing.min_platform_inliers));
+  r.quality = std::clamp(r.plane1_inlier_ratio, 0.0, 1.0) * support * std::exp(-r.rot_err_rad / 0.05);
+  return true;
+}
+
+bool VisionPipeline::solve_ingress(const Slot& ref, const Slot& cur, const cv::Mat& gray, int np, VisionResult& r) {
+  OpeningBox box;
+  if (!opening_.detect(gray, px2_.data(), in1_.data(), np, box)) { r.reason = Reject::kNoOpening; return false; }
+  r.box = box;
+  // Opening features are the outliers inside the box: mark them as "plane 2" for diagnostics.
+  int n_out = 0;
+  for (int i = 0; i < np; ++i) {
+    const bool inside = px2_[i].x >= box.left_px && px2_[i].x <= box.right_px && px2_[i].y >= box.top_px &&
+                        px2_[i].y <= box.bottom_px;
+    in2_[i] = (!in1_[i] && inside) ? 1 : 0;
+    n_out += in2_[i];
+  }
+  r.n_plane2_inliers = n_out;
+  r.plane2_inlier_ratio = np > r.n_plane1_inliers ? static_cast<double>(n_out) / (np - r.n_plane1_inliers) : 0.0;
+  PlaneMotion wall_m;
+  Eigen::Matrix3d Hn1;
+  if (!choose_motion(ref, cur, h1_, in1_.data(), np, wall_m, Hn1, r)) return false;
+  const CamPlane wall_c =
+      plane_in_cam2(wall_m.R, wall_m.t_over_d.normalized(), wall_m.n * wall_m.t_over_d.norm(), r.baseline_m);
+  auto to_world = [&](double u, double v, Eigen::Vector3d& out) {
+    const Point2 q = undistort_normalise(p_.camera, u, v);
+    Eigen::Vector3d X_c;
+    if (!ray_plane(wall_c, q.x, q.y, X_c)) return false;
+    out = cam_to_world(cur.pose, p_.camera, X_c);
+    return true;
+  };
+  const double cu = 0.5 * (box.left_px + box.right_px), cv_ = 0.5 * (box.top_px + box.bottom_px);
+  r.aim_px = Eigen::Vector3d(cu, cv_, 1.0);
+  last_aim_px_ = r.aim_px;
+  if (!to_world(cu, cv_, r.waypoint_w) || !to_world(box.left_px, cv_, r.opening_left_w) ||
+      !to_world(box.right_px, cv_, r.opening_right_w) || !to_world(cu, box.top_px, r.opening_top_w) ||
+      !to_world(cu, box.bottom_px, r.opening_bottom_w)) {
+    r.reason = Reject::kBadGeometry;
+    return false;
+  }
+  r.opening_width_m = (r.opening_right_w - r.opening_left_w).norm();
+  r.opening_height_m = (r.opening_top_w - r.opening_bottom_w).norm();
+  // An edge on the image border is where the view ends, not where the opening ends.
+  r.width_valid = box.left_is_line && box.right_is_line;
+  r.height_valid = box.top_is_line && box.bottom_is_line;
+  r.platform_height_m = 0;
+  r.quality = std::clamp(r.plane1_inlier_ratio, 0.0, 1.0) * std::min(1.0, n_out / (2.0 * p_.ingress.min_opening_outliers)) *
+              (r.width_valid ? 1.0 : 0.5);
+  return true;
+}
+
+bool VisionPipeline::draw_diagnostic(const cv::Mat& gray, cv::Mat& bgr) const {
+  if (gray.empty() || bgr.empty() || bgr.type() != CV_8UC3 || bgr.size() != gray.size()) return false;
+  try {
+    cv::cvtColor(gray, bgr, cv::COLOR_GRAY2BGR);
+    for (int i = 0; i < last_np_; ++i) {
+      const cv::Scalar c = in1_[i] ? cv::Scalar(0, 200, 0) : (in2_[i] ? cv::Scalar(0, 0, 255) : cv::Scalar(255, 80, 0));
+      cv::circle(bgr, cv::Point(static_cast<int>(px2_[i].x), static_cast<int>(px2_[i].y)), 3, c, 1);
+    }
+    if (last_np_ > 0) {
+      const cv::Point a(static_cast<int>(last_aim_px_.x()), static_cast<int>(last_aim_px_.y()));
+      cv::drawMarker(bgr, a, cv::Scalar(0, 255, 255), cv::MARKER_CROSS, 21, 2);
+    }
+  } catch (const cv::Exception&) {
+    return false;
+  }
+  return true;
+}
+
+}  // namespace vision

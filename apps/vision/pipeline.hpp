@@ -1,0 +1,129 @@
+// The per-frame vision pipeline (paper sections 3.1-3.3), no bus inside.
+//
+// process_frame(): extract features, track them against the previous frame, pick the
+// reference frame (the oldest kept frame from which at least min_tracked features have been
+// tracked continuously), then solve the two-view problem against it.
+// process_pair(): the same solve for an explicit pair matched by descriptor alone (tools,
+// evaluation). All buffers are allocated in init(); the frame path does not touch the heap.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "features.hpp"
+#include "geometry.hpp"
+#include "homography.hpp"
+#include "ingress.hpp"
+#include "matcher.hpp"
+#include "vision_params.hpp"
+
+namespace vision {
+
+enum class Mode : std::uint8_t { kLanding = 0, kIngress = 1 };
+
+// Why a frame produced no waypoint. Counted per reason in VISION.HK.
+enum class Reject : std::uint8_t {
+  kNone = 0,
+  kBadImage,           // empty, wrong type or size
+  kNoPose,             // pose at exposure missing for either frame
+  kTooFewFeatures,
+  kNoReference,        // no past frame with enough continuous tracks yet
+  kSmallBaseline,      // camera moved less than min_baseline_m
+  kTooFewMatches,
+  kNoDominantPlane,    // floor/wall RANSAC failed or too little support
+  kDegenerateHomography,
+  kNoPlatform,         // landing: no second plane with enough support
+  kNoDecomposition,    // no physical decomposition
+  kInconsistentMotion, // decomposition disagrees with the pose source's rotation
+  kBadGeometry,        // result outside physical bounds (behind camera, negative height...)
+  kNoOpening,          // ingress: no opening block
+  kCount
+};
+const char* to_string(Reject r);
+constexpr int kRejectCount = static_cast<int>(Reject::kCount);
+
+struct FrameIn {
+  const cv::Mat* gray = nullptr;  // 8-bit, camera.width x camera.height
+  std::uint64_t time_us = 0;
+  VehiclePose pose;
+  bool pose_valid = false;
+};
+
+struct VisionResult {
+  bool valid = false;
+  Reject reason = Reject::kNone;
+  Mode mode = Mode::kLanding;
+  std::uint64_t frame_time_us = 0, ref_time_us = 0;
+  Eigen::Vector3d waypoint_w = Eigen::Vector3d::Zero();  // landing: aim point on the platform
+  double platform_height_m = 0;                          // above the floor plane
+  int n_features = 0, n_matches = 0, n_plane1_inliers = 0, n_plane2_inliers = 0;
+  double plane1_inlier_ratio = 0, plane2_inlier_ratio = 0;
+  double quality = 0;              // 0..1
+  double baseline_m = 0;
+  double rot_err_rad = 0;          // decomposition vs pose-source rotation
+  double align_rms_before = 0, align_rms_after = 0;  // normalised units
+  Eigen::Vector3d aim_px = Eigen::Vector3d::Zero();  // (u, v, 1) in the current frame
+  // ingress
+  double opening_width_m = 0, opening_height_m = 0;
+  Eigen::Vector3d opening_left_w = Eigen::Vector3d::Zero(), opening_right_w = Eigen::Vector3d::Zero();
+  Eigen::Vector3d opening_top_w = Eigen::Vector3d::Zero(), opening_bottom_w = Eigen::Vector3d::Zero();
+  OpeningBox box;
+  bool width_valid = false, height_valid = false;
+};
+
+class VisionPipeline {
+ public:
+  bool init(const VisionParams& p, Mode mode);
+  VisionResult process_frame(const FrameIn& in);
+  VisionResult process_pair(const FrameIn& ref, const FrameIn& cur, bool align);
+  // Same pair, both variants from one extraction and match (evaluation).
+  void process_pair_both(const FrameIn& ref, const FrameIn& cur, VisionResult& aligned, VisionResult& single);
+  // Clears the tracking history (e.g. after a mode change).
+  void reset();
+  // Draws the last solve's features (plane 1 green, plane 2 red, other blue) and the aim
+  // point into bgr (must be width x height CV_8UC3, preallocated by the caller).
+  bool draw_diagnostic(const cv::Mat& gray, cv::Mat& bgr) const;
+  const VisionParams& params() const { return p_; }
+  Mode mode() const { return mode_; }
+
+ private:
+  struct Slot {
+    std::vector<Feature> feats;
+    std::vector<std::int32_t> prev;   // index in the previous slot, -1 if new
+    std::vector<std::int32_t> track;  // frames tracked continuously before this one
+    int n = 0;
+    std::uint64_t time_us = 0;
+    VehiclePose pose;
+    bool pose_valid = false;
+    bool used = false;
+  };
+  bool extract(const FrameIn& in, Slot& s);
+  int build_pairs_from_matches(const Slot& a, const Slot& b, int nm);
+  VisionResult solve(const Slot& ref, const Slot& cur, const cv::Mat& cur_gray, int np, bool align);
+  bool solve_landing(const Slot& ref, const Slot& cur, int np, bool align, VisionResult& r);
+  bool solve_ingress(const Slot& ref, const Slot& cur, const cv::Mat& gray, int np, VisionResult& r);
+  bool choose_motion(const Slot& ref, const Slot& cur, const Eigen::Matrix3d& H, const std::uint8_t* mask, int np,
+                     PlaneMotion& out, Eigen::Matrix3d& Hn, VisionResult& r);
+
+  VisionParams p_;
+  Mode mode_ = Mode::kLanding;
+  FeatureExtractor extractor_;
+  Matcher matcher_;
+  HomographyRansac ransac_;
+  OpeningDetector opening_;
+  std::vector<Slot> slots_;  // ring of history + 1 frames
+  int head_ = -1;            // newest slot
+  int frames_ = 0;
+  Slot pair_a_, pair_b_;
+  std::vector<Match> matches_;
+  std::vector<Point2> x1_, x2_, px2_, sub1_, sub2_;
+  std::vector<std::int32_t> sub_idx_;
+  std::vector<std::uint8_t> in1_, in2_, sub_in_;
+  int last_np_ = 0;
+  Eigen::Matrix3d h1_ = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d last_aim_px_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace vision

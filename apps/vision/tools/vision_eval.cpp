@@ -1,0 +1,68 @@
+// vision_eval --scenario FILE --pairs N --seed S
+// Renders N frame pairs from random vantage points 1-2 m above the floor around the platform
+// and prints, for the full pipeline (two homographies aligned) and for the single-homography
+// variant without alignment, the waypoint and platform-height errors as JSON.
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <toml++/toml.h>
+
+#include "eval_core.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"vision pipeline evaluation on rendered pairs"};
+  std::string scenario = "tables/scenarios/landing_a.toml";
+  int pairs = 50;
+  unsigned seed = 1;
+  app.add_option("--scenario", scenario, "scenario TOML (platform size from [platform] or the file name)");
+  app.add_option("--pairs", pairs, "number of pairs")->check(CLI::Range(1, 100000));
+  app.add_option("--seed", seed, "random seed");
+  CLI11_PARSE(app, argc, argv);
+
+  const std::string stem = std::filesystem::path(scenario).stem().string();
+  vision::synth::PlatformSpec spec = vision::synth::platform_for(stem);
+  std::string source = "built-in paper platform for '" + stem + "'";
+  // Platform geometry from the scenario file when it has one (keys of the sim engineer's schema).
+  if (std::filesystem::exists(scenario)) {
+    try {
+      const toml::table t = toml::parse_file(scenario);
+      if (auto pl = t["platform"].as_table()) {
+        const double sx = (*pl)["size_x_m"].value_or((*pl)["length_m"].value_or(spec.sx_m));
+        const double sy = (*pl)["size_y_m"].value_or((*pl)["width_m"].value_or(spec.sy_m));
+        const double h = (*pl)["height_m"].value_or(spec.height_m);
+        spec.sx_m = sx; spec.sy_m = sy; spec.height_m = h;
+        source = "scenario file [platform]";
+      }
+    } catch (const toml::parse_error& e) {
+      std::fprintf(stderr, "vision_eval: cannot parse %s: %s (using built-in platform)\n", scenario.c_str(), e.what());
+    }
+  }
+  vision::synth::PairGenerator gen(spec, seed);
+  if (gen.scene.textures.empty() || gen.scene.textures[0].empty()) {
+    std::fprintf(stderr, "vision_eval: textures missing (install opencv-doc)\n");
+    return 2;
+  }
+  vision::VisionParams p;
+  p.camera = gen.cam;
+  vision::VisionPipeline pipe;
+  if (!pipe.init(p, vision::Mode::kLanding)) {
+    std::fprintf(stderr, "vision_eval: pipeline init failed\n");
+    return 2;
+  }
+  vision::synth::ErrStats full, single;
+  for (int i = 0; i < pairs; ++i) {
+    const vision::synth::RenderedPair rp = gen.next();
+    vision::FrameIn a{&rp.img1, 0, rp.meas1, true}, b{&rp.img2, 100000, rp.meas2, true};
+    vision::VisionResult ra, rs;
+    pipe.process_pair_both(a, b, ra, rs);
+    vision::synth::add_result(ra, rp, gen.cam, spec.height_m, full);
+    vision::synth::add_result(rs, rp, gen.cam, spec.height_m, single);
+  }
+  std::printf("{\"scenario\": \"%s\", \"platform_source\": \"%s\", \"renderer\": \"vision_synth ray caster\", "
+              "\"platform_m\": [%.3f, %.3f, %.3f], \"pairs\": %d, \"seed\": %u,\n \"full\": %s,\n \"single\": %s}\n",
+              scenario.c_str(), source.c_str(), spec.sx_m, spec.sy_m, spec.height_m, pairs, seed,
+              vision::synth::stats_json(full).c_str(), vision::synth::stats_json(single).c_str());
+  return 0;
+}
