@@ -2,3 +2,8 @@
 add_library(autonomy_logic STATIC refinement.cpp state_machine.cpp)
 target_include_directories(autonomy_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR})
 target_link_libraries(autonomy_logic PUBLIC fsw_devices)
+
+if(TARGET fsw_core)
+  add_library(autonomy_app STATIC autonomy_app.cpp autonomy_table.cpp vision_input.cpp)
+  target_link_libraries(autonomy_app PUBLIC autonomy_logic fsw_core)
+endif()

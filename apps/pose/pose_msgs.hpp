@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "fsw/app.hpp"
 #include "fsw/msg.hpp"
 
 namespace pose {
@@ -41,17 +42,27 @@ struct VehicleStatePkt {
 
 struct PoseHkPkt {
   fsw::TlmHeader hdr;
-  std::uint8_t cmd_count;
-  std::uint8_t err_count;
-  std::uint8_t state_flags;     // low byte of the newest VehicleStatePkt::flags
-  std::uint8_t spare;
+  fsw::AppHkCommon common;      // command/error counters, table CRC
+  std::uint32_t state_flags;    // newest VehicleStatePkt::flags
   std::uint32_t samples_accepted;
   std::uint32_t samples_rejected_jump;
   std::uint32_t samples_rejected_invalid;  // bad quaternion, non-finite, time going backwards
   std::uint32_t stale_events;
   std::uint32_t reacquisitions;
   std::uint32_t source_errors;            // PoseSource::poll returned kError/kNotOpen/kStale
-  std::uint32_t table_crc;
+  std::uint32_t spare;
+};
+
+// Event ids (10+; 1..9 belong to the App base).
+enum PoseEventId : std::uint16_t {
+  kEvPoseStarted = 10,
+  kEvPoseStale = 11,
+  kEvPoseJump = 12,
+  kEvPoseReacquired = 13,
+  kEvPoseInvalid = 14,
+  kEvPoseSourceError = 15,
+  kEvPoseRecovered = 16,
+  kEvPoseTable = 17,
 };
 
 struct PoseNoArgCmd {

@@ -1,8 +1,16 @@
 #include "app_registry.hpp"
 
 #include "heartbeat_app.hpp"
+#include "autonomy_app.hpp"
+#include "control_app.hpp"
+#include "pose_app.hpp"
+#include "touchdown_app.hpp"
 
 void register_all_apps(fsw::AppRegistry& registry) {
   // One line per app: the name is what tables/startup.toml and tables/schedule.toml use.
   (void)registry.add("heartbeat", &heartbeat::make_app);
+  (void)registry.add("pose", &pose::make_pose_app);
+  (void)registry.add("autonomy", &autonomy::make_autonomy_app);
+  (void)registry.add("control", &control::make_control_app);
+  (void)registry.add("touchdown", &touchdown::make_touchdown_app);
 }

@@ -1,0 +1,237 @@
+#include "autonomy_app.hpp"
+
+#include <cstring>
+
+#include "apps/pose/pose_msgs.hpp"
+#include "apps/touchdown/touchdown_msgs.hpp"
+
+namespace autonomy {
+
+namespace {
+const fsw::FieldDesc kStatusFields[] = {
+    FSW_FIELD(AutonomyStatusPkt, mode, kU8, "", "mode (0 idle,1 takeoff,2 hold,3 detection,4 refinement,5 approach,6 final_descent,7 touchdown,8 motors_off,9 abort,10 emergency_land,11 land_here,12 ingress_align,13 ingress_transit,14 ingress_done)"),
+    FSW_FIELD(AutonomyStatusPkt, mission, kU8, "", "0 landing, 1 ingress"),
+    FSW_FIELD(AutonomyStatusPkt, outcome, kU8, "", "0 none,1 landed,2 aborted,3 no_target,4 refused,5 passed,6 timeout,7 emergency"),
+    FSW_FIELD(AutonomyStatusPkt, flags, kU32, "", "bit0 motors, bit1 control, bit2 blind descent, bit3 touchdown armed, bit4 final estimate, bit5 pose valid"),
+    FSW_FIELD(AutonomyStatusPkt, waypoints, kU32, "", "waypoints in the estimate"),
+    FSW_FIELD(AutonomyStatusPkt, waypoints_rejected, kU32, "", "waypoints gated out"),
+    FSW_FIELD(AutonomyStatusPkt, setpoint_m, kF64, "m", "position setpoint (world)"),
+    FSW_FIELD(AutonomyStatusPkt, yaw_sp_rad, kF64, "rad", "yaw setpoint"),
+    FSW_FIELD(AutonomyStatusPkt, max_speed_z_mps, kF64, "m/s", "vertical slew override (0 = default)"),
+    FSW_FIELD(AutonomyStatusPkt, estimate_m, kF64, "m", "running mean of the waypoints"),
+    FSW_FIELD(AutonomyStatusPkt, cov_xy_m2, kF64, "m^2", "waypoint covariance xx, xy, yy"),
+    FSW_FIELD(AutonomyStatusPkt, final_m, kF64, "m", "final refined estimate"),
+    FSW_FIELD(AutonomyStatusPkt, width_m, kF64, "m", "ingress: mean opening width"),
+    FSW_FIELD(AutonomyStatusPkt, height_m, kF64, "m", "ingress: mean opening height"),
+    FSW_FIELD(AutonomyStatusPkt, time_in_mode_s, kF64, "s", "time since the last transition"),
+};
+const fsw::FieldDesc kHkFields[] = {
+    FSW_FIELD(AutonomyHkPkt, common.cmd_count, kU16, "", "commands accepted"),
+    FSW_FIELD(AutonomyHkPkt, common.cmd_error_count, kU16, "", "commands rejected"),
+    FSW_FIELD(AutonomyHkPkt, common.table_crc, kU32, "", "CRC-32 of the active autonomy table"),
+    FSW_FIELD(AutonomyHkPkt, transitions, kU32, "", "mode transitions"),
+    FSW_FIELD(AutonomyHkPkt, waypoints_received, kU32, "", "vision waypoints received"),
+    FSW_FIELD(AutonomyHkPkt, waypoints_ignored, kU32, "", "waypoints ignored (wrong mode, too old, no size)"),
+    FSW_FIELD(AutonomyHkPkt, commands_refused, kU32, "", "commands refused in the current mode"),
+    FSW_FIELD(AutonomyHkPkt, events_dropped, kU32, "", "state-machine events lost to a full queue"),
+    FSW_FIELD(AutonomyHkPkt, mode, kU8, "", "current mode"),
+    FSW_FIELD(AutonomyHkPkt, outcome, kU8, "", "current outcome"),
+};
+
+void add_msg(fsw::MessageDictionary& d, const char* name, fsw::MsgId mid, fsw::MsgKind kind, std::uint8_t fc,
+             std::size_t size, const char* desc, const fsw::FieldDesc* f = nullptr, std::size_t nf = 0) {
+  fsw::MessageDesc m;
+  m.name = name;
+  m.mid = mid;
+  m.kind = kind;
+  m.function_code = fc;
+  m.size = static_cast<std::uint16_t>(size);
+  m.description = desc;
+  m.fields = f;
+  m.field_count = static_cast<std::uint16_t>(nf);
+  d.add(m);
+}
+
+fsw::EventType severity(std::uint8_t s) {
+  switch (s) {
+    case 0: return fsw::EventType::kDebug;
+    case 1: return fsw::EventType::kInfo;
+    case 2: return fsw::EventType::kError;
+    default: return fsw::EventType::kCritical;
+  }
+}
+}  // namespace
+
+AutonomyApp::AutonomyApp() : fsw::App("autonomy"), table_(kAutonomyTableSchema) {}
+
+std::unique_ptr<fsw::App> make_autonomy_app() { return std::unique_ptr<fsw::App>(new AutonomyApp()); }
+
+void AutonomyApp::register_messages(fsw::MessageDictionary& d) const {
+  const fsw::MsgKind C = fsw::MsgKind::kCommand;
+  const std::size_t n = sizeof(AutonomyNoArgCmd);
+  add_msg(d, "AUTONOMY.NOOP", kAutonomyCmdMid, C, kFcNoop, n, "No-op");
+  add_msg(d, "AUTONOMY.RESET_COUNTERS", kAutonomyCmdMid, C, kFcResetCounters, n, "Zero autonomy counters");
+  add_msg(d, "AUTONOMY.TAKEOFF", kAutonomyCmdMid, C, kFcTakeoff, n, "Arm motors and climb takeoff_alt_m (idle only, pose valid)");
+  add_msg(d, "AUTONOMY.START", kAutonomyCmdMid, C, kFcStart, n, "Start the mission from hold: detection, refinement, approach");
+  add_msg(d, "AUTONOMY.ABORT", kAutonomyCmdMid, C, kFcAbort, n, "Abort: climb abort_climb_m (>= safe_alt_m), then hold");
+  add_msg(d, "AUTONOMY.HOLD", kAutonomyCmdMid, C, kFcHold, n, "Hold the present position");
+  add_msg(d, "AUTONOMY.LAND_HERE", kAutonomyCmdMid, C, kFcLandHere, n, "Descend at v_des here, touchdown monitor armed");
+  add_msg(d, "AUTONOMY.STATUS", kAutonomyStatusMid, fsw::MsgKind::kTelemetry, 0, sizeof(AutonomyStatusPkt),
+          "Mode, setpoint and estimate at 20 Hz (also control's and touchdown's input)", kStatusFields,
+          sizeof(kStatusFields) / sizeof(kStatusFields[0]));
+  add_msg(d, "AUTONOMY.HK", kAutonomyHkMid, fsw::MsgKind::kTelemetry, 0, sizeof(AutonomyHkPkt),
+          "autonomy housekeeping", kHkFields, sizeof(kHkFields) / sizeof(kHkFields[0]));
+}
+
+void AutonomyApp::register_tables(fsw::TableCatalog& cat) const { cat.add(&kAutonomyTableSchema); }
+
+fsw::Status AutonomyApp::init(fsw::AppContext& ctx) {
+  fsw::TableStatus st;
+  if (table_text_ != nullptr) {
+    st = table_.load_string(table_text_, "autonomy.toml(text)", ctx.events, name());
+  } else {
+    char path[256];
+    if (!table_path(kAutonomyTableSchema.file, path, sizeof path)) return fsw::Status::kError;
+    st = table_.load(path, ctx.events, name());
+  }
+  if (st != fsw::TableStatus::kOk || !table_.activate()) return fsw::Status::kError;
+  const char* why = nullptr;
+  if (!read_params(table_.active(), params_, &why)) {
+    event(kEvAutTable, fsw::EventType::kError, "autonomy table refused: %s", why ? why : "?");
+    return fsw::Status::kError;
+  }
+  sm_.configure(params_.sm);
+  fsw::SoftwareBus& sb = *ctx.sb;
+  if (sb.create_pipe("AUT_CMD", 8, cmd_pipe_) != fsw::SbStatus::kOk ||
+      sb.subscribe(cmd_pipe_, kAutonomyCmdMid, 8) != fsw::SbStatus::kOk ||
+      sb.create_pipe("AUT_IN", 4, in_pipe_) != fsw::SbStatus::kOk ||
+      sb.subscribe_latest(in_pipe_, pose::kPoseStateMid) != fsw::SbStatus::kOk ||
+      sb.subscribe_latest(in_pipe_, touchdown::kTouchdownStatusMid) != fsw::SbStatus::kOk ||
+      sb.create_pipe("AUT_WP", 16, wp_pipe_) != fsw::SbStatus::kOk ||
+      sb.subscribe(wp_pipe_, vision_waypoint_mid(), 16) != fsw::SbStatus::kOk) {
+    event(kEvAutTable, fsw::EventType::kError, "autonomy: bus setup failed");
+    return fsw::Status::kError;
+  }
+  set_command_mid(kAutonomyCmdMid);
+  fsw::init_tlm(status_, kAutonomyStatusMid);
+  fsw::init_tlm(hk_, kAutonomyHkMid);
+  event(kEvAutStarted, fsw::EventType::kInfo, "autonomy started: mission %s, n_min %u",
+        params_.sm.mission == Mission::kIngress ? "ingress" : "landing", params_.sm.refine.n_min);
+  return fsw::Status::kOk;
+}
+
+std::size_t AutonomyApp::command_length(std::uint8_t fc) const {
+  return (fc >= kFcTakeoff && fc <= kFcLandHere) ? sizeof(AutonomyNoArgCmd) : 0;
+}
+
+bool AutonomyApp::handle_command(std::uint8_t fc, const void*, std::size_t) {
+  Command c;
+  switch (fc) {
+    case kFcTakeoff: c = Command::kTakeoff; break;
+    case kFcStart: c = Command::kStart; break;
+    case kFcAbort: c = Command::kAbort; break;
+    case kFcHold: c = Command::kHold; break;
+    case kFcLandHere: c = Command::kLandHere; break;
+    default: return false;
+  }
+  in_.now_us = ctx_->clock->now_us();
+  const bool ok = sm_.command(c, in_);
+  if (!ok) ++refused_;
+  drain_events();
+  return ok;
+}
+
+void AutonomyApp::on_reset_counters() {
+  transitions_ = 0;
+  wp_received_ = 0;
+  refused_ = 0;
+}
+
+void AutonomyApp::read_inputs() {
+  std::size_t len = 0;
+  for (int k = 0; k < 4 && ctx_->sb->receive(in_pipe_, rx_, sizeof rx_, len) == fsw::SbStatus::kOk; ++k) {
+    const fsw::MsgId mid = fsw::get_msg_id(rx_);
+    if (mid == pose::kPoseStateMid && len == sizeof(pose::VehicleStatePkt)) {
+      pose::VehicleStatePkt p;
+      std::memcpy(&p, rx_, sizeof p);
+      in_.pose_valid = (p.flags & pose::kFlagValid) != 0;
+      for (int i = 0; i < 3; ++i) in_.position_m[i] = p.position_m[i];
+      in_.yaw_rad = p.euler_rad[2];
+    } else if (mid == touchdown::kTouchdownStatusMid && len == sizeof(touchdown::TouchdownStatusPkt)) {
+      touchdown::TouchdownStatusPkt t;
+      std::memcpy(&t, rx_, sizeof t);
+      in_.touchdown_detected = t.fired != 0;
+    }
+  }
+}
+
+void AutonomyApp::drain_events() {
+  AutonomyEvent e;
+  for (std::uint32_t k = 0; k < StateMachine::kEventQueue && sm_.pop_event(e); ++k) {
+    if (e.id == kEvTransition) ++transitions_;
+    event(e.id, severity(e.severity), "%s", e.text);
+  }
+}
+
+void AutonomyApp::publish_status(std::uint64_t now_us) {
+  const AutonomyOutput& o = sm_.output();
+  status_.mode = static_cast<std::uint8_t>(o.mode);
+  status_.mission = static_cast<std::uint8_t>(params_.sm.mission);
+  status_.outcome = static_cast<std::uint8_t>(sm_.outcome());
+  double fin[3] = {0, 0, 0};
+  const bool have_final = sm_.final_estimate(fin);
+  status_.flags = (o.motors_enabled ? kStMotorsEnabled : 0) | (o.control_active ? kStControlActive : 0) |
+                  (o.blind_descent ? kStBlindDescent : 0) | (o.touchdown_armed ? kStTouchdownArmed : 0) |
+                  (have_final ? kStFinalEstimate : 0) | (in_.pose_valid ? kStPoseValid : 0);
+  status_.waypoints = sm_.stats().n();
+  status_.waypoints_rejected = sm_.stats().rejected();
+  for (int i = 0; i < 3; ++i) {
+    status_.setpoint_m[i] = o.setpoint_m[i];
+    status_.estimate_m[i] = sm_.stats().mean()[i];
+    status_.final_m[i] = fin[i];
+  }
+  status_.yaw_sp_rad = o.yaw_rad;
+  status_.max_speed_z_mps = o.max_speed_z_mps;
+  status_.cov_xy_m2[0] = sm_.stats().cov(0, 0);
+  status_.cov_xy_m2[1] = sm_.stats().cov(0, 1);
+  status_.cov_xy_m2[2] = sm_.stats().cov(1, 1);
+  status_.width_m = sm_.width().mean();
+  status_.height_m = sm_.height().mean();
+  status_.time_in_mode_s = now_us > sm_.mode_entry_us() ? (now_us - sm_.mode_entry_us()) * 1e-6 : 0.0;
+  fsw::set_timestamp_us(&status_, now_us);
+  ctx_->sb->publish(&status_, sizeof status_);
+}
+
+void AutonomyApp::publish_hk(std::uint64_t now_us) {
+  fill_hk_common(hk_.common, table_.crc());
+  hk_.transitions = transitions_;
+  hk_.waypoints_received = wp_received_;
+  hk_.waypoints_ignored = sm_.waypoints_ignored();
+  hk_.commands_refused = refused_;
+  hk_.events_dropped = sm_.events_dropped();
+  hk_.mode = static_cast<std::uint8_t>(sm_.mode());
+  hk_.outcome = static_cast<std::uint8_t>(sm_.outcome());
+  fsw::set_timestamp_us(&hk_, now_us);
+  ctx_->sb->publish(&hk_, sizeof hk_);
+}
+
+void AutonomyApp::cycle(std::uint64_t now_us) {
+  in_.now_us = now_us;
+  read_inputs();
+  process_commands(cmd_pipe_);
+  std::size_t len = 0;
+  for (int k = 0; k < 16 && ctx_->sb->receive(wp_pipe_, rx_, sizeof rx_, len) == fsw::SbStatus::kOk; ++k) {
+    VisionWaypoint w;
+    ++wp_received_;
+    if (decode_vision_waypoint(rx_, len, w)) sm_.on_waypoint(w, now_us);
+  }
+  sm_.tick(in_);
+  drain_events();
+  publish_status(now_us);
+  if (now_us >= next_hk_us_) {
+    publish_hk(now_us);
+    next_hk_us_ = now_us + params_.hk_period_us;
+  }
+}
+
+}  // namespace autonomy

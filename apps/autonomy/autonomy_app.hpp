@@ -1,0 +1,61 @@
+// autonomy app shell: 20 Hz. Feeds the state machine with POSE.STATE, vision waypoints,
+// TOUCHDOWN.STATUS and operator commands; publishes AUTONOMY.STATUS and its events.
+#pragma once
+
+#include <memory>
+
+#include "autonomy_msgs.hpp"
+#include "autonomy_table.hpp"
+#include "fsw/app.hpp"
+#include "state_machine.hpp"
+
+namespace autonomy {
+
+// Decodes one vision waypoint packet (vision_input.cpp, the only file that knows the vision
+// app's packet layout). False if the packet is not a usable waypoint.
+bool decode_vision_waypoint(const void* pkt, std::size_t len, VisionWaypoint& out);
+fsw::MsgId vision_waypoint_mid();
+
+class AutonomyApp final : public fsw::App {
+ public:
+  AutonomyApp();
+  void register_messages(fsw::MessageDictionary& dict) const override;
+  void register_tables(fsw::TableCatalog& cat) const override;
+  fsw::Status init(fsw::AppContext& ctx) override;
+  void cycle(std::uint64_t now_us) override;
+
+  const StateMachine& state_machine() const { return sm_; }
+  // Tests and the SIL: table text instead of tables/autonomy.toml (call before init()).
+  void set_table_text(const char* toml) { table_text_ = toml; }
+
+ protected:
+  std::size_t command_length(std::uint8_t fc) const override;
+  bool handle_command(std::uint8_t fc, const void* packet, std::size_t len) override;
+  void on_reset_counters() override;
+
+ private:
+  void read_inputs();
+  void drain_events();
+  void publish_status(std::uint64_t now_us);
+  void publish_hk(std::uint64_t now_us);
+
+  fsw::Table table_;
+  AutonomyParams params_;
+  StateMachine sm_;
+  const char* table_text_ = nullptr;
+  fsw::PipeId cmd_pipe_ = fsw::kInvalidPipe;
+  fsw::PipeId in_pipe_ = fsw::kInvalidPipe;   // latest pose + touchdown status
+  fsw::PipeId wp_pipe_ = fsw::kInvalidPipe;   // vision waypoints, queued
+  AutonomyInput in_{};
+  AutonomyStatusPkt status_{};
+  AutonomyHkPkt hk_{};
+  std::uint64_t next_hk_us_ = 0;
+  std::uint32_t transitions_ = 0;
+  std::uint32_t wp_received_ = 0;
+  std::uint32_t refused_ = 0;
+  alignas(8) std::uint8_t rx_[fsw::kMaxPacketSize];
+};
+
+std::unique_ptr<fsw::App> make_autonomy_app();
+
+}  // namespace autonomy

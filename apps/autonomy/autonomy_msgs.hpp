@@ -1,0 +1,80 @@
+// autonomy app messages and ids (block 0x1850 / 0x0850, docs/conventions.md).
+//
+// AUTONOMY.STATUS (20 Hz) is both telemetry (mode, estimate) and the bus input of control
+// (setpoint, motor/control flags) and touchdown (monitor arming): one packet, so what the
+// ground sees is exactly what the controllers were told.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "fsw/app.hpp"
+#include "fsw/msg.hpp"
+
+namespace autonomy {
+
+constexpr fsw::MsgId kAutonomyCmdMid = fsw::make_cmd_mid(0x50);     // 0x1850
+constexpr fsw::MsgId kAutonomyHkMid = fsw::make_tlm_mid(0x50);      // 0x0850
+constexpr fsw::MsgId kAutonomyStatusMid = fsw::make_tlm_mid(0x51);  // 0x0851
+
+// Function codes on kAutonomyCmdMid (all without arguments).
+constexpr std::uint8_t kFcNoop = 0;
+constexpr std::uint8_t kFcResetCounters = 1;
+constexpr std::uint8_t kFcTakeoff = 2;
+constexpr std::uint8_t kFcStart = 3;     // start the mission (landing or ingress, per table)
+constexpr std::uint8_t kFcAbort = 4;
+constexpr std::uint8_t kFcHold = 5;
+constexpr std::uint8_t kFcLandHere = 6;
+
+// AutonomyStatusPkt::flags bits.
+constexpr std::uint32_t kStMotorsEnabled = 1u << 0;
+constexpr std::uint32_t kStControlActive = 1u << 1;
+constexpr std::uint32_t kStBlindDescent = 1u << 2;
+constexpr std::uint32_t kStTouchdownArmed = 1u << 3;
+constexpr std::uint32_t kStFinalEstimate = 1u << 4;  // final_m is valid
+constexpr std::uint32_t kStPoseValid = 1u << 5;
+
+struct AutonomyStatusPkt {
+  fsw::TlmHeader hdr;
+  std::uint8_t mode;          // autonomy::Mode
+  std::uint8_t mission;       // 0 landing, 1 ingress
+  std::uint8_t outcome;       // autonomy::Outcome
+  std::uint8_t spare;
+  std::uint32_t flags;        // kSt* bits
+  std::uint32_t waypoints;    // accepted waypoints in the current estimate
+  std::uint32_t waypoints_rejected;
+  double setpoint_m[3];       // position setpoint, world frame
+  double yaw_sp_rad;
+  double max_speed_z_mps;     // 0 = control's table default
+  double estimate_m[3];       // running mean of the waypoints
+  double cov_xy_m2[3];        // xx, xy, yy of the waypoints
+  double final_m[3];          // frozen final estimate (approach target)
+  double width_m;             // ingress: mean opening width
+  double height_m;            // ingress: mean opening height
+  double time_in_mode_s;
+};
+
+struct AutonomyHkPkt {
+  fsw::TlmHeader hdr;
+  fsw::AppHkCommon common;
+  std::uint32_t transitions;
+  std::uint32_t waypoints_received;
+  std::uint32_t waypoints_ignored;
+  std::uint32_t commands_refused;   // valid packets refused by the state machine (wrong mode)
+  std::uint32_t events_dropped;
+  std::uint8_t mode;
+  std::uint8_t outcome;
+  std::uint16_t spare;
+};
+
+struct AutonomyNoArgCmd {
+  fsw::CmdHeader hdr;
+};
+
+enum AutonomyAppEventId : std::uint16_t {
+  kEvAutStarted = 30,
+  kEvAutTable = 31,
+  kEvAutNoVision = 32,
+};
+
+}  // namespace autonomy

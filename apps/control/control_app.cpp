@@ -1,0 +1,227 @@
+#include "control_app.hpp"
+
+#include <cstring>
+
+#include "apps/autonomy/autonomy_msgs.hpp"
+#include "apps/pose/pose_msgs.hpp"
+
+namespace control {
+
+namespace {
+const fsw::FieldDesc kOutFields[] = {
+    FSW_FIELD(ControlOutputPkt, mode, kU8, "", "0 off, 1 position, 2 blind, 3 idle"),
+    FSW_FIELD(ControlOutputPkt, tilt_limited, kU8, "", "1 if the tilt limit was hit"),
+    FSW_FIELD(ControlOutputPkt, thrust_limited, kU8, "", "1 if a thrust limit was hit"),
+    FSW_FIELD(ControlOutputPkt, sink_status, kU8, "", "DevStatus of the attitude sink"),
+    FSW_FIELD(ControlOutputPkt, roll_rad, kF32, "rad", "roll command"),
+    FSW_FIELD(ControlOutputPkt, pitch_rad, kF32, "rad", "pitch command"),
+    FSW_FIELD(ControlOutputPkt, yaw_rad, kF32, "rad", "yaw command"),
+    FSW_FIELD(ControlOutputPkt, thrust_n, kF32, "N", "collective thrust command"),
+    FSW_FIELD(ControlOutputPkt, tracked_setpoint_m, kF32, "m", "slewed setpoint"),
+    FSW_FIELD(ControlOutputPkt, accel_demand_mps2, kF32, "m/s^2", "acceleration demand (world)"),
+    FSW_FIELD(ControlOutputPkt, integrator_mps2, kF32, "m/s^2", "integrator contribution"),
+};
+const fsw::FieldDesc kHkFields[] = {
+    FSW_FIELD(ControlHkPkt, common.cmd_count, kU16, "", "commands accepted"),
+    FSW_FIELD(ControlHkPkt, common.cmd_error_count, kU16, "", "commands rejected"),
+    FSW_FIELD(ControlHkPkt, common.table_crc, kU32, "", "CRC-32 of the active control table"),
+    FSW_FIELD(ControlHkPkt, commands_sent, kU32, "", "attitude commands sent"),
+    FSW_FIELD(ControlHkPkt, sink_errors, kU32, "", "attitude sink errors"),
+    FSW_FIELD(ControlHkPkt, blind_cycles, kU32, "", "cycles flown level without pose"),
+    FSW_FIELD(ControlHkPkt, tilt_limited, kU32, "", "cycles at the tilt limit"),
+    FSW_FIELD(ControlHkPkt, thrust_limited, kU32, "", "cycles at a thrust limit"),
+    FSW_FIELD(ControlHkPkt, motor_arms, kU32, "", "motor switch arms"),
+    FSW_FIELD(ControlHkPkt, motor_cuts, kU32, "", "motor switch cuts"),
+    FSW_FIELD(ControlHkPkt, stale_inputs, kU32, "", "cycles with stale autonomy status"),
+};
+void add_msg(fsw::MessageDictionary& d, const char* name, fsw::MsgId mid, fsw::MsgKind kind, std::uint8_t fc,
+             std::size_t size, const char* desc, const fsw::FieldDesc* f = nullptr, std::size_t nf = 0) {
+  fsw::MessageDesc m;
+  m.name = name;
+  m.mid = mid;
+  m.kind = kind;
+  m.function_code = fc;
+  m.size = static_cast<std::uint16_t>(size);
+  m.description = desc;
+  m.fields = f;
+  m.field_count = static_cast<std::uint16_t>(nf);
+  d.add(m);
+}
+}  // namespace
+
+ControlApp::ControlApp() : fsw::App("control"), table_(kControlTableSchema) {}
+
+std::unique_ptr<fsw::App> make_control_app() { return std::unique_ptr<fsw::App>(new ControlApp()); }
+
+void ControlApp::register_messages(fsw::MessageDictionary& d) const {
+  add_msg(d, "CONTROL.NOOP", kControlCmdMid, fsw::MsgKind::kCommand, kFcNoop, sizeof(ControlNoArgCmd), "No-op");
+  add_msg(d, "CONTROL.RESET_COUNTERS", kControlCmdMid, fsw::MsgKind::kCommand, kFcResetCounters,
+          sizeof(ControlNoArgCmd), "Zero control counters");
+  add_msg(d, "CONTROL.OUTPUT", kControlOutputMid, fsw::MsgKind::kTelemetry, 0, sizeof(ControlOutputPkt),
+          "Inner-loop command sent, 100 Hz", kOutFields, sizeof(kOutFields) / sizeof(kOutFields[0]));
+  add_msg(d, "CONTROL.HK", kControlHkMid, fsw::MsgKind::kTelemetry, 0, sizeof(ControlHkPkt), "control housekeeping",
+          kHkFields, sizeof(kHkFields) / sizeof(kHkFields[0]));
+}
+
+void ControlApp::register_tables(fsw::TableCatalog& cat) const { cat.add(&kControlTableSchema); }
+
+fsw::Status ControlApp::init(fsw::AppContext& ctx) {
+  char path[256];
+  if (!table_path(kControlTableSchema.file, path, sizeof path)) return fsw::Status::kError;
+  if (table_.load(path, ctx.events, name()) != fsw::TableStatus::kOk || !table_.activate()) return fsw::Status::kError;
+  params_ = read_params(table_.active());
+  pid_.set_gains(params_.gains);
+  fsw::SoftwareBus& sb = *ctx.sb;
+  if (sb.create_pipe("CTL_CMD", 8, cmd_pipe_) != fsw::SbStatus::kOk ||
+      sb.subscribe(cmd_pipe_, kControlCmdMid, 8) != fsw::SbStatus::kOk ||
+      sb.create_pipe("CTL_IN", 4, in_pipe_) != fsw::SbStatus::kOk ||
+      sb.subscribe_latest(in_pipe_, pose::kPoseStateMid) != fsw::SbStatus::kOk ||
+      sb.subscribe_latest(in_pipe_, autonomy::kAutonomyStatusMid) != fsw::SbStatus::kOk) {
+    return fsw::Status::kError;
+  }
+  set_command_mid(kControlCmdMid);
+  fsw::init_tlm(out_, kControlOutputMid);
+  fsw::init_tlm(hk_, kControlHkMid);
+  if (ctx.devices.attitude == nullptr) {
+    event(kEvCtlSink, fsw::EventType::kError, "no attitude sink in this configuration");
+  }
+  event(kEvCtlStarted, fsw::EventType::kInfo, "control started: hover %.2f N, tilt %.2f rad", pid_.hover_thrust_n(),
+        params_.gains.max_tilt_rad);
+  return fsw::Status::kOk;
+}
+
+void ControlApp::on_reset_counters() {
+  std::memset(&hk_.commands_sent, 0, sizeof(ControlHkPkt) - offsetof(ControlHkPkt, commands_sent));
+}
+
+void ControlApp::read_inputs() {
+  std::size_t len = 0;
+  for (int k = 0; k < 4 && ctx_->sb->receive(in_pipe_, rx_, sizeof rx_, len) == fsw::SbStatus::kOk; ++k) {
+    const fsw::MsgId mid = fsw::get_msg_id(rx_);
+    if (mid == pose::kPoseStateMid && len == sizeof(pose::VehicleStatePkt)) {
+      pose::VehicleStatePkt p;
+      std::memcpy(&p, rx_, sizeof p);
+      have_state_ = true;
+      state_valid_ = (p.flags & pose::kFlagValid) != 0 && (p.flags & pose::kFlagVelocityValid) != 0;
+      state_.time_us = p.time_us;
+      for (int i = 0; i < 3; ++i) {
+        state_.position_m[i] = p.position_m[i];
+        state_.velocity_mps[i] = p.velocity_mps[i];
+      }
+      state_.yaw_rad = p.euler_rad[2];
+    } else if (mid == autonomy::kAutonomyStatusMid && len == sizeof(autonomy::AutonomyStatusPkt)) {
+      autonomy::AutonomyStatusPkt s;
+      std::memcpy(&s, rx_, sizeof s);
+      have_sp_ = true;
+      sp_rx_us_ = ctx_->clock->now_us();
+      sp_flags_ = s.flags;
+      for (int i = 0; i < 3; ++i) sp_.position_m[i] = s.setpoint_m[i];
+      sp_.yaw_rad = s.yaw_sp_rad;
+      sp_.max_speed_z_mps = s.max_speed_z_mps;
+    }
+  }
+}
+
+void ControlApp::drive_motor_switch(bool enable) {
+  fsw::dev::MotorSwitch* m = ctx_->devices.motor;
+  if (m == nullptr) return;
+  if (enable && !m->armed()) {
+    const fsw::dev::DevStatus st = m->arm();
+    if (st == fsw::dev::DevStatus::kOk) {
+      ++hk_.motor_arms;
+      event(kEvCtlMotor, fsw::EventType::kInfo, "motors armed");
+    } else {
+      event(kEvCtlMotor, fsw::EventType::kError, "motor arm failed: %s", fsw::dev::to_string(st));
+    }
+  } else if (!enable && m->armed()) {
+    const fsw::dev::DevStatus st = m->cut();
+    if (st == fsw::dev::DevStatus::kOk) {
+      ++hk_.motor_cuts;
+      event(kEvCtlMotor, fsw::EventType::kInfo, "motors cut");
+    } else {
+      event(kEvCtlMotor, fsw::EventType::kCritical, "motor cut failed: %s", fsw::dev::to_string(st));
+    }
+  }
+}
+
+OutputMode ControlApp::compute(std::uint64_t now_us, fsw::dev::AttitudeCommand& cmd) {
+  const bool sp_fresh = have_sp_ && now_us - sp_rx_us_ <= params_.setpoint_timeout_us;
+  if (have_sp_ && !sp_fresh) ++hk_.stale_inputs;
+  const bool motors = sp_fresh ? (sp_flags_ & autonomy::kStMotorsEnabled) != 0 : (last_mode_ != OutputMode::kOff);
+  cmd = fsw::dev::AttitudeCommand{};
+  cmd.time_us = now_us;
+  if (!motors) {
+    was_position_ = false;
+    return OutputMode::kOff;
+  }
+  const bool want_position = sp_fresh && (sp_flags_ & autonomy::kStControlActive) != 0 &&
+                             (sp_flags_ & autonomy::kStBlindDescent) == 0;
+  if (want_position && have_state_ && state_valid_) {
+    if (!was_position_) pid_.reset(state_);
+    const double dt_s = (last_cycle_us_ != 0 && now_us > last_cycle_us_) ? (now_us - last_cycle_us_) * 1e-6 : 0.01;
+    cmd = pid_.step(state_, sp_, dt_s > 0.05 ? 0.05 : dt_s);
+    cmd.time_us = now_us;
+    was_position_ = true;
+    return OutputMode::kPosition;
+  }
+  // Flying without a usable pose or without a fresh setpoint: level, slightly below hover,
+  // so the vehicle settles down instead of drifting off at altitude.
+  was_position_ = false;
+  cmd = pid_.blind_descent(now_us, state_.yaw_rad, params_.blind_hover_fraction);
+  ++hk_.blind_cycles;
+  return OutputMode::kBlind;
+}
+
+void ControlApp::publish(std::uint64_t now_us, OutputMode mode, const fsw::dev::AttitudeCommand& cmd,
+                         fsw::dev::DevStatus sink_st) {
+  const ControlDiag& d = pid_.diag();
+  out_.mode = static_cast<std::uint8_t>(mode);
+  out_.tilt_limited = (mode == OutputMode::kPosition && d.tilt_limited) ? 1 : 0;
+  out_.thrust_limited = (mode == OutputMode::kPosition && d.thrust_limited) ? 1 : 0;
+  out_.sink_status = static_cast<std::uint8_t>(sink_st);
+  out_.roll_rad = cmd.roll_rad;
+  out_.pitch_rad = cmd.pitch_rad;
+  out_.yaw_rad = cmd.yaw_rad;
+  out_.thrust_n = cmd.collective_thrust_n;
+  for (int i = 0; i < 3; ++i) {
+    out_.tracked_setpoint_m[i] = static_cast<float>(d.tracked_setpoint_m[i]);
+    out_.accel_demand_mps2[i] = static_cast<float>(d.accel_demand_mps2[i]);
+    out_.integrator_mps2[i] = static_cast<float>(d.integrator_mps2[i]);
+  }
+  hk_.tilt_limited += out_.tilt_limited;
+  hk_.thrust_limited += out_.thrust_limited;
+  fsw::set_timestamp_us(&out_, now_us);
+  ctx_->sb->publish(&out_, sizeof out_);
+}
+
+void ControlApp::cycle(std::uint64_t now_us) {
+  process_commands(cmd_pipe_);
+  read_inputs();
+  fsw::dev::AttitudeCommand cmd;
+  const OutputMode mode = compute(now_us, cmd);
+  if (mode != last_mode_ && mode == OutputMode::kBlind) {
+    event(kEvCtlBlind, fsw::EventType::kError, "flying blind: level at %.0f%% hover thrust",
+          params_.blind_hover_fraction * 100.0);
+  }
+  drive_motor_switch(mode != OutputMode::kOff);
+  fsw::dev::DevStatus st = fsw::dev::DevStatus::kNotOpen;
+  if (ctx_->devices.attitude != nullptr) {
+    st = ctx_->devices.attitude->send(cmd);
+    if (st == fsw::dev::DevStatus::kOk) {
+      ++hk_.commands_sent;
+    } else {
+      ++hk_.sink_errors;
+    }
+  }
+  publish(now_us, mode, cmd, st);
+  last_mode_ = mode;
+  last_cycle_us_ = now_us;
+  if (now_us >= next_hk_us_) {
+    fill_hk_common(hk_.common, table_.crc());
+    fsw::set_timestamp_us(&hk_, now_us);
+    ctx_->sb->publish(&hk_, sizeof hk_);
+    next_hk_us_ = now_us + params_.hk_period_us;
+  }
+}
+
+}  // namespace control

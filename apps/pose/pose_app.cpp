@@ -1,0 +1,176 @@
+#include "pose_app.hpp"
+
+#include <cstddef>
+
+namespace pose {
+
+namespace {
+const fsw::FieldDesc kStateFields[] = {
+    FSW_FIELD(VehicleStatePkt, time_us, kU64, "us", "time of validity of the pose sample"),
+    FSW_FIELD(VehicleStatePkt, position_m, kF64, "m", "position, world frame"),
+    FSW_FIELD(VehicleStatePkt, velocity_mps, kF64, "m/s", "velocity, world frame (filtered difference)"),
+    FSW_FIELD(VehicleStatePkt, quat_wxyz, kF64, "", "attitude quaternion body-to-world (w,x,y,z)"),
+    FSW_FIELD(VehicleStatePkt, euler_rad, kF64, "rad", "roll, pitch, yaw (ZYX)"),
+    FSW_FIELD(VehicleStatePkt, frame_number, kU32, "", "pose source frame number"),
+    FSW_FIELD(VehicleStatePkt, flags, kU32, "", "bit0 valid, bit1 stale, bit2 jump, bit3 reacquired, bit4 velocity valid"),
+};
+const fsw::FieldDesc kHkFields[] = {
+    FSW_FIELD(PoseHkPkt, common.cmd_count, kU16, "", "pose commands accepted"),
+    FSW_FIELD(PoseHkPkt, common.cmd_error_count, kU16, "", "pose commands rejected"),
+    FSW_FIELD(PoseHkPkt, common.table_crc, kU32, "", "CRC-32 of the active pose table"),
+    FSW_FIELD(PoseHkPkt, state_flags, kU32, "", "newest POSE.STATE flags"),
+    FSW_FIELD(PoseHkPkt, samples_accepted, kU32, "", "pose samples accepted"),
+    FSW_FIELD(PoseHkPkt, samples_rejected_jump, kU32, "", "samples rejected as implausible jumps"),
+    FSW_FIELD(PoseHkPkt, samples_rejected_invalid, kU32, "", "samples rejected: bad quaternion, NaN, time backwards"),
+    FSW_FIELD(PoseHkPkt, stale_events, kU32, "", "times the state went stale"),
+    FSW_FIELD(PoseHkPkt, reacquisitions, kU32, "", "re-seeds after a consistent run of jumps"),
+    FSW_FIELD(PoseHkPkt, source_errors, kU32, "", "pose source errors (kError/kStale/kNotOpen)"),
+};
+
+void add_msg(fsw::MessageDictionary& d, const char* name, fsw::MsgId mid, fsw::MsgKind kind, std::uint8_t fc,
+             std::size_t size, const char* desc, const fsw::FieldDesc* f, std::size_t nf) {
+  fsw::MessageDesc m;
+  m.name = name;
+  m.mid = mid;
+  m.kind = kind;
+  m.function_code = fc;
+  m.size = static_cast<std::uint16_t>(size);
+  m.description = desc;
+  m.fields = f;
+  m.field_count = static_cast<std::uint16_t>(nf);
+  d.add(m);
+}
+}  // namespace
+
+PoseApp::PoseApp() : fsw::App("pose"), table_(kPoseTableSchema) {}
+
+std::unique_ptr<fsw::App> make_pose_app() { return std::unique_ptr<fsw::App>(new PoseApp()); }
+
+void PoseApp::register_messages(fsw::MessageDictionary& d) const {
+  add_msg(d, "POSE.NOOP", kPoseCmdMid, fsw::MsgKind::kCommand, kFcNoop, sizeof(PoseNoArgCmd), "No-op", nullptr, 0);
+  add_msg(d, "POSE.RESET_COUNTERS", kPoseCmdMid, fsw::MsgKind::kCommand, kFcResetCounters, sizeof(PoseNoArgCmd),
+          "Zero pose counters", nullptr, 0);
+  add_msg(d, "POSE.STATE", kPoseStateMid, fsw::MsgKind::kTelemetry, 0, sizeof(VehicleStatePkt),
+          "Vehicle state at 100 Hz", kStateFields, sizeof(kStateFields) / sizeof(kStateFields[0]));
+  add_msg(d, "POSE.HK", kPoseHkMid, fsw::MsgKind::kTelemetry, 0, sizeof(PoseHkPkt), "pose housekeeping", kHkFields,
+          sizeof(kHkFields) / sizeof(kHkFields[0]));
+}
+
+void PoseApp::register_tables(fsw::TableCatalog& cat) const { cat.add(&kPoseTableSchema); }
+
+fsw::Status PoseApp::init(fsw::AppContext& ctx) {
+  char path[256];
+  if (!table_path(kPoseTableSchema.file, path, sizeof path)) return fsw::Status::kError;
+  if (table_.load(path, ctx.events, name()) != fsw::TableStatus::kOk || !table_.activate()) {
+    event(kEvPoseTable, fsw::EventType::kError, "pose table rejected: %s", table_.last_error());
+    return fsw::Status::kError;
+  }
+  params_ = read_params(table_.active());
+  monitor_.configure(params_.monitor);
+  if (ctx.sb->create_pipe("POSE_CMD", 8, cmd_pipe_) != fsw::SbStatus::kOk ||
+      ctx.sb->subscribe(cmd_pipe_, kPoseCmdMid, 8) != fsw::SbStatus::kOk) {
+    return fsw::Status::kError;
+  }
+  set_command_mid(kPoseCmdMid);
+  fsw::init_tlm(state_pkt_, kPoseStateMid);
+  fsw::init_tlm(hk_, kPoseHkMid);
+  if (ctx.devices.pose == nullptr) {
+    // Not fatal: the state stays invalid and autonomy refuses to take off.
+    event(kEvPoseSourceError, fsw::EventType::kError, "no pose source in this configuration");
+  }
+  event(kEvPoseStarted, fsw::EventType::kInfo, "pose started: stale %llu us, jump gate %.1f m/s",
+        static_cast<unsigned long long>(params_.monitor.stale_timeout_us), params_.monitor.max_speed_mps);
+  return fsw::Status::kOk;
+}
+
+void PoseApp::on_reset_counters() {
+  monitor_.reset_counters();
+  source_errors_ = 0;
+}
+
+void PoseApp::poll_source() {
+  fsw::dev::PoseSource* src = ctx_->devices.pose;
+  if (src == nullptr) return;
+  fsw::dev::PoseSample s;
+  const fsw::dev::DevStatus st = src->poll(s);
+  if (st == fsw::dev::DevStatus::kNoData) return;
+  if (st != fsw::dev::DevStatus::kOk) {
+    ++source_errors_;
+    if (st != last_source_status_) {
+      event(kEvPoseSourceError, fsw::EventType::kError, "pose source: %s", fsw::dev::to_string(st));
+    }
+    last_source_status_ = st;
+    return;
+  }
+  last_source_status_ = st;
+  const PoseVerdict v = monitor_.update(s);
+  switch (v) {
+    case PoseVerdict::kRejectedJump:
+      event(kEvPoseJump, fsw::EventType::kError, "pose jump rejected at frame %u", s.frame_number);
+      break;
+    case PoseVerdict::kRejectedInvalid:
+      event(kEvPoseInvalid, fsw::EventType::kError, "invalid pose sample at frame %u", s.frame_number);
+      break;
+    case PoseVerdict::kReacquired:
+      event(kEvPoseReacquired, fsw::EventType::kError, "pose re-acquired at %.3f %.3f %.3f", s.position_m[0],
+            s.position_m[1], s.position_m[2]);
+      break;
+    default: break;
+  }
+}
+
+void PoseApp::publish_state() {
+  const VehicleState& vs = monitor_.state();
+  state_pkt_.time_us = vs.time_us;
+  for (int i = 0; i < 3; ++i) {
+    state_pkt_.position_m[i] = vs.position_m[i];
+    state_pkt_.velocity_mps[i] = vs.velocity_mps[i];
+    state_pkt_.euler_rad[i] = vs.euler_rad[i];
+  }
+  for (int i = 0; i < 4; ++i) state_pkt_.quat_wxyz[i] = vs.quat_wxyz[i];
+  state_pkt_.frame_number = vs.frame_number;
+  std::uint32_t f = 0;
+  if (vs.valid) f |= kFlagValid;
+  if (vs.stale) f |= kFlagStale;
+  if (vs.last_jump) f |= kFlagJump;
+  if (vs.velocity_valid) f |= kFlagVelocityValid;
+  state_pkt_.flags = f;
+  fsw::set_timestamp_us(&state_pkt_, ctx_->clock->now_us());
+  ctx_->sb->publish(&state_pkt_, sizeof(state_pkt_));  // kNoRoute is fine: nobody listening yet
+}
+
+void PoseApp::publish_hk(std::uint64_t now_us) {
+  const PoseMonitorCounters& c = monitor_.counters();
+  fill_hk_common(hk_.common, table_.crc());
+  hk_.state_flags = state_pkt_.flags;
+  hk_.samples_accepted = c.accepted;
+  hk_.samples_rejected_jump = c.rejected_jump;
+  hk_.samples_rejected_invalid = c.rejected_invalid;
+  hk_.stale_events = c.stale_events;
+  hk_.reacquisitions = c.reacquisitions;
+  hk_.source_errors = source_errors_;
+  fsw::set_timestamp_us(&hk_, now_us);
+  ctx_->sb->publish(&hk_, sizeof(hk_));
+}
+
+void PoseApp::cycle(std::uint64_t now_us) {
+  process_commands(cmd_pipe_);
+  const bool was_valid = monitor_.state().valid;
+  poll_source();
+  if (monitor_.tick(now_us)) {
+    event(kEvPoseStale, fsw::EventType::kError, "pose stale: no sample for %llu us",
+          static_cast<unsigned long long>(params_.monitor.stale_timeout_us));
+  } else if (!was_valid && monitor_.state().valid && have_published_) {
+    event(kEvPoseRecovered, fsw::EventType::kInfo, "pose valid again");
+  }
+  if (monitor_.counters().accepted > 0) {
+    publish_state();
+    have_published_ = true;
+  }
+  if (now_us >= next_hk_us_) {
+    publish_hk(now_us);
+    next_hk_us_ = now_us + params_.hk_period_us;
+  }
+}
+
+}  // namespace pose

@@ -1,0 +1,177 @@
+#include "touchdown_app.hpp"
+
+#include <cstring>
+
+#include "apps/autonomy/autonomy_msgs.hpp"
+
+namespace touchdown {
+
+namespace {
+const fsw::FieldDesc kStatusFields[] = {
+    FSW_FIELD(TouchdownStatusPkt, armed, kU8, "", "monitor armed"),
+    FSW_FIELD(TouchdownStatusPkt, fired, kU8, "", "touchdown detected (latched)"),
+    FSW_FIELD(TouchdownStatusPkt, motor_cut, kU8, "", "motor switch accepted the cut"),
+    FSW_FIELD(TouchdownStatusPkt, candidates, kU32, "", "impulse candidates since arming"),
+    FSW_FIELD(TouchdownStatusPkt, fire_time_us, kU64, "us", "IMU time of the detection"),
+    FSW_FIELD(TouchdownStatusPkt, filtered_fz_mps2, kF32, "m/s^2", "median-filtered body-z specific force"),
+    FSW_FIELD(TouchdownStatusPkt, baseline_fz_mps2, kF32, "m/s^2", "baseline"),
+    FSW_FIELD(TouchdownStatusPkt, peak_rise_mps2, kF32, "m/s^2", "largest rise since arming"),
+};
+const fsw::FieldDesc kHkFields[] = {
+    FSW_FIELD(TouchdownHkPkt, common.cmd_count, kU16, "", "commands accepted"),
+    FSW_FIELD(TouchdownHkPkt, common.cmd_error_count, kU16, "", "commands rejected"),
+    FSW_FIELD(TouchdownHkPkt, common.table_crc, kU32, "", "CRC-32 of the active touchdown table"),
+    FSW_FIELD(TouchdownHkPkt, imu_samples, kU32, "", "IMU samples drained"),
+    FSW_FIELD(TouchdownHkPkt, imu_dropped, kU32, "", "IMU samples dropped by the source"),
+    FSW_FIELD(TouchdownHkPkt, detections, kU32, "", "touchdowns detected"),
+    FSW_FIELD(TouchdownHkPkt, arm_count, kU32, "", "times armed"),
+    FSW_FIELD(TouchdownHkPkt, cut_errors, kU32, "", "motor cut failures"),
+    FSW_FIELD(TouchdownHkPkt, no_imu_cycles, kU32, "", "armed cycles without an IMU sample"),
+};
+void add_msg(fsw::MessageDictionary& d, const char* name, fsw::MsgId mid, fsw::MsgKind kind, std::uint8_t fc,
+             std::size_t size, const char* desc, const fsw::FieldDesc* f = nullptr, std::size_t nf = 0) {
+  fsw::MessageDesc m;
+  m.name = name;
+  m.mid = mid;
+  m.kind = kind;
+  m.function_code = fc;
+  m.size = static_cast<std::uint16_t>(size);
+  m.description = desc;
+  m.fields = f;
+  m.field_count = static_cast<std::uint16_t>(nf);
+  d.add(m);
+}
+}  // namespace
+
+TouchdownApp::TouchdownApp() : fsw::App("touchdown"), table_(kTouchdownTableSchema) {}
+
+std::unique_ptr<fsw::App> make_touchdown_app() { return std::unique_ptr<fsw::App>(new TouchdownApp()); }
+
+void TouchdownApp::register_messages(fsw::MessageDictionary& d) const {
+  add_msg(d, "TOUCHDOWN.NOOP", kTouchdownCmdMid, fsw::MsgKind::kCommand, kFcNoop, sizeof(TouchdownNoArgCmd), "No-op");
+  add_msg(d, "TOUCHDOWN.RESET_COUNTERS", kTouchdownCmdMid, fsw::MsgKind::kCommand, kFcResetCounters,
+          sizeof(TouchdownNoArgCmd), "Zero touchdown counters");
+  add_msg(d, "TOUCHDOWN.STATUS", kTouchdownStatusMid, fsw::MsgKind::kTelemetry, 0, sizeof(TouchdownStatusPkt),
+          "Touchdown monitor state, 200 Hz", kStatusFields, sizeof(kStatusFields) / sizeof(kStatusFields[0]));
+  add_msg(d, "TOUCHDOWN.HK", kTouchdownHkMid, fsw::MsgKind::kTelemetry, 0, sizeof(TouchdownHkPkt),
+          "touchdown housekeeping", kHkFields, sizeof(kHkFields) / sizeof(kHkFields[0]));
+}
+
+void TouchdownApp::register_tables(fsw::TableCatalog& cat) const { cat.add(&kTouchdownTableSchema); }
+
+fsw::Status TouchdownApp::init(fsw::AppContext& ctx) {
+  char path[256];
+  if (!table_path(kTouchdownTableSchema.file, path, sizeof path)) return fsw::Status::kError;
+  if (table_.load(path, ctx.events, name()) != fsw::TableStatus::kOk || !table_.activate()) return fsw::Status::kError;
+  params_ = read_params(table_.active());
+  if (!TouchdownDetector::config_valid(params_.detector)) {
+    event(kEvTdTable, fsw::EventType::kError, "touchdown detector parameters inconsistent");
+    return fsw::Status::kError;
+  }
+  det_.configure(params_.detector);
+  fsw::SoftwareBus& sb = *ctx.sb;
+  if (sb.create_pipe("TD_CMD", 8, cmd_pipe_) != fsw::SbStatus::kOk ||
+      sb.subscribe(cmd_pipe_, kTouchdownCmdMid, 8) != fsw::SbStatus::kOk ||
+      sb.create_pipe("TD_IN", 2, in_pipe_) != fsw::SbStatus::kOk ||
+      sb.subscribe_latest(in_pipe_, autonomy::kAutonomyStatusMid) != fsw::SbStatus::kOk) {
+    return fsw::Status::kError;
+  }
+  set_command_mid(kTouchdownCmdMid);
+  fsw::init_tlm(status_, kTouchdownStatusMid);
+  fsw::init_tlm(hk_, kTouchdownHkMid);
+  if (ctx.devices.imu == nullptr) {
+    event(kEvTdNoImu, fsw::EventType::kError, "no IMU in this configuration: touchdown cannot be detected");
+  }
+  if (ctx.devices.motor == nullptr) {
+    event(kEvTdCutFailed, fsw::EventType::kError, "no motor switch in this configuration");
+  }
+  event(kEvTdStarted, fsw::EventType::kInfo, "touchdown started: impulse %.1f m/s^2, jerk %.0f m/s^3",
+        params_.detector.impulse_mps2, params_.detector.jerk_mps3);
+  return fsw::Status::kOk;
+}
+
+void TouchdownApp::on_reset_counters() {
+  hk_.imu_samples = 0;
+  hk_.detections = 0;
+  hk_.arm_count = 0;
+  hk_.cut_errors = 0;
+  hk_.no_imu_cycles = 0;
+}
+
+void TouchdownApp::read_arming() {
+  std::size_t len = 0;
+  for (int k = 0; k < 2 && ctx_->sb->receive(in_pipe_, rx_, sizeof rx_, len) == fsw::SbStatus::kOk; ++k) {
+    if (fsw::get_msg_id(rx_) != autonomy::kAutonomyStatusMid || len != sizeof(autonomy::AutonomyStatusPkt)) continue;
+    autonomy::AutonomyStatusPkt s;
+    std::memcpy(&s, rx_, sizeof s);
+    arm_request_ = (s.flags & autonomy::kStTouchdownArmed) != 0;
+  }
+}
+
+void TouchdownApp::cut_motors() {
+  fsw::dev::MotorSwitch* m = ctx_->devices.motor;
+  const fsw::dev::DevStatus st = m != nullptr ? m->cut() : fsw::dev::DevStatus::kNotOpen;
+  if (st == fsw::dev::DevStatus::kOk) {
+    motor_cut_ = true;
+  } else {
+    ++hk_.cut_errors;
+    event(kEvTdCutFailed, fsw::EventType::kCritical, "motor cut failed: %s", fsw::dev::to_string(st));
+  }
+}
+
+void TouchdownApp::cycle(std::uint64_t now_us) {
+  process_commands(cmd_pipe_);
+  read_arming();
+  if (arm_request_ && !det_.status().armed) {
+    det_.arm();
+    motor_cut_ = false;
+    silent_cycles_ = 0;
+    ++hk_.arm_count;
+    event(kEvTdArmed, fsw::EventType::kInfo, "touchdown monitor armed");
+  } else if (!arm_request_ && det_.status().armed) {
+    det_.disarm();
+    event(kEvTdDisarmed, fsw::EventType::kInfo, "touchdown monitor disarmed");
+  }
+  // Always drain, armed or not, so an arming edge starts from fresh samples.
+  std::size_t n = 0;
+  if (ctx_->devices.imu != nullptr) {
+    n = ctx_->devices.imu->drain(batch_, kImuBatch);
+    hk_.imu_dropped = ctx_->devices.imu->dropped_count();
+  }
+  hk_.imu_samples += static_cast<std::uint32_t>(n);
+  if (det_.status().armed) {
+    silent_cycles_ = (n == 0) ? silent_cycles_ + 1 : 0;
+    if (silent_cycles_ == params_.imu_silent_cycles) {
+      ++hk_.no_imu_cycles;
+      event(kEvTdNoImu, fsw::EventType::kError, "armed but IMU silent for %u cycles", silent_cycles_);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (det_.feed(batch_[i])) {
+        ++hk_.detections;
+        cut_motors();
+        event(kEvTdDetected, fsw::EventType::kInfo, "touchdown at %.3f s (rise %.1f m/s^2): motors cut",
+              batch_[i].time_us * 1e-6, det_.status().peak_rise_mps2);
+        break;
+      }
+    }
+  }
+  const DetectorStatus& ds = det_.status();
+  status_.armed = ds.armed ? 1 : 0;
+  status_.fired = ds.fired ? 1 : 0;
+  status_.motor_cut = motor_cut_ ? 1 : 0;
+  status_.candidates = ds.candidates;
+  status_.fire_time_us = ds.fire_time_us;
+  status_.filtered_fz_mps2 = static_cast<float>(ds.filtered_fz_mps2);
+  status_.baseline_fz_mps2 = static_cast<float>(ds.baseline_fz_mps2);
+  status_.peak_rise_mps2 = static_cast<float>(ds.peak_rise_mps2);
+  fsw::set_timestamp_us(&status_, now_us);
+  ctx_->sb->publish(&status_, sizeof status_);
+  if (now_us >= next_hk_us_) {
+    fill_hk_common(hk_.common, table_.crc());
+    fsw::set_timestamp_us(&hk_, now_us);
+    ctx_->sb->publish(&hk_, sizeof hk_);
+    next_hk_us_ = now_us + params_.hk_period_us;
+  }
+}
+
+}  // namespace touchdown
