@@ -73,9 +73,15 @@ bool checksum_valid(const void* packet, std::size_t total_len) {
 
 void set_timestamp_us(void* packet, std::uint64_t time_us) {
   std::uint8_t* p = bytes(packet) + 6;
-  const std::uint32_t sec = static_cast<std::uint32_t>(time_us / 1000000u);
+  std::uint32_t sec = static_cast<std::uint32_t>(time_us / 1000000u);
   const std::uint64_t rem_us = time_us % 1000000u;
-  const std::uint16_t sub = static_cast<std::uint16_t>((rem_us << 16) / 1000000u);
+  // Round to the nearest subsecond tick; a round-up to 65536 carries into the seconds.
+  std::uint64_t sub64 = ((rem_us << 16) + 500000u) / 1000000u;
+  if (sub64 >= 65536u) {
+    sub64 -= 65536u;
+    ++sec;
+  }
+  const std::uint16_t sub = static_cast<std::uint16_t>(sub64);
   p[0] = static_cast<std::uint8_t>(sec >> 24);
   p[1] = static_cast<std::uint8_t>(sec >> 16);
   p[2] = static_cast<std::uint8_t>(sec >> 8);

@@ -111,11 +111,25 @@ void Worker::thread_main() {
     out_.clear();
     task_.run(current_, current_len_, clock_.now_us(), out_);
     const std::uint64_t dt_us = (RealClock::monotonic_ns() - t0) / 1000u;
+    // Publish without the worker lock: post() must never wait behind the bus.
+    std::uint32_t ok = 0, bad = 0;
+    for (std::size_t i = 0; i < out_.count(); ++i) {
+      std::size_t len = 0;
+      const std::uint8_t* p = out_.packet(i, len);
+      const SbStatus st = sb_.publish(p, len);
+      if (st == SbStatus::kOk || st == SbStatus::kNoRoute) {
+        ++ok;
+      } else {
+        ++bad;
+      }
+    }
+    out_.clear();
     lk.lock();
     stats_.last_run_us = dt_us;
     if (dt_us > stats_.max_run_us) stats_.max_run_us = dt_us;
     ++stats_.runs;
-    publish_outputs(out_);
+    stats_.output_packets += ok;
+    stats_.publish_errors += bad;
     stats_.busy = false;
   }
 }
