@@ -21,11 +21,11 @@ bool rule_mode(const fsw::TableImage& t, char* msg, std::size_t cap) {
 bool rule_flight(const fsw::TableImage& t, char* msg, std::size_t cap) {
   const bool flight = std::strcmp(t.get_string("mode"), "flight") == 0;
   if (flight && t.get_bool("allow_unauthenticated")) {
-    std::snprintf(msg, cap, "allow_unauthenticated is bench-only; flight requires signed commands");
+    std::snprintf(msg, cap, "allow_unauthenticated is bench-only");
     return false;
   }
   if (flight && t.get_bool("create_dev_key")) {
-    std::snprintf(msg, cap, "create_dev_key is sim/bench-only; flight needs an installed key");
+    std::snprintf(msg, cap, "create_dev_key is sim/bench-only");
     return false;
   }
   return true;
@@ -63,7 +63,7 @@ const fsw::ParamDesc kParams[] = {
 
 const fsw::CrossRule kRules[] = {
     {"mode_known", "mode is sim, bench or flight", rule_mode},
-    {"flight_refuses_bench_switches", "flight: no unauthenticated commands, no dev key", rule_flight},
+    {"flight_rule", "flight: no unauthenticated commands, no dev key", rule_flight},
     {"bind_address_dotted_quad", "bind_address parses as IPv4", rule_address},
 };
 

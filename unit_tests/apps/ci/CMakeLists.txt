@@ -3,6 +3,13 @@ fsw_add_cpputest(NAME ci_logic_tests
   LIBS ci_logic
   TIMEOUT 60)
 
+if(TARGET ci_app)
+  fsw_add_cpputest(NAME ci_app_tests
+    SOURCES test_ci_app.cpp
+    LIBS ci_app
+    TIMEOUT 120)
+endif()
+
 # Bounded fuzz run of the ingest parser inside make test (libFuzzer needs clang).
 find_program(FSW_CLANGXX clang++)
 if(FSW_CLANGXX)

@@ -1,0 +1,237 @@
+// ci app over real loopback UDP: signed commands reach the bus, malformed ones never do,
+// housekeeping counts every reason, and a flood of 100,000 malformed datagrams does not
+// stop valid commands.
+#include <CppUTest/TestHarness.h>
+
+#include <atomic>
+#include <memory>
+#include <random>
+#include <thread>
+
+#include <fsw/clock.hpp>
+#include <fsw/event.hpp>
+#include <fsw/sb.hpp>
+#include <plat/udp_socket.hpp>
+
+#include "ci_app.hpp"
+#include "test_helpers.hpp"
+
+namespace {
+
+constexpr fsw::MsgId kTestMid = 0x18F0;  // a stand-in app command: fc 2 with 4 argument bytes
+constexpr std::size_t kTestCmdBytes = 12;
+
+struct Rig {
+  std::string dir = ci_test::make_temp_dir();
+  fsw::LockstepClock clock{1000};
+  std::unique_ptr<fsw::SoftwareBus> sb{new fsw::SoftwareBus()};
+  std::unique_ptr<fsw::EventService> events;
+  std::unique_ptr<fsw::MessageDictionary> dict{new fsw::MessageDictionary()};
+  fsw::EventCapture capture;
+  fsw::AppContext ctx;
+  ci::CiApp app;
+  std::string table;
+  fsw::PipeId target = fsw::kInvalidPipe;
+  plat::UdpSocket tx;
+  ci::KeyRing keys;
+
+  explicit Rig(bool allow_unauth = false) {
+    fsw::EventConfig ec;
+    ec.console = false;
+    events.reset(new fsw::EventService(sb.get(), &clock, ec));
+    events->add_sink(&capture);
+    ctx.sb = sb.get();
+    ctx.events = events.get();
+    ctx.clock = &clock;
+    ctx.dict = dict.get();
+    app.register_messages(*dict);
+    fsw::MessageDesc d;
+    d.name = "TEST.DO";
+    d.mid = kTestMid;
+    d.kind = fsw::MsgKind::kCommand;
+    d.function_code = 2;
+    d.size = kTestCmdBytes;
+    dict->add(d);
+    table = "mode = \"sim\"\nbind_address = \"127.0.0.1\"\nport = 0\ncreate_dev_key = true\n"
+            "max_packets_per_cycle = 512\n"
+            "allow_unauthenticated = " + std::string(allow_unauth ? "true" : "false") + "\n"
+            "key_file = \"" + dir + "/dev.key\"\ncounter_file = \"" + dir + "/ctr\"\n";
+    app.use_table_text(table.c_str());
+    app.attach(ctx);
+  }
+  ~Rig() { ci_test::remove_tree(dir); }
+
+  void start() {
+    CHECK_EQUAL(static_cast<int>(fsw::Status::kOk), static_cast<int>(app.init(ctx)));
+    CHECK_TRUE(app.bound_port() != 0);
+    CHECK_TRUE(sb->create_pipe("TARGET", 64, target) == fsw::SbStatus::kOk);
+    CHECK_TRUE(sb->subscribe(target, kTestMid, 64) == fsw::SbStatus::kOk);
+    CHECK_EQUAL(static_cast<int>(ci::KeyFileStatus::kOk),
+                static_cast<int>(ci::load_key_file(dir + "/dev.key", keys, nullptr)));
+    CHECK_TRUE(tx.open(plat::Endpoint::loopback(0), false) == plat::NetStatus::kOk);
+  }
+  void send(const std::vector<std::uint8_t>& p) {
+    CHECK_TRUE(tx.send_to(plat::Endpoint::loopback(app.bound_port()), p.data(), p.size()) == plat::NetStatus::kOk);
+  }
+  void step(int cycles = 1) {
+    for (int i = 0; i < cycles; ++i) {
+      clock.advance_to(clock.now_us() + 20000);
+      app.cycle(clock.now_us());
+    }
+  }
+  std::size_t drain_target(std::vector<std::uint8_t>* last = nullptr) {
+    std::size_t n = 0;
+    std::uint8_t buf[fsw::kMaxPacketSize];
+    std::size_t len = 0;
+    while (n < 100000 && sb->receive(target, buf, sizeof buf, len, 0) == fsw::SbStatus::kOk) {
+      ++n;
+      if (last != nullptr) last->assign(buf, buf + len);
+    }
+    return n;
+  }
+  std::vector<std::uint8_t> good(std::uint64_t counter) {
+    return ci_test::signed_cmd(ci_test::plain_cmd(kTestMid, 2, 4, 0x11), *keys.at(0), counter);
+  }
+};
+
+}  // namespace
+
+TEST_GROUP(CiApp) {};
+
+TEST(CiApp, SignedCommandReachesTheBusWithoutTrailer) {
+  Rig rig;
+  rig.start();
+  rig.send(rig.good(1));
+  rig.step();
+  std::vector<std::uint8_t> got;
+  CHECK_EQUAL(1u, rig.drain_target(&got));
+  CHECK_EQUAL(kTestCmdBytes, got.size());
+  CHECK_EQUAL(2, got[6]);
+  CHECK_EQUAL(0x11, got[11]);
+  CHECK_EQUAL(1u, rig.app.ingest_counters().accepted);
+}
+
+TEST(CiApp, OwnNoopThroughTheUplinkCountsAndHousekeepingShowsReasons) {
+  Rig rig;
+  rig.start();
+  rig.send(ci_test::signed_cmd(ci_test::plain_cmd(ci::kCiCmdMid, ci::kFcNoop, 0), *rig.keys.at(0), 5));
+  rig.send(ci_test::plain_cmd(kTestMid, 2, 4));                        // unsigned: flight rule
+  rig.send(ci_test::signed_cmd(ci_test::plain_cmd(kTestMid, 2, 4), ci_test::test_key(1, 9), 6));  // wrong key bytes
+  rig.send(rig.good(5));                                               // replay of counter 5
+  rig.step();  // ingest: noop published to CI's own pipe
+  rig.step();  // CI processes its noop; HK is due again only after hk_period_us
+  CHECK_EQUAL(1u, rig.app.cmd_count());
+  CHECK_EQUAL(0u, rig.drain_target());
+  rig.clock.advance_to(rig.clock.now_us() + 2000000);
+  rig.step();
+  const ci::CiHkPkt& hk = rig.app.last_hk();
+  CHECK_EQUAL(4u, hk.packets_received);
+  CHECK_EQUAL(1u, hk.commands_accepted);
+  CHECK_EQUAL(3u, hk.commands_rejected);
+  CHECK_EQUAL(1u, hk.rej_not_authenticated);
+  CHECK_EQUAL(1u, hk.rej_bad_mac);
+  CHECK_EQUAL(1u, hk.rej_replay);
+  CHECK_EQUAL(5u, hk.last_auth_counter);
+  CHECK_EQUAL(1, hk.auth_required);
+  CHECK_EQUAL(1u, hk.common.cmd_count);
+  CHECK_TRUE(rig.capture.contains("command not authenticated"));
+  CHECK_TRUE(rig.capture.contains("authentication code wrong"));
+  CHECK_TRUE(rig.capture.contains("replayed"));
+}
+
+TEST(CiApp, BenchTableAcceptsPlainCfsCommand) {
+  Rig rig(true);
+  rig.start();
+  rig.send(ci_test::plain_cmd(kTestMid, 2, 4));
+  rig.step();
+  CHECK_EQUAL(1u, rig.drain_target());
+  CHECK_TRUE(rig.capture.contains("BENCH"));
+}
+
+TEST(CiApp, FlightTableWithBenchSwitchIsRefused) {
+  Rig rig;
+  rig.table = "mode = \"flight\"\nallow_unauthenticated = true\nport = 0\n";
+  rig.app.use_table_text(rig.table.c_str());
+  CHECK_EQUAL(static_cast<int>(fsw::Status::kError), static_cast<int>(rig.app.init(rig.ctx)));
+  const fsw::EventRecord* ev = rig.capture.last();
+  CHECK_TRUE(ev != nullptr);
+  STRCMP_CONTAINS("allow_unauthenticated", ev->text);
+}
+
+TEST(CiApp, FlightTableRefusesDevKeyCreation) {
+  Rig rig;
+  rig.table = "mode = \"flight\"\ncreate_dev_key = true\nport = 0\n";
+  rig.app.use_table_text(rig.table.c_str());
+  CHECK_EQUAL(static_cast<int>(fsw::Status::kError), static_cast<int>(rig.app.init(rig.ctx)));
+}
+
+TEST(CiApp, RejectionEventsAreRateLimited) {
+  Rig rig;
+  rig.start();
+  rig.capture.clear();
+  for (int i = 0; i < 50; ++i) rig.send(ci_test::plain_cmd(kTestMid, 2, 4));
+  rig.step();
+  CHECK_EQUAL(50u, rig.app.ingest_counters().by_reason[static_cast<std::size_t>(ci::Reject::kNotAuthenticated)]);
+  const std::size_t evs = rig.capture.count_id(ci::kEvtRejectBase + static_cast<std::uint16_t>(ci::Reject::kNotAuthenticated));
+  CHECK_TRUE(evs >= 1);
+  CHECK_TRUE(evs <= 8);  // the event service's burst per window
+}
+
+TEST(CiApp, FloodOfMalformedPacketsDoesNotStopValidCommands) {
+  Rig rig;
+  rig.start();
+  std::mt19937 rng(1234);
+  const std::uint16_t port = rig.app.bound_port();
+  constexpr int kMalformed = 100000;
+  constexpr int kEvery = 1000;  // one valid command per 1000 malformed
+  std::vector<std::vector<std::uint8_t>> valid;
+  for (int i = 0; i < kMalformed / kEvery; ++i) valid.push_back(rig.good(100 + static_cast<std::uint64_t>(i)));
+  auto bad_template = rig.good(1);  // replayed/tampered variants of a real command
+  std::atomic<bool> done{false};
+  std::atomic<int> send_failures{0};
+  std::thread flooder([&]() {
+    plat::UdpSocket s;
+    if (s.open(plat::Endpoint::loopback(0), false) != plat::NetStatus::kOk) return;
+    std::vector<std::uint8_t> junk(64);
+    for (int i = 0; i < kMalformed; ++i) {
+      const std::size_t n = 1 + rng() % 60;
+      for (std::size_t k = 0; k < n; ++k) junk[k] = static_cast<std::uint8_t>(rng());
+      if (i % 3 == 1) {  // a plausible command with a wrong MAC: exercises the expensive path
+        junk.assign(bad_template.begin(), bad_template.end());
+        junk[9] ^= 0x5A;  // an argument byte: the MAC no longer matches
+        ci::write_checksum(junk.data(), junk.size());
+        s.send_to(plat::Endpoint::loopback(port), junk.data(), junk.size());
+        junk.resize(64);
+      } else if (s.send_to(plat::Endpoint::loopback(port), junk.data(), n) != plat::NetStatus::kOk) {
+        ++send_failures;
+      }
+      if (i % kEvery == kEvery / 2) {
+        const auto& v = valid[static_cast<std::size_t>(i / kEvery)];
+        s.send_to(plat::Endpoint::loopback(port), v.data(), v.size());
+      }
+      // Do not outrun the kernel's receive queue: the test is about ci, not about UDP loss.
+      if (i % 2000 == 1999) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    done = true;
+  });
+  std::size_t delivered = 0;
+  for (int guard = 0; guard < 200000; ++guard) {
+    rig.step();
+    delivered += rig.drain_target();
+    if (done && rig.app.ingest_counters().accepted + rig.app.ingest_counters().rejected >=
+                    static_cast<std::uint32_t>(kMalformed + kMalformed / kEvery)) {
+      break;
+    }
+    if (done && guard > 150000) break;
+  }
+  flooder.join();
+  rig.step(3);
+  delivered += rig.drain_target();
+  const ci::IngestCounters& c = rig.app.ingest_counters();
+  // Every valid command came through, in order, and nothing malformed reached the bus.
+  CHECK_EQUAL(static_cast<std::size_t>(kMalformed / kEvery), delivered);
+  CHECK_EQUAL(static_cast<std::uint32_t>(kMalformed / kEvery), c.accepted);
+  CHECK_EQUAL(0, send_failures.load());
+  CHECK_EQUAL(static_cast<std::uint32_t>(kMalformed), c.rejected);
+  CHECK_TRUE(c.by_reason[static_cast<std::size_t>(ci::Reject::kBadMac)] > 30000);
+}
