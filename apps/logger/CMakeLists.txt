@@ -3,3 +3,10 @@
 add_library(logger_logic STATIC log_store.cpp record_policy.cpp)
 target_include_directories(logger_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(logger_logic PUBLIC fsw_devices)
+
+if(TARGET fsw_core)
+  add_library(logger_app STATIC logger_app.cpp logger_table.cpp)
+  # Only the POSE.STATE layout is used (header-only), so no link to the pose app.
+  target_include_directories(logger_app PRIVATE ${CMAKE_SOURCE_DIR}/apps/pose)
+  target_link_libraries(logger_app PUBLIC logger_logic fsw_core)
+endif()
