@@ -1,0 +1,144 @@
+// touchdown app shell on a real bus: arming from AUTONOMY.STATUS, motor cut on contact,
+// nothing when disarmed, command length checks.
+#include <CppUTest/TestHarness.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "apps/autonomy/autonomy_msgs.hpp"
+#include "fsw/clock.hpp"
+#include "fsw/event.hpp"
+#include "fsw/sb.hpp"
+#include "touchdown_app.hpp"
+
+namespace {
+class FakeImu : public fsw::dev::ImuSource {
+ public:
+  fsw::dev::ImuSample q[256];
+  std::size_t n = 0;
+  void push(std::uint64_t t_us, float fz) {
+    if (n < 256) {
+      q[n] = fsw::dev::ImuSample{};
+      q[n].time_us = t_us;
+      q[n].specific_force_mps2[2] = fz;
+      ++n;
+    }
+  }
+  std::size_t drain(fsw::dev::ImuSample* out, std::size_t cap) override {
+    const std::size_t k = n < cap ? n : cap;
+    for (std::size_t i = 0; i < k; ++i) out[i] = q[i];
+    n = 0;
+    return k;
+  }
+  std::uint32_t dropped_count() const override { return 0; }
+};
+class FakeMotor : public fsw::dev::MotorSwitch {
+ public:
+  bool on = true;
+  int cuts = 0;
+  fsw::dev::DevStatus arm() override { on = true; return fsw::dev::DevStatus::kOk; }
+  fsw::dev::DevStatus cut() override { on = false; ++cuts; return fsw::dev::DevStatus::kOk; }
+  bool armed() const override { return on; }
+};
+}  // namespace
+
+TEST_GROUP(TouchdownApp) {
+  fsw::LockstepClock clock;
+  fsw::SoftwareBus* sb = nullptr;
+  fsw::EventService* ev = nullptr;
+  fsw::EventCapture cap;
+  fsw::AppContext ctx;
+  FakeImu imu;
+  FakeMotor motor;
+  touchdown::TouchdownApp* app = nullptr;
+  fsw::PipeId out_pipe = fsw::kInvalidPipe;
+  std::uint64_t t_us = 0;
+
+  void setup() override {
+    sb = new fsw::SoftwareBus();
+    fsw::EventConfig ec;
+    ec.console = false;
+    ev = new fsw::EventService(sb, &clock, ec);
+    ev->add_sink(&cap);
+    ctx.sb = sb;
+    ctx.events = ev;
+    ctx.clock = &clock;
+    ctx.tables_dir = "tables";
+    ctx.devices.imu = &imu;
+    ctx.devices.motor = &motor;
+    app = new touchdown::TouchdownApp();
+    app->attach(ctx);
+    CHECK(app->init(ctx) == fsw::Status::kOk);
+    sb->create_pipe("T_OUT", 8, out_pipe);
+    sb->subscribe_latest(out_pipe, touchdown::kTouchdownStatusMid);
+  }
+  void teardown() override {
+    delete app;
+    delete ev;
+    delete sb;
+  }
+  void publish_arming(bool armed) {
+    autonomy::AutonomyStatusPkt s{};
+    fsw::init_tlm(s, autonomy::kAutonomyStatusMid);
+    s.flags = autonomy::kStMotorsEnabled | (armed ? autonomy::kStTouchdownArmed : 0);
+    sb->publish(&s, sizeof s);
+  }
+  // One 200 Hz cycle with five 1 kHz samples of body-z specific force fz.
+  void cycle(float fz) {
+    for (int i = 0; i < 5; ++i) {
+      t_us += 1000;
+      imu.push(t_us, fz);
+    }
+    clock.advance_to(t_us);
+    app->cycle(t_us);
+  }
+  touchdown::TouchdownStatusPkt status() {
+    touchdown::TouchdownStatusPkt p{};
+    std::size_t len = 0;
+    alignas(8) std::uint8_t buf[fsw::kMaxPacketSize];
+    if (sb->receive(out_pipe, buf, sizeof buf, len) == fsw::SbStatus::kOk) std::memcpy(&p, buf, sizeof p);
+    return p;
+  }
+};
+
+TEST(TouchdownApp, ContactWhileArmedCutsMotorsWithinOneCycle) {
+  publish_arming(true);
+  for (int k = 0; k < 20; ++k) cycle(1.5f);  // final drop: low thrust
+  CHECK(motor.on);
+  cycle(25.0f);  // contact impulse
+  cycle(12.0f);
+  CHECK_FALSE(motor.on);
+  CHECK_EQUAL(1, motor.cuts);
+  const auto st = status();
+  CHECK_EQUAL(1, st.fired);
+  CHECK_EQUAL(1, st.motor_cut);
+  CHECK(cap.count_id(touchdown::kEvTdDetected) == 1);
+}
+
+TEST(TouchdownApp, SameImpulseWhileDisarmedDoesNothing) {
+  publish_arming(false);
+  for (int k = 0; k < 20; ++k) cycle(1.5f);
+  cycle(25.0f);
+  cycle(12.0f);
+  CHECK(motor.on);
+  CHECK_EQUAL(0, status().fired);
+}
+
+TEST(TouchdownApp, SilentImuWhileArmedRaisesEvent) {
+  publish_arming(true);
+  for (int k = 0; k < 6; ++k) {
+    t_us += 5000;
+    clock.advance_to(t_us);
+    app->cycle(t_us);
+  }
+  CHECK(cap.count_id(touchdown::kEvTdNoImu) >= 1);
+}
+
+TEST(TouchdownApp, ShortCommandRejectedNoopCounted) {
+  touchdown::TouchdownNoArgCmd c{};
+  fsw::init_cmd(c, touchdown::kTouchdownCmdMid, touchdown::kFcNoop);
+  CHECK(app->dispatch_command(&c, sizeof c));
+  CHECK_EQUAL(1, app->cmd_count());
+  CHECK_FALSE(app->dispatch_command(&c, 5));  // shorter than a command header
+  CHECK_EQUAL(1, app->cmd_error_count());
+}
