@@ -112,10 +112,12 @@ TableStatus Table::reject(TableStatus st, const char* src, const char* key, cons
   ++rejects_;
   pending_ = false;
   if (ev) {
-    // Event text is capped at 122 chars; the file name comes first so it survives truncation
-    // only partially for very long paths, so put the key and rule first.
-    ev->send(app, 30, EventType::kError, "table rejected: key '%s' %s (%s) file %s", key ? key : "-", to_string(st),
-             rule ? rule : "", src ? src : "?");
+    // Event text is capped at 122 chars: the file's base name, then key, check and rule, so
+    // the rule detail is what gets truncated if anything.
+    const char* base = src ? std::strrchr(src, '/') : nullptr;
+    base = base ? base + 1 : (src ? src : "?");
+    ev->send(app, kTableRejectEventId, EventType::kError, "table %s rejected: '%s' %s: %s", base, key ? key : "-",
+             to_string(st), rule ? rule : "");
   }
   return st;
 }
@@ -298,7 +300,7 @@ TableStatus Table::load_string(const char* text, const char* src, EventService* 
     char msg[96] = {0};
     if (!cr.check(img, msg, sizeof msg)) {
       char why[120];
-      std::snprintf(why, sizeof why, "%s: %s", cr.name, msg[0] ? msg : cr.description);
+      std::snprintf(why, sizeof why, "%s", msg[0] ? msg : cr.description);
       return reject(TableStatus::kRuleFailed, src, cr.name, why, events, app);
     }
   }

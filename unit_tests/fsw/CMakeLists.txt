@@ -2,3 +2,6 @@
 fsw_add_cpputest(NAME fsw_msg_tests SOURCES test_msg.cpp LIBS fsw_core TIMEOUT 60)
 fsw_add_cpputest(NAME fsw_sb_tests SOURCES test_sb.cpp LIBS fsw_core TIMEOUT 120)
 fsw_add_cpputest(NAME fsw_alloc_tests SOURCES test_alloc.cpp LIBS fsw_core fsw_alloc_probe TIMEOUT 60)
+fsw_add_cpputest(NAME fsw_event_tests SOURCES test_event.cpp LIBS fsw_core TIMEOUT 60)
+fsw_add_cpputest(NAME fsw_table_tests SOURCES test_table.cpp LIBS fsw_core TIMEOUT 60)
+fsw_add_cpputest(NAME fsw_sched_tests SOURCES test_scheduler.cpp LIBS fsw_core TIMEOUT 60)

@@ -27,6 +27,7 @@ constexpr std::size_t kTableMaxParams = 64;
 constexpr std::size_t kTableMaxArray = 32;
 constexpr std::size_t kTableMaxString = 64;
 constexpr std::size_t kTableMaxFileBytes = 64 * 1024;
+constexpr std::uint16_t kTableRejectEventId = 30;  // event id of every table rejection
 
 struct ParamDesc {
   const char* key = "";
