@@ -5,3 +5,5 @@ fsw_add_cpputest(NAME fsw_alloc_tests SOURCES test_alloc.cpp LIBS fsw_core fsw_a
 fsw_add_cpputest(NAME fsw_event_tests SOURCES test_event.cpp LIBS fsw_core TIMEOUT 60)
 fsw_add_cpputest(NAME fsw_table_tests SOURCES test_table.cpp LIBS fsw_core TIMEOUT 60)
 fsw_add_cpputest(NAME fsw_sched_tests SOURCES test_scheduler.cpp LIBS fsw_core TIMEOUT 60)
+fsw_add_cpputest(NAME fsw_worker_tests SOURCES test_worker.cpp LIBS fsw_core TIMEOUT 60)
+fsw_add_cpputest(NAME fsw_frame_pool_tests SOURCES test_frame_pool.cpp LIBS fsw_core TIMEOUT 60)
