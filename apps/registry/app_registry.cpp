@@ -5,6 +5,8 @@
 #include "control_app.hpp"
 #include "pose_app.hpp"
 #include "touchdown_app.hpp"
+#include "ci_app.hpp"
+#include "to_app.hpp"
 
 void register_all_apps(fsw::AppRegistry& registry) {
   // One line per app: the name is what tables/startup.toml and tables/schedule.toml use.
@@ -13,4 +15,6 @@ void register_all_apps(fsw::AppRegistry& registry) {
   (void)registry.add("autonomy", &autonomy::make_autonomy_app);
   (void)registry.add("control", &control::make_control_app);
   (void)registry.add("touchdown", &touchdown::make_touchdown_app);
+  (void)registry.add("ci", &ci::make_ci_app);
+  (void)registry.add("to", &to::make_to_app);
 }
