@@ -15,3 +15,17 @@ add_library(platform_linux STATIC
   bench_can.cpp)
 target_include_directories(platform_linux PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(platform_linux PUBLIC fsw_devices Threads::Threads PRIVATE PkgConfig::GPIOD ${OpenCV_LIBS})
+
+# Drivers table + the run modes of build/bin/fsw that use the real drivers (--hil, --flight).
+if(TARGET fsw_core)
+  add_library(platform_linux_exec STATIC exec/driver_set.cpp)
+  target_include_directories(platform_linux_exec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/exec)
+  target_link_libraries(platform_linux_exec PUBLIC platform_linux fsw_core)
+endif()
+if(TARGET fsw AND TARGET platform_linux_exec)
+  target_sources(fsw PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/exec/run_modes.cpp)
+  target_link_libraries(fsw PRIVATE platform_linux_exec)
+  if(FSW_FLIGHT)
+    target_compile_definitions(fsw PRIVATE FSW_FLIGHT_BUILD=1)
+  endif()
+endif()
