@@ -297,9 +297,10 @@ void Scheduler::run_frame(std::uint64_t k, std::uint64_t latency_us) {
       group_stats_[g].latency.add(latency_us);
     }
   }
+  // Counted before the apps run, so housekeeping sent from this frame includes it.
+  ++minor_cycles_;
   const std::uint64_t now = clock_.now_us();
   for (std::uint8_t i = 0; i < table_.slot_count[f]; ++i) run_entry(table_.slot_entries[f][i], now);
-  ++minor_cycles_;
 }
 
 void Scheduler::record_slips(std::uint64_t first, std::uint64_t count) {

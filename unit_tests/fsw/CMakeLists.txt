@@ -7,3 +7,4 @@ fsw_add_cpputest(NAME fsw_table_tests SOURCES test_table.cpp LIBS fsw_core TIMEO
 fsw_add_cpputest(NAME fsw_sched_tests SOURCES test_scheduler.cpp LIBS fsw_core TIMEOUT 60)
 fsw_add_cpputest(NAME fsw_worker_tests SOURCES test_worker.cpp LIBS fsw_core TIMEOUT 60)
 fsw_add_cpputest(NAME fsw_frame_pool_tests SOURCES test_frame_pool.cpp LIBS fsw_core TIMEOUT 60)
+fsw_add_cpputest(NAME fsw_exec_tests SOURCES test_executive.cpp LIBS fsw_core TIMEOUT 60)
