@@ -10,7 +10,7 @@ using fsw::ParamDesc;
 using fsw::ParamType;
 
 const ParamDesc kParams[] = {
-    {"pose_port", ParamType::kInt, "", 1, 65535, true, "UDP port the motion-capture pose packets arrive on"},
+    {"pose_port", ParamType::kInt, "", 0, 65535, true, "UDP port the motion-capture pose packets arrive on"},
     {"pose_stale_after_us", ParamType::kInt, "us", 1000, 1000000, true, "newest pose older than this = stale"},
     {"pose_rate_hz", ParamType::kFloat, "Hz", 1, 1000, false, "bench only: rate bench_sim sends pose at", 100},
     {"bench_address", ParamType::kString, "", 7, 15, false, "bench only: IPv4 address of bench_sim", 0, "127.0.0.1"},
@@ -18,10 +18,10 @@ const ParamDesc kParams[] = {
      "127.0.0.1"},
     {"can_transport", ParamType::kString, "", 3, 9, true, "\"socketcan\" (PF_CAN raw socket) or \"udp\" (bench)"},
     {"can_interface", ParamType::kString, "", 1, 15, false, "SocketCAN interface, e.g. can0 / vcan0", 0, "can0"},
-    {"can_fsw_port", ParamType::kInt, "", 1, 65535, false, "udp transport: port the flight software binds", 47110},
-    {"can_bench_port", ParamType::kInt, "", 1, 65535, false, "udp transport: port bench_sim binds", 47111},
+    {"can_fsw_port", ParamType::kInt, "", 0, 65535, false, "udp transport: port the flight software binds", 47110},
+    {"can_bench_port", ParamType::kInt, "", 0, 65535, false, "udp transport: port bench_sim binds", 47111},
     {"can_silent_timeout_us", ParamType::kInt, "us", 1000, 1000000, true, "no IMU frame for this long = silent bus"},
-    {"camera_port", ParamType::kInt, "", 1, 65535, false, "bench only: UDP port of the camera frame chunks", 47120},
+    {"camera_port", ParamType::kInt, "", 0, 65535, false, "bench only: UDP port of the camera frame chunks", 47120},
     {"camera_width", ParamType::kInt, "px", 16, 4096, false, "camera image width", 320},
     {"camera_height", ParamType::kInt, "px", 16, 4096, false, "camera image height", 240},
     {"camera_device", ParamType::kString, "", 1, 63, false, "flight only: V4L2 device", 0, "/dev/video0"},
@@ -65,7 +65,9 @@ bool rule_gpio(const fsw::TableImage& t, char* msg, std::size_t cap) {
 bool rule_ports_distinct(const fsw::TableImage& t, char* msg, std::size_t cap) {
   const std::int64_t p = t.get_int("pose_port"), a = t.get_int("can_fsw_port", 47110),
                      b = t.get_int("can_bench_port", 47111), c = t.get_int("camera_port", 47120);
-  if (p != a && p != b && p != c && a != b && a != c && b != c) return true;
+  // 0 = kernel-chosen port (tests): never a clash.
+  auto clash = [](std::int64_t x, std::int64_t y) { return x != 0 && x == y; };
+  if (!clash(p, a) && !clash(p, b) && !clash(p, c) && !clash(a, b) && !clash(a, c) && !clash(b, c)) return true;
   std::snprintf(msg, cap, "pose_port, can_fsw_port, can_bench_port and camera_port must differ");
   return false;
 }

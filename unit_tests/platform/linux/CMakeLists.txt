@@ -4,3 +4,6 @@ fsw_add_cpputest(NAME test_linux_gpio SOURCES test_motor_switch.cpp LIBS platfor
 fsw_add_cpputest(NAME test_linux_pose SOURCES test_pose_udp.cpp LIBS platform_linux TIMEOUT 30)
 fsw_add_cpputest(NAME test_linux_camera SOURCES test_camera.cpp LIBS platform_linux ${OpenCV_LIBS} TIMEOUT 60)
 fsw_add_cpputest(NAME test_linux_bench_link SOURCES test_bench_link.cpp LIBS platform_linux TIMEOUT 30)
+if(TARGET platform_linux_exec)
+  fsw_add_cpputest(NAME test_linux_drivers SOURCES test_driver_set.cpp LIBS platform_linux_exec TIMEOUT 30)
+endif()
