@@ -1,0 +1,17 @@
+# The simulated world: scenario, vehicle, contact, sensors, camera renderer. No bus inside.
+add_library(sim_world STATIC
+  scenario.cpp
+  camera_model.cpp
+  texture.cpp
+  renderer.cpp)
+target_include_directories(sim_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sim_world PUBLIC fsw_devices Eigen3::Eigen ${OpenCV_LIBS} PRIVATE PkgConfig::TOMLPP)
+target_include_directories(sim_world SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+
+add_executable(sim_render tools/sim_render.cpp)
+target_link_libraries(sim_render PRIVATE sim_world CLI11::CLI11)
+
+fsw_add_benchmark(NAME sim_bench_render JSON sim.json SOURCES bench/bench_render.cpp LIBS sim_world)
+# The renderer's per-pixel loop needs no errno or FP-trap semantics; this lets floor/sqrt/
+# conversions inline. (Not -ffast-math: results stay IEEE and repeatable.)
+set_source_files_properties(renderer.cpp texture.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

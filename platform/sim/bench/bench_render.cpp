@@ -1,0 +1,65 @@
+// SIM_Render_640x480: one full camera frame of the landing scene (and the ingress scene) from
+// a moving pose. Target: at most 5 ms per frame on one core. Reports p50_ms as a counter.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "renderer.hpp"
+#include "scenario.hpp"
+
+namespace {
+
+void run(benchmark::State& state, const sim::Scenario& sc, const Eigen::Vector3d& base) {
+  sim::Renderer r;
+  std::string err;
+  if (!r.init(sc, &err)) {
+    state.SkipWithError(err.c_str());
+    return;
+  }
+  std::vector<std::uint8_t> img(r.frame_bytes());
+  std::vector<double> ms;
+  ms.reserve(100000);
+  std::uint32_t frame = 0;
+  for (auto _ : state) {
+    // A slow circle with some tilt, so every frame differs (mip levels, tiles, occlusion).
+    const double a = 0.05 * frame;
+    const Eigen::Matrix3d R = sim::rotation_from_euler_zyx(0.1 * std::sin(a), 0.1 * std::cos(a), 0.2 * a);
+    const Eigen::Vector3d p = base + Eigen::Vector3d(0.3 * std::cos(a), 0.3 * std::sin(a), 0.0);
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool ok = r.render_body(R, p, sc.camera.exposure_us, frame++, img.data(), img.size());
+    const auto t1 = std::chrono::steady_clock::now();
+    if (!ok) {
+      state.SkipWithError("render failed");
+      return;
+    }
+    benchmark::DoNotOptimize(img.data());
+    ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+  }
+  if (!ms.empty()) {
+    std::sort(ms.begin(), ms.end());
+    state.counters["p50_ms"] = ms[ms.size() / 2];
+    state.counters["p99_ms"] = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
+    state.counters["max_ms"] = ms.back();
+  }
+}
+
+void SIM_Render_640x480(benchmark::State& state) {
+  sim::Scenario sc;
+  if (!sim::load_scenario_file("tables/scenarios/landing_a.toml", sc).ok) sc = sim::default_landing_scenario();
+  run(state, sc, Eigen::Vector3d(1.4, 0.8, 1.2));
+}
+BENCHMARK(SIM_Render_640x480)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+void SIM_Render_640x480_Ingress(benchmark::State& state) {
+  sim::Scenario sc;
+  if (!sim::load_scenario_file("tables/scenarios/ingress_60cm.toml", sc).ok) sc = sim::default_ingress_scenario();
+  run(state, sc, Eigen::Vector3d(1.5, 0.0, 1.2));
+}
+BENCHMARK(SIM_Render_640x480_Ingress)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,443 @@
+#include "renderer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "rng.hpp"
+
+namespace sim {
+namespace {
+
+constexpr float kNearM = 0.005f;  // nearest distance along the optical axis that is drawn
+constexpr float kFar = 1e30f;
+constexpr std::size_t kNoisePad = 65536;
+
+// log2 to about 0.01: only picks a mip level, where that error is invisible, and it is far
+// cheaper than std::log2 in the per-pixel loop.
+inline float fast_log2(float x) {
+  std::uint32_t i;
+  std::memcpy(&i, &x, sizeof(i));
+  const float e = static_cast<float>(static_cast<int>((i >> 23) & 255u) - 128);
+  i = (i & 0x007FFFFFu) | 0x3F800000u;
+  float m;
+  std::memcpy(&m, &i, sizeof(m));
+  return e + (-0.34484843f * m + 2.02466578f) * m - 0.67487759f;
+}
+
+Eigen::Vector3d unit(const std::array<double, 3>& v) {
+  Eigen::Vector3d d(v[0], v[1], v[2]);
+  return d.normalized();
+}
+
+float lambert(const Eigen::Vector3d& n, const Eigen::Vector3d& l, double ambient, bool two_sided) {
+  double c = n.dot(l);
+  if (two_sided) c = std::fabs(c);
+  return static_cast<float>(ambient + (1.0 - ambient) * std::max(0.0, c));
+}
+
+}  // namespace
+
+// Per-frame camera-frame coefficients of one plane. With r = (x, y, 1) the undistorted ray of
+// a pixel: w = n.r, depth t = dn / w, texture coordinates U = t * (a.r) + ka, V = t * (b.r) + kb.
+struct Renderer::FramePlane {
+  float nx, ny, nz, dn;
+  float ax, ay, az, ka;
+  float bx, by, bz, kb;
+  float umax, vmax;
+  float lod_k;
+  float gain;
+  int hole_count;
+  float holes[kMaxOpenings][4];
+  const Texture* tex;
+
+  // Nearest-hit test: updates t_best and (u, v) if this plane is hit closer.
+  inline bool hit(float x, float y, float& t_best, float& u, float& v, float& w_out) const {
+    const float w = nx * x + ny * y + nz;
+    const float t = dn / w;
+    if (!(t > kNearM && t < t_best)) return false;
+    const float uu = t * (ax * x + ay * y + az) + ka;
+    if (!(uu >= 0.0f && uu <= umax)) return false;
+    const float vv = t * (bx * x + by * y + bz) + kb;
+    if (!(vv >= 0.0f && vv <= vmax)) return false;
+    for (int h = 0; h < hole_count; ++h) {
+      if (uu > holes[h][0] && uu < holes[h][2] && vv > holes[h][1] && vv < holes[h][3]) return false;
+    }
+    t_best = t;
+    u = uu;
+    v = vv;
+    w_out = w;
+    return true;
+  }
+  // Texture coordinates where a ray already known to hit this plane meets it.
+  inline void eval(float x, float y, float& t, float& u, float& v, float& w) const {
+    w = 1.0f / (nx * x + ny * y + nz);  // here w carries 1 / (n.r): one division per pixel
+    t = dn * w;
+    u = t * (ax * x + ay * y + az) + ka;
+    v = t * (bx * x + by * y + bz) + kb;
+  }
+  // inv_w = 1 / (n.r). Footprint area in texels: t^2 / (fx fy texel^2 |n.r|).
+  inline float shade_inv(float u, float v, float t, float inv_w) const {
+    const float area = t * t * lod_k * std::fabs(inv_w);
+    const float lod = 0.5f * fast_log2(area);
+    return gain * tex->sample(u, v, lod);
+  }
+  inline float shade(float u, float v, float t, float w) const {
+    const float area = t * t * lod_k / std::fabs(w);
+    const float lod = 0.5f * fast_log2(area);
+    return gain * tex->sample(u, v, lod);
+  }
+};
+
+void build_scene_planes(const Scenario& sc, std::vector<ScenePlane>& planes) {
+  planes.clear();
+  const SceneSpec& s = sc.scene;
+  const Eigen::Vector3d l = unit(s.light_dir);
+  int tex = 0;
+  ScenePlane f;
+  const double H = s.floor_half_size_m;
+  f.p0 = Eigen::Vector3d(-H, -H, 0.0);
+  f.width_m = f.height_m = 2.0 * H;
+  f.texture = tex++;
+  f.shade = lambert(f.n, l, s.ambient, false);
+  f.owner = ScenePlane::Owner::kFloor;
+  planes.push_back(f);
+  for (std::size_t i = 0; i < s.boxes.size(); ++i) {
+    const BoxSpec& b = s.boxes[i];
+    const double yaw = b.yaw_deg * M_PI / 180.0;
+    const Eigen::Vector3d ex(std::cos(yaw), std::sin(yaw), 0.0), ey(-std::sin(yaw), std::cos(yaw), 0.0);
+    const Eigen::Vector3d ez = Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d c(b.center_xy_m[0], b.center_xy_m[1], b.base_z_m);
+    const double hx = 0.5 * b.size_m[0], hy = 0.5 * b.size_m[1], hz = b.size_m[2];
+    const int top_tex = tex++, side_tex = tex++;
+    auto add = [&](const Eigen::Vector3d& p0, const Eigen::Vector3d& eu, const Eigen::Vector3d& ev, double w,
+                   double h, int t) {
+      ScenePlane p;
+      p.p0 = p0;
+      p.eu = eu;
+      p.ev = ev;
+      p.n = eu.cross(ev);
+      p.width_m = w;
+      p.height_m = h;
+      p.texture = t;
+      p.shade = lambert(p.n, l, s.ambient, false);
+      p.owner = ScenePlane::Owner::kBox;
+      p.owner_index = static_cast<int>(i);
+      planes.push_back(p);
+    };
+    add(c + hz * ez - hx * ex - hy * ey, ex, ey, 2 * hx, 2 * hy, top_tex);
+    add(c + hx * ex - hy * ey, ey, ez, 2 * hy, hz, side_tex);
+    add(c - hx * ex + hy * ey, -ey, ez, 2 * hy, hz, side_tex);
+    add(c + hx * ex + hy * ey, -ex, ez, 2 * hx, hz, side_tex);
+    add(c - hx * ex - hy * ey, ex, ez, 2 * hx, hz, side_tex);
+    if (b.base_z_m > 0.0) add(c - hx * ex + hy * ey, ex, -ey, 2 * hx, 2 * hy, side_tex);
+  }
+  for (std::size_t i = 0; i < s.walls.size(); ++i) {
+    const WallSpec& w = s.walls[i];
+    const double yaw = w.yaw_deg * M_PI / 180.0;
+    const Eigen::Vector3d a(std::cos(yaw), std::sin(yaw), 0.0);
+    ScenePlane p;
+    p.p0 = Eigen::Vector3d(w.center_xy_m[0], w.center_xy_m[1], w.base_z_m) - 0.5 * w.width_m * a;
+    p.eu = a;
+    p.ev = Eigen::Vector3d::UnitZ();
+    p.n = p.eu.cross(p.ev);
+    p.width_m = w.width_m;
+    p.height_m = w.height_m;
+    p.two_sided = true;
+    p.texture = tex++;
+    p.shade = lambert(p.n, l, s.ambient, true);
+    p.owner = ScenePlane::Owner::kWall;
+    p.owner_index = static_cast<int>(i);
+    p.hole_count = static_cast<int>(std::min(w.openings.size(), kMaxOpenings));
+    for (int h = 0; h < p.hole_count; ++h) {
+      const OpeningSpec& o = w.openings[static_cast<std::size_t>(h)];
+      p.holes[h][0] = 0.5 * w.width_m + o.center_m[0] - 0.5 * o.size_m[0];
+      p.holes[h][2] = 0.5 * w.width_m + o.center_m[0] + 0.5 * o.size_m[0];
+      p.holes[h][1] = o.center_m[1] - w.base_z_m - 0.5 * o.size_m[1];
+      p.holes[h][3] = o.center_m[1] - w.base_z_m + 0.5 * o.size_m[1];
+    }
+    planes.push_back(p);
+  }
+}
+
+Renderer::Renderer() = default;
+Renderer::~Renderer() = default;
+
+bool Renderer::init(const Scenario& sc, std::string* err) {
+  ready_ = false;
+  const ScenarioError v = validate_scenario(sc);
+  if (!v.ok) {
+    if (err) *err = v.text();
+    return false;
+  }
+  sc_ = sc;
+  cam_ = CameraModel::from_spec(sc.camera);
+  build_scene_planes(sc, planes_);
+  if (planes_.size() > static_cast<std::size_t>(kMaxPlanes)) {
+    if (err) *err = "scene.boxes/walls: more than 64 planes";
+    return false;
+  }
+  // Texture order matches build_scene_planes: floor, then top/side per box, then walls.
+  std::vector<const TextureSpec*> specs;
+  specs.push_back(&sc.scene.floor);
+  for (const auto& b : sc.scene.boxes) {
+    specs.push_back(&b.top);
+    specs.push_back(&b.side);
+  }
+  for (const auto& w : sc.scene.walls) specs.push_back(&w.texture);
+  textures_.assign(specs.size(), Texture());
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    // Each surface gets its own stream: the same kind on two surfaces still looks different.
+    if (!textures_[i].build(*specs[i], stream_seed(sc.seed, 100 + i), err)) return false;
+  }
+  const int W = cam_.width_px(), Hh = cam_.height_px();
+  ray_x_.assign(static_cast<std::size_t>(W * Hh), 0.0f);
+  ray_y_.assign(static_cast<std::size_t>(W * Hh), 0.0f);
+  for (int y = 0; y < Hh; ++y) {
+    for (int x = 0; x < W; ++x) {
+      const Eigen::Vector2d n = cam_.pixel_to_normalized(x, y);
+      ray_x_[static_cast<std::size_t>(y * W + x)] = static_cast<float>(n.x());
+      ray_y_[static_cast<std::size_t>(y * W + x)] = static_cast<float>(n.y());
+    }
+  }
+  sub_dx_ = static_cast<float>(0.25 / cam_.fx());
+  sub_dy_ = static_cast<float>(0.25 / cam_.fy());
+  tiles_x_ = (W + kTile - 1) / kTile;
+  tiles_y_ = (Hh + kTile - 1) / kTile;
+  tile_box_.assign(static_cast<std::size_t>(tiles_x_ * tiles_y_ * 4), 0.0f);
+  tile_mask_.assign(static_cast<std::size_t>(tiles_x_ * tiles_y_), 0);
+  const float mx = static_cast<float>(0.75 / cam_.fx()), my = static_cast<float>(0.75 / cam_.fy());
+  for (int ty = 0; ty < tiles_y_; ++ty) {
+    for (int tx = 0; tx < tiles_x_; ++tx) {
+      float xmin = kFar, xmax = -kFar, ymin = kFar, ymax = -kFar;
+      for (int y = ty * kTile; y < std::min(Hh, (ty + 1) * kTile); ++y) {
+        for (int x = tx * kTile; x < std::min(W, (tx + 1) * kTile); ++x) {
+          const std::size_t i = static_cast<std::size_t>(y * W + x);
+          xmin = std::min(xmin, ray_x_[i]);
+          xmax = std::max(xmax, ray_x_[i]);
+          ymin = std::min(ymin, ray_y_[i]);
+          ymax = std::max(ymax, ray_y_[i]);
+        }
+      }
+      float* b = &tile_box_[static_cast<std::size_t>((ty * tiles_x_ + tx) * 4)];
+      b[0] = xmin - mx;
+      b[1] = xmax + mx;
+      b[2] = ymin - my;
+      b[3] = ymax + my;
+    }
+  }
+  noise_table_.assign(static_cast<std::size_t>(W * Hh) + kNoisePad, 0.0f);
+  Rng rng(stream_seed(sc.seed, 0xCA3E7Au));
+  for (auto& n : noise_table_) n = static_cast<float>(rng.normal() * sc.camera.noise_dn);
+  frame_planes_.reset(new FramePlane[kMaxPlanes]);
+  ids_.assign(static_cast<std::size_t>(W * Hh), -1);
+  ready_ = true;
+  return true;
+}
+
+// Marks the tiles whose normalised-coordinate box overlaps the plane's projection (its corners
+// clipped to the near plane), so each pixel tests only planes that can cover it.
+void Renderer::mark_tiles(int slot, const ScenePlane& p, const Eigen::Matrix3d& R_wc, const Eigen::Vector3d& C_w) {
+  const Eigen::Matrix3d R_cw = R_wc.transpose();
+  Eigen::Vector3d in[4];
+  in[0] = R_cw * (p.p0 - C_w);
+  in[1] = R_cw * (p.p0 + p.width_m * p.eu - C_w);
+  in[2] = R_cw * (p.p0 + p.width_m * p.eu + p.height_m * p.ev - C_w);
+  in[3] = R_cw * (p.p0 + p.height_m * p.ev - C_w);
+  const double zn = kNearM;
+  double xmin = 1e30, xmax = -1e30, ymin = 1e30, ymax = -1e30;
+  int count = 0;
+  auto add = [&](const Eigen::Vector3d& q) {
+    const double x = q.x() / q.z(), y = q.y() / q.z();
+    xmin = std::min(xmin, x);
+    xmax = std::max(xmax, x);
+    ymin = std::min(ymin, y);
+    ymax = std::max(ymax, y);
+    ++count;
+  };
+  // Sutherland-Hodgman against z >= near, one edge at a time.
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector3d& a = in[i];
+    const Eigen::Vector3d& b = in[(i + 1) % 4];
+    const bool ia = a.z() >= zn, ib = b.z() >= zn;
+    if (ia) add(a);
+    if (ia != ib) add(a + (b - a) * ((zn - a.z()) / (b.z() - a.z())));
+  }
+  if (count == 0) return;
+  const std::uint64_t bit = 1ULL << slot;
+  const std::size_t n_tiles = tile_mask_.size();
+  for (std::size_t t = 0; t < n_tiles; ++t) {
+    const float* bx = &tile_box_[t * 4];
+    if (bx[1] < xmin || bx[0] > xmax || bx[3] < ymin || bx[2] > ymax) continue;
+    tile_mask_[t] |= bit;
+  }
+}
+
+void Renderer::prepare_planes(const Eigen::Matrix3d& R_wc, const Eigen::Vector3d& C_w, float gain) {
+  std::fill(tile_mask_.begin(), tile_mask_.end(), 0ULL);
+  frame_plane_count_ = 0;
+  const double fxfy = cam_.fx() * cam_.fy();
+  for (std::size_t i = 0; i < planes_.size(); ++i) {
+    const ScenePlane& p = planes_[i];
+    const Eigen::Vector3d rel = C_w - p.p0;
+    const double side = p.n.dot(rel);
+    if (!p.two_sided && side <= 0.0) continue;  // back face
+    if (std::fabs(side) < 1e-9) continue;       // camera in the plane: sees it edge-on
+    const Texture& tex = textures_[static_cast<std::size_t>(p.texture)];
+    const double inv_texel = 1.0 / tex.texel_m();
+    const Eigen::Vector3d n_c = R_wc.transpose() * p.n;
+    const Eigen::Vector3d a_c = R_wc.transpose() * p.eu * inv_texel;
+    const Eigen::Vector3d b_c = R_wc.transpose() * p.ev * inv_texel;
+    FramePlane& f = frame_planes_[static_cast<std::size_t>(frame_plane_count_)];
+    f.nx = static_cast<float>(n_c.x());
+    f.ny = static_cast<float>(n_c.y());
+    f.nz = static_cast<float>(n_c.z());
+    f.dn = static_cast<float>(-side);
+    f.ax = static_cast<float>(a_c.x());
+    f.ay = static_cast<float>(a_c.y());
+    f.az = static_cast<float>(a_c.z());
+    f.ka = static_cast<float>(p.eu.dot(rel) * inv_texel);
+    f.bx = static_cast<float>(b_c.x());
+    f.by = static_cast<float>(b_c.y());
+    f.bz = static_cast<float>(b_c.z());
+    f.kb = static_cast<float>(p.ev.dot(rel) * inv_texel);
+    f.umax = static_cast<float>(p.width_m * inv_texel);
+    f.vmax = static_cast<float>(p.height_m * inv_texel);
+    f.lod_k = static_cast<float>(1.0 / (fxfy * tex.texel_m() * tex.texel_m()));
+    f.gain = gain * p.shade;
+    f.hole_count = p.hole_count;
+    for (int h = 0; h < p.hole_count; ++h) {
+      for (int k = 0; k < 4; ++k) f.holes[h][k] = static_cast<float>(p.holes[h][k] * inv_texel);
+    }
+    f.tex = &tex;
+    mark_tiles(frame_plane_count_, p, R_wc, C_w);
+    ++frame_plane_count_;
+  }
+}
+
+int Renderer::tile_candidates(int tx, int ty, int* cand) const {
+  const std::uint64_t mask = tile_mask_[static_cast<std::size_t>(ty * tiles_x_ + tx)];
+  int n = 0;
+  for (std::uint64_t m = mask; m != 0 && n < kMaxPlanes; m &= m - 1) cand[n++] = __builtin_ctzll(m);
+  return n;
+}
+
+// True if the whole tile (its normalised-coordinate box, which includes a margin) sees the
+// plane: the box corners all hit it, the plane has no holes, and a convex polygon's
+// projection is convex, so the box lies inside.
+bool Renderer::tile_inside(int slot, int tx, int ty) const {
+  const FramePlane& f = frame_planes_[static_cast<std::size_t>(slot)];
+  if (f.hole_count != 0) return false;
+  const float* b = &tile_box_[static_cast<std::size_t>((ty * tiles_x_ + tx) * 4)];
+  for (int c = 0; c < 4; ++c) {
+    float t = kFar, u, v, w;
+    if (!f.hit(b[c & 1], b[2 + (c >> 1)], t, u, v, w)) return false;
+  }
+  return true;
+}
+
+// Pass 1: which plane each pixel centre sees (nearest hit among the tile's candidates).
+void Renderer::visibility_tile(int tx, int ty) {
+  int cand[kMaxPlanes];
+  const int n = tile_candidates(tx, ty, cand);
+  const int W = cam_.width_px(), H = cam_.height_px();
+  const int x0 = tx * kTile, x1 = std::min(W, x0 + kTile);
+  const int y0 = ty * kTile, y1 = std::min(H, y0 + kTile);
+  if (n == 1 && tile_inside(cand[0], tx, ty)) {
+    for (int y = y0; y < y1; ++y) {
+      std::memset(&ids_[static_cast<std::size_t>(y * W + x0)], cand[0], static_cast<std::size_t>(x1 - x0));
+    }
+    return;
+  }
+  for (int y = y0; y < y1; ++y) {
+    for (int x = x0; x < x1; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y * W + x);
+      float t = kFar, u, v, w;
+      int best = -1;
+      for (int k = 0; k < n; ++k) {
+        if (frame_planes_[static_cast<std::size_t>(cand[k])].hit(ray_x_[i], ray_y_[i], t, u, v, w)) best = cand[k];
+      }
+      ids_[i] = static_cast<std::int8_t>(best);
+    }
+  }
+}
+
+// 2 x 2 supersampled value of a pixel on a boundary between surfaces (anti-aliased edges).
+float Renderer::shade_edge_pixel(float rx, float ry, const int* cand, int n_cand, float bg) const {
+  const float ox[4] = {-sub_dx_, sub_dx_, -sub_dx_, sub_dx_};
+  const float oy[4] = {-sub_dy_, -sub_dy_, sub_dy_, sub_dy_};
+  float acc = 0.0f;
+  for (int s = 0; s < 4; ++s) {
+    float t = kFar, u = 0, v = 0, w = 1;
+    int best = -1;
+    for (int k = 0; k < n_cand; ++k) {
+      if (frame_planes_[static_cast<std::size_t>(cand[k])].hit(rx + ox[s], ry + oy[s], t, u, v, w)) best = cand[k];
+    }
+    // A sub-sample covers a quarter pixel: its footprint is a quarter of the area.
+    acc += best < 0 ? bg : frame_planes_[static_cast<std::size_t>(best)].shade(u, v, t, 4.0f * w);
+  }
+  return 0.25f * acc;
+}
+
+// Pass 2: shade. A pixel whose 4-neighbours all see the same plane is shaded once at its
+// centre; otherwise it straddles an edge and is supersampled.
+void Renderer::shade_tile(int tx, int ty, std::uint8_t* out, float bg, const float* noise) {
+  int cand[kMaxPlanes];
+  const int n = tile_candidates(tx, ty, cand);
+  const int W = cam_.width_px(), H = cam_.height_px();
+  const int x0 = tx * kTile, x1 = std::min(W, x0 + kTile);
+  const int y0 = ty * kTile, y1 = std::min(H, y0 + kTile);
+  for (int y = y0; y < y1; ++y) {
+    const int up = y > 0 ? -W : 0, down = y + 1 < H ? W : 0;
+    for (int x = x0; x < x1; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y * W + x);
+      const int id = ids_[i];
+      const int left = x > 0 ? -1 : 0, right = x + 1 < W ? 1 : 0;
+      const bool edge = ids_[i + left] != id || ids_[i + right] != id || ids_[static_cast<std::size_t>(static_cast<long>(i) + up)] != id ||
+                        ids_[static_cast<std::size_t>(static_cast<long>(i) + down)] != id;
+      float value;
+      if (edge) {
+        value = shade_edge_pixel(ray_x_[i], ray_y_[i], cand, n, bg);
+      } else if (id < 0) {
+        value = bg;
+      } else {
+        const FramePlane& f = frame_planes_[static_cast<std::size_t>(id)];
+        float t, u, v, w;
+        f.eval(ray_x_[i], ray_y_[i], t, u, v, w);
+        value = f.shade_inv(u, v, t, w);
+      }
+      if (noise != nullptr) value += noise[i];
+      out[i] = static_cast<std::uint8_t>(std::clamp(value + 0.5f, 0.0f, 255.0f));
+    }
+  }
+}
+
+bool Renderer::render_camera(const Eigen::Matrix3d& R_wc, const Eigen::Vector3d& C_w, double exposure_us,
+                             std::uint32_t frame_index, std::uint8_t* out, std::size_t capacity) {
+  if (!ready_ || out == nullptr || capacity < frame_bytes()) return false;
+  if (!std::isfinite(exposure_us) || exposure_us <= 0.0 || !C_w.allFinite() || !R_wc.allFinite()) return false;
+  const float gain = static_cast<float>(sc_.camera.gain * exposure_us / sc_.camera.exposure_us);
+  prepare_planes(R_wc, C_w, gain);
+  const float bg = static_cast<float>(sc_.scene.background_dn) * gain;
+  std::uint64_t h = stream_seed(sc_.seed ^ 0x5EEDu, frame_index);
+  // Each frame reads the noise table from a seeded offset: fresh-looking noise per frame with
+  // no per-frame random number generation.
+  const float* noise = noise_enabled_ ? noise_table_.data() + (splitmix64(h) % kNoisePad) : nullptr;
+  for (int ty = 0; ty < tiles_y_; ++ty) {
+    for (int tx = 0; tx < tiles_x_; ++tx) visibility_tile(tx, ty);
+  }
+  for (int ty = 0; ty < tiles_y_; ++ty) {
+    for (int tx = 0; tx < tiles_x_; ++tx) shade_tile(tx, ty, out, bg, noise);
+  }
+  return true;
+}
+
+bool Renderer::render_body(const Eigen::Matrix3d& R_wb, const Eigen::Vector3d& p_wb, double exposure_us,
+                           std::uint32_t frame_index, std::uint8_t* out, std::size_t capacity) {
+  Eigen::Matrix3d R_wc;
+  Eigen::Vector3d C_w;
+  cam_.camera_pose(R_wb, p_wb, R_wc, C_w);
+  return render_camera(R_wc, C_w, exposure_us, frame_index, out, capacity);
+}
+
+}  // namespace sim

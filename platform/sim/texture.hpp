@@ -1,0 +1,107 @@
+// Mip-mapped 8-bit textures that repeat (power-of-two sides, so wrapping is a bit mask).
+// Built once at start-up (procedural from the seed, or from an image file); sampled per pixel
+// with a trilinear lookup whose level follows the pixel's footprint on the surface, so that a
+// pixel shows the area average of the texture under it (no aliasing shimmer as the camera moves).
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "scenario.hpp"
+
+namespace sim {
+
+class Texture {
+ public:
+  static constexpr int kMaxLevels = 13;
+
+  // Builds the texture and its mip chain. Returns false with a message on failure (missing or
+  // unreadable file, bad size). Never throws.
+  bool build(const TextureSpec& spec, std::uint64_t scenario_seed, std::string* err);
+
+  int width() const { return w_[0]; }
+  int height() const { return h_[0]; }
+  int levels() const { return levels_; }
+  const std::uint8_t* level_data(int l) const { return data_.data() + offset_[l]; }
+  double texel_m() const { return texel_m_; }
+  double mean_dn() const;
+
+  // Trilinear sample at texel coordinates (u, v) of level 0 (texel centres at integer + 0.5),
+  // with the level-of-detail `lod` (0 = finest). Wraps in both directions. Coordinates are
+  // converted once to 24.8 fixed point (1/256 texel): the floor, the wrap and the next level's
+  // coordinates are then shifts and masks, which is what makes a 640 x 480 frame fit in 5 ms.
+  inline float sample(float u, float v, float lod) const {
+    const float max_lod = static_cast<float>(levels_ - 1);
+    if (lod < 0.0f) lod = 0.0f;
+    if (lod > max_lod) lod = max_lod;
+    int l0 = static_cast<int>(lod);
+    if (l0 >= levels_ - 1) l0 = levels_ - 1;
+    const float f = lod - static_cast<float>(l0);
+    const float s = scale_[l0] * 256.0f;
+    const int xf = static_cast<int>(u * s) - 128;  // minus half a texel: texel centres
+    const int yf = static_cast<int>(v * s) - 128;
+    const int a = bilinear_fixed(l0, xf, yf);
+    if (l0 + 1 >= levels_ || f <= 0.0f) return static_cast<float>(a) * (1.0f / 65536.0f);
+    // Next level: coordinates halve (about the texel-centre offset).
+    const int b = bilinear_fixed(l0 + 1, ((xf + 128) >> 1) - 128, ((yf + 128) >> 1) - 128);
+    return (static_cast<float>(a) + f * static_cast<float>(b - a)) * (1.0f / 65536.0f);
+  }
+
+  // Bilinear at level l; xf, yf in 1/256 texel of that level. Returns value * 65536.
+  inline int bilinear_fixed(int l, int xf, int yf) const {
+    const int ix = (xf >> 8) & mask_w_[l];  // arithmetic shift = floor, mask = wrap
+    const int iy = (yf >> 8) & mask_h_[l];
+    const int ax = xf & 255, ay = yf & 255;
+    const int ix1 = (ix + 1) & mask_w_[l];
+    const int iy1 = (iy + 1) & mask_h_[l];
+    const std::uint8_t* base = data_.data() + offset_[l];
+    const int w = w_[l];
+    const std::uint8_t* r0 = base + iy * w;
+    const std::uint8_t* r1 = base + iy1 * w;
+    const int top = (r0[ix] << 8) + ax * (r0[ix1] - r0[ix]);
+    const int bot = (r1[ix] << 8) + ax * (r1[ix1] - r1[ix]);
+    return (top << 8) + ay * (bot - top);
+  }
+
+  // Bilinear in floating point (reference for tests).
+  inline float bilinear(int l, float u, float v) const {
+    const float s = scale_[l];
+    const float x = u * s - 0.5f;
+    const float y = v * s - 0.5f;
+    int xi = static_cast<int>(x);
+    xi -= (x < static_cast<float>(xi)) ? 1 : 0;
+    int yi = static_cast<int>(y);
+    yi -= (y < static_cast<float>(yi)) ? 1 : 0;
+    const float ax = x - static_cast<float>(xi), ay = y - static_cast<float>(yi);
+    const int ix = xi & mask_w_[l];
+    const int iy = yi & mask_h_[l];
+    const int ix1 = (ix + 1) & mask_w_[l];
+    const int iy1 = (iy + 1) & mask_h_[l];
+    const std::uint8_t* base = data_.data() + offset_[l];
+    const int w = w_[l];
+    const std::uint8_t* r0 = base + iy * w;
+    const std::uint8_t* r1 = base + iy1 * w;
+    const float t00 = r0[ix], t10 = r0[ix1], t01 = r1[ix], t11 = r1[ix1];
+    const float top = t00 + ax * (t10 - t00);
+    const float bot = t01 + ax * (t11 - t01);
+    return top + ay * (bot - top);
+  }
+
+ private:
+  bool fill_level0(const TextureSpec& spec, std::uint64_t seed, std::vector<float>& img, std::string* err);
+  void build_mips(const std::vector<float>& img0);
+
+  std::vector<std::uint8_t> data_;
+  std::size_t offset_[kMaxLevels] = {};
+  int w_[kMaxLevels] = {};
+  int h_[kMaxLevels] = {};
+  int mask_w_[kMaxLevels] = {};
+  int mask_h_[kMaxLevels] = {};
+  float scale_[kMaxLevels] = {};
+  int levels_ = 0;
+  double texel_m_ = 0.0025;
+};
+
+}  // namespace sim
