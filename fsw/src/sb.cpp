@@ -211,7 +211,9 @@ SbStatus SoftwareBus::publish(const void* packet, std::size_t len) {
   if (++m.totals.buffers_in_use > m.totals.buffers_high_water) m.totals.buffers_high_water = m.totals.buffers_in_use;
   std::uint8_t* dst = m.buf(b, cfg_.buffer_size);
   std::memcpy(dst, packet, len);
-  set_sequence(dst, seq);
+  // Telemetry gets the bus's per-id sequence count (as cFE does). Commands keep the sender's
+  // count: rewriting it would invalidate their checksum.
+  if (!mid_is_cmd(mid)) set_sequence(dst, seq);
   m.buf_len[b] = static_cast<std::uint16_t>(len);
   m.buf_refs[b] = 1;  // publisher's reference, dropped below
   bool dropped = false;
