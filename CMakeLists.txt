@@ -15,6 +15,9 @@ set(FSW_BENCH_DIR ${CMAKE_BINARY_DIR}/bench)
 set(FSW_SOURCE_ROOT ${CMAKE_SOURCE_DIR})
 
 option(FSW_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+# make flight: the aircraft configuration. The simulator (platform/sim) and the test suites are
+# left out so nothing simulated can be linked into the flight executable.
+option(FSW_FLIGHT "Flight configuration: real drivers only, no simulator" OFF)
 set(FSW_SANITIZE "" CACHE STRING "Comma-separated sanitizers, e.g. address,undefined")
 set(FSW_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzzer runs under make fuzz")
 
@@ -46,12 +49,17 @@ set(FSW_COMPONENT_DIRS
   platform/linux
   apps
   ground)
+if(FSW_FLIGHT)
+  list(REMOVE_ITEM FSW_COMPONENT_DIRS platform/sim)
+endif()
 foreach(dir ${FSW_COMPONENT_DIRS})
   if(EXISTS ${CMAKE_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
 endforeach()
-add_subdirectory(unit_tests)
+if(NOT FSW_FLIGHT)
+  add_subdirectory(unit_tests)
+endif()
 
 add_custom_target(run_benchmarks)
 get_property(_benches GLOBAL PROPERTY FSW_BENCHMARKS)

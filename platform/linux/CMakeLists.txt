@@ -29,3 +29,8 @@ if(TARGET fsw AND TARGET platform_linux_exec)
     target_compile_definitions(fsw PRIVATE FSW_FLIGHT_BUILD=1)
   endif()
 endif()
+
+# The bench simulator's side of the HIL links (world adapter + real-time runner).
+add_library(platform_linux_bench STATIC bench/bench_runner.cpp)
+target_include_directories(platform_linux_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bench)
+target_link_libraries(platform_linux_bench PUBLIC platform_linux)

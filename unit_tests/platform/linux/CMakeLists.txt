@@ -7,3 +7,6 @@ fsw_add_cpputest(NAME test_linux_bench_link SOURCES test_bench_link.cpp LIBS pla
 if(TARGET platform_linux_exec)
   fsw_add_cpputest(NAME test_linux_drivers SOURCES test_driver_set.cpp LIBS platform_linux_exec TIMEOUT 30)
 endif()
+if(TARGET platform_linux_exec)
+  fsw_add_cpputest(NAME test_linux_bench_runner SOURCES test_bench_runner.cpp LIBS platform_linux_exec platform_linux_bench TIMEOUT 30)
+endif()

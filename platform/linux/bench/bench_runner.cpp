@@ -1,0 +1,138 @@
+#include "bench_runner.hpp"
+
+#include <time.h>
+
+#include <cerrno>
+
+#include "plat/bench_can.hpp"
+#include "plat/pose_udp.hpp"
+
+namespace plat {
+
+using fsw::dev::DevStatus;
+
+BenchRunner::BenchRunner(BenchWorld& world, const BenchLinkConfig& cfg) : world_(world), cfg_(cfg) {}
+
+bool BenchRunner::open() {
+  if (pose_sock_.open(Endpoint::loopback(0)) != NetStatus::kOk) return false;
+  if (can_.open(Endpoint::loopback(cfg_.bench_can_port), cfg_.fsw_can) != CanIo::kOk) return false;
+  if (cam_tx_.open(Endpoint::loopback(0), cfg_.fsw_camera) != NetStatus::kOk) return false;
+  fsw::dev::CameraSource* cam = world_.camera();
+  if (cam != nullptr) frame_.assign(static_cast<std::size_t>(cam->width()) * cam->height(), 0);
+  return true;
+}
+
+void BenchRunner::send_pose() {
+  fsw::dev::PoseSample s;
+  if (world_.pose().poll(s) != DevStatus::kOk) return;  // sim dropouts are the world's business
+  PosePacket p;
+  p.frame_number = s.frame_number;
+  p.source_time_us = s.time_us;
+  for (int i = 0; i < 3; ++i) p.position_m[i] = s.position_m[i];
+  for (int i = 0; i < 4; ++i) p.quat_wxyz[i] = s.quat_wxyz[i];
+  std::uint8_t buf[kPosePacketBytes];
+  encode_pose_packet(p, buf);
+  if (pose_sock_.send_to(cfg_.fsw_pose, buf, sizeof buf) == NetStatus::kOk) {
+    ++counters_.pose_sent;
+  } else {
+    ++counters_.send_errors;
+  }
+}
+
+void BenchRunner::send_imu() {
+  const std::size_t n = world_.imu().drain(imu_buf_, sizeof imu_buf_ / sizeof imu_buf_[0]);
+  for (std::size_t i = 0; i < n; ++i) {
+    can_frame fr[2];
+    const int k = can::make_imu_frames(imu_buf_[i], imu_counter_++, fr);
+    for (int j = 0; j < k; ++j) {
+      if (can_.write(fr[j]) == CanIo::kOk) {
+        ++counters_.imu_frames_sent;
+      } else {
+        ++counters_.send_errors;
+      }
+    }
+  }
+}
+
+void BenchRunner::send_camera(std::uint64_t t_us) {
+  fsw::dev::CameraSource* cam = world_.camera();
+  if (cam == nullptr || frame_.empty()) return;
+  fsw::dev::CameraFrameMeta meta{};
+  if (cam->grab(frame_.data(), frame_.size(), meta) != DevStatus::kOk) return;
+  if (cam_tx_.send_frame(frame_.data(), cam->width(), cam->height(), meta, t_us) == NetStatus::kOk) {
+    ++counters_.camera_frames_sent;
+  } else {
+    ++counters_.send_errors;
+  }
+}
+
+void BenchRunner::service_fsw_frames(std::uint64_t t_us) {
+  for (int i = 0; i < 64; ++i) {
+    can_frame f{};
+    const CanIo r = can_.read(f);
+    if (r == CanIo::kNoFrame || r == CanIo::kError || r == CanIo::kNotOpen) break;
+    if (r == CanIo::kBadFrame) {
+      ++counters_.malformed_from_fsw;
+      continue;
+    }
+    fsw::dev::AttitudeCommand cmd{};
+    switch (can::decode_fsw_frame(f, cmd)) {
+      case can::FswFrame::kAttCmd:
+        cmd.time_us = t_us;
+        (void)world_.attitude().send(cmd);
+        ++counters_.att_cmds;
+        if (counters_.first_att_cmd_us == 0) counters_.first_att_cmd_us = t_us;
+        counters_.last_att_cmd_us = t_us;
+        break;
+      case can::FswFrame::kEscKill:
+        (void)world_.motor().cut();
+        ++counters_.kills;
+        break;
+      case can::FswFrame::kEscArm:
+        (void)world_.motor().arm();
+        ++counters_.arms;
+        break;
+      case can::FswFrame::kMalformed:
+        ++counters_.malformed_from_fsw;
+        break;
+      case can::FswFrame::kOther:
+        break;
+    }
+  }
+}
+
+void BenchRunner::step(std::uint64_t t_us) {
+  service_fsw_frames(t_us);
+  world_.advance_to(t_us);
+  send_pose();
+  send_imu();
+  send_camera(t_us);
+  if (t_us >= next_esc_us_) {
+    const bool armed = world_.motor().armed();
+    if (can_.write(can::make_esc_status(armed, false, esc_counter_++, 16.8)) != CanIo::kOk) ++counters_.send_errors;
+    next_esc_us_ = t_us + cfg_.esc_status_period_us;
+  }
+  ++counters_.steps;
+}
+
+void BenchRunner::run(const std::atomic<bool>* stop) {
+  MonotonicClock clock;
+  std::uint64_t t = 0;
+  while (t <= cfg_.max_duration_us && !(stop != nullptr && stop->load()) && !world_.finished(t)) {
+    step(t);
+    t += cfg_.step_us;
+    const std::uint64_t now = clock.now_us();
+    if (now > t) {
+      ++counters_.overruns;  // late: the world integrates up to now; no catch-up burst of steps
+      t = now;
+      continue;
+    }
+    const std::uint64_t wake = MonotonicClock::raw_us() + (t - now);
+    timespec ts{static_cast<time_t>(wake / 1000000u), static_cast<long>((wake % 1000000u) * 1000u)};
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+      if (stop != nullptr && stop->load()) break;
+    }
+  }
+}
+
+}  // namespace plat

@@ -1,0 +1,95 @@
+// The bench simulator's side of the hardware-in-the-loop links (build/bin/bench_sim).
+//
+// BenchRunner steps a BenchWorld in real time and joins it to the flight software process
+// over the same links the aircraft uses (tables/hil/bench.toml):
+//   world pose     -> 84-byte pose packets over UDP        -> fsw UdpPoseSource
+//   world IMU      -> IMU_GYRO/IMU_ACCEL CAN frames         -> fsw CanBus (ImuSource)
+//   world ESCs     -> ESC_STATUS CAN frames at 20 Hz
+//   world camera   -> chunked frames over UDP               -> fsw UdpCameraSource
+//   fsw ATT_CMD    -> world inner loop (AttitudeSink)
+//   fsw ESC_KILL   -> world motors cut; ESC_ARM -> world motors armed
+// Real time, not lockstep: the runner sleeps to absolute deadlines and counts overruns.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <vector>
+
+#include "fsw/devices.hpp"
+#include "plat/camera_udp.hpp"
+#include "plat/can_channel.hpp"
+#include "plat/clock.hpp"
+#include "plat/udp_socket.hpp"
+
+namespace plat {
+
+// What the runner needs from a simulated world (the sim engineer's world behind an adapter,
+// or a test double).
+class BenchWorld {
+ public:
+  virtual ~BenchWorld() = default;
+  virtual void advance_to(std::uint64_t t_us) = 0;
+  virtual fsw::dev::PoseSource& pose() = 0;
+  virtual fsw::dev::ImuSource& imu() = 0;
+  virtual fsw::dev::CameraSource* camera() = 0;  // null: no camera link
+  virtual fsw::dev::AttitudeSink& attitude() = 0;
+  virtual fsw::dev::MotorSwitch& motor() = 0;
+  // True when the run is over (landed and settled, crashed, left the arena...).
+  virtual bool finished(std::uint64_t t_us) = 0;
+};
+
+struct BenchLinkConfig {
+  Endpoint fsw_pose{0x7F000001u, 47100};
+  Endpoint fsw_can{0x7F000001u, 47110};
+  std::uint16_t bench_can_port = 47111;
+  Endpoint fsw_camera{0x7F000001u, 47120};
+  std::uint32_t step_us = 1000;          // world step and link service period
+  std::uint32_t esc_status_period_us = 50000;
+  std::uint64_t max_duration_us = 120000000;
+};
+
+struct BenchCounters {
+  std::uint64_t steps = 0;
+  std::uint32_t overruns = 0;          // a step that started after its deadline
+  std::uint32_t pose_sent = 0;
+  std::uint32_t imu_frames_sent = 0;
+  std::uint32_t camera_frames_sent = 0;
+  std::uint32_t att_cmds = 0;
+  std::uint32_t kills = 0;
+  std::uint32_t arms = 0;
+  std::uint32_t malformed_from_fsw = 0;
+  std::uint32_t send_errors = 0;
+  std::uint64_t first_att_cmd_us = 0;
+  std::uint64_t last_att_cmd_us = 0;
+};
+
+class BenchRunner {
+ public:
+  BenchRunner(BenchWorld& world, const BenchLinkConfig& cfg);
+  bool open();  // binds the sockets and allocates the camera buffer
+  // One step at time t_us (world advance, then every link). Public for tests.
+  void step(std::uint64_t t_us);
+  // Real-time loop until the world is finished, max_duration_us, or stop is set.
+  void run(const std::atomic<bool>* stop);
+  const BenchCounters& counters() const { return counters_; }
+
+ private:
+  void send_pose();
+  void send_imu();
+  void send_camera(std::uint64_t t_us);
+  void service_fsw_frames(std::uint64_t t_us);
+
+  BenchWorld& world_;
+  BenchLinkConfig cfg_;
+  UdpSocket pose_sock_;
+  UdpCanChannel can_;
+  UdpCameraSender cam_tx_;
+  std::vector<std::uint8_t> frame_;
+  fsw::dev::ImuSample imu_buf_[64];
+  std::uint8_t imu_counter_ = 0;
+  std::uint8_t esc_counter_ = 0;
+  std::uint64_t next_esc_us_ = 0;
+  BenchCounters counters_{};
+};
+
+}  // namespace plat

@@ -1,0 +1,160 @@
+// bench_sim's runner against the flight drivers in one process over loopback: pose, IMU and
+// camera frames reach the flight side; ATT_CMD and ESC kill reach the world. Then the bench
+// goes away and the flight side sees stale pose and a silent CAN bus.
+#include <CppUTest/TestHarness.h>
+
+#include <unistd.h>
+
+#include <cstring>
+#include <vector>
+
+#include "bench_runner.hpp"
+#include "driver_set.hpp"
+
+using namespace plat;
+using fsw::dev::DevStatus;
+
+namespace {
+class FakeWorld final : public BenchWorld {
+ public:
+  struct Pose final : fsw::dev::PoseSource {
+    std::uint64_t t = 0;
+    std::uint32_t n = 0;
+    DevStatus poll(fsw::dev::PoseSample& out) override {
+      out = fsw::dev::PoseSample{};
+      out.time_us = t;
+      out.frame_number = ++n;
+      out.position_m[2] = 1.5;
+      return DevStatus::kOk;
+    }
+  } pose_;
+  struct Imu final : fsw::dev::ImuSource {
+    bool fresh = false;
+    std::size_t drain(fsw::dev::ImuSample* o, std::size_t cap) override {
+      if (!fresh || cap == 0) return 0;
+      fresh = false;
+      o[0] = fsw::dev::ImuSample{};
+      o[0].specific_force_mps2[2] = 9.81f;
+      return 1;
+    }
+    std::uint32_t dropped_count() const override { return 0; }
+  } imu_;
+  struct Cam final : fsw::dev::CameraSource {
+    std::uint32_t seq = 0;
+    std::uint16_t width() const override { return 64; }
+    std::uint16_t height() const override { return 48; }
+    DevStatus grab(std::uint8_t* px, std::size_t cap, fsw::dev::CameraFrameMeta& m) override {
+      if (seq >= 2) return DevStatus::kNoData;  // two frames are enough
+      std::memset(px, 77, 64 * 48);
+      m = fsw::dev::CameraFrameMeta{};
+      m.sequence = ++seq;
+      m.width = 64;
+      m.height = 48;
+      return DevStatus::kOk;
+    }
+  } cam_;
+  struct Att final : fsw::dev::AttitudeSink {
+    fsw::dev::AttitudeCommand last{};
+    int n = 0;
+    DevStatus send(const fsw::dev::AttitudeCommand& c) override {
+      last = c;
+      ++n;
+      return DevStatus::kOk;
+    }
+  } att_;
+  struct Motor final : fsw::dev::MotorSwitch {
+    bool on = false;
+    DevStatus arm() override { on = true; return DevStatus::kOk; }
+    DevStatus cut() override { on = false; return DevStatus::kOk; }
+    bool armed() const override { return on; }
+  } motor_;
+  void advance_to(std::uint64_t t_us) override {
+    pose_.t = t_us;
+    imu_.fresh = true;
+  }
+  fsw::dev::PoseSource& pose() override { return pose_; }
+  fsw::dev::ImuSource& imu() override { return imu_; }
+  fsw::dev::CameraSource* camera() override { return &cam_; }
+  fsw::dev::AttitudeSink& attitude() override { return att_; }
+  fsw::dev::MotorSwitch& motor() override { return motor_; }
+  bool finished(std::uint64_t) override { return false; }
+};
+
+const char* kTable =
+    "pose_port = 47180\npose_stale_after_us = 20000\ncan_transport = \"udp\"\ncan_fsw_port = 47181\n"
+    "can_bench_port = 47182\ncan_silent_timeout_us = 20000\ncamera_port = 47183\ncamera_width = 64\n"
+    "camera_height = 48\ngpio = \"sim\"\n";
+}  // namespace
+
+TEST_GROUP(BenchRunner) {};
+
+TEST(BenchRunner, LinksCarryEverythingAndLossOfTheBenchIsDetected) {
+  char path[] = "/tmp/bench_ut_XXXXXX";
+  const int fd = mkstemp(path);
+  CHECK(fd >= 0);
+  CHECK(write(fd, kTable, std::strlen(kTable)) == static_cast<ssize_t>(std::strlen(kTable)));
+  close(fd);
+  DriverConfig cfg;
+  std::string err;
+  CHECK_TEXT(load_driver_config(path, cfg, err), err.c_str());
+  unlink(path);
+  MonotonicClock clock;
+  DriverSet fsw_side(clock, DriverProfile::kBench);
+  CHECK(fsw_side.open(cfg));
+  CHECK(fsw_side.report().can_ok);
+  fsw::DeviceSet dev = fsw_side.devices();
+
+  FakeWorld world;
+  BenchLinkConfig lc;
+  lc.fsw_pose = Endpoint::loopback(47180);
+  lc.fsw_can = Endpoint::loopback(47181);
+  lc.bench_can_port = 47182;
+  lc.fsw_camera = Endpoint::loopback(47183);
+  BenchRunner bench(world, lc);
+  CHECK(bench.open());
+
+  fsw::dev::ImuSample imu[32];
+  std::size_t imu_n = 0;
+  fsw::dev::PoseSample pose{};
+  int pose_ok = 0;
+  int frames = 0;
+  std::vector<std::uint8_t> px(64 * 48);
+  fsw::dev::CameraFrameMeta meta{};
+  fsw::dev::AttitudeCommand cmd{};
+  cmd.collective_thrust_n = 11.8f;
+  for (int i = 0; i < 30; ++i) {
+    bench.step(clock.now_us());
+    usleep(2000);
+    if (dev.pose->poll(pose) == DevStatus::kOk) ++pose_ok;
+    imu_n += dev.imu->drain(imu, 32);
+    if (dev.down_camera->grab(px.data(), px.size(), meta) == DevStatus::kOk) ++frames;
+    CHECK(dev.attitude->send(cmd) == DevStatus::kOk);
+    if (i == 5) CHECK(dev.motor->arm() == DevStatus::kOk);
+  }
+  CHECK(dev.motor->cut() == DevStatus::kOk);
+  for (int i = 0; i < 5; ++i) {
+    bench.step(clock.now_us());
+    usleep(2000);
+    (void)dev.pose->poll(pose);
+    imu_n += dev.imu->drain(imu + 16, 16);
+  }
+  CHECK(pose_ok > 20);
+  DOUBLES_EQUAL(1.5, pose.position_m[2], 1e-9);
+  CHECK(imu_n > 20);
+  DOUBLES_EQUAL(9.81, imu[0].specific_force_mps2[2], 0.002);
+  CHECK_EQUAL(2, frames);
+  CHECK_EQUAL(77, px[100]);
+  CHECK(world.att_.n > 20);
+  DOUBLES_EQUAL(11.8, world.att_.last.collective_thrust_n, 0.05);
+  CHECK_EQUAL(1u, bench.counters().arms);
+  CHECK_EQUAL(1u, bench.counters().kills);
+  CHECK_FALSE(world.motor_.on);
+  CHECK(fsw_side.can_bus()->state() == CanBusState::kOk);
+
+  // The bench stops: within the stale bound the flight side reports stale pose and a silent bus.
+  usleep(40000);
+  CHECK(dev.pose->poll(pose) == DevStatus::kStale);
+  (void)dev.imu->drain(imu, 32);
+  CHECK(fsw_side.can_bus()->state() == CanBusState::kSilent);
+  CHECK_EQUAL(1u, fsw_side.pose()->counters().stale_events);
+}
