@@ -113,6 +113,7 @@ void SB_CrossThread(benchmark::State& state) {
   std::size_t len = 0;
   std::uint64_t n = 0;
   const std::uint64_t a0 = fsw::test::AllocProbe::thread_allocs();
+  const std::uint64_t wall0 = fsw::RealClock::monotonic_ns();
   for (auto _ : state) {
     if (sb.receive(pipe, rx, sizeof rx, len, 100000) != fsw::SbStatus::kOk) {
       state.SkipWithError("receive timed out");
@@ -124,18 +125,21 @@ void SB_CrossThread(benchmark::State& state) {
       lat.push_back(static_cast<std::uint32_t>(std::min<std::uint64_t>(fsw::RealClock::monotonic_ns() - t, 0xFFFFFFFFu)));
     }
   }
+  const std::uint64_t wall_ns = fsw::RealClock::monotonic_ns() - wall0;
   const std::uint64_t sub_allocs = fsw::test::AllocProbe::thread_allocs() - a0;
   stop.store(true);
   publisher.join();
   set_allocs(state, sub_allocs + pub_allocs.load());
-  state.SetItemsProcessed(state.iterations());
+  // Two threads: the rate is over wall-clock time, not the receiving thread's CPU time.
+  state.counters["items_per_second"] =
+      wall_ns ? static_cast<double>(state.iterations()) * 1e9 / static_cast<double>(wall_ns) : 0.0;
   if (!lat.empty()) {
     std::sort(lat.begin(), lat.end());
     state.counters["p50_ns"] = lat[lat.size() / 2];
     state.counters["p99_ns"] = lat[std::min(lat.size() - 1, lat.size() * 99 / 100)];
   }
 }
-BENCHMARK(SB_CrossThread)->Arg(64)->UseRealTime();
+BENCHMARK(SB_CrossThread)->Arg(64);
 
 // A trivial app so the real-clock scheduler has work in every slot.
 class NopApp final : public fsw::App {
@@ -157,10 +161,13 @@ void SCHED_Jitter_200Hz(benchmark::State& state) {
   }
   fsw::RealClock clock;
   NopApp app;
+  // Flight configuration: the scheduler thread runs SCHED_FIFO (falls back if refused).
+  fsw::SchedulerOptions opt;
+  opt.rt_priority = 50;
   std::uint64_t allocs = 0;
   std::uint64_t p50 = 0, p99 = 0, mx = 0, slips = 0, frames = 0;
   for (auto _ : state) {
-    fsw::Scheduler sched(table, clock, nullptr);
+    fsw::Scheduler sched(table, clock, nullptr, opt);
     sched.bind(&app);
     std::atomic<bool> stop{false};
     // The stopper thread ends the run after 10 s of real time.
@@ -183,10 +190,26 @@ void SCHED_Jitter_200Hz(benchmark::State& state) {
   state.counters["max_us"] = static_cast<double>(mx);
   state.counters["slips"] = static_cast<double>(slips);
   state.counters["frames"] = static_cast<double>(frames);
+  state.counters["rt_priority"] = static_cast<double>(opt.rt_priority);
   state.counters["allocs_per_op"] = frames ? static_cast<double>(allocs) / static_cast<double>(frames) : 0.0;
 }
-BENCHMARK(SCHED_Jitter_200Hz)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(SCHED_Jitter_200Hz)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// Custom main: a default --benchmark_min_time of 0.05 s (unless given) so the 10-s real-clock
+// jitter run happens once, without Iterations(1), which would change its reported name.
+int main(int argc, char** argv) {
+  bool has_min_time = false;
+  for (int i = 1; i < argc; ++i) has_min_time = has_min_time || std::strncmp(argv[i], "--benchmark_min_time", 20) == 0;
+  static char min_time[] = "--benchmark_min_time=0.05";
+  std::vector<char*> args(argv, argv + argc);
+  if (!has_min_time) args.insert(args.begin() + 1, min_time);
+  int n = static_cast<int>(args.size());
+  args.push_back(nullptr);
+  benchmark::Initialize(&n, args.data());
+  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

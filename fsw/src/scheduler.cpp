@@ -1,6 +1,10 @@
 #include "fsw/scheduler.hpp"
 
 #include <cmath>
+#include <cerrno>
+#include <pthread.h>
+#include <sched.h>
+#include <sys/prctl.h>
 #include <cstdio>
 #include <cstring>
 #include <string_view>
@@ -338,7 +342,21 @@ void Scheduler::record_slips(std::uint64_t first, std::uint64_t count) {
   }
 }
 
+void Scheduler::set_realtime() {
+  // Default timer slack (50 us) would be added to every absolute sleep.
+  (void)prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
+  if (opt_.rt_priority <= 0) return;
+  sched_param sp{};
+  sp.sched_priority = opt_.rt_priority > 99 ? 99 : opt_.rt_priority;
+  const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+  if (rc != 0 && events_) {
+    events_->send("SCHED", kEvtSchedPriority, EventType::kError, "SCHED_FIFO priority %d refused (errno %d); normal priority",
+                  sp.sched_priority, rc);
+  }
+}
+
 void Scheduler::run_real(const std::atomic<bool>& stop) {
+  set_realtime();
   const std::uint64_t period = table_.minor_period_us;
   t0_us_ = clock_.now_us() + period;  // first frame one period from now: a clean start
   std::uint64_t k = 0;

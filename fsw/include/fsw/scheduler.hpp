@@ -131,6 +131,10 @@ struct SchedHkPacket {
 
 struct SchedulerOptions {
   bool lockstep_check_budgets = false;
+  // Real clock: > 0 runs the scheduler thread SCHED_FIFO at this priority (1..99) for
+  // low wake-up jitter; if the OS refuses, an ERROR event says so and the run continues
+  // at normal priority. The timer slack is always set to 1 ns in run_real().
+  int rt_priority = 0;
 };
 
 enum SchedEventId : std::uint16_t {
@@ -138,6 +142,7 @@ enum SchedEventId : std::uint16_t {
   kEvtSchedSlip = 21,
   kEvtSchedSkipApp = 22,
   kEvtSchedTable = 23,
+  kEvtSchedPriority = 24,
 };
 
 class Scheduler {
@@ -177,6 +182,7 @@ class Scheduler {
  private:
   void run_entry(std::size_t e, std::uint64_t now_us);
   void record_slips(std::uint64_t first, std::uint64_t count);
+  void set_realtime();
 
   ScheduleTable table_;
   Clock& clock_;
