@@ -63,5 +63,17 @@ fuzz: deps
 	cmake --build build-fuzz -j $(JOBS) --target fuzz_targets
 	cmake --build build-fuzz --target run_fuzz
 
+# Hardware-in-the-loop bench: fsw --hil and bench_sim as two real-time processes on loopback.
+hil: build
+	platform/linux/tools/run_hil.sh $(BUILD_DIR) tables/scenarios/landing_a.toml $(BUILD_DIR)/hil_report.json
+
+# Flight configuration: real drivers only; the simulator is not even configured (FSW_FLIGHT).
+flight: deps
+	cmake -S . -B build-flight -DCMAKE_BUILD_TYPE=Release -DFSW_FLIGHT=ON
+	cmake --build build-flight -j $(JOBS) --target fsw
+	@if grep -q sim_world build-flight/fsw/CMakeFiles/fsw.dir/link.txt; then \
+	  echo "flight: the simulator is linked into fsw -- refusing"; exit 1; fi
+	@echo "flight: build-flight/bin/fsw --flight tables/hil/board.toml   (pre-flight check: add --preflight)"
+
 clean:
-	rm -rf build build-san build-fuzz
+	rm -rf build build-san build-fuzz build-flight

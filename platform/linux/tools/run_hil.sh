@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# make hil: one landing on the hardware-in-the-loop bench. The flight software and the bench
+# simulator run as two processes joined over loopback (tables/hil/bench.toml); bench_sim owns
+# the true world, so it writes the run report (same format as make sim).
+#   run_hil.sh BUILD_DIR SCENARIO [REPORT]
+set -u
+BUILD=${1:-build}
+SCENARIO=${2:-tables/scenarios/landing_a.toml}
+REPORT=${3:-$BUILD/hil_report.json}
+LINKS=tables/hil/bench.toml
+OUT=$BUILD/hil
+mkdir -p "$OUT"
+
+for b in fsw bench_sim; do
+  if [ ! -x "$BUILD/bin/$b" ]; then
+    echo "hil: $BUILD/bin/$b is not built (bench_sim needs the simulated world, platform/sim)" >&2
+    exit 1
+  fi
+done
+
+"$BUILD/bin/fsw" --hil "$LINKS" >"$OUT/fsw.log" 2>&1 &
+FSW_PID=$!
+cleanup() { kill -INT "$FSW_PID" 2>/dev/null; wait "$FSW_PID" 2>/dev/null; }
+trap cleanup EXIT
+sleep 0.5
+if ! kill -0 "$FSW_PID" 2>/dev/null; then
+  echo "hil: flight software failed to start, see $OUT/fsw.log" >&2
+  tail -20 "$OUT/fsw.log" >&2
+  exit 1
+fi
+
+"$BUILD/bin/bench_sim" --scenario "$SCENARIO" --links "$LINKS" --report "$REPORT" --summary
+RC=$?
+cleanup
+trap - EXIT
+echo "hil: flight software log: $OUT/fsw.log"
+exit $RC
