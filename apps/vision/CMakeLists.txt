@@ -4,7 +4,7 @@ set(_vision_logic_src
   features.cpp
   matcher.cpp
   homography.cpp)
-foreach(_f geometry.cpp ingress.cpp pipeline.cpp synth_scene.cpp vision_table.cpp)
+foreach(_f geometry.cpp ingress.cpp pipeline.cpp refine.cpp vision_table.cpp)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_f})
     list(APPEND _vision_logic_src ${_f})
   endif()

@@ -119,6 +119,8 @@ namespace {
 struct AlignState {
   Eigen::Matrix3d R;
   Eigen::Vector3d tau, m1, m2;
+  bool parallel = false;  // m2 = alpha m1: the platform top is parallel to the floor
+  double alpha = 1;
 };
 
 AlignState perturb(const AlignState& s, const Eigen::Matrix<double, 11, 1>& d) {
@@ -128,7 +130,14 @@ AlignState perturb(const AlignState& s, const Eigen::Matrix<double, 11, 1>& d) {
   tangent_basis(s.tau, b1, b2);
   o.tau = (s.tau + d(3) * b1 + d(4) * b2).normalized();
   o.m1 = s.m1 + d.segment<3>(5);
-  o.m2 = s.m2 + d.segment<3>(8);
+  o.parallel = s.parallel;
+  o.alpha = s.alpha;
+  if (s.parallel) {
+    o.alpha = s.alpha + d(8);
+    o.m2 = o.alpha * o.m1;
+  } else {
+    o.m2 = s.m2 + d.segment<3>(8);
+  }
   return o;
 }
 
@@ -161,7 +170,7 @@ double total_cost(const AlignState& s, const Point2* x1, const Point2* x2, const
 }  // namespace
 
 bool align_two_planes(const Point2* x1, const Point2* x2, const std::uint8_t* in_a, const std::uint8_t* in_b, int n,
-                      const PlaneMotion& init_a, const Eigen::Matrix3d& Hn_b, TwoPlaneMotion& out) {
+                      const PlaneMotion& init_a, const Eigen::Matrix3d& Hn_b, bool parallel, TwoPlaneMotion& out) {
   const double tn = init_a.t_over_d.norm();
   if (tn < 1e-9 || n < 8) return false;
   AlignState s;
@@ -169,6 +178,11 @@ bool align_two_planes(const Point2* x1, const Point2* x2, const std::uint8_t* in
   s.tau = init_a.t_over_d / tn;
   s.m1 = init_a.n * tn;
   s.m2 = (Hn_b - s.R).transpose() * s.tau;  // least-squares plane vector for the shared motion
+  s.parallel = parallel;
+  if (parallel) {
+    s.alpha = s.m2.dot(s.m1) / s.m1.squaredNorm();  // ratio of inverse depths
+    s.m2 = s.alpha * s.m1;
+  }
   int m = 0;
   double cost = total_cost(s, x1, x2, in_a, in_b, n, &m);
   if (m < 8 || !(cost < 1e299)) return false;
@@ -208,6 +222,7 @@ bool align_two_planes(const Point2* x1, const Point2* x2, const std::uint8_t* in
     for (int tries = 0; tries < 6 && !improved; ++tries) {
       Eigen::Matrix<double, 11, 11> A = JtJ;
       A.diagonal() *= (1.0 + lambda);
+      A.diagonal().array() += 1e-12;  // unused parameters (parallel mode) stay at zero
       const Eigen::Matrix<double, 11, 1> d = A.ldlt().solve(-Jtr);
       if (!d.allFinite()) return false;
       const AlignState cand = perturb(s, d);
@@ -304,4 +319,64 @@ Point2 project_normalised(const CameraModel& cam, double x, double y) {
   return Point2{cam.fx * x * f + cam.cx, cam.fy * y * f + cam.cy};
 }
 
+}  // namespace vision
+
+namespace vision {
+namespace {
+// Per-point least-squares alpha; false when the point carries no depth information.
+bool alpha_of(const Eigen::Matrix3d& R, const Eigen::Vector3d& tau, const Eigen::Vector3d& m1, const Point2& a,
+              const Point2& b, double& alpha) {
+  const Eigen::Vector3d x(a.x, a.y, 1.0);
+  const Eigen::Vector3d p = R * x, q = tau * m1.dot(x);
+  const double ax = b.x * q.z() - q.x(), bx = p.x() - b.x * p.z();
+  const double ay = b.y * q.z() - q.y(), by = p.y() - b.y * p.z();
+  const double den = ax * ax + ay * ay;
+  if (den < 1e-14) return false;
+  alpha = (ax * bx + ay * by) / den;
+  return std::isfinite(alpha);
+}
+bool fits(const Eigen::Matrix3d& R, const Eigen::Vector3d& tau, const Eigen::Vector3d& m1, double alpha, const Point2& a,
+          const Point2& b, double thr2) {
+  const Eigen::Vector3d x(a.x, a.y, 1.0);
+  const Eigen::Vector3d h = R * x + tau * (alpha * m1.dot(x));
+  if (h.z() < 1e-9) return false;
+  const double dx = h.x() / h.z() - b.x, dy = h.y() / h.z() - b.y;
+  return dx * dx + dy * dy < thr2;
+}
+}  // namespace
+
+int fit_parallel_plane(const Point2* x1, const Point2* x2, const std::uint8_t* skip, int n, const Eigen::Matrix3d& R,
+                       const Eigen::Vector3d& tau, const Eigen::Vector3d& m1, double thr, double& alpha,
+                       std::uint8_t* mask) {
+  const double thr2 = thr * thr;
+  int best = 0;
+  double best_alpha = 1;
+  for (int i = 0; i < n; ++i) {
+    if (skip[i]) continue;
+    double a = 0;
+    // alpha > 1: closer than plane 1 (a platform above the floor); bounded to sane depths.
+    if (!alpha_of(R, tau, m1, x1[i], x2[i], a) || a <= 1.0 || a > 20.0) continue;
+    int c = 0;
+    for (int j = 0; j < n; ++j) c += (!skip[j] && fits(R, tau, m1, a, x1[j], x2[j], thr2)) ? 1 : 0;
+    if (c > best) { best = c; best_alpha = a; }
+  }
+  if (best == 0) return 0;
+  // Re-fit alpha on the inliers (mean of per-point estimates), then final inlier set.
+  double sum = 0;
+  int m = 0;
+  for (int j = 0; j < n; ++j) {
+    double a = 0;
+    if (!skip[j] && fits(R, tau, m1, best_alpha, x1[j], x2[j], thr2) && alpha_of(R, tau, m1, x1[j], x2[j], a)) {
+      sum += a;
+      ++m;
+    }
+  }
+  alpha = m > 0 ? sum / m : best_alpha;
+  int c = 0;
+  for (int j = 0; j < n; ++j) {
+    mask[j] = (!skip[j] && fits(R, tau, m1, alpha, x1[j], x2[j], thr2)) ? 1 : 0;
+    c += mask[j];
+  }
+  return c;
+}
 }  // namespace vision

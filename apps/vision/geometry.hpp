@@ -50,9 +50,10 @@ struct TwoPlaneMotion {
 // Joint maximum-likelihood alignment of the two homographies: one R and one translation
 // direction, two plane vectors, Levenberg-Marquardt on the transfer errors of both inlier
 // sets (this enforces the common epipole the epipolar-constraint alignment relies on).
-// Inputs are normalised coordinates. Bounded iterations, no heap.
+// Inputs are normalised coordinates. Bounded iterations, no heap. parallel: the second plane
+// is constrained parallel to the first (a rooftop above the floor), one parameter instead of 3.
 bool align_two_planes(const Point2* x1, const Point2* x2, const std::uint8_t* in_a, const std::uint8_t* in_b, int n,
-                      const PlaneMotion& init_a, const Eigen::Matrix3d& Hn_b, TwoPlaneMotion& out);
+                      const PlaneMotion& init_a, const Eigen::Matrix3d& Hn_b, bool parallel, TwoPlaneMotion& out);
 
 // Vehicle pose in the world (mocap) frame.
 struct VehiclePose {
@@ -87,4 +88,14 @@ Eigen::Vector3d cam_to_world(const VehiclePose& v2, const CameraModel& cam, cons
 Point2 undistort_normalise(const CameraModel& cam, double u, double v);
 Point2 project_normalised(const CameraModel& cam, double x, double y);
 
+}  // namespace vision
+
+namespace vision {
+// One-parameter search for a plane parallel to plane 1 under the known motion: x2 ~ (R + tau
+// alpha m1^T) x1, alpha = d1/d2. Every candidate point proposes alpha (exhaustive, bounded by
+// n^2); the alpha with most support within thr wins and is re-fit on its inliers. Points with
+// skip[i] != 0 are ignored. Returns the inlier count, writes mask.
+int fit_parallel_plane(const Point2* x1, const Point2* x2, const std::uint8_t* skip, int n, const Eigen::Matrix3d& R,
+                       const Eigen::Vector3d& tau, const Eigen::Vector3d& m1, double thr, double& alpha,
+                       std::uint8_t* mask);
 }  // namespace vision

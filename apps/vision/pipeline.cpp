@@ -1,5 +1,7 @@
 #include "pipeline.hpp"
 
+#include "refine.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -55,9 +57,13 @@ bool VisionPipeline::init(const VisionParams& p, Mode mode) {
   for (Slot& s : slots_) alloc_slot(s.feats, s.prev, s.track, nf);
   alloc_slot(pair_a_.feats, pair_a_.prev, pair_a_.track, nf);
   alloc_slot(pair_b_.feats, pair_b_.prev, pair_b_.track, nf);
+  for (Slot& s : slots_) s.gray.create(p.camera.height, p.camera.width, CV_8U);
+  pair_a_.gray.create(p.camera.height, p.camera.width, CV_8U);
+  pair_b_.gray.create(p.camera.height, p.camera.width, CV_8U);
   const auto n = static_cast<std::size_t>(nf);
   matches_.assign(n, Match{});
-  x1_.assign(n, Point2{}); x2_.assign(n, Point2{}); px2_.assign(n, Point2{});
+  x1_.assign(n, Point2{}); x2_.assign(n, Point2{}); px1_.assign(n, Point2{}); px2_.assign(n, Point2{});
+  K_ << p.camera.fx, 0, p.camera.cx, 0, p.camera.fy, p.camera.cy, 0, 0, 1;
   sub1_.assign(n, Point2{}); sub2_.assign(n, Point2{});
   sub_idx_.assign(n, 0);
   in1_.assign(n, 0); in2_.assign(n, 0); sub_in_.assign(n, 0);
@@ -80,6 +86,7 @@ bool VisionPipeline::extract(const FrameIn& in, Slot& s) {
   if (in.gray == nullptr || in.gray->empty() || in.gray->type() != CV_8UC1 || in.gray->cols != p_.camera.width ||
       in.gray->rows != p_.camera.height)
     return false;
+  in.gray->copyTo(s.gray);  // same size and type: reuses the slot's buffer
   s.n = extractor_.extract(*in.gray, s.feats.data(), static_cast<int>(s.feats.size()));
   return true;
 }
@@ -91,6 +98,7 @@ int VisionPipeline::build_pairs_from_matches(const Slot& a, const Slot& b, int n
     const Feature& fb = b.feats[matches_[k].b];
     x1_[np] = undistort_normalise(p_.camera, fa.x, fa.y);
     x2_[np] = undistort_normalise(p_.camera, fb.x, fb.y);
+    px1_[np] = Point2{fa.x, fa.y};
     px2_[np] = Point2{fb.x, fb.y};
     ++np;
   }
@@ -218,17 +226,21 @@ VisionResult VisionPipeline::solve(const Slot& ref, const Slot& cur, const cv::M
   r.baseline_m = scale_from_pose(ref.pose, cur.pose, p_.camera);
   if (r.baseline_m < p_.tracker.min_baseline_m) return reject(r, Reject::kSmallBaseline);
   if (np < p_.landing.min_matches) return reject(r, Reject::kTooFewMatches);
-  const double thr = p_.ransac.threshold_px / p_.camera.fx;
-  Eigen::Matrix3d& H1 = h1_;
-  int n1 = 0;
-  const HomographyStatus st = ransac_.estimate(x1_.data(), x2_.data(), np, thr, H1, in1_.data(), n1);
-  if (st == HomographyStatus::kDegenerate) return reject(r, Reject::kDegenerateHomography);
-  r.n_plane1_inliers = n1;
-  r.plane1_inlier_ratio = static_cast<double>(n1) / np;
-  if (st != HomographyStatus::kOk || n1 < p_.landing.min_floor_inliers ||
-      r.plane1_inlier_ratio < p_.landing.min_floor_inlier_ratio)
-    return reject(r, Reject::kNoDominantPlane);
-  for (int i = 0; i < np; ++i) in2_[i] = 0;
+  // With the parallel-platform model the platform is searched for under the floor's motion
+  // later, so a failed general second-plane fit is not final there.
+  const bool second_optional = align && p_.landing.parallel_platform;
+  if (!fit_first_plane(np, r)) return r;
+  bool have_h2 = mode_ == Mode::kLanding && fit_second_plane(np, r);
+  if (mode_ == Mode::kLanding && !have_h2 && !second_optional) return r;
+  if (p_.refine_correspondences) {
+    // Re-align each plane's correspondences under its homography, then re-fit on them.
+    refine_plane(ref.gray, cur.gray, h1_, in1_.data(), np);
+    if (have_h2) refine_plane(ref.gray, cur.gray, h2_, in2_.data(), np);
+    if (!fit_first_plane(np, r)) return r;
+    have_h2 = mode_ == Mode::kLanding && fit_second_plane(np, r);
+    if (mode_ == Mode::kLanding && !have_h2 && !second_optional) return r;
+  }
+  h2_valid_ = have_h2;
   last_np_ = np;
   const bool ok = mode_ == Mode::kLanding ? solve_landing(ref, cur, np, align, r) : solve_ingress(ref, cur, cur_gray, np, r);
   r.valid = ok;
@@ -236,7 +248,7 @@ VisionResult VisionPipeline::solve(const Slot& ref, const Slot& cur, const cv::M
   return r;
 }
 
-bool VisionPipeline::solve_landing(const Slot& ref, const Slot& cur, int np, bool align, VisionResult& r) {
+bool VisionPipeline::fit_second_plane(int np, VisionResult& r) {
   // Second plane among the off-floor features.
   int ns = 0;
   for (int i = 0; i < np; ++i) {
@@ -256,7 +268,41 @@ bool VisionPipeline::solve_landing(const Slot& ref, const Slot& cur, int np, boo
   r.n_plane2_inliers = n2;
   r.plane2_inlier_ratio = static_cast<double>(n2) / ns;
 
+  h2_ = H2;
+  return true;
+}
+
+bool VisionPipeline::fit_first_plane(int np, VisionResult& r) {
+  const double thr = p_.ransac.threshold_px / p_.camera.fx;
+  int n1 = 0;
+  const HomographyStatus st = ransac_.estimate(x1_.data(), x2_.data(), np, thr, h1_, in1_.data(), n1);
+  r.n_plane1_inliers = n1;
+  r.plane1_inlier_ratio = static_cast<double>(n1) / np;
+  if (st == HomographyStatus::kDegenerate) { r.reason = Reject::kDegenerateHomography; return false; }
+  if (st != HomographyStatus::kOk || n1 < p_.landing.min_floor_inliers ||
+      r.plane1_inlier_ratio < p_.landing.min_floor_inlier_ratio) {
+    r.reason = Reject::kNoDominantPlane;
+    return false;
+  }
+  for (int i = 0; i < np; ++i) in2_[i] = 0;
+  return true;
+}
+
+void VisionPipeline::refine_plane(const cv::Mat& img1, const cv::Mat& img2, const Eigen::Matrix3d& Hn,
+                                  const std::uint8_t* mask, int np) {
+  const Eigen::Matrix3d H_px = K_ * Hn * K_.inverse();
+  for (int i = 0; i < np; ++i) {
+    if (!mask[i]) continue;
+    Point2 q = px2_[i];
+    if (!refine_correspondence(img1, img2, H_px, px1_[i], q)) continue;
+    px2_[i] = q;
+    x2_[i] = undistort_normalise(p_.camera, q.x, q.y);
+  }
+}
+
+bool VisionPipeline::solve_landing(const Slot& ref, const Slot& cur, int np, bool align, VisionResult& r) {
   // Floor motion, consistent with the pose source.
+  const Eigen::Matrix3d& H2 = h2_;
   PlaneMotion floor_m;
   Eigen::Matrix3d Hn1, Hn2;
   if (!choose_motion(ref, cur, h1_, in1_.data(), np, floor_m, Hn1, r)) return false;
@@ -264,12 +310,22 @@ bool VisionPipeline::solve_landing(const Slot& ref, const Slot& cur, int np, boo
   Eigen::Matrix3d R;
   Eigen::Vector3d tau_f, tau_p, m_f, m_p;
   if (align) {
-    if (!normalise_homography(H2, x1_.data(), x2_.data(), in2_.data(), np, Hn2)) {
-      r.reason = Reject::kDegenerateHomography;
+    if (p_.landing.parallel_platform) {
+      // Platform support re-selected under the floor's motion: one parameter (its depth),
+      // so faces of the box and stray matches cannot pass as the top.
+      double alpha = 1;
+      const int n2 = fit_parallel_plane(x1_.data(), x2_.data(), in1_.data(), np, floor_m.R,
+                                        floor_m.t_over_d.normalized(), floor_m.n * floor_m.t_over_d.norm(),
+                                        p_.ransac.threshold_px / p_.camera.fx, alpha, in2_.data());
+      r.n_plane2_inliers = n2;
+      if (n2 < p_.landing.min_platform_inliers) { r.reason = Reject::kNoPlatform; return false; }
+      Hn2 = floor_m.R + floor_m.t_over_d * (alpha * floor_m.n.transpose());
+    } else if (!h2_valid_ || !normalise_homography(H2, x1_.data(), x2_.data(), in2_.data(), np, Hn2)) {
+      r.reason = h2_valid_ ? Reject::kDegenerateHomography : Reject::kNoPlatform;
       return false;
     }
     TwoPlaneMotion tm;
-    if (!align_two_planes(x1_.data(), x2_.data(), in1_.data(), in2_.data(), np, floor_m, Hn2, tm)) {
+    if (!align_two_planes(x1_.data(), x2_.data(), in1_.data(), in2_.data(), np, floor_m, Hn2, p_.landing.parallel_platform, tm)) {
       r.reason = Reject::kNoDecomposition;
       return false;
     }
@@ -282,6 +338,7 @@ bool VisionPipeline::solve_landing(const Slot& ref, const Slot& cur, int np, boo
   } else {
     // Each plane decomposed on its own: two estimates of one motion that need not agree.
     PlaneMotion plat_m;
+    if (!h2_valid_) { r.reason = Reject::kNoPlatform; return false; }
     if (!choose_motion(ref, cur, H2, in2_.data(), np, plat_m, Hn2, r)) return false;
     R = floor_m.R;
     tau_f = floor_m.t_over_d.normalized();
@@ -312,7 +369,7 @@ bool VisionPipeline::solve_landing(const Slot& ref, const Slot& cur, int np, boo
     return false;
   }
   r.waypoint_w = cam_to_world(cur.pose, p_.camera, X_c);
-  const double support = std::min(1.0, static_cast<double>(n2) / (3.0 * p_.landing.min_platform_inliers));
+  const double support = std::min(1.0, static_cast<double>(n_plat) / (3.0 * p_.landing.min_platform_inliers));
   r.quality = std::clamp(r.plane1_inlier_ratio, 0.0, 1.0) * support * std::exp(-r.rot_err_rad / 0.05);
   return true;
 }

@@ -98,10 +98,14 @@ class VisionPipeline {
     VehiclePose pose;
     bool pose_valid = false;
     bool used = false;
+    cv::Mat gray;  // copy of the frame (correspondence refinement against a later frame)
   };
   bool extract(const FrameIn& in, Slot& s);
   int build_pairs_from_matches(const Slot& a, const Slot& b, int nm);
   VisionResult solve(const Slot& ref, const Slot& cur, const cv::Mat& cur_gray, int np, bool align);
+  bool fit_first_plane(int np, VisionResult& r);
+  bool fit_second_plane(int np, VisionResult& r);
+  void refine_plane(const cv::Mat& img1, const cv::Mat& img2, const Eigen::Matrix3d& Hn, const std::uint8_t* mask, int np);
   bool solve_landing(const Slot& ref, const Slot& cur, int np, bool align, VisionResult& r);
   bool solve_ingress(const Slot& ref, const Slot& cur, const cv::Mat& gray, int np, VisionResult& r);
   bool choose_motion(const Slot& ref, const Slot& cur, const Eigen::Matrix3d& H, const std::uint8_t* mask, int np,
@@ -118,11 +122,13 @@ class VisionPipeline {
   int frames_ = 0;
   Slot pair_a_, pair_b_;
   std::vector<Match> matches_;
-  std::vector<Point2> x1_, x2_, px2_, sub1_, sub2_;
+  std::vector<Point2> x1_, x2_, px1_, px2_, sub1_, sub2_;
   std::vector<std::int32_t> sub_idx_;
   std::vector<std::uint8_t> in1_, in2_, sub_in_;
   int last_np_ = 0;
-  Eigen::Matrix3d h1_ = Eigen::Matrix3d::Identity();
+  bool h2_valid_ = false;
+  Eigen::Matrix3d h1_ = Eigen::Matrix3d::Identity(), h2_ = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d K_ = Eigen::Matrix3d::Identity();
   Eigen::Vector3d last_aim_px_ = Eigen::Vector3d::Zero();
 };
 

@@ -48,6 +48,7 @@ struct LandingParams {
   int min_platform_inliers = 12;    // support on the second plane that means "platform"
   double min_floor_inlier_ratio = 0.25;
   bool align_homographies = true;   // the paper's accuracy step
+  bool parallel_platform = true;    // alignment constrains the platform top parallel to the floor
   double max_rotation_disagreement_rad = 0.15;  // vs pose-source relative rotation
   double max_normal_angle_rad = 0.35;           // platform normal vs floor normal
 };
@@ -76,6 +77,7 @@ struct CameraModel {
 struct VisionParams {
   DetectorParams detector;
   DescriptorKind descriptor = DescriptorKind::kRingBinary;
+  bool refine_correspondences = true;  // LK patch re-alignment under each plane's homography
   MatcherParams matcher;
   RansacParams ransac;
   TrackerParams tracker;

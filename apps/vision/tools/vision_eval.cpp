@@ -19,6 +19,14 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", scenario, "scenario TOML (platform size from [platform] or the file name)");
   app.add_option("--pairs", pairs, "number of pairs")->check(CLI::Range(1, 100000));
   app.add_option("--seed", seed, "random seed");
+  bool verbose = false;
+  double ransac_px = -1, resp_thr = -1;
+  int max_features = -1, min_platform = -1;
+  app.add_option("--ransac-px", ransac_px, "override RANSAC threshold (px)");
+  app.add_option("--max-features", max_features, "override features per frame");
+  app.add_option("--min-platform", min_platform, "override min platform inliers");
+  app.add_option("--response-threshold", resp_thr, "override detector threshold");
+  app.add_flag("--verbose", verbose, "per-pair diagnostics on stderr");
   CLI11_PARSE(app, argc, argv);
 
   const std::string stem = std::filesystem::path(scenario).stem().string();
@@ -46,6 +54,10 @@ int main(int argc, char** argv) {
   }
   vision::VisionParams p;
   p.camera = gen.cam;
+  if (ransac_px > 0) p.ransac.threshold_px = ransac_px;
+  if (max_features > 0) p.detector.max_features = max_features;
+  if (min_platform > 0) p.landing.min_platform_inliers = min_platform;
+  if (resp_thr > 0) p.detector.response_threshold = static_cast<float>(resp_thr);
   vision::VisionPipeline pipe;
   if (!pipe.init(p, vision::Mode::kLanding)) {
     std::fprintf(stderr, "vision_eval: pipeline init failed\n");
@@ -58,6 +70,12 @@ int main(int argc, char** argv) {
     vision::VisionResult ra, rs;
     pipe.process_pair_both(a, b, ra, rs);
     vision::synth::add_result(ra, rp, gen.cam, spec.height_m, full);
+    if (verbose) {
+      std::fprintf(stderr, "pair %d valid=%d reason=%s m=%d n1=%d n2=%d base=%.3f h=%.4f err_h=%.4f rms=%.2e->%.2e rot=%.4f\n", i,
+                   ra.valid, vision::to_string(ra.reason), ra.n_matches, ra.n_plane1_inliers, ra.n_plane2_inliers,
+                   ra.baseline_m, ra.platform_height_m, ra.platform_height_m - spec.height_m, ra.align_rms_before,
+                   ra.align_rms_after, ra.rot_err_rad);
+    }
     vision::synth::add_result(rs, rp, gen.cam, spec.height_m, single);
   }
   std::printf("{\"scenario\": \"%s\", \"platform_source\": \"%s\", \"renderer\": \"vision_synth ray caster\", "
