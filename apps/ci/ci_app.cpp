@@ -59,7 +59,7 @@ std::uint32_t* reason_slot(CiHkPkt& hk, Reject r) {
 
 }  // namespace
 
-CiApp::CiApp() : fsw::App("CI"), table_(kCiTableSchema), validator_(catalog_, keys_, nullptr) {}
+CiApp::CiApp() : fsw::App("ci"), table_(kCiTableSchema), validator_(catalog_, keys_, nullptr) {}
 
 std::unique_ptr<fsw::App> make_ci_app() { return std::unique_ptr<fsw::App>(new CiApp()); }
 
@@ -163,6 +163,7 @@ fsw::Status CiApp::init(fsw::AppContext& ctx) {
   ValidatorConfig vc;
   vc.max_packet_bytes = params_.max_packet_bytes;
   vc.allow_unauthenticated = params_.allow_unauthenticated;
+  vc.counter_fsync = params_.counter_fsync;
   const std::string counter_path =
       params_.counter_file.empty() ? default_flight_counter_path() : expand_home(params_.counter_file);
   counter_file_.reset(new CounterFile(counter_path));

@@ -242,14 +242,14 @@ bool CounterFile::load(std::uint64_t& value) const {
   return true;
 }
 
-bool CounterFile::store(std::uint64_t value) const {
+bool CounterFile::store(std::uint64_t value, bool durable) const {
   if (!make_parent_dirs(path_)) return false;
   const std::string tmp = path_ + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
   if (fd < 0) return false;
   char buf[32];
   const int n = std::snprintf(buf, sizeof buf, "%llu\n", static_cast<unsigned long long>(value));
-  const bool ok = n > 0 && ::write(fd, buf, static_cast<std::size_t>(n)) == n && ::fsync(fd) == 0;
+  const bool ok = n > 0 && ::write(fd, buf, static_cast<std::size_t>(n)) == n && (!durable || ::fsync(fd) == 0);
   if (::close(fd) != 0 || !ok) return false;
   return std::rename(tmp.c_str(), path_.c_str()) == 0;
 }

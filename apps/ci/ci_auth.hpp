@@ -79,14 +79,16 @@ void compute_mac(const Key& key, const std::uint8_t header8[8], const std::uint8
 // Constant-time comparison of two MACs.
 bool mac_equal(const std::uint8_t a[kMacBytes], const std::uint8_t b[kMacBytes]);
 
-// A persisted 64-bit counter in a small text file, replaced atomically (write + fsync +
-// rename) so a crash leaves either the old or the new value, never a torn one.
+// A persisted 64-bit counter in a small text file, replaced atomically (write + rename) so
+// a crash leaves either the old or the new value, never a torn one. With durable = true
+// the data is also fsync'ed before the rename (survives power loss; costs milliseconds on
+// an SD card, so the flight side makes it a table choice).
 class CounterFile {
  public:
   explicit CounterFile(std::string path) : path_(std::move(path)) {}
   // Reads the stored value; a missing file reads as 0 (returns true). False if unreadable.
   bool load(std::uint64_t& value) const;
-  bool store(std::uint64_t value) const;
+  bool store(std::uint64_t value, bool durable = true) const;
   const std::string& path() const { return path_; }
 
  private:

@@ -47,7 +47,7 @@ const fsw::ParamDesc kParams[] = {
     {"bind_address", fsw::ParamType::kString, "", 7, 15, false, "address the command socket binds", 0, "0.0.0.0"},
     {"port", fsw::ParamType::kInt, "", 0, 65535, false, "UDP command port (CI_LAB uses 1234; 0 = any free port, tests only)", 1234},
     {"max_packets_per_cycle", fsw::ParamType::kInt, "", 1, 4096, false,
-     "datagrams read per 50 Hz cycle; bounds the cycle's time under a flood", 512},
+     "datagrams read per 50 Hz cycle; bounds the cycle's time under a flood", 128},
     {"max_packet_bytes", fsw::ParamType::kInt, "bytes", 8, 1024, false, "largest datagram accepted", 1024},
     {"socket_rcvbuf_bytes", fsw::ParamType::kInt, "bytes", 65536, 16777216, false,
      "kernel receive buffer: absorbs bursts between cycles", 4194304},
@@ -58,6 +58,8 @@ const fsw::ParamDesc kParams[] = {
     {"key_file", fsw::ParamType::kString, "", 0, 63, false, "key file; empty = ~/.local/share/quadfsw/dev.key", 0, ""},
     {"counter_file", fsw::ParamType::kString, "", 0, 63, false,
      "last accepted counter; empty = ~/.local/share/quadfsw/ci_last_counter", 0, ""},
+    {"counter_fsync", fsw::ParamType::kBool, "", 0, 1, false,
+     "fsync the anti-replay counter on every accepted command (power-loss safe, ms on SD cards)", 0},
     {"hk_period_us", fsw::ParamType::kInt, "us", 100000, 10000000, false, "housekeeping period", 1000000},
 };
 
@@ -78,13 +80,14 @@ CiParams read_params(const fsw::TableImage& t) {
   p.mode = t.get_string("mode");
   p.bind_address = t.get_string("bind_address");
   p.port = static_cast<std::uint16_t>(t.get_int("port", 1234));
-  p.max_packets_per_cycle = static_cast<std::uint32_t>(t.get_int("max_packets_per_cycle", 512));
+  p.max_packets_per_cycle = static_cast<std::uint32_t>(t.get_int("max_packets_per_cycle", 128));
   p.max_packet_bytes = static_cast<std::uint32_t>(t.get_int("max_packet_bytes", 1024));
   p.socket_rcvbuf_bytes = static_cast<std::uint32_t>(t.get_int("socket_rcvbuf_bytes", 4194304));
   p.allow_unauthenticated = t.get_bool("allow_unauthenticated");
   p.create_dev_key = t.get_bool("create_dev_key");
   p.key_file = t.get_string("key_file");
   p.counter_file = t.get_string("counter_file");
+  p.counter_fsync = t.get_bool("counter_fsync");
   p.hk_period_us = static_cast<std::uint64_t>(t.get_int("hk_period_us", 1000000));
   return p;
 }

@@ -21,6 +21,7 @@ struct CiParams {
   bool create_dev_key = false;
   std::string key_file;         // "" = default_key_path()
   std::string counter_file;     // "" = default_flight_counter_path()
+  bool counter_fsync = false;
   std::uint64_t hk_period_us = 1000000;
 };
 

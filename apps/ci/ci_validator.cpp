@@ -171,7 +171,7 @@ Reject CommandValidator::check_auth(const std::uint8_t* data, std::size_t len, V
 
 void CommandValidator::accept_counter(std::uint64_t counter) {
   last_counter_ = counter;
-  if (counter_file_ != nullptr && !counter_file_->store(counter)) {
+  if (counter_file_ != nullptr && !counter_file_->store(counter, config_.counter_fsync)) {
     ++counters_.counter_persist_errors;
   }
 }

@@ -68,6 +68,7 @@ class CommandCatalog {
 struct ValidatorConfig {
   std::size_t max_packet_bytes = 1024;
   bool allow_unauthenticated = false;  // bench only; the flight table check refuses it
+  bool counter_fsync = false;          // fsync the last accepted counter (power-loss safe)
 };
 
 struct Verdict {

@@ -36,7 +36,7 @@ bool ends_with_hk(const char* name) {
 
 }  // namespace
 
-ToApp::ToApp() : fsw::App("TO"), table_(kToTableSchema) {}
+ToApp::ToApp() : fsw::App("to"), table_(kToTableSchema) {}
 
 std::unique_ptr<fsw::App> make_to_app() { return std::unique_ptr<fsw::App>(new ToApp()); }
 

@@ -189,6 +189,7 @@ TEST(CiApp, FloodOfMalformedPacketsDoesNotStopValidCommands) {
   auto bad_template = rig.good(1);  // replayed/tampered variants of a real command
   std::atomic<bool> done{false};
   std::atomic<int> send_failures{0};
+  std::atomic<int> consumed{0};
   std::thread flooder([&]() {
     plat::UdpSocket s;
     if (s.open(plat::Endpoint::loopback(0), false) != plat::NetStatus::kOk) return;
@@ -209,8 +210,11 @@ TEST(CiApp, FloodOfMalformedPacketsDoesNotStopValidCommands) {
         const auto& v = valid[static_cast<std::size_t>(i / kEvery)];
         s.send_to(plat::Endpoint::loopback(port), v.data(), v.size());
       }
-      // Do not outrun the kernel's receive queue: the test is about ci, not about UDP loss.
-      if (i % 2000 == 1999) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      // Do not outrun the kernel's receive queue (UDP drops silently when it is full): the
+      // test is about ci, not about link loss. At most ~3000 datagrams in flight.
+      for (int spin = 0; spin < 20000 && i - consumed.load() > 3000; ++spin) {
+        std::this_thread::sleep_for(std::chrono::microseconds(100));
+      }
     }
     done = true;
   });
@@ -218,6 +222,7 @@ TEST(CiApp, FloodOfMalformedPacketsDoesNotStopValidCommands) {
   for (int guard = 0; guard < 200000; ++guard) {
     rig.step();
     delivered += rig.drain_target();
+    consumed = static_cast<int>(rig.app.ingest_counters().accepted + rig.app.ingest_counters().rejected);
     if (done && rig.app.ingest_counters().accepted + rig.app.ingest_counters().rejected >=
                     static_cast<std::uint32_t>(kMalformed + kMalformed / kEvery)) {
       break;
