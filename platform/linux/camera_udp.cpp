@@ -45,7 +45,12 @@ NetStatus UdpCameraSource::open() {
   ready_.assign(n, 0);
   got_chunk_.assign(chunks_for(n), 0);
   rx_buf_.assign(kCameraChunkHeader + kCameraChunkPayload + 1, 0);
-  return sock_.open(Endpoint::any(cfg_.port));
+  const NetStatus st = sock_.open(Endpoint::any(cfg_.port));
+  if (st != NetStatus::kOk) return st;
+  // A whole frame arrives as one burst between two grabs: hold a few frames' worth. If the
+  // kernel caps it lower, incomplete frames are counted rather than lost silently.
+  (void)sock_.set_recv_buffer(static_cast<int>(n * 4 + 65536));
+  return NetStatus::kOk;
 }
 
 void UdpCameraSource::start_frame(std::uint32_t seq, std::uint16_t chunks) {

@@ -104,6 +104,24 @@ NetStatus UdpSocket::open(const Endpoint& bind_to, bool reuse_addr) {
   return NetStatus::kOk;
 }
 
+NetStatus UdpSocket::set_recv_buffer(int bytes) {
+  if (fd_ < 0) return NetStatus::kNotOpen;
+  if (bytes <= 0) return NetStatus::kInvalidArg;
+  if (::setsockopt(fd_, SOL_SOCKET, SO_RCVBUFFORCE, &bytes, sizeof bytes) == 0) return NetStatus::kOk;
+  if (::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &bytes, sizeof bytes) != 0) {
+    last_errno_ = errno;
+    return NetStatus::kError;
+  }
+  return NetStatus::kOk;
+}
+
+int UdpSocket::recv_buffer() const {
+  int v = 0;
+  socklen_t l = sizeof v;
+  if (fd_ < 0 || ::getsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &v, &l) != 0) return 0;
+  return v;
+}
+
 NetStatus UdpSocket::set_broadcast(bool enable) {
   if (fd_ < 0) return NetStatus::kNotOpen;
   const int v = enable ? 1 : 0;

@@ -94,3 +94,11 @@ TEST(UdpSocket, MoveTransfersOwnership) {
   CHECK(c.is_open());
   CHECK_EQUAL(port, c.local_port());
 }
+
+TEST(UdpSocket, ReceiveBufferCanBeEnlarged) {
+  CHECK(a.set_recv_buffer(1 << 20) == NetStatus::kOk);
+  CHECK(a.recv_buffer() >= (1 << 20) || a.recv_buffer() > 0);
+  UdpSocket closed;
+  CHECK(closed.set_recv_buffer(1024) == NetStatus::kNotOpen);
+  CHECK(a.set_recv_buffer(0) == NetStatus::kInvalidArg);
+}

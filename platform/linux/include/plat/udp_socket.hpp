@@ -60,6 +60,11 @@ class UdpSocket {
   int fd() const { return fd_; }
   int last_errno() const { return last_errno_; }
 
+  // Kernel receive buffer (bursty links such as camera chunks). Tries SO_RCVBUFFORCE (root /
+  // CAP_NET_ADMIN) first, then SO_RCVBUF, which the kernel caps at net.core.rmem_max.
+  NetStatus set_recv_buffer(int bytes);
+  int recv_buffer() const;
+
   // Enables sending to a broadcast address (telemetry to a ground LAN).
   NetStatus set_broadcast(bool enable);
 
