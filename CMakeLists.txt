@@ -48,9 +48,11 @@ set(FSW_COMPONENT_DIRS
   platform/sim
   platform/linux
   apps
+  platform/sim/sil
+  platform/sim/campaign
   ground)
 if(FSW_FLIGHT)
-  list(REMOVE_ITEM FSW_COMPONENT_DIRS platform/sim)
+  list(REMOVE_ITEM FSW_COMPONENT_DIRS platform/sim platform/sim/sil platform/sim/campaign)
 endif()
 foreach(dir ${FSW_COMPONENT_DIRS})
   if(EXISTS ${CMAKE_SOURCE_DIR}/${dir}/CMakeLists.txt)

@@ -12,7 +12,25 @@
 namespace autonomy {
 
 #ifdef AUTONOMY_HAVE_VISION_MSGS
-#error "vision_msgs.hpp present: write the decoder"
+fsw::MsgId vision_waypoint_mid() { return vision::kWaypointMid; }
+
+bool decode_vision_waypoint(const void* pkt, std::size_t len, VisionWaypoint& out) {
+  if (len != sizeof(vision::WaypointPkt) || fsw::get_msg_id(pkt) != vision::kWaypointMid) return false;
+  vision::WaypointPkt w;
+  std::memcpy(&w, pkt, sizeof w);
+  if (w.valid != 1) return false;  // rejected frames carry their reason, not a waypoint
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(w.waypoint_m[i])) return false;
+    out.position_m[i] = w.waypoint_m[i];
+  }
+  out.time_us = w.frame_time_us;
+  // Ingress needs both edges pairs measured to judge the fit.
+  out.has_size = w.mode == vision::kModeIngress && (w.edges_valid & 3u) == 3u && std::isfinite(w.opening_width_m) &&
+                 std::isfinite(w.opening_height_m);
+  out.width_m = out.has_size ? w.opening_width_m : 0.0;
+  out.height_m = out.has_size ? w.opening_height_m : 0.0;
+  return true;
+}
 #else
 // Without the vision app there are no waypoints: detection ends in no_target at its timeout.
 fsw::MsgId vision_waypoint_mid() { return fsw::make_tlm_mid(0x41); }

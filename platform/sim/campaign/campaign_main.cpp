@@ -1,0 +1,374 @@
+// build/bin/campaign: Monte Carlo software-in-the-loop campaign.
+//
+//   campaign --runs N [--seed S] [--out DIR] [--jobs J] [--variant nominal|gusty] [--ingress M]
+//
+// Each run perturbs one of the three paper platforms (tables/scenarios/landing_{a,b,c}.toml):
+// platform position and yaw, floor/platform textures, pose/IMU/camera noise, wind and gusts,
+// all drawn from the campaign seed. Runs execute in forked child processes (J at a time, the
+// machine's 2 cores by default), each writing its report; the parent prints progress, then a
+// summary JSON + CSV and PNG plots (paper figures 10 and 11, trajectories from above and side).
+// --ingress M adds M ingress runs (opening 0.5..1.0 m, random wall placement) and figure 12.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "plots.hpp"
+#include "rng.hpp"
+#include "scenario.hpp"
+#include "sil_report.hpp"
+#include "sil_runner.hpp"
+
+namespace {
+
+struct RunSpec {
+  int index = 0;
+  std::string kind;  // "a", "b", "c", "ingress"
+  sim::Scenario sc;
+};
+
+// Deterministic uniform draws for the perturbations (independent of the sim's own RNG).
+struct Draw {
+  std::uint64_t s;
+  explicit Draw(std::uint64_t seed) : s(seed * 0x9E3779B97F4A7C15ull + 1) {}
+  double u() {
+    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return (static_cast<double>(z >> 11) + 0.5) / 9007199254740992.0;
+  }
+  double in(double a, double b) { return a + (b - a) * u(); }
+};
+
+bool load_base(const std::string& path, sim::Scenario& sc) {
+  const sim::ScenarioError e = sim::load_scenario_file(path, sc);
+  if (!e.ok) std::fprintf(stderr, "campaign: %s: %s\n", path.c_str(), e.text().c_str());
+  return e.ok;
+}
+
+void perturb_common(sim::Scenario& sc, Draw& d, bool gusty) {
+  sc.pose.position_noise_m = d.in(0.0003, 0.001);
+  sc.pose.attitude_noise_rad = d.in(0.001, 0.003);
+  sc.imu.accel_noise_mps2 = d.in(0.03, 0.1);
+  sc.camera.noise_dn = d.in(1.0, 2.5);
+  sc.wind.mean_mps = {d.in(-0.4, 0.4), d.in(-0.4, 0.4), 0.0};
+  sc.wind.gust_sigma_mps = d.in(0.0, 0.3);
+  if (gusty) {
+    sc.wind.mean_mps = {d.in(-1.0, 1.0), d.in(-1.0, 1.0), 0.0};
+    sc.wind.gust_sigma_mps = d.in(0.8, 1.2);
+    sc.wind.gust_tau_s = d.in(0.3, 1.0);
+    sc.imu.vibration_mps2 = d.in(1.5, 3.0);
+  }
+}
+
+bool make_landing(RunSpec& rs, const std::string& tables, std::uint64_t seed, bool gusty) {
+  static const char* kKinds[3] = {"a", "b", "c"};
+  rs.kind = kKinds[rs.index % 3];
+  if (!load_base(tables + "/scenarios/landing_" + rs.kind + ".toml", rs.sc)) return false;
+  Draw d(seed * 100003ull + static_cast<std::uint64_t>(rs.index));
+  sim::Scenario& sc = rs.sc;
+  sc.seed = seed * 1000ull + static_cast<std::uint64_t>(rs.index);
+  sc.name = "landing_" + rs.kind + "_run" + std::to_string(rs.index);
+  const int bi = sim::find_box(sc, sc.mission.target_box);
+  if (bi < 0) return false;
+  // Platform 1.5 to 2.5 m from the start, inside the search pattern's area.
+  for (int k = 0; k < 64; ++k) {
+    const double x = d.in(1.1, 2.4), y = d.in(-0.8, 1.0);
+    const double r = std::hypot(x, y);
+    if (r >= 1.5 && r <= 2.5) {
+      sc.scene.boxes[bi].center_xy_m = {x, y};
+      break;
+    }
+  }
+  sc.scene.boxes[bi].yaw_deg = d.in(0.0, 180.0);
+  sc.scene.floor.seed = static_cast<std::uint32_t>(d.u() * 1e9);
+  sc.scene.floor.kind = d.u() < 0.5 ? sim::TextureKind::kCarpet : sim::TextureKind::kGravel;
+  sc.scene.boxes[bi].top.seed = static_cast<std::uint32_t>(d.u() * 1e9);
+  sc.scene.boxes[bi].side.seed = static_cast<std::uint32_t>(d.u() * 1e9);
+  perturb_common(sc, d, gusty);
+  const sim::ScenarioError e = sim::validate_scenario(sc);
+  if (!e.ok) std::fprintf(stderr, "campaign: run %d: %s\n", rs.index, e.text().c_str());
+  return e.ok;
+}
+
+bool make_ingress(RunSpec& rs, const std::string& tables, std::uint64_t seed, bool gusty) {
+  rs.kind = "ingress";
+  if (!load_base(tables + "/scenarios/ingress_60cm.toml", rs.sc)) return false;
+  Draw d(seed * 200003ull + static_cast<std::uint64_t>(rs.index));
+  sim::Scenario& sc = rs.sc;
+  sc.seed = seed * 1000ull + 500 + static_cast<std::uint64_t>(rs.index);
+  sc.name = "ingress_run" + std::to_string(rs.index);
+  const int wi = sim::find_wall(sc, sc.mission.target_wall);
+  if (wi < 0 || sc.scene.walls[wi].openings.empty()) return false;
+  sim::WallSpec& w = sc.scene.walls[wi];
+  sim::OpeningSpec& o = w.openings[static_cast<std::size_t>(sc.mission.target_opening)];
+  const double side = d.in(0.5, 1.0);
+  o.size_m = {side, side};
+  o.center_m[0] += d.in(-0.4, 0.4);
+  w.center_xy_m[0] += d.in(-0.3, 0.3);
+  w.center_xy_m[1] += d.in(-0.3, 0.3);
+  w.texture.seed = static_cast<std::uint32_t>(d.u() * 1e9);
+  perturb_common(sc, d, gusty);
+  const sim::ScenarioError e = sim::validate_scenario(sc);
+  if (!e.ok) std::fprintf(stderr, "campaign: run %d: %s\n", rs.index, e.text().c_str());
+  return e.ok;
+}
+
+// Compact text dump of a report (child -> parent), plus the traces for the plots.
+void write_dump(const sil::SilReport& r, const std::string& path) {
+  std::ofstream f(path);
+  f.precision(9);
+  f << "outcome " << r.outcome << "\nmission " << r.mission << "\nautonomy " << r.autonomy_outcome << "\n";
+  f << "num " << r.touchdown_lateral_err_m << ' ' << r.estimate_lateral_err_m << ' ' << r.estimate_vertical_err_m
+    << ' ' << r.platform_height_est_m << ' ' << r.platform_height_true_m << ' ' << r.touchdown_detect_latency_s << ' '
+    << r.touchdown_detected << ' ' << r.false_touchdown << ' ' << r.waypoints << ' ' << r.sim_time_s << ' '
+    << r.wall_time_s << ' ' << r.opening_width_est_m << ' ' << r.opening_width_true_m << ' '
+    << r.opening_height_est_m << ' ' << r.opening_center_err_m << ' ' << r.passed_through << ' '
+    << r.min_clearance_m << ' ' << r.collided << ' ' << r.target_center_m[0] << ' ' << r.target_center_m[1] << ' '
+    << r.target_center_m[2] << "\n";
+  f << "sha " << r.telemetry_sha256 << "\n";
+  for (const auto& p : r.trajectory) f << "T " << p.t_s << ' ' << p.truth_m[0] << ' ' << p.truth_m[1] << ' ' << p.truth_m[2] << "\n";
+  for (const auto& w : r.raw_waypoints)
+    f << "W " << w.t_s << ' ' << w.p_m[0] << ' ' << w.p_m[1] << ' ' << w.p_m[2] << ' ' << w.width_m << "\n";
+  for (const auto& e : r.estimates)
+    f << "E " << e.t_s << ' ' << e.mean_m[0] << ' ' << e.mean_m[1] << ' ' << e.mean_m[2] << ' ' << e.n << ' ' << e.width_m << "\n";
+}
+
+bool read_dump(const std::string& path, sil::SilReport& r) {
+  std::ifstream f(path);
+  if (!f) return false;
+  std::string line;
+  while (std::getline(f, line)) {
+    std::istringstream s(line);
+    std::string tag;
+    s >> tag;
+    if (tag == "outcome") s >> r.outcome;
+    else if (tag == "mission") s >> r.mission;
+    else if (tag == "autonomy") s >> r.autonomy_outcome;
+    else if (tag == "sha") s >> r.telemetry_sha256;
+    else if (tag == "num") {
+      s >> r.touchdown_lateral_err_m >> r.estimate_lateral_err_m >> r.estimate_vertical_err_m >> r.platform_height_est_m >>
+          r.platform_height_true_m >> r.touchdown_detect_latency_s >> r.touchdown_detected >> r.false_touchdown >>
+          r.waypoints >> r.sim_time_s >> r.wall_time_s >> r.opening_width_est_m >> r.opening_width_true_m >>
+          r.opening_height_est_m >> r.opening_center_err_m >> r.passed_through >> r.min_clearance_m >> r.collided >>
+          r.target_center_m[0] >> r.target_center_m[1] >> r.target_center_m[2];
+    } else if (tag == "T") {
+      sil::TracePoint p;
+      s >> p.t_s >> p.truth_m[0] >> p.truth_m[1] >> p.truth_m[2];
+      r.trajectory.push_back(p);
+    } else if (tag == "W") {
+      sil::WaypointMark w;
+      s >> w.t_s >> w.p_m[0] >> w.p_m[1] >> w.p_m[2] >> w.width_m;
+      r.raw_waypoints.push_back(w);
+    } else if (tag == "E") {
+      sil::EstimateMark e;
+      s >> e.t_s >> e.mean_m[0] >> e.mean_m[1] >> e.mean_m[2] >> e.n >> e.width_m;
+      r.estimates.push_back(e);
+    }
+  }
+  return !r.outcome.empty();
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const double idx = p * (v.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(idx)), hi = static_cast<std::size_t>(std::ceil(idx));
+  return v[lo] + (v[hi] - v[lo]) * (idx - lo);
+}
+
+struct Result {
+  RunSpec spec;
+  sil::SilReport rep;
+  bool ok = false;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"Monte Carlo SIL campaign over the paper's landing platforms (and ingress)"};
+  int runs = 100, jobs = 2, ingress_runs = 0;
+  std::uint64_t seed = 1;
+  std::string out = "build/campaign", tables = "tables", variant = "nominal";
+  cli.add_option("--runs", runs, "landing runs")->check(CLI::Range(0, 100000));
+  cli.add_option("--seed", seed, "campaign seed")->capture_default_str();
+  cli.add_option("--out", out, "output directory")->capture_default_str();
+  cli.add_option("--jobs", jobs, "parallel runs")->check(CLI::Range(1, 64))->capture_default_str();
+  cli.add_option("--tables", tables, "tables directory")->capture_default_str();
+  cli.add_option("--variant", variant, "nominal or gusty (strong gusts + vibration)")
+      ->check(CLI::IsMember({"nominal", "gusty"}));
+  cli.add_option("--ingress", ingress_runs, "ingress runs (in addition)")->check(CLI::Range(0, 100000));
+  CLI11_PARSE(cli, argc, argv);
+  const bool gusty = variant == "gusty";
+  if (std::system(("mkdir -p '" + out + "/runs'").c_str()) != 0) {
+    std::fprintf(stderr, "campaign: cannot create %s\n", out.c_str());
+    return 1;
+  }
+  std::vector<Result> res(static_cast<std::size_t>(runs + ingress_runs));
+  for (int i = 0; i < runs + ingress_runs; ++i) {
+    Result& r = res[static_cast<std::size_t>(i)];
+    r.spec.index = i;
+    const bool ok = i < runs ? make_landing(r.spec, tables, seed, gusty) : make_ingress(r.spec, tables, seed, gusty);
+    if (!ok) {
+      std::fprintf(stderr, "campaign: cannot build run %d\n", i);
+      return 1;
+    }
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<pid_t> pids(res.size(), -1);
+  std::size_t next = 0, done = 0, running = 0;
+  while (done < res.size()) {
+    while (running < static_cast<std::size_t>(jobs) && next < res.size()) {
+      const std::string dump = out + "/runs/" + res[next].spec.sc.name + ".txt";
+      const pid_t pid = fork();
+      if (pid == 0) {
+        sil::SilOptions opt;
+        opt.tables_dir = tables;
+        sil::SilReport rep;
+        const int rc = sil::run_scenario(res[next].spec.sc, opt, rep);
+        if (rc == 0) {
+          write_dump(rep, dump);
+          sil::write_report_json(rep, out + "/runs/" + res[next].spec.sc.name + ".json", false);
+        }
+        std::fflush(nullptr);
+        _exit(rc);
+      }
+      if (pid < 0) {
+        std::perror("campaign: fork");
+        return 1;
+      }
+      pids[next++] = pid;
+      ++running;
+    }
+    int status = 0;
+    const pid_t pid = wait(&status);
+    if (pid < 0) break;
+    --running;
+    for (std::size_t i = 0; i < res.size(); ++i) {
+      if (pids[i] != pid) continue;
+      Result& r = res[i];
+      r.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 &&
+             read_dump(out + "/runs/" + r.spec.sc.name + ".txt", r.rep);
+      ++done;
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (r.rep.mission == "ingress") {
+        std::printf("[%3zu/%zu] %-18s %-16s width %.3f/%.3f m clearance %.3f m  (%.0f s)\n", done, res.size(),
+                    r.spec.sc.name.c_str(), r.ok ? r.rep.outcome.c_str() : "FAILED", r.rep.opening_width_est_m,
+                    r.rep.opening_width_true_m, r.rep.min_clearance_m, el);
+      } else {
+        std::printf("[%3zu/%zu] %-18s %-18s td %5.1f mm  h_err %+5.1f mm  det %3.0f ms  (%.0f s)\n", done, res.size(),
+                    r.spec.sc.name.c_str(), r.ok ? r.rep.outcome.c_str() : "FAILED",
+                    r.rep.touchdown_lateral_err_m * 1000, (r.rep.platform_height_est_m - r.rep.platform_height_true_m) * 1000,
+                    r.rep.touchdown_detect_latency_s * 1000, el);
+      }
+      std::fflush(stdout);
+    }
+  }
+  // Summary.
+  std::vector<double> td, herr, lat, wall_ratio, werr, cerr;
+  int on_target = 0, false_td = 0, detected_late = 0, landing_n = 0, ingress_n = 0, passed = 0, collided = 0, failed = 0;
+  std::ofstream csv(out + "/summary.csv");
+  csv << "run,kind,outcome,touchdown_lateral_err_m,estimate_lateral_err_m,platform_height_est_m,platform_height_true_m,"
+         "touchdown_detect_latency_s,false_touchdown,waypoints,sim_time_s,wall_time_s,opening_width_est_m,"
+         "opening_width_true_m,opening_center_err_m,passed_through,min_clearance_m,collided,telemetry_sha256\n";
+  for (const Result& r : res) {
+    const sil::SilReport& p = r.rep;
+    if (!r.ok) ++failed;
+    csv << r.spec.sc.name << ',' << r.spec.kind << ',' << (r.ok ? p.outcome : "failed") << ',' << p.touchdown_lateral_err_m
+        << ',' << p.estimate_lateral_err_m << ',' << p.platform_height_est_m << ',' << p.platform_height_true_m << ','
+        << p.touchdown_detect_latency_s << ',' << p.false_touchdown << ',' << p.waypoints << ',' << p.sim_time_s << ','
+        << p.wall_time_s << ',' << p.opening_width_est_m << ',' << p.opening_width_true_m << ','
+        << p.opening_center_err_m << ',' << p.passed_through << ',' << p.min_clearance_m << ',' << p.collided << ','
+        << p.telemetry_sha256 << "\n";
+    if (!r.ok) continue;
+    if (p.sim_time_s > 0) wall_ratio.push_back(p.wall_time_s / p.sim_time_s);
+    false_td += p.false_touchdown;
+    if (p.mission == "ingress") {
+      ++ingress_n;
+      passed += p.passed_through && !p.collided;
+      collided += p.collided;
+      if (p.opening_width_est_m > 0) werr.push_back(std::fabs(p.opening_width_est_m - p.opening_width_true_m));
+      if (p.opening_center_err_m >= 0) cerr.push_back(p.opening_center_err_m);
+      continue;
+    }
+    ++landing_n;
+    on_target += p.outcome == "landed_on_target";
+    if (p.touchdown_lateral_err_m >= 0) td.push_back(p.touchdown_lateral_err_m);
+    herr.push_back(std::fabs(p.platform_height_est_m - p.platform_height_true_m));
+    if (p.touchdown_detect_latency_s >= 0) lat.push_back(p.touchdown_detect_latency_s);
+    if (p.first_contact_s >= 0 && !(p.touchdown_detect_latency_s >= 0 && p.touchdown_detect_latency_s <= 0.1))
+      ++detected_late;
+    else if (p.touchdown_detect_latency_s > 0.1)
+      ++detected_late;
+  }
+  const double total_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::FILE* js = std::fopen((out + "/summary.json").c_str(), "w");
+  if (js != nullptr) {
+    std::fprintf(js,
+                 "{\n  \"runs\": %d,\n  \"variant\": \"%s\",\n  \"seed\": %llu,\n  \"failed_runs\": %d,\n"
+                 "  \"landing_runs\": %d,\n  \"landed_on_target\": %d,\n"
+                 "  \"touchdown_lateral_err_p50_m\": %.5f,\n  \"touchdown_lateral_err_p95_m\": %.5f,\n"
+                 "  \"touchdown_lateral_err_max_m\": %.5f,\n"
+                 "  \"platform_height_err_p50_m\": %.5f,\n  \"platform_height_err_p95_m\": %.5f,\n"
+                 "  \"touchdown_latency_p50_s\": %.4f,\n  \"touchdown_latency_max_s\": %.4f,\n"
+                 "  \"touchdown_late_or_missed\": %d,\n  \"false_touchdowns\": %d,\n"
+                 "  \"wall_over_sim_max\": %.4f,\n  \"wall_over_sim_p50\": %.4f,\n"
+                 "  \"ingress_runs\": %d,\n  \"ingress_passed_clean\": %d,\n  \"ingress_collided\": %d,\n"
+                 "  \"opening_width_err_p95_m\": %.5f,\n  \"opening_center_err_p95_m\": %.5f,\n"
+                 "  \"campaign_wall_s\": %.1f\n}\n",
+                 runs + ingress_runs, variant.c_str(), static_cast<unsigned long long>(seed), failed, landing_n, on_target,
+                 percentile(td, 0.5), percentile(td, 0.95), td.empty() ? NAN : *std::max_element(td.begin(), td.end()),
+                 percentile(herr, 0.5), percentile(herr, 0.95), percentile(lat, 0.5),
+                 lat.empty() ? NAN : *std::max_element(lat.begin(), lat.end()), detected_late, false_td,
+                 wall_ratio.empty() ? NAN : *std::max_element(wall_ratio.begin(), wall_ratio.end()),
+                 percentile(wall_ratio, 0.5), ingress_n, passed, collided, percentile(werr, 0.95),
+                 percentile(cerr, 0.95), total_wall);
+    std::fclose(js);
+  }
+  // Plots: the first run of each kind, plus the touchdown scatter of all landing runs.
+  std::vector<std::string> plotted;
+  for (const Result& r : res) {
+    if (!r.ok || std::find(plotted.begin(), plotted.end(), r.spec.kind) != plotted.end()) continue;
+    plotted.push_back(r.spec.kind);
+    const std::string base = out + "/" + r.spec.sc.name;
+    bool ok = campaign::plot_trajectory_top(r.rep, base + "_traj_top.png") &&
+              campaign::plot_trajectory_side(r.rep, base + "_traj_side.png");
+    if (r.rep.mission == "ingress") {
+      ok = ok && campaign::plot_fig12(r.rep, base + "_fig12_width.png");
+    } else {
+      ok = ok && campaign::plot_fig10(r.rep, base + "_fig10_refinement.png") &&
+           campaign::plot_fig11(r.rep, base + "_fig11_height.png");
+    }
+    if (!ok) std::fprintf(stderr, "campaign: some plots for %s failed\n", r.spec.sc.name.c_str());
+  }
+  campaign::Series sc{{}, {}, 200, 60, 60, true, false, "touchdown - platform centre"};
+  for (const Result& r : res) {
+    if (!r.ok || r.rep.mission != "landing" || r.rep.trajectory.empty()) continue;
+    const sil::TracePoint& last = r.rep.trajectory.back();
+    sc.x.push_back(last.truth_m[0] - r.rep.target_center_m[0]);
+    sc.y.push_back(last.truth_m[1] - r.rep.target_center_m[1]);
+  }
+  campaign::plot({"Touchdown position relative to the platform centre (all runs)", "dx [m]", "dy [m]", true}, {sc},
+                 out + "/touchdown_scatter.png");
+  std::printf("\ncampaign: %d landing runs: %d landed on target; touchdown err p95 %.1f mm; height err p95 %.1f mm;\n"
+              "          touchdown latency max %.0f ms, late/missed %d, false %d; wall/sim max %.3f; failed %d\n",
+              landing_n, on_target, percentile(td, 0.95) * 1000, percentile(herr, 0.95) * 1000,
+              lat.empty() ? NAN : *std::max_element(lat.begin(), lat.end()) * 1000, detected_late, false_td,
+              wall_ratio.empty() ? NAN : *std::max_element(wall_ratio.begin(), wall_ratio.end()), failed);
+  if (ingress_n > 0) {
+    std::printf("          %d ingress runs: %d passed without collision; width err p95 %.1f mm; centre err p95 %.1f mm\n",
+                ingress_n, passed, percentile(werr, 0.95) * 1000, percentile(cerr, 0.95) * 1000);
+  }
+  std::printf("campaign: summary in %s/summary.json and summary.csv, plots in %s\n", out.c_str(), out.c_str());
+  return failed == 0 ? 0 : 3;
+}

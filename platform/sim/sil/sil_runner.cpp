@@ -1,0 +1,449 @@
+#include "sil_runner.hpp"
+
+#include <dirent.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "app_registry.hpp"
+#include "apps/autonomy/autonomy_app.hpp"
+#include "apps/autonomy/autonomy_msgs.hpp"
+#include "apps/autonomy/state_machine.hpp"
+#include "apps/control/control_msgs.hpp"
+#include "apps/pose/pose_msgs.hpp"
+#include "apps/touchdown/touchdown_msgs.hpp"
+#include "sil_devices.hpp"
+#include "telemetry_recorder.hpp"
+#include "world.hpp"
+
+namespace sil {
+
+namespace {
+
+// ---- tables: a per-run copy of the flight tables with the scenario's overrides ----
+
+bool read_file(const std::string& path, std::string& out) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return false;
+  std::ostringstream s;
+  s << f.rdbuf();
+  out = s.str();
+  return true;
+}
+
+bool write_file(const std::string& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+  return static_cast<bool>(f);
+}
+
+// Replaces the value of a top-level "key = value" line (keeps the comment-free rest);
+// appends the line if the key is absent.
+void set_key(std::string& toml, const std::string& key, const std::string& value) {
+  std::istringstream in(toml);
+  std::ostringstream out;
+  std::string line;
+  bool done = false;
+  while (std::getline(in, line)) {
+    std::size_t p = line.find_first_not_of(" \t");
+    if (!done && p != std::string::npos && line.compare(p, key.size(), key) == 0) {
+      const std::size_t q = line.find_first_not_of(" \t", p + key.size());
+      if (q != std::string::npos && line[q] == '=') {
+        out << key << " = " << value << "\n";
+        done = true;
+        continue;
+      }
+    }
+    out << line << "\n";
+  }
+  if (!done) out << key << " = " << value << "\n";
+  toml = out.str();
+}
+
+// Disables [[app]] entries by name in a start-up table (SIL has no UDP ground link).
+void disable_apps(std::string& toml, const char* const* names, std::size_t n) {
+  std::istringstream in(toml);
+  std::ostringstream out;
+  std::string line;
+  bool in_excluded = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("[[app]]", 0) == 0 || line.rfind("[", 0) == 0) in_excluded = false;
+    const std::size_t np = line.find("name");
+    if (np != std::string::npos && line.find('=') != std::string::npos) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::string quoted = std::string("\"") + names[i] + "\"";
+        if (line.find(quoted) != std::string::npos) in_excluded = true;
+      }
+    }
+    if (in_excluded && line.find("enabled") != std::string::npos && line.find('=') != std::string::npos) {
+      out << "enabled = false  # disabled by the SIL runner\n";
+      continue;
+    }
+    out << line << "\n";
+  }
+  toml = out.str();
+}
+
+std::string fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6f", v);
+  return b;
+}
+
+std::string array3(const double* v, std::size_t n) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < n; ++i) s += (i ? ", " : "") + fmt(v[i]);
+  return s + "]";
+}
+
+// Ingress: the search pattern runs along the wall (tangent to the mission heading) through the
+// scenario's search centre, at the takeoff altitude; the camera faces the heading.
+void ingress_overrides(std::string& aut, const sim::Scenario& sc) {
+  const double h = sc.mission.search_heading_deg * M_PI / 180.0;
+  const double tx = -std::sin(h), ty = std::cos(h);
+  const double r = sc.mission.search_radius_m;
+  const double cx = sc.mission.search_center_xy_m[0], cy = sc.mission.search_center_xy_m[1];
+  const double z = sc.mission.takeoff_altitude_m;
+  const double xs[3] = {cx - tx * r, cx + tx * r, cx};
+  const double ys[3] = {cy - ty * r, cy + ty * r, cy};
+  const double zs[3] = {z, z, z};
+  set_key(aut, "mission", "\"ingress\"");
+  set_key(aut, "ingress_yaw_rad", fmt(h));
+  set_key(aut, "search_x_m", array3(xs, 3));
+  set_key(aut, "search_y_m", array3(ys, 3));
+  set_key(aut, "search_z_m", array3(zs, 3));
+  set_key(aut, "takeoff_alt_m", fmt(z));
+}
+
+bool make_run_tables(const std::string& src, const sim::Scenario& sc, std::string& dir_out, std::string* err) {
+  char tmpl[] = "/tmp/quadfsw-sil-XXXXXX";
+  if (mkdtemp(tmpl) == nullptr) {
+    *err = "mkdtemp failed";
+    return false;
+  }
+  dir_out = tmpl;
+  DIR* d = opendir(src.c_str());
+  if (d == nullptr) {
+    *err = "cannot open tables dir " + src;
+    return false;
+  }
+  bool ok = true;
+  for (dirent* e = readdir(d); e != nullptr; e = readdir(d)) {
+    const std::string name = e->d_name;
+    if (name.size() < 6 || name.compare(name.size() - 5, 5, ".toml") != 0) continue;
+    std::string text;
+    if (!read_file(src + "/" + name, text)) {
+      ok = false;
+      continue;
+    }
+    if (name == "startup.toml") {
+      static const char* const kNoSil[] = {"ci", "to", "logger"};
+      disable_apps(text, kNoSil, 3);
+    } else if (name == "autonomy.toml" && sc.mission.kind == sim::MissionKind::kIngress) {
+      ingress_overrides(text, sc);
+    }
+    ok = write_file(dir_out + "/" + name, text) && ok;
+  }
+  closedir(d);
+  if (!ok) *err = "copying tables failed";
+  return ok;
+}
+
+void remove_run_tables(const std::string& dir) {
+  DIR* d = opendir(dir.c_str());
+  if (d == nullptr) return;
+  for (dirent* e = readdir(d); e != nullptr; e = readdir(d)) {
+    if (e->d_name[0] == '.') continue;
+    (void)unlink((dir + "/" + e->d_name).c_str());
+  }
+  closedir(d);
+  (void)rmdir(dir.c_str());
+}
+
+// ---- the run ----
+
+class WorldHook final : public fsw::LockstepWorld {
+ public:
+  explicit WorldHook(sim::World& w) : w_(w) {}
+  void advance_to(std::uint64_t t_us) override { w_.advance_to(t_us); }
+
+ private:
+  sim::World& w_;
+};
+
+struct RunState {
+  const SilOptions* opt = nullptr;
+  sim::World* world = nullptr;
+  fsw::Executive* exec = nullptr;
+  TelemetryRecorder* rec = nullptr;
+  SilReport* rep = nullptr;
+  std::chrono::steady_clock::time_point wall0;
+  // Latest decoded telemetry.
+  autonomy::AutonomyStatusPkt aut{};
+  bool have_aut = false;
+  int last_mode = -1;
+  std::uint64_t mode_since_us = 0;
+  bool td_fired = false;
+  std::uint32_t last_wp_n = 0;
+  // Script and end.
+  bool takeoff_sent = false, start_sent = false;
+  bool was_armed = false;
+  bool ended = false;
+  std::uint64_t end_at_us = 0;
+  bool crashed = false;
+  std::uint64_t next_trace_us = 0;
+};
+
+void send_cmd(fsw::SoftwareBus& sb, std::uint8_t fc) {
+  autonomy::AutonomyNoArgCmd c{};
+  fsw::init_cmd(c, autonomy::kAutonomyCmdMid, fc);
+  (void)sb.publish(&c, sizeof c);
+}
+
+void on_packet(void* user, const std::uint8_t* pkt, std::size_t len) {
+  RunState& rs = *static_cast<RunState*>(user);
+  const fsw::MsgId mid = fsw::get_msg_id(pkt);
+  const double t_s = rs.world->now_us() * 1e-6;
+  if (mid == autonomy::kAutonomyStatusMid && len == sizeof(autonomy::AutonomyStatusPkt)) {
+    std::memcpy(&rs.aut, pkt, sizeof rs.aut);
+    rs.have_aut = true;
+    if (rs.aut.mode != rs.last_mode) {
+      rs.last_mode = rs.aut.mode;
+      rs.mode_since_us = rs.world->now_us();
+      rs.rep->phases.push_back({t_s, autonomy::to_string(static_cast<autonomy::Mode>(rs.aut.mode))});
+    }
+    if (rs.aut.waypoints != rs.last_wp_n && rs.opt->keep_traces) {
+      rs.last_wp_n = rs.aut.waypoints;
+      EstimateMark e;
+      e.t_s = t_s;
+      for (int i = 0; i < 3; ++i) e.mean_m[i] = rs.aut.estimate_m[i];
+      e.n = rs.aut.waypoints;
+      e.width_m = rs.aut.width_m;
+      rs.rep->estimates.push_back(e);
+    }
+  } else if (mid == touchdown::kTouchdownStatusMid && len == sizeof(touchdown::TouchdownStatusPkt)) {
+    touchdown::TouchdownStatusPkt t;
+    std::memcpy(&t, pkt, sizeof t);
+    if (t.fired && !rs.td_fired) {
+      rs.rep->touchdown_detected = true;
+      // A detection with no foot on anything at the detection time is a false touchdown.
+      const std::uint64_t first = rs.world->first_touchdown_us();
+      if (first == sim::kNever || first > t.fire_time_us) rs.rep->false_touchdown = true;
+    }
+    rs.td_fired = t.fired != 0;
+  } else if (mid == autonomy::vision_waypoint_mid()) {
+    autonomy::VisionWaypoint w;
+    ++rs.rep->waypoints_received;
+    if (rs.opt->keep_traces && autonomy::decode_vision_waypoint(pkt, len, w)) {
+      WaypointMark m;
+      m.t_s = t_s;
+      for (int i = 0; i < 3; ++i) m.p_m[i] = w.position_m[i];
+      m.width_m = w.width_m;
+      m.height_m = w.height_m;
+      rs.rep->raw_waypoints.push_back(m);
+    }
+  }
+}
+
+bool terminal_hold(const autonomy::AutonomyStatusPkt& s) {
+  const auto o = static_cast<autonomy::Outcome>(s.outcome);
+  const auto m = static_cast<autonomy::Mode>(s.mode);
+  return (m == autonomy::Mode::kHold || m == autonomy::Mode::kIngressDone) && o != autonomy::Outcome::kNone;
+}
+
+bool after_frame(void* user) {
+  RunState& rs = *static_cast<RunState*>(user);
+  sim::World& w = *rs.world;
+  const std::uint64_t now = w.now_us();
+  rs.rec->drain(&on_packet, &rs);
+  // Truth bookkeeping.
+  if (w.armed()) rs.was_armed = true;
+  if (rs.was_armed && !w.armed() && rs.rep->motor_cut_s < 0) rs.rep->motor_cut_s = now * 1e-6;
+  const sim::VehicleState& v = w.truth();
+  const Eigen::Vector3d zb = v.q_wb * Eigen::Vector3d::UnitZ();
+  if (rs.was_armed && zb.z() < std::cos(60.0 * M_PI / 180.0)) rs.crashed = true;  // tipped over
+  if (rs.opt->keep_traces && now >= rs.next_trace_us) {
+    TracePoint p;
+    p.t_s = now * 1e-6;
+    for (int i = 0; i < 3; ++i) p.truth_m[i] = v.p_w[i];
+    rs.rep->trajectory.push_back(p);
+    rs.next_trace_us = now + 100000;
+  }
+  // Operator script: takeoff, then "start" once the takeoff hold is reached.
+  fsw::SoftwareBus& sb = rs.exec->sb();
+  if (!rs.takeoff_sent && now >= static_cast<std::uint64_t>(rs.opt->takeoff_at_s * 1e6)) {
+    send_cmd(sb, autonomy::kFcTakeoff);
+    rs.takeoff_sent = true;
+  }
+  if (rs.takeoff_sent && !rs.start_sent && rs.have_aut &&
+      static_cast<autonomy::Mode>(rs.aut.mode) == autonomy::Mode::kHold &&
+      now - rs.mode_since_us >= static_cast<std::uint64_t>(rs.opt->start_delay_s * 1e6)) {
+    send_cmd(sb, autonomy::kFcStart);
+    rs.start_sent = true;
+  }
+  // End: motors off after landing, a terminal hold, or a crash; then settle.
+  if (!rs.ended && rs.have_aut) {
+    const auto m = static_cast<autonomy::Mode>(rs.aut.mode);
+    if (m == autonomy::Mode::kMotorsOff || (rs.start_sent && terminal_hold(rs.aut)) || rs.crashed) {
+      rs.ended = true;
+      rs.end_at_us = now + static_cast<std::uint64_t>(rs.opt->settle_after_end_s * 1e6);
+    }
+  }
+  if (rs.opt->realtime) {
+    const auto due = rs.wall0 + std::chrono::microseconds(now);
+    std::this_thread::sleep_until(due);
+  }
+  return rs.ended && now >= rs.end_at_us;
+}
+
+void classify(RunState& rs, const sim::Scenario& sc) {
+  SilReport& r = *rs.rep;
+  sim::World& w = *rs.world;
+  const autonomy::AutonomyStatusPkt& s = rs.aut;
+  const auto ao = static_cast<autonomy::Outcome>(s.outcome);
+  r.autonomy_outcome = autonomy::to_string(ao);
+  r.waypoints = s.waypoints;
+  for (int i = 0; i < 3; ++i) r.final_estimate_m[i] = s.final_m[i];
+  const Eigen::Vector3d p = w.truth().p_w;
+  for (int i = 0; i < 3; ++i) r.touchdown_pos_m[i] = p[i];
+  const std::uint64_t first = w.first_touchdown_us();
+  r.first_contact_s = first == sim::kNever ? -1.0 : first * 1e-6;
+  if (first != sim::kNever && r.motor_cut_s >= 0 && r.touchdown_detected) {
+    r.touchdown_detect_latency_s = r.motor_cut_s - r.first_contact_s;
+  }
+  const bool have_final = (s.flags & autonomy::kStFinalEstimate) != 0;
+  if (sc.mission.kind == sim::MissionKind::kLanding) {
+    r.mission = "landing";
+    const sim::BoxTruth b = w.target_box_truth();
+    for (int i = 0; i < 3; ++i) r.target_center_m[i] = b.top_center_w[i];
+    r.platform_height_true_m = b.top_height_m;
+    if (have_final) {
+      r.platform_height_est_m = s.final_m[2];
+      r.estimate_lateral_err_m = std::hypot(s.final_m[0] - b.top_center_w.x(), s.final_m[1] - b.top_center_w.y());
+      r.estimate_vertical_err_m = s.final_m[2] - b.top_height_m;
+    }
+    int bi = -1;
+    const bool on_box = w.resting_on_box(&bi);
+    const bool on_target = on_box && bi == sim::find_box(sc, sc.mission.target_box);
+    if (on_target || on_box || w.resting_on_floor()) {
+      r.touchdown_lateral_err_m = std::hypot(p.x() - b.top_center_w.x(), p.y() - b.top_center_w.y());
+    }
+    if (rs.crashed) r.outcome = "crashed";
+    else if (!w.armed() && on_target) r.outcome = "landed_on_target";
+    else if (!w.armed() && (on_box || w.resting_on_floor()) && ao != autonomy::Outcome::kNone) r.outcome = "landed_off_target";
+    else if (ao == autonomy::Outcome::kNoTarget) r.outcome = "no_target";
+    else if (ao == autonomy::Outcome::kAborted || ao == autonomy::Outcome::kEmergency) r.outcome = "aborted";
+    else r.outcome = "timeout";
+    return;
+  }
+  r.mission = "ingress";
+  const sim::OpeningTruth o = w.opening_truth();
+  const sim::PassageTruth& pt = w.passage();
+  r.opening_width_true_m = o.width_m;
+  r.opening_height_true_m = o.height_m;
+  for (int i = 0; i < 3; ++i) r.target_center_m[i] = o.center_w[i];
+  r.opening_width_est_m = s.width_m;
+  r.opening_height_est_m = s.height_m;
+  if (have_final && o.exists) r.opening_center_err_m = (Eigen::Vector3d(s.final_m[0], s.final_m[1], s.final_m[2]) - o.center_w).norm();
+  r.passed_through = pt.crossed_through_opening;
+  r.min_clearance_m = std::isfinite(pt.min_opening_clearance_m) ? pt.min_opening_clearance_m : -1.0;
+  r.collided = pt.wall_collisions > 0 || pt.box_side_collisions > 0;
+  if (rs.crashed || r.collided) r.outcome = "crashed";
+  else if (ao == autonomy::Outcome::kPassed && r.passed_through) r.outcome = "passed_through";
+  else if (ao == autonomy::Outcome::kNoTarget) r.outcome = "no_target";
+  else if (ao == autonomy::Outcome::kRefused) r.outcome = "refused";
+  else if (ao == autonomy::Outcome::kAborted || ao == autonomy::Outcome::kEmergency) r.outcome = "aborted";
+  else r.outcome = "timeout";
+}
+
+}  // namespace
+
+int run_scenario(const sim::Scenario& sc, const SilOptions& opt, SilReport& out) {
+  out = SilReport{};
+  out.scenario = sc.name;
+  out.seed = sc.seed;
+  out.mission = sc.mission.kind == sim::MissionKind::kIngress ? "ingress" : "landing";
+  const auto wall0 = std::chrono::steady_clock::now();
+
+  sim::World world;
+  std::string err;
+  if (!world.init(sc, &err, true)) {
+    std::fprintf(stderr, "sil: world init failed: %s\n", err.c_str());
+    return 2;
+  }
+  std::string tables;
+  if (!make_run_tables(opt.tables_dir, sc, tables, &err)) {
+    std::fprintf(stderr, "sil: %s\n", err.c_str());
+    remove_run_tables(tables);
+    return 2;
+  }
+  SimDevices devs(world);
+  WorldHook hook(world);
+  fsw::AppRegistry registry;
+  register_all_apps(registry);
+  fsw::ExecOptions eo;
+  eo.tables_dir = tables.c_str();
+  eo.lockstep = true;
+  eo.events.console = !opt.quiet;
+  int rc = 0;
+  {
+    fsw::Executive exec(registry, eo);
+    exec.set_devices(devs.device_set());
+    exec.set_world(&hook);
+    if (exec.start() != fsw::Status::kOk) {
+      std::fprintf(stderr, "sil: flight software start-up failed\n");
+      remove_run_tables(tables);
+      return 2;
+    }
+    TelemetryRecorder rec;
+    const fsw::MsgId mids[] = {fsw::kEventMid,
+                               pose::kPoseStateMid,
+                               pose::kPoseHkMid,
+                               autonomy::kAutonomyStatusMid,
+                               autonomy::kAutonomyHkMid,
+                               control::kControlOutputMid,
+                               control::kControlHkMid,
+                               touchdown::kTouchdownStatusMid,
+                               touchdown::kTouchdownHkMid,
+                               autonomy::vision_waypoint_mid()};
+    if (!rec.attach(exec.sb(), mids, sizeof mids / sizeof mids[0], 64)) {
+      std::fprintf(stderr, "sil: telemetry recorder could not subscribe\n");
+      rc = 2;
+    }
+    if (!opt.record_path.empty() && !rec.open_file(opt.record_path.c_str())) {
+      std::fprintf(stderr, "sil: cannot write %s\n", opt.record_path.c_str());
+    }
+    RunState rs;
+    rs.opt = &opt;
+    rs.world = &world;
+    rs.exec = &exec;
+    rs.rec = &rec;
+    rs.rep = &out;
+    rs.wall0 = std::chrono::steady_clock::now();
+    if (rc == 0) {
+      exec.run_lockstep(static_cast<std::uint64_t>(sc.duration_s * 1e6), &after_frame, &rs);
+      rec.drain(&on_packet, &rs);
+    }
+    exec.shutdown();
+    char hex[65];
+    rec.finish(hex);
+    out.telemetry_sha256 = hex;
+    out.telemetry_packets = rec.packets();
+    out.telemetry_drops = rec.pipe_drops(exec.sb());
+    out.sim_time_s = world.now_us() * 1e-6;
+    classify(rs, sc);
+  }
+  remove_run_tables(tables);
+  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return rc;
+}
+
+}  // namespace sil
