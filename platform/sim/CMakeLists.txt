@@ -3,7 +3,11 @@ add_library(sim_world STATIC
   scenario.cpp
   camera_model.cpp
   texture.cpp
-  renderer.cpp)
+  renderer.cpp
+  vehicle.cpp
+  contact.cpp
+  world.cpp
+  sim_devices.cpp)
 target_include_directories(sim_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sim_world PUBLIC fsw_devices Eigen3::Eigen ${OpenCV_LIBS} PRIVATE PkgConfig::TOMLPP)
 target_include_directories(sim_world SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -509,6 +509,8 @@ void check_sensors(Check& c, const Scenario& sc) {
   c.range("pose.position_noise_m", sc.pose.position_noise_m, 0.0, 1.0);
   c.range("pose.attitude_noise_rad", sc.pose.attitude_noise_rad, 0.0, 0.5);
   c.range("pose.dropout_probability", sc.pose.dropout_probability, 0.0, 1.0);
+  c.rule(sc.pose.latency_ms * sc.pose.rate_hz / 1000.0 < 60.0, "pose.latency_ms",
+         "more than 60 samples in flight (latency x rate)");
   c.range("imu.rate_hz", sc.imu.rate_hz, 500.0, 1000.0);
   c.rule(std::fabs(1000.0 / sc.imu.rate_hz - std::round(1000.0 / sc.imu.rate_hz)) < 1e-9, "imu.rate_hz",
          "must divide the 1 kHz physics rate (500 or 1000)");
