@@ -4,4 +4,5 @@ target_include_directories(app_registry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(app_registry PUBLIC fsw_core
   heartbeat_app
   pose_app autonomy_app control_app touchdown_app
-  ci_app to_app)
+  ci_app to_app
+  logger_app)

@@ -7,6 +7,7 @@
 #include "touchdown_app.hpp"
 #include "ci_app.hpp"
 #include "to_app.hpp"
+#include "logger_app.hpp"
 
 void register_all_apps(fsw::AppRegistry& registry) {
   // One line per app: the name is what tables/startup.toml and tables/schedule.toml use.
@@ -17,4 +18,5 @@ void register_all_apps(fsw::AppRegistry& registry) {
   (void)registry.add("touchdown", &touchdown::make_touchdown_app);
   (void)registry.add("ci", &ci::make_ci_app);
   (void)registry.add("to", &to::make_to_app);
+  (void)registry.add("logger", &logger::make_app);
 }
