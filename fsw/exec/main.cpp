@@ -2,6 +2,7 @@
 //   fsw                          start-up table apps on the real clock until SIGINT/SIGTERM
 //   fsw --lockstep-seconds 5     same apps on the lockstep clock, 5 simulated s, flat out
 //   fsw --quiet                  no console events (they are still published on the bus)
+//   fsw --rt-priority 50         real clock, scheduler thread SCHED_FIFO 50 (flight setting)
 // Further run modes register themselves (see run_mode.hpp).
 #include <CLI/CLI.hpp>
 #include <cmath>
@@ -18,12 +19,15 @@ int main(int argc, char** argv) {
   std::string schedule = "schedule.toml";
   double lockstep_s = -1;
   bool quiet = false;
+  int rt_priority = 0;
   cli.add_option("--tables", tables_dir, "directory holding the TOML tables")->capture_default_str();
   cli.add_option("--startup", startup, "start-up table, relative to --tables")->capture_default_str();
   cli.add_option("--schedule", schedule, "schedule table, relative to --tables")->capture_default_str();
   cli.add_option("--lockstep-seconds", lockstep_s, "run on the lockstep clock for N simulated seconds")
       ->check(CLI::Range(0.0, 86400.0));
   cli.add_flag("--quiet", quiet, "do not print events on the console");
+  cli.add_option("--rt-priority", rt_priority, "real clock: run the scheduler SCHED_FIFO at this priority (0 = normal)")
+      ->check(CLI::Range(0, 99));
   for (std::size_t i = 0; i < fsw::exec::run_mode_count(); ++i) fsw::exec::run_mode_at(i)->add_options(cli);
   try {
     cli.parse(argc, argv);
@@ -38,6 +42,7 @@ int main(int argc, char** argv) {
   opt.startup_file = startup.c_str();
   opt.schedule_file = schedule.c_str();
   opt.events.console = !quiet;
+  opt.sched.rt_priority = rt_priority;
 
   for (std::size_t i = 0; i < fsw::exec::run_mode_count(); ++i) {
     fsw::exec::RunMode* m = fsw::exec::run_mode_at(i);
