@@ -181,6 +181,14 @@ std::vector<FieldValue> decode_fields(const fsw::MessageDesc& desc, const std::u
       out.push_back(v);
       continue;
     }
+    if (f.count > 64) {  // bulk data (image bytes): shown as a size, not as values
+      FieldValue v;
+      v.name = f.name;
+      v.is_text = true;
+      v.text = "(" + std::to_string(f.count) + " x " + fsw::to_string(f.type) + ")";
+      out.push_back(v);
+      continue;
+    }
     for (std::uint16_t k = 0; k < f.count; ++k) {
       FieldValue v;
       v.name = f.count == 1 ? std::string(f.name) : std::string(f.name) + "[" + std::to_string(k) + "]";

@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
   if (*record) return gnd::cmd_record(opt, file, duration);
   if (*replay) return gnd::cmd_replay(*dict, file, to_host, to_port, speed, print);
   if (*plot) return gnd::cmd_plot(*dict, file, fields, out_dir);
-  if (*images) return gnd::cmd_images(opt, dir, duration, from_file);
+  if (*images) return gnd::cmd_images(*dict, opt, dir, duration, from_file);
   if (*table) {
     if (action == "load" && table_file.empty()) {
       std::fprintf(stderr, "gnd table load: needs APP and FILE\n");

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <initializer_list>
 #include <map>
 #include <thread>
 
@@ -560,10 +561,51 @@ bool save_image(const std::string& dir, const to::ImageReassembler& r) {
   return static_cast<bool>(out);
 }
 
-void feed_image(const std::string& dir, to::ImageReassembler& r, const std::uint8_t* p, std::size_t len) {
-  if (len != sizeof(to::ImageSegmentPkt) || fsw::get_msg_id(p) != to::kToImageSegmentMid) return;
-  to::ImageSegmentPkt seg;
-  std::memcpy(&seg, p, sizeof seg);
+// Finds a field by any of its accepted names; -1 if none.
+int field_index(const fsw::MessageDesc& d, std::initializer_list<const char*> names) {
+  for (std::uint16_t i = 0; i < d.field_count; ++i) {
+    for (const char* n : names) {
+      if (std::strcmp(d.fields[i].name, n) == 0) return i;
+    }
+  }
+  return -1;
+}
+
+// Image segments are read through the dictionary, so any packet that describes
+// image_id / segment index / count / total bytes / valid bytes (TO.IMAGE_SEGMENT, or
+// vision's VISION.DIAG) reassembles the same way.
+bool segment_from_packet(const fsw::MessageDesc& d, const std::uint8_t* p, std::size_t len, to::SegmentView& v) {
+  const int id = field_index(d, {"image_id"});
+  const int idx = field_index(d, {"segment_index", "segment"});
+  const int cnt = field_index(d, {"segment_count"});
+  const int tot = field_index(d, {"image_bytes", "total_bytes"});
+  const int nb = field_index(d, {"data_bytes", "bytes"});
+  if (id < 0 || idx < 0 || cnt < 0 || tot < 0 || nb < 0 || len != d.size) return false;
+  double f[5];
+  const int which[5] = {id, idx, cnt, tot, nb};
+  for (int i = 0; i < 5; ++i) {
+    if (!read_field(d, p, len, d.fields[which[i]].name, f[i])) return false;
+  }
+  const int data = field_index(d, {"data"});
+  // Without a described data field the bytes follow the u16 count and a u16 spare.
+  const std::size_t data_offset = data >= 0 ? d.fields[data].offset : d.fields[nb].offset + 4u;
+  if (data_offset >= len) return false;
+  v.image_id = static_cast<std::uint32_t>(f[0]);
+  v.segment_index = static_cast<std::uint16_t>(f[1]);
+  v.segment_count = static_cast<std::uint16_t>(f[2]);
+  v.image_bytes = static_cast<std::uint32_t>(f[3]);
+  v.data_bytes = static_cast<std::uint16_t>(f[4]);
+  v.segment_capacity = data >= 0 ? d.fields[data].count : len - data_offset;
+  v.data = p + data_offset;
+  return v.data_bytes <= len - data_offset;
+}
+
+void feed_image(const fsw::MessageDictionary& dict, const std::string& dir, to::ImageReassembler& r,
+                const std::uint8_t* p, std::size_t len) {
+  if (len < fsw::kTlmHeaderSize) return;
+  const fsw::MessageDesc* d = find_telemetry(dict, fsw::get_msg_id(p));
+  to::SegmentView seg;
+  if (d == nullptr || !segment_from_packet(*d, p, len, seg)) return;
   if (r.add(seg) == to::SegmentResult::kComplete) {
     if (save_image(dir, r)) {
       std::printf("image %u: %zu bytes\n", r.image_id(), r.image_bytes());
@@ -575,7 +617,7 @@ void feed_image(const std::string& dir, to::ImageReassembler& r, const std::uint
 
 }  // namespace
 
-int cmd_images(const LinkOptions& opt, const std::string& dir, double duration_s, const std::string& from_file) {
+int cmd_images(const fsw::MessageDictionary& dict, const LinkOptions& opt, const std::string& dir, double duration_s, const std::string& from_file) {
   ::mkdir(dir.c_str(), 0755);
   to::ImageReassembler r;
   std::string error;
@@ -586,7 +628,7 @@ int cmd_images(const LinkOptions& opt, const std::string& dir, double duration_s
       return 1;
     }
     Record rec;
-    while (rd.next(rec)) feed_image(dir, r, rec.bytes.data(), rec.bytes.size());
+    while (rd.next(rec)) feed_image(dict, dir, r, rec.bytes.data(), rec.bytes.size());
   } else {
     plat::UdpSocket s;
     if (!open_listener(opt, s, error)) {
@@ -598,7 +640,7 @@ int cmd_images(const LinkOptions& opt, const std::string& dir, double duration_s
     const auto t0 = Clock::now();
     while (duration_s <= 0 || seconds_since(t0) < duration_s) {
       const double wait = duration_s > 0 ? std::min(0.2, duration_s - seconds_since(t0)) : 0.2;
-      if (receive(s, buf, len, wait)) feed_image(dir, r, buf.data(), len);
+      if (receive(s, buf, len, wait)) feed_image(dict, dir, r, buf.data(), len);
     }
   }
   r.flush();

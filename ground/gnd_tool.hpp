@@ -33,7 +33,7 @@ int cmd_replay(const fsw::MessageDictionary& dict, const std::string& file, cons
                std::uint16_t to_port, double speed, bool print);
 int cmd_plot(const fsw::MessageDictionary& dict, const std::string& file, const std::vector<std::string>& fields,
              const std::string& out_dir);
-int cmd_images(const LinkOptions& opt, const std::string& dir, double duration_s, const std::string& from_file);
+int cmd_images(const fsw::MessageDictionary& dict, const LinkOptions& opt, const std::string& dir, double duration_s, const std::string& from_file);
 int cmd_table(const fsw::MessageDictionary& dict, const LinkOptions& opt, const std::string& action,
               const std::string& app, const std::string& file);
 

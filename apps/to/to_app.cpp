@@ -27,6 +27,7 @@ const fsw::FieldDesc kImageFields[] = {
     FSW_FIELD(ImageSegmentPkt, segment_index, kU16, "", "this segment, 0-based"),
     FSW_FIELD(ImageSegmentPkt, segment_count, kU16, "", "segments in the image"),
     FSW_FIELD(ImageSegmentPkt, data_bytes, kU16, "bytes", "valid bytes in data"),
+    FSW_FIELD(ImageSegmentPkt, data, kU8, "", "JPEG bytes of this segment"),
 };
 
 bool ends_with_hk(const char* name) {

@@ -37,26 +37,27 @@ bool ImageSegmenter::next(ImageSegmentPkt& pkt) {
 
 namespace {
 
-bool consistent(const ImageSegmentPkt& p) {
+bool consistent(const SegmentView& p) {
+  if (p.data == nullptr || p.segment_capacity == 0 || p.segment_capacity > kSegmentDataBytes) return false;
   if (p.segment_count == 0 || p.segment_count > kMaxSegments) return false;
   if (p.segment_index >= p.segment_count) return false;
-  if (p.image_bytes == 0 || p.image_bytes > kMaxImageBytes) return false;
-  const std::size_t expected_count = (p.image_bytes + kSegmentDataBytes - 1) / kSegmentDataBytes;
+  if (p.image_bytes == 0 || p.image_bytes > p.segment_capacity * kMaxSegments) return false;
+  const std::size_t expected_count = (p.image_bytes + p.segment_capacity - 1) / p.segment_capacity;
   if (expected_count != p.segment_count) return false;
-  const std::size_t offset = static_cast<std::size_t>(p.segment_index) * kSegmentDataBytes;
-  const std::size_t expected_bytes = std::min(kSegmentDataBytes, p.image_bytes - offset);
+  const std::size_t offset = static_cast<std::size_t>(p.segment_index) * p.segment_capacity;
+  const std::size_t expected_bytes = std::min(p.segment_capacity, p.image_bytes - offset);
   return p.data_bytes == expected_bytes;
 }
 
 }  // namespace
 
-ImageReassembler::Slot* ImageReassembler::slot_for(const ImageSegmentPkt& pkt) {
+ImageReassembler::Slot* ImageReassembler::slot_for(const SegmentView& seg) {
   Slot* free_slot = nullptr;
   Slot* oldest = &slots_[0];
   for (Slot& s : slots_) {
-    if (s.used && s.id == pkt.image_id) {
+    if (s.used && s.id == seg.image_id) {
       // Same id but a different shape: a new image reusing the id (e.g. after a restart).
-      if (s.bytes == pkt.image_bytes && s.count == pkt.segment_count) return &s;
+      if (s.bytes == seg.image_bytes && s.count == seg.segment_count && s.capacity == seg.segment_capacity) return &s;
       ++lost_;
       s.used = false;
     }
@@ -69,23 +70,35 @@ ImageReassembler::Slot* ImageReassembler::slot_for(const ImageSegmentPkt& pkt) {
     ++lost_;  // the oldest incomplete image will never finish now
   }
   s->used = true;
-  s->id = pkt.image_id;
-  s->bytes = pkt.image_bytes;
-  s->count = pkt.segment_count;
+  s->id = seg.image_id;
+  s->bytes = seg.image_bytes;
+  s->count = seg.segment_count;
+  s->capacity = seg.segment_capacity;
   s->received = 0;
-  s->data.assign(pkt.image_bytes, 0);
+  s->data.assign(seg.image_bytes, 0);
   return s;
 }
 
 SegmentResult ImageReassembler::add(const ImageSegmentPkt& pkt) {
-  if (!consistent(pkt)) return SegmentResult::kMalformed;
-  Slot* s = slot_for(pkt);
+  SegmentView v;
+  v.image_id = pkt.image_id;
+  v.image_bytes = pkt.image_bytes;
+  v.segment_index = pkt.segment_index;
+  v.segment_count = pkt.segment_count;
+  v.data_bytes = pkt.data_bytes;
+  v.segment_capacity = kSegmentDataBytes;
+  v.data = pkt.data;
+  return add(v);
+}
+
+SegmentResult ImageReassembler::add(const SegmentView& seg) {
+  if (!consistent(seg)) return SegmentResult::kMalformed;
+  Slot* s = slot_for(seg);
   s->age = ++clock_;
-  const std::uint64_t bit = 1ull << pkt.segment_index;
+  const std::uint64_t bit = 1ull << seg.segment_index;
   if ((s->received & bit) != 0) return SegmentResult::kDuplicate;
   s->received |= bit;
-  std::memcpy(s->data.data() + static_cast<std::size_t>(pkt.segment_index) * kSegmentDataBytes,
-              pkt.data, pkt.data_bytes);
+  std::memcpy(s->data.data() + static_cast<std::size_t>(seg.segment_index) * s->capacity, seg.data, seg.data_bytes);
   const std::uint64_t all = s->count == 64 ? ~0ull : ((1ull << s->count) - 1);
   if (s->received != all) return SegmentResult::kStored;
   done_.swap(s->data);

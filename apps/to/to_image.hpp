@@ -60,12 +60,25 @@ enum class SegmentResult : std::uint8_t {
   kMalformed,  // index/count/size inconsistent: dropped
 };
 
+// One segment, whatever packet layout carried it (TO.IMAGE_SEGMENT with 960-byte segments,
+// or VISION.DIAG with 800-byte ones): every segment except the last is full.
+struct SegmentView {
+  std::uint32_t image_id = 0;
+  std::uint32_t image_bytes = 0;
+  std::uint16_t segment_index = 0;
+  std::uint16_t segment_count = 0;
+  std::uint16_t data_bytes = 0;
+  std::size_t segment_capacity = kSegmentDataBytes;  // bytes in a full segment
+  const std::uint8_t* data = nullptr;
+};
+
 // Ground side. A few images can be in flight at once; when a new one needs a slot, the
 // oldest incomplete image is given up and counted as lost.
 class ImageReassembler {
  public:
   static constexpr std::size_t kSlots = 4;
   SegmentResult add(const ImageSegmentPkt& pkt);
+  SegmentResult add(const SegmentView& seg);
   // The image completed by the last kComplete result.
   const std::uint8_t* image() const { return done_data_; }
   std::size_t image_bytes() const { return done_len_; }
@@ -81,11 +94,12 @@ class ImageReassembler {
     std::uint32_t id = 0;
     std::uint32_t bytes = 0;
     std::uint16_t count = 0;
+    std::size_t capacity = 0;
     std::uint64_t received = 0;
     std::uint64_t age = 0;
     std::vector<std::uint8_t> data;
   };
-  Slot* slot_for(const ImageSegmentPkt& pkt);
+  Slot* slot_for(const SegmentView& seg);
   std::array<Slot, kSlots> slots_{};
   std::vector<std::uint8_t> done_;
   const std::uint8_t* done_data_ = nullptr;

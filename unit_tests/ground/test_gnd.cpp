@@ -235,11 +235,64 @@ TEST(GndTool, ImagesFromRecordingLoseOnlyTheDamagedOne) {
     CHECK_TRUE(index >= 2);  // random pixels do not compress: several segments per image
   }
   w.close();
-  CHECK_EQUAL(0, gnd::cmd_images(opt, dir + "/imgs", 0, rec));
+  CHECK_EQUAL(0, gnd::cmd_images(*dict, opt, dir + "/imgs", 0, rec));
   const cv::Mat first = cv::imread(dir + "/imgs/image_000001.jpg", cv::IMREAD_GRAYSCALE);
   CHECK_EQUAL(160, first.cols);
   CHECK_EQUAL(120, first.rows);
   CHECK_FALSE(cv::imread(dir + "/imgs/image_000003.jpg").empty());
   struct stat st {};
   CHECK_TRUE(::stat((dir + "/imgs/image_000002.jpg").c_str(), &st) != 0);
+}
+
+namespace {
+// Same layout as vision's VISION.DIAG (800-byte segments, no described data field).
+struct VisionLikeDiag {
+  fsw::TlmHeader hdr;
+  std::uint32_t image_id;
+  std::uint16_t segment;
+  std::uint16_t segment_count;
+  std::uint32_t total_bytes;
+  std::uint16_t bytes;
+  std::uint16_t spare;
+  std::uint8_t data[800];
+};
+const fsw::FieldDesc kDiagFields[] = {
+    FSW_FIELD(VisionLikeDiag, image_id, kU32, "", ""),
+    FSW_FIELD(VisionLikeDiag, segment, kU16, "", ""),
+    FSW_FIELD(VisionLikeDiag, segment_count, kU16, "", ""),
+    FSW_FIELD(VisionLikeDiag, total_bytes, kU32, "bytes", ""),
+    FSW_FIELD(VisionLikeDiag, bytes, kU16, "bytes", ""),
+};
+}  // namespace
+
+TEST(GndTool, ImagesInAnotherDescribedSegmentLayoutReassembleToo) {
+  fsw::MessageDesc d;
+  d.name = "FAKE.DIAG";
+  d.mid = 0x08E7;
+  d.kind = fsw::MsgKind::kTelemetry;
+  d.size = sizeof(VisionLikeDiag);
+  d.fields = kDiagFields;
+  d.field_count = 5;
+  CHECK_TRUE(dict->add(d) == fsw::DictStatus::kOk);
+  std::vector<std::uint8_t> jpeg(2000);
+  for (std::size_t i = 0; i < jpeg.size(); ++i) jpeg[i] = static_cast<std::uint8_t>(i * 13);
+  const std::string rec = dir + "/diag.rec";
+  gnd::RecordWriter w;
+  CHECK_TRUE(w.open(rec, nullptr));
+  for (std::uint16_t s = 0; s < 3; ++s) {
+    VisionLikeDiag p{};
+    fsw::init_tlm(p, 0x08E7);
+    p.image_id = 7;
+    p.segment = s;
+    p.segment_count = 3;
+    p.total_bytes = 2000;
+    p.bytes = static_cast<std::uint16_t>(s < 2 ? 800 : 400);
+    std::memcpy(p.data, jpeg.data() + s * 800, p.bytes);
+    w.write(gnd::unix_now_us(), reinterpret_cast<const std::uint8_t*>(&p), sizeof p);
+  }
+  w.close();
+  CHECK_EQUAL(0, gnd::cmd_images(*dict, opt, dir + "/diag", 0, rec));
+  std::ifstream in(dir + "/diag/image_000007.jpg", std::ios::binary);
+  std::vector<std::uint8_t> got((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK_TRUE(got == jpeg);
 }
