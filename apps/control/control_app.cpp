@@ -125,7 +125,11 @@ void ControlApp::read_inputs() {
 void ControlApp::drive_motor_switch(bool enable) {
   fsw::dev::MotorSwitch* m = ctx_->devices.motor;
   if (m == nullptr) return;
-  if (enable && !m->armed()) {
+  // Arm only on autonomy's off -> on edge: a switch cut by the touchdown monitor (or anyone)
+  // stays cut while autonomy still says "motors on" in the same phase.
+  const bool rising = enable && !last_enable_;
+  last_enable_ = enable;
+  if (rising && !m->armed()) {
     const fsw::dev::DevStatus st = m->arm();
     if (st == fsw::dev::DevStatus::kOk) {
       ++hk_.motor_arms;

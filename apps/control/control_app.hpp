@@ -42,6 +42,7 @@ class ControlApp final : public fsw::App {
   std::uint32_t sp_flags_ = 0;
   Setpoint sp_{};
   bool was_position_ = false;
+  bool last_enable_ = false;
   std::uint64_t last_cycle_us_ = 0;
   OutputMode last_mode_ = OutputMode::kOff;
   ControlOutputPkt out_{};

@@ -62,7 +62,7 @@ bool plot(const PlotSpec& spec, const std::vector<Series>& series, const std::st
   if (x0 > x1) { x0 = 0; x1 = 1; y0 = 0; y1 = 1; }
   const double mx = std::max((x1 - x0) * 0.08, 1e-3), my = std::max((y1 - y0) * 0.08, 1e-3);
   x0 -= mx; x1 += mx; y0 -= my; y1 += my;
-  Frame f{x0, x1, y0, y1};
+  Frame f{x0, x1, y0, y1, 80, 20, 40, 60, 0, 0};
   f.w = spec.width_px;
   f.h = spec.height_px;
   if (spec.equal_aspect) {

@@ -66,6 +66,12 @@ bool write_report_json(const SilReport& r, const std::string& path, bool with_tr
       std::fprintf(f, "%s[%.3f, %.5f, %.5f, %.5f, %.5f]", i ? ", " : "", w.t_s, w.p_m[0], w.p_m[1], w.p_m[2], w.width_m);
     }
     std::fprintf(f, "],\n");
+    std::fprintf(f, "  \"trajectory\": [");
+    for (std::size_t i = 0; i < r.trajectory.size(); ++i) {
+      const TracePoint& p = r.trajectory[i];
+      std::fprintf(f, "%s[%.2f, %.4f, %.4f, %.4f]", i ? ", " : "", p.t_s, p.truth_m[0], p.truth_m[1], p.truth_m[2]);
+    }
+    std::fprintf(f, "],\n");
   }
   std::fprintf(f, "  \"telemetry_packets\": %llu,\n", static_cast<unsigned long long>(r.telemetry_packets));
   std::fprintf(f, "  \"telemetry_drops\": %u,\n", r.telemetry_drops);

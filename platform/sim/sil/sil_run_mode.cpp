@@ -20,6 +20,7 @@ class SilMode final : public fsw::exec::RunMode {
     cli.add_flag("--realtime", realtime_, "SIL: pace the lockstep run to the wall clock");
     cli.add_flag("--summary", summary_, "SIL: print a human summary at the end");
     cli.add_option("--record", record_, "SIL: write the recorded telemetry stream here");
+    cli.add_flag("--land-here", land_here_, "SIL: after takeoff command LAND_HERE instead of START");
   }
   bool selected() const override { return !scenario_.empty(); }
   int run(const fsw::AppRegistry&, fsw::ExecOptions& opt) override {
@@ -36,6 +37,7 @@ class SilMode final : public fsw::exec::RunMode {
     so.quiet = !opt.events.console;
     so.record_path = record_;
     so.keep_traces = !report_.empty();
+    if (land_here_) so.script = sil::SilOptions::Script::kLandHere;
     sil::SilReport rep;
     const int rc = sil::run_scenario(sc, so, rep);
     if (rc != 0) return rc;
@@ -52,6 +54,7 @@ class SilMode final : public fsw::exec::RunMode {
   long long seed_ = -1;
   bool realtime_ = false;
   bool summary_ = false;
+  bool land_here_ = false;
 };
 
 SilMode g_mode;

@@ -286,7 +286,7 @@ bool after_frame(void* user) {
   if (rs.takeoff_sent && !rs.start_sent && rs.have_aut &&
       static_cast<autonomy::Mode>(rs.aut.mode) == autonomy::Mode::kHold &&
       now - rs.mode_since_us >= static_cast<std::uint64_t>(rs.opt->start_delay_s * 1e6)) {
-    send_cmd(sb, autonomy::kFcStart);
+    send_cmd(sb, rs.opt->script == SilOptions::Script::kLandHere ? autonomy::kFcLandHere : autonomy::kFcStart);
     rs.start_sent = true;
   }
   // End: motors off after landing, a terminal hold, or a crash; then settle.

@@ -22,6 +22,9 @@ struct SilOptions {
   double start_delay_s = 1.0;          // START this long after the takeoff hold
   double settle_after_end_s = 1.0;     // keep simulating after the end to see the outcome
   bool keep_traces = true;
+  // Operator script: kMission = takeoff, then start; kLandHere = takeoff, then land here
+  // (exercises descent, contact and the touchdown monitor without vision).
+  enum class Script { kMission, kLandHere } script = Script::kMission;
 };
 
 // Runs one scenario to its end (outcome decided, or scenario duration). Returns 0 on a

@@ -21,6 +21,23 @@ sim::Scenario short_landing() {
 
 TEST_GROUP(Sil) {};
 
+TEST(Sil, LandHereOnTheFloorDetectsTouchdownFastAndCutsMotorsOnce) {
+  sim::Scenario sc = short_landing();
+  sc.duration_s = 30.0;
+  sil::SilOptions opt;
+  opt.keep_traces = false;
+  opt.script = sil::SilOptions::Script::kLandHere;
+  sil::SilReport r;
+  CHECK_EQUAL(0, sil::run_scenario(sc, opt, r));
+  STRCMP_EQUAL("landed", r.autonomy_outcome.c_str());
+  STRCMP_EQUAL("landed_off_target", r.outcome.c_str());  // the floor, not the platform
+  CHECK(r.touchdown_detected);
+  CHECK_FALSE(r.false_touchdown);
+  CHECK(r.first_contact_s > 0);
+  CHECK(r.touchdown_detect_latency_s >= 0.0);
+  CHECK(r.touchdown_detect_latency_s <= 0.1);
+}
+
 TEST(Sil, ShortLandingLandsOnTargetDetectsTouchdownAndIsDeterministic) {
   const sim::Scenario sc = short_landing();
   sil::SilOptions opt;
