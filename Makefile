@@ -49,10 +49,11 @@ test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 600
 
 sim: build
-	./$(BUILD_DIR)/bin/fsw --lockstep-seconds 5
+	./$(BUILD_DIR)/bin/fsw --scenario tables/scenarios/landing_a.toml --report $(BUILD_DIR)/sim_report.json --summary --quiet
 
+CAMPAIGN_RUNS ?= 100
 campaign: build
-	./$(BUILD_DIR)/bin/campaign --runs 100 --out $(BUILD_DIR)/campaign
+	./$(BUILD_DIR)/bin/campaign --runs $(CAMPAIGN_RUNS) --jobs $(JOBS) --out $(BUILD_DIR)/campaign
 
 bench: build
 	mkdir -p $(BUILD_DIR)/bench
