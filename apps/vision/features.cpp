@@ -32,7 +32,16 @@ bool CenSurEDetector::init(int max_w, int max_h, const DetectorParams& p) {
   const int outer = 2 * p.num_scales + 1;  // outer half-size + sub-pixel neighbourhood
   border_ = std::max({p.border_px, outer + 1, RingBinaryDescriptor::radius_px(static_cast<float>(p.num_scales) + 0.5f) + 1});
   integral_.create(max_h + 1, max_w + 1, CV_32S);
-  for (int s = 0; s < p.num_scales; ++s) resp_[s].create(max_h, max_w, CV_32F);
+  for (int s = 0; s < p.num_scales; ++s) {
+    resp_[s].create(max_h, max_w, CV_32F);
+    max3_[s].create(max_h, max_w, CV_32F);
+    min3_[s].create(max_h, max_w, CV_32F);
+  }
+  hmax_.create(max_h, max_w, CV_32F);
+  hmin_.create(max_h, max_w, CV_32F);
+  mask_.assign(static_cast<std::size_t>(max_w) + 8, 0);
+  low_row_.assign(static_cast<std::size_t>(max_w), -1e30f);
+  high_row_.assign(static_cast<std::size_t>(max_w), 1e30f);
   cands_.assign(static_cast<std::size_t>(std::max(4096, 40 * p.max_features)), Cand{});
   bucket_count_.assign(static_cast<std::size_t>(p.bucket_cols * p.bucket_rows), 0);
   return true;
@@ -63,40 +72,73 @@ void CenSurEDetector::compute_responses(int w, int h) {
   }
 }
 
+void CenSurEDetector::neighbourhood_extrema(int w, int h) {
+  // 3x3 max and min of every scale's response, as separable row/column passes written so the
+  // compiler vectorises them (branch-free); non-maximum suppression then reads these.
+  const int x0 = border_ + 1, x1 = w - border_ - 1;
+  for (int s = 0; s < p_.num_scales; ++s) {
+    for (int y = border_; y < h - border_; ++y) {
+      const float* r = resp_[s].ptr<float>(y);
+      float* hx = hmax_.ptr<float>(y);
+      float* hn = hmin_.ptr<float>(y);
+      for (int x = x0; x < x1; ++x) {
+        hx[x] = std::max(std::max(r[x - 1], r[x]), r[x + 1]);
+        hn[x] = std::min(std::min(r[x - 1], r[x]), r[x + 1]);
+      }
+    }
+    for (int y = border_ + 1; y < h - border_ - 1; ++y) {
+      const float* a = hmax_.ptr<float>(y - 1);
+      const float* b = hmax_.ptr<float>(y);
+      const float* c = hmax_.ptr<float>(y + 1);
+      const float* d = hmin_.ptr<float>(y - 1);
+      const float* e = hmin_.ptr<float>(y);
+      const float* f = hmin_.ptr<float>(y + 1);
+      float* mx = max3_[s].ptr<float>(y);
+      float* mn = min3_[s].ptr<float>(y);
+      for (int x = x0; x < x1; ++x) {
+        mx[x] = std::max(std::max(a[x], b[x]), c[x]);
+        mn[x] = std::min(std::min(d[x], e[x]), f[x]);
+      }
+    }
+  }
+}
+
 void CenSurEDetector::collect_extrema(int w, int h) {
   n_cands_ = 0;
+  neighbourhood_extrema(w, h);
   const float thr = p_.response_threshold;
   const int cap = static_cast<int>(cands_.size());
   const int ns = p_.num_scales;
-  // Skip one extra pixel so the 3x3 neighbourhood is always inside the computed region.
+  const int x0 = border_ + 1, x1 = w - border_ - 1;
   for (int s = 0; s < ns; ++s) {
     for (int y = border_ + 1; y < h - border_ - 1; ++y) {
       const float* r = resp_[s].ptr<float>(y);
-      const float* ru = resp_[s].ptr<float>(y - 1);
-      const float* rd = resp_[s].ptr<float>(y + 1);
-      for (int x = border_ + 1; x < w - border_ - 1; ++x) {
+      const float* mx = max3_[s].ptr<float>(y);
+      const float* mn = min3_[s].ptr<float>(y);
+      // Neighbouring scales: a missing one never vetoes (its bound is +/- infinity).
+      const float* __restrict ux = s + 1 < ns ? max3_[s + 1].ptr<float>(y) : low_row_.data();
+      const float* __restrict un = s + 1 < ns ? min3_[s + 1].ptr<float>(y) : high_row_.data();
+      const float* __restrict lx = s > 0 ? max3_[s - 1].ptr<float>(y) : low_row_.data();
+      const float* __restrict ln = s > 0 ? min3_[s - 1].ptr<float>(y) : high_row_.data();
+      std::uint8_t* __restrict m = mask_.data();
+      for (int x = x0; x < x1; ++x) {
         const float v = r[x];
-        if (std::fabs(v) < thr) continue;
-        const float sgn = v > 0 ? 1.0f : -1.0f;
-        const float a = sgn * v;
-        // Same-scale 3x3: strict on one half, non-strict on the other, to break plateaus.
-        if (!(a > sgn * r[x - 1] && a >= sgn * r[x + 1] && a > sgn * ru[x - 1] && a > sgn * ru[x] &&
-              a > sgn * ru[x + 1] && a >= sgn * rd[x - 1] && a >= sgn * rd[x] && a >= sgn * rd[x + 1]))
-          continue;
-        bool is_max = true;
-        for (int ds = -1; ds <= 1 && is_max; ds += 2) {
-          const int t = s + ds;
-          if (t < 0 || t >= ns) continue;
-          for (int dy = -1; dy <= 1 && is_max; ++dy) {
-            const float* q = resp_[t].ptr<float>(y + dy);
-            for (int dx = -1; dx <= 1; ++dx) {
-              if (sgn * q[x + dx] >= a) { is_max = false; break; }
-            }
-          }
-        }
-        if (!is_max) continue;
+        const int pmax = (v >= thr) & (v >= mx[x]) & (v > ux[x]) & (v > lx[x]);
+        const int nmin = (v <= -thr) & (v <= mn[x]) & (v < un[x]) & (v < ln[x]);
+        m[x] = static_cast<std::uint8_t>(pmax | nmin);
+      }
+      for (int x = x0; x < x1; x += 8) {
+        std::uint64_t word = 0;
+        if (x + 8 <= x1) std::memcpy(&word, m + x, 8); else word = 1;
+        if (word == 0) continue;  // eight pixels without an extremum: the common case
+        for (int k = x; k < std::min(x + 8, x1); ++k) {
+        if (!m[k]) continue;
+        const int xx = k;
         if (n_cands_ >= cap) return;  // bounded: strongest are chosen later among these
-        cands_[n_cands_++] = Cand{a, x, y, static_cast<std::int16_t>(s), static_cast<std::int8_t>(sgn), 0};
+        const float v = r[xx];
+        const std::int8_t sg = v > 0 ? 1 : -1;
+        cands_[n_cands_++] = Cand{std::fabs(v), xx, y, static_cast<std::int16_t>(s), sg, 0};
+        }
       }
     }
   }

@@ -1,0 +1,139 @@
+// Whole-pipeline behaviour on rendered scenes (vision_synth ray caster, real photographs as
+// textures): landing waypoint and platform height, tracking and reference selection, ingress
+// opening, and the reject paths that must give no waypoint.
+#include <CppUTest/TestHarness.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "eval_core.hpp"
+#include "pipeline.hpp"
+
+namespace {
+
+using vision::synth::PairGenerator;
+
+vision::VehiclePose pose_at(double x, double y, double z, double yaw) {
+  vision::VehiclePose v;
+  v.p_w = Eigen::Vector3d(x, y, z);
+  v.q_wb = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+  return v;
+}
+
+// Truth for a result: the aim pixel's ray from the true camera 2, hit on the platform top.
+double lateral_error(const vision::VisionResult& r, const vision::VehiclePose& truth2, const vision::CameraModel& cam,
+                     double h) {
+  vision::synth::RenderedPair p;
+  p.pose2 = truth2;
+  vision::synth::ErrStats st;
+  if (!vision::synth::add_result(r, p, cam, h, st)) return 1e9;
+  return st.lateral[0];
+}
+
+}  // namespace
+
+TEST_GROUP(VisionPipeline){};
+
+TEST(VisionPipeline, LandingPairsGiveCentimetreWaypointsAndHeight) {
+  PairGenerator gen(vision::synth::platform_for("landing_b"), 11u);
+  vision::VisionParams p;
+  p.camera = gen.cam;
+  vision::VisionPipeline pipe;
+  CHECK(pipe.init(p, vision::Mode::kLanding));
+  int valid = 0;
+  for (int i = 0; i < 4; ++i) {
+    const vision::synth::RenderedPair rp = gen.next();
+    const vision::FrameIn a{&rp.img1, 0, rp.meas1, true}, b{&rp.img2, 50000, rp.meas2, true};
+    const vision::VisionResult r = pipe.process_pair(a, b, true);
+    if (!r.valid) continue;  // a vantage may lose the platform; counted below
+    ++valid;
+    const double lat = lateral_error(r, rp.pose2, gen.cam, gen.spec.height_m);
+    CHECK_TEXT(lat < 0.015, ("lateral " + std::to_string(lat)).c_str());
+    DOUBLES_EQUAL(gen.spec.height_m, r.platform_height_m, 0.02);
+    CHECK(r.n_plane2_inliers >= p.landing.min_platform_inliers);
+    CHECK(r.quality > 0.0 && r.quality <= 1.0);
+  }
+  CHECK(valid >= 3);
+}
+
+TEST(VisionPipeline, TrackingPicksOldestReferenceAndGivesWaypoints) {
+  const vision::synth::PlatformSpec spec = vision::synth::platform_for("landing_a");
+  vision::CameraModel cam = vision::synth::eval_camera();
+  const vision::synth::Scene scene = vision::synth::landing_scene(0, 0, spec.sx_m, spec.sy_m, spec.height_m);
+  vision::VisionParams p;
+  p.camera = cam;
+  p.tracker.history = 8;
+  p.tracker.min_baseline_m = 0.1;
+  vision::VisionPipeline pipe;
+  CHECK(pipe.init(p, vision::Mode::kLanding));
+  vision::synth::RenderOptions o;
+  o.supersample = 1;
+  int valid = 0;
+  for (int i = 0; i < 10; ++i) {
+    const vision::VehiclePose v = pose_at(-0.15 + 0.03 * i, 0.05, 1.4, 0.2);
+    o.seed = 7 + i;
+    const cv::Mat img = vision::synth::render(scene, cam, v, o);
+    const vision::FrameIn in{&img, static_cast<std::uint64_t>(i) * 33333u, v, true};
+    const vision::VisionResult r = pipe.process_frame(in);
+    if (i < 4) {
+      // 3 cm per frame: fewer than 4 frames back is under the 10 cm baseline.
+      CHECK_EQUAL(static_cast<int>(vision::Reject::kSmallBaseline) == static_cast<int>(r.reason) ||
+                      r.reason == vision::Reject::kNoReference,
+                  true);
+      continue;
+    }
+    if (!r.valid) continue;
+    ++valid;
+    // The reference is the oldest kept frame (history 8) with enough continuous tracks.
+    CHECK(r.ref_time_us < r.frame_time_us);
+    CHECK(r.frame_time_us - r.ref_time_us >= 4u * 33333u);
+    const double lat = lateral_error(r, v, cam, spec.height_m);
+    CHECK_TEXT(lat < 0.015, ("lateral " + std::to_string(lat)).c_str());
+    DOUBLES_EQUAL(spec.height_m, r.platform_height_m, 0.02);
+  }
+  CHECK(valid >= 4);
+}
+
+TEST(VisionPipeline, RejectsWithCountedReasonsNeverAWildWaypoint) {
+  const vision::CameraModel cam = vision::synth::eval_camera();
+  vision::VisionParams p;
+  p.camera = cam;
+  vision::VisionPipeline pipe;
+  CHECK(pipe.init(p, vision::Mode::kLanding));
+  // Empty / wrong-size image.
+  cv::Mat empty, small(100, 100, CV_8U, cv::Scalar(0));
+  vision::FrameIn bad{&empty, 0, {}, true}, bad2{&small, 0, {}, true};
+  CHECK_EQUAL(static_cast<int>(vision::Reject::kBadImage), static_cast<int>(pipe.process_frame(bad).reason));
+  CHECK_EQUAL(static_cast<int>(vision::Reject::kBadImage), static_cast<int>(pipe.process_pair(bad2, bad2, true).reason));
+  // Featureless frames.
+  cv::Mat flat(cam.height, cam.width, CV_8U, cv::Scalar(128));
+  vision::FrameIn f1{&flat, 0, pose_at(0, 0, 1.5, 0), true}, f2{&flat, 1, pose_at(0.3, 0, 1.5, 0), true};
+  CHECK_EQUAL(static_cast<int>(vision::Reject::kTooFewFeatures), static_cast<int>(pipe.process_pair(f1, f2, true).reason));
+  // A floor without a platform: plane found, no second plane, no waypoint.
+  vision::synth::Scene floor_only = vision::synth::landing_scene(0, 0, 0.3, 0.3, 0.1);
+  floor_only.quads.resize(1);
+  vision::synth::RenderOptions o;
+  o.supersample = 1;
+  const vision::VehiclePose v1 = pose_at(0, 0, 1.5, 0), v2 = pose_at(0.25, 0.05, 1.45, 0.03);
+  const cv::Mat a = vision::synth::render(floor_only, cam, v1, o), b = vision::synth::render(floor_only, cam, v2, o);
+  vision::FrameIn ia{&a, 0, v1, true}, ib{&b, 1, v2, true};
+  const vision::VisionResult r = pipe.process_pair(ia, ib, true);
+  CHECK(!r.valid);
+  CHECK_EQUAL(static_cast<int>(vision::Reject::kNoPlatform), static_cast<int>(r.reason));
+  CHECK(r.n_plane1_inliers > 100);
+  // Same pair without pose: no scale, no waypoint.
+  ia.pose_valid = false;
+  CHECK_EQUAL(static_cast<int>(vision::Reject::kNoPose), static_cast<int>(pipe.process_pair(ia, ib, true).reason));
+  // No motion: no baseline.
+  ia.pose_valid = true;
+  vision::FrameIn same{&a, 1, v1, true};
+  CHECK_EQUAL(static_cast<int>(vision::Reject::kSmallBaseline), static_cast<int>(pipe.process_pair(ia, same, true).reason));
+  // Unrelated photographs: no dominant plane.
+  cv::Mat n1(cam.height, cam.width, CV_8U), n2(cam.height, cam.width, CV_8U);
+  cv::randu(n1, 0, 255);
+  cv::randu(n2, 0, 255);
+  vision::FrameIn r1{&n1, 0, v1, true}, r2{&n2, 1, v2, true};
+  const vision::VisionResult rn = pipe.process_pair(r1, r2, true);
+  CHECK(!rn.valid);
+}
