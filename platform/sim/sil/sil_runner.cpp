@@ -20,6 +20,7 @@
 #include "apps/control/control_msgs.hpp"
 #include "apps/pose/pose_msgs.hpp"
 #include "apps/touchdown/touchdown_msgs.hpp"
+#include "apps/vision/vision_msgs.hpp"
 #include "sil_devices.hpp"
 #include "telemetry_recorder.hpp"
 #include "world.hpp"
@@ -194,7 +195,8 @@ struct RunState {
   bool td_fired = false;
   std::uint32_t last_wp_n = 0;
   // Script and end.
-  bool takeoff_sent = false, start_sent = false;
+  bool takeoff_sent = false, start_sent = false, vision_mode_sent = false;
+  bool ingress = false;
   bool was_armed = false;
   bool ended = false;
   std::uint64_t end_at_us = 0;
@@ -279,6 +281,16 @@ bool after_frame(void* user) {
   }
   // Operator script: takeoff, then "start" once the takeoff hold is reached.
   fsw::SoftwareBus& sb = rs.exec->sb();
+  if (!rs.vision_mode_sent && now >= 500000) {
+    // The operator puts vision in the mission's mode (the forward camera looks for openings).
+    vision::SetModeCmd c{};
+    fsw::init_packet(&c, vision::kCmdMid, sizeof c);
+    fsw::set_function_code(&c, vision::kFcSetMode);
+    c.mode = rs.ingress ? vision::kModeIngress : vision::kModeLanding;
+    fsw::set_checksum(&c, sizeof c);
+    (void)sb.publish(&c, sizeof c);
+    rs.vision_mode_sent = true;
+  }
   if (!rs.takeoff_sent && now >= static_cast<std::uint64_t>(rs.opt->takeoff_at_s * 1e6)) {
     send_cmd(sb, autonomy::kFcTakeoff);
     rs.takeoff_sent = true;
@@ -427,6 +439,7 @@ int run_scenario(const sim::Scenario& sc, const SilOptions& opt, SilReport& out)
     rs.exec = &exec;
     rs.rec = &rec;
     rs.rep = &out;
+    rs.ingress = sc.mission.kind == sim::MissionKind::kIngress;
     rs.wall0 = std::chrono::steady_clock::now();
     if (rc == 0) {
       exec.run_lockstep(static_cast<std::uint64_t>(sc.duration_s * 1e6), &after_frame, &rs);
