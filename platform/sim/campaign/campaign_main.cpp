@@ -135,7 +135,8 @@ void write_dump(const sil::SilReport& r, const std::string& path) {
     << r.wall_time_s << ' ' << r.opening_width_est_m << ' ' << r.opening_width_true_m << ' '
     << r.opening_height_est_m << ' ' << r.opening_center_err_m << ' ' << r.passed_through << ' '
     << r.min_clearance_m << ' ' << r.collided << ' ' << r.target_center_m[0] << ' ' << r.target_center_m[1] << ' '
-    << r.target_center_m[2] << "\n";
+    << r.target_center_m[2] << ' ' << r.opening_height_true_m << ' ' << r.estimate_valid << ' ' << r.first_contact_s
+    << ' ' << r.touchdown_detected << "\n";
   f << "sha " << r.telemetry_sha256 << "\n";
   for (const auto& p : r.trajectory) f << "T " << p.t_s << ' ' << p.truth_m[0] << ' ' << p.truth_m[1] << ' ' << p.truth_m[2] << "\n";
   for (const auto& w : r.raw_waypoints)
@@ -161,7 +162,8 @@ bool read_dump(const std::string& path, sil::SilReport& r) {
           r.platform_height_true_m >> r.touchdown_detect_latency_s >> r.touchdown_detected >> r.false_touchdown >>
           r.waypoints >> r.sim_time_s >> r.wall_time_s >> r.opening_width_est_m >> r.opening_width_true_m >>
           r.opening_height_est_m >> r.opening_center_err_m >> r.passed_through >> r.min_clearance_m >> r.collided >>
-          r.target_center_m[0] >> r.target_center_m[1] >> r.target_center_m[2];
+          r.target_center_m[0] >> r.target_center_m[1] >> r.target_center_m[2] >> r.opening_height_true_m >>
+          r.estimate_valid >> r.first_contact_s >> r.touchdown_detected;
     } else if (tag == "T") {
       sil::TracePoint p;
       s >> p.t_s >> p.truth_m[0] >> p.truth_m[1] >> p.truth_m[2];
@@ -177,6 +179,14 @@ bool read_dump(const std::string& path, sil::SilReport& r) {
     }
   }
   return !r.outcome.empty();
+}
+
+// JSON has no NaN: print null for statistics of empty sets.
+std::string jnum(double v) {
+  if (!std::isfinite(v)) return "null";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.5f", v);
+  return b;
 }
 
 double percentile(std::vector<double> v, double p) {
@@ -277,6 +287,8 @@ int main(int argc, char** argv) {
   // Summary.
   std::vector<double> td, herr, lat, wall_ratio, werr, cerr;
   int on_target = 0, false_td = 0, detected_late = 0, landing_n = 0, ingress_n = 0, passed = 0, collided = 0, failed = 0;
+  int fit_n = 0, nofit_n = 0, refused_ok = 0;
+  const double need_m = 0.58;  // tables/autonomy.toml: vehicle 0.50 m + 2 x 0.04 m margin
   std::ofstream csv(out + "/summary.csv");
   csv << "run,kind,outcome,touchdown_lateral_err_m,estimate_lateral_err_m,platform_height_est_m,platform_height_true_m,"
          "touchdown_detect_latency_s,false_touchdown,waypoints,sim_time_s,wall_time_s,opening_width_est_m,"
@@ -295,6 +307,12 @@ int main(int argc, char** argv) {
     false_td += p.false_touchdown;
     if (p.mission == "ingress") {
       ++ingress_n;
+      if (p.opening_width_true_m >= need_m && p.opening_height_true_m >= need_m) {
+        ++fit_n;
+      } else {
+        ++nofit_n;
+        refused_ok += p.outcome == "refused";
+      }
       passed += p.passed_through && !p.collided;
       collided += p.collided;
       if (p.opening_width_est_m > 0) werr.push_back(std::fabs(p.opening_width_est_m - p.opening_width_true_m));
@@ -304,37 +322,35 @@ int main(int argc, char** argv) {
     ++landing_n;
     on_target += p.outcome == "landed_on_target";
     if (p.touchdown_lateral_err_m >= 0) td.push_back(p.touchdown_lateral_err_m);
-    herr.push_back(std::fabs(p.platform_height_est_m - p.platform_height_true_m));
+    if (p.estimate_valid) herr.push_back(std::fabs(p.platform_height_est_m - p.platform_height_true_m));
     if (p.touchdown_detect_latency_s >= 0) lat.push_back(p.touchdown_detect_latency_s);
+    // Every run with a contact must have its touchdown detected within 100 ms of first contact.
     if (p.first_contact_s >= 0 && !(p.touchdown_detect_latency_s >= 0 && p.touchdown_detect_latency_s <= 0.1))
-      ++detected_late;
-    else if (p.touchdown_detect_latency_s > 0.1)
       ++detected_late;
   }
   const double total_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::FILE* js = std::fopen((out + "/summary.json").c_str(), "w");
-  if (js != nullptr) {
-    std::fprintf(js,
-                 "{\n  \"runs\": %d,\n  \"variant\": \"%s\",\n  \"seed\": %llu,\n  \"failed_runs\": %d,\n"
-                 "  \"landing_runs\": %d,\n  \"landed_on_target\": %d,\n"
-                 "  \"touchdown_lateral_err_p50_m\": %.5f,\n  \"touchdown_lateral_err_p95_m\": %.5f,\n"
-                 "  \"touchdown_lateral_err_max_m\": %.5f,\n"
-                 "  \"platform_height_err_p50_m\": %.5f,\n  \"platform_height_err_p95_m\": %.5f,\n"
-                 "  \"touchdown_latency_p50_s\": %.4f,\n  \"touchdown_latency_max_s\": %.4f,\n"
-                 "  \"touchdown_late_or_missed\": %d,\n  \"false_touchdowns\": %d,\n"
-                 "  \"wall_over_sim_max\": %.4f,\n  \"wall_over_sim_p50\": %.4f,\n"
-                 "  \"ingress_runs\": %d,\n  \"ingress_passed_clean\": %d,\n  \"ingress_collided\": %d,\n"
-                 "  \"opening_width_err_p95_m\": %.5f,\n  \"opening_center_err_p95_m\": %.5f,\n"
-                 "  \"campaign_wall_s\": %.1f\n}\n",
-                 runs + ingress_runs, variant.c_str(), static_cast<unsigned long long>(seed), failed, landing_n, on_target,
-                 percentile(td, 0.5), percentile(td, 0.95), td.empty() ? NAN : *std::max_element(td.begin(), td.end()),
-                 percentile(herr, 0.5), percentile(herr, 0.95), percentile(lat, 0.5),
-                 lat.empty() ? NAN : *std::max_element(lat.begin(), lat.end()), detected_late, false_td,
-                 wall_ratio.empty() ? NAN : *std::max_element(wall_ratio.begin(), wall_ratio.end()),
-                 percentile(wall_ratio, 0.5), ingress_n, passed, collided, percentile(werr, 0.95),
-                 percentile(cerr, 0.95), total_wall);
-    std::fclose(js);
-  }
+  auto vmax = [](const std::vector<double>& v) { return v.empty() ? NAN : *std::max_element(v.begin(), v.end()); };
+  std::ofstream js(out + "/summary.json");
+  js << "{\n  \"runs\": " << runs + ingress_runs << ",\n  \"variant\": \"" << variant << "\",\n  \"seed\": " << seed
+     << ",\n  \"failed_runs\": " << failed << ",\n  \"landing_runs\": " << landing_n
+     << ",\n  \"landed_on_target\": " << on_target
+     << ",\n  \"touchdown_lateral_err_p50_m\": " << jnum(percentile(td, 0.5))
+     << ",\n  \"touchdown_lateral_err_p95_m\": " << jnum(percentile(td, 0.95))
+     << ",\n  \"touchdown_lateral_err_max_m\": " << jnum(vmax(td))
+     << ",\n  \"platform_height_err_p50_m\": " << jnum(percentile(herr, 0.5))
+     << ",\n  \"platform_height_err_p95_m\": " << jnum(percentile(herr, 0.95))
+     << ",\n  \"touchdown_latency_p50_s\": " << jnum(percentile(lat, 0.5))
+     << ",\n  \"touchdown_latency_max_s\": " << jnum(vmax(lat))
+     << ",\n  \"touchdown_late_or_missed\": " << detected_late << ",\n  \"false_touchdowns\": " << false_td
+     << ",\n  \"wall_over_sim_max\": " << jnum(vmax(wall_ratio))
+     << ",\n  \"wall_over_sim_p50\": " << jnum(percentile(wall_ratio, 0.5))
+     << ",\n  \"ingress_runs\": " << ingress_n << ",\n  \"ingress_passed_clean\": " << passed
+     << ",\n  \"ingress_collided\": " << collided << ",\n  \"ingress_fitting_openings\": " << fit_n
+     << ",\n  \"ingress_too_small\": " << nofit_n << ",\n  \"ingress_too_small_refused\": " << refused_ok
+     << ",\n  \"opening_width_err_p95_m\": " << jnum(percentile(werr, 0.95))
+     << ",\n  \"opening_center_err_p95_m\": " << jnum(percentile(cerr, 0.95))
+     << ",\n  \"campaign_wall_s\": " << jnum(total_wall) << "\n}\n";
+  js.close();
   // Plots: the first run of each kind, plus the touchdown scatter of all landing runs.
   std::vector<std::string> plotted;
   for (const Result& r : res) {
@@ -366,8 +382,10 @@ int main(int argc, char** argv) {
               lat.empty() ? NAN : *std::max_element(lat.begin(), lat.end()) * 1000, detected_late, false_td,
               wall_ratio.empty() ? NAN : *std::max_element(wall_ratio.begin(), wall_ratio.end()), failed);
   if (ingress_n > 0) {
-    std::printf("          %d ingress runs: %d passed without collision; width err p95 %.1f mm; centre err p95 %.1f mm\n",
-                ingress_n, passed, percentile(werr, 0.95) * 1000, percentile(cerr, 0.95) * 1000);
+    std::printf("          %d ingress runs (%d openings fit, %d too small): %d passed without collision, %d collided,\n"
+                "          %d of the too-small ones refused; width err p95 %.1f mm; centre err p95 %.1f mm\n",
+                ingress_n, fit_n, nofit_n, passed, collided, refused_ok, percentile(werr, 0.95) * 1000,
+                percentile(cerr, 0.95) * 1000);
   }
   std::printf("campaign: summary in %s/summary.json and summary.csv, plots in %s\n", out.c_str(), out.c_str());
   return failed == 0 ? 0 : 3;

@@ -30,6 +30,7 @@ bool write_report_json(const SilReport& r, const std::string& path, bool with_tr
   str(f, "outcome", r.outcome);
   str(f, "autonomy_outcome", r.autonomy_outcome);
   num(f, "touchdown_lateral_err_m", r.touchdown_lateral_err_m);
+  boolean(f, "estimate_valid", r.estimate_valid);
   num(f, "estimate_lateral_err_m", r.estimate_lateral_err_m);
   num(f, "estimate_vertical_err_m", r.estimate_vertical_err_m);
   num(f, "platform_height_est_m", r.platform_height_est_m);

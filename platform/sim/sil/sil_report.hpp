@@ -40,6 +40,7 @@ struct SilReport {
                                        // no_target, passed_through, refused
   std::string autonomy_outcome;        // the state machine's own verdict
   double touchdown_lateral_err_m = -1;
+  bool estimate_valid = false;         // refinement produced a final estimate
   double estimate_lateral_err_m = -1;
   double estimate_vertical_err_m = 0;
   double platform_height_est_m = 0;

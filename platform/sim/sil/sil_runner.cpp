@@ -332,6 +332,7 @@ void classify(RunState& rs, const sim::Scenario& sc) {
     r.touchdown_detect_latency_s = r.motor_cut_s - r.first_contact_s;
   }
   const bool have_final = (s.flags & autonomy::kStFinalEstimate) != 0;
+  r.estimate_valid = have_final;
   if (sc.mission.kind == sim::MissionKind::kLanding) {
     r.mission = "landing";
     const sim::BoxTruth b = w.target_box_truth();
