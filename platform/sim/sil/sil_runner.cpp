@@ -124,6 +124,32 @@ void ingress_overrides(std::string& aut, const sim::Scenario& sc) {
   set_key(aut, "takeoff_alt_m", fmt(z));
 }
 
+// The scenario defines the camera in SIL: intrinsics, size, mount and lever arm.
+void camera_overrides(std::string& cam, const sim::Scenario& sc) {
+  const sim::CameraSpec& c = sc.camera;
+  set_key(cam, "source", "\"sim\"");
+  set_key(cam, "width", std::to_string(c.width_px));
+  set_key(cam, "height", std::to_string(c.height_px));
+  set_key(cam, "fx", fmt(c.fx_px));
+  set_key(cam, "fy", fmt(c.fy_px));
+  set_key(cam, "cx", fmt(c.cx_px));
+  set_key(cam, "cy", fmt(c.cy_px));
+  set_key(cam, "k1", fmt(c.k1));
+  set_key(cam, "k2", fmt(c.k2));
+  set_key(cam, "exposure_us", std::to_string(static_cast<long>(c.exposure_us)));
+  set_key(cam, "lever_arm_m", array3(c.lever_arm_m.data(), 3));
+  if (c.mount == sim::MountKind::kCustom) {
+    // Camera-to-body rotation -> ZYX roll/pitch/yaw degrees for the camera table.
+    const double* r = c.rotation_cb.data();
+    const double rpy[3] = {std::atan2(r[7], r[8]) * 180.0 / M_PI, std::asin(-r[6]) * 180.0 / M_PI,
+                           std::atan2(r[3], r[0]) * 180.0 / M_PI};
+    set_key(cam, "mount", "\"custom\"");
+    set_key(cam, "mount_rpy_deg", array3(rpy, 3));
+  } else {
+    set_key(cam, "mount", c.mount == sim::MountKind::kForward ? "\"forward\"" : "\"down\"");
+  }
+}
+
 bool make_run_tables(const std::string& src, const sim::Scenario& sc, std::string& dir_out, std::string* err) {
   char tmpl[] = "/tmp/quadfsw-sil-XXXXXX";
   if (mkdtemp(tmpl) == nullptr) {
@@ -150,6 +176,10 @@ bool make_run_tables(const std::string& src, const sim::Scenario& sc, std::strin
       disable_apps(text, kNoSil, 3);
     } else if (name == "autonomy.toml" && sc.mission.kind == sim::MissionKind::kIngress) {
       ingress_overrides(text, sc);
+    } else if (name == "camera.toml") {
+      camera_overrides(text, sc);
+    } else if (name == "vision.toml") {
+      set_key(text, "mode", sc.mission.kind == sim::MissionKind::kIngress ? "\"ingress\"" : "\"landing\"");
     }
     ok = write_file(dir_out + "/" + name, text) && ok;
   }
