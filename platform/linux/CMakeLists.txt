@@ -34,3 +34,14 @@ endif()
 add_library(platform_linux_bench STATIC bench/bench_runner.cpp)
 target_include_directories(platform_linux_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bench)
 target_link_libraries(platform_linux_bench PUBLIC platform_linux)
+
+# build/bin/bench_sim: needs the simulated world and the SIL report code (never in flight).
+# sil_runner is defined after this folder (root visits platform/sim/sil later); a target named
+# in target_link_libraries may be defined later, so test for its sources instead.
+if(TARGET sim_world AND TARGET platform_linux_exec AND NOT FSW_FLIGHT
+   AND EXISTS ${CMAKE_SOURCE_DIR}/platform/sim/sil/sil_report.hpp)
+  add_executable(bench_sim bench/bench_sim_main.cpp bench/sim_bench_world.cpp bench/hil_ground.cpp)
+  target_include_directories(bench_sim PRIVATE ${CMAKE_SOURCE_DIR})
+  target_link_libraries(bench_sim PRIVATE platform_linux_bench platform_linux_exec sim_world sil_runner
+    autonomy_app CLI11::CLI11)
+endif()

@@ -23,19 +23,22 @@ bool BenchRunner::open() {
 }
 
 void BenchRunner::send_pose() {
-  fsw::dev::PoseSample s;
-  if (world_.pose().poll(s) != DevStatus::kOk) return;  // sim dropouts are the world's business
-  PosePacket p;
-  p.frame_number = s.frame_number;
-  p.source_time_us = s.time_us;
-  for (int i = 0; i < 3; ++i) p.position_m[i] = s.position_m[i];
-  for (int i = 0; i < 4; ++i) p.quat_wxyz[i] = s.quat_wxyz[i];
-  std::uint8_t buf[kPosePacketBytes];
-  encode_pose_packet(p, buf);
-  if (pose_sock_.send_to(cfg_.fsw_pose, buf, sizeof buf) == NetStatus::kOk) {
-    ++counters_.pose_sent;
-  } else {
-    ++counters_.send_errors;
+  // A late step may have produced several pose samples: send each (bounded), like the mocap.
+  for (int i = 0; i < 16; ++i) {
+    fsw::dev::PoseSample s;
+    if (world_.pose().poll(s) != DevStatus::kOk) return;  // sim dropouts are the world's business
+    PosePacket p;
+    p.frame_number = s.frame_number;
+    p.source_time_us = s.time_us;
+    for (int k = 0; k < 3; ++k) p.position_m[k] = s.position_m[k];
+    for (int k = 0; k < 4; ++k) p.quat_wxyz[k] = s.quat_wxyz[k];
+    std::uint8_t buf[kPosePacketBytes];
+    encode_pose_packet(p, buf);
+    if (pose_sock_.send_to(cfg_.fsw_pose, buf, sizeof buf) == NetStatus::kOk) {
+      ++counters_.pose_sent;
+    } else {
+      ++counters_.send_errors;
+    }
   }
 }
 
@@ -103,7 +106,18 @@ void BenchRunner::service_fsw_frames(std::uint64_t t_us) {
 
 void BenchRunner::step(std::uint64_t t_us) {
   service_fsw_frames(t_us);
+  // After a late step (a camera render), walk the world up to now in step_us increments so
+  // every pose and IMU sample of the gap still goes out, stamped with its own time. Bounded:
+  // a gap beyond 100 steps is integrated in one advance (the world steps at 1 kHz inside).
+  std::uint64_t tt = last_t_us_;
+  for (int i = 0; i < 100 && tt + cfg_.step_us < t_us; ++i) {
+    tt += cfg_.step_us;
+    world_.advance_to(tt);
+    send_pose();
+    send_imu();
+  }
   world_.advance_to(t_us);
+  last_t_us_ = t_us;
   send_pose();
   send_imu();
   send_camera(t_us);
@@ -115,11 +129,12 @@ void BenchRunner::step(std::uint64_t t_us) {
   ++counters_.steps;
 }
 
-void BenchRunner::run(const std::atomic<bool>* stop) {
+void BenchRunner::run(const std::atomic<bool>* stop, StepHook hook, void* user) {
   MonotonicClock clock;
   std::uint64_t t = 0;
   while (t <= cfg_.max_duration_us && !(stop != nullptr && stop->load()) && !world_.finished(t)) {
     step(t);
+    if (hook != nullptr && hook(user, t)) break;
     t += cfg_.step_us;
     const std::uint64_t now = clock.now_us();
     if (now > t) {

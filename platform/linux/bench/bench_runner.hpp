@@ -69,8 +69,10 @@ class BenchRunner {
   bool open();  // binds the sockets and allocates the camera buffer
   // One step at time t_us (world advance, then every link). Public for tests.
   void step(std::uint64_t t_us);
-  // Real-time loop until the world is finished, max_duration_us, or stop is set.
-  void run(const std::atomic<bool>* stop);
+  // Called after every step; returning true ends the run (the bench's ground script).
+  using StepHook = bool (*)(void* user, std::uint64_t t_us);
+  // Real-time loop until the world is finished, the hook says so, max_duration_us, or stop.
+  void run(const std::atomic<bool>* stop, StepHook hook = nullptr, void* user = nullptr);
   const BenchCounters& counters() const { return counters_; }
 
  private:
@@ -89,6 +91,7 @@ class BenchRunner {
   std::uint8_t imu_counter_ = 0;
   std::uint8_t esc_counter_ = 0;
   std::uint64_t next_esc_us_ = 0;
+  std::uint64_t last_t_us_ = 0;
   BenchCounters counters_{};
 };
 

@@ -18,7 +18,11 @@ for b in fsw bench_sim; do
   fi
 done
 
-"$BUILD/bin/fsw" --hil "$LINKS" >"$OUT/fsw.log" 2>&1 &
+# Bench copy of the flight tables: ci accepts the bench's plain commands, to routes what the
+# report needs. The flight tables themselves are not touched.
+"$BUILD/bin/bench_sim" --prepare-tables tables --tables-out "$OUT/tables" || exit 1
+
+"$BUILD/bin/fsw" --tables "$OUT/tables" --hil "$LINKS" >"$OUT/fsw.log" 2>&1 &
 FSW_PID=$!
 cleanup() { kill -INT "$FSW_PID" 2>/dev/null; wait "$FSW_PID" 2>/dev/null; }
 trap cleanup EXIT

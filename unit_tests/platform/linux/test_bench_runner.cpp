@@ -20,7 +20,10 @@ class FakeWorld final : public BenchWorld {
   struct Pose final : fsw::dev::PoseSource {
     std::uint64_t t = 0;
     std::uint32_t n = 0;
+    bool fresh = false;
     DevStatus poll(fsw::dev::PoseSample& out) override {
+      if (!fresh) return DevStatus::kNoData;
+      fresh = false;
       out = fsw::dev::PoseSample{};
       out.time_us = t;
       out.frame_number = ++n;
@@ -70,6 +73,7 @@ class FakeWorld final : public BenchWorld {
   } motor_;
   void advance_to(std::uint64_t t_us) override {
     pose_.t = t_us;
+    pose_.fresh = true;
     imu_.fresh = true;
   }
   fsw::dev::PoseSource& pose() override { return pose_; }

@@ -1,0 +1,374 @@
+// build/bin/bench_sim: the simulated world as its own real-time process on the HIL bench.
+//
+//   bench_sim --prepare-tables tables build/hil/tables
+//       copy the flight tables with the bench's settings (ci accepts plain commands from the
+//       bench, to routes the packets the report needs); fsw --tables build/hil/tables --hil ...
+//   bench_sim --scenario FILE [--links tables/hil/bench.toml] [--report R.json] [--summary]
+//       run the world, link it to fsw --hil, play the operator (TAKEOFF, then START), and
+//       write the same report as make sim (platform/sim/sil/sil_report.hpp).
+#include <signal.h>
+
+#include <CLI/CLI.hpp>
+#include <Eigen/Dense>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <dirent.h>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "apps/autonomy/autonomy_app.hpp"
+#include "apps/autonomy/state_machine.hpp"
+#include "bench_runner.hpp"
+#include "driver_set.hpp"
+#include "hil_ground.hpp"
+#include "sil_report.hpp"
+#include "sim_bench_world.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop.store(true); }
+
+bool read_file(const std::string& path, std::string& out) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return false;
+  std::ostringstream s;
+  s << f.rdbuf();
+  out = s.str();
+  return true;
+}
+
+// Replaces the value of a top-level "key = ..." line, or appends it.
+void set_key(std::string& toml, const std::string& key, const std::string& value) {
+  std::istringstream in(toml);
+  std::ostringstream out;
+  std::string line;
+  bool done = false;
+  while (std::getline(in, line)) {
+    const std::size_t p = line.find_first_not_of(" \t");
+    if (!done && p != std::string::npos && line.compare(p, key.size(), key) == 0) {
+      const std::size_t q = line.find_first_not_of(" \t", p + key.size());
+      if (q != std::string::npos && line[q] == '=') {
+        out << key << " = " << value << "\n";
+        done = true;
+        continue;
+      }
+    }
+    out << line << "\n";
+  }
+  if (!done) out << key << " = " << value << "\n";
+  toml = out.str();
+}
+
+// Appends items to a one-line TOML array "key = [a, b]" (keeps what is there).
+void append_array(std::string& toml, const std::string& key, const std::string& items) {
+  const std::size_t k = toml.find("\n" + key);
+  const std::size_t at = k == std::string::npos ? (toml.compare(0, key.size(), key) == 0 ? 0 : std::string::npos) : k + 1;
+  if (at == std::string::npos) {
+    toml += key + " = [" + items + "]\n";
+    return;
+  }
+  const std::size_t close = toml.find(']', at);
+  const std::size_t open = toml.find('[', at);
+  if (open == std::string::npos || close == std::string::npos) return;
+  const bool empty = toml.find_first_not_of(" \t", open + 1) == close;
+  toml.insert(close, (empty ? "" : ", ") + items);
+}
+
+int prepare_tables(const std::string& src, const std::string& dst) {
+  if (std::system(("mkdir -p '" + dst + "'").c_str()) != 0) return 1;
+  DIR* d = opendir(src.c_str());
+  if (d == nullptr) {
+    std::fprintf(stderr, "bench_sim: cannot open %s\n", src.c_str());
+    return 1;
+  }
+  int rc = 0;
+  for (dirent* e = readdir(d); e != nullptr; e = readdir(d)) {
+    const std::string name = e->d_name;
+    if (name.size() < 6 || name.compare(name.size() - 5, 5, ".toml") != 0) continue;
+    std::string text;
+    if (!read_file(src + "/" + name, text)) {
+      rc = 1;
+      continue;
+    }
+    if (name == "ci.toml") {
+      set_key(text, "mode", "\"bench\"");
+      set_key(text, "allow_unauthenticated", "true");
+    } else if (name == "to.toml") {
+      const unsigned want[3] = {autonomy::kAutonomyStatusMid, touchdown::kTouchdownStatusMid,
+                                static_cast<unsigned>(autonomy::vision_waypoint_mid())};
+      for (unsigned mid : want) {
+        char id[16];
+        std::snprintf(id, sizeof id, "0x%04X", mid);
+        if (text.find(id) != std::string::npos) continue;  // already routed (keep its rate)
+        append_array(text, "route_mids", id);
+        append_array(text, "route_max_rate_hz", "0.0");
+      }
+    }
+    std::ofstream out(dst + "/" + name, std::ios::binary);
+    out << text;
+    if (!out) rc = 1;
+  }
+  closedir(d);
+  std::printf("bench_sim: bench tables in %s\n", dst.c_str());
+  return rc;
+}
+
+struct Run {
+  plat::SimBenchWorld* w = nullptr;
+  plat::HilGround* g = nullptr;
+  sil::SilReport* rep = nullptr;
+  double takeoff_at_s = 1.0;
+  double start_delay_s = 1.0;
+  double settle_s = 1.0;
+  std::uint64_t duration_us = 0;
+  bool takeoff_sent = false, start_sent = false, was_armed = false, crashed = false, ended = false;
+  std::uint64_t end_at_us = 0, hold_since_us = 0, next_trace_us = 0, next_poll_us = 0;
+  int last_mode = -1;
+  bool td_fired = false;
+};
+
+bool terminal_hold(const autonomy::AutonomyStatusPkt& s) {
+  const auto o = static_cast<autonomy::Outcome>(s.outcome);
+  const auto m = static_cast<autonomy::Mode>(s.mode);
+  return (m == autonomy::Mode::kHold || m == autonomy::Mode::kIngressDone) && o != autonomy::Outcome::kNone;
+}
+
+// The operator script and the end rules follow the SIL runner's (platform/sim/sil), so the
+// bench run is judged like make sim.
+bool after_step(void* user, std::uint64_t t) {
+  Run& r = *static_cast<Run*>(user);
+  sim::World& w = r.w->world();
+  if (t >= r.next_poll_us) {
+    r.g->set_time(t);
+    (void)r.g->poll();
+    r.next_poll_us = t + 5000;
+  }
+  if (w.armed()) r.was_armed = true;
+  if (r.was_armed && !w.armed() && r.rep->motor_cut_s < 0) r.rep->motor_cut_s = t * 1e-6;
+  const sim::VehicleState& v = w.truth();
+  const Eigen::Vector3d zb = v.q_wb * Eigen::Vector3d::UnitZ();
+  if (r.was_armed && zb.z() < std::cos(60.0 * M_PI / 180.0)) r.crashed = true;
+  if (t >= r.next_trace_us) {
+    sil::TracePoint p;
+    p.t_s = t * 1e-6;
+    for (int i = 0; i < 3; ++i) p.truth_m[i] = v.p_w[i];
+    r.rep->trajectory.push_back(p);
+    r.next_trace_us = t + 100000;
+  }
+  if (r.g->have_status()) {
+    const autonomy::AutonomyStatusPkt& s = r.g->status();
+    if (s.mode != r.last_mode) {
+      r.last_mode = s.mode;
+      r.hold_since_us = t;
+      r.rep->phases.push_back({t * 1e-6, autonomy::to_string(static_cast<autonomy::Mode>(s.mode))});
+      std::printf("bench_sim: %7.2f s  autonomy %s\n", t * 1e-6, autonomy::to_string(static_cast<autonomy::Mode>(s.mode)));
+      std::fflush(stdout);
+    }
+  }
+  if (r.g->have_touchdown()) {
+    const touchdown::TouchdownStatusPkt& td = r.g->touchdown();
+    if (td.fired && !r.td_fired) {
+      r.rep->touchdown_detected = true;
+      const std::uint64_t first = w.first_touchdown_us();
+      // fire_time_us is on the flight software's clock; both processes started within ~0.5 s,
+      // so compare on the bench clock at reception instead (conservative).
+      if (first == sim::kNever || first > t) r.rep->false_touchdown = true;
+    }
+    r.td_fired = td.fired != 0;
+  }
+  if (!r.takeoff_sent && t >= static_cast<std::uint64_t>(r.takeoff_at_s * 1e6)) {
+    r.takeoff_sent = r.g->send_autonomy_command(autonomy::kFcTakeoff);
+    std::printf("bench_sim: %7.2f s  operator: TAKEOFF %s\n", t * 1e-6, r.takeoff_sent ? "sent" : "send failed");
+  }
+  if (r.takeoff_sent && !r.start_sent && r.g->have_status() &&
+      static_cast<autonomy::Mode>(r.g->status().mode) == autonomy::Mode::kHold &&
+      t - r.hold_since_us >= static_cast<std::uint64_t>(r.start_delay_s * 1e6)) {
+    r.start_sent = r.g->send_autonomy_command(autonomy::kFcStart);
+    std::printf("bench_sim: %7.2f s  operator: START %s\n", t * 1e-6, r.start_sent ? "sent" : "send failed");
+  }
+  if (!r.ended && r.g->have_status()) {
+    const auto m = static_cast<autonomy::Mode>(r.g->status().mode);
+    if (m == autonomy::Mode::kMotorsOff || (r.start_sent && terminal_hold(r.g->status())) || r.crashed) {
+      r.ended = true;
+      r.end_at_us = t + static_cast<std::uint64_t>(r.settle_s * 1e6);
+    }
+  }
+  return (r.ended && t >= r.end_at_us) || t >= r.duration_us;
+}
+
+void classify(Run& r, const sim::Scenario& sc) {
+  sil::SilReport& rep = *r.rep;
+  sim::World& w = r.w->world();
+  const autonomy::AutonomyStatusPkt& s = r.g->status();
+  const auto ao = static_cast<autonomy::Outcome>(s.outcome);
+  rep.autonomy_outcome = autonomy::to_string(ao);
+  rep.waypoints = s.waypoints;
+  rep.waypoints_received = r.g->waypoints_seen();
+  rep.telemetry_packets = r.g->packets();
+  for (int i = 0; i < 3; ++i) rep.final_estimate_m[i] = s.final_m[i];
+  const Eigen::Vector3d p = w.truth().p_w;
+  for (int i = 0; i < 3; ++i) rep.touchdown_pos_m[i] = p[i];
+  const std::uint64_t first = w.first_touchdown_us();
+  rep.first_contact_s = first == sim::kNever ? -1.0 : first * 1e-6;
+  if (first != sim::kNever && rep.motor_cut_s >= 0 && rep.touchdown_detected) {
+    rep.touchdown_detect_latency_s = rep.motor_cut_s - rep.first_contact_s;
+  }
+  const bool have_final = (s.flags & autonomy::kStFinalEstimate) != 0;
+  if (sc.mission.kind == sim::MissionKind::kLanding) {
+    rep.mission = "landing";
+    const sim::BoxTruth b = w.target_box_truth();
+    for (int i = 0; i < 3; ++i) rep.target_center_m[i] = b.top_center_w[i];
+    rep.platform_height_true_m = b.top_height_m;
+    if (have_final) {
+      rep.platform_height_est_m = s.final_m[2];
+      rep.estimate_lateral_err_m = std::hypot(s.final_m[0] - b.top_center_w.x(), s.final_m[1] - b.top_center_w.y());
+      rep.estimate_vertical_err_m = s.final_m[2] - b.top_height_m;
+    }
+    int bi = -1;
+    const bool on_box = w.resting_on_box(&bi);
+    const bool on_target = on_box && bi == sim::find_box(sc, sc.mission.target_box);
+    if (on_box || w.resting_on_floor()) {
+      rep.touchdown_lateral_err_m = std::hypot(p.x() - b.top_center_w.x(), p.y() - b.top_center_w.y());
+    }
+    if (!r.g->have_status()) rep.outcome = "no_telemetry";
+    else if (r.crashed) rep.outcome = "crashed";
+    else if (!w.armed() && on_target) rep.outcome = "landed_on_target";
+    else if (!w.armed() && (on_box || w.resting_on_floor()) && ao != autonomy::Outcome::kNone) rep.outcome = "landed_off_target";
+    else if (ao == autonomy::Outcome::kNoTarget) rep.outcome = "no_target";
+    else if (ao == autonomy::Outcome::kAborted || ao == autonomy::Outcome::kEmergency) rep.outcome = "aborted";
+    else rep.outcome = "timeout";
+    return;
+  }
+  rep.mission = "ingress";
+  const sim::OpeningTruth o = w.opening_truth();
+  const sim::PassageTruth& pt = w.passage();
+  rep.opening_width_true_m = o.width_m;
+  rep.opening_height_true_m = o.height_m;
+  for (int i = 0; i < 3; ++i) rep.target_center_m[i] = o.center_w[i];
+  rep.opening_width_est_m = s.width_m;
+  rep.opening_height_est_m = s.height_m;
+  if (have_final && o.exists) {
+    rep.opening_center_err_m = (Eigen::Vector3d(s.final_m[0], s.final_m[1], s.final_m[2]) - o.center_w).norm();
+  }
+  rep.passed_through = pt.crossed_through_opening;
+  rep.min_clearance_m = std::isfinite(pt.min_opening_clearance_m) ? pt.min_opening_clearance_m : -1.0;
+  rep.collided = pt.wall_collisions > 0 || pt.box_side_collisions > 0;
+  if (!r.g->have_status()) rep.outcome = "no_telemetry";
+  else if (r.crashed || rep.collided) rep.outcome = "crashed";
+  else if (ao == autonomy::Outcome::kPassed && rep.passed_through) rep.outcome = "passed_through";
+  else if (ao == autonomy::Outcome::kNoTarget) rep.outcome = "no_target";
+  else if (ao == autonomy::Outcome::kRefused) rep.outcome = "refused";
+  else if (ao == autonomy::Outcome::kAborted || ao == autonomy::Outcome::kEmergency) rep.outcome = "aborted";
+  else rep.outcome = "timeout";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"quadfsw HIL bench simulator (the world as its own real-time process)"};
+  std::string scenario_path, links = "tables/hil/bench.toml", report_path, prep_src, prep_dst;
+  bool summary = false;
+  long long seed = -1;
+  double duration_s = 0;
+  int ci_port = 1234, tlm_port = 1235;
+  cli.add_option("--scenario", scenario_path, "scenario TOML (tables/scenarios/...)");
+  cli.add_option("--links", links, "bench links table (same file as fsw --hil)")->capture_default_str();
+  cli.add_option("--report", report_path, "write the run report JSON here");
+  cli.add_flag("--summary", summary, "print the run summary");
+  cli.add_option("--seed", seed, "override the scenario seed");
+  cli.add_option("--duration", duration_s, "override the scenario duration, s");
+  cli.add_option("--ci-port", ci_port, "flight software command ingest port")->capture_default_str();
+  cli.add_option("--tlm-port", tlm_port, "telemetry output port the bench listens on")->capture_default_str();
+  auto* prep = cli.add_option("--prepare-tables", prep_src, "copy flight tables SRC (with bench settings) to DST")
+                   ->expected(1);
+  cli.add_option("--tables-out", prep_dst, "with --prepare-tables: destination directory");
+  CLI11_PARSE(cli, argc, argv);
+  if (*prep) return prepare_tables(prep_src, prep_dst.empty() ? "build/hil/tables" : prep_dst);
+  if (scenario_path.empty()) {
+    std::fprintf(stderr, "bench_sim: --scenario FILE is required\n");
+    return 2;
+  }
+  sim::Scenario sc;
+  const sim::ScenarioError se = sim::load_scenario_file(scenario_path, sc);
+  if (!se.ok) {
+    std::fprintf(stderr, "bench_sim: scenario %s rejected: %s\n", scenario_path.c_str(), se.text().c_str());
+    return 2;
+  }
+  if (seed >= 0) sc.seed = static_cast<std::uint64_t>(seed);
+  if (duration_s > 0) sc.duration_s = duration_s;
+  plat::DriverConfig dc;
+  std::string err;
+  if (!plat::load_driver_config(links.c_str(), dc, err)) {
+    std::fprintf(stderr, "bench_sim: links table rejected: %s\n", err.c_str());
+    return 2;
+  }
+  if (dc.can_socketcan) {
+    std::fprintf(stderr, "bench_sim: can_transport = socketcan is not wired in bench_sim yet; use udp\n");
+    return 2;
+  }
+  plat::SimBenchWorld world;
+  if (!world.init(sc, &err)) {
+    std::fprintf(stderr, "bench_sim: world init failed: %s\n", err.c_str());
+    return 2;
+  }
+  if (world.camera() != nullptr && (world.camera()->width() != dc.camera_width || world.camera()->height() != dc.camera_height)) {
+    std::fprintf(stderr, "bench_sim: scenario camera %ux%u but links table says %ux%u\n", world.camera()->width(),
+                 world.camera()->height(), dc.camera_width, dc.camera_height);
+    return 2;
+  }
+  plat::BenchLinkConfig lc;
+  lc.fsw_pose = plat::Endpoint::loopback(dc.pose_port);
+  lc.fsw_can = plat::Endpoint::loopback(dc.can_fsw_port);
+  lc.bench_can_port = dc.can_bench_port;
+  lc.fsw_camera = plat::Endpoint::loopback(dc.camera_port);
+  lc.max_duration_us = static_cast<std::uint64_t>(sc.duration_s * 1e6);
+  plat::BenchRunner runner(world, lc);
+  if (!runner.open()) {
+    std::fprintf(stderr, "bench_sim: cannot bind the bench links (port %u in use?)\n", dc.can_bench_port);
+    return 2;
+  }
+  plat::HilGround ground;
+  plat::HilGroundConfig gc;
+  gc.ci = plat::Endpoint::loopback(static_cast<std::uint16_t>(ci_port));
+  gc.tlm_port = static_cast<std::uint16_t>(tlm_port);
+  if (!ground.open(gc)) {
+    std::fprintf(stderr, "bench_sim: cannot bind telemetry port %d\n", tlm_port);
+    return 2;
+  }
+  signal(SIGINT, on_signal);
+  signal(SIGTERM, on_signal);
+
+  sil::SilReport rep;
+  rep.scenario = sc.name;
+  rep.seed = sc.seed;
+  rep.trajectory.reserve(static_cast<std::size_t>(sc.duration_s * 10) + 16);
+  rep.phases.reserve(256);
+  Run run;
+  run.w = &world;
+  run.g = &ground;
+  run.rep = &rep;
+  run.duration_us = lc.max_duration_us;
+  const auto wall0 = std::chrono::steady_clock::now();
+  std::printf("bench_sim: %s (seed %llu), real time, links %s\n", sc.name.c_str(),
+              static_cast<unsigned long long>(sc.seed), links.c_str());
+  std::fflush(stdout);
+  runner.run(&g_stop, &after_step, &run);
+  (void)ground.poll();
+  rep.sim_time_s = world.world().now_us() * 1e-6;
+  rep.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  classify(run, sc);
+  const plat::BenchCounters& c = runner.counters();
+  std::printf("bench_sim: %llu steps, %u overruns, pose %u, IMU frames %u, camera frames %u, ATT_CMD %u, arm %u, kill %u\n",
+              static_cast<unsigned long long>(c.steps), c.overruns, c.pose_sent, c.imu_frames_sent,
+              c.camera_frames_sent, c.att_cmds, c.arms, c.kills);
+  if (!report_path.empty() && !sil::write_report_json(rep, report_path, false)) {
+    std::fprintf(stderr, "bench_sim: cannot write %s\n", report_path.c_str());
+    return 1;
+  }
+  if (summary) sil::print_summary(rep);
+  return 0;
+}
