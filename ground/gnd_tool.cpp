@@ -192,6 +192,7 @@ struct Confirm {
   double base_cmd = 0;
   double base_err = 0;
   double ci_base_rejected = -1;
+  bool is_reset = false;  // RESET_COUNTERS zeroes the very counter we watch: use its event
 };
 
 bool read_desc_field(const fsw::MessageDesc& d, const fsw::FieldDesc* f, const std::uint8_t* p, std::size_t len,
@@ -206,6 +207,10 @@ int judge(const fsw::MessageDictionary& dict, Confirm& c, const std::uint8_t* p,
     const fsw::EventPacket ev = read_event(p, len);
     const bool ours = upper(ev.app) == c.app || upper(ev.app) == "CI";
     if (sent) print_event(p, len);
+    if (sent && c.is_reset && upper(ev.app) == c.app && ev.event_id == fsw::kEvtResetCounters) {
+      std::printf("ACCEPTED: %s reports counters reset\n", ev.app);
+      return 1;
+    }
     if (sent && ours && ev.type >= static_cast<std::uint8_t>(fsw::EventType::kError)) {
       std::printf("REJECTED by %s: %s\n", ev.app, ev.text);
       return -1;
@@ -264,6 +269,8 @@ int cmd_send(const fsw::MessageDictionary& dict, const LinkOptions& opt, const s
   Confirm c;
   c.app = upper(name.substr(0, name.find('.')));
   c.hk = dict.find_by_name((c.app + ".HK").c_str());
+  const std::string uname = upper(name);
+  c.is_reset = uname.size() > 15 && uname.compare(uname.size() - 15, 15, ".RESET_COUNTERS") == 0;
   if (c.hk != nullptr) {
     c.cmd_count = find_field_suffix(*c.hk, "cmd_count");
     c.err_count = find_field_suffix(*c.hk, "cmd_error_count");

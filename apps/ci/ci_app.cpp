@@ -139,7 +139,9 @@ void CiApp::load_keys() {
 void CiApp::open_socket() {
   plat::Endpoint ep;
   if (!plat::Endpoint::parse(params_.bind_address.c_str(), params_.port, ep)) return;
-  const plat::NetStatus st = socket_.open(ep, true);
+  // No SO_REUSEADDR: a second process must not be able to share (and steal from) the
+  // command port; a busy port is reported and retried once a second instead.
+  const plat::NetStatus st = socket_.open(ep, false);
   if (st != plat::NetStatus::kOk) {
     ++socket_errors_;
     event(kEvtSocketError, fsw::EventType::kError, "cannot bind command port %s:%u: %s (errno %d)",
@@ -171,6 +173,11 @@ fsw::Status CiApp::init(fsw::AppContext& ctx) {
   std::string err;
   if (!validator_.init(vc, &err)) {
     event(kEvtCounterError, fsw::EventType::kCritical, "%s: signed commands refused", err.c_str());
+  }
+  if (persister_.start(counter_file_.get(), params_.counter_fsync)) {
+    validator_.set_persister(&persister_);
+  } else {
+    event(kEvtCounterError, fsw::EventType::kError, "counter writer thread not started: writing inline");
   }
   if (ctx.sb->create_pipe("CI_CMD", 8, pipe_) != fsw::SbStatus::kOk ||
       ctx.sb->subscribe(pipe_, kCiCmdMid, 8) != fsw::SbStatus::kOk) {
@@ -247,7 +254,7 @@ void CiApp::publish_hk(std::uint64_t now_us) {
   }
   hk_.publish_errors = publish_errors_;
   hk_.socket_errors = socket_errors_;
-  hk_.counter_persist_errors = c.counter_persist_errors;
+  hk_.counter_persist_errors = c.counter_persist_errors + persister_.failures();
   hk_.cycle_budget_hits = budget_hits_;
   hk_.last_auth_counter = validator_.last_counter();
   hk_.port = socket_.local_port();
@@ -271,6 +278,9 @@ void CiApp::cycle(std::uint64_t now_us) {
   }
 }
 
-void CiApp::shutdown() { socket_.close(); }
+void CiApp::shutdown() {
+  socket_.close();
+  persister_.stop();  // flushes the last accepted counter
+}
 
 }  // namespace ci

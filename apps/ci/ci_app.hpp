@@ -53,6 +53,7 @@ class CiApp final : public fsw::App {
   std::size_t catalog_dict_size_ = 0;
   KeyRing keys_;
   std::unique_ptr<CounterFile> counter_file_;
+  CounterPersister persister_;
   CommandValidator validator_;
   plat::UdpSocket socket_;
   fsw::PipeId pipe_ = fsw::kInvalidPipe;

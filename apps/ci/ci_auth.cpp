@@ -254,4 +254,57 @@ bool CounterFile::store(std::uint64_t value, bool durable) const {
   return std::rename(tmp.c_str(), path_.c_str()) == 0;
 }
 
+bool CounterPersister::start(const CounterFile* file, bool durable) {
+  stop();
+  file_ = file;
+  durable_ = durable;
+  stopping_ = false;
+  has_pending_ = false;
+  try {
+    thread_ = std::thread(&CounterPersister::run, this);
+  } catch (...) {
+    return false;
+  }
+  return true;
+}
+
+void CounterPersister::request(std::uint64_t value) {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (!has_pending_ || value > pending_) pending_ = value;
+    has_pending_ = true;
+  }
+  cv_.notify_one();
+}
+
+void CounterPersister::stop() {
+  if (!thread_.joinable()) return;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stopping_ = true;
+  }
+  cv_.notify_one();
+  thread_.join();
+}
+
+void CounterPersister::run() {
+  std::unique_lock<std::mutex> lock(mu_);
+  for (;;) {
+    cv_.wait(lock, [this] { return has_pending_ || stopping_; });
+    if (has_pending_) {
+      const std::uint64_t value = pending_;
+      has_pending_ = false;
+      lock.unlock();  // never hold the lock across file I/O: request() must stay cheap
+      if (file_ == nullptr || !file_->store(value, durable_)) {
+        ++failures_;
+      } else {
+        ++writes_;
+      }
+      lock.lock();
+      continue;
+    }
+    if (stopping_) return;
+  }
+}
+
 }  // namespace ci

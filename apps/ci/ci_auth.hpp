@@ -9,9 +9,13 @@
 #pragma once
 
 #include <array>
+#include <atomic>
+#include <condition_variable>
 #include <cstddef>
 #include <cstdint>
+#include <mutex>
 #include <string>
+#include <thread>
 
 namespace ci {
 
@@ -93,6 +97,39 @@ class CounterFile {
 
  private:
   std::string path_;
+};
+
+// Writes the last accepted counter from a background thread: a file write costs 0.2-10 ms
+// on a busy disk, far more than ci's slot budget. request() only stores the value and
+// wakes the thread (no I/O, no heap). Window of exposure: a crash in the few milliseconds
+// between acceptance and the write can let that one command be replayed after restart.
+class CounterPersister {
+ public:
+  CounterPersister() = default;
+  ~CounterPersister() { stop(); }
+  CounterPersister(const CounterPersister&) = delete;
+  CounterPersister& operator=(const CounterPersister&) = delete;
+
+  // Start-up: spawns the writer thread. False if it could not be started.
+  bool start(const CounterFile* file, bool durable);
+  void request(std::uint64_t value);
+  // Writes any pending value and joins the thread (shutdown).
+  void stop();
+  std::uint32_t failures() const { return failures_.load(); }
+  std::uint32_t writes() const { return writes_.load(); }
+
+ private:
+  void run();
+  const CounterFile* file_ = nullptr;
+  bool durable_ = false;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::uint64_t pending_ = 0;
+  bool has_pending_ = false;
+  bool stopping_ = false;
+  std::thread thread_;
+  std::atomic<std::uint32_t> failures_{0};
+  std::atomic<std::uint32_t> writes_{0};
 };
 
 }  // namespace ci

@@ -171,6 +171,10 @@ Reject CommandValidator::check_auth(const std::uint8_t* data, std::size_t len, V
 
 void CommandValidator::accept_counter(std::uint64_t counter) {
   last_counter_ = counter;
+  if (persister_ != nullptr) {
+    persister_->request(counter);
+    return;
+  }
   if (counter_file_ != nullptr && !counter_file_->store(counter, config_.counter_fsync)) {
     ++counters_.counter_persist_errors;
   }

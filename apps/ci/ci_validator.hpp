@@ -100,6 +100,8 @@ class CommandValidator {
   void set_config(const ValidatorConfig& config) { config_ = config; }
   // Start-up only, before init(): where the last accepted counter is kept.
   void set_counter_file(const CounterFile* counter_file) { counter_file_ = counter_file; }
+  // Optional: hand accepted counters to a background writer instead of writing inline.
+  void set_persister(CounterPersister* persister) { persister_ = persister; }
 
   // Validates one datagram. On success writes the command without its trailer (auth flag
   // cleared, length and checksum rewritten) to out, which must hold max_packet_bytes.
@@ -118,6 +120,7 @@ class CommandValidator {
   const CommandCatalog& catalog_;
   const KeyRing& keys_;
   const CounterFile* counter_file_;
+  CounterPersister* persister_ = nullptr;
   ValidatorConfig config_{};
   std::uint64_t last_counter_ = 0;
   bool counter_loaded_ = false;

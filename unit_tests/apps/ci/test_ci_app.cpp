@@ -139,6 +139,34 @@ TEST(CiApp, OwnNoopThroughTheUplinkCountsAndHousekeepingShowsReasons) {
   CHECK_TRUE(rig.capture.contains("replayed"));
 }
 
+TEST(CiApp, ReplayAfterAppRestartIsRejected) {
+  std::vector<std::uint8_t> cmd;
+  std::string dir;
+  {
+    Rig rig;
+    rig.start();
+    cmd = rig.good(777);
+    rig.send(cmd);
+    rig.step();
+    CHECK_EQUAL(1u, rig.drain_target());
+    rig.app.shutdown();
+    // Keep the key and counter for the "restarted" instance.
+    dir = ci_test::make_temp_dir();
+    CHECK_EQUAL(0, std::system(("cp " + rig.dir + "/dev.key " + rig.dir + "/ctr " + dir + "/").c_str()));
+  }
+  Rig again;
+  CHECK_EQUAL(0, std::system(("cp -p " + dir + "/dev.key " + dir + "/ctr " + again.dir + "/").c_str()));
+  again.start();
+  again.send(cmd);
+  again.step();
+  CHECK_EQUAL(0u, again.drain_target());
+  CHECK_EQUAL(1u, again.app.ingest_counters().by_reason[static_cast<std::size_t>(ci::Reject::kReplay)]);
+  again.send(again.good(778));
+  again.step();
+  CHECK_EQUAL(1u, again.drain_target());
+  ci_test::remove_tree(dir);
+}
+
 TEST(CiApp, BenchTableAcceptsPlainCfsCommand) {
   Rig rig(true);
   rig.start();

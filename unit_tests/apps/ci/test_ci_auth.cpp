@@ -103,3 +103,26 @@ TEST(CiAuth, CounterFileRoundTripAndMissingReadsZero) {
   CHECK_TRUE(f.load(v));
   CHECK_TRUE(v == 18446744073709551000ull);
 }
+
+TEST(CiAuth, PersisterWritesNewestCounterOffThePath) {
+  ci::CounterFile f(dir + "/p/counter");
+  ci::CounterPersister p;
+  CHECK_TRUE(p.start(&f, false));
+  for (std::uint64_t v = 1; v <= 1000; ++v) p.request(v);
+  p.request(5);  // never moves the stored value backwards
+  p.stop();
+  std::uint64_t v = 0;
+  CHECK_TRUE(f.load(v));
+  CHECK_EQUAL(1000u, v);
+  CHECK_EQUAL(0u, p.failures());
+  CHECK_TRUE(p.writes() >= 1);
+}
+
+TEST(CiAuth, PersisterCountsWriteFailures) {
+  ci::CounterFile f("/proc/no_such_dir/counter");
+  ci::CounterPersister p;
+  CHECK_TRUE(p.start(&f, false));
+  p.request(3);
+  p.stop();
+  CHECK_EQUAL(1u, p.failures());
+}
