@@ -14,7 +14,7 @@ namespace control {
 
 struct ControlGains {
   double kp_xy = 2.0;         // (m/s^2) per m
-  double ki_xy = 0.4;         // (m/s^2) per (m s)
+  double ki_xy = 1.0;         // (m/s^2) per (m s)
   double kd_xy = 2.6;         // (m/s^2) per (m/s)
   double kp_z = 4.0;
   double ki_z = 1.0;
