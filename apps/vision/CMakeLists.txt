@@ -4,7 +4,7 @@ set(_vision_logic_src
   features.cpp
   matcher.cpp
   homography.cpp)
-foreach(_f geometry.cpp ingress.cpp pipeline.cpp refine.cpp vision_table.cpp)
+foreach(_f geometry.cpp ingress.cpp pipeline.cpp refine.cpp)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_f})
     list(APPEND _vision_logic_src ${_f})
   endif()
@@ -29,4 +29,10 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/vision_eval.cpp)
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/vision_bench.cpp)
   fsw_add_benchmark(NAME vision_bench JSON vision.json SOURCES bench/vision_bench.cpp LIBS vision_synth vision_logic)
+endif()
+
+# App shell (needs the framework): table schema + worker task + bus wiring.
+if(TARGET fsw_core AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vision_app.cpp)
+  add_library(vision_app STATIC vision_app.cpp vision_table.cpp)
+  target_link_libraries(vision_app PUBLIC vision_logic camera_logic fsw_core)
 endif()

@@ -438,4 +438,26 @@ bool VisionPipeline::draw_diagnostic(const cv::Mat& gray, cv::Mat& bgr) const {
   return true;
 }
 
+bool VisionPipeline::draw_diagnostic_gray(const cv::Mat& gray, cv::Mat& out) const {
+  // Paper figure 5 style: plane-1 features white circles, plane-2 black squares, others
+  // small grey crosses, the aim point a large white cross.
+  if (gray.empty() || out.empty() || out.type() != CV_8UC1 || out.size() != gray.size()) return false;
+  try {
+    gray.copyTo(out);
+    for (int i = 0; i < last_np_; ++i) {
+      const cv::Point p(static_cast<int>(px2_[i].x), static_cast<int>(px2_[i].y));
+      if (in1_[i]) cv::circle(out, p, 3, cv::Scalar(255), 1);
+      else if (in2_[i]) cv::rectangle(out, p - cv::Point(3, 3), p + cv::Point(3, 3), cv::Scalar(0), cv::FILLED);
+      else cv::drawMarker(out, p, cv::Scalar(128), cv::MARKER_TILTED_CROSS, 5, 1);
+    }
+    if (last_np_ > 0) {
+      const cv::Point a(static_cast<int>(last_aim_px_.x()), static_cast<int>(last_aim_px_.y()));
+      cv::drawMarker(out, a, cv::Scalar(255), cv::MARKER_CROSS, 25, 3);
+    }
+  } catch (const cv::Exception&) {
+    return false;
+  }
+  return true;
+}
+
 }  // namespace vision

@@ -85,6 +85,8 @@ class VisionPipeline {
   // Draws the last solve's features (plane 1 green, plane 2 red, other blue) and the aim
   // point into bgr (must be width x height CV_8UC3, preallocated by the caller).
   bool draw_diagnostic(const cv::Mat& gray, cv::Mat& bgr) const;
+  // Grey version for the downlink (out: width x height CV_8UC1, preallocated).
+  bool draw_diagnostic_gray(const cv::Mat& gray, cv::Mat& out) const;
   const VisionParams& params() const { return p_; }
   Mode mode() const { return mode_; }
 

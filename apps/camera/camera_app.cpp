@@ -1,0 +1,193 @@
+#include "camera_app.hpp"
+
+#include <cstddef>
+#include <cstring>
+
+#include "../pose/pose_msgs.hpp"
+
+namespace camera {
+
+CameraApp::CameraApp() : fsw::App("camera"), table_(kTableSchema) {}
+
+void CameraApp::register_tables(fsw::TableCatalog& cat) const { (void)cat.add(&kTableSchema); }
+void CameraApp::register_messages(fsw::MessageDictionary& dict) const { camera::register_messages(dict); }
+
+void CameraApp::on_reset_counters() {
+  const std::uint32_t present = hk_.camera_present;
+  hk_ = HkPkt{};
+  hk_.camera_present = present;
+}
+
+fsw::Status CameraApp::init(fsw::AppContext& ctx) {
+  set_command_mid(kCmdMid);
+  if (ctx.sb->create_pipe("CAM_CMD", 8, cmd_pipe_) != fsw::SbStatus::kOk) return fsw::Status::kError;
+  if (ctx.sb->subscribe(cmd_pipe_, kCmdMid, 8) != fsw::SbStatus::kOk) return fsw::Status::kError;
+  // Every pose sample (100 Hz) is kept so the exposure can be bracketed.
+  if (ctx.sb->create_pipe("CAM_POSE", 16, pose_pipe_) != fsw::SbStatus::kOk) return fsw::Status::kError;
+  if (ctx.sb->subscribe(pose_pipe_, pose::kPoseStateMid, 16) != fsw::SbStatus::kOk) return fsw::Status::kError;
+  char path[160];
+  if (!table_path(kTableSchema.file, path, sizeof path) || table_.load(path, ctx.events, name()) != fsw::TableStatus::kOk)
+    return fsw::Status::kError;
+  (void)table_.activate();
+  if (!params_from_table(table_.active(), params_)) return fsw::Status::kError;
+  cam_ = params_.forward ? ctx.devices.forward_camera : ctx.devices.down_camera;
+  hk_.camera_present = cam_ != nullptr ? 1 : 0;
+  if (cam_ == nullptr) {
+    // Keep running: HK says so and the vision app simply gets no frames.
+    event(kEvtNoCamera, fsw::EventType::kError, "no %s camera attached: no frames will be published",
+          params_.forward ? "forward" : "down");
+  } else if (cam_->width() != params_.width || cam_->height() != params_.height) {
+    event(kEvtSizeMismatch, fsw::EventType::kError, "camera %ux%u != table %lldx%lld", cam_->width(), cam_->height(),
+          static_cast<long long>(params_.width), static_cast<long long>(params_.height));
+    cam_ = nullptr;
+    hk_.camera_present = 0;
+  }
+  if (ctx.frames == nullptr || ctx.frames->width() != params_.width || ctx.frames->height() != params_.height) {
+    event(kEvtSizeMismatch, fsw::EventType::kError, "frame pool missing or not %lldx%lld",
+          static_cast<long long>(params_.width), static_cast<long long>(params_.height));
+    return fsw::Status::kError;
+  }
+  event(kEvtInit, fsw::EventType::kInfo, "initialized: source %s, %s mount, %lldx%lld, fx %.1f", params_.source,
+        params_.mount, static_cast<long long>(params_.width), static_cast<long long>(params_.height), params_.fx);
+  return fsw::Status::kOk;
+}
+
+void CameraApp::drain_poses() {
+  alignas(8) std::uint8_t buf[sizeof(pose::VehicleStatePkt)];
+  for (int i = 0; i < 32; ++i) {  // bounded: more than a 30 Hz tick of 100 Hz poses
+    std::size_t len = 0;
+    if (ctx_->sb->receive(pose_pipe_, buf, sizeof buf, len, 0) != fsw::SbStatus::kOk) break;
+    if (len != sizeof(pose::VehicleStatePkt)) continue;
+    pose::VehicleStatePkt s;
+    std::memcpy(&s, buf, sizeof s);
+    if ((s.flags & pose::kFlagValid) == 0) continue;
+    (void)poses_.add(s.time_us, s.position_m, s.quat_wxyz);
+  }
+}
+
+void CameraApp::grab(std::uint64_t now_us) {
+  if (cam_ == nullptr) return;
+  fsw::FrameHandle h;
+  std::uint8_t* px = nullptr;
+  if (!ctx_->frames->acquire(h, px)) {
+    hk_.pool_full++;
+    event(kEvtPoolFull, fsw::EventType::kError, "frame pool full: frame skipped");
+    return;
+  }
+  fsw::dev::CameraFrameMeta meta;
+  const fsw::dev::DevStatus st = cam_->grab(px, ctx_->frames->frame_bytes(), meta);
+  if (st != fsw::dev::DevStatus::kOk) {
+    ctx_->frames->abandon(h);
+    if (st == fsw::dev::DevStatus::kNoData) {
+      hk_.frames_no_data++;
+    } else {
+      hk_.grab_errors++;
+      event(kEvtGrabError, fsw::EventType::kError, "grab failed: %s", fsw::dev::to_string(st));
+    }
+    return;
+  }
+  if (have_seq_ && meta.sequence != last_source_seq_ + 1) {
+    const std::uint32_t lost = meta.sequence - last_source_seq_ - 1;
+    hk_.frames_dropped += lost;
+    event(kEvtDropped, fsw::EventType::kInfo, "%u frame(s) dropped by the source", lost);
+  }
+  have_seq_ = true;
+  last_source_seq_ = meta.sequence;
+  if (!ctx_->frames->publish(h, meta)) {
+    ctx_->frames->abandon(h);
+    hk_.grab_errors++;
+    return;
+  }
+  const PoseAt p = poses_.at(meta.exposure_mid_us, static_cast<std::uint64_t>(params_.pose_max_gap_us));
+  fsw::init_tlm(frame_, kFrameMid);
+  fsw::set_timestamp_us(&frame_, now_us);
+  frame_.handle = h;
+  frame_.exposure_mid_us = meta.exposure_mid_us;
+  frame_.exposure_us = meta.exposure_us;
+  frame_.sequence = meta.sequence;
+  frame_.width = meta.width;
+  frame_.height = meta.height;
+  frame_.flags = (p.valid ? kFramePoseValid : 0u) | (p.extrapolated ? kFramePoseExtrap : 0u) |
+                 (params_.forward ? kFrameForward : 0u);
+  std::memcpy(frame_.position_m, p.position_m, sizeof frame_.position_m);
+  std::memcpy(frame_.quat_wxyz, p.quat_wxyz, sizeof frame_.quat_wxyz);
+  if (!p.valid && !p.extrapolated) {
+    hk_.frames_no_pose++;
+    event(kEvtNoPose, fsw::EventType::kInfo, "frame %u has no pose at exposure", meta.sequence);
+  }
+  (void)ctx_->sb->publish(&frame_, sizeof frame_);
+  hk_.frames_published++;
+}
+
+void CameraApp::cycle(std::uint64_t now_us) {
+  if (table_.activate()) {
+    Params p;
+    // Size and mount are start-up properties (frame pool, device); the rest applies now.
+    if (params_from_table(table_.active(), p) && p.width == params_.width && p.height == params_.height) {
+      params_ = p;
+      event(kEvtTableActivated, fsw::EventType::kInfo, "table activated, crc 0x%08X", table_.crc());
+    }
+  }
+  process_commands(cmd_pipe_);
+  drain_poses();
+  grab(now_us);
+  if (++cycles_ % 30 == 0) publish_hk(now_us);
+}
+
+void CameraApp::publish_hk(std::uint64_t now_us) {
+  // init_tlm zeroes the packet: carry the counters across.
+  const HkPkt c = hk_;
+  fsw::init_tlm(hk_, kHkMid);
+  constexpr std::size_t off = offsetof(HkPkt, frames_published);
+  std::memcpy(reinterpret_cast<std::uint8_t*>(&hk_) + off, reinterpret_cast<const std::uint8_t*>(&c) + off,
+              sizeof(HkPkt) - off);
+  fsw::set_timestamp_us(&hk_, now_us);
+  fill_hk_common(hk_.common, table_.crc());
+  (void)ctx_->sb->publish(&hk_, sizeof hk_);
+}
+
+void register_messages(fsw::MessageDictionary& dict) {
+  using fsw::FieldDesc;
+  static const FieldDesc kFrame[] = {
+      FSW_FIELD(FramePkt, handle.slot, kU16, "", "frame-pool slot"),
+      FSW_FIELD(FramePkt, handle.sequence, kU32, "", "frame-pool sequence"),
+      FSW_FIELD(FramePkt, exposure_mid_us, kU64, "us", "mid-exposure, mission clock"),
+      FSW_FIELD(FramePkt, exposure_us, kU32, "us", "exposure time"),
+      FSW_FIELD(FramePkt, sequence, kU32, "", "source frame counter"),
+      FSW_FIELD(FramePkt, width, kU16, "px", "width"),
+      FSW_FIELD(FramePkt, height, kU16, "px", "height"),
+      FSW_FIELD(FramePkt, flags, kU32, "", "bit0 pose interpolated, bit1 pose nearest, bit2 forward camera"),
+      FSW_FIELD(FramePkt, position_m, kF64, "m", "vehicle position at exposure, world"),
+      FSW_FIELD(FramePkt, quat_wxyz, kF64, "", "vehicle attitude at exposure, body-to-world"),
+  };
+  static const FieldDesc kHk[] = {
+      FSW_FIELD(HkPkt, common.cmd_count, kU16, "", "commands accepted"),
+      FSW_FIELD(HkPkt, common.cmd_error_count, kU16, "", "commands rejected"),
+      FSW_FIELD(HkPkt, common.table_crc, kU32, "", "CRC-32 of the active camera table"),
+      FSW_FIELD(HkPkt, frames_published, kU32, "", "CAMERA.FRAME packets"),
+      FSW_FIELD(HkPkt, frames_no_data, kU32, "", "ticks without a new frame"),
+      FSW_FIELD(HkPkt, frames_dropped, kU32, "", "source sequence gaps"),
+      FSW_FIELD(HkPkt, grab_errors, kU32, "", "grab errors"),
+      FSW_FIELD(HkPkt, pool_full, kU32, "", "no free frame-pool slot"),
+      FSW_FIELD(HkPkt, frames_no_pose, kU32, "", "frames without a pose at exposure"),
+      FSW_FIELD(HkPkt, camera_present, kU32, "", "1 if a camera is attached"),
+  };
+  fsw::MessageDesc m;
+  m.name = "CAMERA.FRAME"; m.mid = kFrameMid; m.size = sizeof(FramePkt);
+  m.description = "New frame in the frame pool with the pose at exposure";
+  m.fields = kFrame; m.field_count = sizeof kFrame / sizeof kFrame[0];
+  (void)dict.add(m);
+  m.name = "CAMERA.HK"; m.mid = kHkMid; m.size = sizeof(HkPkt); m.description = "Camera housekeeping";
+  m.fields = kHk; m.field_count = sizeof kHk / sizeof kHk[0];
+  (void)dict.add(m);
+  fsw::MessageDesc c;
+  c.kind = fsw::MsgKind::kCommand; c.mid = kCmdMid; c.size = sizeof(NoArgsCmd);
+  c.name = "CAMERA.NOOP"; c.function_code = fsw::kFcNoop; c.description = "No-op";
+  (void)dict.add(c);
+  c.name = "CAMERA.RESET_COUNTERS"; c.function_code = fsw::kFcResetCounters; c.description = "Reset counters";
+  (void)dict.add(c);
+}
+
+std::unique_ptr<fsw::App> make_app() { return std::make_unique<CameraApp>(); }
+
+}  // namespace camera

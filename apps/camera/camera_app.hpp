@@ -1,0 +1,58 @@
+// Camera app shell (30 Hz slot): grabs from fsw::dev::CameraSource into the frame pool,
+// attaches exposure meta and the vehicle pose at mid-exposure (interpolated from POSE.STATE),
+// publishes CAMERA.FRAME. A missing camera or a failed grab is an event and a counter.
+#pragma once
+
+#include <memory>
+
+#include "camera_logic.hpp"
+#include "camera_msgs.hpp"
+#include "camera_table.hpp"
+#include "fsw/app.hpp"
+#include "fsw/table.hpp"
+
+namespace camera {
+
+enum EventId : std::uint16_t {
+  kEvtInit = 10,
+  kEvtNoCamera = 11,
+  kEvtGrabError = 12,
+  kEvtDropped = 13,
+  kEvtPoolFull = 14,
+  kEvtNoPose = 15,
+  kEvtSizeMismatch = 16,
+  kEvtTableActivated = 17,
+};
+
+class CameraApp final : public fsw::App {
+ public:
+  CameraApp();
+  void register_messages(fsw::MessageDictionary& dict) const override;
+  void register_tables(fsw::TableCatalog& cat) const override;
+  fsw::Status init(fsw::AppContext& ctx) override;
+  void cycle(std::uint64_t now_us) override;
+  const HkPkt& hk() const { return hk_; }
+
+ protected:
+  void on_reset_counters() override;
+
+ private:
+  void drain_poses();
+  void grab(std::uint64_t now_us);
+  void publish_hk(std::uint64_t now_us);
+
+  fsw::Table table_;
+  Params params_;
+  PoseInterpolator poses_;
+  fsw::dev::CameraSource* cam_ = nullptr;
+  fsw::PipeId cmd_pipe_ = fsw::kInvalidPipe, pose_pipe_ = fsw::kInvalidPipe;
+  std::uint32_t last_source_seq_ = 0;
+  bool have_seq_ = false;
+  std::uint32_t cycles_ = 0;
+  HkPkt hk_{};
+  FramePkt frame_{};
+};
+
+std::unique_ptr<fsw::App> make_app();
+
+}  // namespace camera

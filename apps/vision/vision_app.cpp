@@ -1,0 +1,397 @@
+#include "vision_app.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "../camera/camera_msgs.hpp"
+#include "../camera/camera_table.hpp"
+
+namespace vision {
+
+// ------------------------------------------------------------------ worker task
+bool VisionTask::configure(const AppParams& p, fsw::FramePool* pool) {
+  pool_ = pool;
+  params_ = p;
+  mode.store(static_cast<std::uint8_t>(p.mode));
+  diag_img_.create(p.pipeline.camera.height, p.pipeline.camera.width, CV_8U);
+  jpeg_.reserve(256 * 1024);
+  return pipe_.init(p.pipeline, p.mode);
+}
+
+void VisionTask::request(const AppParams& p) {
+  std::lock_guard<std::mutex> lk(mu_);
+  pending_ = p;
+  has_pending_ = true;
+}
+
+void VisionTask::request_mode(Mode m) {
+  std::lock_guard<std::mutex> lk(mu_);
+  pending_mode_ = static_cast<int>(m);
+}
+
+void VisionTask::apply_pending() {
+  AppParams p;
+  bool have = false;
+  int m = -1;
+  {
+    std::lock_guard<std::mutex> lk(mu_);
+    have = has_pending_;
+    if (have) p = pending_;
+    has_pending_ = false;
+    m = pending_mode_;
+    pending_mode_ = -1;
+  }
+  // Re-initialising allocates; it happens only on a table or mode change, on this thread.
+  if (have) {
+    params_ = p;
+    (void)pipe_.init(params_.pipeline, params_.mode);
+    mode.store(static_cast<std::uint8_t>(params_.mode));
+  }
+  if (m >= 0) {
+    params_.mode = static_cast<Mode>(m);
+    (void)pipe_.init(params_.pipeline, params_.mode);
+    mode.store(static_cast<std::uint8_t>(m));
+  }
+}
+
+void VisionTask::reset_counters() {
+  processed = 0;
+  valid = 0;
+  skipped = 0;
+  for (auto& r : rejects) r = 0;
+}
+
+void VisionTask::discard(const void* input, std::size_t len) {
+  if (len != sizeof(FrameInput) || pool_ == nullptr) return;
+  FrameInput in;
+  std::memcpy(&in, input, sizeof in);
+  pool_->release(in.handle);
+  skipped++;
+}
+
+void VisionTask::fill_waypoint(const VisionResult& r, std::uint64_t now_us) {
+  fsw::init_tlm(wp_, kWaypointMid);
+  fsw::set_timestamp_us(&wp_, now_us);
+  wp_.frame_time_us = r.frame_time_us;
+  wp_.ref_time_us = r.ref_time_us;
+  for (int i = 0; i < 3; ++i) {
+    wp_.waypoint_m[i] = r.waypoint_w(i);
+    wp_.opening_left_m[i] = r.opening_left_w(i);
+    wp_.opening_right_m[i] = r.opening_right_w(i);
+    wp_.opening_top_m[i] = r.opening_top_w(i);
+    wp_.opening_bottom_m[i] = r.opening_bottom_w(i);
+  }
+  wp_.platform_height_m = r.platform_height_m;
+  wp_.opening_width_m = r.opening_width_m;
+  wp_.opening_height_m = r.opening_height_m;
+  wp_.plane1_inlier_ratio = static_cast<float>(r.plane1_inlier_ratio);
+  wp_.plane2_inlier_ratio = static_cast<float>(r.plane2_inlier_ratio);
+  wp_.quality = static_cast<float>(r.quality);
+  wp_.baseline_m = static_cast<float>(r.baseline_m);
+  wp_.n_features = static_cast<std::uint16_t>(std::min(r.n_features, 65535));
+  wp_.n_matches = static_cast<std::uint16_t>(std::min(r.n_matches, 65535));
+  wp_.n_plane1_inliers = static_cast<std::uint16_t>(std::min(r.n_plane1_inliers, 65535));
+  wp_.n_plane2_inliers = static_cast<std::uint16_t>(std::min(r.n_plane2_inliers, 65535));
+  wp_.valid = r.valid ? 1 : 0;
+  wp_.reject_reason = static_cast<std::uint8_t>(r.reason);
+  wp_.mode = static_cast<std::uint8_t>(r.mode);
+  wp_.edges_valid = static_cast<std::uint8_t>((r.width_valid ? 1 : 0) | (r.height_valid ? 2 : 0));
+}
+
+void VisionTask::emit_diag(const cv::Mat& gray, std::uint64_t now_us, fsw::WorkerOutput& out) {
+  const std::int64_t period = params_.diag_period_frames;
+  if (jpeg_sent_ >= jpeg_len_ && period > 0 && processed % static_cast<std::uint32_t>(period) == 0) {
+    // Encoding allocates inside OpenCV: worker thread only, at the low diagnostic rate.
+    try {
+      if (pipe_.draw_diagnostic_gray(gray, diag_img_)) {
+        const std::vector<int> q = {cv::IMWRITE_JPEG_QUALITY, static_cast<int>(params_.diag_jpeg_quality)};
+        if (cv::imencode(".jpg", diag_img_, jpeg_, q) && jpeg_.size() <= 64 * kDiagSegmentBytes) {
+          jpeg_len_ = jpeg_.size();
+          jpeg_sent_ = 0;
+          ++image_id_;
+        }
+      }
+    } catch (const cv::Exception&) {
+      jpeg_len_ = jpeg_sent_ = 0;
+    }
+  }
+  // A few segments per run so an image never bursts the bus or the downlink.
+  for (int k = 0; k < 4 && jpeg_sent_ < jpeg_len_; ++k) {
+    fsw::init_tlm(diag_, kDiagMid);
+    fsw::set_timestamp_us(&diag_, now_us);
+    diag_.image_id = image_id_;
+    diag_.segment = static_cast<std::uint16_t>(jpeg_sent_ / kDiagSegmentBytes);
+    diag_.segment_count = static_cast<std::uint16_t>((jpeg_len_ + kDiagSegmentBytes - 1) / kDiagSegmentBytes);
+    diag_.total_bytes = static_cast<std::uint32_t>(jpeg_len_);
+    const std::size_t n = std::min(kDiagSegmentBytes, jpeg_len_ - jpeg_sent_);
+    diag_.bytes = static_cast<std::uint16_t>(n);
+    std::memcpy(diag_.data, jpeg_.data() + jpeg_sent_, n);
+    if (!out.add(&diag_, sizeof diag_)) break;
+    jpeg_sent_ += n;
+  }
+}
+
+void VisionTask::run(const void* input, std::size_t len, std::uint64_t now_us, fsw::WorkerOutput& out) {
+  apply_pending();
+  if (len != sizeof(FrameInput) || pool_ == nullptr) return;
+  FrameInput in;
+  std::memcpy(&in, input, sizeof in);
+  const std::uint8_t* px = pool_->pixels(in.handle);
+  const CameraModel& cam = params_.pipeline.camera;
+  if (px == nullptr || in.width != cam.width || in.height != cam.height) {
+    pool_->release(in.handle);
+    skipped++;
+    return;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  // Header over the pool slot: no copy, no allocation.
+  const cv::Mat gray(in.height, in.width, CV_8U, const_cast<std::uint8_t*>(px));
+  FrameIn fi;
+  fi.gray = &gray;
+  fi.time_us = in.exposure_mid_us;
+  fi.pose_valid = (in.flags & (camera::kFramePoseValid | camera::kFramePoseExtrap)) != 0;
+  fi.pose.p_w = Eigen::Vector3d(in.position_m[0], in.position_m[1], in.position_m[2]);
+  fi.pose.q_wb = Eigen::Quaterniond(in.quat_wxyz[0], in.quat_wxyz[1], in.quat_wxyz[2], in.quat_wxyz[3]);
+  if (fi.pose_valid && std::fabs(fi.pose.q_wb.norm() - 1.0) > 1e-3) fi.pose_valid = false;
+  if (fi.pose_valid) fi.pose.q_wb.normalize();
+  const VisionResult r = pipe_.process_frame(fi);
+  processed++;
+  if (r.valid) valid++;
+  const int reason = static_cast<int>(r.reason);
+  if (!r.valid && reason > 0 && reason < kNumRejectReasons) rejects[reason]++;
+  fill_waypoint(r, now_us);
+  (void)out.add(&wp_, sizeof wp_);
+  emit_diag(gray, now_us, out);
+  pool_->release(in.handle);
+  last_us = static_cast<std::uint32_t>(
+      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0).count());
+}
+
+// ------------------------------------------------------------------ app shell
+VisionApp::VisionApp() : fsw::App("vision"), table_(kTableSchema), camera_table_(camera::kTableSchema) {}
+
+void VisionApp::register_tables(fsw::TableCatalog& cat) const { (void)cat.add(&kTableSchema); }
+void VisionApp::register_messages(fsw::MessageDictionary& dict) const { vision::register_messages(dict); }
+
+bool VisionApp::load_params(AppParams& out) {
+  if (!params_from_table(table_.active(), out)) return false;
+  camera::Params c;
+  if (!camera::params_from_table(camera_table_.active(), c)) return false;
+  CameraModel& m = out.pipeline.camera;
+  m.width = static_cast<int>(c.width);
+  m.height = static_cast<int>(c.height);
+  m.fx = c.fx; m.fy = c.fy; m.cx = c.cx; m.cy = c.cy; m.k1 = c.k1; m.k2 = c.k2;
+  for (int i = 0; i < 9; ++i) m.r_cb[i] = c.r_cb[i];
+  for (int i = 0; i < 3; ++i) m.t_cb_m[i] = c.lever_arm_m[i];
+  return true;
+}
+
+fsw::Status VisionApp::init(fsw::AppContext& ctx) {
+  set_command_mid(kCmdMid);
+  if (ctx.sb->create_pipe("VIS_CMD", 8, cmd_pipe_) != fsw::SbStatus::kOk) return fsw::Status::kError;
+  if (ctx.sb->subscribe(cmd_pipe_, kCmdMid, 8) != fsw::SbStatus::kOk) return fsw::Status::kError;
+  if (ctx.sb->create_pipe("VIS_FRAME", 1, frame_pipe_) != fsw::SbStatus::kOk) return fsw::Status::kError;
+  if (ctx.sb->subscribe_latest(frame_pipe_, camera::kFrameMid) != fsw::SbStatus::kOk) return fsw::Status::kError;
+  char path[160];
+  if (!table_path(kTableSchema.file, path, sizeof path) || table_.load(path, ctx.events, name()) != fsw::TableStatus::kOk)
+    return fsw::Status::kError;
+  if (!table_path(camera::kTableSchema.file, path, sizeof path) ||
+      camera_table_.load(path, ctx.events, name()) != fsw::TableStatus::kOk)
+    return fsw::Status::kError;
+  (void)table_.activate();
+  (void)camera_table_.activate();
+  AppParams p;
+  if (!load_params(p)) return fsw::Status::kError;
+  if (ctx.frames == nullptr || ctx.workers == nullptr) {
+    event(kEvtPipelineInit, fsw::EventType::kError, "no frame pool or worker host: vision cannot run");
+    return fsw::Status::kError;
+  }
+  if (ctx.frames->width() != p.pipeline.camera.width || ctx.frames->height() != p.pipeline.camera.height) {
+    event(kEvtPipelineInit, fsw::EventType::kError, "frame pool %ux%u != camera table %dx%d", ctx.frames->width(),
+          ctx.frames->height(), p.pipeline.camera.width, p.pipeline.camera.height);
+    return fsw::Status::kError;
+  }
+  if (!task_.configure(p, ctx.frames)) {
+    event(kEvtPipelineInit, fsw::EventType::kError, "pipeline init failed (parameters)");
+    return fsw::Status::kError;
+  }
+  hk_divisor_ = p.hk_divisor;
+  worker_ = ctx.workers->create_worker(task_, fsw::WorkerConfig{"vision", static_cast<std::uint64_t>(p.worker_latency_us)});
+  if (worker_ == nullptr) return fsw::Status::kError;
+  event(kEvtInit, fsw::EventType::kInfo, "initialized: %s, %d features, fx %.1f, table crc 0x%08X",
+        p.mode == Mode::kIngress ? "ingress" : "landing", p.pipeline.detector.max_features, p.pipeline.camera.fx,
+        table_.crc());
+  return fsw::Status::kOk;
+}
+
+void VisionApp::cycle(std::uint64_t now_us) {
+  if (table_.activate()) {
+    AppParams p;
+    if (load_params(p)) {
+      task_.request(p);
+      hk_divisor_ = p.hk_divisor;
+      event(kEvtTableActivated, fsw::EventType::kInfo, "table activated, crc 0x%08X", table_.crc());
+    }
+  }
+  process_commands(cmd_pipe_);
+  alignas(8) std::uint8_t buf[sizeof(camera::FramePkt)];
+  std::size_t len = 0;
+  if (ctx_->sb->receive(frame_pipe_, buf, sizeof buf, len, 0) == fsw::SbStatus::kOk && len == sizeof(camera::FramePkt)) {
+    camera::FramePkt f;
+    std::memcpy(&f, buf, sizeof f);
+    if (f.handle.sequence != last_seq_) {
+      last_seq_ = f.handle.sequence;
+      // Retain before posting: the camera may recycle the slot while the worker is busy.
+      if (ctx_->frames->retain(f.handle)) {
+        FrameInput in{f.handle, f.exposure_mid_us, f.flags, f.width, f.height, {}, {}};
+        std::memcpy(in.position_m, f.position_m, sizeof in.position_m);
+        std::memcpy(in.quat_wxyz, f.quat_wxyz, sizeof in.quat_wxyz);
+        if (!worker_->post(&in, sizeof in)) ctx_->frames->release(f.handle);
+      } else {
+        task_.skipped++;
+        event(kEvtFrameLost, fsw::EventType::kInfo, "frame %u recycled before vision could retain it", f.handle.sequence);
+      }
+    }
+  }
+  if (++cycles_ % static_cast<std::uint32_t>(std::max<std::int64_t>(1, hk_divisor_)) == 0) publish_hk(now_us);
+}
+
+void VisionApp::publish_hk(std::uint64_t now_us) {
+  fsw::init_tlm(hk_, kHkMid);
+  fsw::set_timestamp_us(&hk_, now_us);
+  fill_hk_common(hk_.common, table_.crc());
+  hk_.frames_processed = task_.processed;
+  hk_.waypoints_valid = task_.valid;
+  hk_.frames_skipped = task_.skipped;
+  hk_.last_process_us = task_.last_us;
+  for (int i = 0; i < kNumRejectReasons; ++i) hk_.reject_counts[i] = task_.rejects[i];
+  hk_.mode = task_.mode;
+  (void)ctx_->sb->publish(&hk_, sizeof hk_);
+}
+
+std::size_t VisionApp::command_length(std::uint8_t fc) const {
+  switch (fc) {
+    case kFcSetMode: return sizeof(SetModeCmd);
+    case kFcLoadTable: return sizeof(LoadTableCmd);
+    default: return 0;
+  }
+}
+
+bool VisionApp::handle_command(std::uint8_t fc, const void* packet, std::size_t len) {
+  if (fc == kFcSetMode) {
+    SetModeCmd c;
+    std::memcpy(&c, packet, sizeof c);
+    if (c.mode > kModeIngress) {
+      event(kEvtMode, fsw::EventType::kError, "mode %u invalid (0 landing, 1 ingress)", c.mode);
+      return false;
+    }
+    task_.request_mode(static_cast<Mode>(c.mode));
+    event(kEvtMode, fsw::EventType::kInfo, "mode -> %s", c.mode == kModeIngress ? "ingress" : "landing");
+    return true;
+  }
+  if (fc == kFcLoadTable) {
+    LoadTableCmd c;
+    std::memcpy(&c, packet, sizeof c);
+    c.file[sizeof c.file - 1] = '\0';
+    char path[160];
+    if (!table_path(c.file, path, sizeof path) || table_.load(path, ctx_->events, name()) != fsw::TableStatus::kOk) {
+      event(kEvtTableLoadFailed, fsw::EventType::kError, "table %s rejected", c.file);
+      return false;
+    }
+    return true;
+  }
+  return false;
+}
+
+void register_messages(fsw::MessageDictionary& dict) {
+  using fsw::FieldDesc;
+  static const FieldDesc kWp[] = {
+      FSW_FIELD(WaypointPkt, frame_time_us, kU64, "us", "mid-exposure of the current frame"),
+      FSW_FIELD(WaypointPkt, ref_time_us, kU64, "us", "mid-exposure of the reference frame"),
+      FSW_FIELD(WaypointPkt, waypoint_m, kF64, "m", "world waypoint: platform aim point / opening centre"),
+      FSW_FIELD(WaypointPkt, platform_height_m, kF64, "m", "platform top above the floor plane"),
+      FSW_FIELD(WaypointPkt, opening_width_m, kF64, "m", "opening width on the wall"),
+      FSW_FIELD(WaypointPkt, opening_height_m, kF64, "m", "opening height on the wall"),
+      FSW_FIELD(WaypointPkt, opening_left_m, kF64, "m", "left edge point, world"),
+      FSW_FIELD(WaypointPkt, opening_right_m, kF64, "m", "right edge point, world"),
+      FSW_FIELD(WaypointPkt, opening_top_m, kF64, "m", "top edge point, world"),
+      FSW_FIELD(WaypointPkt, opening_bottom_m, kF64, "m", "bottom edge point, world"),
+      FSW_FIELD(WaypointPkt, plane1_inlier_ratio, kF32, "", "dominant-plane inliers / matches"),
+      FSW_FIELD(WaypointPkt, plane2_inlier_ratio, kF32, "", "second-plane / opening support ratio"),
+      FSW_FIELD(WaypointPkt, quality, kF32, "", "0..1"),
+      FSW_FIELD(WaypointPkt, baseline_m, kF32, "m", "camera travel between the frames"),
+      FSW_FIELD(WaypointPkt, n_features, kU16, "", "features in the current frame"),
+      FSW_FIELD(WaypointPkt, n_matches, kU16, "", "correspondences with the reference"),
+      FSW_FIELD(WaypointPkt, n_plane1_inliers, kU16, "", "floor / wall inliers"),
+      FSW_FIELD(WaypointPkt, n_plane2_inliers, kU16, "", "platform inliers / opening outliers"),
+      FSW_FIELD(WaypointPkt, valid, kU8, "", "1 = waypoint usable"),
+      FSW_FIELD(WaypointPkt, reject_reason, kU8, "", "vision::Reject (docs/vision.md)"),
+      FSW_FIELD(WaypointPkt, mode, kU8, "", "0 landing, 1 ingress"),
+      FSW_FIELD(WaypointPkt, edges_valid, kU8, "", "bit0 width measured, bit1 height measured"),
+  };
+  static const FieldDesc kHk[] = {
+      FSW_FIELD(HkPkt, common.cmd_count, kU16, "", "commands accepted"),
+      FSW_FIELD(HkPkt, common.cmd_error_count, kU16, "", "commands rejected"),
+      FSW_FIELD(HkPkt, common.table_crc, kU32, "", "CRC-32 of the active vision table"),
+      FSW_FIELD(HkPkt, frames_processed, kU32, "", "pipeline runs"),
+      FSW_FIELD(HkPkt, waypoints_valid, kU32, "", "runs with a valid waypoint"),
+      FSW_FIELD(HkPkt, frames_skipped, kU32, "", "frames not processed (recycled, replaced, bad size)"),
+      FSW_FIELD(HkPkt, last_process_us, kU32, "us", "wall time of the last run"),
+      FSW_FIELD(HkPkt, reject_counts, kU32, "", "rejects by vision::Reject index"),
+      FSW_FIELD(HkPkt, mode, kU8, "", "0 landing, 1 ingress"),
+  };
+  static const FieldDesc kDiag[] = {
+      FSW_FIELD(DiagPkt, image_id, kU32, "", "image number"),
+      FSW_FIELD(DiagPkt, segment, kU16, "", "segment index"),
+      FSW_FIELD(DiagPkt, segment_count, kU16, "", "segments in the image"),
+      FSW_FIELD(DiagPkt, total_bytes, kU32, "", "JPEG size"),
+      FSW_FIELD(DiagPkt, bytes, kU16, "", "valid bytes in data"),
+  };
+  static const FieldDesc kMode[] = {FSW_FIELD_RANGE(SetModeCmd, mode, kU8, "", "0 landing, 1 ingress", 0, 1)};
+  static const FieldDesc kLoad[] = {FSW_FIELD(LoadTableCmd, file, kChar, "", "table file, relative to tables/")};
+  struct D {
+    const char* name;
+    fsw::MsgId mid;
+    fsw::MsgKind kind;
+    std::uint8_t fc;
+    std::uint16_t size;
+    const char* desc;
+    const FieldDesc* f;
+    std::uint16_t n;
+  };
+  const D ds[] = {
+      {"VISION.WAYPOINT", kWaypointMid, fsw::MsgKind::kTelemetry, 0, sizeof(WaypointPkt),
+       "Vision result per processed frame (valid or with reject reason)", kWp, sizeof kWp / sizeof kWp[0]},
+      {"VISION.HK", kHkMid, fsw::MsgKind::kTelemetry, 0, sizeof(HkPkt), "Vision housekeeping", kHk,
+       sizeof kHk / sizeof kHk[0]},
+      {"VISION.DIAG", kDiagMid, fsw::MsgKind::kTelemetry, 0, sizeof(DiagPkt),
+       "Diagnostic JPEG segment (features by plane, aim point)", kDiag, sizeof kDiag / sizeof kDiag[0]},
+      {"VISION.NOOP", kCmdMid, fsw::MsgKind::kCommand, fsw::kFcNoop, sizeof(NoArgsCmd), "No-op", nullptr, 0},
+      {"VISION.RESET_COUNTERS", kCmdMid, fsw::MsgKind::kCommand, fsw::kFcResetCounters, sizeof(NoArgsCmd),
+       "Reset command and reject counters", nullptr, 0},
+      {"VISION.SET_MODE", kCmdMid, fsw::MsgKind::kCommand, kFcSetMode, sizeof(SetModeCmd),
+       "Landing or ingress (clears tracking)", kMode, 1},
+      {"VISION.LOAD_TABLE", kCmdMid, fsw::MsgKind::kCommand, kFcLoadTable, sizeof(LoadTableCmd),
+       "Load and validate a vision table; active at the next cycle", kLoad, 1},
+  };
+  for (const D& d : ds) {
+    fsw::MessageDesc m;
+    m.name = d.name;
+    m.mid = d.mid;
+    m.kind = d.kind;
+    m.function_code = d.fc;
+    m.size = d.size;
+    m.description = d.desc;
+    m.fields = d.f;
+    m.field_count = d.n;
+    (void)dict.add(m);
+  }
+}
+
+std::unique_ptr<fsw::App> make_app() { return std::make_unique<VisionApp>(); }
+
+}  // namespace vision

@@ -1,0 +1,108 @@
+// Vision app shell. Not in a schedule slot: cycle() (at the camera rate) only takes the
+// newest CAMERA.FRAME, retains its frame-pool slot and posts it to the background worker;
+// VisionTask::run() executes the pipeline there and publishes VISION.WAYPOINT (every
+// processed frame, valid or with its reject reason) and, at a low rate, VISION.DIAG
+// segments of an annotated JPEG. A slow pipeline only makes the worker skip frames.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "fsw/app.hpp"
+#include "fsw/frame_pool.hpp"
+#include "fsw/table.hpp"
+#include "fsw/worker.hpp"
+#include "pipeline.hpp"
+#include "vision_msgs.hpp"
+#include "vision_table.hpp"
+
+namespace vision {
+
+enum EventId : std::uint16_t {
+  kEvtInit = 10,
+  kEvtTableActivated = 11,
+  kEvtTableLoadFailed = 12,
+  kEvtPipelineInit = 13,
+  kEvtMode = 14,
+  kEvtFrameLost = 15,
+  kEvtFirstWaypoint = 16,
+};
+
+struct FrameInput {  // what cycle() posts to the worker
+  fsw::FrameHandle handle;
+  std::uint64_t exposure_mid_us;
+  std::uint32_t flags;
+  std::uint16_t width, height;
+  double position_m[3];
+  double quat_wxyz[4];
+};
+
+class VisionTask final : public fsw::WorkerTask {
+ public:
+  // Start-up: allocates the pipeline and the diagnostic buffers.
+  bool configure(const AppParams& p, fsw::FramePool* pool);
+  // Table or mode change from the app thread: applied at the start of the next run().
+  void request(const AppParams& p);
+  void request_mode(Mode m);
+  void run(const void* input, std::size_t len, std::uint64_t now_us, fsw::WorkerOutput& out) override;
+  void discard(const void* input, std::size_t len) override;
+  void reset_counters();
+
+  std::atomic<std::uint32_t> processed{0}, valid{0}, skipped{0}, last_us{0};
+  std::atomic<std::uint32_t> rejects[kNumRejectReasons] = {};
+  std::atomic<std::uint8_t> mode{0};
+
+ private:
+  void apply_pending();
+  void fill_waypoint(const VisionResult& r, std::uint64_t now_us);
+  void emit_diag(const cv::Mat& gray, std::uint64_t now_us, fsw::WorkerOutput& out);
+
+  fsw::FramePool* pool_ = nullptr;
+  VisionPipeline pipe_;
+  AppParams params_;
+  std::mutex mu_;
+  AppParams pending_;
+  bool has_pending_ = false;
+  int pending_mode_ = -1;
+  WaypointPkt wp_{};
+  DiagPkt diag_{};
+  cv::Mat diag_img_;
+  std::vector<unsigned char> jpeg_;
+  std::size_t jpeg_len_ = 0, jpeg_sent_ = 0;
+  std::uint32_t image_id_ = 0;
+};
+
+class VisionApp final : public fsw::App {
+ public:
+  VisionApp();
+  void register_messages(fsw::MessageDictionary& dict) const override;
+  void register_tables(fsw::TableCatalog& cat) const override;
+  fsw::Status init(fsw::AppContext& ctx) override;
+  void cycle(std::uint64_t now_us) override;
+  const VisionTask& task() const { return task_; }
+
+ protected:
+  std::size_t command_length(std::uint8_t fc) const override;
+  bool handle_command(std::uint8_t fc, const void* packet, std::size_t len) override;
+  void on_reset_counters() override { task_.reset_counters(); }
+
+ private:
+  bool load_params(AppParams& out);
+  void publish_hk(std::uint64_t now_us);
+
+  fsw::Table table_;
+  fsw::Table camera_table_;
+  VisionTask task_;
+  fsw::Worker* worker_ = nullptr;
+  fsw::PipeId cmd_pipe_ = fsw::kInvalidPipe, frame_pipe_ = fsw::kInvalidPipe;
+  std::uint32_t last_seq_ = 0;
+  std::uint32_t cycles_ = 0;
+  std::int64_t hk_divisor_ = 30;
+  HkPkt hk_{};
+};
+
+std::unique_ptr<fsw::App> make_app();
+
+}  // namespace vision
