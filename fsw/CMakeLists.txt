@@ -39,3 +39,7 @@ target_link_libraries(fsw_dict PRIVATE fsw_core app_registry CLI11::CLI11)
 fsw_add_benchmark(NAME fsw_bench JSON fsw.json
   SOURCES bench/fsw_bench.cpp
   LIBS fsw_core fsw_alloc_probe Threads::Threads)
+
+# Fuzzers (make fuzz; clang only).
+fsw_add_fuzzer(NAME fsw_table_fuzzer SOURCES fuzz/fuzz_table.cpp LIBS fsw_core)
+fsw_add_fuzzer(NAME fsw_dispatch_fuzzer SOURCES fuzz/fuzz_dispatch.cpp LIBS fsw_core)
