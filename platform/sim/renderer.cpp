@@ -379,35 +379,110 @@ float Renderer::shade_edge_pixel(float rx, float ry, const int* cand, int n_cand
   return 0.25f * acc;
 }
 
+// Four-lane float vectors (GCC/Clang vector extensions; SSE2 on x86-64, NEON on ARM).
+typedef float v4f __attribute__((vector_size(16)));
+typedef int v4i __attribute__((vector_size(16)));
+
+inline v4f load4(const float* p) {
+  v4f v;
+  std::memcpy(&v, p, sizeof(v));
+  return v;
+}
+
+// fast_log2 on four lanes.
+inline v4f fast_log2_v(v4f x) {
+  v4i i = (v4i)x;  // same-size vector cast: a bit reinterpretation
+  const v4f e = __builtin_convertvector(((i >> 23) & 255) - 128, v4f);
+  i = (i & 0x007FFFFF) | 0x3F800000;
+  const v4f m = (v4f)i;
+  return e + (-0.34484843f * m + 2.02466578f) * m - 0.67487759f;
+}
+
+// Shades pixels [xa, xb) of row y, all known to see plane f away from any edge. Geometry
+// (depth, texture coordinates, mip level) is computed four pixels at a time; the texture
+// lookups are per pixel.
+void Renderer::shade_run(const FramePlane& fp, int y, int xa, int xb, std::uint8_t* __restrict out,
+                         const float* __restrict noise) const {
+  const FramePlane f = fp;
+  const Texture& tex = *f.tex;
+  const long W = cam_.width_px();
+  const float* __restrict rxs = ray_x_.data();
+  const float* __restrict rys = ray_y_.data();
+  int x = xa;
+  for (; x + 4 <= xb; x += 4) {
+    const long i = y * W + x;
+    const v4f rx = load4(rxs + i), ry = load4(rys + i);
+    const v4f inv_w = 1.0f / (f.nx * rx + f.ny * ry + f.nz);
+    const v4f t = f.dn * inv_w;
+    const v4f u = t * (f.ax * rx + f.ay * ry + f.az) + f.ka;
+    const v4f v = t * (f.bx * rx + f.by * ry + f.bz) + f.kb;
+    const v4f area = t * t * f.lod_k * inv_w;
+    const v4f area_abs = area < 0.0f ? -area : area;
+    const v4f lod = 0.5f * fast_log2_v(area_abs);
+    v4f val;
+    for (int k = 0; k < 4; ++k) val[k] = tex.sample(u[k], v[k], lod[k]);
+    val = f.gain * val;
+    if (noise != nullptr) val += load4(noise + i);
+    val = val < 0.0f ? 0.0f : val;
+    val = val > 255.0f ? 255.0f : val;
+    const v4i q = __builtin_convertvector(val + 0.5f, v4i);
+    for (int k = 0; k < 4; ++k) out[i + k] = static_cast<std::uint8_t>(q[k]);
+  }
+  for (; x < xb; ++x) {
+    const long i = y * W + x;
+    const float rx = rxs[i], ry = rys[i];
+    const float inv_w = 1.0f / (f.nx * rx + f.ny * ry + f.nz);
+    const float t = f.dn * inv_w;
+    const float u = t * (f.ax * rx + f.ay * ry + f.az) + f.ka;
+    const float v = t * (f.bx * rx + f.by * ry + f.bz) + f.kb;
+    const float lod = 0.5f * fast_log2(t * t * f.lod_k * std::fabs(inv_w));
+    float value = f.gain * tex.sample(u, v, lod);
+    if (noise != nullptr) value += noise[i];
+    value = value < 0.0f ? 0.0f : (value > 255.0f ? 255.0f : value);
+    out[i] = static_cast<std::uint8_t>(value + 0.5f);
+  }
+}
+
 // Pass 2: shade. A pixel whose 4-neighbours all see the same plane is shaded once at its
-// centre; otherwise it straddles an edge and is supersampled.
-void Renderer::shade_tile(int tx, int ty, std::uint8_t* out, float bg, const float* noise) {
+// centre (in runs along the row); otherwise it straddles an edge and is supersampled.
+// Buffers are reached through restrict-qualified locals: the 8-bit output may otherwise alias
+// everything, and the compiler would reload every field after each pixel store.
+void Renderer::shade_tile(int tx, int ty, std::uint8_t* out_frame, float bg, const float* noise_frame) {
   int cand[kMaxPlanes];
   const int n = tile_candidates(tx, ty, cand);
   const int W = cam_.width_px(), H = cam_.height_px();
   const int x0 = tx * kTile, x1 = std::min(W, x0 + kTile);
   const int y0 = ty * kTile, y1 = std::min(H, y0 + kTile);
+  std::uint8_t* __restrict out = out_frame;
+  const float* __restrict noise = noise_frame;
+  const std::int8_t* __restrict ids = ids_.data();
+  const FramePlane* __restrict planes = frame_planes_.get();
+  bool edge[kTile];
   for (int y = y0; y < y1; ++y) {
-    const int up = y > 0 ? -W : 0, down = y + 1 < H ? W : 0;
+    const long up = y > 0 ? -W : 0, down = y + 1 < H ? W : 0;
+    const long row = static_cast<long>(y) * W;
     for (int x = x0; x < x1; ++x) {
-      const std::size_t i = static_cast<std::size_t>(y * W + x);
-      const int id = ids_[i];
-      const int left = x > 0 ? -1 : 0, right = x + 1 < W ? 1 : 0;
-      const bool edge = ids_[i + left] != id || ids_[i + right] != id || ids_[static_cast<std::size_t>(static_cast<long>(i) + up)] != id ||
-                        ids_[static_cast<std::size_t>(static_cast<long>(i) + down)] != id;
-      float value;
-      if (edge) {
-        value = shade_edge_pixel(ray_x_[i], ray_y_[i], cand, n, bg);
-      } else if (id < 0) {
-        value = bg;
-      } else {
-        const FramePlane& f = frame_planes_[static_cast<std::size_t>(id)];
-        float t, u, v, w;
-        f.eval(ray_x_[i], ray_y_[i], t, u, v, w);
-        value = f.shade_inv(u, v, t, w);
+      const long i = row + x;
+      const int id = ids[i];
+      const long left = x > 0 ? -1 : 0, right = x + 1 < W ? 1 : 0;
+      edge[x - x0] = (ids[i + left] != id) | (ids[i + right] != id) | (ids[i + up] != id) | (ids[i + down] != id);
+    }
+    int x = x0;
+    while (x < x1) {
+      const long i = row + x;
+      const int id = ids[i];
+      if (edge[x - x0] || id < 0) {
+        float value = edge[x - x0] ? shade_edge_pixel(ray_x_[static_cast<std::size_t>(i)], ray_y_[static_cast<std::size_t>(i)], cand, n, bg) : bg;
+        if (noise != nullptr) value += noise[i];
+        value = value < 0.0f ? 0.0f : (value > 255.0f ? 255.0f : value);
+        out[i] = static_cast<std::uint8_t>(value + 0.5f);
+        ++x;
+        continue;
       }
-      if (noise != nullptr) value += noise[i];
-      out[i] = static_cast<std::uint8_t>(std::clamp(value + 0.5f, 0.0f, 255.0f));
+      int xe = x + 1;
+      while (xe < x1 && !edge[xe - x0] && ids[row + xe] == id) ++xe;
+      shade_run(planes[id], y, x, xe, out, noise);
+      x = xe;
     }
   }
 }

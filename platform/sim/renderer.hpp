@@ -87,6 +87,8 @@ class Renderer {
   void visibility_tile(int tx, int ty);
   bool tile_inside(int slot, int tx, int ty) const;
   void shade_tile(int tx, int ty, std::uint8_t* out, float bg, const float* noise);
+  void shade_run(const FramePlane& f, int y, int xa, int xb, std::uint8_t* __restrict out,
+                 const float* __restrict noise) const;
   float shade_edge_pixel(float rx, float ry, const int* cand, int n_cand, float bg) const;
 
   bool ready_ = false;

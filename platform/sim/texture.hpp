@@ -38,14 +38,19 @@ class Texture {
     if (lod > max_lod) lod = max_lod;
     int l0 = static_cast<int>(lod);
     if (l0 >= levels_ - 1) l0 = levels_ - 1;
-    const float f = lod - static_cast<float>(l0);
+    // Blend the two levels only across the middle 40 % of each level interval ("brilinear"):
+    // still continuous in lod (no popping), at most 0.3 level sharper or softer than exact
+    // trilinear, and it halves the texel reads for most pixels.
+    float f = (lod - static_cast<float>(l0) - 0.3f) * 2.5f;
+    if (l0 + 1 >= levels_) f = 0.0f;
     const float s = scale_[l0] * 256.0f;
     const int xf = static_cast<int>(u * s) - 128;  // minus half a texel: texel centres
     const int yf = static_cast<int>(v * s) - 128;
-    const int a = bilinear_fixed(l0, xf, yf);
-    if (l0 + 1 >= levels_ || f <= 0.0f) return static_cast<float>(a) * (1.0f / 65536.0f);
+    if (f <= 0.0f) return static_cast<float>(bilinear_fixed(l0, xf, yf)) * (1.0f / 65536.0f);
     // Next level: coordinates halve (about the texel-centre offset).
     const int b = bilinear_fixed(l0 + 1, ((xf + 128) >> 1) - 128, ((yf + 128) >> 1) - 128);
+    if (f >= 1.0f) return static_cast<float>(b) * (1.0f / 65536.0f);
+    const int a = bilinear_fixed(l0, xf, yf);
     return (static_cast<float>(a) + f * static_cast<float>(b - a)) * (1.0f / 65536.0f);
   }
 
