@@ -5,4 +5,5 @@ target_link_libraries(app_registry PUBLIC fsw_core
   heartbeat_app
   pose_app autonomy_app control_app touchdown_app
   ci_app to_app
-  logger_app)
+  logger_app
+  camera_app vision_app)

@@ -8,6 +8,8 @@
 #include "ci_app.hpp"
 #include "to_app.hpp"
 #include "logger_app.hpp"
+#include "camera_app.hpp"
+#include "vision_app.hpp"
 
 void register_all_apps(fsw::AppRegistry& registry) {
   // One line per app: the name is what tables/startup.toml and tables/schedule.toml use.
@@ -19,4 +21,6 @@ void register_all_apps(fsw::AppRegistry& registry) {
   (void)registry.add("ci", &ci::make_ci_app);
   (void)registry.add("to", &to::make_to_app);
   (void)registry.add("logger", &logger::make_app);
+  (void)registry.add("camera", &camera::make_app);
+  (void)registry.add("vision", &vision::make_app);
 }
