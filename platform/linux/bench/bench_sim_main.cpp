@@ -365,6 +365,8 @@ int main(int argc, char** argv) {
   std::printf("bench_sim: %llu steps, %u overruns, pose %u, IMU frames %u, camera frames %u, ATT_CMD %u, arm %u, kill %u\n",
               static_cast<unsigned long long>(c.steps), c.overruns, c.pose_sent, c.imu_frames_sent,
               c.camera_frames_sent, c.att_cmds, c.arms, c.kills);
+  std::printf("bench_sim: camera renders skipped (renderer behind): %u, link send errors %u\n",
+              world.camera_frames_skipped(), c.send_errors);
   if (!report_path.empty() && !sil::write_report_json(rep, report_path, false)) {
     std::fprintf(stderr, "bench_sim: cannot write %s\n", report_path.c_str());
     return 1;

@@ -10,3 +10,9 @@ endif()
 if(TARGET platform_linux_exec)
   fsw_add_cpputest(NAME test_linux_bench_runner SOURCES test_bench_runner.cpp LIBS platform_linux_exec platform_linux_bench TIMEOUT 30)
 endif()
+# Two-process HIL test: kill bench_sim mid-flight, fsw must go to its pose-loss safe state.
+if(TARGET bench_sim AND TARGET fsw)
+  add_test(NAME hil_kill_bench_test
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_kill_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(hil_kill_bench_test PROPERTIES TIMEOUT 120 LABELS hil)
+endif()
