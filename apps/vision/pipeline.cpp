@@ -356,6 +356,21 @@ bool VisionPipeline::solve_landing(const Slot& ref, const Slot& cur, int np, boo
   }
   const int n_plat = r.n_plane2_inliers;
   ax /= n_plat; ay /= n_plat; au /= n_plat; av /= n_plat;
+  if (p_.landing.aim_box_centre) {
+    // Centre of the platform features' bounding box: unlike the centroid it does not follow
+    // where the texture happens to have more features.
+    double u0 = 1e9, u1 = -1e9, v0 = 1e9, v1 = -1e9;
+    for (int i = 0; i < np; ++i) {
+      if (!in2_[i]) continue;
+      u0 = std::min(u0, px2_[i].x); u1 = std::max(u1, px2_[i].x);
+      v0 = std::min(v0, px2_[i].y); v1 = std::max(v1, px2_[i].y);
+    }
+    au = 0.5 * (u0 + u1);
+    av = 0.5 * (v0 + v1);
+    const Point2 q = undistort_normalise(p_.camera, au, av);
+    ax = q.x;
+    ay = q.y;
+  }
   r.aim_px = Eigen::Vector3d(au, av, 1.0);
   last_aim_px_ = r.aim_px;
   Eigen::Vector3d X_c;
