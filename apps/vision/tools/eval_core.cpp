@@ -54,6 +54,11 @@ RenderedPair PairGenerator::next() {
   };
   p.meas1 = noisy(p.pose1);
   p.meas2 = noisy(p.pose2);
+  if (render_fn) {
+    p.img1 = render_fn(p.pose1, frame_counter++);
+    p.img2 = render_fn(p.pose2, frame_counter++);
+    return p;
+  }
   RenderOptions o;
   o.noise_sigma = img_noise;
   o.seed = static_cast<unsigned>(rng());

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <random>
 #include <string>
 #include <vector>
@@ -34,6 +35,9 @@ struct PairGenerator {
   double pose_noise_m = 0.0005;
   double pose_noise_rad = 0.002;
   double img_noise = 1.5;
+  // Optional external renderer (sim::Renderer in vision_eval); empty: the built-in ray caster.
+  std::function<cv::Mat(const VehiclePose&, unsigned frame_index)> render_fn;
+  unsigned frame_counter = 0;
   explicit PairGenerator(const PlatformSpec& s, unsigned seed);
   RenderedPair next();
 };

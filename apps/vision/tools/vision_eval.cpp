@@ -10,6 +10,10 @@
 #include <toml++/toml.h>
 
 #include "eval_core.hpp"
+#ifdef VISION_HAVE_SIM
+#include "renderer.hpp"
+#include "scenario.hpp"
+#endif
 
 int main(int argc, char** argv) {
   CLI::App app{"vision pipeline evaluation on rendered pairs"};
@@ -48,6 +52,47 @@ int main(int argc, char** argv) {
     }
   }
   vision::synth::PairGenerator gen(spec, seed);
+  std::string renderer = "vision_synth ray caster (built-in platform)";
+#ifdef VISION_HAVE_SIM
+  // The simulated world's renderer and the scenario's own box, camera and textures.
+  static sim::Scenario sc;
+  static sim::Renderer simr;
+  static std::vector<std::uint8_t> buf;
+  const sim::ScenarioError se = sim::load_scenario_file(scenario, sc);
+  std::string rerr;
+  if (se.ok && simr.init(sc, &rerr)) {
+    const int bi = sim::find_box(sc, sc.mission.target_box);
+    if (bi >= 0) {
+      const sim::BoxSpec& b = sc.scene.boxes[static_cast<std::size_t>(bi)];
+      spec.cx_m = b.center_xy_m[0];
+      spec.cy_m = b.center_xy_m[1];
+      spec.sx_m = b.size_m[0];
+      spec.sy_m = b.size_m[1];
+      spec.height_m = b.base_z_m + b.size_m[2];
+      gen.spec = spec;
+    }
+    vision::CameraModel& c = gen.cam;
+    c.width = sc.camera.width_px; c.height = sc.camera.height_px;
+    c.fx = sc.camera.fx_px; c.fy = sc.camera.fy_px; c.cx = sc.camera.cx_px; c.cy = sc.camera.cy_px;
+    c.k1 = sc.camera.k1; c.k2 = sc.camera.k2;
+    if (sc.camera.mount == sim::MountKind::kDown) vision::synth::set_down_mount(c, 0, 0, 0);
+    else if (sc.camera.mount == sim::MountKind::kForward) vision::synth::set_forward_mount(c, 0, 0, 0);
+    else for (int i = 0; i < 9; ++i) c.r_cb[i] = sc.camera.rotation_cb[static_cast<std::size_t>(i)];
+    for (int i = 0; i < 3; ++i) c.t_cb_m[i] = sc.camera.lever_arm_m[static_cast<std::size_t>(i)];
+    buf.resize(simr.frame_bytes());
+    gen.render_fn = [&](const vision::VehiclePose& v, unsigned k) {
+      cv::Mat img(simr.height(), simr.width(), CV_8U);
+      if (!simr.render_body(v.q_wb.toRotationMatrix(), v.p_w, sc.camera.exposure_us, k, img.data, img.total()))
+        img.setTo(0);
+      return img;
+    };
+    renderer = "sim::Renderer";
+    source = "scenario file (sim)";
+  } else {
+    std::fprintf(stderr, "vision_eval: scenario %s not usable by sim::Renderer (%s%s); using the built-in renderer\n",
+                 scenario.c_str(), se.text().c_str(), rerr.c_str());
+  }
+#endif
   if (gen.scene.textures.empty() || gen.scene.textures[0].empty()) {
     std::fprintf(stderr, "vision_eval: textures missing (install opencv-doc)\n");
     return 2;
@@ -78,9 +123,9 @@ int main(int argc, char** argv) {
     }
     vision::synth::add_result(rs, rp, gen.cam, spec.height_m, single);
   }
-  std::printf("{\"scenario\": \"%s\", \"platform_source\": \"%s\", \"renderer\": \"vision_synth ray caster\", "
+  std::printf("{\"scenario\": \"%s\", \"platform_source\": \"%s\", \"renderer\": \"%s\", "
               "\"platform_m\": [%.3f, %.3f, %.3f], \"pairs\": %d, \"seed\": %u,\n \"full\": %s,\n \"single\": %s}\n",
-              scenario.c_str(), source.c_str(), spec.sx_m, spec.sy_m, spec.height_m, pairs, seed,
+              scenario.c_str(), source.c_str(), renderer.c_str(), spec.sx_m, spec.sy_m, spec.height_m, pairs, seed,
               vision::synth::stats_json(full).c_str(), vision::synth::stats_json(single).c_str());
   return 0;
 }
