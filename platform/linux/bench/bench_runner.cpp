@@ -15,7 +15,15 @@ BenchRunner::BenchRunner(BenchWorld& world, const BenchLinkConfig& cfg) : world_
 
 bool BenchRunner::open() {
   if (pose_sock_.open(Endpoint::loopback(0)) != NetStatus::kOk) return false;
-  if (can_.open(Endpoint::loopback(cfg_.bench_can_port), cfg_.fsw_can) != CanIo::kOk) return false;
+  if (cfg_.socketcan) {
+    std::unique_ptr<FdCanChannel> c(new FdCanChannel);
+    if (c->open_socketcan(cfg_.can_interface.c_str()) != CanIo::kOk) return false;
+    can_ = std::move(c);
+  } else {
+    std::unique_ptr<UdpCanChannel> c(new UdpCanChannel);
+    if (c->open(Endpoint::loopback(cfg_.bench_can_port), cfg_.fsw_can) != CanIo::kOk) return false;
+    can_ = std::move(c);
+  }
   if (cam_tx_.open(Endpoint::loopback(0), cfg_.fsw_camera) != NetStatus::kOk) return false;
   fsw::dev::CameraSource* cam = world_.camera();
   if (cam != nullptr) frame_.assign(static_cast<std::size_t>(cam->width()) * cam->height(), 0);
@@ -48,7 +56,7 @@ void BenchRunner::send_imu() {
     can_frame fr[2];
     const int k = can::make_imu_frames(imu_buf_[i], imu_counter_++, fr);
     for (int j = 0; j < k; ++j) {
-      if (can_.write(fr[j]) == CanIo::kOk) {
+      if (can_->write(fr[j]) == CanIo::kOk) {
         ++counters_.imu_frames_sent;
       } else {
         ++counters_.send_errors;
@@ -72,7 +80,7 @@ void BenchRunner::send_camera(std::uint64_t t_us) {
 void BenchRunner::service_fsw_frames(std::uint64_t t_us) {
   for (int i = 0; i < 64; ++i) {
     can_frame f{};
-    const CanIo r = can_.read(f);
+    const CanIo r = can_->read(f);
     if (r == CanIo::kNoFrame || r == CanIo::kError || r == CanIo::kNotOpen) break;
     if (r == CanIo::kBadFrame) {
       ++counters_.malformed_from_fsw;
@@ -123,7 +131,7 @@ void BenchRunner::step(std::uint64_t t_us) {
   send_camera(t_us);
   if (t_us >= next_esc_us_) {
     const bool armed = world_.motor().armed();
-    if (can_.write(can::make_esc_status(armed, false, esc_counter_++, 16.8)) != CanIo::kOk) ++counters_.send_errors;
+    if (can_->write(can::make_esc_status(armed, false, esc_counter_++, 16.8)) != CanIo::kOk) ++counters_.send_errors;
     next_esc_us_ = t_us + cfg_.esc_status_period_us;
   }
   ++counters_.steps;

@@ -13,6 +13,8 @@
 
 #include <atomic>
 #include <cstdint>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "fsw/devices.hpp"
@@ -42,6 +44,8 @@ struct BenchLinkConfig {
   Endpoint fsw_pose{0x7F000001u, 47100};
   Endpoint fsw_can{0x7F000001u, 47110};
   std::uint16_t bench_can_port = 47111;
+  bool socketcan = false;              // true: raw CAN on can_interface (vcan0) instead of UDP
+  std::string can_interface = "vcan0";
   Endpoint fsw_camera{0x7F000001u, 47120};
   std::uint32_t step_us = 1000;          // world step and link service period
   std::uint32_t esc_status_period_us = 50000;
@@ -84,7 +88,7 @@ class BenchRunner {
   BenchWorld& world_;
   BenchLinkConfig cfg_;
   UdpSocket pose_sock_;
-  UdpCanChannel can_;
+  std::unique_ptr<CanChannel> can_;
   UdpCameraSender cam_tx_;
   std::vector<std::uint8_t> frame_;
   fsw::dev::ImuSample imu_buf_[64];

@@ -306,10 +306,6 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_sim: links table rejected: %s\n", err.c_str());
     return 2;
   }
-  if (dc.can_socketcan) {
-    std::fprintf(stderr, "bench_sim: can_transport = socketcan is not wired in bench_sim yet; use udp\n");
-    return 2;
-  }
   plat::SimBenchWorld world;
   if (!world.init(sc, &err)) {
     std::fprintf(stderr, "bench_sim: world init failed: %s\n", err.c_str());
@@ -324,11 +320,14 @@ int main(int argc, char** argv) {
   lc.fsw_pose = plat::Endpoint::loopback(dc.pose_port);
   lc.fsw_can = plat::Endpoint::loopback(dc.can_fsw_port);
   lc.bench_can_port = dc.can_bench_port;
+  lc.socketcan = dc.can_socketcan;
+  lc.can_interface = dc.can_interface;
   lc.fsw_camera = plat::Endpoint::loopback(dc.camera_port);
   lc.max_duration_us = static_cast<std::uint64_t>(sc.duration_s * 1e6);
   plat::BenchRunner runner(world, lc);
   if (!runner.open()) {
-    std::fprintf(stderr, "bench_sim: cannot bind the bench links (port %u in use?)\n", dc.can_bench_port);
+    std::fprintf(stderr, "bench_sim: cannot open the bench links (%s; ports in use?)\n",
+                 dc.can_socketcan ? ("SocketCAN " + dc.can_interface).c_str() : "UDP");
     return 2;
   }
   plat::HilGround ground;

@@ -162,3 +162,12 @@ TEST(BenchRunner, LinksCarryEverythingAndLossOfTheBenchIsDetected) {
   CHECK(fsw_side.can_bus()->state() == CanBusState::kSilent);
   CHECK_EQUAL(1u, fsw_side.pose()->counters().stale_events);
 }
+
+TEST(BenchRunner, SocketCanBenchWithoutTheInterfaceFailsToOpen) {
+  FakeWorld world;
+  BenchLinkConfig lc;
+  lc.socketcan = true;
+  lc.can_interface = "vcan9";  // this kernel has no CAN at all
+  BenchRunner bench(world, lc);
+  CHECK_FALSE(bench.open());
+}
