@@ -8,3 +8,10 @@ fsw_add_cpputest(NAME fsw_sched_tests SOURCES test_scheduler.cpp LIBS fsw_core T
 fsw_add_cpputest(NAME fsw_worker_tests SOURCES test_worker.cpp LIBS fsw_core TIMEOUT 60)
 fsw_add_cpputest(NAME fsw_frame_pool_tests SOURCES test_frame_pool.cpp LIBS fsw_core TIMEOUT 60)
 fsw_add_cpputest(NAME fsw_exec_tests SOURCES test_executive.cpp LIBS fsw_core TIMEOUT 60)
+
+# The flight executable itself: lockstep run of the example app, events on the console.
+add_test(NAME fsw_exec_smoke
+  COMMAND fsw --lockstep-seconds 3 --startup ../unit_tests/fsw/data/startup_heartbeat.toml
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(fsw_exec_smoke PROPERTIES TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "heartbeat beat 3.*lockstep run complete: 600 minor frames")

@@ -196,3 +196,41 @@ TEST(Executive, RealClockRunStopsOnFlag) {
   CHECK_TRUE(g_good_cycles >= 3);
   CHECK_TRUE(g_good_cycles <= 12);
 }
+
+namespace {
+// Digest of every packet published on a set of ids, in order.
+struct BusDigest {
+  std::uint32_t crc = 0;
+  std::uint32_t packets = 0;
+};
+BusDigest run_and_digest(const fsw::AppRegistry& reg, fsw::ExecOptions o) {
+  fsw::Executive exec(reg, o);
+  BusDigest d;
+  if (exec.start() != fsw::Status::kOk) return d;
+  fsw::PipeId p;
+  exec.sb().create_pipe("DIGEST", 64, p);
+  exec.sb().subscribe(p, fsw::kEventMid, 64);
+  exec.sb().subscribe(p, fsw::kExecHkMid, 4);
+  exec.sb().subscribe(p, fsw::kSbStatsMid, 4);
+  exec.sb().subscribe(p, fsw::kSchedHkMid, 4);
+  alignas(8) std::uint8_t rx[fsw::kMaxPacketSize];
+  std::size_t len = 0;
+  for (int s = 0; s < 3; ++s) {
+    exec.run_lockstep(1000000);
+    while (exec.sb().receive(p, rx, sizeof rx, len) == fsw::SbStatus::kOk) {
+      // uptime and event counters are simulated-time quantities: deterministic too.
+      d.crc = fsw::crc32(rx, len, d.crc);
+      ++d.packets;
+    }
+  }
+  return d;
+}
+}  // namespace
+
+TEST(Executive, LockstepRunsAreBitForBitRepeatable) {
+  const BusDigest a = run_and_digest(reg, options());
+  const BusDigest b = run_and_digest(reg, options());
+  CHECK_EQUAL(9u, a.packets);  // EXEC.HK, SB.STATS, SCHED.HK once per simulated second
+  CHECK_EQUAL(a.packets, b.packets);
+  CHECK_EQUAL(a.crc, b.crc);
+}
