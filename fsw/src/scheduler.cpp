@@ -271,7 +271,17 @@ void Scheduler::run_entry(std::size_t e, std::uint64_t now_us) {
   App* app = bound_[e];
   if (app == nullptr) return;
   const std::uint64_t t0 = RealClock::monotonic_ns();
-  app->cycle(now_us);
+  // Apps must not throw; this is the last line of defence so one faulty app cannot take the
+  // schedule down. Zero-cost when nothing is thrown.
+  try {
+    app->cycle(now_us);
+  } catch (...) {
+    ++app_stats_[e].exceptions;
+    if (events_) {
+      events_->send("SCHED", kEvtSchedAppException, EventType::kCritical, "app %s threw out of cycle()",
+                    table_.entries[e].app);
+    }
+  }
   const std::uint64_t dt_us = (RealClock::monotonic_ns() - t0) / 1000u;
   AppRunStats& s = app_stats_[e];
   ++s.runs;

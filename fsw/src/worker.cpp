@@ -106,10 +106,16 @@ void Worker::thread_main() {
     has_pending_ = false;
     stats_.busy = true;
     lk.unlock();
+    std::uint32_t exceptions = 0;
     // The task runs without the lock, so post() from the scheduled path never waits on it.
     const std::uint64_t t0 = RealClock::monotonic_ns();
     out_.clear();
-    task_.run(current_, current_len_, clock_.now_us(), out_);
+    try {
+      task_.run(current_, current_len_, clock_.now_us(), out_);
+    } catch (...) {
+      out_.clear();  // a throwing task loses this run's output, never the thread
+      ++exceptions;
+    }
     const std::uint64_t dt_us = (RealClock::monotonic_ns() - t0) / 1000u;
     // Publish without the worker lock: post() must never wait behind the bus.
     std::uint32_t ok = 0, bad = 0;
@@ -130,6 +136,7 @@ void Worker::thread_main() {
     ++stats_.runs;
     stats_.output_packets += ok;
     stats_.publish_errors += bad;
+    stats_.exceptions += exceptions;
     stats_.busy = false;
   }
 }
@@ -149,8 +156,15 @@ void Worker::step(std::uint64_t now_us) {
   stats_.busy = true;
   out_.clear();
   lk.unlock();
-  task_.run(current_, current_len_, now_us, out_);
+  std::uint32_t exceptions = 0;
+  try {
+    task_.run(current_, current_len_, now_us, out_);
+  } catch (...) {
+    out_.clear();
+    ++exceptions;
+  }
   lk.lock();
+  stats_.exceptions += exceptions;
   ++stats_.runs;
   const std::uint64_t lat = out_.latency_us() ? out_.latency_us() : cfg_.lockstep_latency_us;
   release_at_us_ = now_us + lat;

@@ -328,3 +328,21 @@ TEST(Scheduler, LatencyHistogramPercentiles) {
   CHECK_EQUAL(5000u, h.max());
   CHECK_TRUE(h.percentile(100) >= 4990);
 }
+
+namespace {
+void throw_in_cycle(std::uint64_t) { throw 42; }
+}  // namespace
+
+TEST(Scheduler, ThrowingAppIsContainedCountedAndEvented) {
+  fsw::LockstepClock clock;
+  fsw::Scheduler s(*table, clock, ev);
+  LogApp fast("fast", log), slow("slow", log);
+  s.bind(&fast);
+  s.bind(&slow);
+  slow.hook = throw_in_cycle;
+  s.run_lockstep(200000);  // 40 frames: slow (10 Hz) runs at frames 0 and 20
+  CHECK_EQUAL(20u, log->count("fast"));
+  CHECK_EQUAL(2u, s.app_stats(1).exceptions);
+  CHECK_EQUAL(2u, cap->count_id(fsw::kEvtSchedAppException));
+  CHECK(fsw::EventType::kCritical == cap->last()->type);
+}

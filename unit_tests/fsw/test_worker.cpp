@@ -199,3 +199,36 @@ TEST(Worker, RejectsOversizeInputAndOutputOverflow) {
   for (std::size_t i = 0; i < fsw::kWorkerOutputPackets; ++i) CHECK_TRUE(out.add(&p, sizeof p));
   CHECK_FALSE(out.add(&p, sizeof p));
 }
+
+namespace {
+class ThrowTask final : public fsw::WorkerTask {
+ public:
+  void run(const void*, std::size_t, std::uint64_t, fsw::WorkerOutput& out) override {
+    OutPkt p;
+    fsw::init_tlm(p, kOut);
+    out.add(&p, sizeof p);
+    throw 1;
+  }
+};
+}  // namespace
+
+TEST(Worker, ThrowingTaskLosesOutputNotTheWorker) {
+  fsw::LockstepClock clock;
+  ThrowTask task;
+  fsw::Worker w(task, *sb, clock, fsw::WorkerConfig{});
+  Input in{1};
+  w.post(&in, sizeof in);
+  w.step(0);
+  w.step(1000000);
+  CHECK(fsw::SbStatus::kNoMessage == sb->receive(pipe, rx, sizeof rx, len));
+  CHECK_EQUAL(1u, w.stats().exceptions);
+  CHECK_EQUAL(1u, w.stats().runs);
+  fsw::RealClock real;
+  fsw::Worker rw(task, *sb, real, fsw::WorkerConfig{});
+  CHECK_TRUE(rw.start());
+  rw.post(&in, sizeof in);
+  for (int i = 0; i < 2000 && rw.stats().runs == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  rw.post(&in, sizeof in);
+  for (int i = 0; i < 2000 && rw.stats().runs < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  CHECK_EQUAL(2u, rw.stats().exceptions);  // the thread survived the first throw
+}

@@ -97,6 +97,7 @@ struct AppRunStats {
   std::uint32_t overruns = 0;
   std::uint32_t max_time_us = 0;
   std::uint32_t last_time_us = 0;
+  std::uint32_t exceptions = 0;  // cycle() threw (a defect in the app)
 };
 
 struct GroupStats {
@@ -143,6 +144,7 @@ enum SchedEventId : std::uint16_t {
   kEvtSchedSkipApp = 22,
   kEvtSchedTable = 23,
   kEvtSchedPriority = 24,
+  kEvtSchedAppException = 25,
 };
 
 class Scheduler {

@@ -75,6 +75,7 @@ struct WorkerStats {
   std::uint32_t skipped = 0;         // inputs replaced before they ran
   std::uint32_t output_packets = 0;
   std::uint32_t publish_errors = 0;
+  std::uint32_t exceptions = 0;      // run() threw (a defect in the task); output dropped
   std::uint64_t last_run_us = 0;     // real execution time of the last run (real mode)
   std::uint64_t max_run_us = 0;
   bool busy = false;
