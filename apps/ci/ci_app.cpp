@@ -2,6 +2,8 @@
 
 #include <sys/socket.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 
@@ -221,23 +223,41 @@ void CiApp::handle_verdict(const Verdict& v, std::size_t len) {
         v.mid, v.function_code, len);
 }
 
+void CiApp::prepare_batch(std::size_t count) {
+  // Re-armed before every call: recvmmsg writes msg_len and msg_flags back.
+  for (std::size_t i = 0; i < count; ++i) {
+    iov_[i].iov_base = rx_[i].data();
+    iov_[i].iov_len = params_.max_packet_bytes + 1;  // one spare byte exposes oversize
+    msgs_[i].msg_hdr = msghdr{};
+    msgs_[i].msg_hdr.msg_iov = &iov_[i];
+    msgs_[i].msg_hdr.msg_iovlen = 1;
+    msgs_[i].msg_len = 0;
+  }
+}
+
 void CiApp::ingest_datagrams() {
   if (!socket_.is_open()) return;
   std::uint32_t n = 0;
-  for (; n < params_.max_packets_per_cycle; ++n) {
-    std::size_t len = 0;
-    const plat::NetStatus st = socket_.recv_from(rx_.data(), params_.max_packet_bytes + 1, len, nullptr);
-    if (st == plat::NetStatus::kWouldBlock) break;
-    if (st != plat::NetStatus::kOk && st != plat::NetStatus::kTruncated) {
-      ++socket_errors_;
+  while (n < params_.max_packets_per_cycle) {
+    const std::size_t want = std::min<std::size_t>(kRxBatch, params_.max_packets_per_cycle - n);
+    prepare_batch(want);
+    const int got = ::recvmmsg(socket_.fd(), msgs_.data(), static_cast<unsigned>(want), MSG_DONTWAIT, nullptr);
+    if (got < 0) {
+      if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) ++socket_errors_;
       break;
     }
-    ++packets_received_;
-    // A truncated read holds max_packet_bytes + 1 bytes: the validator calls it too long.
-    const Verdict v = validator_.validate(rx_.data(), len, cmd_.data(), cmd_.size());
-    handle_verdict(v, len);
+    for (int i = 0; i < got; ++i) {
+      ++packets_received_;
+      std::size_t len = msgs_[i].msg_len;
+      // A truncated datagram holds max_packet_bytes + 1 bytes: the validator calls it too long.
+      if ((msgs_[i].msg_hdr.msg_flags & MSG_TRUNC) != 0) len = params_.max_packet_bytes + 1;
+      const Verdict v = validator_.validate(rx_[static_cast<std::size_t>(i)].data(), len, cmd_.data(), cmd_.size());
+      handle_verdict(v, len);
+    }
+    n += static_cast<std::uint32_t>(got);
+    if (static_cast<std::size_t>(got) < want) break;  // queue empty
   }
-  if (n == params_.max_packets_per_cycle) ++budget_hits_;
+  if (n >= params_.max_packets_per_cycle) ++budget_hits_;
 }
 
 void CiApp::publish_hk(std::uint64_t now_us) {

@@ -2,6 +2,9 @@
 // what passes onto the software bus. Nothing malformed reaches another app.
 #pragma once
 
+#include <sys/socket.h>
+#include <sys/uio.h>
+
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -44,6 +47,7 @@ class CiApp final : public fsw::App {
   void open_socket();
   void refresh_catalog();
   void ingest_datagrams();
+  void prepare_batch(std::size_t count);
   void handle_verdict(const Verdict& v, std::size_t len);
   void publish_hk(std::uint64_t now_us);
 
@@ -65,7 +69,12 @@ class CiApp final : public fsw::App {
   std::uint32_t budget_hits_ = 0;
   const char* table_text_ = nullptr;
   CiHkPkt hk_{};
-  alignas(8) std::array<std::uint8_t, fsw::kMaxPacketSize + 1> rx_{};
+  // recvmmsg batch: one syscall reads up to kRxBatch datagrams, which is what keeps the
+  // per-datagram cost low enough to drain a flood inside the slot budget (ci_bench).
+  static constexpr std::size_t kRxBatch = 64;
+  std::array<std::array<std::uint8_t, fsw::kMaxPacketSize + 1>, kRxBatch> rx_{};
+  std::array<mmsghdr, kRxBatch> msgs_{};
+  std::array<iovec, kRxBatch> iov_{};
   alignas(8) std::array<std::uint8_t, fsw::kMaxPacketSize> cmd_{};
 };
 

@@ -218,6 +218,7 @@ TEST(CiApp, FloodOfMalformedPacketsDoesNotStopValidCommands) {
   std::atomic<bool> done{false};
   std::atomic<int> send_failures{0};
   std::atomic<int> consumed{0};
+  std::atomic<bool> abort{false};
   std::thread flooder([&]() {
     plat::UdpSocket s;
     if (s.open(plat::Endpoint::loopback(0), false) != plat::NetStatus::kOk) return;
@@ -240,23 +241,22 @@ TEST(CiApp, FloodOfMalformedPacketsDoesNotStopValidCommands) {
       }
       // Do not outrun the kernel's receive queue (UDP drops silently when it is full): the
       // test is about ci, not about link loss. At most ~3000 datagrams in flight.
-      for (int spin = 0; spin < 20000 && i - consumed.load() > 3000; ++spin) {
-        std::this_thread::sleep_for(std::chrono::microseconds(100));
-      }
+      while (!abort && i - consumed.load() > 3000) std::this_thread::sleep_for(std::chrono::microseconds(100));
     }
     done = true;
   });
   std::size_t delivered = 0;
-  for (int guard = 0; guard < 200000; ++guard) {
+  const std::uint32_t total = static_cast<std::uint32_t>(kMalformed + kMalformed / kEvery);
+  const auto t0 = std::chrono::steady_clock::now();
+  // Bounded by wall time, not by cycle count: on a loaded machine the sender may be slow.
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
     rig.step();
     delivered += rig.drain_target();
-    consumed = static_cast<int>(rig.app.ingest_counters().accepted + rig.app.ingest_counters().rejected);
-    if (done && rig.app.ingest_counters().accepted + rig.app.ingest_counters().rejected >=
-                    static_cast<std::uint32_t>(kMalformed + kMalformed / kEvery)) {
-      break;
-    }
-    if (done && guard > 150000) break;
+    const std::uint32_t seen = rig.app.ingest_counters().accepted + rig.app.ingest_counters().rejected;
+    consumed = static_cast<int>(seen);
+    if (done && seen >= total) break;
   }
+  abort = true;
   flooder.join();
   rig.step(3);
   delivered += rig.drain_target();
