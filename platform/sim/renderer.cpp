@@ -231,6 +231,7 @@ bool Renderer::init(const Scenario& sc, std::string* err) {
   for (auto& n : noise_table_) n = static_cast<float>(rng.normal() * sc.camera.noise_dn);
   frame_planes_.reset(new FramePlane[kMaxPlanes]);
   ids_.assign(static_cast<std::size_t>(W * Hh), -1);
+  tile_uniform_.assign(static_cast<std::size_t>(tiles_x_ * tiles_y_), 0);
   ready_ = true;
   return true;
 }
@@ -247,8 +248,11 @@ void Renderer::mark_tiles(int slot, const ScenePlane& p, const Eigen::Matrix3d& 
   const double zn = kNearM;
   double xmin = 1e30, xmax = -1e30, ymin = 1e30, ymax = -1e30;
   int count = 0;
+  double poly_x[5], poly_y[5];
   auto add = [&](const Eigen::Vector3d& q) {
     const double x = q.x() / q.z(), y = q.y() / q.z();
+    poly_x[count] = x;
+    poly_y[count] = y;
     xmin = std::min(xmin, x);
     xmax = std::max(xmax, x);
     ymin = std::min(ymin, y);
@@ -264,12 +268,32 @@ void Renderer::mark_tiles(int slot, const ScenePlane& p, const Eigen::Matrix3d& 
     if (ia != ib) add(a + (b - a) * ((zn - a.z()) / (b.z() - a.z())));
   }
   if (count == 0) return;
+  // Orientation of the (convex) projected polygon, for the separating-edge test below.
+  double area2 = 0.0;
+  for (int i = 0; i < count; ++i) {
+    const int j = (i + 1) % count;
+    area2 += poly_x[i] * poly_y[j] - poly_x[j] * poly_y[i];
+  }
+  const double orient = area2 >= 0.0 ? 1.0 : -1.0;
   const std::uint64_t bit = 1ULL << slot;
   const std::size_t n_tiles = tile_mask_.size();
   for (std::size_t t = 0; t < n_tiles; ++t) {
     const float* bx = &tile_box_[t * 4];
     if (bx[1] < xmin || bx[0] > xmax || bx[3] < ymin || bx[2] > ymax) continue;
-    tile_mask_[t] |= bit;
+    // Skip tiles wholly outside one polygon edge: the bounding box of a slanted face is much
+    // larger than the face, and every spurious candidate costs per-pixel tests.
+    bool outside = false;
+    for (int i = 0; i < count && !outside && count >= 3; ++i) {
+      const int j = (i + 1) % count;
+      const double ex = poly_x[j] - poly_x[i], ey = poly_y[j] - poly_y[i];
+      bool all_out = true;
+      for (int c = 0; c < 4 && all_out; ++c) {
+        const double cx = bx[c & 1] - poly_x[i], cy = bx[2 + (c >> 1)] - poly_y[i];
+        all_out = orient * (ex * cy - ey * cx) < 0.0;
+      }
+      outside = all_out;
+    }
+    if (!outside) tile_mask_[t] |= bit;
   }
 }
 
@@ -322,16 +346,27 @@ int Renderer::tile_candidates(int tx, int ty, int* cand) const {
   return n;
 }
 
-// True if the whole tile (its normalised-coordinate box, which includes a margin) sees the
-// plane: the box corners all hit it, the plane has no holes, and a convex polygon's
-// projection is convex, so the box lies inside.
-bool Renderer::tile_inside(int slot, int tx, int ty) const {
+// True if plane `slot` is what every pixel of the tile sees: the tile's normalised-coordinate
+// box (which includes a margin) has all four corners on the plane (no holes; the projection of
+// a convex polygon is convex, so the box lies inside), and the plane is nearer than every
+// other candidate at the four corners. 1/depth of a plane is linear in the ray (n.r / dn), so
+// "nearer at the corners" means nearer over the whole box.
+bool Renderer::tile_covered_by(int slot, const int* cand, int n, int tx, int ty) const {
   const FramePlane& f = frame_planes_[static_cast<std::size_t>(slot)];
   if (f.hole_count != 0) return false;
   const float* b = &tile_box_[static_cast<std::size_t>((ty * tiles_x_ + tx) * 4)];
   for (int c = 0; c < 4; ++c) {
+    const float x = b[c & 1], y = b[2 + (c >> 1)];
     float t = kFar, u, v, w;
-    if (!f.hit(b[c & 1], b[2 + (c >> 1)], t, u, v, w)) return false;
+    if (!f.hit(x, y, t, u, v, w)) return false;
+    const float inv_t = 1.0f / t;
+    for (int k = 0; k < n; ++k) {
+      if (cand[k] == slot) continue;
+      const FramePlane& g = frame_planes_[static_cast<std::size_t>(cand[k])];
+      const float inv_tg = (g.nx * x + g.ny * y + g.nz) / g.dn;
+      // Margin: a plane sharing an edge (box top vs side) must not be called hidden.
+      if (!(inv_t > inv_tg * 1.0001f + 1e-6f)) return false;
+    }
   }
   return true;
 }
@@ -343,9 +378,12 @@ void Renderer::visibility_tile(int tx, int ty) {
   const int W = cam_.width_px(), H = cam_.height_px();
   const int x0 = tx * kTile, x1 = std::min(W, x0 + kTile);
   const int y0 = ty * kTile, y1 = std::min(H, y0 + kTile);
-  if (n == 1 && tile_inside(cand[0], tx, ty)) {
+  tile_uniform_[static_cast<std::size_t>(ty * tiles_x_ + tx)] = 0;
+  for (int k = 0; k < n; ++k) {
+    if (!tile_covered_by(cand[k], cand, n, tx, ty)) continue;
+    tile_uniform_[static_cast<std::size_t>(ty * tiles_x_ + tx)] = 1;
     for (int y = y0; y < y1; ++y) {
-      std::memset(&ids_[static_cast<std::size_t>(y * W + x0)], cand[0], static_cast<std::size_t>(x1 - x0));
+      std::memset(&ids_[static_cast<std::size_t>(y * W + x0)], cand[k], static_cast<std::size_t>(x1 - x0));
     }
     return;
   }
@@ -458,10 +496,18 @@ void Renderer::shade_tile(int tx, int ty, std::uint8_t* out_frame, float bg, con
   const std::int8_t* __restrict ids = ids_.data();
   const FramePlane* __restrict planes = frame_planes_.get();
   bool edge[kTile];
+  // In a tile that lies wholly inside one plane only the border ring can touch an edge
+  // (through a neighbouring tile); interior pixels skip the neighbour test.
+  const bool uniform = tile_uniform_[static_cast<std::size_t>(ty * tiles_x_ + tx)] != 0;
   for (int y = y0; y < y1; ++y) {
     const long up = y > 0 ? -W : 0, down = y + 1 < H ? W : 0;
     const long row = static_cast<long>(y) * W;
+    const bool ring_row = !uniform || y == y0 || y == y1 - 1;
     for (int x = x0; x < x1; ++x) {
+      if (!ring_row && x != x0 && x != x1 - 1) {
+        edge[x - x0] = false;
+        continue;
+      }
       const long i = row + x;
       const int id = ids[i];
       const long left = x > 0 ? -1 : 0, right = x + 1 < W ? 1 : 0;

@@ -85,7 +85,7 @@ class Renderer {
   void mark_tiles(int slot, const ScenePlane& p, const Eigen::Matrix3d& R_wc, const Eigen::Vector3d& C_w);
   int tile_candidates(int tx, int ty, int* cand) const;
   void visibility_tile(int tx, int ty);
-  bool tile_inside(int slot, int tx, int ty) const;
+  bool tile_covered_by(int slot, const int* cand, int n, int tx, int ty) const;
   void shade_tile(int tx, int ty, std::uint8_t* out, float bg, const float* noise);
   void shade_run(const FramePlane& f, int y, int xa, int xb, std::uint8_t* __restrict out,
                  const float* __restrict noise) const;
@@ -101,6 +101,7 @@ class Renderer {
   std::vector<float> tile_box_;            // per tile: xmin, xmax, ymin, ymax (normalised)
   std::vector<std::uint64_t> tile_mask_;   // per tile: candidate planes this frame
   std::vector<float> noise_table_;         // Gaussian samples, DN
+  std::vector<std::uint8_t> tile_uniform_;  // per tile: 1 if wholly inside one plane this frame
   std::vector<std::int8_t> ids_;           // per pixel: nearest plane slot at the centre, -1 none
   std::unique_ptr<FramePlane[]> frame_planes_;
   int frame_plane_count_ = 0;
