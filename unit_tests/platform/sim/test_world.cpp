@@ -467,3 +467,41 @@ TEST(SimIngress, OffsetHitsTheWall) {
   CHECK_FALSE(p.crossed_through_opening);
   CHECK(p.min_opening_clearance_m < 0.0);
 }
+
+TEST_GROUP(SimWind){};
+
+TEST(SimWind, MeanWindPushesAndGustsAreSeeded) {
+  sim::Scenario sc = hover_scenario(2.0);
+  sc.wind.mean_mps = {2.0, 0.0, 0.0};
+  sim::World w;
+  init(w, sc);
+  for (int ms = 1; ms <= 3000; ++ms) {
+    w.command_attitude(hold_altitude(w, 2.0 + sc.vehicle.gear_height_m, 0.0, 0.0));
+    w.advance_to(static_cast<std::uint64_t>(ms) * 1000);
+  }
+  // Drag 0.15 N/(m/s) toward the air's velocity: the level vehicle drifts downwind (+x).
+  CHECK(w.truth().v_w.x() > 0.3);
+  CHECK(std::fabs(w.truth().v_w.y()) < 0.05);
+  sc.wind.mean_mps = {0.0, 0.0, 0.0};
+  sc.wind.gust_sigma_mps = 1.0;
+  sc.wind.gust_tau_s = 1.0;
+  sim::World g;
+  init(g, sc);
+  double sum2 = 0;
+  for (int ms = 1; ms <= 5000; ++ms) {
+    g.advance_to(static_cast<std::uint64_t>(ms) * 1000);
+    sum2 += g.wind_w().x() * g.wind_w().x();
+  }
+  const double rms = std::sqrt(sum2 / 5000);
+  CHECK(rms > 0.2 && rms < 2.5);  // a 1 m/s-sigma process seen over 5 correlation times
+}
+
+TEST(SimIngress, WallWithoutOpeningHasNoOpeningTruth) {
+  sim::Scenario sc;
+  CHECK(sim::load_scenario_file("tables/scenarios/ingress_no_opening.toml", sc).ok);
+  sim::World w;
+  init(w, sc);
+  const sim::OpeningTruth o = w.opening_truth();
+  CHECK_FALSE(o.exists);
+  DOUBLES_EQUAL(-1.0, o.normal_w.x(), 1e-12);  // the wall faces the start point (-x)
+}
