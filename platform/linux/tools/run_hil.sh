@@ -10,6 +10,10 @@ REPORT=${3:-$BUILD/hil_report.json}
 LINKS=tables/hil/bench.toml
 OUT=$BUILD/hil
 mkdir -p "$OUT"
+# Real-time priority for both bench processes when allowed (root / CAP_SYS_NICE), as on the
+# board; without it a loaded machine starves the links and the pose goes stale for real.
+RT=""
+if chrt -f 10 true 2>/dev/null; then RT="chrt -f 10"; fi
 
 for b in fsw bench_sim; do
   if [ ! -x "$BUILD/bin/$b" ]; then
@@ -22,7 +26,7 @@ done
 # report needs. The flight tables themselves are not touched.
 "$BUILD/bin/bench_sim" --prepare-tables tables --tables-out "$OUT/tables" || exit 1
 
-"$BUILD/bin/fsw" --tables "$OUT/tables" --hil "$LINKS" >"$OUT/fsw.log" 2>&1 &
+$RT "$BUILD/bin/fsw" --tables "$OUT/tables" --hil "$LINKS" >"$OUT/fsw.log" 2>&1 &
 FSW_PID=$!
 cleanup() { kill -INT "$FSW_PID" 2>/dev/null; wait "$FSW_PID" 2>/dev/null; }
 trap cleanup EXIT
@@ -33,7 +37,7 @@ if ! kill -0 "$FSW_PID" 2>/dev/null; then
   exit 1
 fi
 
-"$BUILD/bin/bench_sim" --scenario "$SCENARIO" --links "$LINKS" --report "$REPORT" --summary
+$RT "$BUILD/bin/bench_sim" --scenario "$SCENARIO" --links "$LINKS" --report "$REPORT" --summary
 RC=$?
 cleanup
 trap - EXIT
