@@ -5,12 +5,22 @@
 #include <cmath>
 #include <vector>
 
+#include <time.h>
+
 #include <benchmark/benchmark.h>
 
 #include "renderer.hpp"
 #include "scenario.hpp"
 
 namespace {
+
+// Thread CPU time: on a shared machine the wall-clock p50 includes time the core spent on
+// other jobs; the CPU figure is what one frame costs on one core.
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
 
 void run(benchmark::State& state, const sim::Scenario& sc, const Eigen::Vector3d& base) {
   sim::Renderer r;
@@ -20,17 +30,20 @@ void run(benchmark::State& state, const sim::Scenario& sc, const Eigen::Vector3d
     return;
   }
   std::vector<std::uint8_t> img(r.frame_bytes());
-  std::vector<double> ms;
+  std::vector<double> ms, cpu;
   ms.reserve(100000);
+  cpu.reserve(100000);
   std::uint32_t frame = 0;
   for (auto _ : state) {
     // A slow circle with some tilt, so every frame differs (mip levels, tiles, occlusion).
     const double a = 0.05 * frame;
     const Eigen::Matrix3d R = sim::rotation_from_euler_zyx(0.1 * std::sin(a), 0.1 * std::cos(a), 0.2 * a);
     const Eigen::Vector3d p = base + Eigen::Vector3d(0.3 * std::cos(a), 0.3 * std::sin(a), 0.0);
+    const double c0 = thread_cpu_ms();
     const auto t0 = std::chrono::steady_clock::now();
     const bool ok = r.render_body(R, p, sc.camera.exposure_us, frame++, img.data(), img.size());
     const auto t1 = std::chrono::steady_clock::now();
+    cpu.push_back(thread_cpu_ms() - c0);
     if (!ok) {
       state.SkipWithError("render failed");
       return;
@@ -43,6 +56,8 @@ void run(benchmark::State& state, const sim::Scenario& sc, const Eigen::Vector3d
     state.counters["p50_ms"] = ms[ms.size() / 2];
     state.counters["p99_ms"] = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
     state.counters["max_ms"] = ms.back();
+    std::sort(cpu.begin(), cpu.end());
+    state.counters["p50_cpu_ms"] = cpu[cpu.size() / 2];
   }
 }
 
