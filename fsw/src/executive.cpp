@@ -326,6 +326,7 @@ void Executive::start_app(const char* name) {
     ++failed_count_;
     events_->send("EXEC", kEvtExecAppFailed, EventType::kError, "app '%s' init failed; not scheduled", name);
     app->shutdown();
+    if (failed_app_count_ < kExecMaxApps) failed_apps_[failed_app_count_++] = std::move(app);
     return;
   }
   const std::size_t slots = sched_->bind(app.get());

@@ -160,6 +160,10 @@ class Executive : public WorkerHost {
   std::unique_ptr<App> exec_app_;
   std::unique_ptr<App> apps_[kExecMaxApps];
   std::size_t app_count_ = 0;
+  // Apps whose init failed: never scheduled, but kept alive until shutdown because init may
+  // already have handed the bus, a worker or the frame pool pointers into them.
+  std::unique_ptr<App> failed_apps_[kExecMaxApps];
+  std::size_t failed_app_count_ = 0;
   std::size_t started_count_ = 0;
   std::size_t failed_count_ = 0;
   std::unique_ptr<Worker> workers_[kSchedMaxWorkers];
