@@ -503,6 +503,27 @@ void Renderer::shade_tile(int tx, int ty, std::uint8_t* out_frame, float bg, con
     const long up = y > 0 ? -W : 0, down = y + 1 < H ? W : 0;
     const long row = static_cast<long>(y) * W;
     const bool ring_row = !uniform || y == y0 || y == y1 - 1;
+    if (!ring_row && x1 - x0 >= 3) {
+      // Interior row of a uniform tile: one run between the two border pixels.
+      const int id = ids[row + x0];
+      shade_run(planes[id], y, x0 + 1, x1 - 1, out, noise);
+      const int ends[2] = {x0, x1 - 1};
+      for (int e = 0; e < 2; ++e) {
+        const int x = ends[e];
+        const long i = row + x;
+        const long left = x > 0 ? -1 : 0, right = x + 1 < W ? 1 : 0;
+        const bool is_edge = (ids[i + left] != id) | (ids[i + right] != id) | (ids[i + up] != id) | (ids[i + down] != id);
+        if (!is_edge) {
+          shade_run(planes[id], y, x, x + 1, out, noise);
+          continue;
+        }
+        float value = shade_edge_pixel(ray_x_[static_cast<std::size_t>(i)], ray_y_[static_cast<std::size_t>(i)], cand, n, bg);
+        if (noise != nullptr) value += noise[i];
+        value = value < 0.0f ? 0.0f : (value > 255.0f ? 255.0f : value);
+        out[i] = static_cast<std::uint8_t>(value + 0.5f);
+      }
+      continue;
+    }
     for (int x = x0; x < x1; ++x) {
       if (!ring_row && x != x0 && x != x1 - 1) {
         edge[x - x0] = false;
