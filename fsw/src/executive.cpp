@@ -1,6 +1,7 @@
 #include "fsw/executive.hpp"
 
 #include <csignal>
+#include <initializer_list>
 #include <cstdio>
 #include <cstring>
 #include <string_view>
@@ -259,7 +260,25 @@ Status Executive::read_startup(char names[][kAppNameMax], std::size_t& n) {
       return Status::kError;
     }
   }
+  // Unknown keys inside the sub-tables are typos (e.g. "enabeld"): refuse to guess.
+  const auto only_keys = [&](const toml::table& t, std::initializer_list<std::string_view> allowed, const char* where) {
+    for (const auto& kv : t) {
+      bool ok = false;
+      for (std::string_view a : allowed) ok = ok || kv.first.str() == a;
+      if (!ok) {
+        events_->send("EXEC", kEvtExecStartupTable, EventType::kCritical, "start-up table %s: unknown key '%s.%.40s'",
+                      path, where, std::string(kv.first.str()).c_str());
+        return false;
+      }
+    }
+    return true;
+  };
+  if (doc.contains("frame_pool") && !doc["frame_pool"].is_table()) {
+    events_->send("EXEC", kEvtExecStartupTable, EventType::kCritical, "start-up table %s: frame_pool must be a table", path);
+    return Status::kError;
+  }
   if (const toml::table* fp = doc["frame_pool"].as_table()) {
+    if (!only_keys(*fp, {"slots", "width", "height"}, "frame_pool")) return Status::kError;
     const std::int64_t slots = fp->get("slots") ? (*fp)["slots"].value_or<std::int64_t>(-1) : opt_.frames.slots;
     const std::int64_t w = fp->get("width") ? (*fp)["width"].value_or<std::int64_t>(-1) : opt_.frames.width;
     const std::int64_t h = fp->get("height") ? (*fp)["height"].value_or<std::int64_t>(-1) : opt_.frames.height;
@@ -279,6 +298,12 @@ Status Executive::read_startup(char names[][kAppNameMax], std::size_t& n) {
   }
   for (std::size_t i = 0; i < apps->size() && n < kExecMaxApps; ++i) {
     const toml::table& t = *(*apps)[i].as_table();
+    if (!only_keys(t, {"name", "enabled"}, "app")) return Status::kError;
+    if (t.contains("enabled") && !t["enabled"].is_boolean()) {
+      events_->send("EXEC", kEvtExecStartupTable, EventType::kCritical, "start-up table %s: app[%zu].enabled must be a bool",
+                    path, i);
+      return Status::kError;
+    }
     const std::optional<std::string> name = t["name"].value<std::string>();
     if (!name || name->empty() || name->size() >= kAppNameMax) {
       events_->send("EXEC", kEvtExecStartupTable, EventType::kError, "start-up table: app[%zu] has no valid name", i);

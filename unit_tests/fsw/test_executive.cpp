@@ -164,6 +164,18 @@ TEST(Executive, BadScheduleOrStartupTableFailsStart) {
     fsw::Executive exec(reg, options());
     CHECK(fsw::Status::kError == exec.start());
   }
+  write(dir + "/startup.toml", "[[app]]\nname = \"good\"\nenabeld = false\n");
+  {
+    fsw::Executive exec(reg, options());
+    exec.events().add_sink(&cap);
+    CHECK(fsw::Status::kError == exec.start());
+    CHECK_TRUE(cap.contains("unknown key 'app.enabeld'"));
+  }
+  write(dir + "/startup.toml", "[frame_pool]\nslots = 0\n[[app]]\nname = \"good\"\n");
+  {
+    fsw::Executive exec(reg, options());
+    CHECK(fsw::Status::kError == exec.start());
+  }
 }
 
 TEST(Executive, RegistryRejectsDuplicatesAndDescribeAllCollectsMessages) {
