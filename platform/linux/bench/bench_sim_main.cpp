@@ -12,6 +12,7 @@
 #include <Eigen/Dense>
 #include <atomic>
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <dirent.h>
@@ -78,7 +79,84 @@ void append_array(std::string& toml, const std::string& key, const std::string& 
   toml.insert(close, (empty ? "" : ", ") + items);
 }
 
-int prepare_tables(const std::string& src, const std::string& dst) {
+std::string fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6f", v);  // same text as the SIL runner writes
+  return b;
+}
+
+std::string array_of(const double* v, std::size_t n) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < n; ++i) s += (i ? ", " : "") + fmt(v[i]);
+  return s + "]";
+}
+
+// The scenario's camera, search pattern and mission, applied to the bench tables exactly as
+// the SIL runner applies them (platform/sim/sil/sil_runner.cpp, make_run_tables), so that a
+// bench run flies the same configuration as make sim.
+void camera_overrides(std::string& cam, const sim::Scenario& sc) {
+  const sim::CameraSpec& c = sc.camera;
+  set_key(cam, "source", "\"sim\"");  // the device the executive hands over (UDP link on the bench)
+  set_key(cam, "width", std::to_string(c.width_px));
+  set_key(cam, "height", std::to_string(c.height_px));
+  set_key(cam, "fx", fmt(c.fx_px));
+  set_key(cam, "fy", fmt(c.fy_px));
+  set_key(cam, "cx", fmt(c.cx_px));
+  set_key(cam, "cy", fmt(c.cy_px));
+  set_key(cam, "k1", fmt(c.k1));
+  set_key(cam, "k2", fmt(c.k2));
+  set_key(cam, "exposure_us", std::to_string(static_cast<long>(c.exposure_us)));
+  set_key(cam, "lever_arm_m", array_of(c.lever_arm_m.data(), 3));
+  if (c.mount == sim::MountKind::kCustom) {
+    const double* r = c.rotation_cb.data();
+    const double rpy[3] = {std::atan2(r[7], r[8]) * 180.0 / M_PI, std::asin(-r[6]) * 180.0 / M_PI,
+                           std::atan2(r[3], r[0]) * 180.0 / M_PI};
+    set_key(cam, "mount", "\"custom\"");
+    set_key(cam, "mount_rpy_deg", array_of(rpy, 3));
+  } else {
+    set_key(cam, "mount", c.mount == sim::MountKind::kForward ? "\"forward\"" : "\"down\"");
+  }
+}
+
+void autonomy_overrides(std::string& aut, const sim::Scenario& sc) {
+  if (sc.mission.kind == sim::MissionKind::kIngress) {
+    const double h = sc.mission.search_heading_deg * M_PI / 180.0;
+    const double tx = -std::sin(h), ty = std::cos(h);
+    const double r = sc.mission.search_radius_m;
+    const double cx = sc.mission.search_center_xy_m[0], cy = sc.mission.search_center_xy_m[1];
+    const double z = sc.mission.takeoff_altitude_m;
+    const double xs[3] = {cx - tx * r, cx + tx * r, cx};
+    const double ys[3] = {cy - ty * r, cy + ty * r, cy};
+    const double zs[3] = {z, z, z};
+    set_key(aut, "mission", "\"ingress\"");
+    set_key(aut, "ingress_yaw_rad", fmt(h));
+    set_key(aut, "search_x_m", array_of(xs, 3));
+    set_key(aut, "search_y_m", array_of(ys, 3));
+    set_key(aut, "search_z_m", array_of(zs, 3));
+    set_key(aut, "takeoff_alt_m", fmt(z));
+    return;
+  }
+  const double cx = sc.mission.search_center_xy_m[0], cy = sc.mission.search_center_xy_m[1];
+  const double r = sc.mission.search_radius_m;
+  const int lanes = std::max(2, std::min(8, static_cast<int>(std::ceil(2.0 * r / 1.0)) + 1));
+  double xs[16], ys[16], zs[16];
+  int n = 0;
+  for (int i = 0; i < lanes && n + 2 <= 16; ++i) {
+    const double y = cy - r + (2.0 * r) * i / (lanes - 1);
+    const bool fwd = (i % 2) == 0;
+    xs[n] = fwd ? cx - r : cx + r;
+    ys[n] = y;
+    xs[n + 1] = fwd ? cx + r : cx - r;
+    ys[n + 1] = y;
+    n += 2;
+  }
+  for (int i = 0; i < n; ++i) zs[i] = 1.5;
+  set_key(aut, "search_x_m", array_of(xs, static_cast<std::size_t>(n)));
+  set_key(aut, "search_y_m", array_of(ys, static_cast<std::size_t>(n)));
+  set_key(aut, "search_z_m", array_of(zs, static_cast<std::size_t>(n)));
+}
+
+int prepare_tables(const std::string& src, const std::string& dst, const sim::Scenario* sc) {
   if (std::system(("mkdir -p '" + dst + "'").c_str()) != 0) return 1;
   DIR* d = opendir(src.c_str());
   if (d == nullptr) {
@@ -94,7 +172,13 @@ int prepare_tables(const std::string& src, const std::string& dst) {
       rc = 1;
       continue;
     }
-    if (name == "ci.toml") {
+    if (sc != nullptr && name == "camera.toml") {
+      camera_overrides(text, *sc);
+    } else if (sc != nullptr && name == "autonomy.toml") {
+      autonomy_overrides(text, *sc);
+    } else if (sc != nullptr && name == "vision.toml") {
+      set_key(text, "mode", sc->mission.kind == sim::MissionKind::kIngress ? "\"ingress\"" : "\"landing\"");
+    } else if (name == "ci.toml") {
       set_key(text, "mode", "\"bench\"");
       set_key(text, "allow_unauthenticated", "true");
     } else if (name == "to.toml") {
@@ -287,7 +371,19 @@ int main(int argc, char** argv) {
                    ->expected(1);
   cli.add_option("--tables-out", prep_dst, "with --prepare-tables: destination directory");
   CLI11_PARSE(cli, argc, argv);
-  if (*prep) return prepare_tables(prep_src, prep_dst.empty() ? "build/hil/tables" : prep_dst);
+  if (*prep) {
+    // With --scenario, the scenario's camera/search/mission overrides are applied like SIL.
+    sim::Scenario psc;
+    if (!scenario_path.empty()) {
+      const sim::ScenarioError pe = sim::load_scenario_file(scenario_path, psc);
+      if (!pe.ok) {
+        std::fprintf(stderr, "bench_sim: scenario %s rejected: %s\n", scenario_path.c_str(), pe.text().c_str());
+        return 2;
+      }
+    }
+    return prepare_tables(prep_src, prep_dst.empty() ? "build/hil/tables" : prep_dst,
+                          scenario_path.empty() ? nullptr : &psc);
+  }
   if (scenario_path.empty()) {
     std::fprintf(stderr, "bench_sim: --scenario FILE is required\n");
     return 2;

@@ -27,7 +27,7 @@ if chrt -f 10 true 2>/dev/null; then RT="chrt -f 10"; fi
 sed -e 's/^pose_port = .*/pose_port = 48100/' -e 's/^can_fsw_port = .*/can_fsw_port = 48110/' \
     -e 's/^can_bench_port = .*/can_bench_port = 48111/' -e 's/^camera_port = .*/camera_port = 48120/' \
     tables/hil/bench.toml >"$WORK/links.toml"
-"$BUILD/bin/bench_sim" --prepare-tables tables --tables-out "$WORK/tables" >/dev/null || fail "prepare tables"
+"$BUILD/bin/bench_sim" --prepare-tables tables --scenario tables/scenarios/landing_a.toml --tables-out "$WORK/tables" >/dev/null || fail "prepare tables"
 sed -i 's/^port = .*/port = 48134/' "$WORK/tables/ci.toml"
 sed -i 's/^ground_port = .*/ground_port = 48135/' "$WORK/tables/to.toml"
 
