@@ -59,6 +59,7 @@ const fsw::ParamDesc kParams[] = {
     {"max_draws", P::kInt, "", 1, 64, true, "bounded rejection sampling of vantage points"},
     {"refine_height_m", P::kFloat, "m", 0.3, 5, true, "landing: vantage height above the estimate"},
     {"refine_dwell_s", P::kFloat, "s", 0, 10, true, "time at a vantage point before the next draw"},
+    {"max_per_vantage", P::kInt, "", 1, 100, true, "waypoints taken per vantage point (decorrelates the mean)"},
     {"refinement_timeout_s", P::kFloat, "s", 1, 600, true, "refinement phase timeout (-> abort)"},
     {"vision_loss_timeout_s", P::kFloat, "s", 0.5, 60, true, "no waypoint in refinement: return over the mean, then abort"},
     {"waypoint_max_age_s", P::kFloat, "s", 0.05, 10, true, "older waypoints are ignored"},
@@ -127,6 +128,7 @@ bool read_params(const fsw::TableImage& t, AutonomyParams& out, const char** why
   c.refine.max_draws = static_cast<std::uint32_t>(t.get_int("max_draws"));
   c.refine_height_m = t.get_float("refine_height_m");
   c.refine_dwell_s = t.get_float("refine_dwell_s");
+  c.max_per_vantage = static_cast<std::uint32_t>(t.get_int("max_per_vantage"));
   c.refinement_timeout_s = t.get_float("refinement_timeout_s");
   c.vision_loss_timeout_s = t.get_float("vision_loss_timeout_s");
   c.waypoint_max_age_s = t.get_float("waypoint_max_age_s");

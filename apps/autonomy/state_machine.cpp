@@ -64,6 +64,7 @@ bool StateMachine::config_valid(const AutonomyConfig& c, const char** why) {
   else if (c.refine.cutoff_m <= 0 || c.refine.min_sigma_m < 0 || c.refine.max_sigma_m < c.refine.min_sigma_m)
     w = "cutoff/sigma inconsistent";
   else if (c.refine.max_draws < 1 || c.refine.max_draws > 64) w = "max_draws out of [1, 64]";
+  else if (c.max_per_vantage < 1) w = "max_per_vantage must be >= 1";
   else if (c.v_des_mps <= 0 || c.v_des_mps > 1.0) w = "v_des_mps out of (0, 1]";
   else if (c.radial_tol_m <= 0) w = "radial_tol_m must be > 0";
   else if (c.threshold_height_m <= 0 || c.threshold_height_m >= c.refine_height_m)
@@ -222,6 +223,11 @@ void StateMachine::on_waypoint(const VisionWaypoint& w, std::uint64_t now_us) {
     ++waypoints_ignored_;
     return;
   }
+  if (m == Mode::kRefinement && vantage_taken_ >= cfg_.max_per_vantage) {
+    ++waypoints_ignored_;  // enough from this viewpoint; wait for the next vantage point
+    last_waypoint_us_ = now_us;  // vision is alive: not a vision loss
+    return;
+  }
   if (!stats_.add(w.position_m, cfg_.refine)) {
     emit(kEvWaypointRejected, 0, "waypoint gated out (%.2f %.2f %.2f)", w.position_m[0], w.position_m[1],
          w.position_m[2]);
@@ -233,6 +239,7 @@ void StateMachine::on_waypoint(const VisionWaypoint& w, std::uint64_t now_us) {
   }
   last_waypoint_us_ = now_us;
   new_waypoint_ = true;
+  ++vantage_taken_;
 }
 
 bool StateMachine::check_pose(const AutonomyInput& in) {
@@ -342,6 +349,7 @@ void StateMachine::next_vantage(const AutonomyInput& in) {
            cfg_.ingress_yaw_rad);
   }
   vantage_arrived_ = false;
+  vantage_taken_ = 0;
   if (discarded > 0) emit(kEvEstimate, 0, "vantage draw: %u discarded past cutoff", discarded);
 }
 
@@ -374,15 +382,9 @@ void StateMachine::run_refinement(const AutonomyInput& in) {
       enter(Mode::kAbort, in, "vision lost");
       return;
     }
-    // Go back over the running mean where the target was last seen.
-    const double* mu = stats_.mean();
-    if (cfg_.mission == Mission::kLanding) {
-      set_sp(mu[0], mu[1], mu[2] + cfg_.refine_height_m, out_.yaw_rad);
-    } else {
-      set_sp(mu[0] - std::cos(cfg_.ingress_yaw_rad) * cfg_.wall_standoff_m,
-             mu[1] - std::sin(cfg_.ingress_yaw_rad) * cfg_.wall_standoff_m, mu[2], cfg_.ingress_yaw_rad);
-    }
-    vantage_arrived_ = false;
+    // Vision needs a moving camera (baseline): fly to a fresh vantage point around the
+    // running mean, where the target was last seen.
+    next_vantage(in);
     return;
   }
   if (!vantage_arrived_ && arrived(in, cfg_.arrive_tol_m)) {

@@ -74,6 +74,9 @@ struct AutonomyConfig {
   RefineConfig refine;
   double refine_height_m = 1.0;  // landing: vantage height above the estimate
   double refine_dwell_s = 1.0;   // time at a vantage point before the next draw
+  // Consecutive frames from one vantage point share their errors; at most this many
+  // waypoints are taken per vantage point so the mean averages over viewpoints.
+  std::uint32_t max_per_vantage = 3;
   double refinement_timeout_s = 60;
   double vision_loss_timeout_s = 5;
   double waypoint_max_age_s = 1.0;
@@ -215,6 +218,7 @@ class StateMachine {
   std::uint64_t vantage_arrive_us_ = 0;
   bool vantage_arrived_ = false;
   std::uint32_t vision_strikes_ = 0;
+  std::uint32_t vantage_taken_ = 0;
   bool new_waypoint_ = false;
   bool have_final_ = false;
   double final_m_[3] = {0, 0, 0};

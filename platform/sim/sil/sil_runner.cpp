@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -150,6 +151,29 @@ void camera_overrides(std::string& cam, const sim::Scenario& sc) {
   }
 }
 
+// Landing: a lawnmower over the scenario's search square (centre +- radius), lanes 1 m apart
+// along x (the down camera sees about +-0.7 m across track at 1.5 m), at the table's altitude.
+void landing_overrides(std::string& aut, const sim::Scenario& sc) {
+  const double cx = sc.mission.search_center_xy_m[0], cy = sc.mission.search_center_xy_m[1];
+  const double r = sc.mission.search_radius_m;
+  const int lanes = std::max(2, std::min(8, static_cast<int>(std::ceil(2.0 * r / 1.0)) + 1));
+  double xs[16], ys[16], zs[16];
+  int n = 0;
+  for (int i = 0; i < lanes && n + 2 <= 16; ++i) {
+    const double y = cy - r + (2.0 * r) * i / (lanes - 1);
+    const bool fwd = (i % 2) == 0;
+    xs[n] = fwd ? cx - r : cx + r;
+    ys[n] = y;
+    xs[n + 1] = fwd ? cx + r : cx - r;
+    ys[n + 1] = y;
+    n += 2;
+  }
+  for (int i = 0; i < n; ++i) zs[i] = 1.5;
+  set_key(aut, "search_x_m", array3(xs, static_cast<std::size_t>(n)));
+  set_key(aut, "search_y_m", array3(ys, static_cast<std::size_t>(n)));
+  set_key(aut, "search_z_m", array3(zs, static_cast<std::size_t>(n)));
+}
+
 bool make_run_tables(const std::string& src, const sim::Scenario& sc, std::string& dir_out, std::string* err) {
   char tmpl[] = "/tmp/quadfsw-sil-XXXXXX";
   if (mkdtemp(tmpl) == nullptr) {
@@ -176,6 +200,8 @@ bool make_run_tables(const std::string& src, const sim::Scenario& sc, std::strin
       disable_apps(text, kNoSil, 3);
     } else if (name == "autonomy.toml" && sc.mission.kind == sim::MissionKind::kIngress) {
       ingress_overrides(text, sc);
+    } else if (name == "autonomy.toml") {
+      landing_overrides(text, sc);
     } else if (name == "camera.toml") {
       camera_overrides(text, sc);
     } else if (name == "vision.toml") {
