@@ -12,7 +12,9 @@ bool OpeningDetector::init(int width, int height, const IngressParams& p) {
     return false;
   p_ = p;
   edges_.create(height, width, CV_8U);
-  lines_.reserve(2048);
+  vlines_.reserve(2048);
+  hlines_.reserve(2048);
+  scratch_.reserve(2048);
   return true;
 }
 
@@ -40,22 +42,29 @@ int OpeningDetector::collect_cuts(int w, int h) {
   ny_ = insert_cut(ys_, ys_line_, ny_, kMaxCuts, 0.0, false, 0.5);
   ny_ = insert_cut(ys_, ys_line_, ny_, kMaxCuts, static_cast<double>(h), false, 0.5);
   int nv = 0, nh = 0;
-  const double tol = p_.line_angle_tol_rad;
-  const std::size_t nl = std::min<std::size_t>(lines_.size(), 2048);
-  for (std::size_t i = 0; i < nl; ++i) {
-    const cv::Vec4i& l = lines_[i];
-    const double dx = l[2] - l[0], dy = l[3] - l[1];
-    const double len = std::hypot(dx, dy);
-    const double ang = std::atan2(std::fabs(dy), std::fabs(dx));  // 0 horizontal, pi/2 vertical
-    if (ang > M_PI / 2 - tol && len >= p_.min_line_length_frac * h && nv < p_.max_lines) {
-      const int before = nx_;
-      nx_ = insert_cut(xs_, xs_line_, nx_, kMaxCuts, 0.5 * (l[0] + l[2]), true, 6.0);
-      nv += nx_ > before ? 1 : 0;
-    } else if (ang < tol && len >= p_.min_line_length_frac * w && nh < p_.max_lines) {
-      const int before = ny_;
-      ny_ = insert_cut(ys_, ys_line_, ny_, kMaxCuts, 0.5 * (l[1] + l[3]), true, 6.0);
-      nh += ny_ > before ? 1 : 0;
-    }
+  // Standard Hough lines (strongest first) restricted to the two orientations; each line
+  // becomes a cut where it crosses the image's middle row / column.
+  const std::size_t nlv = std::min<std::size_t>(vlines_.size(), 512);
+  for (std::size_t i = 0; i < nlv && nv < p_.max_lines; ++i) {
+    const double rho = vlines_[i][0], th = vlines_[i][1];
+    const double c = std::cos(th), sn = std::sin(th);
+    if (std::fabs(c) < 1e-6) continue;
+    const double x = (rho - 0.5 * h * sn) / c;
+    if (x <= 1.0 || x >= w - 1.0) continue;
+    const int before = nx_;
+    nx_ = insert_cut(xs_, xs_line_, nx_, kMaxCuts, x, true, 6.0);
+    nv += nx_ > before ? 1 : 0;
+  }
+  const std::size_t nlh = std::min<std::size_t>(hlines_.size(), 512);
+  for (std::size_t i = 0; i < nlh && nh < p_.max_lines; ++i) {
+    const double rho = hlines_[i][0], th = hlines_[i][1];
+    const double c = std::cos(th), sn = std::sin(th);
+    if (std::fabs(sn) < 1e-6) continue;
+    const double y = (rho - 0.5 * w * c) / sn;
+    if (y <= 1.0 || y >= h - 1.0) continue;
+    const int before = ny_;
+    ny_ = insert_cut(ys_, ys_line_, ny_, kMaxCuts, y, true, 6.0);
+    nh += ny_ > before ? 1 : 0;
   }
   return nv + nh;
 }
@@ -67,9 +76,15 @@ bool OpeningDetector::detect(const cv::Mat& gray, const Point2* px, const std::u
   const int w = gray.cols, h = gray.rows;
   try {
     cv::Canny(gray, edges_, p_.canny_low, p_.canny_high);
-    lines_.clear();
-    cv::HoughLinesP(edges_, lines_, 1.0, CV_PI / 180.0, p_.hough_threshold,
-                    p_.min_line_length_frac * std::min(w, h), 4.0);
+    const double tol = p_.line_angle_tol_rad;
+    const int vv = static_cast<int>(p_.min_line_length_frac * h), hv = static_cast<int>(p_.min_line_length_frac * w);
+    vlines_.clear();
+    hlines_.clear();
+    cv::HoughLines(edges_, vlines_, 1.0, CV_PI / 180.0, vv, 0, 0, 0.0, tol);
+    scratch_.clear();
+    cv::HoughLines(edges_, scratch_, 1.0, CV_PI / 180.0, vv, 0, 0, CV_PI - tol, CV_PI);
+    for (std::size_t i = 0; i < scratch_.size() && vlines_.size() < 1024; ++i) vlines_.push_back(scratch_[i]);
+    cv::HoughLines(edges_, hlines_, 1.0, CV_PI / 180.0, hv, 0, 0, CV_PI / 2 - tol, CV_PI / 2 + tol);
   } catch (const cv::Exception&) {
     return false;
   }

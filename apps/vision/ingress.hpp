@@ -1,5 +1,5 @@
-// Opening detection for ingress (paper section 3.3): Hough lines filtered to near-vertical
-// and near-horizontal segments partition a 2D histogram of wall inliers and off-wall
+// Opening detection for ingress (paper section 3.3): Hough lines (standard transform,
+// strongest first) restricted to near-vertical and near-horizontal directions partition a 2D histogram of wall inliers and off-wall
 // outliers; the block with the most outliers (at least a threshold) and no inliers is the
 // opening. Because the block is bounded by image lines, not by the outliers' bounding box,
 // featureless parts of the opening do not shrink it; isolated outliers on the wall surface
@@ -35,7 +35,7 @@ class OpeningDetector {
   int collect_cuts(int w, int h);
   IngressParams p_;
   cv::Mat edges_;
-  std::vector<cv::Vec4i> lines_;
+  std::vector<cv::Vec2f> vlines_, hlines_, scratch_;  // (rho, theta), strongest first
   double xs_[kMaxCuts], ys_[kMaxCuts];
   bool xs_line_[kMaxCuts], ys_line_[kMaxCuts];
   int nx_ = 0, ny_ = 0;

@@ -25,6 +25,7 @@ const char* to_string(Reject r) {
     case Reject::kInconsistentMotion: return "inconsistent_motion";
     case Reject::kBadGeometry: return "bad_geometry";
     case Reject::kNoOpening: return "no_opening";
+    case Reject::kPlatformAtEdge: return "platform_at_edge";
     case Reject::kCount: break;
   }
   return "unknown";
@@ -364,6 +365,13 @@ bool VisionPipeline::solve_landing(const Slot& ref, const Slot& cur, int np, boo
       if (!in2_[i]) continue;
       u0 = std::min(u0, px2_[i].x); u1 = std::max(u1, px2_[i].x);
       v0 = std::min(v0, px2_[i].y); v1 = std::max(v1, px2_[i].y);
+    }
+    // Features up to the border: part of the platform is out of view and the box centre
+    // would not be the platform's centre.
+    const double mg = p_.landing.min_edge_margin_px;
+    if (u0 < mg || v0 < mg || u1 > p_.camera.width - 1 - mg || v1 > p_.camera.height - 1 - mg) {
+      r.reason = Reject::kPlatformAtEdge;
+      return false;
     }
     au = 0.5 * (u0 + u1);
     av = 0.5 * (v0 + v1);

@@ -39,6 +39,7 @@ enum class Reject : std::uint8_t {
   kInconsistentMotion, // decomposition disagrees with the pose source's rotation
   kBadGeometry,        // result outside physical bounds (behind camera, negative height...)
   kNoOpening,          // ingress: no opening block
+  kPlatformAtEdge,     // landing: platform features reach the image border (partly out of view)
   kCount
 };
 const char* to_string(Reject r);

@@ -25,7 +25,7 @@ constexpr std::uint8_t kFcLoadTable = 3; // LoadTableCmd
 
 // Reject reasons (VisionResult::reason, WaypointPkt::reject_reason, HK counters index).
 // Values match vision::Reject in pipeline.hpp.
-constexpr int kNumRejectReasons = 14;
+constexpr int kNumRejectReasons = 15;
 
 constexpr std::uint8_t kModeLanding = 0;
 constexpr std::uint8_t kModeIngress = 1;

@@ -48,6 +48,7 @@ struct LandingParams {
   int min_platform_inliers = 12;    // support on the second plane that means "platform"
   double min_floor_inlier_ratio = 0.25;
   bool align_homographies = true;   // the paper's accuracy step
+  double min_edge_margin_px = 20;   // platform features this close to the border: reject
   bool aim_box_centre = true;       // aim at the platform features' box centre (else centroid)
   bool parallel_platform = true;    // alignment constrains the platform top parallel to the floor
   double max_rotation_disagreement_rad = 0.15;  // vs pose-source relative rotation

@@ -36,6 +36,8 @@ const fsw::ParamDesc kParams[] = {
     {"landing.min_platform_inliers", ParamType::kInt, "", 4, 2000, true, "second-plane support = platform"},
     {"landing.min_floor_inlier_ratio", ParamType::kFloat, "", 0.0, 1.0, true, "dominant-plane inliers / matches"},
     {"landing.align_homographies", ParamType::kBool, "", 0, 0, true, "align both planes to one motion"},
+    {"landing.min_edge_margin_px", ParamType::kFloat, "px", 0, 200, true,
+     "platform features closer than this to the image border: platform_at_edge"},
     {"landing.aim_box_centre", ParamType::kBool, "", 0, 0, true, "aim at the features' box centre (else centroid)"},
     {"landing.parallel_platform", ParamType::kBool, "", 0, 0, true, "platform top parallel to the floor"},
     {"landing.max_rotation_disagreement_rad", ParamType::kFloat, "rad", 0.001, 1.0, true,
@@ -133,6 +135,7 @@ bool params_from_table(const fsw::TableImage& t, AppParams& o) {
   p.landing.align_homographies = t.get_bool("landing.align_homographies", true);
   p.landing.parallel_platform = t.get_bool("landing.parallel_platform", true);
   p.landing.aim_box_centre = t.get_bool("landing.aim_box_centre", true);
+  p.landing.min_edge_margin_px = t.get_float("landing.min_edge_margin_px", 20);
   p.landing.max_rotation_disagreement_rad = t.get_float("landing.max_rotation_disagreement_rad", 0.15);
   p.landing.max_normal_angle_rad = t.get_float("landing.max_normal_angle_rad", 0.35);
   p.ingress.min_opening_outliers = static_cast<int>(t.get_int("ingress.min_opening_outliers", 8));

@@ -87,6 +87,7 @@ bool add_result(const VisionResult& r, const RenderedPair& p, const CameraModel&
   st.lateral.push_back((r.waypoint_w.head<2>() - truth.head<2>()).norm());
   st.vertical.push_back(std::fabs(r.waypoint_w.z() - truth.z()));
   st.height.push_back(std::fabs(r.platform_height_m - h));
+  st.centre_offset.push_back((r.waypoint_w.head<2>() - st.centre_xy).norm());
   return true;
 }
 
@@ -107,10 +108,11 @@ std::string stats_json(const ErrStats& st) {
                 "{\"lateral_err_m\": {\"p50\": %.5f, \"p95\": %.5f, \"max\": %.5f}, "
                 "\"vertical_err_m\": {\"p50\": %.5f, \"p95\": %.5f, \"max\": %.5f}, "
                 "\"height_err_m\": {\"p50\": %.5f, \"p95\": %.5f}, \"waypoint_fraction\": %.4f, \"valid\": %d, "
-                "\"pairs\": %d, \"rejects\": {",
+                "\"pairs\": %d, \"centre_offset_m\": {\"p50\": %.4f, \"p95\": %.4f}, \"rejects\": {",
                 percentile(st.lateral, 0.5), percentile(st.lateral, 0.95), mx_l, percentile(st.vertical, 0.5),
                 percentile(st.vertical, 0.95), mx_v, percentile(st.height, 0.5), percentile(st.height, 0.95),
-                st.pairs ? static_cast<double>(st.valid) / st.pairs : 0.0, st.valid, st.pairs);
+                st.pairs ? static_cast<double>(st.valid) / st.pairs : 0.0, st.valid, st.pairs,
+                percentile(st.centre_offset, 0.5), percentile(st.centre_offset, 0.95));
   std::string s = buf;
   bool first = true;
   for (int i = 1; i < kRejectCount; ++i) {

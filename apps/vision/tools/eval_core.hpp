@@ -44,6 +44,8 @@ struct PairGenerator {
 
 struct ErrStats {
   std::vector<double> lateral, vertical, height;
+  std::vector<double> centre_offset;  // waypoint to the platform top centre, horizontal
+  Eigen::Vector2d centre_xy = Eigen::Vector2d::Zero();
   int pairs = 0, valid = 0;
   double reject_counts[kRejectCount] = {};
 };

@@ -87,7 +87,7 @@ Scene landing_scene(double cx, double cy, double sx, double sy, double h) {
 Scene ingress_scene(double wall_x, double y0, double y1, double z0, double z1, bool with_opening) {
   Scene s;
   s.textures.push_back(load_texture("graf1.png"));     // wall
-  s.textures.push_back(load_texture("aero1.jpg"));     // what lies behind
+  s.textures.push_back(load_texture("aero1.jpg") * 0.45);  // what lies behind: a darker room
   s.textures.push_back(load_texture("building.jpg"));  // floor
   const Eigen::Vector3d Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ(), X = Eigen::Vector3d::UnitX();
   Quad wall = make_quad(Eigen::Vector3d(wall_x, -4, 0), Y, Z, 8, 4, 0, 0.0025);
@@ -96,7 +96,7 @@ Scene ingress_scene(double wall_x, double y0, double y1, double z0, double z1, b
     wall.hu0 = y0 + 4; wall.hu1 = y1 + 4; wall.hv0 = z0; wall.hv1 = z1;
   }
   s.quads.push_back(wall);
-  s.quads.push_back(make_quad(Eigen::Vector3d(wall_x + 2.5, -6, 0), Y, Z, 12, 5, 1, 0.004));
+  s.quads.push_back(make_quad(Eigen::Vector3d(wall_x + 1.5, -6, 0), Y, Z, 12, 5, 1, 0.0025));
   s.quads.push_back(make_quad(Eigen::Vector3d(wall_x - 6, -6, 0), X, Y, 12, 12, 2, 0.004));
   s.wall_x_m = wall_x;
   s.opening_y0_m = y0; s.opening_y1_m = y1; s.opening_z0_m = z0; s.opening_z1_m = z1;

@@ -109,6 +109,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   vision::synth::ErrStats full, single;
+  full.centre_xy = single.centre_xy = Eigen::Vector2d(gen.spec.cx_m, gen.spec.cy_m);
   for (int i = 0; i < pairs; ++i) {
     const vision::synth::RenderedPair rp = gen.next();
     vision::FrameIn a{&rp.img1, 0, rp.meas1, true}, b{&rp.img2, 100000, rp.meas2, true};

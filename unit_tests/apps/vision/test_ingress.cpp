@@ -1,0 +1,111 @@
+// Ingress. OpeningDetector on a controlled image: a textured wall with a dark framed opening,
+// wall inliers everywhere on the wall, outliers in only part of the opening (the rest is
+// featureless) and a few false outliers on the wall surface: the block must be the whole
+// opening, bounded by its edge lines. End to end: a plain wall gives no opening.
+// (Known gap, docs/vision.md: on the photo-textured ray-cast ingress scene the opening edges
+// are not found by the Hough step, so the end-to-end opening case is not asserted here.)
+#include <CppUTest/TestHarness.h>
+
+#include <cmath>
+#include <string>
+
+#include "eval_core.hpp"
+#include "pipeline.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+namespace {
+
+vision::VehiclePose at(double x, double y, double z) {
+  vision::VehiclePose v;
+  v.p_w = Eigen::Vector3d(x, y, z);
+  v.q_wb = Eigen::Quaterniond::Identity();  // facing +x, toward the wall
+  return v;
+}
+
+struct IngressRun {
+  vision::CameraModel cam;
+  vision::VisionPipeline pipe;
+  IngressRun() {
+    cam = vision::synth::eval_camera();
+    vision::synth::set_forward_mount(cam, 0.05, 0.0, 0.0);
+    vision::VisionParams p;
+    p.camera = cam;
+    pipe.init(p, vision::Mode::kIngress);
+  }
+  vision::VisionResult run(const vision::synth::Scene& sc, const vision::VehiclePose& a, const vision::VehiclePose& b) {
+    vision::synth::RenderOptions o;
+    o.supersample = 1;
+    o.seed = 3;
+    const cv::Mat ia = vision::synth::render(sc, cam, a, o);
+    o.seed = 4;
+    const cv::Mat ib = vision::synth::render(sc, cam, b, o);
+    return pipe.process_pair(vision::FrameIn{&ia, 0, a, true}, vision::FrameIn{&ib, 1, b, true}, true);
+  }
+};
+
+}  // namespace
+
+TEST_GROUP(VisionIngress){};
+
+TEST(VisionIngress, PlainWallGivesNoOpening) {
+  IngressRun run;
+  const vision::synth::Scene sc = vision::synth::ingress_scene(1.6, -0.3, 0.3, 0.9, 1.5, false);
+  const vision::VisionResult r = run.run(sc, at(0.0, -0.15, 1.2), at(0.15, 0.15, 1.25));
+  CHECK(!r.valid);
+  CHECK_EQUAL(static_cast<int>(vision::Reject::kNoOpening), static_cast<int>(r.reason));
+  CHECK(r.n_plane1_inliers > 100);
+}
+
+TEST(VisionIngress, DetectorFindsTheFramedBlockDespiteFeaturelessPartAndWallOutliers) {
+  vision::IngressParams ip;
+  vision::OpeningDetector det;
+  CHECK(det.init(640, 480, ip));
+  cv::Mat img(480, 640, CV_8U);
+  cv::RNG rng(5);
+  rng.fill(img, cv::RNG::UNIFORM, 90, 200);
+  cv::GaussianBlur(img, img, cv::Size(5, 5), 1.5);
+  const cv::Rect open(250, 150, 180, 200);  // x 250..430, y 150..350
+  img(open).setTo(cv::Scalar(25));
+  std::vector<vision::Point2> px;
+  std::vector<std::uint8_t> in;
+  for (int k = 0; k < 400; ++k) {  // wall inliers, not inside the opening
+    const vision::Point2 p{rng.uniform(5.0, 635.0), rng.uniform(5.0, 475.0)};
+    if (open.contains(cv::Point(static_cast<int>(p.x), static_cast<int>(p.y)))) continue;
+    px.push_back(p);
+    in.push_back(1);
+  }
+  for (int k = 0; k < 20; ++k) {  // outliers only in the left half of the opening
+    px.push_back({rng.uniform(260.0, 330.0), rng.uniform(170.0, 330.0)});
+    in.push_back(0);
+  }
+  for (int k = 0; k < 6; ++k) {  // false outliers scattered on the wall
+    px.push_back({rng.uniform(20.0, 200.0), rng.uniform(20.0, 460.0)});
+    in.push_back(0);
+  }
+  vision::OpeningBox box;
+  const bool found = det.detect(img, px.data(), in.data(), static_cast<int>(px.size()), box);
+  CHECK_TEXT(found, ("v=" + std::to_string(box.n_vertical_lines) + " h=" + std::to_string(box.n_horizontal_lines)).c_str());
+  DOUBLES_EQUAL(250.0, box.left_px, 4.0);
+  DOUBLES_EQUAL(430.0, box.right_px, 4.0);
+  DOUBLES_EQUAL(150.0, box.top_px, 4.0);
+  DOUBLES_EQUAL(350.0, box.bottom_px, 4.0);
+  CHECK(box.left_is_line && box.right_is_line);
+  CHECK_EQUAL(0, box.inliers);
+  CHECK(box.outliers >= 20);
+}
+
+TEST(VisionIngress, DetectorReportsNothingOnAPlainWall) {
+  vision::IngressParams ip;
+  vision::OpeningDetector det;
+  CHECK(det.init(640, 480, ip));
+  cv::Mat img(480, 640, CV_8U);
+  cv::RNG rng(6);
+  rng.fill(img, cv::RNG::UNIFORM, 90, 200);
+  std::vector<vision::Point2> px;
+  std::vector<std::uint8_t> in;
+  for (int k = 0; k < 400; ++k) { px.push_back({rng.uniform(5.0, 635.0), rng.uniform(5.0, 475.0)}); in.push_back(1); }
+  for (int k = 0; k < 10; ++k) { px.push_back({rng.uniform(5.0, 635.0), rng.uniform(5.0, 475.0)}); in.push_back(0); }
+  vision::OpeningBox box;
+  CHECK(!det.detect(img, px.data(), in.data(), static_cast<int>(px.size()), box));
+}
