@@ -191,7 +191,7 @@ struct Confirm {
   bool have_baseline = false;
   double base_cmd = 0;
   double base_err = 0;
-  double ci_base_rejected = -1;
+  char mid_text[8] = {0};  // "0x1880": how ci's events name the command
   bool is_reset = false;  // RESET_COUNTERS zeroes the very counter we watch: use its event
 };
 
@@ -205,7 +205,10 @@ int judge(const fsw::MessageDictionary& dict, Confirm& c, const std::uint8_t* p,
   const fsw::MsgId mid = fsw::get_msg_id(p);
   if (is_event(p, len)) {
     const fsw::EventPacket ev = read_event(p, len);
-    const bool ours = upper(ev.app) == c.app || upper(ev.app) == "CI";
+    // ci's rejection events name the message id; only those about our command count, so a
+    // flood of other rejections cannot be mistaken for ours.
+    const bool ci_about_us = upper(ev.app) == "CI" && std::strstr(ev.text, c.mid_text) != nullptr;
+    const bool ours = upper(ev.app) == c.app || ci_about_us;
     if (sent) print_event(p, len);
     if (sent && c.is_reset && upper(ev.app) == c.app && ev.event_id == fsw::kEvtResetCounters) {
       std::printf("ACCEPTED: %s reports counters reset\n", ev.app);
@@ -216,18 +219,6 @@ int judge(const fsw::MessageDictionary& dict, Confirm& c, const std::uint8_t* p,
       return -1;
     }
     return 0;
-  }
-  const fsw::MessageDesc* ci_hk = dict.find_by_name("CI.HK");
-  if (ci_hk != nullptr && mid == ci_hk->mid) {
-    double rej = 0;
-    if (read_field(*ci_hk, p, len, "commands_rejected", rej)) {
-      if (!sent) c.ci_base_rejected = rej;
-      if (sent && c.ci_base_rejected >= 0 && rej > c.ci_base_rejected && c.app != "CI") {
-        std::printf("REJECTED at command ingest (CI.HK commands_rejected %.0f -> %.0f); see 'gnd events'\n",
-                    c.ci_base_rejected, rej);
-        return -1;
-      }
-    }
   }
   if (c.hk == nullptr || mid != c.hk->mid) return 0;
   double cmd = 0, err = 0;
@@ -269,6 +260,7 @@ int cmd_send(const fsw::MessageDictionary& dict, const LinkOptions& opt, const s
   Confirm c;
   c.app = upper(name.substr(0, name.find('.')));
   c.hk = dict.find_by_name((c.app + ".HK").c_str());
+  std::snprintf(c.mid_text, sizeof c.mid_text, "0x%04X", fsw::get_msg_id(datagram.data()));
   const std::string uname = upper(name);
   c.is_reset = uname.size() > 15 && uname.compare(uname.size() - 15, 15, ".RESET_COUNTERS") == 0;
   if (c.hk != nullptr) {
