@@ -2,7 +2,9 @@
 // Renders N frame pairs from random vantage points 1-2 m above the floor around the platform
 // and prints, for the full pipeline (two homographies aligned) and for the single-homography
 // variant without alignment, the waypoint and platform-height errors as JSON.
+#include <chrono>
 #include <cstdio>
+#include <vector>
 #include <filesystem>
 #include <string>
 
@@ -25,6 +27,8 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "random seed");
   bool verbose = false;
   double ransac_px = -1, resp_thr = -1;
+  std::string detector = "censure";
+  app.add_option("--detector", detector, "censure | orb | fast")->check(CLI::IsMember({"censure", "orb", "fast"}));
   int max_features = -1, min_platform = -1;
   app.add_option("--ransac-px", ransac_px, "override RANSAC threshold (px)");
   app.add_option("--max-features", max_features, "override features per frame");
@@ -100,6 +104,9 @@ int main(int argc, char** argv) {
   vision::VisionParams p;
   p.camera = gen.cam;
   if (ransac_px > 0) p.ransac.threshold_px = ransac_px;
+  p.detector.kind = detector == "orb" ? vision::DetectorKind::kOrb
+                                      : detector == "fast" ? vision::DetectorKind::kFast : vision::DetectorKind::kCenSurE;
+  p.descriptor = detector == "orb" ? vision::DescriptorKind::kOrb : vision::DescriptorKind::kRingBinary;
   if (max_features > 0) p.detector.max_features = max_features;
   if (min_platform > 0) p.landing.min_platform_inliers = min_platform;
   if (resp_thr > 0) p.detector.response_threshold = static_cast<float>(resp_thr);
@@ -109,12 +116,20 @@ int main(int argc, char** argv) {
     return 2;
   }
   vision::synth::ErrStats full, single;
+  std::vector<double> pair_ms;
   full.centre_xy = single.centre_xy = Eigen::Vector2d(gen.spec.cx_m, gen.spec.cy_m);
   for (int i = 0; i < pairs; ++i) {
     const vision::synth::RenderedPair rp = gen.next();
     vision::FrameIn a{&rp.img1, 0, rp.meas1, true}, b{&rp.img2, 100000, rp.meas2, true};
     vision::VisionResult ra, rs;
-    pipe.process_pair_both(a, b, ra, rs);
+    const auto t0 = std::chrono::steady_clock::now();
+    ra = pipe.process_pair(a, b, true);
+    const auto t1 = std::chrono::steady_clock::now();
+    pair_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    {
+      vision::VisionResult tmp;
+      pipe.process_pair_both(a, b, tmp, rs);
+    }
     vision::synth::add_result(ra, rp, gen.cam, spec.height_m, full);
     if (verbose) {
       std::fprintf(stderr, "pair %d valid=%d reason=%s m=%d n1=%d n2=%d base=%.3f h=%.4f err_h=%.4f rms=%.2e->%.2e rot=%.4f\n", i,
@@ -125,8 +140,9 @@ int main(int argc, char** argv) {
     vision::synth::add_result(rs, rp, gen.cam, spec.height_m, single);
   }
   std::printf("{\"scenario\": \"%s\", \"platform_source\": \"%s\", \"renderer\": \"%s\", "
-              "\"platform_m\": [%.3f, %.3f, %.3f], \"pairs\": %d, \"seed\": %u,\n \"full\": %s,\n \"single\": %s}\n",
+              "\"platform_m\": [%.3f, %.3f, %.3f], \"pairs\": %d, \"seed\": %u, \"detector\": \"%s\", "
+              "\"pair_ms_p50\": %.2f,\n \"full\": %s,\n \"single\": %s}\n",
               scenario.c_str(), source.c_str(), renderer.c_str(), spec.sx_m, spec.sy_m, spec.height_m, pairs, seed,
-              vision::synth::stats_json(full).c_str(), vision::synth::stats_json(single).c_str());
+              detector.c_str(), vision::synth::percentile(pair_ms, 0.5), vision::synth::stats_json(full).c_str(), vision::synth::stats_json(single).c_str());
   return 0;
 }
