@@ -244,6 +244,7 @@ int main(int argc, char** argv) {
       if (pid == 0) {
         sil::SilOptions opt;
         opt.tables_dir = tables;
+        opt.quiet = std::getenv("CAMPAIGN_VERBOSE") == nullptr;  // events on the console for debugging
         sil::SilReport rep;
         const int rc = sil::run_scenario(res[next].spec.sc, opt, rep);
         if (rc == 0) {

@@ -174,7 +174,8 @@ void landing_overrides(std::string& aut, const sim::Scenario& sc) {
   set_key(aut, "search_z_m", array3(zs, static_cast<std::size_t>(n)));
 }
 
-bool make_run_tables(const std::string& src, const sim::Scenario& sc, std::string& dir_out, std::string* err) {
+bool make_run_tables(const std::string& src, const sim::Scenario& sc, const SilOptions& opt, std::string& dir_out,
+                     std::string* err) {
   char tmpl[] = "/tmp/quadfsw-sil-XXXXXX";
   if (mkdtemp(tmpl) == nullptr) {
     *err = "mkdtemp failed";
@@ -202,6 +203,9 @@ bool make_run_tables(const std::string& src, const sim::Scenario& sc, std::strin
       ingress_overrides(text, sc);
     } else if (name == "autonomy.toml") {
       landing_overrides(text, sc);
+    }
+    if (name == "autonomy.toml") {
+      for (const auto& kv : opt.autonomy_overrides) set_key(text, kv.first, kv.second);
     } else if (name == "camera.toml") {
       camera_overrides(text, sc);
     } else if (name == "vision.toml") {
@@ -449,7 +453,7 @@ int run_scenario(const sim::Scenario& sc, const SilOptions& opt, SilReport& out)
     return 2;
   }
   std::string tables;
-  if (!make_run_tables(opt.tables_dir, sc, tables, &err)) {
+  if (!make_run_tables(opt.tables_dir, sc, opt, tables, &err)) {
     std::fprintf(stderr, "sil: %s\n", err.c_str());
     remove_run_tables(tables);
     return 2;

@@ -5,6 +5,8 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "fsw/executive.hpp"
 #include "scenario.hpp"
@@ -22,6 +24,8 @@ struct SilOptions {
   double start_delay_s = 1.0;          // START this long after the takeoff hold
   double settle_after_end_s = 1.0;     // keep simulating after the end to see the outcome
   bool keep_traces = true;
+  // Extra autonomy.toml settings applied last (tests: e.g. a smaller n_min).
+  std::vector<std::pair<std::string, std::string>> autonomy_overrides;
   // Operator script: kMission = takeoff, then start; kLandHere = takeoff, then land here
   // (exercises descent, contact and the touchdown monitor without vision).
   enum class Script { kMission, kLandHere } script = Script::kMission;
