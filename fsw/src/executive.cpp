@@ -1,6 +1,8 @@
 #include "fsw/executive.hpp"
 
+#include <cerrno>
 #include <csignal>
+#include <sys/stat.h>
 #include <initializer_list>
 #include <cstdio>
 #include <cstring>
@@ -29,6 +31,71 @@ AppFactory AppRegistry::find(const char* name) const {
 
 // ---------------- the executive's own app ----------------
 namespace {
+
+void describe_table_service(MessageDictionary& dict) {
+  static const FieldDesc kLoad[] = {
+      FSW_FIELD(ExecTableFileCmd, table, kChar, "", "table name or owning app name"),
+      FSW_FIELD(ExecTableFileCmd, file, kChar, "", "NAME.toml (tables dir) or staging/NAME.toml"),
+  };
+  static const FieldDesc kAct[] = {FSW_FIELD(ExecTableCmd, table, kChar, "", "table name or owning app name")};
+  static const FieldDesc kDump[] = {
+      FSW_FIELD(ExecTableFileCmd, table, kChar, "", "table name or owning app name"),
+      FSW_FIELD(ExecTableFileCmd, file, kChar, "", "NAME.toml in the dump dir; empty = <table>.toml"),
+  };
+  static const FieldDesc kHk[] = {
+      FSW_FIELD(ExecTableHkPacket, table, kChar, "", "table name"),
+      FSW_FIELD(ExecTableHkPacket, app, kChar, "", "owning app"),
+      FSW_FIELD(ExecTableHkPacket, active_crc, kU32, "", "CRC-32 of the active table"),
+      FSW_FIELD(ExecTableHkPacket, loads, kU32, "", "validated loads"),
+      FSW_FIELD(ExecTableHkPacket, rejects, kU32, "", "loads rejected by validation"),
+      FSW_FIELD(ExecTableHkPacket, activations, kU32, "", "activations by the owning app"),
+      FSW_FIELD(ExecTableHkPacket, last_result, kU8, "", "TableStatus of the last load (0 ok, see table.hpp)"),
+      FSW_FIELD(ExecTableHkPacket, staged, kU8, "", "1: ground load validated, waiting for TABLE_ACTIVATE"),
+      FSW_FIELD(ExecTableHkPacket, pending, kU8, "", "1: activation requested, waiting for the app's cycle"),
+      FSW_FIELD(ExecTableHkPacket, has_active, kU8, "", "1: the table has an active image"),
+      FSW_FIELD(ExecTableHkPacket, index, kU16, "", "index of this table"),
+      FSW_FIELD(ExecTableHkPacket, count, kU16, "", "tables registered"),
+  };
+  MessageDesc d;
+  d.name = "EXEC.TABLE_HK";
+  d.mid = kExecTableHkMid;
+  d.size = sizeof(ExecTableHkPacket);
+  d.description = "Table status, one packet per registered table each exec cycle";
+  d.fields = kHk;
+  d.field_count = sizeof kHk / sizeof kHk[0];
+  (void)dict.add(d);
+  struct Cmd {
+    const char* name;
+    std::uint8_t fc;
+    std::uint16_t size;
+    const char* desc;
+    const FieldDesc* f;
+    std::uint16_t n;
+  };
+  const Cmd cmds[] = {
+      {"EXEC.TABLE_LOAD", kExecFcTableLoad, sizeof(ExecTableFileCmd),
+       "Parse + validate a table file into the table's inactive buffer and hold it for TABLE_ACTIVATE", kLoad, 2},
+      {"EXEC.TABLE_ACTIVATE", kExecFcTableActivate, sizeof(ExecTableCmd),
+       "Release the loaded table: the owning app swaps it in at its next cycle", kAct, 1},
+      {"EXEC.TABLE_DUMP", kExecFcTableDump, sizeof(ExecTableFileCmd),
+       "Write the active table as TOML into the dump directory; the event reports its CRC", kDump, 2},
+  };
+  for (const Cmd& c : cmds) {
+    MessageDesc m;
+    m.name = c.name;
+    m.mid = kExecCmdMid;
+    m.kind = MsgKind::kCommand;
+    m.function_code = c.fc;
+    m.size = c.size;
+    m.description = c.desc;
+    m.fields = c.f;
+    m.field_count = c.n;
+    (void)dict.add(m);
+  }
+}
+
+// String arguments must be NUL-terminated inside their field.
+bool terminated(const char* field, std::size_t cap) { return std::memchr(field, '\0', cap) != nullptr; }
 
 void describe_exec(MessageDictionary& dict) {
   static const FieldDesc kHk[] = {
@@ -89,6 +156,7 @@ void describe_exec(MessageDictionary& dict) {
     c.description = kDesc[fc];
     (void)dict.add(c);
   }
+  describe_table_service(dict);
 }
 
 class ExecApp final : public App {
@@ -103,7 +171,9 @@ class ExecApp final : public App {
   }
   void cycle(std::uint64_t now_us) override {
     process_commands(pipe_);
+    report_activations();
     send_hk(now_us);
+    send_table_hk(now_us);
     send_sb_stats(now_us);
     Scheduler* s = exec_.scheduler();
     if (s != nullptr) {
@@ -116,9 +186,20 @@ class ExecApp final : public App {
 
  protected:
   std::size_t command_length(std::uint8_t fc) const override {
-    return (fc == kExecFcResetSchedStats || fc == kExecFcResetEventFilters) ? kCmdHeaderSize : 0;
+    switch (fc) {
+      case kExecFcResetSchedStats:
+      case kExecFcResetEventFilters: return kCmdHeaderSize;
+      case kExecFcTableLoad:
+      case kExecFcTableDump: return sizeof(ExecTableFileCmd);
+      case kExecFcTableActivate: return sizeof(ExecTableCmd);
+      default: return 0;
+    }
   }
-  bool handle_command(std::uint8_t fc, const void*, std::size_t) override {
+  bool handle_command(std::uint8_t fc, const void* packet, std::size_t len) override {
+    if (fc == kExecFcTableLoad) return table_load(packet);
+    if (fc == kExecFcTableActivate) return table_activate(packet);
+    if (fc == kExecFcTableDump) return table_dump(packet);
+    (void)len;
     if (fc == kExecFcResetSchedStats && exec_.scheduler()) {
       exec_.scheduler()->reset_stats();
       event(46, EventType::kInfo, "scheduler statistics reset");
@@ -137,6 +218,130 @@ class ExecApp final : public App {
   }
 
  private:
+  // Resolve the table argument; raises the event and returns -1 if unknown.
+  int find_table(const char* arg, std::size_t cap) {
+    const int idx = terminated(arg, cap) ? exec_.table_registry().find(arg) : -1;
+    if (idx < 0) {
+      event(kEvtExecTableUnknown, EventType::kError, "table command: no table or app named '%.*s'",
+            static_cast<int>(kTableNameMax - 1), arg);
+    }
+    return idx;
+  }
+
+  bool table_load(const void* packet) {
+    ExecTableFileCmd c;
+    std::memcpy(&c, packet, sizeof c);
+    const int idx = find_table(c.table, sizeof c.table);
+    if (idx < 0) return false;
+    char path[256];
+    const ExecOptions& o = exec_.options();
+    if (!terminated(c.file, sizeof c.file) ||
+        !resolve_table_load_path(c.file, o.tables_dir, o.staging_dir, path, sizeof path)) {
+      event(kEvtExecTableBadPath, EventType::kError,
+            "table load: file '%.48s' refused (NAME.toml or staging/NAME.toml only)", c.file);
+      return false;
+    }
+    TableRegistry& reg = exec_.table_registry();
+    Table& t = *reg.table_at(static_cast<std::size_t>(idx));
+    // Parsing allocates (toml++): a ground-commanded maintenance action, not the fixed-rate
+    // path. It fills only the inactive buffer; the owning app's live parameters are untouched.
+    const TableStatus st = t.stage(path, ctx_->events, reg.app_at(static_cast<std::size_t>(idx)));
+    awaiting_[idx] = false;
+    if (st != TableStatus::kOk) {
+      event(kEvtExecTableLoadFailed, EventType::kError, "table %s: load of %.48s failed: %s; active unchanged",
+            t.schema().name, c.file, to_string(st));
+      return false;
+    }
+    event(kEvtExecTableLoaded, EventType::kInfo, "table %s: %.48s validated and staged; send TABLE_ACTIVATE",
+          t.schema().name, c.file);
+    return true;
+  }
+
+  bool table_activate(const void* packet) {
+    ExecTableCmd c;
+    std::memcpy(&c, packet, sizeof c);
+    const int idx = find_table(c.table, sizeof c.table);
+    if (idx < 0) return false;
+    TableRegistry& reg = exec_.table_registry();
+    Table& t = *reg.table_at(static_cast<std::size_t>(idx));
+    if (!t.request_activate()) {
+      event(kEvtExecTableActivateFailed, EventType::kError, "table %s: activate refused, no validated load pending",
+            t.schema().name);
+      return false;
+    }
+    awaiting_[idx] = true;
+    event(kEvtExecTableActivateRequested, EventType::kInfo, "table %s: activation requested, %s swaps at its next cycle",
+          t.schema().name, reg.app_at(static_cast<std::size_t>(idx)));
+    return true;
+  }
+
+  bool table_dump(const void* packet) {
+    ExecTableFileCmd c;
+    std::memcpy(&c, packet, sizeof c);
+    const int idx = find_table(c.table, sizeof c.table);
+    if (idx < 0) return false;
+    Table& t = *exec_.table_registry().table_at(static_cast<std::size_t>(idx));
+    char name[kExecFileArgMax + 8];
+    if (!terminated(c.file, sizeof c.file)) c.file[0] = '\0';
+    if (c.file[0] == '\0') {
+      std::snprintf(name, sizeof name, "%s.toml", t.schema().name);
+    } else {
+      std::snprintf(name, sizeof name, "%s", c.file);
+    }
+    char path[256];
+    const char* dir = exec_.options().dump_dir;
+    if (!resolve_table_dump_path(name, dir, path, sizeof path)) {
+      event(kEvtExecTableBadPath, EventType::kError, "table dump: file '%.48s' refused (NAME.toml only)", name);
+      return false;
+    }
+    if (::mkdir(dir, 0755) != 0 && errno != EEXIST) {
+      event(kEvtExecTableDumpFailed, EventType::kError, "table %s: cannot create dump dir %.60s", t.schema().name, dir);
+      return false;
+    }
+    if (!t.dump(path)) {
+      event(kEvtExecTableDumpFailed, EventType::kError, "table %s: dump to %.60s failed", t.schema().name, path);
+      return false;
+    }
+    event(kEvtExecTableDumped, EventType::kInfo, "table %s dumped to %.60s, crc 0x%08X", t.schema().name, path,
+          t.crc());
+    return true;
+  }
+
+  // Confirms on the ground link that the owning app really swapped the table in.
+  void report_activations() {
+    const TableRegistry& reg = exec_.table_registry();
+    for (std::size_t i = 0; i < reg.size() && i < TableRegistry::kCapacity; ++i) {
+      const Table& t = *reg.table_at(i);
+      if (!awaiting_[i] || t.pending()) continue;
+      awaiting_[i] = false;
+      event(kEvtExecTableActivated, EventType::kInfo, "table %s activated by %s, crc 0x%08X", t.schema().name,
+            reg.app_at(i), t.crc());
+    }
+  }
+
+  void send_table_hk(std::uint64_t now_us) {
+    const TableRegistry& reg = exec_.table_registry();
+    const std::size_t n = reg.size();
+    for (std::size_t i = 0; i < n && i < TableRegistry::kCapacity; ++i) {
+      const Table& t = *reg.table_at(i);
+      init_tlm(tbl_, kExecTableHkMid);
+      set_timestamp_us(&tbl_, now_us);
+      std::snprintf(tbl_.table, sizeof tbl_.table, "%s", t.schema().name);
+      std::snprintf(tbl_.app, sizeof tbl_.app, "%s", reg.app_at(i));
+      tbl_.active_crc = t.crc();
+      tbl_.loads = t.load_count();
+      tbl_.rejects = t.reject_count();
+      tbl_.activations = t.activation_count();
+      tbl_.last_result = static_cast<std::uint8_t>(t.last_result());
+      tbl_.staged = t.staged() ? 1 : 0;
+      tbl_.pending = t.pending() ? 1 : 0;
+      tbl_.has_active = t.has_active() ? 1 : 0;
+      tbl_.index = static_cast<std::uint16_t>(i);
+      tbl_.count = static_cast<std::uint16_t>(n);
+      (void)ctx_->sb->publish(&tbl_, sizeof tbl_);
+    }
+  }
+
   void send_hk(std::uint64_t now_us) {
     init_tlm(hk_, kExecHkMid);
     set_timestamp_us(&hk_, now_us);
@@ -201,6 +406,8 @@ class ExecApp final : public App {
   ExecHkPacket hk_{};
   SbStatsPacket sbs_{};
   SchedHkPacket sched_{};
+  ExecTableHkPacket tbl_{};
+  bool awaiting_[TableRegistry::kCapacity] = {false};  // activation requested, not yet confirmed
 };
 
 std::atomic<bool> g_stop{false};
@@ -328,6 +535,8 @@ void Executive::start_app(const char* name) {
     return;
   }
   std::unique_ptr<App> app;
+  // Tables the app constructs (or creates in init) register under its name for EXEC.TABLE_*.
+  TableRegistrationScope table_scope(table_registry_, name);
   try {
     app = f();
   } catch (...) {
@@ -351,6 +560,7 @@ void Executive::start_app(const char* name) {
     ++failed_count_;
     events_->send("EXEC", kEvtExecAppFailed, EventType::kError, "app '%s' init failed; not scheduled", name);
     app->shutdown();
+    table_registry_.remove_app(name);  // never scheduled: nothing would ever activate them
     if (failed_app_count_ < kExecMaxApps) failed_apps_[failed_app_count_++] = std::move(app);
     return;
   }

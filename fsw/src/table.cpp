@@ -100,9 +100,36 @@ std::size_t TableImage::get_array(const char* key, double* out, std::size_t cap)
 }
 
 // ---------------- Table ----------------
+namespace {
+// The open registration scope of this thread (executive start-up only).
+thread_local TableRegistry* t_scope_reg = nullptr;
+thread_local const char* t_scope_app = nullptr;
+}  // namespace
+
 Table::Table(const TableSchema& schema) : schema_(schema) {
   bufs_[0].schema_ = &schema_;
   bufs_[1].schema_ = &schema_;
+  if (t_scope_reg != nullptr && t_scope_reg->add(t_scope_app, this)) registry_ = t_scope_reg;
+}
+
+Table::~Table() {
+  if (registry_ != nullptr) registry_->remove(this);
+}
+
+TableStatus Table::stage(const char* path, EventService* events, const char* app) {
+  const TableStatus st = load(path, events, app);
+  if (st == TableStatus::kOk) {
+    pending_ = false;
+    staged_ = true;
+  }
+  return st;
+}
+
+bool Table::request_activate() {
+  if (!staged_) return false;
+  staged_ = false;
+  pending_ = true;
+  return true;
 }
 
 TableStatus Table::reject(TableStatus st, const char* src, const char* key, const char* rule, EventService* ev,
@@ -111,6 +138,8 @@ TableStatus Table::reject(TableStatus st, const char* src, const char* key, cons
                 to_string(st), rule ? rule : "");
   ++rejects_;
   pending_ = false;
+  staged_ = false;  // the inactive buffer now holds the rejected text: nothing to release
+  last_result_ = st;
   if (ev) {
     // Event text is capped at 122 chars: the file's base name, then key, check and rule, so
     // the rule detail is what gets truncated if anything.
@@ -305,6 +334,8 @@ TableStatus Table::load_string(const char* text, const char* src, EventService* 
     }
   }
   pending_ = true;
+  staged_ = false;
+  last_result_ = TableStatus::kOk;
   ++loads_;
   last_error_[0] = '\0';
   return TableStatus::kOk;
@@ -322,6 +353,7 @@ TableStatus Table::load_defaults() {
     std::snprintf(v.s, sizeof v.s, "%s", p.default_str ? p.default_str : "");
   }
   pending_ = true;
+  staged_ = false;
   return TableStatus::kOk;
 }
 
@@ -330,6 +362,7 @@ bool Table::activate() {
   active_idx_ = 1 - active_idx_;
   pending_ = false;
   has_active_ = true;
+  ++activations_;
   static thread_local char text[kTableMaxFileBytes];
   const std::size_t n = dump_to(text, sizeof text);
   crc_ = crc32(text, n);
@@ -478,6 +511,105 @@ bool write_tables_markdown(const TableCatalog& cat, const char* path) {
     }
   }
   return std::fclose(f) == 0;
+}
+
+// ---------------- TableRegistry ----------------
+bool TableRegistry::add(const char* app, Table* t) {
+  if (t == nullptr || count_ >= kCapacity) return false;
+  for (std::size_t i = 0; i < count_; ++i) {
+    if (tables_[i] == t) return false;
+  }
+  tables_[count_] = t;
+  std::snprintf(apps_[count_], kTableNameMax, "%s", app ? app : "");
+  ++count_;
+  return true;
+}
+
+void TableRegistry::remove(const Table* t) {
+  for (std::size_t i = 0; i < count_; ++i) {
+    if (tables_[i] != t) continue;
+    for (std::size_t j = i + 1; j < count_; ++j) {
+      tables_[j - 1] = tables_[j];
+      std::memcpy(apps_[j - 1], apps_[j], kTableNameMax);
+    }
+    --count_;
+    tables_[count_] = nullptr;
+    return;
+  }
+}
+
+void TableRegistry::remove_app(const char* app) {
+  if (app == nullptr) return;
+  std::size_t i = 0;
+  while (i < count_) {  // bounded: count_ shrinks on every removal
+    if (std::strcmp(apps_[i], app) == 0) {
+      tables_[i]->registry_ = nullptr;
+      remove(tables_[i]);
+    } else {
+      ++i;
+    }
+  }
+}
+
+int TableRegistry::find(const char* name) const {
+  if (name == nullptr || name[0] == '\0') return -1;
+  for (std::size_t i = 0; i < count_; ++i) {
+    if (std::strcmp(tables_[i]->schema().name, name) == 0) return static_cast<int>(i);
+  }
+  for (std::size_t i = 0; i < count_; ++i) {
+    if (std::strcmp(apps_[i], name) == 0) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+TableRegistrationScope::TableRegistrationScope(TableRegistry& reg, const char* app)
+    : prev_reg_(t_scope_reg), prev_app_(t_scope_app) {
+  t_scope_reg = &reg;
+  t_scope_app = app;
+}
+
+TableRegistrationScope::~TableRegistrationScope() {
+  t_scope_reg = prev_reg_;
+  t_scope_app = prev_app_;
+}
+
+// ---------------- table-command paths ----------------
+namespace {
+// "NAME.toml" with NAME of [A-Za-z0-9_.-], first char not '.', no "..".
+bool plain_toml_name(const char* s, std::size_t max_len) {
+  const std::size_t n = ::strnlen(s, max_len + 1);
+  if (n < 6 || n > max_len || s[0] == '.') return false;
+  if (std::strcmp(s + n - 5, ".toml") != 0 || std::strstr(s, "..") != nullptr) return false;
+  for (std::size_t i = 0; i < n; ++i) {
+    const char c = s[i];
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+                    c == '-' || c == '.';
+    if (!ok) return false;
+  }
+  return true;
+}
+bool join(const char* dir, const char* name, char* out, std::size_t cap) {
+  if (dir == nullptr || dir[0] == '\0') return false;
+  const int n = std::snprintf(out, cap, "%s/%s", dir, name);
+  return n > 0 && static_cast<std::size_t>(n) < cap;
+}
+constexpr std::size_t kMaxTableFileName = 63;
+}  // namespace
+
+bool resolve_table_load_path(const char* arg, const char* tables_dir, const char* staging_dir, char* out,
+                             std::size_t cap) {
+  if (arg == nullptr || out == nullptr) return false;
+  static constexpr char kStaging[] = "staging/";
+  if (std::strncmp(arg, kStaging, sizeof kStaging - 1) == 0) {
+    const char* name = arg + sizeof kStaging - 1;
+    return plain_toml_name(name, kMaxTableFileName) && join(staging_dir, name, out, cap);
+  }
+  return plain_toml_name(arg, kMaxTableFileName) && join(tables_dir, arg, out, cap);
+}
+
+bool resolve_table_dump_path(const char* arg, const char* dump_dir, char* out, std::size_t cap) {
+  if (arg == nullptr || out == nullptr) return false;
+  return plain_toml_name(arg, kMaxTableFileName) && join(dump_dir, arg, out, cap);
 }
 
 }  // namespace fsw

@@ -15,3 +15,6 @@ add_test(NAME fsw_exec_smoke
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(fsw_exec_smoke PROPERTIES TIMEOUT 60
   PASS_REGULAR_EXPRESSION "heartbeat beat 3.*lockstep run complete: 600 minor frames")
+
+# Executive table service end to end with the heartbeat app (EXEC.TABLE_*).
+fsw_add_cpputest(NAME fsw_table_service_tests SOURCES test_table_service.cpp LIBS fsw_core heartbeat_app TIMEOUT 60)

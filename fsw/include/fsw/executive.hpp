@@ -49,6 +49,10 @@ struct ExecOptions {
   const char* tables_dir = "tables";
   const char* startup_file = "startup.toml";    // relative to tables_dir
   const char* schedule_file = "schedule.toml";  // relative to tables_dir
+  // Table service (EXEC.TABLE_*): "staging/NAME.toml" loads from staging_dir; dumps are
+  // written into dump_dir (created on first dump).
+  const char* staging_dir = "staging";
+  const char* dump_dir = "dump";
   bool lockstep = false;
   EventConfig events;
   SbConfig sb;
@@ -64,6 +68,39 @@ constexpr MsgId kExecHkMid = make_tlm_mid(0x000);
 constexpr MsgId kSbStatsMid = make_tlm_mid(0x003);
 constexpr std::uint8_t kExecFcResetSchedStats = 2;
 constexpr std::uint8_t kExecFcResetEventFilters = 3;
+// Table service: the table argument is a table (schema) name or an app name (its first table).
+constexpr std::uint8_t kExecFcTableLoad = 4;      // ExecTableFileCmd: validate + stage
+constexpr std::uint8_t kExecFcTableActivate = 5;  // ExecTableCmd: owning app swaps at its next cycle
+constexpr std::uint8_t kExecFcTableDump = 6;      // ExecTableFileCmd: active table -> dump_dir/file
+constexpr MsgId kExecTableHkMid = make_tlm_mid(0x004);
+constexpr std::size_t kExecFileArgMax = 64;
+
+struct ExecTableCmd {
+  CmdHeader hdr;
+  char table[kTableNameMax];  // NUL-terminated
+};
+struct ExecTableFileCmd {
+  CmdHeader hdr;
+  char table[kTableNameMax];
+  char file[kExecFileArgMax];  // load: NAME.toml | staging/NAME.toml; dump: NAME.toml or "" (= <table>.toml)
+};
+
+// EXEC.TABLE_HK (0x0804): one packet per registered table, every exec cycle.
+struct ExecTableHkPacket {
+  TlmHeader hdr;
+  char table[kTableNameMax];
+  char app[kTableNameMax];
+  std::uint32_t active_crc;
+  std::uint32_t loads;        // validated loads (start-up, app and ground)
+  std::uint32_t rejects;
+  std::uint32_t activations;
+  std::uint8_t last_result;   // TableStatus of the last load (0 = ok)
+  std::uint8_t staged;        // 1: loaded by ground, waiting for TABLE_ACTIVATE
+  std::uint8_t pending;       // 1: activation requested, waiting for the owning app's cycle
+  std::uint8_t has_active;
+  std::uint16_t index;        // this table's index, 0..count-1
+  std::uint16_t count;        // tables registered
+};
 
 struct ExecHkPacket {
   TlmHeader hdr;
@@ -105,6 +142,16 @@ enum ExecEventId : std::uint16_t {
   kEvtExecStartupTable = 43,
   kEvtExecShutdown = 44,
   kEvtExecStarted = 45,
+  // 46, 47: scheduler statistics / event filters reset
+  kEvtExecTableLoaded = 48,
+  kEvtExecTableLoadFailed = 49,
+  kEvtExecTableActivateRequested = 50,
+  kEvtExecTableActivateFailed = 51,
+  kEvtExecTableActivated = 52,
+  kEvtExecTableDumped = 53,
+  kEvtExecTableDumpFailed = 54,
+  kEvtExecTableUnknown = 55,
+  kEvtExecTableBadPath = 56,
 };
 
 class Executive : public WorkerHost {
@@ -132,6 +179,8 @@ class Executive : public WorkerHost {
   FramePool& frames() { return *frames_; }
   MessageDictionary& dict() { return *dict_; }
   TableCatalog& tables() { return catalog_; }
+  TableRegistry& table_registry() { return table_registry_; }
+  const ExecOptions& options() const { return opt_; }
   Scheduler* scheduler() { return sched_.get(); }
   AppContext& context() { return ctx_; }
   App* find_app(const char* name) const;
@@ -155,6 +204,8 @@ class Executive : public WorkerHost {
   std::unique_ptr<FramePool> frames_;
   std::unique_ptr<MessageDictionary> dict_;
   TableCatalog catalog_;
+  // Declared before the apps so it outlives the Tables that unregister in their destructors.
+  TableRegistry table_registry_;
   std::unique_ptr<ScheduleTable> sched_table_;
   std::unique_ptr<Scheduler> sched_;
   std::unique_ptr<App> exec_app_;

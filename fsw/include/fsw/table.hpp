@@ -99,9 +99,17 @@ enum class TableStatus : std::uint8_t {
 };
 const char* to_string(TableStatus s);
 
+class TableRegistry;
+
 class Table {
  public:
+  // If a TableRegistrationScope is open on this thread (the executive opens one while it
+  // creates and inits an app), the table registers itself under that app's name, so the
+  // executive's table service can find every app's tables by name without per-app code.
   explicit Table(const TableSchema& schema);
+  ~Table();
+  Table(const Table&) = delete;
+  Table& operator=(const Table&) = delete;
 
   // Parse + validate into the inactive buffer. On failure the inactive buffer is discarded,
   // an ERROR event is sent (if events != nullptr) and last_error() says file, key and rule.
@@ -111,9 +119,18 @@ class Table {
   // Fill the inactive buffer from schema defaults (for optional-only tables / tests).
   TableStatus load_defaults();
 
+  // Ground-commanded load: parse + validate into the inactive buffer like load(), but hold it
+  // (staged) until request_activate(); the owning app's activate() ignores a staged table.
+  TableStatus stage(const char* path, EventService* events = nullptr, const char* app = "TBL");
+  bool staged() const { return staged_; }
+  // Release the staged table to the owning app's next activate(). False if nothing staged.
+  bool request_activate();
+
   bool pending() const { return pending_; }
   // Owning app's safe point: swap the validated inactive buffer in. True if swapped.
   bool activate();
+  std::uint32_t activation_count() const { return activations_; }
+  TableStatus last_result() const { return last_result_; }  // of the last load/stage
   bool has_active() const { return has_active_; }
   const TableImage& active() const { return bufs_[active_idx_]; }
   std::uint32_t crc() const { return crc_; }  // CRC-32 (IEEE) of the active table's dump
@@ -129,6 +146,7 @@ class Table {
   const TableSchema& schema() const { return schema_; }
 
  private:
+  friend class TableRegistry;
   TableStatus reject(TableStatus st, const char* src, const char* key, const char* rule,
                      EventService* ev, const char* app);
   const TableSchema& schema_;
@@ -136,6 +154,10 @@ class Table {
   int active_idx_ = 0;
   bool has_active_ = false;
   bool pending_ = false;
+  bool staged_ = false;
+  TableStatus last_result_ = TableStatus::kOk;
+  std::uint32_t activations_ = 0;
+  TableRegistry* registry_ = nullptr;  // where this table registered itself (if anywhere)
   std::uint32_t crc_ = 0;
   std::uint32_t loads_ = 0;
   std::uint32_t rejects_ = 0;
@@ -157,5 +179,48 @@ class TableCatalog {
   std::size_t count_ = 0;
 };
 bool write_tables_markdown(const TableCatalog& cat, const char* path);
+
+// The live Table objects of the running configuration with their owning app, filled by
+// Table's constructor inside a TableRegistrationScope. Fixed capacity, no allocation.
+constexpr std::size_t kTableNameMax = 24;  // table / app name argument in table commands
+class TableRegistry {
+ public:
+  static constexpr std::size_t kCapacity = 32;
+  bool add(const char* app, Table* t);  // false if full or already present
+  void remove(const Table* t);
+  void remove_app(const char* app);     // e.g. the app's init failed: it never activates
+  std::size_t size() const { return count_; }
+  Table* table_at(std::size_t i) const { return tables_[i]; }
+  const char* app_at(std::size_t i) const { return apps_[i]; }
+  // Index of the table whose schema name is name, else of the first table owned by the app
+  // called name; -1 if none.
+  int find(const char* name) const;
+
+ private:
+  Table* tables_[kCapacity] = {nullptr};
+  char apps_[kCapacity][kTableNameMax] = {{0}};
+  std::size_t count_ = 0;
+};
+
+// RAII: while alive, Tables constructed on this thread register into reg under app.
+class TableRegistrationScope {
+ public:
+  TableRegistrationScope(TableRegistry& reg, const char* app);
+  ~TableRegistrationScope();
+  TableRegistrationScope(const TableRegistrationScope&) = delete;
+  TableRegistrationScope& operator=(const TableRegistrationScope&) = delete;
+
+ private:
+  TableRegistry* prev_reg_;
+  const char* prev_app_;
+};
+
+// Table-command file arguments. A load file is "NAME.toml" (in tables_dir) or
+// "staging/NAME.toml" (in staging_dir); a dump file is "NAME.toml" in dump_dir. NAME is
+// [A-Za-z0-9_.-], not starting with '.', so no path traversal or absolute path can pass.
+// Return false (out untouched or partial) if the argument is not allowed or does not fit.
+bool resolve_table_load_path(const char* arg, const char* tables_dir, const char* staging_dir, char* out,
+                             std::size_t cap);
+bool resolve_table_dump_path(const char* arg, const char* dump_dir, char* out, std::size_t cap);
 
 }  // namespace fsw
