@@ -94,7 +94,7 @@ void ControlApp::on_reset_counters() {
   std::memset(&hk_.commands_sent, 0, sizeof(ControlHkPkt) - offsetof(ControlHkPkt, commands_sent));
 }
 
-void ControlApp::read_inputs() {
+void ControlApp::read_inputs(std::uint64_t cycle_us) {
   std::size_t len = 0;
   for (int k = 0; k < 4 && ctx_->sb->receive(in_pipe_, rx_, sizeof rx_, len) == fsw::SbStatus::kOk; ++k) {
     const fsw::MsgId mid = fsw::get_msg_id(rx_);
@@ -113,7 +113,9 @@ void ControlApp::read_inputs() {
       autonomy::AutonomyStatusPkt s;
       std::memcpy(&s, rx_, sizeof s);
       have_sp_ = true;
-      sp_rx_us_ = ctx_->clock->now_us();
+      // The cycle's own time stamp, not a fresh clock read: on the real clock a later read
+      // would be newer than now_us in compute() and the unsigned age would wrap.
+      sp_rx_us_ = cycle_us;
       sp_flags_ = s.flags;
       for (int i = 0; i < 3; ++i) sp_.position_m[i] = s.setpoint_m[i];
       sp_.yaw_rad = s.yaw_sp_rad;
@@ -200,7 +202,7 @@ void ControlApp::publish(std::uint64_t now_us, OutputMode mode, const fsw::dev::
 
 void ControlApp::cycle(std::uint64_t now_us) {
   process_commands(cmd_pipe_);
-  read_inputs();
+  read_inputs(now_us);
   fsw::dev::AttitudeCommand cmd;
   const OutputMode mode = compute(now_us, cmd);
   if (mode != last_mode_ && mode == OutputMode::kBlind) {

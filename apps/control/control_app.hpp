@@ -23,7 +23,7 @@ class ControlApp final : public fsw::App {
   void on_reset_counters() override;
 
  private:
-  void read_inputs();
+  void read_inputs(std::uint64_t cycle_us);
   void drive_motor_switch(bool enable);
   OutputMode compute(std::uint64_t now_us, fsw::dev::AttitudeCommand& cmd);
   void publish(std::uint64_t now_us, OutputMode mode, const fsw::dev::AttitudeCommand& cmd,
