@@ -118,7 +118,17 @@ bool OpeningDetector::detect(const cv::Mat& gray, const Point2* px, const std::u
       for (int j0 = 0; j0 < cy; ++j0)
         for (int j1 = j0 + 1; j1 <= cy; ++j1) {
           if (ys_[j1] - ys_[j0] < min_h) continue;
+          // A closed box: all four sides are image lines, not the border of the view (the
+          // region beyond a wall's edge is off-plane too, but it is not an opening).
+          if (p_.require_closed_box && !(xs_line_[i0] && xs_line_[i1] && ys_line_[j0] && ys_line_[j1])) continue;
           if (rect(cin_, i0, j0, i1, j1) > p_.max_inliers_in_opening) break;  // grows with j1
+          // Wall on all four sides: the cells just outside each side hold wall inliers. The
+          // region past a wall's edge (above it, beside it) is off-plane but not an opening.
+          if (p_.require_closed_box &&
+              (i0 == 0 || j0 == 0 || i1 >= cx || j1 >= cy || rect(cin_, i0, j0 - 1, i1, j0) == 0 ||
+               rect(cin_, i0, j1, i1, j1 + 1) == 0 || rect(cin_, i0 - 1, j0, i0, j1) == 0 ||
+               rect(cin_, i1, j0, i1 + 1, j1) == 0))
+            continue;
           const int o = rect(cout_, i0, j0, i1, j1);
           const double area = (xs_[i1] - xs_[i0]) * (ys_[j1] - ys_[j0]);
           if (o > best_out || (o == best_out && area > best_area)) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include <opencv2/imgcodecs.hpp>
@@ -18,6 +19,7 @@ bool VisionTask::configure(const AppParams& p, fsw::FramePool* pool) {
   params_ = p;
   mode.store(static_cast<std::uint8_t>(p.mode));
   diag_img_.create(p.pipeline.camera.height, p.pipeline.camera.width, CV_8U);
+  debug_ = std::getenv("VISION_DEBUG") != nullptr;  // per-run line on stderr (ground testing only)
   jpeg_.reserve(256 * 1024);
   return pipe_.init(p.pipeline, p.mode);
 }
@@ -163,6 +165,12 @@ void VisionTask::run(const void* input, std::size_t len, std::uint64_t now_us, f
   if (r.valid) valid++;
   const int reason = static_cast<int>(r.reason);
   if (!r.valid && reason > 0 && reason < kNumRejectReasons) rejects[reason]++;
+  if (debug_) {
+    std::fprintf(stderr, "VISION %llu valid=%d reason=%s feats=%d matches=%d p1=%d p2=%d w=%.3f box=[%.0f %.0f %.0f %.0f] lines=%d/%d\n",
+                 static_cast<unsigned long long>(now_us), r.valid, to_string(r.reason), r.n_features, r.n_matches,
+                 r.n_plane1_inliers, r.n_plane2_inliers, r.opening_width_m, r.box.left_px, r.box.right_px, r.box.top_px,
+                 r.box.bottom_px, r.box.n_vertical_lines, r.box.n_horizontal_lines);
+  }
   fill_waypoint(r, now_us);
   (void)out.add(&wp_, sizeof wp_);
   emit_diag(gray, now_us, out);

@@ -72,6 +72,7 @@ class VisionTask final : public fsw::WorkerTask {
   std::vector<unsigned char> jpeg_;
   std::size_t jpeg_len_ = 0, jpeg_sent_ = 0;
   std::uint32_t image_id_ = 0;
+  bool debug_ = false;
 };
 
 class VisionApp final : public fsw::App {

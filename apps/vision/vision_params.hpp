@@ -65,6 +65,7 @@ struct IngressParams {
   int canny_high = 120;
   int max_lines = 24;                     // per orientation
   double min_opening_frac = 0.06;         // block side, fraction of the image
+  bool require_closed_box = true;         // all four block sides must be lines
 };
 
 struct CameraModel {

@@ -52,6 +52,7 @@ const fsw::ParamDesc kParams[] = {
     {"ingress.canny_high", ParamType::kInt, "", 2, 2000, true, "Canny high threshold"},
     {"ingress.max_lines", ParamType::kInt, "", 1, 30, true, "lines kept per orientation"},
     {"ingress.min_opening_frac", ParamType::kFloat, "", 0.0, 1.0, true, "smallest block side / image size"},
+    {"ingress.require_closed_box", ParamType::kBool, "", 0, 0, true, "all four opening sides must be image lines"},
     {"diag.period_frames", ParamType::kInt, "frames", 0, 10000, true, "diagnostic image every N frames (0 off)"},
     {"diag.jpeg_quality", ParamType::kInt, "", 1, 100, true, "diagnostic JPEG quality"},
     {"hk_divisor", ParamType::kInt, "cycles", 1, 1000, true, "housekeeping every N cycles"},
@@ -147,6 +148,7 @@ bool params_from_table(const fsw::TableImage& t, AppParams& o) {
   p.ingress.canny_high = static_cast<int>(t.get_int("ingress.canny_high", 120));
   p.ingress.max_lines = static_cast<int>(t.get_int("ingress.max_lines", 24));
   p.ingress.min_opening_frac = t.get_float("ingress.min_opening_frac", 0.06);
+  p.ingress.require_closed_box = t.get_bool("ingress.require_closed_box", true);
   o.diag_period_frames = t.get_int("diag.period_frames", 30);
   o.diag_jpeg_quality = t.get_int("diag.jpeg_quality", 60);
   o.hk_divisor = t.get_int("hk_divisor", 30);
