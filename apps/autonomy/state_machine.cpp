@@ -221,6 +221,7 @@ void StateMachine::on_waypoint(const VisionWaypoint& w, std::uint64_t now_us) {
   }
   if (cfg_.mission == Mission::kIngress && !w.has_size) {
     ++waypoints_ignored_;
+    if (m == Mode::kRefinement) last_waypoint_us_ = now_us;  // vision sees the opening: alive
     return;
   }
   if (m == Mode::kRefinement && vantage_taken_ >= cfg_.max_per_vantage) {

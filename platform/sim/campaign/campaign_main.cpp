@@ -289,7 +289,7 @@ int main(int argc, char** argv) {
   std::vector<double> td, herr, lat, wall_ratio, werr, cerr;
   int on_target = 0, false_td = 0, detected_late = 0, landing_n = 0, ingress_n = 0, passed = 0, collided = 0, failed = 0;
   int fit_n = 0, nofit_n = 0, refused_ok = 0;
-  const double need_m = 0.58;  // tables/autonomy.toml: vehicle 0.50 m + 2 x 0.04 m margin
+  const double need_m = 0.54;  // tables/autonomy.toml: vehicle 0.50 m + 2 x 0.02 m margin
   std::ofstream csv(out + "/summary.csv");
   csv << "run,kind,outcome,touchdown_lateral_err_m,estimate_lateral_err_m,platform_height_est_m,platform_height_true_m,"
          "touchdown_detect_latency_s,false_touchdown,waypoints,sim_time_s,wall_time_s,opening_width_est_m,"
