@@ -647,23 +647,33 @@ int cmd_images(const fsw::MessageDictionary& dict, const LinkOptions& opt, const
   return 0;
 }
 
-int cmd_table(const fsw::MessageDictionary& dict, const LinkOptions& opt, const std::string& action,
-              const std::string& app, const std::string& file) {
+bool table_command(const fsw::MessageDictionary& dict, const std::string& action, const std::string& app,
+                   const std::string& file, std::string& name, std::vector<std::string>& args) {
   // The table service's ground commands belong to the executive (0x1800 block). gnd
   // uses them by name from the dictionary, so it follows whatever the framework defines.
-  const std::string name = "EXEC.TABLE_" + upper(action);
+  name = "EXEC.TABLE_" + upper(action);
+  args.clear();
   const fsw::MessageDesc* d = dict.find_by_name(name.c_str());
-  if (d == nullptr) {
+  if (d == nullptr) return false;
+  for (std::uint16_t i = 0; i < d->field_count; ++i) {
+    const std::string f = d->fields[i].name;
+    if (f == "app" || f == "table") args.push_back(f + "=" + app);
+    // Every field must be given; an empty file lets the flight side pick its default
+    // (dump: <table>.toml).
+    if (f == "file" || f == "path") args.push_back(f + "=" + file);
+  }
+  return true;
+}
+
+int cmd_table(const fsw::MessageDictionary& dict, const LinkOptions& opt, const std::string& action,
+              const std::string& app, const std::string& file) {
+  std::string name;
+  std::vector<std::string> args;
+  if (!table_command(dict, action, app, file, name, args)) {
     std::fprintf(stderr,
                  "gnd table: the flight software defines no %s command (the executive's table service "
                  "commands are not in this build's dictionary)\n", name.c_str());
     return 2;
-  }
-  std::vector<std::string> args;
-  for (std::uint16_t i = 0; i < d->field_count; ++i) {
-    const std::string f = d->fields[i].name;
-    if (f == "app" || f == "table") args.push_back(f + "=" + app);
-    if ((f == "file" || f == "path") && !file.empty()) args.push_back(f + "=" + file);
   }
   return cmd_send(dict, opt, name, args, true);
 }

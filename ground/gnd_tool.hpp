@@ -36,6 +36,10 @@ int cmd_plot(const fsw::MessageDictionary& dict, const std::string& file, const 
 int cmd_images(const fsw::MessageDictionary& dict, const LinkOptions& opt, const std::string& dir, double duration_s, const std::string& from_file);
 int cmd_table(const fsw::MessageDictionary& dict, const LinkOptions& opt, const std::string& action,
               const std::string& app, const std::string& file);
+// The command name (EXEC.TABLE_<ACTION>) and key=value arguments gnd table sends, from the
+// command's fields in the dictionary. False if the dictionary has no such command.
+bool table_command(const fsw::MessageDictionary& dict, const std::string& action, const std::string& app,
+                   const std::string& file, std::string& name, std::vector<std::string>& args);
 
 // Builds, signs (unless opt.unsigned_cmd) and returns the datagram for a command; used by
 // cmd_send and by tests. error gets operator text on failure.

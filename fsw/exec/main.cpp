@@ -17,12 +17,18 @@ int main(int argc, char** argv) {
   std::string tables_dir = "tables";
   std::string startup = "startup.toml";
   std::string schedule = "schedule.toml";
+  std::string staging_dir = "staging";
+  std::string dump_dir = "dump";
   double lockstep_s = -1;
   bool quiet = false;
   int rt_priority = 0;
   cli.add_option("--tables", tables_dir, "directory holding the TOML tables")->capture_default_str();
   cli.add_option("--startup", startup, "start-up table, relative to --tables")->capture_default_str();
   cli.add_option("--schedule", schedule, "schedule table, relative to --tables")->capture_default_str();
+  cli.add_option("--table-staging-dir", staging_dir, "EXEC.TABLE_LOAD file=staging/NAME.toml reads this directory")
+      ->capture_default_str();
+  cli.add_option("--table-dump-dir", dump_dir, "EXEC.TABLE_DUMP writes into this directory (created if missing)")
+      ->capture_default_str();
   cli.add_option("--lockstep-seconds", lockstep_s, "run on the lockstep clock for N simulated seconds")
       ->check(CLI::Range(0.0, 86400.0));
   cli.add_flag("--quiet", quiet, "do not print events on the console");
@@ -41,6 +47,8 @@ int main(int argc, char** argv) {
   opt.tables_dir = tables_dir.c_str();
   opt.startup_file = startup.c_str();
   opt.schedule_file = schedule.c_str();
+  opt.staging_dir = staging_dir.c_str();
+  opt.dump_dir = dump_dir.c_str();
   opt.events.console = !quiet;
   opt.sched.rt_priority = rt_priority;
 

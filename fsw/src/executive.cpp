@@ -270,6 +270,7 @@ class ExecApp final : public App {
       return false;
     }
     awaiting_[idx] = true;
+    waited_[idx] = 0;
     event(kEvtExecTableActivateRequested, EventType::kInfo, "table %s: activation requested, %s swaps at its next cycle",
           t.schema().name, reg.app_at(static_cast<std::size_t>(idx)));
     return true;
@@ -312,7 +313,15 @@ class ExecApp final : public App {
     const TableRegistry& reg = exec_.table_registry();
     for (std::size_t i = 0; i < reg.size() && i < TableRegistry::kCapacity; ++i) {
       const Table& t = *reg.table_at(i);
-      if (!awaiting_[i] || t.pending()) continue;
+      if (!awaiting_[i]) continue;
+      if (t.pending()) {
+        if (++waited_[i] == kExecActivateWaitCycles) {
+          event(kEvtExecTableActivateStuck, EventType::kError,
+                "table %s: activation still pending after %u exec cycles; %s does not activate at its cycle",
+                t.schema().name, static_cast<unsigned>(kExecActivateWaitCycles), reg.app_at(i));
+        }
+        continue;
+      }
       awaiting_[i] = false;
       event(kEvtExecTableActivated, EventType::kInfo, "table %s activated by %s, crc 0x%08X", t.schema().name,
             reg.app_at(i), t.crc());
@@ -408,6 +417,7 @@ class ExecApp final : public App {
   SchedHkPacket sched_{};
   ExecTableHkPacket tbl_{};
   bool awaiting_[TableRegistry::kCapacity] = {false};  // activation requested, not yet confirmed
+  std::uint16_t waited_[TableRegistry::kCapacity] = {0};  // exec cycles spent awaiting
 };
 
 std::atomic<bool> g_stop{false};

@@ -462,7 +462,27 @@ bool write_tables_markdown(const TableCatalog& cat, const char* path) {
                "syntax error, empty or oversized file, or a failed cross-field rule rejects the whole\n"
                "table with an ERROR event (event id 30) naming the key and the rule; the active table\n"
                "stays. Ranges are inclusive; `-` means unbounded. Dotted keys are TOML sub-tables.\n"
-               "The schedule and start-up tables are described in docs/architecture.md.\n");
+               "The schedule and start-up tables are described in docs/architecture.md.\n\n"
+               "## Table maintenance by ground command\n\n"
+               "Every table an app constructs registers with the executive under its table name and its\n"
+               "app name. The executive's commands (docs/icd.md, `gnd table ...`, docs/ground.md):\n\n"
+               "| command | fc | arguments | effect |\n"
+               "| --- | --- | --- | --- |\n"
+               "| `EXEC.TABLE_LOAD` | 4 | `table`, `file` | parse + validate `file` into the table's inactive buffer "
+               "and hold it (staged); `NAME.toml` reads the tables directory, `staging/NAME.toml` the staging "
+               "directory (`fsw --table-staging-dir`); any other path (`..`, `/`, sub-directories, not `.toml`) "
+               "is refused. A rejected file raises event 30 (file, key, rule); the active table stays |\n"
+               "| `EXEC.TABLE_ACTIVATE` | 5 | `table` | release the staged table; the owning app swaps it in at its "
+               "next cycle (its own safe point) and exec confirms with event 52 and the new CRC. Nothing staged: "
+               "error (event 51). Not taken within 5 exec cycles: event 57 (the app activates only at init) |\n"
+               "| `EXEC.TABLE_DUMP` | 6 | `table`, `file` (optional) | write the active table as TOML to "
+               "`<dump dir>/file` (default `<table>.toml`, `fsw --table-dump-dir`); event 53 reports the CRC. "
+               "The dumped file loads back to the same CRC |\n\n"
+               "`table` is a table name or an owning app name (its first table). `EXEC.TABLE_HK` carries, per "
+               "table and every exec cycle, the active CRC, load/reject/activation counts, the last load "
+               "result (TableStatus: 0 ok, 1 no file, 2 empty, 3 too large, 4 syntax, 5 wrong type, 6 out of range, "
+               "7 missing key, 8 unknown key, 9 rule, 11 I/O), and the staged and pending flags. Every rejection bumps "
+               "EXEC.HK `cmd_error_count`.\n");
   // Stable order: by name.
   const TableSchema* order[TableCatalog::kCapacity];
   const std::size_t n = cat.size();

@@ -25,8 +25,10 @@ void write(const std::string& path, const char* text) {
 const char* kSchedule =
     "minor_frame_hz = 200\nminor_frames = 200\n"
     "[[entry]]\napp = \"exec\"\nrate_hz = 10\nbudget_us = 5000\n"
-    "[[entry]]\napp = \"heartbeat\"\nrate_hz = 10\nbudget_us = 5000\n";
-const char* kStartup = "[frame_pool]\nslots = 1\nwidth = 16\nheight = 16\n[[app]]\nname = \"heartbeat\"\n";
+    "[[entry]]\napp = \"heartbeat\"\nrate_hz = 10\nbudget_us = 5000\n"
+    "[[entry]]\napp = \"lazy\"\nrate_hz = 10\nbudget_us = 5000\n";
+const char* kStartup =
+    "[frame_pool]\nslots = 1\nwidth = 16\nheight = 16\n[[app]]\nname = \"heartbeat\"\n[[app]]\nname = \"lazy\"\n";
 const char* kHbStart =
     "nominal_rate_hz = 10.0\nlate_tolerance = 0.5\nbeat_divisor = 1\nhk_divisor = 1\nlabel = \"original\"\n"
     "beat_events = false\n";
@@ -36,6 +38,26 @@ const char* kHbNew =
 // Cross-field rule violation: hk_divisor > beat_divisor.
 const char* kHbBad =
     "nominal_rate_hz = 10.0\nlate_tolerance = 0.5\nbeat_divisor = 1\nhk_divisor = 5\nlabel = \"bad\"\n";
+
+// An app that, like several flight apps, activates its table only in init: a ground
+// activation is never taken, and the executive must say so instead of waiting silently.
+const fsw::ParamDesc kLazyParams[] = {{"gain", fsw::ParamType::kFloat, "", 0.0, 10.0, true, "a gain"}};
+const fsw::TableSchema kLazySchema = {"lazy_tbl", "lazy.toml", "test table", kLazyParams, 1, nullptr, 0};
+class LazyApp final : public fsw::App {
+ public:
+  LazyApp() : fsw::App("lazy"), table_(kLazySchema) {}
+  fsw::Status init(fsw::AppContext& ctx) override {
+    char path[160];
+    if (!table_path(kLazySchema.file, path, sizeof path)) return fsw::Status::kError;
+    return (table_.load(path, ctx.events, name()) == fsw::TableStatus::kOk && table_.activate()) ? fsw::Status::kOk
+                                                                                                 : fsw::Status::kError;
+  }
+  void cycle(std::uint64_t) override {}
+
+ private:
+  fsw::Table table_;
+};
+std::unique_ptr<fsw::App> make_lazy() { return std::make_unique<LazyApp>(); }
 
 struct Seen {
   int beats = 0;
@@ -69,7 +91,10 @@ TEST_GROUP(TableService) {
     write(dir + "/heartbeat.toml", kHbStart);
     write(staging + "/hb_new.toml", kHbNew);
     write(staging + "/hb_bad.toml", kHbBad);
+    write(dir + "/lazy.toml", "gain = 1.0\n");
+    write(staging + "/lazy2.toml", "gain = 2.0\n");
     CHECK_TRUE(reg.add("heartbeat", &heartbeat::make_app));
+    CHECK_TRUE(reg.add("lazy", &make_lazy));
     fsw::ExecOptions o;
     o.tables_dir = dir.c_str();
     o.staging_dir = staging.c_str();
@@ -80,7 +105,7 @@ TEST_GROUP(TableService) {
     exec = new fsw::Executive(reg, o);
     exec->events().add_sink(&cap);
     CHECK(fsw::Status::kOk == exec->start());
-    CHECK_EQUAL(1u, exec->apps_started());
+    CHECK_EQUAL(2u, exec->apps_started());
     fsw::SoftwareBus& sb = exec->sb();
     CHECK(sb.create_pipe("TEST_TBL", 64, pipe) == fsw::SbStatus::kOk);
     CHECK(sb.subscribe(pipe, heartbeat::kBeatMid, 32) == fsw::SbStatus::kOk);
@@ -92,7 +117,7 @@ TEST_GROUP(TableService) {
     delete exec;
     exec = nullptr;
     for (const char* f : {"/schedule.toml", "/startup.toml", "/heartbeat.toml", "/staging/hb_new.toml",
-                          "/staging/hb_bad.toml", "/dump/heartbeat.toml", "/dump/hb_copy.toml"}) {
+                          "/staging/hb_bad.toml", "/lazy.toml", "/staging/lazy2.toml", "/dump/heartbeat.toml", "/dump/hb_copy.toml"}) {
       std::remove((dir + f).c_str());
     }
     rmdir(staging.c_str());
@@ -135,8 +160,12 @@ TEST_GROUP(TableService) {
         s.hb_crc = h.common.table_crc;
         s.got_hb_hk = true;
       } else if (mid == fsw::kExecTableHkMid) {
-        std::memcpy(&s.tbl, rx, sizeof s.tbl);
-        s.got_tbl = true;
+        fsw::ExecTableHkPacket t;
+        std::memcpy(&t, rx, sizeof t);
+        if (std::strcmp(t.table, "heartbeat") == 0) {
+          s.tbl = t;
+          s.got_tbl = true;
+        }
       } else if (mid == fsw::kExecHkMid) {
         std::memcpy(&s.exec, rx, sizeof s.exec);
       }
@@ -152,10 +181,28 @@ TEST_GROUP(TableService) {
 
 TEST(TableService, EveryAppTableIsRegisteredByNameWithItsOwner) {
   fsw::TableRegistry& r = exec->table_registry();
-  CHECK_EQUAL(1u, r.size());
+  CHECK_EQUAL(2u, r.size());
   STRCMP_EQUAL("heartbeat", r.app_at(0));
   STRCMP_EQUAL("heartbeat", r.table_at(0)->schema().name);
+  STRCMP_EQUAL("lazy", r.app_at(1));
+  CHECK_EQUAL(1, r.find("lazy_tbl"));
+  CHECK_EQUAL(1, r.find("lazy"));  // by owning app name
   CHECK_EQUAL(-1, r.find("nosuch"));
+  Seen s = run(100000);
+  CHECK_TRUE(s.got_tbl);
+  CHECK_EQUAL(2, s.tbl.count);
+}
+
+TEST(TableService, ActivationNeverTakenByTheOwningAppIsReported) {
+  send(fsw::kExecFcTableLoad, "lazy", "staging/lazy2.toml");
+  send(fsw::kExecFcTableActivate, "lazy", nullptr);
+  (void)run(1000000);
+  CHECK_EQUAL(1u, cap.count_id(fsw::kEvtExecTableActivateRequested));
+  CHECK_EQUAL(0u, cap.count_id(fsw::kEvtExecTableActivated));
+  CHECK_EQUAL(1u, cap.count_id(fsw::kEvtExecTableActivateStuck));
+  const fsw::Table& t = *exec->table_registry().table_at(1);
+  CHECK_TRUE(t.pending());
+  DOUBLES_EQUAL(1.0, t.active().get_float("gain"), 0);
 }
 
 TEST(TableService, GoodLoadIsStagedThenTheAppActivatesAtItsNextCycleAndBehaviourChanges) {

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -15,6 +16,7 @@
 
 #include "ci_msgs.hpp"
 #include "ci_validator.hpp"
+#include "fsw/executive.hpp"
 #include "gnd_codec.hpp"
 #include "gnd_record.hpp"
 #include "gnd_tool.hpp"
@@ -177,8 +179,36 @@ TEST(GndTool, UnsignedUplinkIsAPlainCfsCommand) {
 }
 
 TEST(GndTool, TableCommandsMissingFromFlightAreReported) {
-  if (dict->find_by_name("EXEC.TABLE_LOAD") != nullptr) return;  // framework provides them now
-  CHECK_EQUAL(2, gnd::cmd_table(*dict, opt, "load", "ci", "tables/ci.toml"));
+  fsw::MessageDictionary empty;
+  CHECK_EQUAL(2, gnd::cmd_table(empty, opt, "load", "ci", "ci.toml"));
+}
+
+TEST(GndTool, TableCommandsEncodeAsTheExecutiveExpects) {
+  // gnd table load/activate/dump must produce exactly the executive's command layouts.
+  opt.unsigned_cmd = true;
+  std::string name, err;
+  std::vector<std::string> args;
+  std::vector<std::uint8_t> dg;
+  CHECK_TRUE(gnd::table_command(*dict, "load", "heartbeat", "staging/hb.toml", name, args));
+  STRCMP_EQUAL("EXEC.TABLE_LOAD", name.c_str());
+  CHECK_TRUE(gnd::build_uplink(*dict, opt, name, args, dg, err));
+  CHECK_EQUAL(sizeof(fsw::ExecTableFileCmd), dg.size());
+  fsw::ExecTableFileCmd c;
+  std::memcpy(&c, dg.data(), sizeof c);
+  CHECK_EQUAL(fsw::kExecCmdMid, fsw::get_msg_id(dg.data()));
+  CHECK_EQUAL(fsw::kExecFcTableLoad, c.hdr.function_code);
+  STRCMP_EQUAL("heartbeat", c.table);
+  STRCMP_EQUAL("staging/hb.toml", c.file);
+  CHECK_TRUE(gnd::table_command(*dict, "activate", "heartbeat", "", name, args));
+  CHECK_TRUE(gnd::build_uplink(*dict, opt, name, args, dg, err));
+  CHECK_EQUAL(sizeof(fsw::ExecTableCmd), dg.size());
+  CHECK_EQUAL(fsw::kExecFcTableActivate, dg[6]);
+  CHECK_TRUE(gnd::table_command(*dict, "dump", "heartbeat", "", name, args));  // file optional
+  CHECK_TRUE(gnd::build_uplink(*dict, opt, name, args, dg, err));
+  CHECK_EQUAL(sizeof(fsw::ExecTableFileCmd), dg.size());
+  std::memcpy(&c, dg.data(), sizeof c);
+  CHECK_EQUAL(fsw::kExecFcTableDump, c.hdr.function_code);
+  STRCMP_EQUAL("", c.file);
 }
 
 TEST(GndTool, RecordingRoundTripAndPlot) {

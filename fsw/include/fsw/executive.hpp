@@ -152,7 +152,11 @@ enum ExecEventId : std::uint16_t {
   kEvtExecTableDumpFailed = 54,
   kEvtExecTableUnknown = 55,
   kEvtExecTableBadPath = 56,
+  kEvtExecTableActivateStuck = 57,  // requested activation not taken after kExecActivateWaitCycles
 };
+// Exec cycles after TABLE_ACTIVATE without the owning app swapping before an ERROR event
+// (an app that only activates its table in init never takes a ground activation).
+constexpr std::uint16_t kExecActivateWaitCycles = 5;
 
 class Executive : public WorkerHost {
  public:
