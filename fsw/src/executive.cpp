@@ -43,24 +43,23 @@ void describe_table_service(MessageDictionary& dict) {
       FSW_FIELD(ExecTableFileCmd, file, kChar, "", "NAME.toml in the dump dir; empty = <table>.toml"),
   };
   static const FieldDesc kHk[] = {
-      FSW_FIELD(ExecTableHkPacket, table, kChar, "", "table name"),
-      FSW_FIELD(ExecTableHkPacket, app, kChar, "", "owning app"),
-      FSW_FIELD(ExecTableHkPacket, active_crc, kU32, "", "CRC-32 of the active table"),
-      FSW_FIELD(ExecTableHkPacket, loads, kU32, "", "validated loads"),
-      FSW_FIELD(ExecTableHkPacket, rejects, kU32, "", "loads rejected by validation"),
-      FSW_FIELD(ExecTableHkPacket, activations, kU32, "", "activations by the owning app"),
-      FSW_FIELD(ExecTableHkPacket, last_result, kU8, "", "TableStatus of the last load (0 ok, see table.hpp)"),
-      FSW_FIELD(ExecTableHkPacket, staged, kU8, "", "1: ground load validated, waiting for TABLE_ACTIVATE"),
-      FSW_FIELD(ExecTableHkPacket, pending, kU8, "", "1: activation requested, waiting for the app's cycle"),
-      FSW_FIELD(ExecTableHkPacket, has_active, kU8, "", "1: the table has an active image"),
-      FSW_FIELD(ExecTableHkPacket, index, kU16, "", "index of this table"),
-      FSW_FIELD(ExecTableHkPacket, count, kU16, "", "tables registered"),
+      FSW_FIELD(TablesHkPacket, count, kU16, "", "tables registered"),
+      FSW_FIELD(TablesHkPacket, shown, kU16, "", "entries filled (at most 24)"),
+      FSW_FIELD(TablesHkPacket, names, kChar, "", "table names, comma-separated, in entry order"),
+      FSW_FIELD(TablesHkPacket, active_crc, kU32, "", "CRC-32 of each active table"),
+      FSW_FIELD(TablesHkPacket, loads, kU32, "", "validated loads per table"),
+      FSW_FIELD(TablesHkPacket, rejects, kU32, "", "loads rejected by validation per table"),
+      FSW_FIELD(TablesHkPacket, activations, kU32, "", "activations by the owning app per table"),
+      FSW_FIELD(TablesHkPacket, last_result, kU8, "", "TableStatus of the last load (0 ok, 9 rule; docs/tables.md)"),
+      FSW_FIELD(TablesHkPacket, staged, kU8, "", "1: ground load validated, waiting for TABLE_ACTIVATE"),
+      FSW_FIELD(TablesHkPacket, pending, kU8, "", "1: activation requested, waiting for the app's cycle"),
+      FSW_FIELD(TablesHkPacket, has_active, kU8, "", "1: the table has an active image"),
   };
   MessageDesc d;
-  d.name = "EXEC.TABLE_HK";
-  d.mid = kExecTableHkMid;
-  d.size = sizeof(ExecTableHkPacket);
-  d.description = "Table status, one packet per registered table each exec cycle";
+  d.name = "TABLES.HK";
+  d.mid = kTablesHkMid;
+  d.size = sizeof(TablesHkPacket);
+  d.description = "Status of every registered table (executive table service), each exec cycle";
   d.fields = kHk;
   d.field_count = sizeof kHk / sizeof kHk[0];
   (void)dict.add(d);
@@ -330,25 +329,29 @@ class ExecApp final : public App {
 
   void send_table_hk(std::uint64_t now_us) {
     const TableRegistry& reg = exec_.table_registry();
-    const std::size_t n = reg.size();
-    for (std::size_t i = 0; i < n && i < TableRegistry::kCapacity; ++i) {
+    std::memset(&tbl_, 0, sizeof tbl_);
+    init_tlm(tbl_, kTablesHkMid);
+    set_timestamp_us(&tbl_, now_us);
+    const std::size_t n = reg.size() < kTablesHkMax ? reg.size() : kTablesHkMax;
+    tbl_.count = static_cast<std::uint16_t>(reg.size());
+    tbl_.shown = static_cast<std::uint16_t>(n);
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < n; ++i) {
       const Table& t = *reg.table_at(i);
-      init_tlm(tbl_, kExecTableHkMid);
-      set_timestamp_us(&tbl_, now_us);
-      std::snprintf(tbl_.table, sizeof tbl_.table, "%s", t.schema().name);
-      std::snprintf(tbl_.app, sizeof tbl_.app, "%s", reg.app_at(i));
-      tbl_.active_crc = t.crc();
-      tbl_.loads = t.load_count();
-      tbl_.rejects = t.reject_count();
-      tbl_.activations = t.activation_count();
-      tbl_.last_result = static_cast<std::uint8_t>(t.last_result());
-      tbl_.staged = t.staged() ? 1 : 0;
-      tbl_.pending = t.pending() ? 1 : 0;
-      tbl_.has_active = t.has_active() ? 1 : 0;
-      tbl_.index = static_cast<std::uint16_t>(i);
-      tbl_.count = static_cast<std::uint16_t>(n);
-      (void)ctx_->sb->publish(&tbl_, sizeof tbl_);
+      if (at < sizeof tbl_.names) {
+        const int w = std::snprintf(tbl_.names + at, sizeof tbl_.names - at, "%s%s", i ? "," : "", t.schema().name);
+        at += w > 0 ? static_cast<std::size_t>(w) : 0;
+      }
+      tbl_.active_crc[i] = t.crc();
+      tbl_.loads[i] = t.load_count();
+      tbl_.rejects[i] = t.reject_count();
+      tbl_.activations[i] = t.activation_count();
+      tbl_.last_result[i] = static_cast<std::uint8_t>(t.last_result());
+      tbl_.staged[i] = t.staged() ? 1 : 0;
+      tbl_.pending[i] = t.pending() ? 1 : 0;
+      tbl_.has_active[i] = t.has_active() ? 1 : 0;
     }
+    (void)ctx_->sb->publish(&tbl_, sizeof tbl_);
   }
 
   void send_hk(std::uint64_t now_us) {
@@ -415,7 +418,7 @@ class ExecApp final : public App {
   ExecHkPacket hk_{};
   SbStatsPacket sbs_{};
   SchedHkPacket sched_{};
-  ExecTableHkPacket tbl_{};
+  TablesHkPacket tbl_{};
   bool awaiting_[TableRegistry::kCapacity] = {false};  // activation requested, not yet confirmed
   std::uint16_t waited_[TableRegistry::kCapacity] = {0};  // exec cycles spent awaiting
 };

@@ -478,8 +478,8 @@ bool write_tables_markdown(const TableCatalog& cat, const char* path) {
                "| `EXEC.TABLE_DUMP` | 6 | `table`, `file` (optional) | write the active table as TOML to "
                "`<dump dir>/file` (default `<table>.toml`, `fsw --table-dump-dir`); event 53 reports the CRC. "
                "The dumped file loads back to the same CRC |\n\n"
-               "`table` is a table name or an owning app name (its first table). `EXEC.TABLE_HK` carries, per "
-               "table and every exec cycle, the active CRC, load/reject/activation counts, the last load "
+               "`table` is a table name or an owning app name (its first table). `TABLES.HK` carries, for every "
+               "table (up to 24, entry order in its `names` field) every exec cycle, the active CRC, load/reject/activation counts, the last load "
                "result (TableStatus: 0 ok, 1 no file, 2 empty, 3 too large, 4 syntax, 5 wrong type, 6 out of range, "
                "7 missing key, 8 unknown key, 9 rule, 11 I/O), and the staged and pending flags. Every rejection bumps "
                "EXEC.HK `cmd_error_count`.\n");

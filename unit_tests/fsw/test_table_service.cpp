@@ -59,12 +59,20 @@ class LazyApp final : public fsw::App {
 };
 std::unique_ptr<fsw::App> make_lazy() { return std::make_unique<LazyApp>(); }
 
+// One table's entry of TABLES.HK.
+struct TableEntry {
+  std::uint32_t active_crc = 0, loads = 0, rejects = 0, activations = 0;
+  int last_result = -1, staged = -1, pending = -1;
+  int count = 0;
+  std::string names;
+};
+
 struct Seen {
   int beats = 0;
   std::string last_label;
   std::uint32_t hb_crc = 0;
   bool got_hb_hk = false;
-  fsw::ExecTableHkPacket tbl{};
+  TableEntry tbl;
   bool got_tbl = false;
   fsw::ExecHkPacket exec{};
 };
@@ -110,7 +118,7 @@ TEST_GROUP(TableService) {
     CHECK(sb.create_pipe("TEST_TBL", 64, pipe) == fsw::SbStatus::kOk);
     CHECK(sb.subscribe(pipe, heartbeat::kBeatMid, 32) == fsw::SbStatus::kOk);
     CHECK(sb.subscribe(pipe, heartbeat::kHkMid, 32) == fsw::SbStatus::kOk);
-    CHECK(sb.subscribe(pipe, fsw::kExecTableHkMid, 32) == fsw::SbStatus::kOk);
+    CHECK(sb.subscribe(pipe, fsw::kTablesHkMid, 32) == fsw::SbStatus::kOk);
     CHECK(sb.subscribe(pipe, fsw::kExecHkMid, 32) == fsw::SbStatus::kOk);
   }
   void teardown() override {
@@ -159,13 +167,20 @@ TEST_GROUP(TableService) {
         std::memcpy(&h, rx, sizeof h);
         s.hb_crc = h.common.table_crc;
         s.got_hb_hk = true;
-      } else if (mid == fsw::kExecTableHkMid) {
-        fsw::ExecTableHkPacket t;
+      } else if (mid == fsw::kTablesHkMid) {
+        fsw::TablesHkPacket t;
         std::memcpy(&t, rx, sizeof t);
-        if (std::strcmp(t.table, "heartbeat") == 0) {
-          s.tbl = t;
-          s.got_tbl = true;
-        }
+        // heartbeat is started first: entry 0.
+        s.tbl.names.assign(t.names, strnlen(t.names, sizeof t.names));
+        s.tbl.count = t.count;
+        s.tbl.active_crc = t.active_crc[0];
+        s.tbl.loads = t.loads[0];
+        s.tbl.rejects = t.rejects[0];
+        s.tbl.activations = t.activations[0];
+        s.tbl.last_result = t.last_result[0];
+        s.tbl.staged = t.staged[0];
+        s.tbl.pending = t.pending[0];
+        s.got_tbl = true;
       } else if (mid == fsw::kExecHkMid) {
         std::memcpy(&s.exec, rx, sizeof s.exec);
       }
@@ -212,8 +227,7 @@ TEST(TableService, GoodLoadIsStagedThenTheAppActivatesAtItsNextCycleAndBehaviour
   const std::uint32_t crc0 = before.hb_crc;
   CHECK(crc0 != 0);
   CHECK_EQUAL(crc0, before.tbl.active_crc);
-  STRCMP_EQUAL("heartbeat", before.tbl.table);
-  STRCMP_EQUAL("heartbeat", before.tbl.app);
+  STRCMP_EQUAL("heartbeat,lazy_tbl", before.tbl.names.c_str());
 
   send(fsw::kExecFcTableLoad, "heartbeat", "staging/hb_new.toml");
   Seen staged = run(1000000);

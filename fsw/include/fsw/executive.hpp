@@ -72,7 +72,7 @@ constexpr std::uint8_t kExecFcResetEventFilters = 3;
 constexpr std::uint8_t kExecFcTableLoad = 4;      // ExecTableFileCmd: validate + stage
 constexpr std::uint8_t kExecFcTableActivate = 5;  // ExecTableCmd: owning app swaps at its next cycle
 constexpr std::uint8_t kExecFcTableDump = 6;      // ExecTableFileCmd: active table -> dump_dir/file
-constexpr MsgId kExecTableHkMid = make_tlm_mid(0x004);
+constexpr MsgId kTablesHkMid = make_tlm_mid(0x004);
 constexpr std::size_t kExecFileArgMax = 64;
 
 struct ExecTableCmd {
@@ -85,22 +85,26 @@ struct ExecTableFileCmd {
   char file[kExecFileArgMax];  // load: NAME.toml | staging/NAME.toml; dump: NAME.toml or "" (= <table>.toml)
 };
 
-// EXEC.TABLE_HK (0x0804): one packet per registered table, every exec cycle.
-struct ExecTableHkPacket {
+// TABLES.HK (0x0804): status of every registered table (index order), each exec cycle. One
+// packet for all tables so the telemetry output's per-id rate limit cannot hide any of them.
+constexpr std::size_t kTablesHkMax = 24;        // tables reported (the registry holds more)
+constexpr std::size_t kTablesHkNamesMax = 400;  // "name0,name1,..." in index order
+struct TablesHkPacket {
   TlmHeader hdr;
-  char table[kTableNameMax];
-  char app[kTableNameMax];
-  std::uint32_t active_crc;
-  std::uint32_t loads;        // validated loads (start-up, app and ground)
-  std::uint32_t rejects;
-  std::uint32_t activations;
-  std::uint8_t last_result;   // TableStatus of the last load (0 = ok)
-  std::uint8_t staged;        // 1: loaded by ground, waiting for TABLE_ACTIVATE
-  std::uint8_t pending;       // 1: activation requested, waiting for the owning app's cycle
-  std::uint8_t has_active;
-  std::uint16_t index;        // this table's index, 0..count-1
-  std::uint16_t count;        // tables registered
+  std::uint16_t count;   // tables registered
+  std::uint16_t shown;   // entries filled below (min(count, kTablesHkMax))
+  std::uint32_t spare;
+  char names[kTablesHkNamesMax];
+  std::uint32_t active_crc[kTablesHkMax];
+  std::uint32_t loads[kTablesHkMax];       // validated loads (start-up, app and ground)
+  std::uint32_t rejects[kTablesHkMax];
+  std::uint32_t activations[kTablesHkMax];
+  std::uint8_t last_result[kTablesHkMax];  // TableStatus of the last load (0 = ok)
+  std::uint8_t staged[kTablesHkMax];       // 1: loaded by ground, waiting for TABLE_ACTIVATE
+  std::uint8_t pending[kTablesHkMax];      // 1: activation requested, waiting for the app's cycle
+  std::uint8_t has_active[kTablesHkMax];
 };
+static_assert(sizeof(TablesHkPacket) <= kMaxPacketSize, "TABLES.HK must fit a bus packet");
 
 struct ExecHkPacket {
   TlmHeader hdr;
