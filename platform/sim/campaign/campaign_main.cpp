@@ -91,6 +91,9 @@ bool make_landing(RunSpec& rs, const std::string& tables, std::uint64_t seed, bo
     }
   }
   sc.scene.boxes[bi].yaw_deg = d.in(0.0, 180.0);
+  // The search hints cover the whole area the platform is drawn from (not the base scenario's).
+  sc.mission.search_center_xy_m = {1.75, 0.1};
+  sc.mission.search_radius_m = 1.3;
   sc.scene.floor.seed = static_cast<std::uint32_t>(d.u() * 1e9);
   sc.scene.floor.kind = d.u() < 0.5 ? sim::TextureKind::kCarpet : sim::TextureKind::kGravel;
   sc.scene.boxes[bi].top.seed = static_cast<std::uint32_t>(d.u() * 1e9);

@@ -412,6 +412,7 @@ void classify(RunState& rs, const sim::Scenario& sc) {
     if (rs.crashed) r.outcome = "crashed";
     else if (!w.armed() && on_target) r.outcome = "landed_on_target";
     else if (!w.armed() && (on_box || w.resting_on_floor()) && ao != autonomy::Outcome::kNone) r.outcome = "landed_off_target";
+    else if (!w.armed() && rs.was_armed && r.touchdown_detected) r.outcome = "crashed";  // cut, but not at rest: fell off an edge
     else if (ao == autonomy::Outcome::kNoTarget) r.outcome = "no_target";
     else if (ao == autonomy::Outcome::kAborted || ao == autonomy::Outcome::kEmergency) r.outcome = "aborted";
     else r.outcome = "timeout";

@@ -22,7 +22,7 @@ struct SilOptions {
   std::string record_path;             // optional: raw telemetry stream file
   double takeoff_at_s = 1.0;           // operator script: TAKEOFF at this time,
   double start_delay_s = 1.0;          // START this long after the takeoff hold
-  double settle_after_end_s = 1.0;     // keep simulating after the end to see the outcome
+  double settle_after_end_s = 2.0;     // keep simulating after the end to see the outcome
   bool keep_traces = true;
   // Extra autonomy.toml settings applied last (tests: e.g. a smaller n_min).
   std::vector<std::pair<std::string, std::string>> autonomy_overrides;
