@@ -273,6 +273,7 @@ int main(int argc, char** argv) {
       Result& r = res[i];
       r.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 &&
              read_dump(out + "/runs/" + r.spec.sc.name + ".txt", r.rep);
+      r.rep.scenario = r.spec.sc.name;
       ++done;
       const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (r.rep.mission == "ingress") {
