@@ -38,20 +38,6 @@ const fsw::FieldDesc kHkFields[] = {
     FSW_FIELD(AutonomyHkPkt, outcome, kU8, "", "current outcome"),
 };
 
-void add_msg(fsw::MessageDictionary& d, const char* name, fsw::MsgId mid, fsw::MsgKind kind, std::uint8_t fc,
-             std::size_t size, const char* desc, const fsw::FieldDesc* f = nullptr, std::size_t nf = 0) {
-  fsw::MessageDesc m;
-  m.name = name;
-  m.mid = mid;
-  m.kind = kind;
-  m.function_code = fc;
-  m.size = static_cast<std::uint16_t>(size);
-  m.description = desc;
-  m.fields = f;
-  m.field_count = static_cast<std::uint16_t>(nf);
-  d.add(m);
-}
-
 fsw::EventType severity(std::uint8_t s) {
   switch (s) {
     case 0: return fsw::EventType::kDebug;
@@ -69,17 +55,17 @@ std::unique_ptr<fsw::App> make_autonomy_app() { return std::unique_ptr<fsw::App>
 void AutonomyApp::register_messages(fsw::MessageDictionary& d) const {
   const fsw::MsgKind C = fsw::MsgKind::kCommand;
   const std::size_t n = sizeof(AutonomyNoArgCmd);
-  add_msg(d, "AUTONOMY.NOOP", kAutonomyCmdMid, C, kFcNoop, n, "No-op");
-  add_msg(d, "AUTONOMY.RESET_COUNTERS", kAutonomyCmdMid, C, kFcResetCounters, n, "Zero autonomy counters");
-  add_msg(d, "AUTONOMY.TAKEOFF", kAutonomyCmdMid, C, kFcTakeoff, n, "Arm motors and climb takeoff_alt_m (idle only, pose valid)");
-  add_msg(d, "AUTONOMY.START", kAutonomyCmdMid, C, kFcStart, n, "Start the mission from hold: detection, refinement, approach");
-  add_msg(d, "AUTONOMY.ABORT", kAutonomyCmdMid, C, kFcAbort, n, "Abort: climb abort_climb_m (>= safe_alt_m), then hold");
-  add_msg(d, "AUTONOMY.HOLD", kAutonomyCmdMid, C, kFcHold, n, "Hold the present position");
-  add_msg(d, "AUTONOMY.LAND_HERE", kAutonomyCmdMid, C, kFcLandHere, n, "Descend at v_des here, touchdown monitor armed");
-  add_msg(d, "AUTONOMY.STATUS", kAutonomyStatusMid, fsw::MsgKind::kTelemetry, 0, sizeof(AutonomyStatusPkt),
+  fsw::add_message(d, "AUTONOMY.NOOP", kAutonomyCmdMid, C, kFcNoop, n, "No-op");
+  fsw::add_message(d, "AUTONOMY.RESET_COUNTERS", kAutonomyCmdMid, C, kFcResetCounters, n, "Zero autonomy counters");
+  fsw::add_message(d, "AUTONOMY.TAKEOFF", kAutonomyCmdMid, C, kFcTakeoff, n, "Arm motors and climb takeoff_alt_m (idle only, pose valid)");
+  fsw::add_message(d, "AUTONOMY.START", kAutonomyCmdMid, C, kFcStart, n, "Start the mission from hold: detection, refinement, approach");
+  fsw::add_message(d, "AUTONOMY.ABORT", kAutonomyCmdMid, C, kFcAbort, n, "Abort: climb abort_climb_m (>= safe_alt_m), then hold");
+  fsw::add_message(d, "AUTONOMY.HOLD", kAutonomyCmdMid, C, kFcHold, n, "Hold the present position");
+  fsw::add_message(d, "AUTONOMY.LAND_HERE", kAutonomyCmdMid, C, kFcLandHere, n, "Descend at v_des here, touchdown monitor armed");
+  fsw::add_message(d, "AUTONOMY.STATUS", kAutonomyStatusMid, fsw::MsgKind::kTelemetry, 0, sizeof(AutonomyStatusPkt),
           "Mode, setpoint and estimate at 20 Hz (also control's and touchdown's input)", kStatusFields,
           sizeof(kStatusFields) / sizeof(kStatusFields[0]));
-  add_msg(d, "AUTONOMY.HK", kAutonomyHkMid, fsw::MsgKind::kTelemetry, 0, sizeof(AutonomyHkPkt),
+  fsw::add_message(d, "AUTONOMY.HK", kAutonomyHkMid, fsw::MsgKind::kTelemetry, 0, sizeof(AutonomyHkPkt),
           "autonomy housekeeping", kHkFields, sizeof(kHkFields) / sizeof(kHkFields[0]));
 }
 

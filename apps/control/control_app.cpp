@@ -34,19 +34,6 @@ const fsw::FieldDesc kHkFields[] = {
     FSW_FIELD(ControlHkPkt, motor_cuts, kU32, "", "motor switch cuts"),
     FSW_FIELD(ControlHkPkt, stale_inputs, kU32, "", "cycles with stale autonomy status"),
 };
-void add_msg(fsw::MessageDictionary& d, const char* name, fsw::MsgId mid, fsw::MsgKind kind, std::uint8_t fc,
-             std::size_t size, const char* desc, const fsw::FieldDesc* f = nullptr, std::size_t nf = 0) {
-  fsw::MessageDesc m;
-  m.name = name;
-  m.mid = mid;
-  m.kind = kind;
-  m.function_code = fc;
-  m.size = static_cast<std::uint16_t>(size);
-  m.description = desc;
-  m.fields = f;
-  m.field_count = static_cast<std::uint16_t>(nf);
-  d.add(m);
-}
 }  // namespace
 
 ControlApp::ControlApp() : fsw::App("control"), table_(kControlTableSchema) {}
@@ -54,12 +41,12 @@ ControlApp::ControlApp() : fsw::App("control"), table_(kControlTableSchema) {}
 std::unique_ptr<fsw::App> make_control_app() { return std::unique_ptr<fsw::App>(new ControlApp()); }
 
 void ControlApp::register_messages(fsw::MessageDictionary& d) const {
-  add_msg(d, "CONTROL.NOOP", kControlCmdMid, fsw::MsgKind::kCommand, kFcNoop, sizeof(ControlNoArgCmd), "No-op");
-  add_msg(d, "CONTROL.RESET_COUNTERS", kControlCmdMid, fsw::MsgKind::kCommand, kFcResetCounters,
+  fsw::add_message(d, "CONTROL.NOOP", kControlCmdMid, fsw::MsgKind::kCommand, kFcNoop, sizeof(ControlNoArgCmd), "No-op");
+  fsw::add_message(d, "CONTROL.RESET_COUNTERS", kControlCmdMid, fsw::MsgKind::kCommand, kFcResetCounters,
           sizeof(ControlNoArgCmd), "Zero control counters");
-  add_msg(d, "CONTROL.OUTPUT", kControlOutputMid, fsw::MsgKind::kTelemetry, 0, sizeof(ControlOutputPkt),
+  fsw::add_message(d, "CONTROL.OUTPUT", kControlOutputMid, fsw::MsgKind::kTelemetry, 0, sizeof(ControlOutputPkt),
           "Inner-loop command sent, 100 Hz", kOutFields, sizeof(kOutFields) / sizeof(kOutFields[0]));
-  add_msg(d, "CONTROL.HK", kControlHkMid, fsw::MsgKind::kTelemetry, 0, sizeof(ControlHkPkt), "control housekeeping",
+  fsw::add_message(d, "CONTROL.HK", kControlHkMid, fsw::MsgKind::kTelemetry, 0, sizeof(ControlHkPkt), "control housekeeping",
           kHkFields, sizeof(kHkFields) / sizeof(kHkFields[0]));
 }
 

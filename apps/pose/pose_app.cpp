@@ -27,19 +27,6 @@ const fsw::FieldDesc kHkFields[] = {
     FSW_FIELD(PoseHkPkt, source_errors, kU32, "", "pose source errors (kError/kStale/kNotOpen)"),
 };
 
-void add_msg(fsw::MessageDictionary& d, const char* name, fsw::MsgId mid, fsw::MsgKind kind, std::uint8_t fc,
-             std::size_t size, const char* desc, const fsw::FieldDesc* f, std::size_t nf) {
-  fsw::MessageDesc m;
-  m.name = name;
-  m.mid = mid;
-  m.kind = kind;
-  m.function_code = fc;
-  m.size = static_cast<std::uint16_t>(size);
-  m.description = desc;
-  m.fields = f;
-  m.field_count = static_cast<std::uint16_t>(nf);
-  d.add(m);
-}
 }  // namespace
 
 PoseApp::PoseApp() : fsw::App("pose"), table_(kPoseTableSchema) {}
@@ -47,12 +34,12 @@ PoseApp::PoseApp() : fsw::App("pose"), table_(kPoseTableSchema) {}
 std::unique_ptr<fsw::App> make_pose_app() { return std::unique_ptr<fsw::App>(new PoseApp()); }
 
 void PoseApp::register_messages(fsw::MessageDictionary& d) const {
-  add_msg(d, "POSE.NOOP", kPoseCmdMid, fsw::MsgKind::kCommand, kFcNoop, sizeof(PoseNoArgCmd), "No-op", nullptr, 0);
-  add_msg(d, "POSE.RESET_COUNTERS", kPoseCmdMid, fsw::MsgKind::kCommand, kFcResetCounters, sizeof(PoseNoArgCmd),
+  fsw::add_message(d, "POSE.NOOP", kPoseCmdMid, fsw::MsgKind::kCommand, kFcNoop, sizeof(PoseNoArgCmd), "No-op", nullptr, 0);
+  fsw::add_message(d, "POSE.RESET_COUNTERS", kPoseCmdMid, fsw::MsgKind::kCommand, kFcResetCounters, sizeof(PoseNoArgCmd),
           "Zero pose counters", nullptr, 0);
-  add_msg(d, "POSE.STATE", kPoseStateMid, fsw::MsgKind::kTelemetry, 0, sizeof(VehicleStatePkt),
+  fsw::add_message(d, "POSE.STATE", kPoseStateMid, fsw::MsgKind::kTelemetry, 0, sizeof(VehicleStatePkt),
           "Vehicle state at 100 Hz", kStateFields, sizeof(kStateFields) / sizeof(kStateFields[0]));
-  add_msg(d, "POSE.HK", kPoseHkMid, fsw::MsgKind::kTelemetry, 0, sizeof(PoseHkPkt), "pose housekeeping", kHkFields,
+  fsw::add_message(d, "POSE.HK", kPoseHkMid, fsw::MsgKind::kTelemetry, 0, sizeof(PoseHkPkt), "pose housekeeping", kHkFields,
           sizeof(kHkFields) / sizeof(kHkFields[0]));
 }
 

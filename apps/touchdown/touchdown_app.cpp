@@ -28,19 +28,6 @@ const fsw::FieldDesc kHkFields[] = {
     FSW_FIELD(TouchdownHkPkt, cut_errors, kU32, "", "motor cut failures"),
     FSW_FIELD(TouchdownHkPkt, no_imu_cycles, kU32, "", "armed cycles without an IMU sample"),
 };
-void add_msg(fsw::MessageDictionary& d, const char* name, fsw::MsgId mid, fsw::MsgKind kind, std::uint8_t fc,
-             std::size_t size, const char* desc, const fsw::FieldDesc* f = nullptr, std::size_t nf = 0) {
-  fsw::MessageDesc m;
-  m.name = name;
-  m.mid = mid;
-  m.kind = kind;
-  m.function_code = fc;
-  m.size = static_cast<std::uint16_t>(size);
-  m.description = desc;
-  m.fields = f;
-  m.field_count = static_cast<std::uint16_t>(nf);
-  d.add(m);
-}
 }  // namespace
 
 TouchdownApp::TouchdownApp() : fsw::App("touchdown"), table_(kTouchdownTableSchema) {}
@@ -48,12 +35,12 @@ TouchdownApp::TouchdownApp() : fsw::App("touchdown"), table_(kTouchdownTableSche
 std::unique_ptr<fsw::App> make_touchdown_app() { return std::unique_ptr<fsw::App>(new TouchdownApp()); }
 
 void TouchdownApp::register_messages(fsw::MessageDictionary& d) const {
-  add_msg(d, "TOUCHDOWN.NOOP", kTouchdownCmdMid, fsw::MsgKind::kCommand, kFcNoop, sizeof(TouchdownNoArgCmd), "No-op");
-  add_msg(d, "TOUCHDOWN.RESET_COUNTERS", kTouchdownCmdMid, fsw::MsgKind::kCommand, kFcResetCounters,
+  fsw::add_message(d, "TOUCHDOWN.NOOP", kTouchdownCmdMid, fsw::MsgKind::kCommand, kFcNoop, sizeof(TouchdownNoArgCmd), "No-op");
+  fsw::add_message(d, "TOUCHDOWN.RESET_COUNTERS", kTouchdownCmdMid, fsw::MsgKind::kCommand, kFcResetCounters,
           sizeof(TouchdownNoArgCmd), "Zero touchdown counters");
-  add_msg(d, "TOUCHDOWN.STATUS", kTouchdownStatusMid, fsw::MsgKind::kTelemetry, 0, sizeof(TouchdownStatusPkt),
+  fsw::add_message(d, "TOUCHDOWN.STATUS", kTouchdownStatusMid, fsw::MsgKind::kTelemetry, 0, sizeof(TouchdownStatusPkt),
           "Touchdown monitor state, 200 Hz", kStatusFields, sizeof(kStatusFields) / sizeof(kStatusFields[0]));
-  add_msg(d, "TOUCHDOWN.HK", kTouchdownHkMid, fsw::MsgKind::kTelemetry, 0, sizeof(TouchdownHkPkt),
+  fsw::add_message(d, "TOUCHDOWN.HK", kTouchdownHkMid, fsw::MsgKind::kTelemetry, 0, sizeof(TouchdownHkPkt),
           "touchdown housekeeping", kHkFields, sizeof(kHkFields) / sizeof(kHkFields[0]));
 }
 

@@ -560,18 +560,28 @@ void Executive::start_app(const char* name) {
     events_->send("EXEC", kEvtExecAppFailed, EventType::kError, "app '%s' could not be created; not started", name);
     return;
   }
+  const std::size_t dict_rejects_before = dict_->rejected_count();
   app->register_messages(*dict_);
   app->register_tables(catalog_);
   app->attach(ctx_);
   Status st = Status::kError;
-  try {
-    st = app->init(ctx_);
-  } catch (...) {
-    st = Status::kError;
+  if (dict_->rejected_count() != dict_rejects_before) {
+    // A clashing message id would route one app's packets to another: never start it.
+    events_->send("EXEC", kEvtExecAppFailed, EventType::kError, "app '%s': message %s refused (%s)", name,
+                  dict_->last_rejected_name(), to_string(dict_->last_rejected_status()));
+    // (not initialised, so not scheduled; the common failure path below cleans up)
+  } else {
+    try {
+      st = app->init(ctx_);
+    } catch (...) {
+      st = Status::kError;
+    }
   }
   if (st != Status::kOk) {
     ++failed_count_;
-    events_->send("EXEC", kEvtExecAppFailed, EventType::kError, "app '%s' init failed; not scheduled", name);
+    if (dict_->rejected_count() == dict_rejects_before) {
+      events_->send("EXEC", kEvtExecAppFailed, EventType::kError, "app '%s' init failed; not scheduled", name);
+    }
     app->shutdown();
     table_registry_.remove_app(name);  // never scheduled: nothing would ever activate them
     if (failed_app_count_ < kExecMaxApps) failed_apps_[failed_app_count_++] = std::move(app);

@@ -116,6 +116,41 @@ const char* to_string(FieldType t) {
 }
 
 DictStatus MessageDictionary::add(const MessageDesc& d) {
+  const DictStatus st = add_checked(d);
+  if (st != DictStatus::kOk) {
+    ++rejected_;
+    last_rejected_name_ = d.name != nullptr ? d.name : "";
+    last_rejected_status_ = st;
+  }
+  return st;
+}
+
+const char* to_string(DictStatus s) {
+  switch (s) {
+    case DictStatus::kOk: return "ok";
+    case DictStatus::kFull: return "dictionary full";
+    case DictStatus::kDuplicate: return "duplicate name or message id";
+    case DictStatus::kBadDesc: return "bad description";
+  }
+  return "?";
+}
+
+DictStatus add_message(MessageDictionary& dict, const char* name, MsgId mid, MsgKind kind,
+                       std::uint8_t function_code, std::size_t size, const char* description,
+                       const FieldDesc* fields, std::size_t field_count) {
+  MessageDesc m;
+  m.name = name;
+  m.mid = mid;
+  m.kind = kind;
+  m.function_code = function_code;
+  m.size = static_cast<std::uint16_t>(size);
+  m.description = description;
+  m.fields = fields;
+  m.field_count = static_cast<std::uint16_t>(field_count);
+  return dict.add(m);
+}
+
+DictStatus MessageDictionary::add_checked(const MessageDesc& d) {
   if (d.name == nullptr || d.name[0] == '\0' || (d.field_count > 0 && d.fields == nullptr)) return DictStatus::kBadDesc;
   const bool cmd = d.kind == MsgKind::kCommand;
   if (cmd != mid_is_cmd(d.mid)) return DictStatus::kBadDesc;

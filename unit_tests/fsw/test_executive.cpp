@@ -32,7 +32,23 @@ class BadApp final : public fsw::App {
   void cycle(std::uint64_t) override { ++g_bad_cycles; }
 };
 
+// Describes one telemetry packet at a fixed id; two of them clash on that id.
+class HkOnlyApp final : public fsw::App {
+ public:
+  HkOnlyApp(const char* app, const char* msg) : fsw::App(app), msg_(msg) {}
+  void register_messages(fsw::MessageDictionary& d) const override {
+    fsw::add_message(d, msg_, 0x0812, fsw::MsgKind::kTelemetry, 0, fsw::kTlmHeaderSize + 4, "test packet");
+  }
+  fsw::Status init(fsw::AppContext&) override { return fsw::Status::kOk; }
+  void cycle(std::uint64_t) override {}
+
+ private:
+  const char* msg_;
+};
+
 std::unique_ptr<fsw::App> make_good() { return std::make_unique<GoodApp>(); }
+std::unique_ptr<fsw::App> make_owner() { return std::make_unique<HkOnlyApp>("owner", "OWNER.HK"); }
+std::unique_ptr<fsw::App> make_clash() { return std::make_unique<HkOnlyApp>("clash", "CLASH.HK"); }
 std::unique_ptr<fsw::App> make_bad() { return std::make_unique<BadApp>(); }
 
 void write(const std::string& path, const char* text) {
@@ -104,6 +120,24 @@ TEST(Executive, FailedAppIsReportedAndNotScheduledOthersRun) {
   exec.shutdown();
   exec.shutdown();  // idempotent
   CHECK_EQUAL(1, g_good_shutdowns);
+}
+
+TEST(Executive, AppWhoseMessageIdClashesIsNotStarted) {
+  write(dir + "/startup.toml", "[[app]]\nname = \"owner\"\n[[app]]\nname = \"clash\"\n");
+  CHECK_TRUE(reg.add("owner", &make_owner));
+  CHECK_TRUE(reg.add("clash", &make_clash));
+  fsw::Executive exec(reg, options());
+  exec.events().add_sink(&cap);
+  CHECK(fsw::Status::kOk == exec.start());
+  CHECK(exec.find_app("owner") != nullptr);
+  CHECK(exec.find_app("clash") == nullptr);
+  CHECK_EQUAL(1u, exec.apps_failed());
+  CHECK_EQUAL(1u, cap.count_id(fsw::kEvtExecAppFailed));
+  CHECK_TRUE(cap.contains("message CLASH.HK refused"));
+  const fsw::MessageDesc* d = exec.dict().find(0x0812);
+  CHECK(d != nullptr);
+  STRCMP_EQUAL("OWNER.HK", d->name);
+  exec.shutdown();
 }
 
 TEST(Executive, ExecAppPublishesHousekeepingAndAnswersCommands) {

@@ -148,11 +148,26 @@ class MessageDictionary {
   // Command: (mid, fc) pair; telemetry: mid only (fc ignored). nullptr if unknown.
   const MessageDesc* find(MsgId mid, std::uint8_t fc = 0) const;
   const MessageDesc* find_by_name(const char* name) const;
+  // Every refused add() is counted and the last one remembered, so the executive can refuse
+  // to start an app whose messages clash with another's (apps need not check each add()).
+  std::size_t rejected_count() const { return rejected_; }
+  const char* last_rejected_name() const { return last_rejected_name_; }
+  DictStatus last_rejected_status() const { return last_rejected_status_; }
 
  private:
+  DictStatus add_checked(const MessageDesc& d);
   MessageDesc entries_[kCapacity];
   std::size_t count_ = 0;
+  std::size_t rejected_ = 0;
+  const char* last_rejected_name_ = "";
+  DictStatus last_rejected_status_ = DictStatus::kOk;
 };
+const char* to_string(DictStatus s);
+
+// One call per message an app describes; fields is a static array owned by the app.
+DictStatus add_message(MessageDictionary& dict, const char* name, MsgId mid, MsgKind kind,
+                       std::uint8_t function_code, std::size_t size, const char* description,
+                       const FieldDesc* fields = nullptr, std::size_t field_count = 0);
 
 // Writers for the ground dictionary (JSON) and docs/icd.md (markdown). Not flight path.
 bool write_dictionary_json(const MessageDictionary& dict, const char* path);
