@@ -3,145 +3,168 @@
 #include <algorithm>
 #include <cmath>
 
-#include <opencv2/imgproc.hpp>
 
 namespace vision {
 
 bool OpeningDetector::init(int width, int height, const IngressParams& p) {
-  if (width < 32 || height < 32 || p.max_lines < 1 || p.max_lines > kMaxCuts / 2 - 2 || p.min_opening_outliers < 1)
+  if (width < 32 || height < 32 || p.min_opening_outliers < 1 || p.cell_px < 4 || width / p.cell_px >= kMaxCuts ||
+      height / p.cell_px >= kMaxCuts || !(p.min_edge_step_dn > 0))
     return false;
   p_ = p;
-  edges_.create(height, width, CV_8U);
-  vlines_.reserve(2048);
-  hlines_.reserve(2048);
-  scratch_.reserve(2048);
+  width_ = width;
+  height_ = height;
   return true;
-}
-
-namespace {
-
-// Inserts v into the sorted cut list unless a cut lies within merge_px; returns new count.
-int insert_cut(double* cuts, bool* is_line, int n, int cap, double v, bool line, double merge_px) {
-  for (int i = 0; i < n; ++i) {
-    if (std::fabs(cuts[i] - v) < merge_px) return n;
-  }
-  if (n >= cap) return n;
-  int k = n;
-  while (k > 0 && cuts[k - 1] > v) { cuts[k] = cuts[k - 1]; is_line[k] = is_line[k - 1]; --k; }
-  cuts[k] = v;
-  is_line[k] = line;
-  return n + 1;
-}
-
-}  // namespace
-
-int OpeningDetector::collect_cuts(int w, int h) {
-  nx_ = ny_ = 0;
-  nx_ = insert_cut(xs_, xs_line_, nx_, kMaxCuts, 0.0, false, 0.5);
-  nx_ = insert_cut(xs_, xs_line_, nx_, kMaxCuts, static_cast<double>(w), false, 0.5);
-  ny_ = insert_cut(ys_, ys_line_, ny_, kMaxCuts, 0.0, false, 0.5);
-  ny_ = insert_cut(ys_, ys_line_, ny_, kMaxCuts, static_cast<double>(h), false, 0.5);
-  int nv = 0, nh = 0;
-  // Standard Hough lines (strongest first) restricted to the two orientations; each line
-  // becomes a cut where it crosses the image's middle row / column.
-  const std::size_t nlv = std::min<std::size_t>(vlines_.size(), 512);
-  for (std::size_t i = 0; i < nlv && nv < p_.max_lines; ++i) {
-    const double rho = vlines_[i][0], th = vlines_[i][1];
-    const double c = std::cos(th), sn = std::sin(th);
-    if (std::fabs(c) < 1e-6) continue;
-    const double x = (rho - 0.5 * h * sn) / c;
-    if (x <= 1.0 || x >= w - 1.0) continue;
-    const int before = nx_;
-    nx_ = insert_cut(xs_, xs_line_, nx_, kMaxCuts, x, true, 6.0);
-    nv += nx_ > before ? 1 : 0;
-  }
-  const std::size_t nlh = std::min<std::size_t>(hlines_.size(), 512);
-  for (std::size_t i = 0; i < nlh && nh < p_.max_lines; ++i) {
-    const double rho = hlines_[i][0], th = hlines_[i][1];
-    const double c = std::cos(th), sn = std::sin(th);
-    if (std::fabs(sn) < 1e-6) continue;
-    const double y = (rho - 0.5 * w * c) / sn;
-    if (y <= 1.0 || y >= h - 1.0) continue;
-    const int before = ny_;
-    ny_ = insert_cut(ys_, ys_line_, ny_, kMaxCuts, y, true, 6.0);
-    nh += ny_ > before ? 1 : 0;
-  }
-  return nv + nh;
 }
 
 bool OpeningDetector::detect(const cv::Mat& gray, const Point2* px, const std::uint8_t* inlier, int n, OpeningBox& out) {
   out = OpeningBox{};
-  if (gray.empty() || gray.type() != CV_8UC1 || px == nullptr || inlier == nullptr || gray.size() != edges_.size())
+  if (gray.empty() || gray.type() != CV_8UC1 || px == nullptr || inlier == nullptr || gray.cols != width_ || gray.rows != height_ ||
+      n < 0)
     return false;
   const int w = gray.cols, h = gray.rows;
-  try {
-    cv::Canny(gray, edges_, p_.canny_low, p_.canny_high);
-    const double tol = p_.line_angle_tol_rad;
-    const int vv = static_cast<int>(p_.min_line_length_frac * h), hv = static_cast<int>(p_.min_line_length_frac * w);
-    vlines_.clear();
-    hlines_.clear();
-    cv::HoughLines(edges_, vlines_, 1.0, CV_PI / 180.0, vv, 0, 0, 0.0, tol);
-    scratch_.clear();
-    cv::HoughLines(edges_, scratch_, 1.0, CV_PI / 180.0, vv, 0, 0, CV_PI - tol, CV_PI);
-    for (std::size_t i = 0; i < scratch_.size() && vlines_.size() < 1024; ++i) vlines_.push_back(scratch_[i]);
-    cv::HoughLines(edges_, hlines_, 1.0, CV_PI / 180.0, hv, 0, 0, CV_PI / 2 - tol, CV_PI / 2 + tol);
-  } catch (const cv::Exception&) {
-    return false;
-  }
-  collect_cuts(w, h);
-  for (int i = 0; i < nx_; ++i) out.n_vertical_lines += xs_line_[i] ? 1 : 0;
-  for (int i = 0; i < ny_; ++i) out.n_horizontal_lines += ys_line_[i] ? 1 : 0;
-  const int cx = nx_ - 1, cy = ny_ - 1;  // cells
-  for (int j = 0; j <= cy; ++j)
-    for (int i = 0; i <= cx; ++i) { cin_[j][i] = 0; cout_[j][i] = 0; }
+  // 1. Geometry first: a grid histogram of wall inliers and off-wall outliers. The opening is
+  //    the rectangle of cells with (almost) no wall inliers that holds the most outliers;
+  //    image lines are not needed to find it, only to place its edges (step 3).
+  const int gx = std::min(kMaxCuts - 1, std::max(2, w / p_.cell_px)), gy = std::min(kMaxCuts - 1, std::max(2, h / p_.cell_px));
+  const double cw = static_cast<double>(w) / gx, ch = static_cast<double>(h) / gy;
+  for (int j = 0; j <= gy; ++j)
+    for (int i = 0; i <= gx; ++i) { cin_[j][i] = 0; cout_[j][i] = 0; }
   for (int k = 0; k < n; ++k) {
-    const int i = static_cast<int>(std::upper_bound(xs_, xs_ + nx_, px[k].x) - xs_) - 1;
-    const int j = static_cast<int>(std::upper_bound(ys_, ys_ + ny_, px[k].y) - ys_) - 1;
-    if (i < 0 || i >= cx || j < 0 || j >= cy) continue;
+    if (!(px[k].x >= 0 && px[k].x < w && px[k].y >= 0 && px[k].y < h)) continue;
+    const int i = std::min(gx - 1, static_cast<int>(px[k].x / cw)), j = std::min(gy - 1, static_cast<int>(px[k].y / ch));
     (inlier[k] ? cin_ : cout_)[j + 1][i + 1] += 1;
   }
-  for (int j = 1; j <= cy; ++j)
-    for (int i = 1; i <= cx; ++i) {
+  for (int j = 1; j <= gy; ++j)
+    for (int i = 1; i <= gx; ++i) {
       cin_[j][i] += cin_[j - 1][i] + cin_[j][i - 1] - cin_[j - 1][i - 1];
       cout_[j][i] += cout_[j - 1][i] + cout_[j][i - 1] - cout_[j - 1][i - 1];
     }
   auto rect = [](int (*s)[kMaxCuts], int i0, int j0, int i1, int j1) {
     return s[j1][i1] - s[j0][i1] - s[j1][i0] + s[j0][i0];
   };
-  int best_out = -1;
-  double best_area = 0;
-  int bi0 = 0, bi1 = 0, bj0 = 0, bj1 = 0;
-  const double min_w = p_.min_opening_frac * w, min_h = p_.min_opening_frac * h;
-  for (int i0 = 0; i0 < cx; ++i0)
-    for (int i1 = i0 + 1; i1 <= cx; ++i1) {
-      if (xs_[i1] - xs_[i0] < min_w) continue;
-      for (int j0 = 0; j0 < cy; ++j0)
-        for (int j1 = j0 + 1; j1 <= cy; ++j1) {
-          if (ys_[j1] - ys_[j0] < min_h) continue;
-          // A closed box: all four sides are image lines, not the border of the view (the
-          // region beyond a wall's edge is off-plane too, but it is not an opening).
-          if (p_.require_closed_box && !(xs_line_[i0] && xs_line_[i1] && ys_line_[j0] && ys_line_[j1])) continue;
+  int best_out = -1, best_area = 0, bi0 = 0, bi1 = 0, bj0 = 0, bj1 = 0;
+  const int min_ci = std::max(1, static_cast<int>(std::ceil(p_.min_opening_frac * gx)));
+  const int min_cj = std::max(1, static_cast<int>(std::ceil(p_.min_opening_frac * gy)));
+  for (int i0 = 0; i0 < gx; ++i0)
+    for (int i1 = i0 + min_ci; i1 <= gx; ++i1) {
+      if (rect(cin_, i0, 0, i1, gy) == 0 && p_.require_closed_box) continue;  // no wall in these columns
+      for (int j0 = 0; j0 < gy; ++j0)
+        for (int j1 = j0 + min_cj; j1 <= gy; ++j1) {
           if (rect(cin_, i0, j0, i1, j1) > p_.max_inliers_in_opening) break;  // grows with j1
-          // Wall on all four sides: the cells just outside each side hold wall inliers. The
-          // region past a wall's edge (above it, beside it) is off-plane but not an opening.
+          // Wall on all four sides: the strips just outside each side hold wall inliers and the
+          // box does not touch the view's border (the region past a wall's edge is off-plane
+          // too, but it is not an opening; a box cut by the border cannot be measured).
           if (p_.require_closed_box &&
-              (i0 == 0 || j0 == 0 || i1 >= cx || j1 >= cy || rect(cin_, i0, j0 - 1, i1, j0) == 0 ||
+              (i0 == 0 || j0 == 0 || i1 >= gx || j1 >= gy || rect(cin_, i0, j0 - 1, i1, j0) == 0 ||
                rect(cin_, i0, j1, i1, j1 + 1) == 0 || rect(cin_, i0 - 1, j0, i0, j1) == 0 ||
                rect(cin_, i1, j0, i1 + 1, j1) == 0))
             continue;
           const int o = rect(cout_, i0, j0, i1, j1);
-          const double area = (xs_[i1] - xs_[i0]) * (ys_[j1] - ys_[j0]);
+          const int area = (i1 - i0) * (j1 - j0);
           if (o > best_out || (o == best_out && area > best_area)) {
             best_out = o; best_area = area; bi0 = i0; bi1 = i1; bj0 = j0; bj1 = j1;
           }
         }
     }
   if (best_out < p_.min_opening_outliers) return false;
-  out.left_px = xs_[bi0]; out.right_px = xs_[bi1]; out.top_px = ys_[bj0]; out.bottom_px = ys_[bj1];
-  out.left_is_line = xs_line_[bi0]; out.right_is_line = xs_line_[bi1];
-  out.top_is_line = ys_line_[bj0]; out.bottom_is_line = ys_line_[bj1];
+  // 2. Gaps: each edge lies between the outermost outlier inside the box and the nearest wall
+  //    inlier beside it (in the band the outliers span), never at a cell boundary.
+  const double X0 = bi0 * cw, X1 = bi1 * cw, Y0 = bj0 * ch, Y1 = bj1 * ch;
+  double ox0 = X1, ox1 = X0, oy0 = Y1, oy1 = Y0;
+  for (int k = 0; k < n; ++k) {
+    if (inlier[k] || px[k].x < X0 || px[k].x >= X1 || px[k].y < Y0 || px[k].y >= Y1) continue;
+    // A lone outlier (a bad match on a featureless part of the wall the box spans) does not
+    // mark the opening: its 3x3 cell neighbourhood must hold another outlier.
+    const int ci = std::min(gx - 1, static_cast<int>(px[k].x / cw)), cj = std::min(gy - 1, static_cast<int>(px[k].y / ch));
+    if (rect(cout_, std::max(0, ci - 1), std::max(0, cj - 1), std::min(gx, ci + 2), std::min(gy, cj + 2)) < 2) continue;
+    ox0 = std::min(ox0, px[k].x); ox1 = std::max(ox1, px[k].x);
+    oy0 = std::min(oy0, px[k].y); oy1 = std::max(oy1, px[k].y);
+  }
+  if (!(ox1 > ox0 && oy1 > oy0)) return false;
+  double lin = -1.0, rin = static_cast<double>(w), tin = -1.0, bin = static_cast<double>(h);
+  bool wall_l = false, wall_r = false, wall_t = false, wall_b = false;
+  for (int k = 0; k < n; ++k) {
+    if (!inlier[k]) continue;
+    const Point2 q = px[k];
+    if (q.y >= oy0 && q.y <= oy1) {
+      if (q.x <= ox0 && q.x >= lin) { lin = q.x; wall_l = true; }
+      if (q.x >= ox1 && q.x <= rin) { rin = q.x; wall_r = true; }
+    }
+    if (q.x >= ox0 && q.x <= ox1) {
+      if (q.y <= oy0 && q.y >= tin) { tin = q.y; wall_t = true; }
+      if (q.y >= oy1 && q.y <= bin) { bin = q.y; wall_b = true; }
+    }
+  }
+  // Wall beside the outliers on every side, or this is the view's (or the wall's) end.
+  if (p_.require_closed_box && !(wall_l && wall_r && wall_t && wall_b)) return false;
+  if (!wall_l) lin = std::max(0.0, X0 - cw);  // unbounded side: search next to the block
+  if (!wall_r) rin = std::min(static_cast<double>(w - 1), X1 + cw);
+  if (!wall_t) tin = std::max(0.0, Y0 - ch);
+  if (!wall_b) bin = std::min(static_cast<double>(h - 1), Y1 + ch);
+  // 3. Snap each edge to the strongest straight intensity step in its gap: the wall's edge is
+  //    one line along the whole side, wall texture is not (gradients summed in short chunks
+  //    along the side, so a step whose sign changes along the edge still counts, random
+  //    texture mostly cancels).
+  const double mx = 0.25 * (oy1 - oy0), my = 0.25 * (ox1 - ox0);  // stay off the corners
+  out.left_is_line = snap_edge(gray, true, true, lin, ox0, oy0 + mx, oy1 - mx, out.left_px);
+  out.right_is_line = snap_edge(gray, true, false, ox1, rin, oy0 + mx, oy1 - mx, out.right_px);
+  out.top_is_line = snap_edge(gray, false, true, tin, oy0, ox0 + my, ox1 - my, out.top_px);
+  out.bottom_is_line = snap_edge(gray, false, false, oy1, bin, ox0 + my, ox1 - my, out.bottom_px);
+  out.left_is_line = out.left_is_line && wall_l;
+  out.right_is_line = out.right_is_line && wall_r;
+  out.top_is_line = out.top_is_line && wall_t;
+  out.bottom_is_line = out.bottom_is_line && wall_b;
+  if (bi0 == 0) out.left_is_line = false;
+  if (bi1 >= gx) out.right_is_line = false;
+  if (bj0 == 0) out.top_is_line = false;
+  if (bj1 >= gy) out.bottom_is_line = false;
   out.outliers = best_out;
   out.inliers = rect(cin_, bi0, bj0, bi1, bj1);
+  out.n_vertical_lines = (out.left_is_line ? 1 : 0) + (out.right_is_line ? 1 : 0);
+  out.n_horizontal_lines = (out.top_is_line ? 1 : 0) + (out.bottom_is_line ? 1 : 0);
+  return out.right_px > out.left_px && out.bottom_px > out.top_px;
+}
+
+bool OpeningDetector::snap_edge(const cv::Mat& g, bool vertical, bool wall_at_a, double a, double b, double s0,
+                                double s1, double& pos) const {
+  pos = 0.5 * (a + b);
+  const int len = vertical ? g.cols : g.rows, span = vertical ? g.rows : g.cols;
+  const int lo = std::max(3, static_cast<int>(std::floor(a)) - 2), hi = std::min(len - 4, static_cast<int>(std::ceil(b)) + 2);
+  const int t0 = std::max(0, static_cast<int>(s0)), t1 = std::min(span - 1, static_cast<int>(s1));
+  if (hi < lo || t1 - t0 < 4 || hi - lo >= kMaxProfile) return b - a <= kNarrowGapPx;
+  auto at = [&](int along, int across) -> int {
+    return vertical ? g.at<std::uint8_t>(along, across) : g.at<std::uint8_t>(across, along);
+  };
+  for (int c = lo; c <= hi; ++c) {
+    double total = 0, chunk = 0;
+    int in_chunk = 0;
+    for (int t = t0; t <= t1; ++t) {  // bounded: one image side
+      chunk += at(t, c + 1) + at(t, c + 2) - at(t, c - 1) - at(t, c - 2);
+      if (++in_chunk == kChunkPx || t == t1) { total += std::fabs(chunk); chunk = 0; in_chunk = 0; }
+    }
+    profile_[c - lo] = total / (2.0 * (t1 - t0 + 1));  // mean step, DN
+  }
+  // The opening's edge is the first strong step met coming from the wall side: steps
+  // further into the gap are the room behind the opening (a crate's edge, a far wall's
+  // corner), which can be stronger than the wall's edge.
+  const int m = hi - lo;
+  int peak = 0;
+  for (int c = 1; c <= m; ++c) peak = profile_[c] > profile_[peak] ? c : peak;
+  const double strong = std::max(p_.min_edge_step_dn, kFirstStepFrac * profile_[peak]);
+  int best = peak;
+  for (int k = 0; k <= m; ++k) {  // bounded: the gap
+    const int c = wall_at_a ? k : m - k;
+    const bool local_max = (c == 0 || profile_[c] >= profile_[c - 1]) && (c == m || profile_[c] >= profile_[c + 1]);
+    if (local_max && profile_[c] >= strong) { best = c; break; }
+  }
+  double sub = 0;
+  if (best > 0 && best < hi - lo) {  // parabola through the peak and its neighbours
+    const double l = profile_[best - 1], m = profile_[best], r = profile_[best + 1];
+    const double d = l - 2 * m + r;
+    if (d < 0) sub = std::clamp(0.5 * (l - r) / d, -0.5, 0.5);
+  }
+  if (profile_[best] < p_.min_edge_step_dn) return b - a <= kNarrowGapPx;
+  pos = lo + best + sub + 0.5;  // the step is between c and c+1
   return true;
 }
 

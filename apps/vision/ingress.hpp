@@ -1,9 +1,11 @@
-// Opening detection for ingress (paper section 3.3): Hough lines (standard transform,
-// strongest first) restricted to near-vertical and near-horizontal directions partition a 2D histogram of wall inliers and off-wall
-// outliers; the block with the most outliers (at least a threshold) and no inliers is the
-// opening. Because the block is bounded by image lines, not by the outliers' bounding box,
-// featureless parts of the opening do not shrink it; isolated outliers on the wall surface
-// cannot form a block without inliers.
+// Opening detection for ingress (paper section 3.3), geometry first: a 2-D grid histogram of
+// wall inliers and off-wall outliers; the rectangle of cells with no wall inliers that holds
+// the most outliers (at least a threshold), with wall inliers on all four sides, is the
+// opening. Empty (featureless) cells inside the opening do not stop the block, so it does not
+// shrink to the outliers; isolated outliers on the wall surface cannot form a block without
+// inliers. Each edge is then placed in the gap between the outermost outliers and the nearest
+// wall inliers, snapped to the strongest straight intensity step along that side (the wall's
+// edge), not to the image's strongest lines (on a textured wall those are texture).
 #pragma once
 
 #include <cstdint>
@@ -20,7 +22,7 @@ struct OpeningBox {
   double left_px = 0, right_px = 0, top_px = 0, bottom_px = 0;
   bool left_is_line = false, right_is_line = false, top_is_line = false, bottom_is_line = false;
   int outliers = 0, inliers = 0;
-  int n_vertical_lines = 0, n_horizontal_lines = 0;
+  int n_vertical_lines = 0, n_horizontal_lines = 0;  // sides snapped to an intensity step
 };
 
 class OpeningDetector {
@@ -32,14 +34,19 @@ class OpeningDetector {
   bool detect(const cv::Mat& gray, const Point2* px, const std::uint8_t* inlier, int n, OpeningBox& out);
 
  private:
-  int collect_cuts(int w, int h);
+  static constexpr int kMaxProfile = 640;  // widest gap searched for an edge, px
+  static constexpr int kChunkPx = 8;       // gradient summed signed over this many px along a side
+  static constexpr double kNarrowGapPx = 6.0;
+  static constexpr double kFirstStepFrac = 0.8;  // first step from the wall this strong vs the gap's peak  // a gap this narrow places the edge without a step
+  // Strongest straight step between a and b (across), summed over s0..s1 (along the side);
+  // pos gets its sub-pixel position (or the gap's middle). True when the edge is measured.
+  // wall_at_a: the wall (inlier) side of the gap is at a.
+  bool snap_edge(const cv::Mat& g, bool vertical, bool wall_at_a, double a, double b, double s0, double s1,
+                 double& pos) const;
   IngressParams p_;
-  cv::Mat edges_;
-  std::vector<cv::Vec2f> vlines_, hlines_, scratch_;  // (rho, theta), strongest first
-  double xs_[kMaxCuts], ys_[kMaxCuts];
-  bool xs_line_[kMaxCuts], ys_line_[kMaxCuts];
-  int nx_ = 0, ny_ = 0;
-  int cin_[kMaxCuts][kMaxCuts], cout_[kMaxCuts][kMaxCuts];  // prefix sums (ny+1) x (nx+1)
+  int width_ = 0, height_ = 0;
+  int cin_[kMaxCuts][kMaxCuts], cout_[kMaxCuts][kMaxCuts];  // prefix sums (gy+1) x (gx+1)
+  mutable double profile_[kMaxProfile];
 };
 
 }  // namespace vision

@@ -58,14 +58,10 @@ struct LandingParams {
 struct IngressParams {
   int min_opening_outliers = 8;
   int max_inliers_in_opening = 0;
-  double line_angle_tol_rad = 0.12;       // near-vertical / near-horizontal filter
-  int hough_threshold = 60;
-  double min_line_length_frac = 0.12;     // of the image height / width
-  int canny_low = 40;
-  int canny_high = 120;
-  int max_lines = 24;                     // per orientation
+  int cell_px = 16;                       // inlier/outlier histogram cell side
+  double min_edge_step_dn = 6.0;          // mean intensity step an edge snap needs
   double min_opening_frac = 0.06;         // block side, fraction of the image
-  bool require_closed_box = true;         // all four block sides must be lines
+  bool require_closed_box = true;         // wall inliers on all four sides, off the border
 };
 
 struct CameraModel {

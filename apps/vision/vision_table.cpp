@@ -45,14 +45,10 @@ const fsw::ParamDesc kParams[] = {
     {"landing.max_normal_angle_rad", ParamType::kFloat, "rad", 0.01, 1.5, true, "platform vs floor normal"},
     {"ingress.min_opening_outliers", ParamType::kInt, "", 1, 1000, true, "outliers an opening block needs"},
     {"ingress.max_inliers_in_opening", ParamType::kInt, "", 0, 100, true, "wall inliers tolerated in the block"},
-    {"ingress.line_angle_tol_rad", ParamType::kFloat, "rad", 0.01, 0.5, true, "near-vertical/horizontal tolerance"},
-    {"ingress.hough_threshold", ParamType::kInt, "", 5, 1000, true, "HoughLinesP accumulator threshold"},
-    {"ingress.min_line_length_frac", ParamType::kFloat, "", 0.01, 1.0, true, "segment length / image size"},
-    {"ingress.canny_low", ParamType::kInt, "", 1, 1000, true, "Canny low threshold"},
-    {"ingress.canny_high", ParamType::kInt, "", 2, 2000, true, "Canny high threshold"},
-    {"ingress.max_lines", ParamType::kInt, "", 1, 30, true, "lines kept per orientation"},
+    {"ingress.cell_px", ParamType::kInt, "px", 4, 64, true, "inlier/outlier histogram cell side"},
+    {"ingress.min_edge_step_dn", ParamType::kFloat, "DN", 0.5, 255, true, "mean intensity step an opening edge snap needs"},
     {"ingress.min_opening_frac", ParamType::kFloat, "", 0.0, 1.0, true, "smallest block side / image size"},
-    {"ingress.require_closed_box", ParamType::kBool, "", 0, 0, true, "all four opening sides must be image lines"},
+    {"ingress.require_closed_box", ParamType::kBool, "", 0, 0, true, "wall inliers on all four opening sides, box off the border"},
     {"diag.period_frames", ParamType::kInt, "frames", 0, 10000, true, "diagnostic image every N frames (0 off)"},
     {"diag.jpeg_quality", ParamType::kInt, "", 1, 100, true, "diagnostic JPEG quality"},
     {"hk_divisor", ParamType::kInt, "cycles", 1, 1000, true, "housekeeping every N cycles"},
@@ -81,16 +77,9 @@ bool rule_counts(const fsw::TableImage& t, char* msg, std::size_t cap) {
   }
   return true;
 }
-bool rule_canny(const fsw::TableImage& t, char* msg, std::size_t cap) {
-  if (t.get_int("ingress.canny_low") < t.get_int("ingress.canny_high")) return true;
-  std::snprintf(msg, cap, "ingress.canny_low must be below ingress.canny_high");
-  return false;
-}
-
 const fsw::CrossRule kRules[] = {
     {"names_known", "mode and detector.kind are known names", rule_names},
     {"counts_consistent", "min_floor_inliers <= min_matches <= max_features; min_tracked <= max_features", rule_counts},
-    {"canny_order", "canny_low < canny_high", rule_canny},
 };
 
 }  // namespace
@@ -141,12 +130,8 @@ bool params_from_table(const fsw::TableImage& t, AppParams& o) {
   p.landing.max_normal_angle_rad = t.get_float("landing.max_normal_angle_rad", 0.35);
   p.ingress.min_opening_outliers = static_cast<int>(t.get_int("ingress.min_opening_outliers", 8));
   p.ingress.max_inliers_in_opening = static_cast<int>(t.get_int("ingress.max_inliers_in_opening", 0));
-  p.ingress.line_angle_tol_rad = t.get_float("ingress.line_angle_tol_rad", 0.12);
-  p.ingress.hough_threshold = static_cast<int>(t.get_int("ingress.hough_threshold", 60));
-  p.ingress.min_line_length_frac = t.get_float("ingress.min_line_length_frac", 0.12);
-  p.ingress.canny_low = static_cast<int>(t.get_int("ingress.canny_low", 40));
-  p.ingress.canny_high = static_cast<int>(t.get_int("ingress.canny_high", 120));
-  p.ingress.max_lines = static_cast<int>(t.get_int("ingress.max_lines", 24));
+  p.ingress.cell_px = static_cast<int>(t.get_int("ingress.cell_px", 16));
+  p.ingress.min_edge_step_dn = t.get_float("ingress.min_edge_step_dn", 6.0);
   p.ingress.min_opening_frac = t.get_float("ingress.min_opening_frac", 0.06);
   p.ingress.require_closed_box = t.get_bool("ingress.require_closed_box", true);
   o.diag_period_frames = t.get_int("diag.period_frames", 30);

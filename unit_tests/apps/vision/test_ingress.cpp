@@ -2,8 +2,8 @@
 // wall inliers everywhere on the wall, outliers in only part of the opening (the rest is
 // featureless) and a few false outliers on the wall surface: the block must be the whole
 // opening, bounded by its edge lines. End to end: a plain wall gives no opening.
-// (Known gap, docs/vision.md: on the photo-textured ray-cast ingress scene the opening edges
-// are not found by the Hough step, so the end-to-end opening case is not asserted here.)
+// Edges snap to the opening's own intensity step, not to stronger wall-texture lines; an
+// opening cut by the image border is not reported.
 #include <CppUTest/TestHarness.h>
 
 #include <cmath>
@@ -106,6 +106,70 @@ TEST(VisionIngress, DetectorReportsNothingOnAPlainWall) {
   std::vector<std::uint8_t> in;
   for (int k = 0; k < 400; ++k) { px.push_back({rng.uniform(5.0, 635.0), rng.uniform(5.0, 475.0)}); in.push_back(1); }
   for (int k = 0; k < 10; ++k) { px.push_back({rng.uniform(5.0, 635.0), rng.uniform(5.0, 475.0)}); in.push_back(0); }
+  vision::OpeningBox box;
+  CHECK(!det.detect(img, px.data(), in.data(), static_cast<int>(px.size()), box));
+}
+
+// The paper's failure: the strongest straight lines are wall texture (here bright seams on the
+// wall, far stronger than the opening's edges), and the opening's edge step is weak and
+// changes sign along the side (the room behind is partly brighter, partly darker than the
+// wall). The box comes from the inlier/outlier geometry and its edges snap to the opening's
+// own step in the gap between outliers and wall inliers, not to the seams.
+TEST(VisionIngress, EdgesSnapToTheOpeningNotToStrongerWallLines) {
+  vision::IngressParams ip;
+  vision::OpeningDetector det;
+  CHECK(det.init(640, 480, ip));
+  cv::Mat img(480, 640, CV_8U);
+  cv::RNG rng(7);
+  rng.fill(img, cv::RNG::UNIFORM, 120, 160);
+  cv::GaussianBlur(img, img, cv::Size(3, 3), 0.8);
+  for (int x : {120, 226, 456, 540}) img.colRange(x, x + 3).setTo(cv::Scalar(250));  // seams
+  for (int y : {90, 136, 356}) img.rowRange(y, y + 3).setTo(cv::Scalar(250));
+  const cv::Rect open(240, 150, 200, 190);  // x 240..440, y 150..340
+  img(cv::Rect(240, 150, 200, 95)).setTo(cv::Scalar(110));  // behind: darker above ...
+  img(cv::Rect(240, 245, 200, 95)).setTo(cv::Scalar(175));  // ... brighter below
+  std::vector<vision::Point2> px;
+  std::vector<std::uint8_t> in;
+  for (int k = 0; k < 900; ++k) {
+    const vision::Point2 p{rng.uniform(5.0, 635.0), rng.uniform(5.0, 475.0)};
+    if (open.contains(cv::Point(static_cast<int>(p.x), static_cast<int>(p.y)))) continue;
+    px.push_back(p);
+    in.push_back(1);
+  }
+  for (int k = 0; k < 40; ++k) {  // outliers well inside the opening (edges are featureless)
+    px.push_back({rng.uniform(262.0, 420.0), rng.uniform(170.0, 320.0)});
+    in.push_back(0);
+  }
+  vision::OpeningBox box;
+  CHECK(det.detect(img, px.data(), in.data(), static_cast<int>(px.size()), box));
+  DOUBLES_EQUAL(239.5, box.left_px, 1.0);
+  DOUBLES_EQUAL(439.5, box.right_px, 1.0);
+  DOUBLES_EQUAL(149.5, box.top_px, 1.0);
+  DOUBLES_EQUAL(339.5, box.bottom_px, 1.0);
+  CHECK(box.left_is_line && box.right_is_line && box.top_is_line && box.bottom_is_line);
+  CHECK_EQUAL(0, box.inliers);
+}
+
+// An opening partly out of view is not a measurable opening: with the closed-box rule the
+// block must not touch the border.
+TEST(VisionIngress, OpeningCutByTheBorderIsNotReported) {
+  vision::IngressParams ip;
+  vision::OpeningDetector det;
+  CHECK(det.init(640, 480, ip));
+  cv::Mat img(480, 640, CV_8U);
+  cv::RNG rng(8);
+  rng.fill(img, cv::RNG::UNIFORM, 120, 160);
+  const cv::Rect open(500, 150, 140, 190);  // runs off the right border
+  img(open).setTo(cv::Scalar(40));
+  std::vector<vision::Point2> px;
+  std::vector<std::uint8_t> in;
+  for (int k = 0; k < 900; ++k) {
+    const vision::Point2 p{rng.uniform(5.0, 635.0), rng.uniform(5.0, 475.0)};
+    if (open.contains(cv::Point(static_cast<int>(p.x), static_cast<int>(p.y)))) continue;
+    px.push_back(p);
+    in.push_back(1);
+  }
+  for (int k = 0; k < 40; ++k) { px.push_back({rng.uniform(510.0, 636.0), rng.uniform(160.0, 330.0)}); in.push_back(0); }
   vision::OpeningBox box;
   CHECK(!det.detect(img, px.data(), in.data(), static_cast<int>(px.size()), box));
 }
