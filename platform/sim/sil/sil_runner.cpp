@@ -197,8 +197,10 @@ bool make_run_tables(const std::string& src, const sim::Scenario& sc, const SilO
       continue;
     }
     if (name == "startup.toml") {
-      static const char* const kNoSil[] = {"ci", "to", "logger"};
-      disable_apps(text, kNoSil, 3);
+      // Lockstep runs flat out with no ground in the loop; a --realtime run keeps ci and to so
+      // the ground tool can drive it. The logger stays off: its disk writes are not simulated.
+      static const char* const kNoSil[] = {"logger", "ci", "to"};
+      disable_apps(text, kNoSil, opt.realtime ? 1 : 3);
     } else if (name == "autonomy.toml" && sc.mission.kind == sim::MissionKind::kIngress) {
       ingress_overrides(text, sc);
     } else if (name == "autonomy.toml") {
