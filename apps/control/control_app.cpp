@@ -187,8 +187,17 @@ void ControlApp::publish(std::uint64_t now_us, OutputMode mode, const fsw::dev::
   ctx_->sb->publish(&out_, sizeof out_);
 }
 
+// Safe point for a ground-activated table: the start of a cycle, before any output is formed.
+void ControlApp::activate_pending_table() {
+  if (!table_.activate()) return;
+  params_ = read_params(table_.active());
+  pid_.set_gains(params_.gains);
+  event(kEvCtlTable, fsw::EventType::kInfo, "table activated, crc 0x%08X", table_.crc());
+}
+
 void ControlApp::cycle(std::uint64_t now_us) {
   process_commands(cmd_pipe_);
+  activate_pending_table();
   read_inputs(now_us);
   fsw::dev::AttitudeCommand cmd;
   const OutputMode mode = compute(now_us, cmd);

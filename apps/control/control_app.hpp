@@ -24,6 +24,7 @@ class ControlApp final : public fsw::App {
 
  private:
   void read_inputs(std::uint64_t cycle_us);
+  void activate_pending_table();
   void drive_motor_switch(bool enable);
   OutputMode compute(std::uint64_t now_us, fsw::dev::AttitudeCommand& cmd);
   void publish(std::uint64_t now_us, OutputMode mode, const fsw::dev::AttitudeCommand& cmd,

@@ -106,8 +106,25 @@ void TouchdownApp::cut_motors() {
   }
 }
 
+// Safe point for a ground-activated table: only while disarmed, so the detector's baseline
+// and persistence state never change under a descent in progress.
+void TouchdownApp::activate_pending_table() {
+  if (det_.status().armed || !table_.pending()) return;
+  const TouchdownParams next = read_params(table_.pending_image());
+  if (!TouchdownDetector::config_valid(next.detector)) {
+    event(kEvTdTable, fsw::EventType::kError, "staged touchdown table inconsistent; kept the active one");
+    table_.discard_pending();
+    return;
+  }
+  if (!table_.activate()) return;
+  params_ = next;
+  det_.configure(params_.detector);
+  event(kEvTdTable, fsw::EventType::kInfo, "table activated, crc 0x%08X", table_.crc());
+}
+
 void TouchdownApp::cycle(std::uint64_t now_us) {
   process_commands(cmd_pipe_);
+  activate_pending_table();
   read_arming();
   if (arm_request_ && !det_.status().armed) {
     det_.arm();

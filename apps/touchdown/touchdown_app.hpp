@@ -27,6 +27,7 @@ class TouchdownApp final : public fsw::App {
 
  private:
   void read_arming();
+  void activate_pending_table();
   void cut_motors();
 
   fsw::Table table_;

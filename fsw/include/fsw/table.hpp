@@ -127,6 +127,10 @@ class Table {
   bool request_activate();
 
   bool pending() const { return pending_; }
+  // The validated image waiting for activate(), so an app can run its own consistency checks
+  // before swapping; discard_pending() drops it and keeps the active table.
+  const TableImage& pending_image() const { return bufs_[1 - active_idx_]; }
+  void discard_pending() { pending_ = false; }
   // Owning app's safe point: swap the validated inactive buffer in. True if swapped.
   bool activate();
   std::uint32_t activation_count() const { return activations_; }

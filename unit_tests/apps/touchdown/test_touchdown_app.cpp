@@ -3,12 +3,15 @@
 #include <CppUTest/TestHarness.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <string>
 
 #include "apps/autonomy/autonomy_msgs.hpp"
 #include "fsw/clock.hpp"
 #include "fsw/event.hpp"
 #include "fsw/sb.hpp"
+#include "fsw/table.hpp"
 #include "touchdown_app.hpp"
 
 namespace {
@@ -50,6 +53,7 @@ TEST_GROUP(TouchdownApp) {
   fsw::AppContext ctx;
   FakeImu imu;
   FakeMotor motor;
+  fsw::TableRegistry tables;
   touchdown::TouchdownApp* app = nullptr;
   fsw::PipeId out_pipe = fsw::kInvalidPipe;
   std::uint64_t t_us = 0;
@@ -66,7 +70,10 @@ TEST_GROUP(TouchdownApp) {
     ctx.tables_dir = "tables";
     ctx.devices.imu = &imu;
     ctx.devices.motor = &motor;
-    app = new touchdown::TouchdownApp();
+    {
+      fsw::TableRegistrationScope scope(tables, "touchdown");  // as the executive does
+      app = new touchdown::TouchdownApp();
+    }
     app->attach(ctx);
     CHECK(app->init(ctx) == fsw::Status::kOk);
     sb->create_pipe("T_OUT", 8, out_pipe);
@@ -141,4 +148,33 @@ TEST(TouchdownApp, ShortCommandRejectedNoopCounted) {
   CHECK_EQUAL(1, app->cmd_count());
   CHECK_FALSE(app->dispatch_command(&c, 5));  // shorter than a command header
   CHECK_EQUAL(1, app->cmd_error_count());
+}
+
+// A ground-activated table waits while the monitor is armed (mid-descent) and is taken at the
+// first disarmed cycle.
+TEST(TouchdownApp, GroundTableActivationWaitsUntilDisarmed) {
+  const int idx = tables.find("touchdown");
+  CHECK(idx >= 0);
+  fsw::Table* t = tables.table_at(static_cast<std::size_t>(idx));
+  const std::uint32_t crc_before = t->crc();
+  char path[] = "/tmp/td_table_XXXXXX.toml";
+  const int fd = mkstemps(path, 5);
+  CHECK(fd >= 0);
+  std::FILE* f = fdopen(fd, "w");
+  std::fputs("impulse_mps2 = 7.0\njerk_mps3 = 900.0\njerk_window = 3\npersistence = 4\n"
+             "baseline_tau_s = 0.15\nmin_armed_samples = 10\nmax_dt_s = 0.02\nimu_silent_cycles = 4\n"
+             "hk_period_us = 1000000\n", f);
+  std::fclose(f);
+  publish_arming(true);
+  cycle(9.8f);  // armed from here on
+  CHECK(t->stage(path) == fsw::TableStatus::kOk);
+  CHECK_TRUE(t->request_activate());
+  for (int k = 0; k < 5; ++k) cycle(9.8f);
+  CHECK_EQUAL(crc_before, t->crc());  // armed: not swapped under the descent
+  publish_arming(false);
+  cycle(9.8f);  // disarms this cycle
+  cycle(9.8f);  // first disarmed cycle: safe point
+  CHECK(t->crc() != crc_before);
+  CHECK_TRUE(cap.contains("table activated"));
+  std::remove(path);
 }
