@@ -6,4 +6,5 @@ target_link_libraries(app_registry PUBLIC fsw_core
   pose_app autonomy_app control_app touchdown_app
   ci_app to_app
   logger_app
-  camera_app vision_app)
+  camera_app vision_app
+  platform_linux_exec)

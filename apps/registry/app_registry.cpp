@@ -10,6 +10,7 @@
 #include "logger_app.hpp"
 #include "camera_app.hpp"
 #include "vision_app.hpp"
+#include "driver_health.hpp"
 
 void register_all_apps(fsw::AppRegistry& registry) {
   // One line per app: the name is what tables/startup.toml and tables/schedule.toml use.
@@ -23,4 +24,5 @@ void register_all_apps(fsw::AppRegistry& registry) {
   (void)registry.add("logger", &logger::make_app);
   (void)registry.add("camera", &camera::make_app);
   (void)registry.add("vision", &vision::make_app);
+  (void)registry.add("drivers", &plat::make_drivers_app);  // real-driver health (platform/linux/exec)
 }

@@ -18,7 +18,7 @@ target_link_libraries(platform_linux PUBLIC fsw_devices Threads::Threads PRIVATE
 
 # Drivers table + the run modes of build/bin/fsw that use the real drivers (--hil, --flight).
 if(TARGET fsw_core)
-  add_library(platform_linux_exec STATIC exec/driver_set.cpp)
+  add_library(platform_linux_exec STATIC exec/driver_set.cpp exec/driver_health.cpp)
   target_include_directories(platform_linux_exec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/exec)
   target_link_libraries(platform_linux_exec PUBLIC platform_linux fsw_core)
 endif()

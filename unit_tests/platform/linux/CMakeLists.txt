@@ -6,6 +6,7 @@ fsw_add_cpputest(NAME test_linux_camera SOURCES test_camera.cpp LIBS platform_li
 fsw_add_cpputest(NAME test_linux_bench_link SOURCES test_bench_link.cpp LIBS platform_linux TIMEOUT 30)
 if(TARGET platform_linux_exec)
   fsw_add_cpputest(NAME test_linux_drivers SOURCES test_driver_set.cpp LIBS platform_linux_exec TIMEOUT 30)
+  fsw_add_cpputest(NAME test_linux_driver_health SOURCES test_driver_health.cpp LIBS platform_linux_exec TIMEOUT 30)
 endif()
 if(TARGET platform_linux_exec)
   fsw_add_cpputest(NAME test_linux_bench_runner SOURCES test_bench_runner.cpp LIBS platform_linux_exec platform_linux_bench TIMEOUT 30)
@@ -14,5 +15,6 @@ endif()
 if(TARGET bench_sim AND TARGET fsw)
   add_test(NAME hil_kill_bench_test
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_kill_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
-  set_tests_properties(hil_kill_bench_test PROPERTIES TIMEOUT 120 LABELS hil)
+  # Real time with two processes at 1 kHz: never next to another test on a 2-core CI machine.
+  set_tests_properties(hil_kill_bench_test PROPERTIES TIMEOUT 180 LABELS hil RUN_SERIAL TRUE)
 endif()

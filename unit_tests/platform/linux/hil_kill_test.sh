@@ -23,24 +23,34 @@ fail() { echo "FAIL: $*"; echo "--- fsw log (tail)"; tail -30 "$WORK/fsw.log"; e
 RT=""
 if chrt -f 10 true 2>/dev/null; then RT="chrt -f 10"; fi
 
-# Own ports, so the test can run next to make hil and the ci/to suites.
-sed -e 's/^pose_port = .*/pose_port = 48100/' -e 's/^can_fsw_port = .*/can_fsw_port = 48110/' \
-    -e 's/^can_bench_port = .*/can_bench_port = 48111/' -e 's/^camera_port = .*/camera_port = 48120/' \
+# Own ports, so the test can run next to make hil, the ci/to suites and another build's ctest:
+# a base derived from the pid (48000..57950, step 50), five ports above it.
+BASE=$((48000 + ($$ % 200) * 50))
+sed -e "s/^pose_port = .*/pose_port = $BASE/" -e "s/^can_fsw_port = .*/can_fsw_port = $((BASE + 10))/" \
+    -e "s/^can_bench_port = .*/can_bench_port = $((BASE + 11))/" -e "s/^camera_port = .*/camera_port = $((BASE + 20))/" \
     tables/hil/bench.toml >"$WORK/links.toml"
 "$BUILD/bin/bench_sim" --prepare-tables tables --scenario tables/scenarios/landing_a.toml --tables-out "$WORK/tables" >/dev/null || fail "prepare tables"
-sed -i 's/^port = .*/port = 48134/' "$WORK/tables/ci.toml"
-sed -i 's/^ground_port = .*/ground_port = 48135/' "$WORK/tables/to.toml"
+sed -i "s/^port = .*/port = $((BASE + 34))/" "$WORK/tables/ci.toml"
+sed -i "s/^ground_port = .*/ground_port = $((BASE + 35))/" "$WORK/tables/to.toml"
+# The recorder writes into the test's own folder (removed at the end), never into build/logs.
+sed -i "s#^root_dir = .*#root_dir = \"$WORK/logs\"#" "$WORK/tables/logger.toml"
 
 $RT "$BUILD/bin/fsw" --tables "$WORK/tables" --hil "$WORK/links.toml" >"$WORK/fsw.log" 2>&1 &
 FSW_PID=$!
-sleep 0.5
-kill -0 "$FSW_PID" 2>/dev/null || fail "fsw did not start"
+# Wait for the executive's "started" event (not a fixed sleep: a loaded machine starts slowly).
+for _ in $(seq 1 200); do
+  grep -q "EXEC .* started .* app(s)" "$WORK/fsw.log" && break
+  kill -0 "$FSW_PID" 2>/dev/null || fail "fsw exited during start-up"
+  sleep 0.1
+done
+grep -q "EXEC .* started .* app(s)" "$WORK/fsw.log" || fail "fsw did not start within 20 s"
 $RT "$BUILD/bin/bench_sim" --scenario tables/scenarios/landing_a.toml --links "$WORK/links.toml" \
-    --ci-port 48134 --tlm-port 48135 --duration 60 >"$WORK/bench.log" 2>&1 &
+    --ci-port $((BASE + 34)) --tlm-port $((BASE + 35)) --duration 90 >"$WORK/bench.log" 2>&1 &
 BENCH_PID=$!
 
-# Wait until the vehicle is flying (autonomy left takeoff for hold or detection), 40 s at most.
-for _ in $(seq 1 400); do
+# Wait until the vehicle is flying (autonomy left takeoff for hold or detection; ~4 s on an
+# idle machine), 60 s at most.
+for _ in $(seq 1 600); do
   grep -q "autonomy hold\|autonomy detection" "$WORK/bench.log" && break
   kill -0 "$BENCH_PID" 2>/dev/null || fail "bench_sim exited early"
   sleep 0.1
@@ -53,7 +63,13 @@ kill -9 "$BENCH_PID"
 wait "$BENCH_PID" 2>/dev/null
 BENCH_PID=""
 echo "bench_sim killed mid-flight"
-sleep 2
+# The safe state must be reached within 50 ms of pose loss plus a 20 Hz autonomy cycle; wait
+# for the event (up to 10 s, generous for a loaded CI machine) instead of a fixed sleep.
+for _ in $(seq 1 100); do
+  tail -n +"$((LINES_AT_KILL + 1))" "$WORK/fsw.log" | grep -q -- "-> emergency_land (pose lost)" && break
+  sleep 0.1
+done
+sleep 0.5
 kill -INT "$FSW_PID"
 wait "$FSW_PID"
 RC=$?

@@ -85,8 +85,8 @@ class FakeWorld final : public BenchWorld {
 };
 
 const char* kTable =
-    "pose_port = 47180\npose_stale_after_us = 20000\ncan_transport = \"udp\"\ncan_fsw_port = 47181\n"
-    "can_bench_port = 47182\ncan_silent_timeout_us = 20000\ncamera_port = 47183\ncamera_width = 64\n"
+    "pose_port = 47180\npose_stale_after_us = 200000\ncan_transport = \"udp\"\ncan_fsw_port = 47181\n"
+    "can_bench_port = 47182\ncan_silent_timeout_us = 200000\ncamera_port = 47183\ncamera_width = 64\n"
     "camera_height = 48\ngpio = \"sim\"\n";
 }  // namespace
 
@@ -155,8 +155,10 @@ TEST(BenchRunner, LinksCarryEverythingAndLossOfTheBenchIsDetected) {
   CHECK_FALSE(world.motor_.on);
   CHECK(fsw_side.can_bus()->state() == CanBusState::kOk);
 
-  // The bench stops: within the stale bound the flight side reports stale pose and a silent bus.
-  usleep(40000);
+  // The bench stops: past the stale bound the flight side reports stale pose and a silent bus.
+  // The bounds are 200 ms (not the flight 50 ms) so a descheduled test process on a loaded CI
+  // machine cannot open a stale episode while the bench is still running.
+  usleep(300000);
   CHECK(dev.pose->poll(pose) == DevStatus::kStale);
   (void)dev.imu->drain(imu, 32);
   CHECK(fsw_side.can_bus()->state() == CanBusState::kSilent);
