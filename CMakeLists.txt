@@ -53,6 +53,8 @@ set(FSW_COMPONENT_DIRS
   ground)
 if(FSW_FLIGHT)
   list(REMOVE_ITEM FSW_COMPONENT_DIRS platform/sim platform/sim/sil platform/sim/campaign)
+  # Every library sees it, so flight-only refusals (e.g. ci's bench/sim modes) are compiled in.
+  add_compile_definitions(FSW_FLIGHT_BUILD=1)
 endif()
 foreach(dir ${FSW_COMPONENT_DIRS})
   if(EXISTS ${CMAKE_SOURCE_DIR}/${dir}/CMakeLists.txt)
