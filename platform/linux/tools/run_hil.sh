@@ -25,6 +25,8 @@ done
 # Bench copy of the flight tables: ci accepts the bench's plain commands, to routes what the
 # report needs. The flight tables themselves are not touched.
 "$BUILD/bin/bench_sim" --prepare-tables tables --scenario "$SCENARIO" --tables-out "$OUT/tables" || exit 1
+# The recorder (apps/logger) writes the bench run next to its report, not into build/logs.
+sed -i "s#^root_dir = .*#root_dir = \"$OUT/logs\"#" "$OUT/tables/logger.toml" || exit 1
 
 $RT "$BUILD/bin/fsw" --tables "$OUT/tables" --hil "$LINKS" >"$OUT/fsw.log" 2>&1 &
 FSW_PID=$!
