@@ -86,6 +86,9 @@ bool OpeningDetector::detect(const cv::Mat& gray, const Point2* px, const std::u
   for (int k = 0; k < n; ++k) {
     if (!inlier[k]) continue;
     const Point2 q = px[k];
+    // Only inliers outside the block bound it: the few tolerated inside are features on
+    // horizontal/vertical edges behind the opening that slide along themselves (aperture).
+    if (q.x >= X0 && q.x < X1 && q.y >= Y0 && q.y < Y1) continue;
     if (q.y >= oy0 && q.y <= oy1) {
       if (q.x <= ox0 && q.x >= lin) { lin = q.x; wall_l = true; }
       if (q.x >= ox1 && q.x <= rin) { rin = q.x; wall_r = true; }
@@ -144,6 +147,15 @@ bool OpeningDetector::snap_edge(const cv::Mat& g, bool vertical, bool wall_at_a,
     }
     profile_[c - lo] = total / (2.0 * (t1 - t0 + 1));  // mean step, DN
   }
+  // Where the wall's motion stops explaining the image is the edge (a depth step); the
+  // intensity snap then only looks within a few pixels of it.
+  int step_at = -1;
+  if (depth_step(g, vertical, wall_at_a, lo, hi, t0, t1, step_at)) {
+    int best = std::max(0, step_at - kDepthSnapPx - lo);
+    for (int c = best; c <= std::min(hi - lo, step_at + kDepthSnapPx - lo); ++c) best = profile_[c] > profile_[best] ? c : best;
+    pos = lo + best;
+    return true;
+  }
   // The opening's edge is the first strong step met coming from the wall side: steps
   // further into the gap are the room behind the opening (a crate's edge, a far wall's
   // corner), which can be stronger than the wall's edge.
@@ -165,6 +177,44 @@ bool OpeningDetector::snap_edge(const cv::Mat& g, bool vertical, bool wall_at_a,
   }
   if (profile_[best] < p_.min_edge_step_dn) return b - a <= kNarrowGapPx;
   pos = lo + best + sub + 0.5;  // the step is between c and c+1
+  return true;
+}
+
+bool OpeningDetector::depth_step(const cv::Mat& g, bool vertical, bool wall_at_a, int lo, int hi, int t0, int t1,
+                                 int& at) const {
+  if (ref_ == nullptr || ref_->size() != g.size() || ref_->type() != CV_8UC1 || hi - lo < 4) return false;
+  const int m = hi - lo;
+  for (int c = 0; c <= m; ++c) {
+    double sum = 0;
+    int cnt = 0;
+    for (int t = t0; t <= t1; ++t) {  // bounded: one image side
+      const int x = vertical ? lo + c : t, y = vertical ? t : lo + c;
+      const Eigen::Vector3d q = h_cr_ * Eigen::Vector3d(x, y, 1.0);
+      if (!(q.z() > 1e-9)) continue;
+      const double u = q.x() / q.z(), v = q.y() / q.z();
+      if (!(u >= 0 && v >= 0 && u < g.cols - 1 && v < g.rows - 1)) continue;
+      const int u0 = static_cast<int>(u), v0 = static_cast<int>(v);
+      const double fu = u - u0, fv = v - v0;
+      const double r = (1 - fv) * ((1 - fu) * ref_->at<std::uint8_t>(v0, u0) + fu * ref_->at<std::uint8_t>(v0, u0 + 1)) +
+                       fv * ((1 - fu) * ref_->at<std::uint8_t>(v0 + 1, u0) + fu * ref_->at<std::uint8_t>(v0 + 1, u0 + 1));
+      sum += std::fabs(r - g.at<std::uint8_t>(y, x));
+      ++cnt;
+    }
+    residual_[c] = cnt > 0 ? sum / cnt : 0.0;
+  }
+  // Split maximising (mean residual on the far side) - (mean on the wall side).
+  double pre[kMaxProfile + 1];
+  pre[0] = 0;
+  for (int c = 0; c <= m; ++c) pre[c + 1] = pre[c] + residual_[c];
+  double best = 0;
+  int best_s = -1;
+  for (int s = 2; s <= m - 1; ++s) {  // wall side [0, s) or [s, m]
+    const double ma = pre[s] / s, mb = (pre[m + 1] - pre[s]) / (m + 1 - s);
+    const double d = wall_at_a ? mb - ma : ma - mb;
+    if (d > best) { best = d; best_s = s; }
+  }
+  if (best_s < 0 || best < p_.min_edge_step_dn) return false;
+  at = lo + best_s;
   return true;
 }
 

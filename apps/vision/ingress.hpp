@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <vector>
 
+#include <Eigen/Core>
 #include <opencv2/core.hpp>
 
 #include "homography.hpp"
@@ -32,21 +33,33 @@ class OpeningDetector {
   // px: current-frame pixel positions; inlier[i] != 0 for features on the wall.
   // True when an opening block is found.
   bool detect(const cv::Mat& gray, const Point2* px, const std::uint8_t* inlier, int n, OpeningBox& out);
+  // Optional, per detect(): the reference image and the wall's homography current -> reference
+  // (pixels). With it each edge is placed where the wall's motion stops explaining the image
+  // (the depth step), before the intensity snap. Null ref: intensity steps only.
+  void set_wall_motion(const cv::Mat* ref_gray, const Eigen::Matrix3d& cur_to_ref_px) {
+    ref_ = ref_gray;
+    h_cr_ = cur_to_ref_px;
+  }
 
  private:
   static constexpr int kMaxProfile = 640;  // widest gap searched for an edge, px
   static constexpr int kChunkPx = 8;       // gradient summed signed over this many px along a side
   static constexpr double kNarrowGapPx = 6.0;
+  static constexpr int kDepthSnapPx = 3;  // intensity snap window around the depth step
   static constexpr double kFirstStepFrac = 0.8;  // first step from the wall this strong vs the gap's peak  // a gap this narrow places the edge without a step
   // Strongest straight step between a and b (across), summed over s0..s1 (along the side);
   // pos gets its sub-pixel position (or the gap's middle). True when the edge is measured.
   // wall_at_a: the wall (inlier) side of the gap is at a.
   bool snap_edge(const cv::Mat& g, bool vertical, bool wall_at_a, double a, double b, double s0, double s1,
                  double& pos) const;
+  // Column (or row) of the gap where the wall-motion residual jumps; false when no clear jump.
+  bool depth_step(const cv::Mat& g, bool vertical, bool wall_at_a, int lo, int hi, int t0, int t1, int& at) const;
   IngressParams p_;
+  const cv::Mat* ref_ = nullptr;
+  Eigen::Matrix3d h_cr_ = Eigen::Matrix3d::Identity();
   int width_ = 0, height_ = 0;
   int cin_[kMaxCuts][kMaxCuts], cout_[kMaxCuts][kMaxCuts];  // prefix sums (gy+1) x (gx+1)
-  mutable double profile_[kMaxProfile];
+  mutable double profile_[kMaxProfile], residual_[kMaxProfile + 1];
 };
 
 }  // namespace vision

@@ -399,6 +399,8 @@ bool VisionPipeline::solve_landing(const Slot& ref, const Slot& cur, int np, boo
 
 bool VisionPipeline::solve_ingress(const Slot& ref, const Slot& cur, const cv::Mat& gray, int np, VisionResult& r) {
   OpeningBox box;
+  // Wall motion current -> reference in pixels (h1_ maps reference to current, normalised).
+  opening_.set_wall_motion(&ref.gray, K_ * h1_.inverse() * K_.inverse());
   if (!opening_.detect(gray, px2_.data(), in1_.data(), np, box)) { r.reason = Reject::kNoOpening; return false; }
   r.box = box;
   // Opening features are the outliers inside the box: mark them as "plane 2" for diagnostics.
