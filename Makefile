@@ -14,7 +14,9 @@ ifeq ($(strip $(SANITIZE)),)
 BUILD_DIR := build
 else
 BUILD_DIR := build-san
-BUILD_TYPE := Debug
+# Optimised with debug info: the sanitizers still see every access, and the vision and SIL
+# suites stay within their time limits (an -O0 build runs them about ten times slower).
+BUILD_TYPE := RelWithDebInfo
 endif
 
 DEB_PACKAGES := build-essential cmake pkg-config \

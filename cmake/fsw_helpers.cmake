@@ -12,6 +12,9 @@ function(fsw_add_cpputest)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
+  if(FSW_SANITIZE)
+    math(EXPR T_TIMEOUT "${T_TIMEOUT} * 4")  # instrumented code runs 2-4 times slower
+  endif()
   set_tests_properties(${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT}
     ENVIRONMENT "FSW_SOURCE_ROOT=${CMAKE_SOURCE_DIR};FSW_BUILD_DIR=${CMAKE_BINARY_DIR}")
   if(T_LABELS)
