@@ -36,9 +36,12 @@ target_link_libraries(fsw PRIVATE fsw_core app_registry CLI11::CLI11)
 add_executable(fsw_dict exec/dict_main.cpp)
 target_link_libraries(fsw_dict PRIVATE fsw_core app_registry CLI11::CLI11)
 
+add_library(fsw_bench_main STATIC bench/bench_main.cpp)
+target_include_directories(fsw_bench_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bench)
+target_link_libraries(fsw_bench_main PUBLIC benchmark::benchmark)
 fsw_add_benchmark(NAME fsw_bench JSON fsw.json
   SOURCES bench/fsw_bench.cpp
-  LIBS fsw_core fsw_alloc_probe Threads::Threads)
+  LIBS fsw_core fsw_alloc_probe fsw_bench_main Threads::Threads)
 
 # Fuzzers (make fuzz; clang only).
 fsw_add_fuzzer(NAME fsw_table_fuzzer SOURCES fuzz/fuzz_table.cpp LIBS fsw_core)

@@ -32,7 +32,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/vision_eval.cpp)
   endif()
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/vision_bench.cpp)
-  fsw_add_benchmark(NAME vision_bench JSON vision.json SOURCES bench/vision_bench.cpp LIBS vision_synth vision_logic)
+  fsw_add_benchmark(NAME vision_bench JSON vision.json SOURCES bench/vision_bench.cpp LIBS vision_synth vision_logic fsw_bench_main)
 endif()
 
 # App shell (needs the framework): table schema + worker task + bus wiring.

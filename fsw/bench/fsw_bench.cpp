@@ -2,6 +2,8 @@
 // keep them stable.
 #include <benchmark/benchmark.h>
 
+#include "bench_main.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <cstring>
@@ -197,19 +199,5 @@ BENCHMARK(SCHED_Jitter_200Hz)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-// Custom main: a default --benchmark_min_time of 0.05 s (unless given) so the 10-s real-clock
-// jitter run happens once, without Iterations(1), which would change its reported name.
-int main(int argc, char** argv) {
-  bool has_min_time = false;
-  for (int i = 1; i < argc; ++i) has_min_time = has_min_time || std::strncmp(argv[i], "--benchmark_min_time", 20) == 0;
-  static char min_time[] = "--benchmark_min_time=0.05";
-  std::vector<char*> args(argv, argv + argc);
-  if (!has_min_time) args.insert(args.begin() + 1, min_time);
-  int n = static_cast<int>(args.size());
-  args.push_back(nullptr);
-  benchmark::Initialize(&n, args.data());
-  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+// A default --benchmark_min_time of 0.05 s, so the 10-s real-clock jitter run happens once.
+int main(int argc, char** argv) { return fsw::bench::run_main(argc, argv, "0.05"); }

@@ -15,7 +15,7 @@ target_include_directories(sim_world SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 add_executable(sim_render tools/sim_render.cpp)
 target_link_libraries(sim_render PRIVATE sim_world CLI11::CLI11)
 
-fsw_add_benchmark(NAME sim_bench_render JSON sim.json SOURCES bench/bench_render.cpp LIBS sim_world)
+fsw_add_benchmark(NAME sim_bench_render JSON sim.json SOURCES bench/bench_render.cpp LIBS sim_world fsw_bench_main)
 # The renderer's per-pixel loop needs no errno or FP-trap semantics; this lets floor/sqrt/
 # conversions inline. (Not -ffast-math: results stay IEEE and repeatable.)
 set_source_files_properties(renderer.cpp texture.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

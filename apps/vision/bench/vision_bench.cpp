@@ -8,6 +8,8 @@
 // rendered truth (lateral_p95_m, height_p95_m, valid_fraction).
 #include <benchmark/benchmark.h>
 
+#include "bench_main.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -227,6 +229,8 @@ void VISION_BaselineOpenCV_640x480(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(VISION_LandingPipeline_640x480)->Iterations(240)->Unit(benchmark::kMillisecond);
-BENCHMARK(VISION_BaselineOpenCV_640x480)->Iterations(240)->Unit(benchmark::kMillisecond);
-BENCHMARK_MAIN();
+BENCHMARK(VISION_LandingPipeline_640x480)->Unit(benchmark::kMillisecond);
+BENCHMARK(VISION_BaselineOpenCV_640x480)->Unit(benchmark::kMillisecond);
+
+// At least 1.5 s per benchmark: a few hundred frames for the p50/p99 counters.
+int main(int argc, char** argv) { return fsw::bench::run_main(argc, argv, "1.5"); }

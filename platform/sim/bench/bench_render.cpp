@@ -9,6 +9,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench_main.hpp"
+
 #include "renderer.hpp"
 #include "scenario.hpp"
 
@@ -66,15 +68,16 @@ void SIM_Render_640x480(benchmark::State& state) {
   if (!sim::load_scenario_file("tables/scenarios/landing_a.toml", sc).ok) sc = sim::default_landing_scenario();
   run(state, sc, Eigen::Vector3d(1.4, 0.8, 1.2));
 }
-BENCHMARK(SIM_Render_640x480)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(SIM_Render_640x480)->Unit(benchmark::kMillisecond);
 
 void SIM_Render_640x480_Ingress(benchmark::State& state) {
   sim::Scenario sc;
   if (!sim::load_scenario_file("tables/scenarios/ingress_60cm.toml", sc).ok) sc = sim::default_ingress_scenario();
   run(state, sc, Eigen::Vector3d(1.5, 0.0, 1.2));
 }
-BENCHMARK(SIM_Render_640x480_Ingress)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(SIM_Render_640x480_Ingress)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// At least 2 s per benchmark: a few hundred frames for the p50/p99 counters.
+int main(int argc, char** argv) { return fsw::bench::run_main(argc, argv, "2.0"); }
