@@ -7,7 +7,6 @@ namespace heartbeat {
 
 void register_messages(fsw::MessageDictionary& dict) {
   using fsw::FieldDesc;
-  using fsw::MessageDesc;
   using fsw::MsgKind;
   static const FieldDesc kHk[] = {
       FSW_FIELD(HkPacket, common.cmd_count, kU16, "", "commands accepted"),
@@ -30,51 +29,21 @@ void register_messages(fsw::MessageDictionary& dict) {
   static const FieldDesc kDump[] = {FSW_FIELD(DumpTableCmd, path, kChar, "", "output file path")};
   static const FieldDesc kLabel[] = {FSW_FIELD(SetLabelCmd, label, kChar, "", "new label, 1..31 characters")};
 
-  MessageDesc d;
-  d.name = "HEARTBEAT.HK";
-  d.mid = kHkMid;
-  d.size = sizeof(HkPacket);
-  d.description = "Heartbeat housekeeping";
-  d.fields = kHk;
-  d.field_count = sizeof kHk / sizeof kHk[0];
-  (void)dict.add(d);
-  d.name = "HEARTBEAT.BEAT";
-  d.mid = kBeatMid;
-  d.size = sizeof(BeatPacket);
-  d.description = "One beat (every beat_divisor cycles)";
-  d.fields = kBeat;
-  d.field_count = sizeof kBeat / sizeof kBeat[0];
-  (void)dict.add(d);
-
-  struct Cmd {
-    const char* name;
-    std::uint8_t fc;
-    std::uint16_t size;
-    const char* desc;
-    const FieldDesc* f;
-    std::uint16_t n;
-  };
-  const Cmd cmds[] = {
-      {"HEARTBEAT.NOOP", fsw::kFcNoop, sizeof(NoArgsCmd), "No-op: counts and raises an INFO event", nullptr, 0},
-      {"HEARTBEAT.RESET_COUNTERS", fsw::kFcResetCounters, sizeof(NoArgsCmd), "Reset command and lateness counters",
-       nullptr, 0},
-      {"HEARTBEAT.LOAD_TABLE", kFcLoadTable, sizeof(LoadTableCmd),
-       "Load and validate a table file; it becomes active at the next cycle", kLoad, 1},
-      {"HEARTBEAT.DUMP_TABLE", kFcDumpTable, sizeof(DumpTableCmd), "Write the active table as TOML", kDump, 1},
-      {"HEARTBEAT.SET_LABEL", kFcSetLabel, sizeof(SetLabelCmd), "Change the beat label", kLabel, 1},
-  };
-  for (const Cmd& c : cmds) {
-    MessageDesc m;
-    m.name = c.name;
-    m.mid = kCmdMid;
-    m.kind = MsgKind::kCommand;
-    m.function_code = c.fc;
-    m.size = c.size;
-    m.description = c.desc;
-    m.fields = c.f;
-    m.field_count = c.n;
-    (void)dict.add(m);
-  }
+  // Refused descriptions are counted by the dictionary; the executive then does not start us.
+  fsw::add_message(dict, "HEARTBEAT.HK", kHkMid, MsgKind::kTelemetry, 0, sizeof(HkPacket),
+                   "Heartbeat housekeeping", kHk, sizeof kHk / sizeof kHk[0]);
+  fsw::add_message(dict, "HEARTBEAT.BEAT", kBeatMid, MsgKind::kTelemetry, 0, sizeof(BeatPacket),
+                   "One beat (every beat_divisor cycles)", kBeat, sizeof kBeat / sizeof kBeat[0]);
+  fsw::add_message(dict, "HEARTBEAT.NOOP", kCmdMid, MsgKind::kCommand, fsw::kFcNoop, sizeof(NoArgsCmd),
+                   "No-op: counts and raises an INFO event");
+  fsw::add_message(dict, "HEARTBEAT.RESET_COUNTERS", kCmdMid, MsgKind::kCommand, fsw::kFcResetCounters,
+                   sizeof(NoArgsCmd), "Reset command and lateness counters");
+  fsw::add_message(dict, "HEARTBEAT.LOAD_TABLE", kCmdMid, MsgKind::kCommand, kFcLoadTable, sizeof(LoadTableCmd),
+                   "Load and validate a table file; it becomes active at the next cycle", kLoad, 1);
+  fsw::add_message(dict, "HEARTBEAT.DUMP_TABLE", kCmdMid, MsgKind::kCommand, kFcDumpTable, sizeof(DumpTableCmd),
+                   "Write the active table as TOML", kDump, 1);
+  fsw::add_message(dict, "HEARTBEAT.SET_LABEL", kCmdMid, MsgKind::kCommand, kFcSetLabel, sizeof(SetLabelCmd),
+                   "Change the beat label", kLabel, 1);
 }
 
 HeartbeatApp::HeartbeatApp() : fsw::App("heartbeat"), table_(kTableSchema) {}

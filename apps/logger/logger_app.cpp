@@ -13,7 +13,6 @@ namespace logger {
 
 void register_messages(fsw::MessageDictionary& dict) {
   using fsw::FieldDesc;
-  using fsw::MessageDesc;
   using fsw::MsgKind;
   static const FieldDesc kHk[] = {
       FSW_FIELD(HkPacket, common.cmd_count, kU16, "", "commands accepted"),
@@ -31,35 +30,14 @@ void register_messages(fsw::MessageDictionary& dict) {
       FSW_FIELD(HkPacket, bytes_used, kU64, "B", "bytes on disk in this session"),
       FSW_FIELD(HkPacket, bytes_cap, kU64, "B", "max_total_mb in bytes"),
   };
-  MessageDesc d;
-  d.name = "LOGGER.HK";
-  d.mid = kHkMid;
-  d.size = sizeof(HkPacket);
-  d.description = "Logger housekeeping: disk use against the cap, write errors";
-  d.fields = kHk;
-  d.field_count = sizeof kHk / sizeof kHk[0];
-  (void)dict.add(d);
-  struct Cmd {
-    const char* name;
-    std::uint8_t fc;
-    const char* desc;
-  };
-  const Cmd cmds[] = {
-      {"LOGGER.NOOP", fsw::kFcNoop, "No-op: counts and raises an INFO event"},
-      {"LOGGER.RESET_COUNTERS", fsw::kFcResetCounters, "Reset command and store counters"},
-      {"LOGGER.START", kFcStart, "Resume recording"},
-      {"LOGGER.STOP", kFcStop, "Pause recording"},
-  };
-  for (const Cmd& c : cmds) {
-    MessageDesc m;
-    m.name = c.name;
-    m.mid = kCmdMid;
-    m.kind = MsgKind::kCommand;
-    m.function_code = c.fc;
-    m.size = sizeof(NoArgsCmd);
-    m.description = c.desc;
-    (void)dict.add(m);
-  }
+  fsw::add_message(dict, "LOGGER.HK", kHkMid, MsgKind::kTelemetry, 0, sizeof(HkPacket),
+                   "Logger housekeeping: disk use against the cap, write errors", kHk, sizeof kHk / sizeof kHk[0]);
+  fsw::add_message(dict, "LOGGER.NOOP", kCmdMid, MsgKind::kCommand, fsw::kFcNoop, sizeof(NoArgsCmd),
+                   "No-op: counts and raises an INFO event");
+  fsw::add_message(dict, "LOGGER.RESET_COUNTERS", kCmdMid, MsgKind::kCommand, fsw::kFcResetCounters,
+                   sizeof(NoArgsCmd), "Reset command and store counters");
+  fsw::add_message(dict, "LOGGER.START", kCmdMid, MsgKind::kCommand, kFcStart, sizeof(NoArgsCmd), "Resume recording");
+  fsw::add_message(dict, "LOGGER.STOP", kCmdMid, MsgKind::kCommand, kFcStop, sizeof(NoArgsCmd), "Pause recording");
 }
 
 LoggerApp::LoggerApp() : fsw::App("logger"), table_(kTableSchema) {}
