@@ -106,7 +106,12 @@ TEST(FramePool, WriterAndReaderThreadsNeverSeeTornFrames) {
       pool->release(h);
     }
   });
-  for (int i = 0; i < 3000; ++i) {
+  // The reader thread may not be scheduled until the writer is done on a loaded
+  // two-core machine, so keep writing until both sides have done real work (bounded).
+  constexpr int kMinWrites = 3000;
+  constexpr int kMinReads = 100;
+  constexpr int kMaxWrites = 2000000;
+  for (int i = 0; i < kMaxWrites && (i < kMinWrites || reads.load() < kMinReads); ++i) {
     fsw::FrameHandle h;
     std::uint8_t* px;
     if (!pool->acquire(h, px)) continue;
@@ -117,5 +122,5 @@ TEST(FramePool, WriterAndReaderThreadsNeverSeeTornFrames) {
   stop = true;
   reader.join();
   CHECK_EQUAL(0, torn.load());
-  CHECK_TRUE(reads.load() > 0);
+  CHECK_TRUE(reads.load() >= kMinReads);
 }
