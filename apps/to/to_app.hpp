@@ -27,6 +27,8 @@ class ToApp final : public fsw::App {
   void use_table_text(const char* toml) { table_text_ = toml; }  // tests, before init()
   const TelemetryRouter& router() const { return router_; }
   const ToHkPkt& last_hk() const { return hk_; }
+  // Datagrams handed to the kernel for the ground (tests wait for exactly these to arrive).
+  std::uint32_t datagrams_sent() const { return socket_.counters().tx_datagrams; }
 
  protected:
   std::size_t command_length(std::uint8_t fc) const override;

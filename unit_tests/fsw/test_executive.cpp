@@ -1,5 +1,6 @@
 #include <CppUTest/TestHarness.h>
 
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -7,13 +8,17 @@
 #include <thread>
 #include <unistd.h>
 
+#include "fsw/clock.hpp"
 #include "fsw/executive.hpp"
+#include "wait_until.hpp"
 
 namespace {
 
 int g_good_cycles = 0;
 int g_good_shutdowns = 0;
 int g_bad_cycles = 0;
+// Read by another thread in the real-clock test (g_good_cycles is a plain int for CHECK_EQUAL).
+std::atomic<int> g_good_cycles_seen{0};
 
 class GoodApp final : public fsw::App {
  public:
@@ -21,7 +26,10 @@ class GoodApp final : public fsw::App {
   fsw::Status init(fsw::AppContext& ctx) override {
     return (ctx.sb && ctx.events && ctx.clock && ctx.frames && ctx.workers) ? fsw::Status::kOk : fsw::Status::kError;
   }
-  void cycle(std::uint64_t) override { ++g_good_cycles; }
+  void cycle(std::uint64_t) override {
+    ++g_good_cycles;
+    ++g_good_cycles_seen;
+  }
   void shutdown() override { ++g_good_shutdowns; }
 };
 
@@ -84,6 +92,7 @@ TEST_GROUP(Executive) {
     CHECK_TRUE(reg.add("good", &make_good));
     CHECK_TRUE(reg.add("bad", &make_bad));
     g_good_cycles = g_good_shutdowns = g_bad_cycles = 0;
+    g_good_cycles_seen = 0;
   }
   void teardown() override {
     std::remove((dir + "/schedule.toml").c_str());
@@ -232,16 +241,26 @@ TEST(Executive, RealClockRunStopsOnFlag) {
   fsw::Executive exec(reg, o);
   CHECK(fsw::Status::kOk == exec.start());
   std::atomic<bool> stop{false};
+  // Stop on a condition (five cycles run), not after a fixed sleep: on a loaded machine a
+  // sleeping thread may wake late and a fixed window holds any number of cycles.
+  const std::uint64_t t0_ns = fsw::RealClock::monotonic_ns();
   std::thread t([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    (void)test_support::wait_until([] { return g_good_cycles_seen.load() >= 5; });
     stop = true;
   });
   exec.run_real(&stop);
+  const std::uint64_t elapsed_us = (fsw::RealClock::monotonic_ns() - t0_ns) / 1000u;
   t.join();
-  // About 10 runs at 100 Hz in 100 ms; loose bounds for a loaded CI machine.
-  CHECK_TRUE(g_good_cycles >= 3);
-  CHECK_TRUE(g_good_cycles <= 12);
+  CHECK_TRUE(stop.load());
+  CHECK_TRUE(g_good_cycles >= 5);
+  // Paced by the real clock at 100 Hz: five cycles cannot fit in less than four 10 ms periods.
+  // Load can only stretch this, so the bound is one-sided.
+  CHECK_TRUE(elapsed_us >= 4u * 10000u);
+  const int after_stop = g_good_cycles;
+  exec.shutdown();
+  CHECK_EQUAL(after_stop, g_good_cycles);  // no cycle after run_real returned
 }
+
 
 namespace {
 // Digest of every packet published on a set of ids, in order.

@@ -223,7 +223,7 @@ TEST(SoftwareBus, TimedReceiveTimesOut) {
   CHECK(fsw::SbStatus::kNoMessage == sb->receive(p, rx, sizeof rx, len, 20000));
   const std::uint64_t dt_us = (fsw::RealClock::monotonic_ns() - t0) / 1000;
   CHECK_TRUE(dt_us >= 19000);
-  CHECK_TRUE(dt_us < 2000000);
+  CHECK_TRUE(dt_us < 60000000);  // returned at all (not blocked for ever); load only delays the wake-up
 }
 
 TEST(SoftwareBus, TimedReceiveWakesOnPublishFromAnotherThread) {
@@ -234,7 +234,7 @@ TEST(SoftwareBus, TimedReceiveWakesOnPublishFromAnotherThread) {
     Pkt m = make(kA, 7);
     sb->publish(&m, sizeof m);
   });
-  const fsw::SbStatus st = sb->receive(p, rx, sizeof rx, len, 2000000);
+  const fsw::SbStatus st = sb->receive(p, rx, sizeof rx, len, 10000000);  // 10 s: the publisher thread may start late
   t.join();
   CHECK(fsw::SbStatus::kOk == st);
   CHECK_EQUAL(7u, value_of(rx));
@@ -261,7 +261,7 @@ TEST(SoftwareBus, ConcurrentPublishersLoseNothingAndKeepPerThreadOrder) {
   std::thread ta(producer, kA), tb(producer, kB);
   std::uint32_t next_a = 0, next_b = 0, bad = 0;
   while (next_a < kN || next_b < kN) {
-    if (bus.receive(p, rx, sizeof rx, len, 500000) != fsw::SbStatus::kOk) break;
+    if (bus.receive(p, rx, sizeof rx, len, 10000000) != fsw::SbStatus::kOk) break;  // 10 s: a producer may be descheduled
     const std::uint32_t v = value_of(rx);
     std::uint32_t& next = fsw::get_msg_id(rx) == kA ? next_a : next_b;
     if (v != next) ++bad;

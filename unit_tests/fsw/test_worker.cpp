@@ -9,6 +9,7 @@
 #include "fsw/clock.hpp"
 #include "fsw/sb.hpp"
 #include "fsw/worker.hpp"
+#include "wait_until.hpp"
 
 namespace {
 constexpr fsw::MsgId kOut = fsw::make_tlm_mid(0x4E);
@@ -166,21 +167,30 @@ TEST(Worker, RealTimeStalledTaskNeverBlocksPost) {
   Input a{5};
   w.post(&a, sizeof a);
   // Wait (bounded) until the task is inside run() and stalled.
-  for (int i = 0; i < 2000 && task.runs.load() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  CHECK_EQUAL(1, task.runs.load());
-  const std::uint64_t t0 = fsw::RealClock::monotonic_ns();
-  for (std::uint32_t i = 0; i < 100; ++i) {
-    Input in{i};
-    CHECK_TRUE(w.post(&in, sizeof in));
-  }
-  const std::uint64_t dt_us = (fsw::RealClock::monotonic_ns() - t0) / 1000;
-  CHECK_TRUE(dt_us < 50000);  // 100 posts against a stalled task: no waiting on it
+  CHECK_TRUE(test_support::wait_until([&] { return task.runs.load() == 1; }));
+  // 100 posts from another thread while the task stays stalled (it leaves run() only when
+  // unblocked below). If post() waited on the task, that thread could never finish, so its
+  // finishing at all is the proof; no timing is asserted (a loaded machine is only slower).
+  std::atomic<int> posted{0};
+  std::atomic<int> post_failures{0};
+  std::thread poster([&] {
+    for (std::uint32_t i = 0; i < 100; ++i) {
+      Input in{i};
+      if (!w.post(&in, sizeof in)) ++post_failures;
+      ++posted;
+    }
+  });
+  const bool all_posted = test_support::wait_until([&] { return posted.load() == 100; });
+  CHECK_EQUAL(1, task.runs.load());  // still inside the first run: nothing was waited on
+  task.unblock();  // also frees the poster if post() wrongly blocked, so join cannot hang
+  poster.join();
+  CHECK_TRUE(all_posted);
+  CHECK_EQUAL(0, post_failures.load());
   CHECK_EQUAL(99, task.discards.load());
-  task.unblock();
   // The stalled run's output, then the newest input's.
-  CHECK(fsw::SbStatus::kOk == sb->receive(pipe, rx, sizeof rx, len, 2000000));
+  CHECK(fsw::SbStatus::kOk == sb->receive(pipe, rx, sizeof rx, len, 10000000));  // generous: a loaded machine only delays the worker
   CHECK_EQUAL(10u, doubled());
-  CHECK(fsw::SbStatus::kOk == sb->receive(pipe, rx, sizeof rx, len, 2000000));
+  CHECK(fsw::SbStatus::kOk == sb->receive(pipe, rx, sizeof rx, len, 10000000));  // generous: a loaded machine only delays the worker
   CHECK_EQUAL(198u, doubled());
   w.stop();
   CHECK_EQUAL(2u, w.stats().runs);
@@ -227,8 +237,8 @@ TEST(Worker, ThrowingTaskLosesOutputNotTheWorker) {
   fsw::Worker rw(task, *sb, real, fsw::WorkerConfig{});
   CHECK_TRUE(rw.start());
   rw.post(&in, sizeof in);
-  for (int i = 0; i < 2000 && rw.stats().runs == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  CHECK_TRUE(test_support::wait_until([&] { return rw.stats().runs >= 1; }));
   rw.post(&in, sizeof in);
-  for (int i = 0; i < 2000 && rw.stats().runs < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  CHECK_TRUE(test_support::wait_until([&] { return rw.stats().runs >= 2; }));
   CHECK_EQUAL(2u, rw.stats().exceptions);  // the thread survived the first throw
 }

@@ -18,6 +18,7 @@
 #include <plat/udp_socket.hpp>
 
 #include "to_app.hpp"
+#include "wait_until.hpp"
 
 namespace {
 
@@ -81,9 +82,13 @@ struct Rig {
     std::vector<std::vector<std::uint8_t>> out;
     std::uint8_t buf[2048];
     std::size_t len = 0;
-    while (out.size() < 10000 && ground.recv_from(buf, sizeof buf, len, nullptr) == plat::NetStatus::kOk) {
-      out.emplace_back(buf, buf + len);
-    }
+    // Everything TO sent, however late a loaded machine's loopback delivers it (bounded).
+    (void)test_support::wait_until([&] {
+      while (out.size() < 10000 && ground.recv_from(buf, sizeof buf, len, nullptr) == plat::NetStatus::kOk) {
+        out.emplace_back(buf, buf + len);
+      }
+      return ground.counters().rx_datagrams >= app.datagrams_sent();
+    });
     return out;
   }
 };

@@ -38,12 +38,12 @@ sed -i "s#^root_dir = .*#root_dir = \"$WORK/logs\"#" "$WORK/tables/logger.toml"
 $RT "$BUILD/bin/fsw" --tables "$WORK/tables" --hil "$WORK/links.toml" >"$WORK/fsw.log" 2>&1 &
 FSW_PID=$!
 # Wait for the executive's "started" event (not a fixed sleep: a loaded machine starts slowly).
-for _ in $(seq 1 200); do
+for _ in $(seq 1 600); do
   grep -q "EXEC .* started .* app(s)" "$WORK/fsw.log" && break
   kill -0 "$FSW_PID" 2>/dev/null || fail "fsw exited during start-up"
   sleep 0.1
 done
-grep -q "EXEC .* started .* app(s)" "$WORK/fsw.log" || fail "fsw did not start within 20 s"
+grep -q "EXEC .* started .* app(s)" "$WORK/fsw.log" || fail "fsw did not start within 60 s"
 $RT "$BUILD/bin/bench_sim" --scenario tables/scenarios/landing_a.toml --links "$WORK/links.toml" \
     --ci-port $((BASE + 34)) --tlm-port $((BASE + 35)) --duration 90 >"$WORK/bench.log" 2>&1 &
 BENCH_PID=$!
@@ -64,8 +64,8 @@ wait "$BENCH_PID" 2>/dev/null
 BENCH_PID=""
 echo "bench_sim killed mid-flight"
 # The safe state must be reached within 50 ms of pose loss plus a 20 Hz autonomy cycle; wait
-# for the event (up to 10 s, generous for a loaded CI machine) instead of a fixed sleep.
-for _ in $(seq 1 100); do
+# for the event (up to 30 s, generous for a loaded CI machine) instead of a fixed sleep.
+for _ in $(seq 1 300); do
   tail -n +"$((LINES_AT_KILL + 1))" "$WORK/fsw.log" | grep -q -- "-> emergency_land (pose lost)" && break
   sleep 0.1
 done

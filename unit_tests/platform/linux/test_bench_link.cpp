@@ -11,6 +11,7 @@
 #include "plat/camera_udp.hpp"
 #include "plat/can_bus.hpp"
 #include "plat/quadfsw_can.hpp"
+#include "wait_until.hpp"
 
 using namespace plat;
 using fsw::dev::DevStatus;
@@ -41,19 +42,20 @@ TEST(BenchCan, ImuFromBenchReachesTheFlightCanBusAndCommandsComeBack) {
   CHECK(bench_side.write(can::make_esc_status(true, false, 1, 16.0)) == CanIo::kOk);
   fsw::dev::ImuSample out[8];
   std::size_t got = 0;
-  for (int i = 0; i < 200 && got < 5; ++i) {
+  // Loopback delivery may be deferred on a loaded machine: wait for the frames, bounded.
+  (void)test_support::wait_until([&] {
     got += bus.drain(out + got, 8 - got);
-    if (got < 5) usleep(1000);
-  }
+    return got >= 5;
+  });
   CHECK_EQUAL(5u, got);
   DOUBLES_EQUAL(9.81, out[4].specific_force_mps2[2], 0.002);
   CHECK(out[4].has_gyro);
   DOUBLES_EQUAL(0.25, out[4].angular_rate_radps[0], 0.001);
   CHECK_EQUAL(0u, bus.dropped_count());
-  for (int i = 0; i < 100 && !bus.esc_status().valid; ++i) {
+  (void)test_support::wait_until([&] {
     bus.service();
-    usleep(1000);
-  }
+    return bus.esc_status().valid;
+  });
   CHECK(bus.esc_status().armed);
 
   fsw::dev::AttitudeCommand cmd{};
@@ -64,19 +66,20 @@ TEST(BenchCan, ImuFromBenchReachesTheFlightCanBusAndCommandsComeBack) {
   can_frame f{};
   fsw::dev::AttitudeCommand rx{};
   bool saw_cmd = false, saw_kill = false;
-  for (int i = 0; i < 200 && !(saw_cmd && saw_kill); ++i) {
-    if (bench_side.read(f) != CanIo::kOk) {
-      usleep(1000);
-      continue;
+  fsw::dev::AttitudeCommand seen_cmd{};
+  (void)test_support::wait_until([&] {
+    while (bench_side.read(f) == CanIo::kOk) {
+      const can::FswFrame k = can::decode_fsw_frame(f, rx);
+      if (k == can::FswFrame::kAttCmd) {
+        saw_cmd = true;
+        seen_cmd = rx;
+      }
+      if (k == can::FswFrame::kEscKill) saw_kill = true;
     }
-    const can::FswFrame k = can::decode_fsw_frame(f, rx);
-    if (k == can::FswFrame::kAttCmd) {
-      saw_cmd = true;
-      DOUBLES_EQUAL(0.2, rx.pitch_rad, 1e-4);
-      DOUBLES_EQUAL(12.5, rx.collective_thrust_n, 0.05);
-    }
-    if (k == can::FswFrame::kEscKill) saw_kill = true;
-  }
+    return saw_cmd && saw_kill;
+  });
+  DOUBLES_EQUAL(0.2, seen_cmd.pitch_rad, 1e-4);
+  DOUBLES_EQUAL(12.5, seen_cmd.collective_thrust_n, 0.05);
   CHECK(saw_cmd);
   CHECK(saw_kill);
 }
@@ -113,10 +116,10 @@ TEST(CameraUdp, FramesAreReassembledAndIncompleteOnesDropped) {
   std::vector<std::uint8_t> out(64 * 48);
   fsw::dev::CameraFrameMeta m{};
   DevStatus st = DevStatus::kNoData;
-  for (int i = 0; i < 200 && st == DevStatus::kNoData; ++i) {
+  (void)test_support::wait_until([&] {
     st = src.grab(out.data(), out.size(), m);
-    if (st == DevStatus::kNoData) usleep(1000);
-  }
+    return st != DevStatus::kNoData;
+  });
   CHECK(st == DevStatus::kOk);
   CHECK_EQUAL(0, std::memcmp(out.data(), img.data(), img.size()));
   CHECK_EQUAL(1u, m.sequence);
@@ -140,16 +143,16 @@ TEST(CameraUdp, FramesAreReassembledAndIncompleteOnesDropped) {
   CHECK(tx2.send_frame(img.data(), 64, 48, meta, 1400) == NetStatus::kOk);
   std::uint8_t d[kCameraChunkHeader + kCameraChunkPayload];
   std::size_t n = 0;
-  CHECK(sink.wait_readable(200000));
+  CHECK(sink.wait_readable(10000000));  // 10 s: delivery may be deferred under load
   CHECK(sink.recv_from(d, sizeof d, n) == NetStatus::kOk);
   CHECK(raw.send_to(Endpoint::loopback(src.local_port()), d, n) == NetStatus::kOk);
   meta.sequence = 3;
   CHECK(tx.send_frame(img.data(), 64, 48, meta, 1500) == NetStatus::kOk);
   st = DevStatus::kNoData;
-  for (int i = 0; i < 200 && st == DevStatus::kNoData; ++i) {
+  (void)test_support::wait_until([&] {
     st = src.grab(out.data(), out.size(), m);
-    if (st == DevStatus::kNoData) usleep(1000);
-  }
+    return st != DevStatus::kNoData;
+  });
   CHECK(st == DevStatus::kOk);
   CHECK_EQUAL(3u, m.sequence);
   CHECK_EQUAL(1u, src.counters().frames_incomplete);

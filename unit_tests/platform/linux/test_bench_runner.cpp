@@ -10,6 +10,7 @@
 
 #include "bench_runner.hpp"
 #include "driver_set.hpp"
+#include "wait_until.hpp"
 
 using namespace plat;
 using fsw::dev::DevStatus;
@@ -102,7 +103,11 @@ TEST(BenchRunner, LinksCarryEverythingAndLossOfTheBenchIsDetected) {
   std::string err;
   CHECK_TEXT(load_driver_config(path, cfg, err), err.c_str());
   unlink(path);
-  MonotonicClock clock;
+  // One manual clock for both sides: time moves only when the test says so, so a descheduled
+  // test process on a loaded machine can neither open a stale episode nor silence the bus
+  // while the bench is "running". Only delivery is real (loopback), and it is waited for.
+  ManualClock clock;
+  clock.set(1000000);
   DriverSet fsw_side(clock, DriverProfile::kBench);
   CHECK(fsw_side.open(cfg));
   CHECK(fsw_side.report().can_ok);
@@ -127,38 +132,45 @@ TEST(BenchRunner, LinksCarryEverythingAndLossOfTheBenchIsDetected) {
   fsw::dev::AttitudeCommand cmd{};
   cmd.collective_thrust_n = 11.8f;
   for (int i = 0; i < 30; ++i) {
+    clock.advance(2000);
     bench.step(clock.now_us());
-    usleep(2000);
-    if (dev.pose->poll(pose) == DevStatus::kOk) ++pose_ok;
+    // Every step sends a pose: wait for it (bounded) instead of sleeping a fixed time.
+    if (test_support::wait_until([&] { return dev.pose->poll(pose) == DevStatus::kOk; })) ++pose_ok;
     imu_n += dev.imu->drain(imu, 32);
-    if (dev.down_camera->grab(px.data(), px.size(), meta) == DevStatus::kOk) ++frames;
+    if (bench.counters().camera_frames_sent > static_cast<std::uint32_t>(frames) &&
+        test_support::wait_until([&] { return dev.down_camera->grab(px.data(), px.size(), meta) == DevStatus::kOk; })) {
+      ++frames;
+    }
     CHECK(dev.attitude->send(cmd) == DevStatus::kOk);
     if (i == 5) CHECK(dev.motor->arm() == DevStatus::kOk);
   }
   CHECK(dev.motor->cut() == DevStatus::kOk);
-  for (int i = 0; i < 5; ++i) {
+  // The bench reads the flight side's frames on its steps: step until the 30 commands, the
+  // arm and the kill have all arrived (bounded), draining the flight side as it goes.
+  (void)test_support::wait_until([&] {
+    clock.advance(2000);
     bench.step(clock.now_us());
-    usleep(2000);
     (void)dev.pose->poll(pose);
     imu_n += dev.imu->drain(imu + 16, 16);
-  }
-  CHECK(pose_ok > 20);
+    return bench.counters().att_cmds >= 30 && bench.counters().kills >= 1;
+  });
+  CHECK_EQUAL(30, pose_ok);
   DOUBLES_EQUAL(1.5, pose.position_m[2], 1e-9);
   CHECK(imu_n > 20);
   DOUBLES_EQUAL(9.81, imu[0].specific_force_mps2[2], 0.002);
-  CHECK_EQUAL(2, frames);
+  CHECK_EQUAL(2, frames);  // the world renders two frames; both crossed the link
   CHECK_EQUAL(77, px[100]);
-  CHECK(world.att_.n > 20);
+  CHECK_EQUAL(30, world.att_.n);
   DOUBLES_EQUAL(11.8, world.att_.last.collective_thrust_n, 0.05);
   CHECK_EQUAL(1u, bench.counters().arms);
   CHECK_EQUAL(1u, bench.counters().kills);
   CHECK_FALSE(world.motor_.on);
   CHECK(fsw_side.can_bus()->state() == CanBusState::kOk);
+  CHECK_EQUAL(0u, fsw_side.pose()->counters().stale_events);
 
-  // The bench stops: past the stale bound the flight side reports stale pose and a silent bus.
-  // The bounds are 200 ms (not the flight 50 ms) so a descheduled test process on a loaded CI
-  // machine cannot open a stale episode while the bench is still running.
-  usleep(300000);
+  // The bench stops: past the 200 ms stale bound the flight side reports stale pose and a
+  // silent bus, exactly one episode.
+  clock.advance(300000);
   CHECK(dev.pose->poll(pose) == DevStatus::kStale);
   (void)dev.imu->drain(imu, 32);
   CHECK(fsw_side.can_bus()->state() == CanBusState::kSilent);

@@ -11,6 +11,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "wait_until.hpp"
 #include "plat/camera.hpp"
 
 using namespace plat;
@@ -98,15 +99,21 @@ TEST(V4l2Camera, CaptureThreadDeliversFramesAndReportsWrongFormatAndEnd) {
   CameraFrameMeta m;
   int got = 0;
   std::uint8_t first_value = 0;
-  for (int i = 0; i < 400 && cam.state() == CameraState::kRunning; ++i) {
-    const DevStatus st = cam.grab(buf.data(), buf.size(), m);
-    if (st == DevStatus::kOk) {
-      if (got == 0) first_value = buf[0];
-      ++got;
-      CHECK_EQUAL(32, m.width);
-    }
-    usleep(1000);
-  }
+  // Until the capture thread reports the end of the sequence (bounded in wall time, not in
+  // polls: on a loaded machine the thread may be scheduled late).
+  int wrong_width = 0;
+  (void)test_support::wait_until(
+      [&] {
+        const DevStatus st = cam.grab(buf.data(), buf.size(), m);
+        if (st == DevStatus::kOk) {
+          if (got == 0) first_value = buf[0];
+          ++got;
+          if (m.width != 32) ++wrong_width;
+        }
+        return cam.state() != CameraState::kRunning;
+      },
+      30000, 1000);
+  CHECK_EQUAL(0, wrong_width);
   CHECK(got >= 1);
   CHECK(first_value == 10 || first_value == 20 || first_value == 30);
   CHECK(cam.state() == CameraState::kEnded);

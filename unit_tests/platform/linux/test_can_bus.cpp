@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "wait_until.hpp"
 #include "plat/can_bus.hpp"
 #include "plat/quadfsw_can.hpp"
 
@@ -255,13 +256,13 @@ TEST(CanChannels, UdpEncapsulationRoundTripsAndRejectsStrangers) {
   can_frame f = accel_frame(1, 2, 3, 9);
   CHECK(b.write(f) == CanIo::kOk);
   can_frame g{};
-  for (int i = 0; i < 100 && a.read(g) == CanIo::kNoFrame; ++i) usleep(1000);
+  CHECK_TRUE(test_support::wait_until([&] { return a.read(g) != CanIo::kNoFrame; }));
   CHECK_EQUAL(f.can_id, g.can_id);
   CHECK_EQUAL(0, std::memcmp(f.data, g.data, 8));
   // a2 is not b's configured peer.
   CHECK(a2.write(f) == CanIo::kOk);
   CanIo r = CanIo::kNoFrame;
-  for (int i = 0; i < 100 && (r = b.read(g)) == CanIo::kNoFrame; ++i) usleep(1000);
+  (void)test_support::wait_until([&] { return (r = b.read(g)) != CanIo::kNoFrame; });
   CHECK(r == CanIo::kBadFrame);
   CHECK_EQUAL(1u, b.foreign_sender_drops());
 }

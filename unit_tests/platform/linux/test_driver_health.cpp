@@ -8,6 +8,7 @@
 #include <fstream>
 #include <string>
 
+#include "wait_until.hpp"
 #include "driver_health.hpp"
 #include "driver_set.hpp"
 #include "plat/udp_socket.hpp"
@@ -84,7 +85,8 @@ TEST(DriverHealth, BenchPoseStaleEpisodeAndLossAreCountedOnce) {
     CHECK(tx.send_to(Endpoint::loopback(d.pose()->local_port()), buf, sizeof buf) == NetStatus::kOk);
     clock.advance(10000);
     DevStatus st = DevStatus::kNoData;
-    for (int i = 0; i < 1000 && st == DevStatus::kNoData; ++i) st = d.pose()->poll(p);  // loopback: immediate
+    // Loopback is usually immediate, but a loaded machine can defer delivery: wait, bounded.
+    (void)test_support::wait_until([&] { return (st = d.pose()->poll(p)) != DevStatus::kNoData; });
     CHECK(st == DevStatus::kOk);
   }
   CHECK_EQUAL(0u, mon.poll_changes().new_stale_episodes);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "wait_until.hpp"
 #include "plat/pose_udp.hpp"
 
 using namespace plat;
@@ -155,7 +156,9 @@ TEST(PoseTracker, NotTrackingIsNotAPose) {
 TEST_GROUP(UdpPoseSource) {};
 
 TEST(UdpPoseSource, ReceivesOverLoopbackAndRejectsJunk) {
-  MonotonicClock clock;
+  // A manual clock: the sample cannot go stale while a loaded machine delays delivery.
+  ManualClock clock;
+  clock.set(5000000);
   PoseUdpConfig cfg;
   cfg.stale_after_us = 1000000;
   UdpPoseSource src(clock, cfg);
@@ -170,10 +173,10 @@ TEST(UdpPoseSource, ReceivesOverLoopbackAndRejectsJunk) {
   CHECK(tx.send_to(Endpoint::loopback(src.local_port()), junk, sizeof junk) == NetStatus::kOk);
   CHECK(tx.send_to(Endpoint::loopback(src.local_port()), buf, sizeof buf) == NetStatus::kOk);
   DevStatus st = DevStatus::kNoData;
-  for (int i = 0; i < 200 && st == DevStatus::kNoData; ++i) {
+  (void)test_support::wait_until([&] {
     st = src.poll(s);
-    if (st == DevStatus::kNoData) usleep(1000);
-  }
+    return st != DevStatus::kNoData;
+  });
   CHECK(st == DevStatus::kOk);
   DOUBLES_EQUAL(3.25, s.position_m[0], 0);
   CHECK_EQUAL(7u, s.frame_number);

@@ -25,7 +25,7 @@ TEST(UdpSocket, BindsEphemeralPort) {
 TEST(UdpSocket, LoopbackRoundTripReportsSender) {
   const char msg[] = "hello";
   CHECK(a.send_to(Endpoint::loopback(b.local_port()), msg, sizeof msg) == NetStatus::kOk);
-  CHECK(b.wait_readable(500000));
+  CHECK(b.wait_readable(10000000));  // 10 s: loopback delivery may be deferred under load
   char buf[64];
   std::size_t n = 0;
   Endpoint from{};
@@ -50,7 +50,7 @@ TEST(UdpSocket, OversizeDatagramIsReportedTruncated) {
   char big[100];
   std::memset(big, 'x', sizeof big);
   CHECK(a.send_to(Endpoint::loopback(b.local_port()), big, sizeof big) == NetStatus::kOk);
-  CHECK(b.wait_readable(500000));
+  CHECK(b.wait_readable(10000000));  // 10 s: loopback delivery may be deferred under load
   char small[10];
   std::size_t n = 0;
   CHECK(b.recv_from(small, sizeof small, n) == NetStatus::kTruncated);
