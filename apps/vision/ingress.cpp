@@ -54,11 +54,19 @@ bool OpeningDetector::detect(const cv::Mat& gray, const Point2* px, const std::u
           // Wall on all four sides: the strips just outside each side hold wall inliers and the
           // box does not touch the view's border (the region past a wall's edge is off-plane
           // too, but it is not an opening; a box cut by the border cannot be measured).
-          if (p_.require_closed_box &&
-              (i0 == 0 || j0 == 0 || i1 >= gx || j1 >= gy || rect(cin_, i0, j0 - 1, i1, j0) == 0 ||
-               rect(cin_, i0, j1, i1, j1 + 1) == 0 || rect(cin_, i0 - 1, j0, i0, j1) == 0 ||
-               rect(cin_, i1, j0, i1 + 1, j1) == 0))
-            continue;
+          // The strips reach kSideReachCells out: a sparsely textured wall (few features)
+          // still bounds the block, and the border's feature-free margin is not mistaken for
+          // an open side.
+          // One side may lack wall features (a featureless stretch of wall between the
+          // opening and the view's edge); its edge must then be a measured depth step (step 3).
+          if (p_.require_closed_box) {
+            if (i0 == 0 || j0 == 0 || i1 >= gx || j1 >= gy) continue;
+            const int open = (rect(cin_, i0, std::max(0, j0 - kSideReachCells), i1, j0) == 0 ? 1 : 0) +
+                             (rect(cin_, i0, j1, i1, std::min(gy, j1 + kSideReachCells)) == 0 ? 1 : 0) +
+                             (rect(cin_, std::max(0, i0 - kSideReachCells), j0, i0, j1) == 0 ? 1 : 0) +
+                             (rect(cin_, i1, j0, std::min(gx, i1 + kSideReachCells), j1) == 0 ? 1 : 0);
+            if (open > kMaxOpenSides) continue;
+          }
           const int o = rect(cout_, i0, j0, i1, j1);
           const int area = (i1 - i0) * (j1 - j0);
           if (o > best_out || (o == best_out && area > best_area)) {
@@ -98,8 +106,10 @@ bool OpeningDetector::detect(const cv::Mat& gray, const Point2* px, const std::u
       if (q.y >= oy1 && q.y <= bin) { bin = q.y; wall_b = true; }
     }
   }
-  // Wall beside the outliers on every side, or this is the view's (or the wall's) end.
-  if (p_.require_closed_box && !(wall_l && wall_r && wall_t && wall_b)) return false;
+  // Wall beside the outliers on every side but at most one, or this is the view's (or the
+  // wall's) end.
+  const int open_sides = (wall_l ? 0 : 1) + (wall_r ? 0 : 1) + (wall_t ? 0 : 1) + (wall_b ? 0 : 1);
+  if (p_.require_closed_box && open_sides > kMaxOpenSides) return false;
   if (!wall_l) lin = std::max(0.0, X0 - cw);  // unbounded side: search next to the block
   if (!wall_r) rin = std::min(static_cast<double>(w - 1), X1 + cw);
   if (!wall_t) tin = std::max(0.0, Y0 - ch);
@@ -109,14 +119,21 @@ bool OpeningDetector::detect(const cv::Mat& gray, const Point2* px, const std::u
   //    along the side, so a step whose sign changes along the edge still counts, random
   //    texture mostly cancels).
   const double mx = 0.25 * (oy1 - oy0), my = 0.25 * (ox1 - ox0);  // stay off the corners
-  out.left_is_line = snap_edge(gray, true, true, lin, ox0, oy0 + mx, oy1 - mx, out.left_px);
-  out.right_is_line = snap_edge(gray, true, false, ox1, rin, oy0 + mx, oy1 - mx, out.right_px);
-  out.top_is_line = snap_edge(gray, false, true, tin, oy0, ox0 + my, ox1 - my, out.top_px);
-  out.bottom_is_line = snap_edge(gray, false, false, oy1, bin, ox0 + my, ox1 - my, out.bottom_px);
-  out.left_is_line = out.left_is_line && wall_l;
-  out.right_is_line = out.right_is_line && wall_r;
-  out.top_is_line = out.top_is_line && wall_t;
-  out.bottom_is_line = out.bottom_is_line && wall_b;
+  bool dl = false, dr = false, dt = false, db = false;  // edge placed at a depth step
+  out.left_is_line = snap_edge(gray, true, true, lin, ox0, oy0 + mx, oy1 - mx, out.left_px, dl);
+  out.right_is_line = snap_edge(gray, true, false, ox1, rin, oy0 + mx, oy1 - mx, out.right_px, dr);
+  out.top_is_line = snap_edge(gray, false, true, tin, oy0, ox0 + my, ox1 - my, out.top_px, dt);
+  out.bottom_is_line = snap_edge(gray, false, false, oy1, bin, ox0 + my, ox1 - my, out.bottom_px, db);
+  // A side without wall features is measured only where the wall's motion ends (depth step):
+  // an intensity step in a wide featureless gap may be texture.
+  out.left_is_line = out.left_is_line && (wall_l || dl);
+  out.right_is_line = out.right_is_line && (wall_r || dr);
+  out.top_is_line = out.top_is_line && (wall_t || dt);
+  out.bottom_is_line = out.bottom_is_line && (wall_b || db);
+  if (p_.require_closed_box && open_sides > 0 &&
+      !((wall_l || out.left_is_line) && (wall_r || out.right_is_line) && (wall_t || out.top_is_line) &&
+        (wall_b || out.bottom_is_line)))
+    return false;
   if (bi0 == 0) out.left_is_line = false;
   if (bi1 >= gx) out.right_is_line = false;
   if (bj0 == 0) out.top_is_line = false;
@@ -129,8 +146,9 @@ bool OpeningDetector::detect(const cv::Mat& gray, const Point2* px, const std::u
 }
 
 bool OpeningDetector::snap_edge(const cv::Mat& g, bool vertical, bool wall_at_a, double a, double b, double s0,
-                                double s1, double& pos) const {
+                                double s1, double& pos, bool& at_depth_step) const {
   pos = 0.5 * (a + b);
+  at_depth_step = false;
   const int len = vertical ? g.cols : g.rows, span = vertical ? g.rows : g.cols;
   const int lo = std::max(3, static_cast<int>(std::floor(a)) - 2), hi = std::min(len - 4, static_cast<int>(std::ceil(b)) + 2);
   const int t0 = std::max(0, static_cast<int>(s0)), t1 = std::min(span - 1, static_cast<int>(s1));
@@ -154,6 +172,7 @@ bool OpeningDetector::snap_edge(const cv::Mat& g, bool vertical, bool wall_at_a,
     int best = std::max(0, step_at - kDepthSnapPx - lo);
     for (int c = best; c <= std::min(hi - lo, step_at + kDepthSnapPx - lo); ++c) best = profile_[c] > profile_[best] ? c : best;
     pos = lo + best;
+    at_depth_step = true;
     return true;
   }
   // The opening's edge is the first strong step met coming from the wall side: steps

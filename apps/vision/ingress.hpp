@@ -42,6 +42,8 @@ class OpeningDetector {
   }
 
  private:
+  static constexpr int kSideReachCells = 4;  // wall inliers this many cells out close a side
+  static constexpr int kMaxOpenSides = 1;    // sides without wall features (edge from the depth step)
   static constexpr int kMaxProfile = 640;  // widest gap searched for an edge, px
   static constexpr int kChunkPx = 8;       // gradient summed signed over this many px along a side
   static constexpr double kNarrowGapPx = 6.0;
@@ -50,8 +52,9 @@ class OpeningDetector {
   // Strongest straight step between a and b (across), summed over s0..s1 (along the side);
   // pos gets its sub-pixel position (or the gap's middle). True when the edge is measured.
   // wall_at_a: the wall (inlier) side of the gap is at a.
+  // at_depth_step: the edge was placed at the wall-motion depth step (not intensity alone).
   bool snap_edge(const cv::Mat& g, bool vertical, bool wall_at_a, double a, double b, double s0, double s1,
-                 double& pos) const;
+                 double& pos, bool& at_depth_step) const;
   // Column (or row) of the gap where the wall-motion residual jumps; false when no clear jump.
   bool depth_step(const cv::Mat& g, bool vertical, bool wall_at_a, int lo, int hi, int t0, int t1, int& at) const;
   IngressParams p_;

@@ -68,6 +68,8 @@ bool VisionPipeline::init(const VisionParams& p, Mode mode) {
   sub1_.assign(n, Point2{}); sub2_.assign(n, Point2{});
   sub_idx_.assign(n, 0);
   in1_.assign(n, 0); in2_.assign(n, 0); sub_in_.assign(n, 0);
+  plat_xy_.assign(n, Eigen::Vector2d::Zero());
+  plat_work_.assign(2 * n, 0.0);
   reset();
   return true;
 }
@@ -165,7 +167,7 @@ VisionResult VisionPipeline::process_frame(const FrameIn& in) {
     int tracked = 0;
     for (int j = 0; j < cur.n; ++j) tracked += cur.track[j] >= k ? 1 : 0;
     if (tracked < p_.tracker.min_tracked) continue;
-    if (scale_from_pose(ref.pose, in.pose, p_.camera) < p_.tracker.min_baseline_m) continue;
+    if (!baseline_usable(ref.pose, in.pose)) continue;
     back = k;
     break;
   }
@@ -186,6 +188,17 @@ VisionResult VisionPipeline::process_frame(const FrameIn& in) {
   VisionResult out = solve(ref, cur, *in.gray, np, p_.landing.align_homographies);
   out.ref_time_us = ref.time_us;
   return out;
+}
+
+bool VisionPipeline::baseline_usable(const VehiclePose& ref, const VehiclePose& cur) const {
+  if (mode_ != Mode::kIngress) return scale_from_pose(ref, cur, p_.camera) >= p_.tracker.min_baseline_m;
+  // Forward camera (ingress): split the camera-centre motion along and across the current
+  // optical axis. Only the part across it separates the wall from the room behind the opening.
+  const Eigen::Vector3d dc = camera_centre_w(cur, p_.camera) - camera_centre_w(ref, p_.camera);
+  const Eigen::Vector3d axis = cur.q_wb.toRotationMatrix() * mount_rotation(p_.camera) * Eigen::Vector3d::UnitZ();
+  const double along = std::fabs(dc.dot(axis));
+  const double across = (dc - dc.dot(axis) * axis).norm();
+  return across >= p_.tracker.min_baseline_m && along <= p_.ingress.max_axial_baseline_ratio * across;
 }
 
 bool VisionPipeline::choose_motion(const Slot& ref, const Slot& cur, const Eigen::Matrix3d& H, const std::uint8_t* mask,
@@ -368,16 +381,22 @@ bool VisionPipeline::solve_landing(const Slot& ref, const Slot& cur, int np, boo
     }
     // Features up to the border: part of the platform is out of view and the box centre
     // would not be the platform's centre.
-    const double mg = p_.landing.min_edge_margin_px;
+    // Measured from where features can exist: nothing is detected inside the detector's
+    // border, so a margin from the image edge alone (20 px inside a 24 px border) never fired
+    // and a top cut by the frame passed with its centre pulled toward the camera.
+    const double mg = p_.detector.border_px + p_.landing.min_edge_margin_px;
     if (u0 < mg || v0 < mg || u1 > p_.camera.width - 1 - mg || v1 > p_.camera.height - 1 - mg) {
       r.reason = Reject::kPlatformAtEdge;
       return false;
     }
-    au = 0.5 * (u0 + u1);
-    av = 0.5 * (v0 + v1);
-    const Point2 q = undistort_normalise(p_.camera, au, av);
-    ax = q.x;
-    ay = q.y;
+    // Platform centre: the minimum-area rectangle of the features on the top plane.
+    if (!aim_at_footprint(cur, plat_c, np, ax, ay)) {
+      r.reason = Reject::kBadGeometry;
+      return false;
+    }
+    const Point2 a = project_normalised(p_.camera, ax, ay);
+    au = a.x;
+    av = a.y;
   }
   r.aim_px = Eigen::Vector3d(au, av, 1.0);
   last_aim_px_ = r.aim_px;
@@ -397,7 +416,62 @@ bool VisionPipeline::solve_landing(const Slot& ref, const Slot& cur, int np, boo
   return true;
 }
 
+bool VisionPipeline::aim_at_footprint(const Slot& cur, const CamPlane& plat_c, int np, double& ax, double& ay) {
+  int m = 0;
+  double z_sum = 0;
+  for (int i = 0; i < np && m < static_cast<int>(plat_xy_.size()); ++i) {
+    if (!in2_[i]) continue;
+    Eigen::Vector3d X_c;
+    if (!ray_plane(plat_c, x2_[i].x, x2_[i].y, X_c)) continue;
+    const Eigen::Vector3d X_w = cam_to_world(cur.pose, p_.camera, X_c);
+    plat_xy_[static_cast<std::size_t>(m)] = X_w.head<2>();
+    z_sum += X_w.z();
+    ++m;
+  }
+  PlatformFootprint fp;
+  if (m == 0 || !platform_footprint(plat_xy_.data(), m, plat_work_.data(), fp)) return false;
+  // Back to a ray of camera 2: the waypoint itself then comes from the plane intersection
+  // below, like any aim point.
+  const Eigen::Vector3d C_w(fp.centre_xy.x(), fp.centre_xy.y(), z_sum / m);
+  const Eigen::Vector3d C_c = world_to_cam(cur.pose, p_.camera, C_w);
+  if (!(C_c.z() > 1e-6)) return false;
+  ax = C_c.x() / C_c.z();
+  ay = C_c.y() / C_c.z();
+  last_footprint_ = fp;
+  return true;
+}
+
+double VisionPipeline::plane_depth_m(const Slot& ref, const Slot& cur, const Eigen::Matrix3d& H, const std::uint8_t* mask,
+                                     int np, double baseline_m) {
+  VisionResult scratch;
+  PlaneMotion m;
+  Eigen::Matrix3d Hn;
+  if (!choose_motion(ref, cur, H, mask, np, m, Hn, scratch)) return -1.0;
+  return plane_in_cam2(m.R, m.t_over_d.normalized(), m.n * m.t_over_d.norm(), baseline_m).d_m;
+}
+
+void VisionPipeline::choose_wall_plane(const Slot& ref, const Slot& cur, int np, VisionResult& r) {
+  // The dominant plane need not be the wall: a richly textured room seen through a wide
+  // opening can out-feature a plain wall. Everything seen through the opening is behind the
+  // wall, so of the two strongest planes the nearer one is the wall.
+  VisionResult second = r;
+  if (!fit_second_plane(np, second)) return;
+  const double d1 = plane_depth_m(ref, cur, h1_, in1_.data(), np, r.baseline_m);
+  const double d2 = plane_depth_m(ref, cur, h2_, in2_.data(), np, r.baseline_m);
+  if (!(d2 > 0) || (d1 > 0 && d2 >= kNearerPlaneFrac * d1)) return;
+  h1_ = h2_;
+  int n1 = 0;
+  for (int i = 0; i < np; ++i) {
+    in1_[i] = in2_[i];
+    in2_[i] = 0;
+    n1 += in1_[i];
+  }
+  r.n_plane1_inliers = n1;
+  r.plane1_inlier_ratio = np > 0 ? static_cast<double>(n1) / np : 0.0;
+}
+
 bool VisionPipeline::solve_ingress(const Slot& ref, const Slot& cur, const cv::Mat& gray, int np, VisionResult& r) {
+  choose_wall_plane(ref, cur, np, r);
   OpeningBox box;
   // Wall motion current -> reference in pixels (h1_ maps reference to current, normalised).
   opening_.set_wall_motion(&ref.gray, K_ * h1_.inverse() * K_.inverse());

@@ -104,6 +104,8 @@ class VisionPipeline {
     cv::Mat gray;  // copy of the frame (correspondence refinement against a later frame)
   };
   bool extract(const FrameIn& in, Slot& s);
+  // Reference-frame rule: enough baseline (ingress: across the optical axis, little along it).
+  bool baseline_usable(const VehiclePose& ref, const VehiclePose& cur) const;
   int build_pairs_from_matches(const Slot& a, const Slot& b, int nm);
   VisionResult solve(const Slot& ref, const Slot& cur, const cv::Mat& cur_gray, int np, bool align);
   bool fit_first_plane(int np, VisionResult& r);
@@ -111,6 +113,12 @@ class VisionPipeline {
   void refine_plane(const cv::Mat& img1, const cv::Mat& img2, const Eigen::Matrix3d& Hn, const std::uint8_t* mask, int np);
   bool solve_landing(const Slot& ref, const Slot& cur, int np, bool align, VisionResult& r);
   bool solve_ingress(const Slot& ref, const Slot& cur, const cv::Mat& gray, int np, VisionResult& r);
+  // Ingress: makes plane 1 (h1_, in1_) the nearer of the two strongest planes (the wall).
+  void choose_wall_plane(const Slot& ref, const Slot& cur, int np, VisionResult& r);
+  // Distance of a plane from camera 2 (m) under the pose-consistent decomposition; -1 if none.
+  double plane_depth_m(const Slot& ref, const Slot& cur, const Eigen::Matrix3d& H, const std::uint8_t* mask, int np,
+                       double baseline_m);
+  static constexpr double kNearerPlaneFrac = 0.9;  // second plane must be this much nearer to be the wall
   bool choose_motion(const Slot& ref, const Slot& cur, const Eigen::Matrix3d& H, const std::uint8_t* mask, int np,
                      PlaneMotion& out, Eigen::Matrix3d& Hn, VisionResult& r);
 
@@ -133,6 +141,11 @@ class VisionPipeline {
   Eigen::Matrix3d h1_ = Eigen::Matrix3d::Identity(), h2_ = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d K_ = Eigen::Matrix3d::Identity();
   Eigen::Vector3d last_aim_px_ = Eigen::Vector3d::Zero();
+  // Landing aim point: the top's footprint in the plane (geometry.hpp platform_footprint).
+  bool aim_at_footprint(const Slot& cur, const CamPlane& plat_c, int np, double& ax, double& ay);
+  std::vector<Eigen::Vector2d> plat_xy_;  // world xy of the platform inliers (start-up sized)
+  std::vector<double> plat_work_;
+  PlatformFootprint last_footprint_;
 };
 
 }  // namespace vision

@@ -62,6 +62,10 @@ struct IngressParams {
   double min_edge_step_dn = 6.0;          // mean intensity step an edge snap needs
   double min_opening_frac = 0.06;         // block side, fraction of the image
   bool require_closed_box = true;         // wall inliers on all four sides, off the border
+  // Forward camera: only the baseline across the optical axis makes wall/room parallax (motion
+  // towards the wall barely separates them near the focus of expansion). A reference frame
+  // needs min_baseline_m across the axis and at most this much along it per metre across.
+  double max_axial_baseline_ratio = 0.5;
 };
 
 struct CameraModel {

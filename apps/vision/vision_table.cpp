@@ -49,6 +49,7 @@ const fsw::ParamDesc kParams[] = {
     {"ingress.min_edge_step_dn", ParamType::kFloat, "DN", 0.5, 255, true, "mean intensity step an opening edge snap needs"},
     {"ingress.min_opening_frac", ParamType::kFloat, "", 0.0, 1.0, true, "smallest block side / image size"},
     {"ingress.require_closed_box", ParamType::kBool, "", 0, 0, true, "wall inliers on all four opening sides, box off the border"},
+    {"ingress.max_axial_baseline_ratio", ParamType::kFloat, "", 0.0, 10.0, false, "reference frame: baseline along / across the optical axis at most", 0.5},
     {"diag.period_frames", ParamType::kInt, "frames", 0, 10000, true, "diagnostic image every N frames (0 off)"},
     {"diag.jpeg_quality", ParamType::kInt, "", 1, 100, true, "diagnostic JPEG quality"},
     {"hk_divisor", ParamType::kInt, "cycles", 1, 1000, true, "housekeeping every N cycles"},
@@ -134,6 +135,7 @@ bool params_from_table(const fsw::TableImage& t, AppParams& o) {
   p.ingress.min_edge_step_dn = t.get_float("ingress.min_edge_step_dn", 6.0);
   p.ingress.min_opening_frac = t.get_float("ingress.min_opening_frac", 0.06);
   p.ingress.require_closed_box = t.get_bool("ingress.require_closed_box", true);
+  p.ingress.max_axial_baseline_ratio = t.get_float("ingress.max_axial_baseline_ratio", 0.5);
   o.diag_period_frames = t.get_int("diag.period_frames", 30);
   o.diag_jpeg_quality = t.get_int("diag.jpeg_quality", 60);
   o.hk_divisor = t.get_int("hk_divisor", 30);

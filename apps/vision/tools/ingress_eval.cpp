@@ -1,0 +1,233 @@
+// ingress_eval --scenario FILE --views N --seed S [--plain] [--frames K]
+// Ingress accuracy of the vision pipeline on the simulated world's renderer (the scenario's own
+// wall, opening, room, camera and textures). Each view is a short flight segment in front of
+// the target wall: K frames along a random wall-parallel baseline from a random vantage point
+// (standoff, along-wall offset that keeps the opening in view, small attitude jitter), fed to
+// process_frame() as in flight (tracking, reference selection). The last frame's result is
+// scored against the scenario truth. --plain removes every opening from the scene: any
+// detection is then a false opening. Prints one JSON object (width/height/centre error
+// p50/p95/max, detection fraction, reject counts, false openings).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <toml++/toml.h>
+
+#include "eval_core.hpp"
+#include "pipeline.hpp"
+#include "renderer.hpp"
+#include "scenario.hpp"
+
+namespace {
+
+struct Truth {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero(), axis = Eigen::Vector3d::UnitX(), normal = Eigen::Vector3d::UnitY();
+  double width_m = 0, height_m = 0;
+};
+
+// Vision parameters as the flight table sets them (tables/vision.toml), ingress mode.
+bool load_params(const std::string& path, vision::VisionParams& p) {
+  try {
+    const toml::table t = toml::parse_file(path);
+    p.ransac.threshold_px = t["ransac"]["threshold_px"].value_or(p.ransac.threshold_px);
+    p.ransac.max_iterations = t["ransac"]["max_iterations"].value_or(p.ransac.max_iterations);
+    p.tracker.min_tracked = t["tracker"]["min_tracked"].value_or(p.tracker.min_tracked);
+    p.tracker.history = t["tracker"]["history"].value_or(p.tracker.history);
+    p.tracker.min_baseline_m = t["tracker"]["min_baseline_m"].value_or(p.tracker.min_baseline_m);
+    p.detector.max_features = t["detector"]["max_features"].value_or(p.detector.max_features);
+    p.detector.response_threshold = t["detector"]["response_threshold"].value_or(p.detector.response_threshold);
+    p.matcher.track_radius_px = t["matcher"]["track_radius_px"].value_or(p.matcher.track_radius_px);
+    p.landing.min_matches = t["landing"]["min_matches"].value_or(p.landing.min_matches);
+    p.landing.min_floor_inliers = t["landing"]["min_floor_inliers"].value_or(p.landing.min_floor_inliers);
+    p.landing.min_floor_inlier_ratio = t["landing"]["min_floor_inlier_ratio"].value_or(p.landing.min_floor_inlier_ratio);
+    p.landing.max_rotation_disagreement_rad =
+        t["landing"]["max_rotation_disagreement_rad"].value_or(p.landing.max_rotation_disagreement_rad);
+    p.refine_correspondences = t["refine_correspondences"].value_or(p.refine_correspondences);
+    vision::IngressParams& g = p.ingress;
+    g.min_opening_outliers = t["ingress"]["min_opening_outliers"].value_or(g.min_opening_outliers);
+    g.max_inliers_in_opening = t["ingress"]["max_inliers_in_opening"].value_or(g.max_inliers_in_opening);
+    g.cell_px = t["ingress"]["cell_px"].value_or(g.cell_px);
+    g.min_edge_step_dn = t["ingress"]["min_edge_step_dn"].value_or(g.min_edge_step_dn);
+    g.min_opening_frac = t["ingress"]["min_opening_frac"].value_or(g.min_opening_frac);
+    g.require_closed_box = t["ingress"]["require_closed_box"].value_or(g.require_closed_box);
+    g.max_axial_baseline_ratio = t["ingress"]["max_axial_baseline_ratio"].value_or(g.max_axial_baseline_ratio);
+    return true;
+  } catch (const toml::parse_error& e) {
+    std::fprintf(stderr, "ingress_eval: %s: %s\n", path.c_str(), e.what());
+    return false;
+  }
+}
+
+Eigen::Quaterniond facing(double yaw, double pitch, double roll) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                            Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                            Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()));
+}
+
+std::string pct_json(const char* name, const std::vector<double>& v) {
+  char b[160];
+  const double mx = v.empty() ? -1 : *std::max_element(v.begin(), v.end());
+  std::snprintf(b, sizeof b, "\"%s\": {\"p50\": %.4f, \"p95\": %.4f, \"max\": %.4f}", name,
+                vision::synth::percentile(v, 0.5), vision::synth::percentile(v, 0.95), mx);
+  return b;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ingress opening detection/measurement evaluation on the simulated world"};
+  std::string scenario = "tables/scenarios/ingress_60cm.toml", table = "tables/vision.toml";
+  int views = 60, frames = 8;
+  unsigned seed = 1;
+  bool plain = false, verbose = false;
+  std::string dump_dir;
+  double standoff_lo_m = 1.3, standoff_hi_m = 1.9, view_margin_m = 0.15;
+  app.add_option("--scenario", scenario, "ingress scenario TOML (target wall and opening)");
+  app.add_option("--table", table, "vision table for the pipeline parameters");
+  app.add_option("--views", views, "number of flight segments")->check(CLI::Range(1, 100000));
+  app.add_option("--frames", frames, "frames per segment (tracking)")->check(CLI::Range(2, 20));
+  app.add_option("--seed", seed, "random seed");
+  app.add_option("--standoff-min", standoff_lo_m, "closest standoff from the wall, m");
+  app.add_option("--standoff-max", standoff_hi_m, "farthest standoff, m");
+  app.add_option("--view-margin", view_margin_m, "wall kept in view beside the opening, m");
+  app.add_flag("--plain", plain, "remove every opening: any detection is a false opening");
+  app.add_flag("--verbose", verbose, "per-view line on stderr");
+  app.add_option("--dump", dump_dir, "write each view's diagnostic image (features, aim) into this directory");
+  CLI11_PARSE(app, argc, argv);
+
+  static sim::Scenario sc;
+  const sim::ScenarioError se = sim::load_scenario_file(scenario, sc);
+  if (!se.ok) { std::fprintf(stderr, "ingress_eval: %s: %s\n", scenario.c_str(), se.text().c_str()); return 2; }
+  const int wi = sim::find_wall(sc, sc.mission.target_wall);
+  if (sc.mission.kind != sim::MissionKind::kIngress || wi < 0) {
+    std::fprintf(stderr, "ingress_eval: %s is not an ingress scenario with a target wall\n", scenario.c_str());
+    return 2;
+  }
+  const sim::WallSpec& ws = sc.scene.walls[static_cast<std::size_t>(wi)];
+  const double yaw = ws.yaw_deg * M_PI / 180.0;
+  Truth tr;
+  tr.axis = Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0);
+  tr.normal = Eigen::Vector3d(-std::sin(yaw), std::cos(yaw), 0.0);
+  const bool has_opening = !ws.openings.empty() && sc.mission.target_opening >= 0 &&
+                           static_cast<std::size_t>(sc.mission.target_opening) < ws.openings.size();
+  // Vantage geometry around the opening (or, on a plain wall, around the mission's search centre).
+  double open_w = 0.6, open_h = 0.6;
+  if (has_opening) {
+    const sim::OpeningSpec& op = ws.openings[static_cast<std::size_t>(sc.mission.target_opening)];
+    tr.centre = Eigen::Vector3d(ws.center_xy_m[0], ws.center_xy_m[1], ws.base_z_m + op.center_m[1]) + op.center_m[0] * tr.axis;
+    tr.width_m = open_w = op.size_m[0];
+    tr.height_m = open_h = op.size_m[1];
+  } else {
+    tr.centre = Eigen::Vector3d(ws.center_xy_m[0], ws.center_xy_m[1], sc.mission.takeoff_altitude_m);
+  }
+  if (plain)
+    for (sim::WallSpec& w : sc.scene.walls) w.openings.clear();
+  // The camera faces the wall along -normal or +normal: whichever side the search centre is on.
+  const Eigen::Vector3d sc_xy(sc.mission.search_center_xy_m[0], sc.mission.search_center_xy_m[1], tr.centre.z());
+  const double side = (sc_xy - tr.centre).dot(tr.normal) >= 0 ? 1.0 : -1.0;
+  const Eigen::Vector3d out_n = side * tr.normal;  // from the wall towards the vehicle
+  const double face_yaw = std::atan2(-out_n.y(), -out_n.x());
+
+  static sim::Renderer simr;
+  std::string rerr;
+  if (!simr.init(sc, &rerr)) { std::fprintf(stderr, "ingress_eval: renderer: %s\n", rerr.c_str()); return 2; }
+  vision::VisionParams p;
+  if (!load_params(table, p)) return 2;
+  vision::CameraModel& c = p.camera;
+  c.width = sc.camera.width_px; c.height = sc.camera.height_px;
+  c.fx = sc.camera.fx_px; c.fy = sc.camera.fy_px; c.cx = sc.camera.cx_px; c.cy = sc.camera.cy_px;
+  c.k1 = sc.camera.k1; c.k2 = sc.camera.k2;
+  if (sc.camera.mount == sim::MountKind::kDown) vision::synth::set_down_mount(c, 0, 0, 0);
+  else if (sc.camera.mount == sim::MountKind::kForward) vision::synth::set_forward_mount(c, 0, 0, 0);
+  else for (int i = 0; i < 9; ++i) c.r_cb[i] = sc.camera.rotation_cb[static_cast<std::size_t>(i)];
+  for (int i = 0; i < 3; ++i) c.t_cb_m[i] = sc.camera.lever_arm_m[static_cast<std::size_t>(i)];
+  static vision::VisionPipeline pipe;  // large: not on the stack
+  if (!pipe.init(p, vision::Mode::kIngress)) { std::fprintf(stderr, "ingress_eval: pipeline init failed\n"); return 2; }
+  const double tan_h = 0.5 * c.width / c.fx;
+
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(-1.0, 1.0), U01(0.0, 1.0);
+  std::normal_distribution<double> N(0.0, 1.0);
+  std::vector<double> e_w, e_h, e_c, e_c_lat, e_depth;
+  int detected = 0, sized = 0, false_openings = 0;
+  double rejects[vision::kRejectCount] = {};
+  cv::Mat img(simr.height(), simr.width(), CV_8U);
+  std::uint32_t frame_index = 0;
+  for (int v = 0; v < views; ++v) {
+    const double d = standoff_lo_m + (standoff_hi_m - standoff_lo_m) * U01(rng);
+    const double cap = std::max(0.0, d * tan_h - 0.5 * open_w - view_margin_m);
+    const Eigen::Vector3d p0 = tr.centre + d * out_n + cap * U(rng) * tr.axis + Eigen::Vector3d(0, 0, 0.08 * U(rng));
+    // Baseline in the wall plane, mostly horizontal (the refinement sweep), a little depth.
+    const double b = 0.15 + 0.15 * U01(rng), ang = 0.5 * U(rng), sgn = U(rng) >= 0 ? 1.0 : -1.0;
+    const Eigen::Vector3d dp = b * (sgn * std::cos(ang) * tr.axis + std::sin(ang) * Eigen::Vector3d::UnitZ()) + 0.02 * U(rng) * out_n;
+    const double y0 = face_yaw + 0.03 * U(rng), p_0 = 0.03 * U(rng), r0 = 0.03 * U(rng);
+    pipe.reset();
+    vision::VisionResult r;
+    for (int k = 0; k < frames; ++k) {  // bounded: one segment
+      const double f = static_cast<double>(k) / (frames - 1);
+      vision::VehiclePose truth;
+      truth.p_w = p0 + (f - 0.5) * dp;  // the segment is centred on the vantage point
+      truth.q_wb = facing(y0 + 0.01 * f, p_0 + 0.01 * U(rng), r0 + 0.01 * U(rng));
+      if (!simr.render_body(truth.q_wb.toRotationMatrix(), truth.p_w, sc.camera.exposure_us, frame_index++, img.data,
+                            img.total()))
+        img.setTo(0);
+      vision::VehiclePose meas = truth;
+      meas.p_w += sc.pose.position_noise_m * Eigen::Vector3d(N(rng), N(rng), N(rng));
+      const Eigen::Vector3d w = sc.pose.attitude_noise_rad * Eigen::Vector3d(N(rng), N(rng), N(rng));
+      meas.q_wb = Eigen::Quaterniond(Eigen::AngleAxisd(w.norm(), w.norm() > 0 ? w.normalized() : Eigen::Vector3d::UnitZ())) *
+                  truth.q_wb;
+      vision::FrameIn fi{&img, static_cast<std::uint64_t>(k) * 33333u, meas, true};
+      r = pipe.process_frame(fi);
+    }
+    if (!dump_dir.empty()) {
+      cv::Mat diag(img.size(), CV_8UC3);
+      if (pipe.draw_diagnostic(img, diag)) {
+        if (r.valid) cv::rectangle(diag, cv::Point2d(r.box.left_px, r.box.top_px), cv::Point2d(r.box.right_px, r.box.bottom_px), cv::Scalar(0, 255, 255), 1);
+        (void)cv::imwrite(dump_dir + "/view_" + std::to_string(v) + ".png", diag);
+      }
+    }
+    if (!r.valid) {
+      rejects[static_cast<int>(r.reason)] += 1;
+      if (verbose) std::fprintf(stderr, "view %d d=%.2f reject %s\n", v, d, vision::to_string(r.reason));
+      continue;
+    }
+    ++detected;
+    if (plain || !has_opening) { ++false_openings; continue; }
+    const bool both = r.width_valid && r.height_valid;
+    if (verbose)
+      std::fprintf(stderr, "view %d d=%.2f w=%.4f h=%.4f c=(%.3f %.3f %.3f) edges=%d%d box=[%.1f %.1f %.1f %.1f]\n", v, d,
+                   r.opening_width_m, r.opening_height_m, r.waypoint_w.x(), r.waypoint_w.y(), r.waypoint_w.z(),
+                   r.width_valid, r.height_valid, r.box.left_px, r.box.right_px, r.box.top_px, r.box.bottom_px);
+    if (!both) continue;
+    ++sized;
+    e_w.push_back(std::fabs(r.opening_width_m - tr.width_m));
+    e_h.push_back(std::fabs(r.opening_height_m - tr.height_m));
+    const Eigen::Vector3d dc = r.waypoint_w - tr.centre;
+    e_c.push_back(dc.norm());
+    e_c_lat.push_back((dc - dc.dot(tr.normal) * tr.normal).norm());
+    e_depth.push_back(std::fabs(dc.dot(tr.normal)));
+  }
+  std::string rej;
+  for (int i = 1; i < vision::kRejectCount; ++i) {
+    if (rejects[i] == 0) continue;
+    char b[64];
+    std::snprintf(b, sizeof b, "%s\"%s\": %d", rej.empty() ? "" : ", ", vision::to_string(static_cast<vision::Reject>(i)),
+                  static_cast<int>(rejects[i]));
+    rej += b;
+  }
+  std::printf("{\"scenario\": \"%s\", \"plain\": %s, \"views\": %d, \"frames\": %d, \"seed\": %u, "
+              "\"opening_true_m\": [%.3f, %.3f], \"detection_fraction\": %.4f, \"sized_fraction\": %.4f, "
+              "\"false_openings\": %d,\n %s,\n %s,\n %s,\n %s,\n %s,\n \"rejects\": {%s}}\n",
+              scenario.c_str(), plain ? "true" : "false", views, frames, seed, tr.width_m, tr.height_m,
+              static_cast<double>(detected) / views, static_cast<double>(sized) / views, false_openings,
+              pct_json("width_err_m", e_w).c_str(), pct_json("height_err_m", e_h).c_str(),
+              pct_json("centre_err_m", e_c).c_str(), pct_json("centre_in_wall_err_m", e_c_lat).c_str(),
+              pct_json("centre_depth_err_m", e_depth).c_str(), rej.c_str());
+  return 0;
+}
