@@ -1,8 +1,13 @@
 #include "renderer.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <condition_variable>
 #include <cstring>
+#include <mutex>
+#include <system_error>
+#include <thread>
 
 #include "rng.hpp"
 
@@ -160,8 +165,120 @@ void build_scene_planes(const Scenario& sc, std::vector<ScenePlane>& planes) {
   }
 }
 
+// The helper thread and the row counter both threads claim from. A job is one pass over all
+// tile rows; `claim` holds (job generation << 32 | next row) so a helper that wakes late for an
+// old job can never take a row of the next one (its compare-exchange sees a new generation).
+struct Renderer::Helper {
+  std::mutex mu;
+  std::condition_variable cv_start;  // a new job or stop (helper waits)
+  std::condition_variable cv_done;   // the last row of the job is finished (caller waits)
+  std::thread thread;
+  bool stop = false;
+  std::uint32_t gen = 0;  // under mu
+  PassArgs args;          // under mu
+  std::atomic<std::uint64_t> claim{0};
+  std::atomic<int> done{0};
+};
+
 Renderer::Renderer() = default;
-Renderer::~Renderer() = default;
+
+Renderer::~Renderer() {
+  if (helper_ && helper_->thread.joinable()) {
+    {
+      std::lock_guard<std::mutex> lk(helper_->mu);
+      helper_->stop = true;
+    }
+    helper_->cv_start.notify_all();
+    helper_->thread.join();
+  }
+}
+
+int Renderer::threads() const { return helper_ && helper_->thread.joinable() && threads_wanted_ > 1 ? 2 : 1; }
+
+bool Renderer::start_helper() {
+  if (helper_) return true;
+  helper_.reset(new Helper());
+  try {
+    helper_->thread = std::thread(&Renderer::helper_main, this);
+  } catch (const std::system_error&) {
+    helper_.reset();  // no second thread: render on the caller's thread alone
+    return false;
+  }
+  return true;
+}
+
+void Renderer::helper_main() {
+  Helper& h = *helper_;
+  std::uint32_t seen = 0;
+  for (;;) {
+    PassArgs a;
+    std::uint32_t gen = 0;
+    {
+      std::unique_lock<std::mutex> lk(h.mu);
+      h.cv_start.wait(lk, [&] { return h.stop || h.gen != seen; });
+      if (h.stop) return;
+      seen = gen = h.gen;
+      a = h.args;
+    }
+    work_rows(a, gen);
+  }
+}
+
+// Claims tile rows of job `gen` until none is left; each claimed row is done exactly once.
+// Bounded: every failed compare-exchange means the other thread claimed a row or a newer job
+// started, so there are at most 2 x rows + 1 attempts.
+void Renderer::work_rows(const PassArgs& a, std::uint32_t gen) {
+  Helper& h = *helper_;
+  const int rows = tiles_y_;  // fixed after init()
+  std::uint64_t v = h.claim.load(std::memory_order_acquire);
+  for (int attempt = 0; attempt <= 2 * rows; ++attempt) {
+    if (static_cast<std::uint32_t>(v >> 32) != gen) return;
+    const int row = static_cast<int>(v & 0xFFFFFFFFu);
+    if (row >= rows) return;
+    if (!h.claim.compare_exchange_strong(v, v + 1, std::memory_order_acq_rel, std::memory_order_acquire)) continue;
+    if (a.pass == Pass::kVisibility) {
+      for (int tx = 0; tx < tiles_x_; ++tx) visibility_tile(tx, row);
+    } else {
+      for (int tx = 0; tx < tiles_x_; ++tx) shade_tile(tx, row, a.out, a.bg, a.noise);
+    }
+    // Release: this row's pixels are visible to whoever sees the count.
+    if (h.done.fetch_add(1, std::memory_order_acq_rel) + 1 == rows) {
+      std::lock_guard<std::mutex> lk(h.mu);
+      h.cv_done.notify_all();
+    }
+    v = h.claim.load(std::memory_order_acquire);
+  }
+}
+
+// One pass over every tile row, shared with the helper when there is one. Returns when every
+// row is done (the shading pass reads the neighbours' visibility across row boundaries).
+void Renderer::run_pass(const PassArgs& a) {
+  if (threads() < 2) {
+    for (int ty = 0; ty < tiles_y_; ++ty) {
+      for (int tx = 0; tx < tiles_x_; ++tx) {
+        if (a.pass == Pass::kVisibility) visibility_tile(tx, ty);
+        else shade_tile(tx, ty, a.out, a.bg, a.noise);
+      }
+    }
+    return;
+  }
+  Helper& h = *helper_;
+  std::uint32_t gen = 0;
+  {
+    std::lock_guard<std::mutex> lk(h.mu);
+    gen = ++h.gen;
+    if (gen == 0) gen = ++h.gen;  // 0 is the helper's "nothing seen yet"
+    h.args = a;
+    h.done.store(0, std::memory_order_relaxed);
+    h.claim.store(static_cast<std::uint64_t>(gen) << 32, std::memory_order_release);
+  }
+  h.cv_start.notify_one();
+  work_rows(a, gen);
+  if (h.done.load(std::memory_order_acquire) < tiles_y_) {
+    std::unique_lock<std::mutex> lk(h.mu);
+    h.cv_done.wait(lk, [&] { return h.done.load(std::memory_order_acquire) >= tiles_y_; });
+  }
+}
 
 bool Renderer::init(const Scenario& sc, std::string* err) {
   ready_ = false;
@@ -232,6 +349,7 @@ bool Renderer::init(const Scenario& sc, std::string* err) {
   frame_planes_.reset(new FramePlane[kMaxPlanes]);
   ids_.assign(static_cast<std::size_t>(W * Hh), -1);
   tile_uniform_.assign(static_cast<std::size_t>(tiles_x_ * tiles_y_), 0);
+  if (threads_wanted_ > 1) (void)start_helper();  // false: one thread, same frames
   ready_ = true;
   return true;
 }
@@ -565,12 +683,14 @@ bool Renderer::render_camera(const Eigen::Matrix3d& R_wc, const Eigen::Vector3d&
   // Each frame reads the noise table from a seeded offset: fresh-looking noise per frame with
   // no per-frame random number generation.
   const float* noise = noise_enabled_ ? noise_table_.data() + (splitmix64(h) % kNoisePad) : nullptr;
-  for (int ty = 0; ty < tiles_y_; ++ty) {
-    for (int tx = 0; tx < tiles_x_; ++tx) visibility_tile(tx, ty);
-  }
-  for (int ty = 0; ty < tiles_y_; ++ty) {
-    for (int tx = 0; tx < tiles_x_; ++tx) shade_tile(tx, ty, out, bg, noise);
-  }
+  PassArgs a;
+  a.pass = Pass::kVisibility;
+  run_pass(a);
+  a.pass = Pass::kShade;
+  a.out = out;
+  a.bg = bg;
+  a.noise = noise;
+  run_pass(a);
   return true;
 }
 

@@ -10,7 +10,13 @@
 // on a boundary between surfaces are 2 x 2 supersampled so edges are anti-aliased (sub-pixel
 // accurate edges and corners). All buffers are allocated in init(); render() never allocates.
 //
-// Not thread-safe: one Renderer per thread (render() uses internal scratch buffers).
+// Two threads: both passes work on rows of tiles that the calling thread and one helper thread
+// (started in init()) claim one at a time from a shared counter. Every pixel is computed by
+// the same code from the same inputs whichever thread takes its row, so the frame is bit for
+// bit the same with one thread or two; the caller also works, so a helper that the OS does
+// not schedule only costs its share of speed, never correctness or a stall.
+//
+// Not thread-safe: one Renderer per calling thread (render() uses internal scratch buffers).
 #pragma once
 
 #include <cstdint>
@@ -79,8 +85,26 @@ class Renderer {
   // Noise off/on (tests that measure geometry switch it off).
   void set_noise_enabled(bool on) { noise_enabled_ = on; }
 
+  // 1 = render on the calling thread only; 2 (default) = with the helper thread. The helper is
+  // started on the first init() that wants it; if the OS refuses a thread the renderer runs
+  // on one. Output does not depend on this setting.
+  void set_threads(int n) { threads_wanted_ = n <= 1 ? 1 : 2; }
+  int threads() const;
+
  private:
   struct FramePlane;
+  struct Helper;
+  enum class Pass : std::uint8_t { kVisibility, kShade };
+  struct PassArgs {
+    Pass pass = Pass::kVisibility;
+    std::uint8_t* out = nullptr;
+    float bg = 0.0f;
+    const float* noise = nullptr;
+  };
+  bool start_helper();
+  void run_pass(const PassArgs& a);
+  void work_rows(const PassArgs& a, std::uint32_t gen);
+  void helper_main();
   void prepare_planes(const Eigen::Matrix3d& R_wc, const Eigen::Vector3d& C_w, float gain);
   void mark_tiles(int slot, const ScenePlane& p, const Eigen::Matrix3d& R_wc, const Eigen::Vector3d& C_w);
   int tile_candidates(int tx, int ty, int* cand) const;
@@ -107,6 +131,8 @@ class Renderer {
   int frame_plane_count_ = 0;
   int tiles_x_ = 0, tiles_y_ = 0;
   float sub_dx_ = 0.0f, sub_dy_ = 0.0f;    // quarter-pixel offsets in normalised units
+  int threads_wanted_ = 2;
+  std::unique_ptr<Helper> helper_;
 };
 
 }  // namespace sim

@@ -280,3 +280,57 @@ TEST(SimRenderer, MipmappingAveragesFineTexture) {
   cv::meanStdDev(m, mean, sd);
   CHECK_TEXT(sd[0] < 6.0, ("aliasing: stddev " + std::to_string(sd[0])).c_str());
 }
+
+// The helper thread only changes who computes a row of tiles, never the pixels: frames of the
+// landing scene (platform edges, occlusion, supersampled boundaries) and of the ingress scene
+// (wall with an opening, what lies behind) are byte-identical with one thread and with two,
+// noise included. The SIL telemetry hash depends on this.
+namespace {
+void check_threads_match(const sim::Scenario& sc, const Eigen::Vector3d& base) {
+  sim::Renderer one, two;
+  one.set_threads(1);
+  std::string err;
+  CHECK_TEXT(one.init(sc, &err), err.c_str());
+  CHECK_TEXT(two.init(sc, &err), err.c_str());
+  CHECK_EQUAL(1, one.threads());
+  CHECK_EQUAL(2, two.threads());
+  std::vector<std::uint8_t> a(one.frame_bytes()), b(two.frame_bytes());
+  for (std::uint32_t k = 0; k < 12; ++k) {
+    const double t = 0.4 * k;
+    const Eigen::Matrix3d R = sim::rotation_from_euler_zyx(0.15 * std::sin(t), 0.15 * std::cos(t), 0.3 * t);
+    const Eigen::Vector3d p = base + Eigen::Vector3d(0.25 * std::cos(t), 0.25 * std::sin(t), 0.1 * std::sin(2 * t));
+    std::fill(a.begin(), a.end(), 0);
+    std::fill(b.begin(), b.end(), 255);
+    CHECK(one.render_body(R, p, sc.camera.exposure_us, k, a.data(), a.size()));
+    CHECK(two.render_body(R, p, sc.camera.exposure_us, k, b.data(), b.size()));
+    std::size_t diff = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) diff += a[i] != b[i] ? 1 : 0;
+    CHECK_EQUAL_TEXT(0u, diff, ("frame " + std::to_string(k) + ": pixels differ").c_str());
+  }
+}
+}  // namespace
+
+TEST(SimRenderer, TwoThreadsRenderTheSameLandingFramesAsOne) {
+  const sim::Scenario sc = sim::default_landing_scenario();
+  const auto& b = sc.scene.boxes.front();
+  check_threads_match(sc, Eigen::Vector3d(b.center_xy_m[0] - 0.2, b.center_xy_m[1], 1.1));
+}
+
+TEST(SimRenderer, TwoThreadsRenderTheSameIngressFramesAsOne) {
+  check_threads_match(sim::default_ingress_scenario(), Eigen::Vector3d(1.5, 0.0, 1.2));
+}
+
+TEST(SimRenderer, OneThreadAfterTwoStillRenders) {
+  // Switching a started renderer to one thread keeps working (the helper just idles).
+  sim::Renderer r;
+  std::string err;
+  CHECK_TEXT(r.init(sim::default_landing_scenario(), &err), err.c_str());
+  std::vector<std::uint8_t> a(r.frame_bytes()), b(r.frame_bytes());
+  const Eigen::Vector3d p(0.5, 0.5, 1.2);
+  CHECK(r.render_body(Eigen::Matrix3d::Identity(), p, 5000.0, 7, a.data(), a.size()));
+  r.set_threads(1);
+  CHECK_EQUAL(1, r.threads());
+  CHECK(r.render_body(Eigen::Matrix3d::Identity(), p, 5000.0, 7, b.data(), b.size()));
+  CHECK(a == b);
+}
+
