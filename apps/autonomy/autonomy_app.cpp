@@ -181,8 +181,8 @@ void AutonomyApp::publish_status(std::uint64_t now_us) {
   status_.cov_xy_m2[0] = sm_.stats().cov(0, 0);
   status_.cov_xy_m2[1] = sm_.stats().cov(0, 1);
   status_.cov_xy_m2[2] = sm_.stats().cov(1, 1);
-  status_.width_m = sm_.width().mean();
-  status_.height_m = sm_.height().mean();
+  status_.width_m = sm_.opening_width_m();  // ingress: the median the fit check uses
+  status_.height_m = sm_.opening_height_m();
   status_.time_in_mode_s = now_us > sm_.mode_entry_us() ? (now_us - sm_.mode_entry_us()) * 1e-6 : 0.0;
   fsw::set_timestamp_us(&status_, now_us);
   ctx_->sb->publish(&status_, sizeof status_);

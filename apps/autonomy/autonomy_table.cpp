@@ -84,6 +84,9 @@ const fsw::ParamDesc kParams[] = {
     {"transit_speed_mps", P::kFloat, "m/s", 0.05, 2, true, "ingress: speed through the opening"},
     {"corridor_tol_m", P::kFloat, "m", 0.005, 0.5, true, "ingress: cross-track error allowed while advancing"},
     {"ingress_timeout_s", P::kFloat, "s", 1, 600, true, "ingress align/transit timeout (-> hold)"},
+    {"sweep_min_m", P::kFloat, "m", 0, 2, false, "ingress refinement: least along-wall offset of a vantage point", 0.12},
+    {"sweep_max_m", P::kFloat, "m", 0, 2, false, "ingress refinement: largest along-wall offset (opening stays in view)", 0.25},
+    {"sweep_speed_mps", P::kFloat, "m/s", 0.05, 2, false, "ingress refinement: setpoint speed along the wall", 0.25},
     {"hk_period_us", P::kInt, "us", 100000, 10000000, false, "housekeeping period", 1000000},
 };
 const fsw::CrossRule kRules[] = {
@@ -153,6 +156,9 @@ bool read_params(const fsw::TableImage& t, AutonomyParams& out, const char** why
   c.transit_speed_mps = t.get_float("transit_speed_mps");
   c.corridor_tol_m = t.get_float("corridor_tol_m");
   c.ingress_timeout_s = t.get_float("ingress_timeout_s");
+  c.sweep_min_m = t.get_float("sweep_min_m", 0.12);
+  c.sweep_max_m = t.get_float("sweep_max_m", 0.25);
+  c.sweep_speed_mps = t.get_float("sweep_speed_mps", 0.25);
   out.hk_period_us = static_cast<std::uint64_t>(t.get_int("hk_period_us", 1000000));
   return StateMachine::config_valid(c, why);
 }

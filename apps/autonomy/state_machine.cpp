@@ -1,5 +1,6 @@
 #include "state_machine.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -48,6 +49,23 @@ double hdist(const double a[3], const double b[3]) {
 }
 }  // namespace
 
+void ScalarMedian::add(double v) {
+  v_[n_ % kCap] = v;
+  ++n_;
+}
+
+double ScalarMedian::median() const {
+  const std::uint32_t m = n();
+  if (m == 0) return 0.0;
+  for (std::uint32_t i = 0; i < m; ++i) scratch_[i] = v_[i];
+  double* mid = scratch_ + m / 2;
+  std::nth_element(scratch_, mid, scratch_ + m);
+  if (m % 2 == 1) return *mid;
+  const double hi = *mid;
+  const double lo = *std::max_element(scratch_, mid);
+  return 0.5 * (lo + hi);
+}
+
 StateMachine::StateMachine(const AutonomyConfig& cfg) { configure(cfg); }
 
 void StateMachine::configure(const AutonomyConfig& cfg) {
@@ -77,6 +95,8 @@ bool StateMachine::config_valid(const AutonomyConfig& c, const char** why) {
   else if (c.pose_loss_timeout_s <= 0 || c.vision_loss_timeout_s <= 0) w = "loss timeouts must be > 0";
   else if (c.vehicle_width_m <= 0 || c.vehicle_height_m <= 0 || c.fit_margin_m < 0) w = "vehicle size invalid";
   else if (c.wall_standoff_m <= 0.3 || c.beyond_m <= 0 || c.transit_speed_mps <= 0) w = "ingress geometry invalid";
+  else if (c.sweep_min_m < 0 || c.sweep_max_m < c.sweep_min_m || c.sweep_speed_mps <= 0 || c.sweep_speed_mps > 2)
+    w = "ingress sweep invalid (0 <= sweep_min_m <= sweep_max_m, speed in (0, 2])";
   if (why) *why = w;
   return w == nullptr;
 }
@@ -170,6 +190,9 @@ bool StateMachine::command(Command c, const AutonomyInput& in) {
         stats_.reset();
         width_.reset();
         height_.reset();
+        width_med_.reset();
+        height_med_.reset();
+        sweep_side_ = 1.0;
         have_final_ = false;
         outcome_ = Outcome::kNone;
         search_idx_ = 0;
@@ -237,6 +260,8 @@ void StateMachine::on_waypoint(const VisionWaypoint& w, std::uint64_t now_us) {
   if (w.has_size) {
     width_.add(w.width_m);
     height_.add(w.height_m);
+    width_med_.add(w.width_m);
+    height_med_.add(w.height_m);
   }
   last_waypoint_us_ = now_us;
   new_waypoint_ = true;
@@ -345,9 +370,17 @@ void StateMachine::next_vantage(const AutonomyInput& in) {
     const double c = std::cos(cfg_.ingress_yaw_rad), s = std::sin(cfg_.ingress_yaw_rad);
     const double tx = -s, ty = c;
     const double var_t = stats_.cov(0, 0) * tx * tx + 2 * stats_.cov(0, 1) * tx * ty + stats_.cov(1, 1) * ty * ty;
-    const double o = draw_vantage_along(var_t, cfg_.refine, rng_, &discarded);
-    set_sp(mu[0] - c * cfg_.wall_standoff_m + o * tx, mu[1] - s * cfg_.wall_standoff_m + o * ty, mu[2],
-           cfg_.ingress_yaw_rad);
+    // The draw sets the leg's length; the side alternates so the camera keeps crossing in
+    // front of the opening (a steady baseline across the forward camera's axis), and the cap
+    // keeps the opening and the wall around it in view.
+    const double o_draw = draw_vantage_along(var_t, cfg_.refine, rng_, &discarded);
+    const double o = sweep_side_ * std::clamp(std::fabs(o_draw), cfg_.sweep_min_m, cfg_.sweep_max_m);
+    sweep_side_ = -sweep_side_;
+    vantage_m_[0] = mu[0] - c * cfg_.wall_standoff_m + o * tx;
+    vantage_m_[1] = mu[1] - s * cfg_.wall_standoff_m + o * ty;
+    vantage_m_[2] = mu[2];
+    // The setpoint starts at the vehicle and ramps to the vantage point (ramp_to_vantage).
+    set_sp(in.position_m[0], in.position_m[1], in.position_m[2], cfg_.ingress_yaw_rad);
   }
   vantage_arrived_ = false;
   vantage_taken_ = 0;
@@ -388,13 +421,32 @@ void StateMachine::run_refinement(const AutonomyInput& in) {
     next_vantage(in);
     return;
   }
-  if (!vantage_arrived_ && arrived(in, cfg_.arrive_tol_m)) {
+  if (cfg_.mission == Mission::kIngress) ramp_to_vantage(in);
+  if (!vantage_arrived_ && arrived(in, cfg_.arrive_tol_m) &&
+      (cfg_.mission != Mission::kIngress || hdist(out_.setpoint_m, vantage_m_) < 1e-6)) {
     vantage_arrived_ = true;
     vantage_arrive_us_ = in.now_us;
   }
   if (vantage_arrived_ && static_cast<double>(in.now_us - vantage_arrive_us_) * 1e-6 >= cfg_.refine_dwell_s) {
     next_vantage(in);
   }
+}
+
+void StateMachine::ramp_to_vantage(const AutonomyInput& in) {
+  const double dt_s = in.now_us > last_tick_us_ ? static_cast<double>(in.now_us - last_tick_us_) * 1e-6 : 0.0;
+  const double step_m = cfg_.sweep_speed_mps * std::fmin(dt_s, 0.2);  // a late tick does not jump
+  double d[3], d2 = 0;
+  for (int i = 0; i < 3; ++i) {
+    d[i] = vantage_m_[i] - out_.setpoint_m[i];
+    d2 += d[i] * d[i];
+  }
+  const double dist = std::sqrt(d2);
+  if (dist <= step_m) {
+    set_sp(vantage_m_[0], vantage_m_[1], vantage_m_[2], cfg_.ingress_yaw_rad);
+    return;
+  }
+  const double k = step_m / dist;
+  set_sp(out_.setpoint_m[0] + k * d[0], out_.setpoint_m[1] + k * d[1], out_.setpoint_m[2] + k * d[2], cfg_.ingress_yaw_rad);
 }
 
 void StateMachine::begin_approach(const AutonomyInput& in) {
@@ -405,8 +457,10 @@ void StateMachine::begin_approach(const AutonomyInput& in) {
   }
   const double need_w = cfg_.vehicle_width_m + 2 * cfg_.fit_margin_m;
   const double need_h = cfg_.vehicle_height_m + 2 * cfg_.fit_margin_m;
-  if (width_.mean() < need_w || height_.mean() < need_h) {
-    emit(kEvNoFit, 2, "opening %.3f x %.3f m < needed %.3f x %.3f m", width_.mean(), height_.mean(), need_w, need_h);
+  const double w_m = width_med_.median(), h_m = height_med_.median();
+  if (width_med_.n() == 0 || w_m < need_w || h_m < need_h) {
+    emit(kEvNoFit, 2, "opening %.3f x %.3f m (median of %u) < needed %.3f x %.3f m", w_m, h_m, width_med_.n(), need_w,
+         need_h);
     finish(Outcome::kRefused);
     set_sp(in.position_m[0], in.position_m[1], in.position_m[2], out_.yaw_rad);
     enter(Mode::kHold, in, "opening too small");

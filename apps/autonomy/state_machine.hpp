@@ -104,6 +104,29 @@ struct AutonomyConfig {
   double transit_speed_mps = 0.4;
   double corridor_tol_m = 0.05;      // lateral/vertical error allowed while advancing
   double ingress_timeout_s = 40;
+  // Ingress refinement sweep: vantage points alternate sides of the running mean along the
+  // wall, at least sweep_min_m and at most sweep_max_m from it (the opening stays in view at
+  // the standoff), flown at sweep_speed_mps so that every frame pair has a baseline across the
+  // forward camera's axis.
+  double sweep_min_m = 0.12;
+  double sweep_max_m = 0.25;
+  double sweep_speed_mps = 0.25;
+};
+
+// Median of up to kCap samples (opening width/height): a few frames with an edge on the
+// room behind the opening must not move the size the fit check uses. Fixed storage.
+class ScalarMedian {
+ public:
+  static constexpr std::uint32_t kCap = 128;
+  void reset() { n_ = 0; }
+  void add(double v);  // beyond kCap the oldest samples are overwritten
+  std::uint32_t n() const { return n_ < kCap ? n_ : kCap; }
+  double median() const;  // 0 when empty
+
+ private:
+  double v_[kCap] = {};
+  mutable double scratch_[kCap] = {};
+  std::uint32_t n_ = 0;
 };
 
 struct AutonomyInput {
@@ -171,6 +194,9 @@ class StateMachine {
   const WaypointStats& stats() const { return stats_; }
   const ScalarMean& width() const { return width_; }
   const ScalarMean& height() const { return height_; }
+  // Ingress: the measured opening size the fit check uses (median of the accepted waypoints).
+  double opening_width_m() const { return width_med_.median(); }
+  double opening_height_m() const { return height_med_.median(); }
   // Final estimate frozen at the end of refinement (valid once approach started).
   bool final_estimate(double out_m[3]) const;
   std::uint64_t mode_entry_us() const { return mode_entry_us_; }
@@ -199,6 +225,7 @@ class StateMachine {
   void run_land_here(const AutonomyInput& in);
   void run_align(const AutonomyInput& in);
   void run_transit(const AutonomyInput& in);
+  void ramp_to_vantage(const AutonomyInput& in);
   void next_vantage(const AutonomyInput& in);
   void begin_approach(const AutonomyInput& in);
   bool check_pose(const AutonomyInput& in);
@@ -208,6 +235,9 @@ class StateMachine {
   Outcome outcome_ = Outcome::kNone;
   WaypointStats stats_;
   ScalarMean width_, height_;
+  ScalarMedian width_med_, height_med_;
+  double vantage_m_[3] = {0, 0, 0};  // ingress: sweep target (the setpoint ramps towards it)
+  double sweep_side_ = 1.0;          // ingress: side of the mean the next vantage point is on
   Rng rng_;
   std::uint64_t mode_entry_us_ = 0;
   std::uint64_t last_tick_us_ = 0;

@@ -1,0 +1,194 @@
+// Autonomy, ingress mission: the refinement sweep along the wall (alternating sides, bounded
+// offset and speed, so the forward camera always has a baseline across its axis and keeps the
+// opening in view), the median opening size used by the fit check, and the fly-through.
+// Flown against a kinematic vehicle that follows the setpoint at bounded speed.
+#include <CppUTest/TestHarness.h>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "state_machine.hpp"
+
+using namespace autonomy;
+
+namespace {
+
+// Wall along world x at y = 3, camera facing +y (yaw 90 deg); opening centre (0.4, 3, 1.2).
+AutonomyConfig cfg() {
+  AutonomyConfig c;
+  c.mission = Mission::kIngress;
+  c.ingress_yaw_rad = M_PI / 2;
+  c.search_count = 2;
+  const double pts[2][3] = {{-1.0, 1.5, 1.2}, {2.0, 1.5, 1.2}};
+  std::memcpy(c.search_m, pts, sizeof(pts));
+  c.takeoff_alt_m = 1.2;
+  c.refine.n_min = 12;
+  c.refine.eps_horz_m = 0.01;
+  c.refine.eps_vert_m = 0.02;
+  c.refine_dwell_s = 0.0;
+  c.max_per_vantage = 2;
+  c.vehicle_width_m = 0.50;
+  c.vehicle_height_m = 0.50;
+  c.fit_margin_m = 0.02;
+  c.wall_standoff_m = 1.5;
+  c.sweep_min_m = 0.12;
+  c.sweep_max_m = 0.25;
+  c.sweep_speed_mps = 0.25;
+  return c;
+}
+
+struct Flight {
+  StateMachine sm;
+  double p[3] = {0, 0, 0};
+  std::uint64_t t_us = 0;
+  double opening[3] = {0.4, 3.0, 1.2};
+  double width = 0.6, height = 0.6;
+  int wide_every = 0;  // every n-th waypoint measures the room's edge: width 1.07 m
+  int n_wp = 0;
+  bool vision_on = true;
+  // Refinement log: setpoint positions and times.
+  std::vector<double> sp_x, sp_t;
+  explicit Flight(const AutonomyConfig& c) : sm(c) {}
+  AutonomyInput in() const {
+    AutonomyInput i;
+    i.now_us = t_us;
+    i.pose_valid = true;
+    for (int k = 0; k < 3; ++k) i.position_m[k] = p[k];
+    i.yaw_rad = sm.output().yaw_rad;
+    return i;
+  }
+  void step(double dt) {
+    const AutonomyOutput& o = sm.output();
+    if (!o.motors_enabled) return;
+    double d[3], n = 0;
+    for (int k = 0; k < 3; ++k) {
+      d[k] = o.setpoint_m[k] - p[k];
+      n += d[k] * d[k];
+    }
+    n = std::sqrt(n);
+    const double s = std::fmin(n, 1.0 * dt);
+    for (int k = 0; k < 3; ++k) p[k] += n > 1e-12 ? d[k] / n * s : 0;
+  }
+  void run(double seconds) {
+    const int n = static_cast<int>(seconds * 20);
+    for (int k = 0; k < n; ++k) {
+      t_us += 50000;
+      step(0.05);
+      if (vision_on && k % 2 == 0 && std::fabs(p[0] - opening[0]) < 0.8 && p[1] < opening[1]) {
+        VisionWaypoint w;
+        w.time_us = t_us - 30000;
+        for (int i = 0; i < 3; ++i) w.position_m[i] = opening[i];
+        w.position_m[0] += 0.004 * ((n_wp % 5) - 2);
+        w.has_size = true;
+        ++n_wp;
+        w.width_m = (wide_every > 0 && n_wp % wide_every == 0) ? 1.07 : width + 0.002 * ((n_wp % 3) - 1);
+        w.height_m = height;
+        sm.on_waypoint(w, t_us);
+      }
+      sm.tick(in());
+      if (sm.mode() == Mode::kRefinement) {
+        sp_x.push_back(sm.output().setpoint_m[0]);
+        sp_t.push_back(t_us * 1e-6);
+      }
+      AutonomyEvent e;
+      while (sm.pop_event(e)) {
+      }
+      if (sm.mode() == Mode::kIngressDone || (sm.outcome() != Outcome::kNone && sm.mode() == Mode::kHold)) return;
+    }
+  }
+  void start() {
+    CHECK(sm.command(Command::kTakeoff, in()));
+    run(6);
+    CHECK(sm.mode() == Mode::kHold);
+    CHECK(sm.command(Command::kStart, in()));
+  }
+};
+
+}  // namespace
+
+TEST_GROUP(IngressMedian) {};
+
+TEST(IngressMedian, MedianIgnoresAFewWildSamples) {
+  ScalarMedian m;
+  DOUBLES_EQUAL(0.0, m.median(), 0);
+  for (int i = 0; i < 9; ++i) m.add(0.60 + 0.001 * i);
+  m.add(1.07);
+  m.add(1.10);
+  DOUBLES_EQUAL(0.605, m.median(), 1e-9);  // 11 samples, middle one
+  m.add(0.0);
+  DOUBLES_EQUAL(0.6045, m.median(), 1e-9);  // even count: mean of the two middle ones
+  CHECK_EQUAL(12u, m.n());
+}
+
+TEST(IngressMedian, KeepsTheNewestSamplesWhenFull) {
+  ScalarMedian m;
+  for (std::uint32_t i = 0; i < ScalarMedian::kCap; ++i) m.add(5.0);
+  for (std::uint32_t i = 0; i < ScalarMedian::kCap; ++i) m.add(1.0);
+  CHECK_EQUAL(ScalarMedian::kCap, m.n());
+  DOUBLES_EQUAL(1.0, m.median(), 0);
+}
+
+TEST_GROUP(IngressSweep) {};
+
+TEST(IngressSweep, LegsAlternateAroundTheMeanWithinTheViewCapAtBoundedSpeed) {
+  AutonomyConfig c = cfg();
+  c.refine.n_min = 40;  // stay in refinement long enough to see several legs
+  c.refine.eps_horz_m = 1e-6;
+  Flight f(c);
+  f.start();
+  f.run(40);
+  CHECK(f.sp_x.size() > 200);
+  // Setpoint speed along the wall never above the sweep speed (after the first tick).
+  double vmax = 0;
+  for (std::size_t i = 2; i < f.sp_x.size(); ++i) {
+    const double dt = f.sp_t[i] - f.sp_t[i - 1];
+    if (dt > 0) vmax = std::fmax(vmax, std::fabs(f.sp_x[i] - f.sp_x[i - 1]) / dt);
+  }
+  CHECK(vmax <= c.sweep_speed_mps + 1e-6);
+  // Turning points of the setpoint: alternate sides of the opening, inside [min, max].
+  // (the setpoint rests at a vantage point while the vehicle arrives: skip flat steps).
+  int turns = 0;
+  double last_side = 0, dir = 0;
+  for (std::size_t i = 1; i < f.sp_x.size(); ++i) {
+    const double a = f.sp_x[i] - f.sp_x[i - 1];
+    if (std::fabs(a) < 1e-9) continue;
+    const bool turned = dir != 0 && a * dir < 0;
+    dir = a;
+    if (!turned) continue;
+    const double off = f.sp_x[i - 1] - f.opening[0];
+    CHECK(std::fabs(off) <= c.sweep_max_m + 0.02);
+    CHECK(std::fabs(off) >= c.sweep_min_m - 0.02);
+    if (last_side != 0) CHECK(off * last_side < 0);
+    last_side = off;
+    ++turns;
+  }
+  CHECK(turns >= 4);
+}
+
+TEST(IngressSweep, WildWidthsDoNotChangeTheFitDecisionAndItFliesThrough) {
+  Flight f(cfg());
+  f.width = 0.56;     // fits (needs 0.54) ...
+  f.wide_every = 4;   // ... a quarter of the frames see 1.07 m: the mean would be ~0.69
+  f.start();
+  f.run(120);
+  CHECK(f.sm.width().mean() > 0.6);
+  DOUBLES_EQUAL(0.56, f.sm.opening_width_m(), 0.005);
+  CHECK(f.sm.outcome() == Outcome::kPassed);
+  CHECK(f.sm.mode() == Mode::kIngressDone);
+  CHECK(f.p[1] > f.opening[1] + 0.9);            // holding beyond the wall plane
+  DOUBLES_EQUAL(f.opening[0], f.p[0], 0.02);     // on the opening's centre line
+  DOUBLES_EQUAL(f.opening[2], f.p[2], 0.02);
+}
+
+TEST(IngressSweep, MedianTooSmallIsRefusedAndHoldsInFrontOfTheWall) {
+  Flight f(cfg());
+  f.width = 0.52;     // vehicle 0.50 + 2 x 0.02 does not fit ...
+  f.wide_every = 3;   // ... even though a third of the frames say 1.07 m (mean ~0.7)
+  f.start();
+  f.run(120);
+  CHECK(f.sm.width().mean() > 0.6);
+  CHECK(f.sm.outcome() == Outcome::kRefused);
+  CHECK(f.sm.mode() == Mode::kHold);
+  CHECK(f.p[1] < f.opening[1] - 1.0);
+}
