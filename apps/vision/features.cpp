@@ -14,6 +14,10 @@ inline std::int32_t box_sum(const std::int32_t* const* rows, int x0, int y0, int
   return rows[y1 + 1][x1 + 1] - rows[y0][x1 + 1] - rows[y1 + 1][x0] + rows[y0][x0];
 }
 
+// Round half away from zero for non-negative values, as std::lround, without the libm call
+// (exact: a float plus 0.5 is exact in double).
+inline int round_nonneg(float v) { return static_cast<int>(static_cast<double>(v) + 0.5); }
+
 inline int box_sum_mat(const cv::Mat& ii, int x0, int y0, int x1, int y1) {
   const std::int32_t* r0 = ii.ptr<std::int32_t>(y0);
   const std::int32_t* r1 = ii.ptr<std::int32_t>(y1 + 1);
@@ -34,11 +38,7 @@ bool CenSurEDetector::init(int max_w, int max_h, const DetectorParams& p) {
   integral_.create(max_h + 1, max_w + 1, CV_32S);
   for (int s = 0; s < p.num_scales; ++s) {
     resp_[s].create(max_h, max_w, CV_32F);
-    max3_[s].create(max_h, max_w, CV_32F);
-    min3_[s].create(max_h, max_w, CV_32F);
   }
-  hmax_.create(max_h, max_w, CV_32F);
-  hmin_.create(max_h, max_w, CV_32F);
   mask_.assign(static_cast<std::size_t>(max_w) + 8, 0);
   low_row_.assign(static_cast<std::size_t>(max_w), -1e30f);
   high_row_.assign(static_cast<std::size_t>(max_w), 1e30f);
@@ -72,72 +72,65 @@ void CenSurEDetector::compute_responses(int w, int h) {
   }
 }
 
-void CenSurEDetector::neighbourhood_extrema(int w, int h) {
-  // 3x3 max and min of every scale's response, as separable row/column passes written so the
-  // compiler vectorises them (branch-free); non-maximum suppression then reads these.
-  const int x0 = border_ + 1, x1 = w - border_ - 1;
-  for (int s = 0; s < p_.num_scales; ++s) {
-    for (int y = border_; y < h - border_; ++y) {
-      const float* r = resp_[s].ptr<float>(y);
-      float* hx = hmax_.ptr<float>(y);
-      float* hn = hmin_.ptr<float>(y);
-      for (int x = x0; x < x1; ++x) {
-        hx[x] = std::max(std::max(r[x - 1], r[x]), r[x + 1]);
-        hn[x] = std::min(std::min(r[x - 1], r[x]), r[x + 1]);
-      }
-    }
-    for (int y = border_ + 1; y < h - border_ - 1; ++y) {
-      const float* a = hmax_.ptr<float>(y - 1);
-      const float* b = hmax_.ptr<float>(y);
-      const float* c = hmax_.ptr<float>(y + 1);
-      const float* d = hmin_.ptr<float>(y - 1);
-      const float* e = hmin_.ptr<float>(y);
-      const float* f = hmin_.ptr<float>(y + 1);
-      float* mx = max3_[s].ptr<float>(y);
-      float* mn = min3_[s].ptr<float>(y);
-      for (int x = x0; x < x1; ++x) {
-        mx[x] = std::max(std::max(a[x], b[x]), c[x]);
-        mn[x] = std::min(std::min(d[x], e[x]), f[x]);
+bool CenSurEDetector::is_extremum(int s, int x, int y, float v, int sign) const {
+  // Full test of a pre-screened pixel: >= every response of its own scale's 3x3 and > every
+  // response of the neighbouring scales' 3x3 (a missing neighbour scale never vetoes).
+  const float sv = static_cast<float>(sign) * v;
+  for (int ds = -1; ds <= 1; ++ds) {
+    const int q = s + ds;
+    if (q < 0 || q >= p_.num_scales) continue;
+    for (int dy = -1; dy <= 1; ++dy) {
+      const float* r = resp_[q].ptr<float>(y + dy);
+      for (int dx = -1; dx <= 1; ++dx) {
+        const float o = static_cast<float>(sign) * r[x + dx];
+        if (ds == 0 ? (o > sv) : (o >= sv)) return false;
       }
     }
   }
+  return true;
 }
 
 void CenSurEDetector::collect_extrema(int w, int h) {
+  // Two stages. A branch-free, vectorisable screen keeps pixels that beat the threshold, their
+  // four spatial neighbours and the same pixel at the neighbouring scales (all necessary
+  // conditions); only those few get the full 3x3x3 test. The candidates and their order are
+  // exactly those of a dense 3x3 max/min filter, at a fraction of the memory traffic.
   n_cands_ = 0;
-  neighbourhood_extrema(w, h);
   const float thr = p_.response_threshold;
   const int cap = static_cast<int>(cands_.size());
   const int ns = p_.num_scales;
   const int x0 = border_ + 1, x1 = w - border_ - 1;
   for (int s = 0; s < ns; ++s) {
     for (int y = border_ + 1; y < h - border_ - 1; ++y) {
-      const float* r = resp_[s].ptr<float>(y);
-      const float* mx = max3_[s].ptr<float>(y);
-      const float* mn = min3_[s].ptr<float>(y);
-      // Neighbouring scales: a missing one never vetoes (its bound is +/- infinity).
-      const float* __restrict ux = s + 1 < ns ? max3_[s + 1].ptr<float>(y) : low_row_.data();
-      const float* __restrict un = s + 1 < ns ? min3_[s + 1].ptr<float>(y) : high_row_.data();
-      const float* __restrict lx = s > 0 ? max3_[s - 1].ptr<float>(y) : low_row_.data();
-      const float* __restrict ln = s > 0 ? min3_[s - 1].ptr<float>(y) : high_row_.data();
+      const float* __restrict r = resp_[s].ptr<float>(y);
+      const float* __restrict ra = resp_[s].ptr<float>(y - 1);
+      const float* __restrict rb = resp_[s].ptr<float>(y + 1);
+      // A missing neighbour scale never vetoes (its bound is -/+ infinity).
+      const float* __restrict ux = s + 1 < ns ? resp_[s + 1].ptr<float>(y) : low_row_.data();
+      const float* __restrict un = s + 1 < ns ? resp_[s + 1].ptr<float>(y) : high_row_.data();
+      const float* __restrict lx = s > 0 ? resp_[s - 1].ptr<float>(y) : low_row_.data();
+      const float* __restrict ln = s > 0 ? resp_[s - 1].ptr<float>(y) : high_row_.data();
       std::uint8_t* __restrict m = mask_.data();
       for (int x = x0; x < x1; ++x) {
         const float v = r[x];
-        const int pmax = (v >= thr) & (v >= mx[x]) & (v > ux[x]) & (v > lx[x]);
-        const int nmin = (v <= -thr) & (v <= mn[x]) & (v < un[x]) & (v < ln[x]);
+        const float hi = std::max(std::max(r[x - 1], r[x + 1]), std::max(ra[x], rb[x]));
+        const float lo = std::min(std::min(r[x - 1], r[x + 1]), std::min(ra[x], rb[x]));
+        const int pmax = (v >= thr) & (v >= hi) & (v > ux[x]) & (v > lx[x]);
+        const int nmin = (v <= -thr) & (v <= lo) & (v < un[x]) & (v < ln[x]);
         m[x] = static_cast<std::uint8_t>(pmax | nmin);
       }
       for (int x = x0; x < x1; x += 8) {
         std::uint64_t word = 0;
         if (x + 8 <= x1) std::memcpy(&word, m + x, 8); else word = 1;
-        if (word == 0) continue;  // eight pixels without an extremum: the common case
-        for (int k = x; k < std::min(x + 8, x1); ++k) {
-        if (!m[k]) continue;
-        const int xx = k;
-        if (n_cands_ >= cap) return;  // bounded: strongest are chosen later among these
-        const float v = r[xx];
-        const std::int8_t sg = v > 0 ? 1 : -1;
-        cands_[n_cands_++] = Cand{std::fabs(v), xx, y, static_cast<std::int16_t>(s), sg, 0};
+        if (word == 0) continue;  // eight pixels without a candidate: the common case
+        const int xe = std::min(x + 8, x1);
+        for (int k = x; k < xe; ++k) {
+          if (!m[k]) continue;
+          const float v = r[k];
+          const std::int8_t sg = v > 0 ? 1 : -1;
+          if (!is_extremum(s, k, y, v, sg)) continue;
+          if (n_cands_ >= cap) return;  // bounded: strongest are chosen later among these
+          cands_[n_cands_++] = Cand{std::fabs(v), k, y, static_cast<std::int16_t>(s), sg, 0};
         }
       }
     }
@@ -147,21 +140,22 @@ void CenSurEDetector::collect_extrema(int w, int h) {
 bool CenSurEDetector::harris_ok(const cv::Mat& gray, int x, int y, int level) const {
   // Second-moment matrix over the outer box: edges and lines give one dominant direction.
   const int rad = 2 * (level + 1);
-  double sxx = 0, syy = 0, sxy = 0;
+  // Integer sums are exact (|g| <= 255, at most 25x25 terms: < 2^26) and vectorise.
+  std::int32_t sxx = 0, syy = 0, sxy = 0;
   for (int dy = -rad; dy <= rad; ++dy) {
     const std::uint8_t* row = gray.ptr<std::uint8_t>(y + dy);
     const std::uint8_t* up = gray.ptr<std::uint8_t>(y + dy - 1);
     const std::uint8_t* dn = gray.ptr<std::uint8_t>(y + dy + 1);
     for (int dx = -rad; dx <= rad; ++dx) {
-      const double gx = static_cast<double>(row[x + dx + 1]) - row[x + dx - 1];
-      const double gy = static_cast<double>(dn[x + dx]) - up[x + dx];
+      const std::int32_t gx = static_cast<std::int32_t>(row[x + dx + 1]) - row[x + dx - 1];
+      const std::int32_t gy = static_cast<std::int32_t>(dn[x + dx]) - up[x + dx];
       sxx += gx * gx;
       syy += gy * gy;
       sxy += gx * gy;
     }
   }
-  const double det = sxx * syy - sxy * sxy;
-  const double tr = sxx + syy;
+  const double det = static_cast<double>(sxx) * syy - static_cast<double>(sxy) * sxy;
+  const double tr = static_cast<double>(sxx) + syy;
   if (det <= 1e-9) return false;
   const double r = p_.harris_ratio_max;
   return tr * tr / det < (r + 1.0) * (r + 1.0) / r;
@@ -285,9 +279,10 @@ bool RingBinaryDescriptor::describe(const cv::Mat& ii, Feature& f) const {
   if (f.x - rad < 0 || f.y - rad < 0 || f.x + rad >= w || f.y + rad >= h) return false;
   float mean[kPoints];
   for (int k = 0; k < kPoints; ++k) {
-    const int cx = static_cast<int>(std::lround(f.x + px_[k] * f.scale));
-    const int cy = static_cast<int>(std::lround(f.y + py_[k] * f.scale));
-    const int bh = std::max(1, static_cast<int>(std::lround(box_[k] * f.scale)));
+    // Non-negative: the pattern lies inside the image (checked above) and boxes have size > 0.
+    const int cx = round_nonneg(f.x + px_[k] * f.scale);
+    const int cy = round_nonneg(f.y + py_[k] * f.scale);
+    const int bh = std::max(1, round_nonneg(box_[k] * f.scale));
     const int s = box_sum_mat(ii, cx - bh, cy - bh, cx + bh, cy + bh);
     mean[k] = static_cast<float>(s) / static_cast<float>((2 * bh + 1) * (2 * bh + 1));
   }

@@ -53,7 +53,7 @@ class CenSurEDetector {
   };
   void compute_responses(int w, int h);
   void collect_extrema(int w, int h);
-  void neighbourhood_extrema(int w, int h);
+  bool is_extremum(int s, int x, int y, float v, int sign) const;
   bool harris_ok(const cv::Mat& gray, int x, int y, int level) const;
   bool refine(const Cand& c, int w, Feature& f) const;
   int select_bucketed(const cv::Mat& gray, Feature* out, int capacity, int w, int h);
@@ -62,8 +62,6 @@ class CenSurEDetector {
   int max_w_ = 0, max_h_ = 0, border_ = 0;
   cv::Mat integral_;
   cv::Mat resp_[kMaxScales];
-  cv::Mat max3_[kMaxScales], min3_[kMaxScales];  // 3x3 neighbourhood max / min per scale
-  cv::Mat hmax_, hmin_;                           // row-pass scratch
   std::vector<std::uint8_t> mask_;                // one row of extremum flags
   std::vector<float> low_row_, high_row_;         // stand-ins for a missing neighbour scale
   std::vector<Cand> cands_;

@@ -1,9 +1,13 @@
 #include "matcher.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 
 namespace vision {
+namespace {
+constexpr std::int32_t kBig = 1 << 20;
+}
 
 bool Matcher::init(int max_features, const MatcherParams& p) {
   if (max_features < 1 || p.max_hamming < 1 || p.max_hamming > 256 || p.ratio <= 0.f || p.ratio > 1.f) return false;
@@ -15,36 +19,110 @@ bool Matcher::init(int max_features, const MatcherParams& p) {
   second_a_.assign(n, 0);
   best_b_.assign(n, 0);
   best_b_idx_.assign(n, -1);
+  const auto cells = static_cast<std::size_t>(kMaxGridSide * kMaxGridSide);
+  cell_start_.assign(cells + 1, 0);
+  cell_fill_.assign(cells, 0);
+  order_.assign(n, 0);
+  cell_of_.assign(n, 0);
   return true;
+}
+
+inline void Matcher::consider(const Feature& a, int i, const Feature& b, int j, Best& best) {
+  if (a.sign != b.sign) return;
+  if (std::abs(static_cast<int>(a.level) - static_cast<int>(b.level)) > p_.max_scale_diff) return;
+  ++comparisons_last_;
+  const std::int32_t d = hamming(a, b);
+  // Lowest distance, second lowest (a tie counts as the second), lowest index on ties.
+  if (d < best.b1) {
+    best.b2 = best.b1;
+    best.b1 = d;
+    best.bi = j;
+  } else if (d == best.b1) {
+    best.b2 = d;
+    best.bi = std::min(best.bi, static_cast<std::int32_t>(j));
+  } else if (d < best.b2) {
+    best.b2 = d;
+  }
+  // i is visited in increasing order, so a strict '<' keeps the lowest i on ties.
+  if (d < best_b_[j]) { best_b_[j] = d; best_b_idx_[j] = i; }
+}
+
+void Matcher::scan_all(const Feature* fa, int na, const Feature* fb, int nb) {
+  for (int i = 0; i < na; ++i) {
+    Best best{kBig, kBig, -1};
+    for (int j = 0; j < nb; ++j) consider(fa[i], i, fb[j], j, best);
+    best_a_[i] = best.b1;
+    second_a_[i] = best.b2;
+    best_a_idx_[i] = best.bi;
+  }
+}
+
+void Matcher::build_grid(const Feature* fb, int nb, float radius_px) {
+  float x0 = fb[0].x, x1 = fb[0].x, y0 = fb[0].y, y1 = fb[0].y;
+  for (int j = 1; j < nb; ++j) {
+    x0 = std::min(x0, fb[j].x); x1 = std::max(x1, fb[j].x);
+    y0 = std::min(y0, fb[j].y); y1 = std::max(y1, fb[j].y);
+  }
+  // Cells at least one radius wide, and few enough to fit the fixed grid.
+  const float extent = std::max(x1 - x0, y1 - y0);
+  cell_px_ = std::max(radius_px, extent / static_cast<float>(kMaxGridSide - 1) + 1e-3f);
+  min_x_ = x0;
+  min_y_ = y0;
+  gw_ = std::min(kMaxGridSide, static_cast<int>((x1 - x0) / cell_px_) + 1);
+  gh_ = std::min(kMaxGridSide, static_cast<int>((y1 - y0) / cell_px_) + 1);
+  const int cells = gw_ * gh_;
+  std::fill(cell_start_.begin(), cell_start_.begin() + cells + 1, 0);
+  for (int j = 0; j < nb; ++j) {
+    const int cx = std::min(gw_ - 1, static_cast<int>((fb[j].x - x0) / cell_px_));
+    const int cy = std::min(gh_ - 1, static_cast<int>((fb[j].y - y0) / cell_px_));
+    cell_of_[j] = cy * gw_ + cx;
+    ++cell_start_[cell_of_[j] + 1];
+  }
+  for (int c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+  for (int c = 0; c < cells; ++c) cell_fill_[c] = cell_start_[c];
+  for (int j = 0; j < nb; ++j) order_[cell_fill_[cell_of_[j]]++] = j;
+}
+
+void Matcher::scan_grid(const Feature* fa, int na, const Feature* fb, int nb, float radius_px) {
+  build_grid(fb, nb, radius_px);
+  const float r2 = radius_px * radius_px;
+  // Cell range from a slightly wider square, so float rounding at the gate's rim never
+  // drops a candidate the brute-force scan would have compared.
+  const float reach = radius_px * 1.001f + 1e-3f;
+  for (int i = 0; i < na; ++i) {
+    const Feature& a = fa[i];
+    Best best{kBig, kBig, -1};
+    // Cells overlapping the gate's square; a cell is >= one radius wide, so at most 3x3.
+    const int cx0 = std::max(0, static_cast<int>(std::floor((a.x - reach - min_x_) / cell_px_)));
+    const int cx1 = std::min(gw_ - 1, static_cast<int>(std::floor((a.x + reach - min_x_) / cell_px_)));
+    const int cy0 = std::max(0, static_cast<int>(std::floor((a.y - reach - min_y_) / cell_px_)));
+    const int cy1 = std::min(gh_ - 1, static_cast<int>(std::floor((a.y + reach - min_y_) / cell_px_)));
+    for (int cy = cy0; cy <= cy1; ++cy) {
+      for (int cx = cx0; cx <= cx1; ++cx) {
+        const int c = cy * gw_ + cx;
+        for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+          const int j = order_[k];
+          const float dx = a.x - fb[j].x, dy = a.y - fb[j].y;
+          if (dx * dx + dy * dy > r2) continue;
+          consider(a, i, fb[j], j, best);
+        }
+      }
+    }
+    best_a_[i] = best.b1;
+    second_a_[i] = best.b2;
+    best_a_idx_[i] = best.bi;
+  }
+  (void)nb;
 }
 
 int Matcher::match(const Feature* fa, int na, const Feature* fb, int nb, float radius_px, Match* out, int capacity) {
   if (fa == nullptr || fb == nullptr || out == nullptr || na < 0 || nb < 0) return 0;
   na = std::min(na, max_);
   nb = std::min(nb, max_);
-  constexpr std::int32_t kBig = 1 << 20;
+  comparisons_last_ = 0;
   for (int j = 0; j < nb; ++j) { best_b_[j] = kBig; best_b_idx_[j] = -1; }
-  const float r2 = radius_px * radius_px;
-  const bool gate = radius_px > 0.f;
-  for (int i = 0; i < na; ++i) {
-    std::int32_t b1 = kBig, b2 = kBig, bi = -1;
-    const Feature& a = fa[i];
-    for (int j = 0; j < nb; ++j) {
-      const Feature& b = fb[j];
-      if (a.sign != b.sign) continue;
-      if (std::abs(static_cast<int>(a.level) - static_cast<int>(b.level)) > p_.max_scale_diff) continue;
-      if (gate) {
-        const float dx = a.x - b.x, dy = a.y - b.y;
-        if (dx * dx + dy * dy > r2) continue;
-      }
-      const std::int32_t d = hamming(a, b);
-      if (d < b1) { b2 = b1; b1 = d; bi = j; } else if (d < b2) { b2 = d; }
-      if (d < best_b_[j]) { best_b_[j] = d; best_b_idx_[j] = i; }
-    }
-    best_a_[i] = b1;
-    second_a_[i] = b2;
-    best_a_idx_[i] = bi;
-  }
+  if (radius_px > 0.f && nb > 0 && std::isfinite(radius_px)) scan_grid(fa, na, fb, nb, radius_px);
+  else scan_all(fa, na, fb, nb);
   int n = 0;
   for (int i = 0; i < na && n < capacity; ++i) {
     const int j = best_a_idx_[i];

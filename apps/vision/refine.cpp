@@ -39,14 +39,30 @@ bool refine_correspondence(const cv::Mat& img1, const cv::Mat& img2, const Eigen
   if (!inside(img1, p1.x, p1.y, kR + 2) || !inside(img2, p2.x, p2.y, reach)) return false;
   const Eigen::Matrix2d AinvT = A.inverse().transpose();
   float T[kN], gx[kN], gy[kN], dx[kN], dy[kN];
+  // The template and its central-difference gradient all sample img1 at p1 plus integer
+  // offsets: one bilinear weight set and a (2R+3)^2 grid instead of five samples per pixel.
+  constexpr int kG = 2 * kR + 3;
+  float G[kG * kG];
+  const int bx = static_cast<int>(p1.x) - kR - 1, by = static_cast<int>(p1.y) - kR - 1;
+  const float fx = static_cast<float>(p1.x - static_cast<int>(p1.x));
+  const float fy = static_cast<float>(p1.y - static_cast<int>(p1.y));
+  for (int j = 0; j < kG; ++j) {
+    const std::uint8_t* r0 = img1.ptr<std::uint8_t>(by + j);
+    const std::uint8_t* r1 = img1.ptr<std::uint8_t>(by + j + 1);
+    for (int i = 0; i < kG; ++i) {
+      const int x = bx + i;
+      G[j * kG + i] = (r0[x] * (1 - fx) + r0[x + 1] * fx) * (1 - fy) + (r1[x] * (1 - fx) + r1[x + 1] * fx) * fy;
+    }
+  }
   double mt = 0;
   int k = 0;
   for (int j = -kR; j <= kR; ++j)
     for (int i = -kR; i <= kR; ++i, ++k) {
-      T[k] = bilinear(img1, p1.x + i, p1.y + j);
+      const int g = (j + kR + 1) * kG + (i + kR + 1);
+      T[k] = G[g];
       mt += T[k];
-      const double tx = 0.5 * (bilinear(img1, p1.x + i + 1, p1.y + j) - bilinear(img1, p1.x + i - 1, p1.y + j));
-      const double ty = 0.5 * (bilinear(img1, p1.x + i, p1.y + j + 1) - bilinear(img1, p1.x + i, p1.y + j - 1));
+      const double tx = 0.5 * (G[g + 1] - G[g - 1]);
+      const double ty = 0.5 * (G[g + kG] - G[g - kG]);
       // Gradient of image 2 at the aligned point, predicted from the template (ESM-style).
       gx[k] = static_cast<float>(AinvT(0, 0) * tx + AinvT(0, 1) * ty);
       gy[k] = static_cast<float>(AinvT(1, 0) * tx + AinvT(1, 1) * ty);

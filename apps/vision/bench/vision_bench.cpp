@@ -4,8 +4,11 @@
 //   VISION_BaselineOpenCV_640x480: ORB (1000 features) on the current frame, brute-force
 //     Hamming matching against the reference frame, two cv::findHomography RANSAC calls,
 //     cv::decomposeHomographyMat and the same waypoint maths, on the same frames.
-// Both report p50_ms / p99_ms over per-frame wall times and their waypoint accuracy on the
-// rendered truth (lateral_p95_m, height_p95_m, valid_fraction).
+// Both report p50_ms / p99_ms over per-frame wall times, cpu_p50_ms / cpu_p99_ms over the
+// same frames' thread CPU times (less sensitive to a loaded machine: preemption is not
+// counted), and their waypoint accuracy on the rendered truth (lateral_p95_m, height_p95_m,
+// valid_fraction). The baseline, which runs second, also reports pipeline_over_baseline_p50
+// and pipeline_over_baseline_cpu_p50 (target <= 0.5) when the pipeline ran in this process.
 #include <benchmark/benchmark.h>
 
 #include "bench_main.hpp"
@@ -15,6 +18,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
+#include <ctime>
 #include <vector>
 
 #include <opencv2/calib3d.hpp>
@@ -62,8 +66,30 @@ const Sequence& sequence() {
   return s;
 }
 
+double thread_cpu_ms() {
+  timespec ts{};
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0) return 0.0;
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
+// Per-frame wall and CPU time of one frame (both clocks read around the same call).
+struct FrameTimer {
+  std::chrono::steady_clock::time_point t0;
+  double c0 = 0;
+  void start() { c0 = thread_cpu_ms(); t0 = std::chrono::steady_clock::now(); }
+  void stop(std::vector<double>& ms, std::vector<double>& cpu) const {
+    const auto t1 = std::chrono::steady_clock::now();
+    const double c1 = thread_cpu_ms();
+    ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    cpu.push_back(c1 - c0);
+  }
+};
+
+// Pipeline figures of this process, for the ratio the baseline reports (-1: not run).
+double g_pipeline_p50_ms = -1, g_pipeline_cpu_p50_ms = -1;
+
 struct Acc {
-  std::vector<double> ms, lat, hgt;
+  std::vector<double> ms, cpu, lat, hgt;
   int valid = 0, total = 0;
   void add_truth(const Sequence& s, int cur, const Eigen::Vector3d& wp, const Eigen::Vector3d& aim_px, double h) {
     vision::synth::RenderedPair p;
@@ -82,6 +108,8 @@ struct Acc {
   void report(benchmark::State& state) {
     state.counters["p50_ms"] = vision::synth::percentile(ms, 0.50);
     state.counters["p99_ms"] = vision::synth::percentile(ms, 0.99);
+    state.counters["cpu_p50_ms"] = vision::synth::percentile(cpu, 0.50);
+    state.counters["cpu_p99_ms"] = vision::synth::percentile(cpu, 0.99);
     state.counters["lateral_p95_m"] = vision::synth::percentile(lat, 0.95);
     state.counters["height_p95_m"] = vision::synth::percentile(hgt, 0.95);
     state.counters["valid_fraction"] = total ? static_cast<double>(valid) / total : 0.0;
@@ -105,11 +133,11 @@ void VISION_LandingPipeline_640x480(benchmark::State& state) {
     if (i == 0) pipe.reset();
     vision::FrameIn in{&s.frames[static_cast<std::size_t>(i)], static_cast<std::uint64_t>(i) * 33333u,
                        s.meas[static_cast<std::size_t>(i)], true};
-    const auto t0 = std::chrono::steady_clock::now();
+    FrameTimer ft;
+    ft.start();
     const vision::VisionResult r = pipe.process_frame(in);
-    const auto t1 = std::chrono::steady_clock::now();
+    ft.stop(acc.ms, acc.cpu);
     benchmark::DoNotOptimize(r.waypoint_w);
-    acc.ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
     // Accuracy counted once the reference window can reach the baseline.
     if (r.reason != vision::Reject::kNoReference && r.reason != vision::Reject::kSmallBaseline) {
       acc.total++;
@@ -125,6 +153,8 @@ void VISION_LandingPipeline_640x480(benchmark::State& state) {
     i = (i + 1) % n;
   }
   acc.report(state);
+  g_pipeline_p50_ms = vision::synth::percentile(acc.ms, 0.50);
+  g_pipeline_cpu_p50_ms = vision::synth::percentile(acc.cpu, 0.50);
 }
 
 // Same maths as the pipeline after decomposition, with OpenCV doing the vision.
@@ -141,7 +171,8 @@ void VISION_BaselineOpenCV_640x480(benchmark::State& state) {
   Acc acc;
   int i = back;
   for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
+    FrameTimer ft;
+    ft.start();
     std::vector<cv::KeyPoint> k2;
     cv::Mat d2;
     orb->detectAndCompute(s.frames[static_cast<std::size_t>(i)], cv::noArray(), k2, d2);
@@ -214,9 +245,8 @@ void VISION_BaselineOpenCV_640x480(benchmark::State& state) {
         }
       }
     }
-    const auto t1 = std::chrono::steady_clock::now();
+    ft.stop(acc.ms, acc.cpu);
     benchmark::DoNotOptimize(wp);
-    acc.ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
     acc.total++;
     if (ok) {
       acc.valid++;
@@ -225,6 +255,14 @@ void VISION_BaselineOpenCV_640x480(benchmark::State& state) {
     i = i + 1 < n ? i + 1 : back;
   }
   acc.report(state);
+  const double b50 = vision::synth::percentile(acc.ms, 0.50), bc50 = vision::synth::percentile(acc.cpu, 0.50);
+  if (g_pipeline_p50_ms > 0 && b50 > 0) {
+    state.counters["pipeline_over_baseline_p50"] = g_pipeline_p50_ms / b50;
+    if (bc50 > 0) state.counters["pipeline_over_baseline_cpu_p50"] = g_pipeline_cpu_p50_ms / bc50;
+    std::fprintf(stderr, "vision_bench: pipeline p50 %.3f ms / baseline p50 %.3f ms = %.3f (cpu %.3f / %.3f = %.3f)\n",
+                 g_pipeline_p50_ms, b50, g_pipeline_p50_ms / b50, g_pipeline_cpu_p50_ms, bc50,
+                 bc50 > 0 ? g_pipeline_cpu_p50_ms / bc50 : -1.0);
+  }
 }
 
 }  // namespace
