@@ -24,6 +24,41 @@ inline int box_sum_mat(const cv::Mat& ii, int x0, int y0, int x1, int y1) {
   return r1[x1 + 1] - r0[x1 + 1] - r1[x0] + r0[x0];
 }
 
+// The two per-pixel kernels of the detector (about half its time) are also compiled for AVX2
+// and picked at load time on x86-64 (GCC function multi-versioning); elsewhere, or on a CPU
+// without AVX2, the baseline build runs. No FMA in either, so both give identical results.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define VISION_HOT_KERNEL __attribute__((target_clones("avx2", "default")))
+#else
+#define VISION_HOT_KERNEL
+#endif
+
+// Centre-surround response of one row at scale n from four integral-image rows.
+VISION_HOT_KERNEL void response_row(const std::int32_t* __restrict i0, const std::int32_t* __restrict i1,
+                                    const std::int32_t* __restrict o0, const std::int32_t* __restrict o1,
+                                    float* __restrict r, int x0, int x1, int n, float wi, float wo) {
+  for (int x = x0; x < x1; ++x) {
+    const int inner = i1[x + n + 1] - i0[x + n + 1] - i1[x - n] + i0[x - n];
+    const int outer = o1[x + 2 * n + 1] - o0[x + 2 * n + 1] - o1[x - 2 * n] + o0[x - 2 * n];
+    r[x] = wi * static_cast<float>(inner) - wo * static_cast<float>(outer);
+  }
+}
+
+// Candidate screen of one row (see collect_extrema): r, ra, rb are this scale's rows y, y-1,
+// y+1; ux/un and lx/ln the upper and lower scale's row y (or -/+ infinity rows).
+VISION_HOT_KERNEL void screen_row(const float* __restrict r, const float* __restrict ra, const float* __restrict rb,
+                                  const float* __restrict ux, const float* __restrict un, const float* __restrict lx,
+                                  const float* __restrict ln, std::uint8_t* __restrict m, int x0, int x1, float thr) {
+  for (int x = x0; x < x1; ++x) {
+    const float v = r[x];
+    const float hi = std::max(std::max(r[x - 1], r[x + 1]), std::max(ra[x], rb[x]));
+    const float lo = std::min(std::min(r[x - 1], r[x + 1]), std::min(ra[x], rb[x]));
+    const int pmax = (v >= thr) & (v >= hi) & (v > ux[x]) & (v > lx[x]);
+    const int nmin = (v <= -thr) & (v <= lo) & (v < un[x]) & (v < ln[x]);
+    m[x] = static_cast<std::uint8_t>(pmax | nmin);
+  }
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------- CenSurE detector
@@ -62,12 +97,7 @@ void CenSurEDetector::compute_responses(int w, int h) {
       const std::int32_t* i1 = rows[y + n + 1];
       const std::int32_t* o0 = rows[y - 2 * n];
       const std::int32_t* o1 = rows[y + 2 * n + 1];
-      // Contiguous inner loop so the compiler vectorises it.
-      for (int x = border_; x < w - border_; ++x) {
-        const int inner = i1[x + n + 1] - i0[x + n + 1] - i1[x - n] + i0[x - n];
-        const int outer = o1[x + 2 * n + 1] - o0[x + 2 * n + 1] - o1[x - 2 * n] + o0[x - 2 * n];
-        r[x] = wi * static_cast<float>(inner) - wo * static_cast<float>(outer);
-      }
+      response_row(i0, i1, o0, o1, r, border_, w - border_, n, wi, wo);
     }
   }
 }
@@ -110,22 +140,23 @@ void CenSurEDetector::collect_extrema(int w, int h) {
       const float* __restrict un = s + 1 < ns ? resp_[s + 1].ptr<float>(y) : high_row_.data();
       const float* __restrict lx = s > 0 ? resp_[s - 1].ptr<float>(y) : low_row_.data();
       const float* __restrict ln = s > 0 ? resp_[s - 1].ptr<float>(y) : high_row_.data();
-      std::uint8_t* __restrict m = mask_.data();
-      for (int x = x0; x < x1; ++x) {
-        const float v = r[x];
-        const float hi = std::max(std::max(r[x - 1], r[x + 1]), std::max(ra[x], rb[x]));
-        const float lo = std::min(std::min(r[x - 1], r[x + 1]), std::min(ra[x], rb[x]));
-        const int pmax = (v >= thr) & (v >= hi) & (v > ux[x]) & (v > lx[x]);
-        const int nmin = (v <= -thr) & (v <= lo) & (v < un[x]) & (v < ln[x]);
-        m[x] = static_cast<std::uint8_t>(pmax | nmin);
-      }
+      std::uint8_t* m = mask_.data();
+      screen_row(r, ra, rb, ux, un, lx, ln, m, x0, x1, thr);
+      std::memset(m + x1, 0, 8);  // the last word reads past x1 (mask_ has 8 spare bytes)
       for (int x = x0; x < x1; x += 8) {
         std::uint64_t word = 0;
-        if (x + 8 <= x1) std::memcpy(&word, m + x, 8); else word = 1;
-        if (word == 0) continue;  // eight pixels without a candidate: the common case
-        const int xe = std::min(x + 8, x1);
-        for (int k = x; k < xe; ++k) {
-          if (!m[k]) continue;
+        std::memcpy(&word, m + x, 8);
+        // Visit the set bytes in increasing x (the order the candidates must keep).
+        for (int guard = 0; word != 0 && guard < 8; ++guard) {
+#if defined(__GNUC__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+          const int k = x + (__builtin_ctzll(word) >> 3);
+          word &= word - 1;  // bytes are 0 or 1: clears exactly this byte
+#else
+          int b = 0;
+          while (((word >> (8 * (7 - b))) & 0xFFu) == 0) ++b;  // big-endian: byte 0 is the top
+          const int k = x + b;
+          word &= ~(std::uint64_t{0xFF} << (8 * (7 - b)));
+#endif
           const float v = r[k];
           const std::int8_t sg = v > 0 ? 1 : -1;
           if (!is_extremum(s, k, y, v, sg)) continue;
