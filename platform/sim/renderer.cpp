@@ -308,8 +308,9 @@ bool Renderer::init(const Scenario& sc, std::string* err) {
     if (!textures_[i].build(*specs[i], stream_seed(sc.seed, 100 + i), err)) return false;
   }
   const int W = cam_.width_px(), Hh = cam_.height_px();
-  ray_x_.assign(static_cast<std::size_t>(W * Hh), 0.0f);
-  ray_y_.assign(static_cast<std::size_t>(W * Hh), 0.0f);
+  // +4: a partial quad at the frame's last pixel reads up to three entries past it.
+  ray_x_.assign(static_cast<std::size_t>(W * Hh) + 4, 0.0f);
+  ray_y_.assign(static_cast<std::size_t>(W * Hh) + 4, 0.0f);
   for (int y = 0; y < Hh; ++y) {
     for (int x = 0; x < W; ++x) {
       const Eigen::Vector2d n = cam_.pixel_to_normalized(x, y);
@@ -343,7 +344,7 @@ bool Renderer::init(const Scenario& sc, std::string* err) {
       b[3] = ymax + my;
     }
   }
-  noise_table_.assign(static_cast<std::size_t>(W * Hh) + kNoisePad, 0.0f);
+  noise_table_.assign(static_cast<std::size_t>(W * Hh) + kNoisePad + 4, 0.0f);
   Rng rng(stream_seed(sc.seed, 0xCA3E7Au));
   for (auto& n : noise_table_) n = static_cast<float>(rng.normal() * sc.camera.noise_dn);
   frame_planes_.reset(new FramePlane[kMaxPlanes]);
@@ -535,10 +536,6 @@ float Renderer::shade_edge_pixel(float rx, float ry, const int* cand, int n_cand
   return 0.25f * acc;
 }
 
-// Four-lane float vectors (GCC/Clang vector extensions; SSE2 on x86-64, NEON on ARM).
-typedef float v4f __attribute__((vector_size(16)));
-typedef int v4i __attribute__((vector_size(16)));
-
 inline v4f load4(const float* p) {
   v4f v;
   std::memcpy(&v, p, sizeof(v));
@@ -555,8 +552,8 @@ inline v4f fast_log2_v(v4f x) {
 }
 
 // Shades pixels [xa, xb) of row y, all known to see plane f away from any edge. Geometry
-// (depth, texture coordinates, mip level) is computed four pixels at a time; the texture
-// lookups are per pixel.
+// (depth, texture coordinates, mip level) and the texture filtering are computed four pixels
+// at a time (Texture::sample4); only the texel reads are per pixel.
 void Renderer::shade_run(const FramePlane& fp, int y, int xa, int xb, std::uint8_t* __restrict out,
                          const float* __restrict noise) const {
   const FramePlane f = fp;
@@ -564,9 +561,9 @@ void Renderer::shade_run(const FramePlane& fp, int y, int xa, int xb, std::uint8
   const long W = cam_.width_px();
   const float* __restrict rxs = ray_x_.data();
   const float* __restrict rys = ray_y_.data();
-  int x = xa;
-  for (; x + 4 <= xb; x += 4) {
-    const long i = y * W + x;
+  // Four pixels from index i: lanes past the run are computed and not stored (the ray and
+  // noise tables are padded so those reads stay inside them; sample4 keeps any value in range).
+  auto quad = [&](long i) {
     const v4f rx = load4(rxs + i), ry = load4(rys + i);
     const v4f inv_w = 1.0f / (f.nx * rx + f.ny * ry + f.nz);
     const v4f t = f.dn * inv_w;
@@ -575,14 +572,24 @@ void Renderer::shade_run(const FramePlane& fp, int y, int xa, int xb, std::uint8
     const v4f area = t * t * f.lod_k * inv_w;
     const v4f area_abs = area < 0.0f ? -area : area;
     const v4f lod = 0.5f * fast_log2_v(area_abs);
-    v4f val;
-    for (int k = 0; k < 4; ++k) val[k] = tex.sample(u[k], v[k], lod[k]);
-    val = f.gain * val;
+    v4f val = f.gain * tex.sample4(u, v, lod);
     if (noise != nullptr) val += load4(noise + i);
     val = val < 0.0f ? 0.0f : val;
     val = val > 255.0f ? 255.0f : val;
-    const v4i q = __builtin_convertvector(val + 0.5f, v4i);
+    return __builtin_convertvector(val + 0.5f, v4i);
+  };
+  int x = xa;
+  for (; x + 4 <= xb; x += 4) {
+    const long i = y * W + x;
+    const v4i q = quad(i);
     for (int k = 0; k < 4; ++k) out[i + k] = static_cast<std::uint8_t>(q[k]);
+  }
+  if (xb - x >= 2) {
+    // Two or three left: one partial quad is cheaper than as many scalar pixels.
+    const long i = y * W + x;
+    const v4i q = quad(i);
+    for (int k = 0; k < xb - x; ++k) out[i + k] = static_cast<std::uint8_t>(q[k]);
+    return;
   }
   for (; x < xb; ++x) {
     const long i = y * W + x;
@@ -622,19 +629,20 @@ void Renderer::shade_tile(int tx, int ty, std::uint8_t* out_frame, float bg, con
     const long row = static_cast<long>(y) * W;
     const bool ring_row = !uniform || y == y0 || y == y1 - 1;
     if (!ring_row && x1 - x0 >= 3) {
-      // Interior row of a uniform tile: one run between the two border pixels.
+      // Interior row of a uniform tile: only the two border pixels can be on an edge; the
+      // others (and the border pixels that are not) are one run.
       const int id = ids[row + x0];
-      shade_run(planes[id], y, x0 + 1, x1 - 1, out, noise);
       const int ends[2] = {x0, x1 - 1};
+      bool end_edge[2];
       for (int e = 0; e < 2; ++e) {
-        const int x = ends[e];
-        const long i = row + x;
-        const long left = x > 0 ? -1 : 0, right = x + 1 < W ? 1 : 0;
-        const bool is_edge = (ids[i + left] != id) | (ids[i + right] != id) | (ids[i + up] != id) | (ids[i + down] != id);
-        if (!is_edge) {
-          shade_run(planes[id], y, x, x + 1, out, noise);
-          continue;
-        }
+        const long i = row + ends[e];
+        const long left = ends[e] > 0 ? -1 : 0, right = ends[e] + 1 < W ? 1 : 0;
+        end_edge[e] = (ids[i + left] != id) | (ids[i + right] != id) | (ids[i + up] != id) | (ids[i + down] != id);
+      }
+      shade_run(planes[id], y, end_edge[0] ? x0 + 1 : x0, end_edge[1] ? x1 - 1 : x1, out, noise);
+      for (int e = 0; e < 2; ++e) {
+        if (!end_edge[e]) continue;
+        const long i = row + ends[e];
         float value = shade_edge_pixel(ray_x_[static_cast<std::size_t>(i)], ray_y_[static_cast<std::size_t>(i)], cand, n, bg);
         if (noise != nullptr) value += noise[i];
         value = value < 0.0f ? 0.0f : (value > 255.0f ? 255.0f : value);

@@ -13,6 +13,10 @@
 
 namespace sim {
 
+// Four-lane vectors (GCC/Clang vector extensions: SSE2 on x86-64, NEON on ARM).
+typedef float v4f __attribute__((vector_size(16)));
+typedef int v4i __attribute__((vector_size(16)));
+
 class Texture {
  public:
   static constexpr int kMaxLevels = 13;
@@ -52,6 +56,64 @@ class Texture {
     if (f >= 1.0f) return static_cast<float>(b) * (1.0f / 65536.0f);
     const int a = bilinear_fixed(l0, xf, yf);
     return (static_cast<float>(a) + f * static_cast<float>(b - a)) * (1.0f / 65536.0f);
+  }
+
+  // sample() for four pixels at once, lane k exactly sample(u[k], v[k], lod[k]): the same
+  // float operations in the same order and the same integer arithmetic, only the texel reads
+  // stay per lane. The branches of sample() become lane selects, and the second level is read
+  // only when some lane blends. (A NaN lod, which sample() never gets from the renderer, is
+  // clamped to a valid level here instead of indexing out of range.)
+  inline v4f sample4(v4f u, v4f v, v4f lod) const {
+    const float max_lod = static_cast<float>(levels_ - 1);
+    lod = lod < 0.0f ? 0.0f : lod;
+    lod = lod > max_lod ? max_lod : lod;
+    v4i l0 = __builtin_convertvector(lod, v4i);
+    l0 = l0 >= levels_ - 1 ? levels_ - 1 : l0;
+    l0 = l0 < 0 ? 0 : l0;
+    v4f f = (lod - __builtin_convertvector(l0, v4f) - 0.3f) * 2.5f;
+    f = (l0 + 1 >= levels_) ? 0.0f : f;
+    v4f s;
+    for (int k = 0; k < 4; ++k) s[k] = scale_[l0[k]] * 256.0f;
+    const v4i xf = __builtin_convertvector(u * s, v4i) - 128;
+    const v4i yf = __builtin_convertvector(v * s, v4i) - 128;
+    const v4i ai = bilinear_fixed4(l0, xf, yf);
+    const v4f af = __builtin_convertvector(ai, v4f);
+    const v4f a = af * (1.0f / 65536.0f);
+    const v4i blend = f > 0.0f;
+    if ((blend[0] | blend[1] | blend[2] | blend[3]) == 0) return a;
+    const v4i l1 = (l0 + 1 >= levels_) ? l0 : l0 + 1;  // those lanes have f = 0: b unused
+    const v4i bi = bilinear_fixed4(l1, ((xf + 128) >> 1) - 128, ((yf + 128) >> 1) - 128);
+    const v4f bf = __builtin_convertvector(bi, v4f);
+    v4f r = (af + f * __builtin_convertvector(bi - ai, v4f)) * (1.0f / 65536.0f);
+    r = f >= 1.0f ? bf * (1.0f / 65536.0f) : r;
+    r = f <= 0.0f ? a : r;
+    return r;
+  }
+
+  // bilinear_fixed() on four lanes, each at its own level.
+  inline v4i bilinear_fixed4(v4i l, v4i xf, v4i yf) const {
+    v4i mw, mh, w;
+    const std::uint8_t* base[4];
+    for (int k = 0; k < 4; ++k) {
+      mw[k] = mask_w_[l[k]];
+      mh[k] = mask_h_[l[k]];
+      w[k] = w_[l[k]];
+      base[k] = data_.data() + offset_[l[k]];
+    }
+    const v4i ix = (xf >> 8) & mw, iy = (yf >> 8) & mh;
+    const v4i ax = xf & 255, ay = yf & 255;
+    const v4i ix1 = (ix + 1) & mw, iy1 = (iy + 1) & mh;
+    const v4i r0 = iy * w, r1 = iy1 * w;
+    v4i t00, t10, t01, t11;
+    for (int k = 0; k < 4; ++k) {
+      t00[k] = base[k][r0[k] + ix[k]];
+      t10[k] = base[k][r0[k] + ix1[k]];
+      t01[k] = base[k][r1[k] + ix[k]];
+      t11[k] = base[k][r1[k] + ix1[k]];
+    }
+    const v4i top = (t00 << 8) + ax * (t10 - t00);
+    const v4i bot = (t01 << 8) + ax * (t11 - t01);
+    return (top << 8) + ay * (bot - top);
   }
 
   // Bilinear at level l; xf, yf in 1/256 texel of that level. Returns value * 65536.

@@ -10,7 +10,9 @@
 #include <opencv2/video/tracking.hpp>
 
 #include "renderer.hpp"
+#include "rng.hpp"
 #include "scenario.hpp"
+#include "texture.hpp"
 
 namespace {
 
@@ -334,3 +336,36 @@ TEST(SimRenderer, OneThreadAfterTwoStillRenders) {
   CHECK(a == b);
 }
 
+
+TEST(SimRenderer, FourLaneTextureSampleEqualsScalarSample) {
+  // The renderer's runs filter four pixels at once; each lane must be exactly the scalar
+  // sample() (bit for bit), for lanes at different levels, blended or not, wrapped, clamped.
+  sim::TextureSpec spec = sim::make_texture(sim::TextureKind::kCarpet, 0.0025, 120.0, 3);
+  spec.size_px = 256;
+  sim::Texture tex;
+  std::string err;
+  CHECK_TEXT(tex.build(spec, 42, &err), err.c_str());
+  sim::Rng rng(7);
+  const float max_lod = static_cast<float>(tex.levels()) + 1.0f;
+  int blended = 0;
+  for (int i = 0; i < 20000; ++i) {
+    sim::v4f u, v, lod;
+    for (int k = 0; k < 4; ++k) {
+      u[k] = static_cast<float>(rng.uniform(-3000.0, 3000.0));
+      v[k] = static_cast<float>(rng.uniform(-3000.0, 3000.0));
+      // Half the quads share a level (as neighbouring pixels do), half mix levels.
+      lod[k] = static_cast<float>(i % 2 == 0 && k > 0 ? lod[0] + 0.01f * k : rng.uniform(-1.0, max_lod));
+    }
+    const sim::v4f got = tex.sample4(u, v, lod);
+    for (int k = 0; k < 4; ++k) {
+      const float want = tex.sample(u[k], v[k], lod[k]);
+      if (got[k] != want) {
+        FAIL(("lane " + std::to_string(k) + " u " + std::to_string(u[k]) + " v " + std::to_string(v[k]) + " lod " +
+              std::to_string(lod[k]) + ": " + std::to_string(got[k]) + " != " + std::to_string(want)).c_str());
+      }
+      const float frac = lod[k] - std::floor(lod[k]);
+      blended += (lod[k] > 0.0f && lod[k] < tex.levels() - 1 && frac > 0.3f && frac < 0.7f) ? 1 : 0;
+    }
+  }
+  CHECK(blended > 10000);  // the two-level path was exercised, not just the single-level one
+}
