@@ -19,9 +19,14 @@ add_library(vision_synth STATIC tools/synth_scene.cpp tools/eval_core.cpp)
 target_include_directories(vision_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools)
 target_link_libraries(vision_synth PUBLIC vision_logic)
 
+# Real-image pair homography (vision_tool, photograph tests; not flight code).
+add_library(vision_pair STATIC tools/image_pair.cpp)
+target_include_directories(vision_pair PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools)
+target_link_libraries(vision_pair PUBLIC vision_logic)
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/vision_tool.cpp)
   add_executable(vision_tool tools/vision_tool.cpp)
-  target_link_libraries(vision_tool PRIVATE vision_logic CLI11::CLI11)
+  target_link_libraries(vision_tool PRIVATE vision_pair vision_logic CLI11::CLI11)
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/vision_eval.cpp)
   add_executable(vision_eval tools/vision_eval.cpp)

@@ -7,11 +7,13 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/core/persistence.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "features.hpp"
 #include "homography.hpp"
+#include "image_pair.hpp"
 #include "matcher.hpp"
 
 namespace {
@@ -121,4 +123,94 @@ TEST(VisionPhotoHomography, UnrelatedPhotographsGiveNoGoodHomography) {
   const PairResult r = run_pair(a, b, cv::Matx33d::eye());
   // Chance matches between unrelated images must not form a large consensus.
   CHECK(r.inliers < 15);
+}
+
+// Real image pairs of one plane (not synthetic warps): plane_homography, as vision_tool uses it.
+namespace {
+
+double max_corner_err(const Eigen::Matrix3d& H, const cv::Matx33d& G, int w, int h, double scale_b_over_a = 1.0) {
+  double worst = 0;
+  const double cs[4][2] = {{0, 0}, {w - 1.0, 0}, {w - 1.0, h - 1.0}, {0, h - 1.0}};
+  for (const auto& c : cs) {
+    const cv::Vec3d t = G * cv::Vec3d(c[0], c[1], 1.0);
+    vision::Point2 e;
+    if (!vision::apply_h(H, {c[0], c[1]}, e)) return 1e9;
+    worst = std::max(worst, std::hypot(e.x / scale_b_over_a - t[0] / t[2], e.y / scale_b_over_a - t[1] / t[2]));
+  }
+  return worst;
+}
+
+cv::Matx33d graffiti_truth() {
+  cv::Matx33d G = cv::Matx33d::eye();
+  cv::FileStorage fs(std::string(kDataDir) + "H1to3p.xml", cv::FileStorage::READ);
+  if (fs.isOpened()) fs["H13"] >> G;
+  return G;
+}
+
+}  // namespace
+
+TEST_GROUP(VisionRealPair){};
+
+TEST(VisionRealPair, GraffitiOneToThreeMatchesPublishedHomography) {
+  // graf1 -> graf3: a painted wall seen about 40 degrees apart; H1to3p.xml is the published
+  // ground truth (itself good to about a pixel). The guided second pass is what brings the
+  // far corners in: one pass alone left them over 10 px off with 30 inliers.
+  const cv::Mat a = cv::imread(std::string(kDataDir) + "graf1.png", cv::IMREAD_GRAYSCALE);
+  const cv::Mat b = cv::imread(std::string(kDataDir) + "graf3.png", cv::IMREAD_GRAYSCALE);
+  CHECK(!a.empty() && !b.empty());
+  const cv::Matx33d G = graffiti_truth();
+  CHECK(std::fabs(G(0, 0) - 1.0) > 0.1);  // the file was read
+  vision::PairOptions o;
+  const vision::PairResult guided = vision::plane_homography(a, b, o);
+  o.guided = false;
+  const vision::PairResult single = vision::plane_homography(a, b, o);
+  CHECK_EQUAL(static_cast<int>(vision::HomographyStatus::kOk), static_cast<int>(guided.status));
+  CHECK(guided.guided_used);
+  CHECK(guided.inliers >= 60);
+  CHECK(guided.inliers > 2 * single.inliers);
+  const double err = max_corner_err(guided.H, G, a.cols, a.rows);
+  CHECK_TEXT(err < 3.0, std::to_string(err).c_str());
+  CHECK(err < max_corner_err(single.H, G, a.cols, a.rows));
+}
+
+TEST(VisionRealPair, LargePhotographsAreReducedAndTheHomographyScaledBack) {
+  // A 3200 x 2560 copy of graf3 (what a phone camera gives): the result must be the same
+  // plane mapping expressed in the large image's pixels.
+  const cv::Mat a = cv::imread(std::string(kDataDir) + "graf1.png", cv::IMREAD_GRAYSCALE);
+  const cv::Mat b0 = cv::imread(std::string(kDataDir) + "graf3.png", cv::IMREAD_GRAYSCALE);
+  CHECK(!a.empty() && !b0.empty());
+  cv::Mat b;
+  cv::resize(b0, b, cv::Size(), 4.0, 4.0, cv::INTER_CUBIC);
+  vision::PairOptions o;
+  o.max_side_px = 800;
+  const vision::PairResult r = vision::plane_homography(a, b, o);
+  CHECK_EQUAL(static_cast<int>(vision::HomographyStatus::kOk), static_cast<int>(r.status));
+  DOUBLES_EQUAL(0.25, r.scale, 1e-9);
+  const double err = max_corner_err(r.H, graffiti_truth(), a.cols, a.rows, 4.0);
+  CHECK_TEXT(err < 3.0, std::to_string(err).c_str());
+}
+
+TEST(VisionRealPair, RotatedAerialPairIsRefusedNotGuessed) {
+  // aero1 -> aero3 is rotated further than the upright descriptor tolerates: the answer
+  // must be "no homography", never a wild one from a chance consensus of a few matches.
+  const cv::Mat a = cv::imread(std::string(kDataDir) + "aero1.jpg", cv::IMREAD_GRAYSCALE);
+  const cv::Mat b = cv::imread(std::string(kDataDir) + "aero3.jpg", cv::IMREAD_GRAYSCALE);
+  CHECK(!a.empty() && !b.empty());
+  const vision::PairResult r = vision::plane_homography(a, b, vision::PairOptions{});
+  CHECK(r.status != vision::HomographyStatus::kOk);
+}
+
+TEST(VisionRealPair, UnusableImagesGiveAnErrorNotACrash) {
+  const cv::Mat tiny(20, 20, CV_8UC1, cv::Scalar(128));
+  const cv::Mat colour(480, 640, CV_8UC3, cv::Scalar(1, 2, 3));
+  const cv::Mat flat(480, 640, CV_8UC1, cv::Scalar(90));
+  vision::PairResult r = vision::plane_homography(tiny, tiny, vision::PairOptions{});
+  CHECK(!r.error.empty());
+  r = vision::plane_homography(colour, colour, vision::PairOptions{});
+  CHECK(!r.error.empty());
+  r = vision::plane_homography(cv::Mat(), flat, vision::PairOptions{});
+  CHECK(!r.error.empty());
+  r = vision::plane_homography(flat, flat, vision::PairOptions{});  // no texture: no features
+  CHECK(r.error.empty());
+  CHECK(r.status != vision::HomographyStatus::kOk);
 }
