@@ -87,6 +87,9 @@ const fsw::ParamDesc kParams[] = {
     {"sweep_min_m", P::kFloat, "m", 0, 2, false, "ingress refinement: least along-wall offset of a vantage point", 0.12},
     {"sweep_max_m", P::kFloat, "m", 0, 2, false, "ingress refinement: largest along-wall offset (opening stays in view)", 0.25},
     {"sweep_speed_mps", P::kFloat, "m/s", 0.05, 2, false, "ingress refinement: setpoint speed along the wall", 0.25},
+    {"view_tan_half_w", P::kFloat, "", 0.05, 5, false, "ingress: forward camera half image width / fx", 0.48},
+    {"view_tan_half_h", P::kFloat, "", 0.05, 5, false, "ingress: forward camera half image height / fy", 0.36},
+    {"view_margin_m", P::kFloat, "m", 0, 2, false, "ingress: wall kept in view around the opening", 0.12},
     {"hk_period_us", P::kInt, "us", 100000, 10000000, false, "housekeeping period", 1000000},
 };
 const fsw::CrossRule kRules[] = {
@@ -159,6 +162,9 @@ bool read_params(const fsw::TableImage& t, AutonomyParams& out, const char** why
   c.sweep_min_m = t.get_float("sweep_min_m", 0.12);
   c.sweep_max_m = t.get_float("sweep_max_m", 0.25);
   c.sweep_speed_mps = t.get_float("sweep_speed_mps", 0.25);
+  c.view_tan_half_w = t.get_float("view_tan_half_w", 0.48);
+  c.view_tan_half_h = t.get_float("view_tan_half_h", 0.36);
+  c.view_margin_m = t.get_float("view_margin_m", 0.12);
   out.hk_period_us = static_cast<std::uint64_t>(t.get_int("hk_period_us", 1000000));
   return StateMachine::config_valid(c, why);
 }

@@ -97,6 +97,9 @@ bool StateMachine::config_valid(const AutonomyConfig& c, const char** why) {
   else if (c.wall_standoff_m <= 0.3 || c.beyond_m <= 0 || c.transit_speed_mps <= 0) w = "ingress geometry invalid";
   else if (c.sweep_min_m < 0 || c.sweep_max_m < c.sweep_min_m || c.sweep_speed_mps <= 0 || c.sweep_speed_mps > 2)
     w = "ingress sweep invalid (0 <= sweep_min_m <= sweep_max_m, speed in (0, 2])";
+  else if (!(c.view_tan_half_w > 0.05 && c.view_tan_half_w < 5 && c.view_tan_half_h > 0.05 && c.view_tan_half_h < 5) ||
+           c.view_margin_m < 0)
+    w = "ingress view geometry invalid";
   if (why) *why = w;
   return w == nullptr;
 }
@@ -193,6 +196,7 @@ bool StateMachine::command(Command c, const AutonomyInput& in) {
         width_med_.reset();
         height_med_.reset();
         sweep_side_ = 1.0;
+        standoff_m_ = cfg_.wall_standoff_m;
         have_final_ = false;
         outcome_ = Outcome::kNone;
         search_idx_ = 0;
@@ -374,10 +378,11 @@ void StateMachine::next_vantage(const AutonomyInput& in) {
     // front of the opening (a steady baseline across the forward camera's axis), and the cap
     // keeps the opening and the wall around it in view.
     const double o_draw = draw_vantage_along(var_t, cfg_.refine, rng_, &discarded);
-    const double o = sweep_side_ * std::clamp(std::fabs(o_draw), cfg_.sweep_min_m, cfg_.sweep_max_m);
+    const double cap_m = sweep_cap_m();
+    const double o = sweep_side_ * std::clamp(std::fabs(o_draw), std::fmin(cfg_.sweep_min_m, cap_m), cap_m);
     sweep_side_ = -sweep_side_;
-    vantage_m_[0] = mu[0] - c * cfg_.wall_standoff_m + o * tx;
-    vantage_m_[1] = mu[1] - s * cfg_.wall_standoff_m + o * ty;
+    vantage_m_[0] = mu[0] - c * standoff_m_ + o * tx;
+    vantage_m_[1] = mu[1] - s * standoff_m_ + o * ty;
     vantage_m_[2] = mu[2];
     // The setpoint starts at the vehicle and ramps to the vantage point (ramp_to_vantage).
     set_sp(in.position_m[0], in.position_m[1], in.position_m[2], cfg_.ingress_yaw_rad);
@@ -432,6 +437,18 @@ void StateMachine::run_refinement(const AutonomyInput& in) {
   }
 }
 
+double StateMachine::sweep_cap_m() {
+  // Until a size is measured, assume the opening just fills the configured sweep.
+  const double w_m = width_med_.n() > 0 ? width_med_.median() : 0.0;
+  const double h_m = height_med_.n() > 0 ? height_med_.median() : 0.0;
+  const double need_w = (0.5 * w_m + cfg_.view_margin_m + cfg_.sweep_min_m) / cfg_.view_tan_half_w;
+  const double need_h = (0.5 * h_m + cfg_.view_margin_m) / cfg_.view_tan_half_h;
+  // Bounded: a bad size cannot send the vehicle far from the wall (at most twice the table's).
+  standoff_m_ = std::fmin(std::fmax(cfg_.wall_standoff_m, std::fmax(need_w, need_h)), 2.0 * cfg_.wall_standoff_m);
+  const double cap_m = standoff_m_ * cfg_.view_tan_half_w - 0.5 * w_m - cfg_.view_margin_m;
+  return std::clamp(cap_m, 0.0, cfg_.sweep_max_m);
+}
+
 void StateMachine::ramp_to_vantage(const AutonomyInput& in) {
   const double dt_s = in.now_us > last_tick_us_ ? static_cast<double>(in.now_us - last_tick_us_) * 1e-6 : 0.0;
   const double step_m = cfg_.sweep_speed_mps * std::fmin(dt_s, 0.2);  // a late tick does not jump
@@ -467,8 +484,7 @@ void StateMachine::begin_approach(const AutonomyInput& in) {
     return;
   }
   const double c = std::cos(cfg_.ingress_yaw_rad), s = std::sin(cfg_.ingress_yaw_rad);
-  set_sp(final_m_[0] - c * cfg_.wall_standoff_m, final_m_[1] - s * cfg_.wall_standoff_m, final_m_[2],
-         cfg_.ingress_yaw_rad);
+  set_sp(final_m_[0] - c * standoff_m_, final_m_[1] - s * standoff_m_, final_m_[2], cfg_.ingress_yaw_rad);
   enter(Mode::kIngressAlign, in, "estimate stable, opening fits");
 }
 
@@ -542,7 +558,7 @@ void StateMachine::run_align(const AutonomyInput& in) {
 
 void StateMachine::run_transit(const AutonomyInput& in) {
   const double c = std::cos(cfg_.ingress_yaw_rad), s = std::sin(cfg_.ingress_yaw_rad);
-  const double total_m = cfg_.wall_standoff_m + cfg_.beyond_m;
+  const double total_m = standoff_m_ + cfg_.beyond_m;
   if (mode_time_s(in) > cfg_.ingress_timeout_s) {
     emit(kEvTimeout, 2, "ingress transit timeout");
     finish(Outcome::kTimeout);
@@ -551,7 +567,7 @@ void StateMachine::run_transit(const AutonomyInput& in) {
     return;
   }
   // Cross-track error from the centre line through the opening.
-  const double sx = final_m_[0] - c * cfg_.wall_standoff_m, sy = final_m_[1] - s * cfg_.wall_standoff_m;
+  const double sx = final_m_[0] - c * standoff_m_, sy = final_m_[1] - s * standoff_m_;
   const double rx = in.position_m[0] - sx, ry = in.position_m[1] - sy;
   const double along = rx * c + ry * s;
   const double cross = -rx * s + ry * c;

@@ -111,6 +111,12 @@ struct AutonomyConfig {
   double sweep_min_m = 0.12;
   double sweep_max_m = 0.25;
   double sweep_speed_mps = 0.25;
+  // Forward camera's view per metre of range (tan of half the field of view, = half the image
+  // size / focal length) and the wall kept in view around the opening: the standoff grows and
+  // the sweep shrinks so that the measured opening and its frame stay in the image.
+  double view_tan_half_w = 0.48;
+  double view_tan_half_h = 0.36;
+  double view_margin_m = 0.12;
 };
 
 // Median of up to kCap samples (opening width/height): a few frames with an edge on the
@@ -226,6 +232,8 @@ class StateMachine {
   void run_align(const AutonomyInput& in);
   void run_transit(const AutonomyInput& in);
   void ramp_to_vantage(const AutonomyInput& in);
+  // Ingress: standoff and largest sweep offset that keep the measured opening in view.
+  double sweep_cap_m();
   void next_vantage(const AutonomyInput& in);
   void begin_approach(const AutonomyInput& in);
   bool check_pose(const AutonomyInput& in);
@@ -238,6 +246,7 @@ class StateMachine {
   ScalarMedian width_med_, height_med_;
   double vantage_m_[3] = {0, 0, 0};  // ingress: sweep target (the setpoint ramps towards it)
   double sweep_side_ = 1.0;          // ingress: side of the mean the next vantage point is on
+  double standoff_m_ = 1.5;          // ingress: distance from the wall for this opening's size
   Rng rng_;
   std::uint64_t mode_entry_us_ = 0;
   std::uint64_t last_tick_us_ = 0;

@@ -118,9 +118,28 @@ bool make_ingress(RunSpec& rs, const std::string& tables, std::uint64_t seed, bo
   const double side = d.in(0.5, 1.0);
   o.size_m = {side, side};
   o.center_m[0] += d.in(-0.4, 0.4);
+  o.center_m[1] += d.in(-0.15, 0.15);
+  // The search line is planned for the largest opening expected (1.0 m): 2.0 m from the wall's
+  // nominal place, so the opening and the wall around it fit the forward camera's view
+  // (tables/autonomy.toml view_tan_half_h); the wall itself is then moved by up to 0.3 m.
+  {
+    const double yaw = w.yaw_deg * M_PI / 180.0;
+    const double nx = -std::sin(yaw), ny = std::cos(yaw);  // wall normal
+    const double sx = sc.mission.search_center_xy_m[0] - w.center_xy_m[0];
+    const double sy = sc.mission.search_center_xy_m[1] - w.center_xy_m[1];
+    const double side_sign = sx * nx + sy * ny >= 0 ? 1.0 : -1.0;
+    const double along = sx * std::cos(yaw) + sy * std::sin(yaw);
+    constexpr double kSearchStandoffM = 2.0;
+    sc.mission.search_center_xy_m[0] = w.center_xy_m[0] + along * std::cos(yaw) + side_sign * kSearchStandoffM * nx;
+    sc.mission.search_center_xy_m[1] = w.center_xy_m[1] + along * std::sin(yaw) + side_sign * kSearchStandoffM * ny;
+  }
   w.center_xy_m[0] += d.in(-0.3, 0.3);
   w.center_xy_m[1] += d.in(-0.3, 0.3);
   w.texture.seed = static_cast<std::uint32_t>(d.u() * 1e9);
+  // Wall surface: gravel (sparse features, the paper's styrofoam) or carpet, and its contrast.
+  w.texture.kind = d.u() < 0.5 ? sim::TextureKind::kGravel : sim::TextureKind::kCarpet;
+  w.texture.contrast = d.in(0.7, 1.0);
+  w.texture.mean_dn = d.in(110.0, 170.0);
   perturb_common(sc, d, gusty);
   const sim::ScenarioError e = sim::validate_scenario(sc);
   if (!e.ok) std::fprintf(stderr, "campaign: run %d: %s\n", rs.index, e.text().c_str());

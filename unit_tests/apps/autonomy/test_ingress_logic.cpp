@@ -192,3 +192,23 @@ TEST(IngressSweep, MedianTooSmallIsRefusedAndHoldsInFrontOfTheWall) {
   CHECK(f.sm.mode() == Mode::kHold);
   CHECK(f.p[1] < f.opening[1] - 1.0);
 }
+
+TEST(IngressSweep, LargeOpeningMovesTheVehicleBackAndShortensTheSweep) {
+  // 1.0 m x 1.0 m at the default view (tan half 0.48 x 0.36, 0.12 m margin): the opening and its
+  // frame fit the image height only from (0.5 + 0.12) / 0.36 = 1.72 m, and the sweep may then
+  // go 1.72 * 0.48 - 0.5 - 0.12 = 0.21 m each side.
+  AutonomyConfig c = cfg();
+  c.refine.n_min = 40;
+  c.refine.eps_horz_m = 1e-6;
+  Flight f(c);
+  f.width = 1.0;
+  f.height = 1.0;
+  f.start();
+  f.run(30);
+  CHECK(f.sm.mode() == Mode::kRefinement);
+  const double standoff_m = f.opening[1] - f.sm.output().setpoint_m[1];
+  CHECK(standoff_m > 1.70 && standoff_m < 1.75);
+  // After the first legs (sized), no vantage point lies beyond the shortened sweep.
+  const std::size_t half = f.sp_x.size() / 2;
+  for (std::size_t i = half; i < f.sp_x.size(); ++i) CHECK(std::fabs(f.sp_x[i] - f.opening[0]) <= 0.215);
+}
