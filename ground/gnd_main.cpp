@@ -74,7 +74,18 @@ int main(int argc, char** argv) {
   table->add_option("app", table_app, "app name")->required();
   table->add_option("file", table_file, "table file on the flight computer");
 
+  std::uint32_t flood_count = 100000;
+  double flood_rate_hz = 20000;
+  std::uint32_t flood_seed = 1;
+  auto* flood = app.add_subcommand("flood", "robustness test: send malformed datagrams to command ingest");
+  flood->add_option("--count", flood_count, "datagrams to send")->capture_default_str()->check(CLI::Range(1u, 100000000u));
+  flood->add_option("--rate", flood_rate_hz, "datagrams per second (0 = as fast as possible)")
+      ->capture_default_str()->check(CLI::Range(0.0, 10000000.0));
+  flood->add_option("--seed", flood_seed, "random seed")->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
+  // The flood needs no dictionary (and must start quickly next to a running flight).
+  if (*flood) return gnd::cmd_flood(opt, flood_count, flood_rate_hz, flood_seed);
 
   // The dictionary is large (fixed capacity); keep it off the stack.
   std::unique_ptr<fsw::MessageDictionary> dict(new fsw::MessageDictionary());

@@ -41,6 +41,10 @@ int cmd_table(const fsw::MessageDictionary& dict, const LinkOptions& opt, const 
 bool table_command(const fsw::MessageDictionary& dict, const std::string& action, const std::string& app,
                    const std::string& file, std::string& name, std::vector<std::string>& args);
 
+// Robustness test of the uplink: count malformed datagrams at rate_hz (0 = as fast as the
+// socket takes them) to opt.host:opt.cmd_port. Returns 0 if every one was sent.
+int cmd_flood(const LinkOptions& opt, std::uint32_t count, double rate_hz, std::uint32_t seed);
+
 // Builds, signs (unless opt.unsigned_cmd) and returns the datagram for a command; used by
 // cmd_send and by tests. error gets operator text on failure.
 bool build_uplink(const fsw::MessageDictionary& dict, const LinkOptions& opt, const std::string& name,

@@ -39,6 +39,7 @@ const fsw::FieldDesc kHkFields[] = {
     FSW_FIELD(CiHkPkt, auth_required, kU8, "", "1 if every command must be signed"),
     FSW_FIELD(CiHkPkt, socket_open, kU8, "", "1 if the command socket is open"),
     FSW_FIELD(CiHkPkt, keys_loaded, kU8, "", "number of authentication keys loaded"),
+    FSW_FIELD(CiHkPkt, kernel_drops, kU32, "", "uplink datagrams the kernel dropped (socket queue full)"),
 };
 
 std::uint32_t* reason_slot(CiHkPkt& hk, Reject r) {
@@ -66,28 +67,15 @@ CiApp::CiApp() : fsw::App("ci"), table_(kCiTableSchema), validator_(catalog_, ke
 std::unique_ptr<fsw::App> make_ci_app() { return std::unique_ptr<fsw::App>(new CiApp()); }
 
 void CiApp::register_messages(fsw::MessageDictionary& dict) const {
-  fsw::MessageDesc noop;
-  noop.name = "CI.NOOP";
-  noop.mid = kCiCmdMid;
-  noop.kind = fsw::MsgKind::kCommand;
-  noop.function_code = kFcNoop;
-  noop.size = sizeof(CiNoArgCmd);
-  noop.description = "No-op: increments the ci command counter";
-  dict.add(noop);
-  fsw::MessageDesc reset = noop;
-  reset.name = "CI.RESET_COUNTERS";
-  reset.function_code = kFcResetCounters;
-  reset.description = "Zero ci's command and rejection counters (not the anti-replay counter)";
-  dict.add(reset);
-  fsw::MessageDesc hk;
-  hk.name = "CI.HK";
-  hk.mid = kCiHkMid;
-  hk.kind = fsw::MsgKind::kTelemetry;
-  hk.size = sizeof(CiHkPkt);
-  hk.description = "Command ingest housekeeping: rejection counters by reason";
-  hk.fields = kHkFields;
-  hk.field_count = sizeof(kHkFields) / sizeof(kHkFields[0]);
-  dict.add(hk);
+  using fsw::MsgKind;
+  // Refused descriptions are counted by the dictionary; the executive then does not start us.
+  fsw::add_message(dict, "CI.NOOP", kCiCmdMid, MsgKind::kCommand, kFcNoop, sizeof(CiNoArgCmd),
+                   "No-op: increments the ci command counter");
+  fsw::add_message(dict, "CI.RESET_COUNTERS", kCiCmdMid, MsgKind::kCommand, kFcResetCounters, sizeof(CiNoArgCmd),
+                   "Zero ci's command and rejection counters (not the anti-replay counter)");
+  fsw::add_message(dict, "CI.HK", kCiHkMid, MsgKind::kTelemetry, 0, sizeof(CiHkPkt),
+                   "Command ingest housekeeping: rejection counters by reason", kHkFields,
+                   sizeof(kHkFields) / sizeof(kHkFields[0]));
 }
 
 void CiApp::register_tables(fsw::TableCatalog& cat) const { cat.add(&kCiTableSchema); }
@@ -104,6 +92,8 @@ void CiApp::on_reset_counters() {
   publish_errors_ = 0;
   socket_errors_ = 0;
   budget_hits_ = 0;
+  kernel_drops_base_ = kernel_drops_total_;
+  kernel_drops_reported_ = 0;
 }
 
 bool CiApp::load_table() {
@@ -155,6 +145,12 @@ void CiApp::open_socket() {
   const int rcvbuf = static_cast<int>(params_.socket_rcvbuf_bytes);
   if (::setsockopt(socket_.fd(), SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf) != 0) {
     event(kEvtSocketError, fsw::EventType::kInfo, "SO_RCVBUF %d refused; using the default", rcvbuf);
+  }
+  // Ask the kernel to report its drop count with every datagram, so a flood that overflows
+  // the queue between cycles is counted, not silent. Without it ci still works.
+  const int one = 1;
+  if (::setsockopt(socket_.fd(), SOL_SOCKET, SO_RXQ_OVFL, &one, sizeof one) != 0) {
+    event(kEvtSocketError, fsw::EventType::kInfo, "SO_RXQ_OVFL refused: kernel drops will not be counted");
   }
 }
 
@@ -231,7 +227,20 @@ void CiApp::prepare_batch(std::size_t count) {
     msgs_[i].msg_hdr = msghdr{};
     msgs_[i].msg_hdr.msg_iov = &iov_[i];
     msgs_[i].msg_hdr.msg_iovlen = 1;
+    msgs_[i].msg_hdr.msg_control = ctl_[i].bytes;
+    msgs_[i].msg_hdr.msg_controllen = sizeof ctl_[i].bytes;
     msgs_[i].msg_len = 0;
+  }
+}
+
+void CiApp::note_kernel_drops(const msghdr& h) {
+  for (const cmsghdr* c = CMSG_FIRSTHDR(&h); c != nullptr; c = CMSG_NXTHDR(const_cast<msghdr*>(&h), const_cast<cmsghdr*>(c))) {
+    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL && c->cmsg_len >= CMSG_LEN(sizeof(std::uint32_t))) {
+      std::uint32_t total = 0;
+      std::memcpy(&total, CMSG_DATA(c), sizeof total);
+      kernel_drops_total_ = total;
+      return;  // one counter per datagram; the list holds nothing else we asked for
+    }
   }
 }
 
@@ -248,6 +257,7 @@ void CiApp::ingest_datagrams() {
     }
     for (int i = 0; i < got; ++i) {
       ++packets_received_;
+      note_kernel_drops(msgs_[static_cast<std::size_t>(i)].msg_hdr);
       std::size_t len = msgs_[i].msg_len;
       // A truncated datagram holds max_packet_bytes + 1 bytes: the validator calls it too long.
       if ((msgs_[i].msg_hdr.msg_flags & MSG_TRUNC) != 0) len = params_.max_packet_bytes + 1;
@@ -281,6 +291,14 @@ void CiApp::publish_hk(std::uint64_t now_us) {
   hk_.auth_required = params_.allow_unauthenticated ? 0 : 1;
   hk_.socket_open = socket_.is_open() ? 1 : 0;
   hk_.keys_loaded = static_cast<std::uint8_t>(keys_.size());
+  hk_.kernel_drops = kernel_drops_total_ - kernel_drops_base_;
+  if (hk_.kernel_drops != kernel_drops_reported_) {
+    // At most once per housekeeping period: a flood must not also flood the event log.
+    event(kEvtKernelDrops, fsw::EventType::kError,
+          "uplink queue overflowed: kernel dropped %u datagram(s) since the last report (%u in all)",
+          hk_.kernel_drops - kernel_drops_reported_, hk_.kernel_drops);
+    kernel_drops_reported_ = hk_.kernel_drops;
+  }
   ctx_->sb->publish(&hk_, sizeof hk_);
 }
 

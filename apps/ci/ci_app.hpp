@@ -48,6 +48,7 @@ class CiApp final : public fsw::App {
   void refresh_catalog();
   void ingest_datagrams();
   void prepare_batch(std::size_t count);
+  void note_kernel_drops(const msghdr& h);  // SO_RXQ_OVFL counter carried by a datagram
   void handle_verdict(const Verdict& v, std::size_t len);
   void publish_hk(std::uint64_t now_us);
 
@@ -67,6 +68,10 @@ class CiApp final : public fsw::App {
   std::uint32_t publish_errors_ = 0;
   std::uint32_t socket_errors_ = 0;
   std::uint32_t budget_hits_ = 0;
+  // The kernel's drop count is cumulative for the socket; reset-counters moves the base.
+  std::uint32_t kernel_drops_total_ = 0;
+  std::uint32_t kernel_drops_base_ = 0;
+  std::uint32_t kernel_drops_reported_ = 0;
   const char* table_text_ = nullptr;
   CiHkPkt hk_{};
   // recvmmsg batch: one syscall reads up to kRxBatch datagrams, which is what keeps the
@@ -75,6 +80,11 @@ class CiApp final : public fsw::App {
   std::array<std::array<std::uint8_t, fsw::kMaxPacketSize + 1>, kRxBatch> rx_{};
   std::array<mmsghdr, kRxBatch> msgs_{};
   std::array<iovec, kRxBatch> iov_{};
+  // Per-datagram control buffer for the SO_RXQ_OVFL drop counter (one uint32 cmsg).
+  struct alignas(alignof(cmsghdr)) RxControl {
+    std::uint8_t bytes[CMSG_SPACE(sizeof(std::uint32_t))];
+  };
+  std::array<RxControl, kRxBatch> ctl_{};
   alignas(8) std::array<std::uint8_t, fsw::kMaxPacketSize> cmd_{};
 };
 

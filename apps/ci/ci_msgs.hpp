@@ -25,6 +25,7 @@ enum CiEventId : std::uint16_t {
   kEvtPublishError = 15,
   kEvtBenchUnauthenticated = 16,
   kEvtCatalogOverflow = 17,
+  kEvtKernelDrops = 18,  // the uplink queue overflowed since the last housekeeping
   // A rejected uplink packet raises kEvtRejectBase + reason (so each reason is rate-limited
   // on its own by the event service: a flood of one kind cannot hide another).
   kEvtRejectBase = 20,
@@ -58,6 +59,10 @@ struct CiHkPkt {
   std::uint8_t socket_open;
   std::uint8_t keys_loaded;
   std::uint8_t spare[3];
+  // Datagrams the kernel dropped because the socket queue was full (SO_RXQ_OVFL): what a
+  // flood costs beyond max_packets_per_cycle, since the rest is left queued in the kernel.
+  std::uint32_t kernel_drops;
+  std::uint32_t spare2;
 };
 
 struct CiNoArgCmd {

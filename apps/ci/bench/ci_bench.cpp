@@ -4,6 +4,9 @@
 // (tables/schedule.toml) is what says whether the control rate holds under a flood.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <random>
 #include <vector>
@@ -98,59 +101,115 @@ void BM_ValidateSignedAccepted(benchmark::State& state) {
 }
 BENCHMARK(BM_ValidateSignedAccepted)->Iterations(50000);
 
-// One ci cycle draining max_packets_per_cycle bad-MAC datagrams from loopback.
-void BM_CiCycleUnderFlood(benchmark::State& state) {
-  const int per_cycle = static_cast<int>(state.range(0));
-  char dir[] = "/tmp/ci_bench_XXXXXX";
-  if (::mkdtemp(dir) == nullptr) {
-    state.SkipWithError("mkdtemp");
-    return;
-  }
-  fsw::LockstepClock clock(1000);
-  std::unique_ptr<fsw::SoftwareBus> sb(new fsw::SoftwareBus());
-  fsw::EventConfig ec;
-  ec.console = false;
-  fsw::EventService events(sb.get(), &clock, ec);
-  std::unique_ptr<fsw::MessageDictionary> dict(new fsw::MessageDictionary());
+// A ci app on a real loopback socket, as the scheduler runs it (lockstep clock, 50 Hz).
+struct CiRig {
+  char dir[32] = "/tmp/ci_bench_XXXXXX";
+  bool ok = false;
+  fsw::LockstepClock clock{1000};
+  std::unique_ptr<fsw::SoftwareBus> sb{new fsw::SoftwareBus()};
+  std::unique_ptr<fsw::EventService> events;
+  std::unique_ptr<fsw::MessageDictionary> dict{new fsw::MessageDictionary()};
   fsw::AppContext ctx;
-  ctx.sb = sb.get();
-  ctx.events = &events;
-  ctx.clock = &clock;
-  ctx.dict = dict.get();
   ci::CiApp app;
-  app.register_messages(*dict);
-  const std::string table = "mode = \"sim\"\nbind_address = \"127.0.0.1\"\nport = 0\ncreate_dev_key = true\n"
-                            "max_packets_per_cycle = " + std::to_string(per_cycle) + "\nkey_file = \"" +
-                            std::string(dir) + "/k\"\ncounter_file = \"" + std::string(dir) + "/c\"\n";
-  app.use_table_text(table.c_str());
-  app.attach(ctx);
-  if (app.init(ctx) != fsw::Status::kOk) {
-    state.SkipWithError("ci init failed");
-    return;
-  }
-  Fixture fx;
-  auto bad = fx.sign(plain(ci::kCiCmdMid, 0, 0), 9);
-  bad[8] ^= 1;  // key id byte: now an unknown... keep a MAC failure instead:
-  bad[8] ^= 1;
-  bad[bad.size() - 1] ^= 1;
-  ci::write_checksum(bad.data(), bad.size());
+  std::string table;
   plat::UdpSocket tx;
-  tx.open(plat::Endpoint::loopback(0), false);
-  const plat::Endpoint to = plat::Endpoint::loopback(app.bound_port());
-  app.cycle(clock.now_us());  // first cycle builds the catalog
-  for (auto _ : state) {
-    state.PauseTiming();
-    for (int i = 0; i < per_cycle; ++i) tx.send_to(to, bad.data(), bad.size());
+  plat::Endpoint to{};
+  std::vector<std::uint8_t> bad;
+
+  explicit CiRig(int per_cycle) {
+    if (::mkdtemp(dir) == nullptr) return;
+    fsw::EventConfig ec;
+    ec.console = false;
+    events.reset(new fsw::EventService(sb.get(), &clock, ec));
+    ctx.sb = sb.get();
+    ctx.events = events.get();
+    ctx.clock = &clock;
+    ctx.dict = dict.get();
+    app.register_messages(*dict);
+    table = "mode = \"sim\"\nbind_address = \"127.0.0.1\"\nport = 0\ncreate_dev_key = true\n"
+            "max_packets_per_cycle = " + std::to_string(per_cycle) + "\nkey_file = \"" + std::string(dir) +
+            "/k\"\ncounter_file = \"" + std::string(dir) + "/c\"\n";
+    app.use_table_text(table.c_str());
+    app.attach(ctx);
+    if (app.init(ctx) != fsw::Status::kOk) return;
+    // The most expensive malformed kind: a well-formed signed command whose MAC is wrong, so
+    // every datagram costs a full HMAC-SHA256 verification.
+    Fixture fx;
+    bad = fx.sign(plain(ci::kCiCmdMid, 0, 0), 9);
+    bad[bad.size() - 1] ^= 1;
+    ci::write_checksum(bad.data(), bad.size());
+    if (tx.open(plat::Endpoint::loopback(0), false) != plat::NetStatus::kOk) return;
+    to = plat::Endpoint::loopback(app.bound_port());
+    app.cycle(clock.now_us());  // the first cycle builds the command catalog
+    ok = true;
+  }
+  ~CiRig() {
+    app.shutdown();
+    const std::string rm = std::string("rm -rf ") + dir;
+    if (std::system(rm.c_str()) != 0) std::fprintf(stderr, "ci_bench: could not remove %s\n", dir);
+  }
+  void queue_flood(int n) {
+    for (int i = 0; i < n; ++i) (void)tx.send_to(to, bad.data(), bad.size());
+  }
+  void cycle() {
     clock.advance_to(clock.now_us() + 20000);
-    state.ResumeTiming();
     app.cycle(clock.now_us());
   }
-  state.counters["rejected"] = app.ingest_counters().rejected;
-  app.shutdown();
-  const std::string rm = std::string("rm -rf ") + dir;
-  if (std::system(rm.c_str()) != 0) state.SkipWithError("cleanup");
+  // Mean wall time of one cycle with an empty socket queue, microseconds.
+  double idle_cycle_us(int cycles) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < cycles; ++i) cycle();
+    const auto dt = std::chrono::steady_clock::now() - t0;
+    return std::chrono::duration<double, std::micro>(dt).count() / cycles;
+  }
+};
+
+// One ci cycle with an empty queue: the baseline every flood figure is divided by.
+void CI_IngestIdle(benchmark::State& state) {
+  CiRig rig(128);
+  if (!rig.ok) {
+    state.SkipWithError("ci rig did not start");
+    return;
+  }
+  for (auto _ : state) rig.cycle();
 }
-BENCHMARK(BM_CiCycleUnderFlood)->Arg(64)->Arg(128)->Arg(256)->Arg(512)->Unit(benchmark::kMicrosecond);
+BENCHMARK(CI_IngestIdle)->Unit(benchmark::kMicrosecond);
+
+// One ci cycle while a flood keeps the socket queue full: it drains exactly
+// max_packets_per_cycle bad-MAC datagrams and leaves the rest to the kernel, so its cost is
+// bounded whatever the flood rate. Counters: the idle cycle measured in the same process
+// (flood_over_idle is the load-independent figure), and the share of ci's schedule budget
+// (tables/schedule.toml: 800 us) and of the 5 ms minor frame the worst case takes.
+void CI_IngestFlood(benchmark::State& state) {
+  const int per_cycle = static_cast<int>(state.range(0));
+  CiRig rig(per_cycle);
+  if (!rig.ok) {
+    state.SkipWithError("ci rig did not start");
+    return;
+  }
+  const double idle_before_us = rig.idle_cycle_us(2000);
+  double flood_total_us = 0;
+  for (auto _ : state) {
+    rig.queue_flood(per_cycle + 16);  // more than one cycle's budget is waiting
+    const auto t0 = std::chrono::steady_clock::now();
+    rig.cycle();
+    const double dt_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    state.SetIterationTime(dt_us * 1e-6);  // manual time: only the cycle, not the sender
+    flood_total_us += dt_us;
+    for (int i = 0; i < 4; ++i) rig.cycle();  // drain the excess so queues stay bounded
+  }
+  const double idle_us = 0.5 * (idle_before_us + rig.idle_cycle_us(2000));
+  const double flood_us = state.iterations() > 0 ? flood_total_us / static_cast<double>(state.iterations()) : 0.0;
+  state.counters["per_cycle"] = per_cycle;
+  state.counters["flood_cycle_us"] = flood_us;
+  state.counters["idle_cycle_us"] = idle_us;
+  state.counters["flood_over_idle"] = idle_us > 0 ? flood_us / idle_us : 0.0;
+  state.counters["budget_share"] = flood_us / 800.0;        // ci's budget_us in tables/schedule.toml
+  state.counters["minor_frame_share"] = flood_us / 5000.0;  // one 200 Hz minor frame
+  state.counters["budget_hits"] = rig.app.last_hk().cycle_budget_hits;
+  state.counters["rejected"] = rig.app.ingest_counters().rejected;
+}
+BENCHMARK(CI_IngestFlood)->Arg(128)->Arg(512)->UseManualTime()->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -7,7 +7,7 @@ if(TARGET ci_app)
   fsw_add_cpputest(NAME ci_app_tests
     SOURCES test_ci_app.cpp
     LIBS ci_app
-    TIMEOUT 120)
+    TIMEOUT 300)
 endif()
 
 # Bounded fuzz run of the ingest parser inside make test (libFuzzer needs clang).

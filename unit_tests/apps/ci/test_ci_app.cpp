@@ -15,6 +15,7 @@
 
 #include "ci_app.hpp"
 #include "test_helpers.hpp"
+#include "wait_until.hpp"
 
 namespace {
 
@@ -70,13 +71,24 @@ struct Rig {
                 static_cast<int>(ci::load_key_file(dir + "/dev.key", keys, nullptr)));
     CHECK_TRUE(tx.open(plat::Endpoint::loopback(0), false) == plat::NetStatus::kOk);
   }
+  std::uint32_t sent = 0;  // datagrams send() put on the wire
   void send(const std::vector<std::uint8_t>& p) {
     CHECK_TRUE(tx.send_to(plat::Endpoint::loopback(app.bound_port()), p.data(), p.size()) == plat::NetStatus::kOk);
+    ++sent;
   }
+  std::uint32_t seen() const { return app.ingest_counters().accepted + app.ingest_counters().rejected; }
   void step(int cycles = 1) {
     for (int i = 0; i < cycles; ++i) {
       clock.advance_to(clock.now_us() + 20000);
       app.cycle(clock.now_us());
+      // A datagram sent but not yet seen is still on its way through the kernel (loopback
+      // delivery is deferred to ksoftirqd on a loaded machine): run the same cycle again
+      // until it is in, bounded, rather than assume it arrived with the first one.
+      (void)test_support::wait_until([&] {
+        if (seen() >= sent) return true;
+        app.cycle(clock.now_us());
+        return seen() >= sent;
+      });
     }
   }
   std::size_t drain_target(std::vector<std::uint8_t>* last = nullptr) {
@@ -247,14 +259,23 @@ TEST(CiApp, FloodOfMalformedPacketsDoesNotStopValidCommands) {
   });
   std::size_t delivered = 0;
   const std::uint32_t total = static_cast<std::uint32_t>(kMalformed + kMalformed / kEvery);
-  const auto t0 = std::chrono::steady_clock::now();
-  // Bounded by wall time, not by cycle count: on a loaded machine the sender may be slow.
-  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
+  // Bounded by progress, not by a total time: on a loaded machine the sender is slow but
+  // keeps going; only 30 s without a single new datagram (a stuck sender or a lost tail)
+  // ends the loop early, and the checks below then say what is missing.
+  auto last_progress = std::chrono::steady_clock::now();
+  std::uint32_t last_seen = 0;
+  while (std::chrono::steady_clock::now() - last_progress < std::chrono::seconds(30)) {
     rig.step();
     delivered += rig.drain_target();
-    const std::uint32_t seen = rig.app.ingest_counters().accepted + rig.app.ingest_counters().rejected;
+    const std::uint32_t seen = rig.seen();
     consumed = static_cast<int>(seen);
     if (done && seen >= total) break;
+    if (seen != last_seen) {
+      last_seen = seen;
+      last_progress = std::chrono::steady_clock::now();
+    } else {
+      std::this_thread::sleep_for(std::chrono::microseconds(200));  // let the sender run
+    }
   }
   abort = true;
   flooder.join();
@@ -267,4 +288,91 @@ TEST(CiApp, FloodOfMalformedPacketsDoesNotStopValidCommands) {
   CHECK_EQUAL(0, send_failures.load());
   CHECK_EQUAL(static_cast<std::uint32_t>(kMalformed), c.rejected);
   CHECK_TRUE(c.by_reason[static_cast<std::size_t>(ci::Reject::kBadMac)] > 30000);
+}
+
+// The control rate holds under a flood because ci's work per cycle is bounded: it drains at
+// most max_packets_per_cycle datagrams and leaves the rest queued in the kernel for the next
+// cycles (counted in cycle_budget_hits). A valid command behind the flood still arrives.
+TEST(CiApp, CycleDrainsAtMostItsBudgetAndLeavesTheRestQueued) {
+  Rig rig;
+  rig.table = "mode = \"sim\"\nbind_address = \"127.0.0.1\"\nport = 0\ncreate_dev_key = true\n"
+              "max_packets_per_cycle = 64\nkey_file = \"" + rig.dir + "/dev.key\"\ncounter_file = \"" +
+              rig.dir + "/ctr\"\n";
+  rig.app.use_table_text(rig.table.c_str());
+  rig.start();
+  plat::UdpSocket flood;
+  CHECK_TRUE(flood.open(plat::Endpoint::loopback(0), false) == plat::NetStatus::kOk);
+  const std::vector<std::uint8_t> junk(20, 0xEE);
+  constexpr std::uint32_t kJunk = 300;
+  for (std::uint32_t i = 0; i < kJunk; ++i) {
+    CHECK_TRUE(flood.send_to(plat::Endpoint::loopback(rig.app.bound_port()), junk.data(), junk.size()) ==
+               plat::NetStatus::kOk);
+  }
+  const auto valid = rig.good(42);
+  CHECK_TRUE(flood.send_to(plat::Endpoint::loopback(rig.app.bound_port()), valid.data(), valid.size()) ==
+             plat::NetStatus::kOk);
+  std::uint32_t cycles = 0, full_cycles = 0, max_per_cycle = 0, before = 0;
+  std::size_t delivered = 0;
+  // Cycle (not rig.step: no waiting inside a cycle) until all 301 are in, bounded in wall time.
+  const bool all_in = test_support::wait_until([&] {
+    rig.clock.advance_to(rig.clock.now_us() + 20000);
+    rig.app.cycle(rig.clock.now_us());
+    ++cycles;
+    const std::uint32_t n = rig.seen() - before;
+    before = rig.seen();
+    if (n > max_per_cycle) max_per_cycle = n;
+    if (n == 64) ++full_cycles;
+    delivered += rig.drain_target();
+    return rig.seen() >= kJunk + 1;
+  });
+  CHECK_TRUE(all_in);
+  CHECK_TRUE(max_per_cycle <= 64);   // never more than the budget in one cycle
+  CHECK_TRUE(cycles >= 5);           // 301 datagrams need at least ceil(301 / 64) cycles
+  CHECK_EQUAL(1u, delivered);        // the command behind the flood got through
+  CHECK_EQUAL(kJunk, rig.app.ingest_counters().rejected);
+  rig.clock.advance_to(rig.clock.now_us() + 2000000);
+  rig.app.cycle(rig.clock.now_us());
+  CHECK_EQUAL(full_cycles, rig.app.last_hk().cycle_budget_hits);
+  CHECK_TRUE(full_cycles >= 1);
+  CHECK_EQUAL(0u, rig.app.last_hk().kernel_drops);
+}
+
+// More than the socket queue holds between two cycles: the kernel drops the excess, and ci
+// counts those drops in housekeeping and says so in one event, instead of losing them silently.
+TEST(CiApp, KernelQueueOverflowIsCountedAndReported) {
+  Rig rig;
+  rig.table = "mode = \"sim\"\nbind_address = \"127.0.0.1\"\nport = 0\ncreate_dev_key = true\n"
+              "socket_rcvbuf_bytes = 65536\nkey_file = \"" + rig.dir + "/dev.key\"\ncounter_file = \"" +
+              rig.dir + "/ctr\"\n";
+  rig.app.use_table_text(rig.table.c_str());
+  rig.start();
+  plat::UdpSocket flood;
+  CHECK_TRUE(flood.open(plat::Endpoint::loopback(0), false) == plat::NetStatus::kOk);
+  const std::vector<std::uint8_t> junk(20, 0xEE);
+  constexpr std::uint32_t kSent = 3000;  // a 64 KiB queue (128 KiB in the kernel) holds a few hundred
+  for (std::uint32_t i = 0; i < kSent; ++i) {
+    (void)flood.send_to(plat::Endpoint::loopback(rig.app.bound_port()), junk.data(), junk.size());
+  }
+  // Drain what the queue held; one late datagram then carries the final drop count.
+  std::uint32_t idle = 0;
+  (void)test_support::wait_until([&] {
+    const std::uint32_t b = rig.seen();
+    rig.step();
+    idle = rig.seen() == b ? idle + 1 : 0;
+    return idle >= 20;
+  });
+  const std::uint32_t before_last = rig.seen();
+  CHECK_TRUE(flood.send_to(plat::Endpoint::loopback(rig.app.bound_port()), junk.data(), junk.size()) ==
+             plat::NetStatus::kOk);
+  CHECK_TRUE(test_support::wait_until([&] {
+    rig.step();
+    return rig.seen() > before_last;
+  }));
+  rig.clock.advance_to(rig.clock.now_us() + 2000000);
+  rig.capture.clear();
+  rig.step();
+  const ci::CiHkPkt& hk = rig.app.last_hk();
+  CHECK_TRUE(hk.kernel_drops > 0);
+  CHECK_TRUE(hk.packets_received + hk.kernel_drops <= kSent + 1);
+  CHECK_TRUE(rig.capture.contains("kernel dropped"));
 }
