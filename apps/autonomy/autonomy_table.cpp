@@ -65,6 +65,8 @@ const fsw::ParamDesc kParams[] = {
     {"waypoint_max_age_s", P::kFloat, "s", 0.05, 10, true, "older waypoints are ignored"},
     {"rng_seed", P::kInt, "", 0, 2147483647, true, "seed of the vantage-point generator"},
     {"radial_tol_m", P::kFloat, "m", 0.005, 1, true, "descend only within this radial offset of the estimate"},
+    {"drop_radial_tol_m", P::kFloat, "m", 0.002, 0.2, false, "fast drop only within this radial offset of the estimate", 0.008},
+    {"drop_settle_s", P::kFloat, "s", 0, 10, false, "radial offset held inside drop_radial_tol_m this long before the drop", 0.5},
     {"v_des_mps", P::kFloat, "m/s", 0.05, 1, true, "descent rate in approach"},
     {"threshold_height_m", P::kFloat, "m", 0.05, 2, true, "height above the estimate where the fast drop starts"},
     {"drop_speed_mps", P::kFloat, "m/s", 0.05, 5, true, "setpoint speed of the fast final drop"},
@@ -140,6 +142,8 @@ bool read_params(const fsw::TableImage& t, AutonomyParams& out, const char** why
   c.waypoint_max_age_s = t.get_float("waypoint_max_age_s");
   c.rng_seed = static_cast<std::uint64_t>(t.get_int("rng_seed"));
   c.radial_tol_m = t.get_float("radial_tol_m");
+  c.drop_radial_tol_m = t.get_float("drop_radial_tol_m", 0.008);
+  c.drop_settle_s = t.get_float("drop_settle_s", 0.5);
   c.v_des_mps = t.get_float("v_des_mps");
   c.threshold_height_m = t.get_float("threshold_height_m");
   c.drop_speed_mps = t.get_float("drop_speed_mps");

@@ -85,6 +85,9 @@ bool StateMachine::config_valid(const AutonomyConfig& c, const char** why) {
   else if (c.max_per_vantage < 1) w = "max_per_vantage must be >= 1";
   else if (c.v_des_mps <= 0 || c.v_des_mps > 1.0) w = "v_des_mps out of (0, 1]";
   else if (c.radial_tol_m <= 0) w = "radial_tol_m must be > 0";
+  else if (c.drop_radial_tol_m <= 0 || c.drop_radial_tol_m > c.radial_tol_m)
+    w = "drop_radial_tol_m must be in (0, radial_tol_m]";
+  else if (c.drop_settle_s < 0) w = "drop_settle_s must be >= 0";
   else if (c.threshold_height_m <= 0 || c.threshold_height_m >= c.refine_height_m)
     w = "threshold_height_m must be in (0, refine_height_m)";
   else if (c.drop_speed_mps < c.v_des_mps) w = "drop_speed_mps must be >= v_des_mps";
@@ -137,7 +140,10 @@ void StateMachine::enter(Mode m, const AutonomyInput& in, const char* why) {
   emit(kEvTransition, 1, "%s -> %s (%s)", to_string(out_.mode), to_string(m), why);
   out_.mode = m;
   mode_entry_us_ = in.now_us;
-  out_.touchdown_armed = (m == Mode::kFinalDescent || m == Mode::kEmergencyLand || m == Mode::kLandHere);
+  // Armed wherever the gear can meet the platform: the approach descends over it on an
+  // estimate that may be wrong in height, so a contact there must be seen and cut too.
+  out_.touchdown_armed = (m == Mode::kApproach || m == Mode::kFinalDescent || m == Mode::kEmergencyLand ||
+                          m == Mode::kLandHere);
   out_.blind_descent = (m == Mode::kEmergencyLand);
   out_.max_speed_z_mps = 0;
   const bool on_ground = (m == Mode::kIdle || m == Mode::kMotorsOff || m == Mode::kTouchdown);
@@ -299,7 +305,12 @@ bool StateMachine::check_pose(const AutonomyInput& in) {
 const AutonomyOutput& StateMachine::tick(const AutonomyInput& in) {
   const bool pose_ok = check_pose(in);
   if (in.touchdown_detected && out_.touchdown_armed) {
-    if (out_.mode == Mode::kFinalDescent || out_.mode == Mode::kLandHere) finish(Outcome::kLanded);
+    if (out_.mode == Mode::kApproach) {
+      emit(kEvEarlyContact, 2, "contact in approach at %.3f m above the estimate", in.position_m[2] - final_m_[2]);
+    }
+    if (out_.mode == Mode::kFinalDescent || out_.mode == Mode::kLandHere || out_.mode == Mode::kApproach) {
+      finish(Outcome::kLanded);
+    }
     enter(Mode::kTouchdown, in, "touchdown detected");
   }
   if (!pose_ok && out_.mode != Mode::kEmergencyLand && out_.mode != Mode::kTouchdown) {
@@ -468,6 +479,7 @@ void StateMachine::ramp_to_vantage(const AutonomyInput& in) {
 
 void StateMachine::begin_approach(const AutonomyInput& in) {
   if (cfg_.mission == Mission::kLanding) {
+    drop_ok_ = false;
     set_sp(final_m_[0], final_m_[1], in.position_m[2], out_.yaw_rad);
     enter(Mode::kApproach, in, "estimate stable");
     return;
@@ -505,7 +517,15 @@ void StateMachine::run_approach(const AutonomyInput& in) {
     out_.setpoint_m[2] = std::fmax(out_.setpoint_m[2] - cfg_.v_des_mps * dt_s, floor_z);
   }
   out_.max_speed_z_mps = cfg_.v_des_mps;
-  if (in.position_m[2] - final_m_[2] <= cfg_.threshold_height_m + 0.02 && e_r <= cfg_.radial_tol_m) {
+  // The drop is short (~0.2 s) and cannot correct laterally: start it only from a settled hover.
+  if (e_r > cfg_.drop_radial_tol_m) {
+    drop_ok_ = false;
+  } else if (!drop_ok_) {
+    drop_ok_ = true;
+    drop_ok_since_us_ = in.now_us;
+  }
+  const bool settled = drop_ok_ && static_cast<double>(in.now_us - drop_ok_since_us_) * 1e-6 >= cfg_.drop_settle_s;
+  if (in.position_m[2] - final_m_[2] <= cfg_.threshold_height_m + 0.02 && settled) {
     set_sp(final_m_[0], final_m_[1], final_m_[2] - cfg_.drop_below_m, out_.yaw_rad);
     enter(Mode::kFinalDescent, in, "threshold height reached");
     out_.max_speed_z_mps = cfg_.drop_speed_mps;

@@ -15,6 +15,10 @@
 //                            in a row -> kAbort.
 //   phase timeout         -> kAbort (detection timeout: kHold with outcome no_target).
 //   final-descent timeout -> kAbort (no contact seen: never cut the motors blind in the air).
+//   contact in approach   -> the touchdown monitor is armed for the whole approach (the
+//                            vehicle is over the platform and descending): a detection cuts
+//                            the motors and ends in kTouchdown, outcome landed, with an event
+//                            saying it came early.
 #pragma once
 
 #include <cstdint>
@@ -83,6 +87,10 @@ struct AutonomyConfig {
   std::uint64_t rng_seed = 1;
   // Approach (landing).
   double radial_tol_m = 0.05;
+  // The fast drop starts only once the radial offset has stayed inside drop_radial_tol_m for
+  // drop_settle_s: the gear of the small platform (c) has about 12 mm to its edge.
+  double drop_radial_tol_m = 0.008;
+  double drop_settle_s = 0.5;
   double v_des_mps = 0.3;
   double threshold_height_m = 0.25;  // above the estimate: start of the fast final drop
   double drop_speed_mps = 1.5;
@@ -179,6 +187,7 @@ enum EventId : std::uint16_t {
   kEvEstimate = 16,
   kEvNoFit = 17,
   kEvOutcome = 18,
+  kEvEarlyContact = 19,  // touchdown detected in approach (before the final drop)
 };
 
 class StateMachine {
@@ -262,6 +271,8 @@ class StateMachine {
   bool have_final_ = false;
   double final_m_[3] = {0, 0, 0};
   double transit_s_m_ = 0;   // progress along the ingress line
+  std::uint64_t drop_ok_since_us_ = 0;  // approach: radial offset inside drop tolerance since
+  bool drop_ok_ = false;
   std::uint32_t waypoints_ignored_ = 0;
   AutonomyEvent ev_[kEventQueue];
   std::uint32_t ev_head_ = 0, ev_count_ = 0, ev_dropped_ = 0;

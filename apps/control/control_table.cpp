@@ -27,6 +27,7 @@ const fsw::ParamDesc kParams[] = {
     {"kd_z", P::kFloat, "1/s", 0, 30, true, "vertical derivative gain"},
     {"i_limit_xy_mps2", P::kFloat, "m/s^2", 0, 5, true, "lateral integrator clamp"},
     {"i_limit_z_mps2", P::kFloat, "m/s^2", 0, 8, true, "vertical integrator clamp"},
+    {"i_zone_xy_m", P::kFloat, "m", 0.005, 1, false, "lateral integrator runs only within this horizontal error", 0.15},
     {"max_tilt_rad", P::kFloat, "rad", 0.05, 0.7, true, "tilt limit"},
     {"thrust_min_n", P::kFloat, "N", 0, 50, true, "lowest collective thrust in flight"},
     {"thrust_max_n", P::kFloat, "N", 1, 100, true, "highest collective thrust"},
@@ -63,6 +64,7 @@ ControlParams read_params(const fsw::TableImage& t) {
   g.kd_z = t.get_float("kd_z");
   g.i_limit_xy_mps2 = t.get_float("i_limit_xy_mps2");
   g.i_limit_z_mps2 = t.get_float("i_limit_z_mps2");
+  g.i_zone_xy_m = t.get_float("i_zone_xy_m", 0.15);
   g.max_tilt_rad = t.get_float("max_tilt_rad");
   g.thrust_min_n = t.get_float("thrust_min_n");
   g.thrust_max_n = t.get_float("thrust_max_n");

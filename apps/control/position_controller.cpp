@@ -96,6 +96,7 @@ fsw::dev::AttitudeCommand PositionController::step(const ControlInput& in, const
     const double i_term = ki[i] * integ_[i];
     a[i] = aff[i] + kp[i] * err[i] + i_term + kd[i] * (vff[i] - in.velocity_mps[i]);
   }
+  const double err_xy_m = std::sqrt(err[0] * err[0] + err[1] * err[1]);
   // Limits. Vertical first (it sets the tilt budget), then tilt on the lateral demand.
   const double az_raw = a[2];
   a[2] = clampd(a[2], -g_.max_accel_down_mps2, g_.max_accel_up_mps2);
@@ -125,7 +126,8 @@ fsw::dev::AttitudeCommand PositionController::step(const ControlInput& in, const
     // Only integrate on an axis whose setpoint is at rest: during a slew the tracking lag is
     // transient, and integrating it only buys overshoot and a slow settle.
     const bool slewing = vff[i] != 0.0;
-    if ((!sat || helps) && !slewing) integ_[i] += err[i] * dt_s;
+    const bool outside_zone = (i < 2) && err_xy_m > g_.i_zone_xy_m;
+    if ((!sat || helps) && !slewing && !outside_zone) integ_[i] += err[i] * dt_s;
     if (ki[i] > 0) integ_[i] = clampd(integ_[i], -ilim[i] / ki[i], ilim[i] / ki[i]);
     diag_.integrator_mps2[i] = ki[i] * integ_[i];
     diag_.tracked_setpoint_m[i] = tracked_m_[i];

@@ -13,14 +13,19 @@
 namespace control {
 
 struct ControlGains {
-  double kp_xy = 2.0;         // (m/s^2) per m
-  double ki_xy = 1.0;         // (m/s^2) per (m s)
-  double kd_xy = 2.6;         // (m/s^2) per (m/s)
+  double kp_xy = 4.0;         // (m/s^2) per m
+  double ki_xy = 0.6;         // (m/s^2) per (m s)
+  double kd_xy = 4.0;         // (m/s^2) per (m/s)
   double kp_z = 4.0;
   double ki_z = 1.0;
   double kd_z = 3.2;
   double i_limit_xy_mps2 = 1.5;   // integrator contribution clamp
   double i_limit_z_mps2 = 3.0;
+  // Lateral integrator zone: integrate only while the horizontal tracking error is inside
+  // it. The integrator is there for a steady push (wind, trim); integrating the transient of
+  // a move winds it up and the vehicle overshoots and creeps back for seconds (it put a
+  // landing_c touchdown 18 mm off the estimate with 12 mm of gear margin).
+  double i_zone_xy_m = 0.15;  // > the P-only offset of a 0.5 m/s^2 push (0.125 m at kp 4)
   double max_tilt_rad = 0.35;
   double thrust_min_n = 1.0;
   double thrust_max_n = 24.0;

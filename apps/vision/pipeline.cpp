@@ -78,6 +78,7 @@ void VisionPipeline::reset() {
   head_ = -1;
   frames_ = 0;
   for (Slot& s : slots_) s.used = false;
+  footprint_ref_.reset();
 }
 
 bool VisionPipeline::extract(const FrameIn& in, Slot& s) {
@@ -392,6 +393,17 @@ bool VisionPipeline::solve_landing(const Slot& ref, const Slot& cur, int np, boo
     // Platform centre: the minimum-area rectangle of the features on the top plane.
     if (!aim_at_footprint(cur, plat_c, np, ax, ay)) {
       r.reason = Reject::kBadGeometry;
+      return false;
+    }
+    // Features over only part of the top (the rest not tracked since the reference frame)
+    // give a small footprint whose centre is off the platform's: counted as partly in view.
+    // Every footprint teaches the reference (a short ring): stray floor matches during
+    // takeoff (epipole at the nadir) make 0.2 m^2 "platforms" that must age out quickly.
+    const double area_m2 = last_footprint_.length_m * last_footprint_.width_m;
+    const bool complete = footprint_ref_.complete(area_m2);
+    footprint_ref_.add(area_m2);
+    if (!complete) {
+      r.reason = Reject::kPlatformAtEdge;
       return false;
     }
     const Point2 a = project_normalised(p_.camera, ax, ay);

@@ -146,6 +146,7 @@ class VisionPipeline {
   std::vector<Eigen::Vector2d> plat_xy_;  // world xy of the platform inliers (start-up sized)
   std::vector<double> plat_work_;
   PlatformFootprint last_footprint_;
+  FootprintReference footprint_ref_;
 };
 
 }  // namespace vision

@@ -132,10 +132,14 @@ int main(int argc, char** argv) {
     }
     vision::synth::add_result(ra, rp, gen.cam, spec.height_m, full);
     if (verbose) {
-      std::fprintf(stderr, "pair %d valid=%d reason=%s m=%d n1=%d n2=%d base=%.3f h=%.4f err_h=%.4f rms=%.2e->%.2e rot=%.4f\n", i,
+      // Waypoint to the true top centre (the aim point's bias), and where the camera was.
+      const Eigen::Vector2d c_off = ra.waypoint_w.head<2>() - full.centre_xy;
+      const Eigen::Vector2d cam_off = rp.pose2.p_w.head<2>() - full.centre_xy;
+      std::fprintf(stderr, "pair %d valid=%d reason=%s m=%d n1=%d n2=%d base=%.3f h=%.4f err_h=%.4f rms=%.2e->%.2e rot=%.4f"
+                   " centre_off=(%+.4f %+.4f) cam_off=(%+.3f %+.3f %.2f)\n", i,
                    ra.valid, vision::to_string(ra.reason), ra.n_matches, ra.n_plane1_inliers, ra.n_plane2_inliers,
                    ra.baseline_m, ra.platform_height_m, ra.platform_height_m - spec.height_m, ra.align_rms_before,
-                   ra.align_rms_after, ra.rot_err_rad);
+                   ra.align_rms_after, ra.rot_err_rad, c_off.x(), c_off.y(), cam_off.x(), cam_off.y(), rp.pose2.p_w.z());
     }
     vision::synth::add_result(rs, rp, gen.cam, spec.height_m, single);
   }

@@ -203,19 +203,100 @@ TEST(StateMachine, FullLandingSequence) {
   CHECK_FALSE(s.sm.output().motors_enabled);
 }
 
-TEST(StateMachine, TouchdownMonitorArmedOnlyInFinalDescent) {
+// Armed wherever the gear can meet the platform (approach and final descent: a wrong height
+// estimate puts the contact in approach), never in takeoff, search or refinement.
+TEST(StateMachine, TouchdownMonitorArmedOnlyOverThePlatform) {
   Sim s(landing_cfg());
   s.fly_to_hold();
   s.cmd(Command::kStart);
-  bool armed_outside_final = false, armed_in_final = false;
+  bool armed_elsewhere = false, armed_in_final = false, armed_in_approach = false, saw_approach = false;
   for (int k = 0; k < 2400 && s.sm.mode() != Mode::kMotorsOff; ++k) {
     s.run(0.05);
     const bool armed = s.sm.output().touchdown_armed;
     if (s.sm.mode() == Mode::kFinalDescent) armed_in_final |= armed;
-    else if (s.sm.mode() != Mode::kTouchdown) armed_outside_final |= armed;
+    else if (s.sm.mode() == Mode::kApproach) { saw_approach = true; armed_in_approach |= armed; }
+    else if (s.sm.mode() != Mode::kTouchdown) armed_elsewhere |= armed;
   }
+  CHECK(saw_approach);
+  CHECK(armed_in_approach);
   CHECK(armed_in_final);
-  CHECK_FALSE(armed_outside_final);
+  CHECK_FALSE(armed_elsewhere);
+}
+
+namespace {
+// Runs the sim into approach and returns the tick input with the vehicle at threshold height
+// over the estimate, offset laterally by off_m along x.
+AutonomyInput hold_at_threshold(Sim& s, double off_m) {
+  s.fly_to_hold();
+  s.cmd(Command::kStart);
+  for (int k = 0; k < 2400 && s.sm.mode() != Mode::kApproach; ++k) s.run(0.05);
+  CHECK(s.sm.mode() == Mode::kApproach);
+  double est[3];
+  CHECK(s.sm.final_estimate(est));
+  AutonomyInput in = s.in();
+  in.position_m[0] = est[0] + off_m;
+  in.position_m[1] = est[1];
+  in.position_m[2] = est[2] + 0.25;
+  return in;
+}
+}  // namespace
+
+// landing_c (21.6 x 27.9 cm top, gear 15 cm square) crashed: the drop started 18 mm off the
+// estimate, inside radial_tol_m but past the 12 mm the gear has to the edge. The drop now
+// needs the offset inside drop_radial_tol_m, held for drop_settle_s.
+TEST(StateMachine, FinalDropWaitsForSettledSmallOffset) {
+  AutonomyConfig c = landing_cfg();
+  c.radial_tol_m = 0.03;
+  c.threshold_height_m = 0.25;
+  c.drop_radial_tol_m = 0.008;
+  c.drop_settle_s = 0.5;
+  Sim s(c);
+  AutonomyInput in = hold_at_threshold(s, 0.018);  // inside radial_tol_m, outside the drop tolerance
+  for (int k = 0; k < 60; ++k) {
+    in.now_us += 50000;
+    s.sm.tick(in);
+  }
+  CHECK(s.sm.mode() == Mode::kApproach);
+  double est[3];
+  s.sm.final_estimate(est);
+  in.position_m[0] = est[0] + 0.004;
+  int ticks_to_drop = 0;
+  for (; ticks_to_drop < 40 && s.sm.mode() == Mode::kApproach; ++ticks_to_drop) {
+    in.now_us += 50000;
+    s.sm.tick(in);
+  }
+  CHECK(s.sm.mode() == Mode::kFinalDescent);
+  CHECK(ticks_to_drop >= 10);  // 0.5 s at 20 Hz
+  CHECK(ticks_to_drop <= 12);
+}
+
+// A contact in approach (height estimate too low) must end with the motors cut and the
+// outcome landed, never a vehicle pushing on the platform with the monitor disarmed.
+TEST(StateMachine, ContactInApproachCutsMotors) {
+  Sim s(landing_cfg());
+  AutonomyInput in = hold_at_threshold(s, 0.0);
+  in.position_m[2] += 0.3;  // well above the threshold: still descending in approach
+  in.now_us += 50000;
+  s.sm.tick(in);
+  CHECK(s.sm.mode() == Mode::kApproach);
+  CHECK(s.sm.output().touchdown_armed);
+  AutonomyEvent e;
+  while (s.sm.pop_event(e)) {
+  }
+  in.touchdown_detected = true;
+  in.now_us += 50000;
+  s.sm.tick(in);
+  CHECK(s.sm.mode() == Mode::kMotorsOff);  // touchdown -> motors off in the same tick
+  CHECK_FALSE(s.sm.output().motors_enabled);
+  CHECK_FALSE(s.sm.output().touchdown_armed);
+  CHECK(s.sm.outcome() == Outcome::kLanded);
+  bool early = false, touchdown = false;
+  while (s.sm.pop_event(e)) {
+    early |= (e.id == kEvEarlyContact);
+    touchdown |= (e.id == kEvTransition && std::strstr(e.text, "touchdown detected") != nullptr);
+  }
+  CHECK(early);
+  CHECK(touchdown);
 }
 
 TEST(StateMachine, DescendsOnlyInsideRadialTolerance) {

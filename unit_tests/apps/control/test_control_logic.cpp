@@ -169,3 +169,42 @@ TEST(PositionController, YawSlewedAndWrapped) {
   for (int k = 0; k < 100; ++k) cmd = pc.step(pm.input(0, 3.0), sp, 0.01);
   DOUBLES_EQUAL(-3.0, cmd.yaw_rad, 1e-6);
 }
+
+// landing_c crashed after an approach that overshot the estimate by 18 mm and crept back for
+// seconds: the old lateral gains (kp 2, ki 1, kd 2.6) have a slow, lightly damped integrator
+// mode. A 0.3 m move must settle with at most 5 mm overshoot and hold within 3 mm, 4 s after
+// the setpoint arrives (the gear of platform c has 12 mm to the edge).
+TEST(PositionController, LateralMoveSettlesWithoutOvershoot) {
+  Setpoint sp;
+  sp.position_m[2] = 1.0;
+  pc.reset(pm.input(0, 0));
+  sp.position_m[0] = 0.3;
+  const double dt = 0.01;
+  double overshoot = 0, late_err = 0;
+  for (int k = 0; k < 800; ++k) {
+    const auto cmd = pc.step(pm.input(static_cast<std::uint64_t>(k) * 10000, 0.0), sp, dt);
+    pm.step(cmd, dt);
+    overshoot = std::fmax(overshoot, pm.p[0] - 0.3);
+    if (k >= 400) late_err = std::fmax(late_err, std::hypot(pm.p[0] - 0.3, pm.p[1]));
+  }
+  CHECK(overshoot < 0.005);
+  CHECK(late_err < 0.003);
+}
+
+// The integrator only runs inside i_zone_xy_m: a vehicle held far from its setpoint (a long
+// move, a shove) must not wind it up.
+TEST(PositionController, LateralIntegratorIdleOutsideZone) {
+  Setpoint sp;
+  sp.position_m[2] = 1.0;
+  pc.reset(pm.input(0, 0));
+  pm.p[0] = -(pc.gains().i_zone_xy_m + 0.05);  // pinned outside the zone
+  for (int k = 0; k < 300; ++k) {
+    (void)pc.step(pm.input(static_cast<std::uint64_t>(k) * 10000, 0.0), sp, 0.01);
+  }
+  DOUBLES_EQUAL(0.0, pc.diag().integrator_mps2[0], 1e-12);
+  pm.p[0] = -(pc.gains().i_zone_xy_m - 0.05);  // inside: integrates toward the setpoint
+  for (int k = 300; k < 400; ++k) {
+    (void)pc.step(pm.input(static_cast<std::uint64_t>(k) * 10000, 0.0), sp, 0.01);
+  }
+  CHECK(pc.diag().integrator_mps2[0] > 0.0);
+}
