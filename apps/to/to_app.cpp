@@ -42,36 +42,17 @@ ToApp::ToApp() : fsw::App("to"), table_(kToTableSchema) {}
 std::unique_ptr<fsw::App> make_to_app() { return std::unique_ptr<fsw::App>(new ToApp()); }
 
 void ToApp::register_messages(fsw::MessageDictionary& dict) const {
-  fsw::MessageDesc noop;
-  noop.name = "TO.NOOP";
-  noop.mid = kToCmdMid;
-  noop.kind = fsw::MsgKind::kCommand;
-  noop.function_code = kFcNoop;
-  noop.size = sizeof(ToNoArgCmd);
-  noop.description = "No-op: increments the to command counter";
-  dict.add(noop);
-  fsw::MessageDesc reset = noop;
-  reset.name = "TO.RESET_COUNTERS";
-  reset.function_code = kFcResetCounters;
-  reset.description = "Zero to's counters";
-  dict.add(reset);
-  fsw::MessageDesc hk;
-  hk.name = "TO.HK";
-  hk.mid = kToHkMid;
-  hk.kind = fsw::MsgKind::kTelemetry;
-  hk.size = sizeof(ToHkPkt);
-  hk.description = "Telemetry output housekeeping";
-  hk.fields = kHkFields;
-  hk.field_count = sizeof(kHkFields) / sizeof(kHkFields[0]);
-  dict.add(hk);
-  fsw::MessageDesc img = hk;
-  img.name = "TO.IMAGE_SEGMENT";
-  img.mid = kToImageSegmentMid;
-  img.size = sizeof(ImageSegmentPkt);
-  img.description = "One segment of a downlinked diagnostic JPEG (gnd images reassembles)";
-  img.fields = kImageFields;
-  img.field_count = sizeof(kImageFields) / sizeof(kImageFields[0]);
-  dict.add(img);
+  using fsw::MsgKind;
+  // Refused descriptions are counted by the dictionary; the executive then does not start us.
+  fsw::add_message(dict, "TO.NOOP", kToCmdMid, MsgKind::kCommand, kFcNoop, sizeof(ToNoArgCmd),
+                   "No-op: increments the to command counter");
+  fsw::add_message(dict, "TO.RESET_COUNTERS", kToCmdMid, MsgKind::kCommand, kFcResetCounters, sizeof(ToNoArgCmd),
+                   "Zero to's counters");
+  fsw::add_message(dict, "TO.HK", kToHkMid, MsgKind::kTelemetry, 0, sizeof(ToHkPkt), "Telemetry output housekeeping",
+                   kHkFields, sizeof(kHkFields) / sizeof(kHkFields[0]));
+  fsw::add_message(dict, "TO.IMAGE_SEGMENT", kToImageSegmentMid, MsgKind::kTelemetry, 0, sizeof(ImageSegmentPkt),
+                   "One segment of a downlinked diagnostic JPEG (gnd images reassembles)", kImageFields,
+                   sizeof(kImageFields) / sizeof(kImageFields[0]));
 }
 
 void ToApp::register_tables(fsw::TableCatalog& cat) const { cat.add(&kToTableSchema); }

@@ -55,42 +55,19 @@ void describe_table_service(MessageDictionary& dict) {
       FSW_FIELD(TablesHkPacket, pending, kU8, "", "1: activation requested, waiting for the app's cycle"),
       FSW_FIELD(TablesHkPacket, has_active, kU8, "", "1: the table has an active image"),
   };
-  MessageDesc d;
-  d.name = "TABLES.HK";
-  d.mid = kTablesHkMid;
-  d.size = sizeof(TablesHkPacket);
-  d.description = "Status of every registered table (executive table service), each exec cycle";
-  d.fields = kHk;
-  d.field_count = sizeof kHk / sizeof kHk[0];
-  (void)dict.add(d);
-  struct Cmd {
-    const char* name;
-    std::uint8_t fc;
-    std::uint16_t size;
-    const char* desc;
-    const FieldDesc* f;
-    std::uint16_t n;
-  };
-  const Cmd cmds[] = {
-      {"EXEC.TABLE_LOAD", kExecFcTableLoad, sizeof(ExecTableFileCmd),
-       "Parse + validate a table file into the table's inactive buffer and hold it for TABLE_ACTIVATE", kLoad, 2},
-      {"EXEC.TABLE_ACTIVATE", kExecFcTableActivate, sizeof(ExecTableCmd),
-       "Release the loaded table: the owning app swaps it in at its next cycle", kAct, 1},
-      {"EXEC.TABLE_DUMP", kExecFcTableDump, sizeof(ExecTableFileCmd),
-       "Write the active table as TOML into the dump directory; the event reports its CRC", kDump, 2},
-  };
-  for (const Cmd& c : cmds) {
-    MessageDesc m;
-    m.name = c.name;
-    m.mid = kExecCmdMid;
-    m.kind = MsgKind::kCommand;
-    m.function_code = c.fc;
-    m.size = c.size;
-    m.description = c.desc;
-    m.fields = c.f;
-    m.field_count = c.n;
-    (void)dict.add(m);
-  }
+  (void)add_message(dict, "TABLES.HK", kTablesHkMid, MsgKind::kTelemetry, 0, sizeof(TablesHkPacket),
+                    "Status of every registered table (executive table service), each exec cycle", kHk,
+                    sizeof kHk / sizeof kHk[0]);
+  (void)add_message(dict, "EXEC.TABLE_LOAD", kExecCmdMid, MsgKind::kCommand, kExecFcTableLoad,
+                    sizeof(ExecTableFileCmd),
+                    "Parse + validate a table file into the table's inactive buffer and hold it for TABLE_ACTIVATE",
+                    kLoad, 2);
+  (void)add_message(dict, "EXEC.TABLE_ACTIVATE", kExecCmdMid, MsgKind::kCommand, kExecFcTableActivate,
+                    sizeof(ExecTableCmd), "Release the loaded table: the owning app swaps it in at its next cycle",
+                    kAct, 1);
+  (void)add_message(dict, "EXEC.TABLE_DUMP", kExecCmdMid, MsgKind::kCommand, kExecFcTableDump,
+                    sizeof(ExecTableFileCmd),
+                    "Write the active table as TOML into the dump directory; the event reports its CRC", kDump, 2);
 }
 
 // String arguments must be NUL-terminated inside their field.
@@ -124,21 +101,11 @@ void describe_exec(MessageDictionary& dict) {
       FSW_FIELD(SbStatsPacket, mid_publish_count, kU32, "", "publish count per listed mid"),
       FSW_FIELD(SbStatsPacket, mid_drop_count, kU32, "", "drop count per listed mid"),
   };
-  MessageDesc d;
-  d.name = "EXEC.HK";
-  d.mid = kExecHkMid;
-  d.size = sizeof(ExecHkPacket);
-  d.description = "Executive housekeeping";
-  d.fields = kHk;
-  d.field_count = sizeof kHk / sizeof kHk[0];
-  (void)dict.add(d);
-  d.name = "SB.STATS";
-  d.mid = kSbStatsMid;
-  d.size = sizeof(SbStatsPacket);
-  d.description = "Software bus statistics: per pipe depth, high-water mark, drops; per msg id counts";
-  d.fields = kSb;
-  d.field_count = sizeof kSb / sizeof kSb[0];
-  (void)dict.add(d);
+  (void)add_message(dict, "EXEC.HK", kExecHkMid, MsgKind::kTelemetry, 0, sizeof(ExecHkPacket),
+                    "Executive housekeeping", kHk, sizeof kHk / sizeof kHk[0]);
+  (void)add_message(dict, "SB.STATS", kSbStatsMid, MsgKind::kTelemetry, 0, sizeof(SbStatsPacket),
+                    "Software bus statistics: per pipe depth, high-water mark, drops; per msg id counts", kSb,
+                    sizeof kSb / sizeof kSb[0]);
   static const char* const kNames[] = {"EXEC.NOOP", "EXEC.RESET_COUNTERS", "EXEC.RESET_SCHED_STATS",
                                        "EXEC.RESET_EVENT_FILTERS"};
   static const char* const kDesc[] = {"No-op: increments the command counter, raises an INFO event",
@@ -146,14 +113,7 @@ void describe_exec(MessageDictionary& dict) {
                                       "Reset scheduler statistics (lateness, slips, max times)",
                                       "Clear event rate-limit filters"};
   for (std::uint8_t fc = 0; fc < 4; ++fc) {
-    MessageDesc c;
-    c.name = kNames[fc];
-    c.mid = kExecCmdMid;
-    c.kind = MsgKind::kCommand;
-    c.function_code = fc;
-    c.size = kCmdHeaderSize;
-    c.description = kDesc[fc];
-    (void)dict.add(c);
+    (void)add_message(dict, kNames[fc], kExecCmdMid, MsgKind::kCommand, fc, kCmdHeaderSize, kDesc[fc]);
   }
   describe_table_service(dict);
 }

@@ -70,7 +70,6 @@ void DriverHealthMonitor::rebase() {
 
 void register_drivers_messages(fsw::MessageDictionary& dict) {
   using fsw::FieldDesc;
-  using fsw::MessageDesc;
   using fsw::MsgKind;
   static const FieldDesc kHk[] = {
       FSW_FIELD(DriversHkPacket, common.cmd_count, kU16, "", "commands accepted"),
@@ -102,32 +101,14 @@ void register_drivers_messages(fsw::MessageDictionary& dict) {
       FSW_FIELD(DriversHkPacket, motor_cuts, kU32, "", "motor cuts"),
       FSW_FIELD(DriversHkPacket, motor_cut_failures, kU32, "", "cuts whose GPIO or CAN path failed"),
   };
-  MessageDesc d;
-  d.name = "DRIVERS.HK";
-  d.mid = kDriversHkMid;
-  d.size = sizeof(DriversHkPacket);
-  d.description = "Real-driver health: CAN bus state, pose link counters, motor switch (bench and flight only)";
-  d.fields = kHk;
-  d.field_count = sizeof kHk / sizeof kHk[0];
-  (void)dict.add(d);
-  const struct {
-    const char* name;
-    std::uint8_t fc;
-    const char* desc;
-  } cmds[] = {
-      {"DRIVERS.NOOP", fsw::kFcNoop, "No-op: counts and raises an INFO event"},
-      {"DRIVERS.RESET_COUNTERS", fsw::kFcResetCounters, "Reset command counters and the drivers' counters"},
-  };
-  for (const auto& c : cmds) {
-    MessageDesc m;
-    m.name = c.name;
-    m.mid = kDriversCmdMid;
-    m.kind = MsgKind::kCommand;
-    m.function_code = c.fc;
-    m.size = sizeof(fsw::CmdHeader);
-    m.description = c.desc;
-    (void)dict.add(m);
-  }
+  // Refused descriptions are counted by the dictionary; the executive then does not start us.
+  fsw::add_message(dict, "DRIVERS.HK", kDriversHkMid, MsgKind::kTelemetry, 0, sizeof(DriversHkPacket),
+                   "Real-driver health: CAN bus state, pose link counters, motor switch (bench and flight only)",
+                   kHk, sizeof kHk / sizeof kHk[0]);
+  fsw::add_message(dict, "DRIVERS.NOOP", kDriversCmdMid, MsgKind::kCommand, fsw::kFcNoop, sizeof(fsw::CmdHeader),
+                   "No-op: counts and raises an INFO event");
+  fsw::add_message(dict, "DRIVERS.RESET_COUNTERS", kDriversCmdMid, MsgKind::kCommand, fsw::kFcResetCounters,
+                   sizeof(fsw::CmdHeader), "Reset command counters and the drivers' counters");
 }
 
 void DriversApp::register_messages(fsw::MessageDictionary& dict) const { register_drivers_messages(dict); }
