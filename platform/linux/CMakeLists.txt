@@ -42,6 +42,6 @@ if(TARGET sim_world AND TARGET platform_linux_exec AND NOT FSW_FLIGHT
    AND EXISTS ${CMAKE_SOURCE_DIR}/platform/sim/sil/sil_report.hpp)
   add_executable(bench_sim bench/bench_sim_main.cpp bench/sim_bench_world.cpp bench/hil_ground.cpp)
   target_include_directories(bench_sim PRIVATE ${CMAKE_SOURCE_DIR})
-  target_link_libraries(bench_sim PRIVATE platform_linux_bench platform_linux_exec sim_world sil_runner
+  target_link_libraries(bench_sim PRIVATE platform_linux_bench platform_linux_exec sim_world sil_runner sil_tables
     autonomy_app CLI11::CLI11)
 endif()

@@ -147,6 +147,9 @@ void BenchRunner::run(const std::atomic<bool>* stop, StepHook hook, void* user) 
     const std::uint64_t now = clock.now_us();
     if (now > t) {
       ++counters_.overruns;  // late: the world integrates up to now; no catch-up burst of steps
+      const std::uint64_t late = now - t;
+      if (late > counters_.max_late_us) counters_.max_late_us = late;
+      if (late > cfg_.pose_deadline_us) ++counters_.pose_deadline_misses;
       t = now;
       continue;
     }

@@ -50,11 +50,16 @@ struct BenchLinkConfig {
   std::uint32_t step_us = 1000;          // world step and link service period
   std::uint32_t esc_status_period_us = 50000;
   std::uint64_t max_duration_us = 120000000;
+  // A step later than this is a pose deadline miss: the flight side's pose gap then exceeds
+  // two 100 Hz periods, well on the way to its 50 ms stale bound, because of the bench.
+  std::uint32_t pose_deadline_us = 20000;
 };
 
 struct BenchCounters {
   std::uint64_t steps = 0;
   std::uint32_t overruns = 0;          // a step that started after its deadline
+  std::uint32_t pose_deadline_misses = 0;  // steps later than pose_deadline_us (machine too loaded)
+  std::uint64_t max_late_us = 0;           // the latest any step started after its deadline
   std::uint32_t pose_sent = 0;
   std::uint32_t imu_frames_sent = 0;
   std::uint32_t camera_frames_sent = 0;

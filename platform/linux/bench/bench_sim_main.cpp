@@ -6,6 +6,8 @@
 //   bench_sim --scenario FILE [--links tables/hil/bench.toml] [--report R.json] [--summary]
 //       run the world, link it to fsw --hil, play the operator (TAKEOFF, then START), and
 //       write the same report as make sim (platform/sim/sil/sil_report.hpp).
+#include <pthread.h>
+#include <sched.h>
 #include <signal.h>
 
 #include <CLI/CLI.hpp>
@@ -26,6 +28,7 @@
 #include "driver_set.hpp"
 #include "hil_ground.hpp"
 #include "sil_report.hpp"
+#include "sil_tables.hpp"
 #include "sim_bench_world.hpp"
 
 namespace {
@@ -33,36 +36,10 @@ namespace {
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop.store(true); }
 
-bool read_file(const std::string& path, std::string& out) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return false;
-  std::ostringstream s;
-  s << f.rdbuf();
-  out = s.str();
-  return true;
-}
-
-// Replaces the value of a top-level "key = ..." line, or appends it.
-void set_key(std::string& toml, const std::string& key, const std::string& value) {
-  std::istringstream in(toml);
-  std::ostringstream out;
-  std::string line;
-  bool done = false;
-  while (std::getline(in, line)) {
-    const std::size_t p = line.find_first_not_of(" \t");
-    if (!done && p != std::string::npos && line.compare(p, key.size(), key) == 0) {
-      const std::size_t q = line.find_first_not_of(" \t", p + key.size());
-      if (q != std::string::npos && line[q] == '=') {
-        out << key << " = " << value << "\n";
-        done = true;
-        continue;
-      }
-    }
-    out << line << "\n";
-  }
-  if (!done) out << key << " = " << value << "\n";
-  toml = out.str();
-}
+// Table text edits and the scenario's overrides are the SIL runner's own
+// (platform/sim/sil/sil_tables.hpp), so a bench run flies the configuration make sim flies.
+using sil::read_file;
+using sil::set_key;
 
 // Appends items to a one-line TOML array "key = [a, b]" (keeps what is there).
 void append_array(std::string& toml, const std::string& key, const std::string& items) {
@@ -77,83 +54,6 @@ void append_array(std::string& toml, const std::string& key, const std::string& 
   if (open == std::string::npos || close == std::string::npos) return;
   const bool empty = toml.find_first_not_of(" \t", open + 1) == close;
   toml.insert(close, (empty ? "" : ", ") + items);
-}
-
-std::string fmt(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6f", v);  // same text as the SIL runner writes
-  return b;
-}
-
-std::string array_of(const double* v, std::size_t n) {
-  std::string s = "[";
-  for (std::size_t i = 0; i < n; ++i) s += (i ? ", " : "") + fmt(v[i]);
-  return s + "]";
-}
-
-// The scenario's camera, search pattern and mission, applied to the bench tables exactly as
-// the SIL runner applies them (platform/sim/sil/sil_runner.cpp, make_run_tables), so that a
-// bench run flies the same configuration as make sim.
-void camera_overrides(std::string& cam, const sim::Scenario& sc) {
-  const sim::CameraSpec& c = sc.camera;
-  set_key(cam, "source", "\"sim\"");  // the device the executive hands over (UDP link on the bench)
-  set_key(cam, "width", std::to_string(c.width_px));
-  set_key(cam, "height", std::to_string(c.height_px));
-  set_key(cam, "fx", fmt(c.fx_px));
-  set_key(cam, "fy", fmt(c.fy_px));
-  set_key(cam, "cx", fmt(c.cx_px));
-  set_key(cam, "cy", fmt(c.cy_px));
-  set_key(cam, "k1", fmt(c.k1));
-  set_key(cam, "k2", fmt(c.k2));
-  set_key(cam, "exposure_us", std::to_string(static_cast<long>(c.exposure_us)));
-  set_key(cam, "lever_arm_m", array_of(c.lever_arm_m.data(), 3));
-  if (c.mount == sim::MountKind::kCustom) {
-    const double* r = c.rotation_cb.data();
-    const double rpy[3] = {std::atan2(r[7], r[8]) * 180.0 / M_PI, std::asin(-r[6]) * 180.0 / M_PI,
-                           std::atan2(r[3], r[0]) * 180.0 / M_PI};
-    set_key(cam, "mount", "\"custom\"");
-    set_key(cam, "mount_rpy_deg", array_of(rpy, 3));
-  } else {
-    set_key(cam, "mount", c.mount == sim::MountKind::kForward ? "\"forward\"" : "\"down\"");
-  }
-}
-
-void autonomy_overrides(std::string& aut, const sim::Scenario& sc) {
-  if (sc.mission.kind == sim::MissionKind::kIngress) {
-    const double h = sc.mission.search_heading_deg * M_PI / 180.0;
-    const double tx = -std::sin(h), ty = std::cos(h);
-    const double r = sc.mission.search_radius_m;
-    const double cx = sc.mission.search_center_xy_m[0], cy = sc.mission.search_center_xy_m[1];
-    const double z = sc.mission.takeoff_altitude_m;
-    const double xs[3] = {cx - tx * r, cx + tx * r, cx};
-    const double ys[3] = {cy - ty * r, cy + ty * r, cy};
-    const double zs[3] = {z, z, z};
-    set_key(aut, "mission", "\"ingress\"");
-    set_key(aut, "ingress_yaw_rad", fmt(h));
-    set_key(aut, "search_x_m", array_of(xs, 3));
-    set_key(aut, "search_y_m", array_of(ys, 3));
-    set_key(aut, "search_z_m", array_of(zs, 3));
-    set_key(aut, "takeoff_alt_m", fmt(z));
-    return;
-  }
-  const double cx = sc.mission.search_center_xy_m[0], cy = sc.mission.search_center_xy_m[1];
-  const double r = sc.mission.search_radius_m;
-  const int lanes = std::max(2, std::min(8, static_cast<int>(std::ceil(2.0 * r / 1.0)) + 1));
-  double xs[16], ys[16], zs[16];
-  int n = 0;
-  for (int i = 0; i < lanes && n + 2 <= 16; ++i) {
-    const double y = cy - r + (2.0 * r) * i / (lanes - 1);
-    const bool fwd = (i % 2) == 0;
-    xs[n] = fwd ? cx - r : cx + r;
-    ys[n] = y;
-    xs[n + 1] = fwd ? cx + r : cx - r;
-    ys[n + 1] = y;
-    n += 2;
-  }
-  for (int i = 0; i < n; ++i) zs[i] = 1.5;
-  set_key(aut, "search_x_m", array_of(xs, static_cast<std::size_t>(n)));
-  set_key(aut, "search_y_m", array_of(ys, static_cast<std::size_t>(n)));
-  set_key(aut, "search_z_m", array_of(zs, static_cast<std::size_t>(n)));
 }
 
 int prepare_tables(const std::string& src, const std::string& dst, const sim::Scenario* sc) {
@@ -172,12 +72,8 @@ int prepare_tables(const std::string& src, const std::string& dst, const sim::Sc
       rc = 1;
       continue;
     }
-    if (sc != nullptr && name == "camera.toml") {
-      camera_overrides(text, *sc);
-    } else if (sc != nullptr && name == "autonomy.toml") {
-      autonomy_overrides(text, *sc);
-    } else if (sc != nullptr && name == "vision.toml") {
-      set_key(text, "mode", sc->mission.kind == sim::MissionKind::kIngress ? "\"ingress\"" : "\"landing\"");
+    if (sc != nullptr && sil::apply_scenario_overrides(name, text, *sc)) {
+      // camera, autonomy (search pattern, mission) and vision mode, exactly as in SIL
     } else if (name == "ci.toml") {
       set_key(text, "mode", "\"bench\"");
       set_key(text, "allow_unauthenticated", "true");
@@ -350,6 +246,25 @@ void classify(Run& r, const sim::Scenario& sc) {
   else rep.outcome = "timeout";
 }
 
+// Whether the bench itself kept real time: a run on a machine too loaded for it says so in
+// one line (make hil and the kill test read it) instead of passing for a flight failure.
+// Thresholds: any pose deadline miss (a bench-made pose gap > pose_deadline_us), or more than
+// 10 % of the camera frames not rendered in time.
+void print_realtime_health(const plat::BenchCounters& c, std::uint32_t camera_skipped, std::uint32_t deadline_us) {
+  const std::uint32_t frames = c.camera_frames_sent + camera_skipped;
+  const double skipped_pct = frames > 0 ? 100.0 * camera_skipped / frames : 0.0;
+  std::printf("bench_sim: real time: step overruns %u (max %.1f ms late), pose deadline misses %u (> %.0f ms), "
+              "camera deadline misses %u of %u (%.1f %%)\n",
+              c.overruns, c.max_late_us * 1e-3, c.pose_deadline_misses, deadline_us * 1e-3, camera_skipped, frames,
+              skipped_pct);
+  if (c.pose_deadline_misses > 0 || skipped_pct > 10.0) {
+    std::printf("bench_sim: REAL TIME NOT HELD: the machine was too loaded for this bench run; "
+                "its outcome says little about the flight software\n");
+  } else {
+    std::printf("bench_sim: real time held\n");
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -359,6 +274,7 @@ int main(int argc, char** argv) {
   long long seed = -1;
   double duration_s = 0;
   int ci_port = 1234, tlm_port = 1235;
+  int rt_priority = 0;
   cli.add_option("--scenario", scenario_path, "scenario TOML (tables/scenarios/...)");
   cli.add_option("--links", links, "bench links table (same file as fsw --hil)")->capture_default_str();
   cli.add_option("--report", report_path, "write the run report JSON here");
@@ -367,6 +283,10 @@ int main(int argc, char** argv) {
   cli.add_option("--duration", duration_s, "override the scenario duration, s");
   cli.add_option("--ci-port", ci_port, "flight software command ingest port")->capture_default_str();
   cli.add_option("--tlm-port", tlm_port, "telemetry output port the bench listens on")->capture_default_str();
+  cli.add_option("--rt-priority", rt_priority,
+                 "SCHED_FIFO priority of the 1 kHz link/world thread (0 = normal); the camera renderer "
+                 "thread stays at normal priority so it cannot starve the links or fsw")
+      ->check(CLI::Range(0, 99));
   auto* prep = cli.add_option("--prepare-tables", prep_src, "copy flight tables SRC (with bench settings) to DST")
                    ->expected(1);
   cli.add_option("--tables-out", prep_dst, "with --prepare-tables: destination directory");
@@ -411,6 +331,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_sim: scenario camera %ux%u but links table says %ux%u\n", world.camera()->width(),
                  world.camera()->height(), dc.camera_width, dc.camera_height);
     return 2;
+  }
+  // After world.init: the renderer thread already exists and keeps the normal policy; only
+  // this (the stepping) thread goes real time.
+  if (rt_priority > 0) {
+    sched_param sp{};
+    sp.sched_priority = rt_priority;
+    const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+    std::printf("bench_sim: link/world thread SCHED_FIFO %d %s\n", rt_priority,
+                rc == 0 ? "set" : "REFUSED (normal priority: real time not guaranteed)");
   }
   plat::BenchLinkConfig lc;
   lc.fsw_pose = plat::Endpoint::loopback(dc.pose_port);
@@ -462,6 +391,7 @@ int main(int argc, char** argv) {
               c.camera_frames_sent, c.att_cmds, c.arms, c.kills);
   std::printf("bench_sim: camera renders skipped (renderer behind): %u, link send errors %u\n",
               world.camera_frames_skipped(), c.send_errors);
+  print_realtime_health(c, world.camera_frames_skipped(), lc.pose_deadline_us);
   if (!report_path.empty() && !sil::write_report_json(rep, report_path, false)) {
     std::fprintf(stderr, "bench_sim: cannot write %s\n", report_path.c_str());
     return 1;

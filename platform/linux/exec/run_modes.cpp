@@ -11,6 +11,7 @@
 
 #include "driver_set.hpp"
 #include "fsw/executive.hpp"
+#include "fsw/scheduler.hpp"
 #include "run_mode.hpp"
 
 namespace plat {
@@ -32,6 +33,22 @@ void print_summary(DriverSet& d) {
     const MotorSwitchCounters& m = d.motor()->counters();
     std::printf("motor: armed %d, arms %u, refused %u (last: %s), cuts %u\n", d.motor()->armed() ? 1 : 0,
                 m.arm_accepted, m.arm_refused, to_string(d.motor()->last_refusal()), m.cuts);
+  }
+}
+
+// The scheduler's view of the run: whether every rate group kept its rate (slips are frames
+// the scheduler had to skip because a frame ran past the next one's start).
+void print_sched_summary(fsw::Executive& exec) {
+  fsw::Scheduler* s = exec.scheduler();
+  if (s == nullptr) return;
+  fsw::SchedHkPacket hk{};
+  s->fill_hk(hk);
+  std::printf("sched: minor frames %u, slips %u, overruns %u, frame start latency max %u us p99 %u us\n",
+              hk.minor_cycles, hk.slips, hk.overruns, hk.max_latency_us, hk.p99_latency_us);
+  for (std::size_t g = 0; g < hk.group_count && g < fsw::kSchedMaxGroups; ++g) {
+    std::printf("sched: %.1f Hz group: cycles %u, slips %u, latency max %u us p99 %u us\n",
+                hk.group_rate_mhz[g] * 1e-3, hk.group_cycles[g], hk.group_slips[g], hk.group_max_latency_us[g],
+                hk.group_p99_latency_us[g]);
   }
 }
 
@@ -59,6 +76,7 @@ int run_with_drivers(const fsw::AppRegistry& reg, fsw::ExecOptions& opt, const s
     return 2;
   }
   exec.run_real(&fsw::Executive::signal_stop_flag());
+  print_sched_summary(exec);
   exec.shutdown();
   print_summary(drivers);
   std::printf("fsw: clean shutdown\n");

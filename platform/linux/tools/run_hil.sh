@@ -10,10 +10,20 @@ REPORT=${3:-$BUILD/hil_report.json}
 LINKS=tables/hil/bench.toml
 OUT=$BUILD/hil
 mkdir -p "$OUT"
-# Real-time priority for both bench processes when allowed (root / CAP_SYS_NICE), as on the
-# board; without it a loaded machine starves the links and the pose goes stale for real.
-RT=""
-if chrt -f 10 true 2>/dev/null; then RT="chrt -f 10"; fi
+# Priorities, when allowed (root / CAP_SYS_NICE), as on the board: only the threads that keep
+# time go SCHED_FIFO -- fsw's scheduler (the rate groups, drivers polled in it) above the
+# bench's 1 kHz link/world thread. fsw's vision worker and bench_sim's camera renderer stay at
+# normal priority: they are the heavy, non-deadline work, and at FIFO they would starve the
+# other process's time keeper on a 2-core machine. Without the permission both run at normal
+# priority and the run says whether real time held (bench_sim "real time:" line, fsw "sched:").
+FSW_RT=()
+BENCH_RT=()
+if chrt -f 10 true 2>/dev/null; then
+  FSW_RT=(--rt-priority 30)
+  BENCH_RT=(--rt-priority 20)
+else
+  echo "hil: no real-time priority allowed here; running at normal priority" >&2
+fi
 
 for b in fsw bench_sim; do
   if [ ! -x "$BUILD/bin/$b" ]; then
@@ -28,20 +38,32 @@ done
 # The recorder (apps/logger) writes the bench run next to its report, not into build/logs.
 sed -i "s#^root_dir = .*#root_dir = \"$OUT/logs\"#" "$OUT/tables/logger.toml" || exit 1
 
-$RT "$BUILD/bin/fsw" --tables "$OUT/tables" --hil "$LINKS" >"$OUT/fsw.log" 2>&1 &
+"$BUILD/bin/fsw" --tables "$OUT/tables" --hil "$LINKS" "${FSW_RT[@]}" >"$OUT/fsw.log" 2>&1 &
 FSW_PID=$!
 cleanup() { kill -INT "$FSW_PID" 2>/dev/null; wait "$FSW_PID" 2>/dev/null; }
 trap cleanup EXIT
-sleep 0.5
-if ! kill -0 "$FSW_PID" 2>/dev/null; then
+# Wait for the executive's "started" event (bounded; a loaded machine starts slowly).
+for _ in $(seq 1 300); do
+  grep -q "EXEC .* started .* app(s)" "$OUT/fsw.log" && break
+  if ! kill -0 "$FSW_PID" 2>/dev/null; then break; fi
+  sleep 0.1
+done
+if ! grep -q "EXEC .* started .* app(s)" "$OUT/fsw.log"; then
   echo "hil: flight software failed to start, see $OUT/fsw.log" >&2
   tail -20 "$OUT/fsw.log" >&2
   exit 1
 fi
 
-$RT "$BUILD/bin/bench_sim" --scenario "$SCENARIO" --links "$LINKS" --report "$REPORT" --summary
-RC=$?
+"$BUILD/bin/bench_sim" --scenario "$SCENARIO" --links "$LINKS" --report "$REPORT" --summary "${BENCH_RT[@]}" \
+  | tee "$OUT/bench.log"
+RC=${PIPESTATUS[0]}
 cleanup
 trap - EXIT
-echo "hil: flight software log: $OUT/fsw.log"
+echo "hil: flight software log: $OUT/fsw.log, bench log: $OUT/bench.log"
+# Real-time health of both ends, so a loaded machine is not mistaken for a flight failure.
+grep "^bench_sim: real time" "$OUT/bench.log" | sed 's/^bench_sim:/hil: bench/'
+grep -E "^sched: (minor|100.0 Hz)|^pose: " "$OUT/fsw.log" | sed 's/^/hil: fsw /'
+if grep -q "REAL TIME NOT HELD" "$OUT/bench.log"; then
+  echo "hil: VERDICT: machine too loaded for real time -- rerun on a quieter machine before judging the outcome"
+fi
 exit $RC

@@ -18,10 +18,15 @@ cleanup() {
 trap cleanup EXIT
 fail() { echo "FAIL: $*"; echo "--- fsw log (tail)"; tail -30 "$WORK/fsw.log"; echo "--- bench log"; tail -20 "$WORK/bench.log"; exit 1; }
 
-# A bench runs its two real-time processes at real-time priority, as the board does; on a
-# shared, loaded machine this keeps the links' timing honest. Plain priority if not allowed.
-RT=""
-if chrt -f 10 true 2>/dev/null; then RT="chrt -f 10"; fi
+# As make hil (platform/linux/tools/run_hil.sh): only the time keepers go SCHED_FIFO when
+# allowed (fsw's scheduler above bench_sim's link thread); vision worker and renderer stay
+# at normal priority. Plain priority if not allowed.
+FSW_RT=()
+BENCH_RT=()
+if chrt -f 10 true 2>/dev/null; then
+  FSW_RT=(--rt-priority 30)
+  BENCH_RT=(--rt-priority 20)
+fi
 
 # Own ports, so the test can run next to make hil, the ci/to suites and another build's ctest:
 # a base derived from the pid (48000..57950, step 50), five ports above it.
@@ -35,7 +40,7 @@ sed -i "s/^ground_port = .*/ground_port = $((BASE + 35))/" "$WORK/tables/to.toml
 # The recorder writes into the test's own folder (removed at the end), never into build/logs.
 sed -i "s#^root_dir = .*#root_dir = \"$WORK/logs\"#" "$WORK/tables/logger.toml"
 
-$RT "$BUILD/bin/fsw" --tables "$WORK/tables" --hil "$WORK/links.toml" >"$WORK/fsw.log" 2>&1 &
+"$BUILD/bin/fsw" --tables "$WORK/tables" --hil "$WORK/links.toml" "${FSW_RT[@]}" >"$WORK/fsw.log" 2>&1 &
 FSW_PID=$!
 # Wait for the executive's "started" event (not a fixed sleep: a loaded machine starts slowly).
 for _ in $(seq 1 600); do
@@ -44,8 +49,8 @@ for _ in $(seq 1 600); do
   sleep 0.1
 done
 grep -q "EXEC .* started .* app(s)" "$WORK/fsw.log" || fail "fsw did not start within 60 s"
-$RT "$BUILD/bin/bench_sim" --scenario tables/scenarios/landing_a.toml --links "$WORK/links.toml" \
-    --ci-port $((BASE + 34)) --tlm-port $((BASE + 35)) --duration 90 >"$WORK/bench.log" 2>&1 &
+"$BUILD/bin/bench_sim" --scenario tables/scenarios/landing_a.toml --links "$WORK/links.toml" \
+    --ci-port $((BASE + 34)) --tlm-port $((BASE + 35)) --duration 90 "${BENCH_RT[@]}" >"$WORK/bench.log" 2>&1 &
 BENCH_PID=$!
 
 # Wait until the vehicle is flying (autonomy left takeoff for hold or detection; ~4 s on an

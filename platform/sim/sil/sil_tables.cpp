@@ -1,0 +1,146 @@
+#include "sil_tables.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+namespace sil {
+
+bool read_file(const std::string& path, std::string& out) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return false;
+  std::ostringstream s;
+  s << f.rdbuf();
+  out = s.str();
+  return true;
+}
+
+bool write_file(const std::string& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+  return static_cast<bool>(f);
+}
+
+// Replaces the value of a top-level "key = value" line (keeps the comment-free rest);
+// appends the line if the key is absent.
+void set_key(std::string& toml, const std::string& key, const std::string& value) {
+  std::istringstream in(toml);
+  std::ostringstream out;
+  std::string line;
+  bool done = false;
+  while (std::getline(in, line)) {
+    std::size_t p = line.find_first_not_of(" \t");
+    if (!done && p != std::string::npos && line.compare(p, key.size(), key) == 0) {
+      const std::size_t q = line.find_first_not_of(" \t", p + key.size());
+      if (q != std::string::npos && line[q] == '=') {
+        out << key << " = " << value << "\n";
+        done = true;
+        continue;
+      }
+    }
+    out << line << "\n";
+  }
+  if (!done) out << key << " = " << value << "\n";
+  toml = out.str();
+}
+
+std::string fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6f", v);
+  return b;
+}
+
+std::string array_of(const double* v, std::size_t n) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < n; ++i) s += (i ? ", " : "") + fmt(v[i]);
+  return s + "]";
+}
+
+// Ingress: the search pattern runs along the wall (tangent to the mission heading) through the
+// scenario's search centre, at the takeoff altitude; the camera faces the heading.
+void ingress_overrides(std::string& aut, const sim::Scenario& sc) {
+  const double h = sc.mission.search_heading_deg * M_PI / 180.0;
+  const double tx = -std::sin(h), ty = std::cos(h);
+  const double r = sc.mission.search_radius_m;
+  const double cx = sc.mission.search_center_xy_m[0], cy = sc.mission.search_center_xy_m[1];
+  const double z = sc.mission.takeoff_altitude_m;
+  const double xs[3] = {cx - tx * r, cx + tx * r, cx};
+  const double ys[3] = {cy - ty * r, cy + ty * r, cy};
+  const double zs[3] = {z, z, z};
+  set_key(aut, "mission", "\"ingress\"");
+  set_key(aut, "ingress_yaw_rad", fmt(h));
+  set_key(aut, "search_x_m", array_of(xs, 3));
+  set_key(aut, "search_y_m", array_of(ys, 3));
+  set_key(aut, "search_z_m", array_of(zs, 3));
+  set_key(aut, "takeoff_alt_m", fmt(z));
+}
+
+// The scenario defines the camera in SIL: intrinsics, size, mount and lever arm.
+void camera_overrides(std::string& cam, const sim::Scenario& sc) {
+  const sim::CameraSpec& c = sc.camera;
+  set_key(cam, "source", "\"sim\"");
+  set_key(cam, "width", std::to_string(c.width_px));
+  set_key(cam, "height", std::to_string(c.height_px));
+  set_key(cam, "fx", fmt(c.fx_px));
+  set_key(cam, "fy", fmt(c.fy_px));
+  set_key(cam, "cx", fmt(c.cx_px));
+  set_key(cam, "cy", fmt(c.cy_px));
+  set_key(cam, "k1", fmt(c.k1));
+  set_key(cam, "k2", fmt(c.k2));
+  set_key(cam, "exposure_us", std::to_string(static_cast<long>(c.exposure_us)));
+  set_key(cam, "lever_arm_m", array_of(c.lever_arm_m.data(), 3));
+  if (c.mount == sim::MountKind::kCustom) {
+    // Camera-to-body rotation -> ZYX roll/pitch/yaw degrees for the camera table.
+    const double* r = c.rotation_cb.data();
+    const double rpy[3] = {std::atan2(r[7], r[8]) * 180.0 / M_PI, std::asin(-r[6]) * 180.0 / M_PI,
+                           std::atan2(r[3], r[0]) * 180.0 / M_PI};
+    set_key(cam, "mount", "\"custom\"");
+    set_key(cam, "mount_rpy_deg", array_of(rpy, 3));
+  } else {
+    set_key(cam, "mount", c.mount == sim::MountKind::kForward ? "\"forward\"" : "\"down\"");
+  }
+}
+
+// Landing: a lawnmower over the scenario's search square (centre +- radius), lanes 1 m apart
+// along x (the down camera sees about +-0.7 m across track at 1.5 m), at the table's altitude.
+void landing_overrides(std::string& aut, const sim::Scenario& sc) {
+  const double cx = sc.mission.search_center_xy_m[0], cy = sc.mission.search_center_xy_m[1];
+  const double r = sc.mission.search_radius_m;
+  const int lanes = std::max(2, std::min(8, static_cast<int>(std::ceil(2.0 * r / 1.0)) + 1));
+  double xs[16], ys[16], zs[16];
+  int n = 0;
+  for (int i = 0; i < lanes && n + 2 <= 16; ++i) {
+    const double y = cy - r + (2.0 * r) * i / (lanes - 1);
+    const bool fwd = (i % 2) == 0;
+    xs[n] = fwd ? cx - r : cx + r;
+    ys[n] = y;
+    xs[n + 1] = fwd ? cx + r : cx - r;
+    ys[n + 1] = y;
+    n += 2;
+  }
+  for (int i = 0; i < n; ++i) zs[i] = 1.5;
+  set_key(aut, "search_x_m", array_of(xs, static_cast<std::size_t>(n)));
+  set_key(aut, "search_y_m", array_of(ys, static_cast<std::size_t>(n)));
+  set_key(aut, "search_z_m", array_of(zs, static_cast<std::size_t>(n)));
+}
+
+bool apply_scenario_overrides(const std::string& name, std::string& text, const sim::Scenario& sc) {
+  if (name == "camera.toml") {
+    camera_overrides(text, sc);
+  } else if (name == "autonomy.toml") {
+    if (sc.mission.kind == sim::MissionKind::kIngress) {
+      ingress_overrides(text, sc);
+    } else {
+      landing_overrides(text, sc);
+    }
+  } else if (name == "vision.toml") {
+    set_key(text, "mode", sc.mission.kind == sim::MissionKind::kIngress ? "\"ingress\"" : "\"landing\"");
+  } else {
+    return false;
+  }
+  return true;
+}
+
+}  // namespace sil
