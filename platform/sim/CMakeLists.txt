@@ -15,7 +15,11 @@ target_include_directories(sim_world SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 add_executable(sim_render tools/sim_render.cpp)
 target_link_libraries(sim_render PRIVATE sim_world CLI11::CLI11)
 
-fsw_add_benchmark(NAME sim_bench_render JSON sim.json SOURCES bench/bench_render.cpp LIBS sim_world fsw_bench_main)
+# The SIL speed benchmark needs the SIL runner, defined later (platform/sim/sil) and absent in
+# some configurations: linked and compiled in only where the target exists.
+fsw_add_benchmark(NAME sim_bench_render JSON sim.json SOURCES bench/bench_render.cpp bench/bench_sil.cpp
+  LIBS sim_world fsw_bench_main $<TARGET_NAME_IF_EXISTS:sil_runner>)
+target_compile_definitions(sim_bench_render PRIVATE $<$<TARGET_EXISTS:sil_runner>:SIM_BENCH_SIL=1>)
 # The renderer's per-pixel loop needs no errno or FP-trap semantics; this lets floor/sqrt/
 # conversions inline. (Not -ffast-math: results stay IEEE and repeatable.)
 set_source_files_properties(renderer.cpp texture.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 namespace sim {
 namespace {
@@ -41,6 +42,9 @@ bool World::init(const Scenario& sc, std::string* err, bool render_camera) {
   }
   sc_ = sc;
   render_ = render_camera;
+  // SIM_RENDER_THREADS=1 keeps the renderer on the stepping thread (e.g. a campaign that
+  // already runs one job per core). Frames are the same either way.
+  if (const char* t = std::getenv("SIM_RENDER_THREADS")) renderer_.set_threads(std::atoi(t));
   if (render_ && sc.camera.present && !renderer_.init(sc, err)) return false;
   vehicle_.configure(sc.vehicle);
   contact_.configure(sc);
