@@ -399,7 +399,11 @@ bool platform_footprint(const Eigen::Vector2d* pts, int n, double* work, Platfor
   for (int i = 0; i < n; ++i) work[i] = pts[i].y();
   const double my = median_inplace(work, n);
   for (int i = 0; i < n; ++i) work[i] = std::hypot(pts[i].x() - mx, pts[i].y() - my);
-  const double md = median_inplace(work, n);
+  // The 90th percentile, not the median distance: features crowd where the texture is
+  // busiest and a median-based radius would cut the real, sparser far side of the top.
+  const int k90 = static_cast<int>(0.9 * (n - 1));
+  std::nth_element(work, work + k90, work + n);
+  const double md = work[k90];
   const double keep_r = kFootprintTrim * md;
   // work[n..2n): 1 where the point is kept.
   double* keep = work + n;

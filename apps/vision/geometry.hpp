@@ -115,9 +115,9 @@ struct PlatformFootprint {
   double width_m = 0;
   int used = 0;             // points kept after trimming
 };
-// Points farther from the median point than kFootprintTrim x their median distance are
-// stray matches (floor features passing the plane test), not the top: they are dropped.
-constexpr double kFootprintTrim = 2.5;
+// Points farther from the median point than kFootprintTrim x the 90th percentile of the
+// distances are stray matches (floor features passing the plane test): they are dropped.
+constexpr double kFootprintTrim = 2.0;
 constexpr int kFootprintMinPoints = 6;
 constexpr int kFootprintAngleSteps = 90;  // 1 degree: the rectangle's orientation search
 // pts: n world points; work: scratch of at least 2 n doubles (taken at start-up by the
