@@ -108,8 +108,8 @@ bool CiApp::load_table() {
   if (st != fsw::TableStatus::kOk || !table_.activate()) return false;
   params_ = read_params(table_.active());
 #ifdef FSW_FLIGHT_BUILD
-  if (params_.mode != "flight") {
-    event(kEvtTableError, fsw::EventType::kCritical, "flight build refuses ci mode '%s'", params_.mode.c_str());
+  if (std::strcmp(params_.mode, "flight") != 0) {
+    event(kEvtTableError, fsw::EventType::kCritical, "flight build refuses ci mode '%s'", params_.mode);
     return false;
   }
 #endif
@@ -118,7 +118,7 @@ bool CiApp::load_table() {
 
 void CiApp::load_keys() {
   std::string err;
-  const std::string path = params_.key_file.empty() ? default_key_path() : expand_home(params_.key_file);
+  const std::string path = params_.key_file[0] == '\0' ? default_key_path() : expand_home(params_.key_file);
   const KeyFileStatus st = params_.create_dev_key ? load_or_create_dev_key(path, keys_, &err)
                                                   : load_key_file(path, keys_, &err);
   if (st != KeyFileStatus::kOk) {
@@ -130,14 +130,14 @@ void CiApp::load_keys() {
 
 void CiApp::open_socket() {
   plat::Endpoint ep;
-  if (!plat::Endpoint::parse(params_.bind_address.c_str(), params_.port, ep)) return;
+  if (!plat::Endpoint::parse(params_.bind_address, params_.port, ep)) return;
   // No SO_REUSEADDR: a second process must not be able to share (and steal from) the
   // command port; a busy port is reported and retried once a second instead.
   const plat::NetStatus st = socket_.open(ep, false);
   if (st != plat::NetStatus::kOk) {
     ++socket_errors_;
     event(kEvtSocketError, fsw::EventType::kError, "cannot bind command port %s:%u: %s (errno %d)",
-          params_.bind_address.c_str(), params_.port, plat::to_string(st), socket_.last_errno());
+          params_.bind_address, params_.port, plat::to_string(st), socket_.last_errno());
     return;
   }
   // A bigger kernel buffer rides out floods and bursts between 50 Hz cycles; failure is
@@ -165,7 +165,7 @@ fsw::Status CiApp::init(fsw::AppContext& ctx) {
   vc.allow_unauthenticated = params_.allow_unauthenticated;
   vc.counter_fsync = params_.counter_fsync;
   const std::string counter_path =
-      params_.counter_file.empty() ? default_flight_counter_path() : expand_home(params_.counter_file);
+      params_.counter_file[0] == '\0' ? default_flight_counter_path() : expand_home(params_.counter_file);
   counter_file_.reset(new CounterFile(counter_path));
   validator_.set_counter_file(counter_file_.get());
   std::string err;
@@ -184,10 +184,10 @@ fsw::Status CiApp::init(fsw::AppContext& ctx) {
   open_socket();
   if (params_.allow_unauthenticated) {
     event(kEvtBenchUnauthenticated, fsw::EventType::kInfo,
-          "BENCH: unauthenticated commands accepted (mode %s)", params_.mode.c_str());
+          "BENCH: unauthenticated commands accepted (mode %s)", params_.mode);
   }
   event(kEvtStarted, fsw::EventType::kInfo, "ci listening on %s:%u, %zu key(s), auth %s",
-        params_.bind_address.c_str(), socket_.local_port(), keys_.size(),
+        params_.bind_address, socket_.local_port(), keys_.size(),
         params_.allow_unauthenticated ? "optional (bench)" : "required");
   return fsw::Status::kOk;
 }
@@ -302,7 +302,35 @@ void CiApp::publish_hk(std::uint64_t now_us) {
   ctx_->sb->publish(&hk_, sizeof hk_);
 }
 
+void CiApp::take_ground_table() {
+  // The safe point: the start of a cycle, before any datagram is read. Only the limits can
+  // change while running; the socket, keys, counter file and authentication rules are set up
+  // once, and a table that would change them is refused whole (the active one stays).
+  if (!table_.pending()) return;
+  const CiParams next = read_params(table_.pending_image());
+  const char* fixed = startup_only_change(params_, next);
+  if (fixed != nullptr) {
+    table_.discard_pending();
+    event(kEvtTableError, fsw::EventType::kError,
+          "ground table refused: %s is fixed at start-up (restart ci to change it); keeping crc 0x%08X", fixed,
+          table_.crc());
+    return;
+  }
+  if (!table_.activate()) return;
+  const bool new_rcvbuf = next.socket_rcvbuf_bytes != params_.socket_rcvbuf_bytes;
+  params_ = next;
+  if (new_rcvbuf && socket_.is_open()) {
+    const int rcvbuf = static_cast<int>(params_.socket_rcvbuf_bytes);
+    if (::setsockopt(socket_.fd(), SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf) != 0) {
+      event(kEvtSocketError, fsw::EventType::kInfo, "SO_RCVBUF %d refused; keeping the old size", rcvbuf);
+    }
+  }
+  event(kEvtTableActivated, fsw::EventType::kInfo, "table activated, crc 0x%08X: %u datagrams per cycle",
+        table_.crc(), params_.max_packets_per_cycle);
+}
+
 void CiApp::cycle(std::uint64_t now_us) {
+  take_ground_table();
   process_commands(pipe_);
   refresh_catalog();
   if (!socket_.is_open() && now_us >= next_socket_retry_us_) {

@@ -47,6 +47,7 @@ class CiApp final : public fsw::App {
   void open_socket();
   void refresh_catalog();
   void ingest_datagrams();
+  void take_ground_table();  // a ground-activated table, at the start of a cycle
   void prepare_batch(std::size_t count);
   void note_kernel_drops(const msghdr& h);  // SO_RXQ_OVFL counter carried by a datagram
   void handle_verdict(const Verdict& v, std::size_t len);

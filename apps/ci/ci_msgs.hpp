@@ -26,6 +26,7 @@ enum CiEventId : std::uint16_t {
   kEvtBenchUnauthenticated = 16,
   kEvtCatalogOverflow = 17,
   kEvtKernelDrops = 18,  // the uplink queue overflowed since the last housekeeping
+  kEvtTableActivated = 19,  // a ground-activated table taken at the cycle start
   // A rejected uplink packet raises kEvtRejectBase + reason (so each reason is rate-limited
   // on its own by the event service: a flood of one kind cannot hide another).
   kEvtRejectBase = 20,

@@ -75,21 +75,38 @@ const fsw::TableSchema kCiTableSchema = {
     "ci", "ci.toml", "Command ingest: UDP port, limits, authentication",
     kParams, sizeof(kParams) / sizeof(kParams[0]), kRules, sizeof(kRules) / sizeof(kRules[0])};
 
+namespace {
+void copy_string(char* dst, std::size_t cap, const char* src) { std::snprintf(dst, cap, "%s", src); }
+}  // namespace
+
 CiParams read_params(const fsw::TableImage& t) {
   CiParams p;
-  p.mode = t.get_string("mode");
-  p.bind_address = t.get_string("bind_address");
+  copy_string(p.mode, sizeof p.mode, t.get_string("mode"));
+  copy_string(p.bind_address, sizeof p.bind_address, t.get_string("bind_address"));
   p.port = static_cast<std::uint16_t>(t.get_int("port", 1234));
   p.max_packets_per_cycle = static_cast<std::uint32_t>(t.get_int("max_packets_per_cycle", 128));
   p.max_packet_bytes = static_cast<std::uint32_t>(t.get_int("max_packet_bytes", 1024));
   p.socket_rcvbuf_bytes = static_cast<std::uint32_t>(t.get_int("socket_rcvbuf_bytes", 4194304));
   p.allow_unauthenticated = t.get_bool("allow_unauthenticated");
   p.create_dev_key = t.get_bool("create_dev_key");
-  p.key_file = t.get_string("key_file");
-  p.counter_file = t.get_string("counter_file");
+  copy_string(p.key_file, sizeof p.key_file, t.get_string("key_file"));
+  copy_string(p.counter_file, sizeof p.counter_file, t.get_string("counter_file"));
   p.counter_fsync = t.get_bool("counter_fsync");
   p.hk_period_us = static_cast<std::uint64_t>(t.get_int("hk_period_us", 1000000));
   return p;
+}
+
+const char* startup_only_change(const CiParams& a, const CiParams& n) {
+  if (std::strcmp(a.mode, n.mode) != 0) return "mode";
+  if (std::strcmp(a.bind_address, n.bind_address) != 0) return "bind_address";
+  if (a.port != n.port) return "port";
+  if (a.max_packet_bytes != n.max_packet_bytes) return "max_packet_bytes";
+  if (a.allow_unauthenticated != n.allow_unauthenticated) return "allow_unauthenticated";
+  if (a.create_dev_key != n.create_dev_key) return "create_dev_key";
+  if (std::strcmp(a.key_file, n.key_file) != 0) return "key_file";
+  if (std::strcmp(a.counter_file, n.counter_file) != 0) return "counter_file";
+  if (a.counter_fsync != n.counter_fsync) return "counter_fsync";
+  return nullptr;
 }
 
 }  // namespace ci

@@ -79,7 +79,7 @@ bool ToApp::load_table() {
   }
   if (st != fsw::TableStatus::kOk || !table_.activate()) return false;
   params_ = read_params(table_.active());
-  return plat::Endpoint::parse(params_.ground_address.c_str(), params_.ground_port, ground_);
+  return plat::Endpoint::parse(params_.ground_address, params_.ground_port, ground_);
 }
 
 fsw::Status ToApp::init(fsw::AppContext& ctx) {
@@ -99,7 +99,7 @@ fsw::Status ToApp::init(fsw::AppContext& ctx) {
   }
   build_routes();
   event(kEvtStarted, fsw::EventType::kInfo, "to sending to %s:%u, %zu routes",
-        params_.ground_address.c_str(), params_.ground_port, router_.route_count());
+        params_.ground_address, params_.ground_port, router_.route_count());
   return fsw::Status::kOk;
 }
 
@@ -166,7 +166,40 @@ void ToApp::publish_hk(std::uint64_t now_us) {
   ctx_->sb->publish(&hk_, sizeof hk_);
 }
 
+void ToApp::take_ground_table() {
+  // The safe point: the start of a cycle, so no packet is routed under half a table. A table
+  // the running app cannot apply is refused whole and the active one stays.
+  if (!table_.pending()) return;
+  const ToParams next = read_params(table_.pending_image());
+  plat::Endpoint ep;
+  const char* why = nullptr;
+  if (!plat::Endpoint::parse(next.ground_address, next.ground_port, ep)) {
+    why = "ground_address does not parse";
+  } else if (next.pipe_depth != params_.pipe_depth) {
+    why = "pipe_depth is fixed at start-up (restart to change it)";
+  }
+  if (why != nullptr) {
+    table_.discard_pending();
+    event(kEvtTableRefused, fsw::EventType::kError, "ground table refused: %s; keeping crc 0x%08X", why, table_.crc());
+    return;
+  }
+  if (!table_.activate()) return;
+  // Routes the new table no longer has stop reaching the pipe at all.
+  for (std::size_t i = 0; i < router_.route_count(); ++i) {
+    const fsw::MsgId mid = router_.stats(i).mid;
+    bool kept = false;
+    for (std::size_t j = 0; j < next.route_count && !kept; ++j) kept = next.routes[j].mid == mid;
+    if (!kept) (void)ctx_->sb->unsubscribe(tlm_pipe_, mid);
+  }
+  params_ = next;
+  ground_ = ep;
+  build_routes();
+  event(kEvtTableActivated, fsw::EventType::kInfo, "table activated, crc 0x%08X: %s:%u, %zu routes", table_.crc(),
+        params_.ground_address, params_.ground_port, router_.route_count());
+}
+
 void ToApp::cycle(std::uint64_t now_us) {
+  take_ground_table();
   process_commands(cmd_pipe_);
   if (ctx_->dict != nullptr && ctx_->dict->size() != dict_size_seen_ && params_.downlink_all_hk) build_routes();
   if (now_us >= next_hk_us_) {

@@ -37,6 +37,7 @@ class ToApp final : public fsw::App {
  private:
   bool load_table();
   void build_routes();
+  void take_ground_table();  // a ground-activated table, at the start of a cycle
   void forward_packets(std::uint64_t now_us);
   void publish_hk(std::uint64_t now_us);
 

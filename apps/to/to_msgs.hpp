@@ -27,6 +27,8 @@ enum ToEventId : std::uint16_t {
   kEvtSocketError = 11,
   kEvtRouteError = 12,
   kEvtSendError = 13,
+  kEvtTableActivated = 14,  // a ground-activated table taken at the cycle start
+  kEvtTableRefused = 15,    // a ground-activated table that cannot be applied while running
 };
 
 struct ToHkPkt {

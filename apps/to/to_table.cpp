@@ -75,7 +75,7 @@ std::uint32_t interval_from_rate(double rate_hz) {
 
 ToParams read_params(const fsw::TableImage& t) {
   ToParams p;
-  p.ground_address = t.get_string("ground_address");
+  std::snprintf(p.ground_address, sizeof p.ground_address, "%s", t.get_string("ground_address"));
   p.ground_port = static_cast<std::uint16_t>(t.get_int("ground_port", 1235));
   p.max_packets_per_cycle = static_cast<std::uint32_t>(t.get_int("max_packets_per_cycle", 256));
   p.pipe_depth = static_cast<std::uint16_t>(t.get_int("pipe_depth", 64));

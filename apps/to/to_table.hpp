@@ -2,7 +2,6 @@
 #pragma once
 
 #include <cstdint>
-#include <string>
 
 #include <fsw/table.hpp>
 
@@ -14,8 +13,11 @@ constexpr std::size_t kTableRoutesMax = 32;  // fsw tables hold arrays of up to 
 
 extern const fsw::TableSchema kToTableSchema;
 
+// Fixed storage: a ground-activated table is read on the scheduled path (at to's safe point).
+constexpr std::size_t kAddressChars = 16;  // "255.255.255.255" + NUL (the schema allows 7..15)
+
 struct ToParams {
-  std::string ground_address;
+  char ground_address[kAddressChars] = "127.0.0.1";
   std::uint16_t ground_port = 1235;
   std::uint32_t max_packets_per_cycle = 256;
   std::uint16_t pipe_depth = 64;

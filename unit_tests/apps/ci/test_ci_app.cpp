@@ -3,6 +3,8 @@
 // stop valid commands.
 #include <CppUTest/TestHarness.h>
 
+#include <fstream>
+#include <algorithm>
 #include <atomic>
 #include <memory>
 #include <random>
@@ -11,6 +13,7 @@
 #include <fsw/clock.hpp>
 #include <fsw/event.hpp>
 #include <fsw/sb.hpp>
+#include <fsw/table.hpp>
 #include <plat/udp_socket.hpp>
 
 #include "ci_app.hpp"
@@ -30,6 +33,9 @@ struct Rig {
   std::unique_ptr<fsw::MessageDictionary> dict{new fsw::MessageDictionary()};
   fsw::EventCapture capture;
   fsw::AppContext ctx;
+  // The app's table registers here as under the executive (scope closed in the constructor).
+  fsw::TableRegistry tables;
+  std::unique_ptr<fsw::TableRegistrationScope> scope{new fsw::TableRegistrationScope(tables, "ci")};
   ci::CiApp app;
   std::string table;
   fsw::PipeId target = fsw::kInvalidPipe;
@@ -37,6 +43,7 @@ struct Rig {
   ci::KeyRing keys;
 
   explicit Rig(bool allow_unauth = false) {
+    scope.reset();
     fsw::EventConfig ec;
     ec.console = false;
     events.reset(new fsw::EventService(sb.get(), &clock, ec));
@@ -375,4 +382,61 @@ TEST(CiApp, KernelQueueOverflowIsCountedAndReported) {
   CHECK_TRUE(hk.kernel_drops > 0);
   CHECK_TRUE(hk.packets_received + hk.kernel_drops <= kSent + 1);
   CHECK_TRUE(rig.capture.contains("kernel dropped"));
+}
+
+// A ground-activated table is taken at the start of ci's next cycle when it only changes the
+// limits; one that would change the socket, keys or authentication rules is refused whole.
+TEST(CiApp, GroundTableChangesTheLimitsAndIsRefusedForStartupSettings) {
+  Rig rig;
+  rig.start();
+  CHECK_EQUAL(1u, rig.tables.size());
+  fsw::Table* t = rig.tables.table_at(0);
+  const std::uint32_t crc0 = t->crc();
+  const std::string common = "mode = \"sim\"\nbind_address = \"127.0.0.1\"\nport = 0\ncreate_dev_key = true\n"
+                             "allow_unauthenticated = false\nkey_file = \"" + rig.dir + "/dev.key\"\ncounter_file = \"" +
+                             rig.dir + "/ctr\"\n";
+  const std::string good = rig.dir + "/good.toml";
+  {
+    std::ofstream f(good);
+    f << common << "max_packets_per_cycle = 32\n";
+  }
+  CHECK(t->stage(good.c_str()) == fsw::TableStatus::kOk);
+  CHECK_TRUE(t->request_activate());
+  rig.step();
+  CHECK(t->crc() != crc0);
+  CHECK_TRUE(rig.capture.contains("32 datagrams per cycle"));
+  // The new bound holds: 100 queued datagrams take at least 4 cycles of at most 32.
+  plat::UdpSocket flood;
+  CHECK_TRUE(flood.open(plat::Endpoint::loopback(0), false) == plat::NetStatus::kOk);
+  const std::vector<std::uint8_t> junk(20, 0xEE);
+  for (int i = 0; i < 100; ++i) (void)flood.send_to(plat::Endpoint::loopback(rig.app.bound_port()), junk.data(), junk.size());
+  std::uint32_t max_per_cycle = 0, before = rig.seen();
+  CHECK_TRUE(test_support::wait_until([&] {
+    rig.clock.advance_to(rig.clock.now_us() + 20000);
+    rig.app.cycle(rig.clock.now_us());
+    max_per_cycle = std::max(max_per_cycle, rig.seen() - before);
+    before = rig.seen();
+    return rig.seen() >= 100;
+  }));
+  CHECK_TRUE(max_per_cycle <= 32);
+
+  // The bench switch cannot be turned on by an uplinked table: refused, the active one stays.
+  const std::uint32_t crc1 = t->crc();
+  const std::string bad = rig.dir + "/bad.toml";
+  {
+    std::ofstream f(bad);
+    std::string text = common;
+    text.replace(text.find("allow_unauthenticated = false"), 29, "allow_unauthenticated = true");
+    f << text << "max_packets_per_cycle = 32\n";
+  }
+  CHECK(t->stage(bad.c_str()) == fsw::TableStatus::kOk);
+  CHECK_TRUE(t->request_activate());
+  rig.capture.clear();
+  rig.step();
+  CHECK_EQUAL(crc1, t->crc());
+  CHECK_FALSE(t->pending());
+  CHECK_TRUE(rig.capture.contains("ground table refused: allow_unauthenticated is fixed at start-up"));
+  rig.send(ci_test::plain_cmd(kTestMid, 2, 4));  // still refused: the flight rule holds
+  rig.step();
+  CHECK_EQUAL(0u, rig.drain_target());
 }

@@ -15,6 +15,7 @@
 #include <fsw/clock.hpp>
 #include <fsw/event.hpp>
 #include <fsw/sb.hpp>
+#include <fsw/table.hpp>
 #include <plat/udp_socket.hpp>
 
 #include "to_app.hpp"
@@ -37,14 +38,20 @@ struct Rig {
   std::unique_ptr<fsw::EventService> events;
   std::unique_ptr<fsw::MessageDictionary> dict{new fsw::MessageDictionary()};
   fsw::AppContext ctx;
+  // The app's table registers here as under the executive (scope closed in the constructor).
+  fsw::TableRegistry tables;
+  std::unique_ptr<fsw::TableRegistrationScope> scope{new fsw::TableRegistrationScope(tables, "to")};
   to::ToApp app;
+  fsw::EventCapture capture;
   plat::UdpSocket ground;
   std::string table;
 
   Rig() {
     fsw::EventConfig ec;
+    scope.reset();
     ec.console = false;
     events.reset(new fsw::EventService(sb.get(), &clock, ec));
+    events->add_sink(&capture);
     ctx.sb = sb.get();
     ctx.events = events.get();
     ctx.clock = &clock;
@@ -226,4 +233,57 @@ TEST(ToApp, TsharkDecodesOurTelemetryAsCcsds) {
                                std::to_string(pkts[i].size() - 7);
     STRCMP_EQUAL(expect.c_str(), lines[i].c_str());
   }
+}
+
+namespace {
+std::string write_temp_table(const std::string& text) {
+  char path[] = "/tmp/to_table_XXXXXX.toml";
+  const int fd = ::mkstemps(path, 5);
+  if (fd < 0) return "";
+  std::FILE* f = ::fdopen(fd, "w");
+  std::fputs(text.c_str(), f);
+  std::fclose(f);
+  return path;
+}
+}  // namespace
+
+// A ground-activated table (EXEC.TABLE_LOAD + TABLE_ACTIVATE do stage + request_activate) is
+// taken at the start of to's next cycle; one the running app cannot apply is refused whole.
+TEST(ToApp, GroundTableIsTakenAtTheCycleStartAndOneItCannotApplyIsRefused) {
+  Rig rig;
+  CHECK_EQUAL(1u, rig.tables.size());
+  fsw::Table* t = rig.tables.table_at(0);
+  const std::uint32_t crc0 = t->crc();
+  // FAKE.FAST unlimited instead of 10 Hz; FAKE.HK no longer routed by the table.
+  const std::string port = std::to_string(rig.ground.local_port());
+  const std::string good = write_temp_table("ground_address = \"127.0.0.1\"\nground_port = " + port +
+                                            "\ndownlink_all_hk = false\nroute_mids = [0x08E1]\nroute_max_rate_hz = [0.0]\n");
+  CHECK(t->stage(good.c_str()) == fsw::TableStatus::kOk);
+  CHECK_TRUE(t->request_activate());
+  rig.step_ms(20);
+  CHECK(t->crc() != crc0);
+  CHECK_TRUE(rig.capture.contains("table activated"));
+  (void)rig.received();
+  for (int i = 0; i < 5; ++i) rig.publish(kFakeFastMid, static_cast<std::uint32_t>(i));
+  FakeHk hk{};
+  fsw::init_tlm(hk, kFakeHkMid);
+  // FAKE.HK's route is gone and TO unsubscribed it: nobody listens any more.
+  CHECK(fsw::SbStatus::kNoRoute == rig.sb->publish(&hk, sizeof hk));
+  rig.step_ms(20);
+  const auto pkts = rig.received();
+  CHECK_EQUAL(5u, count_mid(pkts, kFakeFastMid));  // no rate limit any more
+  CHECK_EQUAL(0u, count_mid(pkts, kFakeHkMid));
+
+  // pipe_depth is sized at start-up: a table changing it is refused and the active one stays.
+  const std::uint32_t crc1 = t->crc();
+  const std::string bad = write_temp_table("ground_address = \"127.0.0.1\"\nground_port = " + port +
+                                           "\npipe_depth = 16\n");
+  CHECK(t->stage(bad.c_str()) == fsw::TableStatus::kOk);  // valid as a table...
+  CHECK_TRUE(t->request_activate());
+  rig.step_ms(20);
+  CHECK_EQUAL(crc1, t->crc());  // ...but not applicable while running
+  CHECK_TRUE(rig.capture.contains("ground table refused: pipe_depth"));
+  CHECK_FALSE(t->pending());
+  std::remove(good.c_str());
+  std::remove(bad.c_str());
 }
