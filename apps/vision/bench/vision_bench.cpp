@@ -87,6 +87,13 @@ struct FrameTimer {
 
 // Pipeline figures of this process, for the ratio the baseline reports (-1: not run).
 double g_pipeline_p50_ms = -1, g_pipeline_cpu_p50_ms = -1;
+double g_ratio_line[4] = {-1, -1, -1, -1};  // pipeline p50, baseline p50, and their CPU p50s
+
+void print_ratio() {
+  const double* v = g_ratio_line;
+  std::fprintf(stderr, "vision_bench: pipeline p50 %.3f ms / baseline p50 %.3f ms = %.3f (cpu %.3f / %.3f = %.3f)\n",
+               v[0], v[1], v[1] > 0 ? v[0] / v[1] : -1.0, v[2], v[3], v[3] > 0 ? v[2] / v[3] : -1.0);
+}
 
 struct Acc {
   std::vector<double> ms, cpu, lat, hgt;
@@ -259,9 +266,12 @@ void VISION_BaselineOpenCV_640x480(benchmark::State& state) {
   if (g_pipeline_p50_ms > 0 && b50 > 0) {
     state.counters["pipeline_over_baseline_p50"] = g_pipeline_p50_ms / b50;
     if (bc50 > 0) state.counters["pipeline_over_baseline_cpu_p50"] = g_pipeline_cpu_p50_ms / bc50;
-    std::fprintf(stderr, "vision_bench: pipeline p50 %.3f ms / baseline p50 %.3f ms = %.3f (cpu %.3f / %.3f = %.3f)\n",
-                 g_pipeline_p50_ms, b50, g_pipeline_p50_ms / b50, g_pipeline_cpu_p50_ms, bc50,
-                 bc50 > 0 ? g_pipeline_cpu_p50_ms / bc50 : -1.0);
+    g_ratio_line[0] = g_pipeline_p50_ms; g_ratio_line[1] = b50;
+    g_ratio_line[2] = g_pipeline_cpu_p50_ms; g_ratio_line[3] = bc50;
+    // Google Benchmark calls this function several times while sizing the run; the last
+    // call's figures are the reported ones, printed once at exit.
+    static bool registered = false;
+    if (!registered) registered = std::atexit(print_ratio) == 0;
   }
 }
 
