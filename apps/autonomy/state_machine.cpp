@@ -203,6 +203,7 @@ bool StateMachine::command(Command c, const AutonomyInput& in) {
         height_med_.reset();
         sweep_side_ = 1.0;
         standoff_m_ = cfg_.wall_standoff_m;
+        backoff_m_ = 0;
         have_final_ = false;
         outcome_ = Outcome::kNone;
         search_idx_ = 0;
@@ -433,7 +434,8 @@ void StateMachine::run_refinement(const AutonomyInput& in) {
       return;
     }
     // Vision needs a moving camera (baseline): fly to a fresh vantage point around the
-    // running mean, where the target was last seen.
+    // running mean, where the target was last seen. Ingress also backs off from the wall.
+    if (cfg_.mission == Mission::kIngress) backoff_m_ = std::fmin(backoff_m_ + kVisionLossBackoffM, cfg_.wall_standoff_m);
     next_vantage(in);
     return;
   }
@@ -455,7 +457,7 @@ double StateMachine::sweep_cap_m() {
   const double need_w = (0.5 * w_m + cfg_.view_margin_m + cfg_.sweep_min_m) / cfg_.view_tan_half_w;
   const double need_h = (0.5 * h_m + cfg_.view_margin_m) / cfg_.view_tan_half_h;
   // Bounded: a bad size cannot send the vehicle far from the wall (at most twice the table's).
-  standoff_m_ = std::fmin(std::fmax(cfg_.wall_standoff_m, std::fmax(need_w, need_h)), 2.0 * cfg_.wall_standoff_m);
+  standoff_m_ = std::fmin(std::fmax(cfg_.wall_standoff_m + backoff_m_, std::fmax(need_w, need_h)), 2.0 * cfg_.wall_standoff_m);
   const double cap_m = standoff_m_ * cfg_.view_tan_half_w - 0.5 * w_m - cfg_.view_margin_m;
   return std::clamp(cap_m, 0.0, cfg_.sweep_max_m);
 }

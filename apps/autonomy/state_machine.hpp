@@ -256,6 +256,10 @@ class StateMachine {
   double vantage_m_[3] = {0, 0, 0};  // ingress: sweep target (the setpoint ramps towards it)
   double sweep_side_ = 1.0;          // ingress: side of the mean the next vantage point is on
   double standoff_m_ = 1.5;          // ingress: distance from the wall for this opening's size
+  double backoff_m_ = 0;             // ingress: added to the standoff after a vision loss
+  // A vision loss in ingress refinement backs off this far from the wall: an opening larger
+  // than first measured (a partial box at detection) may not fit the view at the standoff.
+  static constexpr double kVisionLossBackoffM = 0.4;
   Rng rng_;
   std::uint64_t mode_entry_us_ = 0;
   std::uint64_t last_tick_us_ = 0;

@@ -212,3 +212,20 @@ TEST(IngressSweep, LargeOpeningMovesTheVehicleBackAndShortensTheSweep) {
   const std::size_t half = f.sp_x.size() / 2;
   for (std::size_t i = half; i < f.sp_x.size(); ++i) CHECK(std::fabs(f.sp_x[i] - f.opening[0]) <= 0.215);
 }
+
+TEST(IngressSweep, VisionLossBacksOffFromTheWallOnce) {
+  // Vision goes quiet for longer than vision_loss_timeout_s in refinement (e.g. the opening is
+  // larger than the first box said and leaves the view): the vehicle backs off by 0.4 m
+  // (standoff 1.5 -> 1.9 m), refinement then completes and it passes through.
+  Flight f(cfg());
+  f.start();
+  f.run(8);  // detection: first waypoints from the search line (1.5 m)
+  CHECK(f.sm.mode() == Mode::kRefinement);
+  f.vision_on = false;
+  f.run(6.5);  // > vision_loss_timeout_s: strike 1
+  f.vision_on = true;
+  const double y_after_loss = f.sm.output().setpoint_m[1];
+  f.run(120);
+  CHECK(f.opening[1] - y_after_loss > 1.5 + 0.35);
+  CHECK(f.sm.outcome() == Outcome::kPassed);
+}
