@@ -48,7 +48,7 @@ const fsw::ParamDesc kParams[] = {
     {"ingress.cell_px", ParamType::kInt, "px", 4, 64, true, "inlier/outlier histogram cell side"},
     {"ingress.min_edge_step_dn", ParamType::kFloat, "DN", 0.5, 255, true, "mean intensity step an opening edge snap needs"},
     {"ingress.min_opening_frac", ParamType::kFloat, "", 0.0, 1.0, true, "smallest block side / image size"},
-    {"ingress.require_closed_box", ParamType::kBool, "", 0, 0, true, "wall inliers on all four opening sides, box off the border"},
+    {"ingress.require_closed_box", ParamType::kBool, "", 0, 0, true, "wall inliers on the opening sides (one may be a depth step instead), box off the border"},
     {"ingress.max_axial_baseline_ratio", ParamType::kFloat, "", 0.0, 10.0, false, "reference frame: baseline along / across the optical axis at most", 0.5},
     {"diag.period_frames", ParamType::kInt, "frames", 0, 10000, true, "diagnostic image every N frames (0 off)"},
     {"diag.jpeg_quality", ParamType::kInt, "", 1, 100, true, "diagnostic JPEG quality"},
