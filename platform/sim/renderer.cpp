@@ -466,18 +466,20 @@ int Renderer::tile_candidates(int tx, int ty, int* cand) const {
 }
 
 // True if plane `slot` is what every pixel of the tile sees: the tile's normalised-coordinate
-// box (which includes a margin) has all four corners on the plane (no holes; the projection of
-// a convex polygon is convex, so the box lies inside), and the plane is nearer than every
+// box (which includes a margin) has all four corners on the plane (the projection of a convex
+// polygon is convex, so the box lies inside) and clear of its holes, and it is nearer than every
 // other candidate at the four corners. 1/depth of a plane is linear in the ray (n.r / dn), so
 // "nearer at the corners" means nearer over the whole box.
 bool Renderer::tile_covered_by(int slot, const int* cand, int n, int tx, int ty) const {
   const FramePlane& f = frame_planes_[static_cast<std::size_t>(slot)];
-  if (f.hole_count != 0) return false;
   const float* b = &tile_box_[static_cast<std::size_t>((ty * tiles_x_ + tx) * 4)];
+  float cu[4], cv[4];
   for (int c = 0; c < 4; ++c) {
     const float x = b[c & 1], y = b[2 + (c >> 1)];
     float t = kFar, u, v, w;
     if (!f.hit(x, y, t, u, v, w)) return false;
+    cu[c] = u;
+    cv[c] = v;
     const float inv_t = 1.0f / t;
     for (int k = 0; k < n; ++k) {
       if (cand[k] == slot) continue;
@@ -486,6 +488,21 @@ bool Renderer::tile_covered_by(int slot, const int* cand, int n, int tx, int ty)
       // Margin: a plane sharing an edge (box top vs side) must not be called hidden.
       if (!(inv_t > inv_tg * 1.0001f + 1e-6f)) return false;
     }
+  }
+  // A wall's opening: the box maps onto the plane as the convex quad of the corners' (u, v),
+  // so the tile is clear of a hole when all four corners lie beyond one of its sides (with
+  // half a texel to spare for rounding). Otherwise the tile is resolved pixel by pixel.
+  for (int h = 0; h < f.hole_count; ++h) {
+    const float* r = f.holes[h];
+    constexpr float m = 0.5f;
+    bool left = true, right = true, below = true, above = true;
+    for (int c = 0; c < 4; ++c) {
+      left = left && cu[c] < r[0] - m;
+      right = right && cu[c] > r[2] + m;
+      below = below && cv[c] < r[1] - m;
+      above = above && cv[c] > r[3] + m;
+    }
+    if (!(left || right || below || above)) return false;
   }
   return true;
 }

@@ -13,8 +13,9 @@
 // Two threads: both passes work on rows of tiles that the calling thread and one helper thread
 // (started in init()) claim one at a time from a shared counter. Every pixel is computed by
 // the same code from the same inputs whichever thread takes its row, so the frame is bit for
-// bit the same with one thread or two; the caller also works, so a helper that the OS does
-// not schedule only costs its share of speed, never correctness or a stall.
+// bit the same with one thread or two. The caller works too, so a helper the OS never
+// schedules costs only its share of speed; a helper preempted inside a row makes the caller
+// wait for that row (on an oversubscribed machine two threads can be as slow as one).
 //
 // Not thread-safe: one Renderer per calling thread (render() uses internal scratch buffers).
 #pragma once
