@@ -375,10 +375,12 @@ bool VisionPipeline::solve_landing(const Slot& ref, const Slot& cur, int np, boo
     // Centre of the platform features' bounding box: unlike the centroid it does not follow
     // where the texture happens to have more features.
     double u0 = 1e9, u1 = -1e9, v0 = 1e9, v1 = -1e9;
+    // Both frames: a pair only carries the part of the top seen in the reference frame too,
+    // so a top cut by the reference frame's border is as partial as one cut in this frame.
     for (int i = 0; i < np; ++i) {
       if (!in2_[i]) continue;
-      u0 = std::min(u0, px2_[i].x); u1 = std::max(u1, px2_[i].x);
-      v0 = std::min(v0, px2_[i].y); v1 = std::max(v1, px2_[i].y);
+      u0 = std::min(u0, std::min(px2_[i].x, px1_[i].x)); u1 = std::max(u1, std::max(px2_[i].x, px1_[i].x));
+      v0 = std::min(v0, std::min(px2_[i].y, px1_[i].y)); v1 = std::max(v1, std::max(px2_[i].y, px1_[i].y));
     }
     // Features up to the border: part of the platform is out of view and the box centre
     // would not be the platform's centre.
