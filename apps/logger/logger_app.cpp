@@ -127,7 +127,53 @@ void LoggerApp::record_frame() {
   pool->release(h);
 }
 
+namespace {
+// Store geometry and the data pipe are set up once (the store is open, the pipe sized).
+const char* startup_only_change(const Params& a, const Params& n) {
+  if (std::strcmp(a.root_dir, n.root_dir) != 0) return "root_dir";
+  if (a.max_total_bytes != n.max_total_bytes) return "max_total_bytes";
+  if (a.tlm_file_bytes != n.tlm_file_bytes) return "tlm_file_bytes";
+  if (a.frames_per_segment != n.frames_per_segment) return "frames_per_segment";
+  if (a.pipe_depth != n.pipe_depth) return "pipe_depth";
+  return nullptr;
+}
+}  // namespace
+
+void LoggerApp::take_ground_table() {
+  // The safe point: the start of a cycle, before anything is drained or written. What to
+  // record, how often and whether to record at all can change; the store cannot.
+  if (!table_.pending()) return;
+  Params next;
+  const char* fixed = params_from_table(table_.pending_image(), next) ? startup_only_change(params_, next) : "a value";
+  if (fixed != nullptr) {
+    table_.discard_pending();
+    event(kEvtTableRefused, fsw::EventType::kError,
+          "ground table refused: %s is fixed at start-up (restart to change it); keeping crc 0x%08X", fixed,
+          table_.crc());
+    return;
+  }
+  if (!table_.activate()) return;
+  for (std::uint16_t i = 0; i < params_.record_count; ++i) {  // ids the new table drops
+    bool kept = false;
+    for (std::uint16_t j = 0; j < next.record_count && !kept; ++j) kept = next.record_mids[j] == params_.record_mids[i];
+    if (!kept) (void)ctx_->sb->unsubscribe(data_pipe_, params_.record_mids[i]);
+  }
+  policy_ = RecordPolicy();
+  for (std::uint16_t i = 0; i < next.record_count; ++i) {
+    (void)policy_.add(next.record_mids[i], next.record_every[i]);
+    const fsw::SbStatus st = ctx_->sb->subscribe(data_pipe_, next.record_mids[i], next.pipe_depth);
+    if (st != fsw::SbStatus::kOk && st != fsw::SbStatus::kDuplicate) ++pipe_errors_;
+  }
+  policy_.set_frame_every(next.frame_every);
+  // The operator's START/STOP stands unless the table itself switches recording.
+  if (next.enabled != params_.enabled) recording_ = next.enabled && store_.is_open();
+  params_ = next;
+  event(kEvtTableActivated, fsw::EventType::kInfo, "table activated, crc 0x%08X: %u ids, frames %s, recording %s",
+        table_.crc(), params_.record_count, params_.record_frames ? "on" : "off", recording_ ? "on" : "off");
+}
+
 void LoggerApp::cycle(std::uint64_t now_us) {
+  take_ground_table();
   process_commands(cmd_pipe_);
   std::size_t len = 0;
   pose::VehicleStatePkt st{};

@@ -34,6 +34,7 @@ class LoggerApp final : public fsw::App {
  private:
   void drain_telemetry();
   void record_frame();
+  void take_ground_table();  // a ground-activated table, at the start of a cycle
   void publish_hk(std::uint64_t now_us);
 
   fsw::Table table_;

@@ -43,7 +43,8 @@ enum EventId : std::uint16_t {
   kEvtWriteError = 12,
   kEvtStarted = 13,
   kEvtStopped = 14,
-  kEvtTableActivated = 15,
+  kEvtTableActivated = 15,  // a ground-activated table taken at the cycle start
+  kEvtTableRefused = 16,    // a ground-activated table that changes what only start-up sets
 };
 
 void register_messages(fsw::MessageDictionary& dict);

@@ -14,6 +14,7 @@
 #include "fsw/event.hpp"
 #include "fsw/frame_pool.hpp"
 #include "fsw/sb.hpp"
+#include "fsw/table.hpp"
 #include "logger_app.hpp"
 #include "plat/camera.hpp"
 #include "plat/clock.hpp"
@@ -37,9 +38,20 @@ struct Rig {
   fsw::EventCapture capture;
   std::unique_ptr<fsw::FramePool> pool{new fsw::FramePool(fsw::FramePoolConfig{4, 32, 24})};
   fsw::AppContext ctx;
+  // The app's table registers here as under the executive (scope closed in the constructor).
+  fsw::TableRegistry tables;
+  std::unique_ptr<fsw::TableRegistrationScope> scope{new fsw::TableRegistrationScope(tables, "logger")};
   logger::LoggerApp app;
 
+  std::string table_text(const std::string& root, const std::string& mids, const std::string& every) const {
+    return "enabled = true\nroot_dir = \"" + root + "\"\n"
+           "max_total_mb = 1\ntlm_file_kb = 64\nframes_per_segment = 10\nrecord_frames = true\n"
+           "frame_every = 1\nrecord_mids = [" + mids + "]\nrecord_every = [" + every + "]\npipe_depth = 16\n"
+           "max_packets_per_cycle = 16\nhk_period_us = 1000000\n";
+  }
+
   explicit Rig(const std::string& extra = "", const std::string& root = "") {
+    scope.reset();
     fsw::EventConfig ec;
     ec.console = false;
     events.reset(new fsw::EventService(sb.get(), &clock, ec));
@@ -169,4 +181,42 @@ TEST(LoggerApp, MissingStorageIsReportedNotFatal) {
   CHECK_FALSE(r.command<logger::NoArgsCmd>(logger::kFcStart));
   r.publish_pose(1.0);
   r.step();  // must not crash
+}
+
+// A ground-activated table changes what is recorded at the start of the next cycle; one that
+// would move or resize the store (open since start-up) is refused whole.
+TEST(LoggerApp, GroundTableChangesWhatIsRecordedAndIsRefusedForTheStore) {
+  Rig r;
+  CHECK(r.app.init(r.ctx) == fsw::Status::kOk);
+  CHECK_EQUAL(1u, r.tables.size());
+  fsw::Table* t = r.tables.table_at(0);
+  const std::uint32_t crc0 = t->crc();
+  {
+    std::ofstream f(r.dir + "/next.toml");
+    f << r.table_text(r.dir + "/logs", "0x0821, 0x0899", "1, 1");
+  }
+  CHECK(t->stage((r.dir + "/next.toml").c_str()) == fsw::TableStatus::kOk);
+  CHECK_TRUE(t->request_activate());
+  r.step();
+  CHECK(t->crc() != crc0);
+  CHECK_TRUE(r.capture.contains("table activated"));
+  const std::uint32_t before = r.app.store().counters().packets_written;
+  r.publish_pose(1.0);
+  fsw::TlmHeader other{};
+  fsw::init_tlm(other, kOtherMid);
+  CHECK(r.sb->publish(&other, sizeof other) == fsw::SbStatus::kOk);  // subscribed now
+  r.step();
+  CHECK_EQUAL(before + 2u, r.app.store().counters().packets_written);
+
+  const std::uint32_t crc1 = t->crc();
+  {
+    std::ofstream f(r.dir + "/moved.toml");
+    f << r.table_text(r.dir + "/elsewhere", "0x0821", "1");
+  }
+  CHECK(t->stage((r.dir + "/moved.toml").c_str()) == fsw::TableStatus::kOk);
+  CHECK_TRUE(t->request_activate());
+  r.step();
+  CHECK_EQUAL(crc1, t->crc());
+  CHECK_FALSE(t->pending());
+  CHECK_TRUE(r.capture.contains("ground table refused: root_dir"));
 }
