@@ -155,7 +155,7 @@ bool plot_trajectory_side(const sil::SilReport& r, const std::string& path) {
 
 bool plot_fig12(const sil::SilReport& r, const std::string& path) {
   Series raw{{}, {}, 60, 60, 200, true, false, "raw width"};
-  Series est{{}, {}, 200, 80, 0, false, false, "mean width"};
+  Series est{{}, {}, 200, 80, 0, false, false, "median width (fit check)"};
   Series truth{{}, {}, 0, 160, 0, false, false, "true width"};
   for (const auto& w : r.raw_waypoints) { raw.x.push_back(w.t_s); raw.y.push_back(w.width_m); }
   for (const auto& e : r.estimates) { est.x.push_back(e.t_s); est.y.push_back(e.width_m); }
