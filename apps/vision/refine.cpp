@@ -10,16 +10,12 @@ namespace {
 constexpr int kR = 5;
 constexpr int kN = (2 * kR + 1) * (2 * kR + 1);
 
-// Float version for the iteration's samples (positions within 1e-4 px at 640 px wide,
-// far below the 1e-3 px the iteration stops at).
-inline float bilinear_f(const cv::Mat& im, float x, float y) {
+inline float bilinear(const cv::Mat& im, double x, double y) {
   const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
-  const float fx = x - static_cast<float>(x0), fy = y - static_cast<float>(y0);
+  const float fx = static_cast<float>(x - x0), fy = static_cast<float>(y - y0);
   const std::uint8_t* r0 = im.ptr<std::uint8_t>(y0);
-  const std::uint8_t* r1 = r0 + im.step[0];
-  const float top = r0[x0] + (r0[x0 + 1] - r0[x0]) * fx;
-  const float bot = r1[x0] + (r1[x0 + 1] - r1[x0]) * fx;
-  return top + (bot - top) * fy;
+  const std::uint8_t* r1 = im.ptr<std::uint8_t>(y0 + 1);
+  return (r0[x0] * (1 - fx) + r0[x0 + 1] * fx) * (1 - fy) + (r1[x0] * (1 - fx) + r1[x0 + 1] * fx) * fy;
 }
 
 inline bool inside(const cv::Mat& im, double x, double y, double margin) {
@@ -86,32 +82,24 @@ bool refine_correspondence(const cv::Mat& img1, const cv::Mat& img2, const Eigen
   Hs /= st * st;
   if (Hs.determinant() < 1e-9 * Hs.trace() * Hs.trace() + 1e-12) return false;
   const Eigen::Matrix2d Hinv = Hs.inverse();
-  // The residual is r = (I - mi)/si - (T - mt)/st, so b = sum g r / st needs, per iteration,
-  // only sum I, sum I^2 and sum g I: one pass over the warped patch; the template's share
-  // (sum g and sum g (T - mt)) is fixed.
-  double sgx = 0, sgy = 0, tgx = 0, tgy = 0;
-  for (int q = 0; q < kN; ++q) {
-    sgx += gx[q]; sgy += gy[q];
-    tgx += gx[q] * (T[q] - mt); tgy += gy[q] * (T[q] - mt);
-  }
   double cx = p2.x, cy = p2.y;
   const double x0 = p2.x, y0 = p2.y;
+  float I[kN];
   for (int it = 0; it < 6; ++it) {
     if (!inside(img2, cx, cy, reach)) return false;
-    const float fcx = static_cast<float>(cx), fcy = static_cast<float>(cy);
-    double s1 = 0, s2 = 0, sx = 0, sy = 0;
-    for (int q = 0; q < kN; ++q) {
-      const double v = bilinear_f(img2, fcx + dx[q], fcy + dy[q]);
-      s1 += v;
-      s2 += v * v;
-      sx += gx[q] * v;
-      sy += gy[q] * v;
-    }
-    const double mi = s1 / kN;
-    const double vi = std::max(0.0, s2 - kN * mi * mi);
+    double mi = 0;
+    for (int q = 0; q < kN; ++q) { I[q] = bilinear(img2, cx + dx[q], cy + dy[q]); mi += I[q]; }
+    mi /= kN;
+    double vi = 0;
+    for (int q = 0; q < kN; ++q) vi += (I[q] - mi) * (I[q] - mi);
     const double si = std::sqrt(vi / kN);
     if (si < 1.0) return false;
-    const Eigen::Vector2d b(((sx - mi * sgx) / si - tgx / st) / st, ((sy - mi * sgy) / si - tgy / st) / st);
+    Eigen::Vector2d b = Eigen::Vector2d::Zero();
+    for (int q = 0; q < kN; ++q) {
+      const double r = (I[q] - mi) / si - (T[q] - mt) / st;
+      b(0) += gx[q] / st * r;
+      b(1) += gy[q] / st * r;
+    }
     const Eigen::Vector2d d = -Hinv * b;
     cx += d(0);
     cy += d(1);
