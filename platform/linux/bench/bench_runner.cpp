@@ -150,8 +150,10 @@ void BenchRunner::run(const std::atomic<bool>* stop, StepHook hook, void* user) 
       const std::uint64_t late = now - t;
       if (late > counters_.max_late_us) counters_.max_late_us = late;
       if (late > cfg_.pose_deadline_us) ++counters_.pose_deadline_misses;
-      t = now;
-      continue;
+      // Still sleep a little before the next step: a SCHED_FIFO thread that never sleeps while
+      // late uses its CPU up to the kernel's RT limit (950 ms/s), and then RT throttling stalls
+      // every real-time thread on that CPU -- fsw's scheduler included -- for tens of ms.
+      t = now + cfg_.min_sleep_after_overrun_us;
     }
     const std::uint64_t wake = MonotonicClock::raw_us() + (t - now);
     timespec ts{static_cast<time_t>(wake / 1000000u), static_cast<long>((wake % 1000000u) * 1000u)};

@@ -53,6 +53,8 @@ struct BenchLinkConfig {
   // A step later than this is a pose deadline miss: the flight side's pose gap then exceeds
   // two 100 Hz periods, well on the way to its 50 ms stale bound, because of the bench.
   std::uint32_t pose_deadline_us = 20000;
+  // After a late step the runner sleeps at least this long (never runs back to back at FIFO).
+  std::uint32_t min_sleep_after_overrun_us = 200;
 };
 
 struct BenchCounters {
