@@ -461,7 +461,20 @@ double VisionPipeline::plane_depth_m(const Slot& ref, const Slot& cur, const Eig
   PlaneMotion m;
   Eigen::Matrix3d Hn;
   if (!choose_motion(ref, cur, H, mask, np, m, Hn, scratch)) return -1.0;
-  return plane_in_cam2(m.R, m.t_over_d.normalized(), m.n * m.t_over_d.norm(), baseline_m).d_m;
+  // Mean depth of the plane's own features along the optical axis, not the plane's
+  // perpendicular distance: the floor seen through the opening is close in that sense
+  // (camera height) but its features are far behind the wall.
+  const CamPlane pl = plane_in_cam2(m.R, m.t_over_d.normalized(), m.n * m.t_over_d.norm(), baseline_m);
+  double sum_z = 0;
+  int n = 0;
+  for (int i = 0; i < np; ++i) {
+    if (!mask[i]) continue;
+    Eigen::Vector3d X_c;
+    if (!ray_plane(pl, x2_[i].x, x2_[i].y, X_c) || !(X_c.z() > 0)) continue;
+    sum_z += X_c.z();
+    ++n;
+  }
+  return n > 0 ? sum_z / n : -1.0;
 }
 
 void VisionPipeline::choose_wall_plane(const Slot& ref, const Slot& cur, int np, VisionResult& r) {

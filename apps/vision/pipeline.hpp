@@ -115,7 +115,8 @@ class VisionPipeline {
   bool solve_ingress(const Slot& ref, const Slot& cur, const cv::Mat& gray, int np, VisionResult& r);
   // Ingress: makes plane 1 (h1_, in1_) the nearer of the two strongest planes (the wall).
   void choose_wall_plane(const Slot& ref, const Slot& cur, int np, VisionResult& r);
-  // Distance of a plane from camera 2 (m) under the pose-consistent decomposition; -1 if none.
+  // Mean depth (m, along camera 2's axis) of a plane's features under the pose-consistent
+  // decomposition; -1 if none.
   double plane_depth_m(const Slot& ref, const Slot& cur, const Eigen::Matrix3d& H, const std::uint8_t* mask, int np,
                        double baseline_m);
   static constexpr double kNearerPlaneFrac = 0.9;  // second plane must be this much nearer to be the wall

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "eval_core.hpp"
 #include "pipeline.hpp"
@@ -172,4 +173,74 @@ TEST(VisionIngress, OpeningCutByTheBorderIsNotReported) {
   for (int k = 0; k < 40; ++k) { px.push_back({rng.uniform(510.0, 636.0), rng.uniform(160.0, 330.0)}); in.push_back(0); }
   vision::OpeningBox box;
   CHECK(!det.detect(img, px.data(), in.data(), static_cast<int>(px.size()), box));
+}
+
+// Forward camera: flying straight at the wall gives almost no wall/room parallax near the
+// focus of expansion, so no frame may serve as the reference; the same distance flown along
+// the wall gives references (the pipeline then solves, whatever the opening outcome).
+TEST(VisionIngress, ReferenceFrameNeedsBaselineAcrossTheForwardAxis) {
+  IngressRun run;
+  const vision::synth::Scene sc = vision::synth::ingress_scene(1.6, -0.3, 0.3, 0.9, 1.5, true);
+  vision::synth::RenderOptions o;
+  o.supersample = 1;
+  auto fly = [&](double dx_m, double dy_m) {
+    run.pipe.reset();
+    int no_ref = 0, solved = 0;
+    for (int k = 0; k < 8; ++k) {
+      const vision::VehiclePose v = at(dx_m * k / 7.0, -0.1 + dy_m * k / 7.0, 1.2);
+      o.seed = 10 + k;
+      const cv::Mat img = vision::synth::render(sc, run.cam, v, o);
+      const vision::VisionResult r = run.pipe.process_frame(vision::FrameIn{&img, 33333u * k, v, true});
+      no_ref += r.reason == vision::Reject::kNoReference ? 1 : 0;
+      solved += (r.valid || r.n_plane1_inliers > 0) ? 1 : 0;
+    }
+    return std::make_pair(no_ref, solved);
+  };
+  const auto towards = fly(0.25, 0.0);
+  CHECK_EQUAL(8, towards.first);
+  CHECK_EQUAL(0, towards.second);
+  const auto along = fly(0.0, 0.25);
+  CHECK(along.second >= 2);
+}
+
+// One side of the opening without wall features (plain wall strip up to the image border):
+// the block is accepted only because that edge is a measured depth step (the room behind the
+// opening moves differently from the wall between the reference and the current frame).
+TEST(VisionIngress, FeaturelessSideIsMeasuredAtTheDepthStep) {
+  vision::IngressParams ip;
+  ip.max_inliers_in_opening = 2;
+  ip.min_opening_outliers = 16;
+  vision::OpeningDetector det;
+  CHECK(det.init(640, 480, ip));
+  cv::Mat wall(480, 640, CV_8U), room(480, 700, CV_8U);
+  cv::RNG rng(21);
+  rng.fill(wall, cv::RNG::UNIFORM, 90, 200);
+  cv::GaussianBlur(wall, wall, cv::Size(5, 5), 1.5);
+  rng.fill(room, cv::RNG::UNIFORM, 20, 120);
+  cv::GaussianBlur(room, room, cv::Size(5, 5), 1.5);
+  const cv::Rect open(120, 140, 260, 220);  // x 120..380, y 140..360
+  cv::Mat cur = wall.clone(), ref = wall.clone();
+  // Identity wall motion; the room behind shifts 12 px between the frames (parallax).
+  room(cv::Rect(40, 0, 640, 480))(open).copyTo(cur(open));
+  room(cv::Rect(28, 0, 640, 480))(open).copyTo(ref(open));
+  std::vector<vision::Point2> px;
+  std::vector<std::uint8_t> in;
+  for (int k = 0; k < 900; ++k) {  // wall inliers, none left of the opening (featureless strip)
+    const vision::Point2 p{rng.uniform(30.0, 610.0), rng.uniform(30.0, 450.0)};
+    if (p.x < open.x + open.width + 4 && p.x > open.x - 200 && p.y > open.y - 4 && p.y < open.y + open.height + 4) continue;
+    px.push_back(p);
+    in.push_back(1);
+  }
+  for (int k = 0; k < 40; ++k) {
+    px.push_back({rng.uniform(140.0, 360.0), rng.uniform(160.0, 340.0)});
+    in.push_back(0);
+  }
+  vision::OpeningBox box;
+  // Without the wall's motion there is no depth step: the open side cannot be measured.
+  CHECK(!det.detect(cur, px.data(), in.data(), static_cast<int>(px.size()), box) || !box.left_is_line);
+  det.set_wall_motion(&ref, Eigen::Matrix3d::Identity());
+  CHECK(det.detect(cur, px.data(), in.data(), static_cast<int>(px.size()), box));
+  CHECK(box.left_is_line);
+  DOUBLES_EQUAL(120.0, box.left_px, 3.0);
+  DOUBLES_EQUAL(380.0, box.right_px, 3.0);
 }
