@@ -137,7 +137,11 @@ class FootprintReference {
  public:
   static constexpr int kRing = 16;          // ~1 s of solves: old views age out
   static constexpr double kPercentile = 0.75;
-  static constexpr double kMinFraction = 0.75;  // of the reference area: complete enough
+  // Below this fraction of the reference area the footprint is a fragment. Low on purpose:
+  // stricter gates (0.75, 0.35) rejected most landing_a solves (its big top is often only
+  // partly tracked) and left it 58-80 mm off; 0.2 still rejects landing_c's 6 % fragments
+  // (0.07 x 0.05 m of 0.216 x 0.279). Partly tracked tops above it still bias the aim.
+  static constexpr double kMinFraction = 0.2;
   void reset() { n_ = 0; head_ = 0; }
   void add(double area_m2);
   double reference_m2() const;  // 0 while empty

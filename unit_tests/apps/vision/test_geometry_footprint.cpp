@@ -81,7 +81,8 @@ TEST(PlatformFootprint, ReferenceRejectsPartialFootprints) {
   CHECK(ref.complete(0.3 * full));  // nothing known yet
   for (int i = 0; i < 20; ++i) ref.add(full * (1.0 + 0.02 * ((i % 5) - 2)));
   CHECK(ref.complete(0.95 * full));
-  CHECK_FALSE(ref.complete(0.155 * 0.120));  // seen in landing_c: 0.155 x 0.120 m of 0.216 x 0.279
+  CHECK_FALSE(ref.complete(0.073 * 0.052));  // seen in landing_c: 0.073 x 0.052 m of 0.216 x 0.279
+  CHECK(ref.complete(0.6 * full));             // a big top partly tracked still counts
   ref.add(4.0 * full);                        // stray matches blew one up
   CHECK(ref.complete(0.95 * full));
   ref.add(-1.0);                              // ignored
