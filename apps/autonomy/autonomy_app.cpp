@@ -21,8 +21,8 @@ const fsw::FieldDesc kStatusFields[] = {
     FSW_FIELD(AutonomyStatusPkt, estimate_m, kF64, "m", "running mean of the waypoints"),
     FSW_FIELD(AutonomyStatusPkt, cov_xy_m2, kF64, "m^2", "waypoint covariance xx, xy, yy"),
     FSW_FIELD(AutonomyStatusPkt, final_m, kF64, "m", "final refined estimate"),
-    FSW_FIELD(AutonomyStatusPkt, width_m, kF64, "m", "ingress: mean opening width"),
-    FSW_FIELD(AutonomyStatusPkt, height_m, kF64, "m", "ingress: mean opening height"),
+    FSW_FIELD(AutonomyStatusPkt, width_m, kF64, "m", "ingress: median opening width over refinement"),
+    FSW_FIELD(AutonomyStatusPkt, height_m, kF64, "m", "ingress: median opening height over refinement"),
     FSW_FIELD(AutonomyStatusPkt, time_in_mode_s, kF64, "s", "time since the last transition"),
 };
 const fsw::FieldDesc kHkFields[] = {

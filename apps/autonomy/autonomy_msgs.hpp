@@ -49,8 +49,8 @@ struct AutonomyStatusPkt {
   double estimate_m[3];       // running mean of the waypoints
   double cov_xy_m2[3];        // xx, xy, yy of the waypoints
   double final_m[3];          // frozen final estimate (approach target)
-  double width_m;             // ingress: mean opening width
-  double height_m;            // ingress: mean opening height
+  double width_m;             // ingress: median opening width over refinement
+  double height_m;            // ingress: median opening height over refinement
   double time_in_mode_s;
 };
 
