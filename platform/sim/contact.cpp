@@ -30,6 +30,11 @@ void ContactModel::configure(const Scenario& sc) {
   const double w = sc.vehicle.gear_half_width_m, h = sc.vehicle.gear_height_m;
   foot_b_ = {Eigen::Vector3d(w, w, -h), Eigen::Vector3d(-w, w, -h), Eigen::Vector3d(-w, -w, -h),
              Eigen::Vector3d(w, -w, -h)};
+  for (int i = 0; i < kFeet; ++i) {
+    const double ang = M_PI / 4.0 + M_PI / 2.0 * i;  // the vehicle's X rotor layout
+    hub_b_[static_cast<std::size_t>(i)] =
+        Eigen::Vector3d(sc.vehicle.arm_length_m * std::cos(ang), sc.vehicle.arm_length_m * std::sin(ang), 0.0);
+  }
   box_count_ = static_cast<int>(std::min(sc.scene.boxes.size(), kMaxBoxes));
   for (int i = 0; i < box_count_; ++i) {
     const BoxSpec& b = sc.scene.boxes[static_cast<std::size_t>(i)];
@@ -58,7 +63,11 @@ void ContactModel::configure(const Scenario& sc) {
     }
   }
   for (auto& f : feet_) f = FootContact{};
+  for (auto& f : hubs_) f = FootContact{};
   body_ = BodyContact{};
+  body_was_in_contact_ = false;
+  body_was_index_ = -1;
+  body_onset_depth_m_ = 0.0;
 }
 
 // A foot inside a box is pushed out through the face it penetrates least: from above that is
@@ -95,7 +104,11 @@ bool ContactModel::foot_vs_box(int bi, const Eigen::Vector3d& p, double& depth, 
 }
 
 void ContactModel::foot_force(int i, const Eigen::Vector3d& p, const Eigen::Vector3d& v, Eigen::Vector3d& f) {
-  FootContact& fc = feet_[static_cast<std::size_t>(i)];
+  point_force(p, v, feet_[static_cast<std::size_t>(i)], f);
+}
+
+void ContactModel::point_force(const Eigen::Vector3d& p, const Eigen::Vector3d& v, FootContact& fc,
+                               Eigen::Vector3d& f) const {
   fc = FootContact{};
   fc.position_w = p;
   f.setZero();
@@ -224,12 +237,20 @@ void ContactModel::body_force(const Eigen::Vector3d& p, const Eigen::Vector3d& v
   body_.distance_m = best;
   if (best >= body_radius_m_ || best < 1e-9) {
     body_.in_contact = false;
+    body_was_in_contact_ = false;
     return;
   }
+  const double depth_m = body_radius_m_ - best;
+  const bool same_surface =
+      body_was_in_contact_ && body_was_with_wall_ == body_.with_wall && body_was_index_ == body_.index;
+  body_onset_depth_m_ = same_surface ? std::min(body_onset_depth_m_, depth_m) : depth_m;
+  body_was_in_contact_ = true;
+  body_was_with_wall_ = body_.with_wall;
+  body_was_index_ = body_.index;
   const Eigen::Vector3d n = (p - q_best) / best;
   const double vn = v.dot(n);
   const double k = spec_.wall_stiffness_n_per_m;
-  const double fn = std::max(0.0, k * (body_radius_m_ - best) - kBodyDamping_nspm * vn);
+  const double fn = std::max(0.0, k * (depth_m - body_onset_depth_m_) - kBodyDamping_nspm * vn);
   f = fn * n;
   body_.in_contact = true;
   body_.force_w = f;
@@ -247,6 +268,12 @@ void ContactModel::compute(const Eigen::Vector3d& p_w, const Eigen::Matrix3d& R_
     foot_force(i, p, v, f);
     f_w += f;
     tau_b += r.cross(R_wb.transpose() * f);
+    const Eigen::Vector3d& rh = hub_b_[static_cast<std::size_t>(i)];
+    const Eigen::Vector3d ph = p_w + R_wb * rh;
+    const Eigen::Vector3d vh = v_w + R_wb * w_b.cross(rh);
+    point_force(ph, vh, hubs_[static_cast<std::size_t>(i)], f);
+    f_w += f;
+    tau_b += rh.cross(R_wb.transpose() * f);
   }
   Eigen::Vector3d fb;
   body_force(p_w, v_w, fb);

@@ -61,6 +61,8 @@ class ContactModel {
  private:
   bool foot_vs_box(int b, const Eigen::Vector3d& p, double& depth, Eigen::Vector3d& n, SurfaceKind& kind) const;
   void foot_force(int i, const Eigen::Vector3d& p_w, const Eigen::Vector3d& v_w, Eigen::Vector3d& f);
+  // One contact point (a foot, or a rotor hub of an upset vehicle) against the floor and boxes.
+  void point_force(const Eigen::Vector3d& p_w, const Eigen::Vector3d& v_w, FootContact& fc, Eigen::Vector3d& f) const;
   void body_force(const Eigen::Vector3d& p_w, const Eigen::Vector3d& v_w, Eigen::Vector3d& f);
 
   struct Box {
@@ -79,7 +81,21 @@ class ContactModel {
   double body_radius_m_ = 0.25;
   std::array<Eigen::Vector3d, kFeet> foot_b_;
   std::array<FootContact, kFeet> feet_;
+  // Rotor hubs are contact points like the feet: the sphere below ignores the floor and box
+  // tops, so without them a vehicle tipped off an edge or inverted sank through the floor. An
+  // upright vehicle's hubs sit a gear height above its feet and touch only what the arms hit.
+  std::array<Eigen::Vector3d, kFeet> hub_b_;
+  std::array<FootContact, kFeet> hubs_;
   BodyContact body_;
+  // Body-sphere penetration counts from the least depth seen since this contact began, so a
+  // contact that starts deep stores no energy. It starts deep beside a box: the sphere (rotor
+  // tips, larger than the gear) ignores box tops, so its centre crossing the top-face plane
+  // meets the side at once, up to a radius deep. Without this a vehicle tipping off an edge was
+  // thrown metres sideways.
+  bool body_was_in_contact_ = false;
+  bool body_was_with_wall_ = false;
+  int body_was_index_ = -1;
+  double body_onset_depth_m_ = 0.0;
   Box boxes_[kMaxBoxes];
   int box_count_ = 0;
   Wall walls_[kMaxWalls];

@@ -286,7 +286,9 @@ void classify(RunState& rs, const sim::Scenario& sc) {
     int bi = -1;
     const bool on_box = w.resting_on_box(&bi);
     const bool on_target = on_box && bi == sim::find_box(sc, sc.mission.target_box);
-    if (on_target || on_box || w.resting_on_floor()) {
+    // Also after a cut that did not end at rest on the gear (fell off an edge, tipped over): the
+    // campaign's error statistics must see how far off it came down, not a -1 sentinel.
+    if (on_target || on_box || w.resting_on_floor() || (!w.armed() && rs.was_armed)) {
       r.touchdown_lateral_err_m = std::hypot(p.x() - b.top_center_w.x(), p.y() - b.top_center_w.y());
     }
     if (rs.crashed) r.outcome = "crashed";

@@ -217,9 +217,9 @@ TEST(SimContact, SlidesOffAnEdge) {
   w.advance_to(4000000);
   CHECK_FALSE(w.resting_on_box(nullptr));
   CHECK(w.truth().p_w.z() < box.size_m[2]);  // ended below the top, on the floor
-  int on_floor = 0;
-  for (int i = 0; i < 4; ++i) on_floor += w.foot(i).surface == sim::SurfaceKind::kFloor ? 1 : 0;
-  CHECK(on_floor >= 1);
+  // At rest on the floor, on its gear or (tipped over) on its rotor hubs.
+  CHECK(w.truth().p_w.z() > -0.005 && w.truth().p_w.z() < sc.vehicle.gear_height_m + 0.01);
+  CHECK(w.truth().v_w.norm() < 0.05);
   // And the same drop with all four feet 1.5 cm inside the edge stays on the top.
   sim::Scenario sc2 = sc;
   const double in = 0.5 * box.size_m[0] - 0.09;
@@ -228,6 +228,39 @@ TEST(SimContact, SlidesOffAnEdge) {
   init(w2, sc2);
   w2.advance_to(3000000);
   CHECK(w2.resting_on_box(nullptr));
+}
+
+// A vehicle tipping off a platform edge falls beside it: it is not thrown across the room and
+// does not end below the floor. (The rotor-tip sphere used to meet the box side at once at
+// ~15 cm depth when its centre crossed the top-face plane, storing ~20 J: 4 m/s sideways.)
+TEST(SimContact, TippingOffAnEdgeFallsBesideIt) {
+  const char* files[] = {"tables/scenarios/landing_b.toml", "tables/scenarios/landing_c.toml"};
+  for (const char* f : files) {
+    sim::Scenario sc;
+    CHECK(sim::load_scenario_file(f, sc).ok);
+    const int b = sim::find_box(sc, sc.mission.target_box);
+    const sim::BoxSpec& box = sc.scene.boxes[static_cast<std::size_t>(b)];
+    const double yaw = box.yaw_deg * M_PI / 180.0;
+    const double off = 0.5 * box.size_m[0] + 0.04;
+    const double x0 = box.center_xy_m[0] + off * std::cos(yaw), y0 = box.center_xy_m[1] + off * std::sin(yaw);
+    sc.vehicle.start_xy_m = {x0, y0};
+    sc.vehicle.start_height_m = box.size_m[2] + 0.01;
+    sc.vehicle.start_yaw_deg = box.yaw_deg;
+    sim::World w;
+    init(w, sc);
+    double max_lateral_speed_mps = 0.0;
+    for (std::int64_t t_us = 10000; t_us <= 4000000; t_us += 10000) {
+      w.advance_to(t_us);
+      const Eigen::Vector3d& v = w.truth().v_w;
+      max_lateral_speed_mps = std::max(max_lateral_speed_mps, std::hypot(v.x(), v.y()));
+    }
+    const Eigen::Vector3d& p = w.truth().p_w;
+    CHECK_FALSE(w.resting_on_box(nullptr));
+    CHECK_TEXT(max_lateral_speed_mps < 1.5, f);
+    CHECK_TEXT(std::hypot(p.x() - x0, p.y() - y0) < 0.35, f);
+    CHECK_TEXT(p.z() > -0.005, f);  // on its gear or on its rotor hubs, never below the floor
+    CHECK_TEXT(w.truth().v_w.norm() < 0.05, f);  // and at rest there
+  }
 }
 
 TEST(SimContact, TouchdownImpulseReachesAccelerometer) {
