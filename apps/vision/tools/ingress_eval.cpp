@@ -23,6 +23,7 @@
 #include "pipeline.hpp"
 #include "renderer.hpp"
 #include "scenario.hpp"
+#include "sim_camera.hpp"
 
 namespace {
 
@@ -140,13 +141,7 @@ int main(int argc, char** argv) {
   vision::VisionParams p;
   if (!load_params(table, p)) return 2;
   vision::CameraModel& c = p.camera;
-  c.width = sc.camera.width_px; c.height = sc.camera.height_px;
-  c.fx = sc.camera.fx_px; c.fy = sc.camera.fy_px; c.cx = sc.camera.cx_px; c.cy = sc.camera.cy_px;
-  c.k1 = sc.camera.k1; c.k2 = sc.camera.k2;
-  if (sc.camera.mount == sim::MountKind::kDown) vision::synth::set_down_mount(c, 0, 0, 0);
-  else if (sc.camera.mount == sim::MountKind::kForward) vision::synth::set_forward_mount(c, 0, 0, 0);
-  else for (int i = 0; i < 9; ++i) c.r_cb[i] = sc.camera.rotation_cb[static_cast<std::size_t>(i)];
-  for (int i = 0; i < 3; ++i) c.t_cb_m[i] = sc.camera.lever_arm_m[static_cast<std::size_t>(i)];
+  vision::synth::camera_from_scenario(sc.camera, c);
   static vision::VisionPipeline pipe;  // large: not on the stack
   if (!pipe.init(p, vision::Mode::kIngress)) { std::fprintf(stderr, "ingress_eval: pipeline init failed\n"); return 2; }
   const double tan_h = 0.5 * c.width / c.fx;

@@ -15,6 +15,7 @@
 #ifdef VISION_HAVE_SIM
 #include "renderer.hpp"
 #include "scenario.hpp"
+#include "sim_camera.hpp"
 #endif
 
 int main(int argc, char** argv) {
@@ -75,14 +76,7 @@ int main(int argc, char** argv) {
       spec.height_m = b.base_z_m + b.size_m[2];
       gen.spec = spec;
     }
-    vision::CameraModel& c = gen.cam;
-    c.width = sc.camera.width_px; c.height = sc.camera.height_px;
-    c.fx = sc.camera.fx_px; c.fy = sc.camera.fy_px; c.cx = sc.camera.cx_px; c.cy = sc.camera.cy_px;
-    c.k1 = sc.camera.k1; c.k2 = sc.camera.k2;
-    if (sc.camera.mount == sim::MountKind::kDown) vision::synth::set_down_mount(c, 0, 0, 0);
-    else if (sc.camera.mount == sim::MountKind::kForward) vision::synth::set_forward_mount(c, 0, 0, 0);
-    else for (int i = 0; i < 9; ++i) c.r_cb[i] = sc.camera.rotation_cb[static_cast<std::size_t>(i)];
-    for (int i = 0; i < 3; ++i) c.t_cb_m[i] = sc.camera.lever_arm_m[static_cast<std::size_t>(i)];
+    vision::synth::camera_from_scenario(sc.camera, gen.cam);
     buf.resize(simr.frame_bytes());
     gen.render_fn = [&](const vision::VehiclePose& v, unsigned k) {
       cv::Mat img(simr.height(), simr.width(), CV_8U);
