@@ -60,14 +60,19 @@ struct Rig {
     d.function_code = 2;
     d.size = kTestCmdBytes;
     dict->add(d);
-    table = "mode = \"sim\"\nbind_address = \"127.0.0.1\"\nport = 0\ncreate_dev_key = true\n"
-            "max_packets_per_cycle = 512\n"
-            "allow_unauthenticated = " + std::string(allow_unauth ? "true" : "false") + "\n"
-            "key_file = \"" + dir + "/dev.key\"\ncounter_file = \"" + dir + "/ctr\"\n";
+    table = sim_table("max_packets_per_cycle = 512\nallow_unauthenticated = " +
+                      std::string(allow_unauth ? "true" : "false") + "\n");
     app.use_table_text(table.c_str());
     app.attach(ctx);
   }
   ~Rig() { ci_test::remove_tree(dir); }
+
+  // A sim-mode ci table on an ephemeral loopback port with this rig's key and counter files,
+  // plus the test's own keys.
+  std::string sim_table(const std::string& extra_keys) const {
+    return "mode = \"sim\"\nbind_address = \"127.0.0.1\"\nport = 0\ncreate_dev_key = true\n" + extra_keys +
+           "key_file = \"" + dir + "/dev.key\"\ncounter_file = \"" + dir + "/ctr\"\n";
+  }
 
   void start() {
     CHECK_EQUAL(static_cast<int>(fsw::Status::kOk), static_cast<int>(app.init(ctx)));
@@ -302,9 +307,7 @@ TEST(CiApp, FloodOfMalformedPacketsDoesNotStopValidCommands) {
 // cycles (counted in cycle_budget_hits). A valid command behind the flood still arrives.
 TEST(CiApp, CycleDrainsAtMostItsBudgetAndLeavesTheRestQueued) {
   Rig rig;
-  rig.table = "mode = \"sim\"\nbind_address = \"127.0.0.1\"\nport = 0\ncreate_dev_key = true\n"
-              "max_packets_per_cycle = 64\nkey_file = \"" + rig.dir + "/dev.key\"\ncounter_file = \"" +
-              rig.dir + "/ctr\"\n";
+  rig.table = rig.sim_table("max_packets_per_cycle = 64\n");
   rig.app.use_table_text(rig.table.c_str());
   rig.start();
   plat::UdpSocket flood;
@@ -348,9 +351,7 @@ TEST(CiApp, CycleDrainsAtMostItsBudgetAndLeavesTheRestQueued) {
 // counts those drops in housekeeping and says so in one event, instead of losing them silently.
 TEST(CiApp, KernelQueueOverflowIsCountedAndReported) {
   Rig rig;
-  rig.table = "mode = \"sim\"\nbind_address = \"127.0.0.1\"\nport = 0\ncreate_dev_key = true\n"
-              "socket_rcvbuf_bytes = 65536\nkey_file = \"" + rig.dir + "/dev.key\"\ncounter_file = \"" +
-              rig.dir + "/ctr\"\n";
+  rig.table = rig.sim_table("socket_rcvbuf_bytes = 65536\n");
   rig.app.use_table_text(rig.table.c_str());
   rig.start();
   plat::UdpSocket flood;
@@ -392,9 +393,7 @@ TEST(CiApp, GroundTableChangesTheLimitsAndIsRefusedForStartupSettings) {
   CHECK_EQUAL(1u, rig.tables.size());
   fsw::Table* t = rig.tables.table_at(0);
   const std::uint32_t crc0 = t->crc();
-  const std::string common = "mode = \"sim\"\nbind_address = \"127.0.0.1\"\nport = 0\ncreate_dev_key = true\n"
-                             "allow_unauthenticated = false\nkey_file = \"" + rig.dir + "/dev.key\"\ncounter_file = \"" +
-                             rig.dir + "/ctr\"\n";
+  const std::string common = rig.sim_table("allow_unauthenticated = false\n");
   const std::string good = rig.dir + "/good.toml";
   {
     std::ofstream f(good);
