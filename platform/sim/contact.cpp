@@ -63,7 +63,6 @@ void ContactModel::configure(const Scenario& sc) {
     }
   }
   for (auto& f : feet_) f = FootContact{};
-  for (auto& f : hubs_) f = FootContact{};
   body_ = BodyContact{};
   body_was_in_contact_ = false;
   body_was_index_ = -1;
@@ -271,7 +270,8 @@ void ContactModel::compute(const Eigen::Vector3d& p_w, const Eigen::Matrix3d& R_
     const Eigen::Vector3d& rh = hub_b_[static_cast<std::size_t>(i)];
     const Eigen::Vector3d ph = p_w + R_wb * rh;
     const Eigen::Vector3d vh = v_w + R_wb * w_b.cross(rh);
-    point_force(ph, vh, hubs_[static_cast<std::size_t>(i)], f);
+    FootContact hub;  // not kept: reports and touchdown truth are about the gear
+    point_force(ph, vh, hub, f);
     f_w += f;
     tau_b += rh.cross(R_wb.transpose() * f);
   }

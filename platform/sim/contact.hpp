@@ -85,7 +85,6 @@ class ContactModel {
   // tops, so without them a vehicle tipped off an edge or inverted sank through the floor. An
   // upright vehicle's hubs sit a gear height above its feet and touch only what the arms hit.
   std::array<Eigen::Vector3d, kFeet> hub_b_;
-  std::array<FootContact, kFeet> hubs_;
   BodyContact body_;
   // Body-sphere penetration counts from the least depth seen since this contact began, so a
   // contact that starts deep stores no energy. It starts deep beside a box: the sphere (rotor
