@@ -31,7 +31,7 @@ if(TARGET fsw AND TARGET platform_linux_exec)
 endif()
 
 # The bench simulator's side of the HIL links (world adapter + real-time runner).
-add_library(platform_linux_bench STATIC bench/bench_runner.cpp)
+add_library(platform_linux_bench STATIC bench/bench_runner.cpp bench/stall_monitor.cpp)
 target_include_directories(platform_linux_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bench)
 target_link_libraries(platform_linux_bench PUBLIC platform_linux)
 
@@ -40,8 +40,12 @@ target_link_libraries(platform_linux_bench PUBLIC platform_linux)
 # in target_link_libraries may be defined later, so test for its sources instead.
 if(TARGET sim_world AND TARGET platform_linux_exec AND NOT FSW_FLIGHT
    AND EXISTS ${CMAKE_SOURCE_DIR}/platform/sim/sil/sil_report.hpp)
-  add_executable(bench_sim bench/bench_sim_main.cpp bench/sim_bench_world.cpp bench/hil_ground.cpp)
+  # The bench's ground: operator commands out, telemetry in, per-packet edges for the report.
+  add_library(platform_linux_hil STATIC bench/hil_ground.cpp bench/hil_telemetry.cpp)
+  target_include_directories(platform_linux_hil PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/bench)
+  target_link_libraries(platform_linux_hil PUBLIC platform_linux autonomy_app)
+  add_executable(bench_sim bench/bench_sim_main.cpp bench/sim_bench_world.cpp)
   target_include_directories(bench_sim PRIVATE ${CMAKE_SOURCE_DIR})
-  target_link_libraries(bench_sim PRIVATE platform_linux_bench platform_linux_exec sim_world sil_runner sil_tables
-    autonomy_app CLI11::CLI11)
+  target_link_libraries(bench_sim PRIVATE platform_linux_hil platform_linux_bench platform_linux_exec sim_world
+    sil_runner sil_tables autonomy_app CLI11::CLI11)
 endif()

@@ -113,18 +113,34 @@ void BenchRunner::service_fsw_frames(std::uint64_t t_us) {
 }
 
 void BenchRunner::step(std::uint64_t t_us) {
+  for (std::uint64_t& v : stage_us_) v = 0;
+  std::uint64_t& t_fsw = stage_us_[static_cast<int>(LoopStage::kFswFrames)];
+  std::uint64_t& t_world = stage_us_[static_cast<int>(LoopStage::kWorld)];
+  std::uint64_t& t_links = stage_us_[static_cast<int>(LoopStage::kLinks)];
+  std::uint64_t m0 = MonotonicClock::raw_us();
   service_fsw_frames(t_us);
+  std::uint64_t m1 = MonotonicClock::raw_us();
+  t_fsw += m1 - m0;
   // After a late step (a camera render), walk the world up to now in step_us increments so
   // every pose and IMU sample of the gap still goes out, stamped with its own time. Bounded:
   // a gap beyond 100 steps is integrated in one advance (the world steps at 1 kHz inside).
   std::uint64_t tt = last_t_us_;
   for (int i = 0; i < 100 && tt + cfg_.step_us < t_us; ++i) {
     tt += cfg_.step_us;
+    m0 = m1;
     world_.advance_to(tt);
+    m1 = MonotonicClock::raw_us();
+    t_world += m1 - m0;
     send_pose();
     send_imu();
+    m0 = m1;
+    m1 = MonotonicClock::raw_us();
+    t_links += m1 - m0;
   }
+  m0 = m1;
   world_.advance_to(t_us);
+  m1 = MonotonicClock::raw_us();
+  t_world += m1 - m0;
   last_t_us_ = t_us;
   send_pose();
   send_imu();
@@ -134,17 +150,36 @@ void BenchRunner::step(std::uint64_t t_us) {
     if (can_->write(can::make_esc_status(armed, false, esc_counter_++, 16.8)) != CanIo::kOk) ++counters_.send_errors;
     next_esc_us_ = t_us + cfg_.esc_status_period_us;
   }
+  t_links += MonotonicClock::raw_us() - m1;
   ++counters_.steps;
 }
 
 void BenchRunner::run(const std::atomic<bool>* stop, StepHook hook, void* user) {
   MonotonicClock clock;
+  const std::uint64_t epoch_us = MonotonicClock::raw_us() - clock.now_us();
+  // In this (the stepping) thread: the counters are per thread.
+  probe_ok_ = probe_.open();
+  ThreadCounters before = probe_.read();
   std::uint64_t t = 0;
+  std::uint64_t oversleep_us = 0;
   while (t <= cfg_.max_duration_us && !(stop != nullptr && stop->load()) && !world_.finished(t)) {
+    const std::uint64_t step_t = t;
     step(t);
-    if (hook != nullptr && hook(user, t)) break;
+    const std::uint64_t h0 = MonotonicClock::raw_us();
+    const bool done = hook != nullptr && hook(user, t);
+    stage_us_[static_cast<int>(LoopStage::kHook)] = MonotonicClock::raw_us() - h0;
     t += cfg_.step_us;
     const std::uint64_t now = clock.now_us();
+    LoopSample ls;
+    ls.t_us = step_t;
+    ls.late_us = now > t ? now - t : 0;
+    ls.oversleep_us = oversleep_us;
+    for (int i = 0; i < static_cast<int>(LoopStage::kCount); ++i) ls.stage_us[i] = stage_us_[i];
+    const ThreadCounters after = probe_.read();
+    ThreadProbe::delta(before, after, ls);
+    before = after;
+    stalls_.record(ls);
+    if (done) break;
     if (now > t) {
       ++counters_.overruns;  // late: the world integrates up to now; no catch-up burst of steps
       const std::uint64_t late = now - t;
@@ -155,11 +190,13 @@ void BenchRunner::run(const std::atomic<bool>* stop, StepHook hook, void* user) 
       // every real-time thread on that CPU -- fsw's scheduler included -- for tens of ms.
       t = now + cfg_.min_sleep_after_overrun_us;
     }
-    const std::uint64_t wake = MonotonicClock::raw_us() + (t - now);
+    const std::uint64_t wake = epoch_us + t;  // absolute: the probe's reads above do not shift it
     timespec ts{static_cast<time_t>(wake / 1000000u), static_cast<long>((wake % 1000000u) * 1000u)};
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
       if (stop != nullptr && stop->load()) break;
     }
+    const std::uint64_t woke = MonotonicClock::raw_us();
+    oversleep_us = woke > wake ? woke - wake : 0;
   }
 }
 

@@ -22,6 +22,7 @@
 #include "plat/can_channel.hpp"
 #include "plat/clock.hpp"
 #include "plat/udp_socket.hpp"
+#include "stall_monitor.hpp"
 
 namespace plat {
 
@@ -85,6 +86,9 @@ class BenchRunner {
   // Real-time loop until the world is finished, the hook says so, max_duration_us, or stop.
   void run(const std::atomic<bool>* stop, StepHook hook = nullptr, void* user = nullptr);
   const BenchCounters& counters() const { return counters_; }
+  // Lateness histogram, per-stage maxima and the worst stalls with their kernel accounting.
+  const StallMonitor& stalls() const { return stalls_; }
+  bool sched_accounting() const { return probe_ok_; }  // schedstat readable: causes are known
 
  private:
   void send_pose();
@@ -104,6 +108,11 @@ class BenchRunner {
   std::uint64_t next_esc_us_ = 0;
   std::uint64_t last_t_us_ = 0;
   BenchCounters counters_{};
+  // Wall time of each stage of the current step (filled by step(), read by run()).
+  std::uint64_t stage_us_[static_cast<int>(LoopStage::kCount)] = {};
+  StallMonitor stalls_;
+  ThreadProbe probe_;
+  bool probe_ok_ = false;
 };
 
 }  // namespace plat

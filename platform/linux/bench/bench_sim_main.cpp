@@ -108,7 +108,10 @@ struct Run {
   bool takeoff_sent = false, start_sent = false, was_armed = false, crashed = false, ended = false;
   std::uint64_t end_at_us = 0, hold_since_us = 0, next_trace_us = 0, next_poll_us = 0;
   int last_mode = -1;
+  std::size_t modes_reported = 0;
   bool td_fired = false;
+  plat::MotorCutPath cut_path = plat::MotorCutPath::kNotCut;
+  bool real_time_held = false;
 };
 
 bool terminal_hold(const autonomy::AutonomyStatusPkt& s) {
@@ -139,26 +142,29 @@ bool after_step(void* user, std::uint64_t t) {
     r.rep->trajectory.push_back(p);
     r.next_trace_us = t + 100000;
   }
-  if (r.g->have_status()) {
-    const autonomy::AutonomyStatusPkt& s = r.g->status();
-    if (s.mode != r.last_mode) {
-      r.last_mode = s.mode;
-      r.hold_since_us = t;
-      r.rep->phases.push_back({t * 1e-6, autonomy::to_string(static_cast<autonomy::Mode>(s.mode))});
-      std::printf("bench_sim: %7.2f s  autonomy %s\n", t * 1e-6, autonomy::to_string(static_cast<autonomy::Mode>(s.mode)));
-      std::fflush(stdout);
-    }
+  // Phases from every mode change read (a mode held for one autonomy tick is still shown).
+  const plat::HilTelemetry& tm = r.g->telemetry();
+  for (; r.modes_reported < tm.mode_mark_count(); ++r.modes_reported) {
+    const plat::HilTelemetry::ModeMark& mk = tm.mode_mark(r.modes_reported);
+    const char* name = autonomy::to_string(static_cast<autonomy::Mode>(mk.mode));
+    r.rep->phases.push_back({mk.t_us * 1e-6, name});
+    std::printf("bench_sim: %7.2f s  autonomy %s\n", mk.t_us * 1e-6, name);
+    std::fflush(stdout);
   }
-  if (r.g->have_touchdown()) {
-    const touchdown::TouchdownStatusPkt& td = r.g->touchdown();
-    if (td.fired && !r.td_fired) {
-      r.rep->touchdown_detected = true;
-      const std::uint64_t first = w.first_touchdown_us();
-      // fire_time_us is on the flight software's clock; both processes started within ~0.5 s,
-      // so compare on the bench clock at reception instead (conservative).
-      if (first == sim::kNever || first > t) r.rep->false_touchdown = true;
-    }
-    r.td_fired = td.fired != 0;
+  if (tm.have_status() && tm.status().mode != r.last_mode) {
+    r.last_mode = tm.status().mode;
+    r.hold_since_us = t;
+  }
+  // The monitor's "fired" is latched per packet by HilTelemetry, so a window shorter than one
+  // telemetry burst is still seen (the session-2 "detected: no" run).
+  const plat::TouchdownWitness& tw = tm.witness();
+  if (tw.fired_seen && !r.td_fired) {
+    r.td_fired = true;
+    r.rep->touchdown_detected = true;
+    const std::uint64_t first = w.first_touchdown_us();
+    // fire_time_us is on the flight software's clock; both processes started within ~0.5 s,
+    // so compare on the bench clock at reception instead (conservative).
+    if (first == sim::kNever || first > tw.seen_at_us) r.rep->false_touchdown = true;
   }
   if (!r.takeoff_sent && t >= static_cast<std::uint64_t>(r.takeoff_at_s * 1e6)) {
     r.takeoff_sent = r.g->send_autonomy_command(autonomy::kFcTakeoff);
@@ -189,6 +195,9 @@ void classify(Run& r, const sim::Scenario& sc) {
   rep.waypoints = s.waypoints;
   rep.waypoints_received = r.g->waypoints_seen();
   rep.telemetry_packets = r.g->packets();
+  const plat::HilTelemetry& tm = r.g->telemetry();
+  rep.telemetry_drops = tm.status_gaps() + tm.touchdown_gaps();
+  r.cut_path = plat::attribute_motor_cut(tm.witness(), r.was_armed, w.armed());
   for (int i = 0; i < 3; ++i) rep.final_estimate_m[i] = s.final_m[i];
   const Eigen::Vector3d p = w.truth().p_w;
   for (int i = 0; i < 3; ++i) rep.touchdown_pos_m[i] = p[i];
@@ -246,11 +255,86 @@ void classify(Run& r, const sim::Scenario& sc) {
   else rep.outcome = "timeout";
 }
 
+// Where late steps' time went (docs/operations.md, "Bench stalls"): the histogram separates
+// small jitter from stalls; each of the worst stalls is split into wake-up delay, own work by
+// stage, and the kernel's view (CPU time, runnable-but-waiting time, faults, preemptions).
+void print_stalls(const plat::BenchRunner& runner) {
+  const plat::StallMonitor& m = runner.stalls();
+  std::printf("bench_sim: step lateness (ms):");
+  for (std::size_t i = 0; i < plat::StallMonitor::kBuckets; ++i) {
+    const std::uint64_t up = plat::StallMonitor::bucket_upper_us(i);
+    if (up > 0) std::printf(" <=%llu: %u", static_cast<unsigned long long>(up / 1000), m.bucket(i));
+    else std::printf(" >100: %u", m.bucket(i));
+  }
+  std::printf(" (of %llu)\n", static_cast<unsigned long long>(m.iterations()));
+  std::printf("bench_sim: stage max (us): fsw_frames %llu, world %llu, links %llu, ground_hook %llu; wake-up late max %llu us; "
+              "major faults %lld\n",
+              static_cast<unsigned long long>(m.stage_max_us(plat::LoopStage::kFswFrames)),
+              static_cast<unsigned long long>(m.stage_max_us(plat::LoopStage::kWorld)),
+              static_cast<unsigned long long>(m.stage_max_us(plat::LoopStage::kLinks)),
+              static_cast<unsigned long long>(m.stage_max_us(plat::LoopStage::kHook)),
+              static_cast<unsigned long long>(m.oversleep_max_us()), static_cast<long long>(m.major_faults_total()));
+  std::printf("bench_sim: stalls >= 10 ms: %u (not_scheduled %u, own_work %u, blocked %u, unknown %u)%s\n", m.stalls(),
+              m.stalls_by(plat::StallCause::kNotScheduled), m.stalls_by(plat::StallCause::kOwnWork),
+              m.stalls_by(plat::StallCause::kBlocked), m.stalls_by(plat::StallCause::kUnknown),
+              runner.sched_accounting() ? "" : " [no /proc/thread-self/schedstat: causes unknown]");
+  for (std::size_t i = 0; i < m.worst_count(); ++i) {
+    const plat::StallRecord& r = m.worst(i);
+    std::uint64_t work = 0;
+    for (std::uint64_t v : r.s.stage_us) work += v;
+    std::printf("bench_sim: stall at %.3f s: %.1f ms late; wake-up %.1f ms late, work %.1f ms (slowest %s %.1f ms); "
+                "kernel: cpu %.1f ms, runnable-waiting %.1f ms, faults %lld/%lld, preempted %lld -> %s\n",
+                r.s.t_us * 1e-6, r.s.late_us * 1e-3, r.s.oversleep_us * 1e-3, work * 1e-3, plat::to_string(r.slowest),
+                r.s.stage_us[static_cast<int>(r.slowest)] * 1e-3, r.s.cpu_us * 1e-3, r.s.run_delay_us * 1e-3,
+                static_cast<long long>(r.s.minor_faults), static_cast<long long>(r.s.major_faults),
+                static_cast<long long>(r.s.involuntary_switches), plat::to_string(r.cause));
+  }
+}
+
+// Who cut the motors, in one line: on an aircraft the motors stop only through the touchdown
+// monitor (final descent, or contact already in approach); anything else is a finding.
+void print_motor_cut(const Run& r) {
+  const plat::HilTelemetry& tm = r.g->telemetry();
+  const plat::TouchdownWitness& tw = tm.witness();
+  std::printf("bench_sim: motors cut by: %s", plat::to_string(r.cut_path));
+  if (tw.fired_seen) {
+    std::printf(" (monitor fired in %s at fsw %.3f s, seen %.3f s on the bench clock, %u fired packet(s), motor_cut %s)",
+                tw.mode_at_fire == 0xFF ? "unknown mode" : autonomy::to_string(static_cast<autonomy::Mode>(tw.mode_at_fire)),
+                tw.fire_time_us * 1e-6, tw.seen_at_us * 1e-6, tw.fired_packets, tw.motor_cut_seen ? "yes" : "no");
+  }
+  std::printf("\n");
+  std::printf("bench_sim: telemetry: %llu packets, %u status / %u touchdown sequence gaps, %u datagrams rejected\n",
+              static_cast<unsigned long long>(tm.packets()), tm.status_gaps(), tm.touchdown_gaps(), r.g->rejected());
+}
+
+// The SIL report format (platform/sim/sil) has no field for the cut path: add the bench's own
+// keys to the written JSON object (before its closing brace) so the report says which path.
+bool add_bench_report_fields(const std::string& path, const Run& r) {
+  std::string text;
+  if (!read_file(path, text)) return false;
+  const std::size_t close = text.rfind('}');
+  if (close == std::string::npos) return false;
+  const std::size_t last = text.find_last_not_of(" \n", close - 1);
+  if (last == std::string::npos) return false;
+  const plat::TouchdownWitness& tw = r.g->telemetry().witness();
+  char extra[512];
+  std::snprintf(extra, sizeof extra,
+                ",\n  \"bench_real_time_held\": %s,\n  \"motor_cut_path\": \"%s\",\n  \"touchdown_fired_mode\": \"%s\",\n"
+                "  \"touchdown_fired_packets\": %u,\n  \"touchdown_status_gaps\": %u\n",
+                r.real_time_held ? "true" : "false", plat::to_string(r.cut_path),
+                tw.mode_at_fire == 0xFF ? "none" : autonomy::to_string(static_cast<autonomy::Mode>(tw.mode_at_fire)),
+                tw.fired_packets, r.g->telemetry().touchdown_gaps());
+  text = text.substr(0, last + 1) + extra + "}\n";
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  return static_cast<bool>(out);
+}
+
 // Whether the bench itself kept real time: a run on a machine too loaded for it says so in
 // one line (make hil and the kill test read it) instead of passing for a flight failure.
 // Thresholds: any pose deadline miss (a bench-made pose gap > pose_deadline_us), or more than
 // 10 % of the camera frames not rendered in time.
-void print_realtime_health(const plat::BenchCounters& c, std::uint32_t camera_skipped, std::uint32_t deadline_us) {
+bool print_realtime_health(const plat::BenchCounters& c, std::uint32_t camera_skipped, std::uint32_t deadline_us) {
   const std::uint32_t frames = c.camera_frames_sent + camera_skipped;
   const double skipped_pct = frames > 0 ? 100.0 * camera_skipped / frames : 0.0;
   std::printf("bench_sim: real time: step overruns %u (max %.1f ms late), pose deadline misses %u (> %.0f ms), "
@@ -260,9 +344,10 @@ void print_realtime_health(const plat::BenchCounters& c, std::uint32_t camera_sk
   if (c.pose_deadline_misses > 0 || skipped_pct > 10.0) {
     std::printf("bench_sim: REAL TIME NOT HELD: the machine was too loaded for this bench run; "
                 "its outcome says little about the flight software\n");
-  } else {
-    std::printf("bench_sim: real time held\n");
+    return false;
   }
+  std::printf("bench_sim: real time held\n");
+  return true;
 }
 
 }  // namespace
@@ -391,8 +476,11 @@ int main(int argc, char** argv) {
               c.camera_frames_sent, c.att_cmds, c.arms, c.kills);
   std::printf("bench_sim: camera renders skipped (renderer behind): %u, link send errors %u\n",
               world.camera_frames_skipped(), c.send_errors);
-  print_realtime_health(c, world.camera_frames_skipped(), lc.pose_deadline_us);
-  if (!report_path.empty() && !sil::write_report_json(rep, report_path, false)) {
+  run.real_time_held = print_realtime_health(c, world.camera_frames_skipped(), lc.pose_deadline_us);
+  print_stalls(runner);
+  print_motor_cut(run);
+  if (!report_path.empty() &&
+      (!sil::write_report_json(rep, report_path, false) || !add_bench_report_fields(report_path, run))) {
     std::fprintf(stderr, "bench_sim: cannot write %s\n", report_path.c_str());
     return 1;
   }

@@ -4,10 +4,10 @@
 #pragma once
 
 #include <cstdint>
-#include <vector>
 
 #include "apps/autonomy/autonomy_msgs.hpp"
 #include "apps/touchdown/touchdown_msgs.hpp"
+#include "hil_telemetry.hpp"
 #include "plat/udp_socket.hpp"
 
 namespace plat {
@@ -19,42 +19,33 @@ struct HilGroundConfig {
 
 class HilGround {
  public:
+  HilGround();
   bool open(const HilGroundConfig& cfg);
   bool send_autonomy_command(std::uint8_t fc);
   // Reads every pending telemetry datagram (bounded). Returns the number of packets.
   std::size_t poll();
 
-  bool have_status() const { return have_status_; }
-  const autonomy::AutonomyStatusPkt& status() const { return status_; }
-  bool have_touchdown() const { return have_td_; }
-  const touchdown::TouchdownStatusPkt& touchdown() const { return td_; }
-  std::uint32_t waypoints_seen() const { return waypoints_; }
-  std::uint64_t packets() const { return packets_; }
-  std::uint32_t mode_changes() const { return mode_changes_; }
-  // Mode transitions seen, in order (for the report's timeline).
-  struct ModeMark {
-    std::uint64_t t_us;
-    std::uint8_t mode;
-  };
-  const std::vector<ModeMark>& modes() const { return modes_; }
+  // Every packet read so far, edges latched per packet (hil_telemetry.hpp says why).
+  const HilTelemetry& telemetry() const { return tlm_state_; }
+  bool have_status() const { return tlm_state_.have_status(); }
+  const autonomy::AutonomyStatusPkt& status() const { return tlm_state_.status(); }
+  bool have_touchdown() const { return tlm_state_.have_touchdown(); }
+  const touchdown::TouchdownStatusPkt& touchdown() const { return tlm_state_.touchdown(); }
+  std::uint32_t waypoints_seen() const { return tlm_state_.waypoints_seen(); }
+  std::uint64_t packets() const { return tlm_state_.packets(); }
+  // Datagrams cut short by the receive buffer, or with a length the header disagrees with.
+  std::uint32_t rejected() const { return rejected_; }
   void set_time(std::uint64_t t_us) { now_us_ = t_us; }
+  std::uint16_t tlm_port() const { return tlm_.local_port(); }  // the bound port (config 0 = any)
 
  private:
-  void on_packet(const std::uint8_t* p, std::size_t n);
-
   HilGroundConfig cfg_{};
   UdpSocket cmd_;
   UdpSocket tlm_;
   std::uint8_t buf_[2048] = {};
-  bool have_status_ = false;
-  autonomy::AutonomyStatusPkt status_{};
-  bool have_td_ = false;
-  touchdown::TouchdownStatusPkt td_{};
-  std::uint32_t waypoints_ = 0;
-  std::uint64_t packets_ = 0;
-  std::uint32_t mode_changes_ = 0;
+  HilTelemetry tlm_state_;
+  std::uint32_t rejected_ = 0;
   std::uint64_t now_us_ = 0;
-  std::vector<ModeMark> modes_;
 };
 
 }  // namespace plat

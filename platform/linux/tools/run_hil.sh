@@ -61,7 +61,7 @@ cleanup
 trap - EXIT
 echo "hil: flight software log: $OUT/fsw.log, bench log: $OUT/bench.log"
 # Real-time health of both ends, so a loaded machine is not mistaken for a flight failure.
-grep "^bench_sim: real time" "$OUT/bench.log" | sed 's/^bench_sim:/hil: bench/'
+grep -E "^bench_sim: (real time|stalls|stall at|motors cut by|telemetry:)" "$OUT/bench.log" | sed 's/^bench_sim:/hil: bench/'
 grep -E "^sched: (minor|100.0 Hz)|^pose: " "$OUT/fsw.log" | sed 's/^/hil: fsw /'
 if grep -q "REAL TIME NOT HELD" "$OUT/bench.log"; then
   echo "hil: VERDICT: machine too loaded for real time -- rerun on a quieter machine before judging the outcome"

@@ -10,6 +10,7 @@ if(TARGET platform_linux_exec)
 endif()
 if(TARGET platform_linux_exec)
   fsw_add_cpputest(NAME test_linux_bench_runner SOURCES test_bench_runner.cpp LIBS platform_linux_exec platform_linux_bench TIMEOUT 30)
+  fsw_add_cpputest(NAME test_linux_stall_monitor SOURCES test_stall_monitor.cpp LIBS platform_linux_bench TIMEOUT 30)
 endif()
 # Two-process HIL test: kill bench_sim mid-flight, fsw must go to its pose-loss safe state.
 if(TARGET bench_sim AND TARGET fsw)
@@ -17,4 +18,8 @@ if(TARGET bench_sim AND TARGET fsw)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_kill_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
   # Real time with two processes at 1 kHz: never next to another test on a 2-core CI machine.
   set_tests_properties(hil_kill_bench_test PROPERTIES TIMEOUT 180 LABELS hil RUN_SERIAL TRUE)
+endif()
+# The bench ground's telemetry reading (touchdown edges, cut path, sequence gaps).
+if(TARGET platform_linux_hil)
+  fsw_add_cpputest(NAME test_linux_hil_telemetry SOURCES test_hil_telemetry.cpp LIBS platform_linux_hil TIMEOUT 30)
 endif()
