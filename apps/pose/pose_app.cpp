@@ -140,7 +140,21 @@ void PoseApp::publish_hk(std::uint64_t now_us) {
   ctx_->sb->publish(&hk_, sizeof(hk_));
 }
 
+// Safe point for a ground-activated table: the start of a cycle, before this cycle's sample,
+// so one sample is never judged half by the old gates and half by the new. Every pose key is
+// read per sample or per cycle (none sizes a buffer or a pipe), so none is start-up only; the
+// monitor keeps its state (seed, velocity filter, stale timer) and its counters across it.
+void PoseApp::activate_pending_table() {
+  if (!table_.pending()) return;
+  if (!table_.activate()) return;
+  params_ = read_params(table_.active());
+  monitor_.configure(params_.monitor);
+  event(kEvPoseTable, fsw::EventType::kInfo, "table activated, crc 0x%08X: stale %llu us, jump gate %.1f m/s",
+        table_.crc(), static_cast<unsigned long long>(params_.monitor.stale_timeout_us), params_.monitor.max_speed_mps);
+}
+
 void PoseApp::cycle(std::uint64_t now_us) {
+  activate_pending_table();
   process_commands(cmd_pipe_);
   const bool was_valid = monitor_.state().valid;
   poll_source();

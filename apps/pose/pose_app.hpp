@@ -19,11 +19,14 @@ class PoseApp final : public fsw::App {
   void cycle(std::uint64_t now_us) override;
 
   const PoseMonitor& monitor() const { return monitor_; }
+  const fsw::Table& table() const { return table_; }
+  const PoseParams& params() const { return params_; }
 
  protected:
   void on_reset_counters() override;
 
  private:
+  void activate_pending_table();
   void poll_source();
   void publish_state();
   void publish_hk(std::uint64_t now_us);
