@@ -201,7 +201,39 @@ void AutonomyApp::publish_hk(std::uint64_t now_us) {
   ctx_->sb->publish(&hk_, sizeof hk_);
 }
 
+// A ground-activated table is taken only with the vehicle on the ground (idle, or motors off
+// after a landing): a mission, its search pattern, thresholds and timeouts changing under a
+// flight in progress would leave modes judged half by the old table and half by the new. In
+// the air it is refused whole with an event (the operator activates it again after landing;
+// nothing is left pending to surprise a later flight). Before this cycle's commands, so a
+// TAKEOFF in the same cycle already flies the new table.
+void AutonomyApp::take_ground_table() {
+  if (!table_.pending()) return;
+  const Mode m = sm_.mode();
+  if (m != Mode::kIdle && m != Mode::kMotorsOff) {
+    table_.discard_pending();
+    event(kEvAutTable, fsw::EventType::kError,
+          "ground table refused in %s: autonomy takes a table only on the ground (idle, motors_off); keeping crc 0x%08X",
+          to_string(m), table_.crc());
+    return;
+  }
+  AutonomyParams next;
+  const char* why = nullptr;
+  if (!read_params(table_.pending_image(), next, &why)) {
+    table_.discard_pending();
+    event(kEvAutTable, fsw::EventType::kError, "ground table refused: %s; keeping crc 0x%08X", why ? why : "?",
+          table_.crc());
+    return;
+  }
+  if (!table_.activate()) return;
+  params_ = next;
+  sm_.configure(params_.sm);
+  event(kEvAutTable, fsw::EventType::kInfo, "table activated in %s, crc 0x%08X: mission %s, n_min %u", to_string(m),
+        table_.crc(), params_.sm.mission == Mission::kIngress ? "ingress" : "landing", params_.sm.refine.n_min);
+}
+
 void AutonomyApp::cycle(std::uint64_t now_us) {
+  take_ground_table();
   in_.now_us = now_us;
   read_inputs();
   process_commands(cmd_pipe_);

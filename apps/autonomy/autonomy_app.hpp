@@ -25,6 +25,7 @@ class AutonomyApp final : public fsw::App {
   void cycle(std::uint64_t now_us) override;
 
   const StateMachine& state_machine() const { return sm_; }
+  const AutonomyParams& params() const { return params_; }
   // Tests and the SIL: table text instead of tables/autonomy.toml (call before init()).
   void set_table_text(const char* toml) { table_text_ = toml; }
 
@@ -34,6 +35,8 @@ class AutonomyApp final : public fsw::App {
   void on_reset_counters() override;
 
  private:
+  // Safe point for a ground-activated table: on the ground only (see autonomy_app.cpp).
+  void take_ground_table();
   void read_inputs();
   void drain_events();
   void publish_status(std::uint64_t now_us);

@@ -3,3 +3,6 @@ fsw_add_cpputest(NAME ut_autonomy_ingress SOURCES test_ingress_logic.cpp LIBS au
 if(TARGET autonomy_app)
   fsw_add_cpputest(NAME ut_autonomy_app SOURCES test_autonomy_app.cpp LIBS autonomy_app TIMEOUT 60)
 endif()
+if(TARGET autonomy_app)
+  fsw_add_cpputest(NAME ut_autonomy_ground_table SOURCES test_autonomy_table_activation.cpp LIBS autonomy_app TIMEOUT 60)
+endif()

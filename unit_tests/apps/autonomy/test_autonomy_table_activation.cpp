@@ -1,0 +1,162 @@
+// autonomy app shell: a ground-activated table (EXEC.TABLE_LOAD + TABLE_ACTIVATE stage and
+// release it) is taken only on the ground; in the air it is refused whole with an event, and
+// one the state machine's own checks refuse never replaces the active table.
+#include <CppUTest/TestHarness.h>
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include "apps/pose/pose_msgs.hpp"
+#include "autonomy_app.hpp"
+#include "fsw/clock.hpp"
+#include "fsw/event.hpp"
+#include "fsw/sb.hpp"
+#include "fsw/table.hpp"
+
+using namespace autonomy;
+
+namespace {
+std::string shipped_table() {
+  std::ifstream f("tables/autonomy.toml");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+// The shipped table with one "key = value" line replaced.
+std::string with(const std::string& key, const std::string& value) {
+  std::string t = shipped_table();
+  const std::size_t at = t.find("\n" + key + " ");
+  if (at == std::string::npos) return t;
+  const std::size_t eol = t.find('\n', at + 1);
+  t.replace(at + 1, eol - at - 1, key + " = " + value);
+  return t;
+}
+}  // namespace
+
+TEST_GROUP(AutonomyGroundTable) {
+  fsw::LockstepClock clock;
+  std::unique_ptr<fsw::SoftwareBus> sb{new fsw::SoftwareBus()};
+  std::unique_ptr<fsw::EventService> ev;
+  fsw::EventCapture cap;
+  fsw::AppContext ctx;
+  fsw::TableRegistry tables;
+  std::unique_ptr<AutonomyApp> app;
+  fsw::Table* table = nullptr;
+  fsw::PipeId out = fsw::kInvalidPipe;
+  std::uint64_t t_us = 0;
+  std::string staged_path = "/tmp/autonomy_ground_" + std::to_string(::getpid()) + ".toml";
+
+  void setup() override {
+    fsw::EventConfig ec;
+    ec.console = false;
+    ec.burst = 100;
+    ev.reset(new fsw::EventService(sb.get(), &clock, ec));
+    ev->add_sink(&cap);
+    ctx.sb = sb.get();
+    ctx.events = ev.get();
+    ctx.clock = &clock;
+    ctx.tables_dir = "tables";
+    {
+      fsw::TableRegistrationScope scope(tables, "autonomy");  // as under the executive
+      app.reset(new AutonomyApp());
+    }
+    app->attach(ctx);
+    CHECK(app->init(ctx) == fsw::Status::kOk);
+    CHECK_EQUAL(1u, tables.size());
+    table = tables.table_at(0);
+    sb->create_pipe("T_OUT", 8, out);
+    sb->subscribe_latest(out, kAutonomyStatusMid);
+  }
+  void teardown() override {
+    std::remove(staged_path.c_str());
+    app.reset();
+  }
+  void pose(double z) {
+    pose::VehicleStatePkt p{};
+    fsw::init_tlm(p, pose::kPoseStateMid);
+    p.position_m[2] = z;
+    p.quat_wxyz[0] = 1;
+    p.flags = pose::kFlagValid | pose::kFlagVelocityValid;
+    sb->publish(&p, sizeof p);
+  }
+  void send(std::uint8_t fc) {
+    AutonomyNoArgCmd c{};
+    fsw::init_cmd(c, kAutonomyCmdMid, fc);
+    sb->publish(&c, sizeof c);
+  }
+  AutonomyStatusPkt step() {
+    t_us += 50000;
+    clock.advance_to(t_us);
+    app->cycle(t_us);
+    AutonomyStatusPkt s{};
+    alignas(8) std::uint8_t buf[fsw::kMaxPacketSize];
+    std::size_t len = 0;
+    if (sb->receive(out, buf, sizeof buf, len) == fsw::SbStatus::kOk) std::memcpy(&s, buf, sizeof s);
+    return s;
+  }
+  // EXEC.TABLE_LOAD + EXEC.TABLE_ACTIVATE, as the executive's table service does them.
+  fsw::TableStatus ground_load(const std::string& text) {
+    std::ofstream(staged_path) << text;
+    const fsw::TableStatus st = table->stage(staged_path.c_str(), ev.get(), "autonomy");
+    if (st == fsw::TableStatus::kOk) CHECK_TRUE(table->request_activate());
+    return st;
+  }
+};
+
+TEST(AutonomyGroundTable, OnTheGroundTheNextTakeoffFliesTheNewTable) {
+  pose(0.0);
+  step();
+  const std::uint32_t crc0 = table->crc();
+  CHECK(ground_load(with("takeoff_alt_m", "2.0")) == fsw::TableStatus::kOk);
+  step();
+  CHECK_FALSE(table->pending());
+  CHECK(table->crc() != crc0);
+  CHECK_TRUE(cap.contains("table activated in idle"));
+  DOUBLES_EQUAL(2.0, app->params().sm.takeoff_alt_m, 1e-12);
+  send(kFcTakeoff);
+  const AutonomyStatusPkt s = step();
+  CHECK_EQUAL(static_cast<int>(Mode::kTakeoff), s.mode);
+  DOUBLES_EQUAL(2.0, s.setpoint_m[2], 1e-9);  // the shipped table climbs to 1.5 m
+}
+
+TEST(AutonomyGroundTable, InTheAirATableIsRefusedWholeAndNothingStaysPending) {
+  pose(0.0);
+  step();
+  send(kFcTakeoff);
+  CHECK_EQUAL(static_cast<int>(Mode::kTakeoff), step().mode);
+  const std::uint32_t crc0 = table->crc();
+  CHECK(ground_load(with("takeoff_alt_m", "2.0")) == fsw::TableStatus::kOk);
+  const AutonomyStatusPkt s = step();
+  CHECK_FALSE(table->pending());
+  CHECK_EQUAL(crc0, table->crc());
+  CHECK_TRUE(cap.contains("ground table refused in takeoff"));
+  CHECK_EQUAL(static_cast<int>(Mode::kTakeoff), s.mode);
+  DOUBLES_EQUAL(1.5, s.setpoint_m[2], 1e-9);  // still climbing to the active table's height
+  DOUBLES_EQUAL(1.5, app->params().sm.takeoff_alt_m, 1e-12);
+}
+
+TEST(AutonomyGroundTable, ATableTheStateMachineRefusesKeepsTheActiveOne) {
+  pose(0.0);
+  step();
+  const std::uint32_t crc0 = table->crc();
+  // Passes the schema (range, cross rules) but not StateMachine::config_valid.
+  CHECK(ground_load(with("drop_radial_tol_m", "0.1")) == fsw::TableStatus::kOk);
+  step();
+  CHECK_FALSE(table->pending());
+  CHECK_EQUAL(crc0, table->crc());
+  CHECK_TRUE(cap.contains("ground table refused: drop_radial_tol_m"));
+  DOUBLES_EQUAL(0.008, app->params().sm.drop_radial_tol_m, 1e-12);
+}
+
+TEST(AutonomyGroundTable, AnOutOfRangeTableNeverReachesTheApp) {
+  CHECK(ground_load(with("takeoff_alt_m", "50.0")) == fsw::TableStatus::kOutOfRange);
+  CHECK_FALSE(table->pending());
+  step();
+  DOUBLES_EQUAL(1.5, app->params().sm.takeoff_alt_m, 1e-12);
+}
