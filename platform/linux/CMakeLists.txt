@@ -12,7 +12,8 @@ add_library(platform_linux STATIC
   pose_udp.cpp
   camera.cpp
   camera_udp.cpp
-  bench_can.cpp)
+  bench_can.cpp
+  thread_acct.cpp)
 target_include_directories(platform_linux PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(platform_linux PUBLIC fsw_devices Threads::Threads PRIVATE PkgConfig::GPIOD ${OpenCV_LIBS})
 

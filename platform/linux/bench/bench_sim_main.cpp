@@ -25,6 +25,7 @@
 #include "apps/autonomy/autonomy_app.hpp"
 #include "apps/autonomy/state_machine.hpp"
 #include "bench_runner.hpp"
+#include "plat/thread_acct.hpp"
 #include "driver_set.hpp"
 #include "hil_ground.hpp"
 #include "sil_report.hpp"
@@ -478,6 +479,7 @@ int main(int argc, char** argv) {
               world.camera_frames_skipped(), c.send_errors);
   run.real_time_held = print_realtime_health(c, world.camera_frames_skipped(), lc.pose_deadline_us);
   print_stalls(runner);
+  plat::print_threads("bench_sim: thread:");
   print_motor_cut(run);
   if (!report_path.empty() &&
       (!sil::write_report_json(rep, report_path, false) || !add_bench_report_fields(report_path, run))) {

@@ -12,6 +12,7 @@
 #include "driver_set.hpp"
 #include "fsw/executive.hpp"
 #include "fsw/scheduler.hpp"
+#include "plat/thread_acct.hpp"
 #include "run_mode.hpp"
 
 namespace plat {
@@ -75,8 +76,20 @@ int run_with_drivers(const fsw::AppRegistry& reg, fsw::ExecOptions& opt, const s
     std::fprintf(stderr, "fsw: start-up failed (see events above)\n");
     return 2;
   }
+  // The scheduler runs in this thread: watch its run delay from a normal-priority sampler so a
+  // frame-start stall can be told apart as "runnable but not run" (docs/operations.md).
+  SchedWatch watch;
+  const bool watching = watch.start(static_cast<int>(gettid()));
   exec.run_real(&fsw::Executive::signal_stop_flag());
+  watch.stop();
   print_sched_summary(exec);
+  if (watching) {
+    std::printf("sched watch: scheduler thread's largest runnable-waiting in one 10 ms sample %.1f ms at %.1f s "
+                "(samples over 10 ms: %u; sampler's own largest gap %.1f ms)\n",
+                watch.max_wait_step_ns() * 1e-6, watch.max_wait_step_at_us() * 1e-6, watch.steps_over_10ms(),
+                watch.max_sample_gap_us() * 1e-3);
+  }
+  print_threads("thread:");
   exec.shutdown();
   print_summary(drivers);
   std::printf("fsw: clean shutdown\n");

@@ -10,7 +10,7 @@ if(TARGET platform_linux_exec)
 endif()
 if(TARGET platform_linux_exec)
   fsw_add_cpputest(NAME test_linux_bench_runner SOURCES test_bench_runner.cpp LIBS platform_linux_exec platform_linux_bench TIMEOUT 30)
-  fsw_add_cpputest(NAME test_linux_stall_monitor SOURCES test_stall_monitor.cpp LIBS platform_linux_bench TIMEOUT 30)
+  fsw_add_cpputest(NAME test_linux_stall_monitor SOURCES test_stall_monitor.cpp LIBS platform_linux_bench platform_linux TIMEOUT 30)
 endif()
 # Two-process HIL test: kill bench_sim mid-flight, fsw must go to its pose-loss safe state.
 if(TARGET bench_sim AND TARGET fsw)

@@ -97,3 +97,38 @@ TEST(StallMonitor, ThreadProbeSeesCpuTimeOfWorkAndNotOfSleep) {
   CHECK(worked.involuntary_switches >= 0);
   if (sched) CHECK(worked.run_delay_us >= 0);
 }
+
+// Process-wide accounting (plat/thread_acct.hpp): the calling thread is listed with its CPU
+// time, and the watch samples a live thread and stops cleanly.
+#include <unistd.h>
+
+#include "plat/thread_acct.hpp"
+
+TEST(StallMonitor, ThreadAccountingListsThisThreadWithItsCpuTime) {
+  volatile double x = 0;
+  for (int i = 0; i < 2000000; ++i) x = x + 1.0;
+  ThreadAcct t[32];
+  const std::size_t n = read_process_threads(t, 32);
+  CHECK(n >= 1);
+  bool found = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (t[i].tid == static_cast<int>(gettid())) {
+      found = true;
+      CHECK(t[i].cpu_ns > 0);
+      STRCMP_EQUAL("OTHER", policy_name(t[i].policy));
+    }
+  }
+  CHECK_TRUE(found);
+  ThreadAcct bad;
+  CHECK_FALSE(read_thread_acct(-5, bad));
+}
+
+TEST(StallMonitor, SchedWatchSamplesALiveThreadAndStops) {
+  SchedWatch w;
+  CHECK_TRUE(w.start(static_cast<int>(gettid()), 2000));
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  w.stop();
+  CHECK(w.max_sample_gap_us() >= 2000);  // it did take samples
+  SchedWatch none;
+  CHECK_FALSE(none.start(-5));
+}
