@@ -62,8 +62,29 @@ trap - EXIT
 echo "hil: flight software log: $OUT/fsw.log, bench log: $OUT/bench.log"
 # Real-time health of both ends, so a loaded machine is not mistaken for a flight failure.
 grep -E "^bench_sim: (real time|stalls|stall at|motors cut by|telemetry:)" "$OUT/bench.log" | sed 's/^bench_sim:/hil: bench/'
-grep -E "^sched: (minor|100.0 Hz)|^pose: " "$OUT/fsw.log" | sed 's/^/hil: fsw /'
-if grep -q "REAL TIME NOT HELD" "$OUT/bench.log"; then
-  echo "hil: VERDICT: machine too loaded for real time -- rerun on a quieter machine before judging the outcome"
+grep -E "^sched: (minor|100.0 Hz)|^sched watch:|^pose: " "$OUT/fsw.log" | sed 's/^/hil: fsw /'
+# The flight side's own real-time health: any skipped minor frame, or a frame that started more
+# than 20 ms late (the pose stale bound is 50 ms), means the run did not fly in real time.
+FSW_SLIPS=$(sed -n 's/^sched: minor frames [0-9]*, slips \([0-9]*\),.*/\1/p' "$OUT/fsw.log" | tail -1)
+FSW_LAT=$(sed -n 's/^sched: minor frames .*frame start latency max \([0-9]*\) us.*/\1/p' "$OUT/fsw.log" | tail -1)
+FSW_HELD=true
+if [ -z "$FSW_SLIPS" ] || [ -z "$FSW_LAT" ]; then
+  FSW_HELD=false
+  echo "hil: fsw printed no scheduler summary (crashed or killed?): real time unknown"
+elif [ "$FSW_SLIPS" -gt 0 ] || [ "$FSW_LAT" -gt 20000 ]; then
+  FSW_HELD=false
+  echo "hil: fsw REAL TIME NOT HELD: $FSW_SLIPS minor frame(s) skipped, frame start latency max $FSW_LAT us"
+fi
+BENCH_HELD=true
+grep -q "REAL TIME NOT HELD" "$OUT/bench.log" && BENCH_HELD=false
+# The report says so too: append the flight side's verdict to the JSON object bench_sim wrote.
+if [ -f "$REPORT" ]; then
+  sed -i '$ d' "$REPORT"  # the closing brace
+  printf ',\n  "fsw_real_time_held": %s,\n  "fsw_slips": %s,\n  "fsw_max_start_latency_us": %s\n}\n' \
+    "$FSW_HELD" "${FSW_SLIPS:-null}" "${FSW_LAT:-null}" >> "$REPORT"
+  sed -i -z 's/\n,\n  "fsw_real_time_held"/,\n  "fsw_real_time_held"/' "$REPORT"
+fi
+if [ "$BENCH_HELD" = false ] || [ "$FSW_HELD" = false ]; then
+  echo "hil: VERDICT: machine too loaded for real time (bench held: $BENCH_HELD, fsw held: $FSW_HELD) -- rerun on a quieter machine before judging the outcome"
 fi
 exit $RC
