@@ -100,6 +100,7 @@ bool StateMachine::config_valid(const AutonomyConfig& c, const char** why) {
   else if (c.wall_standoff_m <= 0.3 || c.beyond_m <= 0 || c.transit_speed_mps <= 0) w = "ingress geometry invalid";
   else if (c.sweep_min_m < 0 || c.sweep_max_m < c.sweep_min_m || c.sweep_speed_mps <= 0 || c.sweep_speed_mps > 2)
     w = "ingress sweep invalid (0 <= sweep_min_m <= sweep_max_m, speed in (0, 2])";
+  else if (!(c.ingress_max_dv_mps > 0)) w = "ingress_max_dv_mps must be > 0";
   else if (!(c.view_tan_half_w > 0.05 && c.view_tan_half_w < 5 && c.view_tan_half_h > 0.05 && c.view_tan_half_h < 5) ||
            c.view_margin_m < 0)
     w = "ingress view geometry invalid";
@@ -258,6 +259,12 @@ void StateMachine::on_waypoint(const VisionWaypoint& w, std::uint64_t now_us) {
     if (m == Mode::kRefinement) last_waypoint_us_ = now_us;  // vision sees the opening: alive
     return;
   }
+  if (cfg_.mission == Mission::kIngress && !steady_pair(w)) {
+    ++waypoints_ignored_;
+    ++waypoints_unsteady_;
+    if (m == Mode::kRefinement) last_waypoint_us_ = now_us;  // vision sees the opening: alive
+    return;
+  }
   if (m == Mode::kRefinement && vantage_taken_ >= cfg_.max_per_vantage) {
     ++waypoints_ignored_;  // enough from this viewpoint; wait for the next vantage point
     last_waypoint_us_ = now_us;  // vision is alive: not a vision loss
@@ -277,6 +284,43 @@ void StateMachine::on_waypoint(const VisionWaypoint& w, std::uint64_t now_us) {
   last_waypoint_us_ = now_us;
   new_waypoint_ = true;
   ++vantage_taken_;
+}
+
+void StateMachine::record_position(const AutonomyInput& in) {
+  if (pos_n_ > 0 && in.now_us <= pos_[(pos_head_ + kPosRing - 1) % kPosRing].t_us) return;  // one per time
+  PosSample& s = pos_[pos_head_];
+  s.t_us = in.now_us;
+  for (int i = 0; i < 3; ++i) s.p_m[i] = in.position_m[i];
+  pos_head_ = (pos_head_ + 1) % kPosRing;
+  if (pos_n_ < kPosRing) ++pos_n_;
+}
+
+bool StateMachine::velocity_at(std::uint64_t t_us, double v[3]) const {
+  // Central difference over +-kHalfUs (two ticks): one tick's difference carries the pose
+  // noise twice over 50 ms (0.5 mm -> 14 mm/s), too much for a 0.05 m/s gate.
+  constexpr std::uint64_t kHalfUs = 100000;
+  const PosSample* a = nullptr;  // newest sample at or before t - h
+  const PosSample* b = nullptr;  // oldest sample at or after t + h, else the newest one
+  for (std::uint32_t k = 0; k < pos_n_; ++k) {  // bounded: the ring, oldest first
+    const PosSample& s = pos_[(pos_head_ + kPosRing - pos_n_ + k) % kPosRing];
+    if (s.t_us + kHalfUs <= t_us) a = &s;
+    if (b == nullptr && s.t_us >= t_us + kHalfUs) b = &s;
+  }
+  if (b == nullptr && pos_n_ > 0) b = &pos_[(pos_head_ + kPosRing - 1) % kPosRing];
+  // The newest position may predate a fresh frame's exposure by a tick: up to h is accepted.
+  if (a == nullptr || b == nullptr || b->t_us + kHalfUs < t_us || b->t_us - a->t_us < kHalfUs) return false;
+  const double dt_s = static_cast<double>(b->t_us - a->t_us) * 1e-6;
+  for (int i = 0; i < 3; ++i) v[i] = (b->p_m[i] - a->p_m[i]) / dt_s;
+  return true;
+}
+
+bool StateMachine::steady_pair(const VisionWaypoint& w) const {
+  double va[3], vb[3];
+  if (w.ref_time_us == 0 || w.ref_time_us >= w.time_us || !velocity_at(w.ref_time_us, va) || !velocity_at(w.time_us, vb))
+    return false;
+  double d2 = 0;
+  for (int i = 0; i < 3; ++i) d2 += (vb[i] - va[i]) * (vb[i] - va[i]);
+  return std::sqrt(d2) <= cfg_.ingress_max_dv_mps;
 }
 
 bool StateMachine::check_pose(const AutonomyInput& in) {
@@ -305,6 +349,7 @@ bool StateMachine::check_pose(const AutonomyInput& in) {
 
 const AutonomyOutput& StateMachine::tick(const AutonomyInput& in) {
   const bool pose_ok = check_pose(in);
+  if (pose_ok) record_position(in);
   if (in.touchdown_detected && out_.touchdown_armed) {
     if (out_.mode == Mode::kApproach) {
       emit(kEvEarlyContact, 2, "contact in approach at %.3f m above the estimate", in.position_m[2] - final_m_[2]);

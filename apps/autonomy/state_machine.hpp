@@ -125,6 +125,12 @@ struct AutonomyConfig {
   double view_tan_half_w = 0.48;
   double view_tan_half_h = 0.36;
   double view_margin_m = 0.12;
+  // A pose source with latency puts every frame's pose v x latency behind the vehicle; the
+  // pair's baseline then errs by (v_cur - v_ref) x latency, which is the wall-depth (scale)
+  // error of the waypoint (SIL: the sweep's turnarounds gave -5 % .. +10 % width and depth).
+  // Ingress waypoints are used only when the vehicle's velocity at the two exposures agrees
+  // within this.
+  double ingress_max_dv_mps = 0.15;
 };
 
 // Median of up to kCap samples (opening width/height): a few frames with an edge on the
@@ -153,6 +159,7 @@ struct AutonomyInput {
 
 struct VisionWaypoint {
   std::uint64_t time_us = 0;  // exposure time of the frame it came from
+  std::uint64_t ref_time_us = 0;  // exposure time of the pair's reference frame (0: unknown)
   double position_m[3] = {0, 0, 0};
   bool has_size = false;      // ingress: opening size measured
   double width_m = 0;
@@ -216,6 +223,11 @@ class StateMachine {
   bool final_estimate(double out_m[3]) const;
   std::uint64_t mode_entry_us() const { return mode_entry_us_; }
   std::uint32_t waypoints_ignored() const { return waypoints_ignored_; }
+  // Ingress waypoints not used because the velocity changed between the pair's exposures.
+  std::uint32_t waypoints_unsteady() const { return waypoints_unsteady_; }
+  // Vehicle velocity at time t (mission clock) from the recent positions, m/s; false when t is
+  // outside the kept history.
+  bool velocity_at(std::uint64_t t_us, double v_mps[3]) const;
 
   std::uint32_t pending_events() const { return ev_count_; }
   bool pop_event(AutonomyEvent& e);
@@ -246,6 +258,9 @@ class StateMachine {
   void next_vantage(const AutonomyInput& in);
   void begin_approach(const AutonomyInput& in);
   bool check_pose(const AutonomyInput& in);
+  void record_position(const AutonomyInput& in);
+  // Ingress: the pair's baseline is free of the pose latency's error (equal velocities).
+  bool steady_pair(const VisionWaypoint& w) const;
 
   AutonomyConfig cfg_;
   AutonomyOutput out_;
@@ -278,6 +293,15 @@ class StateMachine {
   std::uint64_t drop_ok_since_us_ = 0;  // approach: radial offset inside drop tolerance since
   bool drop_ok_ = false;
   std::uint32_t waypoints_ignored_ = 0;
+  std::uint32_t waypoints_unsteady_ = 0;
+  // Recent positions (one per tick: 6.4 s at 20 Hz) for the velocity at a frame's exposure.
+  static constexpr std::uint32_t kPosRing = 128;
+  struct PosSample {
+    std::uint64_t t_us = 0;
+    double p_m[3] = {0, 0, 0};
+  };
+  PosSample pos_[kPosRing];
+  std::uint32_t pos_head_ = 0, pos_n_ = 0;  // pos_head_: next slot to write
   AutonomyEvent ev_[kEventQueue];
   std::uint32_t ev_head_ = 0, ev_count_ = 0, ev_dropped_ = 0;
 };

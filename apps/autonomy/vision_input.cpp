@@ -24,6 +24,7 @@ bool decode_vision_waypoint(const void* pkt, std::size_t len, VisionWaypoint& ou
     out.position_m[i] = w.waypoint_m[i];
   }
   out.time_us = w.frame_time_us;
+  out.ref_time_us = w.ref_time_us;
   // Ingress needs both edges pairs measured to judge the fit.
   out.has_size = w.mode == vision::kModeIngress && (w.edges_valid & 3u) == 3u && std::isfinite(w.opening_width_m) &&
                  std::isfinite(w.opening_height_m);

@@ -83,6 +83,7 @@ struct Sim {
       if (vision_on && in_view && k % 4 == 0) {
         VisionWaypoint w;
         w.time_us = t_us - 20000;
+        w.ref_time_us = w.time_us - 500000;  // ingress: the pair's reference frame (steady-velocity check)
         for (int i = 0; i < 3; ++i) w.position_m[i] = target[i] + wp_noise * noise.normal();
         w.has_size = has_size;
         w.width_m = width + 0.005 * noise.normal();

@@ -47,6 +47,11 @@ struct Flight {
   int wide_every = 0;  // every n-th waypoint measures the room's edge: width 1.07 m
   int n_wp = 0;
   bool vision_on = true;
+  double ref_age_s = 0.5;  // the pair's reference frame this much older than its current frame
+  // Pose latency model: a pair whose two exposures saw different velocities has its wall depth
+  // off by this much per m/s of velocity change (towards the camera).
+  double depth_err_per_dv_m = 0.0;
+  std::vector<double> v_t, v_x, v_y;  // vehicle velocity log (x along the wall)
   // Refinement log: setpoint positions and times.
   std::vector<double> sp_x, sp_t;
   explicit Flight(const AutonomyConfig& c) : sm(c) {}
@@ -68,8 +73,18 @@ struct Flight {
     }
     n = std::sqrt(n);
     const double s = std::fmin(n, 1.0 * dt);
+    const double x0 = p[0], y0 = p[1];
     for (int k = 0; k < 3; ++k) p[k] += n > 1e-12 ? d[k] / n * s : 0;
+    v_t.push_back(t_us * 1e-6);
+    v_x.push_back((p[0] - x0) / dt);
+    v_y.push_back((p[1] - y0) / dt);
   }
+  double v_at(const std::vector<double>& v, double t_s) const {
+    for (std::size_t i = v_t.size(); i-- > 0;)
+      if (v_t[i] <= t_s) return v[i];
+    return 0.0;
+  }
+  double vx_at(double t_s) const { return v_at(v_x, t_s); }
   void run(double seconds) {
     const int n = static_cast<int>(seconds * 20);
     for (int k = 0; k < n; ++k) {
@@ -78,7 +93,9 @@ struct Flight {
       if (vision_on && k % 2 == 0 && std::fabs(p[0] - opening[0]) < 0.8 && p[1] < opening[1]) {
         VisionWaypoint w;
         w.time_us = t_us - 30000;
+        w.ref_time_us = w.time_us - static_cast<std::uint64_t>(ref_age_s * 1e6);
         for (int i = 0; i < 3; ++i) w.position_m[i] = opening[i];
+        w.position_m[1] -= depth_err_per_dv_m * std::fabs(vx_at(w.time_us * 1e-6) - vx_at(w.ref_time_us * 1e-6));
         w.position_m[0] += 0.004 * ((n_wp % 5) - 2);
         w.has_size = true;
         ++n_wp;
@@ -228,4 +245,57 @@ TEST(IngressSweep, VisionLossBacksOffFromTheWallOnce) {
   f.run(120);
   CHECK(f.opening[1] - y_after_loss > 1.5 + 0.35);
   CHECK(f.sm.outcome() == Outcome::kPassed);
+}
+
+TEST_GROUP(IngressSteadyPairs) {};
+
+TEST(IngressSteadyPairs, VelocityFromTheRecentPositions) {
+  Flight f(cfg());
+  f.start();
+  f.run(2);  // flying along the wall (search line, then the first sweep leg)
+  double v[3];
+  const std::uint64_t t = f.t_us - 500000;
+  CHECK(f.sm.velocity_at(t, v));
+  const double vx = f.vx_at(t * 1e-6), vy = f.v_at(f.v_y, t * 1e-6);
+  CHECK(std::sqrt(vx * vx + vy * vy) > 0.2);  // moving: the check below means something
+  DOUBLES_EQUAL(vx, v[0], 0.01);
+  DOUBLES_EQUAL(vy, v[1], 0.01);
+  CHECK_FALSE(f.sm.velocity_at(f.t_us - 10000000, v));  // older than the kept history
+  CHECK_FALSE(f.sm.velocity_at(f.t_us + 1000000, v));   // not flown yet
+}
+
+TEST(IngressSteadyPairs, PairsAcrossAVelocityChangeDoNotMoveTheEstimate) {
+  // Every pair that straddles a turnaround of the sweep reports the wall 0.1 m nearer per m/s
+  // of velocity change (the pose latency's baseline error): 2.5 cm at a 0.25 m/s reversal.
+  // Gated, the estimate stays on the wall; with the gate wide open it is pulled off it.
+  double err_m[2];
+  std::uint32_t unsteady[2];
+  for (int gate = 0; gate < 2; ++gate) {
+    AutonomyConfig c = cfg();
+    // The kinematic vehicle reverses instantly (a real one takes ~0.5 s), so the gate is set
+    // tighter than the table's 0.15 m/s to see the whole effect of the velocity check.
+    c.ingress_max_dv_mps = gate == 0 ? 0.05 : 10.0;
+    Flight f(c);
+    f.depth_err_per_dv_m = 0.1;
+    f.start();
+    f.run(120);
+    double est[3];
+    CHECK(f.sm.final_estimate(est));
+    CHECK(f.sm.outcome() == Outcome::kPassed);
+    err_m[gate] = std::fabs(est[1] - f.opening[1]);
+    unsteady[gate] = f.sm.waypoints_unsteady();
+  }
+  CHECK(err_m[0] < 0.002);
+  CHECK(err_m[1] > 0.005);
+  CHECK(unsteady[0] > 0);
+  CHECK_EQUAL(0u, unsteady[1]);
+}
+
+TEST(IngressSteadyPairs, WaypointWithoutAReferenceTimeIsNotUsed) {
+  Flight f(cfg());
+  f.ref_age_s = 0;  // ref time == frame time: the pair cannot be checked
+  f.start();
+  f.run(20);
+  CHECK(f.sm.mode() == Mode::kDetection);  // nothing usable seen
+  CHECK(f.sm.waypoints_unsteady() > 0);
 }
