@@ -299,9 +299,11 @@ void print_motor_cut(const Run& r) {
   const plat::TouchdownWitness& tw = tm.witness();
   std::printf("bench_sim: motors cut by: %s", plat::to_string(r.cut_path));
   if (tw.fired_seen) {
-    std::printf(" (monitor fired in %s at fsw %.3f s, seen %.3f s on the bench clock, %u fired packet(s), motor_cut %s)",
+    std::printf(" (monitor fired in %s at fsw %.3f s, seen %.3f s on the bench clock, %u fired packet(s), motor_cut %s; "
+                "newest-packet-per-poll rule would have %s it)",
                 tw.mode_at_fire == 0xFF ? "unknown mode" : autonomy::to_string(static_cast<autonomy::Mode>(tw.mode_at_fire)),
-                tw.fire_time_us * 1e-6, tw.seen_at_us * 1e-6, tw.fired_packets, tw.motor_cut_seen ? "yes" : "no");
+                tw.fire_time_us * 1e-6, tw.seen_at_us * 1e-6, tw.fired_packets, tw.motor_cut_seen ? "yes" : "no",
+                r.g->newest_rule_saw_fired() ? "seen" : "MISSED");
   }
   std::printf("\n");
   std::printf("bench_sim: telemetry: %llu packets, %u status / %u touchdown sequence gaps, %u datagrams rejected\n",

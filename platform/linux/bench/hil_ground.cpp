@@ -38,6 +38,7 @@ std::size_t HilGround::poll() {
     }
     ++got;
   }
+  if (got > 0 && tlm_state_.have_touchdown() && tlm_state_.touchdown().fired != 0) newest_rule_saw_fired_ = true;
   return got;
 }
 

@@ -36,6 +36,9 @@ class HilGround {
   // Datagrams cut short by the receive buffer, or with a length the header disagrees with.
   std::uint32_t rejected() const { return rejected_; }
   void set_time(std::uint64_t t_us) { now_us_ = t_us; }
+  // Whether a poll ever ended with a fired TOUCHDOWN.STATUS as its newest packet: what the
+  // session-2 bench (newest packet per poll) would have seen. Kept as evidence in the summary.
+  bool newest_rule_saw_fired() const { return newest_rule_saw_fired_; }
   std::uint16_t tlm_port() const { return tlm_.local_port(); }  // the bound port (config 0 = any)
 
  private:
@@ -46,6 +49,7 @@ class HilGround {
   HilTelemetry tlm_state_;
   std::uint32_t rejected_ = 0;
   std::uint64_t now_us_ = 0;
+  bool newest_rule_saw_fired_ = false;
 };
 
 }  // namespace plat

@@ -180,6 +180,7 @@ TEST(HilGroundStream, TheDetectionIsSeenThroughTheSocketWhenItsBurstEndsNotFired
     }));
   });
   CHECK_EQUAL(0, g.touchdown().fired);
+  CHECK_FALSE(g.newest_rule_saw_fired());  // what the session-2 bench looked at: missed
   CHECK(g.telemetry().witness().fired_seen);
   CHECK_EQUAL(static_cast<int>(Mode::kFinalDescent), g.telemetry().witness().mode_at_fire);
   CHECK_EQUAL(0u, g.rejected());
