@@ -349,14 +349,20 @@ bool fits(const Eigen::Matrix3d& R, const Eigen::Vector3d& tau, const Eigen::Vec
 int fit_parallel_plane(const Point2* x1, const Point2* x2, const std::uint8_t* skip, int n, const Eigen::Matrix3d& R,
                        const Eigen::Vector3d& tau, const Eigen::Vector3d& m1, double thr, double& alpha,
                        std::uint8_t* mask) {
+  // alpha > 1: closer than plane 1 (a platform above the floor); bounded to sane depths.
+  return fit_parallel_plane(x1, x2, skip, n, R, tau, m1, thr, 1.0, 20.0, alpha, mask);
+}
+
+int fit_parallel_plane(const Point2* x1, const Point2* x2, const std::uint8_t* skip, int n, const Eigen::Matrix3d& R,
+                       const Eigen::Vector3d& tau, const Eigen::Vector3d& m1, double thr, double alpha_min,
+                       double alpha_max, double& alpha, std::uint8_t* mask) {
   const double thr2 = thr * thr;
   int best = 0;
   double best_alpha = 1;
   for (int i = 0; i < n; ++i) {
     if (skip[i]) continue;
     double a = 0;
-    // alpha > 1: closer than plane 1 (a platform above the floor); bounded to sane depths.
-    if (!alpha_of(R, tau, m1, x1[i], x2[i], a) || a <= 1.0 || a > 20.0) continue;
+    if (!alpha_of(R, tau, m1, x1[i], x2[i], a) || a <= alpha_min || a > alpha_max) continue;
     int c = 0;
     for (int j = 0; j < n; ++j) c += (!skip[j] && fits(R, tau, m1, a, x1[j], x2[j], thr2)) ? 1 : 0;
     if (c > best) { best = c; best_alpha = a; }
@@ -437,6 +443,15 @@ bool platform_footprint(const Eigen::Vector2d* pts, int n, double* work, Platfor
   }
   out.used = used;
   return std::isfinite(best_area);
+}
+
+void footprint_corners(const PlatformFootprint& fp, Eigen::Vector2d out[4]) {
+  const Eigen::Vector2d a(std::cos(fp.yaw_rad), std::sin(fp.yaw_rad)), b(-a.y(), a.x());
+  const double hl = 0.5 * fp.length_m, hw = 0.5 * fp.width_m;
+  out[0] = fp.centre_xy - hl * a - hw * b;
+  out[1] = fp.centre_xy + hl * a - hw * b;
+  out[2] = fp.centre_xy + hl * a + hw * b;
+  out[3] = fp.centre_xy - hl * a + hw * b;
 }
 
 Eigen::Vector3d world_to_cam(const VehiclePose& v, const CameraModel& cam, const Eigen::Vector3d& X_w) {

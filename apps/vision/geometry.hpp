@@ -98,6 +98,11 @@ namespace vision {
 int fit_parallel_plane(const Point2* x1, const Point2* x2, const std::uint8_t* skip, int n, const Eigen::Matrix3d& R,
                        const Eigen::Vector3d& tau, const Eigen::Vector3d& m1, double thr, double& alpha,
                        std::uint8_t* mask);
+// Same search over alpha in (alpha_min, alpha_max]: alpha < 1 finds a plane farther than plane
+// 1 (the floor, when the platform top was the dominant plane of the view).
+int fit_parallel_plane(const Point2* x1, const Point2* x2, const std::uint8_t* skip, int n, const Eigen::Matrix3d& R,
+                       const Eigen::Vector3d& tau, const Eigen::Vector3d& m1, double thr, double alpha_min,
+                       double alpha_max, double& alpha, std::uint8_t* mask);
 }  // namespace vision
 
 namespace vision {
@@ -123,6 +128,8 @@ constexpr int kFootprintAngleSteps = 90;  // 1 degree: the rectangle's orientati
 // pts: n world points; work: scratch of at least 2 n doubles (taken at start-up by the
 // caller). Bounded: O(n log n) trimming + kFootprintAngleSteps x n. False if too few points.
 bool platform_footprint(const Eigen::Vector2d* pts, int n, double* work, PlatformFootprint& out);
+// The rectangle's corners in world x, y (counter-clockwise from the low-u, low-v corner).
+void footprint_corners(const PlatformFootprint& fp, Eigen::Vector2d out[4]);
 // World point to camera coordinates of the given pose (inverse of cam_to_world).
 Eigen::Vector3d world_to_cam(const VehiclePose& v, const CameraModel& cam, const Eigen::Vector3d& X_w);
 }  // namespace vision

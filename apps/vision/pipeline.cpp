@@ -329,9 +329,10 @@ bool VisionPipeline::solve_landing(const Slot& ref, const Slot& cur, int np, boo
       // Platform support re-selected under the floor's motion: one parameter (its depth),
       // so faces of the box and stray matches cannot pass as the top.
       double alpha = 1;
-      const int n2 = fit_parallel_plane(x1_.data(), x2_.data(), in1_.data(), np, floor_m.R,
-                                        floor_m.t_over_d.normalized(), floor_m.n * floor_m.t_over_d.norm(),
-                                        p_.ransac.threshold_px / p_.camera.fx, alpha, in2_.data());
+      int n2 = fit_parallel_plane(x1_.data(), x2_.data(), in1_.data(), np, floor_m.R,
+                                  floor_m.t_over_d.normalized(), floor_m.n * floor_m.t_over_d.norm(),
+                                  p_.ransac.threshold_px / p_.camera.fx, alpha, in2_.data());
+      if (n2 < p_.landing.min_platform_inliers) n2 = swap_if_top_dominant(np, floor_m, alpha, r);
       r.n_plane2_inliers = n2;
       if (n2 < p_.landing.min_platform_inliers) { r.reason = Reject::kNoPlatform; return false; }
       Hn2 = floor_m.R + floor_m.t_over_d * (alpha * floor_m.n.transpose());
@@ -397,6 +398,10 @@ bool VisionPipeline::solve_landing(const Slot& ref, const Slot& cur, int np, boo
       r.reason = Reject::kBadGeometry;
       return false;
     }
+    if (!footprint_in_view(ref, cur)) {
+      r.reason = Reject::kPlatformAtEdge;
+      return false;
+    }
     // Features over only part of the top (the rest not tracked since the reference frame)
     // give a small footprint whose centre is off the platform's: counted as partly in view.
     // Every footprint teaches the reference (a short ring): stray floor matches during
@@ -430,6 +435,30 @@ bool VisionPipeline::solve_landing(const Slot& ref, const Slot& cur, int np, boo
   return true;
 }
 
+int VisionPipeline::swap_if_top_dominant(int np, PlaneMotion& floor_m, double& alpha, VisionResult& r) {
+  // Nothing nearer than the dominant plane: it may be the top itself (a large, well-textured
+  // top straight below fills the view with more features than the floor around it). Look
+  // for a parallel plane farther away with the support a floor needs.
+  double a_f = 1;
+  const int nf = fit_parallel_plane(x1_.data(), x2_.data(), in1_.data(), np, floor_m.R, floor_m.t_over_d.normalized(),
+                                    floor_m.n * floor_m.t_over_d.norm(), p_.ransac.threshold_px / p_.camera.fx,
+                                    kMinFloorAlpha, 1.0, a_f, in2_.data());
+  if (nf < p_.landing.min_floor_inliers || !(a_f > 0)) return 0;
+  // Swap roles: the far plane is the floor (plane 1), the dominant one the platform (plane 2).
+  int n_top = 0;
+  for (int i = 0; i < np; ++i) {
+    const std::uint8_t t = in1_[i];
+    in1_[i] = in2_[i];
+    in2_[i] = t;
+    n_top += t;
+  }
+  floor_m.t_over_d *= a_f;  // H_floor = R + (T / d_top) a_f N^T
+  alpha = 1.0 / a_f;        // the top relative to the floor
+  r.n_plane1_inliers = nf;
+  r.plane1_inlier_ratio = np > 0 ? static_cast<double>(nf) / np : 0.0;
+  return n_top;
+}
+
 bool VisionPipeline::aim_at_footprint(const Slot& cur, const CamPlane& plat_c, int np, double& ax, double& ay) {
   int m = 0;
   double z_sum = 0;
@@ -452,6 +481,23 @@ bool VisionPipeline::aim_at_footprint(const Slot& cur, const CamPlane& plat_c, i
   ax = C_c.x() / C_c.z();
   ay = C_c.y() / C_c.z();
   last_footprint_ = fp;
+  last_footprint_z_m_ = C_w.z();
+  return true;
+}
+
+bool VisionPipeline::footprint_in_view(const Slot& ref, const Slot& cur) const {
+  Eigen::Vector2d corners[4];
+  footprint_corners(last_footprint_, corners);
+  const double mg = p_.detector.border_px + p_.landing.min_edge_margin_px;
+  const Slot* frames[2] = {&ref, &cur};
+  for (const Slot* s : frames) {
+    for (const Eigen::Vector2d& c : corners) {
+      const Eigen::Vector3d X_c = world_to_cam(s->pose, p_.camera, Eigen::Vector3d(c.x(), c.y(), last_footprint_z_m_));
+      if (!(X_c.z() > 1e-6)) return false;
+      const Point2 q = project_normalised(p_.camera, X_c.x() / X_c.z(), X_c.y() / X_c.z());
+      if (q.x < mg || q.y < mg || q.x > p_.camera.width - 1 - mg || q.y > p_.camera.height - 1 - mg) return false;
+    }
+  }
   return true;
 }
 

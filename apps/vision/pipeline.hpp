@@ -89,6 +89,8 @@ class VisionPipeline {
   // Grey version for the downlink (out: width x height CV_8UC1, preallocated).
   bool draw_diagnostic_gray(const cv::Mat& gray, cv::Mat& out) const;
   const VisionParams& params() const { return p_; }
+  // Landing: the top footprint of the last solve that reached the aim point (evaluation).
+  const PlatformFootprint& last_footprint() const { return last_footprint_; }
   Mode mode() const { return mode_; }
 
  private:
@@ -144,6 +146,19 @@ class VisionPipeline {
   Eigen::Vector3d last_aim_px_ = Eigen::Vector3d::Zero();
   // Landing aim point: the top's footprint in the plane (geometry.hpp platform_footprint).
   bool aim_at_footprint(const Slot& cur, const CamPlane& plat_c, int np, double& ax, double& ay);
+  // The footprint rectangle's corners, projected into both frames of the pair, lie at least
+  // the edge margin inside the detector border. A top cut by either frame's border ends where
+  // the tracked features end, which is rarely within a few pixels of the border: the feature
+  // extent test alone let cut footprints through (SIL: aim point 0.5 x the camera's offset
+  // off the centre, vision_eval --track).
+  bool footprint_in_view(const Slot& ref, const Slot& cur) const;
+  // Landing, parallel model: when no plane nearer than the dominant one has support, the
+  // dominant plane may be the top. Finds a farther parallel plane with floor support and swaps
+  // the roles (in1_ floor, in2_ top, floor_m and alpha rewritten). Returns the top's inlier
+  // count, 0 if there is no such floor (masks then unchanged apart from in2_).
+  int swap_if_top_dominant(int np, PlaneMotion& floor_m, double& alpha, VisionResult& r);
+  static constexpr double kMinFloorAlpha = 0.2;  // floor at most 5x the top's depth
+  double last_footprint_z_m_ = 0;  // world height of the footprint's points (mean)
   std::vector<Eigen::Vector2d> plat_xy_;  // world xy of the platform inliers (start-up sized)
   std::vector<double> plat_work_;
   PlatformFootprint last_footprint_;

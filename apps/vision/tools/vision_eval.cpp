@@ -3,6 +3,8 @@
 // and prints, for the full pipeline (two homographies aligned) and for the single-homography
 // variant without alignment, the waypoint and platform-height errors as JSON.
 #include <chrono>
+#include <cmath>
+#include <random>
 #include <cstdio>
 #include <vector>
 #include <filesystem>
@@ -17,6 +19,72 @@
 #include "scenario.hpp"
 #include "sim_camera.hpp"
 #endif
+
+namespace {
+// Track mode: straight passes at constant speed and height with a level camera. For every
+// valid waypoint: its offset from the true top centre against the camera's offset, and the
+// footprint the aim point came from. A least-squares slope of the first on the second says
+// whether the aim point follows the camera (a partial footprint on the camera's side).
+int run_track(const vision::VisionParams& p, vision::synth::PairGenerator& gen, int passes, double speed_mps,
+              double radius_m, unsigned seed, bool verbose) {
+  vision::VisionPipeline pipe;
+  if (!pipe.init(p, vision::Mode::kLanding)) {
+    std::fprintf(stderr, "vision_eval: pipeline init failed\n");
+    return 2;
+  }
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  std::normal_distribution<double> N(0.0, 1.0);
+  const Eigen::Vector2d c(gen.spec.cx_m, gen.spec.cy_m);
+  std::vector<double> off, lat_h;
+  double sxx = 0, sxy = 0, syy = 0, syx = 0;  // slope sums (x on x, y on y)
+  int frames = 0, valid = 0, rejects[vision::kRejectCount] = {};
+  for (int k = 0; k < passes; ++k) {
+    pipe.reset();
+    const double r0 = radius_m * U(rng), a0 = 2 * M_PI * U(rng), dir = 2 * M_PI * U(rng);
+    const Eigen::Vector2d start = c + r0 * Eigen::Vector2d(std::cos(a0), std::sin(a0)) -
+                                  0.75 * speed_mps * Eigen::Vector2d(std::cos(dir), std::sin(dir));
+    for (int f = 0; f < 45; ++f) {
+      const double t_s = f / 30.0;
+      vision::VehiclePose v;
+      const Eigen::Vector2d xy = start + speed_mps * t_s * Eigen::Vector2d(std::cos(dir), std::sin(dir));
+      v.p_w = Eigen::Vector3d(xy.x(), xy.y(), gen.spec.height_m + 1.0);
+      vision::VehiclePose m = v;
+      m.p_w += gen.pose_noise_m * Eigen::Vector3d(N(rng), N(rng), N(rng));
+      const cv::Mat img = gen.render_fn ? gen.render_fn(v, gen.frame_counter++) : cv::Mat();
+      if (img.empty()) return 2;
+      vision::FrameIn in{&img, static_cast<std::uint64_t>(t_s * 1e6), m, true};
+      const vision::VisionResult r = pipe.process_frame(in);
+      ++frames;
+      if (!r.valid) { ++rejects[static_cast<int>(r.reason)]; continue; }
+      ++valid;
+      const Eigen::Vector2d e = r.waypoint_w.head<2>() - c, cam = v.p_w.head<2>() - c;
+      off.push_back(e.norm());
+      lat_h.push_back(r.platform_height_m - gen.spec.height_m);
+      sxx += cam.x() * cam.x(); sxy += cam.x() * e.x(); syy += cam.y() * cam.y(); syx += cam.y() * e.y();
+      if (verbose) {
+        const vision::PlatformFootprint& fp = pipe.last_footprint();
+        std::fprintf(stderr, "pass %d frame %d off=(%+.4f %+.4f) cam=(%+.3f %+.3f) n2=%d base=%.3f fp=%.3fx%.3f yaw=%.1f"
+                     " dh=%+.4f\n", k, f, e.x(), e.y(), cam.x(), cam.y(), r.n_plane2_inliers, r.baseline_m, fp.length_m,
+                     fp.width_m, fp.yaw_rad * 180 / M_PI, r.platform_height_m - gen.spec.height_m);
+      }
+    }
+  }
+  std::printf("{\"mode\": \"track\", \"passes\": %d, \"speed_mps\": %.3f, \"frames\": %d, \"valid\": %d, "
+              "\"centre_offset_m\": {\"p50\": %.4f, \"p95\": %.4f}, \"height_err_m\": {\"p50\": %.4f}, "
+              "\"slope_on_camera_offset\": [%.3f, %.3f], \"rejects\": {",
+              passes, speed_mps, frames, valid, vision::synth::percentile(off, 0.5), vision::synth::percentile(off, 0.95),
+              vision::synth::percentile(lat_h, 0.5), sxx > 0 ? sxy / sxx : 0.0, syy > 0 ? syx / syy : 0.0);
+  bool first = true;
+  for (int i = 1; i < vision::kRejectCount; ++i) {
+    if (rejects[i] == 0) continue;
+    std::printf("%s\"%s\": %d", first ? "" : ", ", vision::to_string(static_cast<vision::Reject>(i)), rejects[i]);
+    first = false;
+  }
+  std::printf("}}\n");
+  return 0;
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"vision pipeline evaluation on rendered pairs"};
@@ -36,6 +104,17 @@ int main(int argc, char** argv) {
   app.add_option("--min-platform", min_platform, "override min platform inliers");
   app.add_option("--response-threshold", resp_thr, "override detector threshold");
   app.add_flag("--verbose", verbose, "per-pair diagnostics on stderr");
+  int track = 0;
+  double track_speed = 0.25;
+  app.add_option("--track", track,
+                 "instead of pairs: N straight camera passes at 30 Hz through process_frame (the SIL path: "
+                 "tracking, reference-frame rule, tables/vision.toml tracker and edge keys), 1 m above the top")
+      ->check(CLI::Range(0, 10000));
+  app.add_option("--track-speed", track_speed, "track mode: camera speed (m/s)");
+  double edge_margin = 4.0, track_radius = 0.35;
+  app.add_option("--track-radius", track_radius, "track mode: passes go through a point this far (max, m) from the centre")
+      ->capture_default_str();
+  app.add_option("--edge-margin", edge_margin, "track mode: landing.min_edge_margin_px")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   const std::string stem = std::filesystem::path(scenario).stem().string();
@@ -104,6 +183,13 @@ int main(int argc, char** argv) {
   if (max_features > 0) p.detector.max_features = max_features;
   if (min_platform > 0) p.landing.min_platform_inliers = min_platform;
   if (resp_thr > 0) p.detector.response_threshold = static_cast<float>(resp_thr);
+  if (track > 0) {
+    // What process_frame gives along a flown line, as SIL feeds it (tables/vision.toml values
+    // that differ from the code defaults).
+    p.tracker.min_baseline_m = 0.12;
+    p.landing.min_edge_margin_px = edge_margin;
+    return run_track(p, gen, track, track_speed, track_radius, seed, verbose);
+  }
   vision::VisionPipeline pipe;
   if (!pipe.init(p, vision::Mode::kLanding)) {
     std::fprintf(stderr, "vision_eval: pipeline init failed\n");

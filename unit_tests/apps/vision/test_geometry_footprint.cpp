@@ -89,3 +89,18 @@ TEST(PlatformFootprint, ReferenceRejectsPartialFootprints) {
   ref.add(std::nan(""));
   CHECK_EQUAL(FootprintReference::kRing, ref.count());
 }
+
+TEST(PlatformFootprint, CornersAreTheRotatedRectangles) {
+  vision::PlatformFootprint fp;
+  fp.centre_xy = Eigen::Vector2d(1.0, -2.0);
+  fp.yaw_rad = M_PI / 2;  // first side along +y
+  fp.length_m = 0.4;
+  fp.width_m = 0.2;
+  Eigen::Vector2d c[4];
+  vision::footprint_corners(fp, c);
+  // -length/2 along +y, -width/2 along -x: (1.1, -2.2); then counter-clockwise.
+  DOUBLES_EQUAL(1.1, c[0].x(), 1e-12); DOUBLES_EQUAL(-2.2, c[0].y(), 1e-12);
+  DOUBLES_EQUAL(1.1, c[1].x(), 1e-12); DOUBLES_EQUAL(-1.8, c[1].y(), 1e-12);
+  DOUBLES_EQUAL(0.9, c[2].x(), 1e-12); DOUBLES_EQUAL(-1.8, c[2].y(), 1e-12);
+  DOUBLES_EQUAL(0.9, c[3].x(), 1e-12); DOUBLES_EQUAL(-2.2, c[3].y(), 1e-12);
+}

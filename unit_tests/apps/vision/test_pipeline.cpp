@@ -137,3 +137,77 @@ TEST(VisionPipeline, RejectsWithCountedReasonsNeverAWildWaypoint) {
   const vision::VisionResult rn = pipe.process_pair(r1, r2, true);
   CHECK(!rn.valid);
 }
+
+namespace {
+// Offset of a valid landing result from the true top centre (horizontal, m).
+double centre_offset(const vision::VisionResult& r, double cx, double cy) {
+  return std::hypot(r.waypoint_w.x() - cx, r.waypoint_w.y() - cy);
+}
+}  // namespace
+
+TEST(VisionPipeline, TopFillingTheViewIsFoundAgainstTheFloorAroundIt) {
+  // A large, richly textured top straight below out-features the floor: the dominant plane is
+  // the top and nothing nearer exists. The floor is then the farther parallel plane; the SIL
+  // gave no waypoint over the platform and only cut views from aside (aim 0.5 x the offset).
+  const double h = 0.3;
+  const vision::synth::Scene scene = vision::synth::landing_scene(0, 0, 0.68, 0.5, h);
+  const vision::CameraModel cam = vision::synth::eval_camera();
+  vision::VisionParams p;
+  p.camera = cam;
+  vision::VisionPipeline pipe;
+  CHECK(pipe.init(p, vision::Mode::kLanding));
+  vision::synth::RenderOptions o;
+  o.supersample = 1;
+  int valid = 0, swapped = 0;
+  for (int i = 0; i < 3; ++i) {
+    const vision::VehiclePose v1 = pose_at(0.01 * i, -0.07, h + 0.9, 0.02 * i);
+    const vision::VehiclePose v2 = pose_at(0.01 * i, 0.08, h + 0.9, 0.02 * i);
+    o.seed = 3 + 2 * i;
+    const cv::Mat a = vision::synth::render(scene, cam, v1, o);
+    o.seed = 4 + 2 * i;
+    const cv::Mat b = vision::synth::render(scene, cam, v2, o);
+    const vision::FrameIn ia{&a, 0, v1, true}, ib{&b, 100000, v2, true};
+    const vision::VisionResult r = pipe.process_pair(ia, ib, true);
+    CHECK_TEXT(r.valid, vision::to_string(r.reason));
+    if (!r.valid) continue;
+    ++valid;
+    // The floor kept the larger support only if it was plane 1 from the start.
+    swapped += r.n_plane2_inliers > r.n_plane1_inliers ? 1 : 0;
+    CHECK_TEXT(centre_offset(r, 0, 0) < 0.015, ("offset " + std::to_string(centre_offset(r, 0, 0))).c_str());
+    DOUBLES_EQUAL(h, r.platform_height_m, 0.01);
+  }
+  CHECK_EQUAL(3, valid);
+  CHECK(swapped >= 1);  // the case this test is about did occur
+}
+
+TEST(VisionPipeline, TrackedPassOverALargeTopGivesCentredWaypoints) {
+  // The SIL path (process_frame, continuous tracks, reference-frame rule) straight over a top
+  // that out-features the floor: before the floor was looked for behind the top, these frames
+  // gave no_platform and only views from aside reached autonomy.
+  const double h = 0.3;
+  const vision::synth::Scene scene = vision::synth::landing_scene(0, 0, 0.75, 0.55, h);
+  const vision::CameraModel cam = vision::synth::eval_camera();
+  vision::VisionParams p;
+  p.camera = cam;
+  p.tracker.history = 12;
+  p.tracker.min_baseline_m = 0.12;
+  vision::VisionPipeline pipe;
+  CHECK(pipe.init(p, vision::Mode::kLanding));
+  vision::synth::RenderOptions o;
+  o.supersample = 1;
+  int valid = 0;
+  double worst = 0;
+  for (int i = 0; i < 16; ++i) {
+    const vision::VehiclePose v = pose_at(0.01, -0.09 + 0.012 * i, h + 0.9, 0.0);
+    o.seed = 40 + i;
+    const cv::Mat img = vision::synth::render(scene, cam, v, o);
+    const vision::FrameIn in{&img, static_cast<std::uint64_t>(i) * 33333u, v, true};
+    const vision::VisionResult r = pipe.process_frame(in);
+    if (!r.valid) continue;
+    ++valid;
+    worst = std::fmax(worst, centre_offset(r, 0, 0));
+    DOUBLES_EQUAL(h, r.platform_height_m, 0.01);
+  }
+  CHECK_TEXT(valid >= 3, ("valid " + std::to_string(valid)).c_str());
+  CHECK_TEXT(worst < 0.015, ("worst offset " + std::to_string(worst)).c_str());
+}
