@@ -275,8 +275,10 @@ void print_stalls(const plat::BenchRunner& runner) {
               static_cast<unsigned long long>(m.stage_max_us(plat::LoopStage::kLinks)),
               static_cast<unsigned long long>(m.stage_max_us(plat::LoopStage::kHook)),
               static_cast<unsigned long long>(m.oversleep_max_us()), static_cast<long long>(m.major_faults_total()));
-  std::printf("bench_sim: stalls >= 10 ms: %u (not_scheduled %u, own_work %u, blocked %u, unknown %u)%s\n", m.stalls(),
-              m.stalls_by(plat::StallCause::kNotScheduled), m.stalls_by(plat::StallCause::kOwnWork),
+  std::printf("bench_sim: stalls >= 10 ms: %u (machine: waited_for_cpu %u, late_wakeup %u; bench: own_work %u, blocked %u; "
+              "unknown %u)%s\n",
+              m.stalls(), m.stalls_by(plat::StallCause::kNotScheduled), m.stalls_by(plat::StallCause::kLateWakeup),
+              m.stalls_by(plat::StallCause::kOwnWork),
               m.stalls_by(plat::StallCause::kBlocked), m.stalls_by(plat::StallCause::kUnknown),
               runner.sched_accounting() ? "" : " [no /proc/thread-self/schedstat: causes unknown]");
   for (std::size_t i = 0; i < m.worst_count(); ++i) {

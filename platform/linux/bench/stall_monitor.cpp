@@ -29,7 +29,8 @@ const char* to_string(LoopStage s) {
 
 const char* to_string(StallCause c) {
   switch (c) {
-    case StallCause::kNotScheduled: return "not_scheduled";
+    case StallCause::kNotScheduled: return "waited_for_cpu";
+    case StallCause::kLateWakeup: return "late_wakeup";
     case StallCause::kOwnWork: return "own_work";
     case StallCause::kBlocked: return "blocked";
     case StallCause::kUnknown: return "unknown";
@@ -54,6 +55,7 @@ StallCause StallMonitor::classify(const LoopSample& s, LoopStage* slowest) {
   // Half the lateness waiting for a CPU: the machine, not the bench, held the step back.
   const std::uint64_t lateness = s.late_us > 0 ? s.late_us : 1;
   if (static_cast<std::uint64_t>(s.run_delay_us) * 2 >= lateness) return StallCause::kNotScheduled;
+  if (s.oversleep_us * 2 >= lateness) return StallCause::kLateWakeup;
   if (s.cpu_us >= 0 && static_cast<std::uint64_t>(s.cpu_us) * 2 >= work && work * 2 >= lateness) {
     return StallCause::kOwnWork;
   }

@@ -32,11 +32,16 @@ struct LoopSample {
 };
 
 enum class StallCause : std::uint8_t {
-  kNotScheduled = 0,  // most of the lateness was spent runnable, waiting for a CPU
-  kOwnWork,           // a stage of the step ran long on the CPU
-  kBlocked,           // a stage took wall time without CPU or run-queue wait: blocked (I/O, fault)
+  kNotScheduled = 0,  // the machine: most of the lateness was spent runnable, waiting for a CPU
+                      // (a loaded guest, RT throttling, a higher-priority thread)
+  kLateWakeup,        // the machine: the sleep ended late although the thread never waited on a
+                      // run queue -- the timer was served late (on a VM: the vCPU not running)
+  kOwnWork,           // this process: a stage of the step ran long on the CPU
+  kBlocked,           // this process: a stage took wall time without CPU or run-queue wait
+                      // (blocking I/O, a page fault)
   kUnknown,           // no kernel accounting to tell (schedstat unavailable)
 };
+constexpr int kStallCauses = 5;
 const char* to_string(StallCause c);
 
 struct StallRecord {
@@ -75,7 +80,7 @@ class StallMonitor {
   std::uint64_t stage_max_us_[static_cast<int>(LoopStage::kCount)] = {};
   std::uint64_t oversleep_max_us_ = 0;
   std::uint32_t stalls_ = 0;
-  std::uint32_t by_cause_[4] = {};
+  std::uint32_t by_cause_[kStallCauses] = {};
   StallRecord worst_[kWorst] = {};
   std::size_t n_worst_ = 0;
   std::int64_t majflt_total_ = 0;

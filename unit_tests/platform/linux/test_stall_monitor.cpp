@@ -37,6 +37,13 @@ TEST(StallMonitor, AStageThatBurnsTheCpuIsOwnWorkAndNamed) {
   CHECK(slowest == LoopStage::kWorld);
 }
 
+TEST(StallMonitor, ASleepThatEndsLateWithoutRunQueueWaitIsALateWakeup) {
+  LoopSample s = sample(95000, 100, 150, 300);
+  s.oversleep_us = 94800;  // the timer was served 95 ms late; the thread never waited for a CPU
+  CHECK(StallMonitor::classify(s, nullptr) == StallCause::kLateWakeup);
+  STRCMP_EQUAL("late_wakeup", to_string(StallCause::kLateWakeup));
+}
+
 TEST(StallMonitor, WallTimeWithoutCpuOrRunQueueWaitIsBlocked) {
   CHECK(StallMonitor::classify(sample(60000, 60000, 300, 100), nullptr) == StallCause::kBlocked);
 }
