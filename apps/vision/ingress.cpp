@@ -120,10 +120,14 @@ bool OpeningDetector::detect(const cv::Mat& gray, const Point2* px, const std::u
   //    texture mostly cancels).
   const double mx = 0.25 * (oy1 - oy0), my = 0.25 * (ox1 - ox0);  // stay off the corners
   bool dl = false, dr = false, dt = false, db = false;  // edge placed at a depth step
-  out.left_is_line = snap_edge(gray, true, true, lin, ox0, oy0 + mx, oy1 - mx, out.left_px, dl);
-  out.right_is_line = snap_edge(gray, true, false, ox1, rin, oy0 + mx, oy1 - mx, out.right_px, dr);
-  out.top_is_line = snap_edge(gray, false, true, tin, oy0, ox0 + my, ox1 - my, out.top_px, dt);
-  out.bottom_is_line = snap_edge(gray, false, false, oy1, bin, ox0 + my, ox1 - my, out.bottom_px, db);
+  // A side with wall features beside it skips the depth step when the wall's image motion runs
+  // along it (the intensity step alone places it); a side without them needs the depth step.
+  const double cx = 0.5 * (ox0 + ox1), cy = 0.5 * (oy0 + oy1);
+  const bool along_v = motion_along_side(true, cx, cy), along_h = motion_along_side(false, cy, cx);
+  out.left_is_line = snap_edge(gray, true, true, !(wall_l && along_v), lin, ox0, oy0 + mx, oy1 - mx, out.left_px, dl);
+  out.right_is_line = snap_edge(gray, true, false, !(wall_r && along_v), ox1, rin, oy0 + mx, oy1 - mx, out.right_px, dr);
+  out.top_is_line = snap_edge(gray, false, true, !(wall_t && along_h), tin, oy0, ox0 + my, ox1 - my, out.top_px, dt);
+  out.bottom_is_line = snap_edge(gray, false, false, !(wall_b && along_h), oy1, bin, ox0 + my, ox1 - my, out.bottom_px, db);
   // A side without wall features is measured only where the wall's motion ends (depth step):
   // an intensity step in a wide featureless gap may be texture.
   out.left_is_line = out.left_is_line && (wall_l || dl);
@@ -145,8 +149,8 @@ bool OpeningDetector::detect(const cv::Mat& gray, const Point2* px, const std::u
   return out.right_px > out.left_px && out.bottom_px > out.top_px;
 }
 
-bool OpeningDetector::snap_edge(const cv::Mat& g, bool vertical, bool wall_at_a, double a, double b, double s0,
-                                double s1, double& pos, bool& at_depth_step) const {
+bool OpeningDetector::snap_edge(const cv::Mat& g, bool vertical, bool wall_at_a, bool use_depth_step, double a, double b,
+                                double s0, double s1, double& pos, bool& at_depth_step) const {
   pos = 0.5 * (a + b);
   at_depth_step = false;
   const int len = vertical ? g.cols : g.rows, span = vertical ? g.rows : g.cols;
@@ -168,7 +172,7 @@ bool OpeningDetector::snap_edge(const cv::Mat& g, bool vertical, bool wall_at_a,
   // Where the wall's motion stops explaining the image is the edge (a depth step); the
   // intensity snap then only looks within a few pixels of it.
   int step_at = -1;
-  if (depth_step(g, vertical, wall_at_a, lo, hi, t0, t1, step_at)) {
+  if (use_depth_step && depth_step(g, vertical, wall_at_a, lo, hi, t0, t1, step_at)) {
     int best = std::max(0, step_at - kDepthSnapPx - lo);
     for (int c = best; c <= std::min(hi - lo, step_at + kDepthSnapPx - lo); ++c) best = profile_[c] > profile_[best] ? c : best;
     pos = lo + best;
@@ -197,6 +201,17 @@ bool OpeningDetector::snap_edge(const cv::Mat& g, bool vertical, bool wall_at_a,
   if (profile_[best] < p_.min_edge_step_dn) return b - a <= kNarrowGapPx;
   pos = lo + best + sub + 0.5;  // the step is between c and c+1
   return true;
+}
+
+bool OpeningDetector::motion_along_side(bool vertical, double across, double along) const {
+  if (ref_ == nullptr) return false;
+  // Wall motion at the side's middle (current -> reference pixels).
+  const double x = vertical ? across : along, y = vertical ? along : across;
+  const Eigen::Vector3d q = h_cr_ * Eigen::Vector3d(x, y, 1.0);
+  if (!(q.z() > 1e-9)) return false;
+  const double dx = q.x() / q.z() - x, dy = q.y() / q.z() - y;
+  const double d_along = vertical ? std::fabs(dy) : std::fabs(dx), d_across = vertical ? std::fabs(dx) : std::fabs(dy);
+  return d_along > kAlongMotionRatio * d_across;
 }
 
 bool OpeningDetector::depth_step(const cv::Mat& g, bool vertical, bool wall_at_a, int lo, int hi, int t0, int t1,

@@ -48,13 +48,19 @@ class OpeningDetector {
   static constexpr int kChunkPx = 8;       // gradient summed signed over this many px along a side
   static constexpr double kNarrowGapPx = 6.0;
   static constexpr int kDepthSnapPx = 3;  // intensity snap window around the depth step
-  static constexpr double kFirstStepFrac = 0.8;  // first step from the wall this strong vs the gap's peak  // a gap this narrow places the edge without a step
+  static constexpr double kFirstStepFrac = 0.8;  // first step from the wall this strong vs the gap's peak
   // Strongest straight step between a and b (across), summed over s0..s1 (along the side);
   // pos gets its sub-pixel position (or the gap's middle). True when the edge is measured.
   // wall_at_a: the wall (inlier) side of the gap is at a.
   // at_depth_step: the edge was placed at the wall-motion depth step (not intensity alone).
-  bool snap_edge(const cv::Mat& g, bool vertical, bool wall_at_a, double a, double b, double s0, double s1,
-                 double& pos, bool& at_depth_step) const;
+  // use_depth_step: try the wall-motion depth step first (else intensity steps only).
+  bool snap_edge(const cv::Mat& g, bool vertical, bool wall_at_a, bool use_depth_step, double a, double b, double s0,
+                 double s1, double& pos, bool& at_depth_step) const;
+  // The wall's image motion runs along this side (a horizontal edge under a sideways sweep):
+  // the room behind it then slides along the edge too, its residual shows only where it has
+  // texture across the edge (a crate top, a line of print), and the "depth step" lands there.
+  bool motion_along_side(bool vertical, double across, double along) const;
+  static constexpr double kAlongMotionRatio = 2.0;
   // Column (or row) of the gap where the wall-motion residual jumps; false when no clear jump.
   bool depth_step(const cv::Mat& g, bool vertical, bool wall_at_a, int lo, int hi, int t0, int t1, int& at) const;
   IngressParams p_;

@@ -164,6 +164,7 @@ int main(int argc, char** argv) {
     const double y0 = face_yaw + 0.03 * U(rng), p_0 = 0.03 * U(rng), r0 = 0.03 * U(rng);
     pipe.reset();
     vision::VisionResult r;
+    vision::VehiclePose last_truth;
     for (int k = 0; k < frames; ++k) {  // bounded: one segment
       const double f = static_cast<double>(k) / (frames - 1);
       vision::VehiclePose truth;
@@ -172,6 +173,7 @@ int main(int argc, char** argv) {
       if (!simr.render_body(truth.q_wb.toRotationMatrix(), truth.p_w, sc.camera.exposure_us, frame_index++, img.data,
                             img.total()))
         img.setTo(0);
+      last_truth = truth;
       vision::VehiclePose meas = truth;
       meas.p_w += sc.pose.position_noise_m * Eigen::Vector3d(N(rng), N(rng), N(rng));
       const Eigen::Vector3d w = sc.pose.attitude_noise_rad * Eigen::Vector3d(N(rng), N(rng), N(rng));
@@ -195,10 +197,29 @@ int main(int argc, char** argv) {
     ++detected;
     if (plain || !has_opening) { ++false_openings; continue; }
     const bool both = r.width_valid && r.height_valid;
-    if (verbose)
-      std::fprintf(stderr, "view %d d=%.2f w=%.4f h=%.4f c=(%.3f %.3f %.3f) edges=%d%d box=[%.1f %.1f %.1f %.1f]\n", v, d,
-                   r.opening_width_m, r.opening_height_m, r.waypoint_w.x(), r.waypoint_w.y(), r.waypoint_w.z(),
-                   r.width_valid, r.height_valid, r.box.left_px, r.box.right_px, r.box.top_px, r.box.bottom_px);
+    if (verbose) {
+      // Truth for the diagnosis: the true edges projected into the last frame (pixel error of
+      // each edge, apart from depth), and the signed centre error along the wall normal
+      // (+: the estimate is in front of the wall, towards the camera) and in the wall plane.
+      const auto px_of = [&](const Eigen::Vector3d& X_w) {
+        const Eigen::Vector3d X_c = vision::world_to_cam(last_truth, c, X_w);
+        return vision::project_normalised(c, X_c.x() / X_c.z(), X_c.y() / X_c.z());
+      };
+      const Eigen::Vector3d up(0, 0, 1);
+      // The wall axis runs to the camera's left or right depending on the side it faces.
+      const double ax_sign = px_of(tr.centre + 0.1 * tr.axis).x > px_of(tr.centre).x ? 1.0 : -1.0;
+      const double tl = px_of(tr.centre - ax_sign * 0.5 * tr.width_m * tr.axis).x;
+      const double tr_ = px_of(tr.centre + ax_sign * 0.5 * tr.width_m * tr.axis).x;
+      const double tt = px_of(tr.centre + 0.5 * tr.height_m * up).y, tb = px_of(tr.centre - 0.5 * tr.height_m * up).y;
+      const Eigen::Vector3d dc = r.waypoint_w - tr.centre;
+      std::fprintf(stderr,
+                   "view %d d=%.2f base=%.3f w=%.4f h=%.4f edges=%d%d box=[%.1f %.1f %.1f %.1f] edge_err_px=[%+.1f %+.1f %+.1f %+.1f] "
+                   "c_err_mm normal=%+.1f along=%+.1f z=%+.1f n_wall=%d n_out=%d\n",
+                   v, d, r.baseline_m, r.opening_width_m, r.opening_height_m, r.width_valid, r.height_valid, r.box.left_px,
+                   r.box.right_px, r.box.top_px, r.box.bottom_px, r.box.left_px - tl, r.box.right_px - tr_, r.box.top_px - tt,
+                   r.box.bottom_px - tb, 1e3 * dc.dot(out_n), 1e3 * dc.dot(ax_sign * tr.axis), 1e3 * dc.z(), r.n_plane1_inliers,
+                   r.n_plane2_inliers);
+    }
     if (!both) continue;
     ++sized;
     e_w.push_back(std::fabs(r.opening_width_m - tr.width_m));

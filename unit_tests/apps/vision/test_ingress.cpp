@@ -244,3 +244,47 @@ TEST(VisionIngress, FeaturelessSideIsMeasuredAtTheDepthStep) {
   DOUBLES_EQUAL(120.0, box.left_px, 3.0);
   DOUBLES_EQUAL(380.0, box.right_px, 3.0);
 }
+
+// A sideways sweep moves the room behind a horizontal edge along that edge: its wall-motion
+// residual shows only where the room has texture across the motion (a line of print, a crate's
+// top) and the "depth step" then lands on that line inside the opening. With wall features
+// beside such a side, its edge is the wall's own intensity step.
+TEST(VisionIngress, HorizontalEdgesUnderASidewaysSweepStayOnTheWallEdge) {
+  vision::IngressParams ip;
+  vision::OpeningDetector det;
+  CHECK(det.init(640, 480, ip));
+  cv::Mat wall(480, 700, CV_8U), room(480, 700, CV_8U, cv::Scalar(100));
+  cv::RNG rng(5);
+  rng.fill(wall, cv::RNG::UNIFORM, 120, 160);
+  cv::GaussianBlur(wall, wall, cv::Size(3, 3), 0.8);
+  for (int band_y : {180, 300})  // dashed lines behind the opening, across the sweep
+    for (int x = 0; x < 700; x += 20) room(cv::Rect(x, band_y, 10, 6)).setTo(cv::Scalar(30));
+  const cv::Rect open(240, 150, 200, 190);  // x 240..440, y 150..340
+  // Wall 6 px, room 18 px to the side between the frames (parallax of the sweep).
+  cv::Mat cur = wall(cv::Rect(40, 0, 640, 480)).clone(), ref = wall(cv::Rect(34, 0, 640, 480)).clone();
+  room(cv::Rect(40, 0, 640, 480))(open).copyTo(cur(open));
+  const cv::Rect open_ref = open + cv::Point(6, 0);  // the opening moves with its wall
+  room(cv::Rect(22, 0, 640, 480))(open_ref).copyTo(ref(open_ref));
+  Eigen::Matrix3d h_cr = Eigen::Matrix3d::Identity();
+  h_cr(0, 2) = 6.0;  // current -> reference pixels on the wall
+  std::vector<vision::Point2> px;
+  std::vector<std::uint8_t> in;
+  for (int k = 0; k < 900; ++k) {
+    const vision::Point2 p{rng.uniform(5.0, 635.0), rng.uniform(5.0, 475.0)};
+    if (p.x > open.x - 4 && p.x < open.x + open.width + 4 && p.y > open.y - 4 && p.y < open.y + open.height + 4) continue;
+    px.push_back(p);
+    in.push_back(1);
+  }
+  for (int k = 0; k < 40; ++k) {  // the room's features: dash ends on the two lines
+    px.push_back({rng.uniform(250.0, 430.0), (k % 2 == 0 ? 185.0 : 301.0) + rng.uniform(-1.0, 1.0)});
+    in.push_back(0);
+  }
+  det.set_wall_motion(&ref, h_cr);
+  vision::OpeningBox box;
+  CHECK(det.detect(cur, px.data(), in.data(), static_cast<int>(px.size()), box));
+  CHECK(box.top_is_line && box.bottom_is_line && box.left_is_line && box.right_is_line);
+  DOUBLES_EQUAL(149.5, box.top_px, 1.5);
+  DOUBLES_EQUAL(339.5, box.bottom_px, 1.5);
+  DOUBLES_EQUAL(239.5, box.left_px, 1.5);
+  DOUBLES_EQUAL(439.5, box.right_px, 1.5);
+}
