@@ -115,6 +115,12 @@ void SchedWatch::loop(int tid, std::uint32_t period_us) {
       max_wait_at_us_.store(now - t0);
     }
     if (dw > 10000000ull) over_10ms_.fetch_add(1);
+    const std::uint64_t dc = c2 > cpu ? c2 - cpu : 0;
+    if (dc > max_cpu_step_ns_.load()) {
+      max_cpu_step_ns_.store(dc);
+      max_cpu_at_us_.store(now - t0);
+    }
+    cpu = c2;
     wait = w2;
     last = now;
   }

@@ -88,6 +88,8 @@ int run_with_drivers(const fsw::AppRegistry& reg, fsw::ExecOptions& opt, const s
                 "(samples over 10 ms: %u; sampler's own largest gap %.1f ms)\n",
                 watch.max_wait_step_ns() * 1e-6, watch.max_wait_step_at_us() * 1e-6, watch.steps_over_10ms(),
                 watch.max_sample_gap_us() * 1e-3);
+    std::printf("sched watch: scheduler thread's largest CPU time in one sample %.1f ms at %.1f s\n",
+                watch.max_cpu_step_ns() * 1e-6, watch.max_cpu_step_at_us() * 1e-6);
   }
   print_threads("thread:");
   exec.shutdown();

@@ -136,6 +136,7 @@ TEST(StallMonitor, SchedWatchSamplesALiveThreadAndStops) {
   std::this_thread::sleep_for(std::chrono::milliseconds(30));
   w.stop();
   CHECK(w.max_sample_gap_us() >= 2000);  // it did take samples
+  CHECK(w.max_cpu_step_ns() < 30000000ull);  // this thread slept through the watch
   SchedWatch none;
   CHECK_FALSE(none.start(-5));
 }

@@ -44,12 +44,18 @@ class SchedWatch {
   std::uint64_t max_wait_step_at_us() const { return max_wait_at_us_.load(); }  // since start()
   std::uint64_t max_sample_gap_us() const { return max_gap_us_.load(); }
   std::uint32_t steps_over_10ms() const { return over_10ms_.load(); }
+  // Largest CPU time the thread was charged within one sample: a scheduler that sleeps most
+  // of every 5 ms frame is never charged tens of ms unless it ran long (or, on a VM, its vCPU
+  // stopped while it was running: the guest charges that time too).
+  std::uint64_t max_cpu_step_ns() const { return max_cpu_step_ns_.load(); }
+  std::uint64_t max_cpu_step_at_us() const { return max_cpu_at_us_.load(); }
 
  private:
   void loop(int tid, std::uint32_t period_us);
   std::thread th_;
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> max_wait_step_ns_{0}, max_wait_at_us_{0}, max_gap_us_{0};
+  std::atomic<std::uint64_t> max_cpu_step_ns_{0}, max_cpu_at_us_{0};
   std::atomic<std::uint32_t> over_10ms_{0};
 };
 
