@@ -203,6 +203,8 @@ bool StateMachine::command(Command c, const AutonomyInput& in) {
         width_med_.reset();
         height_med_.reset();
         sweep_side_ = 1.0;
+        seed_only_ = false;
+        reset_platform_yaw();
         standoff_m_ = cfg_.wall_standoff_m;
         backoff_m_ = 0;
         have_final_ = false;
@@ -259,10 +261,19 @@ void StateMachine::on_waypoint(const VisionWaypoint& w, std::uint64_t now_us) {
     if (m == Mode::kRefinement) last_waypoint_us_ = now_us;  // vision sees the opening: alive
     return;
   }
-  if (cfg_.mission == Mission::kIngress && !steady_pair(w)) {
+  // A pose-latency error in the pair's baseline is latency x velocity change: depth scale,
+  // the platform height and, from aside, the aim point. Landing has its own threshold.
+  const double max_dv_mps = cfg_.mission == Mission::kIngress ? cfg_.ingress_max_dv_mps : cfg_.landing_max_dv_mps;
+  if (max_dv_mps > 0 && !steady_pair(w, max_dv_mps)) {
     ++waypoints_ignored_;
     ++waypoints_unsteady_;
     if (m == Mode::kRefinement) last_waypoint_us_ = now_us;  // vision sees the opening: alive
+    return;
+  }
+  if (cfg_.mission == Mission::kLanding && m == Mode::kRefinement && seen_from_aside(w)) {
+    ++waypoints_ignored_;
+    ++waypoints_aside_;
+    last_waypoint_us_ = now_us;  // vision sees the platform: alive
     return;
   }
   if (m == Mode::kRefinement && vantage_taken_ >= cfg_.max_per_vantage) {
@@ -270,10 +281,20 @@ void StateMachine::on_waypoint(const VisionWaypoint& w, std::uint64_t now_us) {
     last_waypoint_us_ = now_us;  // vision is alive: not a vision loss
     return;
   }
+  if (seed_only_ && m == Mode::kRefinement) {
+    stats_.reset();  // the first near view: the search line's views only seeded the vantage point
+    reset_platform_yaw();
+    seed_only_ = false;
+  }
   if (!stats_.add(w.position_m, cfg_.refine)) {
     emit(kEvWaypointRejected, 0, "waypoint gated out (%.2f %.2f %.2f)", w.position_m[0], w.position_m[1],
          w.position_m[2]);
     return;
+  }
+  if (w.has_platform_yaw && std::isfinite(w.platform_yaw_rad)) {
+    yaw4_c_ += std::cos(4.0 * w.platform_yaw_rad);
+    yaw4_s_ += std::sin(4.0 * w.platform_yaw_rad);
+    ++yaw_n_;
   }
   if (w.has_size) {
     width_.add(w.width_m);
@@ -314,13 +335,35 @@ bool StateMachine::velocity_at(std::uint64_t t_us, double v[3]) const {
   return true;
 }
 
-bool StateMachine::steady_pair(const VisionWaypoint& w) const {
+bool StateMachine::steady_pair(const VisionWaypoint& w, double max_dv_mps) const {
   double va[3], vb[3];
   if (w.ref_time_us == 0 || w.ref_time_us >= w.time_us || !velocity_at(w.ref_time_us, va) || !velocity_at(w.time_us, vb))
     return false;
   double d2 = 0;
   for (int i = 0; i < 3; ++i) d2 += (vb[i] - va[i]) * (vb[i] - va[i]);
-  return std::sqrt(d2) <= cfg_.ingress_max_dv_mps;
+  return std::sqrt(d2) <= max_dv_mps;
+}
+
+bool StateMachine::gear_yaw(double from_yaw_rad, double& out_rad) const {
+  if (yaw_n_ == 0 || std::hypot(yaw4_c_, yaw4_s_) < 1e-9) return false;
+  const double plat = 0.25 * std::atan2(yaw4_s_, yaw4_c_);
+  // Nearest equivalent heading: the smallest turn, at most pi/4 either way.
+  const double q = M_PI / 2;
+  double d = std::fmod(plat - from_yaw_rad, q);
+  if (d < -q / 2) d += q;
+  if (d >= q / 2) d -= q;
+  out_rad = from_yaw_rad + d;
+  return true;
+}
+
+bool StateMachine::seen_from_aside(const VisionWaypoint& w) const {
+  if (!(cfg_.max_view_offset_m > 0) || pos_n_ == 0) return false;
+  const PosSample& s = pos_[(pos_head_ + kPosRing - 1) % kPosRing];
+  // A cut view's waypoint lies between the platform and the camera (about half-way), so the
+  // distance to it understates the offset: the running mean of near views is the better
+  // reference once there is one.
+  const double to_mean = (!seed_only_ && stats_.n() > 0) ? hdist(s.p_m, stats_.mean()) : 0.0;
+  return std::fmax(hdist(s.p_m, w.position_m), to_mean) > cfg_.max_view_offset_m;
 }
 
 bool StateMachine::check_pose(const AutonomyInput& in) {
@@ -400,6 +443,7 @@ void StateMachine::run_takeoff(const AutonomyInput& in) {
 void StateMachine::run_detection(const AutonomyInput& in) {
   if (stats_.n() >= 1) {
     emit(kEvEstimate, 1, "first waypoint %.3f %.3f %.3f", stats_.mean()[0], stats_.mean()[1], stats_.mean()[2]);
+    seed_only_ = cfg_.mission == Mission::kLanding && cfg_.max_view_offset_m > 0;
     vision_strikes_ = 0;
     enter(Mode::kRefinement, in, "target detected");
     next_vantage(in);
@@ -527,7 +571,13 @@ void StateMachine::ramp_to_vantage(const AutonomyInput& in) {
 void StateMachine::begin_approach(const AutonomyInput& in) {
   if (cfg_.mission == Mission::kLanding) {
     drop_ok_ = false;
-    set_sp(final_m_[0], final_m_[1], in.position_m[2], out_.yaw_rad);
+    approach_yaw_rad_ = out_.yaw_rad;
+    double gy = 0;
+    if (cfg_.align_gear_yaw && gear_yaw(out_.yaw_rad, gy)) {
+      approach_yaw_rad_ = gy;
+      emit(kEvEstimate, 1, "platform yaw: gear squared at %.1f deg (%u views)", gy * 180.0 / M_PI, yaw_n_);
+    }
+    set_sp(final_m_[0], final_m_[1], in.position_m[2], approach_yaw_rad_);
     enter(Mode::kApproach, in, "estimate stable");
     return;
   }
@@ -571,7 +621,10 @@ void StateMachine::run_approach(const AutonomyInput& in) {
     drop_ok_ = true;
     drop_ok_since_us_ = in.now_us;
   }
-  const bool settled = drop_ok_ && static_cast<double>(in.now_us - drop_ok_since_us_) * 1e-6 >= cfg_.drop_settle_s;
+  // Yaw error wrapped to (-pi, pi]: the drop also waits for the gear to be squared.
+  const double yaw_err = std::remainder(in.yaw_rad - approach_yaw_rad_, 2.0 * M_PI);
+  const bool yaw_ok = !cfg_.align_gear_yaw || std::fabs(yaw_err) <= cfg_.yaw_tol_rad;
+  const bool settled = yaw_ok && drop_ok_ && static_cast<double>(in.now_us - drop_ok_since_us_) * 1e-6 >= cfg_.drop_settle_s;
   if (in.position_m[2] - final_m_[2] <= cfg_.threshold_height_m + 0.02 && settled) {
     set_sp(final_m_[0], final_m_[1], final_m_[2] - cfg_.drop_below_m, out_.yaw_rad);
     enter(Mode::kFinalDescent, in, "threshold height reached");

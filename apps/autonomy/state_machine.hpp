@@ -81,6 +81,20 @@ struct AutonomyConfig {
   // Consecutive frames from one vantage point share their errors; at most this many
   // waypoints are taken per vantage point so the mean averages over viewpoints.
   std::uint32_t max_per_vantage = 3;
+  // Landing: a refinement waypoint seen from farther aside than this (vehicle to waypoint,
+  // horizontal) is not used (0: no gate). Views from aside cut the top at the frame border
+  // and bias the aim point toward the camera (vision_eval --track: 2-3 mm within 0.2 m,
+  // 70-170 mm p95 beyond 0.25 m). The detection waypoints, seen from the search line, then
+  // only seed the first vantage point: the first near view restarts the statistics.
+  double max_view_offset_m = 0;
+  // Landing: before the drop, yaw the vehicle so the gear's square (feet at +-w, +-w in body
+  // x/y) is square to the top's sides. Platform c is 0.216 m wide for a 0.15 m gear: square it
+  // leaves 33 mm to each edge, at 45 degrees 2 mm. The drop waits for yaw within yaw_tol_rad.
+  // Landing: like ingress_max_dv_mps, a waypoint is used only if the vehicle velocity at its
+  // pair's two exposures agrees within this (0: no check).
+  double landing_max_dv_mps = 0;
+  bool align_gear_yaw = false;
+  double yaw_tol_rad = 0.05;
   double refinement_timeout_s = 60;
   double vision_loss_timeout_s = 5;
   double waypoint_max_age_s = 1.0;
@@ -164,6 +178,10 @@ struct VisionWaypoint {
   bool has_size = false;      // ingress: opening size measured
   double width_m = 0;
   double height_m = 0;
+  // Landing: direction of a side of the platform top (world yaw; the top is a rectangle, so
+  // the value is defined modulo pi/2).
+  bool has_platform_yaw = false;
+  double platform_yaw_rad = 0;
 };
 
 struct AutonomyOutput {
@@ -225,6 +243,7 @@ class StateMachine {
   std::uint32_t waypoints_ignored() const { return waypoints_ignored_; }
   // Ingress waypoints not used because the velocity changed between the pair's exposures.
   std::uint32_t waypoints_unsteady() const { return waypoints_unsteady_; }
+  std::uint32_t waypoints_aside() const { return waypoints_aside_; }
   // Vehicle velocity at time t (mission clock) from the recent positions, m/s; false when t is
   // outside the kept history.
   bool velocity_at(std::uint64_t t_us, double v_mps[3]) const;
@@ -260,7 +279,7 @@ class StateMachine {
   bool check_pose(const AutonomyInput& in);
   void record_position(const AutonomyInput& in);
   // Ingress: the pair's baseline is free of the pose latency's error (equal velocities).
-  bool steady_pair(const VisionWaypoint& w) const;
+  bool steady_pair(const VisionWaypoint& w, double max_dv_mps) const;
 
   AutonomyConfig cfg_;
   AutonomyOutput out_;
@@ -294,6 +313,21 @@ class StateMachine {
   bool drop_ok_ = false;
   std::uint32_t waypoints_ignored_ = 0;
   std::uint32_t waypoints_unsteady_ = 0;
+  std::uint32_t waypoints_aside_ = 0;   // landing refinement: seen from beyond max_view_offset_m
+  bool seed_only_ = false;              // landing: the statistics hold only detection waypoints
+  // Landing: horizontal distance from the newest recorded vehicle position to the waypoint.
+  bool seen_from_aside(const VisionWaypoint& w) const;
+  // Landing: platform yaw from the accepted waypoints (circular mean of 4 x yaw: a rectangle
+  // repeats every pi/2). Fixed storage.
+  double yaw4_c_ = 0, yaw4_s_ = 0;
+  std::uint32_t yaw_n_ = 0;
+  double approach_yaw_rad_ = 0;
+  void reset_platform_yaw() { yaw4_c_ = yaw4_s_ = 0; yaw_n_ = 0; }
+public:
+  // Landing: yaw nearest to from_yaw_rad that squares the gear to the platform; false if no
+  // waypoint carried a platform yaw.
+  bool gear_yaw(double from_yaw_rad, double& out_rad) const;
+private:
   // Recent positions (one per tick: 6.4 s at 20 Hz) for the velocity at a frame's exposure.
   static constexpr std::uint32_t kPosRing = 128;
   struct PosSample {

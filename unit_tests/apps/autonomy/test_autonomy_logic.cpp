@@ -480,3 +480,108 @@ TEST(StateMachine, IngressPlainWallIsNoTarget) {
   s.run(10);
   CHECK(s.sm.outcome() == Outcome::kNoTarget);
 }
+
+// Views from aside cut the top and pull the aim toward the camera: with max_view_offset_m the
+// refinement uses only waypoints seen from near above them, and the search line's (far)
+// detection waypoint only seeds the first vantage point.
+TEST(StateMachine, RefinementUsesOnlyNearViewsAndDropsTheDetectionSeed) {
+  AutonomyConfig c = landing_cfg();
+  c.max_view_offset_m = 0.15;
+  c.refine.cutoff_m = 0.2;  // tables/autonomy.toml: vantage points near the mean
+  c.refine.max_sigma_m = 0.15;
+  Sim s(c);
+  s.fly_to_hold();
+  CHECK(s.cmd(Command::kStart));
+  // Detection from 0.9 m aside: the waypoint is off by 0.3 m (as a cut view gives).
+  const double far_wp[3] = {s.target[0] - 0.3, s.target[1], s.target[2]};
+  for (int k = 0; k < 200 && s.sm.mode() == Mode::kDetection; ++k) {
+    s.t_us += 50000;
+    s.step_vehicle(0.05);
+    const double d = std::hypot(s.p[0] - s.target[0], s.p[1] - s.target[1]);
+    if (d < 1.0) {
+      VisionWaypoint w;
+      w.time_us = s.t_us - 20000;
+      for (int i = 0; i < 3; ++i) w.position_m[i] = far_wp[i];
+      s.sm.on_waypoint(w, s.t_us);
+    }
+    s.sm.tick(s.in());
+  }
+  CHECK(s.sm.mode() == Mode::kRefinement);
+  // In refinement, views from aside are biased toward the vehicle; near views are unbiased.
+  s.vision_on = false;
+  std::uint32_t aside_before = s.sm.waypoints_aside();
+  for (int k = 0; k < 2400 && s.sm.mode() == Mode::kRefinement; ++k) {
+    s.t_us += 50000;
+    s.step_vehicle(0.05);
+    if (k % 4 == 0) {
+      VisionWaypoint w;
+      w.time_us = s.t_us - 20000;
+      const double dx = s.p[0] - s.target[0], dy = s.p[1] - s.target[1];
+      const bool aside = std::hypot(dx, dy) > 0.3;  // vision_eval --track: cut views beyond ~0.3 m
+      for (int i = 0; i < 3; ++i) w.position_m[i] = s.target[i] + 0.003 * s.noise.normal();
+      if (aside) { w.position_m[0] += 0.5 * dx; w.position_m[1] += 0.5 * dy; }
+      s.sm.on_waypoint(w, s.t_us);
+    }
+    s.sm.tick(s.in());
+  }
+  CHECK(s.sm.mode() == Mode::kApproach);
+  double est[3];
+  CHECK(s.sm.final_estimate(est));
+  // Neither the 0.3 m detection seed nor the views from aside moved the estimate much (without
+  // the gate: 91 mm; the gate sees the vehicle a tick late at this kinematic 1 m/s, ~20 mm).
+  const double err = std::hypot(est[0] - s.target[0], est[1] - s.target[1]);
+  CHECK_TEXT(err < 0.03, ("estimate error " + std::to_string(err)).c_str());
+  CHECK(s.sm.waypoints_aside() > aside_before);
+}
+
+// Platform c leaves the 0.15 m gear 33 mm to each edge when squared and 2 mm at 45 degrees:
+// the approach turns to the nearest heading square to the top's sides (yaw modulo pi/2) and
+// the drop waits for it.
+TEST(StateMachine, ApproachSquaresTheGearToThePlatformBeforeTheDrop) {
+  AutonomyConfig c = landing_cfg();
+  c.align_gear_yaw = true;
+  c.yaw_tol_rad = 0.03;
+  Sim s(c);
+  // The vehicle's yaw lags the setpoint (the kinematic sim copies it each step): hold it at
+  // the start heading to see the drop wait.
+  s.fly_to_hold();
+  CHECK(s.cmd(Command::kStart));
+  const double plat_yaw = 70.0 * M_PI / 180.0;  // landing_c's yaw; same top as -20 or 160 deg
+  for (int k = 0; k < 4000 && s.sm.mode() != Mode::kApproach; ++k) {
+    s.t_us += 50000;
+    s.step_vehicle(0.05);
+    if (k % 4 == 0 && std::hypot(s.p[0] - s.target[0], s.p[1] - s.target[1]) < 1.0) {
+      VisionWaypoint w;
+      w.time_us = s.t_us - 20000;
+      for (int i = 0; i < 3; ++i) w.position_m[i] = s.target[i] + 0.002 * s.noise.normal();
+      w.has_platform_yaw = true;
+      // The footprint reports its first side in [0, pi/2): 70 deg, or 160 deg seen as 70.
+      w.platform_yaw_rad = std::fmod(plat_yaw + 0.01 * s.noise.normal() + (k % 8 == 0 ? M_PI / 2 : 0.0), M_PI / 2);
+      s.sm.on_waypoint(w, s.t_us);
+    }
+    s.sm.tick(s.in());
+  }
+  CHECK(s.sm.mode() == Mode::kApproach);
+  // From heading 0 the nearest square heading is -20 deg (not +70).
+  DOUBLES_EQUAL(-20.0 * M_PI / 180.0, s.sm.output().yaw_rad, 0.01);
+  double g = 0;
+  CHECK(s.sm.gear_yaw(0.0, g));
+  DOUBLES_EQUAL(-20.0 * M_PI / 180.0, g, 0.01);
+  CHECK(s.sm.gear_yaw(M_PI / 2, g));
+  DOUBLES_EQUAL(70.0 * M_PI / 180.0, g, 0.01);
+  // Over the estimate and low enough, but still at heading 0: no drop.
+  for (int k = 0; k < 400; ++k) {
+    s.t_us += 50000;
+    s.step_vehicle(0.05);
+    s.yaw = 0.0;
+    s.sm.tick(s.in());
+  }
+  CHECK(s.sm.mode() == Mode::kApproach);
+  // Turned: the drop follows.
+  for (int k = 0; k < 400 && s.sm.mode() == Mode::kApproach; ++k) {
+    s.t_us += 50000;
+    s.step_vehicle(0.05);
+    s.sm.tick(s.in());
+  }
+  CHECK(s.sm.mode() == Mode::kFinalDescent || s.sm.mode() == Mode::kTouchdown || s.sm.mode() == Mode::kMotorsOff);
+}
