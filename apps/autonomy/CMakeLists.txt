@@ -4,6 +4,6 @@ target_include_directories(autonomy_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${C
 target_link_libraries(autonomy_logic PUBLIC fsw_devices)
 
 if(TARGET fsw_core)
-  add_library(autonomy_app STATIC autonomy_app.cpp autonomy_table.cpp vision_input.cpp)
+  add_library(autonomy_app STATIC autonomy_app.cpp autonomy_table.cpp vision_input.cpp vision_activity.cpp)
   target_link_libraries(autonomy_app PUBLIC autonomy_logic fsw_core)
 endif()

@@ -36,6 +36,7 @@ const fsw::FieldDesc kHkFields[] = {
     FSW_FIELD(AutonomyHkPkt, events_dropped, kU32, "", "state-machine events lost to a full queue"),
     FSW_FIELD(AutonomyHkPkt, mode, kU8, "", "current mode"),
     FSW_FIELD(AutonomyHkPkt, outcome, kU8, "", "current outcome"),
+    FSW_FIELD(AutonomyHkPkt, vision_active, kU8, "", "1 vision asked to process (detection, refinement), 0 idled"),
 };
 
 fsw::EventType severity(std::uint8_t s) {
@@ -159,6 +160,17 @@ void AutonomyApp::drain_events() {
   }
 }
 
+void AutonomyApp::update_vision_activity() {
+  const int want = vision_needed(sm_.mode()) ? 1 : 0;
+  if (want == vision_active_sent_) return;
+  alignas(8) std::uint8_t buf[64];
+  const std::size_t n = build_vision_active_cmd(want == 1, buf, sizeof buf);
+  if (n == 0 || ctx_->sb->publish(buf, n) != fsw::SbStatus::kOk) return;  // next cycle tries again
+  vision_active_sent_ = want;
+  event(kEvAutVision, fsw::EventType::kInfo, "vision %s in %s", want ? "processing" : "idled",
+        to_string(sm_.mode()));
+}
+
 void AutonomyApp::publish_status(std::uint64_t now_us) {
   const AutonomyOutput& o = sm_.output();
   status_.mode = static_cast<std::uint8_t>(o.mode);
@@ -197,6 +209,7 @@ void AutonomyApp::publish_hk(std::uint64_t now_us) {
   hk_.events_dropped = sm_.events_dropped();
   hk_.mode = static_cast<std::uint8_t>(sm_.mode());
   hk_.outcome = static_cast<std::uint8_t>(sm_.outcome());
+  hk_.vision_active = vision_active_sent_ == 1 ? 1 : 0;
   fsw::set_timestamp_us(&hk_, now_us);
   ctx_->sb->publish(&hk_, sizeof hk_);
 }
@@ -245,6 +258,7 @@ void AutonomyApp::cycle(std::uint64_t now_us) {
   }
   sm_.tick(in_);
   drain_events();
+  update_vision_activity();
   publish_status(now_us);
   if (now_us >= next_hk_us_) {
     publish_hk(now_us);

@@ -15,6 +15,10 @@ namespace autonomy {
 // app's packet layout). False if the packet is not a usable waypoint.
 bool decode_vision_waypoint(const void* pkt, std::size_t len, VisionWaypoint& out);
 fsw::MsgId vision_waypoint_mid();
+// Modes whose logic consumes vision waypoints (vision_activity.cpp); vision idles elsewhere.
+bool vision_needed(Mode m);
+// VISION.SET_ACTIVE into buf; its length, or 0 if buf is too small or there is no vision app.
+std::size_t build_vision_active_cmd(bool active, void* buf, std::size_t cap);
 
 class AutonomyApp final : public fsw::App {
  public:
@@ -41,6 +45,8 @@ class AutonomyApp final : public fsw::App {
   void drain_events();
   void publish_status(std::uint64_t now_us);
   void publish_hk(std::uint64_t now_us);
+  // Tells vision to process or idle when the mode's need changes (retried until published).
+  void update_vision_activity();
 
   fsw::Table table_;
   AutonomyParams params_;
@@ -56,6 +62,7 @@ class AutonomyApp final : public fsw::App {
   std::uint32_t transitions_ = 0;
   std::uint32_t wp_received_ = 0;
   std::uint32_t refused_ = 0;
+  int vision_active_sent_ = -1;  // last VISION.SET_ACTIVE published: -1 none yet, 0 idle, 1 active
   alignas(8) std::uint8_t rx_[fsw::kMaxPacketSize];
 };
 

@@ -64,7 +64,8 @@ struct AutonomyHkPkt {
   std::uint32_t events_dropped;
   std::uint8_t mode;
   std::uint8_t outcome;
-  std::uint16_t spare;
+  std::uint8_t vision_active;       // last VISION.SET_ACTIVE sent: 1 processing, 0 idle
+  std::uint8_t spare;
 };
 
 struct AutonomyNoArgCmd {
@@ -75,6 +76,7 @@ enum AutonomyAppEventId : std::uint16_t {
   kEvAutStarted = 30,
   kEvAutTable = 31,
   kEvAutNoVision = 32,
+  kEvAutVision = 33,  // vision told to process or idle (VISION.SET_ACTIVE)
 };
 
 }  // namespace autonomy

@@ -65,8 +65,37 @@ void CameraApp::drain_poses() {
   }
 }
 
+std::uint32_t CameraApp::frame_tolerance_us() const {
+  // Half a camera frame: see RateGate.
+  return params_.rate_hz > 0 ? static_cast<std::uint32_t>(0.5e6 / params_.rate_hz) : 0u;
+}
+
+std::size_t CameraApp::command_length(std::uint8_t fc) const {
+  return fc == kFcSetDemand ? sizeof(SetDemandCmd) : 0;
+}
+
+bool CameraApp::handle_command(std::uint8_t fc, const void* packet, std::size_t len) {
+  if (fc != kFcSetDemand || len != sizeof(SetDemandCmd)) return false;
+  SetDemandCmd c;
+  std::memcpy(&c, packet, sizeof c);
+  if (!demand_.set(c.consumer, c.period_us, frame_tolerance_us())) {
+    event(kEvtDemand, fsw::EventType::kError, "demand refused: consumer %u (< %u), period %u us (0 or %u..%u)",
+          c.consumer, FrameDemand::kMaxConsumers, c.period_us, FrameDemand::kMinPeriodUs, FrameDemand::kMaxPeriodUs);
+    return false;
+  }
+  event(kEvtDemand, fsw::EventType::kInfo, "consumer %u takes %s%u us frames%s", c.consumer,
+        c.period_us == 0 ? "no " : "", c.period_us, params_.grab_on_demand ? "" : " (every frame grabbed: grab_on_demand off)");
+  return true;
+}
+
 void CameraApp::grab(std::uint64_t now_us) {
   if (cam_ == nullptr) return;
+  if (params_.grab_on_demand && !demand_.due(now_us)) {
+    // Nobody takes this frame: leave it in the source (a sim camera then never renders it).
+    hk_.frames_not_demanded++;
+    not_grabbed_since_last_++;
+    return;
+  }
   fsw::FrameHandle h;
   std::uint8_t* px = nullptr;
   if (!ctx_->frames->acquire(h, px)) {
@@ -87,10 +116,15 @@ void CameraApp::grab(std::uint64_t now_us) {
     return;
   }
   if (have_seq_ && meta.sequence != last_source_seq_ + 1) {
-    const std::uint32_t lost = meta.sequence - last_source_seq_ - 1;
-    hk_.frames_dropped += lost;
-    event(kEvtDropped, fsw::EventType::kInfo, "%u frame(s) dropped by the source", lost);
+    // Frames left in the source on purpose (not demanded) replaced each other there.
+    const std::uint32_t gap = meta.sequence - last_source_seq_ - 1;
+    const std::uint32_t lost = gap > not_grabbed_since_last_ ? gap - not_grabbed_since_last_ : 0u;
+    if (lost > 0) {
+      hk_.frames_dropped += lost;
+      event(kEvtDropped, fsw::EventType::kInfo, "%u frame(s) dropped by the source", lost);
+    }
   }
+  not_grabbed_since_last_ = 0;
   have_seq_ = true;
   last_source_seq_ = meta.sequence;
   if (!ctx_->frames->publish(h, meta)) {
@@ -117,6 +151,7 @@ void CameraApp::grab(std::uint64_t now_us) {
   }
   (void)ctx_->sb->publish(&frame_, sizeof frame_);
   hk_.frames_published++;
+  demand_.taken(meta.exposure_mid_us);
 }
 
 void CameraApp::cycle(std::uint64_t now_us) {
@@ -147,8 +182,7 @@ void CameraApp::publish_hk(std::uint64_t now_us) {
 }
 
 void register_messages(fsw::MessageDictionary& dict) {
-  using fsw::FieldDesc;
-  static const FieldDesc kFrame[] = {
+  static const fsw::FieldDesc kFrame[] = {
       FSW_FIELD(FramePkt, handle.slot, kU16, "", "frame-pool slot"),
       FSW_FIELD(FramePkt, handle.sequence, kU32, "", "frame-pool sequence"),
       FSW_FIELD(FramePkt, exposure_mid_us, kU64, "us", "mid-exposure, mission clock"),
@@ -160,7 +194,7 @@ void register_messages(fsw::MessageDictionary& dict) {
       FSW_FIELD(FramePkt, position_m, kF64, "m", "vehicle position at exposure, world"),
       FSW_FIELD(FramePkt, quat_wxyz, kF64, "", "vehicle attitude at exposure, body-to-world"),
   };
-  static const FieldDesc kHk[] = {
+  static const fsw::FieldDesc kHk[] = {
       FSW_FIELD(HkPkt, common.cmd_count, kU16, "", "commands accepted"),
       FSW_FIELD(HkPkt, common.cmd_error_count, kU16, "", "commands rejected"),
       FSW_FIELD(HkPkt, common.table_crc, kU32, "", "CRC-32 of the active camera table"),
@@ -171,21 +205,23 @@ void register_messages(fsw::MessageDictionary& dict) {
       FSW_FIELD(HkPkt, pool_full, kU32, "", "no free frame-pool slot"),
       FSW_FIELD(HkPkt, frames_no_pose, kU32, "", "frames without a pose at exposure"),
       FSW_FIELD(HkPkt, camera_present, kU32, "", "1 if a camera is attached"),
+      FSW_FIELD(HkPkt, frames_not_demanded, kU32, "", "grab_on_demand: ticks no consumer was due (frame not grabbed)"),
   };
-  fsw::MessageDesc m;
-  m.name = "CAMERA.FRAME"; m.mid = kFrameMid; m.size = sizeof(FramePkt);
-  m.description = "New frame in the frame pool with the pose at exposure";
-  m.fields = kFrame; m.field_count = sizeof kFrame / sizeof kFrame[0];
-  (void)dict.add(m);
-  m.name = "CAMERA.HK"; m.mid = kHkMid; m.size = sizeof(HkPkt); m.description = "Camera housekeeping";
-  m.fields = kHk; m.field_count = sizeof kHk / sizeof kHk[0];
-  (void)dict.add(m);
-  fsw::MessageDesc c;
-  c.kind = fsw::MsgKind::kCommand; c.mid = kCmdMid; c.size = sizeof(NoArgsCmd);
-  c.name = "CAMERA.NOOP"; c.function_code = fsw::kFcNoop; c.description = "No-op";
-  (void)dict.add(c);
-  c.name = "CAMERA.RESET_COUNTERS"; c.function_code = fsw::kFcResetCounters; c.description = "Reset counters";
-  (void)dict.add(c);
+  static const fsw::FieldDesc kDemand[] = {
+      FSW_FIELD_RANGE(SetDemandCmd, consumer, kU8, "", "consumer id (0 vision)", 0, FrameDemand::kMaxConsumers - 1),
+      FSW_FIELD(SetDemandCmd, period_us, kU32, "us", "frame period this consumer takes; 0 = none"),
+  };
+  const fsw::MsgKind T = fsw::MsgKind::kTelemetry, C = fsw::MsgKind::kCommand;
+  (void)fsw::add_message(dict, "CAMERA.FRAME", kFrameMid, T, 0, sizeof(FramePkt),
+                         "New frame in the frame pool with the pose at exposure", kFrame, sizeof kFrame / sizeof kFrame[0]);
+  (void)fsw::add_message(dict, "CAMERA.HK", kHkMid, T, 0, sizeof(HkPkt), "Camera housekeeping", kHk,
+                         sizeof kHk / sizeof kHk[0]);
+  (void)fsw::add_message(dict, "CAMERA.NOOP", kCmdMid, C, fsw::kFcNoop, sizeof(NoArgsCmd), "No-op");
+  (void)fsw::add_message(dict, "CAMERA.RESET_COUNTERS", kCmdMid, C, fsw::kFcResetCounters, sizeof(NoArgsCmd),
+                         "Reset counters");
+  (void)fsw::add_message(dict, "CAMERA.SET_DEMAND", kCmdMid, C, kFcSetDemand, sizeof(SetDemandCmd),
+                         "A frame consumer's period (grab_on_demand grabs only frames a consumer is due for)", kDemand,
+                         sizeof kDemand / sizeof kDemand[0]);
 }
 
 std::unique_ptr<fsw::App> make_app() { return std::make_unique<CameraApp>(); }

@@ -22,6 +22,7 @@ enum EventId : std::uint16_t {
   kEvtNoPose = 15,
   kEvtSizeMismatch = 16,
   kEvtTableActivated = 17,
+  kEvtDemand = 18,
 };
 
 class CameraApp final : public fsw::App {
@@ -35,15 +36,22 @@ class CameraApp final : public fsw::App {
 
  protected:
   void on_reset_counters() override;
+  std::size_t command_length(std::uint8_t fc) const override;
+  bool handle_command(std::uint8_t fc, const void* packet, std::size_t len) override;
 
  private:
   void drain_poses();
   void grab(std::uint64_t now_us);
+  std::uint32_t frame_tolerance_us() const;
   void publish_hk(std::uint64_t now_us);
 
   fsw::Table table_;
   Params params_;
   PoseInterpolator poses_;
+  FrameDemand demand_;
+  // Ticks not grabbed on purpose since the last grab: the source's sequence gap they leave
+  // is not a drop.
+  std::uint32_t not_grabbed_since_last_ = 0;
   fsw::dev::CameraSource* cam_ = nullptr;
   fsw::PipeId cmd_pipe_ = fsw::kInvalidPipe, pose_pipe_ = fsw::kInvalidPipe;
   std::uint32_t last_source_seq_ = 0;

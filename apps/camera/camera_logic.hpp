@@ -36,4 +36,50 @@ class PoseInterpolator {
   int count_ = 0;
 };
 
+// Takes frames at a consumer's rate out of a faster camera stream. A frame is due when its
+// mid-exposure is at least one period after the last frame taken, less a tolerance of half a
+// camera frame: the 30 Hz schedule steps 30 or 35 ms, so an exact period test would drift
+// off the every-third-frame pattern a 10 Hz consumer expects. Period 0 means no frames.
+// Plain class, no bus; the camera app (what to render) and the vision app (what to process)
+// apply the same rule, so in lockstep the camera renders exactly the frames vision takes.
+class RateGate {
+ public:
+  void configure(std::uint32_t period_us, std::uint32_t tolerance_us);
+  bool due(std::uint64_t t_us) const;
+  void take(std::uint64_t t_us);
+  void reset() { have_last_ = false; }  // the next frame is due (after a pause)
+  std::uint32_t period_us() const { return period_us_; }
+
+ private:
+  std::uint32_t period_us_ = 0;
+  std::uint32_t tolerance_us_ = 0;
+  std::uint64_t last_us_ = 0;
+  bool have_last_ = false;
+};
+
+// Frame demand of the camera's consumers (CAMERA.SET_DEMAND): each consumer slot says how
+// often it takes a frame. With on-demand grabbing the camera app grabs (and so, in SIL,
+// renders) a frame only when some registered consumer is due. Before any consumer has
+// registered every frame is due, so a consumer that never registers is never starved.
+class FrameDemand {
+ public:
+  static constexpr std::uint8_t kMaxConsumers = 4;
+  static constexpr std::uint32_t kMinPeriodUs = 1000;      // 1 kHz: faster is a bad command
+  static constexpr std::uint32_t kMaxPeriodUs = 60000000;  // one frame a minute
+  // period_us 0: this consumer takes no frames. False (nothing changed) for a consumer id
+  // out of range or a period outside [kMinPeriodUs, kMaxPeriodUs].
+  bool set(std::uint8_t consumer, std::uint32_t period_us, std::uint32_t tolerance_us);
+  bool registered() const { return registered_ != 0; }
+  // Tick-time test before a grab: t_us is the tick time (the exposure is at or before it).
+  bool due(std::uint64_t t_us) const;
+  // After a grab: every consumer due at the frame's exposure counts it as taken.
+  void taken(std::uint64_t exposure_us);
+  std::uint32_t period_us(std::uint8_t consumer) const;
+  void clear();
+
+ private:
+  RateGate gate_[kMaxConsumers];
+  std::uint8_t registered_ = 0;  // bit per consumer
+};
+
 }  // namespace camera

@@ -19,6 +19,10 @@ constexpr fsw::MsgId kFrameMid = fsw::make_tlm_mid(kApid + 1);  // 0x0831
 
 constexpr std::uint8_t kFcNoop = 0;
 constexpr std::uint8_t kFcResetCounters = 1;
+constexpr std::uint8_t kFcSetDemand = 2;   // SetDemandCmd: a consumer's frame period (0 = none)
+
+// Consumer ids for CAMERA.SET_DEMAND (FrameDemand::kMaxConsumers slots).
+constexpr std::uint8_t kConsumerVision = 0;
 
 constexpr std::uint32_t kFramePoseValid = 1u << 0;    // pose interpolated between two states
 constexpr std::uint32_t kFramePoseExtrap = 1u << 1;   // nearest state used (no bracket), short gap
@@ -47,11 +51,21 @@ struct HkPkt {
   std::uint32_t pool_full;          // no free frame-pool slot
   std::uint32_t frames_no_pose;     // published without a usable pose
   std::uint32_t camera_present;     // 1 if a camera source is attached
-  std::uint32_t spare;
+  std::uint32_t frames_not_demanded;  // on-demand grabbing: ticks no consumer was due (not grabbed)
 };
 
 struct NoArgsCmd {
   fsw::CmdHeader hdr;
+};
+
+// A frame consumer (vision) says how often it takes a frame. With grab_on_demand (camera
+// table) the app grabs only frames some consumer is due for; without it every frame is
+// grabbed and the demand is only recorded. period_us 0: this consumer takes none for now.
+struct SetDemandCmd {
+  fsw::CmdHeader hdr;
+  std::uint8_t consumer;   // kConsumer* id, < FrameDemand::kMaxConsumers
+  std::uint8_t spare[3];
+  std::uint32_t period_us; // 0, or 1000 .. 60,000,000
 };
 
 void register_messages(fsw::MessageDictionary& dict);

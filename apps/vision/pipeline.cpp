@@ -63,6 +63,7 @@ bool VisionPipeline::init(const VisionParams& p, Mode mode) {
   pair_b_.gray.create(p.camera.height, p.camera.width, CV_8U);
   const auto n = static_cast<std::size_t>(nf);
   matches_.assign(n, Match{});
+  pred_.assign(n, Feature{});
   x1_.assign(n, Point2{}); x2_.assign(n, Point2{}); px1_.assign(n, Point2{}); px2_.assign(n, Point2{});
   K_ << p.camera.fx, 0, p.camera.cx, 0, p.camera.fy, p.camera.cy, 0, 0, 1;
   sub1_.assign(n, Point2{}); sub2_.assign(n, Point2{});
@@ -148,7 +149,8 @@ VisionResult VisionPipeline::process_frame(const FrameIn& in) {
   for (int j = 0; j < cur.n; ++j) { cur.prev[j] = -1; cur.track[j] = 0; }
   if (has_prev) {
     const Slot& prev = slots_[static_cast<std::size_t>(head_)];
-    const int nm = matcher_.match(prev.feats.data(), prev.n, cur.feats.data(), cur.n, p_.matcher.track_radius_px,
+    const int nm = matcher_.match(predict_tracks(prev, in.pose, in.pose_valid), prev.n, cur.feats.data(), cur.n,
+                                  p_.matcher.track_radius_px,
                                   matches_.data(), static_cast<int>(matches_.size()));
     for (int k = 0; k < nm; ++k) {
       cur.prev[matches_[k].b] = matches_[k].a;
@@ -189,6 +191,40 @@ VisionResult VisionPipeline::process_frame(const FrameIn& in) {
   VisionResult out = solve(ref, cur, *in.gray, np, p_.landing.align_homographies);
   out.ref_time_us = ref.time_us;
   return out;
+}
+
+// Where the previous frame's features should be in this one, from the pose source's motion
+// between the two exposures: the floor-plane homography for the down camera (the floor is at
+// z = 0 in the world, so its distance is known), the rotation alone for the forward camera
+// (the wall's distance is what vision measures). The tracking radius then only has to cover
+// the prediction error (platform parallax, pose noise), not the vehicle's tilt and travel,
+// which between two frames at 10 Hz move the image further than the radius.
+const Feature* VisionPipeline::predict_tracks(const Slot& prev, const VehiclePose& cur, bool cur_valid) {
+  if (!p_.matcher.predict_motion || !prev.pose_valid || !cur_valid) return prev.feats.data();
+  Eigen::Matrix3d R;
+  Eigen::Vector3d T;
+  relative_motion(prev.pose, cur, p_.camera, R, T);  // X2 = R X1 + T
+  Eigen::Matrix3d H = R;
+  if (mode_ == Mode::kLanding) {
+    const Eigen::Matrix3d Rwc1 = prev.pose.q_wb.toRotationMatrix() * mount_rotation(p_.camera);
+    const double h_m = camera_centre_w(prev.pose, p_.camera).z();
+    if (h_m > 0.05) {
+      const Eigen::Vector3d n1 = -(Rwc1.transpose() * Eigen::Vector3d::UnitZ()) / h_m;  // n1 . X1 = 1 on the floor
+      H = R + T * n1.transpose();
+    }
+  }
+  for (int i = 0; i < prev.n; ++i) {
+    Feature& f = pred_[static_cast<std::size_t>(i)];
+    f = prev.feats[static_cast<std::size_t>(i)];
+    const Point2 a = undistort_normalise(p_.camera, f.x, f.y);
+    const Eigen::Vector3d b = H * Eigen::Vector3d(a.x, a.y, 1.0);
+    if (!(b.z() > 1e-6)) continue;  // not in front of the camera: keep the old position
+    const Point2 q = project_normalised(p_.camera, b.x() / b.z(), b.y() / b.z());
+    if (!std::isfinite(q.x) || !std::isfinite(q.y) || std::fabs(q.x) > 1e5 || std::fabs(q.y) > 1e5) continue;
+    f.x = static_cast<float>(q.x);
+    f.y = static_cast<float>(q.y);
+  }
+  return pred_.data();
 }
 
 bool VisionPipeline::baseline_usable(const VehiclePose& ref, const VehiclePose& cur) const {

@@ -115,6 +115,9 @@ class VisionPipeline {
   void refine_plane(const cv::Mat& img1, const cv::Mat& img2, const Eigen::Matrix3d& Hn, const std::uint8_t* mask, int np);
   bool solve_landing(const Slot& ref, const Slot& cur, int np, bool align, VisionResult& r);
   bool solve_ingress(const Slot& ref, const Slot& cur, const cv::Mat& gray, int np, VisionResult& r);
+  // Tracking: the previous frame's features at their pose-predicted positions (pred_), or
+  // the features themselves when prediction is off or a pose is missing.
+  const Feature* predict_tracks(const Slot& prev, const VehiclePose& cur, bool cur_valid);
   // Ingress: makes plane 1 (h1_, in1_) the nearer of the two strongest planes (the wall).
   void choose_wall_plane(const Slot& ref, const Slot& cur, int np, VisionResult& r);
   // Mean depth (m, along camera 2's axis) of a plane's features under the pose-consistent
@@ -136,6 +139,7 @@ class VisionPipeline {
   int frames_ = 0;
   Slot pair_a_, pair_b_;
   std::vector<Match> matches_;
+  std::vector<Feature> pred_;  // previous frame's features moved to where the pose predicts them
   std::vector<Point2> x1_, x2_, px1_, px2_, sub1_, sub2_;
   std::vector<std::int32_t> sub_idx_;
   std::vector<std::uint8_t> in1_, in2_, sub_in_;

@@ -35,9 +35,15 @@ void VisionTask::request_mode(Mode m) {
   pending_mode_ = static_cast<int>(m);
 }
 
+void VisionTask::request_reset() {
+  std::lock_guard<std::mutex> lk(mu_);
+  pending_reset_ = true;
+}
+
 void VisionTask::apply_pending() {
   AppParams p;
   bool have = false;
+  bool reset = false;
   int m = -1;
   {
     std::lock_guard<std::mutex> lk(mu_);
@@ -46,7 +52,10 @@ void VisionTask::apply_pending() {
     has_pending_ = false;
     m = pending_mode_;
     pending_mode_ = -1;
+    reset = pending_reset_;
+    pending_reset_ = false;
   }
+  if (reset) pipe_.reset();  // no heap: clears slots and the footprint reference
   // Re-initialising allocates; it happens only on a table or mode change, on this thread.
   if (have) {
     params_ = p;
@@ -195,7 +204,46 @@ bool VisionApp::load_params(AppParams& out) {
   m.fx = c.fx; m.fy = c.fy; m.cx = c.cx; m.cy = c.cy; m.k1 = c.k1; m.k2 = c.k2;
   for (int i = 0; i < 9; ++i) m.r_cb[i] = c.r_cb[i];
   for (int i = 0; i < 3; ++i) m.t_cb_m[i] = c.lever_arm_m[i];
+  out.camera_rate_hz = c.rate_hz;
+  char why[128];
+  if (!rate_valid(out, why, sizeof why)) {
+    event(kEvtRate, fsw::EventType::kError, "vision table refused: %s", why);
+    return false;
+  }
   return true;
+}
+
+void VisionApp::apply_rate(const AppParams& p) {
+  const std::uint32_t period = process_period_us(p);
+  if (period != period_us_) demand_dirty_ = true;
+  period_us_ = period;
+  gate_.configure(period, frame_tolerance_us(p));
+  allow_idle_ = p.allow_idle;
+  if (!allow_idle_) set_active(true);
+}
+
+void VisionApp::set_active(bool active) {
+  if (active == active_) return;
+  active_ = active;
+  demand_dirty_ = true;
+  if (active) {
+    // The last frame taken is from before the pause: the next one is due, and tracking
+    // starts over so it is not paired with a reference from another place and time.
+    gate_.reset();
+    task_.request_reset();
+  }
+}
+
+void VisionApp::send_demand() {
+  if (!demand_dirty_) return;
+  camera::SetDemandCmd c{};
+  fsw::init_packet(&c, camera::kCmdMid, sizeof c);
+  fsw::set_function_code(&c, camera::kFcSetDemand);
+  c.consumer = camera::kConsumerVision;
+  c.period_us = active_ ? period_us_ : 0u;
+  fsw::set_checksum(&c, sizeof c);
+  // A full camera command pipe: try again next cycle.
+  if (ctx_->sb->publish(&c, sizeof c) == fsw::SbStatus::kOk) demand_dirty_ = false;
 }
 
 fsw::Status VisionApp::init(fsw::AppContext& ctx) {
@@ -228,11 +276,12 @@ fsw::Status VisionApp::init(fsw::AppContext& ctx) {
     return fsw::Status::kError;
   }
   hk_divisor_ = p.hk_divisor;
+  apply_rate(p);
   worker_ = ctx.workers->create_worker(task_, fsw::WorkerConfig{"vision", static_cast<std::uint64_t>(p.worker_latency_us)});
   if (worker_ == nullptr) return fsw::Status::kError;
-  event(kEvtInit, fsw::EventType::kInfo, "initialized: %s, %d features, fx %.1f, table crc 0x%08X",
+  event(kEvtInit, fsw::EventType::kInfo, "initialized: %s, %d features, fx %.1f, %.1f Hz of %.1f Hz frames, table crc 0x%08X",
         p.mode == Mode::kIngress ? "ingress" : "landing", p.pipeline.detector.max_features, p.pipeline.camera.fx,
-        table_.crc());
+        p.process_rate_hz, p.camera_rate_hz, table_.crc());
   return fsw::Status::kOk;
 }
 
@@ -242,30 +291,44 @@ void VisionApp::cycle(std::uint64_t now_us) {
     if (load_params(p)) {
       task_.request(p);
       hk_divisor_ = p.hk_divisor;
-      event(kEvtTableActivated, fsw::EventType::kInfo, "table activated, crc 0x%08X", table_.crc());
+      apply_rate(p);
+      event(kEvtTableActivated, fsw::EventType::kInfo, "table activated, crc 0x%08X, %.1f Hz", table_.crc(),
+            p.process_rate_hz);
     }
   }
   process_commands(cmd_pipe_);
+  take_frame();
+  send_demand();
+  if (++cycles_ % static_cast<std::uint32_t>(std::max<std::int64_t>(1, hk_divisor_)) == 0) publish_hk(now_us);
+}
+
+void VisionApp::take_frame() {
   alignas(8) std::uint8_t buf[sizeof(camera::FramePkt)];
   std::size_t len = 0;
-  if (ctx_->sb->receive(frame_pipe_, buf, sizeof buf, len, 0) == fsw::SbStatus::kOk && len == sizeof(camera::FramePkt)) {
-    camera::FramePkt f;
-    std::memcpy(&f, buf, sizeof f);
-    if (f.handle.sequence != last_seq_) {
-      last_seq_ = f.handle.sequence;
-      // Retain before posting: the camera may recycle the slot while the worker is busy.
-      if (ctx_->frames->retain(f.handle)) {
-        FrameInput in{f.handle, f.exposure_mid_us, f.flags, f.width, f.height, {}, {}};
-        std::memcpy(in.position_m, f.position_m, sizeof in.position_m);
-        std::memcpy(in.quat_wxyz, f.quat_wxyz, sizeof in.quat_wxyz);
-        if (!worker_->post(&in, sizeof in)) ctx_->frames->release(f.handle);
-      } else {
-        task_.skipped++;
-        event(kEvtFrameLost, fsw::EventType::kInfo, "frame %u recycled before vision could retain it", f.handle.sequence);
-      }
-    }
+  if (ctx_->sb->receive(frame_pipe_, buf, sizeof buf, len, 0) != fsw::SbStatus::kOk || len != sizeof(camera::FramePkt))
+    return;
+  camera::FramePkt f;
+  std::memcpy(&f, buf, sizeof f);
+  if (f.handle.sequence == last_seq_) return;
+  last_seq_ = f.handle.sequence;
+  if (!active_ || !gate_.due(f.exposure_mid_us)) {
+    frames_not_due_++;
+    return;
   }
-  if (++cycles_ % static_cast<std::uint32_t>(std::max<std::int64_t>(1, hk_divisor_)) == 0) publish_hk(now_us);
+  // Retain before posting: the camera may recycle the slot while the worker is busy.
+  if (!ctx_->frames->retain(f.handle)) {
+    task_.skipped++;
+    event(kEvtFrameLost, fsw::EventType::kInfo, "frame %u recycled before vision could retain it", f.handle.sequence);
+    return;
+  }
+  FrameInput in{f.handle, f.exposure_mid_us, f.flags, f.width, f.height, {}, {}};
+  std::memcpy(in.position_m, f.position_m, sizeof in.position_m);
+  std::memcpy(in.quat_wxyz, f.quat_wxyz, sizeof in.quat_wxyz);
+  if (!worker_->post(&in, sizeof in)) {
+    ctx_->frames->release(f.handle);
+    return;
+  }
+  gate_.take(f.exposure_mid_us);
 }
 
 void VisionApp::publish_hk(std::uint64_t now_us) {
@@ -278,6 +341,8 @@ void VisionApp::publish_hk(std::uint64_t now_us) {
   hk_.last_process_us = task_.last_us;
   for (int i = 0; i < kNumRejectReasons; ++i) hk_.reject_counts[i] = task_.rejects[i];
   hk_.mode = task_.mode;
+  hk_.active = active_ ? 1 : 0;
+  hk_.frames_not_due = frames_not_due_;
   (void)ctx_->sb->publish(&hk_, sizeof hk_);
 }
 
@@ -285,6 +350,7 @@ std::size_t VisionApp::command_length(std::uint8_t fc) const {
   switch (fc) {
     case kFcSetMode: return sizeof(SetModeCmd);
     case kFcLoadTable: return sizeof(LoadTableCmd);
+    case kFcSetActive: return sizeof(SetActiveCmd);
     default: return 0;
   }
 }
@@ -299,6 +365,23 @@ bool VisionApp::handle_command(std::uint8_t fc, const void* packet, std::size_t 
     }
     task_.request_mode(static_cast<Mode>(c.mode));
     event(kEvtMode, fsw::EventType::kInfo, "mode -> %s", c.mode == kModeIngress ? "ingress" : "landing");
+    return true;
+  }
+  if (fc == kFcSetActive) {
+    SetActiveCmd c;
+    std::memcpy(&c, packet, sizeof c);
+    if (c.active > 1) {
+      event(kEvtActive, fsw::EventType::kError, "active %u invalid (0 idle, 1 processing)", c.active);
+      return false;
+    }
+    if (c.active == 0 && !allow_idle_) {
+      event(kEvtActive, fsw::EventType::kError, "idle refused: table allow_idle = false");
+      return false;
+    }
+    if ((c.active == 1) != active_) {
+      event(kEvtActive, fsw::EventType::kInfo, "%s", c.active ? "processing resumed (tracking cleared)" : "idle: no frames taken");
+    }
+    set_active(c.active == 1);
     return true;
   }
   if (fc == kFcLoadTable) {
@@ -351,6 +434,8 @@ void register_messages(fsw::MessageDictionary& dict) {
       FSW_FIELD(HkPkt, last_process_us, kU32, "us", "wall time of the last run"),
       FSW_FIELD(HkPkt, reject_counts, kU32, "", "rejects by vision::Reject index"),
       FSW_FIELD(HkPkt, mode, kU8, "", "0 landing, 1 ingress"),
+      FSW_FIELD(HkPkt, active, kU8, "", "1 processing at process_rate_hz, 0 idle"),
+      FSW_FIELD(HkPkt, frames_not_due, kU32, "", "frames passed over (not due at process_rate_hz, or idle)"),
   };
   static const FieldDesc kDiag[] = {
       FSW_FIELD(DiagPkt, image_id, kU32, "", "image number"),
@@ -360,44 +445,25 @@ void register_messages(fsw::MessageDictionary& dict) {
       FSW_FIELD(DiagPkt, bytes, kU16, "", "valid bytes in data"),
   };
   static const FieldDesc kMode[] = {FSW_FIELD_RANGE(SetModeCmd, mode, kU8, "", "0 landing, 1 ingress", 0, 1)};
+  static const FieldDesc kActive[] = {FSW_FIELD_RANGE(SetActiveCmd, active, kU8, "", "1 process frames, 0 idle", 0, 1)};
   static const FieldDesc kLoad[] = {FSW_FIELD(LoadTableCmd, file, kChar, "", "table file, relative to tables/")};
-  struct D {
-    const char* name;
-    fsw::MsgId mid;
-    fsw::MsgKind kind;
-    std::uint8_t fc;
-    std::uint16_t size;
-    const char* desc;
-    const FieldDesc* f;
-    std::uint16_t n;
-  };
-  const D ds[] = {
-      {"VISION.WAYPOINT", kWaypointMid, fsw::MsgKind::kTelemetry, 0, sizeof(WaypointPkt),
-       "Vision result per processed frame (valid or with reject reason)", kWp, sizeof kWp / sizeof kWp[0]},
-      {"VISION.HK", kHkMid, fsw::MsgKind::kTelemetry, 0, sizeof(HkPkt), "Vision housekeeping", kHk,
-       sizeof kHk / sizeof kHk[0]},
-      {"VISION.DIAG", kDiagMid, fsw::MsgKind::kTelemetry, 0, sizeof(DiagPkt),
-       "Diagnostic JPEG segment (features by plane, aim point)", kDiag, sizeof kDiag / sizeof kDiag[0]},
-      {"VISION.NOOP", kCmdMid, fsw::MsgKind::kCommand, fsw::kFcNoop, sizeof(NoArgsCmd), "No-op", nullptr, 0},
-      {"VISION.RESET_COUNTERS", kCmdMid, fsw::MsgKind::kCommand, fsw::kFcResetCounters, sizeof(NoArgsCmd),
-       "Reset command and reject counters", nullptr, 0},
-      {"VISION.SET_MODE", kCmdMid, fsw::MsgKind::kCommand, kFcSetMode, sizeof(SetModeCmd),
-       "Landing or ingress (clears tracking)", kMode, 1},
-      {"VISION.LOAD_TABLE", kCmdMid, fsw::MsgKind::kCommand, kFcLoadTable, sizeof(LoadTableCmd),
-       "Load and validate a vision table; active at the next cycle", kLoad, 1},
-  };
-  for (const D& d : ds) {
-    fsw::MessageDesc m;
-    m.name = d.name;
-    m.mid = d.mid;
-    m.kind = d.kind;
-    m.function_code = d.fc;
-    m.size = d.size;
-    m.description = d.desc;
-    m.fields = d.f;
-    m.field_count = d.n;
-    (void)dict.add(m);
-  }
+  const fsw::MsgKind T = fsw::MsgKind::kTelemetry, C = fsw::MsgKind::kCommand;
+  (void)fsw::add_message(dict, "VISION.WAYPOINT", kWaypointMid, T, 0, sizeof(WaypointPkt),
+                         "Vision result per processed frame (valid or with reject reason)", kWp, sizeof kWp / sizeof kWp[0]);
+  (void)fsw::add_message(dict, "VISION.HK", kHkMid, T, 0, sizeof(HkPkt), "Vision housekeeping", kHk,
+                         sizeof kHk / sizeof kHk[0]);
+  (void)fsw::add_message(dict, "VISION.DIAG", kDiagMid, T, 0, sizeof(DiagPkt),
+                         "Diagnostic JPEG segment (features by plane, aim point)", kDiag, sizeof kDiag / sizeof kDiag[0]);
+  (void)fsw::add_message(dict, "VISION.NOOP", kCmdMid, C, fsw::kFcNoop, sizeof(NoArgsCmd), "No-op");
+  (void)fsw::add_message(dict, "VISION.RESET_COUNTERS", kCmdMid, C, fsw::kFcResetCounters, sizeof(NoArgsCmd),
+                         "Reset command and reject counters");
+  (void)fsw::add_message(dict, "VISION.SET_MODE", kCmdMid, C, kFcSetMode, sizeof(SetModeCmd),
+                         "Landing or ingress (clears tracking)", kMode, 1);
+  (void)fsw::add_message(dict, "VISION.SET_ACTIVE", kCmdMid, C, kFcSetActive, sizeof(SetActiveCmd),
+                         "Process frames (1) or idle (0); autonomy idles vision outside detection and refinement", kActive,
+                         1);
+  (void)fsw::add_message(dict, "VISION.LOAD_TABLE", kCmdMid, C, kFcLoadTable, sizeof(LoadTableCmd),
+                         "Load and validate a vision table; active at the next cycle", kLoad, 1);
 }
 
 std::unique_ptr<fsw::App> make_app() { return std::make_unique<VisionApp>(); }

@@ -14,6 +14,7 @@
 #include "fsw/frame_pool.hpp"
 #include "fsw/table.hpp"
 #include "fsw/worker.hpp"
+#include "../camera/camera_logic.hpp"
 #include "pipeline.hpp"
 #include "vision_msgs.hpp"
 #include "vision_table.hpp"
@@ -28,6 +29,8 @@ enum EventId : std::uint16_t {
   kEvtMode = 14,
   kEvtFrameLost = 15,
   kEvtFirstWaypoint = 16,
+  kEvtActive = 17,
+  kEvtRate = 18,
 };
 
 struct FrameInput {  // what cycle() posts to the worker
@@ -46,6 +49,8 @@ class VisionTask final : public fsw::WorkerTask {
   // Table or mode change from the app thread: applied at the start of the next run().
   void request(const AppParams& p);
   void request_mode(Mode m);
+  // Clears the tracking history at the start of the next run() (vision back from idle).
+  void request_reset();
   void run(const void* input, std::size_t len, std::uint64_t now_us, fsw::WorkerOutput& out) override;
   void discard(const void* input, std::size_t len) override;
   void reset_counters();
@@ -66,6 +71,7 @@ class VisionTask final : public fsw::WorkerTask {
   AppParams pending_;
   bool has_pending_ = false;
   int pending_mode_ = -1;
+  bool pending_reset_ = false;
   WaypointPkt wp_{};
   DiagPkt diag_{};
   cv::Mat diag_img_;
@@ -87,10 +93,18 @@ class VisionApp final : public fsw::App {
  protected:
   std::size_t command_length(std::uint8_t fc) const override;
   bool handle_command(std::uint8_t fc, const void* packet, std::size_t len) override;
-  void on_reset_counters() override { task_.reset_counters(); }
+  void on_reset_counters() override {
+    task_.reset_counters();
+    frames_not_due_ = 0;
+  }
 
  private:
   bool load_params(AppParams& out);
+  // Rate gate and camera demand from the active parameters.
+  void apply_rate(const AppParams& p);
+  void take_frame();
+  void set_active(bool active);
+  void send_demand();
   void publish_hk(std::uint64_t now_us);
 
   fsw::Table table_;
@@ -101,6 +115,13 @@ class VisionApp final : public fsw::App {
   std::uint32_t last_seq_ = 0;
   std::uint32_t cycles_ = 0;
   std::int64_t hk_divisor_ = 30;
+  // Frame rate: the camera makes 30 Hz; vision takes a frame every process period.
+  camera::RateGate gate_;
+  std::uint32_t period_us_ = 0;
+  bool allow_idle_ = true;    // table allow_idle
+  bool active_ = true;        // SET_ACTIVE: autonomy idles vision outside detection/refinement
+  bool demand_dirty_ = true;  // CAMERA.SET_DEMAND still to be sent (retried until published)
+  std::uint32_t frames_not_due_ = 0;
   HkPkt hk_{};
 };
 

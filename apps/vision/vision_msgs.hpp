@@ -22,6 +22,7 @@ constexpr std::uint8_t kFcNoop = 0;
 constexpr std::uint8_t kFcResetCounters = 1;
 constexpr std::uint8_t kFcSetMode = 2;   // SetModeCmd: 0 landing, 1 ingress (clears tracking)
 constexpr std::uint8_t kFcLoadTable = 3; // LoadTableCmd
+constexpr std::uint8_t kFcSetActive = 4; // SetActiveCmd: 1 process frames, 0 idle (autonomy)
 
 // Reject reasons (VisionResult::reason, WaypointPkt::reject_reason, HK counters index).
 // Values match vision::Reject in pipeline.hpp.
@@ -66,7 +67,9 @@ struct HkPkt {
   std::uint32_t last_process_us;    // wall time of the last pipeline run
   std::uint32_t reject_counts[kNumRejectReasons];  // by vision::Reject
   std::uint8_t mode;
-  std::uint8_t spare[7];
+  std::uint8_t active;              // 1 processing at process_rate_hz, 0 idle (SET_ACTIVE)
+  std::uint8_t spare[2];
+  std::uint32_t frames_not_due;     // frames passed over: not due at process_rate_hz, or idle
 };
 
 // Low-rate diagnostic image: a frame-pool handle holding the annotated image converted to
@@ -90,6 +93,14 @@ struct NoArgsCmd {
 struct SetModeCmd {
   fsw::CmdHeader hdr;
   std::uint8_t mode;
+  std::uint8_t spare[7];
+};
+// Idle when no one needs waypoints (autonomy outside detection and refinement): the app
+// takes no frames and tells the camera it needs none. Back to active clears tracking, so no
+// reference frame from before the pause is paired with the new view.
+struct SetActiveCmd {
+  fsw::CmdHeader hdr;
+  std::uint8_t active;
   std::uint8_t spare[7];
 };
 struct LoadTableCmd {

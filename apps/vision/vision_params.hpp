@@ -26,6 +26,7 @@ struct MatcherParams {
   bool mutual = true;               // cross-check
   float track_radius_px = 48.0f;    // frame-to-frame search radius (tracking)
   int max_scale_diff = 1;           // scale levels a match may jump
+  bool predict_motion = false;      // search around where the pose predicts a feature moved (flight table: true)
 };
 
 struct RansacParams {

@@ -23,6 +23,8 @@ const fsw::ParamDesc kParams[] = {
     {"matcher.mutual", ParamType::kBool, "", 0, 0, true, "cross-check matches"},
     {"matcher.track_radius_px", ParamType::kFloat, "px", 2, 400, true, "frame-to-frame search radius"},
     {"matcher.max_scale_diff", ParamType::kInt, "", 0, 5, true, "scale levels a match may jump"},
+    {"matcher.predict_motion", ParamType::kBool, "", 0, 0, false,
+     "track around the pose-predicted position (floor homography down, rotation forward)", 0},
     {"ransac.threshold_px", ParamType::kFloat, "px", 0.1, 20, true, "reprojection threshold"},
     {"ransac.max_iterations", ParamType::kInt, "", 10, 10000, true, "iteration cap"},
     {"ransac.confidence", ParamType::kFloat, "", 0.5, 0.99999, true, "adaptive stop confidence"},
@@ -54,6 +56,9 @@ const fsw::ParamDesc kParams[] = {
     {"diag.jpeg_quality", ParamType::kInt, "", 1, 100, true, "diagnostic JPEG quality"},
     {"hk_divisor", ParamType::kInt, "cycles", 1, 1000, true, "housekeeping every N cycles"},
     {"worker_latency_us", ParamType::kInt, "us", 0, 1000000, true, "lockstep model of one pipeline run"},
+    {"process_rate_hz", ParamType::kFloat, "Hz", 0.5, 120, false,
+     "frames processed per second (<= camera rate_hz; 30 Hz camera / 10 Hz = every 3rd frame)", 10.0},
+    {"allow_idle", ParamType::kBool, "", 0, 0, false, "VISION.SET_ACTIVE may idle vision (false: always processing)", 1},
 };
 
 bool rule_names(const fsw::TableImage& t, char* msg, std::size_t cap) {
@@ -111,6 +116,7 @@ bool params_from_table(const fsw::TableImage& t, AppParams& o) {
   p.matcher.mutual = t.get_bool("matcher.mutual", true);
   p.matcher.track_radius_px = static_cast<float>(t.get_float("matcher.track_radius_px", 48));
   p.matcher.max_scale_diff = static_cast<int>(t.get_int("matcher.max_scale_diff", 1));
+  p.matcher.predict_motion = t.get_bool("matcher.predict_motion", false);
   p.ransac.threshold_px = t.get_float("ransac.threshold_px", 1.5);
   p.ransac.max_iterations = static_cast<int>(t.get_int("ransac.max_iterations", 400));
   p.ransac.confidence = t.get_float("ransac.confidence", 0.999);
@@ -140,7 +146,25 @@ bool params_from_table(const fsw::TableImage& t, AppParams& o) {
   o.diag_jpeg_quality = t.get_int("diag.jpeg_quality", 60);
   o.hk_divisor = t.get_int("hk_divisor", 30);
   o.worker_latency_us = t.get_int("worker_latency_us", 30000);
+  o.process_rate_hz = t.get_float("process_rate_hz", 10.0);
+  o.allow_idle = t.get_bool("allow_idle", true);
   return true;
+}
+
+bool rate_valid(const AppParams& p, char* why, std::size_t cap) {
+  // 1 % slack: 30 Hz in both tables must pass however the decimals round.
+  if (p.camera_rate_hz > 0 && p.process_rate_hz > 0 && p.process_rate_hz <= p.camera_rate_hz * 1.01) return true;
+  std::snprintf(why, cap, "process_rate_hz %.2f must be > 0 and <= the camera rate_hz %.2f", p.process_rate_hz,
+                p.camera_rate_hz);
+  return false;
+}
+
+std::uint32_t process_period_us(const AppParams& p) {
+  return p.process_rate_hz > 0 ? static_cast<std::uint32_t>(1e6 / p.process_rate_hz + 0.5) : 0u;
+}
+
+std::uint32_t frame_tolerance_us(const AppParams& p) {
+  return p.camera_rate_hz > 0 ? static_cast<std::uint32_t>(0.5e6 / p.camera_rate_hz) : 0u;
 }
 
 }  // namespace vision

@@ -7,6 +7,13 @@
 // variants, every iteration) recorded the telemetry_sha256 of the first run, 0 otherwise
 // (determinism, and the helper thread changing nothing). The _1thread variant keeps the
 // renderer on the stepping thread: the in-process baseline for the renderer's helper thread.
+//
+// SIM_LockstepLandingFull_ratio flies landing_a, landing_b and landing_c to their ends (one
+// iteration; counters over the three runs, plus each run's outcome code and ratio), with the
+// tables as they are: vision at process_rate_hz, idle outside detection and refinement, the
+// camera rendering only frames vision takes. SIM_LockstepLandingFull_ratio_every_frame is the
+// same three flights with vision taking every 30 Hz frame and never idle (the session-2
+// configuration): the in-process baseline for the rate and idle design.
 #ifdef SIM_BENCH_SIL
 
 #include <sys/resource.h>
@@ -67,6 +74,53 @@ void run_sil(benchmark::State& state, const char* render_threads) {
     state.counters["same_sha"] = same ? 1.0 : 0.0;
   }
 }
+
+// landed_on_target 0, landed_off_target 1, crashed 2, aborted 3, no_target 4, timeout 5.
+double outcome_code(const std::string& o) {
+  static const char* const kNames[] = {"landed_on_target", "landed_off_target", "crashed", "aborted", "no_target"};
+  for (int i = 0; i < 5; ++i) {
+    if (o == kNames[i]) return i;
+  }
+  return 5;
+}
+
+void run_full(benchmark::State& state, bool every_frame) {
+  static const char* const kScenarios[] = {"a", "b", "c"};
+  sil::SilOptions opt;
+  opt.keep_traces = false;
+  opt.quiet = true;
+  if (every_frame) opt.vision_overrides = {{"process_rate_hz", "30.0"}, {"allow_idle", "false"}};
+  double wall_s = 0.0, sim_s = 0.0;
+  for (auto _ : state) {
+    for (const char* s : kScenarios) {
+      sim::Scenario sc;
+      const std::string path = std::string("tables/scenarios/landing_") + s + ".toml";
+      if (!sim::load_scenario_file(path, sc).ok) {
+        state.SkipWithError("landing scenario not loadable (run from the source root)");
+        return;
+      }
+      sil::SilReport rep;
+      if (sil::run_scenario(sc, opt, rep) != 0) {
+        state.SkipWithError("sil::run_scenario failed to start");
+        return;
+      }
+      wall_s += rep.wall_time_s;
+      sim_s += rep.sim_time_s;
+      state.counters[std::string("ratio_") + s] = rep.sim_time_s > 0 ? rep.wall_time_s / rep.sim_time_s : 0.0;
+      state.counters[std::string("outcome_") + s] = outcome_code(rep.outcome);
+    }
+  }
+  if (sim_s > 0.0) {
+    state.counters["wall_per_sim_s"] = wall_s / sim_s;
+    state.counters["sim_s"] = sim_s;
+  }
+}
+
+void SIM_LockstepLandingFull_ratio(benchmark::State& state) { run_full(state, false); }
+BENCHMARK(SIM_LockstepLandingFull_ratio)->Unit(benchmark::kSecond)->Iterations(1);
+
+void SIM_LockstepLandingFull_ratio_every_frame(benchmark::State& state) { run_full(state, true); }
+BENCHMARK(SIM_LockstepLandingFull_ratio_every_frame)->Unit(benchmark::kSecond)->Iterations(1);
 
 void SIM_LockstepLanding_ratio(benchmark::State& state) { run_sil(state, "2"); }
 BENCHMARK(SIM_LockstepLanding_ratio)->Unit(benchmark::kSecond);

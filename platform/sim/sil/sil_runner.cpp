@@ -91,6 +91,9 @@ bool make_run_tables(const std::string& src, const sim::Scenario& sc, const SilO
     if (name == "autonomy.toml") {
       for (const auto& kv : opt.autonomy_overrides) set_key(text, kv.first, kv.second);
     }
+    if (name == "vision.toml") {
+      for (const auto& kv : opt.vision_overrides) set_key(text, kv.first, kv.second);
+    }
     ok = write_file(dir_out + "/" + name, text) && ok;
   }
   closedir(d);

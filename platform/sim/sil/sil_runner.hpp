@@ -26,6 +26,8 @@ struct SilOptions {
   bool keep_traces = true;
   // Extra autonomy.toml settings applied last (tests: e.g. a smaller n_min).
   std::vector<std::pair<std::string, std::string>> autonomy_overrides;
+  // Extra vision.toml settings applied last (benchmarks: e.g. process_rate_hz = 30).
+  std::vector<std::pair<std::string, std::string>> vision_overrides;
   // Operator script: kMission = takeoff, then start; kLandHere = takeoff, then land here
   // (exercises descent, contact and the touchdown monitor without vision).
   enum class Script { kMission, kLandHere } script = Script::kMission;

@@ -91,6 +91,10 @@ void camera_overrides(std::string& cam, const sim::Scenario& sc) {
   set_key(cam, "k2", fmt(c.k2));
   set_key(cam, "exposure_us", std::to_string(static_cast<long>(c.exposure_us)));
   set_key(cam, "lever_arm_m", array_of(c.lever_arm_m.data(), 3));
+  // Grabbing renders in the simulated world: only frames a consumer takes (vision's
+  // process_rate_hz, nothing while vision is idle) are worth drawing. The logger, which takes
+  // any frame without a demand, is off in SIL (sil_runner.cpp).
+  set_key(cam, "grab_on_demand", "true");
   if (c.mount == sim::MountKind::kCustom) {
     // Camera-to-body rotation -> ZYX roll/pitch/yaw degrees for the camera table.
     const double* r = c.rotation_cb.data();

@@ -45,7 +45,10 @@ TEST(Sil, SameScenarioAndSeedGiveTheSameTelemetryHash) {
   sc.duration_s = 30.0;
   sil::SilOptions opt;
   opt.keep_traces = false;
-  opt.script = sil::SilOptions::Script::kLandHere;  // vision still runs on every frame
+  opt.script = sil::SilOptions::Script::kLandHere;
+  // Land-here never needs waypoints, so autonomy would idle vision: keep it processing (at
+  // process_rate_hz, the camera rendering on demand) so the hash covers the vision worker.
+  opt.vision_overrides = {{"allow_idle", "false"}};
   sil::SilReport a, b;
   CHECK_EQUAL(0, sil::run_scenario(sc, opt, a));
   CHECK_EQUAL(0, sil::run_scenario(sc, opt, b));
