@@ -312,6 +312,9 @@ int main(int argc, char** argv) {
   std::vector<double> td, herr, lat, wall_ratio, werr, cerr;
   int on_target = 0, false_td = 0, detected_late = 0, landing_n = 0, ingress_n = 0, passed = 0, collided = 0, failed = 0;
   int fit_n = 0, nofit_n = 0, refused_ok = 0;
+  // Fitting openings by result: through cleanly, refused (a false refusal), or another failure.
+  int fit_passed = 0, fit_refused = 0, fit_other = 0;
+  std::string fit_other_list;
   const double need_m = 0.54;  // tables/autonomy.toml: vehicle 0.50 m + 2 x 0.02 m margin
   std::ofstream csv(out + "/summary.csv");
   csv << "run,kind,outcome,touchdown_lateral_err_m,estimate_lateral_err_m,platform_height_est_m,platform_height_true_m,"
@@ -333,6 +336,14 @@ int main(int argc, char** argv) {
       ++ingress_n;
       if (p.opening_width_true_m >= need_m && p.opening_height_true_m >= need_m) {
         ++fit_n;
+        if (p.passed_through && !p.collided) {
+          ++fit_passed;
+        } else if (p.outcome == "refused") {
+          ++fit_refused;
+        } else {
+          ++fit_other;
+          fit_other_list += (fit_other_list.empty() ? "" : ", ") + r.spec.sc.name + " " + p.outcome;
+        }
       } else {
         ++nofit_n;
         refused_ok += p.outcome == "refused";
@@ -370,6 +381,8 @@ int main(int argc, char** argv) {
      << ",\n  \"wall_over_sim_p50\": " << jnum(percentile(wall_ratio, 0.5))
      << ",\n  \"ingress_runs\": " << ingress_n << ",\n  \"ingress_passed_clean\": " << passed
      << ",\n  \"ingress_collided\": " << collided << ",\n  \"ingress_fitting_openings\": " << fit_n
+     << ",\n  \"ingress_fitting_passed\": " << fit_passed << ",\n  \"ingress_fitting_refused\": " << fit_refused
+     << ",\n  \"ingress_fitting_other_failure\": " << fit_other
      << ",\n  \"ingress_too_small\": " << nofit_n << ",\n  \"ingress_too_small_refused\": " << refused_ok
      << ",\n  \"opening_width_err_p95_m\": " << jnum(percentile(werr, 0.95))
      << ",\n  \"opening_center_err_p95_m\": " << jnum(percentile(cerr, 0.95))
@@ -410,6 +423,9 @@ int main(int argc, char** argv) {
                 "          %d of the too-small ones refused; width err p95 %.1f mm; centre err p95 %.1f mm\n",
                 ingress_n, fit_n, nofit_n, passed, collided, refused_ok, percentile(werr, 0.95) * 1000,
                 percentile(cerr, 0.95) * 1000);
+    std::printf("          fitting openings: %d passed, %d refused (false refusals), %d other failures%s%s%s\n", fit_passed,
+                fit_refused, fit_other, fit_other_list.empty() ? "" : " (", fit_other_list.c_str(),
+                fit_other_list.empty() ? "" : ")");
   }
   std::printf("campaign: summary in %s/summary.json and summary.csv, plots in %s\n", out.c_str(), out.c_str());
   return failed == 0 ? 0 : 3;

@@ -157,7 +157,11 @@ bool plot_fig12(const sil::SilReport& r, const std::string& path) {
   Series raw{{}, {}, 60, 60, 200, true, false, "raw width"};
   Series est{{}, {}, 200, 80, 0, false, false, "median width (fit check)"};
   Series truth{{}, {}, 0, 160, 0, false, false, "true width"};
-  for (const auto& w : r.raw_waypoints) { raw.x.push_back(w.t_s); raw.y.push_back(w.width_m); }
+  for (const auto& w : r.raw_waypoints) {
+    if (!(w.width_m > 0)) continue;  // no size measured (an edge not found): not a width of 0
+    raw.x.push_back(w.t_s);
+    raw.y.push_back(w.width_m);
+  }
   for (const auto& e : r.estimates) { est.x.push_back(e.t_s); est.y.push_back(e.width_m); }
   if (!r.estimates.empty()) {
     truth.x = {r.estimates.front().t_s, r.estimates.back().t_s};
