@@ -1,6 +1,7 @@
 #include "plat/thread_acct.hpp"
 
 #include <dirent.h>
+#include <fcntl.h>
 #include <sched.h>
 #include <unistd.h>
 
@@ -22,16 +23,29 @@ bool read_small_file(const char* path, char* buf, std::size_t cap) {
   return n > 0;
 }
 
-bool read_schedstat(int tid, std::uint64_t& cpu_ns, std::uint64_t& wait_ns, std::uint64_t& slices) {
-  char path[64], buf[128];
-  std::snprintf(path, sizeof path, "/proc/self/task/%d/schedstat", tid);
-  if (!read_small_file(path, buf, sizeof buf)) return false;
+bool parse_schedstat(const char* buf, std::uint64_t& cpu_ns, std::uint64_t& wait_ns, std::uint64_t& slices) {
   unsigned long long a = 0, b = 0, c = 0;
   if (std::sscanf(buf, "%llu %llu %llu", &a, &b, &c) != 3) return false;
   cpu_ns = a;
   wait_ns = b;
   slices = c;
   return true;
+}
+
+bool read_schedstat(int tid, std::uint64_t& cpu_ns, std::uint64_t& wait_ns, std::uint64_t& slices) {
+  char path[64], buf[128];
+  std::snprintf(path, sizeof path, "/proc/self/task/%d/schedstat", tid);
+  if (!read_small_file(path, buf, sizeof buf)) return false;
+  return parse_schedstat(buf, cpu_ns, wait_ns, slices);
+}
+
+// The watch's periodic read: one descriptor opened once, pread each time (no allocation).
+bool pread_schedstat(int fd, std::uint64_t& cpu_ns, std::uint64_t& wait_ns, std::uint64_t& slices) {
+  char buf[128];
+  const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
+  if (n <= 0) return false;
+  buf[n] = '\0';
+  return parse_schedstat(buf, cpu_ns, wait_ns, slices);
 }
 }  // namespace
 
@@ -99,14 +113,21 @@ void SchedWatch::stop() {
 }
 
 void SchedWatch::loop(int tid, std::uint32_t period_us) {
+  char path[64];
+  std::snprintf(path, sizeof path, "/proc/self/task/%d/schedstat", tid);
+  const int fd = ::open(path, O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return;
   const std::uint64_t t0 = MonotonicClock::raw_us();
   std::uint64_t cpu = 0, wait = 0, slices = 0;
-  if (!read_schedstat(tid, cpu, wait, slices)) return;
+  if (!pread_schedstat(fd, cpu, wait, slices)) {
+    (void)::close(fd);
+    return;
+  }
   std::uint64_t last = t0;
   while (!stop_.load()) {
     usleep(period_us);
     std::uint64_t c2 = 0, w2 = 0, s2 = 0;
-    if (!read_schedstat(tid, c2, w2, s2)) return;  // the thread is gone
+    if (!pread_schedstat(fd, c2, w2, s2)) break;  // the thread is gone
     const std::uint64_t now = MonotonicClock::raw_us();
     if (now - last > max_gap_us_.load()) max_gap_us_.store(now - last);
     const std::uint64_t dw = w2 > wait ? w2 - wait : 0;
@@ -124,6 +145,7 @@ void SchedWatch::loop(int tid, std::uint32_t period_us) {
     wait = w2;
     last = now;
   }
+  (void)::close(fd);
 }
 
 }  // namespace plat
