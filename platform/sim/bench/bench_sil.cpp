@@ -91,6 +91,7 @@ void run_full(benchmark::State& state, bool every_frame) {
   opt.quiet = true;
   if (every_frame) opt.vision_overrides = {{"process_rate_hz", "30.0"}, {"allow_idle", "false"}};
   double wall_s = 0.0, sim_s = 0.0;
+  const double c0 = process_cpu_s();
   for (auto _ : state) {
     for (const char* s : kScenarios) {
       sim::Scenario sc;
@@ -112,6 +113,7 @@ void run_full(benchmark::State& state, bool every_frame) {
   }
   if (sim_s > 0.0) {
     state.counters["wall_per_sim_s"] = wall_s / sim_s;
+    state.counters["cpu_per_sim_s"] = (process_cpu_s() - c0) / sim_s;  // all threads
     state.counters["sim_s"] = sim_s;
   }
 }
