@@ -29,6 +29,9 @@ bool decode_vision_waypoint(const void* pkt, std::size_t len, VisionWaypoint& ou
   out.has_size = w.mode == vision::kModeIngress && (w.edges_valid & 3u) == 3u && std::isfinite(w.opening_width_m) &&
                  std::isfinite(w.opening_height_m);
   out.width_m = out.has_size ? w.opening_width_m : 0.0;
+  out.has_platform_yaw = w.mode == vision::kModeLanding && (w.edges_valid & vision::kEdgesPlatformYaw) != 0 &&
+                         std::isfinite(w.platform_yaw_rad);
+  out.platform_yaw_rad = out.has_platform_yaw ? w.platform_yaw_rad : 0.0;
   out.height_m = out.has_size ? w.opening_height_m : 0.0;
   return true;
 }

@@ -466,6 +466,10 @@ bool VisionPipeline::solve_landing(const Slot& ref, const Slot& cur, int np, boo
     return false;
   }
   r.waypoint_w = cam_to_world(cur.pose, p_.camera, X_c);
+  if (p_.landing.aim_box_centre) {
+    r.has_platform_yaw = true;  // the footprint passed the completeness and view checks
+    r.platform_yaw_rad = last_footprint_.yaw_rad;
+  }
   const double support = std::min(1.0, static_cast<double>(n_plat) / (3.0 * p_.landing.min_platform_inliers));
   r.quality = std::clamp(r.plane1_inlier_ratio, 0.0, 1.0) * support * std::exp(-r.rot_err_rad / 0.05);
   return true;

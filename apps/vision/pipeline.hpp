@@ -59,6 +59,8 @@ struct VisionResult {
   std::uint64_t frame_time_us = 0, ref_time_us = 0;
   Eigen::Vector3d waypoint_w = Eigen::Vector3d::Zero();  // landing: aim point on the platform
   double platform_height_m = 0;                          // above the floor plane
+  bool has_platform_yaw = false;                         // landing: footprint side direction
+  double platform_yaw_rad = 0;                           // world, [0, pi/2)
   int n_features = 0, n_matches = 0, n_plane1_inliers = 0, n_plane2_inliers = 0;
   double plane1_inlier_ratio = 0, plane2_inlier_ratio = 0;
   double quality = 0;              // 0..1

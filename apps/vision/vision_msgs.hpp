@@ -30,6 +30,7 @@ constexpr int kNumRejectReasons = 15;
 
 constexpr std::uint8_t kModeLanding = 0;
 constexpr std::uint8_t kModeIngress = 1;
+constexpr std::uint8_t kEdgesPlatformYaw = 4;  // WaypointPkt::edges_valid, landing
 
 struct WaypointPkt {
   fsw::TlmHeader hdr;
@@ -54,8 +55,10 @@ struct WaypointPkt {
   std::uint8_t valid;               // 1: waypoint usable
   std::uint8_t reject_reason;       // vision::Reject
   std::uint8_t mode;                // kModeLanding / kModeIngress
-  std::uint8_t edges_valid;         // ingress bits: 1 width measured, 2 height measured
-  std::uint32_t spare;
+  std::uint8_t edges_valid;         // ingress bits: 1 width measured, 2 height measured;
+                                    // landing bit 4: platform_yaw_rad measured
+  float platform_yaw_rad;           // landing: world direction of a side of the top's footprint,
+                                    // [0, pi/2) (a rectangle: defined modulo pi/2)
 };
 
 struct HkPkt {

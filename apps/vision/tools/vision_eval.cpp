@@ -26,7 +26,7 @@ namespace {
 // footprint the aim point came from. A least-squares slope of the first on the second says
 // whether the aim point follows the camera (a partial footprint on the camera's side).
 int run_track(const vision::VisionParams& p, vision::synth::PairGenerator& gen, int passes, double speed_mps,
-              double radius_m, unsigned seed, bool verbose) {
+              double radius_m, double height_m, double rate_hz, unsigned seed, bool verbose) {
   vision::VisionPipeline pipe;
   if (!pipe.init(p, vision::Mode::kLanding)) {
     std::fprintf(stderr, "vision_eval: pipeline init failed\n");
@@ -44,11 +44,13 @@ int run_track(const vision::VisionParams& p, vision::synth::PairGenerator& gen, 
     const double r0 = radius_m * U(rng), a0 = 2 * M_PI * U(rng), dir = 2 * M_PI * U(rng);
     const Eigen::Vector2d start = c + r0 * Eigen::Vector2d(std::cos(a0), std::sin(a0)) -
                                   0.75 * speed_mps * Eigen::Vector2d(std::cos(dir), std::sin(dir));
-    for (int f = 0; f < 45; ++f) {
-      const double t_s = f / 30.0;
+    // Long enough for the reference-frame rule's baseline at slow speeds (>= 0.3 m of travel).
+    const int n_frames = std::max(static_cast<int>(1.5 * rate_hz), static_cast<int>(rate_hz * 0.3 / speed_mps) + 15);
+    for (int f = 0; f < n_frames; ++f) {
+      const double t_s = f / rate_hz;
       vision::VehiclePose v;
       const Eigen::Vector2d xy = start + speed_mps * t_s * Eigen::Vector2d(std::cos(dir), std::sin(dir));
-      v.p_w = Eigen::Vector3d(xy.x(), xy.y(), gen.spec.height_m + 1.0);
+      v.p_w = Eigen::Vector3d(xy.x(), xy.y(), gen.spec.height_m + height_m);
       vision::VehiclePose m = v;
       m.p_w += gen.pose_noise_m * Eigen::Vector3d(N(rng), N(rng), N(rng));
       const cv::Mat img = gen.render_fn ? gen.render_fn(v, gen.frame_counter++) : cv::Mat();
@@ -107,11 +109,14 @@ int main(int argc, char** argv) {
   int track = 0;
   double track_speed = 0.25;
   app.add_option("--track", track,
-                 "instead of pairs: N straight camera passes at 30 Hz through process_frame (the SIL path: "
+                 "instead of pairs: N straight camera passes through process_frame (the SIL path: "
                  "tracking, reference-frame rule, tables/vision.toml tracker and edge keys), 1 m above the top")
       ->check(CLI::Range(0, 10000));
   app.add_option("--track-speed", track_speed, "track mode: camera speed (m/s)");
-  double edge_margin = 4.0, track_radius = 0.35;
+  double edge_margin = 4.0, track_radius = 0.35, track_height = 1.0, track_rate = 30.0;
+  app.add_option("--track-rate", track_rate, "track mode: frames processed per second (vision process_rate_hz)")
+      ->check(CLI::Range(1.0, 60.0))->capture_default_str();
+  app.add_option("--track-height", track_height, "track mode: camera height above the top (m)")->capture_default_str();
   app.add_option("--track-radius", track_radius, "track mode: passes go through a point this far (max, m) from the centre")
       ->capture_default_str();
   app.add_option("--edge-margin", edge_margin, "track mode: landing.min_edge_margin_px")->capture_default_str();
@@ -188,7 +193,7 @@ int main(int argc, char** argv) {
     // that differ from the code defaults).
     p.tracker.min_baseline_m = 0.12;
     p.landing.min_edge_margin_px = edge_margin;
-    return run_track(p, gen, track, track_speed, track_radius, seed, verbose);
+    return run_track(p, gen, track, track_speed, track_radius, track_height, track_rate, seed, verbose);
   }
   vision::VisionPipeline pipe;
   if (!pipe.init(p, vision::Mode::kLanding)) {

@@ -175,6 +175,11 @@ TEST(VisionPipeline, TopFillingTheViewIsFoundAgainstTheFloorAroundIt) {
     swapped += r.n_plane2_inliers > r.n_plane1_inliers ? 1 : 0;
     CHECK_TEXT(centre_offset(r, 0, 0) < 0.015, ("offset " + std::to_string(centre_offset(r, 0, 0))).c_str());
     DOUBLES_EQUAL(h, r.platform_height_m, 0.01);
+    // The top's sides run along world x and y: the footprint's side direction (autonomy
+    // squares the gear to it) is 0 or 90 degrees.
+    CHECK(r.has_platform_yaw);
+    const double yaw_deg = r.platform_yaw_rad * 180.0 / M_PI;
+    CHECK_TEXT(std::fmin(std::fabs(yaw_deg), std::fabs(yaw_deg - 90.0)) < 2.0, ("yaw " + std::to_string(yaw_deg)).c_str());
   }
   CHECK_EQUAL(3, valid);
   CHECK(swapped >= 1);  // the case this test is about did occur
