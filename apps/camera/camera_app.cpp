@@ -127,31 +127,50 @@ void CameraApp::grab(std::uint64_t now_us) {
   not_grabbed_since_last_ = 0;
   have_seq_ = true;
   last_source_seq_ = meta.sequence;
-  if (!ctx_->frames->publish(h, meta)) {
-    ctx_->frames->abandon(h);
+  demand_.taken(meta.exposure_mid_us);
+  // Full only if poses stopped for longer than pose_wait_us across four grabs: the oldest goes
+  // out now with what is known, so the queue never blocks the camera.
+  if (pending_.full()) announce_oldest(now_us);
+  (void)pending_.push(PendingFrame{h, meta});
+}
+
+void CameraApp::announce_ready(std::uint64_t now_us) {
+  for (int i = 0; i < PendingFrames::kCapacity && !pending_.empty(); ++i) {
+    const PendingFrame& f = pending_.oldest();
+    if (!frame_pose_ready(poses_, f.meta.exposure_mid_us, now_us, static_cast<std::uint64_t>(params_.pose_wait_us)))
+      break;
+    announce_oldest(now_us);
+  }
+}
+
+void CameraApp::announce_oldest(std::uint64_t now_us) {
+  const PendingFrame f = pending_.oldest();
+  pending_.pop_oldest();
+  if (!ctx_->frames->publish(f.handle, f.meta)) {
+    ctx_->frames->abandon(f.handle);
     hk_.grab_errors++;
     return;
   }
-  const PoseAt p = poses_.at(meta.exposure_mid_us, static_cast<std::uint64_t>(params_.pose_max_gap_us));
+  const PoseAt p = poses_.at(f.meta.exposure_mid_us, static_cast<std::uint64_t>(params_.pose_max_gap_us));
   fsw::init_tlm(frame_, kFrameMid);
   fsw::set_timestamp_us(&frame_, now_us);
-  frame_.handle = h;
-  frame_.exposure_mid_us = meta.exposure_mid_us;
-  frame_.exposure_us = meta.exposure_us;
-  frame_.sequence = meta.sequence;
-  frame_.width = meta.width;
-  frame_.height = meta.height;
+  frame_.handle = f.handle;
+  frame_.exposure_mid_us = f.meta.exposure_mid_us;
+  frame_.exposure_us = f.meta.exposure_us;
+  frame_.sequence = f.meta.sequence;
+  frame_.width = f.meta.width;
+  frame_.height = f.meta.height;
   frame_.flags = (p.valid ? kFramePoseValid : 0u) | (p.extrapolated ? kFramePoseExtrap : 0u) |
                  (params_.forward ? kFrameForward : 0u);
   std::memcpy(frame_.position_m, p.position_m, sizeof frame_.position_m);
   std::memcpy(frame_.quat_wxyz, p.quat_wxyz, sizeof frame_.quat_wxyz);
+  if (p.extrapolated) hk_.frames_pose_nearest++;
   if (!p.valid && !p.extrapolated) {
     hk_.frames_no_pose++;
-    event(kEvtNoPose, fsw::EventType::kInfo, "frame %u has no pose at exposure", meta.sequence);
+    event(kEvtNoPose, fsw::EventType::kInfo, "frame %u has no pose at exposure", f.meta.sequence);
   }
   (void)ctx_->sb->publish(&frame_, sizeof frame_);
   hk_.frames_published++;
-  demand_.taken(meta.exposure_mid_us);
 }
 
 void CameraApp::cycle(std::uint64_t now_us) {
@@ -166,11 +185,13 @@ void CameraApp::cycle(std::uint64_t now_us) {
   process_commands(cmd_pipe_);
   drain_poses();
   grab(now_us);
+  announce_ready(now_us);
   if (++cycles_ % 30 == 0) publish_hk(now_us);
 }
 
 void CameraApp::publish_hk(std::uint64_t now_us) {
   // init_tlm zeroes the packet: carry the counters across.
+  hk_.frames_pending = static_cast<std::uint32_t>(pending_.size());
   const HkPkt c = hk_;
   fsw::init_tlm(hk_, kHkMid);
   constexpr std::size_t off = offsetof(HkPkt, frames_published);
@@ -206,6 +227,9 @@ void register_messages(fsw::MessageDictionary& dict) {
       FSW_FIELD(HkPkt, frames_no_pose, kU32, "", "frames without a pose at exposure"),
       FSW_FIELD(HkPkt, camera_present, kU32, "", "1 if a camera is attached"),
       FSW_FIELD(HkPkt, frames_not_demanded, kU32, "", "grab_on_demand: ticks no consumer was due (frame not grabbed)"),
+      FSW_FIELD(HkPkt, frames_pose_nearest, kU32, "",
+                "frames sent with the nearest older pose: no state past the exposure within pose_wait_us"),
+      FSW_FIELD(HkPkt, frames_pending, kU32, "", "frames grabbed and waiting for a pose past their exposure"),
   };
   static const fsw::FieldDesc kDemand[] = {
       FSW_FIELD_RANGE(SetDemandCmd, consumer, kU8, "", "consumer id (0 vision)", 0, FrameDemand::kMaxConsumers - 1),

@@ -1,6 +1,7 @@
 // Camera app shell (30 Hz slot): grabs from fsw::dev::CameraSource into the frame pool,
-// attaches exposure meta and the vehicle pose at mid-exposure (interpolated from POSE.STATE),
-// publishes CAMERA.FRAME. A missing camera or a failed grab is an event and a counter.
+// attaches exposure meta and the vehicle pose at mid-exposure (interpolated from POSE.STATE,
+// so a frame waits in PendingFrames until a state past its exposure has arrived), publishes
+// CAMERA.FRAME. A missing camera or a failed grab is an event and a counter.
 #pragma once
 
 #include <memory>
@@ -42,6 +43,8 @@ class CameraApp final : public fsw::App {
  private:
   void drain_poses();
   void grab(std::uint64_t now_us);
+  void announce_ready(std::uint64_t now_us);   // pending frames whose pose is ready, oldest first
+  void announce_oldest(std::uint64_t now_us);  // pool publish + CAMERA.FRAME with the pose at exposure
   std::uint32_t frame_tolerance_us() const;
   void publish_hk(std::uint64_t now_us);
 
@@ -49,6 +52,7 @@ class CameraApp final : public fsw::App {
   Params params_;
   PoseInterpolator poses_;
   FrameDemand demand_;
+  PendingFrames pending_;
   // Ticks not grabbed on purpose since the last grab: the source's sequence gap they leave
   // is not a drop.
   std::uint32_t not_grabbed_since_last_ = 0;

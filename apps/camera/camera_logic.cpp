@@ -106,4 +106,23 @@ void FrameDemand::clear() {
   registered_ = 0;
 }
 
+bool PendingFrames::push(const PendingFrame& f) {
+  if (count_ == kCapacity) return false;
+  ring_[(tail_ + count_) % kCapacity] = f;
+  ++count_;
+  return true;
+}
+
+void PendingFrames::pop_oldest() {
+  if (count_ == 0) return;
+  tail_ = (tail_ + 1) % kCapacity;
+  --count_;
+}
+
+bool frame_pose_ready(const PoseInterpolator& poses, std::uint64_t exposure_mid_us, std::uint64_t now_us,
+                      std::uint64_t pose_wait_us) {
+  if (pose_wait_us == 0 || poses.brackets(exposure_mid_us)) return true;
+  return now_us >= exposure_mid_us + pose_wait_us;
+}
+
 }  // namespace camera

@@ -5,6 +5,9 @@
 
 #include <cstdint>
 
+#include "fsw/devices.hpp"
+#include "fsw/frame_pool.hpp"
+
 namespace camera {
 
 struct PoseAt {
@@ -23,6 +26,9 @@ class PoseInterpolator {
   PoseAt at(std::uint64_t t_us, std::uint64_t max_gap_us) const;
   int size() const { return count_; }
   void clear() { count_ = 0; head_ = 0; }
+  // A state newer than t_us has arrived, so at(t_us) interpolates instead of holding the
+  // newest state.
+  bool brackets(std::uint64_t t_us) const { return count_ > 0 && get(count_ - 1).t > t_us; }
 
  private:
   struct Sample {
@@ -81,5 +87,38 @@ class FrameDemand {
   RateGate gate_[kMaxConsumers];
   std::uint8_t registered_ = 0;  // bit per consumer
 };
+
+// Frames grabbed but not yet announced: each waits until the pose source has delivered a
+// state past its exposure. Motion capture arrives 10-30 ms late, so at grab time the newest
+// state is older than the exposure; announcing then would hold that older state, a
+// v x latency error in the camera position which, where the speed changes between the two
+// frames of a pair, is an error in the baseline and so in the scale of everything vision
+// measures. A fixed FIFO, no heap; the oldest leaves first so frames stay in order.
+struct PendingFrame {
+  fsw::FrameHandle handle;
+  fsw::dev::CameraFrameMeta meta;
+};
+
+class PendingFrames {
+ public:
+  static constexpr int kCapacity = 4;
+  bool push(const PendingFrame& f);  // false if full
+  bool empty() const { return count_ == 0; }
+  bool full() const { return count_ == kCapacity; }
+  int size() const { return count_; }
+  const PendingFrame& oldest() const { return ring_[tail_]; }
+  void pop_oldest();
+
+ private:
+  PendingFrame ring_[kCapacity];
+  int tail_ = 0;
+  int count_ = 0;
+};
+
+// When a pending frame is announced: once a state past its exposure is in (its pose is then
+// interpolated), or when pose_wait_us has passed since the exposure without one (it then goes
+// out with the nearest state, or none, and is counted), or at once when the wait is 0.
+bool frame_pose_ready(const PoseInterpolator& poses, std::uint64_t exposure_mid_us, std::uint64_t now_us,
+                      std::uint64_t pose_wait_us);
 
 }  // namespace camera

@@ -52,6 +52,8 @@ struct HkPkt {
   std::uint32_t frames_no_pose;     // published without a usable pose
   std::uint32_t camera_present;     // 1 if a camera source is attached
   std::uint32_t frames_not_demanded;  // on-demand grabbing: ticks no consumer was due (not grabbed)
+  std::uint32_t frames_pose_nearest;  // no pose state past the exposure within pose_wait_us: nearest used
+  std::uint32_t frames_pending;       // grabbed, waiting for a pose past their exposure (now)
 };
 
 struct NoArgsCmd {

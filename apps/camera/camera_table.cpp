@@ -27,6 +27,10 @@ const fsw::ParamDesc kParams[] = {
     {"lever_arm_m", fsw::ParamType::kFloatArray, "m", -1, 1, true, "camera centre in body frame (FLU)", 0, "", 3, 3},
     {"pose_max_gap_us", fsw::ParamType::kInt, "us", 1000, 1000000, true,
      "widest POSE.STATE bracket the exposure pose may be interpolated across"},
+    {"pose_wait_us", fsw::ParamType::kInt, "us", 0, 200000, false,
+     "longest a grabbed frame waits after its exposure for a pose state past it before it goes out with the nearest "
+     "older state (0: at once); at least the pose latency plus one pose period",
+     60000},
     {"grab_on_demand", fsw::ParamType::kBool, "", 0, 0, false,
      "grab only frames a registered consumer is due for (SIL: frames nobody takes are never rendered)", 0},
 };
@@ -107,6 +111,7 @@ bool params_from_table(const fsw::TableImage& t, Params& o) {
   o.k1 = t.get_float("k1", o.k1);
   o.k2 = t.get_float("k2", o.k2);
   o.pose_max_gap_us = t.get_int("pose_max_gap_us", o.pose_max_gap_us);
+  o.pose_wait_us = t.get_int("pose_wait_us", o.pose_wait_us);
   o.grab_on_demand = t.get_bool("grab_on_demand", false);
   if (t.get_array("mount_rpy_deg", o.mount_rpy_deg, 3) != 3) {
     o.mount_rpy_deg[0] = o.mount_rpy_deg[1] = o.mount_rpy_deg[2] = 0;

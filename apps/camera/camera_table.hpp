@@ -20,6 +20,7 @@ struct Params {
   double mount_rpy_deg[3] = {0, 0, 0};  // custom camera-to-body rotation, ZYX roll/pitch/yaw
   double lever_arm_m[3] = {0, 0, -0.05};  // camera centre in body frame
   std::int64_t pose_max_gap_us = 50000;   // pose bracket wider than this: frame has no pose
+  std::int64_t pose_wait_us = 60000;      // a frame waits this long past exposure for a later pose
   bool grab_on_demand = false;      // grab only frames a consumer (CAMERA.SET_DEMAND) is due for
   bool forward = false;             // derived: mount == "forward"
   double r_cb[9] = {0, -1, 0, -1, 0, 0, 0, 0, -1};  // derived camera-to-body rotation

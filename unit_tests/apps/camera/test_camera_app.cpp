@@ -1,6 +1,7 @@
 // camera app shell on a real bus with a scripted camera: on-demand grabbing follows the
 // consumers' CAMERA.SET_DEMAND, frames left in the source on purpose are not counted as drops,
-// and bad demand commands are refused and counted.
+// and bad demand commands are refused and counted; a frame waits for a pose state past its
+// exposure, so its pose is interpolated and not the older newest state.
 #include <CppUTest/TestHarness.h>
 
 #include <unistd.h>
@@ -12,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "../pose/pose_msgs.hpp"
 #include "camera_app.hpp"
 #include "fsw/clock.hpp"
 #include "fsw/event.hpp"
@@ -79,14 +81,36 @@ TEST_GROUP(CameraApp) {
   char dir[64] = "/tmp/camera_app_test_XXXXXX";
   int frame_i = 0;
 
-  void setup() override {
-    // tables/camera.toml with grab_on_demand switched on, in a scratch tables directory.
-    CHECK(mkdtemp(dir) != nullptr);
-    std::string t = read_text("tables/camera.toml");
-    const std::size_t k = t.find("grab_on_demand = false");
+  std::uint64_t next_pose_us = 0;
+
+  static void set_key(std::string& t, const char* from, const char* to) {
+    const std::size_t k = t.find(from);
     CHECK(k != std::string::npos);
-    t.replace(k, std::strlen("grab_on_demand = false"), "grab_on_demand = true");
+    t.replace(k, std::strlen(from), to);
+  }
+  // tables/camera.toml with grab_on_demand switched on, in a scratch tables directory. The
+  // demand tests announce at once (no pose source in them); the pose tests keep the shipped
+  // pose_wait_us.
+  void write_table(bool wait_for_pose) {
+    std::string t = read_text("tables/camera.toml");
+    set_key(t, "grab_on_demand = false", "grab_on_demand = true");
+    if (!wait_for_pose) set_key(t, "pose_wait_us = 60000", "pose_wait_us = 0");
     std::ofstream((std::string(dir) + "/camera.toml").c_str()) << t;
+  }
+  void start_app() {
+    app = new CameraApp();
+    app->attach(ctx);
+    CHECK(app->init(ctx) == fsw::Status::kOk);
+  }
+  void restart_waiting_for_pose() {
+    delete app;
+    write_table(true);
+    start_app();
+  }
+
+  void setup() override {
+    CHECK(mkdtemp(dir) != nullptr);
+    write_table(false);
     sb = new fsw::SoftwareBus();
     fsw::EventConfig ec;
     ec.console = false;
@@ -100,9 +124,7 @@ TEST_GROUP(CameraApp) {
     ctx.tables_dir = dir;
     ctx.frames = pool;
     ctx.devices.down_camera = &cam;
-    app = new CameraApp();
-    app->attach(ctx);
-    CHECK(app->init(ctx) == fsw::Status::kOk);
+    start_app();
     sb->create_pipe("T_FRAMES", 64, frames);
     sb->subscribe(frames, kFrameMid, 64);
   }
@@ -120,6 +142,35 @@ TEST_GROUP(CameraApp) {
     clock.advance_to(t);
     cam.tick(t, drop_one);
     app->cycle(t);
+  }
+  // POSE.STATE as the pose app sends it: 100 Hz states of a vehicle moving at 1 m/s along x,
+  // each arriving latency_us after its time of validity (motion capture is late).
+  void send_poses_until(std::uint64_t now_us, std::uint64_t latency_us) {
+    for (int i = 0; i < 1000 && next_pose_us + latency_us <= now_us; ++i, next_pose_us += 10000) {
+      pose::VehicleStatePkt s{};
+      fsw::init_tlm(s, pose::kPoseStateMid);
+      s.time_us = next_pose_us;
+      s.position_m[0] = static_cast<double>(next_pose_us) * 1e-6;
+      s.position_m[2] = 1.0;
+      s.quat_wxyz[0] = 1.0;
+      s.flags = pose::kFlagValid;
+      sb->publish(&s, sizeof s);
+    }
+  }
+  // One camera tick with the pose source running latency_us late.
+  void tick_with_poses(std::uint64_t latency_us) {
+    const std::uint64_t t = frame_us(frame_i++);
+    clock.advance_to(t);
+    send_poses_until(t, latency_us);
+    cam.tick(t);
+    app->cycle(t);
+  }
+  bool next_frame(FramePkt& out) {
+    alignas(8) std::uint8_t buf[fsw::kMaxPacketSize];
+    std::size_t len = 0;
+    if (sb->receive(frames, buf, sizeof buf, len) != fsw::SbStatus::kOk || len != sizeof out) return false;
+    std::memcpy(&out, buf, sizeof out);
+    return true;
   }
   int published() {
     int n = 0;
@@ -192,4 +243,80 @@ TEST(CameraApp, BadDemandIsRefusedCountedAndChangesNothing) {
   fsw::set_checksum(&c, sizeof c - 2);
   CHECK_FALSE(app->dispatch_command(&c, sizeof c - 2));
   CHECK_EQUAL(3, app->cmd_error_count());
+}
+
+TEST(CameraApp, AFrameWaitsForAPosePastItsExposureAndCarriesTheInterpolatedPose) {
+  restart_waiting_for_pose();
+  // At grab time the newest state is 10-20 ms older than the exposure: holding it would put
+  // the camera 10-20 mm behind at 1 m/s.
+  tick_with_poses(10000);
+  FramePkt f{};
+  CHECK_FALSE(next_frame(f));
+  CHECK_EQUAL(0u, app->hk().frames_published);
+  bool first = true;
+  std::uint64_t last_exposure_us = 0;
+  for (int i = 0; i < 8; ++i) {
+    tick_with_poses(10000);
+    CHECK(next_frame(f));  // the previous tick's frame, now bracketed
+    FramePkt extra{};
+    CHECK_FALSE(next_frame(extra));  // this tick's frame still waits
+    CHECK(first || f.exposure_mid_us > last_exposure_us);
+    first = false;
+    last_exposure_us = f.exposure_mid_us;
+    CHECK_EQUAL(kFramePoseValid, f.flags & (kFramePoseValid | kFramePoseExtrap));
+    DOUBLES_EQUAL(static_cast<double>(f.exposure_mid_us) * 1e-6, f.position_m[0], 1e-9);
+    // The handle is live in the pool: a reader can retain it.
+    CHECK(pool->retain(f.handle));
+    pool->release(f.handle);
+  }
+  CHECK_EQUAL(0u, app->hk().frames_pose_nearest);
+}
+
+TEST(CameraApp, WithoutALaterPoseAFrameGoesOutAfterTheWaitWithTheNearestOrNoneAndIsCounted) {
+  restart_waiting_for_pose();
+  tick_with_poses(10000);
+  tick_with_poses(10000);
+  FramePkt f{};
+  CHECK(next_frame(f));
+  // The pose source stops: the next frames wait pose_wait_us (60 ms), then go out in order
+  // with the newest state (flagged "nearest", counted) while it is within pose_max_gap_us
+  // (50 ms) of the exposure, and with no pose after that.
+  const std::uint64_t last_state_us = next_pose_us - 10000;
+  int nearest = 0, none = 0;
+  std::uint64_t last_exposure_us = f.exposure_mid_us;
+  for (int i = 0; i < 6; ++i) {
+    tick();
+    while (next_frame(f)) {
+      CHECK(f.exposure_mid_us > last_exposure_us);
+      last_exposure_us = f.exposure_mid_us;
+      CHECK(clock.now_us() >= f.exposure_mid_us + 60000);
+      if (f.exposure_mid_us - last_state_us <= 50000) {
+        ++nearest;
+        CHECK_EQUAL(kFramePoseExtrap, f.flags & (kFramePoseValid | kFramePoseExtrap));
+        DOUBLES_EQUAL(static_cast<double>(last_state_us) * 1e-6, f.position_m[0], 1e-9);
+      } else {
+        ++none;
+        CHECK_EQUAL(0u, f.flags & (kFramePoseValid | kFramePoseExtrap));
+      }
+    }
+  }
+  CHECK(nearest >= 1);
+  CHECK(none >= 2);
+  CHECK_EQUAL(static_cast<std::uint32_t>(nearest), app->hk().frames_pose_nearest);
+  CHECK_EQUAL(static_cast<std::uint32_t>(none), app->hk().frames_no_pose);
+  CHECK(cap.contains("has no pose at exposure"));
+}
+
+TEST(CameraApp, ShippedTableWaitsLongerThanTheSimulatedPoseLatencyPlusOnePeriod) {
+  restart_waiting_for_pose();
+  // Two ticks of 30 Hz frames with poses 25 ms late: still interpolated, never the nearest.
+  for (int i = 0; i < 10; ++i) tick_with_poses(25000);
+  FramePkt f{};
+  int seen = 0;
+  while (next_frame(f)) {
+    ++seen;
+    CHECK_EQUAL(kFramePoseValid, f.flags & (kFramePoseValid | kFramePoseExtrap));
+  }
+  CHECK(seen >= 8);
+  CHECK_EQUAL(0u, app->hk().frames_pose_nearest);
 }
