@@ -216,7 +216,7 @@ TEST(VisionApp, BadActiveValueIsRefusedAndCounted) {
 }
 
 TEST(VisionApp, AllowIdleFalseRefusesIdle) {
-  tables_with("process_rate_hz = 10.0", "process_rate_hz = 10.0\nallow_idle = false");
+  tables_with("allow_idle = true", "allow_idle = false");
   CHECK(app->init(ctx) == fsw::Status::kOk);
   set_active(0);
   for (int i = 0; i < 6; ++i) tick();
