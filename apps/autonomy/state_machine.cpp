@@ -190,6 +190,7 @@ bool StateMachine::command(Command c, const AutonomyInput& in) {
         outcome_ = Outcome::kNone;
         have_final_ = false;
         stats_.reset();
+        z_med_.reset();
         set_sp(in.position_m[0], in.position_m[1], in.position_m[2] + cfg_.takeoff_alt_m, in.yaw_rad);
         enter(Mode::kTakeoff, in, "takeoff command");
         return true;
@@ -198,6 +199,7 @@ bool StateMachine::command(Command c, const AutonomyInput& in) {
     case Command::kStart:
       if (m == Mode::kHold && in.pose_valid && outcome_ != Outcome::kPassed) {
         stats_.reset();
+        z_med_.reset();
         width_.reset();
         height_.reset();
         width_med_.reset();
@@ -283,6 +285,7 @@ void StateMachine::on_waypoint(const VisionWaypoint& w, std::uint64_t now_us) {
   }
   if (seed_only_ && m == Mode::kRefinement) {
     stats_.reset();  // the first near view: the search line's views only seeded the vantage point
+    z_med_.reset();
     reset_platform_yaw();
     seed_only_ = false;
   }
@@ -291,6 +294,7 @@ void StateMachine::on_waypoint(const VisionWaypoint& w, std::uint64_t now_us) {
          w.position_m[2]);
     return;
   }
+  if (cfg_.mission == Mission::kLanding) z_med_.add(w.position_m[2]);
   if (w.has_platform_yaw && std::isfinite(w.platform_yaw_rad)) {
     yaw4_c_ += std::cos(4.0 * w.platform_yaw_rad);
     yaw4_s_ += std::sin(4.0 * w.platform_yaw_rad);
@@ -498,6 +502,10 @@ void StateMachine::run_refinement(const AutonomyInput& in) {
     vision_strikes_ = 0;
     if (stats_.converged(cfg_.refine)) {
       for (int i = 0; i < 3; ++i) final_m_[i] = stats_.mean()[i];
+      // Height: the median. A few waypoints from a pair whose pose-derived baseline is off
+      // (pose latency x velocity change) are 5-10 cm off in depth; campaign 30 at 6a5e3fa:
+      // median p95 4.5 mm against the mean's 34 mm. Laterally the mean stays (the paper's).
+      if (cfg_.mission == Mission::kLanding && z_med_.n() > 0) final_m_[2] = z_med_.median();
       have_final_ = true;
       emit(kEvEstimate, 1, "estimate stable n=%u: %.3f %.3f %.3f", stats_.n(), final_m_[0], final_m_[1], final_m_[2]);
       begin_approach(in);

@@ -287,6 +287,7 @@ class StateMachine {
   WaypointStats stats_;
   ScalarMean width_, height_;
   ScalarMedian width_med_, height_med_;
+  ScalarMedian z_med_;  // landing: heights of the accepted waypoints (the final height is their median)
   double vantage_m_[3] = {0, 0, 0};  // ingress: sweep target (the setpoint ramps towards it)
   double sweep_side_ = 1.0;          // ingress: side of the mean the next vantage point is on
   double standoff_m_ = 1.5;          // ingress: distance from the wall for this opening's size

@@ -585,3 +585,29 @@ TEST(StateMachine, ApproachSquaresTheGearToThePlatformBeforeTheDrop) {
   }
   CHECK(s.sm.mode() == Mode::kFinalDescent || s.sm.mode() == Mode::kTouchdown || s.sm.mode() == Mode::kMotorsOff);
 }
+
+// A few waypoints from pairs with a wrong baseline are 5-10 cm off in depth: the final height
+// is the median of the accepted waypoints, not their mean.
+TEST(StateMachine, FinalHeightIsTheMedianOfTheWaypoints) {
+  Sim s(landing_cfg());
+  s.fly_to_hold();
+  CHECK(s.cmd(Command::kStart));
+  int k = 0;
+  for (; k < 4000 && s.sm.mode() != Mode::kApproach; ++k) {
+    s.t_us += 50000;
+    s.step_vehicle(0.05);
+    if (k % 4 == 0 && std::hypot(s.p[0] - s.target[0], s.p[1] - s.target[1]) < 1.0) {
+      VisionWaypoint w;
+      w.time_us = s.t_us - 20000;
+      for (int i = 0; i < 3; ++i) w.position_m[i] = s.target[i] + 0.001 * s.noise.normal();
+      if ((k / 4) % 4 == 1) w.position_m[2] -= 0.08;  // one in four from a bad baseline
+      s.sm.on_waypoint(w, s.t_us);
+    }
+    s.sm.tick(s.in());
+  }
+  CHECK(s.sm.mode() == Mode::kApproach);
+  double est[3];
+  CHECK(s.sm.final_estimate(est));
+  // The mean would sit ~20 mm low.
+  DOUBLES_EQUAL(s.target[2], est[2], 0.005);
+}
