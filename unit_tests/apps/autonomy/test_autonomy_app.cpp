@@ -3,6 +3,7 @@
 
 #include <cstring>
 
+#include "app_bus_rig.hpp"
 #include "apps/pose/pose_msgs.hpp"
 #include "autonomy_app.hpp"
 #include "fsw/clock.hpp"
@@ -11,25 +12,13 @@
 
 using namespace autonomy;
 
-TEST_GROUP(AutonomyApp) {
-  fsw::LockstepClock clock;
-  fsw::SoftwareBus* sb = nullptr;
-  fsw::EventService* ev = nullptr;
-  fsw::EventCapture cap;
-  fsw::AppContext ctx;
+TEST_GROUP_BASE(AutonomyApp, test_support::AppBusRig) {
   AutonomyApp* app = nullptr;
   fsw::PipeId out = fsw::kInvalidPipe;
   std::uint64_t t_us = 0;
 
   void setup() override {
-    sb = new fsw::SoftwareBus();
-    fsw::EventConfig ec;
-    ec.console = false;
-    ev = new fsw::EventService(sb, &clock, ec);
-    ev->add_sink(&cap);
-    ctx.sb = sb;
-    ctx.events = ev;
-    ctx.clock = &clock;
+    open_bus();
     ctx.tables_dir = "tables";
     app = new AutonomyApp();
     app->attach(ctx);
@@ -39,8 +28,7 @@ TEST_GROUP(AutonomyApp) {
   }
   void teardown() override {
     delete app;
-    delete ev;
-    delete sb;
+    close_bus();
   }
   void pose(double z, bool valid) {
     pose::VehicleStatePkt p{};

@@ -4,6 +4,7 @@
 
 #include <cstring>
 
+#include "app_bus_rig.hpp"
 #include "apps/pose/pose_msgs.hpp"
 #include "apps/vision/vision_msgs.hpp"
 #include "autonomy_app.hpp"
@@ -38,25 +39,13 @@ TEST(VisionNeeded, CommandIsAWellFormedSetActive) {
   CHECK_EQUAL(0, c.active);
 }
 
-TEST_GROUP(AutonomyVisionActivity) {
-  fsw::LockstepClock clock;
-  fsw::SoftwareBus* sb = nullptr;
-  fsw::EventService* ev = nullptr;
-  fsw::EventCapture cap;
-  fsw::AppContext ctx;
+TEST_GROUP_BASE(AutonomyVisionActivity, test_support::AppBusRig) {
   AutonomyApp* app = nullptr;
   fsw::PipeId vis = fsw::kInvalidPipe;
   std::uint64_t t_us = 0;
 
   void setup() override {
-    sb = new fsw::SoftwareBus();
-    fsw::EventConfig ec;
-    ec.console = false;
-    ev = new fsw::EventService(sb, &clock, ec);
-    ev->add_sink(&cap);
-    ctx.sb = sb;
-    ctx.events = ev;
-    ctx.clock = &clock;
+    open_bus();
     ctx.tables_dir = "tables";
     app = new AutonomyApp();
     app->attach(ctx);
@@ -66,8 +55,7 @@ TEST_GROUP(AutonomyVisionActivity) {
   }
   void teardown() override {
     delete app;
-    delete ev;
-    delete sb;
+    close_bus();
   }
   void pose(double x, double y, double z) {
     pose::VehicleStatePkt p{};

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "app_bus_rig.hpp"
 #include "../pose/pose_msgs.hpp"
 #include "camera_app.hpp"
 #include "fsw/clock.hpp"
@@ -68,13 +69,8 @@ std::uint64_t frame_us(int i) { return 5000ull * static_cast<std::uint64_t>((i *
 
 }  // namespace
 
-TEST_GROUP(CameraApp) {
-  fsw::LockstepClock clock;
-  fsw::SoftwareBus* sb = nullptr;
-  fsw::EventService* ev = nullptr;
-  fsw::EventCapture cap;
+TEST_GROUP_BASE(CameraApp, test_support::AppBusRig) {
   fsw::FramePool* pool = nullptr;
-  fsw::AppContext ctx;
   ScriptedCamera cam;
   CameraApp* app = nullptr;
   fsw::PipeId frames = fsw::kInvalidPipe;
@@ -111,16 +107,9 @@ TEST_GROUP(CameraApp) {
   void setup() override {
     CHECK(mkdtemp(dir) != nullptr);
     write_table(false);
-    sb = new fsw::SoftwareBus();
-    fsw::EventConfig ec;
-    ec.console = false;
-    ev = new fsw::EventService(sb, &clock, ec);
-    ev->add_sink(&cap);
+    open_bus();
     fsw::FramePoolConfig pc;
     pool = new fsw::FramePool(pc);
-    ctx.sb = sb;
-    ctx.events = ev;
-    ctx.clock = &clock;
     ctx.tables_dir = dir;
     ctx.frames = pool;
     ctx.devices.down_camera = &cam;
@@ -131,8 +120,7 @@ TEST_GROUP(CameraApp) {
   void teardown() override {
     delete app;
     delete pool;
-    delete ev;
-    delete sb;
+    close_bus();
     (void)unlink((std::string(dir) + "/camera.toml").c_str());
     (void)rmdir(dir);
   }

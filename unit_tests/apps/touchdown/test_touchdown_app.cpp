@@ -7,6 +7,7 @@
 #include <cstring>
 #include <string>
 
+#include "app_bus_rig.hpp"
 #include "apps/autonomy/autonomy_msgs.hpp"
 #include "fsw/clock.hpp"
 #include "fsw/event.hpp"
@@ -45,12 +46,7 @@ class FakeMotor : public fsw::dev::MotorSwitch {
 };
 }  // namespace
 
-TEST_GROUP(TouchdownApp) {
-  fsw::LockstepClock clock;
-  fsw::SoftwareBus* sb = nullptr;
-  fsw::EventService* ev = nullptr;
-  fsw::EventCapture cap;
-  fsw::AppContext ctx;
+TEST_GROUP_BASE(TouchdownApp, test_support::AppBusRig) {
   FakeImu imu;
   FakeMotor motor;
   fsw::TableRegistry tables;
@@ -59,14 +55,7 @@ TEST_GROUP(TouchdownApp) {
   std::uint64_t t_us = 0;
 
   void setup() override {
-    sb = new fsw::SoftwareBus();
-    fsw::EventConfig ec;
-    ec.console = false;
-    ev = new fsw::EventService(sb, &clock, ec);
-    ev->add_sink(&cap);
-    ctx.sb = sb;
-    ctx.events = ev;
-    ctx.clock = &clock;
+    open_bus();
     ctx.tables_dir = "tables";
     ctx.devices.imu = &imu;
     ctx.devices.motor = &motor;
@@ -81,8 +70,7 @@ TEST_GROUP(TouchdownApp) {
   }
   void teardown() override {
     delete app;
-    delete ev;
-    delete sb;
+    close_bus();
   }
   void publish_arming(bool armed) {
     autonomy::AutonomyStatusPkt s{};

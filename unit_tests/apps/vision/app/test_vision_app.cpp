@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 
+#include "app_bus_rig.hpp"
 #include "camera_msgs.hpp"
 #include "fsw/clock.hpp"
 #include "fsw/event.hpp"
@@ -50,14 +51,9 @@ std::uint64_t frame_us(int i) { return 5000ull * static_cast<std::uint64_t>((i *
 
 }  // namespace
 
-TEST_GROUP(VisionApp) {
-  fsw::LockstepClock clock;
-  fsw::SoftwareBus* sb = nullptr;
-  fsw::EventService* ev = nullptr;
-  fsw::EventCapture cap;
+TEST_GROUP_BASE(VisionApp, test_support::AppBusRig) {
   fsw::FramePool* pool = nullptr;
   TestHost* host = nullptr;
-  fsw::AppContext ctx;
   VisionApp* app = nullptr;
   fsw::PipeId demand_pipe = fsw::kInvalidPipe;
   char dir[64] = "/tmp/vision_app_test_XXXXXX";
@@ -66,16 +62,9 @@ TEST_GROUP(VisionApp) {
   std::uint32_t seq = 0;
 
   void setup() override {
-    sb = new fsw::SoftwareBus();
-    fsw::EventConfig ec;
-    ec.console = false;
-    ev = new fsw::EventService(sb, &clock, ec);
-    ev->add_sink(&cap);
+    open_bus();
     pool = new fsw::FramePool(fsw::FramePoolConfig{});
     host = new TestHost(*sb, clock);
-    ctx.sb = sb;
-    ctx.events = ev;
-    ctx.clock = &clock;
     ctx.tables_dir = "tables";
     ctx.frames = pool;
     ctx.workers = host;
@@ -88,8 +77,7 @@ TEST_GROUP(VisionApp) {
     delete app;
     delete host;
     delete pool;
-    delete ev;
-    delete sb;
+    close_bus();
     if (have_dir) {
       (void)unlink((std::string(dir) + "/vision.toml").c_str());
       (void)unlink((std::string(dir) + "/camera.toml").c_str());

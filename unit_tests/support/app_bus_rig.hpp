@@ -1,0 +1,43 @@
+// Base of an app-shell test group (TEST_GROUP_BASE(Name, test_support::AppBusRig)): the
+// lockstep clock, a software bus, an event service that captures every event with the console
+// off, and an AppContext wired to the three. open_bus() in setup() before the app is made (the
+// group then sets ctx.tables_dir, devices, frame pools, workers), close_bus() in teardown()
+// after the app is deleted.
+#pragma once
+
+#include <CppUTest/TestHarness.h>
+
+#include "fsw/app.hpp"
+#include "fsw/clock.hpp"
+#include "fsw/event.hpp"
+#include "fsw/sb.hpp"
+
+namespace test_support {
+
+class AppBusRig : public Utest {
+ protected:
+  void open_bus() {
+    sb = new fsw::SoftwareBus();
+    fsw::EventConfig ec;
+    ec.console = false;
+    ev = new fsw::EventService(sb, &clock, ec);
+    ev->add_sink(&cap);
+    ctx.sb = sb;
+    ctx.events = ev;
+    ctx.clock = &clock;
+  }
+  void close_bus() {
+    delete ev;
+    delete sb;
+    ev = nullptr;
+    sb = nullptr;
+  }
+
+  fsw::LockstepClock clock;
+  fsw::SoftwareBus* sb = nullptr;
+  fsw::EventService* ev = nullptr;
+  fsw::EventCapture cap;
+  fsw::AppContext ctx;
+};
+
+}  // namespace test_support
