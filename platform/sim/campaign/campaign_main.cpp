@@ -104,7 +104,9 @@ bool make_landing(RunSpec& rs, const std::string& tables, std::uint64_t seed, bo
   return e.ok;
 }
 
-bool make_ingress(RunSpec& rs, const std::string& tables, std::uint64_t seed, bool gusty) {
+// fixed_side_m > 0: every opening is that size (the draws are still made, so the placement,
+// textures and noise of run i are those of the random-size campaign's run i).
+bool make_ingress(RunSpec& rs, const std::string& tables, std::uint64_t seed, bool gusty, double fixed_side_m) {
   rs.kind = "ingress";
   if (!load_base(tables + "/scenarios/ingress_60cm.toml", rs.sc)) return false;
   Draw d(seed * 200003ull + static_cast<std::uint64_t>(rs.index));
@@ -115,7 +117,8 @@ bool make_ingress(RunSpec& rs, const std::string& tables, std::uint64_t seed, bo
   if (wi < 0 || sc.scene.walls[wi].openings.empty()) return false;
   sim::WallSpec& w = sc.scene.walls[wi];
   sim::OpeningSpec& o = w.openings[static_cast<std::size_t>(sc.mission.target_opening)];
-  const double side = d.in(0.5, 1.0);
+  const double drawn_side_m = d.in(0.5, 1.0);
+  const double side = fixed_side_m > 0 ? fixed_side_m : drawn_side_m;
   o.size_m = {side, side};
   o.center_m[0] += d.in(-0.4, 0.4);
   o.center_m[1] += d.in(-0.15, 0.15);
@@ -162,7 +165,8 @@ void write_dump(const sil::SilReport& r, const std::string& path) {
   f << "sha " << r.telemetry_sha256 << "\n";
   for (const auto& p : r.trajectory) f << "T " << p.t_s << ' ' << p.truth_m[0] << ' ' << p.truth_m[1] << ' ' << p.truth_m[2] << "\n";
   for (const auto& w : r.raw_waypoints)
-    f << "W " << w.t_s << ' ' << w.p_m[0] << ' ' << w.p_m[1] << ' ' << w.p_m[2] << ' ' << w.width_m << "\n";
+    f << "W " << w.t_s << ' ' << w.p_m[0] << ' ' << w.p_m[1] << ' ' << w.p_m[2] << ' ' << w.width_m << ' '
+      << w.frame_t_s << ' ' << w.ref_t_s << ' ' << w.baseline_m << "\n";
   for (const auto& e : r.estimates)
     f << "E " << e.t_s << ' ' << e.mean_m[0] << ' ' << e.mean_m[1] << ' ' << e.mean_m[2] << ' ' << e.n << ' ' << e.width_m << "\n";
 }
@@ -192,7 +196,7 @@ bool read_dump(const std::string& path, sil::SilReport& r) {
       r.trajectory.push_back(p);
     } else if (tag == "W") {
       sil::WaypointMark w;
-      s >> w.t_s >> w.p_m[0] >> w.p_m[1] >> w.p_m[2] >> w.width_m;
+      s >> w.t_s >> w.p_m[0] >> w.p_m[1] >> w.p_m[2] >> w.width_m >> w.frame_t_s >> w.ref_t_s >> w.baseline_m;
       r.raw_waypoints.push_back(w);
     } else if (tag == "E") {
       sil::EstimateMark e;
@@ -240,6 +244,12 @@ int main(int argc, char** argv) {
   cli.add_option("--variant", variant, "nominal or gusty (strong gusts + vibration)")
       ->check(CLI::IsMember({"nominal", "gusty"}));
   cli.add_option("--ingress", ingress_runs, "ingress runs (in addition)")->check(CLI::Range(0, 100000));
+  double ingress_side_m = 0;
+  cli.add_option("--ingress-width", ingress_side_m, "every ingress opening this size (square), m; 0: drawn 0.5..1.0")
+      ->check(CLI::Range(0.0, 2.0));
+  std::vector<int> only;
+  cli.add_option("--only", only, "fly only these run indexes (same draws as the full campaign), e.g. --only 4,11")
+      ->delimiter(',');
   CLI11_PARSE(cli, argc, argv);
   const bool gusty = variant == "gusty";
   if (std::system(("mkdir -p '" + out + "/runs'").c_str()) != 0) {
@@ -250,11 +260,18 @@ int main(int argc, char** argv) {
   for (int i = 0; i < runs + ingress_runs; ++i) {
     Result& r = res[static_cast<std::size_t>(i)];
     r.spec.index = i;
-    const bool ok = i < runs ? make_landing(r.spec, tables, seed, gusty) : make_ingress(r.spec, tables, seed, gusty);
+    const bool ok =
+        i < runs ? make_landing(r.spec, tables, seed, gusty) : make_ingress(r.spec, tables, seed, gusty, ingress_side_m);
     if (!ok) {
       std::fprintf(stderr, "campaign: cannot build run %d\n", i);
       return 1;
     }
+  }
+  if (!only.empty()) {
+    std::vector<Result> kept;
+    for (const Result& r : res)
+      if (std::find(only.begin(), only.end(), r.spec.index) != only.end()) kept.push_back(r);
+    res.swap(kept);
   }
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<pid_t> pids(res.size(), -1);
@@ -366,7 +383,7 @@ int main(int argc, char** argv) {
   const double total_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   auto vmax = [](const std::vector<double>& v) { return v.empty() ? NAN : *std::max_element(v.begin(), v.end()); };
   std::ofstream js(out + "/summary.json");
-  js << "{\n  \"runs\": " << runs + ingress_runs << ",\n  \"variant\": \"" << variant << "\",\n  \"seed\": " << seed
+  js << "{\n  \"runs\": " << res.size() << ",\n  \"variant\": \"" << variant << "\",\n  \"seed\": " << seed
      << ",\n  \"failed_runs\": " << failed << ",\n  \"landing_runs\": " << landing_n
      << ",\n  \"landed_on_target\": " << on_target
      << ",\n  \"touchdown_lateral_err_p50_m\": " << jnum(percentile(td, 0.5))

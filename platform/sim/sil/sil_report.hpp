@@ -22,6 +22,10 @@ struct WaypointMark {
   double p_m[3] = {0, 0, 0};
   double width_m = 0;   // ingress
   double height_m = 0;
+  // The pair it came from (landing accuracy analysis: vehicle state at both exposures).
+  double frame_t_s = 0;    // exposure of the current frame, s (sim clock)
+  double ref_t_s = 0;      // exposure of the reference frame
+  double baseline_m = 0;   // camera-centre separation of the pair
 };
 
 struct EstimateMark {

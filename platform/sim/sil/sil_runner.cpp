@@ -193,6 +193,13 @@ void on_packet(void* user, const std::uint8_t* pkt, std::size_t len) {
       for (int i = 0; i < 3; ++i) m.p_m[i] = w.position_m[i];
       m.width_m = w.width_m;
       m.height_m = w.height_m;
+      m.frame_t_s = static_cast<double>(w.time_us) * 1e-6;
+      m.ref_t_s = static_cast<double>(w.ref_time_us) * 1e-6;
+      if (len == sizeof(vision::WaypointPkt)) {
+        vision::WaypointPkt wp;
+        std::memcpy(&wp, pkt, sizeof wp);
+        m.baseline_m = wp.baseline_m;
+      }
       rs.rep->raw_waypoints.push_back(m);
     }
   }
