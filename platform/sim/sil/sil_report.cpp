@@ -57,7 +57,8 @@ bool write_report_json(const SilReport& r, const std::string& path, bool with_tr
   }
   std::fprintf(f, "  \"phases\": [");
   for (std::size_t i = 0; i < r.phases.size(); ++i) {
-    std::fprintf(f, "%s{\"t_s\": %.3f, \"mode\": \"%s\"}", i ? ", " : "", r.phases[i].t_s, r.phases[i].mode.c_str());
+    std::fprintf(f, "%s{\"t_s\": %.3f, \"mode\": \"%s\", \"wall_s\": %.3f, \"cpu_s\": %.3f}", i ? ", " : "", r.phases[i].t_s,
+                 r.phases[i].mode.c_str(), r.phases[i].wall_s, r.phases[i].cpu_s);
   }
   std::fprintf(f, "],\n");
   if (with_traces) {
@@ -78,6 +79,9 @@ bool write_report_json(const SilReport& r, const std::string& path, bool with_tr
   std::fprintf(f, "  \"telemetry_drops\": %u,\n", r.telemetry_drops);
   num(f, "sim_time_s", r.sim_time_s);
   num(f, "wall_time_s", r.wall_time_s);
+  num(f, "startup_wall_s", r.startup_wall_s);
+  num(f, "cpu_time_s", r.cpu_time_s);
+  num(f, "start_monotonic_s", r.start_monotonic_s);
   std::fprintf(f, "  \"telemetry_sha256\": \"%s\"\n}\n", r.telemetry_sha256.c_str());
   const bool ok = std::ferror(f) == 0;
   return std::fclose(f) == 0 && ok;

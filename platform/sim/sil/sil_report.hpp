@@ -10,6 +10,10 @@ namespace sil {
 struct PhaseMark {
   double t_s = 0;
   std::string mode;    // autonomy mode entered
+  // Speed diagnostics: wall time and process CPU time (all threads) since the run started
+  // (world and flight-software start-up included) when the mode was entered.
+  double wall_s = 0;
+  double cpu_s = 0;
 };
 
 struct TracePoint {
@@ -56,6 +60,10 @@ struct SilReport {
   std::uint32_t waypoints_received = 0;
   double sim_time_s = 0;
   double wall_time_s = 0;
+  double startup_wall_s = 0;           // world init + tables + executive start, part of wall_time_s
+  double cpu_time_s = 0;               // process CPU (all threads) over the run
+  double start_monotonic_s = 0;        // CLOCK_MONOTONIC at the run's start (to line up a
+                                       // `perf record -k mono` profile with the phases)
   std::string telemetry_sha256;
   std::uint64_t telemetry_packets = 0;
   std::uint32_t telemetry_drops = 0;

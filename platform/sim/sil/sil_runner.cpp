@@ -1,6 +1,7 @@
 #include "sil_runner.hpp"
 
 #include <dirent.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -130,6 +131,8 @@ struct RunState {
   TelemetryRecorder* rec = nullptr;
   SilReport* rep = nullptr;
   std::chrono::steady_clock::time_point wall0;
+  std::chrono::steady_clock::time_point run_wall0;  // run_scenario entry (speed diagnostics)
+  double run_cpu0_s = 0;
   // Latest decoded telemetry.
   autonomy::AutonomyStatusPkt aut{};
   bool have_aut = false;
@@ -147,6 +150,13 @@ struct RunState {
   std::uint64_t next_trace_us = 0;
 };
 
+// Process CPU time, all threads (the renderer's helper included), s; 0 if unavailable.
+double process_cpu_s() {
+  rusage ru{};
+  if (getrusage(RUSAGE_SELF, &ru) != 0) return 0.0;
+  return ru.ru_utime.tv_sec + ru.ru_utime.tv_usec * 1e-6 + ru.ru_stime.tv_sec + ru.ru_stime.tv_usec * 1e-6;
+}
+
 void send_cmd(fsw::SoftwareBus& sb, std::uint8_t fc) {
   autonomy::AutonomyNoArgCmd c{};
   fsw::init_cmd(c, autonomy::kAutonomyCmdMid, fc);
@@ -163,7 +173,12 @@ void on_packet(void* user, const std::uint8_t* pkt, std::size_t len) {
     if (rs.aut.mode != rs.last_mode) {
       rs.last_mode = rs.aut.mode;
       rs.mode_since_us = rs.world->now_us();
-      rs.rep->phases.push_back({t_s, autonomy::to_string(static_cast<autonomy::Mode>(rs.aut.mode))});
+      PhaseMark pm;
+      pm.t_s = t_s;
+      pm.mode = autonomy::to_string(static_cast<autonomy::Mode>(rs.aut.mode));
+      pm.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - rs.run_wall0).count();
+      pm.cpu_s = process_cpu_s() - rs.run_cpu0_s;
+      rs.rep->phases.push_back(pm);
     }
     if (rs.aut.waypoints != rs.last_wp_n && rs.opt->keep_traces) {
       rs.last_wp_n = rs.aut.waypoints;
@@ -338,6 +353,8 @@ int run_scenario(const sim::Scenario& sc, const SilOptions& opt, SilReport& out)
   out.seed = sc.seed;
   out.mission = sc.mission.kind == sim::MissionKind::kIngress ? "ingress" : "landing";
   const auto wall0 = std::chrono::steady_clock::now();
+  const double cpu0_s = process_cpu_s();
+  out.start_monotonic_s = std::chrono::duration<double>(wall0.time_since_epoch()).count();
 
   sim::World world;
   std::string err;
@@ -395,6 +412,9 @@ int run_scenario(const sim::Scenario& sc, const SilOptions& opt, SilReport& out)
     rs.rep = &out;
     rs.ingress = sc.mission.kind == sim::MissionKind::kIngress;
     rs.wall0 = std::chrono::steady_clock::now();
+    rs.run_wall0 = wall0;
+    rs.run_cpu0_s = cpu0_s;
+    out.startup_wall_s = std::chrono::duration<double>(rs.wall0 - wall0).count();
     if (rc == 0) {
       exec.run_lockstep(static_cast<std::uint64_t>(sc.duration_s * 1e6), &after_frame, &rs);
       rec.drain(&on_packet, &rs);
@@ -410,6 +430,7 @@ int run_scenario(const sim::Scenario& sc, const SilOptions& opt, SilReport& out)
   }
   remove_run_tables(tables);
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  out.cpu_time_s = process_cpu_s() - cpu0_s;
   return rc;
 }
 
