@@ -15,6 +15,7 @@ endif()
 # unit_tests/apps/ci/run_ci_fuzz.sh).
 fsw_add_fuzzer(NAME ci_ingest_fuzzer
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/ci_ingest_fuzzer.cpp ${CMAKE_CURRENT_SOURCE_DIR}/ci_auth.cpp ${CMAKE_CURRENT_SOURCE_DIR}/ci_validator.cpp
+          ${CMAKE_SOURCE_DIR}/fsw/src/msg.cpp
   LIBS PkgConfig::SODIUM fsw_devices)
 if(TARGET ci_ingest_fuzzer)
   target_include_directories(ci_ingest_fuzzer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -12,6 +12,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "fsw/byte_order.hpp"
+
 namespace ci {
 
 namespace {
@@ -63,17 +65,6 @@ std::string data_dir() {
   return std::string(home != nullptr ? home : "/tmp") + "/.local/share/quadfsw";
 }
 
-void put_be16(std::uint8_t* p, std::uint16_t v) {
-  p[0] = static_cast<std::uint8_t>(v >> 8);
-  p[1] = static_cast<std::uint8_t>(v);
-}
-
-void put_be64(std::uint8_t* p, std::uint64_t v) {
-  for (int i = 7; i >= 0; --i) {
-    p[i] = static_cast<std::uint8_t>(v);
-    v >>= 8;
-  }
-}
 
 }  // namespace
 
@@ -215,8 +206,8 @@ void compute_mac(const Key& key, const std::uint8_t header8[8], const std::uint8
   std::memcpy(head, header8, sizeof head);
   head[7] = 0;  // checksum byte: computed after the MAC, so it cannot be inside it
   std::uint8_t tail[10];
-  put_be16(tail, key_id);
-  put_be64(tail + 2, counter);
+  fsw::store_be16(tail, key_id);
+  fsw::store_be64(tail + 2, counter);
   crypto_auth_hmacsha256_state st;
   crypto_auth_hmacsha256_init(&st, key.bytes.data(), key.bytes.size());
   crypto_auth_hmacsha256_update(&st, head, sizeof head);

@@ -2,38 +2,14 @@
 
 #include <cstring>
 
+#include "fsw/byte_order.hpp"
+
 namespace ci {
 
 namespace {
 
 constexpr std::size_t kHeaderBytes = 8;  // CCSDS primary (6) + command secondary (2)
 constexpr std::uint8_t kFunctionCodeMask = 0x7F;
-
-std::uint16_t be16(const std::uint8_t* p) {
-  return static_cast<std::uint16_t>((p[0] << 8) | p[1]);
-}
-
-std::uint64_t be64(const std::uint8_t* p) {
-  std::uint64_t v = 0;
-  for (int i = 0; i < 8; ++i) v = (v << 8) | p[i];
-  return v;
-}
-
-void put_be16(std::uint8_t* p, std::uint16_t v) {
-  p[0] = static_cast<std::uint8_t>(v >> 8);
-  p[1] = static_cast<std::uint8_t>(v);
-}
-
-void put_be64(std::uint8_t* p, std::uint64_t v) {
-  for (int i = 7; i >= 0; --i) {
-    p[i] = static_cast<std::uint8_t>(v);
-    v >>= 8;
-  }
-}
-
-void write_length(std::uint8_t* p, std::size_t total) {
-  put_be16(p + 4, static_cast<std::uint16_t>(total - 7));
-}
 
 }  // namespace
 
@@ -140,8 +116,8 @@ Reject CommandValidator::check_framing(const std::uint8_t* data, std::size_t len
   const bool is_command = (data[0] & 0x10) != 0;
   const bool has_sec_hdr = (data[0] & 0x08) != 0;
   if (version != 0 || !is_command || !has_sec_hdr) return Reject::kBadHeader;
-  if (static_cast<std::size_t>(be16(data + 4)) + 7 != len) return Reject::kLengthMismatch;
-  const MsgId mid = static_cast<MsgId>(be16(data) & 0x1FFF);
+  if (fsw::get_total_length(data) != len) return Reject::kLengthMismatch;
+  const MsgId mid = fsw::get_msg_id(data);
   if (!catalog_.known_mid(mid)) return Reject::kUnknownMsgId;
   if (packet_xor(data, len) != 0) return Reject::kBadChecksum;
   return Reject::kNone;
@@ -154,8 +130,8 @@ Reject CommandValidator::check_auth(const std::uint8_t* data, std::size_t len, V
   }
   if (len < kHeaderBytes + kTrailerBytes) return Reject::kNotAuthenticated;
   const std::uint8_t* trailer = data + len - kTrailerBytes;
-  const std::uint16_t key_id = be16(trailer);
-  const std::uint64_t counter = be64(trailer + 2);
+  const std::uint16_t key_id = fsw::load_be16(trailer);
+  const std::uint64_t counter = fsw::load_be64(trailer + 2);
   const Key* key = keys_.find(key_id);
   if (key == nullptr) return Reject::kUnknownKey;
   std::uint8_t mac[kMacBytes];
@@ -186,7 +162,7 @@ Verdict CommandValidator::validate(const std::uint8_t* data, std::size_t len, st
   if (data == nullptr) return reject(v, Reject::kTooShort);
   const Reject framing = check_framing(data, len);
   if (len >= kHeaderBytes) {
-    v.mid = static_cast<MsgId>(be16(data) & 0x1FFF);
+    v.mid = fsw::get_msg_id(data);
     v.function_code = data[6] & kFunctionCodeMask;
   }
   if (framing != Reject::kNone) return reject(v, framing);
@@ -200,7 +176,7 @@ Verdict CommandValidator::validate(const std::uint8_t* data, std::size_t len, st
 
   std::memcpy(out, data, plain_len);
   out[6] = static_cast<std::uint8_t>(out[6] & kFunctionCodeMask);
-  write_length(out, plain_len);
+  if (!fsw::set_total_length(out, plain_len)) return reject(v, Reject::kBadArgLength);
   write_checksum(out, plain_len);
   if (v.authenticated) accept_counter(v.counter);
   v.command_bytes = plain_len;
@@ -214,10 +190,10 @@ std::size_t sign_command(const std::uint8_t* cmd, std::size_t cmd_len, const Key
   if (cmd == nullptr || cmd_len < kHeaderBytes || total > out_capacity || total > 65542) return 0;
   std::memcpy(out, cmd, cmd_len);
   out[6] = static_cast<std::uint8_t>(out[6] | kAuthFlagBit);
-  write_length(out, total);
+  if (!fsw::set_total_length(out, total)) return 0;
   std::uint8_t* trailer = out + cmd_len;
-  put_be16(trailer, key.id);
-  put_be64(trailer + 2, counter);
+  fsw::store_be16(trailer, key.id);
+  fsw::store_be64(trailer + 2, counter);
   compute_mac(key, out, out + kHeaderBytes, cmd_len - kHeaderBytes, key.id, counter, trailer + 10);
   write_checksum(out, total);
   return total;

@@ -3,14 +3,11 @@
 #include <cstdio>
 #include <cstring>
 
+#include "fsw/byte_order.hpp"
+
 namespace fsw {
 namespace {
 
-std::uint16_t rd16(const std::uint8_t* p) { return static_cast<std::uint16_t>((p[0] << 8) | p[1]); }
-void wr16(std::uint8_t* p, std::uint16_t v) {
-  p[0] = static_cast<std::uint8_t>(v >> 8);
-  p[1] = static_cast<std::uint8_t>(v & 0xFF);
-}
 const std::uint8_t* bytes(const void* p) { return static_cast<const std::uint8_t*>(p); }
 std::uint8_t* bytes(void* p) { return static_cast<std::uint8_t*>(p); }
 
@@ -22,22 +19,22 @@ constexpr std::uint16_t kSeqFlagsUnsegmented = 0xC000;
 
 MsgId get_msg_id(const void* packet) {
   // Version bits (top 3) are not part of the id.
-  return static_cast<MsgId>(rd16(bytes(packet)) & 0x1FFF);
+  return static_cast<MsgId>(load_be16(bytes(packet)) & 0x1FFF);
 }
 
 std::size_t get_total_length(const void* packet) {
-  return static_cast<std::size_t>(rd16(bytes(packet) + 4)) + 7;
+  return static_cast<std::size_t>(load_be16(bytes(packet) + 4)) + 7;
 }
 
-std::uint16_t get_sequence(const void* packet) { return rd16(bytes(packet) + 2) & 0x3FFF; }
+std::uint16_t get_sequence(const void* packet) { return load_be16(bytes(packet) + 2) & 0x3FFF; }
 
 void set_sequence(void* packet, std::uint16_t count) {
-  wr16(bytes(packet) + 2, static_cast<std::uint16_t>(kSeqFlagsUnsegmented | (count & 0x3FFF)));
+  store_be16(bytes(packet) + 2, static_cast<std::uint16_t>(kSeqFlagsUnsegmented | (count & 0x3FFF)));
 }
 
 bool set_total_length(void* packet, std::size_t total_len) {
   if (total_len < 7 || total_len > 65535u + 7u) return false;
-  wr16(bytes(packet) + 4, static_cast<std::uint16_t>(total_len - 7));
+  store_be16(bytes(packet) + 4, static_cast<std::uint16_t>(total_len - 7));
   return true;
 }
 
@@ -48,7 +45,7 @@ bool init_packet(void* packet, MsgId mid, std::size_t total_len) {
   std::memset(packet, 0, total_len);
   // Every packet we define has a secondary header; the flag is part of the cFS v1 msg id.
   const std::uint16_t sid = static_cast<std::uint16_t>((mid & (kTypeCmd | kApidMask)) | kSecHdrFlag);
-  wr16(bytes(packet), sid);
+  store_be16(bytes(packet), sid);
   set_sequence(packet, 0);
   return set_total_length(packet, total_len);
 }
@@ -82,18 +79,14 @@ void set_timestamp_us(void* packet, std::uint64_t time_us) {
     ++sec;
   }
   const std::uint16_t sub = static_cast<std::uint16_t>(sub64);
-  p[0] = static_cast<std::uint8_t>(sec >> 24);
-  p[1] = static_cast<std::uint8_t>(sec >> 16);
-  p[2] = static_cast<std::uint8_t>(sec >> 8);
-  p[3] = static_cast<std::uint8_t>(sec);
-  wr16(p + 4, sub);
+  store_be32(p, sec);
+  store_be16(p + 4, sub);
 }
 
 std::uint64_t get_timestamp_us(const void* packet) {
   const std::uint8_t* p = bytes(packet) + 6;
-  const std::uint32_t sec = (static_cast<std::uint32_t>(p[0]) << 24) | (static_cast<std::uint32_t>(p[1]) << 16) |
-                            (static_cast<std::uint32_t>(p[2]) << 8) | p[3];
-  const std::uint64_t sub = rd16(p + 4);
+  const std::uint32_t sec = load_be32(p);
+  const std::uint64_t sub = load_be16(p + 4);
   // Round to nearest so set/get round-trips within half a subsecond tick.
   return static_cast<std::uint64_t>(sec) * 1000000u + ((sub * 1000000u + 32768u) >> 16);
 }

@@ -2,6 +2,8 @@
 
 #include <cstring>
 
+#include "fsw/byte_order.hpp"
+
 namespace plat {
 
 using fsw::dev::CameraFrameMeta;
@@ -9,27 +11,6 @@ using fsw::dev::DevStatus;
 
 namespace {
 constexpr std::uint8_t kMagic[4] = {'Q', 'C', 'A', 'M'};
-void put16(std::uint8_t* p, std::uint16_t v) {
-  p[0] = static_cast<std::uint8_t>(v);
-  p[1] = static_cast<std::uint8_t>(v >> 8);
-}
-void put32(std::uint8_t* p, std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) p[i] = static_cast<std::uint8_t>(v >> (8 * i));
-}
-void put64(std::uint8_t* p, std::uint64_t v) {
-  for (int i = 0; i < 8; ++i) p[i] = static_cast<std::uint8_t>(v >> (8 * i));
-}
-std::uint16_t get16(const std::uint8_t* p) { return static_cast<std::uint16_t>(p[0] | (p[1] << 8)); }
-std::uint32_t get32(const std::uint8_t* p) {
-  std::uint32_t v = 0;
-  for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(p[i]) << (8 * i);
-  return v;
-}
-std::uint64_t get64(const std::uint8_t* p) {
-  std::uint64_t v = 0;
-  for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(p[i]) << (8 * i);
-  return v;
-}
 std::uint16_t chunks_for(std::size_t bytes) {
   return static_cast<std::uint16_t>((bytes + kCameraChunkPayload - 1) / kCameraChunkPayload);
 }
@@ -63,16 +44,16 @@ void UdpCameraSource::start_frame(std::uint32_t seq, std::uint16_t chunks) {
 }
 
 void UdpCameraSource::on_datagram(const std::uint8_t* d, std::size_t n, std::uint64_t rx_us) {
-  if (n < kCameraChunkHeader || std::memcmp(d, kMagic, 4) != 0 || get16(d + 4) != 1) {
+  if (n < kCameraChunkHeader || std::memcmp(d, kMagic, 4) != 0 || fsw::load_le16(d + 4) != 1) {
     ++counters_.bad_datagrams;
     return;
   }
-  const std::uint16_t idx = get16(d + 6);
-  const std::uint16_t count = get16(d + 8);
-  const std::uint16_t w = get16(d + 10);
-  const std::uint16_t h = get16(d + 12);
-  const std::uint16_t pay = get16(d + 14);
-  const std::uint32_t seq = get32(d + 16);
+  const std::uint16_t idx = fsw::load_le16(d + 6);
+  const std::uint16_t count = fsw::load_le16(d + 8);
+  const std::uint16_t w = fsw::load_le16(d + 10);
+  const std::uint16_t h = fsw::load_le16(d + 12);
+  const std::uint16_t pay = fsw::load_le16(d + 14);
+  const std::uint32_t seq = fsw::load_le32(d + 16);
   const std::size_t frame_bytes = assembling_.size();
   const std::size_t off = static_cast<std::size_t>(idx) * kCameraChunkPayload;
   // Geometry must match the configured camera exactly: anything else is a misconfigured bench.
@@ -88,9 +69,9 @@ void UdpCameraSource::on_datagram(const std::uint8_t* d, std::size_t n, std::uin
     asm_meta_.sequence = seq;
     asm_meta_.width = w;
     asm_meta_.height = h;
-    asm_meta_.exposure_us = get32(d + 20);
-    const std::uint64_t exp_mid = get64(d + 24);
-    const std::uint64_t sent = get64(d + 32);
+    asm_meta_.exposure_us = fsw::load_le32(d + 20);
+    const std::uint64_t exp_mid = fsw::load_le64(d + 24);
+    const std::uint64_t sent = fsw::load_le64(d + 32);
     const std::int64_t off_now = static_cast<std::int64_t>(rx_us) - static_cast<std::int64_t>(sent);
     if (!have_offset_ || off_now < offset_us_) offset_us_ = off_now;  // smallest delay = offset
     have_offset_ = true;
@@ -151,16 +132,16 @@ NetStatus UdpCameraSender::send_frame(const std::uint8_t* pixels, std::uint16_t 
     const std::size_t off = static_cast<std::size_t>(i) * kCameraChunkPayload;
     const std::size_t pay = bytes - off < kCameraChunkPayload ? bytes - off : kCameraChunkPayload;
     std::memcpy(buf_, kMagic, 4);
-    put16(buf_ + 4, 1);
-    put16(buf_ + 6, i);
-    put16(buf_ + 8, count);
-    put16(buf_ + 10, width);
-    put16(buf_ + 12, height);
-    put16(buf_ + 14, static_cast<std::uint16_t>(pay));
-    put32(buf_ + 16, meta.sequence);
-    put32(buf_ + 20, meta.exposure_us);
-    put64(buf_ + 24, meta.exposure_mid_us);
-    put64(buf_ + 32, send_time_us);
+    fsw::store_le16(buf_ + 4, 1);
+    fsw::store_le16(buf_ + 6, i);
+    fsw::store_le16(buf_ + 8, count);
+    fsw::store_le16(buf_ + 10, width);
+    fsw::store_le16(buf_ + 12, height);
+    fsw::store_le16(buf_ + 14, static_cast<std::uint16_t>(pay));
+    fsw::store_le32(buf_ + 16, meta.sequence);
+    fsw::store_le32(buf_ + 20, meta.exposure_us);
+    fsw::store_le64(buf_ + 24, meta.exposure_mid_us);
+    fsw::store_le64(buf_ + 32, send_time_us);
     std::memcpy(buf_ + kCameraChunkHeader, pixels + off, pay);
     const NetStatus st = sock_.send_to(dest_, buf_, kCameraChunkHeader + pay);
     if (st != NetStatus::kOk) worst = st;

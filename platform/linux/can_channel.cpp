@@ -11,6 +11,8 @@
 #include <cerrno>
 #include <cstring>
 
+#include "fsw/byte_order.hpp"
+
 namespace plat {
 
 const char* to_string(CanIo s) {
@@ -111,10 +113,7 @@ CanIo FdCanChannel::write(const can_frame& frame) {
 
 void UdpCanChannel::pack(const can_frame& f, std::uint8_t* wire) {
   const std::uint32_t id = f.can_id;
-  wire[0] = static_cast<std::uint8_t>(id >> 24);
-  wire[1] = static_cast<std::uint8_t>(id >> 16);
-  wire[2] = static_cast<std::uint8_t>(id >> 8);
-  wire[3] = static_cast<std::uint8_t>(id);
+  fsw::store_be32(wire, id);
   wire[4] = f.can_dlc;
   wire[5] = wire[6] = wire[7] = 0;
   std::memcpy(wire + 8, f.data, 8);
@@ -123,9 +122,7 @@ void UdpCanChannel::pack(const can_frame& f, std::uint8_t* wire) {
 bool UdpCanChannel::unpack(const std::uint8_t* wire, std::size_t len, can_frame& f) {
   if (len != kWireBytes || wire[4] > CAN_MAX_DLEN) return false;
   std::memset(&f, 0, sizeof f);
-  f.can_id = (static_cast<std::uint32_t>(wire[0]) << 24) |
-             (static_cast<std::uint32_t>(wire[1]) << 16) |
-             (static_cast<std::uint32_t>(wire[2]) << 8) | static_cast<std::uint32_t>(wire[3]);
+  f.can_id = fsw::load_be32(wire);
   f.can_dlc = wire[4];
   std::memcpy(f.data, wire + 8, 8);
   return true;

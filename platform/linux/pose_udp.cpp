@@ -3,45 +3,14 @@
 #include <cmath>
 #include <cstring>
 
+#include "fsw/byte_order.hpp"
+
 namespace plat {
 
 using fsw::dev::DevStatus;
 
 namespace {
 constexpr std::uint8_t kMagic[4] = {'Q', 'P', 'S', 'E'};
-
-void put_u16(std::uint8_t* p, std::uint16_t v) {
-  p[0] = static_cast<std::uint8_t>(v);
-  p[1] = static_cast<std::uint8_t>(v >> 8);
-}
-void put_u32(std::uint8_t* p, std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) p[i] = static_cast<std::uint8_t>(v >> (8 * i));
-}
-void put_u64(std::uint8_t* p, std::uint64_t v) {
-  for (int i = 0; i < 8; ++i) p[i] = static_cast<std::uint8_t>(v >> (8 * i));
-}
-void put_f64(std::uint8_t* p, double d) {
-  std::uint64_t v = 0;
-  std::memcpy(&v, &d, sizeof v);
-  put_u64(p, v);
-}
-std::uint16_t get_u16(const std::uint8_t* p) { return static_cast<std::uint16_t>(p[0] | (p[1] << 8)); }
-std::uint32_t get_u32(const std::uint8_t* p) {
-  std::uint32_t v = 0;
-  for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(p[i]) << (8 * i);
-  return v;
-}
-std::uint64_t get_u64(const std::uint8_t* p) {
-  std::uint64_t v = 0;
-  for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(p[i]) << (8 * i);
-  return v;
-}
-double get_f64(const std::uint8_t* p) {
-  const std::uint64_t v = get_u64(p);
-  double d = 0;
-  std::memcpy(&d, &v, sizeof d);
-  return d;
-}
 }  // namespace
 
 const char* to_string(PoseDecode d) {
@@ -68,32 +37,32 @@ std::uint32_t crc32_ieee(const std::uint8_t* data, std::size_t len) {
 
 void encode_pose_packet(const PosePacket& p, std::uint8_t* out) {
   std::memcpy(out, kMagic, 4);
-  put_u16(out + 4, kPosePacketVersion);
-  put_u16(out + 6, p.tracking_valid ? 1u : 0u);
-  put_u32(out + 8, p.frame_number);
-  put_u32(out + 12, 0);
-  put_u64(out + 16, p.source_time_us);
-  for (int i = 0; i < 3; ++i) put_f64(out + 24 + 8 * i, p.position_m[i]);
-  for (int i = 0; i < 4; ++i) put_f64(out + 48 + 8 * i, p.quat_wxyz[i]);
-  put_u32(out + 80, crc32_ieee(out, 80));
+  fsw::store_le16(out + 4, kPosePacketVersion);
+  fsw::store_le16(out + 6, p.tracking_valid ? 1u : 0u);
+  fsw::store_le32(out + 8, p.frame_number);
+  fsw::store_le32(out + 12, 0);
+  fsw::store_le64(out + 16, p.source_time_us);
+  for (int i = 0; i < 3; ++i) fsw::store_le_f64(out + 24 + 8 * i, p.position_m[i]);
+  for (int i = 0; i < 4; ++i) fsw::store_le_f64(out + 48 + 8 * i, p.quat_wxyz[i]);
+  fsw::store_le32(out + 80, crc32_ieee(out, 80));
 }
 
 PoseDecode decode_pose_packet(const std::uint8_t* in, std::size_t len, PosePacket& p) {
   if (in == nullptr || len != kPosePacketBytes) return PoseDecode::kBadSize;
   if (std::memcmp(in, kMagic, 4) != 0) return PoseDecode::kBadMagic;
-  if (get_u16(in + 4) != kPosePacketVersion) return PoseDecode::kBadVersion;
-  if (get_u32(in + 80) != crc32_ieee(in, 80)) return PoseDecode::kBadCrc;
+  if (fsw::load_le16(in + 4) != kPosePacketVersion) return PoseDecode::kBadVersion;
+  if (fsw::load_le32(in + 80) != crc32_ieee(in, 80)) return PoseDecode::kBadCrc;
   PosePacket q;
-  q.tracking_valid = (get_u16(in + 6) & 1u) != 0;
-  q.frame_number = get_u32(in + 8);
-  q.source_time_us = get_u64(in + 16);
+  q.tracking_valid = (fsw::load_le16(in + 6) & 1u) != 0;
+  q.frame_number = fsw::load_le32(in + 8);
+  q.source_time_us = fsw::load_le64(in + 16);
   double n2 = 0;
   for (int i = 0; i < 3; ++i) {
-    q.position_m[i] = get_f64(in + 24 + 8 * i);
+    q.position_m[i] = fsw::load_le_f64(in + 24 + 8 * i);
     if (!std::isfinite(q.position_m[i]) || std::fabs(q.position_m[i]) > 1e4) return PoseDecode::kBadValue;
   }
   for (int i = 0; i < 4; ++i) {
-    q.quat_wxyz[i] = get_f64(in + 48 + 8 * i);
+    q.quat_wxyz[i] = fsw::load_le_f64(in + 48 + 8 * i);
     if (!std::isfinite(q.quat_wxyz[i])) return PoseDecode::kBadValue;
     n2 += q.quat_wxyz[i] * q.quat_wxyz[i];
   }

@@ -1,5 +1,5 @@
 # Framework core suites (one executable per area keeps failures easy to locate).
-fsw_add_cpputest(NAME fsw_msg_tests SOURCES test_msg.cpp LIBS fsw_core TIMEOUT 60)
+fsw_add_cpputest(NAME fsw_msg_tests SOURCES test_msg.cpp test_byte_order.cpp LIBS fsw_core TIMEOUT 60)
 fsw_add_cpputest(NAME fsw_sb_tests SOURCES test_sb.cpp LIBS fsw_core TIMEOUT 120)
 fsw_add_cpputest(NAME fsw_alloc_tests SOURCES test_alloc.cpp LIBS fsw_core fsw_alloc_probe TIMEOUT 60)
 fsw_add_cpputest(NAME fsw_event_tests SOURCES test_event.cpp LIBS fsw_core TIMEOUT 60)

@@ -7,8 +7,8 @@ set -euo pipefail
 src="$1"; out="$2"; secs="${3:-20}"
 mkdir -p "$out/corpus"
 bin="$out/ci_ingest_fuzzer"
-sources=("$src/apps/ci/ci_ingest_fuzzer.cpp" "$src/apps/ci/ci_auth.cpp" "$src/apps/ci/ci_validator.cpp")
-if [[ ! -x "$bin" ]] || [[ -n "$(find "${sources[@]}" "$src/apps/ci/ci_validator.hpp" "$src/apps/ci/ci_auth.hpp" -newer "$bin")" ]]; then
+sources=("$src/apps/ci/ci_ingest_fuzzer.cpp" "$src/apps/ci/ci_auth.cpp" "$src/apps/ci/ci_validator.cpp" "$src/fsw/src/msg.cpp")
+if [[ ! -x "$bin" ]] || [[ -n "$(find "${sources[@]}" "$src/apps/ci/ci_validator.hpp" "$src/apps/ci/ci_auth.hpp" "$src/fsw/include/fsw/msg.hpp" "$src/fsw/include/fsw/byte_order.hpp" -newer "$bin")" ]]; then
   clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
     -I"$src/apps/ci" -I"$src/fsw/include" "${sources[@]}" -lsodium -o "$bin"
 fi
