@@ -74,8 +74,7 @@ void CiApp::register_messages(fsw::MessageDictionary& dict) const {
   fsw::add_message(dict, "CI.RESET_COUNTERS", kCiCmdMid, MsgKind::kCommand, kFcResetCounters, sizeof(CiNoArgCmd),
                    "Zero ci's command and rejection counters (not the anti-replay counter)");
   fsw::add_message(dict, "CI.HK", kCiHkMid, MsgKind::kTelemetry, 0, sizeof(CiHkPkt),
-                   "Command ingest housekeeping: rejection counters by reason", kHkFields,
-                   sizeof(kHkFields) / sizeof(kHkFields[0]));
+                   "Command ingest housekeeping: rejection counters by reason", kHkFields);
 }
 
 void CiApp::register_tables(fsw::TableCatalog& cat) const { cat.add(&kCiTableSchema); }

@@ -45,9 +45,9 @@ void ControlApp::register_messages(fsw::MessageDictionary& d) const {
   fsw::add_message(d, "CONTROL.RESET_COUNTERS", kControlCmdMid, fsw::MsgKind::kCommand, kFcResetCounters,
           sizeof(ControlNoArgCmd), "Zero control counters");
   fsw::add_message(d, "CONTROL.OUTPUT", kControlOutputMid, fsw::MsgKind::kTelemetry, 0, sizeof(ControlOutputPkt),
-          "Inner-loop command sent, 100 Hz", kOutFields, sizeof(kOutFields) / sizeof(kOutFields[0]));
+          "Inner-loop command sent, 100 Hz", kOutFields);
   fsw::add_message(d, "CONTROL.HK", kControlHkMid, fsw::MsgKind::kTelemetry, 0, sizeof(ControlHkPkt), "control housekeeping",
-          kHkFields, sizeof(kHkFields) / sizeof(kHkFields[0]));
+          kHkFields);
 }
 
 void ControlApp::register_tables(fsw::TableCatalog& cat) const { cat.add(&kControlTableSchema); }

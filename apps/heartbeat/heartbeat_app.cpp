@@ -31,9 +31,9 @@ void register_messages(fsw::MessageDictionary& dict) {
 
   // Refused descriptions are counted by the dictionary; the executive then does not start us.
   fsw::add_message(dict, "HEARTBEAT.HK", kHkMid, MsgKind::kTelemetry, 0, sizeof(HkPacket),
-                   "Heartbeat housekeeping", kHk, sizeof kHk / sizeof kHk[0]);
+                   "Heartbeat housekeeping", kHk);
   fsw::add_message(dict, "HEARTBEAT.BEAT", kBeatMid, MsgKind::kTelemetry, 0, sizeof(BeatPacket),
-                   "One beat (every beat_divisor cycles)", kBeat, sizeof kBeat / sizeof kBeat[0]);
+                   "One beat (every beat_divisor cycles)", kBeat);
   fsw::add_message(dict, "HEARTBEAT.NOOP", kCmdMid, MsgKind::kCommand, fsw::kFcNoop, sizeof(NoArgsCmd),
                    "No-op: counts and raises an INFO event");
   fsw::add_message(dict, "HEARTBEAT.RESET_COUNTERS", kCmdMid, MsgKind::kCommand, fsw::kFcResetCounters,

@@ -31,7 +31,7 @@ void register_messages(fsw::MessageDictionary& dict) {
       FSW_FIELD(HkPacket, bytes_cap, kU64, "B", "max_total_mb in bytes"),
   };
   fsw::add_message(dict, "LOGGER.HK", kHkMid, MsgKind::kTelemetry, 0, sizeof(HkPacket),
-                   "Logger housekeeping: disk use against the cap, write errors", kHk, sizeof kHk / sizeof kHk[0]);
+                   "Logger housekeeping: disk use against the cap, write errors", kHk);
   fsw::add_message(dict, "LOGGER.NOOP", kCmdMid, MsgKind::kCommand, fsw::kFcNoop, sizeof(NoArgsCmd),
                    "No-op: counts and raises an INFO event");
   fsw::add_message(dict, "LOGGER.RESET_COUNTERS", kCmdMid, MsgKind::kCommand, fsw::kFcResetCounters,

@@ -34,13 +34,12 @@ PoseApp::PoseApp() : fsw::App("pose"), table_(kPoseTableSchema) {}
 std::unique_ptr<fsw::App> make_pose_app() { return std::unique_ptr<fsw::App>(new PoseApp()); }
 
 void PoseApp::register_messages(fsw::MessageDictionary& d) const {
-  fsw::add_message(d, "POSE.NOOP", kPoseCmdMid, fsw::MsgKind::kCommand, kFcNoop, sizeof(PoseNoArgCmd), "No-op", nullptr, 0);
+  fsw::add_message(d, "POSE.NOOP", kPoseCmdMid, fsw::MsgKind::kCommand, kFcNoop, sizeof(PoseNoArgCmd), "No-op");
   fsw::add_message(d, "POSE.RESET_COUNTERS", kPoseCmdMid, fsw::MsgKind::kCommand, kFcResetCounters, sizeof(PoseNoArgCmd),
-          "Zero pose counters", nullptr, 0);
+          "Zero pose counters");
   fsw::add_message(d, "POSE.STATE", kPoseStateMid, fsw::MsgKind::kTelemetry, 0, sizeof(VehicleStatePkt),
-          "Vehicle state at 100 Hz", kStateFields, sizeof(kStateFields) / sizeof(kStateFields[0]));
-  fsw::add_message(d, "POSE.HK", kPoseHkMid, fsw::MsgKind::kTelemetry, 0, sizeof(PoseHkPkt), "pose housekeeping", kHkFields,
-          sizeof(kHkFields) / sizeof(kHkFields[0]));
+          "Vehicle state at 100 Hz", kStateFields);
+  fsw::add_message(d, "POSE.HK", kPoseHkMid, fsw::MsgKind::kTelemetry, 0, sizeof(PoseHkPkt), "pose housekeeping", kHkFields);
 }
 
 void PoseApp::register_tables(fsw::TableCatalog& cat) const { cat.add(&kPoseTableSchema); }

@@ -49,10 +49,9 @@ void ToApp::register_messages(fsw::MessageDictionary& dict) const {
   fsw::add_message(dict, "TO.RESET_COUNTERS", kToCmdMid, MsgKind::kCommand, kFcResetCounters, sizeof(ToNoArgCmd),
                    "Zero to's counters");
   fsw::add_message(dict, "TO.HK", kToHkMid, MsgKind::kTelemetry, 0, sizeof(ToHkPkt), "Telemetry output housekeeping",
-                   kHkFields, sizeof(kHkFields) / sizeof(kHkFields[0]));
+                   kHkFields);
   fsw::add_message(dict, "TO.IMAGE_SEGMENT", kToImageSegmentMid, MsgKind::kTelemetry, 0, sizeof(ImageSegmentPkt),
-                   "One segment of a downlinked diagnostic JPEG (gnd images reassembles)", kImageFields,
-                   sizeof(kImageFields) / sizeof(kImageFields[0]));
+                   "One segment of a downlinked diagnostic JPEG (gnd images reassembles)", kImageFields);
 }
 
 void ToApp::register_tables(fsw::TableCatalog& cat) const { cat.add(&kToTableSchema); }

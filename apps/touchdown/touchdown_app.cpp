@@ -39,9 +39,9 @@ void TouchdownApp::register_messages(fsw::MessageDictionary& d) const {
   fsw::add_message(d, "TOUCHDOWN.RESET_COUNTERS", kTouchdownCmdMid, fsw::MsgKind::kCommand, kFcResetCounters,
           sizeof(TouchdownNoArgCmd), "Zero touchdown counters");
   fsw::add_message(d, "TOUCHDOWN.STATUS", kTouchdownStatusMid, fsw::MsgKind::kTelemetry, 0, sizeof(TouchdownStatusPkt),
-          "Touchdown monitor state, 200 Hz", kStatusFields, sizeof(kStatusFields) / sizeof(kStatusFields[0]));
+          "Touchdown monitor state, 200 Hz", kStatusFields);
   fsw::add_message(d, "TOUCHDOWN.HK", kTouchdownHkMid, fsw::MsgKind::kTelemetry, 0, sizeof(TouchdownHkPkt),
-          "touchdown housekeeping", kHkFields, sizeof(kHkFields) / sizeof(kHkFields[0]));
+          "touchdown housekeeping", kHkFields);
 }
 
 void TouchdownApp::register_tables(fsw::TableCatalog& cat) const { cat.add(&kTouchdownTableSchema); }

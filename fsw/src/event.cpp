@@ -154,15 +154,8 @@ void EventService::describe(MessageDictionary& dict) {
       FSW_FIELD(EventPacket, type, kU8, "", "severity: 1 DEBUG, 2 INFO, 3 ERROR, 4 CRITICAL"),
       FSW_FIELD(EventPacket, text, kChar, "", "message text, NUL-terminated, at most 122 characters"),
   };
-  MessageDesc d;
-  d.name = "EVS.EVENT";
-  d.mid = kEventMid;
-  d.kind = MsgKind::kTelemetry;
-  d.size = sizeof(EventPacket);
-  d.description = "Event message (every app, rate-limited per app and event id)";
-  d.fields = kFields;
-  d.field_count = sizeof kFields / sizeof kFields[0];
-  (void)dict.add(d);
+  (void)add_message(dict, "EVS.EVENT", kEventMid, MsgKind::kTelemetry, 0, sizeof(EventPacket),
+                    "Event message (every app, rate-limited per app and event id)", kFields);
 }
 
 void EventCapture::on_event(const EventRecord& ev) {

@@ -56,18 +56,17 @@ void describe_table_service(MessageDictionary& dict) {
       FSW_FIELD(TablesHkPacket, has_active, kU8, "", "1: the table has an active image"),
   };
   (void)add_message(dict, "TABLES.HK", kTablesHkMid, MsgKind::kTelemetry, 0, sizeof(TablesHkPacket),
-                    "Status of every registered table (executive table service), each exec cycle", kHk,
-                    sizeof kHk / sizeof kHk[0]);
+                    "Status of every registered table (executive table service), each exec cycle", kHk);
   (void)add_message(dict, "EXEC.TABLE_LOAD", kExecCmdMid, MsgKind::kCommand, kExecFcTableLoad,
                     sizeof(ExecTableFileCmd),
                     "Parse + validate a table file into the table's inactive buffer and hold it for TABLE_ACTIVATE",
-                    kLoad, 2);
+                    kLoad);
   (void)add_message(dict, "EXEC.TABLE_ACTIVATE", kExecCmdMid, MsgKind::kCommand, kExecFcTableActivate,
                     sizeof(ExecTableCmd), "Release the loaded table: the owning app swaps it in at its next cycle",
-                    kAct, 1);
+                    kAct);
   (void)add_message(dict, "EXEC.TABLE_DUMP", kExecCmdMid, MsgKind::kCommand, kExecFcTableDump,
                     sizeof(ExecTableFileCmd),
-                    "Write the active table as TOML into the dump directory; the event reports its CRC", kDump, 2);
+                    "Write the active table as TOML into the dump directory; the event reports its CRC", kDump);
 }
 
 // String arguments must be NUL-terminated inside their field.
@@ -102,10 +101,9 @@ void describe_exec(MessageDictionary& dict) {
       FSW_FIELD(SbStatsPacket, mid_drop_count, kU32, "", "drop count per listed mid"),
   };
   (void)add_message(dict, "EXEC.HK", kExecHkMid, MsgKind::kTelemetry, 0, sizeof(ExecHkPacket),
-                    "Executive housekeeping", kHk, sizeof kHk / sizeof kHk[0]);
+                    "Executive housekeeping", kHk);
   (void)add_message(dict, "SB.STATS", kSbStatsMid, MsgKind::kTelemetry, 0, sizeof(SbStatsPacket),
-                    "Software bus statistics: per pipe depth, high-water mark, drops; per msg id counts", kSb,
-                    sizeof kSb / sizeof kSb[0]);
+                    "Software bus statistics: per pipe depth, high-water mark, drops; per msg id counts", kSb);
   static const char* const kNames[] = {"EXEC.NOOP", "EXEC.RESET_COUNTERS", "EXEC.RESET_SCHED_STATS",
                                        "EXEC.RESET_EVENT_FILTERS"};
   static const char* const kDesc[] = {"No-op: increments the command counter, raises an INFO event",

@@ -462,15 +462,8 @@ void Scheduler::describe(MessageDictionary& dict) {
       FSW_FIELD(SchedHkPacket, app_max_time_us, kU32, "us", "RgMaxTime: max execution time per entry"),
       FSW_FIELD(SchedHkPacket, app_budget_us, kU32, "us", "time budget per entry"),
   };
-  MessageDesc d;
-  d.name = "SCHED.HK";
-  d.mid = kSchedHkMid;
-  d.kind = MsgKind::kTelemetry;
-  d.size = sizeof(SchedHkPacket);
-  d.description = "Scheduler housekeeping: frames, slips, wake-up lateness, per-app execution times";
-  d.fields = kFields;
-  d.field_count = sizeof kFields / sizeof kFields[0];
-  (void)dict.add(d);
+  (void)add_message(dict, "SCHED.HK", kSchedHkMid, MsgKind::kTelemetry, 0, sizeof(SchedHkPacket),
+                    "Scheduler housekeeping: frames, slips, wake-up lateness, per-app execution times", kFields);
 }
 
 }  // namespace fsw

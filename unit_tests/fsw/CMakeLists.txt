@@ -18,3 +18,8 @@ set_tests_properties(fsw_exec_smoke PROPERTIES TIMEOUT 60
 
 # Executive table service end to end with the heartbeat app (EXEC.TABLE_*).
 fsw_add_cpputest(NAME fsw_table_service_tests SOURCES test_table_service.cpp LIBS fsw_core heartbeat_app TIMEOUT 60)
+
+# The generated docs (ICD, tables reference) must match what the code describes.
+add_test(NAME docs_match_the_code
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_generated_docs.sh ${CMAKE_SOURCE_DIR} $<TARGET_FILE:fsw_dict>)
+set_tests_properties(docs_match_the_code PROPERTIES TIMEOUT 60)

@@ -199,3 +199,17 @@ TEST(Dict, WritesJsonAndMarkdown) {
   std::remove(json);
   std::remove(md);
 }
+
+TEST(Dict, AddMessageWithAStaticFieldArrayRegistersEveryField) {
+  // Passing the array itself: the compiler counts it (a pointer overload once took this
+  // call and registered no fields at all).
+  CHECK(fsw::DictStatus::kOk == fsw::add_message(*dict, "TEST.HK", fsw::make_tlm_mid(0x7A), fsw::MsgKind::kTelemetry,
+                                                 0, sizeof(TestTlm), "test telemetry", kTlmFields));
+  const fsw::MessageDesc* d = dict->find_by_name("TEST.HK");
+  CHECK(d != nullptr);
+  CHECK_EQUAL(2u, d->field_count);
+  CHECK(d->fields == kTlmFields);
+  CHECK(fsw::DictStatus::kOk == fsw::add_message(*dict, "TEST.NOOP", fsw::make_cmd_mid(0x7A), fsw::MsgKind::kCommand,
+                                                 0, fsw::kCmdHeaderSize, "no-op"));
+  CHECK_EQUAL(0u, dict->find_by_name("TEST.NOOP")->field_count);
+}

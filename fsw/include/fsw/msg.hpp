@@ -167,7 +167,20 @@ const char* to_string(DictStatus s);
 // One call per message an app describes; fields is a static array owned by the app.
 DictStatus add_message(MessageDictionary& dict, const char* name, MsgId mid, MsgKind kind,
                        std::uint8_t function_code, std::size_t size, const char* description,
-                       const FieldDesc* fields = nullptr, std::size_t field_count = 0);
+                       const FieldDesc* fields, std::size_t field_count);
+// A message without payload fields (no-argument commands).
+inline DictStatus add_message(MessageDictionary& dict, const char* name, MsgId mid, MsgKind kind,
+                              std::uint8_t function_code, std::size_t size, const char* description) {
+  return add_message(dict, name, mid, kind, function_code, size, description, nullptr, 0);
+}
+// A static field array, counted by the compiler (no pointer overload takes this call, so
+// the count cannot silently become 0).
+template <std::size_t N>
+DictStatus add_message(MessageDictionary& dict, const char* name, MsgId mid, MsgKind kind,
+                       std::uint8_t function_code, std::size_t size, const char* description,
+                       const FieldDesc (&fields)[N]) {
+  return add_message(dict, name, mid, kind, function_code, size, description, fields, N);
+}
 
 // Writers for the ground dictionary (JSON) and docs/icd.md (markdown). Not flight path.
 bool write_dictionary_json(const MessageDictionary& dict, const char* path);

@@ -104,7 +104,7 @@ void register_drivers_messages(fsw::MessageDictionary& dict) {
   // Refused descriptions are counted by the dictionary; the executive then does not start us.
   fsw::add_message(dict, "DRIVERS.HK", kDriversHkMid, MsgKind::kTelemetry, 0, sizeof(DriversHkPacket),
                    "Real-driver health: CAN bus state, pose link counters, motor switch (bench and flight only)",
-                   kHk, sizeof kHk / sizeof kHk[0]);
+                   kHk);
   fsw::add_message(dict, "DRIVERS.NOOP", kDriversCmdMid, MsgKind::kCommand, fsw::kFcNoop, sizeof(fsw::CmdHeader),
                    "No-op: counts and raises an INFO event");
   fsw::add_message(dict, "DRIVERS.RESET_COUNTERS", kDriversCmdMid, MsgKind::kCommand, fsw::kFcResetCounters,
