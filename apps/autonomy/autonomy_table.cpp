@@ -59,11 +59,17 @@ const fsw::ParamDesc kParams[] = {
     {"max_draws", P::kInt, "", 1, 64, true, "bounded rejection sampling of vantage points"},
     {"refine_height_m", P::kFloat, "m", 0.3, 5, true, "landing: vantage height above the estimate"},
     {"refine_dwell_s", P::kFloat, "s", 0, 10, true, "time at a vantage point before the next draw"},
+    {"refine_speed_mps", P::kFloat, "m/s", 0, 2, false,
+     "landing: setpoint speed along each leg to the next vantage point (0 = jump; fast hops tilt the views)", 0.0},
     {"max_per_vantage", P::kInt, "", 1, 100, true, "waypoints taken per vantage point (decorrelates the mean)"},
     {"max_view_offset_m", P::kFloat, "m", 0, 2, false,
      "landing: refinement ignores waypoints seen from farther aside (0 = off; views from aside cut the top)", 0.0},
     {"landing_max_dv_mps", P::kFloat, "m/s", 0, 1, false,
      "landing: use a waypoint only if the velocity at its two exposures agrees within this (0 = off)", 0.0},
+    {"landing_max_speed_mps", P::kFloat, "m/s", 0, 2, false,
+     "landing refinement: use a waypoint only if the vehicle's speed at both exposures is within this (0 = off)", 0.0},
+    {"median_xy", P::kBool, "", 0, 1, false,
+     "landing: final lateral estimate = per-axis median of the accepted waypoints (false: their mean)", 0.0},
     {"align_gear_yaw", P::kBool, "", 0, 1, false, "landing: square the gear to the platform's sides before the drop", 0.0},
     {"yaw_tol_rad", P::kFloat, "rad", 0.005, 0.5, false, "landing: the drop waits for the yaw within this of the squared heading", 0.05},
     {"refinement_timeout_s", P::kFloat, "s", 1, 600, true, "refinement phase timeout (-> abort)"},
@@ -144,9 +150,12 @@ bool read_params(const fsw::TableImage& t, AutonomyParams& out, const char** why
   c.refine.max_draws = static_cast<std::uint32_t>(t.get_int("max_draws"));
   c.refine_height_m = t.get_float("refine_height_m");
   c.refine_dwell_s = t.get_float("refine_dwell_s");
+  c.refine_speed_mps = t.get_float("refine_speed_mps", 0.0);
   c.max_per_vantage = static_cast<std::uint32_t>(t.get_int("max_per_vantage"));
   c.max_view_offset_m = t.get_float("max_view_offset_m", 0.0);
   c.landing_max_dv_mps = t.get_float("landing_max_dv_mps", 0.0);
+  c.landing_max_speed_mps = t.get_float("landing_max_speed_mps", 0.0);
+  c.median_xy = t.get_bool("median_xy", false);
   c.align_gear_yaw = t.get_bool("align_gear_yaw", false);
   c.yaw_tol_rad = t.get_float("yaw_tol_rad", 0.05);
   c.refinement_timeout_s = t.get_float("refinement_timeout_s");

@@ -83,6 +83,10 @@ bool StateMachine::config_valid(const AutonomyConfig& c, const char** why) {
     w = "cutoff/sigma inconsistent";
   else if (c.refine.max_draws < 1 || c.refine.max_draws > 64) w = "max_draws out of [1, 64]";
   else if (c.max_per_vantage < 1) w = "max_per_vantage must be >= 1";
+  else if (!(c.refine_speed_mps >= 0 && c.refine_speed_mps <= 2)) w = "refine_speed_mps out of [0, 2]";
+  else if (!(c.landing_max_speed_mps >= 0) ||
+           (c.landing_max_speed_mps > 0 && c.refine_speed_mps > 0 && c.landing_max_speed_mps <= c.refine_speed_mps))
+    w = "landing_max_speed_mps must be 0 (off) or above refine_speed_mps";
   else if (c.v_des_mps <= 0 || c.v_des_mps > 1.0) w = "v_des_mps out of (0, 1]";
   else if (c.radial_tol_m <= 0) w = "radial_tol_m must be > 0";
   else if (c.drop_radial_tol_m <= 0 || c.drop_radial_tol_m > c.radial_tol_m)
@@ -190,7 +194,7 @@ bool StateMachine::command(Command c, const AutonomyInput& in) {
         outcome_ = Outcome::kNone;
         have_final_ = false;
         stats_.reset();
-        z_med_.reset();
+        reset_landing_medians();
         set_sp(in.position_m[0], in.position_m[1], in.position_m[2] + cfg_.takeoff_alt_m, in.yaw_rad);
         enter(Mode::kTakeoff, in, "takeoff command");
         return true;
@@ -199,7 +203,7 @@ bool StateMachine::command(Command c, const AutonomyInput& in) {
     case Command::kStart:
       if (m == Mode::kHold && in.pose_valid && outcome_ != Outcome::kPassed) {
         stats_.reset();
-        z_med_.reset();
+        reset_landing_medians();
         width_.reset();
         height_.reset();
         width_med_.reset();
@@ -272,6 +276,13 @@ void StateMachine::on_waypoint(const VisionWaypoint& w, std::uint64_t now_us) {
     if (m == Mode::kRefinement) last_waypoint_us_ = now_us;  // vision sees the opening: alive
     return;
   }
+  if (cfg_.mission == Mission::kLanding && m == Mode::kRefinement && cfg_.landing_max_speed_mps > 0 &&
+      !slow_pair(w, cfg_.landing_max_speed_mps)) {
+    ++waypoints_ignored_;
+    ++waypoints_fast_;
+    last_waypoint_us_ = now_us;  // vision sees the platform: alive
+    return;
+  }
   if (cfg_.mission == Mission::kLanding && m == Mode::kRefinement && seen_from_aside(w)) {
     ++waypoints_ignored_;
     ++waypoints_aside_;
@@ -285,7 +296,7 @@ void StateMachine::on_waypoint(const VisionWaypoint& w, std::uint64_t now_us) {
   }
   if (seed_only_ && m == Mode::kRefinement) {
     stats_.reset();  // the first near view: the search line's views only seeded the vantage point
-    z_med_.reset();
+    reset_landing_medians();
     reset_platform_yaw();
     seed_only_ = false;
   }
@@ -294,7 +305,11 @@ void StateMachine::on_waypoint(const VisionWaypoint& w, std::uint64_t now_us) {
          w.position_m[2]);
     return;
   }
-  if (cfg_.mission == Mission::kLanding) z_med_.add(w.position_m[2]);
+  if (cfg_.mission == Mission::kLanding) {
+    x_med_.add(w.position_m[0]);
+    y_med_.add(w.position_m[1]);
+    z_med_.add(w.position_m[2]);
+  }
   if (w.has_platform_yaw && std::isfinite(w.platform_yaw_rad)) {
     yaw4_c_ += std::cos(4.0 * w.platform_yaw_rad);
     yaw4_s_ += std::sin(4.0 * w.platform_yaw_rad);
@@ -346,6 +361,13 @@ bool StateMachine::steady_pair(const VisionWaypoint& w, double max_dv_mps) const
   double d2 = 0;
   for (int i = 0; i < 3; ++i) d2 += (vb[i] - va[i]) * (vb[i] - va[i]);
   return std::sqrt(d2) <= max_dv_mps;
+}
+
+bool StateMachine::slow_pair(const VisionWaypoint& w, double max_speed_mps) const {
+  double va[3], vb[3];
+  // An exposure outside the kept history has no known speed: not used.
+  if (w.ref_time_us == 0 || !velocity_at(w.ref_time_us, va) || !velocity_at(w.time_us, vb)) return false;
+  return std::hypot(va[0], va[1]) <= max_speed_mps && std::hypot(vb[0], vb[1]) <= max_speed_mps;
 }
 
 bool StateMachine::gear_yaw(double from_yaw_rad, double& out_rad) const {
@@ -473,7 +495,18 @@ void StateMachine::next_vantage(const AutonomyInput& in) {
   if (cfg_.mission == Mission::kLanding) {
     double xy[2];
     discarded = draw_vantage_xy(stats_, cfg_.refine, rng_, xy);
-    set_sp(xy[0], xy[1], mu[2] + cfg_.refine_height_m, out_.yaw_rad);
+    if (cfg_.refine_speed_mps > 0) {
+      vantage_m_[0] = xy[0];
+      vantage_m_[1] = xy[1];
+      vantage_m_[2] = mu[2] + cfg_.refine_height_m;
+      // Legs join end to end at constant speed; from detection (a search point far ahead) or
+      // far off after a vision loss, the leg starts at the vehicle instead.
+      if (out_.mode != Mode::kRefinement || !arrived(in, cfg_.arrive_tol_m)) {
+        set_sp(in.position_m[0], in.position_m[1], in.position_m[2], out_.yaw_rad);
+      }
+    } else {
+      set_sp(xy[0], xy[1], mu[2] + cfg_.refine_height_m, out_.yaw_rad);
+    }
   } else {
     // Along the wall: tangent is the heading rotated +90 deg; stand off along the normal.
     const double c = std::cos(cfg_.ingress_yaw_rad), s = std::sin(cfg_.ingress_yaw_rad);
@@ -506,6 +539,12 @@ void StateMachine::run_refinement(const AutonomyInput& in) {
       // (pose latency x velocity change) are 5-10 cm off in depth; campaign 30 at 6a5e3fa:
       // median p95 4.5 mm against the mean's 34 mm. Laterally the mean stays (the paper's).
       if (cfg_.mission == Mission::kLanding && z_med_.n() > 0) final_m_[2] = z_med_.median();
+      // Laterally too with median_xy: campaign 20 (seeds 5, 7) with constant-speed legs, per
+      // waypoint p50 5 mm / p95 65 mm; the mean's p95 14-22 mm, the median's 9-10 mm.
+      if (cfg_.mission == Mission::kLanding && cfg_.median_xy && x_med_.n() > 0) {
+        final_m_[0] = x_med_.median();
+        final_m_[1] = y_med_.median();
+      }
       have_final_ = true;
       emit(kEvEstimate, 1, "estimate stable n=%u: %.3f %.3f %.3f", stats_.n(), final_m_[0], final_m_[1], final_m_[2]);
       begin_approach(in);
@@ -536,9 +575,10 @@ void StateMachine::run_refinement(const AutonomyInput& in) {
     next_vantage(in);
     return;
   }
-  if (cfg_.mission == Mission::kIngress) ramp_to_vantage(in);
+  if (cfg_.mission == Mission::kIngress) ramp_to_vantage(in, cfg_.sweep_speed_mps, cfg_.ingress_yaw_rad);
+  else if (ramped_legs()) ramp_to_vantage(in, cfg_.refine_speed_mps, out_.yaw_rad);
   if (!vantage_arrived_ && arrived(in, cfg_.arrive_tol_m) &&
-      (cfg_.mission != Mission::kIngress || hdist(out_.setpoint_m, vantage_m_) < 1e-6)) {
+      (!ramped_legs() || hdist(out_.setpoint_m, vantage_m_) < 1e-6)) {
     vantage_arrived_ = true;
     vantage_arrive_us_ = in.now_us;
   }
@@ -559,9 +599,9 @@ double StateMachine::sweep_cap_m() {
   return std::clamp(cap_m, 0.0, cfg_.sweep_max_m);
 }
 
-void StateMachine::ramp_to_vantage(const AutonomyInput& in) {
+void StateMachine::ramp_to_vantage(const AutonomyInput& in, double speed_mps, double yaw_rad) {
   const double dt_s = in.now_us > last_tick_us_ ? static_cast<double>(in.now_us - last_tick_us_) * 1e-6 : 0.0;
-  const double step_m = cfg_.sweep_speed_mps * std::fmin(dt_s, 0.2);  // a late tick does not jump
+  const double step_m = speed_mps * std::fmin(dt_s, 0.2);  // a late tick does not jump
   double d[3], d2 = 0;
   for (int i = 0; i < 3; ++i) {
     d[i] = vantage_m_[i] - out_.setpoint_m[i];
@@ -569,11 +609,11 @@ void StateMachine::ramp_to_vantage(const AutonomyInput& in) {
   }
   const double dist = std::sqrt(d2);
   if (dist <= step_m) {
-    set_sp(vantage_m_[0], vantage_m_[1], vantage_m_[2], cfg_.ingress_yaw_rad);
+    set_sp(vantage_m_[0], vantage_m_[1], vantage_m_[2], yaw_rad);
     return;
   }
   const double k = step_m / dist;
-  set_sp(out_.setpoint_m[0] + k * d[0], out_.setpoint_m[1] + k * d[1], out_.setpoint_m[2] + k * d[2], cfg_.ingress_yaw_rad);
+  set_sp(out_.setpoint_m[0] + k * d[0], out_.setpoint_m[1] + k * d[1], out_.setpoint_m[2] + k * d[2], yaw_rad);
 }
 
 void StateMachine::begin_approach(const AutonomyInput& in) {

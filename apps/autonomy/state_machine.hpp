@@ -78,6 +78,11 @@ struct AutonomyConfig {
   RefineConfig refine;
   double refine_height_m = 1.0;  // landing: vantage height above the estimate
   double refine_dwell_s = 1.0;   // time at a vantage point before the next draw
+  // Landing: the setpoint moves to each vantage point at this speed (0: it jumps there). A
+  // jump makes the position loop accelerate to 0.3-0.6 m/s and tilt; views taken so are
+  // 60-90 mm off on platforms a/b (campaign 20 at a1a48b3: waypoint error p50 63 mm, 7-14 mm
+  // below 0.1 m/s), where vision_eval's slow constant-speed pass gives 2-8 mm.
+  double refine_speed_mps = 0;
   // Consecutive frames from one vantage point share their errors; at most this many
   // waypoints are taken per vantage point so the mean averages over viewpoints.
   std::uint32_t max_per_vantage = 3;
@@ -93,6 +98,15 @@ struct AutonomyConfig {
   // Landing: like ingress_max_dv_mps, a waypoint is used only if the vehicle velocity at its
   // pair's two exposures agrees within this (0: no check).
   double landing_max_dv_mps = 0;
+  // Landing refinement: a waypoint is used only if the vehicle's horizontal speed at both of
+  // its pair's exposures is at most this (0: no check). Views taken faster are the ones still
+  // off by 60-100 mm with constant-speed legs (campaign 20: the deceleration from the search
+  // line into the first leg).
+  double landing_max_speed_mps = 0;
+  // Landing: the final lateral estimate is the per-axis median of the accepted waypoints
+  // (false: their mean, the paper's). A few views per run are 50-150 mm off (a top cut by the
+  // frame in one of the pair's exposures) while most are within 5 mm: the median ignores them.
+  bool median_xy = false;
   bool align_gear_yaw = false;
   double yaw_tol_rad = 0.05;
   double refinement_timeout_s = 60;
@@ -244,6 +258,9 @@ class StateMachine {
   // Ingress waypoints not used because the velocity changed between the pair's exposures.
   std::uint32_t waypoints_unsteady() const { return waypoints_unsteady_; }
   std::uint32_t waypoints_aside() const { return waypoints_aside_; }
+  // Landing refinement waypoints not used because the vehicle was faster than
+  // landing_max_speed_mps at one of the pair's exposures.
+  std::uint32_t waypoints_fast() const { return waypoints_fast_; }
   // Vehicle velocity at time t (mission clock) from the recent positions, m/s; false when t is
   // outside the kept history.
   bool velocity_at(std::uint64_t t_us, double v_mps[3]) const;
@@ -271,7 +288,10 @@ class StateMachine {
   void run_land_here(const AutonomyInput& in);
   void run_align(const AutonomyInput& in);
   void run_transit(const AutonomyInput& in);
-  void ramp_to_vantage(const AutonomyInput& in);
+  void ramp_to_vantage(const AutonomyInput& in, double speed_mps, double yaw_rad);
+  // Refinement moves the setpoint along a leg to vantage_m_ (ingress always, landing with
+  // refine_speed_mps > 0) instead of jumping to the vantage point.
+  bool ramped_legs() const { return cfg_.mission == Mission::kIngress || cfg_.refine_speed_mps > 0; }
   // Ingress: standoff and largest sweep offset that keep the measured opening in view.
   double sweep_cap_m();
   void next_vantage(const AutonomyInput& in);
@@ -280,6 +300,8 @@ class StateMachine {
   void record_position(const AutonomyInput& in);
   // Ingress: the pair's baseline is free of the pose latency's error (equal velocities).
   bool steady_pair(const VisionWaypoint& w, double max_dv_mps) const;
+  // Landing: horizontal speed at both exposures of the pair within max_speed_mps.
+  bool slow_pair(const VisionWaypoint& w, double max_speed_mps) const;
 
   AutonomyConfig cfg_;
   AutonomyOutput out_;
@@ -288,6 +310,8 @@ class StateMachine {
   ScalarMean width_, height_;
   ScalarMedian width_med_, height_med_;
   ScalarMedian z_med_;  // landing: heights of the accepted waypoints (the final height is their median)
+  ScalarMedian x_med_, y_med_;  // landing: their x and y (the final lateral estimate with median_xy)
+  void reset_landing_medians() { z_med_.reset(); x_med_.reset(); y_med_.reset(); }
   double vantage_m_[3] = {0, 0, 0};  // ingress: sweep target (the setpoint ramps towards it)
   double sweep_side_ = 1.0;          // ingress: side of the mean the next vantage point is on
   double standoff_m_ = 1.5;          // ingress: distance from the wall for this opening's size
@@ -315,6 +339,7 @@ class StateMachine {
   std::uint32_t waypoints_ignored_ = 0;
   std::uint32_t waypoints_unsteady_ = 0;
   std::uint32_t waypoints_aside_ = 0;   // landing refinement: seen from beyond max_view_offset_m
+  std::uint32_t waypoints_fast_ = 0;    // landing refinement: vehicle faster than landing_max_speed_mps
   bool seed_only_ = false;              // landing: the statistics hold only detection waypoints
   // Landing: horizontal distance from the newest recorded vehicle position to the waypoint.
   bool seen_from_aside(const VisionWaypoint& w) const;

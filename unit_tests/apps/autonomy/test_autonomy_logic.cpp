@@ -611,3 +611,144 @@ TEST(StateMachine, FinalHeightIsTheMedianOfTheWaypoints) {
   // The mean would sit ~20 mm low.
   DOUBLES_EQUAL(s.target[2], est[2], 0.005);
 }
+
+// A setpoint that jumps to each vantage point makes the position loop accelerate to 0.3-0.6
+// m/s and tilt, and views taken so were 60-90 mm off on platforms a/b. With refine_speed_mps
+// the setpoint moves along each leg at that speed, from the vehicle (not the search point it
+// was flying to) to the first vantage point and then end to end.
+TEST(StateMachine, LandingRefinementFliesLegsAtTheRefineSpeed) {
+  AutonomyConfig c = landing_cfg();
+  c.refine_speed_mps = 0.1;
+  c.refine_dwell_s = 0.0;
+  c.refine.cutoff_m = 0.2;
+  c.refine.min_sigma_m = 0.12;
+  c.refine.max_sigma_m = 0.15;
+  Sim s(c);
+  s.fly_to_hold();
+  CHECK(s.cmd(Command::kStart));
+  for (int k = 0; k < 2000 && s.sm.mode() == Mode::kDetection; ++k) s.run(0.05);
+  CHECK(s.sm.mode() == Mode::kRefinement);
+  // The first refinement setpoint is where the vehicle is, not the search point ahead.
+  double prev[3] = {s.sm.output().setpoint_m[0], s.sm.output().setpoint_m[1], s.sm.output().setpoint_m[2]};
+  DOUBLES_EQUAL(0.0, std::hypot(prev[0] - s.p[0], prev[1] - s.p[1]), 0.06);
+  double max_step_m = 0, path_m = 0;
+  std::uint64_t t0_us = s.t_us;
+  for (int k = 0; k < 4000 && s.sm.mode() == Mode::kRefinement; ++k) {
+    s.run(0.05);
+    if (s.sm.mode() != Mode::kRefinement) break;
+    const double* sp = s.sm.output().setpoint_m;
+    const double step = std::sqrt((sp[0] - prev[0]) * (sp[0] - prev[0]) + (sp[1] - prev[1]) * (sp[1] - prev[1]) +
+                                  (sp[2] - prev[2]) * (sp[2] - prev[2]));
+    max_step_m = std::fmax(max_step_m, step);
+    path_m += step;
+    for (int i = 0; i < 3; ++i) prev[i] = sp[i];
+  }
+  CHECK(s.sm.mode() == Mode::kApproach);
+  // 0.1 m/s x 50 ms per tick (a jump is 0.1-0.3 m).
+  CHECK_TEXT(max_step_m <= 0.1 * 0.05 + 1e-9, ("largest setpoint step " + std::to_string(max_step_m)).c_str());
+  // ... and it still travels between vantage points (not parked on the mean).
+  const double refine_s = static_cast<double>(s.t_us - t0_us) * 1e-6;
+  CHECK_TEXT(path_m > 0.5 * 0.1 * refine_s, ("path " + std::to_string(path_m)).c_str());
+  double est[3];
+  CHECK(s.sm.final_estimate(est));
+  CHECK(std::hypot(est[0] - s.target[0], est[1] - s.target[1]) < 0.02);
+}
+
+namespace {
+// Refinement in which the vehicle first moves fast (0.5 m/s) with every view 0.1 m off, then
+// slowly (0.05 m/s) with true views; returns the final lateral estimate error.
+double fast_then_slow_refinement(double max_speed_mps, std::uint32_t* fast_out) {
+  AutonomyConfig c = landing_cfg();
+  c.landing_max_speed_mps = max_speed_mps;
+  c.max_per_vantage = 1000;  // the vehicle here does not follow the vantage points
+  Sim s(c);
+  s.wp_noise = 0.002;
+  s.fly_to_hold();
+  CHECK(s.cmd(Command::kStart));
+  for (int k = 0; k < 2000 && s.sm.mode() == Mode::kDetection; ++k) s.run(0.05);
+  CHECK(s.sm.mode() == Mode::kRefinement);
+  s.p[0] = s.target[0] - 0.3;
+  s.p[1] = s.target[1];
+  for (int k = 0; k < 800 && s.sm.mode() == Mode::kRefinement; ++k) {
+    const bool fast = k < 60;
+    s.p[0] += (fast ? 0.5 : 0.05) * 0.05 * (k % 40 < 20 ? 1 : -1);
+    s.t_us += 50000;
+    VisionWaypoint w;
+    w.time_us = s.t_us - 20000;
+    w.ref_time_us = w.time_us - 500000;
+    for (int i = 0; i < 3; ++i) w.position_m[i] = s.target[i] + 0.002 * s.noise.normal();
+    if (fast) w.position_m[0] += 0.1;
+    s.sm.on_waypoint(w, s.t_us);
+    s.sm.tick(s.in());
+  }
+  CHECK(s.sm.mode() == Mode::kApproach);
+  *fast_out = s.sm.waypoints_fast();
+  double est[3];
+  CHECK(s.sm.final_estimate(est));
+  return std::hypot(est[0] - s.target[0], est[1] - s.target[1]);
+}
+}  // namespace
+
+// Views taken while the vehicle moves fast (the deceleration from the search line, a gust)
+// are 60-100 mm off on platforms a/b: with landing_max_speed_mps they are not used.
+TEST(StateMachine, LandingRefinementIgnoresViewsTakenAtSpeed) {
+  std::uint32_t fast = 0;
+  const double err_gated = fast_then_slow_refinement(0.2, &fast);
+  CHECK(fast > 40);
+  CHECK_TEXT(err_gated < 0.01, ("gated estimate error " + std::to_string(err_gated)).c_str());
+  const double err_open = fast_then_slow_refinement(0.0, &fast);
+  CHECK_EQUAL(0u, fast);
+  CHECK_TEXT(err_open > 0.03, ("ungated estimate error " + std::to_string(err_open)).c_str());
+}
+
+TEST(StateMachine, LandingSpeedGateMustLieAboveTheRefineSpeed) {
+  AutonomyConfig c = landing_cfg();
+  c.refine_speed_mps = 0.1;
+  c.landing_max_speed_mps = 0.1;
+  const char* why = nullptr;
+  CHECK_FALSE(StateMachine::config_valid(c, &why));
+  STRCMP_CONTAINS("landing_max_speed_mps", why);
+  c.landing_max_speed_mps = 0.2;
+  CHECK(StateMachine::config_valid(c, &why));
+  c.refine_speed_mps = -0.1;
+  CHECK_FALSE(StateMachine::config_valid(c, &why));
+}
+
+namespace {
+// Refinement where one waypoint in four is 80 mm off in x (a top cut by the frame); returns the
+// final lateral estimate error.
+double lateral_error_with_outliers(bool median_xy) {
+  AutonomyConfig c = landing_cfg();
+  c.median_xy = median_xy;
+  c.refine.eps_horz_m = 0.03;  // converge while the outliers still weigh in the mean
+  Sim s(c);
+  s.fly_to_hold();
+  CHECK(s.cmd(Command::kStart));
+  for (int k = 0; k < 4000 && s.sm.mode() != Mode::kApproach; ++k) {
+    s.t_us += 50000;
+    s.step_vehicle(0.05);
+    if (k % 4 == 0 && std::hypot(s.p[0] - s.target[0], s.p[1] - s.target[1]) < 1.0) {
+      VisionWaypoint w;
+      w.time_us = s.t_us - 20000;
+      for (int i = 0; i < 3; ++i) w.position_m[i] = s.target[i] + 0.001 * s.noise.normal();
+      if ((k / 4) % 4 == 1) w.position_m[0] += 0.08;
+      s.sm.on_waypoint(w, s.t_us);
+    }
+    s.sm.tick(s.in());
+  }
+  CHECK(s.sm.mode() == Mode::kApproach);
+  double est[3];
+  CHECK(s.sm.final_estimate(est));
+  // The approach flies to the final estimate.
+  DOUBLES_EQUAL(est[0], s.sm.output().setpoint_m[0], 1e-9);
+  return std::hypot(est[0] - s.target[0], est[1] - s.target[1]);
+}
+}  // namespace
+
+TEST(StateMachine, WithMedianXyTheFinalLateralEstimateIsTheMedianOfTheWaypoints) {
+  const double err_median = lateral_error_with_outliers(true);
+  CHECK_TEXT(err_median < 0.004, ("median estimate error " + std::to_string(err_median)).c_str());
+  // The mean carries a quarter of the 80 mm.
+  const double err_mean = lateral_error_with_outliers(false);
+  CHECK_TEXT(err_mean > 0.012, ("mean estimate error " + std::to_string(err_mean)).c_str());
+}
