@@ -16,10 +16,12 @@ namespace test_support {
 
 class AppBusRig : public Utest {
  protected:
-  void open_bus() {
+  // event_burst: events let through per app and id before the rate limit (0: the default).
+  void open_bus(std::uint16_t event_burst = 0) {
     sb = new fsw::SoftwareBus();
     fsw::EventConfig ec;
     ec.console = false;
+    if (event_burst > 0) ec.burst = event_burst;
     ev = new fsw::EventService(sb, &clock, ec);
     ev->add_sink(&cap);
     ctx.sb = sb;

@@ -3,56 +3,14 @@
 
 #include <cstring>
 
-#include "app_bus_rig.hpp"
-#include "apps/pose/pose_msgs.hpp"
-#include "autonomy_app.hpp"
-#include "fsw/clock.hpp"
-#include "fsw/event.hpp"
-#include "fsw/sb.hpp"
+#include "autonomy_shell_rig.hpp"
 
 using namespace autonomy;
 
-TEST_GROUP_BASE(AutonomyApp, test_support::AppBusRig) {
-  AutonomyApp* app = nullptr;
-  fsw::PipeId out = fsw::kInvalidPipe;
-  std::uint64_t t_us = 0;
-
-  void setup() override {
-    open_bus();
-    ctx.tables_dir = "tables";
-    app = new AutonomyApp();
-    app->attach(ctx);
-    CHECK(app->init(ctx) == fsw::Status::kOk);
-    sb->create_pipe("T_OUT", 8, out);
-    sb->subscribe_latest(out, kAutonomyStatusMid);
-  }
-  void teardown() override {
-    delete app;
-    close_bus();
-  }
-  void pose(double z, bool valid) {
-    pose::VehicleStatePkt p{};
-    fsw::init_tlm(p, pose::kPoseStateMid);
-    p.position_m[2] = z;
-    p.quat_wxyz[0] = 1;
-    p.flags = valid ? (pose::kFlagValid | pose::kFlagVelocityValid) : pose::kFlagStale;
-    sb->publish(&p, sizeof p);
-  }
-  void send(std::uint8_t fc) {
-    AutonomyNoArgCmd c{};
-    fsw::init_cmd(c, kAutonomyCmdMid, fc);
-    sb->publish(&c, sizeof c);
-  }
-  AutonomyStatusPkt step() {
-    t_us += 50000;
-    clock.advance_to(t_us);
-    app->cycle(t_us);
-    AutonomyStatusPkt s{};
-    alignas(8) std::uint8_t buf[fsw::kMaxPacketSize];
-    std::size_t len = 0;
-    if (sb->receive(out, buf, sizeof buf, len) == fsw::SbStatus::kOk) std::memcpy(&s, buf, sizeof s);
-    return s;
-  }
+TEST_GROUP_BASE(AutonomyApp, test_support::AutonomyShellRig) {
+  void setup() override { open_autonomy(); }
+  void teardown() override { close_autonomy(); }
+  void pose(double z, bool valid) { AutonomyShellRig::pose(0.0, 0.0, z, valid); }
 };
 
 TEST(AutonomyApp, TakeoffCommandArmsMotorsAndClimbs) {

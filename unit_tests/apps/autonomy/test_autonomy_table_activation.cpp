@@ -8,16 +8,10 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <memory>
 #include <sstream>
 #include <string>
 
-#include "apps/pose/pose_msgs.hpp"
-#include "autonomy_app.hpp"
-#include "fsw/clock.hpp"
-#include "fsw/event.hpp"
-#include "fsw/sb.hpp"
-#include "fsw/table.hpp"
+#include "autonomy_shell_rig.hpp"
 
 using namespace autonomy;
 
@@ -39,71 +33,25 @@ std::string with(const std::string& key, const std::string& value) {
 }
 }  // namespace
 
-TEST_GROUP(AutonomyGroundTable) {
-  fsw::LockstepClock clock;
-  std::unique_ptr<fsw::SoftwareBus> sb{new fsw::SoftwareBus()};
-  std::unique_ptr<fsw::EventService> ev;
-  fsw::EventCapture cap;
-  fsw::AppContext ctx;
+TEST_GROUP_BASE(AutonomyGroundTable, test_support::AutonomyShellRig) {
   fsw::TableRegistry tables;
-  std::unique_ptr<AutonomyApp> app;
   fsw::Table* table = nullptr;
-  fsw::PipeId out = fsw::kInvalidPipe;
-  std::uint64_t t_us = 0;
   std::string staged_path = "/tmp/autonomy_ground_" + std::to_string(::getpid()) + ".toml";
 
   void setup() override {
-    fsw::EventConfig ec;
-    ec.console = false;
-    ec.burst = 100;
-    ev.reset(new fsw::EventService(sb.get(), &clock, ec));
-    ev->add_sink(&cap);
-    ctx.sb = sb.get();
-    ctx.events = ev.get();
-    ctx.clock = &clock;
-    ctx.tables_dir = "tables";
-    {
-      fsw::TableRegistrationScope scope(tables, "autonomy");  // as under the executive
-      app.reset(new AutonomyApp());
-    }
-    app->attach(ctx);
-    CHECK(app->init(ctx) == fsw::Status::kOk);
+    open_autonomy(&tables, 100);
     CHECK_EQUAL(1u, tables.size());
     table = tables.table_at(0);
-    sb->create_pipe("T_OUT", 8, out);
-    sb->subscribe_latest(out, kAutonomyStatusMid);
   }
   void teardown() override {
     std::remove(staged_path.c_str());
-    app.reset();
+    close_autonomy();
   }
-  void pose(double z) {
-    pose::VehicleStatePkt p{};
-    fsw::init_tlm(p, pose::kPoseStateMid);
-    p.position_m[2] = z;
-    p.quat_wxyz[0] = 1;
-    p.flags = pose::kFlagValid | pose::kFlagVelocityValid;
-    sb->publish(&p, sizeof p);
-  }
-  void send(std::uint8_t fc) {
-    AutonomyNoArgCmd c{};
-    fsw::init_cmd(c, kAutonomyCmdMid, fc);
-    sb->publish(&c, sizeof c);
-  }
-  AutonomyStatusPkt step() {
-    t_us += 50000;
-    clock.advance_to(t_us);
-    app->cycle(t_us);
-    AutonomyStatusPkt s{};
-    alignas(8) std::uint8_t buf[fsw::kMaxPacketSize];
-    std::size_t len = 0;
-    if (sb->receive(out, buf, sizeof buf, len) == fsw::SbStatus::kOk) std::memcpy(&s, buf, sizeof s);
-    return s;
-  }
+  void pose(double z) { AutonomyShellRig::pose(0.0, 0.0, z); }
   // EXEC.TABLE_LOAD + EXEC.TABLE_ACTIVATE, as the executive's table service does them.
   fsw::TableStatus ground_load(const std::string& text) {
     std::ofstream(staged_path) << text;
-    const fsw::TableStatus st = table->stage(staged_path.c_str(), ev.get(), "autonomy");
+    const fsw::TableStatus st = table->stage(staged_path.c_str(), ev, "autonomy");
     if (st == fsw::TableStatus::kOk) CHECK_TRUE(table->request_activate());
     return st;
   }

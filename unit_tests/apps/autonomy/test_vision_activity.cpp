@@ -4,13 +4,8 @@
 
 #include <cstring>
 
-#include "app_bus_rig.hpp"
-#include "apps/pose/pose_msgs.hpp"
 #include "apps/vision/vision_msgs.hpp"
-#include "autonomy_app.hpp"
-#include "fsw/clock.hpp"
-#include "fsw/event.hpp"
-#include "fsw/sb.hpp"
+#include "autonomy_shell_rig.hpp"
 
 using namespace autonomy;
 
@@ -39,44 +34,15 @@ TEST(VisionNeeded, CommandIsAWellFormedSetActive) {
   CHECK_EQUAL(0, c.active);
 }
 
-TEST_GROUP_BASE(AutonomyVisionActivity, test_support::AppBusRig) {
-  AutonomyApp* app = nullptr;
+TEST_GROUP_BASE(AutonomyVisionActivity, test_support::AutonomyShellRig) {
   fsw::PipeId vis = fsw::kInvalidPipe;
-  std::uint64_t t_us = 0;
 
   void setup() override {
-    open_bus();
-    ctx.tables_dir = "tables";
-    app = new AutonomyApp();
-    app->attach(ctx);
-    CHECK(app->init(ctx) == fsw::Status::kOk);
+    open_autonomy();
     sb->create_pipe("T_VIS", 8, vis);
     sb->subscribe(vis, vision::kCmdMid, 8);
   }
-  void teardown() override {
-    delete app;
-    close_bus();
-  }
-  void pose(double x, double y, double z) {
-    pose::VehicleStatePkt p{};
-    fsw::init_tlm(p, pose::kPoseStateMid);
-    p.position_m[0] = x;
-    p.position_m[1] = y;
-    p.position_m[2] = z;
-    p.quat_wxyz[0] = 1;
-    p.flags = pose::kFlagValid | pose::kFlagVelocityValid;
-    sb->publish(&p, sizeof p);
-  }
-  void send(std::uint8_t fc) {
-    AutonomyNoArgCmd c{};
-    fsw::init_cmd(c, kAutonomyCmdMid, fc);
-    sb->publish(&c, sizeof c);
-  }
-  void step() {
-    t_us += 50000;
-    clock.advance_to(t_us);
-    app->cycle(t_us);
-  }
+  void teardown() override { close_autonomy(); }
   // SET_ACTIVE values sent since the last call, oldest first, as a string ("0", "01", ...).
   std::string sent() {
     std::string s;
