@@ -14,6 +14,16 @@
 namespace sim {
 namespace {
 
+// The per-pixel shading loop is also compiled for AVX2 and picked at load time on x86-64 (GCC
+// function multi-versioning, as the vision detector's kernels): the baseline SSE2 build has no
+// 32-bit lane multiply, which the texel addressing needs. No FMA in either build (GCC's avx2
+// target does not enable it), so both give the same frames bit for bit.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define SIM_HOT_KERNEL __attribute__((target_clones("avx2", "default")))
+#else
+#define SIM_HOT_KERNEL
+#endif
+
 constexpr float kNearM = 0.005f;  // nearest distance along the optical axis that is drawn
 constexpr float kFar = 1e30f;
 constexpr std::size_t kNoisePad = 65536;
@@ -568,10 +578,31 @@ inline v4f fast_log2_v(v4f x) {
   return e + (-0.34484843f * m + 2.02466578f) * m - 0.67487759f;
 }
 
+// Four pixels of a run from index i (geometry, mip level, filtered texel, noise, rounding).
+// Always inlined so it is compiled for whichever target shade_run's clone is built for (a
+// separate function would stay at the baseline ISA).
+template <class Plane>
+__attribute__((always_inline)) inline v4i shade_quad(const Plane& f, const Texture& tex, const float* __restrict rxs,
+                                                     const float* __restrict rys, const float* __restrict noise, long i) {
+  const v4f rx = load4(rxs + i), ry = load4(rys + i);
+  const v4f inv_w = 1.0f / (f.nx * rx + f.ny * ry + f.nz);
+  const v4f t = f.dn * inv_w;
+  const v4f u = t * (f.ax * rx + f.ay * ry + f.az) + f.ka;
+  const v4f v = t * (f.bx * rx + f.by * ry + f.bz) + f.kb;
+  const v4f area = t * t * f.lod_k * inv_w;
+  const v4f area_abs = area < 0.0f ? -area : area;
+  const v4f lod = 0.5f * fast_log2_v(area_abs);
+  v4f val = f.gain * tex.sample4(u, v, lod);
+  if (noise != nullptr) val += load4(noise + i);
+  val = val < 0.0f ? 0.0f : val;
+  val = val > 255.0f ? 255.0f : val;
+  return __builtin_convertvector(val + 0.5f, v4i);
+}
+
 // Shades pixels [xa, xb) of row y, all known to see plane f away from any edge. Geometry
 // (depth, texture coordinates, mip level) and the texture filtering are computed four pixels
 // at a time (Texture::sample4); only the texel reads are per pixel.
-void Renderer::shade_run(const FramePlane& fp, int y, int xa, int xb, std::uint8_t* __restrict out,
+SIM_HOT_KERNEL void Renderer::shade_run(const FramePlane& fp, int y, int xa, int xb, std::uint8_t* __restrict out,
                          const float* __restrict noise) const {
   const FramePlane f = fp;
   const Texture& tex = *f.tex;
@@ -580,31 +611,16 @@ void Renderer::shade_run(const FramePlane& fp, int y, int xa, int xb, std::uint8
   const float* __restrict rys = ray_y_.data();
   // Four pixels from index i: lanes past the run are computed and not stored (the ray and
   // noise tables are padded so those reads stay inside them; sample4 keeps any value in range).
-  auto quad = [&](long i) {
-    const v4f rx = load4(rxs + i), ry = load4(rys + i);
-    const v4f inv_w = 1.0f / (f.nx * rx + f.ny * ry + f.nz);
-    const v4f t = f.dn * inv_w;
-    const v4f u = t * (f.ax * rx + f.ay * ry + f.az) + f.ka;
-    const v4f v = t * (f.bx * rx + f.by * ry + f.bz) + f.kb;
-    const v4f area = t * t * f.lod_k * inv_w;
-    const v4f area_abs = area < 0.0f ? -area : area;
-    const v4f lod = 0.5f * fast_log2_v(area_abs);
-    v4f val = f.gain * tex.sample4(u, v, lod);
-    if (noise != nullptr) val += load4(noise + i);
-    val = val < 0.0f ? 0.0f : val;
-    val = val > 255.0f ? 255.0f : val;
-    return __builtin_convertvector(val + 0.5f, v4i);
-  };
   int x = xa;
   for (; x + 4 <= xb; x += 4) {
     const long i = y * W + x;
-    const v4i q = quad(i);
+    const v4i q = shade_quad(f, tex, rxs, rys, noise, i);
     for (int k = 0; k < 4; ++k) out[i + k] = static_cast<std::uint8_t>(q[k]);
   }
   if (xb - x >= 2) {
     // Two or three left: one partial quad is cheaper than as many scalar pixels.
     const long i = y * W + x;
-    const v4i q = quad(i);
+    const v4i q = shade_quad(f, tex, rxs, rys, noise, i);
     for (int k = 0; k < xb - x; ++k) out[i + k] = static_cast<std::uint8_t>(q[k]);
     return;
   }

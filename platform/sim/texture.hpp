@@ -63,7 +63,8 @@ class Texture {
   // stay per lane. The branches of sample() become lane selects, and the second level is read
   // only when some lane blends. (A NaN lod, which sample() never gets from the renderer, is
   // clamped to a valid level here instead of indexing out of range.)
-  inline v4f sample4(v4f u, v4f v, v4f lod) const {
+  // Always inlined: the renderer's AVX2 clone must get it compiled for its own target.
+  __attribute__((always_inline)) inline v4f sample4(v4f u, v4f v, v4f lod) const {
     const float max_lod = static_cast<float>(levels_ - 1);
     lod = lod < 0.0f ? 0.0f : lod;
     lod = lod > max_lod ? max_lod : lod;
@@ -91,7 +92,7 @@ class Texture {
   }
 
   // bilinear_fixed() on four lanes, each at its own level.
-  inline v4i bilinear_fixed4(v4i l, v4i xf, v4i yf) const {
+  __attribute__((always_inline)) inline v4i bilinear_fixed4(v4i l, v4i xf, v4i yf) const {
     v4i mw, mh, w;
     const std::uint8_t* base[4];
     for (int k = 0; k < 4; ++k) {
