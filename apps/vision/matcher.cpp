@@ -9,6 +9,16 @@ namespace {
 constexpr std::int32_t kBig = 1 << 20;
 }
 
+// The two scans spend their time in 256-bit Hamming distances. The x86-64 baseline has no
+// popcount instruction (GCC calls a libgcc routine per 64-bit word), so the scans are also
+// compiled with POPCNT and picked at load time (GCC function multi-versioning, as the
+// detector's AVX2 kernels). Integer results: both builds give the same matches.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define VISION_MATCH_KERNEL __attribute__((target_clones("popcnt", "default")))
+#else
+#define VISION_MATCH_KERNEL
+#endif
+
 bool Matcher::init(int max_features, const MatcherParams& p) {
   if (max_features < 1 || p.max_hamming < 1 || p.max_hamming > 256 || p.ratio <= 0.f || p.ratio > 1.f) return false;
   p_ = p;
@@ -24,15 +34,18 @@ bool Matcher::init(int max_features, const MatcherParams& p) {
   cell_fill_.assign(cells, 0);
   order_.assign(n, 0);
   cell_of_.assign(n, 0);
+  gx_.assign(n, 0.f);
+  gy_.assign(n, 0.f);
+  gsign_.assign(n, 0);
+  glevel_.assign(n, 0);
+  gdesc_.assign(n * kDescWords, 0);
   return true;
 }
 
-inline void Matcher::consider(const Feature& a, int i, const Feature& b, int j, Best& best) {
-  if (a.sign != b.sign) return;
-  if (std::abs(static_cast<int>(a.level) - static_cast<int>(b.level)) > p_.max_scale_diff) return;
-  ++comparisons_last_;
-  const std::int32_t d = hamming(a, b);
-  // Lowest distance, second lowest (a tie counts as the second), lowest index on ties.
+// Records distance d between a[i] and b[j]: lowest distance, second lowest (a tie counts as
+// the second), lowest index on ties; and the best i for j (i is visited in increasing order,
+// so a strict '<' keeps the lowest i on ties).
+__attribute__((always_inline)) inline void Matcher::note(std::int32_t d, int i, int j, Best& best) {
   if (d < best.b1) {
     best.b2 = best.b1;
     best.b1 = d;
@@ -43,11 +56,17 @@ inline void Matcher::consider(const Feature& a, int i, const Feature& b, int j, 
   } else if (d < best.b2) {
     best.b2 = d;
   }
-  // i is visited in increasing order, so a strict '<' keeps the lowest i on ties.
   if (d < best_b_[j]) { best_b_[j] = d; best_b_idx_[j] = i; }
 }
 
-void Matcher::scan_all(const Feature* fa, int na, const Feature* fb, int nb) {
+__attribute__((always_inline)) inline void Matcher::consider(const Feature& a, int i, const Feature& b, int j, Best& best) {
+  if (a.sign != b.sign) return;
+  if (std::abs(static_cast<int>(a.level) - static_cast<int>(b.level)) > p_.max_scale_diff) return;
+  ++comparisons_last_;
+  note(hamming(a, b), i, j, best);
+}
+
+VISION_MATCH_KERNEL void Matcher::scan_all(const Feature* fa, int na, const Feature* fb, int nb) {
   for (int i = 0; i < na; ++i) {
     Best best{kBig, kBig, -1};
     for (int j = 0; j < nb; ++j) consider(fa[i], i, fb[j], j, best);
@@ -81,37 +100,59 @@ void Matcher::build_grid(const Feature* fb, int nb, float radius_px) {
   for (int c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
   for (int c = 0; c < cells; ++c) cell_fill_[c] = cell_start_[c];
   for (int j = 0; j < nb; ++j) order_[cell_fill_[cell_of_[j]]++] = j;
+  for (int k = 0; k < nb; ++k) {
+    const Feature& f = fb[order_[k]];
+    gx_[k] = f.x;
+    gy_[k] = f.y;
+    gsign_[k] = f.sign;
+    glevel_[k] = f.level;
+    for (int w = 0; w < kDescWords; ++w) gdesc_[static_cast<std::size_t>(k) * kDescWords + w] = f.desc[w];
+  }
 }
 
-void Matcher::scan_grid(const Feature* fa, int na, const Feature* fb, int nb, float radius_px) {
+VISION_MATCH_KERNEL void Matcher::scan_grid(const Feature* fa, int na, const Feature* fb, int nb, float radius_px) {
   build_grid(fb, nb, radius_px);
   const float r2 = radius_px * radius_px;
   // Cell range from a slightly wider square, so float rounding at the gate's rim never
   // drops a candidate the brute-force scan would have compared.
   const float reach = radius_px * 1.001f + 1e-3f;
+  const float* __restrict gx = gx_.data();
+  const float* __restrict gy = gy_.data();
+  const std::int8_t* __restrict gsign = gsign_.data();
+  const std::uint8_t* __restrict glevel = glevel_.data();
+  const std::uint64_t* __restrict gdesc = gdesc_.data();
+  const std::int32_t* __restrict gidx = order_.data();
+  const int max_scale_diff = p_.max_scale_diff;
+  long comparisons = 0;
   for (int i = 0; i < na; ++i) {
     const Feature& a = fa[i];
     Best best{kBig, kBig, -1};
-    // Cells overlapping the gate's square; a cell is >= one radius wide, so at most 3x3.
+    // Cells overlapping the gate's square; a cell is >= one radius wide, so at most 3x3. The
+    // cells cx0..cx1 of one grid row are consecutive in grid order: one stretch per row.
     const int cx0 = std::max(0, static_cast<int>(std::floor((a.x - reach - min_x_) / cell_px_)));
     const int cx1 = std::min(gw_ - 1, static_cast<int>(std::floor((a.x + reach - min_x_) / cell_px_)));
     const int cy0 = std::max(0, static_cast<int>(std::floor((a.y - reach - min_y_) / cell_px_)));
     const int cy1 = std::min(gh_ - 1, static_cast<int>(std::floor((a.y + reach - min_y_) / cell_px_)));
     for (int cy = cy0; cy <= cy1; ++cy) {
-      for (int cx = cx0; cx <= cx1; ++cx) {
-        const int c = cy * gw_ + cx;
-        for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-          const int j = order_[k];
-          const float dx = a.x - fb[j].x, dy = a.y - fb[j].y;
-          if (dx * dx + dy * dy > r2) continue;
-          consider(a, i, fb[j], j, best);
-        }
+      const int k_end = cell_start_[cy * gw_ + cx1 + 1];
+      for (int k = cell_start_[cy * gw_ + cx0]; k < k_end; ++k) {
+        const float dx = a.x - gx[k], dy = a.y - gy[k];
+        if (dx * dx + dy * dy > r2) continue;
+        // consider(), on the grid-order copy (same tests, same order of effects per pair).
+        if (gsign[k] != a.sign) continue;
+        if (std::abs(static_cast<int>(a.level) - static_cast<int>(glevel[k])) > max_scale_diff) continue;
+        ++comparisons;
+        const std::uint64_t* d = gdesc + static_cast<std::size_t>(k) * kDescWords;
+        const std::int32_t dist = __builtin_popcountll(a.desc[0] ^ d[0]) + __builtin_popcountll(a.desc[1] ^ d[1]) +
+                                  __builtin_popcountll(a.desc[2] ^ d[2]) + __builtin_popcountll(a.desc[3] ^ d[3]);
+        note(dist, i, gidx[k], best);
       }
     }
     best_a_[i] = best.b1;
     second_a_[i] = best.b2;
     best_a_idx_[i] = best.bi;
   }
+  comparisons_last_ += comparisons;
   (void)nb;
 }
 

@@ -35,6 +35,7 @@ class Matcher {
   struct Best {
     std::int32_t b1, b2, bi;
   };
+  void note(std::int32_t d, int i, int j, Best& best);
   void consider(const Feature& a, int i, const Feature& b, int j, Best& best);
   void scan_all(const Feature* fa, int na, const Feature* fb, int nb);
   void scan_grid(const Feature* fa, int na, const Feature* fb, int nb, float radius_px);
@@ -47,6 +48,12 @@ class Matcher {
   std::vector<std::int32_t> best_b_, best_b_idx_;             // per feature of b
   // Counting-sort grid of the second set: cell_start_[c]..cell_start_[c+1] index order_.
   std::vector<std::int32_t> cell_start_, cell_fill_, order_, cell_of_;
+  // The second set copied in grid order (struct of arrays): the gate scan then reads each
+  // row of cells as one contiguous stretch instead of chasing order_ into 56-byte features.
+  std::vector<float> gx_, gy_;
+  std::vector<std::int8_t> gsign_;
+  std::vector<std::uint8_t> glevel_;
+  std::vector<std::uint64_t> gdesc_;  // kDescWords per entry
   float cell_px_ = 1.f, min_x_ = 0.f, min_y_ = 0.f;
   int gw_ = 0, gh_ = 0;
 };

@@ -1,6 +1,7 @@
 #include "sil_runner.hpp"
 
 #include <dirent.h>
+#include <malloc.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -149,6 +150,22 @@ struct RunState {
   bool crashed = false;
   std::uint64_t next_trace_us = 0;
 };
+
+// Start-up builds the scenario's textures through OpenCV: a dozen temporary float images of
+// 4-37 MB each. glibc serves blocks that large with fresh mmap()s and trims the heap top on
+// free, so every one of them is faulted in page by page again, which on this virtual machine
+// was half of the start-up time (landing_a: 0.9 s -> 0.5 s wall). Keeping freed memory in the
+// process (blocks up to 32 MB from the heap, no trimming) lets the next image reuse pages that
+// are already mapped. Simulation processes only (fsw --scenario, campaign, benchmarks); the
+// flight build never links this file. Results do not depend on where memory comes from.
+void keep_freed_memory_mapped() {
+  static const bool done = [] {
+    const bool a = mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024) == 1;
+    const bool b = mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024) == 1;
+    return a && b;
+  }();
+  (void)done;  // a refused setting only costs speed
+}
 
 // Process CPU time, all threads (the renderer's helper included), s; 0 if unavailable.
 double process_cpu_s() {
@@ -352,6 +369,7 @@ int run_scenario(const sim::Scenario& sc, const SilOptions& opt, SilReport& out)
   out.scenario = sc.name;
   out.seed = sc.seed;
   out.mission = sc.mission.kind == sim::MissionKind::kIngress ? "ingress" : "landing";
+  keep_freed_memory_mapped();
   const auto wall0 = std::chrono::steady_clock::now();
   const double cpu0_s = process_cpu_s();
   out.start_monotonic_s = std::chrono::duration<double>(wall0.time_since_epoch()).count();

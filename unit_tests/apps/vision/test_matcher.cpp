@@ -1,0 +1,161 @@
+// Matcher: the gated (tracking) scan must give exactly the matches of a brute-force scan with
+// the same gate, whatever the grid layout does to the order candidates are visited in. The
+// reference below is written from the rules in matcher.hpp (sign, scale jump, radius,
+// max_hamming, ratio with ties counting as second best, lowest index on ties, mutual check),
+// not from the implementation.
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include <CppUTest/TestHarness.h>
+
+#include "matcher.hpp"
+
+namespace {
+
+// Small deterministic generator (the test must not depend on the library's random engine).
+struct Lcg {
+  std::uint64_t s;
+  std::uint64_t next() {
+    s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+    return s;
+  }
+  float uniform(float lo, float hi) { return lo + (hi - lo) * static_cast<float>((next() >> 40) & 0xFFFFFF) / 16777216.0f; }
+};
+
+int hamming_ref(const vision::Feature& a, const vision::Feature& b) {
+  int d = 0;
+  for (int w = 0; w < vision::kDescWords; ++w) {
+    std::uint64_t x = a.desc[w] ^ b.desc[w];
+    for (int bit = 0; bit < 64; ++bit) d += static_cast<int>((x >> bit) & 1u);
+  }
+  return d;
+}
+
+// Current-frame features: random positions; descriptors are noisy copies of a few hundred
+// "true" ones so that good, ambiguous and tied matches all occur.
+void make_sets(std::uint64_t seed, int na, int nb, std::vector<vision::Feature>& a, std::vector<vision::Feature>& b) {
+  Lcg g{seed};
+  a.assign(static_cast<std::size_t>(na), vision::Feature{});
+  b.assign(static_cast<std::size_t>(nb), vision::Feature{});
+  for (int j = 0; j < nb; ++j) {
+    vision::Feature& f = b[static_cast<std::size_t>(j)];
+    f.x = g.uniform(24.f, 616.f);
+    f.y = g.uniform(24.f, 456.f);
+    f.sign = (g.next() >> 33) & 1u ? 1 : -1;
+    f.level = static_cast<std::uint8_t>((g.next() >> 35) % 4);
+    for (int w = 0; w < vision::kDescWords; ++w) f.desc[w] = g.next();
+    if (j % 7 == 3 && j > 0) {
+      // Exact duplicate descriptor of a neighbour: forces distance ties.
+      for (int w = 0; w < vision::kDescWords; ++w) f.desc[w] = b[static_cast<std::size_t>(j - 1)].desc[w];
+    }
+  }
+  for (int i = 0; i < na; ++i) {
+    vision::Feature& f = a[static_cast<std::size_t>(i)];
+    const vision::Feature& src = b[static_cast<std::size_t>((i * 5) % nb)];
+    f = src;
+    f.x = src.x + g.uniform(-60.f, 60.f);  // moved by up to 60 px
+    f.y = src.y + g.uniform(-60.f, 60.f);
+    if (i % 11 == 5) f.level = static_cast<std::uint8_t>(std::min(3, src.level + 2));  // scale jump too large
+    const int flips = static_cast<int>((g.next() >> 40) % 50);  // 0..49 bits of noise
+    for (int k = 0; k < flips; ++k) {
+      const int bit = static_cast<int>((g.next() >> 40) % 256);
+      f.desc[bit / 64] ^= 1ULL << (bit % 64);
+    }
+  }
+}
+
+std::vector<vision::Match> brute_force(const std::vector<vision::Feature>& a, const std::vector<vision::Feature>& b,
+                                       const vision::MatcherParams& p, float radius_px) {
+  const int na = static_cast<int>(a.size()), nb = static_cast<int>(b.size());
+  const int big = 1 << 20;
+  std::vector<int> b1(na, big), b2(na, big), bi(na, -1), bb(nb, big), bbi(nb, -1);
+  for (int i = 0; i < na; ++i) {
+    for (int j = 0; j < nb; ++j) {
+      const vision::Feature& fa = a[static_cast<std::size_t>(i)];
+      const vision::Feature& fb = b[static_cast<std::size_t>(j)];
+      const float dx = fa.x - fb.x, dy = fa.y - fb.y;
+      if (dx * dx + dy * dy > radius_px * radius_px) continue;
+      if (fa.sign != fb.sign || std::abs(fa.level - fb.level) > p.max_scale_diff) continue;
+      const int d = hamming_ref(fa, fb);
+      if (d < b1[i]) {
+        b2[i] = b1[i];
+        b1[i] = d;
+        bi[i] = j;
+      } else if (d == b1[i]) {
+        b2[i] = d;
+        bi[i] = std::min(bi[i], j);
+      } else if (d < b2[i]) {
+        b2[i] = d;
+      }
+      if (d < bb[j]) {
+        bb[j] = d;
+        bbi[j] = i;
+      }
+    }
+  }
+  std::vector<vision::Match> out;
+  for (int i = 0; i < na; ++i) {
+    const int j = bi[i];
+    if (j < 0 || b1[i] > p.max_hamming) continue;
+    if (b2[i] < big && static_cast<float>(b1[i]) > p.ratio * static_cast<float>(b2[i])) continue;
+    if (p.mutual && bbi[j] != i) continue;
+    out.push_back(vision::Match{i, j, b1[i]});
+  }
+  return out;
+}
+
+void check_same(const std::vector<vision::Match>& want, const vision::Match* got, int n) {
+  CHECK_EQUAL(static_cast<int>(want.size()), n);
+  for (int k = 0; k < n; ++k) {
+    CHECK_EQUAL(want[static_cast<std::size_t>(k)].a, got[k].a);
+    CHECK_EQUAL(want[static_cast<std::size_t>(k)].b, got[k].b);
+    CHECK_EQUAL(want[static_cast<std::size_t>(k)].dist, got[k].dist);
+  }
+}
+
+}  // namespace
+
+TEST_GROUP(VisionMatcher){};
+
+// The flight table's 144 px gate and the 48 px code default, on 600-feature sets (the table's
+// max_features) with ties and scale jumps: identical matches to the brute-force scan.
+TEST(VisionMatcher, GatedScanEqualsBruteForceWithTheSameGate) {
+  vision::MatcherParams p;
+  p.max_hamming = 60;
+  p.ratio = 0.8f;
+  p.mutual = true;
+  p.max_scale_diff = 1;
+  vision::Matcher m;
+  CHECK_TRUE(m.init(600, p));
+  std::vector<vision::Match> out(600);
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    std::vector<vision::Feature> a, b;
+    make_sets(seed, 600, 600, a, b);
+    for (const float radius : {144.0f, 48.0f}) {
+      const std::vector<vision::Match> want = brute_force(a, b, p, radius);
+      CHECK_TRUE(want.size() > 50);  // the sets do produce matches to compare
+      const int n = m.match(a.data(), 600, b.data(), 600, radius, out.data(), 600);
+      check_same(want, out.data(), n);
+    }
+  }
+}
+
+// Without mutual check and with a tight ratio the bookkeeping of second-best distances and of
+// each current feature's best reference decides more of the result: still identical.
+TEST(VisionMatcher, GatedScanEqualsBruteForceWithoutMutualCheck) {
+  vision::MatcherParams p;
+  p.max_hamming = 80;
+  p.ratio = 0.7f;
+  p.mutual = false;
+  p.max_scale_diff = 0;
+  vision::Matcher m;
+  CHECK_TRUE(m.init(600, p));
+  std::vector<vision::Match> out(600);
+  std::vector<vision::Feature> a, b;
+  make_sets(9, 500, 600, a, b);
+  const std::vector<vision::Match> want = brute_force(a, b, p, 144.0f);
+  CHECK_TRUE(want.size() > 50);
+  const int n = m.match(a.data(), 500, b.data(), 600, 144.0f, out.data(), 600);
+  check_same(want, out.data(), n);
+}
