@@ -9,12 +9,13 @@ namespace {
 constexpr std::int32_t kBig = 1 << 20;
 }
 
-// The two scans spend their time in 256-bit Hamming distances. The x86-64 baseline has no
-// popcount instruction (GCC calls a libgcc routine per 64-bit word), so the scans are also
-// compiled with POPCNT and picked at load time (GCC function multi-versioning, as the
-// detector's AVX2 kernels). Integer results: both builds give the same matches.
+// The two scans spend their time in gate tests and 256-bit Hamming distances. The x86-64
+// baseline has no popcount instruction (GCC calls a libgcc routine per 64-bit word), so the
+// scans are also compiled for AVX2 (which includes POPCNT) and for POPCNT alone, picked at
+// load time (GCC function multi-versioning, as the detector's kernels; no FMA). Every build
+// gives the same matches.
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#define VISION_MATCH_KERNEL __attribute__((target_clones("popcnt", "default")))
+#define VISION_MATCH_KERNEL __attribute__((target_clones("avx2", "popcnt", "default")))
 #else
 #define VISION_MATCH_KERNEL
 #endif
@@ -39,6 +40,7 @@ bool Matcher::init(int max_features, const MatcherParams& p) {
   gsign_.assign(n, 0);
   glevel_.assign(n, 0);
   gdesc_.assign(n * kDescWords, 0);
+  gate_.assign(n, 0);
   return true;
 }
 
@@ -122,6 +124,7 @@ VISION_MATCH_KERNEL void Matcher::scan_grid(const Feature* fa, int na, const Fea
   const std::uint8_t* __restrict glevel = glevel_.data();
   const std::uint64_t* __restrict gdesc = gdesc_.data();
   const std::int32_t* __restrict gidx = order_.data();
+  std::uint8_t* __restrict gate = gate_.data();
   const int max_scale_diff = p_.max_scale_diff;
   long comparisons = 0;
   for (int i = 0; i < na; ++i) {
@@ -134,13 +137,18 @@ VISION_MATCH_KERNEL void Matcher::scan_grid(const Feature* fa, int na, const Fea
     const int cy0 = std::max(0, static_cast<int>(std::floor((a.y - reach - min_y_) / cell_px_)));
     const int cy1 = std::min(gh_ - 1, static_cast<int>(std::floor((a.y + reach - min_y_) / cell_px_)));
     for (int cy = cy0; cy <= cy1; ++cy) {
-      const int k_end = cell_start_[cy * gw_ + cx1 + 1];
-      for (int k = cell_start_[cy * gw_ + cx0]; k < k_end; ++k) {
+      const int k0 = cell_start_[cy * gw_ + cx0], k_end = cell_start_[cy * gw_ + cx1 + 1];
+      // Two passes over the stretch: the gate tests (radius, sign, scale jump) without
+      // branches, which the compiler vectorises (most candidates fail the radius), then the
+      // descriptor distance for those that pass, in the same order as before.
+      for (int k = k0; k < k_end; ++k) {
         const float dx = a.x - gx[k], dy = a.y - gy[k];
-        if (dx * dx + dy * dy > r2) continue;
-        // consider(), on the grid-order copy (same tests, same order of effects per pair).
-        if (gsign[k] != a.sign) continue;
-        if (std::abs(static_cast<int>(a.level) - static_cast<int>(glevel[k])) > max_scale_diff) continue;
+        const int dl = static_cast<int>(a.level) - static_cast<int>(glevel[k]);
+        gate[k - k0] = static_cast<std::uint8_t>((dx * dx + dy * dy <= r2) & (gsign[k] == a.sign) &
+                                                 (dl <= max_scale_diff) & (-dl <= max_scale_diff));
+      }
+      for (int k = k0; k < k_end; ++k) {
+        if (gate[k - k0] == 0) continue;
         ++comparisons;
         const std::uint64_t* d = gdesc + static_cast<std::size_t>(k) * kDescWords;
         const std::int32_t dist = __builtin_popcountll(a.desc[0] ^ d[0]) + __builtin_popcountll(a.desc[1] ^ d[1]) +

@@ -54,6 +54,7 @@ class Matcher {
   std::vector<std::int8_t> gsign_;
   std::vector<std::uint8_t> glevel_;
   std::vector<std::uint64_t> gdesc_;  // kDescWords per entry
+  std::vector<std::uint8_t> gate_;    // per entry of one row stretch: passes radius, sign, scale
   float cell_px_ = 1.f, min_x_ = 0.f, min_y_ = 0.f;
   int gw_ = 0, gh_ = 0;
 };
