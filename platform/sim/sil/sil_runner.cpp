@@ -2,6 +2,7 @@
 
 #include <dirent.h>
 #include <malloc.h>
+#include <sys/mman.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -156,13 +157,27 @@ struct RunState {
 // free, so every one of them is faulted in page by page again, which on this virtual machine
 // was half of the start-up time (landing_a: 0.9 s -> 0.5 s wall). Keeping freed memory in the
 // process (blocks up to 32 MB from the heap, no trimming) lets the next image reuse pages that
-// are already mapped. Simulation processes only (fsw --scenario, campaign, benchmarks); the
-// flight build never links this file. Results do not depend on where memory comes from.
+// are already mapped. The heap is then grown once by a large pad and that range advised for
+// transparent huge pages (this machine's THP mode is "madvise"), so first touches fault 2 MB
+// at a time instead of 4 KB (27k -> about 6k faults for landing_a's start-up). Simulation
+// processes only (fsw --scenario, campaign, benchmarks); the flight build never links this
+// file. Results do not depend on where memory comes from; every step is best effort.
 void keep_freed_memory_mapped() {
   static const bool done = [] {
-    const bool a = mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024) == 1;
-    const bool b = mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024) == 1;
-    return a && b;
+    constexpr std::size_t kPad = 512u * 1024u * 1024u;    // virtual: pages are touched lazily
+    constexpr std::size_t kProbe = 24u * 1024u * 1024u;  // under the mmap threshold: from the heap
+    bool ok = mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024) == 1;
+    ok = mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024) == 1 && ok;
+    ok = mallopt(M_TOP_PAD, static_cast<int>(kPad)) == 1 && ok;
+    void* probe = std::malloc(kProbe);  // grows the heap by kProbe + kPad unless its top is free
+    if (probe != nullptr) {
+      const std::uintptr_t page = 4096u;
+      const std::uintptr_t lo = (reinterpret_cast<std::uintptr_t>(probe) + page - 1) & ~(page - 1);
+      const std::uintptr_t hi = reinterpret_cast<std::uintptr_t>(sbrk(0)) & ~(page - 1);
+      if (hi > lo) ok = madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE) == 0 && ok;
+      std::free(probe);
+    }
+    return ok;
   }();
   (void)done;  // a refused setting only costs speed
 }
