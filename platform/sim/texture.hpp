@@ -74,7 +74,11 @@ class Texture {
     v4f f = (lod - __builtin_convertvector(l0, v4f) - 0.3f) * 2.5f;
     f = (l0 + 1 >= levels_) ? 0.0f : f;
     v4f s;
-    for (int k = 0; k < 4; ++k) s[k] = scale_[l0[k]] * 256.0f;
+    if (same_level(l0)) {
+      s = v4f{} + scale_[l0[0]] * 256.0f;  // the usual case: one table read, broadcast
+    } else {
+      for (int k = 0; k < 4; ++k) s[k] = scale_[l0[k]] * 256.0f;
+    }
     const v4i xf = __builtin_convertvector(u * s, v4i) - 128;
     const v4i yf = __builtin_convertvector(v * s, v4i) - 128;
     const v4i ai = bilinear_fixed4(l0, xf, yf);
@@ -91,27 +95,49 @@ class Texture {
     return r;
   }
 
+  __attribute__((always_inline)) static bool same_level(v4i l) { return ((l[0] ^ l[1]) | (l[0] ^ l[2]) | (l[0] ^ l[3])) == 0; }
+
   // bilinear_fixed() on four lanes, each at its own level.
   __attribute__((always_inline)) inline v4i bilinear_fixed4(v4i l, v4i xf, v4i yf) const {
     v4i mw, mh, w;
-    const std::uint8_t* base[4];
-    for (int k = 0; k < 4; ++k) {
-      mw[k] = mask_w_[l[k]];
-      mh[k] = mask_h_[l[k]];
-      w[k] = w_[l[k]];
-      base[k] = data_.data() + offset_[l[k]];
-    }
-    const v4i ix = (xf >> 8) & mw, iy = (yf >> 8) & mh;
-    const v4i ax = xf & 255, ay = yf & 255;
-    const v4i ix1 = (ix + 1) & mw, iy1 = (iy + 1) & mh;
-    const v4i r0 = iy * w, r1 = iy1 * w;
     v4i t00, t10, t01, t11;
-    for (int k = 0; k < 4; ++k) {
-      t00[k] = base[k][r0[k] + ix[k]];
-      t10[k] = base[k][r0[k] + ix1[k]];
-      t01[k] = base[k][r1[k] + ix[k]];
-      t11[k] = base[k][r1[k] + ix1[k]];
+    if (same_level(l)) {
+      // All four lanes on one level (the usual case: the level follows the footprint, which
+      // changes slowly along a row): the level's constants are read once and broadcast.
+      const int L = l[0];
+      mw = v4i{} + mask_w_[L];
+      mh = v4i{} + mask_h_[L];
+      w = v4i{} + w_[L];
+      const std::uint8_t* base = data_.data() + offset_[L];
+      const v4i ix = (xf >> 8) & mw, iy = (yf >> 8) & mh;
+      const v4i ix1 = (ix + 1) & mw, iy1 = (iy + 1) & mh;
+      const v4i r0 = iy * w, r1 = iy1 * w;
+      const v4i o00 = r0 + ix, o10 = r0 + ix1, o01 = r1 + ix, o11 = r1 + ix1;
+      for (int k = 0; k < 4; ++k) {
+        t00[k] = base[o00[k]];
+        t10[k] = base[o10[k]];
+        t01[k] = base[o01[k]];
+        t11[k] = base[o11[k]];
+      }
+    } else {
+      const std::uint8_t* base[4];
+      for (int k = 0; k < 4; ++k) {
+        mw[k] = mask_w_[l[k]];
+        mh[k] = mask_h_[l[k]];
+        w[k] = w_[l[k]];
+        base[k] = data_.data() + offset_[l[k]];
+      }
+      const v4i ix = (xf >> 8) & mw, iy = (yf >> 8) & mh;
+      const v4i ix1 = (ix + 1) & mw, iy1 = (iy + 1) & mh;
+      const v4i r0 = iy * w, r1 = iy1 * w;
+      for (int k = 0; k < 4; ++k) {
+        t00[k] = base[k][r0[k] + ix[k]];
+        t10[k] = base[k][r0[k] + ix1[k]];
+        t01[k] = base[k][r1[k] + ix[k]];
+        t11[k] = base[k][r1[k] + ix1[k]];
+      }
     }
+    const v4i ax = xf & 255, ay = yf & 255;
     const v4i top = (t00 << 8) + ax * (t10 - t00);
     const v4i bot = (t01 << 8) + ax * (t11 - t01);
     return (top << 8) + ay * (bot - top);
