@@ -101,11 +101,15 @@ const fsw::ParamDesc kParams[] = {
     {"sweep_min_m", P::kFloat, "m", 0, 2, false, "ingress refinement: least along-wall offset of a vantage point", 0.12},
     {"sweep_max_m", P::kFloat, "m", 0, 2, false, "ingress refinement: largest along-wall offset (opening stays in view)", 0.25},
     {"sweep_speed_mps", P::kFloat, "m/s", 0.05, 2, false, "ingress refinement: setpoint speed along the wall", 0.25},
+    {"search_speed_mps", P::kFloat, "m/s", 0, 2, false,
+     "ingress detection: setpoint speed along the search line (0 = jump to each search point)", 0.0},
     {"view_tan_half_w", P::kFloat, "", 0.05, 5, false, "ingress: forward camera half image width / fx", 0.48},
     {"view_tan_half_h", P::kFloat, "", 0.05, 5, false, "ingress: forward camera half image height / fy", 0.36},
     {"view_margin_m", P::kFloat, "m", 0, 2, false, "ingress: wall kept in view around the opening", 0.12},
     {"ingress_max_dv_mps", P::kFloat, "m/s", 0.005, 1, false,
      "ingress: waypoint used only if the velocity at its two exposures agrees within this (pose latency)", 0.15},
+    {"ingress_max_range_m", P::kFloat, "m", 0, 50, false,
+     "ingress: waypoints farther ahead of the vehicle than this are not on the wall and are dropped (0 = off)", 0.0},
     {"hk_period_us", P::kInt, "us", 100000, 10000000, false, "housekeeping period", 1000000},
 };
 const fsw::CrossRule kRules[] = {
@@ -187,10 +191,12 @@ bool read_params(const fsw::TableImage& t, AutonomyParams& out, const char** why
   c.sweep_min_m = t.get_float("sweep_min_m", 0.12);
   c.sweep_max_m = t.get_float("sweep_max_m", 0.25);
   c.sweep_speed_mps = t.get_float("sweep_speed_mps", 0.25);
+  c.search_speed_mps = t.get_float("search_speed_mps", 0.0);
   c.view_tan_half_w = t.get_float("view_tan_half_w", 0.48);
   c.view_tan_half_h = t.get_float("view_tan_half_h", 0.36);
   c.view_margin_m = t.get_float("view_margin_m", 0.12);
   c.ingress_max_dv_mps = t.get_float("ingress_max_dv_mps", 0.15);
+  c.ingress_max_range_m = t.get_float("ingress_max_range_m", 0.0);
   out.hk_period_us = static_cast<std::uint64_t>(t.get_int("hk_period_us", 1000000));
   return StateMachine::config_valid(c, why);
 }

@@ -114,4 +114,22 @@ double draw_vantage_along(double variance_m2, const RefineConfig& cfg, Rng& rng,
   return 0.0;
 }
 
+bool step_toward(double sp_m[3], const double target_m[3], double step_m) {
+  double d[3], d2 = 0;
+  for (int i = 0; i < 3; ++i) {
+    d[i] = target_m[i] - sp_m[i];
+    d2 += d[i] * d[i];
+  }
+  const double dist = std::sqrt(d2);
+  if (!std::isfinite(dist)) return false;
+  if (dist <= step_m) {
+    for (int i = 0; i < 3; ++i) sp_m[i] = target_m[i];
+    return true;
+  }
+  if (!(step_m > 0)) return false;
+  const double k = step_m / dist;
+  for (int i = 0; i < 3; ++i) sp_m[i] += k * d[i];
+  return false;
+}
+
 }  // namespace autonomy

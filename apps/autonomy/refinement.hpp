@@ -80,4 +80,8 @@ std::uint32_t draw_vantage_xy(const WaypointStats& st, const RefineConfig& cfg, 
 // One-dimensional version along a unit direction (ingress: along the wall).
 double draw_vantage_along(double variance_m2, const RefineConfig& cfg, Rng& rng, std::uint32_t* discarded);
 
+// Moves sp_m towards target_m by at most step_m (a setpoint flown at a set speed); true when
+// sp_m is then at the target. A non-finite or negative step leaves sp_m where it is.
+bool step_toward(double sp_m[3], const double target_m[3], double step_m);
+
 }  // namespace autonomy

@@ -105,6 +105,8 @@ bool StateMachine::config_valid(const AutonomyConfig& c, const char** why) {
   else if (c.sweep_min_m < 0 || c.sweep_max_m < c.sweep_min_m || c.sweep_speed_mps <= 0 || c.sweep_speed_mps > 2)
     w = "ingress sweep invalid (0 <= sweep_min_m <= sweep_max_m, speed in (0, 2])";
   else if (!(c.ingress_max_dv_mps > 0)) w = "ingress_max_dv_mps must be > 0";
+  else if (!(c.search_speed_mps >= 0 && c.search_speed_mps <= 2)) w = "search_speed_mps out of [0, 2]";
+  else if (!(c.ingress_max_range_m >= 0 && c.ingress_max_range_m <= 50)) w = "ingress_max_range_m out of [0, 50]";
   else if (!(c.view_tan_half_w > 0.05 && c.view_tan_half_w < 5 && c.view_tan_half_h > 0.05 && c.view_tan_half_h < 5) ||
            c.view_margin_m < 0)
     w = "ingress view geometry invalid";
@@ -208,6 +210,7 @@ bool StateMachine::command(Command c, const AutonomyInput& in) {
         height_.reset();
         width_med_.reset();
         height_med_.reset();
+        reset_ingress_edges();
         sweep_side_ = 1.0;
         seed_only_ = false;
         reset_platform_yaw();
@@ -218,6 +221,8 @@ bool StateMachine::command(Command c, const AutonomyInput& in) {
         search_idx_ = 0;
         set_sp(cfg_.search_m[0][0], cfg_.search_m[0][1], cfg_.search_m[0][2],
                cfg_.mission == Mission::kIngress ? cfg_.ingress_yaw_rad : cfg_.search_yaw_rad);
+        // A search flown at a set speed starts at the vehicle (run_detection moves it on).
+        if (ramped_search()) set_sp(in.position_m[0], in.position_m[1], in.position_m[2], cfg_.ingress_yaw_rad);
         enter(Mode::kDetection, in, "start command");
         return true;
       }
@@ -265,6 +270,13 @@ void StateMachine::on_waypoint(const VisionWaypoint& w, std::uint64_t now_us) {
   if (cfg_.mission == Mission::kIngress && !w.has_size) {
     ++waypoints_ignored_;
     if (m == Mode::kRefinement) last_waypoint_us_ = now_us;  // vision sees the opening: alive
+    return;
+  }
+  if (cfg_.mission == Mission::kIngress && !ingress_in_range(w)) {
+    ++waypoints_ignored_;
+    ++waypoints_out_of_range_;
+    emit(kEvWaypointRejected, 1, "opening waypoint not on a wall in range (%.2f %.2f %.2f)", w.position_m[0],
+         w.position_m[1], w.position_m[2]);
     return;
   }
   // A pose-latency error in the pair's baseline is latency x velocity change: depth scale,
@@ -320,6 +332,7 @@ void StateMachine::on_waypoint(const VisionWaypoint& w, std::uint64_t now_us) {
     height_.add(w.height_m);
     width_med_.add(w.width_m);
     height_med_.add(w.height_m);
+    if (cfg_.mission == Mission::kIngress) add_ingress_edges(w);
   }
   last_waypoint_us_ = now_us;
   new_waypoint_ = true;
@@ -352,6 +365,45 @@ bool StateMachine::velocity_at(std::uint64_t t_us, double v[3]) const {
   const double dt_s = static_cast<double>(b->t_us - a->t_us) * 1e-6;
   for (int i = 0; i < 3; ++i) v[i] = (b->p_m[i] - a->p_m[i]) / dt_s;
   return true;
+}
+
+void StateMachine::add_ingress_edges(const VisionWaypoint& w) {
+  const double c = std::cos(cfg_.ingress_yaw_rad), s = std::sin(cfg_.ingress_yaw_rad);
+  const double along_m = -s * w.position_m[0] + c * w.position_m[1];  // wall tangent: heading + 90 deg
+  edge_lo_.add(along_m - 0.5 * w.width_m);
+  edge_hi_.add(along_m + 0.5 * w.width_m);
+  edge_bottom_.add(w.position_m[2] - 0.5 * w.height_m);
+  edge_top_.add(w.position_m[2] + 0.5 * w.height_m);
+  depth_med_.add(c * w.position_m[0] + s * w.position_m[1]);
+}
+
+bool StateMachine::ingress_edge_centre(double out_m[3]) const {
+  if (edge_lo_.n() == 0) return false;
+  const double c = std::cos(cfg_.ingress_yaw_rad), s = std::sin(cfg_.ingress_yaw_rad);
+  const double along_m = 0.5 * (edge_lo_.median() + edge_hi_.median()), depth_m = depth_med_.median();
+  out_m[0] = c * depth_m - s * along_m;
+  out_m[1] = s * depth_m + c * along_m;
+  out_m[2] = 0.5 * (edge_bottom_.median() + edge_top_.median());
+  return true;
+}
+
+double StateMachine::opening_width_m() const {
+  if (cfg_.ingress_edge_median && edge_lo_.n() > 0) return edge_hi_.median() - edge_lo_.median();
+  return width_med_.median();
+}
+
+double StateMachine::opening_height_m() const {
+  if (cfg_.ingress_edge_median && edge_lo_.n() > 0) return edge_top_.median() - edge_bottom_.median();
+  return height_med_.median();
+}
+
+bool StateMachine::ingress_in_range(const VisionWaypoint& w) const {
+  if (!(cfg_.ingress_max_range_m > 0)) return true;
+  if (pos_n_ == 0) return false;  // no vehicle position yet: nothing to measure the range from
+  const PosSample& s = pos_[(pos_head_ + kPosRing - 1) % kPosRing];
+  const double ahead_m = (w.position_m[0] - s.p_m[0]) * std::cos(cfg_.ingress_yaw_rad) +
+                         (w.position_m[1] - s.p_m[1]) * std::sin(cfg_.ingress_yaw_rad);
+  return ahead_m > 0 && ahead_m <= cfg_.ingress_max_range_m;
 }
 
 bool StateMachine::steady_pair(const VisionWaypoint& w, double max_dv_mps) const {
@@ -482,6 +534,16 @@ void StateMachine::run_detection(const AutonomyInput& in) {
     enter(Mode::kHold, in, "no target");
     return;
   }
+  if (ramped_search()) {
+    // The vehicle trails the moving setpoint by less than arrive_tol_m, so a search point is
+    // reached only when the setpoint is on it and the vehicle has caught up.
+    const double dt_s = in.now_us > last_tick_us_ ? static_cast<double>(in.now_us - last_tick_us_) * 1e-6 : 0.0;
+    double sp[3] = {out_.setpoint_m[0], out_.setpoint_m[1], out_.setpoint_m[2]};
+    const bool at_point = step_toward(sp, cfg_.search_m[search_idx_], cfg_.search_speed_mps * std::fmin(dt_s, 0.2));
+    set_sp(sp[0], sp[1], sp[2], out_.yaw_rad);
+    if (at_point && arrived(in, cfg_.arrive_tol_m)) search_idx_ = (search_idx_ + 1) % cfg_.search_count;
+    return;
+  }
   if (arrived(in, cfg_.arrive_tol_m)) {
     search_idx_ = (search_idx_ + 1) % cfg_.search_count;
     const double* p = cfg_.search_m[search_idx_];
@@ -545,6 +607,7 @@ void StateMachine::run_refinement(const AutonomyInput& in) {
         final_m_[0] = x_med_.median();
         final_m_[1] = y_med_.median();
       }
+      if (cfg_.mission == Mission::kIngress && cfg_.ingress_edge_median) (void)ingress_edge_centre(final_m_);
       have_final_ = true;
       emit(kEvEstimate, 1, "estimate stable n=%u: %.3f %.3f %.3f", stats_.n(), final_m_[0], final_m_[1], final_m_[2]);
       begin_approach(in);
@@ -589,10 +652,11 @@ void StateMachine::run_refinement(const AutonomyInput& in) {
 
 double StateMachine::sweep_cap_m() {
   // Until a size is measured, assume the opening just fills the configured sweep.
-  const double w_m = width_med_.n() > 0 ? width_med_.median() : 0.0;
-  const double h_m = height_med_.n() > 0 ? height_med_.median() : 0.0;
+  const double w_m = width_med_.n() > 0 ? opening_width_m() : 0.0;
+  const double h_m = height_med_.n() > 0 ? opening_height_m() : 0.0;
   const double need_w = (0.5 * w_m + cfg_.view_margin_m + cfg_.sweep_min_m) / cfg_.view_tan_half_w;
-  const double need_h = (0.5 * h_m + cfg_.view_margin_m) / cfg_.view_tan_half_h;
+  const double need_h = std::fmax((0.5 * h_m + cfg_.view_margin_m) / cfg_.view_tan_half_h,
+                                  0.5 * h_m / (kMaxViewFill * cfg_.view_tan_half_h));
   // Bounded: a bad size cannot send the vehicle far from the wall (at most twice the table's).
   standoff_m_ = std::fmin(std::fmax(cfg_.wall_standoff_m + backoff_m_, std::fmax(need_w, need_h)), 2.0 * cfg_.wall_standoff_m);
   const double cap_m = standoff_m_ * cfg_.view_tan_half_w - 0.5 * w_m - cfg_.view_margin_m;
@@ -631,7 +695,7 @@ void StateMachine::begin_approach(const AutonomyInput& in) {
   }
   const double need_w = cfg_.vehicle_width_m + 2 * cfg_.fit_margin_m;
   const double need_h = cfg_.vehicle_height_m + 2 * cfg_.fit_margin_m;
-  const double w_m = width_med_.median(), h_m = height_med_.median();
+  const double w_m = opening_width_m(), h_m = opening_height_m();
   if (width_med_.n() == 0 || w_m < need_w || h_m < need_h) {
     emit(kEvNoFit, 2, "opening %.3f x %.3f m (median of %u) < needed %.3f x %.3f m", w_m, h_m, width_med_.n(), need_w,
          need_h);

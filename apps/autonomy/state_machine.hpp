@@ -147,6 +147,12 @@ struct AutonomyConfig {
   double sweep_min_m = 0.12;
   double sweep_max_m = 0.25;
   double sweep_speed_mps = 0.25;
+  // Ingress detection: the setpoint moves along the search line at this speed (0: it jumps to
+  // each search point and the position loop flies there at control's 1 m/s). At 1 m/s and
+  // 10 Hz vision the wall moves ~37 px between processed frames and too few features stay
+  // tracked across the opening for a block of outliers (campaign seed 8: 4 of 27 fitting
+  // openings never detected; at 0.3 m/s 2 of those 4 passed).
+  double search_speed_mps = 0;
   // Forward camera's view per metre of range (tan of half the field of view, = half the image
   // size / focal length) and the wall kept in view around the opening: the standoff grows and
   // the sweep shrinks so that the measured opening and its frame stay in the image.
@@ -159,6 +165,20 @@ struct AutonomyConfig {
   // Ingress waypoints are used only when the vehicle's velocity at the two exposures agrees
   // within this.
   double ingress_max_dv_mps = 0.15;
+  // Ingress: an opening waypoint farther ahead of the vehicle (along the heading) than this is
+  // not on the wall in front of it and is dropped (0: off). Vision once took the room's back
+  // wall behind a 0.93 m opening for the wall and put the opening 4.7 m ahead, 2.9 m behind
+  // the real wall: the vantage point in front of it was past the wall (campaign seed 8 run 4).
+  double ingress_max_range_m = 0;
+  // Ingress: the opening's centre and size come from the median of each edge's position over
+  // the accepted waypoints (left/right along the wall, top/bottom in height; the depth is the
+  // median along the heading) instead of the mean centre and the median width/height. A view
+  // with one edge on the room behind the opening shrinks the box from that side only (always
+  // inwards: 10-60 px in ~10 % of views per edge, ingress_eval --verbose); it moves the mean
+  // centre by half the error and, taking one of two edges, pulls the width/height median low
+  // (campaign seed 8 run 11: 0.571 m opening measured 0.528 m high and refused). Not a table
+  // key: false only in the tests of the old rule.
+  bool ingress_edge_median = true;
 };
 
 // Median of up to kCap samples (opening width/height): a few frames with an edge on the
@@ -249,14 +269,15 @@ class StateMachine {
   const ScalarMean& width() const { return width_; }
   const ScalarMean& height() const { return height_; }
   // Ingress: the measured opening size the fit check uses (median of the accepted waypoints).
-  double opening_width_m() const { return width_med_.median(); }
-  double opening_height_m() const { return height_med_.median(); }
+  double opening_width_m() const;
+  double opening_height_m() const;
   // Final estimate frozen at the end of refinement (valid once approach started).
   bool final_estimate(double out_m[3]) const;
   std::uint64_t mode_entry_us() const { return mode_entry_us_; }
   std::uint32_t waypoints_ignored() const { return waypoints_ignored_; }
   // Ingress waypoints not used because the velocity changed between the pair's exposures.
   std::uint32_t waypoints_unsteady() const { return waypoints_unsteady_; }
+  std::uint32_t waypoints_out_of_range() const { return waypoints_out_of_range_; }
   std::uint32_t waypoints_aside() const { return waypoints_aside_; }
   // Landing refinement waypoints not used because the vehicle was faster than
   // landing_max_speed_mps at one of the pair's exposures.
@@ -292,6 +313,11 @@ class StateMachine {
   // Refinement moves the setpoint along a leg to vantage_m_ (ingress always, landing with
   // refine_speed_mps > 0) instead of jumping to the vantage point.
   bool ramped_legs() const { return cfg_.mission == Mission::kIngress || cfg_.refine_speed_mps > 0; }
+  // Ingress: the waypoint lies ahead of the newest vehicle position along the heading, no
+  // farther than ingress_max_range_m.
+  bool ingress_in_range(const VisionWaypoint& w) const;
+  // Ingress detection flies the search line at search_speed_mps (a moving setpoint).
+  bool ramped_search() const { return cfg_.mission == Mission::kIngress && cfg_.search_speed_mps > 0; }
   // Ingress: standoff and largest sweep offset that keep the measured opening in view.
   double sweep_cap_m();
   void next_vantage(const AutonomyInput& in);
@@ -309,6 +335,13 @@ class StateMachine {
   WaypointStats stats_;
   ScalarMean width_, height_;
   ScalarMedian width_med_, height_med_;
+  // Ingress: each edge's position (along the wall tangent, or height) and the depth along the
+  // heading, per accepted waypoint with a size (ingress_edge_median).
+  ScalarMedian edge_lo_, edge_hi_, edge_bottom_, edge_top_, depth_med_;
+  void reset_ingress_edges() { edge_lo_.reset(); edge_hi_.reset(); edge_bottom_.reset(); edge_top_.reset(); depth_med_.reset(); }
+  void add_ingress_edges(const VisionWaypoint& w);
+  // Centre from the edge medians; false without any sized waypoint.
+  bool ingress_edge_centre(double out_m[3]) const;
   ScalarMedian z_med_;  // landing: heights of the accepted waypoints (the final height is their median)
   ScalarMedian x_med_, y_med_;  // landing: their x and y (the final lateral estimate with median_xy)
   void reset_landing_medians() { z_med_.reset(); x_med_.reset(); y_med_.reset(); }
@@ -319,6 +352,11 @@ class StateMachine {
   // A vision loss in ingress refinement backs off this far from the wall: an opening larger
   // than first measured (a partial box at detection) may not fit the view at the standoff.
   static constexpr double kVisionLossBackoffM = 0.4;
+  // Ingress: the opening fills at most this fraction of the view's height. A large opening in
+  // a sparsely textured wall otherwise out-features the wall (the room behind it becomes the
+  // dominant plane) and is not found: ingress_eval on a 0.93 m opening in a 0.74-contrast
+  // gravel wall, detected in 1/12 views at 1.8 m (fill 0.72), 7/12 at 2.2 m, 12/12 at 2.6 m.
+  static constexpr double kMaxViewFill = 0.55;
   Rng rng_;
   std::uint64_t mode_entry_us_ = 0;
   std::uint64_t last_tick_us_ = 0;
@@ -338,6 +376,7 @@ class StateMachine {
   bool drop_ok_ = false;
   std::uint32_t waypoints_ignored_ = 0;
   std::uint32_t waypoints_unsteady_ = 0;
+  std::uint32_t waypoints_out_of_range_ = 0;  // ingress: beyond ingress_max_range_m ahead (or behind)
   std::uint32_t waypoints_aside_ = 0;   // landing refinement: seen from beyond max_view_offset_m
   std::uint32_t waypoints_fast_ = 0;    // landing refinement: vehicle faster than landing_max_speed_mps
   bool seed_only_ = false;              // landing: the statistics hold only detection waypoints

@@ -6,6 +6,28 @@
 
 namespace vision {
 
+bool opening_behind_plane(const Point2* x1, const Point2* x2, const std::uint8_t* mask, int n, const Eigen::Matrix3d& R,
+                          const Eigen::Vector3d& T, const CamPlane& wall, double depth_tol_frac, double min_behind_frac,
+                          int* behind_out, int* front_out) {
+  int behind = 0, front = 0;
+  for (int i = 0; i < n; ++i) {  // bounded: the pairs
+    if (!mask[i]) continue;
+    // z2 b - z1 R a = T, least squares in (z2, z1).
+    const Eigen::Vector3d b(x2[i].x, x2[i].y, 1.0), ra = R * Eigen::Vector3d(x1[i].x, x1[i].y, 1.0);
+    const double bb = b.dot(b), aa = ra.dot(ra), ab = b.dot(ra), bt = b.dot(T), at = ra.dot(T);
+    const double det = bb * aa - ab * ab;  // ~ (sin of the parallax angle)^2: zero without parallax
+    if (!(det > 1e-12 * bb * aa)) continue;
+    const double z2 = (aa * bt - ab * at) / det;
+    Eigen::Vector3d Xw;
+    if (!(z2 > 0) || !ray_plane(wall, b.x(), b.y(), Xw) || !(Xw.z() > 0)) continue;
+    if (z2 > Xw.z() * (1.0 + depth_tol_frac)) ++behind;
+    else if (z2 < Xw.z() * (1.0 - depth_tol_frac)) ++front;
+  }
+  if (behind_out) *behind_out = behind;
+  if (front_out) *front_out = front;
+  return behind > 0 && behind >= min_behind_frac * (behind + front);
+}
+
 bool OpeningDetector::init(int width, int height, const IngressParams& p) {
   if (width < 32 || height < 32 || p.min_opening_outliers < 1 || p.cell_px < 4 || width / p.cell_px >= kMaxCuts ||
       height / p.cell_px >= kMaxCuts || !(p.min_edge_step_dn > 0))

@@ -14,10 +14,20 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include "geometry.hpp"
 #include "homography.hpp"
 #include "vision_params.hpp"
 
 namespace vision {
+
+// Everything seen through an opening is behind the wall. Triangulates the pairs with mask[i]
+// (normalised coordinates x1 in the reference camera, x2 in the current one) under the known
+// metric motion X2 = R X1 + T, and compares each depth with the wall plane's along the same
+// ray of camera 2; depths within depth_tol_frac of the wall's are undecided. True when at
+// least min_behind_frac of the decided points are behind the wall (and one is).
+bool opening_behind_plane(const Point2* x1, const Point2* x2, const std::uint8_t* mask, int n, const Eigen::Matrix3d& R,
+                          const Eigen::Vector3d& T, const CamPlane& wall, double depth_tol_frac, double min_behind_frac,
+                          int* behind_out = nullptr, int* front_out = nullptr);
 
 struct OpeningBox {
   double left_px = 0, right_px = 0, top_px = 0, bottom_px = 0;

@@ -583,6 +583,13 @@ void VisionPipeline::choose_wall_plane(const Slot& ref, const Slot& cur, int np,
   r.plane1_inlier_ratio = np > 0 ? static_cast<double>(n1) / np : 0.0;
 }
 
+bool VisionPipeline::opening_behind_wall(const Slot& ref, const Slot& cur, const CamPlane& wall_c, int np) const {
+  Eigen::Matrix3d R;
+  Eigen::Vector3d T;
+  relative_motion(ref.pose, cur.pose, p_.camera, R, T);  // X2 = R X1 + T, metres
+  return opening_behind_plane(x1_.data(), x2_.data(), in2_.data(), np, R, T, wall_c, kDepthOrderFrac, kMinBehindFrac);
+}
+
 bool VisionPipeline::solve_ingress(const Slot& ref, const Slot& cur, const cv::Mat& gray, int np, VisionResult& r) {
   choose_wall_plane(ref, cur, np, r);
   OpeningBox box;
@@ -605,6 +612,10 @@ bool VisionPipeline::solve_ingress(const Slot& ref, const Slot& cur, const cv::M
   if (!choose_motion(ref, cur, h1_, in1_.data(), np, wall_m, Hn1, r)) return false;
   const CamPlane wall_c =
       plane_in_cam2(wall_m.R, wall_m.t_over_d.normalized(), wall_m.n * wall_m.t_over_d.norm(), r.baseline_m);
+  if (!opening_behind_wall(ref, cur, wall_c, np)) {
+    r.reason = Reject::kBadGeometry;
+    return false;
+  }
   auto to_world = [&](double u, double v, Eigen::Vector3d& out) {
     const Point2 q = undistort_normalise(p_.camera, u, v);
     Eigen::Vector3d X_c;

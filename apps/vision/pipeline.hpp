@@ -127,6 +127,14 @@ class VisionPipeline {
   double plane_depth_m(const Slot& ref, const Slot& cur, const Eigen::Matrix3d& H, const std::uint8_t* mask, int np,
                        double baseline_m);
   static constexpr double kNearerPlaneFrac = 0.9;  // second plane must be this much nearer to be the wall
+  // Ingress: everything seen through an opening is behind the wall. Triangulates the opening
+  // features (in2_) with the pose's relative motion and compares each depth with the wall
+  // plane's along the same ray. False when most of them are not behind it: the "wall" is then
+  // a plane behind the real wall (a richly textured room seen through a large opening in a
+  // sparsely textured wall) and the "opening" is whatever stands in front of it.
+  bool opening_behind_wall(const Slot& ref, const Slot& cur, const CamPlane& wall_c, int np) const;
+  static constexpr double kDepthOrderFrac = 0.05;  // depths within 5 % of the wall's are undecided
+  static constexpr double kMinBehindFrac = 0.6;    // of the decided opening features
   bool choose_motion(const Slot& ref, const Slot& cur, const Eigen::Matrix3d& H, const std::uint8_t* mask, int np,
                      PlaneMotion& out, Eigen::Matrix3d& Hn, VisionResult& r);
 

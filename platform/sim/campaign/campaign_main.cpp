@@ -132,7 +132,7 @@ bool make_ingress(RunSpec& rs, const std::string& tables, std::uint64_t seed, bo
     const double sy = sc.mission.search_center_xy_m[1] - w.center_xy_m[1];
     const double side_sign = sx * nx + sy * ny >= 0 ? 1.0 : -1.0;
     const double along = sx * std::cos(yaw) + sy * std::sin(yaw);
-    constexpr double kSearchStandoffM = 2.0;
+    constexpr double kSearchStandoffM = 2.6;
     sc.mission.search_center_xy_m[0] = w.center_xy_m[0] + along * std::cos(yaw) + side_sign * kSearchStandoffM * nx;
     sc.mission.search_center_xy_m[1] = w.center_xy_m[1] + along * std::sin(yaw) + side_sign * kSearchStandoffM * ny;
   }
@@ -272,6 +272,21 @@ int main(int argc, char** argv) {
     for (const Result& r : res)
       if (std::find(only.begin(), only.end(), r.spec.index) != only.end()) kept.push_back(r);
     res.swap(kept);
+    // A single run is usually flown to be looked at: say what was drawn for it.
+    for (const Result& r : res) {
+      const sim::Scenario& sc = r.spec.sc;
+      const int wi = sim::find_wall(sc, sc.mission.target_wall);
+      if (r.spec.kind != "ingress" || wi < 0) continue;
+      const sim::WallSpec& w = sc.scene.walls[static_cast<std::size_t>(wi)];
+      const sim::OpeningSpec& o = w.openings[static_cast<std::size_t>(sc.mission.target_opening)];
+      std::printf("%s: wall centre %.3f %.3f yaw %.1f deg, opening %.3f x %.3f m at %.3f along, %.3f high; wall %s "
+                  "contrast %.2f mean %.0f DN seed %u; search centre %.3f %.3f; sim seed %llu\n",
+                  sc.name.c_str(), w.center_xy_m[0], w.center_xy_m[1], w.yaw_deg, o.size_m[0], o.size_m[1], o.center_m[0],
+                  o.center_m[1], w.texture.kind == sim::TextureKind::kGravel ? "gravel" : "carpet", w.texture.contrast,
+                  w.texture.mean_dn, w.texture.seed, sc.mission.search_center_xy_m[0], sc.mission.search_center_xy_m[1],
+                  static_cast<unsigned long long>(sc.seed));
+    }
+    std::fflush(stdout);  // before fork: a child must not inherit (and print again) the buffer
   }
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<pid_t> pids(res.size(), -1);

@@ -45,6 +45,9 @@ struct Flight {
   double opening[3] = {0.4, 3.0, 1.2};
   double width = 0.6, height = 0.6;
   int wide_every = 0;  // every n-th waypoint measures the room's edge: width 1.07 m
+  // One edge on the room behind the opening: in 3 of every 10 views the bottom edge, in 3
+  // others the top edge, is this far inside the opening (the box shrinks from that side).
+  double shrink_m = 0;
   int n_wp = 0;
   bool vision_on = true;
   double ref_age_s = 0.5;  // the pair's reference frame this much older than its current frame
@@ -54,6 +57,8 @@ struct Flight {
   std::vector<double> v_t, v_x, v_y;  // vehicle velocity log (x along the wall)
   // Refinement log: setpoint positions and times.
   std::vector<double> sp_x, sp_t;
+  // Detection log: setpoint and vehicle along the search line.
+  std::vector<double> det_sp_x, det_t, det_p_x;
   explicit Flight(const AutonomyConfig& c) : sm(c) {}
   AutonomyInput in() const {
     AutonomyInput i;
@@ -101,12 +106,21 @@ struct Flight {
         ++n_wp;
         w.width_m = (wide_every > 0 && n_wp % wide_every == 0) ? 1.07 : width + 0.002 * ((n_wp % 3) - 1);
         w.height_m = height;
+        if (shrink_m > 0 && n_wp % 10 < 6) {
+          w.height_m -= shrink_m;
+          w.position_m[2] += (n_wp % 10 < 3 ? 0.5 : -0.5) * shrink_m;  // bottom up / top down
+        }
         sm.on_waypoint(w, t_us);
       }
       sm.tick(in());
       if (sm.mode() == Mode::kRefinement) {
         sp_x.push_back(sm.output().setpoint_m[0]);
         sp_t.push_back(t_us * 1e-6);
+      }
+      if (sm.mode() == Mode::kDetection) {
+        det_sp_x.push_back(sm.output().setpoint_m[0]);
+        det_t.push_back(t_us * 1e-6);
+        det_p_x.push_back(p[0]);
       }
       AutonomyEvent e;
       while (sm.pop_event(e)) {
@@ -211,23 +225,26 @@ TEST(IngressSweep, MedianTooSmallIsRefusedAndHoldsInFrontOfTheWall) {
 }
 
 TEST(IngressSweep, LargeOpeningMovesTheVehicleBackAndShortensTheSweep) {
-  // 1.0 m x 1.0 m at the default view (tan half 0.48 x 0.36, 0.12 m margin): the opening and its
-  // frame fit the image height only from (0.5 + 0.12) / 0.36 = 1.72 m, and the sweep may then
-  // go 1.72 * 0.48 - 0.5 - 0.12 = 0.21 m each side.
+  // 0.8 m x 0.8 m at the default view (tan half 0.48 x 0.36, 0.12 m margin): the opening may
+  // fill at most 0.55 of the image height (kMaxViewFill), so the standoff is 0.4 / (0.55 x 0.36)
+  // = 2.02 m (the margin alone needs (0.4 + 0.12) / 0.36 = 1.44 m); the sweep may then go
+  // 2.02 * 0.48 - 0.4 - 0.12 = 0.45 m each side, capped at sweep_max_m 0.25 m. For 1.0 m the
+  // standoff is 2.53 m. (A 0.93 m opening in a sparse wall was not found at 1.85 m.)
   AutonomyConfig c = cfg();
   c.refine.n_min = 40;
   c.refine.eps_horz_m = 1e-6;
+  c.sweep_max_m = 0.5;
   Flight f(c);
-  f.width = 1.0;
-  f.height = 1.0;
+  f.width = 0.8;
+  f.height = 0.8;
   f.start();
   f.run(30);
   CHECK(f.sm.mode() == Mode::kRefinement);
   const double standoff_m = f.opening[1] - f.sm.output().setpoint_m[1];
-  CHECK(standoff_m > 1.70 && standoff_m < 1.75);
-  // After the first legs (sized), no vantage point lies beyond the shortened sweep.
+  DOUBLES_EQUAL(0.4 / (0.55 * 0.36), standoff_m, 0.01);
+  // After the first legs (sized), no vantage point lies beyond the sweep the view allows.
   const std::size_t half = f.sp_x.size() / 2;
-  for (std::size_t i = half; i < f.sp_x.size(); ++i) CHECK(std::fabs(f.sp_x[i] - f.opening[0]) <= 0.215);
+  for (std::size_t i = half; i < f.sp_x.size(); ++i) CHECK(std::fabs(f.sp_x[i] - f.opening[0]) <= 0.455);
 }
 
 TEST(IngressSweep, VisionLossBacksOffFromTheWallOnce) {
@@ -298,4 +315,78 @@ TEST(IngressSteadyPairs, WaypointWithoutAReferenceTimeIsNotUsed) {
   f.run(20);
   CHECK(f.sm.mode() == Mode::kDetection);  // nothing usable seen
   CHECK(f.sm.waypoints_unsteady() > 0);
+}
+
+TEST_GROUP(IngressSearchAndPlausibility) {};
+
+TEST(IngressSearchAndPlausibility, SearchLineIsFlownAtTheSearchSpeed) {
+  // At 1 m/s (the setpoint jumping to each search point) the 10 Hz frames move the wall ~37 px
+  // and the opening is not found; the search line is flown at search_speed_mps instead.
+  AutonomyConfig c = cfg();
+  c.search_speed_mps = 0.3;
+  Flight f(c);
+  f.vision_on = false;
+  f.start();
+  f.run(30);
+  CHECK(f.sm.mode() == Mode::kDetection);
+  CHECK(f.det_t.size() > 400);
+  double vmax = 0, x_min = 1e9, x_max = -1e9;
+  for (std::size_t i = 1; i < f.det_t.size(); ++i) {
+    vmax = std::fmax(vmax, std::fabs(f.det_sp_x[i] - f.det_sp_x[i - 1]) / (f.det_t[i] - f.det_t[i - 1]));
+    x_min = std::fmin(x_min, f.det_p_x[i]);
+    x_max = std::fmax(x_max, f.det_p_x[i]);
+  }
+  CHECK(vmax <= 0.3 + 1e-6);
+  // Still flies the whole line, end to end (search points at x -1 and 2).
+  CHECK(x_min < -0.95);
+  CHECK(x_max > 1.95);
+}
+
+TEST(IngressSearchAndPlausibility, AnOpeningFarBeyondTheWallIsDroppedAndCounted) {
+  // Vision puts the opening 4.5 m ahead of the search line (a room wall behind the real wall
+  // taken for the wall): with ingress_max_range_m 4 it is never used; without the range check
+  // the vehicle would refine (and fly) towards a point behind the wall.
+  for (int check = 0; check < 2; ++check) {
+    AutonomyConfig c = cfg();
+    c.ingress_max_range_m = check ? 4.0 : 0.0;
+    Flight f(c);
+    f.opening[1] = 6.0;  // search line at y 1.5
+    f.start();
+    f.run(10);
+    if (check) {
+      CHECK(f.sm.mode() == Mode::kDetection);
+      CHECK(f.sm.waypoints_out_of_range() > 5);
+      CHECK_EQUAL(0u, f.sm.stats().n());
+    } else {
+      CHECK(f.sm.mode() == Mode::kRefinement);
+      CHECK_EQUAL(0u, f.sm.waypoints_out_of_range());
+    }
+  }
+}
+
+TEST(IngressSearchAndPlausibility, EdgeMediansKeepTheSizeAndCentreWhenOneEdgeSlipsInwards) {
+  // 0.60 m high opening; in 6 of every 10 views one horizontal edge is on the room behind,
+  // 0.08 m inside (0.52 m). The median height is then 0.52 m (refused: 0.54 needed) and the
+  // mean centre is pulled; the median of each edge keeps both.
+  for (int edges = 0; edges < 2; ++edges) {
+    AutonomyConfig c = cfg();
+    c.ingress_edge_median = edges == 1;
+    Flight f(c);
+    f.shrink_m = 0.08;
+    f.start();
+    f.run(120);
+    if (edges) {
+      CHECK(f.sm.outcome() == Outcome::kPassed);
+      DOUBLES_EQUAL(0.60, f.sm.opening_height_m(), 0.002);
+      DOUBLES_EQUAL(0.60, f.sm.opening_width_m(), 0.004);
+      double est[3];
+      CHECK(f.sm.final_estimate(est));
+      DOUBLES_EQUAL(f.opening[2], est[2], 0.002);
+      DOUBLES_EQUAL(f.opening[0], est[0], 0.004);
+      DOUBLES_EQUAL(f.opening[1], est[1], 0.002);
+    } else {
+      CHECK(f.sm.outcome() == Outcome::kRefused);
+      DOUBLES_EQUAL(0.52, f.sm.opening_height_m(), 0.002);
+    }
+  }
 }

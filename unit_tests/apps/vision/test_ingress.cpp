@@ -7,6 +7,7 @@
 #include <CppUTest/TestHarness.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <utility>
 
@@ -287,4 +288,45 @@ TEST(VisionIngress, HorizontalEdgesUnderASidewaysSweepStayOnTheWallEdge) {
   DOUBLES_EQUAL(339.5, box.bottom_px, 1.5);
   DOUBLES_EQUAL(239.5, box.left_px, 1.5);
   DOUBLES_EQUAL(439.5, box.right_px, 1.5);
+}
+
+// The check that keeps a plane behind the real wall from being taken for the wall: the
+// features inside a found opening must triangulate behind the wall plane. (Campaign seed 8
+// run 4: a sparse gravel wall around a 0.93 m opening was out-featured by the room behind it;
+// the room wall became the "wall", a crate in front of it the "opening", and the opening was
+// put 2.9 m behind the real wall: the vehicle flew into the wall.)
+TEST(VisionIngress, OpeningFeaturesMustTriangulateBehindTheWallPlane) {
+  // Camera 2 looks along +z; the wall plane is z = 2 m in camera 2 (n = (0, 0, 1), d = 2).
+  // Camera 1 sits 0.2 m to the side: X2 = X1 + T with T = (-0.2, 0, 0).
+  vision::CamPlane wall;
+  wall.n = Eigen::Vector3d(0, 0, 1);
+  wall.d_m = 2.0;
+  const Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d T(-0.2, 0, 0);
+  auto pair_at = [&](double x, double y, double z, vision::Point2& a, vision::Point2& b) {
+    const Eigen::Vector3d X2(x, y, z), X1 = X2 - T;
+    a = {X1.x() / X1.z(), X1.y() / X1.z()};
+    b = {X2.x() / X2.z(), X2.y() / X2.z()};
+  };
+  vision::Point2 x1[20], x2[20];
+  std::uint8_t mask[20];
+  for (int k = 0; k < 20; ++k) {  // a room 1.5 m behind the wall
+    pair_at(-0.3 + 0.03 * k, 0.1 * (k % 5) - 0.2, 3.5, x1[k], x2[k]);
+    mask[k] = 1;
+  }
+  int behind = 0, front = 0;
+  CHECK(vision::opening_behind_plane(x1, x2, mask, 20, R, T, wall, 0.05, 0.6, &behind, &front));
+  CHECK_EQUAL(20, behind);
+  CHECK_EQUAL(0, front);
+  for (int k = 0; k < 20; ++k) pair_at(-0.3 + 0.03 * k, 0.1 * (k % 5) - 0.2, 1.6, x1[k], x2[k]);  // in front
+  CHECK_FALSE(vision::opening_behind_plane(x1, x2, mask, 20, R, T, wall, 0.05, 0.6, &behind, &front));
+  CHECK_EQUAL(0, behind);
+  CHECK_EQUAL(20, front);
+  // A few bad matches on the wall itself (undecided) or in front do not veto a real opening.
+  for (int k = 0; k < 20; ++k) pair_at(-0.3 + 0.03 * k, 0.1 * (k % 5) - 0.2, k < 14 ? 3.5 : (k < 17 ? 2.0 : 1.5), x1[k], x2[k]);
+  CHECK(vision::opening_behind_plane(x1, x2, mask, 20, R, T, wall, 0.05, 0.6, &behind, &front));
+  CHECK_EQUAL(14, behind);
+  CHECK_EQUAL(3, front);
+  // No parallax (no baseline): nothing decided, so not an opening.
+  CHECK_FALSE(vision::opening_behind_plane(x2, x2, mask, 20, R, Eigen::Vector3d::Zero(), wall, 0.05, 0.6));
 }
