@@ -122,7 +122,7 @@ bool make_ingress(RunSpec& rs, const std::string& tables, std::uint64_t seed, bo
   o.size_m = {side, side};
   o.center_m[0] += d.in(-0.4, 0.4);
   o.center_m[1] += d.in(-0.15, 0.15);
-  // The search line is planned for the largest opening expected (1.0 m): 2.0 m from the wall's
+  // The search line is planned for the largest opening expected (1.0 m): 2.6 m from the wall's
   // nominal place, so the opening and the wall around it fit the forward camera's view
   // (tables/autonomy.toml view_tan_half_h); the wall itself is then moved by up to 0.3 m.
   {
