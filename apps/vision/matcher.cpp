@@ -136,7 +136,10 @@ VISION_MATCH_KERNEL void Matcher::scan_grid(const Feature* fa, int na, const Fea
     const int cx1 = std::min(gw_ - 1, static_cast<int>(std::floor((a.x + reach - min_x_) / cell_px_)));
     const int cy0 = std::max(0, static_cast<int>(std::floor((a.y - reach - min_y_) / cell_px_)));
     const int cy1 = std::min(gh_ - 1, static_cast<int>(std::floor((a.y + reach - min_y_) / cell_px_)));
-    for (int cy = cy0; cy <= cy1; ++cy) {
+    // A feature predicted far outside the grid (off the image) has an empty cell range: the
+    // row stretch below would otherwise index cells of another row or outside the grid.
+    const int rows = cx0 <= cx1 ? cy1 : cy0 - 1;
+    for (int cy = cy0; cy <= rows; ++cy) {
       const int k0 = cell_start_[cy * gw_ + cx0], k_end = cell_start_[cy * gw_ + cx1 + 1];
       // Two passes over the stretch: the gate tests (radius, sign, scale jump) without
       // branches, which the compiler vectorises (most candidates fail the radius), then the

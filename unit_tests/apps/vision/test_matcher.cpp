@@ -56,6 +56,9 @@ void make_sets(std::uint64_t seed, int na, int nb, std::vector<vision::Feature>&
     f = src;
     f.x = src.x + g.uniform(-60.f, 60.f);  // moved by up to 60 px
     f.y = src.y + g.uniform(-60.f, 60.f);
+    // Some predicted far off the image on either side (pose prediction in a manoeuvre).
+    if (i % 13 == 1) f.x = (i % 2) ? -900.f : 2500.f;
+    if (i % 17 == 2) f.y = (i % 2) ? -700.f : 1900.f;
     if (i % 11 == 5) f.level = static_cast<std::uint8_t>(std::min(3, src.level + 2));  // scale jump too large
     const int flips = static_cast<int>((g.next() >> 40) % 50);  // 0..49 bits of noise
     for (int k = 0; k < flips; ++k) {
