@@ -17,9 +17,9 @@
 #include <CLI/CLI.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <toml++/toml.h>
 
 #include "eval_core.hpp"
+#include "flight_params.hpp"
 #include "pipeline.hpp"
 #include "renderer.hpp"
 #include "scenario.hpp"
@@ -31,39 +31,6 @@ struct Truth {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero(), axis = Eigen::Vector3d::UnitX(), normal = Eigen::Vector3d::UnitY();
   double width_m = 0, height_m = 0;
 };
-
-// Vision parameters as the flight table sets them (tables/vision.toml), ingress mode.
-bool load_params(const std::string& path, vision::VisionParams& p) {
-  try {
-    const toml::table t = toml::parse_file(path);
-    p.ransac.threshold_px = t["ransac"]["threshold_px"].value_or(p.ransac.threshold_px);
-    p.ransac.max_iterations = t["ransac"]["max_iterations"].value_or(p.ransac.max_iterations);
-    p.tracker.min_tracked = t["tracker"]["min_tracked"].value_or(p.tracker.min_tracked);
-    p.tracker.history = t["tracker"]["history"].value_or(p.tracker.history);
-    p.tracker.min_baseline_m = t["tracker"]["min_baseline_m"].value_or(p.tracker.min_baseline_m);
-    p.detector.max_features = t["detector"]["max_features"].value_or(p.detector.max_features);
-    p.detector.response_threshold = t["detector"]["response_threshold"].value_or(p.detector.response_threshold);
-    p.matcher.track_radius_px = t["matcher"]["track_radius_px"].value_or(p.matcher.track_radius_px);
-    p.landing.min_matches = t["landing"]["min_matches"].value_or(p.landing.min_matches);
-    p.landing.min_floor_inliers = t["landing"]["min_floor_inliers"].value_or(p.landing.min_floor_inliers);
-    p.landing.min_floor_inlier_ratio = t["landing"]["min_floor_inlier_ratio"].value_or(p.landing.min_floor_inlier_ratio);
-    p.landing.max_rotation_disagreement_rad =
-        t["landing"]["max_rotation_disagreement_rad"].value_or(p.landing.max_rotation_disagreement_rad);
-    p.refine_correspondences = t["refine_correspondences"].value_or(p.refine_correspondences);
-    vision::IngressParams& g = p.ingress;
-    g.min_opening_outliers = t["ingress"]["min_opening_outliers"].value_or(g.min_opening_outliers);
-    g.max_inliers_in_opening = t["ingress"]["max_inliers_in_opening"].value_or(g.max_inliers_in_opening);
-    g.cell_px = t["ingress"]["cell_px"].value_or(g.cell_px);
-    g.min_edge_step_dn = t["ingress"]["min_edge_step_dn"].value_or(g.min_edge_step_dn);
-    g.min_opening_frac = t["ingress"]["min_opening_frac"].value_or(g.min_opening_frac);
-    g.require_closed_box = t["ingress"]["require_closed_box"].value_or(g.require_closed_box);
-    g.max_axial_baseline_ratio = t["ingress"]["max_axial_baseline_ratio"].value_or(g.max_axial_baseline_ratio);
-    return true;
-  } catch (const toml::parse_error& e) {
-    std::fprintf(stderr, "ingress_eval: %s: %s\n", path.c_str(), e.what());
-    return false;
-  }
-}
 
 Eigen::Quaterniond facing(double yaw, double pitch, double roll) {
   return Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
@@ -139,7 +106,11 @@ int main(int argc, char** argv) {
   std::string rerr;
   if (!simr.init(sc, &rerr)) { std::fprintf(stderr, "ingress_eval: renderer: %s\n", rerr.c_str()); return 2; }
   vision::VisionParams p;
-  if (!load_params(table, p)) return 2;
+  std::string table_err;
+  if (!vision::load_flight_params(table, p, table_err)) {
+    std::fprintf(stderr, "ingress_eval: %s\n", table_err.c_str());
+    return 2;
+  }
   vision::CameraModel& c = p.camera;
   vision::synth::camera_from_scenario(sc.camera, c);
   static vision::VisionPipeline pipe;  // large: not on the stack

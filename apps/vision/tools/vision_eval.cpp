@@ -14,6 +14,7 @@
 #include <toml++/toml.h>
 
 #include "eval_core.hpp"
+#include "flight_params.hpp"
 #ifdef VISION_HAVE_SIM
 #include "renderer.hpp"
 #include "scenario.hpp"
@@ -98,8 +99,12 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "random seed");
   bool verbose = false;
   double ransac_px = -1, resp_thr = -1;
-  std::string detector = "censure";
-  app.add_option("--detector", detector, "censure | orb | fast")->check(CLI::IsMember({"censure", "orb", "fast"}));
+  std::string table = "tables/vision.toml";
+  app.add_option("--table", table, "vision table: the pipeline parameters the flight uses (options below override)")
+      ->capture_default_str();
+  std::string detector;
+  app.add_option("--detector", detector, "override the table's detector: censure | orb | fast")
+      ->check(CLI::IsMember({"censure", "orb", "fast"}));
   int max_features = -1, min_platform = -1;
   app.add_option("--ransac-px", ransac_px, "override RANSAC threshold (px)");
   app.add_option("--max-features", max_features, "override features per frame");
@@ -113,13 +118,13 @@ int main(int argc, char** argv) {
                  "tracking, reference-frame rule, tables/vision.toml tracker and edge keys), 1 m above the top")
       ->check(CLI::Range(0, 10000));
   app.add_option("--track-speed", track_speed, "track mode: camera speed (m/s)");
-  double edge_margin = 4.0, track_radius = 0.35, track_height = 1.0, track_rate = 30.0;
+  double edge_margin = -1, track_radius = 0.35, track_height = 1.0, track_rate = 30.0;
   app.add_option("--track-rate", track_rate, "track mode: frames processed per second (vision process_rate_hz)")
       ->check(CLI::Range(1.0, 60.0))->capture_default_str();
   app.add_option("--track-height", track_height, "track mode: camera height above the top (m)")->capture_default_str();
   app.add_option("--track-radius", track_radius, "track mode: passes go through a point this far (max, m) from the centre")
       ->capture_default_str();
-  app.add_option("--edge-margin", edge_margin, "track mode: landing.min_edge_margin_px")->capture_default_str();
+  app.add_option("--edge-margin", edge_margin, "override landing.min_edge_margin_px (px)");
   CLI11_PARSE(app, argc, argv);
 
   const std::string stem = std::filesystem::path(scenario).stem().string();
@@ -180,19 +185,29 @@ int main(int argc, char** argv) {
     return 2;
   }
   vision::VisionParams p;
+  std::string table_err;
+  if (!vision::load_flight_params(table, p, table_err)) {
+    std::fprintf(stderr, "vision_eval: %s\n", table_err.c_str());
+    return 2;
+  }
   p.camera = gen.cam;
   if (ransac_px > 0) p.ransac.threshold_px = ransac_px;
-  p.detector.kind = detector == "orb" ? vision::DetectorKind::kOrb
-                                      : detector == "fast" ? vision::DetectorKind::kFast : vision::DetectorKind::kCenSurE;
-  p.descriptor = detector == "orb" ? vision::DescriptorKind::kOrb : vision::DescriptorKind::kRingBinary;
+  if (!detector.empty()) {
+    p.detector.kind = detector == "orb"    ? vision::DetectorKind::kOrb
+                      : detector == "fast" ? vision::DetectorKind::kFast
+                                           : vision::DetectorKind::kCenSurE;
+    p.descriptor = detector == "orb" ? vision::DescriptorKind::kOrb : vision::DescriptorKind::kRingBinary;
+  }
+  if (edge_margin >= 0) p.landing.min_edge_margin_px = edge_margin;
+  if (detector.empty()) {  // the report names the detector that ran
+    detector = p.detector.kind == vision::DetectorKind::kOrb    ? "orb"
+               : p.detector.kind == vision::DetectorKind::kFast ? "fast"
+                                                                : "censure";
+  }
   if (max_features > 0) p.detector.max_features = max_features;
   if (min_platform > 0) p.landing.min_platform_inliers = min_platform;
   if (resp_thr > 0) p.detector.response_threshold = static_cast<float>(resp_thr);
   if (track > 0) {
-    // What process_frame gives along a flown line, as SIL feeds it (tables/vision.toml values
-    // that differ from the code defaults).
-    p.tracker.min_baseline_m = 0.12;
-    p.landing.min_edge_margin_px = edge_margin;
     return run_track(p, gen, track, track_speed, track_radius, track_height, track_rate, seed, verbose);
   }
   vision::VisionPipeline pipe;
