@@ -537,9 +537,8 @@ void StateMachine::run_detection(const AutonomyInput& in) {
   if (ramped_search()) {
     // The vehicle trails the moving setpoint by less than arrive_tol_m, so a search point is
     // reached only when the setpoint is on it and the vehicle has caught up.
-    const double dt_s = in.now_us > last_tick_us_ ? static_cast<double>(in.now_us - last_tick_us_) * 1e-6 : 0.0;
     double sp[3] = {out_.setpoint_m[0], out_.setpoint_m[1], out_.setpoint_m[2]};
-    const bool at_point = step_toward(sp, cfg_.search_m[search_idx_], cfg_.search_speed_mps * std::fmin(dt_s, 0.2));
+    const bool at_point = step_toward(sp, cfg_.search_m[search_idx_], tick_step_m(in, cfg_.search_speed_mps));
     set_sp(sp[0], sp[1], sp[2], out_.yaw_rad);
     if (at_point && arrived(in, cfg_.arrive_tol_m)) search_idx_ = (search_idx_ + 1) % cfg_.search_count;
     return;
@@ -663,21 +662,15 @@ double StateMachine::sweep_cap_m() {
   return std::clamp(cap_m, 0.0, cfg_.sweep_max_m);
 }
 
-void StateMachine::ramp_to_vantage(const AutonomyInput& in, double speed_mps, double yaw_rad) {
+double StateMachine::tick_step_m(const AutonomyInput& in, double speed_mps) const {
   const double dt_s = in.now_us > last_tick_us_ ? static_cast<double>(in.now_us - last_tick_us_) * 1e-6 : 0.0;
-  const double step_m = speed_mps * std::fmin(dt_s, 0.2);  // a late tick does not jump
-  double d[3], d2 = 0;
-  for (int i = 0; i < 3; ++i) {
-    d[i] = vantage_m_[i] - out_.setpoint_m[i];
-    d2 += d[i] * d[i];
-  }
-  const double dist = std::sqrt(d2);
-  if (dist <= step_m) {
-    set_sp(vantage_m_[0], vantage_m_[1], vantage_m_[2], yaw_rad);
-    return;
-  }
-  const double k = step_m / dist;
-  set_sp(out_.setpoint_m[0] + k * d[0], out_.setpoint_m[1] + k * d[1], out_.setpoint_m[2] + k * d[2], yaw_rad);
+  return speed_mps * std::fmin(dt_s, 0.2);  // a late tick does not jump
+}
+
+void StateMachine::ramp_to_vantage(const AutonomyInput& in, double speed_mps, double yaw_rad) {
+  double sp[3] = {out_.setpoint_m[0], out_.setpoint_m[1], out_.setpoint_m[2]};
+  (void)step_toward(sp, vantage_m_, tick_step_m(in, speed_mps));  // arrival is judged by the caller
+  set_sp(sp[0], sp[1], sp[2], yaw_rad);
 }
 
 void StateMachine::begin_approach(const AutonomyInput& in) {

@@ -310,6 +310,8 @@ class StateMachine {
   void run_align(const AutonomyInput& in);
   void run_transit(const AutonomyInput& in);
   void ramp_to_vantage(const AutonomyInput& in, double speed_mps, double yaw_rad);
+  // Setpoint travel this tick at speed_mps (at most 0.2 s worth after a late tick).
+  double tick_step_m(const AutonomyInput& in, double speed_mps) const;
   // Refinement moves the setpoint along a leg to vantage_m_ (ingress always, landing with
   // refine_speed_mps > 0) instead of jumping to the vantage point.
   bool ramped_legs() const { return cfg_.mission == Mission::kIngress || cfg_.refine_speed_mps > 0; }
