@@ -7,12 +7,28 @@
 
 #include <CppUTest/TestHarness.h>
 
+#include <cstdint>
+#include <fstream>
+#include <sstream>
+#include <string>
+
 #include "fsw/app.hpp"
 #include "fsw/clock.hpp"
 #include "fsw/event.hpp"
 #include "fsw/sb.hpp"
 
 namespace test_support {
+
+// Whole text of a file ("" if it cannot be read): the shipped tables the app tests start from.
+inline std::string read_text(const char* path) {
+  std::ifstream f(path);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// Mid-exposure of 30 Hz camera frame i on the 200 Hz schedule (steps of 30 or 35 ms).
+inline std::uint64_t frame_us(int i) { return 5000ull * static_cast<std::uint64_t>((i * 200) / 30); }
 
 class AppBusRig : public Utest {
  protected:

@@ -16,12 +16,7 @@
 using namespace autonomy;
 
 namespace {
-std::string shipped_table() {
-  std::ifstream f("tables/autonomy.toml");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+std::string shipped_table() { return test_support::read_text("tables/autonomy.toml"); }
 // The shipped table with one "key = value" line replaced.
 std::string with(const std::string& key, const std::string& value) {
   std::string t = shipped_table();

@@ -57,17 +57,10 @@ class ScriptedCamera final : public fsw::dev::CameraSource {
   bool pending_ = false;
 };
 
-std::string read_text(const char* path) {
-  std::ifstream f(path);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-// Mid-exposure of frame i on the 200 Hz schedule (steps of 30 or 35 ms).
-std::uint64_t frame_us(int i) { return 5000ull * static_cast<std::uint64_t>((i * 200) / 30); }
-
 }  // namespace
+
+using test_support::frame_us;
+using test_support::read_text;
 
 TEST_GROUP_BASE(CameraApp, test_support::AppBusRig) {
   fsw::FramePool* pool = nullptr;
