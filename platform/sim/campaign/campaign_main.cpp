@@ -250,6 +250,8 @@ int main(int argc, char** argv) {
   std::vector<int> only;
   cli.add_option("--only", only, "fly only these run indexes (same draws as the full campaign), e.g. --only 4,11")
       ->delimiter(',');
+  bool record = false;
+  cli.add_flag("--record", record, "also write each run's telemetry stream to runs/NAME.tlm (gnd replay --print)");
   CLI11_PARSE(cli, argc, argv);
   const bool gusty = variant == "gusty";
   if (std::system(("mkdir -p '" + out + "/runs'").c_str()) != 0) {
@@ -275,6 +277,14 @@ int main(int argc, char** argv) {
     // A single run is usually flown to be looked at: say what was drawn for it.
     for (const Result& r : res) {
       const sim::Scenario& sc = r.spec.sc;
+      const int bi = sim::find_box(sc, sc.mission.target_box);
+      if (r.spec.kind != "ingress" && bi >= 0) {
+        const auto& b = sc.scene.boxes[static_cast<std::size_t>(bi)];
+        std::printf("%s: platform centre %.3f %.3f yaw %.1f deg; floor %s seed %u, top seed %u; sim seed %llu\n",
+                    sc.name.c_str(), b.center_xy_m[0], b.center_xy_m[1], b.yaw_deg,
+                    sc.scene.floor.kind == sim::TextureKind::kGravel ? "gravel" : "carpet", sc.scene.floor.seed,
+                    b.top.seed, static_cast<unsigned long long>(sc.seed));
+      }
       const int wi = sim::find_wall(sc, sc.mission.target_wall);
       if (r.spec.kind != "ingress" || wi < 0) continue;
       const sim::WallSpec& w = sc.scene.walls[static_cast<std::size_t>(wi)];
@@ -299,6 +309,7 @@ int main(int argc, char** argv) {
         sil::SilOptions opt;
         opt.tables_dir = tables;
         opt.quiet = std::getenv("CAMPAIGN_VERBOSE") == nullptr;  // events on the console for debugging
+        if (record) opt.record_path = out + "/runs/" + res[next].spec.sc.name + ".tlm";
         sil::SilReport rep;
         const int rc = sil::run_scenario(res[next].spec.sc, opt, rep);
         if (rc == 0) {
