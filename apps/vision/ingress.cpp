@@ -204,14 +204,22 @@ bool OpeningDetector::snap_edge(const cv::Mat& g, bool vertical, bool wall_at_a,
   // The opening's edge is the first strong step met coming from the wall side: steps
   // further into the gap are the room behind the opening (a crate's edge, a far wall's
   // corner), which can be stronger than the wall's edge.
-  const int m = hi - lo;
-  int peak = 0;
-  for (int c = 1; c <= m; ++c) peak = profile_[c] > profile_[peak] ? c : peak;
+  // A side the wall's motion runs along: only the band between the last wall row and the first
+  // room row holds the edge (without the wall's motion: the whole gap).
+  int c0 = 0, c1 = hi - lo;
+  if (!use_depth_step && !wall_band(g, vertical, wall_at_a, lo, hi, t0, t1, c0, c1)) {
+    c0 = 0;
+    c1 = hi - lo;
+  }
+  const int m = c1 - c0;
+  int peak = c0;
+  for (int c = c0 + 1; c <= c1; ++c) peak = profile_[c] > profile_[peak] ? c : peak;
   const double strong = std::max(p_.min_edge_step_dn, kFirstStepFrac * profile_[peak]);
   int best = peak;
-  for (int k = 0; k <= m; ++k) {  // bounded: the gap
-    const int c = wall_at_a ? k : m - k;
-    const bool local_max = (c == 0 || profile_[c] >= profile_[c - 1]) && (c == m || profile_[c] >= profile_[c + 1]);
+  for (int k = 0; k <= m; ++k) {  // bounded: the band
+    const int c = wall_at_a ? c0 + k : c1 - k;
+    const bool local_max =
+        (c == 0 || profile_[c] >= profile_[c - 1]) && (c == hi - lo || profile_[c] >= profile_[c + 1]);
     if (local_max && profile_[c] >= strong) { best = c; break; }
   }
   double sub = 0;
@@ -238,26 +246,8 @@ bool OpeningDetector::motion_along_side(bool vertical, double across, double alo
 
 bool OpeningDetector::depth_step(const cv::Mat& g, bool vertical, bool wall_at_a, int lo, int hi, int t0, int t1,
                                  int& at) const {
-  if (ref_ == nullptr || ref_->size() != g.size() || ref_->type() != CV_8UC1 || hi - lo < 4) return false;
+  if (!row_residuals(g, vertical, lo, hi, t0, t1)) return false;
   const int m = hi - lo;
-  for (int c = 0; c <= m; ++c) {
-    double sum = 0;
-    int cnt = 0;
-    for (int t = t0; t <= t1; ++t) {  // bounded: one image side
-      const int x = vertical ? lo + c : t, y = vertical ? t : lo + c;
-      const Eigen::Vector3d q = h_cr_ * Eigen::Vector3d(x, y, 1.0);
-      if (!(q.z() > 1e-9)) continue;
-      const double u = q.x() / q.z(), v = q.y() / q.z();
-      if (!(u >= 0 && v >= 0 && u < g.cols - 1 && v < g.rows - 1)) continue;
-      const int u0 = static_cast<int>(u), v0 = static_cast<int>(v);
-      const double fu = u - u0, fv = v - v0;
-      const double r = (1 - fv) * ((1 - fu) * ref_->at<std::uint8_t>(v0, u0) + fu * ref_->at<std::uint8_t>(v0, u0 + 1)) +
-                       fv * ((1 - fu) * ref_->at<std::uint8_t>(v0 + 1, u0) + fu * ref_->at<std::uint8_t>(v0 + 1, u0 + 1));
-      sum += std::fabs(r - g.at<std::uint8_t>(y, x));
-      ++cnt;
-    }
-    residual_[c] = cnt > 0 ? sum / cnt : 0.0;
-  }
   // Split maximising (mean residual on the far side) - (mean on the wall side).
   double pre[kMaxProfile + 1];
   pre[0] = 0;
@@ -272,6 +262,79 @@ bool OpeningDetector::depth_step(const cv::Mat& g, bool vertical, bool wall_at_a
   if (best_s < 0 || best < p_.min_edge_step_dn) return false;
   at = lo + best_s;
   return true;
+}
+
+bool OpeningDetector::row_residuals(const cv::Mat& g, bool vertical, int lo, int hi, int t0, int t1) const {
+  if (ref_ == nullptr || ref_->size() != g.size() || ref_->type() != CV_8UC1 || hi - lo < 4) return false;
+  const int m = hi - lo;
+  // The row's own texture along the wall's motion: the current image against itself shifted by
+  // half the wall's motion at the side's middle (the room's parallax against the wall is of
+  // that order).
+  const double mid_t = 0.5 * (t0 + t1), mid_c = 0.5 * (lo + hi);
+  const double xm = vertical ? mid_c : mid_t, ym = vertical ? mid_t : mid_c;
+  const Eigen::Vector3d qm = h_cr_ * Eigen::Vector3d(xm, ym, 1.0);
+  const int sx = qm.z() > 1e-9 ? static_cast<int>(std::lround(0.5 * (qm.x() / qm.z() - xm))) : 0;
+  const int sy = qm.z() > 1e-9 ? static_cast<int>(std::lround(0.5 * (qm.y() / qm.z() - ym))) : 0;
+  for (int c = 0; c <= m; ++c) {
+    double sum = 0, still = 0;
+    int n_still = 0;
+    int cnt = 0;
+    for (int t = t0; t <= t1; ++t) {  // bounded: one image side
+      const int x = vertical ? lo + c : t, y = vertical ? t : lo + c;
+      const Eigen::Vector3d q = h_cr_ * Eigen::Vector3d(x, y, 1.0);
+      if (!(q.z() > 1e-9)) continue;
+      const double u = q.x() / q.z(), v = q.y() / q.z();
+      if (!(u >= 0 && v >= 0 && u < g.cols - 1 && v < g.rows - 1)) continue;
+      const int u0 = static_cast<int>(u), v0 = static_cast<int>(v);
+      const double fu = u - u0, fv = v - v0;
+      const double r = (1 - fv) * ((1 - fu) * ref_->at<std::uint8_t>(v0, u0) + fu * ref_->at<std::uint8_t>(v0, u0 + 1)) +
+                       fv * ((1 - fu) * ref_->at<std::uint8_t>(v0 + 1, u0) + fu * ref_->at<std::uint8_t>(v0 + 1, u0 + 1));
+      sum += std::fabs(r - g.at<std::uint8_t>(y, x));
+      const int xs = x + sx, ys = y + sy;
+      if (xs >= 0 && ys >= 0 && xs < g.cols && ys < g.rows) {
+        still += std::fabs(static_cast<double>(g.at<std::uint8_t>(ys, xs)) - g.at<std::uint8_t>(y, x));
+        ++n_still;
+      }
+      ++cnt;
+    }
+    residual_[c] = cnt > 0 ? sum / cnt : 0.0;
+    still_[c] = n_still > 0 ? still / n_still : 0.0;
+  }
+  return true;
+}
+
+bool OpeningDetector::wall_band(const cv::Mat& g, bool vertical, bool wall_at_a, int lo, int hi, int t0, int t1, int& c0,
+                                int& c1) const {
+  if (!row_residuals(g, vertical, lo, hi, t0, t1)) return false;
+  const int m = hi - lo;
+  // Unwarped, the wall's texture moves by the wall's motion: a textured wall row differs from
+  // the reference, and the wall's motion explains the difference. The room behind moves less
+  // (farther), so the wall's motion leaves most of its difference. Rows without texture along
+  // the motion are neither (a uniform strip, a line along the motion).
+  auto is_wall = [&](int c) {
+    return still_[c] >= p_.min_edge_step_dn && residual_[c] <= kWallExplainedFrac * still_[c];
+  };
+  auto is_room = [&](int c) {
+    return residual_[c] >= p_.min_edge_step_dn && residual_[c] >= kRoomUnexplainedFrac * still_[c];
+  };
+  int last_wall = wall_at_a ? 0 : m;
+  bool wall_run = true;
+  for (int k = 0; k < m; ++k) {  // bounded: the gap
+    const int c = wall_at_a ? k : m - k, next = wall_at_a ? c + 1 : c - 1;
+    // Two rows in a row: one row's residual can be a warp error on a strong wall line.
+    if (is_room(c) && is_room(next)) {
+      // The step between the last wall row and the room row (a step at c lies between c and c+1).
+      c0 = wall_at_a ? last_wall : c;
+      c1 = wall_at_a ? c - 1 : last_wall - 1;
+      return c1 >= c0;
+    }
+    // Only the run of wall rows that starts at the gap's wall end counts: past a row the
+    // wall's motion does not explain, a row it does explain may be the room's print repeating
+    // at the parallax (seen on the paper texture).
+    if (is_wall(c) && wall_run) last_wall = c;
+    else wall_run = false;
+  }
+  return false;
 }
 
 }  // namespace vision

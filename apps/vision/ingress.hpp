@@ -71,6 +71,19 @@ class OpeningDetector {
   // texture across the edge (a crate top, a line of print), and the "depth step" lands there.
   bool motion_along_side(bool vertical, double across, double along) const;
   static constexpr double kAlongMotionRatio = 2.0;
+  // A side the wall's motion runs along (no depth step across it): the part of the gap [lo, hi]
+  // where the edge can be. Rows (columns) next to the wall whose own texture the wall's motion
+  // explains are wall; the first row from the wall side whose texture it does not explain is the
+  // room. The edge lies between the last such wall row and that room row; steps past the room
+  // row (a crate's top, a line of print behind the opening) are not the edge. Residuals are
+  // per row, averaged over t0..t1. c0/c1: the band, offsets from lo; false: no room row found.
+  bool wall_band(const cv::Mat& g, bool vertical, bool wall_at_a, int lo, int hi, int t0, int t1, int& c0, int& c1) const;
+  static constexpr double kWallExplainedFrac = 0.25;  // wall row: residual under the wall's motion <= this x its texture
+  static constexpr double kRoomUnexplainedFrac = 0.4;  // room row: residual under the wall's motion >= this x its texture
+  // Per row (column) of the gap lo..hi, over t0..t1: mean |current - reference| with the
+  // reference warped by the wall's motion (residual_), and the row's own texture along that
+  // motion, |current - current shifted by half the motion| (still_). False without a reference.
+  bool row_residuals(const cv::Mat& g, bool vertical, int lo, int hi, int t0, int t1) const;
   // Column (or row) of the gap where the wall-motion residual jumps; false when no clear jump.
   bool depth_step(const cv::Mat& g, bool vertical, bool wall_at_a, int lo, int hi, int t0, int t1, int& at) const;
   IngressParams p_;
@@ -78,7 +91,7 @@ class OpeningDetector {
   Eigen::Matrix3d h_cr_ = Eigen::Matrix3d::Identity();
   int width_ = 0, height_ = 0;
   int cin_[kMaxCuts][kMaxCuts], cout_[kMaxCuts][kMaxCuts];  // prefix sums (gy+1) x (gx+1)
-  mutable double profile_[kMaxProfile], residual_[kMaxProfile + 1];
+  mutable double profile_[kMaxProfile], residual_[kMaxProfile + 1], still_[kMaxProfile + 1];
 };
 
 }  // namespace vision

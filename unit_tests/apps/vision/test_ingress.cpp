@@ -290,6 +290,51 @@ TEST(VisionIngress, HorizontalEdgesUnderASidewaysSweepStayOnTheWallEdge) {
   DOUBLES_EQUAL(439.5, box.right_px, 1.5);
 }
 
+// The session-4 fault behind every low height: a crate behind the opening, its top a bright
+// line (stronger than the opening's own bottom edge) between the outliers and the wall. Under a
+// sideways sweep the wall's motion runs along the bottom edge, so the depth step cannot place
+// it, and the first strong intensity step from the wall took the crate's top, 25 px inside.
+// The rows of textured crate side just inside the edge move with the room, not the wall: the
+// edge is between the last row the wall's motion explains and the first it does not.
+TEST(VisionIngress, BottomEdgeBehindWhichACrateTopShowsStaysOnTheWallEdge) {
+  vision::IngressParams ip;
+  vision::OpeningDetector det;
+  CHECK(det.init(640, 480, ip));
+  cv::Mat wall(480, 700, CV_8U), room(480, 700, CV_8U);
+  cv::RNG rng(9);
+  rng.fill(wall, cv::RNG::UNIFORM, 100, 180);
+  cv::GaussianBlur(wall, wall, cv::Size(3, 3), 0.8);
+  rng.fill(room, cv::RNG::UNIFORM, 60, 140);  // the room and the crate's side: textured
+  cv::GaussianBlur(room, room, cv::Size(3, 3), 0.8);
+  room(cv::Rect(0, 305, 700, 10)).setTo(cv::Scalar(230));  // the crate's top: bright, uniform along the sweep
+  const cv::Rect open(240, 150, 200, 190);                  // x 240..440, y 150..340
+  // Wall 6 px, room 18 px to the side between the frames (parallax of the sweep).
+  cv::Mat cur = wall(cv::Rect(40, 0, 640, 480)).clone(), ref = wall(cv::Rect(34, 0, 640, 480)).clone();
+  room(cv::Rect(40, 0, 640, 480))(open).copyTo(cur(open));
+  const cv::Rect open_ref = open + cv::Point(6, 0);
+  room(cv::Rect(22, 0, 640, 480))(open_ref).copyTo(ref(open_ref));
+  Eigen::Matrix3d h_cr = Eigen::Matrix3d::Identity();
+  h_cr(0, 2) = 6.0;  // current -> reference pixels on the wall
+  std::vector<vision::Point2> px;
+  std::vector<std::uint8_t> in;
+  for (int k = 0; k < 900; ++k) {
+    const vision::Point2 p{rng.uniform(5.0, 635.0), rng.uniform(5.0, 475.0)};
+    if (p.x > open.x - 4 && p.x < open.x + open.width + 4 && p.y > open.y - 4 && p.y < open.y + open.height + 4) continue;
+    px.push_back(p);
+    in.push_back(1);
+  }
+  for (int k = 0; k < 40; ++k) {  // the room's features, none on the crate below its top
+    px.push_back({rng.uniform(250.0, 430.0), rng.uniform(170.0, 295.0)});
+    in.push_back(0);
+  }
+  det.set_wall_motion(&ref, h_cr);
+  vision::OpeningBox box;
+  CHECK(det.detect(cur, px.data(), in.data(), static_cast<int>(px.size()), box));
+  CHECK(box.bottom_is_line && box.top_is_line);
+  DOUBLES_EQUAL(339.5, box.bottom_px, 1.5);
+  DOUBLES_EQUAL(149.5, box.top_px, 1.5);
+}
+
 // The check that keeps a plane behind the real wall from being taken for the wall: the
 // features inside a found opening must triangulate behind the wall plane. (Campaign seed 8
 // run 4: a sparse gravel wall around a 0.93 m opening was out-featured by the room behind it;
