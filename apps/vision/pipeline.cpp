@@ -162,7 +162,8 @@ VisionResult VisionPipeline::process_frame(const FrameIn& in) {
   r.n_features = cur.n;
   if (cur.n < p_.landing.min_matches) return reject(r, Reject::kTooFewFeatures);
   if (!in.pose_valid) return reject(r, Reject::kNoPose);
-  // Oldest past frame with enough continuous tracks and enough baseline.
+  // Oldest past frame with enough continuous tracks and enough baseline (landing: within
+  // tracker.max_baseline_m, so a small top that entered the view since still has tracks).
   int back = -1;
   for (int k = frames_ - 1; k >= 1; --k) {
     const Slot& ref = slots_[static_cast<std::size_t>((cur_i - k + ns) % ns)];
@@ -228,7 +229,11 @@ const Feature* VisionPipeline::predict_tracks(const Slot& prev, const VehiclePos
 }
 
 bool VisionPipeline::baseline_usable(const VehiclePose& ref, const VehiclePose& cur) const {
-  if (mode_ != Mode::kIngress) return scale_from_pose(ref, cur, p_.camera) >= p_.tracker.min_baseline_m;
+  if (mode_ != Mode::kIngress) {
+    const double b_m = scale_from_pose(ref, cur, p_.camera);
+    const double cap_m = p_.tracker.max_baseline_m;
+    return b_m >= p_.tracker.min_baseline_m && (cap_m <= 0 || b_m <= cap_m);
+  }
   // Forward camera (ingress): split the camera-centre motion along and across the current
   // optical axis. Only the part across it separates the wall from the room behind the opening.
   const Eigen::Vector3d dc = camera_centre_w(cur, p_.camera) - camera_centre_w(ref, p_.camera);

@@ -41,6 +41,10 @@ struct TrackerParams {
   int min_tracked = 60;             // reference frame: oldest with >= this many continuous tracks
   int history = 20;                 // frames kept for reference selection
   double min_baseline_m = 0.05;     // camera-centre separation needed for a usable pair
+  // Landing: the reference is the oldest frame within this separation (0: no cap). Flown fast
+  // over a small top, the oldest frame with min_tracked tracks is 0.4-0.8 m back and shares
+  // only a strip of floor with this frame: a top that entered the view since has no tracks.
+  double max_baseline_m = 0.0;
 };
 
 struct LandingParams {

@@ -33,6 +33,8 @@ const fsw::ParamDesc kParams[] = {
     {"tracker.min_tracked", ParamType::kInt, "", 8, 2000, true, "continuous tracks the reference frame needs"},
     {"tracker.history", ParamType::kInt, "frames", 1, 120, true, "frames kept for reference selection"},
     {"tracker.min_baseline_m", ParamType::kFloat, "m", 0.005, 5, true, "camera travel needed for a pair"},
+    {"tracker.max_baseline_m", ParamType::kFloat, "m", 0.0, 5, false,
+     "landing: reference at most this far back (0 = oldest with min_tracked tracks)", 0},
     {"landing.min_matches", ParamType::kInt, "", 8, 2000, true, "fewer matches: too_few_matches"},
     {"landing.min_floor_inliers", ParamType::kInt, "", 8, 2000, true, "dominant-plane support"},
     {"landing.min_platform_inliers", ParamType::kInt, "", 4, 2000, true, "second-plane support = platform"},
@@ -83,8 +85,18 @@ bool rule_counts(const fsw::TableImage& t, char* msg, std::size_t cap) {
   }
   return true;
 }
+bool rule_baselines(const fsw::TableImage& t, char* msg, std::size_t cap) {
+  const double max_m = t.get_float("tracker.max_baseline_m", 0.0);
+  if (max_m > 0 && max_m < t.get_float("tracker.min_baseline_m")) {
+    std::snprintf(msg, cap, "tracker.max_baseline_m %.3f is below min_baseline_m %.3f (no pair could be used)", max_m,
+                  t.get_float("tracker.min_baseline_m"));
+    return false;
+  }
+  return true;
+}
 const fsw::CrossRule kRules[] = {
     {"names_known", "mode and detector.kind are known names", rule_names},
+    {"baselines_ordered", "tracker.max_baseline_m is 0 (off) or >= min_baseline_m", rule_baselines},
     {"counts_consistent", "min_floor_inliers <= min_matches <= max_features; min_tracked <= max_features", rule_counts},
 };
 
@@ -125,6 +137,7 @@ bool params_from_table(const fsw::TableImage& t, AppParams& o) {
   p.tracker.min_tracked = static_cast<int>(t.get_int("tracker.min_tracked", 60));
   p.tracker.history = static_cast<int>(t.get_int("tracker.history", 20));
   p.tracker.min_baseline_m = t.get_float("tracker.min_baseline_m", 0.05);
+  p.tracker.max_baseline_m = t.get_float("tracker.max_baseline_m", 0.0);
   p.landing.min_matches = static_cast<int>(t.get_int("landing.min_matches", 40));
   p.landing.min_floor_inliers = static_cast<int>(t.get_int("landing.min_floor_inliers", 30));
   p.landing.min_platform_inliers = static_cast<int>(t.get_int("landing.min_platform_inliers", 12));

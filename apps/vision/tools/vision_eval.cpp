@@ -125,6 +125,8 @@ int main(int argc, char** argv) {
   app.add_option("--track-radius", track_radius, "track mode: passes go through a point this far (max, m) from the centre")
       ->capture_default_str();
   app.add_option("--edge-margin", edge_margin, "override landing.min_edge_margin_px (px)");
+  double max_baseline = -1;
+  app.add_option("--max-baseline", max_baseline, "override tracker.max_baseline_m (m, 0 = no cap)");
   CLI11_PARSE(app, argc, argv);
 
   const std::string stem = std::filesystem::path(scenario).stem().string();
@@ -199,6 +201,7 @@ int main(int argc, char** argv) {
     p.descriptor = detector == "orb" ? vision::DescriptorKind::kOrb : vision::DescriptorKind::kRingBinary;
   }
   if (edge_margin >= 0) p.landing.min_edge_margin_px = edge_margin;
+  if (max_baseline >= 0) p.tracker.max_baseline_m = max_baseline;
   if (detector.empty()) {  // the report names the detector that ran
     detector = p.detector.kind == vision::DetectorKind::kOrb    ? "orb"
                : p.detector.kind == vision::DetectorKind::kFast ? "fast"

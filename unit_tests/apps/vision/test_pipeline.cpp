@@ -216,3 +216,51 @@ TEST(VisionPipeline, TrackedPassOverALargeTopGivesCentredWaypoints) {
   CHECK_TEXT(valid >= 3, ("valid " + std::to_string(valid)).c_str());
   CHECK_TEXT(worst < 0.015, ("worst offset " + std::to_string(worst)).c_str());
 }
+
+TEST(VisionPipeline, FastPassOverASmallTopIsFoundWithTheReferenceCapped) {
+  // Platform c (21.6 x 27.9 cm top, 21.9 cm high) under the search lane at 1 m/s, 10 Hz, the
+  // flight camera (fx 667): the oldest frame with min_tracked continuous tracks is 0.4-0.8 m
+  // back and shares only a strip of floor with this frame, so the top (in view for ~0.7 m) has
+  // no tracks to it (SIL seed 7 c_run11/86/92: no_platform on every pass, no_target). Capping
+  // the reference at 0.3 m back keeps the top in both frames. The uncapped pass is the control.
+  const double h = 0.219;
+  const vision::synth::Scene scene = vision::synth::landing_scene(0, 0, 0.216, 0.279, h);
+  vision::CameraModel cam = vision::synth::eval_camera();
+  cam.fx = cam.fy = 667.0;
+  auto pass = [&](double cap_m, int* valid, double* worst_m, double* max_bl_m) {
+    vision::VisionParams p;
+    p.camera = cam;
+    p.tracker.history = 20;
+    p.tracker.min_tracked = 60;
+    p.tracker.min_baseline_m = 0.12;
+    p.tracker.max_baseline_m = cap_m;
+    p.matcher.predict_motion = true;  // as the flight table: 10 cm of travel per frame
+    p.matcher.track_radius_px = 144.0f;
+    vision::VisionPipeline pipe;
+    CHECK(pipe.init(p, vision::Mode::kLanding));
+    vision::synth::RenderOptions o;
+    o.supersample = 1;
+    for (int i = 0; i < 17; ++i) {
+      const vision::VehiclePose v = pose_at(-0.8 + 0.1 * i, 0.15, 1.5, 0.0);
+      o.seed = 60 + i;
+      const cv::Mat img = vision::synth::render(scene, cam, v, o);
+      const vision::FrameIn in{&img, static_cast<std::uint64_t>(i) * 100000u, v, true};
+      const vision::VisionResult r = pipe.process_frame(in);
+      if (!r.valid) continue;
+      ++*valid;
+      *worst_m = std::fmax(*worst_m, centre_offset(r, 0, 0));
+      *max_bl_m = std::fmax(*max_bl_m, r.baseline_m);
+      DOUBLES_EQUAL(h, r.platform_height_m, 0.02);
+    }
+  };
+  int valid_capped = 0, valid_oldest = 0;
+  double worst_capped = 0, worst_oldest = 0, bl_capped = 0, bl_oldest = 0;
+  pass(0.3, &valid_capped, &worst_capped, &bl_capped);
+  pass(0.0, &valid_oldest, &worst_oldest, &bl_oldest);
+  // Measured: capped 4 valid (worst 62 mm from the centre: a seed for refinement, which
+  // re-measures from above), oldest-reference 0 valid (every frame no_platform, 0.4-0.7 m back).
+  CHECK_TEXT(valid_capped >= 2, ("capped valid " + std::to_string(valid_capped)).c_str());
+  CHECK_TEXT(worst_capped < 0.1, ("capped worst offset " + std::to_string(worst_capped)).c_str());
+  CHECK(bl_capped <= 0.3 + 1e-9);
+  CHECK_TEXT(valid_oldest < valid_capped, ("oldest valid " + std::to_string(valid_oldest)).c_str());
+}

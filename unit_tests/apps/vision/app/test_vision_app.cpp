@@ -225,3 +225,10 @@ TEST(VisionApp, RateOutsideTheSchemaRangeIsRefusedByTheTable) {
   CHECK(app->init(ctx) == fsw::Status::kError);
   CHECK(cap.contains("process_rate_hz"));
 }
+
+TEST(VisionApp, ReferenceCapBelowTheMinimumBaselineIsRefusedByTheTable) {
+  // No pair could ever be used: the table is refused, not flown blind.
+  tables_with("max_baseline_m = 0.3", "max_baseline_m = 0.05");
+  CHECK(app->init(ctx) == fsw::Status::kError);
+  CHECK(cap.contains("max_baseline_m"));
+}
