@@ -213,6 +213,8 @@ bool StateMachine::command(Command c, const AutonomyInput& in) {
         reset_ingress_edges();
         sweep_side_ = 1.0;
         seed_only_ = false;
+        centred_ = false;
+        hop_until_us_ = 0;
         reset_platform_yaw();
         standoff_m_ = cfg_.wall_standoff_m;
         backoff_m_ = 0;
@@ -325,6 +327,7 @@ void StateMachine::on_waypoint(const VisionWaypoint& w, std::uint64_t now_us) {
   if (w.has_platform_yaw && std::isfinite(w.platform_yaw_rad)) {
     yaw4_c_ += std::cos(4.0 * w.platform_yaw_rad);
     yaw4_s_ += std::sin(4.0 * w.platform_yaw_rad);
+    yaw4_[yaw_n_ % kYawCap] = std::remainder(4.0 * w.platform_yaw_rad, 2.0 * M_PI);
     ++yaw_n_;
   }
   if (w.has_size) {
@@ -423,8 +426,8 @@ bool StateMachine::slow_pair(const VisionWaypoint& w, double max_speed_mps) cons
 }
 
 bool StateMachine::gear_yaw(double from_yaw_rad, double& out_rad) const {
-  if (yaw_n_ == 0 || std::hypot(yaw4_c_, yaw4_s_) < 1e-9) return false;
-  const double plat = 0.25 * std::atan2(yaw4_s_, yaw4_c_);
+  if (yaw_n_ == 0 || (!cfg_.gear_yaw_robust && std::hypot(yaw4_c_, yaw4_s_) < 1e-9)) return false;
+  const double plat = 0.25 * (cfg_.gear_yaw_robust ? robust_yaw4() : std::atan2(yaw4_s_, yaw4_c_));
   // Nearest equivalent heading: the smallest turn, at most pi/4 either way.
   const double q = M_PI / 2;
   double d = std::fmod(plat - from_yaw_rad, q);
@@ -434,14 +437,69 @@ bool StateMachine::gear_yaw(double from_yaw_rad, double& out_rad) const {
   return true;
 }
 
+double StateMachine::robust_yaw4() const {
+  const std::uint32_t n = yaw_n_ < kYawCap ? yaw_n_ : kYawCap;
+  // Medoid: the sample with the least summed circular distance to the others (n <= 128, once
+  // per approach).
+  std::uint32_t best = 0;
+  double best_cost = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    double cost = 0;
+    for (std::uint32_t j = 0; j < n; ++j) cost += std::fabs(std::remainder(yaw4_[j] - yaw4_[i], 2.0 * M_PI));
+    if (i == 0 || cost < best_cost) {
+      best = i;
+      best_cost = cost;
+    }
+  }
+  const double m = yaw4_[best];
+  double c = 0, s = 0;
+  for (std::uint32_t j = 0; j < n; ++j) {
+    const double d = std::remainder(yaw4_[j] - m, 2.0 * M_PI);
+    if (std::fabs(d) <= kYawInlier4Rad) {
+      c += std::cos(d);
+      s += std::sin(d);
+    }
+  }
+  return m + std::atan2(s, c);  // the medoid itself is an inlier: c >= 1
+}
+
 bool StateMachine::seen_from_aside(const VisionWaypoint& w) const {
   if (!(cfg_.max_view_offset_m > 0) || pos_n_ == 0) return false;
   const PosSample& s = pos_[(pos_head_ + kPosRing - 1) % kPosRing];
   // A cut view's waypoint lies between the platform and the camera (about half-way), so the
   // distance to it understates the offset: the running mean of near views is the better
   // reference once there is one.
-  const double to_mean = (!seed_only_ && stats_.n() > 0) ? hdist(s.p_m, stats_.mean()) : 0.0;
-  return std::fmax(hdist(s.p_m, w.position_m), to_mean) > cfg_.max_view_offset_m;
+  const bool have_mean = !seed_only_ && stats_.n() > 0;
+  const auto offset_from = [&](const double p_m[3]) {
+    return std::fmax(hdist(p_m, w.position_m), have_mean ? hdist(p_m, stats_.mean()) : 0.0);
+  };
+  double off_m = offset_from(s.p_m);
+  if (cfg_.aside_both_exposures) {
+    double ref_m[3];
+    // An unknown reference exposure (no time, or older than the kept history) cannot be
+    // shown to be near: the view is not used.
+    if (w.ref_time_us == 0 || !position_at(w.ref_time_us, ref_m)) return true;
+    off_m = std::fmax(off_m, offset_from(ref_m));
+  }
+  return off_m > cfg_.max_view_offset_m;
+}
+
+bool StateMachine::position_at(std::uint64_t t_us, double p_m[3]) const {
+  if (pos_n_ == 0) return false;
+  constexpr std::uint64_t kSlackUs = 100000;
+  const PosSample* best = nullptr;
+  std::uint64_t best_d = 0;
+  for (std::uint32_t k = 0; k < pos_n_; ++k) {  // bounded: the ring
+    const PosSample& s = pos_[(pos_head_ + kPosRing - pos_n_ + k) % kPosRing];
+    const std::uint64_t d = s.t_us > t_us ? s.t_us - t_us : t_us - s.t_us;
+    if (best == nullptr || d < best_d) {
+      best = &s;
+      best_d = d;
+    }
+  }
+  if (best_d > kSlackUs) return false;
+  for (int i = 0; i < 3; ++i) p_m[i] = best->p_m[i];
+  return true;
 }
 
 bool StateMachine::check_pose(const AutonomyInput& in) {
@@ -555,7 +613,20 @@ void StateMachine::next_vantage(const AutonomyInput& in) {
   std::uint32_t discarded = 0;
   if (cfg_.mission == Mission::kLanding) {
     double xy[2];
-    discarded = draw_vantage_xy(stats_, cfg_.refine, rng_, xy);
+    if (cfg_.centre_hops && !centred_) {
+      xy[0] = mu[0];  // centring hop: straight above the estimate, views from near above
+      xy[1] = mu[1];
+      centred_ = true;
+      // Its leg, from the search line, is up to ~1 m (10 s at 0.1 m/s: longer than
+      // vision_loss_timeout_s) and the views on the way are from aside: the loss clock starts
+      // at its planned end. Bounded by the leg's length; refinement_timeout_s still runs.
+      if (cfg_.refine_speed_mps > 0) {
+        const double leg_m = std::hypot(hdist(in.position_m, mu), in.position_m[2] - (mu[2] + cfg_.refine_height_m));
+        hop_until_us_ = in.now_us + static_cast<std::uint64_t>(std::fmin(leg_m / cfg_.refine_speed_mps, 60.0) * 1e6);
+      }
+    } else {
+      discarded = draw_vantage_xy(stats_, cfg_.refine, rng_, xy);
+    }
     if (cfg_.refine_speed_mps > 0) {
       vantage_m_[0] = xy[0];
       vantage_m_[1] = xy[1];
@@ -620,7 +691,8 @@ void StateMachine::run_refinement(const AutonomyInput& in) {
     enter(Mode::kAbort, in, "refinement timeout");
     return;
   }
-  const double since_wp_s = static_cast<double>(in.now_us - last_waypoint_us_) * 1e-6;
+  const std::uint64_t loss_ref_us = std::max(last_waypoint_us_, hop_until_us_);
+  const double since_wp_s = in.now_us > loss_ref_us ? static_cast<double>(in.now_us - loss_ref_us) * 1e-6 : 0.0;
   if (since_wp_s > cfg_.vision_loss_timeout_s * (vision_strikes_ + 1)) {
     ++vision_strikes_;
     emit(kEvVisionLost, 2, "no waypoint for %.1f s (strike %u)", since_wp_s, vision_strikes_);
@@ -634,6 +706,7 @@ void StateMachine::run_refinement(const AutonomyInput& in) {
     // Vision needs a moving camera (baseline): fly to a fresh vantage point around the
     // running mean, where the target was last seen. Ingress also backs off from the wall.
     if (cfg_.mission == Mission::kIngress) backoff_m_ = std::fmin(backoff_m_ + kVisionLossBackoffM, cfg_.wall_standoff_m);
+    centred_ = false;  // landing with centre_hops: straight back over the mean first
     next_vantage(in);
     return;
   }

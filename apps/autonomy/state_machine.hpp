@@ -107,7 +107,24 @@ struct AutonomyConfig {
   // (false: their mean, the paper's). A few views per run are 50-150 mm off (a top cut by the
   // frame in one of the pair's exposures) while most are within 5 mm: the median ignores them.
   bool median_xy = false;
+  // Landing: the first vantage point of refinement, and the first after a vision loss, is
+  // straight above the running mean instead of a draw around it (a centring hop). A draw
+  // around a seed 0.13-0.18 m off puts the camera up to 0.38 m from the top, where vision cuts
+  // it at the frame border (at_edge) or aims it toward the camera (seed 7 run 37, seed 11 run 1).
+  bool centre_hops = false;
+  // Landing: the view-offset gate (max_view_offset_m) also measures from where the vehicle was
+  // at the pair's reference exposure (ref_time_us), not only from its newest position. The
+  // reference frame is 1.5-2.5 s older (0.15-0.25 m back along a 0.1 m/s leg); a top cut by the
+  // border in either exposure aims the waypoint toward the camera (seed 11 run 1: views whose
+  // reference was taken 0.2-0.3 m aside were 52 mm off at p50, 3 mm within 0.15 m).
+  bool aside_both_exposures = false;
   bool align_gear_yaw = false;
+  // Landing: the platform yaw the gear is squared to is the circular medoid of the accepted
+  // waypoints' yaws (4 x yaw: a rectangle repeats every pi/2), averaged over the views within
+  // 10 degrees of it, instead of the circular mean of all. Vision's footprint yaw is multi-modal
+  // (seed 3 run 5 on platform c, true 47.6 deg: most views 47-50, others 4-8, 65, 79 deg): the
+  // mean was 17 deg off, and 11 mm of estimate error with 17 deg of yaw put a foot over the edge.
+  bool gear_yaw_robust = false;
   double yaw_tol_rad = 0.05;
   double refinement_timeout_s = 60;
   double vision_loss_timeout_s = 5;
@@ -382,12 +399,27 @@ class StateMachine {
   std::uint32_t waypoints_aside_ = 0;   // landing refinement: seen from beyond max_view_offset_m
   std::uint32_t waypoints_fast_ = 0;    // landing refinement: vehicle faster than landing_max_speed_mps
   bool seed_only_ = false;              // landing: the statistics hold only detection waypoints
+  bool centred_ = false;                // landing (centre_hops): the centring hop has been drawn
+  // Landing (centre_hops): the centring hop's leg is flown by then (planned at refine_speed_mps);
+  // the vision-loss clock does not run before it.
+  std::uint64_t hop_until_us_ = 0;
   // Landing: horizontal distance from the newest recorded vehicle position to the waypoint.
   bool seen_from_aside(const VisionWaypoint& w) const;
+  // Recorded vehicle position nearest to t_us (mission clock); false with an empty ring or when
+  // t_us lies more than 0.1 s outside the kept history.
+  bool position_at(std::uint64_t t_us, double p_m[3]) const;
   // Landing: platform yaw from the accepted waypoints (circular mean of 4 x yaw: a rectangle
   // repeats every pi/2). Fixed storage.
   double yaw4_c_ = 0, yaw4_s_ = 0;
   std::uint32_t yaw_n_ = 0;
+  // 4 x yaw of the accepted waypoints, wrapped to (-pi, pi] (gear_yaw_robust); beyond kYawCap
+  // the oldest are overwritten.
+  static constexpr std::uint32_t kYawCap = 128;
+  double yaw4_[kYawCap] = {};
+  // Robust platform direction (4 x yaw, rad) from yaw4_: the medoid, refined by the circular
+  // mean of the samples within kYawInlier4Rad of it.
+  double robust_yaw4() const;
+  static constexpr double kYawInlier4Rad = 4.0 * 10.0 * 3.14159265358979323846 / 180.0;
   double approach_yaw_rad_ = 0;
   void reset_platform_yaw() { yaw4_c_ = yaw4_s_ = 0; yaw_n_ = 0; }
 public:

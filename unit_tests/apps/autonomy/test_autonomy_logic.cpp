@@ -752,3 +752,133 @@ TEST(StateMachine, WithMedianXyTheFinalLateralEstimateIsTheMedianOfTheWaypoints)
   const double err_mean = lateral_error_with_outliers(false);
   CHECK_TEXT(err_mean > 0.012, ("mean estimate error " + std::to_string(err_mean)).c_str());
 }
+
+namespace {
+// Landing refinement from a detection seed `seed_off_m` to the side of the true centre, with a
+// vision that gives the true centre only from within `view_range_m` of it (farther aside the top
+// is cut by the frame border: no waypoint, as vision's at_edge). Returns the mode refinement
+// ended in (or kRefinement if it had not ended after 60 s) and the first vantage point.
+Mode refine_from_offset_seed(bool centre_hops, std::uint64_t rng_seed, double seed_off_m, double view_range_m,
+                             double first_vantage_out[2]) {
+  AutonomyConfig c = landing_cfg();
+  c.centre_hops = centre_hops;
+  c.rng_seed = rng_seed;
+  c.refine_speed_mps = 0.1;
+  c.refine_dwell_s = 0.0;
+  c.refine.cutoff_m = 0.2;  // tables/autonomy.toml
+  c.refine.min_sigma_m = 0.12;
+  c.refine.max_sigma_m = 0.15;
+  c.max_view_offset_m = 0.2;
+  c.max_per_vantage = 2;
+  c.vision_loss_timeout_s = 6.0;
+  Sim s(c);
+  s.fly_to_hold();
+  CHECK(s.cmd(Command::kStart));
+  const double seed_wp[3] = {s.target[0] - seed_off_m, s.target[1], s.target[2]};
+  for (int k = 0; k < 1200 && s.sm.mode() == Mode::kDetection; ++k) {
+    s.t_us += 50000;
+    s.step_vehicle(0.05);
+    if (k % 4 == 0 && std::hypot(s.p[0] - s.target[0], s.p[1] - s.target[1]) < 1.0) {
+      VisionWaypoint w;
+      w.time_us = s.t_us - 20000;
+      for (int i = 0; i < 3; ++i) w.position_m[i] = seed_wp[i];
+      s.sm.on_waypoint(w, s.t_us);
+    }
+    s.sm.tick(s.in());
+  }
+  CHECK(s.sm.mode() == Mode::kRefinement);
+  first_vantage_out[0] = first_vantage_out[1] = 1e9;
+  bool first_leg = true;
+  double prev_sp[2] = {s.sm.output().setpoint_m[0], s.sm.output().setpoint_m[1]}, prev_step[2] = {0, 0};
+  for (int k = 0; k < 1200 && s.sm.mode() == Mode::kRefinement; ++k) {
+    s.t_us += 50000;
+    s.step_vehicle(0.05);
+    if (k % 2 == 0 && std::hypot(s.p[0] - s.target[0], s.p[1] - s.target[1]) < view_range_m) {
+      VisionWaypoint w;
+      w.time_us = s.t_us - 20000;
+      for (int i = 0; i < 3; ++i) w.position_m[i] = s.target[i] + 0.002 * s.noise.normal();
+      s.sm.on_waypoint(w, s.t_us);
+    }
+    s.sm.tick(s.in());
+    const double* sp = s.sm.output().setpoint_m;
+    const double step[2] = {sp[0] - prev_sp[0], sp[1] - prev_sp[1]};
+    // The first leg ends where the setpoint turns onto the next leg (dwell 0: it never stops).
+    const double turn = step[0] * prev_step[1] - step[1] * prev_step[0];
+    const double along = step[0] * prev_step[0] + step[1] * prev_step[1];
+    if (first_leg && k > 2 && (std::fabs(turn) > 0.2 * std::fabs(along) || along < 0)) {
+      first_vantage_out[0] = prev_sp[0];
+      first_vantage_out[1] = prev_sp[1];
+      first_leg = false;
+    }
+    prev_sp[0] = sp[0];
+    prev_sp[1] = sp[1];
+    prev_step[0] = step[0];
+    prev_step[1] = step[1];
+  }
+  return s.sm.mode();
+}
+}  // namespace
+
+// Seed 7 run 37 (platform b): the detection seed was 0.18 m off; the first vantage point drawn
+// around it put the camera 0.2-0.4 m from the top, every view there was cut by the frame border
+// (at_edge), and after two vision losses refinement aborted. With centre_hops the first leg ends
+// straight above the seed, from where the top is in view, and refinement converges.
+TEST(StateMachine, CentringHopFliesOverTheSeedBeforeDrawingVantagePoints) {
+  const double seed_off_m = 0.18, view_range_m = 0.22;
+  double first[2];
+  std::uint32_t converged_hops = 0, converged_draws = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    const Mode m = refine_from_offset_seed(true, seed, seed_off_m, view_range_m, first);
+    converged_hops += (m == Mode::kApproach);
+    // The first leg ends on the seed (1.5 - 0.18, 1.2), not at a draw around it.
+    DOUBLES_EQUAL(1.5 - seed_off_m, first[0], 0.006);
+    DOUBLES_EQUAL(1.2, first[1], 0.006);
+    converged_draws += (refine_from_offset_seed(false, seed, seed_off_m, view_range_m, first) == Mode::kApproach);
+  }
+  CHECK_EQUAL(8u, converged_hops);
+  CHECK_TEXT(converged_draws < 8u, ("without the hop converged " + std::to_string(converged_draws)).c_str());
+}
+
+namespace {
+// Refinement where 60 % of the views give the platform's true yaw (47.6 deg, +-1 deg) and the
+// rest one of three wrong directions (62, 65, 5 deg), as vision's footprint yaw on seed 3
+// run 5; returns the squared gear heading's error against the true yaw, modulo 90 deg.
+double gear_yaw_error_deg(bool robust) {
+  AutonomyConfig c = landing_cfg();
+  c.align_gear_yaw = true;
+  c.gear_yaw_robust = robust;
+  Sim s(c);
+  s.fly_to_hold();
+  CHECK(s.cmd(Command::kStart));
+  const double true_deg = 47.6, wrong_deg[3] = {62.0, 65.0, 5.0};
+  int view = 0;
+  for (int k = 0; k < 4000 && s.sm.mode() != Mode::kApproach; ++k) {
+    s.t_us += 50000;
+    s.step_vehicle(0.05);
+    if (k % 4 == 0 && std::hypot(s.p[0] - s.target[0], s.p[1] - s.target[1]) < 1.0) {
+      VisionWaypoint w;
+      w.time_us = s.t_us - 20000;
+      for (int i = 0; i < 3; ++i) w.position_m[i] = s.target[i] + 0.002 * s.noise.normal();
+      w.has_platform_yaw = true;
+      const double deg = view % 5 < 3 ? true_deg + s.noise.normal() : wrong_deg[view % 3];
+      w.platform_yaw_rad = deg * M_PI / 180.0;
+      ++view;
+      s.sm.on_waypoint(w, s.t_us);
+    }
+    s.sm.tick(s.in());
+  }
+  CHECK(s.sm.mode() == Mode::kApproach);
+  double g = 0;
+  CHECK(s.sm.gear_yaw(0.0, g));
+  return std::fabs(std::remainder(g * 180.0 / M_PI - true_deg, 90.0));
+}
+}  // namespace
+
+// Platform c leaves the gear 33 mm to each edge when squared; 17 deg off (the circular mean of
+// seed 3 run 5's multi-modal view yaws) with an 11 mm estimate error put a foot over the edge.
+TEST(StateMachine, GearYawIsTheRobustCentreOfTheViewYaws) {
+  const double err_robust = gear_yaw_error_deg(true);
+  CHECK_TEXT(err_robust < 1.0, ("robust yaw error deg " + std::to_string(err_robust)).c_str());
+  const double err_mean = gear_yaw_error_deg(false);
+  CHECK_TEXT(err_mean > 3.0, ("mean yaw error deg " + std::to_string(err_mean)).c_str());
+}
