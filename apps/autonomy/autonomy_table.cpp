@@ -85,6 +85,11 @@ const fsw::ParamDesc kParams[] = {
     {"radial_tol_m", P::kFloat, "m", 0.005, 1, true, "descend only within this radial offset of the estimate"},
     {"drop_radial_tol_m", P::kFloat, "m", 0.002, 0.2, false, "fast drop only within this radial offset of the estimate", 0.008},
     {"drop_settle_s", P::kFloat, "s", 0, 10, false, "radial offset held inside drop_radial_tol_m this long before the drop", 0.5},
+    {"drop_relax_after_s", P::kFloat, "s", 0, 60, false,
+     "at the threshold height this long without the strict drop rule: a gust lull will do (0 = never)", 0.0},
+    {"drop_gust_tol_m", P::kFloat, "m", 0.002, 0.2, false,
+     "gust lull: present and predicted radial offset within this (mean offset over drop_settle_s within drop_radial_tol_m)", 0.015},
+    {"drop_predict_s", P::kFloat, "s", 0, 2, false, "gust lull: the offset is predicted this far ahead (position + velocity x this)", 0.25},
     {"v_des_mps", P::kFloat, "m/s", 0.05, 1, true, "descent rate in approach"},
     {"threshold_height_m", P::kFloat, "m", 0.05, 2, true, "height above the estimate where the fast drop starts"},
     {"drop_speed_mps", P::kFloat, "m/s", 0.05, 5, true, "setpoint speed of the fast final drop"},
@@ -178,6 +183,9 @@ bool read_params(const fsw::TableImage& t, AutonomyParams& out, const char** why
   c.radial_tol_m = t.get_float("radial_tol_m");
   c.drop_radial_tol_m = t.get_float("drop_radial_tol_m", 0.008);
   c.drop_settle_s = t.get_float("drop_settle_s", 0.5);
+  c.drop_relax_after_s = t.get_float("drop_relax_after_s", 0.0);
+  c.drop_gust_tol_m = t.get_float("drop_gust_tol_m", 0.015);
+  c.drop_predict_s = t.get_float("drop_predict_s", 0.25);
   c.v_des_mps = t.get_float("v_des_mps");
   c.threshold_height_m = t.get_float("threshold_height_m");
   c.drop_speed_mps = t.get_float("drop_speed_mps");

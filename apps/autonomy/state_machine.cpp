@@ -92,6 +92,11 @@ bool StateMachine::config_valid(const AutonomyConfig& c, const char** why) {
   else if (c.drop_radial_tol_m <= 0 || c.drop_radial_tol_m > c.radial_tol_m)
     w = "drop_radial_tol_m must be in (0, radial_tol_m]";
   else if (c.drop_settle_s < 0) w = "drop_settle_s must be >= 0";
+  else if (!(c.drop_relax_after_s >= 0) ||
+           (c.drop_relax_after_s > 0 && (!(c.drop_gust_tol_m >= c.drop_radial_tol_m && c.drop_gust_tol_m <= c.radial_tol_m) ||
+                                         !(c.drop_predict_s >= 0 && c.drop_predict_s <= 2) || c.drop_settle_s < 0.1)))
+    w = "gust drop rule: drop_relax_after_s >= 0, drop_radial_tol_m <= drop_gust_tol_m <= radial_tol_m, "
+        "drop_predict_s in [0, 2], drop_settle_s >= 0.1 s when relaxed";
   else if (c.threshold_height_m <= 0 || c.threshold_height_m >= c.refine_height_m)
     w = "threshold_height_m must be in (0, refine_height_m)";
   else if (c.drop_speed_mps < c.v_des_mps) w = "drop_speed_mps must be >= v_des_mps";
@@ -749,6 +754,7 @@ void StateMachine::ramp_to_vantage(const AutonomyInput& in, double speed_mps, do
 void StateMachine::begin_approach(const AutonomyInput& in) {
   if (cfg_.mission == Mission::kLanding) {
     drop_ok_ = false;
+    at_threshold_ = false;
     approach_yaw_rad_ = out_.yaw_rad;
     double gy = 0;
     if (cfg_.align_gear_yaw && gear_yaw(out_.yaw_rad, gy)) {
@@ -802,12 +808,50 @@ void StateMachine::run_approach(const AutonomyInput& in) {
   // Yaw error wrapped to (-pi, pi]: the drop also waits for the gear to be squared.
   const double yaw_err = std::remainder(in.yaw_rad - approach_yaw_rad_, 2.0 * M_PI);
   const bool yaw_ok = !cfg_.align_gear_yaw || std::fabs(yaw_err) <= cfg_.yaw_tol_rad;
-  const bool settled = yaw_ok && drop_ok_ && static_cast<double>(in.now_us - drop_ok_since_us_) * 1e-6 >= cfg_.drop_settle_s;
-  if (in.position_m[2] - final_m_[2] <= cfg_.threshold_height_m + 0.02 && settled) {
+  const bool low_enough = in.position_m[2] - final_m_[2] <= cfg_.threshold_height_m + 0.02;
+  if (low_enough && !at_threshold_) {
+    at_threshold_ = true;
+    at_threshold_since_us_ = in.now_us;
+  }
+  bool settled = yaw_ok && drop_ok_ && static_cast<double>(in.now_us - drop_ok_since_us_) * 1e-6 >= cfg_.drop_settle_s;
+  // Bounded wait for the strict rule, then a gust lull will do (safe either way: the approach
+  // timeout still aborts if neither comes).
+  const bool relaxed = cfg_.drop_relax_after_s > 0 && at_threshold_ &&
+                       static_cast<double>(in.now_us - at_threshold_since_us_) * 1e-6 >= cfg_.drop_relax_after_s;
+  if (!settled && relaxed && yaw_ok && gust_lull(in)) {
+    settled = true;
+    emit(kEvEstimate, 1, "drop in a gust lull after %.1f s at the threshold height",
+         static_cast<double>(in.now_us - at_threshold_since_us_) * 1e-6);
+  }
+  if (low_enough && settled) {
     set_sp(final_m_[0], final_m_[1], final_m_[2] - cfg_.drop_below_m, out_.yaw_rad);
     enter(Mode::kFinalDescent, in, "threshold height reached");
     out_.max_speed_z_mps = cfg_.drop_speed_mps;
   }
+}
+
+bool StateMachine::gust_lull(const AutonomyInput& in) const {
+  // Mean horizontal offset over the last drop_settle_s (the ring holds 6.4 s at 20 Hz).
+  const std::uint64_t window_us = static_cast<std::uint64_t>(cfg_.drop_settle_s * 1e6);
+  double sx = 0, sy = 0;
+  std::uint32_t n = 0;
+  std::uint64_t oldest_us = in.now_us;
+  for (std::uint32_t k = 0; k < pos_n_; ++k) {  // bounded: the ring
+    const PosSample& s = pos_[(pos_head_ + kPosRing - 1 - k) % kPosRing];
+    if (s.t_us + window_us < in.now_us) break;  // newest first: the rest is older
+    sx += s.p_m[0] - final_m_[0];
+    sy += s.p_m[1] - final_m_[1];
+    oldest_us = s.t_us;
+    ++n;
+  }
+  // The window must be covered (no averaging over a single sample after a gap).
+  if (n < 2 || in.now_us - oldest_us + 60000 < window_us) return false;
+  if (std::hypot(sx / n, sy / n) > cfg_.drop_radial_tol_m) return false;
+  double v[3];
+  if (!velocity_at(in.now_us, v)) return false;
+  const double px = in.position_m[0] + v[0] * cfg_.drop_predict_s - final_m_[0];
+  const double py = in.position_m[1] + v[1] * cfg_.drop_predict_s - final_m_[1];
+  return std::hypot(px, py) <= cfg_.drop_gust_tol_m && hdist(in.position_m, final_m_) <= cfg_.drop_gust_tol_m;
 }
 
 void StateMachine::run_final_descent(const AutonomyInput& in) {

@@ -136,6 +136,15 @@ struct AutonomyConfig {
   // drop_settle_s: the gear of the small platform (c) has about 12 mm to its edge.
   double drop_radial_tol_m = 0.008;
   double drop_settle_s = 0.5;
+  // Gusts: the position loop holds the vehicle 20-25 mm (p50) from the estimate and the strict
+  // rule above is never met (gusty seed 21: 4 of 20 runs timed out in approach). After waiting
+  // drop_relax_after_s at the threshold height (0: never), the drop may also start when the
+  // MEAN offset over the last drop_settle_s is inside drop_radial_tol_m and the offset
+  // predicted drop_predict_s ahead (position + velocity x drop_predict_s: where the short drop,
+  // which cannot correct laterally, takes the gear) is inside drop_gust_tol_m (a gust lull).
+  double drop_relax_after_s = 0;
+  double drop_gust_tol_m = 0.015;
+  double drop_predict_s = 0.25;
   double v_des_mps = 0.3;
   double threshold_height_m = 0.25;  // above the estimate: start of the fast final drop
   double drop_speed_mps = 1.5;
@@ -393,6 +402,10 @@ class StateMachine {
   double transit_s_m_ = 0;   // progress along the ingress line
   std::uint64_t drop_ok_since_us_ = 0;  // approach: radial offset inside drop tolerance since
   bool drop_ok_ = false;
+  std::uint64_t at_threshold_since_us_ = 0;  // approach: first tick at the threshold height
+  bool at_threshold_ = false;
+  // Relaxed drop rule (drop_relax_after_s): mean offset over drop_settle_s and predicted offset.
+  bool gust_lull(const AutonomyInput& in) const;
   std::uint32_t waypoints_ignored_ = 0;
   std::uint32_t waypoints_unsteady_ = 0;
   std::uint32_t waypoints_out_of_range_ = 0;  // ingress: beyond ingress_max_range_m ahead (or behind)

@@ -882,3 +882,113 @@ TEST(StateMachine, GearYawIsTheRobustCentreOfTheViewYaws) {
   const double err_mean = gear_yaw_error_deg(false);
   CHECK_TEXT(err_mean > 3.0, ("mean yaw error deg " + std::to_string(err_mean)).c_str());
 }
+
+namespace {
+// In landing refinement with near views in the estimate, the vehicle waits 0.3 m aside of the
+// top for 1 s, then 2 s straight above it; a view arrives whose reference exposure was taken
+// aside (a top cut by the border there: aimed 0.15 m toward that camera position) and whose
+// current exposure is from above. Returns whether the view went into the estimate.
+bool view_with_reference_aside_is_used(bool both_exposures, std::uint32_t* aside_out) {
+  AutonomyConfig c = landing_cfg();
+  c.aside_both_exposures = both_exposures;
+  c.max_view_offset_m = 0.2;
+  c.refine.n_min = 1000;  // stays in refinement
+  c.max_per_vantage = 1000;
+  Sim s(c);
+  s.wp_noise = 0.001;
+  s.fly_to_hold();
+  CHECK(s.cmd(Command::kStart));
+  for (int k = 0; k < 2000 && s.sm.mode() == Mode::kDetection; ++k) s.run(0.05);
+  CHECK(s.sm.mode() == Mode::kRefinement);
+  // A few near views (vision gives the truth from within 1 m here): the seed is replaced.
+  s.vision_needs_proximity = false;
+  for (int k = 0; k < 40; ++k) s.run(0.05);
+  CHECK(s.sm.stats().n() >= 2);
+  CHECK(std::hypot(s.sm.stats().mean()[0] - s.target[0], s.sm.stats().mean()[1] - s.target[1]) < 0.01);
+  s.vision_on = false;
+  AutonomyInput in = s.in();
+  in.position_m[0] = s.target[0] + 0.3;
+  in.position_m[1] = s.target[1];
+  const std::uint64_t t_ref_us = in.now_us + 500000;
+  for (int k = 0; k < 20; ++k) {  // 1 s aside
+    in.now_us += 50000;
+    s.sm.tick(in);
+  }
+  in.position_m[0] = s.target[0];
+  for (int k = 0; k < 40; ++k) {  // 2 s above
+    in.now_us += 50000;
+    s.sm.tick(in);
+  }
+  CHECK(s.sm.mode() == Mode::kRefinement);
+  VisionWaypoint w;
+  w.time_us = in.now_us - 20000;
+  w.ref_time_us = t_ref_us;
+  for (int i = 0; i < 3; ++i) w.position_m[i] = s.target[i];
+  w.position_m[0] += 0.15;  // half-way toward the reference camera
+  const std::uint32_t n0 = s.sm.stats().n(), aside0 = s.sm.waypoints_aside();
+  s.sm.on_waypoint(w, in.now_us);
+  *aside_out = s.sm.waypoints_aside() - aside0;
+  return s.sm.stats().n() > n0;
+}
+}  // namespace
+
+// Seed 11 run 1: views whose reference exposure was 0.2-0.3 m aside were 52 mm off at p50 and
+// passed the gate, which looked only at the newest vehicle position (here 0.15 m from the
+// waypoint and 0 from the mean: inside 0.2 m).
+TEST(StateMachine, ViewOffsetGateAlsoMeasuresFromTheReferenceExposure) {
+  std::uint32_t aside = 0;
+  CHECK_FALSE(view_with_reference_aside_is_used(true, &aside));
+  CHECK_EQUAL(1u, aside);
+  CHECK(view_with_reference_aside_is_used(false, &aside));
+  CHECK_EQUAL(0u, aside);
+}
+
+namespace {
+// At the threshold height the vehicle swings about the estimate along x as in gusts, x(t) =
+// bias + 12 mm sin(2 pi t / 2 s): never inside 8 mm for 0.5 s on end (0.46 s per crossing
+// with no bias). Returns the seconds to the drop (-1: none in 20 s) and, at the drop, the
+// present and predicted (0.25 s ahead) offsets.
+double seconds_to_drop_in_gusts(double relax_after_s, double bias_m, double* off_at_drop_m, double* pred_at_drop_m) {
+  AutonomyConfig c = landing_cfg();
+  c.radial_tol_m = 0.03;
+  c.drop_radial_tol_m = 0.008;
+  c.drop_settle_s = 0.5;
+  c.drop_relax_after_s = relax_after_s;
+  c.drop_gust_tol_m = 0.015;
+  c.drop_predict_s = 0.25;
+  c.approach_timeout_s = 60;
+  Sim s(c);
+  AutonomyInput in = hold_at_threshold(s, 0.0);
+  double est[3];
+  CHECK(s.sm.final_estimate(est));
+  const std::uint64_t t0_us = in.now_us;
+  for (int k = 0; k < 400; ++k) {  // 20 s at 20 Hz
+    in.now_us += 50000;
+    const double t_s = static_cast<double>(in.now_us - t0_us) * 1e-6;
+    const double w = 2.0 * M_PI / 2.0;
+    in.position_m[0] = est[0] + bias_m + 0.012 * std::sin(w * t_s);
+    s.sm.tick(in);
+    if (s.sm.mode() == Mode::kFinalDescent) {
+      *off_at_drop_m = std::fabs(in.position_m[0] - est[0]);
+      *pred_at_drop_m = std::fabs(in.position_m[0] + 0.012 * w * std::cos(w * t_s) * 0.25 - est[0]);
+      return t_s;
+    }
+    CHECK(s.sm.mode() == Mode::kApproach);
+  }
+  return -1.0;
+}
+}  // namespace
+
+// Gusty seed 21: the position loop holds the vehicle 20-25 mm from the estimate at p50 and the
+// strict rule (inside 8 mm for 0.5 s) is never met: 4-7 of 20 runs timed out in approach. After
+// drop_relax_after_s a gust lull will do: mean offset over 0.5 s inside 8 mm, present and
+// predicted offset inside 15 mm. A steady 20 mm push (mean off) still never drops.
+TEST(StateMachine, InGustsTheDropWaitsForALullAfterABoundedWait) {
+  double off = 0, pred = 0;
+  CHECK_EQUAL(-1.0, seconds_to_drop_in_gusts(0.0, 0.0, &off, &pred));  // strict only: never
+  const double t_drop_s = seconds_to_drop_in_gusts(8.0, 0.0, &off, &pred);
+  CHECK_TEXT(t_drop_s >= 8.0 && t_drop_s <= 12.0, ("drop after " + std::to_string(t_drop_s)).c_str());
+  CHECK(off <= 0.015);
+  CHECK(pred <= 0.015 + 1e-3);  // the predictor's velocity is a 0.2 s difference
+  CHECK_EQUAL(-1.0, seconds_to_drop_in_gusts(8.0, 0.020, &off, &pred));  // held off: never
+}
