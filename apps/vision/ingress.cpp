@@ -142,14 +142,16 @@ bool OpeningDetector::detect(const cv::Mat& gray, const Point2* px, const std::u
   //    texture mostly cancels).
   const double mx = 0.25 * (oy1 - oy0), my = 0.25 * (ox1 - ox0);  // stay off the corners
   bool dl = false, dr = false, dt = false, db = false;  // edge placed at a depth step
-  // A side with wall features beside it skips the depth step when the wall's image motion runs
-  // along it (the intensity step alone places it); a side without them needs the depth step.
+  // A side with wall features beside it is placed in the band between the last row (column) the
+  // wall's motion explains and the first it does not, whichever way the wall moves; failing
+  // that, at the depth step unless the wall's motion runs along it. A side without wall
+  // features needs the depth step.
   const double cx = 0.5 * (ox0 + ox1), cy = 0.5 * (oy0 + oy1);
   const bool along_v = motion_along_side(true, cx, cy), along_h = motion_along_side(false, cy, cx);
-  out.left_is_line = snap_edge(gray, true, true, !(wall_l && along_v), lin, ox0, oy0 + mx, oy1 - mx, out.left_px, dl);
-  out.right_is_line = snap_edge(gray, true, false, !(wall_r && along_v), ox1, rin, oy0 + mx, oy1 - mx, out.right_px, dr);
-  out.top_is_line = snap_edge(gray, false, true, !(wall_t && along_h), tin, oy0, ox0 + my, ox1 - my, out.top_px, dt);
-  out.bottom_is_line = snap_edge(gray, false, false, !(wall_b && along_h), oy1, bin, ox0 + my, ox1 - my, out.bottom_px, db);
+  out.left_is_line = snap_edge(gray, true, true, !(wall_l && along_v), wall_l, lin, ox0, oy0 + mx, oy1 - mx, out.left_px, dl);
+  out.right_is_line = snap_edge(gray, true, false, !(wall_r && along_v), wall_r, ox1, rin, oy0 + mx, oy1 - mx, out.right_px, dr);
+  out.top_is_line = snap_edge(gray, false, true, !(wall_t && along_h), wall_t, tin, oy0, ox0 + my, ox1 - my, out.top_px, dt);
+  out.bottom_is_line = snap_edge(gray, false, false, !(wall_b && along_h), wall_b, oy1, bin, ox0 + my, ox1 - my, out.bottom_px, db);
   // A side without wall features is measured only where the wall's motion ends (depth step):
   // an intensity step in a wide featureless gap may be texture.
   out.left_is_line = out.left_is_line && (wall_l || dl);
@@ -171,7 +173,7 @@ bool OpeningDetector::detect(const cv::Mat& gray, const Point2* px, const std::u
   return out.right_px > out.left_px && out.bottom_px > out.top_px;
 }
 
-bool OpeningDetector::snap_edge(const cv::Mat& g, bool vertical, bool wall_at_a, bool use_depth_step, double a, double b,
+bool OpeningDetector::snap_edge(const cv::Mat& g, bool vertical, bool wall_at_a, bool use_depth_step, bool wall_beside, double a, double b,
                                 double s0, double s1, double& pos, bool& at_depth_step) const {
   pos = 0.5 * (a + b);
   at_depth_step = false;
@@ -191,30 +193,46 @@ bool OpeningDetector::snap_edge(const cv::Mat& g, bool vertical, bool wall_at_a,
     }
     profile_[c - lo] = total / (2.0 * (t1 - t0 + 1));  // mean step, DN
   }
-  // Where the wall's motion stops explaining the image is the edge (a depth step); the
-  // intensity snap then only looks within a few pixels of it.
+  // With wall features beside the side: the band where the wall's motion stops explaining the
+  // rows (wall_band). The split of the residual (depth_step) lands on the first textured room
+  // row, inside the edge when the room next to it is uniform (a crate's face, a blank strip).
+  // Without them: where the wall's motion stops explaining the image is the edge (a depth
+  // step); the intensity snap then only looks within a few pixels of it.
   int step_at = -1;
+  int c0 = 0, c1 = hi - lo;
+  const bool band = wall_beside && wall_band(g, vertical, wall_at_a, lo, hi, t0, t1, c0, c1);
+  // Across the wall's motion both apply. The depth step is kept when the intensity step it
+  // snaps to lies in the band and is about as strong as the band's strongest (the same edge).
+  // Past the band it is the room's (a crate's top under a vertical baseline); much weaker,
+  // the split fell on the room's first textured row past a uniform strip behind the edge
+  // (seed 8 run 29): then the band's step is the edge. (The band alone on every such side
+  // widened every campaign opening by ~6 mm: seed 3 and 8 medians 1 -> 7 mm.)
   if (use_depth_step && depth_step(g, vertical, wall_at_a, lo, hi, t0, t1, step_at)) {
     int best = std::max(0, step_at - kDepthSnapPx - lo);
     for (int c = best; c <= std::min(hi - lo, step_at + kDepthSnapPx - lo); ++c) best = profile_[c] > profile_[best] ? c : best;
-    pos = lo + best;
-    at_depth_step = true;
-    return true;
+    double band_peak = 0;
+    for (int c = c0; band && c <= c1; ++c) band_peak = std::max(band_peak, profile_[c]);
+    const bool in_band = best >= c0 - kDepthSnapPx && best <= c1 + 1 + kDepthSnapPx;
+    if (!band || (in_band && profile_[best] >= kFirstStepFrac * band_peak)) {
+      pos = lo + best;
+      at_depth_step = true;
+      return true;
+    }
   }
-  // The opening's edge is the first strong step met coming from the wall side: steps
-  // further into the gap are the room behind the opening (a crate's edge, a far wall's
-  // corner), which can be stronger than the wall's edge.
-  // A side the wall's motion runs along: only the band between the last wall row and the first
-  // room row holds the edge (without the wall's motion: the whole gap).
-  int c0 = 0, c1 = hi - lo;
-  if (!use_depth_step && !wall_band(g, vertical, wall_at_a, lo, hi, t0, t1, c0, c1)) {
+  // Without a band: the opening's edge is the first strong step met coming from the wall side:
+  // steps further into the gap are the room behind the opening (a crate's edge, a far wall's
+  // corner), which can be stronger than the wall's edge. In the band: its strongest step. The
+  // band ends at the room's first textured row, so what lies beyond is out; what it may hold
+  // besides the edge is wall texture the wall's motion could not confirm (a uniform blob's
+  // rim), weaker than the edge (seed 3 run 12 of the 60 cm series: width 0.621 -> 0.606 m).
+  if (!band) {
     c0 = 0;
     c1 = hi - lo;
   }
   const int m = c1 - c0;
   int peak = c0;
   for (int c = c0 + 1; c <= c1; ++c) peak = profile_[c] > profile_[peak] ? c : peak;
-  const double strong = std::max(p_.min_edge_step_dn, kFirstStepFrac * profile_[peak]);
+  const double strong = std::max(p_.min_edge_step_dn, (band ? 1.0 : kFirstStepFrac) * profile_[peak]);
   int best = peak;
   for (int k = 0; k <= m; ++k) {  // bounded: the band
     const int c = wall_at_a ? c0 + k : c1 - k;
@@ -269,15 +287,16 @@ bool OpeningDetector::row_residuals(const cv::Mat& g, bool vertical, int lo, int
   const int m = hi - lo;
   // The row's own texture along the wall's motion: the current image against itself shifted by
   // half the wall's motion at the side's middle (the room's parallax against the wall is of
-  // that order).
+  // that order), either way. (Capping the shift at 8 px made left edges worse in ingress_eval:
+  // 2 -> 13 of 90 views placed > 3 px outside.)
   const double mid_t = 0.5 * (t0 + t1), mid_c = 0.5 * (lo + hi);
   const double xm = vertical ? mid_c : mid_t, ym = vertical ? mid_t : mid_c;
   const Eigen::Vector3d qm = h_cr_ * Eigen::Vector3d(xm, ym, 1.0);
   const int sx = qm.z() > 1e-9 ? static_cast<int>(std::lround(0.5 * (qm.x() / qm.z() - xm))) : 0;
   const int sy = qm.z() > 1e-9 ? static_cast<int>(std::lround(0.5 * (qm.y() / qm.z() - ym))) : 0;
   for (int c = 0; c <= m; ++c) {
-    double sum = 0, still = 0;
-    int n_still = 0;
+    double sum = 0, still_p = 0, still_m = 0;
+    int n_p = 0, n_m = 0;
     int cnt = 0;
     for (int t = t0; t <= t1; ++t) {  // bounded: one image side
       const int x = vertical ? lo + c : t, y = vertical ? t : lo + c;
@@ -290,15 +309,23 @@ bool OpeningDetector::row_residuals(const cv::Mat& g, bool vertical, int lo, int
       const double r = (1 - fv) * ((1 - fu) * ref_->at<std::uint8_t>(v0, u0) + fu * ref_->at<std::uint8_t>(v0, u0 + 1)) +
                        fv * ((1 - fu) * ref_->at<std::uint8_t>(v0 + 1, u0) + fu * ref_->at<std::uint8_t>(v0 + 1, u0 + 1));
       sum += std::fabs(r - g.at<std::uint8_t>(y, x));
-      const int xs = x + sx, ys = y + sy;
-      if (xs >= 0 && ys >= 0 && xs < g.cols && ys < g.rows) {
-        still += std::fabs(static_cast<double>(g.at<std::uint8_t>(ys, xs)) - g.at<std::uint8_t>(y, x));
-        ++n_still;
+      const int xp = x + sx, yp = y + sy, xn = x - sx, yn = y - sy;
+      if (xp >= 0 && yp >= 0 && xp < g.cols && yp < g.rows) {
+        still_p += std::fabs(static_cast<double>(g.at<std::uint8_t>(yp, xp)) - g.at<std::uint8_t>(y, x));
+        ++n_p;
+      }
+      if (xn >= 0 && yn >= 0 && xn < g.cols && yn < g.rows) {
+        still_m += std::fabs(static_cast<double>(g.at<std::uint8_t>(yn, xn)) - g.at<std::uint8_t>(y, x));
+        ++n_m;
       }
       ++cnt;
     }
     residual_[c] = cnt > 0 ? sum / cnt : 0.0;
-    still_[c] = n_still > 0 ? still / n_still : 0.0;
+    // Both ways, the smaller: a uniform row next to a textured one (the room's strip beside the
+    // wall's edge) has no texture of its own, whichever side the shift reaches into. Near the
+    // image's border only one way fits.
+    const double mean_p = n_p > 0 ? still_p / n_p : 0.0, mean_m = n_m > 0 ? still_m / n_m : 0.0;
+    still_[c] = (n_p > 0 && n_m > 0) ? std::fmin(mean_p, mean_m) : (n_p > 0 ? mean_p : mean_m);
   }
   return true;
 }

@@ -63,16 +63,16 @@ class OpeningDetector {
   // pos gets its sub-pixel position (or the gap's middle). True when the edge is measured.
   // wall_at_a: the wall (inlier) side of the gap is at a.
   // at_depth_step: the edge was placed at the wall-motion depth step (not intensity alone).
-  // use_depth_step: try the wall-motion depth step first (else intensity steps only).
-  bool snap_edge(const cv::Mat& g, bool vertical, bool wall_at_a, bool use_depth_step, double a, double b, double s0,
+  // use_depth_step: try the wall-motion depth step (else intensity steps only).
+  // wall_beside: wall features lie beside the side: look for the wall band first (wall_band).
+  bool snap_edge(const cv::Mat& g, bool vertical, bool wall_at_a, bool use_depth_step, bool wall_beside, double a, double b, double s0,
                  double s1, double& pos, bool& at_depth_step) const;
   // The wall's image motion runs along this side (a horizontal edge under a sideways sweep):
   // the room behind it then slides along the edge too, its residual shows only where it has
   // texture across the edge (a crate top, a line of print), and the "depth step" lands there.
   bool motion_along_side(bool vertical, double across, double along) const;
   static constexpr double kAlongMotionRatio = 2.0;
-  // A side the wall's motion runs along (no depth step across it): the part of the gap [lo, hi]
-  // where the edge can be. Rows (columns) next to the wall whose own texture the wall's motion
+  // A side with wall features beside it: the part of the gap [lo, hi] where the edge can be. Rows (columns) next to the wall whose own texture the wall's motion
   // explains are wall; the first row from the wall side whose texture it does not explain is the
   // room. The edge lies between the last such wall row and that room row; steps past the room
   // row (a crate's top, a line of print behind the opening) are not the edge. Residuals are

@@ -335,6 +335,50 @@ TEST(VisionIngress, BottomEdgeBehindWhichACrateTopShowsStaysOnTheWallEdge) {
   DOUBLES_EQUAL(149.5, box.top_px, 1.5);
 }
 
+// Seed 8 run 29 (a 0.574 m opening refused at 0.537 m): under the sideways sweep a vertical
+// side was placed at the depth step, the split of the wall-motion residual, and a uniform strip
+// of room next to the edge (no residual whatever its motion) moved that split 30 px inside. The
+// wall band puts the edge after the last column the wall's motion explains, before the first
+// room column it does not, at the wall's own step.
+TEST(VisionIngress, VerticalEdgeWithAUniformStripBehindItStaysOnTheWallEdge) {
+  vision::IngressParams ip;
+  vision::OpeningDetector det;
+  CHECK(det.init(640, 480, ip));
+  cv::Mat wall(480, 700, CV_8U), room(480, 700, CV_8U);
+  cv::RNG rng(11);
+  rng.fill(wall, cv::RNG::UNIFORM, 100, 180);
+  cv::GaussianBlur(wall, wall, cv::Size(3, 3), 0.8);
+  rng.fill(room, cv::RNG::UNIFORM, 20, 100);
+  cv::GaussianBlur(room, room, cv::Size(3, 3), 0.8);
+  room(cv::Rect(445, 0, 35, 480)).setTo(cv::Scalar(60));  // current image columns 405..440
+  const cv::Rect open(240, 150, 200, 190);                 // x 240..440, y 150..340
+  cv::Mat cur = wall(cv::Rect(40, 0, 640, 480)).clone(), ref = wall(cv::Rect(34, 0, 640, 480)).clone();
+  room(cv::Rect(40, 0, 640, 480))(open).copyTo(cur(open));
+  const cv::Rect open_ref = open + cv::Point(6, 0);
+  room(cv::Rect(22, 0, 640, 480))(open_ref).copyTo(ref(open_ref));
+  Eigen::Matrix3d h_cr = Eigen::Matrix3d::Identity();
+  h_cr(0, 2) = 6.0;  // current -> reference pixels on the wall: across the vertical sides
+  std::vector<vision::Point2> px;
+  std::vector<std::uint8_t> in;
+  for (int k = 0; k < 900; ++k) {
+    const vision::Point2 p{rng.uniform(5.0, 635.0), rng.uniform(5.0, 475.0)};
+    if (p.x > open.x - 4 && p.x < open.x + open.width + 4 && p.y > open.y - 4 && p.y < open.y + open.height + 4) continue;
+    px.push_back(p);
+    in.push_back(1);
+  }
+  for (int k = 0; k < 40; ++k) {  // the room's features, none on the strip
+    px.push_back({rng.uniform(250.0, 395.0), rng.uniform(165.0, 325.0)});
+    in.push_back(0);
+  }
+  det.set_wall_motion(&ref, h_cr);
+  vision::OpeningBox box;
+  CHECK(det.detect(cur, px.data(), in.data(), static_cast<int>(px.size()), box));
+  CHECK_TEXT(box.left_is_line && box.right_is_line,
+             ("left " + std::to_string(box.left_px) + " right " + std::to_string(box.right_px)).c_str());
+  DOUBLES_EQUAL(439.5, box.right_px, 1.5);
+  DOUBLES_EQUAL(239.5, box.left_px, 1.5);
+}
+
 // The check that keeps a plane behind the real wall from being taken for the wall: the
 // features inside a found opening must triangulate behind the wall plane. (Campaign seed 8
 // run 4: a sparse gravel wall around a 0.93 m opening was out-featured by the room behind it;
