@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "eval_core.hpp"
 #include "pipeline.hpp"
@@ -43,6 +44,44 @@ struct IngressRun {
     o.seed = 4;
     const cv::Mat ib = vision::synth::render(sc, cam, b, o);
     return pipe.process_pair(vision::FrameIn{&ia, 0, a, true}, vision::FrameIn{&ib, 1, b, true}, true);
+  }
+};
+
+// A sideways sweep past a textured wall with an opening at x 240..440, y 150..340: between the
+// two frames the wall moves 6 px and the room behind the opening 18 px (the sweep's parallax).
+// The tests texture the wall and the room, then add the room's own features.
+struct SweptOpeningScene {
+  static constexpr int kWallShiftPx = 6;
+  const cv::Rect open{240, 150, 200, 190};
+  cv::Mat cur, ref;
+  Eigen::Matrix3d h_cr = Eigen::Matrix3d::Identity();  // current -> reference pixels on the wall
+  std::vector<vision::Point2> px;
+  std::vector<std::uint8_t> in;
+  // Composes the frames from the 700 px wide wall and room and puts 900 draws of wall inliers
+  // outside the opening (rng continues from the textures, so each test keeps its own draws).
+  SweptOpeningScene(const cv::Mat& wall, const cv::Mat& room, cv::RNG& rng) {
+    cur = wall(cv::Rect(40, 0, 640, 480)).clone();
+    ref = wall(cv::Rect(40 - kWallShiftPx, 0, 640, 480)).clone();
+    room(cv::Rect(40, 0, 640, 480))(open).copyTo(cur(open));
+    const cv::Rect open_ref = open + cv::Point(kWallShiftPx, 0);  // the opening moves with its wall
+    room(cv::Rect(22, 0, 640, 480))(open_ref).copyTo(ref(open_ref));
+    h_cr(0, 2) = kWallShiftPx;
+    for (int k = 0; k < 900; ++k) {
+      const vision::Point2 p{rng.uniform(5.0, 635.0), rng.uniform(5.0, 475.0)};
+      if (p.x > open.x - 4 && p.x < open.x + open.width + 4 && p.y > open.y - 4 && p.y < open.y + open.height + 4)
+        continue;
+      px.push_back(p);
+      in.push_back(1);
+    }
+  }
+  // A Point2, not two arguments: a braced list draws x before y, as the tests were written.
+  void add_room_feature(const vision::Point2& p) {
+    px.push_back(p);
+    in.push_back(0);
+  }
+  bool detect(vision::OpeningDetector& det, vision::OpeningBox& box) {
+    det.set_wall_motion(&ref, h_cr);
+    return det.detect(cur, px.data(), in.data(), static_cast<int>(px.size()), box);
   }
 };
 
@@ -260,29 +299,12 @@ TEST(VisionIngress, HorizontalEdgesUnderASidewaysSweepStayOnTheWallEdge) {
   cv::GaussianBlur(wall, wall, cv::Size(3, 3), 0.8);
   for (int band_y : {180, 300})  // dashed lines behind the opening, across the sweep
     for (int x = 0; x < 700; x += 20) room(cv::Rect(x, band_y, 10, 6)).setTo(cv::Scalar(30));
-  const cv::Rect open(240, 150, 200, 190);  // x 240..440, y 150..340
-  // Wall 6 px, room 18 px to the side between the frames (parallax of the sweep).
-  cv::Mat cur = wall(cv::Rect(40, 0, 640, 480)).clone(), ref = wall(cv::Rect(34, 0, 640, 480)).clone();
-  room(cv::Rect(40, 0, 640, 480))(open).copyTo(cur(open));
-  const cv::Rect open_ref = open + cv::Point(6, 0);  // the opening moves with its wall
-  room(cv::Rect(22, 0, 640, 480))(open_ref).copyTo(ref(open_ref));
-  Eigen::Matrix3d h_cr = Eigen::Matrix3d::Identity();
-  h_cr(0, 2) = 6.0;  // current -> reference pixels on the wall
-  std::vector<vision::Point2> px;
-  std::vector<std::uint8_t> in;
-  for (int k = 0; k < 900; ++k) {
-    const vision::Point2 p{rng.uniform(5.0, 635.0), rng.uniform(5.0, 475.0)};
-    if (p.x > open.x - 4 && p.x < open.x + open.width + 4 && p.y > open.y - 4 && p.y < open.y + open.height + 4) continue;
-    px.push_back(p);
-    in.push_back(1);
-  }
+  SweptOpeningScene sc(wall, room, rng);
   for (int k = 0; k < 40; ++k) {  // the room's features: dash ends on the two lines
-    px.push_back({rng.uniform(250.0, 430.0), (k % 2 == 0 ? 185.0 : 301.0) + rng.uniform(-1.0, 1.0)});
-    in.push_back(0);
+    sc.add_room_feature({rng.uniform(250.0, 430.0), (k % 2 == 0 ? 185.0 : 301.0) + rng.uniform(-1.0, 1.0)});
   }
-  det.set_wall_motion(&ref, h_cr);
   vision::OpeningBox box;
-  CHECK(det.detect(cur, px.data(), in.data(), static_cast<int>(px.size()), box));
+  CHECK(sc.detect(det, box));
   CHECK(box.top_is_line && box.bottom_is_line && box.left_is_line && box.right_is_line);
   DOUBLES_EQUAL(149.5, box.top_px, 1.5);
   DOUBLES_EQUAL(339.5, box.bottom_px, 1.5);
@@ -307,29 +329,12 @@ TEST(VisionIngress, BottomEdgeBehindWhichACrateTopShowsStaysOnTheWallEdge) {
   rng.fill(room, cv::RNG::UNIFORM, 60, 140);  // the room and the crate's side: textured
   cv::GaussianBlur(room, room, cv::Size(3, 3), 0.8);
   room(cv::Rect(0, 305, 700, 10)).setTo(cv::Scalar(230));  // the crate's top: bright, uniform along the sweep
-  const cv::Rect open(240, 150, 200, 190);                  // x 240..440, y 150..340
-  // Wall 6 px, room 18 px to the side between the frames (parallax of the sweep).
-  cv::Mat cur = wall(cv::Rect(40, 0, 640, 480)).clone(), ref = wall(cv::Rect(34, 0, 640, 480)).clone();
-  room(cv::Rect(40, 0, 640, 480))(open).copyTo(cur(open));
-  const cv::Rect open_ref = open + cv::Point(6, 0);
-  room(cv::Rect(22, 0, 640, 480))(open_ref).copyTo(ref(open_ref));
-  Eigen::Matrix3d h_cr = Eigen::Matrix3d::Identity();
-  h_cr(0, 2) = 6.0;  // current -> reference pixels on the wall
-  std::vector<vision::Point2> px;
-  std::vector<std::uint8_t> in;
-  for (int k = 0; k < 900; ++k) {
-    const vision::Point2 p{rng.uniform(5.0, 635.0), rng.uniform(5.0, 475.0)};
-    if (p.x > open.x - 4 && p.x < open.x + open.width + 4 && p.y > open.y - 4 && p.y < open.y + open.height + 4) continue;
-    px.push_back(p);
-    in.push_back(1);
-  }
+  SweptOpeningScene sc(wall, room, rng);
   for (int k = 0; k < 40; ++k) {  // the room's features, none on the crate below its top
-    px.push_back({rng.uniform(250.0, 430.0), rng.uniform(170.0, 295.0)});
-    in.push_back(0);
+    sc.add_room_feature({rng.uniform(250.0, 430.0), rng.uniform(170.0, 295.0)});
   }
-  det.set_wall_motion(&ref, h_cr);
   vision::OpeningBox box;
-  CHECK(det.detect(cur, px.data(), in.data(), static_cast<int>(px.size()), box));
+  CHECK(sc.detect(det, box));
   CHECK(box.bottom_is_line && box.top_is_line);
   DOUBLES_EQUAL(339.5, box.bottom_px, 1.5);
   DOUBLES_EQUAL(149.5, box.top_px, 1.5);
@@ -351,28 +356,12 @@ TEST(VisionIngress, VerticalEdgeWithAUniformStripBehindItStaysOnTheWallEdge) {
   rng.fill(room, cv::RNG::UNIFORM, 20, 100);
   cv::GaussianBlur(room, room, cv::Size(3, 3), 0.8);
   room(cv::Rect(445, 0, 35, 480)).setTo(cv::Scalar(60));  // current image columns 405..440
-  const cv::Rect open(240, 150, 200, 190);                 // x 240..440, y 150..340
-  cv::Mat cur = wall(cv::Rect(40, 0, 640, 480)).clone(), ref = wall(cv::Rect(34, 0, 640, 480)).clone();
-  room(cv::Rect(40, 0, 640, 480))(open).copyTo(cur(open));
-  const cv::Rect open_ref = open + cv::Point(6, 0);
-  room(cv::Rect(22, 0, 640, 480))(open_ref).copyTo(ref(open_ref));
-  Eigen::Matrix3d h_cr = Eigen::Matrix3d::Identity();
-  h_cr(0, 2) = 6.0;  // current -> reference pixels on the wall: across the vertical sides
-  std::vector<vision::Point2> px;
-  std::vector<std::uint8_t> in;
-  for (int k = 0; k < 900; ++k) {
-    const vision::Point2 p{rng.uniform(5.0, 635.0), rng.uniform(5.0, 475.0)};
-    if (p.x > open.x - 4 && p.x < open.x + open.width + 4 && p.y > open.y - 4 && p.y < open.y + open.height + 4) continue;
-    px.push_back(p);
-    in.push_back(1);
-  }
+  SweptOpeningScene sc(wall, room, rng);
   for (int k = 0; k < 40; ++k) {  // the room's features, none on the strip
-    px.push_back({rng.uniform(250.0, 395.0), rng.uniform(165.0, 325.0)});
-    in.push_back(0);
+    sc.add_room_feature({rng.uniform(250.0, 395.0), rng.uniform(165.0, 325.0)});
   }
-  det.set_wall_motion(&ref, h_cr);
   vision::OpeningBox box;
-  CHECK(det.detect(cur, px.data(), in.data(), static_cast<int>(px.size()), box));
+  CHECK(sc.detect(det, box));
   CHECK_TEXT(box.left_is_line && box.right_is_line,
              ("left " + std::to_string(box.left_px) + " right " + std::to_string(box.right_px)).c_str());
   DOUBLES_EQUAL(439.5, box.right_px, 1.5);
