@@ -497,11 +497,17 @@ Status Executive::read_startup(char names[][kAppNameMax], std::size_t& n) {
   return Status::kOk;
 }
 
+void Executive::note_failed(const char* name) {
+  if (failed_count_ >= kExecMaxApps) return;  // start_app is called at most kExecMaxApps times
+  std::snprintf(failed_names_[failed_count_], kAppNameMax, "%s", name);
+  ++failed_count_;
+}
+
 void Executive::start_app(const char* name) {
   if (app_count_ >= kExecMaxApps) return;
   const AppFactory f = registry_.find(name);
   if (f == nullptr) {
-    ++failed_count_;
+    note_failed(name);
     events_->send("EXEC", kEvtExecAppUnknown, EventType::kError, "app '%s' is not in the registry; not started", name);
     return;
   }
@@ -514,7 +520,7 @@ void Executive::start_app(const char* name) {
     app.reset();
   }
   if (!app) {
-    ++failed_count_;
+    note_failed(name);
     events_->send("EXEC", kEvtExecAppFailed, EventType::kError, "app '%s' could not be created; not started", name);
     return;
   }
@@ -536,7 +542,7 @@ void Executive::start_app(const char* name) {
     }
   }
   if (st != Status::kOk) {
-    ++failed_count_;
+    note_failed(name);
     if (dict_->rejected_count() == dict_rejects_before) {
       events_->send("EXEC", kEvtExecAppFailed, EventType::kError, "app '%s' init failed; not scheduled", name);
     }

@@ -115,6 +115,9 @@ TEST(Executive, FailedAppIsReportedAndNotScheduledOthersRun) {
   CHECK(fsw::Status::kOk == exec.start());
   CHECK_EQUAL(1u, exec.apps_started());
   CHECK_EQUAL(2u, exec.apps_failed());  // "bad" init failed, "nosuch" not registered
+  STRCMP_EQUAL("bad", exec.failed_app_name(0));
+  STRCMP_EQUAL("nosuch", exec.failed_app_name(1));
+  STRCMP_EQUAL("", exec.failed_app_name(2));
   CHECK_EQUAL(1u, cap.count_id(fsw::kEvtExecAppFailed));
   CHECK_EQUAL(1u, cap.count_id(fsw::kEvtExecAppUnknown));
   CHECK(exec.find_app("good") != nullptr);

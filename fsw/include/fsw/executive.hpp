@@ -194,6 +194,8 @@ class Executive : public WorkerHost {
   App* find_app(const char* name) const;
   std::size_t apps_started() const { return started_count_; }
   std::size_t apps_failed() const { return failed_count_; }
+  // Name of the i-th app of the start-up list that did not start (i < apps_failed()), else "".
+  const char* failed_app_name(std::size_t i) const { return i < failed_count_ ? failed_names_[i] : ""; }
 
   static void install_signal_handlers();
   static std::atomic<bool>& signal_stop_flag();
@@ -201,6 +203,7 @@ class Executive : public WorkerHost {
  private:
   Status read_startup(char names[][kAppNameMax], std::size_t& n);
   void start_app(const char* name);
+  void note_failed(const char* name);
 
   const AppRegistry& registry_;
   ExecOptions opt_;
@@ -225,6 +228,7 @@ class Executive : public WorkerHost {
   std::size_t failed_app_count_ = 0;
   std::size_t started_count_ = 0;
   std::size_t failed_count_ = 0;
+  char failed_names_[kExecMaxApps][kAppNameMax] = {};
   std::unique_ptr<Worker> workers_[kSchedMaxWorkers];
   std::size_t worker_count_ = 0;
   LockstepWorld* world_ = nullptr;

@@ -419,6 +419,18 @@ int run_scenario(const sim::Scenario& sc, const SilOptions& opt, SilReport& out)
       remove_run_tables(tables);
       return 2;
     }
+    // The flight executive flies on with the apps that started (and says so in EXEC.HK); a
+    // simulated mission without one of them would only end in a misleading timeout.
+    if (exec.apps_failed() > 0) {
+      for (std::size_t i = 0; i < exec.apps_failed(); ++i) {
+        std::fprintf(stderr, "sil: app '%s' did not start (see its ERROR event: a table it refused, a missing device)\n",
+                     exec.failed_app_name(i));
+      }
+      std::fprintf(stderr, "sil: %zu app(s) failed to start; the scenario is not flown\n", exec.apps_failed());
+      exec.shutdown();
+      remove_run_tables(tables);
+      return 2;
+    }
     TelemetryRecorder rec;
     const fsw::MsgId mids[] = {fsw::kEventMid,
                                pose::kPoseStateMid,

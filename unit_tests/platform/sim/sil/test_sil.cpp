@@ -40,6 +40,19 @@ TEST(Sil, LandingALandsOnTargetAndDetectsTouchdownWithin100ms) {
   CHECK_EQUAL(0u, a.telemetry_drops);
 }
 
+// A table an app refuses keeps that app from starting; the flight executive flies on without
+// it, but a simulated mission without vision would only end in a misleading timeout.
+TEST(Sil, AScenarioWhoseAppDoesNotStartIsNotFlown) {
+  const sim::Scenario sc = load("tables/scenarios/landing_a.toml");
+  sil::SilOptions opt;
+  opt.keep_traces = false;
+  opt.quiet = true;
+  opt.vision_overrides = {{"process_rate_hz", "500.0"}};  // range 0.5..120 Hz: vision refuses its table
+  sil::SilReport r;
+  CHECK_EQUAL(2, sil::run_scenario(sc, opt, r));
+  CHECK(r.sim_time_s == 0.0);
+}
+
 TEST(Sil, SameScenarioAndSeedGiveTheSameTelemetryHash) {
   sim::Scenario sc = load("tables/scenarios/landing_a.toml");
   sc.duration_s = 30.0;
