@@ -64,10 +64,9 @@ void AutonomyApp::register_messages(fsw::MessageDictionary& d) const {
   fsw::add_message(d, "AUTONOMY.HOLD", kAutonomyCmdMid, C, kFcHold, n, "Hold the present position");
   fsw::add_message(d, "AUTONOMY.LAND_HERE", kAutonomyCmdMid, C, kFcLandHere, n, "Descend at v_des here, touchdown monitor armed");
   fsw::add_message(d, "AUTONOMY.STATUS", kAutonomyStatusMid, fsw::MsgKind::kTelemetry, 0, sizeof(AutonomyStatusPkt),
-          "Mode, setpoint and estimate at 20 Hz (also control's and touchdown's input)", kStatusFields,
-          sizeof(kStatusFields) / sizeof(kStatusFields[0]));
+          "Mode, setpoint and estimate at 20 Hz (also control's and touchdown's input)", kStatusFields);
   fsw::add_message(d, "AUTONOMY.HK", kAutonomyHkMid, fsw::MsgKind::kTelemetry, 0, sizeof(AutonomyHkPkt),
-          "autonomy housekeeping", kHkFields, sizeof(kHkFields) / sizeof(kHkFields[0]));
+          "autonomy housekeeping", kHkFields);
 }
 
 void AutonomyApp::register_tables(fsw::TableCatalog& cat) const { cat.add(&kAutonomyTableSchema); }

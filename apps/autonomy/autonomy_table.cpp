@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstring>
+#include <iterator>
 
 namespace autonomy {
 
@@ -134,7 +135,7 @@ const fsw::CrossRule kRules[] = {
 
 const fsw::TableSchema kAutonomyTableSchema = {
     "autonomy", "autonomy.toml", "Mission state machine: search pattern, refinement, approach, timeouts, ingress",
-    kParams, sizeof(kParams) / sizeof(kParams[0]), kRules, sizeof(kRules) / sizeof(kRules[0])};
+    kParams, std::size(kParams), kRules, std::size(kRules)};
 
 bool read_params(const fsw::TableImage& t, AutonomyParams& out, const char** why) {
   AutonomyConfig& c = out.sm;

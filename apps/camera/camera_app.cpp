@@ -237,15 +237,13 @@ void register_messages(fsw::MessageDictionary& dict) {
   };
   const fsw::MsgKind T = fsw::MsgKind::kTelemetry, C = fsw::MsgKind::kCommand;
   (void)fsw::add_message(dict, "CAMERA.FRAME", kFrameMid, T, 0, sizeof(FramePkt),
-                         "New frame in the frame pool with the pose at exposure", kFrame, sizeof kFrame / sizeof kFrame[0]);
-  (void)fsw::add_message(dict, "CAMERA.HK", kHkMid, T, 0, sizeof(HkPkt), "Camera housekeeping", kHk,
-                         sizeof kHk / sizeof kHk[0]);
+                         "New frame in the frame pool with the pose at exposure", kFrame);
+  (void)fsw::add_message(dict, "CAMERA.HK", kHkMid, T, 0, sizeof(HkPkt), "Camera housekeeping", kHk);
   (void)fsw::add_message(dict, "CAMERA.NOOP", kCmdMid, C, fsw::kFcNoop, sizeof(NoArgsCmd), "No-op");
   (void)fsw::add_message(dict, "CAMERA.RESET_COUNTERS", kCmdMid, C, fsw::kFcResetCounters, sizeof(NoArgsCmd),
                          "Reset counters");
   (void)fsw::add_message(dict, "CAMERA.SET_DEMAND", kCmdMid, C, kFcSetDemand, sizeof(SetDemandCmd),
-                         "A frame consumer's period (grab_on_demand grabs only frames a consumer is due for)", kDemand,
-                         sizeof kDemand / sizeof kDemand[0]);
+                         "A frame consumer's period (grab_on_demand grabs only frames a consumer is due for)", kDemand);
 }
 
 std::unique_ptr<fsw::App> make_app() { return std::make_unique<CameraApp>(); }

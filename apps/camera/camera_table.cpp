@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <iterator>
 
 namespace camera {
 namespace {
@@ -69,7 +70,7 @@ const fsw::CrossRule kRules[] = {
 
 const fsw::TableSchema kTableSchema = {"camera", "camera.toml",
                                        "Camera app: frame source, device keys, intrinsics and mount.", kParams,
-                                       sizeof kParams / sizeof kParams[0], kRules, sizeof kRules / sizeof kRules[0]};
+                                       std::size(kParams), kRules, std::size(kRules)};
 
 bool mount_rotation(const char* mount, const double rpy[3], double r[9]) {
   static const double kDown[9] = {0, -1, 0, -1, 0, 0, 0, 0, -1};

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstring>
+#include <iterator>
 
 namespace ci {
 
@@ -73,7 +74,7 @@ const fsw::CrossRule kRules[] = {
 
 const fsw::TableSchema kCiTableSchema = {
     "ci", "ci.toml", "Command ingest: UDP port, limits, authentication",
-    kParams, sizeof(kParams) / sizeof(kParams[0]), kRules, sizeof(kRules) / sizeof(kRules[0])};
+    kParams, std::size(kParams), kRules, std::size(kRules)};
 
 namespace {
 void copy_string(char* dst, std::size_t cap, const char* src) { std::snprintf(dst, cap, "%s", src); }

@@ -1,6 +1,7 @@
 #include "control_table.hpp"
 
 #include <cstdio>
+#include <iterator>
 
 namespace control {
 
@@ -51,7 +52,7 @@ const fsw::CrossRule kRules[] = {
 
 const fsw::TableSchema kControlTableSchema = {
     "control", "control.toml", "Outer-loop position PID: gains, limits, slew", kParams,
-    sizeof(kParams) / sizeof(kParams[0]), kRules, sizeof(kRules) / sizeof(kRules[0])};
+    std::size(kParams), kRules, std::size(kRules)};
 
 ControlParams read_params(const fsw::TableImage& t) {
   ControlParams p;

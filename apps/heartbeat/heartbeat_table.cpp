@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstring>
+#include <iterator>
 
 namespace heartbeat {
 namespace {
@@ -34,7 +35,7 @@ const fsw::CrossRule kRules[] = {
 
 const fsw::TableSchema kTableSchema = {
     "heartbeat", "heartbeat.toml", "Heartbeat example app: beat rate, lateness check and label.",
-    kParams, sizeof kParams / sizeof kParams[0], kRules, sizeof kRules / sizeof kRules[0]};
+    kParams, std::size(kParams), kRules, std::size(kRules)};
 
 bool params_from_table(const fsw::TableImage& t, Params& out) {
   if (t.index_of("nominal_rate_hz") < 0 || t.index_of("label") < 0) return false;

@@ -1,6 +1,7 @@
 #include "logger_table.hpp"
 
 #include <cstdio>
+#include <iterator>
 
 namespace logger {
 namespace {
@@ -54,7 +55,7 @@ const fsw::CrossRule kRules[] = {
 
 const fsw::TableSchema kTableSchema = {
     "logger", "logger.toml", "On-board recording: disk cap, file rotation, what to record.",
-    kParams, sizeof kParams / sizeof kParams[0], kRules, sizeof kRules / sizeof kRules[0]};
+    kParams, std::size(kParams), kRules, std::size(kRules)};
 
 bool params_from_table(const fsw::TableImage& t, Params& out) {
   if (t.index_of("root_dir") < 0 || t.index_of("record_mids") < 0) return false;

@@ -1,6 +1,7 @@
 #include "pose_table.hpp"
 
 #include <cstdio>
+#include <iterator>
 
 namespace pose {
 
@@ -27,8 +28,8 @@ const fsw::CrossRule kRules[] = {{"stale_covers_two_samples", "stale_timeout_us 
 }  // namespace
 
 const fsw::TableSchema kPoseTableSchema = {"pose", "pose.toml", "Vehicle state from the pose source: staleness and jump gates",
-                                           kParams, sizeof(kParams) / sizeof(kParams[0]), kRules,
-                                           sizeof(kRules) / sizeof(kRules[0])};
+                                           kParams, std::size(kParams), kRules,
+                                           std::size(kRules)};
 
 PoseParams read_params(const fsw::TableImage& t) {
   PoseParams p;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 
 namespace to {
 
@@ -66,7 +67,7 @@ const fsw::CrossRule kRules[] = {
 
 const fsw::TableSchema kToTableSchema = {
     "to", "to.toml", "Telemetry output: ground address, routes and rate limits",
-    kParams, sizeof(kParams) / sizeof(kParams[0]), kRules, sizeof(kRules) / sizeof(kRules[0])};
+    kParams, std::size(kParams), kRules, std::size(kRules)};
 
 std::uint32_t interval_from_rate(double rate_hz) {
   if (!(rate_hz > 0)) return 0;

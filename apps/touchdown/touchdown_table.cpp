@@ -1,6 +1,7 @@
 #include "touchdown_table.hpp"
 
 #include <cstdio>
+#include <iterator>
 
 namespace touchdown {
 
@@ -30,7 +31,7 @@ const fsw::CrossRule kRules[] = {{"persistence_min", "persistence >= 2", rule_pe
 
 const fsw::TableSchema kTouchdownTableSchema = {
     "touchdown", "touchdown.toml", "Accelerometer touchdown detector and motor cut", kParams,
-    sizeof(kParams) / sizeof(kParams[0]), kRules, sizeof(kRules) / sizeof(kRules[0])};
+    std::size(kParams), kRules, std::size(kRules)};
 
 TouchdownParams read_params(const fsw::TableImage& t) {
   TouchdownParams p;

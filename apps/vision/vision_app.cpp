@@ -452,11 +452,10 @@ void register_messages(fsw::MessageDictionary& dict) {
   static const FieldDesc kLoad[] = {FSW_FIELD(LoadTableCmd, file, kChar, "", "table file, relative to tables/")};
   const fsw::MsgKind T = fsw::MsgKind::kTelemetry, C = fsw::MsgKind::kCommand;
   (void)fsw::add_message(dict, "VISION.WAYPOINT", kWaypointMid, T, 0, sizeof(WaypointPkt),
-                         "Vision result per processed frame (valid or with reject reason)", kWp, sizeof kWp / sizeof kWp[0]);
-  (void)fsw::add_message(dict, "VISION.HK", kHkMid, T, 0, sizeof(HkPkt), "Vision housekeeping", kHk,
-                         sizeof kHk / sizeof kHk[0]);
+                         "Vision result per processed frame (valid or with reject reason)", kWp);
+  (void)fsw::add_message(dict, "VISION.HK", kHkMid, T, 0, sizeof(HkPkt), "Vision housekeeping", kHk);
   (void)fsw::add_message(dict, "VISION.DIAG", kDiagMid, T, 0, sizeof(DiagPkt),
-                         "Diagnostic JPEG segment (features by plane, aim point)", kDiag, sizeof kDiag / sizeof kDiag[0]);
+                         "Diagnostic JPEG segment (features by plane, aim point)", kDiag);
   (void)fsw::add_message(dict, "VISION.NOOP", kCmdMid, C, fsw::kFcNoop, sizeof(NoArgsCmd), "No-op");
   (void)fsw::add_message(dict, "VISION.RESET_COUNTERS", kCmdMid, C, fsw::kFcResetCounters, sizeof(NoArgsCmd),
                          "Reset command and reject counters");

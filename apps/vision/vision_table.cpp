@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstring>
+#include <iterator>
 
 namespace vision {
 namespace {
@@ -104,8 +105,8 @@ const fsw::CrossRule kRules[] = {
 
 const fsw::TableSchema kTableSchema = {"vision", "vision.toml",
                                        "Vision pipeline: detector, matcher, RANSAC, tracking, landing, ingress.",
-                                       kParams, sizeof kParams / sizeof kParams[0], kRules,
-                                       sizeof kRules / sizeof kRules[0]};
+                                       kParams, std::size(kParams), kRules,
+                                       std::size(kRules)};
 
 bool params_from_table(const fsw::TableImage& t, AppParams& o) {
   if (t.index_of("detector.kind") < 0 || t.index_of("worker_latency_us") < 0) return false;

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstring>
+#include <iterator>
 
 namespace plat {
 namespace {
@@ -82,7 +83,7 @@ const fsw::CrossRule kRules[] = {
 
 const fsw::TableSchema kDriversSchema = {
     "drivers", "hil/bench.toml", "Real drivers and bench links (fsw --hil / --flight).",
-    kParams, sizeof kParams / sizeof kParams[0], kRules, sizeof kRules / sizeof kRules[0]};
+    kParams, std::size(kParams), kRules, std::size(kRules)};
 
 bool load_driver_config(const char* path, DriverConfig& out, std::string& error, fsw::EventService* events) {
   // Table is large (two images of 64 params): keep it off the stack.
