@@ -37,6 +37,13 @@ const fsw::FieldDesc kHkFields[] = {
     FSW_FIELD(AutonomyHkPkt, mode, kU8, "", "current mode"),
     FSW_FIELD(AutonomyHkPkt, outcome, kU8, "", "current outcome"),
     FSW_FIELD(AutonomyHkPkt, vision_active, kU8, "", "1 vision asked to process (detection, refinement), 0 idled"),
+    FSW_FIELD(AutonomyHkPkt, waypoints_too_old, kU32, "", "ignored: older than waypoint_max_age_s"),
+    FSW_FIELD(AutonomyHkPkt, waypoints_no_size, kU32, "", "ignored: ingress waypoint without an opening size"),
+    FSW_FIELD(AutonomyHkPkt, waypoints_out_of_range, kU32, "", "ignored: ingress opening not on a wall within ingress_max_range_m"),
+    FSW_FIELD(AutonomyHkPkt, waypoints_unsteady, kU32, "", "ignored: velocity changed between the pair's exposures"),
+    FSW_FIELD(AutonomyHkPkt, waypoints_fast, kU32, "", "ignored: landing refinement faster than landing_max_speed_mps"),
+    FSW_FIELD(AutonomyHkPkt, waypoints_aside, kU32, "", "ignored: landing refinement seen from beyond max_view_offset_m"),
+    FSW_FIELD(AutonomyHkPkt, waypoints_vantage_full, kU32, "", "ignored: max_per_vantage already taken at this vantage point"),
 };
 
 fsw::EventType severity(std::uint8_t s) {
@@ -131,6 +138,7 @@ void AutonomyApp::on_reset_counters() {
   transitions_ = 0;
   wp_received_ = 0;
   refused_ = 0;
+  sm_.reset_counters();
 }
 
 void AutonomyApp::read_inputs() {
@@ -209,6 +217,13 @@ void AutonomyApp::publish_hk(std::uint64_t now_us) {
   hk_.mode = static_cast<std::uint8_t>(sm_.mode());
   hk_.outcome = static_cast<std::uint8_t>(sm_.outcome());
   hk_.vision_active = vision_active_sent_ == 1 ? 1 : 0;
+  hk_.waypoints_too_old = sm_.waypoints_too_old();
+  hk_.waypoints_no_size = sm_.waypoints_no_size();
+  hk_.waypoints_out_of_range = sm_.waypoints_out_of_range();
+  hk_.waypoints_unsteady = sm_.waypoints_unsteady();
+  hk_.waypoints_fast = sm_.waypoints_fast();
+  hk_.waypoints_aside = sm_.waypoints_aside();
+  hk_.waypoints_vantage_full = sm_.waypoints_vantage_full();
   fsw::set_timestamp_us(&hk_, now_us);
   ctx_->sb->publish(&hk_, sizeof hk_);
 }

@@ -66,6 +66,14 @@ struct AutonomyHkPkt {
   std::uint8_t outcome;
   std::uint8_t vision_active;       // last VISION.SET_ACTIVE sent: 1 processing, 0 idle
   std::uint8_t spare;
+  // Why waypoints were ignored (the rest of waypoints_ignored: outside detection/refinement).
+  std::uint32_t waypoints_too_old;
+  std::uint32_t waypoints_no_size;
+  std::uint32_t waypoints_out_of_range;
+  std::uint32_t waypoints_unsteady;
+  std::uint32_t waypoints_fast;
+  std::uint32_t waypoints_aside;
+  std::uint32_t waypoints_vantage_full;
 };
 
 struct AutonomyNoArgCmd {

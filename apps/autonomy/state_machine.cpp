@@ -262,6 +262,12 @@ bool StateMachine::command(Command c, const AutonomyInput& in) {
   return false;
 }
 
+void StateMachine::reset_counters() {
+  waypoints_ignored_ = waypoints_unsteady_ = waypoints_out_of_range_ = waypoints_aside_ = waypoints_fast_ = 0;
+  waypoints_too_old_ = waypoints_no_size_ = waypoints_vantage_full_ = 0;
+  ev_dropped_ = 0;
+}
+
 void StateMachine::on_waypoint(const VisionWaypoint& w, std::uint64_t now_us) {
   const Mode m = out_.mode;
   if (m != Mode::kDetection && m != Mode::kRefinement) {
@@ -271,11 +277,13 @@ void StateMachine::on_waypoint(const VisionWaypoint& w, std::uint64_t now_us) {
   const double age_s = now_us > w.time_us ? static_cast<double>(now_us - w.time_us) * 1e-6 : 0.0;
   if (age_s > cfg_.waypoint_max_age_s) {
     ++waypoints_ignored_;
+    ++waypoints_too_old_;
     emit(kEvWaypointRejected, 0, "waypoint too old (%.2f s)", age_s);
     return;
   }
   if (cfg_.mission == Mission::kIngress && !w.has_size) {
     ++waypoints_ignored_;
+    ++waypoints_no_size_;
     if (m == Mode::kRefinement) last_waypoint_us_ = now_us;  // vision sees the opening: alive
     return;
   }
@@ -310,6 +318,7 @@ void StateMachine::on_waypoint(const VisionWaypoint& w, std::uint64_t now_us) {
   }
   if (m == Mode::kRefinement && vantage_taken_ >= cfg_.max_per_vantage) {
     ++waypoints_ignored_;  // enough from this viewpoint; wait for the next vantage point
+    ++waypoints_vantage_full_;
     last_waypoint_us_ = now_us;  // vision is alive: not a vision loss
     return;
   }

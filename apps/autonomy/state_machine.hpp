@@ -308,6 +308,13 @@ class StateMachine {
   // Landing refinement waypoints not used because the vehicle was faster than
   // landing_max_speed_mps at one of the pair's exposures.
   std::uint32_t waypoints_fast() const { return waypoints_fast_; }
+  // Waypoints older than waypoint_max_age_s; ingress waypoints without an opening size;
+  // refinement waypoints past max_per_vantage at one vantage point.
+  std::uint32_t waypoints_too_old() const { return waypoints_too_old_; }
+  std::uint32_t waypoints_no_size() const { return waypoints_no_size_; }
+  std::uint32_t waypoints_vantage_full() const { return waypoints_vantage_full_; }
+  // Zero the waypoint and event-drop counters (the app's RESET_COUNTERS); flight state is kept.
+  void reset_counters();
   // Vehicle velocity at time t (mission clock) from the recent positions, m/s; false when t is
   // outside the kept history.
   bool velocity_at(std::uint64_t t_us, double v_mps[3]) const;
@@ -411,6 +418,9 @@ class StateMachine {
   std::uint32_t waypoints_out_of_range_ = 0;  // ingress: beyond ingress_max_range_m ahead (or behind)
   std::uint32_t waypoints_aside_ = 0;   // landing refinement: seen from beyond max_view_offset_m
   std::uint32_t waypoints_fast_ = 0;    // landing refinement: vehicle faster than landing_max_speed_mps
+  std::uint32_t waypoints_too_old_ = 0;
+  std::uint32_t waypoints_no_size_ = 0;
+  std::uint32_t waypoints_vantage_full_ = 0;
   bool seed_only_ = false;              // landing: the statistics hold only detection waypoints
   bool centred_ = false;                // landing (centre_hops): the centring hop has been drawn
   // Landing (centre_hops): the centring hop's leg is flown by then (planned at refine_speed_mps);

@@ -341,6 +341,30 @@ TEST(StateMachine, DetectionTimeoutEndsInNoTargetHold) {
   CHECK(s.sm.output().motors_enabled);
 }
 
+// Every ignored waypoint is counted by its reason (AUTONOMY.HK), and RESET_COUNTERS zeroes
+// the counts without touching the flight.
+TEST(StateMachine, IgnoredWaypointsAreCountedByReasonAndResetKeepsTheFlight) {
+  Sim s(landing_cfg());
+  s.vision_on = false;
+  s.fly_to_hold();
+  VisionWaypoint w;
+  for (int i = 0; i < 3; ++i) w.position_m[i] = s.target[i];
+  w.time_us = s.t_us;
+  s.sm.on_waypoint(w, s.t_us);  // in hold: the estimate is frozen
+  CHECK(s.cmd(Command::kStart));
+  s.run(0.5);
+  CHECK(s.sm.mode() == Mode::kDetection);
+  w.time_us = s.t_us - 3000000;  // 3 s old: waypoint_max_age_s is 1 s
+  s.sm.on_waypoint(w, s.t_us);
+  CHECK_EQUAL(2u, s.sm.waypoints_ignored());
+  CHECK_EQUAL(1u, s.sm.waypoints_too_old());
+  CHECK(s.sm.stats().n() == 0);
+  s.sm.reset_counters();
+  CHECK_EQUAL(0u, s.sm.waypoints_ignored());
+  CHECK_EQUAL(0u, s.sm.waypoints_too_old());
+  CHECK(s.sm.mode() == Mode::kDetection);
+}
+
 TEST(StateMachine, PoseLossGivesEmergencyLandWithMonitorArmed) {
   Sim s(landing_cfg());
   s.fly_to_hold();
