@@ -109,7 +109,7 @@ bool StateMachine::config_valid(const AutonomyConfig& c, const char** why) {
   else if (c.wall_standoff_m <= 0.3 || c.beyond_m <= 0 || c.transit_speed_mps <= 0) w = "ingress geometry invalid";
   else if (c.sweep_min_m < 0 || c.sweep_max_m < c.sweep_min_m || c.sweep_speed_mps <= 0 || c.sweep_speed_mps > 2)
     w = "ingress sweep invalid (0 <= sweep_min_m <= sweep_max_m, speed in (0, 2])";
-  else if (!(c.ingress_max_dv_mps > 0)) w = "ingress_max_dv_mps must be > 0";
+  else if (!(c.ingress_max_dv_mps >= 0)) w = "ingress_max_dv_mps must be >= 0 (0: off)";
   else if (!(c.search_speed_mps >= 0 && c.search_speed_mps <= 2)) w = "search_speed_mps out of [0, 2]";
   else if (!(c.ingress_max_range_m >= 0 && c.ingress_max_range_m <= 50)) w = "ingress_max_range_m out of [0, 50]";
   else if (!(c.view_tan_half_w > 0.05 && c.view_tan_half_w < 5 && c.view_tan_half_h > 0.05 && c.view_tan_half_h < 5) ||
@@ -670,6 +670,20 @@ void StateMachine::next_vantage(const AutonomyInput& in) {
     vantage_m_[2] = mu[2];
     // The setpoint starts at the vehicle and ramps to the vantage point (ramp_to_vantage).
     set_sp(in.position_m[0], in.position_m[1], in.position_m[2], cfg_.ingress_yaw_rad);
+    // A leg mostly along the camera's axis (the one from the search line, the back-off after a
+    // loss) gives vision no reference: its baseline must be across the axis (vision's
+    // ingress.max_axial_baseline_ratio 0.5). From the search line that is 1.1-1.4 m, 4.5-6 s at
+    // sweep_speed_mps, and the loss declared on arrival backed the vehicle off just as the
+    // opening came back (60 cm seed 29 runs 8 and 12). The vision-loss clock starts at such a
+    // leg's planned end (bounded by the leg; refinement_timeout_s still runs). Sweep legs along
+    // the wall leave it alone, so a loss while sweeping is still seen.
+    const double dx = vantage_m_[0] - in.position_m[0], dy = vantage_m_[1] - in.position_m[1];
+    const double axial_m = std::fabs(dx * c + dy * s);
+    const double across_m = std::hypot(-dx * s + dy * c, vantage_m_[2] - in.position_m[2]);
+    if (axial_m > kBlindLegAxialRatio * across_m) {
+      const double leg_m = std::hypot(axial_m, across_m);
+      hop_until_us_ = in.now_us + static_cast<std::uint64_t>(std::fmin(leg_m / cfg_.sweep_speed_mps, 60.0) * 1e6);
+    }
   }
   vantage_arrived_ = false;
   vantage_taken_ = 0;

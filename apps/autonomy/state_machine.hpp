@@ -189,7 +189,10 @@ struct AutonomyConfig {
   // pair's baseline then errs by (v_cur - v_ref) x latency, which is the wall-depth (scale)
   // error of the waypoint (SIL: the sweep's turnarounds gave -5 % .. +10 % width and depth).
   // Ingress waypoints are used only when the vehicle's velocity at the two exposures agrees
-  // within this.
+  // within this (0: off). Off in the flight table since the camera interpolates each frame's
+  // pose at its exposure (1a60839, after this gate): the error is gone (SIL 60 cm seed 29, 3000
+  // pairs: depth and width error no larger at 0.6 m/s change than at 0.1), and the sweep, whose
+  // pairs span its turnarounds, had 85-90 % of its views thrown away (refinement timeouts).
   double ingress_max_dv_mps = 0.15;
   // Ingress: an opening waypoint farther ahead of the vehicle (along the heading) than this is
   // not on the wall in front of it and is dropped (0: off). Vision once took the room's back
@@ -387,6 +390,9 @@ class StateMachine {
   // A vision loss in ingress refinement backs off this far from the wall: an opening larger
   // than first measured (a partial box at detection) may not fit the view at the standoff.
   static constexpr double kVisionLossBackoffM = 0.4;
+  // Ingress: a leg whose travel along the camera's axis exceeds this times its travel across it
+  // gives vision no reference frame (vision's ingress.max_axial_baseline_ratio).
+  static constexpr double kBlindLegAxialRatio = 0.5;
   // Ingress: the opening fills at most this fraction of the view's height. A large opening in
   // a sparsely textured wall otherwise out-features the wall (the room behind it becomes the
   // dominant plane) and is not found: ingress_eval on a 0.93 m opening in a 0.74-contrast
@@ -423,8 +429,8 @@ class StateMachine {
   std::uint32_t waypoints_vantage_full_ = 0;
   bool seed_only_ = false;              // landing: the statistics hold only detection waypoints
   bool centred_ = false;                // landing (centre_hops): the centring hop has been drawn
-  // Landing (centre_hops): the centring hop's leg is flown by then (planned at refine_speed_mps);
-  // the vision-loss clock does not run before it.
+  // The vision-loss clock does not run before this: the planned end of landing's centring hop
+  // (centre_hops, at refine_speed_mps) and of every ingress sweep leg (at sweep_speed_mps).
   std::uint64_t hop_until_us_ = 0;
   // Landing: horizontal distance from the newest recorded vehicle position to the waypoint.
   bool seen_from_aside(const VisionWaypoint& w) const;

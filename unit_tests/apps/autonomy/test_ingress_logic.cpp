@@ -50,13 +50,17 @@ struct Flight {
   double shrink_m = 0;
   int n_wp = 0;
   bool vision_on = true;
+  // Vision's ingress reference rule: no result while the camera moves mostly along its axis
+  // (towards the wall: here +y) rather than across it (baseline along > 0.5 x across).
+  bool axial_blind = false;
+  int vision_lost_events = 0;
   double ref_age_s = 0.5;  // the pair's reference frame this much older than its current frame
   // Pose latency model: a pair whose two exposures saw different velocities has its wall depth
   // off by this much per m/s of velocity change (towards the camera).
   double depth_err_per_dv_m = 0.0;
   std::vector<double> v_t, v_x, v_y;  // vehicle velocity log (x along the wall)
   // Refinement log: setpoint positions and times.
-  std::vector<double> sp_x, sp_t;
+  std::vector<double> sp_x, sp_y, sp_t;
   // Detection log: setpoint and vehicle along the search line.
   std::vector<double> det_sp_x, det_t, det_p_x;
   explicit Flight(const AutonomyConfig& c) : sm(c) {}
@@ -95,7 +99,8 @@ struct Flight {
     for (int k = 0; k < n; ++k) {
       t_us += 50000;
       step(0.05);
-      if (vision_on && k % 2 == 0 && std::fabs(p[0] - opening[0]) < 0.8 && p[1] < opening[1]) {
+      const bool axial = axial_blind && !v_t.empty() && std::fabs(v_y.back()) > 0.5 * std::fabs(v_x.back());
+      if (vision_on && !axial && k % 2 == 0 && std::fabs(p[0] - opening[0]) < 0.8 && p[1] < opening[1]) {
         VisionWaypoint w;
         w.time_us = t_us - 30000;
         w.ref_time_us = w.time_us - static_cast<std::uint64_t>(ref_age_s * 1e6);
@@ -115,6 +120,7 @@ struct Flight {
       sm.tick(in());
       if (sm.mode() == Mode::kRefinement) {
         sp_x.push_back(sm.output().setpoint_m[0]);
+        sp_y.push_back(sm.output().setpoint_m[1]);
         sp_t.push_back(t_us * 1e-6);
       }
       if (sm.mode() == Mode::kDetection) {
@@ -124,6 +130,7 @@ struct Flight {
       }
       AutonomyEvent e;
       while (sm.pop_event(e)) {
+        if (e.id == kEvVisionLost) ++vision_lost_events;
       }
       if (sm.mode() == Mode::kIngressDone || (sm.outcome() != Outcome::kNone && sm.mode() == Mode::kHold)) return;
     }
@@ -264,6 +271,35 @@ TEST(IngressSweep, VisionLossBacksOffFromTheWallOnce) {
   CHECK(f.sm.outcome() == Outcome::kPassed);
 }
 
+TEST(IngressSweep, TheLegFromTheSearchLineIsNotAVisionLoss) {
+  // Vision has no reference while the camera moves along its axis: the first leg, from a
+  // search line 3 m out to the 1.5 m standoff, is blind for ~6 s at 0.25 m/s, longer than
+  // vision_loss_timeout_s (5 s). The loss clock starts at the leg's planned end: no strike and
+  // no back-off (without it: a strike on arrival, and the sweep 0.4 m farther out at 1.9 m).
+  AutonomyConfig c = cfg();
+  const double pts[2][3] = {{-1.0, 0.0, 1.2}, {2.0, 0.0, 1.2}};
+  std::memcpy(c.search_m, pts, sizeof(pts));
+  Flight f(c);
+  f.axial_blind = true;
+  f.start();
+  f.run(120);
+  CHECK(f.sm.outcome() == Outcome::kPassed);
+  CHECK_EQUAL(0, f.vision_lost_events);
+  CHECK(f.sp_y.size() > 100);
+  // From the end of the first leg on, the sweep stays at the sized standoff: 0.3 m / (0.55 x
+  // 0.36) = 1.515 m for the 0.6 m opening (kMaxViewFill), never the backed-off 1.915 m.
+  std::size_t i = 0;
+  while (i < f.sp_y.size() && f.sp_y[i] < f.opening[1] - 1.52) ++i;
+  CHECK(i + 50 < f.sp_y.size());
+  double y_min = 1e9, y_max = -1e9;
+  for (; i < f.sp_y.size(); ++i) {
+    y_min = std::fmin(y_min, f.sp_y[i]);
+    y_max = std::fmax(y_max, f.sp_y[i]);
+  }
+  DOUBLES_EQUAL(f.opening[1] - 0.3 / (0.55 * 0.36), y_min, 0.005);
+  DOUBLES_EQUAL(f.opening[1] - 0.3 / (0.55 * 0.36), y_max, 0.005);
+}
+
 TEST_GROUP(IngressSteadyPairs) {};
 
 TEST(IngressSteadyPairs, VelocityFromTheRecentPositions) {
@@ -306,6 +342,35 @@ TEST(IngressSteadyPairs, PairsAcrossAVelocityChangeDoNotMoveTheEstimate) {
   CHECK(err_m[1] > 0.005);
   CHECK(unsteady[0] > 0);
   CHECK_EQUAL(0u, unsteady[1]);
+}
+
+TEST(IngressSteadyPairs, WithTheGateOffPairsAcrossTurnaroundsAreUsed) {
+  // The flight table turns the gate off (ingress_max_dv_mps 0): the camera interpolates each
+  // frame's pose at its exposure, so a velocity change between the exposures no longer puts
+  // an error in the baseline, and vision's pairs (1-2 s apart: the oldest frame with tracks)
+  // span the sweep's turnarounds. With the gate at 0.15 m/s most of them are thrown away and
+  // refinement takes far longer (SIL: 85-90 % unsteady, timeouts); off, every one is used.
+  double refine_s[2];
+  std::uint32_t unsteady[2], used[2];
+  for (int off = 0; off < 2; ++off) {
+    AutonomyConfig c = cfg();
+    c.ingress_max_dv_mps = off ? 0.0 : 0.15;
+    const char* why = "";
+    CHECK_TEXT(StateMachine::config_valid(c, &why), why);  // 0 is a valid setting: off
+    Flight f(c);
+    f.ref_age_s = 1.2;
+    f.start();
+    f.run(8);
+    CHECK(f.sm.mode() == Mode::kRefinement || f.sm.mode() == Mode::kDetection);
+    f.run(120);
+    CHECK(f.sm.outcome() == Outcome::kPassed);
+    refine_s[off] = f.sp_t.empty() ? 0 : f.sp_t.back() - f.sp_t.front();
+    unsteady[off] = f.sm.waypoints_unsteady();
+    used[off] = f.sm.stats().n();
+  }
+  CHECK_EQUAL(0u, unsteady[1]);
+  CHECK(unsteady[0] > 4 * used[0]);         // gated: 105 thrown away for 12 used
+  CHECK(refine_s[0] > 1.3 * refine_s[1]);   // ... and refinement takes longer (16 s vs 10 s)
 }
 
 TEST(IngressSteadyPairs, WaypointWithoutAReferenceTimeIsNotUsed) {
