@@ -12,7 +12,7 @@ const fsw::FieldDesc kStatusFields[] = {
     FSW_FIELD(AutonomyStatusPkt, mode, kU8, "", "mode (0 idle,1 takeoff,2 hold,3 detection,4 refinement,5 approach,6 final_descent,7 touchdown,8 motors_off,9 abort,10 emergency_land,11 land_here,12 ingress_align,13 ingress_transit,14 ingress_done)"),
     FSW_FIELD(AutonomyStatusPkt, mission, kU8, "", "0 landing, 1 ingress"),
     FSW_FIELD(AutonomyStatusPkt, outcome, kU8, "", "0 none,1 landed,2 aborted,3 no_target,4 refused,5 passed,6 timeout,7 emergency"),
-    FSW_FIELD(AutonomyStatusPkt, flags, kU32, "", "bit0 motors, bit1 control, bit2 blind descent, bit3 touchdown armed, bit4 final estimate, bit5 pose valid"),
+    FSW_FIELD(AutonomyStatusPkt, flags, kU32, "", "bit0 motors, bit1 control, bit2 blind descent, bit3 touchdown armed, bit4 final estimate, bit5 pose valid, bit6 precise lateral gains (ingress pass)"),
     FSW_FIELD(AutonomyStatusPkt, waypoints, kU32, "", "waypoints in the estimate"),
     FSW_FIELD(AutonomyStatusPkt, waypoints_rejected, kU32, "", "waypoints gated out"),
     FSW_FIELD(AutonomyStatusPkt, setpoint_m, kF64, "m", "position setpoint (world)"),
@@ -187,7 +187,8 @@ void AutonomyApp::publish_status(std::uint64_t now_us) {
   const bool have_final = sm_.final_estimate(fin);
   status_.flags = (o.motors_enabled ? kStMotorsEnabled : 0) | (o.control_active ? kStControlActive : 0) |
                   (o.blind_descent ? kStBlindDescent : 0) | (o.touchdown_armed ? kStTouchdownArmed : 0) |
-                  (have_final ? kStFinalEstimate : 0) | (in_.pose_valid ? kStPoseValid : 0);
+                  (have_final ? kStFinalEstimate : 0) | (in_.pose_valid ? kStPoseValid : 0) |
+                  (o.precise_xy ? kStPreciseXy : 0);
   status_.waypoints = sm_.stats().n();
   status_.waypoints_rejected = sm_.stats().rejected();
   for (int i = 0; i < 3; ++i) {

@@ -33,6 +33,7 @@ constexpr std::uint32_t kStBlindDescent = 1u << 2;
 constexpr std::uint32_t kStTouchdownArmed = 1u << 3;
 constexpr std::uint32_t kStFinalEstimate = 1u << 4;  // final_m is valid
 constexpr std::uint32_t kStPoseValid = 1u << 5;
+constexpr std::uint32_t kStPreciseXy = 1u << 6;  // ingress align/transit: control's precise lateral gains
 
 struct AutonomyStatusPkt {
   fsw::TlmHeader hdr;

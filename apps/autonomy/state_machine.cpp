@@ -66,6 +66,17 @@ double ScalarMedian::median() const {
   return 0.5 * (lo + hi);
 }
 
+double ScalarMedian::mad() const {
+  const std::uint32_t m = n();
+  if (m == 0) return 0.0;
+  const double med = median();  // fills scratch_ with a permutation of the samples
+  for (std::uint32_t i = 0; i < m; ++i) scratch_[i] = std::fabs(v_[i] - med);
+  double* mid = scratch_ + m / 2;
+  std::nth_element(scratch_, mid, scratch_ + m);
+  if (m % 2 == 1) return *mid;
+  return 0.5 * (*std::max_element(scratch_, mid) + *mid);
+}
+
 StateMachine::StateMachine(const AutonomyConfig& cfg) { configure(cfg); }
 
 void StateMachine::configure(const AutonomyConfig& cfg) {
@@ -107,6 +118,11 @@ bool StateMachine::config_valid(const AutonomyConfig& c, const char** why) {
   else if (c.pose_loss_timeout_s <= 0 || c.vision_loss_timeout_s <= 0) w = "loss timeouts must be > 0";
   else if (c.vehicle_width_m <= 0 || c.vehicle_height_m <= 0 || c.fit_margin_m < 0) w = "vehicle size invalid";
   else if (c.wall_standoff_m <= 0.3 || c.beyond_m <= 0 || c.transit_speed_mps <= 0) w = "ingress geometry invalid";
+  else if (!(c.pass_hold_m >= 0 && c.pass_hold_m <= 1) || !(c.pass_tol_frac > 0 && c.pass_tol_frac <= 1) ||
+           (c.pass_hold_m > 0 && c.wall_standoff_m < 0.5 * std::fmax(c.vehicle_width_m, c.vehicle_height_m) + c.pass_hold_m + 0.1))
+    w = "ingress pass gate: pass_hold_m in [0, 1] and the hold point ahead of the standoff, pass_tol_frac in (0, 1]";
+  else if (!(c.fit_spread_k >= 0 && c.fit_spread_k <= 10) || !(c.fit_spread_free_m >= 0 && c.fit_spread_free_m <= 1))
+    w = "fit spread allowance: fit_spread_k in [0, 10], fit_spread_free_m in [0, 1]";
   else if (c.sweep_min_m < 0 || c.sweep_max_m < c.sweep_min_m || c.sweep_speed_mps <= 0 || c.sweep_speed_mps > 2)
     w = "ingress sweep invalid (0 <= sweep_min_m <= sweep_max_m, speed in (0, 2])";
   else if (!(c.ingress_max_dv_mps >= 0)) w = "ingress_max_dv_mps must be >= 0 (0: off)";
@@ -157,6 +173,7 @@ void StateMachine::enter(Mode m, const AutonomyInput& in, const char* why) {
   out_.touchdown_armed = (m == Mode::kApproach || m == Mode::kFinalDescent || m == Mode::kEmergencyLand ||
                           m == Mode::kLandHere);
   out_.blind_descent = (m == Mode::kEmergencyLand);
+  out_.precise_xy = (m == Mode::kIngressAlign || m == Mode::kIngressTransit);
   out_.max_speed_z_mps = 0;
   const bool on_ground = (m == Mode::kIdle || m == Mode::kMotorsOff || m == Mode::kTouchdown);
   out_.motors_enabled = !on_ground;
@@ -790,10 +807,10 @@ void StateMachine::begin_approach(const AutonomyInput& in) {
   }
   const double need_w = cfg_.vehicle_width_m + 2 * cfg_.fit_margin_m;
   const double need_h = cfg_.vehicle_height_m + 2 * cfg_.fit_margin_m;
-  const double w_m = opening_width_m(), h_m = opening_height_m();
+  const double w_m = fit_width_m(), h_m = fit_height_m();
   if (width_med_.n() == 0 || w_m < need_w || h_m < need_h) {
-    emit(kEvNoFit, 2, "opening %.3f x %.3f m (median of %u) < needed %.3f x %.3f m", w_m, h_m, width_med_.n(), need_w,
-         need_h);
+    emit(kEvNoFit, 2, "opening %.3f x %.3f m (%u views, spread %.3f %.3f) < needed %.3f x %.3f m", w_m, h_m,
+         width_med_.n(), width_med_.mad(), height_med_.mad(), need_w, need_h);
     finish(Outcome::kRefused);
     set_sp(in.position_m[0], in.position_m[1], in.position_m[2], out_.yaw_rad);
     enter(Mode::kHold, in, "opening too small");
@@ -917,32 +934,106 @@ void StateMachine::run_align(const AutonomyInput& in) {
   }
   if (arrived(in, cfg_.corridor_tol_m)) {
     transit_s_m_ = 0;
+    pass_committed_ = false;
+    pass_backoffs_ = 0;
     enter(Mode::kIngressTransit, in, "aligned with opening");
   }
+}
+
+double StateMachine::fit_width_m() const {
+  const double excess_m = std::fmax(0.0, width_med_.mad() - cfg_.fit_spread_free_m);
+  return opening_width_m() - cfg_.fit_spread_k * excess_m;
+}
+
+double StateMachine::fit_height_m() const {
+  const double excess_m = std::fmax(0.0, height_med_.mad() - cfg_.fit_spread_free_m);
+  return opening_height_m() - cfg_.fit_spread_k * excess_m;
+}
+
+double StateMachine::pass_margin_m(bool vertical) const {
+  return vertical ? 0.5 * (fit_height_m() - cfg_.vehicle_height_m) : 0.5 * (fit_width_m() - cfg_.vehicle_width_m);
+}
+
+bool StateMachine::pass_gate(const AutonomyInput& in, double along_m, double cross_m, double vert_m) {
+  const double r_m = 0.5 * std::fmax(cfg_.vehicle_width_m, cfg_.vehicle_height_m);
+  const double hold_s_m = standoff_m_ - r_m - cfg_.pass_hold_m;  // carrot position of the hold point
+  const double to_plane_m = standoff_m_ - along_m;               // centre before the wall plane
+  if (pass_committed_ && to_plane_m <= r_m - kPassStopM) return true;  // in the plane: through, never stopping
+  if (transit_s_m_ < hold_s_m) {
+    // On the way to the hold point: the corridor rule (the carrot waits while far off the line).
+    return std::fabs(cross_m) <= cfg_.corridor_tol_m && std::fabs(vert_m) <= cfg_.corridor_tol_m;
+  }
+  const double c = std::cos(cfg_.ingress_yaw_rad), s = std::sin(cfg_.ingress_yaw_rad);
+  double v[3];
+  const bool have_v = velocity_at(in.now_us, v);
+  const double v_cross = have_v ? -v[0] * s + v[1] * c : 0.0, v_vert = have_v ? v[2] : 0.0;
+  const double pc_m = cross_m + v_cross * kPassPredictS, pv_m = vert_m + v_vert * kPassPredictS;
+  // ... and the drift until the carrot reaches the plane: a small offset swinging fast is the
+  // middle of a sway, not a lull (gusty truth: with this term the offset 1 s after a commit at
+  // tol 15 mm was p95 26 / max 30 mm, without it p95 31 / max 50 mm).
+  const double t_plane_s = std::fmax(to_plane_m, 0.0) / cfg_.transit_speed_mps;
+  const double qc_m = cross_m + v_cross * t_plane_s, qv_m = vert_m + v_vert * t_plane_s;
+  const double m_w = pass_margin_m(false), m_h = pass_margin_m(true);
+  if (!pass_committed_) {
+    const double tol_w = std::fmin(cfg_.corridor_tol_m, cfg_.pass_tol_frac * m_w);
+    const double tol_h = std::fmin(cfg_.corridor_tol_m, cfg_.pass_tol_frac * m_h);
+    const bool at_hold = along_m >= hold_s_m - kPassAtHoldM;
+    const bool lull = have_v && at_hold && std::fabs(cross_m) <= tol_w && std::fabs(pc_m) <= tol_w &&
+                      std::fabs(qc_m) <= tol_w && std::fabs(vert_m) <= tol_h && std::fabs(pv_m) <= tol_h &&
+                      std::fabs(qv_m) <= tol_h;
+    if (!lull) return false;
+    pass_committed_ = true;
+    emit(kEvEstimate, 1, "pass committed: off %.3f %.3f m, at the plane %.3f %.3f (tol %.3f %.3f)", cross_m, vert_m,
+         qc_m, qv_m, tol_w, tol_h);
+    return true;
+  }
+  // Committed, and the vehicle can still stop short of the plane: off by the whole margin
+  // (now or predicted) means contact at the plane, so back off to the hold point and wait.
+  // (gusty seed 21 run6: committed 7 mm off, drifting 15 mm/s, then 36 mm off at the plane
+  // with a 35 mm margin; the drift to the plane, 0.5 s out, said so at 0.19 m).
+  if (std::fabs(cross_m) > m_w || std::fabs(pc_m) > m_w || std::fabs(qc_m) > m_w || std::fabs(vert_m) > m_h ||
+      std::fabs(pv_m) > m_h || std::fabs(qv_m) > m_h) {
+    pass_committed_ = false;
+    ++pass_backoffs_;
+    transit_s_m_ = hold_s_m;
+    emit(kEvEstimate, 2, "pass backed off (%u): off %.3f %.3f m, at the plane %.3f %.3f, margin %.3f %.3f", pass_backoffs_,
+         cross_m, vert_m, qc_m, qv_m, m_w, m_h);
+    return false;
+  }
+  return true;
 }
 
 void StateMachine::run_transit(const AutonomyInput& in) {
   const double c = std::cos(cfg_.ingress_yaw_rad), s = std::sin(cfg_.ingress_yaw_rad);
   const double total_m = standoff_m_ + cfg_.beyond_m;
-  if (mode_time_s(in) > cfg_.ingress_timeout_s) {
-    emit(kEvTimeout, 2, "ingress transit timeout");
-    finish(Outcome::kTimeout);
-    set_sp(in.position_m[0], in.position_m[1], in.position_m[2], out_.yaw_rad);
-    enter(Mode::kHold, in, "transit timeout");
-    return;
-  }
   // Cross-track error from the centre line through the opening.
   const double sx = final_m_[0] - c * standoff_m_, sy = final_m_[1] - s * standoff_m_;
   const double rx = in.position_m[0] - sx, ry = in.position_m[1] - sy;
   const double along = rx * c + ry * s;
   const double cross = -rx * s + ry * c;
   const double vert = in.position_m[2] - final_m_[2];
+  // The timeout holds the vehicle where it is, so not while its body is in the wall plane.
+  const double r_m = 0.5 * std::fmax(cfg_.vehicle_width_m, cfg_.vehicle_height_m);
+  const bool in_plane = std::fabs(standoff_m_ - along) < r_m + 0.05;
+  if (mode_time_s(in) > cfg_.ingress_timeout_s && (!in_plane || mode_time_s(in) > 2 * cfg_.ingress_timeout_s)) {
+    emit(kEvTimeout, 2, "ingress transit timeout (%u back-offs, committed %d)", pass_backoffs_, pass_committed_ ? 1 : 0);
+    finish(Outcome::kTimeout);
+    set_sp(in.position_m[0], in.position_m[1], in.position_m[2], out_.yaw_rad);
+    enter(Mode::kHold, in, "transit timeout");
+    return;
+  }
   const double dt_s = in.now_us > last_tick_us_ ? static_cast<double>(in.now_us - last_tick_us_) * 1e-6 : 0.0;
-  // Advance the carrot only while inside the corridor and not too far ahead of the vehicle.
-  if (std::fabs(cross) <= cfg_.corridor_tol_m && std::fabs(vert) <= cfg_.corridor_tol_m &&
-      transit_s_m_ - along < 0.3) {
+  // Advance the carrot only while the gate allows (without the pass gate: inside the corridor)
+  // and not too far ahead of the vehicle.
+  const bool go = cfg_.pass_hold_m > 0
+                      ? pass_gate(in, along, cross, vert)
+                      : std::fabs(cross) <= cfg_.corridor_tol_m && std::fabs(vert) <= cfg_.corridor_tol_m;
+  if (go && transit_s_m_ - along < 0.3) {
     transit_s_m_ = std::fmin(transit_s_m_ + cfg_.transit_speed_mps * dt_s, total_m);
   }
+  // Not committed: the carrot waits at the hold point (a gust that pushes the vehicle past it
+  // is pulled back, not taken as a commit).
+  if (cfg_.pass_hold_m > 0 && !pass_committed_) transit_s_m_ = std::fmin(transit_s_m_, standoff_m_ - r_m - cfg_.pass_hold_m);
   set_sp(sx + c * transit_s_m_, sy + s * transit_s_m_, final_m_[2], cfg_.ingress_yaw_rad);
   if (transit_s_m_ >= total_m && arrived(in, cfg_.arrive_tol_m)) {
     finish(Outcome::kPassed);

@@ -166,6 +166,25 @@ struct AutonomyConfig {
   double transit_speed_mps = 0.4;
   double corridor_tol_m = 0.05;      // lateral/vertical error allowed while advancing
   double ingress_timeout_s = 40;
+  // Ingress pass gate (0: off, the carrot flies straight through). Gusts swing the vehicle
+  // +-50 mm across the centre line with a ~3 s period (gusty seeds 21 and 41: lateral error in
+  // transit p50 12, p95 53 mm), while an opening that fits has 20-50 mm a side. The transit
+  // waits with the sphere's front pass_hold_m before the wall plane until a lull: the error and
+  // the error predicted kPassPredictS ahead (position + velocity) inside pass_tol_frac of the
+  // measured margin on each side (at most corridor_tol_m), and so is the drift until the
+  // carrot reaches the plane. From such a lull the error 1 s later (about the time to the
+  // plane) was p95 23-26 mm, against 44 mm unconditioned (tolerance 10-15 mm). After the commit and until the vehicle
+  // can no longer stop before the plane, an error or predicted error beyond the whole margin
+  // backs the carrot off to the hold point to wait again; in the plane it never stops.
+  double pass_hold_m = 0;
+  double pass_tol_frac = 0.5;
+  // Fit decision: the width (height) the fit check and the pass gate use is the measured one
+  // less fit_spread_k x (the MAD of the accepted waypoints' widths beyond fit_spread_free_m).
+  // A gusty width that reads wide comes with a wide spread (gusty seed 41 run0: +34 mm with a
+  // MAD of 20 mm, seed 21 run9 +39 mm with 68 mm) while nominal runs read within ~10 mm with a
+  // MAD of 5-11 mm, which the fixed fit_margin_m covers. 0: off.
+  double fit_spread_k = 0;
+  double fit_spread_free_m = 0.012;
   // Ingress refinement sweep: vantage points alternate sides of the running mean along the
   // wall, at least sweep_min_m and at most sweep_max_m from it (the opening stays in view at
   // the standoff), flown at sweep_speed_mps so that every frame pair has a baseline across the
@@ -219,6 +238,7 @@ class ScalarMedian {
   void add(double v);  // beyond kCap the oldest samples are overwritten
   std::uint32_t n() const { return n_ < kCap ? n_ : kCap; }
   double median() const;  // 0 when empty
+  double mad() const;     // median absolute deviation from the median; 0 when empty
 
  private:
   double v_[kCap] = {};
@@ -256,6 +276,9 @@ struct AutonomyOutput {
   double setpoint_m[3] = {0, 0, 0};
   double yaw_rad = 0;
   double max_speed_z_mps = 0;    // 0 = controller default
+  // Ingress align and transit: control holds the line with its precise lateral gains (gusts
+  // swing the vehicle +-50 mm at the table's, 20-50 mm a side is all a fitting opening leaves).
+  bool precise_xy = false;
 };
 
 struct AutonomyEvent {
@@ -297,9 +320,15 @@ class StateMachine {
   const WaypointStats& stats() const { return stats_; }
   const ScalarMean& width() const { return width_; }
   const ScalarMean& height() const { return height_; }
-  // Ingress: the measured opening size the fit check uses (median of the accepted waypoints).
+  // Ingress: the measured opening size (median of the accepted waypoints' edges).
   double opening_width_m() const;
   double opening_height_m() const;
+  // ... less the spread allowance (fit_spread_k): the size the fit check and the pass gate use.
+  double fit_width_m() const;
+  double fit_height_m() const;
+  // Ingress pass gate: times the vehicle backed off from the wall after committing.
+  std::uint32_t pass_backoffs() const { return pass_backoffs_; }
+  bool pass_committed() const { return pass_committed_; }
   // Final estimate frozen at the end of refinement (valid once approach started).
   bool final_estimate(double out_m[3]) const;
   std::uint64_t mode_entry_us() const { return mode_entry_us_; }
@@ -413,6 +442,21 @@ class StateMachine {
   bool have_final_ = false;
   double final_m_[3] = {0, 0, 0};
   double transit_s_m_ = 0;   // progress along the ingress line
+  // Ingress pass gate (pass_hold_m): committed to the pass from the hold point, back-off count.
+  bool pass_committed_ = false;
+  std::uint32_t pass_backoffs_ = 0;
+  // Horizon of the lull prediction: 10 Hz truth of gusty seeds 21/41, position + velocity
+  // predicts the cross-track error 0.3 s ahead within 11 mm p95 (0.5 s: 23 mm).
+  static constexpr double kPassPredictS = 0.3;
+  // Once committed, a back-off is still possible while the sphere's front is more than this
+  // short of the wall plane: from the hold point the vehicle is slow there (< 0.3 m/s) and the
+  // retreating carrot stops it ~5 cm on, where only an error 30 mm beyond the margin touches.
+  static constexpr double kPassStopM = 0.07;
+  // The commit is judged with the vehicle at the hold point (along-track), not on its way.
+  static constexpr double kPassAtHoldM = 0.10;
+  // Ingress transit: the carrot's along-line target this tick and whether it may advance.
+  bool pass_gate(const AutonomyInput& in, double along_m, double cross_m, double vert_m);
+  double pass_margin_m(bool vertical) const;  // measured per-side margin (fit size - vehicle) / 2
   std::uint64_t drop_ok_since_us_ = 0;  // approach: radial offset inside drop tolerance since
   bool drop_ok_ = false;
   std::uint64_t at_threshold_since_us_ = 0;  // approach: first tick at the threshold height

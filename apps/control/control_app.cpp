@@ -107,6 +107,7 @@ void ControlApp::read_inputs(std::uint64_t cycle_us) {
       for (int i = 0; i < 3; ++i) sp_.position_m[i] = s.setpoint_m[i];
       sp_.yaw_rad = s.yaw_sp_rad;
       sp_.max_speed_z_mps = s.max_speed_z_mps;
+      sp_.precise_xy = (s.flags & autonomy::kStPreciseXy) != 0;
     }
   }
 }

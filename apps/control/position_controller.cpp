@@ -85,9 +85,11 @@ fsw::dev::AttitudeCommand PositionController::step(const ControlInput& in, const
   if (!engaged_) reset(in);
   double vff[3], aff[3];
   slew_setpoint(sp, dt_s, vff, aff);
-  const double kp[3] = {g_.kp_xy, g_.kp_xy, g_.kp_z};
+  const double kp_xy = sp.precise_xy && g_.kp_xy_precise > 0 ? g_.kp_xy_precise : g_.kp_xy;
+  const double kd_xy = sp.precise_xy && g_.kd_xy_precise > 0 ? g_.kd_xy_precise : g_.kd_xy;
+  const double kp[3] = {kp_xy, kp_xy, g_.kp_z};
   const double ki[3] = {g_.ki_xy, g_.ki_xy, g_.ki_z};
-  const double kd[3] = {g_.kd_xy, g_.kd_xy, g_.kd_z};
+  const double kd[3] = {kd_xy, kd_xy, g_.kd_z};
   const double ilim[3] = {g_.i_limit_xy_mps2, g_.i_limit_xy_mps2, g_.i_limit_z_mps2};
   double a[3];
   double err[3];

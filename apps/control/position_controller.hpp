@@ -16,6 +16,11 @@ struct ControlGains {
   double kp_xy = 4.0;         // (m/s^2) per m
   double ki_xy = 0.6;         // (m/s^2) per (m s)
   double kd_xy = 4.0;         // (m/s^2) per (m/s)
+  // Lateral gains while the setpoint asks for a precise hold (ingress through a wall opening;
+  // 0: kp_xy / kd_xy). The table's loop (2 rad/s) lets gusts swing the vehicle +-50 mm, p95
+  // 70 mm in transit (gusty seed 21); at 8 / 5.6 (2.8 rad/s, damping 1) p95 29 mm.
+  double kp_xy_precise = 0;
+  double kd_xy_precise = 0;
   double kp_z = 4.0;
   double ki_z = 1.0;
   double kd_z = 3.2;
@@ -51,6 +56,8 @@ struct Setpoint {
   double yaw_rad = 0;
   // Vertical slew override (e.g. the fast final drop); 0 = use the table's max_speed_z_mps.
   double max_speed_z_mps = 0;
+  // Precise lateral hold (autonomy's ingress align/transit): kp_xy_precise / kd_xy_precise.
+  bool precise_xy = false;
 };
 
 struct ControlDiag {

@@ -161,7 +161,8 @@ void write_dump(const sil::SilReport& r, const std::string& path) {
     << r.opening_height_est_m << ' ' << r.opening_center_err_m << ' ' << r.passed_through << ' '
     << r.min_clearance_m << ' ' << r.collided << ' ' << r.target_center_m[0] << ' ' << r.target_center_m[1] << ' '
     << r.target_center_m[2] << ' ' << r.opening_height_true_m << ' ' << r.estimate_valid << ' ' << r.first_contact_s
-    << ' ' << r.touchdown_detected << "\n";
+    << ' ' << r.touchdown_detected << ' ' << r.wall_crossed << ' ' << r.wall_crossing_offset_m[0] << ' '
+    << r.wall_crossing_offset_m[1] << ' ' << r.wall_crossing_clearance_m << "\n";
   f << "sha " << r.telemetry_sha256 << "\n";
   for (const auto& p : r.trajectory) f << "T " << p.t_s << ' ' << p.truth_m[0] << ' ' << p.truth_m[1] << ' ' << p.truth_m[2] << "\n";
   for (const auto& w : r.raw_waypoints)
@@ -189,7 +190,8 @@ bool read_dump(const std::string& path, sil::SilReport& r) {
           r.waypoints >> r.sim_time_s >> r.wall_time_s >> r.opening_width_est_m >> r.opening_width_true_m >>
           r.opening_height_est_m >> r.opening_center_err_m >> r.passed_through >> r.min_clearance_m >> r.collided >>
           r.target_center_m[0] >> r.target_center_m[1] >> r.target_center_m[2] >> r.opening_height_true_m >>
-          r.estimate_valid >> r.first_contact_s >> r.touchdown_detected;
+          r.estimate_valid >> r.first_contact_s >> r.touchdown_detected >> r.wall_crossed >> r.wall_crossing_offset_m[0] >>
+          r.wall_crossing_offset_m[1] >> r.wall_crossing_clearance_m;
     } else if (tag == "T") {
       sil::TracePoint p;
       s >> p.t_s >> p.truth_m[0] >> p.truth_m[1] >> p.truth_m[2];
@@ -353,6 +355,9 @@ int main(int argc, char** argv) {
   }
   // Summary.
   std::vector<double> td, herr, lat, wall_ratio, werr, cerr;
+  // Ingress: offset from the opening centre (larger of along-wall and vertical) and clearance
+  // where the vehicle crossed the wall plane.
+  std::vector<double> cross_off, cross_clr;
   int on_target = 0, false_td = 0, detected_late = 0, landing_n = 0, ingress_n = 0, passed = 0, collided = 0, failed = 0;
   int fit_n = 0, nofit_n = 0, refused_ok = 0;
   // Fitting openings by result: through cleanly, refused (a false refusal), or another failure.
@@ -362,7 +367,8 @@ int main(int argc, char** argv) {
   std::ofstream csv(out + "/summary.csv");
   csv << "run,kind,outcome,touchdown_lateral_err_m,estimate_lateral_err_m,platform_height_est_m,platform_height_true_m,"
          "touchdown_detect_latency_s,false_touchdown,waypoints,sim_time_s,wall_time_s,opening_width_est_m,"
-         "opening_width_true_m,opening_center_err_m,passed_through,min_clearance_m,collided,telemetry_sha256\n";
+         "opening_width_true_m,opening_center_err_m,passed_through,min_clearance_m,collided,telemetry_sha256,"
+         "wall_crossing_along_m,wall_crossing_vertical_m,wall_crossing_clearance_m\n";
   for (const Result& r : res) {
     const sil::SilReport& p = r.rep;
     if (!r.ok) ++failed;
@@ -371,7 +377,8 @@ int main(int argc, char** argv) {
         << p.touchdown_detect_latency_s << ',' << p.false_touchdown << ',' << p.waypoints << ',' << p.sim_time_s << ','
         << p.wall_time_s << ',' << p.opening_width_est_m << ',' << p.opening_width_true_m << ','
         << p.opening_center_err_m << ',' << p.passed_through << ',' << p.min_clearance_m << ',' << p.collided << ','
-        << p.telemetry_sha256 << "\n";
+        << p.telemetry_sha256 << ',' << p.wall_crossing_offset_m[0] << ',' << p.wall_crossing_offset_m[1] << ','
+        << p.wall_crossing_clearance_m << "\n";
     if (!r.ok) continue;
     if (p.sim_time_s > 0) wall_ratio.push_back(p.wall_time_s / p.sim_time_s);
     false_td += p.false_touchdown;
@@ -395,6 +402,10 @@ int main(int argc, char** argv) {
       collided += p.collided;
       if (p.opening_width_est_m > 0) werr.push_back(std::fabs(p.opening_width_est_m - p.opening_width_true_m));
       if (p.opening_center_err_m >= 0) cerr.push_back(p.opening_center_err_m);
+      if (p.wall_crossed) {
+        cross_off.push_back(std::fmax(std::fabs(p.wall_crossing_offset_m[0]), std::fabs(p.wall_crossing_offset_m[1])));
+        cross_clr.push_back(p.wall_crossing_clearance_m);
+      }
       continue;
     }
     ++landing_n;
@@ -429,6 +440,11 @@ int main(int argc, char** argv) {
      << ",\n  \"ingress_too_small\": " << nofit_n << ",\n  \"ingress_too_small_refused\": " << refused_ok
      << ",\n  \"opening_width_err_p95_m\": " << jnum(percentile(werr, 0.95))
      << ",\n  \"opening_center_err_p95_m\": " << jnum(percentile(cerr, 0.95))
+     << ",\n  \"wall_crossings\": " << cross_off.size()
+     << ",\n  \"wall_crossing_offset_p50_m\": " << jnum(percentile(cross_off, 0.5))
+     << ",\n  \"wall_crossing_offset_p95_m\": " << jnum(percentile(cross_off, 0.95))
+     << ",\n  \"wall_crossing_offset_max_m\": " << jnum(vmax(cross_off))
+     << ",\n  \"wall_crossing_clearance_min_m\": " << jnum(cross_clr.empty() ? NAN : *std::min_element(cross_clr.begin(), cross_clr.end()))
      << ",\n  \"campaign_wall_s\": " << jnum(total_wall) << "\n}\n";
   js.close();
   // Plots: the first run of each kind, plus the touchdown scatter of all landing runs.
@@ -469,6 +485,12 @@ int main(int argc, char** argv) {
     std::printf("          fitting openings: %d passed, %d refused (false refusals), %d other failures%s%s%s\n", fit_passed,
                 fit_refused, fit_other, fit_other_list.empty() ? "" : " (", fit_other_list.c_str(),
                 fit_other_list.empty() ? "" : ")");
+    if (!cross_off.empty()) {
+      std::printf("          wall plane: %zu crossings, offset from the opening centre p50 %.1f / p95 %.1f / max %.1f mm, "
+                  "least clearance there %.1f mm\n",
+                  cross_off.size(), percentile(cross_off, 0.5) * 1000, percentile(cross_off, 0.95) * 1000,
+                  vmax(cross_off) * 1000, *std::min_element(cross_clr.begin(), cross_clr.end()) * 1000);
+    }
   }
   std::printf("campaign: summary in %s/summary.json and summary.csv, plots in %s\n", out.c_str(), out.c_str());
   return failed == 0 ? 0 : 3;

@@ -54,6 +54,10 @@ bool write_report_json(const SilReport& r, const std::string& path, bool with_tr
     boolean(f, "passed_through", r.passed_through);
     num(f, "min_clearance_m", r.min_clearance_m);
     boolean(f, "collided", r.collided);
+    boolean(f, "wall_crossed", r.wall_crossed);
+    num(f, "wall_crossing_along_m", r.wall_crossing_offset_m[0]);
+    num(f, "wall_crossing_vertical_m", r.wall_crossing_offset_m[1]);
+    num(f, "wall_crossing_clearance_m", r.wall_crossing_clearance_m);
   }
   std::fprintf(f, "  \"phases\": [");
   for (std::size_t i = 0; i < r.phases.size(); ++i) {
@@ -110,6 +114,10 @@ void print_summary(const SilReport& r) {
                 r.opening_center_err_m * 1000);
     std::printf("passed through: %s, min clearance %.3f m, collided: %s\n", r.passed_through ? "yes" : "no",
                 r.min_clearance_m, r.collided ? "YES" : "no");
+    if (r.wall_crossed) {
+      std::printf("wall plane crossed %+.1f mm along the wall, %+.1f mm in height off the opening centre; clearance there %.3f m\n",
+                  r.wall_crossing_offset_m[0] * 1000, r.wall_crossing_offset_m[1] * 1000, r.wall_crossing_clearance_m);
+    }
   }
   std::printf("outcome: %s (autonomy: %s)\n", r.outcome.c_str(), r.autonomy_outcome.c_str());
   std::printf("time: %.1f s simulated in %.2f s wall (%.0fx)\n", r.sim_time_s, r.wall_time_s,

@@ -81,6 +81,14 @@ struct SilReport {
   bool passed_through = false;
   double min_clearance_m = -1;
   bool collided = false;
+  // Where the vehicle's centre crossed the target wall's plane (first crossing): offset from
+  // the true opening centre along the wall and in height, and the clearance there (distance
+  // to the nearest opening edge in the plane - body radius). This is the contact model's own
+  // distance at the plane; min_clearance_m takes the in-plane distance anywhere within a
+  // radius of the plane and is stricter. -1: never crossed.
+  bool wall_crossed = false;
+  double wall_crossing_offset_m[2] = {0, 0};
+  double wall_crossing_clearance_m = -1;
   // Timeline and traces (campaign plots; not all written to JSON).
   std::vector<PhaseMark> phases;
   std::vector<TracePoint> trajectory;      // truth at 10 Hz

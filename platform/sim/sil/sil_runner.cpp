@@ -150,7 +150,33 @@ struct RunState {
   std::uint64_t end_at_us = 0;
   bool crashed = false;
   std::uint64_t next_trace_us = 0;
+  // Ingress: the vehicle centre's side of the target wall plane at the previous frame.
+  double last_wall_side_m = 0;
+  Eigen::Vector3d last_p_w = Eigen::Vector3d::Zero();
 };
+
+// Ingress truth at the first crossing of the target wall plane, interpolated between frames
+// (30 Hz: a few mm of travel at the transit speed).
+void note_wall_crossing(RunState& rs, const Eigen::Vector3d& p_w) {
+  if (!rs.ingress || rs.rep->wall_crossed) return;
+  const sim::OpeningTruth o = rs.world->opening_truth();
+  if (!o.exists) return;
+  const double side_m = (p_w - o.center_w).dot(o.normal_w);
+  const double prev_m = rs.last_wall_side_m;
+  rs.last_wall_side_m = side_m;
+  const Eigen::Vector3d prev_p = rs.last_p_w;
+  rs.last_p_w = p_w;
+  if (prev_m == 0.0 || prev_m * side_m > 0.0) return;
+  const double f = prev_m / (prev_m - side_m);
+  const Eigen::Vector3d q = prev_p + f * (p_w - prev_p) - o.center_w;
+  const Eigen::Vector3d along(std::cos(o.wall_yaw_rad), std::sin(o.wall_yaw_rad), 0.0);
+  const double e_a = q.dot(along), e_z = q.z();
+  rs.rep->wall_crossed = true;
+  rs.rep->wall_crossing_offset_m[0] = e_a;
+  rs.rep->wall_crossing_offset_m[1] = e_z;
+  rs.rep->wall_crossing_clearance_m =
+      std::fmin(0.5 * o.width_m - std::fabs(e_a), 0.5 * o.height_m - std::fabs(e_z)) - rs.world->scenario().vehicle.body_radius_m;
+}
 
 // Start-up builds the scenario's textures through OpenCV: a dozen temporary float images of
 // 4-37 MB each. glibc serves blocks that large with fresh mmap()s and trims the heap top on
@@ -269,6 +295,7 @@ bool after_frame(void* user) {
   const sim::VehicleState& v = w.truth();
   const Eigen::Vector3d zb = v.q_wb * Eigen::Vector3d::UnitZ();
   if (rs.was_armed && zb.z() < std::cos(60.0 * M_PI / 180.0)) rs.crashed = true;  // tipped over
+  note_wall_crossing(rs, v.p_w);
   if (rs.opt->keep_traces && now >= rs.next_trace_us) {
     TracePoint p;
     p.t_s = now * 1e-6;

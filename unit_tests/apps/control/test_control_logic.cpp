@@ -208,3 +208,33 @@ TEST(PositionController, LateralIntegratorIdleOutsideZone) {
   }
   CHECK(pc.diag().integrator_mps2[0] > 0.0);
 }
+
+TEST(PositionController, PreciseLateralGainsCutAGustsPush) {
+  // A 1 s lateral gust of 1.5 m/s^2 (drag of a ~2 m/s gust on the 1.2 kg vehicle) while
+  // holding a point: the peak offset at the table's gains (kp 4, kd 4) against the precise set
+  // autonomy asks for in the ingress pass (8 / 5.6). Without the flag the precise gains are
+  // not used: the same flight as the plain set.
+  auto peak = [](bool precise, double kp_precise) {
+    ControlGains g;
+    g.kp_xy_precise = kp_precise;
+    g.kd_xy_precise = kp_precise > 0 ? 5.6 : 0.0;
+    PositionController pc(g);
+    PointMass pm;
+    Setpoint sp;
+    sp.position_m[2] = 1.0;
+    sp.precise_xy = precise;
+    double peak_m = 0;
+    for (int k = 0; k < 400; ++k) {
+      pm.wind_accel[1] = (k >= 50 && k < 150) ? 1.5 : 0.0;
+      const auto cmd = pc.step(pm.input(k * 10000, 0.0), sp, 0.01);
+      pm.step(cmd, 0.01);
+      peak_m = std::fmax(peak_m, std::fabs(pm.p[1]));
+    }
+    return peak_m;
+  };
+  const double plain = peak(false, 8.0), precise = peak(true, 8.0);
+  CHECK(plain > 0.2);                // the table's loop lets the gust push it 0.23 m
+  CHECK(precise < 0.7 * plain);      // the precise set 0.15 m
+  DOUBLES_EQUAL(plain, peak(true, 0.0), 1e-12);   // flag set but no precise gains: unchanged
+  DOUBLES_EQUAL(plain, peak(false, 8.0), 1e-12);  // precise gains but no flag: unchanged
+}
