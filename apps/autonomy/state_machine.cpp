@@ -685,8 +685,13 @@ void StateMachine::next_vantage(const AutonomyInput& in) {
     vantage_m_[0] = mu[0] - c * standoff_m_ + o * tx;
     vantage_m_[1] = mu[1] - s * standoff_m_ + o * ty;
     vantage_m_[2] = mu[2];
-    // The setpoint starts at the vehicle and ramps to the vantage point (ramp_to_vantage).
-    set_sp(in.position_m[0], in.position_m[1], in.position_m[2], cfg_.ingress_yaw_rad);
+    // Legs join end to end: the setpoint ramps on from where it is (ramp_to_vantage) while the
+    // vehicle is within arrive_tol_m of it, else (from far off) from the vehicle. Restarting
+    // every leg at the vehicle, which trails the setpoint and rises 5-12 cm at each reversal,
+    // carried its height error into every leg: 60 cm seed 29 run0 swept 6-15 cm above the
+    // opening's centre, the bottom edges of those views read 20-170 mm inside and the measured
+    // height was 0.550 m (true 0.600).
+    if (!arrived(in, cfg_.arrive_tol_m)) set_sp(in.position_m[0], in.position_m[1], in.position_m[2], cfg_.ingress_yaw_rad);
     // A leg mostly along the camera's axis (the one from the search line, the back-off after a
     // loss) gives vision no reference: its baseline must be across the axis (vision's
     // ingress.max_axial_baseline_ratio 0.5). From the search line that is 1.1-1.4 m, 4.5-6 s at
@@ -694,9 +699,10 @@ void StateMachine::next_vantage(const AutonomyInput& in) {
     // opening came back (60 cm seed 29 runs 8 and 12). The vision-loss clock starts at such a
     // leg's planned end (bounded by the leg; refinement_timeout_s still runs). Sweep legs along
     // the wall leave it alone, so a loss while sweeping is still seen.
-    const double dx = vantage_m_[0] - in.position_m[0], dy = vantage_m_[1] - in.position_m[1];
+    const double* from_m = out_.setpoint_m;  // the leg's start
+    const double dx = vantage_m_[0] - from_m[0], dy = vantage_m_[1] - from_m[1];
     const double axial_m = std::fabs(dx * c + dy * s);
-    const double across_m = std::hypot(-dx * s + dy * c, vantage_m_[2] - in.position_m[2]);
+    const double across_m = std::hypot(-dx * s + dy * c, vantage_m_[2] - from_m[2]);
     if (axial_m > kBlindLegAxialRatio * across_m) {
       const double leg_m = std::hypot(axial_m, across_m);
       hop_until_us_ = in.now_us + static_cast<std::uint64_t>(std::fmin(leg_m / cfg_.sweep_speed_mps, 60.0) * 1e6);

@@ -112,8 +112,9 @@ struct PassRig {
     for (int i = 0; i < 3; ++i) w.position_m[i] = kOpening[i];
     w.position_m[0] += 0.004 * ((n_wp % 5) - 2);
     w.has_size = true;
-    // -, 0, + in turn over three frames and so over the accepted ones (two per vantage point).
-    w.width_m = width_m + width_spread_m * ((n_wp % 3) - 1);
+    // -, 0, + in turn over the accepted views (by their count: which frames a flight accepts,
+    // two per vantage point and only steady pairs, can fall in step with any fixed frame cycle).
+    w.width_m = width_m + width_spread_m * (static_cast<int>(sm.stats().n() % 3) - 1);
     w.height_m = w.width_m;
     ++n_wp;
     sm.on_waypoint(w, t_us);
