@@ -28,21 +28,101 @@ bool opening_behind_plane(const Point2* x1, const Point2* x2, const std::uint8_t
   return behind > 0 && behind >= min_behind_frac * (behind + front);
 }
 
-bool OpeningDetector::init(int width, int height, const IngressParams& p) {
+double camera_roll_rad(const VehiclePose& pose, const CameraModel& cam) {
+  // A direction's image at the principal point is its (x, y) in the camera frame.
+  const Eigen::Vector3d up = world_to_cam(pose, cam, pose.p_w + Eigen::Vector3d::UnitZ()) - world_to_cam(pose, cam, pose.p_w);
+  if (!(std::hypot(up.x(), up.y()) > 1e-6)) return 0.0;
+  return std::atan2(up.x(), -up.y());
+}
+
+bool OpeningDetector::init(int width, int height, const IngressParams& p, int max_points) {
   if (width < 32 || height < 32 || p.min_opening_outliers < 1 || p.cell_px < 4 || width / p.cell_px >= kMaxCuts ||
-      height / p.cell_px >= kMaxCuts || !(p.min_edge_step_dn > 0))
+      height / p.cell_px >= kMaxCuts || !(p.min_edge_step_dn > 0) || max_points < 1)
     return false;
   p_ = p;
   width_ = width;
   height_ = height;
+  up_.create(height, width, CV_8UC1);  // start-up: the upright copy is never reallocated
+  upx_.assign(static_cast<std::size_t>(max_points), Point2{});
   return true;
 }
 
-bool OpeningDetector::detect(const cv::Mat& gray, const Point2* px, const std::uint8_t* inlier, int n, OpeningBox& out) {
-  out = OpeningBox{};
-  if (gray.empty() || gray.type() != CV_8UC1 || px == nullptr || inlier == nullptr || gray.cols != width_ || gray.rows != height_ ||
-      n < 0)
+void OpeningDetector::to_upright(double x, double y, double& u, double& v) const {
+  // Upright = image turned by -roll about the principal point: world up becomes image up.
+  const double dx = x - roll_cx_, dy = y - roll_cy_;
+  u = roll_cx_ + roll_c_ * dx + roll_s_ * dy;
+  v = roll_cy_ - roll_s_ * dx + roll_c_ * dy;
+}
+
+void OpeningDetector::to_image(double u, double v, double& x, double& y) const {
+  if (!turned_) { x = u; y = v; return; }
+  const double du = u - roll_cx_, dv = v - roll_cy_;
+  x = roll_cx_ + roll_c_ * du - roll_s_ * dv;
+  y = roll_cy_ + roll_s_ * du + roll_c_ * dv;
+}
+
+bool OpeningDetector::in_box(const OpeningBox& b, const Point2& px) const {
+  double u = px.x, v = px.y;
+  if (turned_) to_upright(px.x, px.y, u, v);
+  return u >= b.left_px && u <= b.right_px && v >= b.top_px && v <= b.bottom_px;
+}
+
+bool OpeningDetector::turn_upright(const cv::Mat& gray, const Point2* px, int n) {
+  turned_ = false;
+  if (!(std::fabs(roll_rad_) > kMinRollRad) || !std::isfinite(roll_rad_) || n > static_cast<int>(upx_.size()) ||
+      up_.rows != gray.rows || up_.cols != gray.cols)
     return false;
+  roll_c_ = std::cos(roll_rad_);
+  roll_s_ = std::sin(roll_rad_);
+  turned_ = true;
+  const int w = gray.cols, h = gray.rows;
+  for (int v = 0; v < h; ++v) {  // bounded: the image, bilinear, border pixels repeated
+    std::uint8_t* dst = up_.ptr<std::uint8_t>(v);
+    double x, y;
+    to_image(0.0, v, x, y);
+    for (int u = 0; u < w; ++u, x += roll_c_, y += roll_s_) {
+      const double xc = std::clamp(x, 0.0, w - 1.001), yc = std::clamp(y, 0.0, h - 1.001);
+      const int x0 = static_cast<int>(xc), y0 = static_cast<int>(yc);
+      const double fx = xc - x0, fy = yc - y0;
+      const std::uint8_t* r0 = gray.ptr<std::uint8_t>(y0);
+      const std::uint8_t* r1 = gray.ptr<std::uint8_t>(y0 + 1);
+      const double a = r0[x0] + fx * (r0[x0 + 1] - r0[x0]), b = r1[x0] + fx * (r1[x0 + 1] - r1[x0]);
+      dst[u] = static_cast<std::uint8_t>(std::lround(a + fy * (b - a)));
+    }
+  }
+  for (int k = 0; k < n; ++k) to_upright(px[k].x, px[k].y, upx_[static_cast<std::size_t>(k)].x, upx_[static_cast<std::size_t>(k)].y);
+  return true;
+}
+
+bool OpeningDetector::detect(const cv::Mat& gray_in, const Point2* px_in, const std::uint8_t* inlier, int n, OpeningBox& out) {
+  out = OpeningBox{};
+  turned_ = false;
+  if (gray_in.empty() || gray_in.type() != CV_8UC1 || px_in == nullptr || inlier == nullptr || gray_in.cols != width_ ||
+      gray_in.rows != height_ || n < 0)
+    return false;
+  // Rolled camera: detect on the upright image. The wall's motion then maps upright pixels to
+  // image pixels first (h_cr_ composed for this call only).
+  const Eigen::Matrix3d h_cr_in = h_cr_;
+  const bool up = turn_upright(gray_in, px_in, n);
+  const cv::Mat& gray = up ? up_ : gray_in;
+  const Point2* px = up ? upx_.data() : px_in;
+  if (up) {
+    Eigen::Matrix3d to_img;
+    to_img << roll_c_, -roll_s_, roll_cx_ - roll_c_ * roll_cx_ + roll_s_ * roll_cy_, roll_s_, roll_c_,
+        roll_cy_ - roll_s_ * roll_cx_ - roll_c_ * roll_cy_, 0, 0, 1;
+    h_cr_ = h_cr_in * to_img;
+  }
+  const bool found = detect_upright(gray, px, inlier, n, out);
+  h_cr_ = h_cr_in;
+  if (up) {
+    out.roll_rad = roll_rad_;
+    out.roll_cx_px = roll_cx_;
+    out.roll_cy_px = roll_cy_;
+  }
+  return found;
+}
+
+bool OpeningDetector::detect_upright(const cv::Mat& gray, const Point2* px, const std::uint8_t* inlier, int n, OpeningBox& out) {
   const int w = gray.cols, h = gray.rows;
   // 1. Geometry first: a grid histogram of wall inliers and off-wall outliers. The opening is
   //    the rectangle of cells with (almost) no wall inliers that holds the most outliers;

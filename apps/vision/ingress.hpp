@@ -29,17 +29,26 @@ bool opening_behind_plane(const Point2* x1, const Point2* x2, const std::uint8_t
                           const Eigen::Vector3d& T, const CamPlane& wall, double depth_tol_frac, double min_behind_frac,
                           int* behind_out = nullptr, int* front_out = nullptr);
 
+// The camera's roll about its optical axis against the vertical, rad: the angle of world up's
+// image at the principal point, clockwise (towards +x) from the image's up. 0 when the camera
+// looks straight up or down. OpeningDetector::set_roll takes it.
+double camera_roll_rad(const VehiclePose& pose, const CameraModel& cam);
+
 struct OpeningBox {
   double left_px = 0, right_px = 0, top_px = 0, bottom_px = 0;
   bool left_is_line = false, right_is_line = false, top_is_line = false, bottom_is_line = false;
   int outliers = 0, inliers = 0;
   int n_vertical_lines = 0, n_horizontal_lines = 0;  // sides snapped to an intensity step
+  // The box's pixels are the image turned upright by this roll about (roll_cx_px, roll_cy_px)
+  // (0: image pixels). See OpeningDetector::set_roll.
+  double roll_rad = 0, roll_cx_px = 0, roll_cy_px = 0;
 };
 
 class OpeningDetector {
  public:
   static constexpr int kMaxCuts = 64;
-  bool init(int width, int height, const IngressParams& p);
+  // max_points: most features detect() is given (its derotated copies are taken here).
+  bool init(int width, int height, const IngressParams& p, int max_points = 2048);
   // px: current-frame pixel positions; inlier[i] != 0 for features on the wall.
   // True when an opening block is found.
   bool detect(const cv::Mat& gray, const Point2* px, const std::uint8_t* inlier, int n, OpeningBox& out);
@@ -50,7 +59,24 @@ class OpeningDetector {
     ref_ = ref_gray;
     h_cr_ = cur_to_ref_px;
   }
-
+  // Optional, per detect(): the camera's roll about its axis against the vertical, rad (the
+  // image of world up, clockwise from the image's up), about the principal point (cx, cy).
+  // A quadrotor rolls 10-17 degrees when it starts or stops a sideways leg: the opening's
+  // sides are then slanted in the image, each row meets them at another column, and the
+  // edge profiles (summed along the side) smear outwards (a wide reading, +20..+70 mm on a
+  // 60 cm opening at 1.5 m). Beyond kMinRollRad the image and the features are turned
+  // upright first; the box is then in upright pixels (to_image maps back).
+  void set_roll(double roll_rad, double cx, double cy) {
+    roll_rad_ = roll_rad;
+    roll_cx_ = cx;
+    roll_cy_ = cy;
+  }
+  static constexpr double kMinRollRad = 0.0087;  // 0.5 deg: a 200 px side slants < 2 px
+  // Upright (box) pixel -> image pixel of the last detect(); identity when it was not turned.
+  void to_image(double u, double v, double& x, double& y) const;
+  // Image pixel inside the last detect()'s box (upright pixels).
+  bool in_box(const OpeningBox& b, const Point2& px) const;
+  bool upright_used() const { return turned_; }
  private:
   static constexpr int kSideReachCells = 4;  // wall inliers this many cells out close a side
   static constexpr int kMaxOpenSides = 1;    // sides without wall features (edge from the depth step)
@@ -86,7 +112,15 @@ class OpeningDetector {
   bool row_residuals(const cv::Mat& g, bool vertical, int lo, int hi, int t0, int t1) const;
   // Column (or row) of the gap where the wall-motion residual jumps; false when no clear jump.
   bool depth_step(const cv::Mat& g, bool vertical, bool wall_at_a, int lo, int hi, int t0, int t1, int& at) const;
+  bool detect_upright(const cv::Mat& gray, const Point2* px, const std::uint8_t* inlier, int n, OpeningBox& out);
+  // The image turned upright into up_ and the features into upx_ (kMinRollRad < |roll|).
+  bool turn_upright(const cv::Mat& gray, const Point2* px, int n);
+  void to_upright(double x, double y, double& u, double& v) const;
   IngressParams p_;
+  double roll_rad_ = 0, roll_cx_ = 0, roll_cy_ = 0, roll_c_ = 1, roll_s_ = 0;
+  bool turned_ = false;
+  cv::Mat up_;
+  std::vector<Point2> upx_;
   const cv::Mat* ref_ = nullptr;
   Eigen::Matrix3d h_cr_ = Eigen::Matrix3d::Identity();
   int width_ = 0, height_ = 0;

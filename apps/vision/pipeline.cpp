@@ -53,7 +53,7 @@ bool VisionPipeline::init(const VisionParams& p, Mode mode) {
   const int nf = p.detector.max_features;
   if (nf < 16 || p.tracker.history < 1 || p.tracker.history > 120) return false;
   if (!extractor_.init(p) || !matcher_.init(nf, p.matcher) || !ransac_.init(nf, p.ransac)) return false;
-  if (!opening_.init(p.camera.width, p.camera.height, p.ingress)) return false;
+  if (!opening_.init(p.camera.width, p.camera.height, p.ingress, nf)) return false;
   slots_.resize(static_cast<std::size_t>(p.tracker.history + 1));
   for (Slot& s : slots_) alloc_slot(s.feats, s.prev, s.track, nf);
   alloc_slot(pair_a_.feats, pair_a_.prev, pair_a_.track, nf);
@@ -600,13 +600,13 @@ bool VisionPipeline::solve_ingress(const Slot& ref, const Slot& cur, const cv::M
   OpeningBox box;
   // Wall motion current -> reference in pixels (h1_ maps reference to current, normalised).
   opening_.set_wall_motion(&ref.gray, K_ * h1_.inverse() * K_.inverse());
+  opening_.set_roll(camera_roll_rad(cur.pose, p_.camera), p_.camera.cx, p_.camera.cy);
   if (!opening_.detect(gray, px2_.data(), in1_.data(), np, box)) { r.reason = Reject::kNoOpening; return false; }
-  r.box = box;
+  r.box = box;  // upright pixels (the camera's roll taken out), see OpeningDetector::set_roll
   // Opening features are the outliers inside the box: mark them as "plane 2" for diagnostics.
   int n_out = 0;
   for (int i = 0; i < np; ++i) {
-    const bool inside = px2_[i].x >= box.left_px && px2_[i].x <= box.right_px && px2_[i].y >= box.top_px &&
-                        px2_[i].y <= box.bottom_px;
+    const bool inside = opening_.in_box(box, px2_[i]);
     in2_[i] = (!in1_[i] && inside) ? 1 : 0;
     n_out += in2_[i];
   }
@@ -621,7 +621,9 @@ bool VisionPipeline::solve_ingress(const Slot& ref, const Slot& cur, const cv::M
     r.reason = Reject::kBadGeometry;
     return false;
   }
-  auto to_world = [&](double u, double v, Eigen::Vector3d& out) {
+  auto to_world = [&](double u_up, double v_up, Eigen::Vector3d& out) {
+    double u = u_up, v = v_up;
+    opening_.to_image(u_up, v_up, u, v);
     const Point2 q = undistort_normalise(p_.camera, u, v);
     Eigen::Vector3d X_c;
     if (!ray_plane(wall_c, q.x, q.y, X_c)) return false;
@@ -629,7 +631,9 @@ bool VisionPipeline::solve_ingress(const Slot& ref, const Slot& cur, const cv::M
     return true;
   };
   const double cu = 0.5 * (box.left_px + box.right_px), cv_ = 0.5 * (box.top_px + box.bottom_px);
-  r.aim_px = Eigen::Vector3d(cu, cv_, 1.0);
+  double aim_u = cu, aim_v = cv_;
+  opening_.to_image(cu, cv_, aim_u, aim_v);
+  r.aim_px = Eigen::Vector3d(aim_u, aim_v, 1.0);
   last_aim_px_ = r.aim_px;
   if (!to_world(cu, cv_, r.waypoint_w) || !to_world(box.left_px, cv_, r.opening_left_w) ||
       !to_world(box.right_px, cv_, r.opening_right_w) || !to_world(cu, box.top_px, r.opening_top_w) ||

@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
   unsigned seed = 1;
   bool plain = false, verbose = false;
   std::string dump_dir;
-  double standoff_lo_m = 1.3, standoff_hi_m = 1.9, view_margin_m = 0.15;
+  double standoff_lo_m = 1.3, standoff_hi_m = 1.9, view_margin_m = 0.15, roll_max_deg = 0.0;
   app.add_option("--scenario", scenario, "ingress scenario TOML (target wall and opening)");
   app.add_option("--table", table, "vision table for the pipeline parameters");
   app.add_option("--views", views, "number of flight segments")->check(CLI::Range(1, 100000));
@@ -64,6 +64,8 @@ int main(int argc, char** argv) {
   app.add_option("--standoff-min", standoff_lo_m, "closest standoff from the wall, m");
   app.add_option("--standoff-max", standoff_hi_m, "farthest standoff, m");
   app.add_option("--view-margin", view_margin_m, "wall kept in view beside the opening, m");
+  app.add_option("--roll-deg", roll_max_deg,
+                 "extra roll of each view, uniform in +-this (deg): a quadrotor rolls 10-17 deg starting or stopping a leg");
   app.add_flag("--plain", plain, "remove every opening: any detection is a false opening");
   app.add_flag("--verbose", verbose, "per-view line on stderr");
   app.add_option("--dump", dump_dir, "write each view's diagnostic image (features, aim) into this directory");
@@ -132,7 +134,9 @@ int main(int argc, char** argv) {
     // Baseline in the wall plane, mostly horizontal (the refinement sweep), a little depth.
     const double b = 0.15 + 0.15 * U01(rng), ang = 0.5 * U(rng), sgn = U(rng) >= 0 ? 1.0 : -1.0;
     const Eigen::Vector3d dp = b * (sgn * std::cos(ang) * tr.axis + std::sin(ang) * Eigen::Vector3d::UnitZ()) + 0.02 * U(rng) * out_n;
-    const double y0 = face_yaw + 0.03 * U(rng), p_0 = 0.03 * U(rng), r0 = 0.03 * U(rng);
+    const double y0 = face_yaw + 0.03 * U(rng), p_0 = 0.03 * U(rng);
+    double r0 = 0.03 * U(rng);
+    if (roll_max_deg > 0) r0 += roll_max_deg * M_PI / 180.0 * U(rng);  // drawn only when asked: old seeds keep their views
     pipe.reset();
     vision::VisionResult r;
     vision::VehiclePose last_truth;
@@ -174,7 +178,12 @@ int main(int argc, char** argv) {
       // (+: the estimate is in front of the wall, towards the camera) and in the wall plane.
       const auto px_of = [&](const Eigen::Vector3d& X_w) {
         const Eigen::Vector3d X_c = vision::world_to_cam(last_truth, c, X_w);
-        return vision::project_normalised(c, X_c.x() / X_c.z(), X_c.y() / X_c.z());
+        const vision::Point2 q = vision::project_normalised(c, X_c.x() / X_c.z(), X_c.y() / X_c.z());
+        // The box is in upright pixels when the detector turned the image (roll).
+        const double cr = std::cos(r.box.roll_rad), sr = std::sin(r.box.roll_rad);
+        const double dx = q.x - r.box.roll_cx_px, dy = q.y - r.box.roll_cy_px;
+        return r.box.roll_rad == 0.0 ? q
+                                     : vision::Point2{r.box.roll_cx_px + cr * dx + sr * dy, r.box.roll_cy_px - sr * dx + cr * dy};
       };
       const Eigen::Vector3d up(0, 0, 1);
       // The wall axis runs to the camera's left or right depending on the side it faces.

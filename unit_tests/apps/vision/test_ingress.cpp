@@ -408,3 +408,122 @@ TEST(VisionIngress, OpeningFeaturesMustTriangulateBehindTheWallPlane) {
   // No parallax (no baseline): nothing decided, so not an opening.
   CHECK_FALSE(vision::opening_behind_plane(x2, x2, mask, 20, R, Eigen::Vector3d::Zero(), wall, 0.05, 0.6));
 }
+
+// A quadrotor rolls 10-17 degrees when it starts or stops a sideways leg (60 cm series seed 3
+// run 7: 41 of 249 refinement views read more than 15 mm wide, the flight's width +12 mm). The
+// opening's sides are then slanted in the image, the edge profiles (summed along each side)
+// smear, and the box grows to the slanted sides' outer ends. Given the camera's roll, the
+// detector turns the image upright first and finds the level view's box. (With the turn
+// disabled this view's left edge is 243.8 px, not 239.5: checked.)
+TEST(VisionIngress, RolledCameraFindsTheLevelBoxWhenTurnedUpright) {
+  vision::IngressParams ip;
+  vision::OpeningDetector det;
+  CHECK(det.init(640, 480, ip));
+  cv::Mat wall(480, 700, CV_8U), room(480, 700, CV_8U);
+  cv::RNG rng(17);
+  rng.fill(wall, cv::RNG::UNIFORM, 100, 180);
+  cv::GaussianBlur(wall, wall, cv::Size(3, 3), 0.8);
+  rng.fill(room, cv::RNG::UNIFORM, 20, 100);
+  cv::GaussianBlur(room, room, cv::Size(3, 3), 0.8);
+  SweptOpeningScene sc(wall, room, rng);
+  for (int k = 0; k < 40; ++k) sc.add_room_feature({rng.uniform(250.0, 430.0), rng.uniform(165.0, 325.0)});
+  // The same view from a camera rolled 12 degrees about its axis (through the principal point):
+  // image pixel x shows level pixel up(x); the wall's motion starts from the level pixel.
+  const double roll = 12.0 * M_PI / 180.0, c = std::cos(roll), s = std::sin(roll), cx = 319.5, cy = 239.5;
+  cv::Mat up_of(2, 3, CV_64F);
+  up_of.at<double>(0, 0) = c; up_of.at<double>(0, 1) = s; up_of.at<double>(0, 2) = cx - c * cx - s * cy;
+  up_of.at<double>(1, 0) = -s; up_of.at<double>(1, 1) = c; up_of.at<double>(1, 2) = cy + s * cx - c * cy;
+  cv::Mat rolled;
+  cv::warpAffine(sc.cur, rolled, up_of, sc.cur.size(), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
+  std::vector<vision::Point2> px_rolled;
+  for (const vision::Point2& p : sc.px) {  // image of a level pixel: the inverse turn
+    const double dx = p.x - cx, dy = p.y - cy;
+    px_rolled.push_back({cx + c * dx - s * dy, cy + s * dx + c * dy});
+  }
+  Eigen::Matrix3d up_h = Eigen::Matrix3d::Identity();
+  for (int r = 0; r < 2; ++r)
+    for (int k = 0; k < 3; ++k) up_h(r, k) = up_of.at<double>(r, k);
+  const int n = static_cast<int>(sc.px.size());
+  auto detect_rolled = [&](vision::OpeningBox& box) {
+    det.set_wall_motion(&sc.ref, sc.h_cr * up_h);
+    det.set_roll(roll, cx, cy);
+    return det.detect(rolled, px_rolled.data(), sc.in.data(), n, box);
+  };
+  vision::OpeningBox level, upright;
+  CHECK(sc.detect(det, level));
+  DOUBLES_EQUAL(239.5, level.left_px, 1.5);
+  DOUBLES_EQUAL(439.5, level.right_px, 1.5);
+  CHECK(detect_rolled(upright));
+  CHECK(upright.left_is_line && upright.right_is_line && upright.top_is_line && upright.bottom_is_line);
+  DOUBLES_EQUAL(239.5, upright.left_px, 1.5);
+  DOUBLES_EQUAL(439.5, upright.right_px, 1.5);
+  DOUBLES_EQUAL(149.5, upright.top_px, 1.5);
+  DOUBLES_EQUAL(339.5, upright.bottom_px, 1.5);
+  // The box maps back onto the rolled image's opening: its upright centre is the image of the
+  // opening's centre.
+  double x = 0, y = 0;
+  det.to_image(339.5, 244.5, x, y);
+  DOUBLES_EQUAL(cx + c * 20.0 - s * 5.0, x, 1e-9);
+  DOUBLES_EQUAL(cy + s * 20.0 + c * 5.0, y, 1e-9);
+  CHECK(det.in_box(upright, px_rolled.back()));
+}
+
+// The roll the pipeline gives the detector turns a rolled camera's image of a vertical line
+// (a door post in front of it) upright, whichever way the vehicle rolls.
+TEST(VisionIngress, CameraRollTurnsAVerticalLineUpright) {
+  vision::CameraModel cam = vision::synth::eval_camera();
+  vision::synth::set_forward_mount(cam, 0.05, 0.0, 0.0);
+  for (double roll_deg : {-15.0, -3.0, 0.0, 12.0}) {
+    vision::VehiclePose v = at(0.0, 0.0, 1.2);
+    v.q_wb = Eigen::Quaterniond(Eigen::AngleAxisd(roll_deg * M_PI / 180.0, Eigen::Vector3d::UnitX()));
+    const double roll = vision::camera_roll_rad(v, cam);
+    DOUBLES_EQUAL(std::fabs(roll_deg) * M_PI / 180.0, std::fabs(roll), 1e-6);
+    vision::Point2 q[2];
+    for (int k = 0; k < 2; ++k) {  // a post 1.5 m ahead, 0.3 m to the left, 0.4 m tall
+      const Eigen::Vector3d X_c = vision::world_to_cam(v, cam, Eigen::Vector3d(1.55, 0.3, 1.0 + 0.4 * k));
+      q[k] = vision::project_normalised(cam, X_c.x() / X_c.z(), X_c.y() / X_c.z());
+    }
+    // Upright (as OpeningDetector::to_upright): turned by -roll about the principal point.
+    auto upright_x = [&](const vision::Point2& p) {
+      return cam.cx + std::cos(roll) * (p.x - cam.cx) + std::sin(roll) * (p.y - cam.cy);
+    };
+    CHECK(std::fabs(q[1].x - q[0].x) > (roll_deg == 0.0 ? -1.0 : 5.0));  // slanted in the image
+    DOUBLES_EQUAL(upright_x(q[0]), upright_x(q[1]), 0.5);                // upright: vertical
+  }
+}
+
+// Session 5's rule inside the wall band: the edge is the band's STRONGEST step, not the first
+// strong one from the wall side (the rule without a band). A band may also hold a step of the
+// wall's own surface the wall's motion cannot confirm: here a uniform painted strip along the
+// top edge (rows 138..149, no texture along the sweep: neither wall nor room), brighter than
+// the wall, whose rim with the textured wall is about 0.85 of the opening's edge. The first
+// step at least 0.8 of the peak from the wall side would be that rim, 12 px outside the edge
+// (seed 3 run 12 of the 60 cm series: width 0.621 -> 0.606 m with the strongest step).
+TEST(VisionIngress, InTheWallBandTheEdgeIsTheStrongestStepNotTheFirstStrongOne) {
+  vision::IngressParams ip;
+  vision::OpeningDetector det;
+  CHECK(det.init(640, 480, ip));
+  cv::Mat wall(480, 700, CV_8U), room(480, 700, CV_8U);
+  cv::RNG rng(23);
+  rng.fill(wall, cv::RNG::UNIFORM, 125, 155);
+  cv::GaussianBlur(wall, wall, cv::Size(3, 3), 0.8);
+  wall(cv::Rect(0, 138, 700, 12)).setTo(cv::Scalar(190));  // the strip, 50 DN above the wall
+  rng.fill(room, cv::RNG::UNIFORM, 110, 150);                // the room, ~60 DN below the strip
+  cv::GaussianBlur(room, room, cv::Size(3, 3), 0.8);
+  SweptOpeningScene sc(wall, room, rng);
+  // The strip is uniform: no wall features on it (nothing to track).
+  for (std::size_t k = 0; k < sc.px.size();) {
+    if (sc.px[k].y >= 134.0 && sc.px[k].y < 150.0) {
+      sc.px.erase(sc.px.begin() + static_cast<std::ptrdiff_t>(k));
+      sc.in.erase(sc.in.begin() + static_cast<std::ptrdiff_t>(k));
+    } else {
+      ++k;
+    }
+  }
+  for (int k = 0; k < 40; ++k) sc.add_room_feature({rng.uniform(250.0, 430.0), rng.uniform(165.0, 325.0)});
+  vision::OpeningBox box;
+  CHECK(sc.detect(det, box));
+  CHECK(box.top_is_line);
+  DOUBLES_EQUAL(149.5, box.top_px, 1.5);
+  DOUBLES_EQUAL(339.5, box.bottom_px, 1.5);
+}
