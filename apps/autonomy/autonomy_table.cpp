@@ -111,7 +111,7 @@ const fsw::ParamDesc kParams[] = {
     {"corridor_tol_m", P::kFloat, "m", 0.005, 0.5, true, "ingress: cross-track error allowed while advancing"},
     {"ingress_timeout_s", P::kFloat, "s", 1, 600, true, "ingress align/transit timeout (-> hold)"},
     {"pass_hold_m", P::kFloat, "m", 0, 1, false,
-     "ingress: the transit waits with the vehicle's front this far before the wall plane for a lull (0 = no gate)", 0.0},
+     "ingress: the transit waits with the vehicle's front this far before the wall plane for a lull (0 = no gate)", 0.05},
     {"pass_tol_frac", P::kFloat, "", 0.05, 1, false,
      "ingress: commit when the present and predicted offset are within this fraction of the measured margin", 0.5},
     {"fit_spread_k", P::kFloat, "", 0, 10, false,
@@ -213,7 +213,7 @@ bool read_params(const fsw::TableImage& t, AutonomyParams& out, const char** why
   c.transit_speed_mps = t.get_float("transit_speed_mps");
   c.corridor_tol_m = t.get_float("corridor_tol_m");
   c.ingress_timeout_s = t.get_float("ingress_timeout_s");
-  c.pass_hold_m = t.get_float("pass_hold_m", 0.0);
+  c.pass_hold_m = t.get_float("pass_hold_m", 0.05);
   c.pass_tol_frac = t.get_float("pass_tol_frac", 0.5);
   c.fit_spread_k = t.get_float("fit_spread_k", 0.0);
   c.fit_spread_free_m = t.get_float("fit_spread_free_m", 0.012);

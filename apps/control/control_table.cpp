@@ -24,9 +24,9 @@ const fsw::ParamDesc kParams[] = {
     {"ki_xy", P::kFloat, "1/s^3", 0, 10, true, "lateral integral gain"},
     {"kd_xy", P::kFloat, "1/s", 0, 20, true, "lateral derivative gain ((m/s^2) per m/s)"},
     {"kp_xy_precise", P::kFloat, "1/s^2", 0, 20, false,
-     "lateral proportional gain while autonomy asks for a precise hold (ingress pass; 0 = kp_xy)", 0.0},
+     "lateral proportional gain while autonomy asks for a precise hold (ingress pass; 0 = kp_xy)", 8.0},
     {"kd_xy_precise", P::kFloat, "1/s", 0, 20, false,
-     "lateral derivative gain while autonomy asks for a precise hold (ingress pass; 0 = kd_xy)", 0.0},
+     "lateral derivative gain while autonomy asks for a precise hold (ingress pass; 0 = kd_xy)", 5.6},
     {"kp_z", P::kFloat, "1/s^2", 0, 30, true, "vertical proportional gain"},
     {"ki_z", P::kFloat, "1/s^3", 0, 10, true, "vertical integral gain"},
     {"kd_z", P::kFloat, "1/s", 0, 30, true, "vertical derivative gain"},
@@ -64,8 +64,8 @@ ControlParams read_params(const fsw::TableImage& t) {
   g.kp_xy = t.get_float("kp_xy");
   g.ki_xy = t.get_float("ki_xy");
   g.kd_xy = t.get_float("kd_xy");
-  g.kp_xy_precise = t.get_float("kp_xy_precise", 0.0);
-  g.kd_xy_precise = t.get_float("kd_xy_precise", 0.0);
+  g.kp_xy_precise = t.get_float("kp_xy_precise", 8.0);
+  g.kd_xy_precise = t.get_float("kd_xy_precise", 5.6);
   g.kp_z = t.get_float("kp_z");
   g.ki_z = t.get_float("ki_z");
   g.kd_z = t.get_float("kd_z");
