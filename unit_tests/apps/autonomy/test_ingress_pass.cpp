@@ -178,19 +178,20 @@ TEST(IngressPass, InCalmAirTheGateDoesNotStopThePass) {
 }
 
 TEST(IngressPass, ASwayTheGateCannotPredictHoldsInFrontOfTheWall) {
-  // 0.56 m opening: 30 mm a side. A 45 mm sway with a 3 s period crosses the line at 94 mm/s:
+  // 0.56 m opening: ~30 mm a side. A 45 mm sway with a 5 s period crosses the line at 57 mm/s:
   // every small offset is the middle of a swing. Without the gate the carrot flies through and
-  // the body crosses the plane 40 mm off (contact); with it the vehicle never commits and the
+  // the body crosses the plane 49 mm off (contact); with it the vehicle never commits and the
   // transit times out holding in front of the wall. Without the drift-to-the-plane term of the
-  // lull test it commits at a zero crossing (checked: it then crosses 30-45 mm off).
+  // lull test it commits near a zero crossing and crosses 22 mm off (checked: this test fails).
   Gust g;
   g.sway_amp_m = 0.045;
+  g.sway_period_s = 5.0;
   PassRig gated(pass_cfg(0.05)), open(pass_cfg(0));
   gated.gust = g;
   open.gust = g;
   open.fly(120);
   CHECK(open.crossed);
-  CHECK(std::fabs(open.cross_err_m) > 0.030);  // the control: the sway is a contact risk here
+  CHECK(std::fabs(open.cross_err_m) > 0.040);  // the control: the sway is a contact risk here
   gated.fly(120);
   CHECK_FALSE(gated.crossed);
   CHECK_FALSE(gated.sm.pass_committed());
@@ -200,10 +201,9 @@ TEST(IngressPass, ASwayTheGateCannotPredictHoldsInFrontOfTheWall) {
 }
 
 TEST(IngressPass, ASlowSwayIsCrossedInALullNearTheCentreLine) {
-  // A 40 mm sway with an 8 s period: slow near its turning points, so there are lulls at the
-  // centre line only... never: the turning points are 40 mm out. The gate commits near a zero
-  // crossing only if the drift to the plane stays inside 15 mm; at 31 mm/s over ~0.8 s it does
-  // not. With a 20 s period (12.6 mm/s) it does, and the crossing is within the tolerance.
+  // A 40 mm sway with a 20 s period (12.6 mm/s through the centre line): the drift until the
+  // carrot reaches the plane (~0.75 s, 9 mm) stays inside the 15 mm tolerance near a zero
+  // crossing, so the gate commits there and the body crosses within the tolerance.
   Gust g;
   g.sway_amp_m = 0.040;
   g.sway_period_s = 20.0;
