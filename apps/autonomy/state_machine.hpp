@@ -474,7 +474,8 @@ class StateMachine {
   bool seed_only_ = false;              // landing: the statistics hold only detection waypoints
   bool centred_ = false;                // landing (centre_hops): the centring hop has been drawn
   // The vision-loss clock does not run before this: the planned end of landing's centring hop
-  // (centre_hops, at refine_speed_mps) and of every ingress sweep leg (at sweep_speed_mps).
+  // (centre_hops, at refine_speed_mps) and of an ingress leg mostly along the camera's axis
+  // (kBlindLegAxialRatio, at sweep_speed_mps); sweep legs along the wall leave it alone.
   std::uint64_t hop_until_us_ = 0;
   // Landing: horizontal distance from the newest recorded vehicle position to the waypoint.
   bool seen_from_aside(const VisionWaypoint& w) const;
