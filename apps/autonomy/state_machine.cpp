@@ -961,8 +961,8 @@ double StateMachine::pass_margin_m(bool vertical) const {
 }
 
 bool StateMachine::pass_gate(const AutonomyInput& in, double along_m, double cross_m, double vert_m) {
-  const double r_m = 0.5 * std::fmax(cfg_.vehicle_width_m, cfg_.vehicle_height_m);
-  const double hold_s_m = standoff_m_ - r_m - cfg_.pass_hold_m;  // carrot position of the hold point
+  const double r_m = vehicle_radius_m();
+  const double hold_s_m = pass_hold_s_m();
   const double to_plane_m = standoff_m_ - along_m;               // centre before the wall plane
   if (pass_committed_ && to_plane_m <= r_m - kPassStopM) return true;  // in the plane: through, never stopping
   if (transit_s_m_ < hold_s_m) {
@@ -1019,7 +1019,7 @@ void StateMachine::run_transit(const AutonomyInput& in) {
   const double cross = -rx * s + ry * c;
   const double vert = in.position_m[2] - final_m_[2];
   // The timeout holds the vehicle where it is, so not while its body is in the wall plane.
-  const double r_m = 0.5 * std::fmax(cfg_.vehicle_width_m, cfg_.vehicle_height_m);
+  const double r_m = vehicle_radius_m();
   const bool in_plane = std::fabs(standoff_m_ - along) < r_m + 0.05;
   if (mode_time_s(in) > cfg_.ingress_timeout_s && (!in_plane || mode_time_s(in) > 2 * cfg_.ingress_timeout_s)) {
     emit(kEvTimeout, 2, "ingress transit timeout (%u back-offs, committed %d)", pass_backoffs_, pass_committed_ ? 1 : 0);
@@ -1039,7 +1039,7 @@ void StateMachine::run_transit(const AutonomyInput& in) {
   }
   // Not committed: the carrot waits at the hold point (a gust that pushes the vehicle past it
   // is pulled back, not taken as a commit).
-  if (cfg_.pass_hold_m > 0 && !pass_committed_) transit_s_m_ = std::fmin(transit_s_m_, standoff_m_ - r_m - cfg_.pass_hold_m);
+  if (cfg_.pass_hold_m > 0 && !pass_committed_) transit_s_m_ = std::fmin(transit_s_m_, pass_hold_s_m());
   set_sp(sx + c * transit_s_m_, sy + s * transit_s_m_, final_m_[2], cfg_.ingress_yaw_rad);
   if (transit_s_m_ >= total_m && arrived(in, cfg_.arrive_tol_m)) {
     finish(Outcome::kPassed);

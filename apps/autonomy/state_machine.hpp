@@ -21,6 +21,7 @@
 //                            saying it came early.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 #include "refinement.hpp"
@@ -457,6 +458,10 @@ class StateMachine {
   // Ingress transit: the carrot's along-line target this tick and whether it may advance.
   bool pass_gate(const AutonomyInput& in, double along_m, double cross_m, double vert_m);
   double pass_margin_m(bool vertical) const;  // measured per-side margin (fit size - vehicle) / 2
+  // The vehicle's radius as the pass sees it (the larger half-size) and the carrot's
+  // along-line position of the hold point: the sphere's front pass_hold_m before the wall plane.
+  double vehicle_radius_m() const { return 0.5 * std::fmax(cfg_.vehicle_width_m, cfg_.vehicle_height_m); }
+  double pass_hold_s_m() const { return standoff_m_ - vehicle_radius_m() - cfg_.pass_hold_m; }
   std::uint64_t drop_ok_since_us_ = 0;  // approach: radial offset inside drop tolerance since
   bool drop_ok_ = false;
   std::uint64_t at_threshold_since_us_ = 0;  // approach: first tick at the threshold height
