@@ -8,6 +8,7 @@
 #include <cstring>
 #include <vector>
 
+#include "ingress_test_config.hpp"
 #include "state_machine.hpp"
 
 using namespace autonomy;
@@ -16,22 +17,10 @@ namespace {
 
 // Wall along world x at y = 3, camera facing +y (yaw 90 deg); opening centre (0.4, 3, 1.2).
 AutonomyConfig cfg() {
-  AutonomyConfig c;
-  c.mission = Mission::kIngress;
-  c.ingress_yaw_rad = M_PI / 2;
+  AutonomyConfig c = ingress_test_config();
   c.search_count = 2;
   const double pts[2][3] = {{-1.0, 1.5, 1.2}, {2.0, 1.5, 1.2}};
   std::memcpy(c.search_m, pts, sizeof(pts));
-  c.takeoff_alt_m = 1.2;
-  c.refine.n_min = 12;
-  c.refine.eps_horz_m = 0.01;
-  c.refine.eps_vert_m = 0.02;
-  c.refine_dwell_s = 0.0;
-  c.max_per_vantage = 2;
-  c.vehicle_width_m = 0.50;
-  c.vehicle_height_m = 0.50;
-  c.fit_margin_m = 0.02;
-  c.wall_standoff_m = 1.5;
   c.sweep_min_m = 0.12;
   c.sweep_max_m = 0.25;
   c.sweep_speed_mps = 0.25;

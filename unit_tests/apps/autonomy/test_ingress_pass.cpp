@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "ingress_test_config.hpp"
 #include "state_machine.hpp"
 
 using namespace autonomy;
@@ -18,22 +19,10 @@ namespace {
 constexpr double kOpening[3] = {0.4, 3.0, 1.2};
 
 AutonomyConfig pass_cfg(double hold_m) {
-  AutonomyConfig c;
-  c.mission = Mission::kIngress;
-  c.ingress_yaw_rad = M_PI / 2;
+  AutonomyConfig c = ingress_test_config();
   c.search_count = 1;
   const double pts[1][3] = {{0.4, 1.5, 1.2}};
   std::memcpy(c.search_m, pts, sizeof(pts));
-  c.takeoff_alt_m = 1.2;
-  c.refine.n_min = 12;
-  c.refine.eps_horz_m = 0.01;
-  c.refine.eps_vert_m = 0.02;
-  c.refine_dwell_s = 0.0;
-  c.max_per_vantage = 2;
-  c.vehicle_width_m = 0.50;
-  c.vehicle_height_m = 0.50;
-  c.fit_margin_m = 0.02;
-  c.wall_standoff_m = 1.5;
   c.corridor_tol_m = 0.05;
   c.transit_speed_mps = 0.4;
   c.ingress_timeout_s = 30;
