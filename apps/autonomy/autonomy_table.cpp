@@ -114,9 +114,6 @@ const fsw::ParamDesc kParams[] = {
      "ingress: the transit waits with the vehicle's front this far before the wall plane for a lull (0 = no gate)", 0.05},
     {"pass_tol_frac", P::kFloat, "", 0.05, 1, false,
      "ingress: commit when the present and predicted offset are within this fraction of the measured margin", 0.5},
-    {"fit_spread_k", P::kFloat, "", 0, 10, false,
-     "ingress: fit size = measured - this x (width MAD beyond fit_spread_free_m) (0 = off)", 0.0},
-    {"fit_spread_free_m", P::kFloat, "m", 0, 1, false, "ingress: width MAD the fixed fit_margin_m already covers", 0.012},
     {"sweep_min_m", P::kFloat, "m", 0, 2, false, "ingress refinement: least along-wall offset of a vantage point", 0.12},
     {"sweep_max_m", P::kFloat, "m", 0, 2, false, "ingress refinement: largest along-wall offset (opening stays in view)", 0.25},
     {"sweep_speed_mps", P::kFloat, "m/s", 0.05, 2, false, "ingress refinement: setpoint speed along the wall", 0.25},
@@ -215,8 +212,6 @@ bool read_params(const fsw::TableImage& t, AutonomyParams& out, const char** why
   c.ingress_timeout_s = t.get_float("ingress_timeout_s");
   c.pass_hold_m = t.get_float("pass_hold_m", 0.05);
   c.pass_tol_frac = t.get_float("pass_tol_frac", 0.5);
-  c.fit_spread_k = t.get_float("fit_spread_k", 0.0);
-  c.fit_spread_free_m = t.get_float("fit_spread_free_m", 0.012);
   c.sweep_min_m = t.get_float("sweep_min_m", 0.12);
   c.sweep_max_m = t.get_float("sweep_max_m", 0.25);
   c.sweep_speed_mps = t.get_float("sweep_speed_mps", 0.25);

@@ -121,8 +121,6 @@ bool StateMachine::config_valid(const AutonomyConfig& c, const char** why) {
   else if (!(c.pass_hold_m >= 0 && c.pass_hold_m <= 1) || !(c.pass_tol_frac > 0 && c.pass_tol_frac <= 1) ||
            (c.pass_hold_m > 0 && c.wall_standoff_m < 0.5 * std::fmax(c.vehicle_width_m, c.vehicle_height_m) + c.pass_hold_m + 0.1))
     w = "ingress pass gate: pass_hold_m in [0, 1] and the hold point ahead of the standoff, pass_tol_frac in (0, 1]";
-  else if (!(c.fit_spread_k >= 0 && c.fit_spread_k <= 10) || !(c.fit_spread_free_m >= 0 && c.fit_spread_free_m <= 1))
-    w = "fit spread allowance: fit_spread_k in [0, 10], fit_spread_free_m in [0, 1]";
   else if (c.sweep_min_m < 0 || c.sweep_max_m < c.sweep_min_m || c.sweep_speed_mps <= 0 || c.sweep_speed_mps > 2)
     w = "ingress sweep invalid (0 <= sweep_min_m <= sweep_max_m, speed in (0, 2])";
   else if (!(c.ingress_max_dv_mps >= 0)) w = "ingress_max_dv_mps must be >= 0 (0: off)";
@@ -813,7 +811,7 @@ void StateMachine::begin_approach(const AutonomyInput& in) {
   }
   const double need_w = cfg_.vehicle_width_m + 2 * cfg_.fit_margin_m;
   const double need_h = cfg_.vehicle_height_m + 2 * cfg_.fit_margin_m;
-  const double w_m = fit_width_m(), h_m = fit_height_m();
+  const double w_m = opening_width_m(), h_m = opening_height_m();
   if (width_med_.n() == 0 || w_m < need_w || h_m < need_h) {
     emit(kEvNoFit, 2, "opening %.3f x %.3f m (%u views, spread %.3f %.3f) < needed %.3f x %.3f m", w_m, h_m,
          width_med_.n(), width_med_.mad(), height_med_.mad(), need_w, need_h);
@@ -946,18 +944,8 @@ void StateMachine::run_align(const AutonomyInput& in) {
   }
 }
 
-double StateMachine::fit_width_m() const {
-  const double excess_m = std::fmax(0.0, width_med_.mad() - cfg_.fit_spread_free_m);
-  return opening_width_m() - cfg_.fit_spread_k * excess_m;
-}
-
-double StateMachine::fit_height_m() const {
-  const double excess_m = std::fmax(0.0, height_med_.mad() - cfg_.fit_spread_free_m);
-  return opening_height_m() - cfg_.fit_spread_k * excess_m;
-}
-
 double StateMachine::pass_margin_m(bool vertical) const {
-  return vertical ? 0.5 * (fit_height_m() - cfg_.vehicle_height_m) : 0.5 * (fit_width_m() - cfg_.vehicle_width_m);
+  return vertical ? 0.5 * (opening_height_m() - cfg_.vehicle_height_m) : 0.5 * (opening_width_m() - cfg_.vehicle_width_m);
 }
 
 bool StateMachine::pass_gate(const AutonomyInput& in, double along_m, double cross_m, double vert_m) {

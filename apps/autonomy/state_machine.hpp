@@ -179,13 +179,6 @@ struct AutonomyConfig {
   // backs the carrot off to the hold point to wait again; in the plane it never stops.
   double pass_hold_m = 0;
   double pass_tol_frac = 0.5;
-  // Fit decision: the width (height) the fit check and the pass gate use is the measured one
-  // less fit_spread_k x (the MAD of the accepted waypoints' widths beyond fit_spread_free_m).
-  // A gusty width that reads wide comes with a wide spread (gusty seed 41 run0: +34 mm with a
-  // MAD of 20 mm, seed 21 run9 +39 mm with 68 mm) while nominal runs read within ~10 mm with a
-  // MAD of 5-11 mm, which the fixed fit_margin_m covers. 0: off.
-  double fit_spread_k = 0;
-  double fit_spread_free_m = 0.012;
   // Ingress refinement sweep: vantage points alternate sides of the running mean along the
   // wall, at least sweep_min_m and at most sweep_max_m from it (the opening stays in view at
   // the standoff), flown at sweep_speed_mps so that every frame pair has a baseline across the
@@ -324,9 +317,6 @@ class StateMachine {
   // Ingress: the measured opening size (median of the accepted waypoints' edges).
   double opening_width_m() const;
   double opening_height_m() const;
-  // ... less the spread allowance (fit_spread_k): the size the fit check and the pass gate use.
-  double fit_width_m() const;
-  double fit_height_m() const;
   // Ingress pass gate: times the vehicle backed off from the wall after committing.
   std::uint32_t pass_backoffs() const { return pass_backoffs_; }
   bool pass_committed() const { return pass_committed_; }

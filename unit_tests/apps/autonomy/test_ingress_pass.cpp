@@ -1,8 +1,7 @@
 // Autonomy, ingress pass: the gate that waits in front of the wall for a gust lull before the
 // vehicle's body enters the wall plane (pass_hold_m, pass_tol_frac), the back-off when the
-// vehicle is pushed off the line after committing, and the fit size that subtracts an
-// allowance for a wide spread of the measured widths (fit_spread_k). Flown against a kinematic
-// vehicle that follows the setpoint at 1 m/s; a gust is a lateral displacement added to it.
+// vehicle is pushed off the line after committing. Flown against a kinematic vehicle that
+// follows the setpoint at 1 m/s; a gust is a lateral displacement added to it.
 #include <CppUTest/TestHarness.h>
 
 #include <cmath>
@@ -47,7 +46,6 @@ struct PassRig {
   double d_x = 0;                 // gust displacement across the line
   std::uint64_t t_us = 0;
   double width_m = 0.56;
-  double width_spread_m = 0;  // waypoint widths are width_m - this, width_m, width_m + this in turn
   int n_wp = 0;
   double transit_t0_s = -1, push_t0_s = -1;
   bool crossed = false;
@@ -101,9 +99,7 @@ struct PassRig {
     for (int i = 0; i < 3; ++i) w.position_m[i] = kOpening[i];
     w.position_m[0] += 0.004 * ((n_wp % 5) - 2);
     w.has_size = true;
-    // -, 0, + in turn over the accepted views (by their count: which frames a flight accepts,
-    // two per vantage point and only steady pairs, can fall in step with any fixed frame cycle).
-    w.width_m = width_m + width_spread_m * (static_cast<int>(sm.stats().n() % 3) - 1);
+    w.width_m = width_m;
     w.height_m = w.width_m;
     ++n_wp;
     sm.on_waypoint(w, t_us);
@@ -226,27 +222,6 @@ TEST(IngressPass, PushedOffTheLineAfterTheCommitItBacksOffAndPassesLater) {
   CHECK(gated.sm.outcome() == Outcome::kPassed);
   DOUBLES_EQUAL(0.0, gated.cross_err_m, 0.005);
   CHECK(gated.cross_t_s > gated.push_t0_s + g.push_for_s);
-}
-
-TEST(IngressPass, AWideSpreadOfWidthsShrinksTheFitSize) {
-  // Widths 0.51, 0.56, 0.61 m in turn (a gusty over-read comes with a wide spread): the edge
-  // medians give ~0.57 m (fits 0.54), the MAD is 0.05. With fit_spread_k 1 the fit size is
-  // 0.038 m less, below 0.54: refused, holding in front of the wall. With the allowance off
-  // the same flight goes through.
-  AutonomyConfig c = pass_cfg(0.05);
-  c.fit_spread_k = 1.0;
-  c.fit_spread_free_m = 0.012;
-  PassRig spread(c), plain(pass_cfg(0.05));
-  spread.width_spread_m = 0.05;
-  plain.width_spread_m = 0.05;
-  spread.fly(120);
-  plain.fly(120);
-  DOUBLES_EQUAL(spread.sm.opening_width_m() - (0.05 - 0.012), spread.sm.fit_width_m(), 1e-9);
-  CHECK(spread.sm.fit_width_m() < 0.54);
-  CHECK(spread.sm.outcome() == Outcome::kRefused);
-  CHECK(spread.sm.mode() == Mode::kHold);
-  CHECK(plain.sm.outcome() == Outcome::kPassed);
-  DOUBLES_EQUAL(plain.sm.opening_width_m(), plain.sm.fit_width_m(), 1e-12);
 }
 
 TEST(IngressPass, TheHoldPointMustLieAheadOfTheStandoff) {
