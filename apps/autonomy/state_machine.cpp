@@ -124,6 +124,7 @@ bool StateMachine::config_valid(const AutonomyConfig& c, const char** why) {
   else if (c.sweep_min_m < 0 || c.sweep_max_m < c.sweep_min_m || c.sweep_speed_mps <= 0 || c.sweep_speed_mps > 2)
     w = "ingress sweep invalid (0 <= sweep_min_m <= sweep_max_m, speed in (0, 2])";
   else if (!(c.ingress_max_dv_mps >= 0)) w = "ingress_max_dv_mps must be >= 0 (0: off)";
+  else if (!(c.seed_ring_radius_m >= 0 && c.seed_ring_radius_m <= 0.5)) w = "seed_ring_radius_m must be in [0, 0.5] (0: off)";
   else if (!(c.search_speed_mps >= 0 && c.search_speed_mps <= 2)) w = "search_speed_mps out of [0, 2]";
   else if (!(c.ingress_max_range_m >= 0 && c.ingress_max_range_m <= 50)) w = "ingress_max_range_m out of [0, 50]";
   else if (!(c.view_tan_half_w > 0.05 && c.view_tan_half_w < 5 && c.view_tan_half_h > 0.05 && c.view_tan_half_h < 5) ||
@@ -235,6 +236,7 @@ bool StateMachine::command(Command c, const AutonomyInput& in) {
         seed_only_ = false;
         centred_ = false;
         hop_until_us_ = 0;
+        ring_idx_ = kSeedRingPoints;
         reset_platform_yaw();
         standoff_m_ = cfg_.wall_standoff_m;
         backoff_m_ = 0;
@@ -342,6 +344,10 @@ void StateMachine::on_waypoint(const VisionWaypoint& w, std::uint64_t now_us) {
     reset_landing_medians();
     reset_platform_yaw();
     seed_only_ = false;
+    if (ring_idx_ < kSeedRingPoints) {  // the seed ring found the top: back to draws and the usual loss clock
+      ring_idx_ = kSeedRingPoints;
+      hop_until_us_ = 0;
+    }
   }
   if (!stats_.add(w.position_m, cfg_.refine)) {
     emit(kEvWaypointRejected, 0, "waypoint gated out (%.2f %.2f %.2f)", w.position_m[0], w.position_m[1],
@@ -609,6 +615,9 @@ void StateMachine::run_detection(const AutonomyInput& in) {
   if (stats_.n() >= 1) {
     emit(kEvEstimate, 1, "first waypoint %.3f %.3f %.3f", stats_.mean()[0], stats_.mean()[1], stats_.mean()[2]);
     seed_only_ = cfg_.mission == Mission::kLanding && cfg_.max_view_offset_m > 0;
+    seed_from_m_[0] = in.position_m[0];
+    seed_from_m_[1] = in.position_m[1];
+    ring_idx_ = kSeedRingPoints;
     vision_strikes_ = 0;
     enter(Mode::kRefinement, in, "target detected");
     next_vantage(in);
@@ -653,7 +662,7 @@ void StateMachine::next_vantage(const AutonomyInput& in) {
         const double leg_m = std::hypot(hdist(in.position_m, mu), in.position_m[2] - (mu[2] + cfg_.refine_height_m));
         hop_until_us_ = in.now_us + static_cast<std::uint64_t>(std::fmin(leg_m / cfg_.refine_speed_mps, 60.0) * 1e6);
       }
-    } else {
+    } else if (!next_ring_point(xy)) {
       discarded = draw_vantage_xy(stats_, cfg_.refine, rng_, xy);
     }
     if (cfg_.refine_speed_mps > 0) {
@@ -756,6 +765,9 @@ void StateMachine::run_refinement(const AutonomyInput& in) {
     // running mean, where the target was last seen. Ingress also backs off from the wall.
     if (cfg_.mission == Mission::kIngress) backoff_m_ = std::fmin(backoff_m_ + kVisionLossBackoffM, cfg_.wall_standoff_m);
     centred_ = false;  // landing with centre_hops: straight back over the mean first
+    if (cfg_.mission == Mission::kLanding && start_seed_ring(in)) {
+      emit(kEvEstimate, 1, "seed ring: %u points at %.2f m around the seed", kSeedRingPoints, cfg_.seed_ring_radius_m);
+    }
     next_vantage(in);
     return;
   }
@@ -769,6 +781,36 @@ void StateMachine::run_refinement(const AutonomyInput& in) {
   if (vantage_arrived_ && static_cast<double>(in.now_us - vantage_arrive_us_) * 1e-6 >= cfg_.refine_dwell_s) {
     next_vantage(in);
   }
+}
+
+bool StateMachine::start_seed_ring(const AutonomyInput& in) {
+  if (!seed_only_ || !(cfg_.seed_ring_radius_m > 0) || ring_idx_ < kSeedRingPoints) return false;
+  const double* mu = stats_.mean();
+  const double dx = mu[0] - seed_from_m_[0], dy = mu[1] - seed_from_m_[1];
+  ring_start_rad_ = std::hypot(dx, dy) > 1e-6 ? std::atan2(dy, dx) : 0.0;
+  ring_idx_ = 0;
+  // The second loss is not declared before the ring is flown: its legs (the first from the
+  // vehicle, then the ring's chords) plus one loss timeout. Bounded by the ring's size.
+  if (cfg_.refine_speed_mps > 0) {
+    const double r_m = cfg_.seed_ring_radius_m;
+    const double chord_m = 2.0 * r_m * std::sin(M_PI / kSeedRingPoints);
+    const double ring_m = hdist(in.position_m, mu) + r_m + (kSeedRingPoints - 1) * chord_m;
+    const double ring_s = std::fmin(ring_m / cfg_.refine_speed_mps, 60.0);
+    const std::uint64_t until_us = in.now_us + static_cast<std::uint64_t>(ring_s * 1e6);
+    const std::uint64_t loss_us = static_cast<std::uint64_t>(cfg_.vision_loss_timeout_s * 1e6);
+    // Strike 2 fires vision_loss_timeout_s x 2 after the loss reference: one timeout after the ring.
+    if (until_us > loss_us) hop_until_us_ = std::max(hop_until_us_, until_us - loss_us);
+  }
+  return true;
+}
+
+bool StateMachine::next_ring_point(double xy[2]) {
+  if (!seed_only_ || ring_idx_ >= kSeedRingPoints) return false;
+  const double a = ring_start_rad_ + 2.0 * M_PI * ring_idx_ / kSeedRingPoints;
+  xy[0] = stats_.mean()[0] + cfg_.seed_ring_radius_m * std::cos(a);
+  xy[1] = stats_.mean()[1] + cfg_.seed_ring_radius_m * std::sin(a);
+  ++ring_idx_;
+  return true;
 }
 
 double StateMachine::sweep_cap_m() {

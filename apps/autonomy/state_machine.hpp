@@ -119,6 +119,13 @@ struct AutonomyConfig {
   // border in either exposure aims the waypoint toward the camera (seed 11 run 1: views whose
   // reference was taken 0.2-0.3 m aside were 52 mm off at p50, 3 mm within 0.15 m).
   bool aside_both_exposures = false;
+  // Landing: after a vision loss while the estimate still holds only the detection seed (no
+  // near view accepted), the next vantage points are kSeedRingPoints on a circle of this
+  // radius around the seed, instead of draws (0: off). A seed 0.2 m off with draws that stayed
+  // on its far side kept the top cut by the frame border in every view (at_edge) until the
+  // second loss aborted (seed 64 b_run10). The ring starts beyond the seed as seen from where
+  // the vehicle was when it was taken (a cut view aims toward the camera) and goes round.
+  double seed_ring_radius_m = 0;
   bool align_gear_yaw = false;
   // Landing: the platform yaw the gear is squared to is the circular medoid of the accepted
   // waypoints' yaws (4 x yaw: a rectangle repeats every pi/2), averaged over the views within
@@ -468,6 +475,15 @@ class StateMachine {
   std::uint32_t waypoints_vantage_full_ = 0;
   bool seed_only_ = false;              // landing: the statistics hold only detection waypoints
   bool centred_ = false;                // landing (centre_hops): the centring hop has been drawn
+  // Landing seed ring (seed_ring_radius_m): where the vehicle was when the seed was taken, the
+  // ring's first direction, and the next ring point (kSeedRingPoints: the ring is flown).
+  static constexpr std::uint32_t kSeedRingPoints = 6;
+  double seed_from_m_[2] = {0, 0};
+  double ring_start_rad_ = 0;
+  std::uint32_t ring_idx_ = kSeedRingPoints;
+  // Landing: start the seed ring after a vision loss (true if it started).
+  bool start_seed_ring(const AutonomyInput& in);
+  bool next_ring_point(double xy[2]);
   // The vision-loss clock does not run before this: the planned end of landing's centring hop
   // (centre_hops, at refine_speed_mps) and of an ingress leg mostly along the camera's axis
   // (kBlindLegAxialRatio, at sweep_speed_mps); sweep legs along the wall leave it alone.

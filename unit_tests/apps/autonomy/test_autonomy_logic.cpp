@@ -783,9 +783,10 @@ namespace {
 // is cut by the frame border: no waypoint, as vision's at_edge). Returns the mode refinement
 // ended in (or kRefinement if it had not ended after 60 s) and the first vantage point.
 Mode refine_from_offset_seed(bool centre_hops, std::uint64_t rng_seed, double seed_off_m, double view_range_m,
-                             double first_vantage_out[2]) {
+                             double first_vantage_out[2], double seed_ring_m = 0) {
   AutonomyConfig c = landing_cfg();
   c.centre_hops = centre_hops;
+  c.seed_ring_radius_m = seed_ring_m;
   c.rng_seed = rng_seed;
   c.refine_speed_mps = 0.1;
   c.refine_dwell_s = 0.0;
@@ -861,6 +862,37 @@ TEST(StateMachine, CentringHopFliesOverTheSeedBeforeDrawingVantagePoints) {
   }
   CHECK_EQUAL(8u, converged_hops);
   CHECK_TEXT(converged_draws < 8u, ("without the hop converged " + std::to_string(converged_draws)).c_str());
+}
+
+// Seed 64 b_run10 (platform b, 43 x 28 cm at 1.3 m): the detection seed was 0.21 m off, the
+// draws around it all stayed 0.17-0.2 m from the top along the image's short side, every view
+// was at_edge, and the second vision loss aborted with one waypoint. With the seed ring the
+// vantage points after the first loss go round the seed at 0.15 m, one of them within the
+// range from which the top is whole in the view, and refinement converges on the top.
+TEST(StateMachine, AfterAVisionLossOnTheSeedTheRingAroundItFindsTheTop) {
+  const double seed_off_m = 0.21, view_range_m = 0.12;
+  double first[2];
+  std::uint32_t converged_ring = 0, converged_draws = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    converged_ring += (refine_from_offset_seed(false, seed, seed_off_m, view_range_m, first, 0.15) == Mode::kApproach);
+    converged_draws += (refine_from_offset_seed(false, seed, seed_off_m, view_range_m, first, 0.0) == Mode::kApproach);
+  }
+  CHECK_EQUAL(8u, converged_ring);
+  CHECK_TEXT(converged_draws < 8u, ("without the ring converged " + std::to_string(converged_draws)).c_str());
+}
+
+// The ring is only for a seed that vision never confirmed: a flight whose near views are in
+// flies the same with and without it (nothing to search for).
+TEST(StateMachine, TheSeedRingDoesNotChangeAFlightThatSeesTheTop) {
+  double a[2], b[2];
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const Mode ma = refine_from_offset_seed(false, seed, 0.05, 1.0, a, 0.0);
+    const Mode mb = refine_from_offset_seed(false, seed, 0.05, 1.0, b, 0.15);
+    CHECK(ma == Mode::kApproach);
+    CHECK(mb == ma);
+    DOUBLES_EQUAL(a[0], b[0], 1e-12);
+    DOUBLES_EQUAL(a[1], b[1], 1e-12);
+  }
 }
 
 namespace {
