@@ -176,6 +176,35 @@ VisionResult VisionPipeline::process_frame(const FrameIn& in) {
     break;
   }
   if (back < 0) return reject(r, frames_ < 2 ? Reject::kNoReference : Reject::kNoReference);
+  VisionResult out = solve_back(cur_i, back, in);
+  if (mode_ == Mode::kIngress && out.reason == Reject::kNoOpening && p_.ingress.retry_baseline_m > 0) {
+    // One retry, bounded: a nearer reference keeps more of the room behind the opening tracked.
+    // Its result replaces the first only when it finds the opening (the diagnostic image then
+    // shows the retry's features either way).
+    const int nearer = retry_reference(cur_i, back, in.pose);
+    if (nearer > 0) {
+      const VisionResult again = solve_back(cur_i, nearer, in);
+      if (again.valid) return again;
+    }
+  }
+  return out;
+}
+
+int VisionPipeline::retry_reference(int cur_i, int back, const VehiclePose& cur) const {
+  const int ns = static_cast<int>(slots_.size());
+  for (int k = back - 1; k >= 1; --k) {  // bounded: the history, oldest first
+    const Slot& ref = slots_[static_cast<std::size_t>((cur_i - k + ns) % ns)];
+    if (!ref.used || !ref.pose_valid) continue;
+    if (scale_from_pose(ref.pose, cur, p_.camera) > p_.ingress.retry_baseline_m) continue;
+    // Tracks reaching `back` frames reach k < back too: min_tracked holds.
+    if (baseline_usable(ref.pose, cur)) return k;
+  }
+  return -1;
+}
+
+VisionResult VisionPipeline::solve_back(int cur_i, int back, const FrameIn& in) {
+  const int ns = static_cast<int>(slots_.size());
+  const Slot& cur = slots_[static_cast<std::size_t>(cur_i)];
   const Slot& ref = slots_[static_cast<std::size_t>((cur_i - back + ns) % ns)];
   // Correspondences: follow each continuous track back 'back' frames.
   int nm = 0;

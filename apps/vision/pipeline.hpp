@@ -110,6 +110,12 @@ class VisionPipeline {
   bool extract(const FrameIn& in, Slot& s);
   // Reference-frame rule: enough baseline (ingress: across the optical axis, little along it).
   bool baseline_usable(const VehiclePose& ref, const VehiclePose& cur) const;
+  // Solves the current slot against the slot `back` frames before it, following each
+  // continuous track back (process_frame's correspondences).
+  VisionResult solve_back(int cur_i, int back, const FrameIn& in);
+  // Ingress retry reference: the oldest frame younger than `back` within
+  // ingress.retry_baseline_m that baseline_usable accepts; -1 when none.
+  int retry_reference(int cur_i, int back, const VehiclePose& cur) const;
   int build_pairs_from_matches(const Slot& a, const Slot& b, int nm);
   VisionResult solve(const Slot& ref, const Slot& cur, const cv::Mat& cur_gray, int np, bool align);
   bool fit_first_plane(int np, VisionResult& r);

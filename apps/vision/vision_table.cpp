@@ -55,6 +55,8 @@ const fsw::ParamDesc kParams[] = {
     {"ingress.min_opening_frac", ParamType::kFloat, "", 0.0, 1.0, true, "smallest block side / image size"},
     {"ingress.require_closed_box", ParamType::kBool, "", 0, 0, true, "wall inliers on the opening sides (one may be a depth step instead), box off the border"},
     {"ingress.max_axial_baseline_ratio", ParamType::kFloat, "", 0.0, 10.0, false, "reference frame: baseline along / across the optical axis at most", 0.5},
+    {"ingress.retry_baseline_m", ParamType::kFloat, "m", 0.0, 5, false,
+     "no opening against the oldest reference: solve again against the oldest within this baseline (0 = off)", 0},
     {"diag.period_frames", ParamType::kInt, "frames", 0, 10000, true, "diagnostic image every N frames (0 off)"},
     {"diag.jpeg_quality", ParamType::kInt, "", 1, 100, true, "diagnostic JPEG quality"},
     {"hk_divisor", ParamType::kInt, "cycles", 1, 1000, true, "housekeeping every N cycles"},
@@ -93,11 +95,17 @@ bool rule_baselines(const fsw::TableImage& t, char* msg, std::size_t cap) {
                   t.get_float("tracker.min_baseline_m"));
     return false;
   }
+  const double retry_m = t.get_float("ingress.retry_baseline_m", 0.0);
+  if (retry_m > 0 && retry_m < t.get_float("tracker.min_baseline_m")) {
+    std::snprintf(msg, cap, "ingress.retry_baseline_m %.3f is below min_baseline_m %.3f (no pair could be used)", retry_m,
+                  t.get_float("tracker.min_baseline_m"));
+    return false;
+  }
   return true;
 }
 const fsw::CrossRule kRules[] = {
     {"names_known", "mode and detector.kind are known names", rule_names},
-    {"baselines_ordered", "tracker.max_baseline_m is 0 (off) or >= min_baseline_m", rule_baselines},
+    {"baselines_ordered", "tracker.max_baseline_m and ingress.retry_baseline_m are 0 (off) or >= min_baseline_m", rule_baselines},
     {"counts_consistent", "min_floor_inliers <= min_matches <= max_features; min_tracked <= max_features", rule_counts},
 };
 
@@ -156,6 +164,7 @@ bool params_from_table(const fsw::TableImage& t, AppParams& o) {
   p.ingress.min_opening_frac = t.get_float("ingress.min_opening_frac", 0.06);
   p.ingress.require_closed_box = t.get_bool("ingress.require_closed_box", true);
   p.ingress.max_axial_baseline_ratio = t.get_float("ingress.max_axial_baseline_ratio", 0.5);
+  p.ingress.retry_baseline_m = t.get_float("ingress.retry_baseline_m", 0.0);
   o.diag_period_frames = t.get_int("diag.period_frames", 30);
   o.diag_jpeg_quality = t.get_int("diag.jpeg_quality", 60);
   o.hk_divisor = t.get_int("hk_divisor", 30);

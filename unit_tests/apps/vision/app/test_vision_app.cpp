@@ -226,6 +226,13 @@ TEST(VisionApp, RateOutsideTheSchemaRangeIsRefusedByTheTable) {
   CHECK(cap.contains("process_rate_hz"));
 }
 
+TEST(VisionApp, IngressRetryBaselineBelowTheMinimumIsRefusedByTheTable) {
+  // The retry could never find a reference: refused, not silently never tried.
+  tables_with("retry_baseline_m = 0.2", "retry_baseline_m = 0.08");
+  CHECK(app->init(ctx) == fsw::Status::kError);
+  CHECK(cap.contains("retry_baseline_m"));
+}
+
 TEST(VisionApp, ReferenceCapBelowTheMinimumBaselineIsRefusedByTheTable) {
   // No pair could ever be used: the table is refused, not flown blind.
   tables_with("max_baseline_m = 0.3", "max_baseline_m = 0.05");
