@@ -125,7 +125,7 @@ const fsw::ParamDesc kParams[] = {
     {"view_tan_half_h", P::kFloat, "", 0.05, 5, false, "ingress: forward camera half image height / fy", 0.36},
     {"view_margin_m", P::kFloat, "m", 0, 2, false, "ingress: wall kept in view around the opening", 0.12},
     {"ingress_max_dv_mps", P::kFloat, "m/s", 0, 1, false,
-     "ingress: waypoint used only if the velocity at its two exposures agrees within this (0 = off)", 0.15},
+     "ingress: waypoint used only if the velocity at its two exposures agrees within this (0 = off)", 0.0},
     {"ingress_max_range_m", P::kFloat, "m", 0, 50, false,
      "ingress: waypoints farther ahead of the vehicle than this are not on the wall and are dropped (0 = off)", 0.0},
     {"hk_period_us", P::kInt, "us", 100000, 10000000, false, "housekeeping period", 1000000},
@@ -222,7 +222,7 @@ bool read_params(const fsw::TableImage& t, AutonomyParams& out, const char** why
   c.view_tan_half_w = t.get_float("view_tan_half_w", 0.48);
   c.view_tan_half_h = t.get_float("view_tan_half_h", 0.36);
   c.view_margin_m = t.get_float("view_margin_m", 0.12);
-  c.ingress_max_dv_mps = t.get_float("ingress_max_dv_mps", 0.15);
+  c.ingress_max_dv_mps = t.get_float("ingress_max_dv_mps", 0.0);
   c.ingress_max_range_m = t.get_float("ingress_max_range_m", 0.0);
   out.hk_period_us = static_cast<std::uint64_t>(t.get_int("hk_period_us", 1000000));
   return StateMachine::config_valid(c, why);

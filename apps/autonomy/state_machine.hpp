@@ -213,7 +213,7 @@ struct AutonomyConfig {
   // pose at its exposure (1a60839, after this gate): the error is gone (SIL 60 cm seed 29, 3000
   // pairs: depth and width error no larger at 0.6 m/s change than at 0.1), and the sweep, whose
   // pairs span its turnarounds, had 85-90 % of its views thrown away (refinement timeouts).
-  double ingress_max_dv_mps = 0.15;
+  double ingress_max_dv_mps = 0;
   // Ingress: an opening waypoint farther ahead of the vehicle (along the heading) than this is
   // not on the wall in front of it and is dropped (0: off). Vision once took the room's back
   // wall behind a 0.93 m opening for the wall and put the opening 4.7 m ahead, 2.9 m behind

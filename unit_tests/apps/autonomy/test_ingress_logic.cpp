@@ -393,7 +393,9 @@ TEST(IngressSteadyPairs, WithTheGateOffPairsAcrossTurnaroundsAreUsed) {
 }
 
 TEST(IngressSteadyPairs, WaypointWithoutAReferenceTimeIsNotUsed) {
-  Flight f(cfg());
+  AutonomyConfig c = cfg();
+  c.ingress_max_dv_mps = 0.15;  // the steady-pair gate on (the logic default, like the flight table, is off)
+  Flight f(c);
   f.ref_age_s = 0;  // ref time == frame time: the pair cannot be checked
   f.start();
   f.run(20);
@@ -455,6 +457,7 @@ TEST(IngressSearchAndPlausibility, EdgeMediansKeepTheSizeAndCentreWhenOneEdgeSli
   for (int edges = 0; edges < 2; ++edges) {
     AutonomyConfig c = cfg();
     c.ingress_edge_median = edges == 1;
+    c.ingress_max_dv_mps = 0.15;  // flown with the steady-pair gate on, as when these checks were set
     Flight f(c);
     f.shrink_m = 0.08;
     f.start();
