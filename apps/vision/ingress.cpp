@@ -280,7 +280,16 @@ bool OpeningDetector::snap_edge(const cv::Mat& g, bool vertical, bool wall_at_a,
   // step); the intensity snap then only looks within a few pixels of it.
   int step_at = -1;
   int c0 = 0, c1 = hi - lo;
-  const bool band = wall_beside && wall_band(g, vertical, wall_at_a, lo, hi, t0, t1, c0, c1);
+  // A side without wall features beside it (the opening's bottom near the image's border,
+  // above the border's feature-free margin) takes the band too, when its wall end holds a run
+  // of textured rows the wall's motion explains: that run is the wall, measured. The depth step
+  // alone splits the gap where the residual's mean changes most, which behind a near surface of
+  // middling residual (a crate's face, a table under a window) is the far room above it: seed
+  // 62 run 14 read its bottom edge on the crate's top, 15 cm inside (session 7).
+  int wall_rows = 0;
+  const bool found_band = wall_band(g, vertical, wall_at_a, lo, hi, t0, t1, c0, c1, wall_rows);
+  const bool band = found_band && (wall_beside || wall_rows >= kMinOpenSideWallRows);
+  const bool band_on_open_side = band && !wall_beside;
   // Across the wall's motion both apply. The depth step is kept when the intensity step it
   // snaps to lies in the band and is about as strong as the band's strongest (the same edge).
   // Past the band it is the room's (a crate's top under a vertical baseline); much weaker,
@@ -328,6 +337,7 @@ bool OpeningDetector::snap_edge(const cv::Mat& g, bool vertical, bool wall_at_a,
   }
   if (profile_[best] < p_.min_edge_step_dn) return b - a <= kNarrowGapPx;
   pos = lo + best + sub + 0.5;  // the step is between c and c+1
+  at_depth_step = band_on_open_side;  // measured where the wall's motion stops explaining the rows
   return true;
 }
 
@@ -401,6 +411,7 @@ bool OpeningDetector::row_residuals(const cv::Mat& g, bool vertical, int lo, int
       ++cnt;
     }
     residual_[c] = cnt > 0 ? sum / cnt : 0.0;
+    seen_[c] = 2 * cnt >= t1 - t0 + 1;  // most of the row: a row cut by the border is not a measurement
     // Both ways, the smaller: a uniform row next to a textured one (the room's strip beside the
     // wall's edge) has no texture of its own, whichever side the shift reaches into. Near the
     // image's border only one way fits.
@@ -411,7 +422,8 @@ bool OpeningDetector::row_residuals(const cv::Mat& g, bool vertical, int lo, int
 }
 
 bool OpeningDetector::wall_band(const cv::Mat& g, bool vertical, bool wall_at_a, int lo, int hi, int t0, int t1, int& c0,
-                                int& c1) const {
+                                int& c1, int& wall_rows) const {
+  wall_rows = 0;
   if (!row_residuals(g, vertical, lo, hi, t0, t1)) return false;
   const int m = hi - lo;
   // Unwarped, the wall's texture moves by the wall's motion: a textured wall row differs from
@@ -438,8 +450,15 @@ bool OpeningDetector::wall_band(const cv::Mat& g, bool vertical, bool wall_at_a,
     // Only the run of wall rows that starts at the gap's wall end counts: past a row the
     // wall's motion does not explain, a row it does explain may be the room's print repeating
     // at the parallax (seen on the paper texture).
-    if (is_wall(c) && wall_run) last_wall = c;
-    else wall_run = false;
+    // Rows at the wall end that the reference does not see (warped past its border: the
+    // image's edge) are no evidence either way: the run may start after them.
+    if (!seen_[c] && wall_run && wall_rows == 0) continue;
+    if (is_wall(c) && wall_run) {
+      last_wall = c;
+      ++wall_rows;
+    } else {
+      wall_run = false;
+    }
   }
   return false;
 }

@@ -91,6 +91,8 @@ class OpeningDetector {
   // at_depth_step: the edge was placed at the wall-motion depth step (not intensity alone).
   // use_depth_step: try the wall-motion depth step (else intensity steps only).
   // wall_beside: wall features lie beside the side: look for the wall band first (wall_band).
+  // Without them the band is taken when its wall run has kMinOpenSideWallRows rows, and the
+  // side then counts as measured (at_depth_step): the wall's motion placed it.
   bool snap_edge(const cv::Mat& g, bool vertical, bool wall_at_a, bool use_depth_step, bool wall_beside, double a, double b, double s0,
                  double s1, double& pos, bool& at_depth_step) const;
   // The wall's image motion runs along this side (a horizontal edge under a sideways sweep):
@@ -103,7 +105,10 @@ class OpeningDetector {
   // room. The edge lies between the last such wall row and that room row; steps past the room
   // row (a crate's top, a line of print behind the opening) are not the edge. Residuals are
   // per row, averaged over t0..t1. c0/c1: the band, offsets from lo; false: no room row found.
-  bool wall_band(const cv::Mat& g, bool vertical, bool wall_at_a, int lo, int hi, int t0, int t1, int& c0, int& c1) const;
+  // wall_rows: the rows of the wall run that starts at the gap's wall end.
+  bool wall_band(const cv::Mat& g, bool vertical, bool wall_at_a, int lo, int hi, int t0, int t1, int& c0, int& c1,
+                 int& wall_rows) const;
+  static constexpr int kMinOpenSideWallRows = 6;  // wall rows a side without wall features needs for its band
   static constexpr double kWallExplainedFrac = 0.25;  // wall row: residual under the wall's motion <= this x its texture
   static constexpr double kRoomUnexplainedFrac = 0.4;  // room row: residual under the wall's motion >= this x its texture
   // Per row (column) of the gap lo..hi, over t0..t1: mean |current - reference| with the
@@ -126,6 +131,7 @@ class OpeningDetector {
   int width_ = 0, height_ = 0;
   int cin_[kMaxCuts][kMaxCuts], cout_[kMaxCuts][kMaxCuts];  // prefix sums (gy+1) x (gx+1)
   mutable double profile_[kMaxProfile], residual_[kMaxProfile + 1], still_[kMaxProfile + 1];
+  mutable bool seen_[kMaxProfile + 1];  // the row's pixels warp into the reference (residual_ is measured)
 };
 
 }  // namespace vision

@@ -7,6 +7,10 @@
 // scored against the scenario truth. --plain removes every opening from the scene: any
 // detection is then a false opening. Prints one JSON object (width/height/centre error
 // p50/p95/max, detection fraction, reject counts, false openings).
+// --replay POSES flies a recorded run's processed frames instead (apps/vision/tools/
+// replay_poses.py); give it a scenario with that run's wall, opening and seeds (campaign --only
+// prints the placement) to see the run's per-view edges (--verbose) and images (--dump).
+// --baseline-tilt 0 --rise R --along-max A put random views where the refinement sweep flies.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -56,6 +60,7 @@ int main(int argc, char** argv) {
   bool plain = false, verbose = false;
   std::string dump_dir;
   double standoff_lo_m = 1.3, standoff_hi_m = 1.9, view_margin_m = 0.15, roll_max_deg = 0.0;
+  double baseline_tilt_max_rad = 0.5, rise_m = 0.0, along_max_m = -1.0;
   app.add_option("--scenario", scenario, "ingress scenario TOML (target wall and opening)");
   app.add_option("--table", table, "vision table for the pipeline parameters");
   app.add_option("--views", views, "number of flight segments")->check(CLI::Range(1, 100000));
@@ -66,6 +71,16 @@ int main(int argc, char** argv) {
   app.add_option("--view-margin", view_margin_m, "wall kept in view beside the opening, m");
   app.add_option("--roll-deg", roll_max_deg,
                  "extra roll of each view, uniform in +-this (deg): a quadrotor rolls 10-17 deg starting or stopping a leg");
+  app.add_option("--baseline-tilt", baseline_tilt_max_rad,
+                 "largest tilt of the baseline from horizontal, rad (0: level, as the refinement sweep flies)")
+      ->check(CLI::Range(0.0, 1.6));
+  app.add_option("--rise", rise_m, "vantage height above the opening's centre, m (added to the +-0.08 m jitter)");
+  app.add_option("--along-max", along_max_m, "largest vantage offset along the wall from the opening's centre, m (-1: whatever keeps it in view)");
+  std::string replay;
+  app.add_option("--replay", replay,
+                 "fly these frames instead of random views: one line per processed frame, 't_us x y z qw qx qy qz' "
+                 "(the body pose at exposure, world; apps/vision/tools/replay_poses.py extracts them from a campaign --record run); "
+                 "every valid result is scored");
   app.add_flag("--plain", plain, "remove every opening: any detection is a false opening");
   app.add_flag("--verbose", verbose, "per-view line on stderr");
   app.add_option("--dump", dump_dir, "write each view's diagnostic image (features, aim) into this directory");
@@ -127,36 +142,8 @@ int main(int argc, char** argv) {
   double rejects[vision::kRejectCount] = {};
   cv::Mat img(simr.height(), simr.width(), CV_8U);
   std::uint32_t frame_index = 0;
-  for (int v = 0; v < views; ++v) {
-    const double d = standoff_lo_m + (standoff_hi_m - standoff_lo_m) * U01(rng);
-    const double cap = std::max(0.0, d * tan_h - 0.5 * open_w - view_margin_m);
-    const Eigen::Vector3d p0 = tr.centre + d * out_n + cap * U(rng) * tr.axis + Eigen::Vector3d(0, 0, 0.08 * U(rng));
-    // Baseline in the wall plane, mostly horizontal (the refinement sweep), a little depth.
-    const double b = 0.15 + 0.15 * U01(rng), ang = 0.5 * U(rng), sgn = U(rng) >= 0 ? 1.0 : -1.0;
-    const Eigen::Vector3d dp = b * (sgn * std::cos(ang) * tr.axis + std::sin(ang) * Eigen::Vector3d::UnitZ()) + 0.02 * U(rng) * out_n;
-    const double y0 = face_yaw + 0.03 * U(rng), p_0 = 0.03 * U(rng);
-    double r0 = 0.03 * U(rng);
-    if (roll_max_deg > 0) r0 += roll_max_deg * M_PI / 180.0 * U(rng);  // drawn only when asked: old seeds keep their views
-    pipe.reset();
-    vision::VisionResult r;
-    vision::VehiclePose last_truth;
-    for (int k = 0; k < frames; ++k) {  // bounded: one segment
-      const double f = static_cast<double>(k) / (frames - 1);
-      vision::VehiclePose truth;
-      truth.p_w = p0 + (f - 0.5) * dp;  // the segment is centred on the vantage point
-      truth.q_wb = facing(y0 + 0.01 * f, p_0 + 0.01 * U(rng), r0 + 0.01 * U(rng));
-      if (!simr.render_body(truth.q_wb.toRotationMatrix(), truth.p_w, sc.camera.exposure_us, frame_index++, img.data,
-                            img.total()))
-        img.setTo(0);
-      last_truth = truth;
-      vision::VehiclePose meas = truth;
-      meas.p_w += sc.pose.position_noise_m * Eigen::Vector3d(N(rng), N(rng), N(rng));
-      const Eigen::Vector3d w = sc.pose.attitude_noise_rad * Eigen::Vector3d(N(rng), N(rng), N(rng));
-      meas.q_wb = Eigen::Quaterniond(Eigen::AngleAxisd(w.norm(), w.norm() > 0 ? w.normalized() : Eigen::Vector3d::UnitZ())) *
-                  truth.q_wb;
-      vision::FrameIn fi{&img, static_cast<std::uint64_t>(k) * 33333u, meas, true};
-      r = pipe.process_frame(fi);
-    }
+  // Scores one result against the truth (the last frame's pose): the per-view line, the error lists.
+  const auto score = [&](int v, double d, const vision::VisionResult& r, const vision::VehiclePose& last_truth) {
     if (!dump_dir.empty()) {
       cv::Mat diag(img.size(), CV_8UC3);
       if (pipe.draw_diagnostic(img, diag)) {
@@ -167,10 +154,10 @@ int main(int argc, char** argv) {
     if (!r.valid) {
       rejects[static_cast<int>(r.reason)] += 1;
       if (verbose) std::fprintf(stderr, "view %d d=%.2f reject %s\n", v, d, vision::to_string(r.reason));
-      continue;
+      return;
     }
     ++detected;
-    if (plain || !has_opening) { ++false_openings; continue; }
+    if (plain || !has_opening) { ++false_openings; return; }
     const bool both = r.width_valid && r.height_valid;
     if (verbose) {
       // Truth for the diagnosis: the true edges projected into the last frame (pixel error of
@@ -200,7 +187,7 @@ int main(int argc, char** argv) {
                    r.box.bottom_px - tb, 1e3 * dc.dot(out_n), 1e3 * dc.dot(ax_sign * tr.axis), 1e3 * dc.z(), r.n_plane1_inliers,
                    r.n_plane2_inliers);
     }
-    if (!both) continue;
+    if (!both) return;
     ++sized;
     e_w.push_back(std::fabs(r.opening_width_m - tr.width_m));
     e_h.push_back(std::fabs(r.opening_height_m - tr.height_m));
@@ -208,6 +195,66 @@ int main(int argc, char** argv) {
     e_c.push_back(dc.norm());
     e_c_lat.push_back((dc - dc.dot(tr.normal) * tr.normal).norm());
     e_depth.push_back(std::fabs(dc.dot(tr.normal)));
+  };
+  if (!replay.empty()) {
+    // A recorded flight's processed frames, in order, through one pipeline (tracking and
+    // reference selection as in flight): each rendered at its pose, which is also the pose given.
+    std::FILE* f = std::fopen(replay.c_str(), "r");
+    if (f == nullptr) { std::fprintf(stderr, "ingress_eval: cannot read %s\n", replay.c_str()); return 2; }
+    pipe.reset();
+    int n = 0;
+    unsigned long long t_us = 0;
+    vision::VehiclePose pose;
+    double x, y, z, qw, qx, qy, qz;
+    while (n < 100000 && std::fscanf(f, "%llu %lf %lf %lf %lf %lf %lf %lf", &t_us, &x, &y, &z, &qw, &qx, &qy, &qz) == 8) {
+      pose.p_w = Eigen::Vector3d(x, y, z);
+      pose.q_wb = Eigen::Quaterniond(qw, qx, qy, qz).normalized();
+      // The simulated camera's frame number at that time (its noise draw): frame k + 1 is taken
+      // at the first step past k / rate_hz.
+      frame_index = static_cast<std::uint32_t>(std::floor(static_cast<double>(t_us) * sc.camera.rate_hz / 1e6)) + 1;
+      if (!simr.render_body(pose.q_wb.toRotationMatrix(), pose.p_w, sc.camera.exposure_us, frame_index, img.data, img.total()))
+        img.setTo(0);
+      const vision::FrameIn fi{&img, static_cast<std::uint64_t>(t_us), pose, true};
+      const vision::VisionResult r = pipe.process_frame(fi);
+      score(n++, std::fabs((pose.p_w - tr.centre).dot(out_n)), r, pose);
+    }
+    std::fclose(f);
+    if (n == 0) { std::fprintf(stderr, "ingress_eval: %s: no frames\n", replay.c_str()); return 2; }
+    views = n;  // the random views are not flown
+  }
+  for (int v = 0; v < views && replay.empty(); ++v) {
+    const double d = standoff_lo_m + (standoff_hi_m - standoff_lo_m) * U01(rng);
+    double cap = std::max(0.0, d * tan_h - 0.5 * open_w - view_margin_m);
+    if (along_max_m >= 0) cap = std::min(cap, along_max_m);
+    const Eigen::Vector3d p0 = tr.centre + d * out_n + cap * U(rng) * tr.axis + Eigen::Vector3d(0, 0, rise_m + 0.08 * U(rng));
+    // Baseline in the wall plane, mostly horizontal (the refinement sweep), a little depth.
+    // (The draws are the same whatever the options: a seed keeps its views.)
+    const double b = 0.15 + 0.15 * U01(rng), ang = baseline_tilt_max_rad * U(rng), sgn = U(rng) >= 0 ? 1.0 : -1.0;
+    const Eigen::Vector3d dp = b * (sgn * std::cos(ang) * tr.axis + std::sin(ang) * Eigen::Vector3d::UnitZ()) + 0.02 * U(rng) * out_n;
+    const double y0 = face_yaw + 0.03 * U(rng), p_0 = 0.03 * U(rng);
+    double r0 = 0.03 * U(rng);
+    if (roll_max_deg > 0) r0 += roll_max_deg * M_PI / 180.0 * U(rng);  // drawn only when asked: old seeds keep their views
+    pipe.reset();
+    vision::VisionResult r;
+    vision::VehiclePose last_truth;
+    for (int k = 0; k < frames; ++k) {  // bounded: one segment
+      const double f = static_cast<double>(k) / (frames - 1);
+      vision::VehiclePose truth;
+      truth.p_w = p0 + (f - 0.5) * dp;  // the segment is centred on the vantage point
+      truth.q_wb = facing(y0 + 0.01 * f, p_0 + 0.01 * U(rng), r0 + 0.01 * U(rng));
+      if (!simr.render_body(truth.q_wb.toRotationMatrix(), truth.p_w, sc.camera.exposure_us, frame_index++, img.data,
+                            img.total()))
+        img.setTo(0);
+      last_truth = truth;
+      vision::VehiclePose meas = truth;
+      meas.p_w += sc.pose.position_noise_m * Eigen::Vector3d(N(rng), N(rng), N(rng));
+      const Eigen::Vector3d w = sc.pose.attitude_noise_rad * Eigen::Vector3d(N(rng), N(rng), N(rng));
+      meas.q_wb = Eigen::Quaterniond(Eigen::AngleAxisd(w.norm(), w.norm() > 0 ? w.normalized() : Eigen::Vector3d::UnitZ())) *
+                  truth.q_wb;
+      vision::FrameIn fi{&img, static_cast<std::uint64_t>(k) * 33333u, meas, true};
+      r = pipe.process_frame(fi);
+    }
+    score(v, d, r, last_truth);
   }
   std::string rej;
   for (int i = 1; i < vision::kRejectCount; ++i) {

@@ -527,3 +527,96 @@ TEST(VisionIngress, InTheWallBandTheEdgeIsTheStrongestStepNotTheFirstStrongOne) 
   DOUBLES_EQUAL(149.5, box.top_px, 1.5);
   DOUBLES_EQUAL(339.5, box.bottom_px, 1.5);
 }
+
+namespace {
+
+// Seed 62 run 14 of the 60 cm series (session 7), as a controlled image: the opening's bottom
+// edge near the image's lower border with no wall features below it (the border's
+// feature-free margin), and behind it a crate: its front face, textured but moving with the
+// room, fills the opening's lowest rows; above it the crate's top (bright, uniform) and the far
+// room (strongly textured). The room's features all lie above the crate's top. The wall's
+// motion is wall_dx_px across, wall_dy_px down the image (the reference then does not see the
+// image's last wall_dy_px rows).
+struct CrateBelowOpeningScene {
+  const cv::Rect open{240, 150, 200, 190};  // bottom edge between rows 339 and 340
+  cv::Mat cur, ref;
+  Eigen::Matrix3d h_cr = Eigen::Matrix3d::Identity();
+  std::vector<vision::Point2> px;
+  std::vector<std::uint8_t> in;
+  CrateBelowOpeningScene(int wall_dx_px, int wall_dy_px, std::uint64_t seed) {
+    cv::RNG rng(seed);
+    cv::Mat wall(520, 720, CV_8U), room(520, 720, CV_8U);
+    rng.fill(wall, cv::RNG::UNIFORM, 100, 180);
+    cv::GaussianBlur(wall, wall, cv::Size(3, 3), 0.8);
+    rng.fill(room, cv::RNG::UNIFORM, 20, 220);  // the far room: print, a back wall
+    cv::Mat face = room(cv::Rect(0, 310, 720, 210));  // the crate's face (from image row 290 down)
+    rng.fill(face, cv::RNG::UNIFORM, 130, 200);  // brighter than the wall (lit from above), as in the run
+    room(cv::Rect(0, 300, 720, 10)).setTo(cv::Scalar(230));  // its top: image rows 280..290
+    cv::GaussianBlur(room, room, cv::Size(3, 3), 0.8);
+    // Current pixel (x, y) is wall (40 + x, 20 + y); the reference sees the wall moved by
+    // (wall_dx_px, wall_dy_px) and the room by a third of that across (it is farther).
+    cur = wall(cv::Rect(40, 20, 640, 480)).clone();
+    ref = wall(cv::Rect(40 - wall_dx_px, 20 - wall_dy_px, 640, 480)).clone();
+    room(cv::Rect(40, 20, 640, 480))(open).copyTo(cur(open));
+    const cv::Rect open_ref = open + cv::Point(wall_dx_px, wall_dy_px);
+    room(cv::Rect(40 - wall_dx_px / 3, 20, 640, 480))(open).copyTo(ref(open_ref));
+    h_cr(0, 2) = wall_dx_px;
+    h_cr(1, 2) = wall_dy_px;
+    for (int k = 0; k < 900; ++k) {  // wall inliers; none below the opening across its columns
+      const vision::Point2 p{rng.uniform(5.0, 635.0), rng.uniform(5.0, 475.0)};
+      if (p.x > open.x - 40 && p.x < open.x + open.width + 40 && p.y > open.y - 4) continue;
+      px.push_back(p);
+      in.push_back(1);
+    }
+    for (int k = 0; k < 40; ++k) {  // beside the opening, at its rows (its sides are walled)
+      const vision::Point2 p{k % 2 == 0 ? rng.uniform(170.0, 232.0) : rng.uniform(448.0, 510.0), rng.uniform(155.0, 335.0)};
+      px.push_back(p);
+      in.push_back(1);
+    }
+    for (int k = 0; k < 40; ++k) {  // the room's features: none on the crate
+      px.push_back({rng.uniform(250.0, 430.0), rng.uniform(165.0, 262.0)});
+      in.push_back(0);
+    }
+  }
+  bool detect(vision::OpeningDetector& det, vision::OpeningBox& box) {
+    det.set_wall_motion(&ref, h_cr);
+    return det.detect(cur, px.data(), in.data(), static_cast<int>(px.size()), box);
+  }
+};
+
+}  // namespace
+
+// The bottom side has no wall features beside it, so before session 7 it was placed only at
+// the depth step: the split of the gap's wall-motion residual with the largest mean change,
+// which lies at the far room (strong residual) above the crate's top, not at the wall's end
+// below the crate's face (moderate residual): the edge 60 px inside (seed 62 run 14: 148 mm,
+// refused as too low). The band (the wall rows the wall's motion explains, up to the first
+// two it does not) is the wall, measured: the edge is at its end.
+TEST(VisionIngress, BottomEdgeWithoutWallFeaturesBelowIsTheWallsEndNotTheFarRoom) {
+  vision::IngressParams ip;
+  vision::OpeningDetector det;
+  CHECK(det.init(640, 480, ip));
+  CrateBelowOpeningScene sc(6, 0, 31);
+  vision::OpeningBox box;
+  CHECK(sc.detect(det, box));
+  CHECK_TEXT(box.bottom_is_line, ("bottom " + std::to_string(box.bottom_px)).c_str());
+  DOUBLES_EQUAL(339.5, box.bottom_px, 1.5);
+  DOUBLES_EQUAL(149.5, box.top_px, 1.5);
+  DOUBLES_EQUAL(239.5, box.left_px, 1.5);
+  DOUBLES_EQUAL(439.5, box.right_px, 1.5);
+}
+
+// The same with the wall moving down the image as well: the reference does not see the image's
+// last rows, so the gap's wall end starts with rows that have no residual at all. They are no
+// evidence: the wall's run starts after them (else the band had no wall rows and the side fell
+// back to the depth step, on the far room).
+TEST(VisionIngress, RowsTheReferenceDoesNotSeeDoNotEndTheWallRun) {
+  vision::IngressParams ip;
+  vision::OpeningDetector det;
+  CHECK(det.init(640, 480, ip));
+  CrateBelowOpeningScene sc(6, 6, 32);
+  vision::OpeningBox box;
+  CHECK(sc.detect(det, box));
+  CHECK_TEXT(box.bottom_is_line, ("bottom " + std::to_string(box.bottom_px)).c_str());
+  DOUBLES_EQUAL(339.5, box.bottom_px, 1.5);
+}
