@@ -72,7 +72,7 @@ struct IngressParams {
   // needs min_baseline_m across the axis and at most this much along it per metre across.
   double max_axial_baseline_ratio = 0.5;
   // m, 0 = off. When the oldest usable reference shows no opening, the frame is solved again
-  // against the oldest frame at most this far back. On a straight search line the oldest
+  // against the oldest younger frame at most this far back. On a straight search line the oldest
   // reference is the whole history back (0.6 m at 0.3 m/s): the room seen through a 0.5-0.6 m
   // opening slides ~half the opening's width against it over that baseline, and few room
   // features stay tracked (5-7 per frame; 16 needed). Refinement's successful frames keep
