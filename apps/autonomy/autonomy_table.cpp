@@ -71,10 +71,6 @@ const fsw::ParamDesc kParams[] = {
      "landing refinement: use a waypoint only if the vehicle's speed at both exposures is within this (0 = off)", 0.0},
     {"median_xy", P::kBool, "", 0, 1, false,
      "landing: final lateral estimate = per-axis median of the accepted waypoints (false: their mean)", 0.0},
-    {"centre_hops", P::kBool, "", 0, 1, false,
-     "landing: first vantage point of refinement and after a vision loss straight above the mean (no draw)", 0.0},
-    {"aside_both_exposures", P::kBool, "", 0, 1, false,
-     "landing: the view-offset gate also measures from the vehicle at the pair's reference exposure", 0.0},
     {"seed_ring_radius_m", P::kFloat, "m", 0, 0.5, false,
      "landing: after a vision loss with only the detection seed, fly a ring of this radius around it (0 = off)", 0.0},
     {"align_gear_yaw", P::kBool, "", 0, 1, false, "landing: square the gear to the platform's sides before the drop", 0.0},
@@ -178,8 +174,6 @@ bool read_params(const fsw::TableImage& t, AutonomyParams& out, const char** why
   c.landing_max_dv_mps = t.get_float("landing_max_dv_mps", 0.0);
   c.landing_max_speed_mps = t.get_float("landing_max_speed_mps", 0.0);
   c.median_xy = t.get_bool("median_xy", false);
-  c.centre_hops = t.get_bool("centre_hops", false);
-  c.aside_both_exposures = t.get_bool("aside_both_exposures", false);
   c.seed_ring_radius_m = t.get_float("seed_ring_radius_m", 0.0);
   c.align_gear_yaw = t.get_bool("align_gear_yaw", false);
   c.gear_yaw_robust = t.get_bool("gear_yaw_robust", false);

@@ -234,7 +234,6 @@ bool StateMachine::command(Command c, const AutonomyInput& in) {
         reset_ingress_edges();
         sweep_side_ = 1.0;
         seed_only_ = false;
-        centred_ = false;
         hop_until_us_ = 0;
         ring_idx_ = kSeedRingPoints;
         reset_platform_yaw();
@@ -508,33 +507,7 @@ bool StateMachine::seen_from_aside(const VisionWaypoint& w) const {
   const auto offset_from = [&](const double p_m[3]) {
     return std::fmax(hdist(p_m, w.position_m), have_mean ? hdist(p_m, stats_.mean()) : 0.0);
   };
-  double off_m = offset_from(s.p_m);
-  if (cfg_.aside_both_exposures) {
-    double ref_m[3];
-    // An unknown reference exposure (no time, or older than the kept history) cannot be
-    // shown to be near: the view is not used.
-    if (w.ref_time_us == 0 || !position_at(w.ref_time_us, ref_m)) return true;
-    off_m = std::fmax(off_m, offset_from(ref_m));
-  }
-  return off_m > cfg_.max_view_offset_m;
-}
-
-bool StateMachine::position_at(std::uint64_t t_us, double p_m[3]) const {
-  if (pos_n_ == 0) return false;
-  constexpr std::uint64_t kSlackUs = 100000;
-  const PosSample* best = nullptr;
-  std::uint64_t best_d = 0;
-  for (std::uint32_t k = 0; k < pos_n_; ++k) {  // bounded: the ring
-    const PosSample& s = pos_[(pos_head_ + kPosRing - pos_n_ + k) % kPosRing];
-    const std::uint64_t d = s.t_us > t_us ? s.t_us - t_us : t_us - s.t_us;
-    if (best == nullptr || d < best_d) {
-      best = &s;
-      best_d = d;
-    }
-  }
-  if (best_d > kSlackUs) return false;
-  for (int i = 0; i < 3; ++i) p_m[i] = best->p_m[i];
-  return true;
+  return offset_from(s.p_m) > cfg_.max_view_offset_m;
 }
 
 bool StateMachine::check_pose(const AutonomyInput& in) {
@@ -651,18 +624,7 @@ void StateMachine::next_vantage(const AutonomyInput& in) {
   std::uint32_t discarded = 0;
   if (cfg_.mission == Mission::kLanding) {
     double xy[2];
-    if (cfg_.centre_hops && !centred_) {
-      xy[0] = mu[0];  // centring hop: straight above the estimate, views from near above
-      xy[1] = mu[1];
-      centred_ = true;
-      // Its leg, from the search line, is up to ~1 m (10 s at 0.1 m/s: longer than
-      // vision_loss_timeout_s) and the views on the way are from aside: the loss clock starts
-      // at its planned end. Bounded by the leg's length; refinement_timeout_s still runs.
-      if (cfg_.refine_speed_mps > 0) {
-        const double leg_m = std::hypot(hdist(in.position_m, mu), in.position_m[2] - (mu[2] + cfg_.refine_height_m));
-        hop_until_us_ = in.now_us + static_cast<std::uint64_t>(std::fmin(leg_m / cfg_.refine_speed_mps, 60.0) * 1e6);
-      }
-    } else if (!next_ring_point(xy)) {
+    if (!next_ring_point(xy)) {
       discarded = draw_vantage_xy(stats_, cfg_.refine, rng_, xy);
     }
     if (cfg_.refine_speed_mps > 0) {
@@ -764,7 +726,6 @@ void StateMachine::run_refinement(const AutonomyInput& in) {
     // Vision needs a moving camera (baseline): fly to a fresh vantage point around the
     // running mean, where the target was last seen. Ingress also backs off from the wall.
     if (cfg_.mission == Mission::kIngress) backoff_m_ = std::fmin(backoff_m_ + kVisionLossBackoffM, cfg_.wall_standoff_m);
-    centred_ = false;  // landing with centre_hops: straight back over the mean first
     if (cfg_.mission == Mission::kLanding && start_seed_ring(in)) {
       emit(kEvEstimate, 1, "seed ring: %u points at %.2f m around the seed", kSeedRingPoints, cfg_.seed_ring_radius_m);
     }

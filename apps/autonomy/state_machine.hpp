@@ -108,17 +108,6 @@ struct AutonomyConfig {
   // (false: their mean, the paper's). A few views per run are 50-150 mm off (a top cut by the
   // frame in one of the pair's exposures) while most are within 5 mm: the median ignores them.
   bool median_xy = false;
-  // Landing: the first vantage point of refinement, and the first after a vision loss, is
-  // straight above the running mean instead of a draw around it (a centring hop). A draw
-  // around a seed 0.13-0.18 m off puts the camera up to 0.38 m from the top, where vision cuts
-  // it at the frame border (at_edge) or aims it toward the camera (seed 7 run 37, seed 11 run 1).
-  bool centre_hops = false;
-  // Landing: the view-offset gate (max_view_offset_m) also measures from where the vehicle was
-  // at the pair's reference exposure (ref_time_us), not only from its newest position. The
-  // reference frame is 1.5-2.5 s older (0.15-0.25 m back along a 0.1 m/s leg); a top cut by the
-  // border in either exposure aims the waypoint toward the camera (seed 11 run 1: views whose
-  // reference was taken 0.2-0.3 m aside were 52 mm off at p50, 3 mm within 0.15 m).
-  bool aside_both_exposures = false;
   // Landing: after a vision loss while the estimate still holds only the detection seed (no
   // near view accepted), the next vantage points are kSeedRingPoints on a circle of this
   // radius around the seed, instead of draws (0: off). A seed 0.2 m off with draws that stayed
@@ -474,7 +463,6 @@ class StateMachine {
   std::uint32_t waypoints_no_size_ = 0;
   std::uint32_t waypoints_vantage_full_ = 0;
   bool seed_only_ = false;              // landing: the statistics hold only detection waypoints
-  bool centred_ = false;                // landing (centre_hops): the centring hop has been drawn
   // Landing seed ring (seed_ring_radius_m): where the vehicle was when the seed was taken, the
   // ring's first direction, and the next ring point (kSeedRingPoints: the ring is flown).
   static constexpr std::uint32_t kSeedRingPoints = 6;
@@ -484,15 +472,12 @@ class StateMachine {
   // Landing: start the seed ring after a vision loss (true if it started).
   bool start_seed_ring(const AutonomyInput& in);
   bool next_ring_point(double xy[2]);
-  // The vision-loss clock does not run before this: the planned end of landing's centring hop
-  // (centre_hops, at refine_speed_mps) and of an ingress leg mostly along the camera's axis
+  // The vision-loss clock does not run before this: landing's seed ring's planned end less one
+  // loss timeout, and the planned end of an ingress leg mostly along the camera's axis
   // (kBlindLegAxialRatio, at sweep_speed_mps); sweep legs along the wall leave it alone.
   std::uint64_t hop_until_us_ = 0;
   // Landing: horizontal distance from the newest recorded vehicle position to the waypoint.
   bool seen_from_aside(const VisionWaypoint& w) const;
-  // Recorded vehicle position nearest to t_us (mission clock); false with an empty ring or when
-  // t_us lies more than 0.1 s outside the kept history.
-  bool position_at(std::uint64_t t_us, double p_m[3]) const;
   // Landing: platform yaw from the accepted waypoints (circular mean of 4 x yaw: a rectangle
   // repeats every pi/2). Fixed storage.
   double yaw4_c_ = 0, yaw4_s_ = 0;

@@ -781,11 +781,11 @@ namespace {
 // Landing refinement from a detection seed `seed_off_m` to the side of the true centre, with a
 // vision that gives the true centre only from within `view_range_m` of it (farther aside the top
 // is cut by the frame border: no waypoint, as vision's at_edge). Returns the mode refinement
-// ended in (or kRefinement if it had not ended after 60 s) and the first vantage point.
-Mode refine_from_offset_seed(bool centre_hops, std::uint64_t rng_seed, double seed_off_m, double view_range_m,
-                             double first_vantage_out[2], double seed_ring_m = 0) {
+// ended in (or kRefinement if it had not ended after 60 s) and the first vantage point;
+// seed_ring_m is the seed ring's radius (seed_ring_radius_m, 0: off).
+Mode refine_from_offset_seed(std::uint64_t rng_seed, double seed_off_m, double view_range_m, double seed_ring_m,
+                             double first_vantage_out[2]) {
   AutonomyConfig c = landing_cfg();
-  c.centre_hops = centre_hops;
   c.seed_ring_radius_m = seed_ring_m;
   c.rng_seed = rng_seed;
   c.refine_speed_mps = 0.1;
@@ -844,26 +844,6 @@ Mode refine_from_offset_seed(bool centre_hops, std::uint64_t rng_seed, double se
 }
 }  // namespace
 
-// Seed 7 run 37 (platform b): the detection seed was 0.18 m off; the first vantage point drawn
-// around it put the camera 0.2-0.4 m from the top, every view there was cut by the frame border
-// (at_edge), and after two vision losses refinement aborted. With centre_hops the first leg ends
-// straight above the seed, from where the top is in view, and refinement converges.
-TEST(StateMachine, CentringHopFliesOverTheSeedBeforeDrawingVantagePoints) {
-  const double seed_off_m = 0.18, view_range_m = 0.22;
-  double first[2];
-  std::uint32_t converged_hops = 0, converged_draws = 0;
-  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
-    const Mode m = refine_from_offset_seed(true, seed, seed_off_m, view_range_m, first);
-    converged_hops += (m == Mode::kApproach);
-    // The first leg ends on the seed (1.5 - 0.18, 1.2), not at a draw around it.
-    DOUBLES_EQUAL(1.5 - seed_off_m, first[0], 0.006);
-    DOUBLES_EQUAL(1.2, first[1], 0.006);
-    converged_draws += (refine_from_offset_seed(false, seed, seed_off_m, view_range_m, first) == Mode::kApproach);
-  }
-  CHECK_EQUAL(8u, converged_hops);
-  CHECK_TEXT(converged_draws < 8u, ("without the hop converged " + std::to_string(converged_draws)).c_str());
-}
-
 // Seed 64 b_run10 (platform b, 43 x 28 cm at 1.3 m): the detection seed was 0.21 m off, the
 // draws around it all stayed 0.17-0.2 m from the top along the image's short side, every view
 // was at_edge, and the second vision loss aborted with one waypoint. With the seed ring the
@@ -874,8 +854,8 @@ TEST(StateMachine, AfterAVisionLossOnTheSeedTheRingAroundItFindsTheTop) {
   double first[2];
   std::uint32_t converged_ring = 0, converged_draws = 0;
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
-    converged_ring += (refine_from_offset_seed(false, seed, seed_off_m, view_range_m, first, 0.15) == Mode::kApproach);
-    converged_draws += (refine_from_offset_seed(false, seed, seed_off_m, view_range_m, first, 0.0) == Mode::kApproach);
+    converged_ring += (refine_from_offset_seed(seed, seed_off_m, view_range_m, 0.15, first) == Mode::kApproach);
+    converged_draws += (refine_from_offset_seed(seed, seed_off_m, view_range_m, 0.0, first) == Mode::kApproach);
   }
   CHECK_EQUAL(8u, converged_ring);
   CHECK_TEXT(converged_draws < 8u, ("without the ring converged " + std::to_string(converged_draws)).c_str());
@@ -886,8 +866,8 @@ TEST(StateMachine, AfterAVisionLossOnTheSeedTheRingAroundItFindsTheTop) {
 TEST(StateMachine, TheSeedRingDoesNotChangeAFlightThatSeesTheTop) {
   double a[2], b[2];
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-    const Mode ma = refine_from_offset_seed(false, seed, 0.05, 1.0, a, 0.0);
-    const Mode mb = refine_from_offset_seed(false, seed, 0.05, 1.0, b, 0.15);
+    const Mode ma = refine_from_offset_seed(seed, 0.05, 1.0, 0.0, a);
+    const Mode mb = refine_from_offset_seed(seed, 0.05, 1.0, 0.15, b);
     CHECK(ma == Mode::kApproach);
     CHECK(mb == ma);
     DOUBLES_EQUAL(a[0], b[0], 1e-12);
@@ -937,66 +917,6 @@ TEST(StateMachine, GearYawIsTheRobustCentreOfTheViewYaws) {
   CHECK_TEXT(err_robust < 1.0, ("robust yaw error deg " + std::to_string(err_robust)).c_str());
   const double err_mean = gear_yaw_error_deg(false);
   CHECK_TEXT(err_mean > 3.0, ("mean yaw error deg " + std::to_string(err_mean)).c_str());
-}
-
-namespace {
-// In landing refinement with near views in the estimate, the vehicle waits 0.3 m aside of the
-// top for 1 s, then 2 s straight above it; a view arrives whose reference exposure was taken
-// aside (a top cut by the border there: aimed 0.15 m toward that camera position) and whose
-// current exposure is from above. Returns whether the view went into the estimate.
-bool view_with_reference_aside_is_used(bool both_exposures, std::uint32_t* aside_out) {
-  AutonomyConfig c = landing_cfg();
-  c.aside_both_exposures = both_exposures;
-  c.max_view_offset_m = 0.2;
-  c.refine.n_min = 1000;  // stays in refinement
-  c.max_per_vantage = 1000;
-  Sim s(c);
-  s.wp_noise = 0.001;
-  s.fly_to_hold();
-  CHECK(s.cmd(Command::kStart));
-  for (int k = 0; k < 2000 && s.sm.mode() == Mode::kDetection; ++k) s.run(0.05);
-  CHECK(s.sm.mode() == Mode::kRefinement);
-  // A few near views (vision gives the truth from within 1 m here): the seed is replaced.
-  s.vision_needs_proximity = false;
-  for (int k = 0; k < 40; ++k) s.run(0.05);
-  CHECK(s.sm.stats().n() >= 2);
-  CHECK(std::hypot(s.sm.stats().mean()[0] - s.target[0], s.sm.stats().mean()[1] - s.target[1]) < 0.01);
-  s.vision_on = false;
-  AutonomyInput in = s.in();
-  in.position_m[0] = s.target[0] + 0.3;
-  in.position_m[1] = s.target[1];
-  const std::uint64_t t_ref_us = in.now_us + 500000;
-  for (int k = 0; k < 20; ++k) {  // 1 s aside
-    in.now_us += 50000;
-    s.sm.tick(in);
-  }
-  in.position_m[0] = s.target[0];
-  for (int k = 0; k < 40; ++k) {  // 2 s above
-    in.now_us += 50000;
-    s.sm.tick(in);
-  }
-  CHECK(s.sm.mode() == Mode::kRefinement);
-  VisionWaypoint w;
-  w.time_us = in.now_us - 20000;
-  w.ref_time_us = t_ref_us;
-  for (int i = 0; i < 3; ++i) w.position_m[i] = s.target[i];
-  w.position_m[0] += 0.15;  // half-way toward the reference camera
-  const std::uint32_t n0 = s.sm.stats().n(), aside0 = s.sm.waypoints_aside();
-  s.sm.on_waypoint(w, in.now_us);
-  *aside_out = s.sm.waypoints_aside() - aside0;
-  return s.sm.stats().n() > n0;
-}
-}  // namespace
-
-// Seed 11 run 1: views whose reference exposure was 0.2-0.3 m aside were 52 mm off at p50 and
-// passed the gate, which looked only at the newest vehicle position (here 0.15 m from the
-// waypoint and 0 from the mean: inside 0.2 m).
-TEST(StateMachine, ViewOffsetGateAlsoMeasuresFromTheReferenceExposure) {
-  std::uint32_t aside = 0;
-  CHECK_FALSE(view_with_reference_aside_is_used(true, &aside));
-  CHECK_EQUAL(1u, aside);
-  CHECK(view_with_reference_aside_is_used(false, &aside));
-  CHECK_EQUAL(0u, aside);
 }
 
 namespace {
