@@ -175,7 +175,7 @@ VisionResult VisionPipeline::process_frame(const FrameIn& in) {
     back = k;
     break;
   }
-  if (back < 0) return reject(r, frames_ < 2 ? Reject::kNoReference : Reject::kNoReference);
+  if (back < 0) return reject(r, Reject::kNoReference);
   VisionResult out = solve_back(cur_i, back, in);
   if (mode_ == Mode::kIngress && out.reason == Reject::kNoOpening && p_.ingress.retry_baseline_m > 0) {
     // One retry, bounded: a nearer reference keeps more of the room behind the opening tracked.

@@ -29,7 +29,7 @@ enum class Reject : std::uint8_t {
   kBadImage,           // empty, wrong type or size
   kNoPose,             // pose at exposure missing for either frame
   kTooFewFeatures,
-  kNoReference,        // no past frame with enough continuous tracks yet
+  kNoReference,        // no past frame with enough continuous tracks and a usable baseline yet
   kSmallBaseline,      // camera moved less than min_baseline_m
   kTooFewMatches,
   kNoDominantPlane,    // floor/wall RANSAC failed or too little support
