@@ -47,16 +47,29 @@ struct IngressRun {
   }
 };
 
-// A sideways sweep past a textured wall with an opening at x 240..440, y 150..340: between the
-// two frames the wall moves 6 px and the room behind the opening 18 px (the sweep's parallax).
-// The tests texture the wall and the room, then add the room's own features.
-struct SweptOpeningScene {
-  static constexpr int kWallShiftPx = 6;
-  const cv::Rect open{240, 150, 200, 190};
+// The two frames a detector test hands the OpeningDetector: current and reference images, the
+// wall's motion between them, and the features with their wall (1) / off-wall (0) labels.
+struct DetectorFrames {
   cv::Mat cur, ref;
   Eigen::Matrix3d h_cr = Eigen::Matrix3d::Identity();  // current -> reference pixels on the wall
   std::vector<vision::Point2> px;
   std::vector<std::uint8_t> in;
+  void add_feature(const vision::Point2& p, bool on_wall) {
+    px.push_back(p);
+    in.push_back(on_wall ? 1 : 0);
+  }
+  bool detect(vision::OpeningDetector& det, vision::OpeningBox& box) {
+    det.set_wall_motion(&ref, h_cr);
+    return det.detect(cur, px.data(), in.data(), static_cast<int>(px.size()), box);
+  }
+};
+
+// A sideways sweep past a textured wall with an opening at x 240..440, y 150..340: between the
+// two frames the wall moves 6 px and the room behind the opening 18 px (the sweep's parallax).
+// The tests texture the wall and the room, then add the room's own features.
+struct SweptOpeningScene : DetectorFrames {
+  static constexpr int kWallShiftPx = 6;
+  const cv::Rect open{240, 150, 200, 190};
   // Composes the frames from the 700 px wide wall and room and puts 900 draws of wall inliers
   // outside the opening (rng continues from the textures, so each test keeps its own draws).
   SweptOpeningScene(const cv::Mat& wall, const cv::Mat& room, cv::RNG& rng) {
@@ -70,19 +83,11 @@ struct SweptOpeningScene {
       const vision::Point2 p{rng.uniform(5.0, 635.0), rng.uniform(5.0, 475.0)};
       if (p.x > open.x - 4 && p.x < open.x + open.width + 4 && p.y > open.y - 4 && p.y < open.y + open.height + 4)
         continue;
-      px.push_back(p);
-      in.push_back(1);
+      add_feature(p, true);
     }
   }
   // A Point2, not two arguments: a braced list draws x before y, as the tests were written.
-  void add_room_feature(const vision::Point2& p) {
-    px.push_back(p);
-    in.push_back(0);
-  }
-  bool detect(vision::OpeningDetector& det, vision::OpeningBox& box) {
-    det.set_wall_motion(&ref, h_cr);
-    return det.detect(cur, px.data(), in.data(), static_cast<int>(px.size()), box);
-  }
+  void add_room_feature(const vision::Point2& p) { add_feature(p, false); }
 };
 
 }  // namespace
@@ -537,12 +542,8 @@ namespace {
 // room (strongly textured). The room's features all lie above the crate's top. The wall's
 // motion is wall_dx_px across, wall_dy_px down the image (the reference then does not see the
 // image's last wall_dy_px rows).
-struct CrateBelowOpeningScene {
+struct CrateBelowOpeningScene : DetectorFrames {
   const cv::Rect open{240, 150, 200, 190};  // bottom edge between rows 339 and 340
-  cv::Mat cur, ref;
-  Eigen::Matrix3d h_cr = Eigen::Matrix3d::Identity();
-  std::vector<vision::Point2> px;
-  std::vector<std::uint8_t> in;
   CrateBelowOpeningScene(int wall_dx_px, int wall_dy_px, std::uint64_t seed) {
     cv::RNG rng(seed);
     cv::Mat wall(520, 720, CV_8U), room(520, 720, CV_8U);
@@ -565,22 +566,16 @@ struct CrateBelowOpeningScene {
     for (int k = 0; k < 900; ++k) {  // wall inliers; none below the opening across its columns
       const vision::Point2 p{rng.uniform(5.0, 635.0), rng.uniform(5.0, 475.0)};
       if (p.x > open.x - 40 && p.x < open.x + open.width + 40 && p.y > open.y - 4) continue;
-      px.push_back(p);
-      in.push_back(1);
+      add_feature(p, true);
     }
     for (int k = 0; k < 40; ++k) {  // beside the opening, at its rows (its sides are walled)
       const vision::Point2 p{k % 2 == 0 ? rng.uniform(170.0, 232.0) : rng.uniform(448.0, 510.0), rng.uniform(155.0, 335.0)};
-      px.push_back(p);
-      in.push_back(1);
+      add_feature(p, true);
     }
     for (int k = 0; k < 40; ++k) {  // the room's features: none on the crate
-      px.push_back({rng.uniform(250.0, 430.0), rng.uniform(165.0, 262.0)});
-      in.push_back(0);
+      const vision::Point2 p{rng.uniform(250.0, 430.0), rng.uniform(165.0, 262.0)};
+      add_feature(p, false);
     }
-  }
-  bool detect(vision::OpeningDetector& det, vision::OpeningBox& box) {
-    det.set_wall_motion(&ref, h_cr);
-    return det.detect(cur, px.data(), in.data(), static_cast<int>(px.size()), box);
   }
 };
 
