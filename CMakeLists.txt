@@ -48,6 +48,8 @@ set(FSW_COMPONENT_DIRS
   platform/sim
   platform/linux
   apps
+  tools
+  bench
   platform/sim/sil
   platform/sim/campaign
   ground)

@@ -25,9 +25,3 @@ if(TARGET fsw_core AND TARGET platform_linux)
   add_library(ci_app STATIC ci_app.cpp ci_table.cpp)
   target_link_libraries(ci_app PUBLIC ci_logic fsw_core platform_linux)
 endif()
-
-if(TARGET ci_app)
-  fsw_add_benchmark(NAME ci_bench JSON ci.json
-    SOURCES bench/ci_bench.cpp
-    LIBS ci_app)
-endif()

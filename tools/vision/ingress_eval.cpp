@@ -7,7 +7,7 @@
 // scored against the scenario truth. --plain removes every opening from the scene: any
 // detection is then a false opening. Prints one JSON object (width/height/centre error
 // p50/p95/max, detection fraction, reject counts, false openings).
-// --replay POSES flies a recorded run's processed frames instead (apps/vision/tools/
+// --replay POSES flies a recorded run's processed frames instead (tools/vision/
 // replay_poses.py); give it a scenario with that run's wall, opening and seeds (campaign --only
 // prints the placement) to see the run's per-view edges (--verbose) and images (--dump).
 // --baseline-tilt 0 --rise R --along-max A put random views where the refinement sweep flies.
@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
   std::string replay;
   app.add_option("--replay", replay,
                  "fly these frames instead of random views: one line per processed frame, 't_us x y z qw qx qy qz' "
-                 "(the body pose at exposure, world; apps/vision/tools/replay_poses.py extracts them from a campaign --record run); "
+                 "(the body pose at exposure, world; tools/vision/replay_poses.py extracts them from a campaign --record run); "
                  "every valid result is scored");
   app.add_flag("--plain", plain, "remove every opening: any detection is a false opening");
   app.add_flag("--verbose", verbose, "per-view line on stderr");
