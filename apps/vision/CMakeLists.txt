@@ -3,12 +3,14 @@
 set(_vision_logic_src
   features.cpp
   matcher.cpp
-  homography.cpp)
-foreach(_f geometry.cpp ingress.cpp pipeline.cpp refine.cpp)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_f})
-    list(APPEND _vision_logic_src ${_f})
-  endif()
-endforeach()
+  homography.cpp
+  refine.cpp
+  plane_motion.cpp
+  plane_alignment.cpp
+  camera_geometry.cpp
+  footprint.cpp
+  opening_detector.cpp
+  pipeline.cpp)
 add_library(vision_logic STATIC ${_vision_logic_src})
 target_include_directories(vision_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vision_logic PUBLIC Eigen3::Eigen ${OpenCV_LIBS} PkgConfig::TOMLPP)

@@ -13,9 +13,12 @@
 #include <opencv2/core.hpp>
 
 #include "features.hpp"
-#include "geometry.hpp"
+#include "camera_geometry.hpp"
+#include "footprint.hpp"
+#include "plane_alignment.hpp"
+#include "plane_motion.hpp"
 #include "homography.hpp"
-#include "ingress.hpp"
+#include "opening_detector.hpp"
 #include "matcher.hpp"
 #include "vision_params.hpp"
 
@@ -164,7 +167,7 @@ class VisionPipeline {
   Eigen::Matrix3d h1_ = Eigen::Matrix3d::Identity(), h2_ = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d K_ = Eigen::Matrix3d::Identity();
   Eigen::Vector3d last_aim_px_ = Eigen::Vector3d::Zero();
-  // Landing aim point: the top's footprint in the plane (geometry.hpp platform_footprint).
+  // Landing aim point: the top's footprint in the plane (footprint.hpp platform_footprint).
   bool aim_at_footprint(const Slot& cur, const CamPlane& plat_c, int np, double& ax, double& ay);
   // The footprint rectangle's corners, projected into both frames of the pair, lie at least
   // the edge margin inside the detector border. A top cut by either frame's border ends where

@@ -9,7 +9,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
-#include "geometry.hpp"
+#include "camera_geometry.hpp"
 
 namespace vision::synth {
 

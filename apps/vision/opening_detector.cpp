@@ -1,4 +1,4 @@
-#include "ingress.hpp"
+#include "opening_detector.hpp"
 
 #include <algorithm>
 #include <cmath>

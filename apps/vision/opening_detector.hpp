@@ -14,7 +14,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
-#include "geometry.hpp"
+#include "camera_geometry.hpp"
 #include "homography.hpp"
 #include "vision_params.hpp"
 

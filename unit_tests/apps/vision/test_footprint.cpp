@@ -1,11 +1,11 @@
-// Landing aim point: the platform top's footprint in its plane (geometry.hpp).
+// Landing aim point: the platform top's footprint in its plane (footprint.hpp).
 #include <CppUTest/TestHarness.h>
 
 #include <cmath>
 #include <random>
 #include <vector>
 
-#include "geometry.hpp"
+#include "footprint.hpp"
 
 using vision::FootprintReference;
 using vision::PlatformFootprint;
