@@ -10,6 +10,12 @@ set(_vision_logic_src
   camera_geometry.cpp
   footprint.cpp
   opening_detector.cpp
+  vision_result.cpp
+  tracking.cpp
+  plane_fit.cpp
+  landing_solver.cpp
+  ingress_solver.cpp
+  diagnostics.cpp
   pipeline.cpp)
 add_library(vision_logic STATIC ${_vision_logic_src})
 target_include_directories(vision_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

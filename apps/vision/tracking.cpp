@@ -1,0 +1,174 @@
+#include "tracking.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vision {
+
+void TrackedFrame::allocate(int max_features, int width, int height) {
+  const auto n = static_cast<std::size_t>(max_features);
+  feats.assign(n, Feature{});
+  prev.assign(n, -1);
+  track.assign(n, 0);
+  gray.create(height, width, CV_8U);
+}
+
+bool FrameTracker::init(const VisionParams& p, Mode mode) {
+  p_ = p;
+  mode_ = mode;
+  const int nf = p.detector.max_features;
+  if (!extractor_.init(p) || !matcher_.init(nf, p.matcher)) return false;
+  frames_.resize(static_cast<std::size_t>(p.tracker.history + 1));
+  for (TrackedFrame& f : frames_) f.allocate(nf, p.camera.width, p.camera.height);
+  matches_.assign(static_cast<std::size_t>(nf), Match{});
+  pred_.assign(static_cast<std::size_t>(nf), Feature{});
+  reset();
+  return true;
+}
+
+void FrameTracker::reset() {
+  head_ = -1;
+  kept_ = 0;
+  for (TrackedFrame& f : frames_) f.used = false;
+}
+
+bool FrameTracker::extract(const FrameIn& in, TrackedFrame& f) {
+  f.n = 0;
+  f.time_us = in.time_us;
+  f.pose = in.pose;
+  f.pose_valid = in.pose_valid;
+  f.used = true;
+  if (in.gray == nullptr || in.gray->empty() || in.gray->type() != CV_8UC1 || in.gray->cols != p_.camera.width ||
+      in.gray->rows != p_.camera.height)
+    return false;
+  in.gray->copyTo(f.gray);  // same size and type: reuses the frame's buffer
+  f.n = extractor_.extract(*in.gray, f.feats.data(), static_cast<int>(f.feats.size()));
+  return true;
+}
+
+int FrameTracker::match_pair(const TrackedFrame& a, const TrackedFrame& b, Match* out, int capacity) {
+  return matcher_.match(a.feats.data(), a.n, b.feats.data(), b.n, 0.f, out, capacity);
+}
+
+const TrackedFrame& FrameTracker::frame_back(int back) const {
+  const int nf = static_cast<int>(frames_.size());
+  return frames_[static_cast<std::size_t>((head_ - back + nf) % nf)];
+}
+
+bool FrameTracker::track(const FrameIn& in) {
+  const int nf = static_cast<int>(frames_.size());
+  const int cur_i = (head_ + 1) % nf;
+  TrackedFrame& cur = frames_[static_cast<std::size_t>(cur_i)];
+  if (!extract(in, cur)) {
+    cur.used = false;
+    return false;
+  }
+  // Track against the previous frame inside a search radius.
+  const bool has_prev = head_ >= 0 && frames_[static_cast<std::size_t>(head_)].used;
+  for (int j = 0; j < cur.n; ++j) { cur.prev[j] = -1; cur.track[j] = 0; }
+  if (has_prev) {
+    const TrackedFrame& prev = frames_[static_cast<std::size_t>(head_)];
+    const int nm = matcher_.match(predict_tracks(prev, in.pose, in.pose_valid), prev.n, cur.feats.data(), cur.n,
+                                  p_.matcher.track_radius_px,
+                                  matches_.data(), static_cast<int>(matches_.size()));
+    for (int k = 0; k < nm; ++k) {
+      cur.prev[matches_[k].b] = matches_[k].a;
+      cur.track[matches_[k].b] = prev.track[matches_[k].a] + 1;
+    }
+  }
+  head_ = cur_i;
+  kept_ = std::min(kept_ + 1, nf);
+  return true;
+}
+
+int FrameTracker::select_reference() const {
+  // Oldest past frame with enough continuous tracks and enough baseline (landing: within
+  // tracker.max_baseline_m, so a small top that entered the view since still has tracks).
+  const TrackedFrame& cur = newest();
+  for (int k = kept_ - 1; k >= 1; --k) {
+    const TrackedFrame& ref = frame_back(k);
+    if (!ref.used || !ref.pose_valid) continue;
+    int tracked = 0;
+    for (int j = 0; j < cur.n; ++j) tracked += cur.track[j] >= k ? 1 : 0;
+    if (tracked < p_.tracker.min_tracked) continue;
+    if (!baseline_usable(ref.pose, cur.pose)) continue;
+    return k;
+  }
+  return -1;
+}
+
+int FrameTracker::retry_reference(int back) const {
+  const VehiclePose& cur = newest().pose;
+  for (int k = back - 1; k >= 1; --k) {  // bounded: the history, oldest first
+    const TrackedFrame& ref = frame_back(k);
+    if (!ref.used || !ref.pose_valid) continue;
+    if (scale_from_pose(ref.pose, cur, p_.camera) > p_.ingress.retry_baseline_m) continue;
+    // Tracks reaching `back` frames reach k < back too: min_tracked holds.
+    if (baseline_usable(ref.pose, cur)) return k;
+  }
+  return -1;
+}
+
+int FrameTracker::follow_tracks(int back, Match* out, int capacity) const {
+  const TrackedFrame& cur = newest();
+  int nm = 0;
+  for (int j = 0; j < cur.n && nm < capacity; ++j) {
+    if (cur.track[j] < back) continue;
+    int idx = j;
+    for (int k = 0; k < back && idx >= 0; ++k) idx = frame_back(k).prev[idx];
+    if (idx < 0) continue;
+    out[nm++] = Match{idx, j, 0};
+  }
+  return nm;
+}
+
+// Where the previous frame's features should be in this one, from the pose source's motion
+// between the two exposures: the floor-plane homography for the down camera (the floor is at
+// z = 0 in the world, so its distance is known), the rotation alone for the forward camera
+// (the wall's distance is what vision measures). The tracking radius then only has to cover
+// the prediction error (platform parallax, pose noise), not the vehicle's tilt and travel,
+// which between two frames at 10 Hz move the image further than the radius.
+const Feature* FrameTracker::predict_tracks(const TrackedFrame& prev, const VehiclePose& cur, bool cur_valid) {
+  if (!p_.matcher.predict_motion || !prev.pose_valid || !cur_valid) return prev.feats.data();
+  Eigen::Matrix3d R;
+  Eigen::Vector3d T;
+  relative_motion(prev.pose, cur, p_.camera, R, T);  // X2 = R X1 + T
+  Eigen::Matrix3d H = R;
+  if (mode_ == Mode::kLanding) {
+    const Eigen::Matrix3d Rwc1 = prev.pose.q_wb.toRotationMatrix() * mount_rotation(p_.camera);
+    const double h_m = camera_centre_w(prev.pose, p_.camera).z();
+    if (h_m > 0.05) {
+      const Eigen::Vector3d n1 = -(Rwc1.transpose() * Eigen::Vector3d::UnitZ()) / h_m;  // n1 . X1 = 1 on the floor
+      H = R + T * n1.transpose();
+    }
+  }
+  for (int i = 0; i < prev.n; ++i) {
+    Feature& f = pred_[static_cast<std::size_t>(i)];
+    f = prev.feats[static_cast<std::size_t>(i)];
+    const Point2 a = undistort_normalise(p_.camera, f.x, f.y);
+    const Eigen::Vector3d b = H * Eigen::Vector3d(a.x, a.y, 1.0);
+    if (!(b.z() > 1e-6)) continue;  // not in front of the camera: keep the old position
+    const Point2 q = project_normalised(p_.camera, b.x() / b.z(), b.y() / b.z());
+    if (!std::isfinite(q.x) || !std::isfinite(q.y) || std::fabs(q.x) > 1e5 || std::fabs(q.y) > 1e5) continue;
+    f.x = static_cast<float>(q.x);
+    f.y = static_cast<float>(q.y);
+  }
+  return pred_.data();
+}
+
+bool FrameTracker::baseline_usable(const VehiclePose& ref, const VehiclePose& cur) const {
+  if (mode_ != Mode::kIngress) {
+    const double b_m = scale_from_pose(ref, cur, p_.camera);
+    const double cap_m = p_.tracker.max_baseline_m;
+    return b_m >= p_.tracker.min_baseline_m && (cap_m <= 0 || b_m <= cap_m);
+  }
+  // Forward camera (ingress): split the camera-centre motion along and across the current
+  // optical axis. Only the part across it separates the wall from the room behind the opening.
+  const Eigen::Vector3d dc = camera_centre_w(cur, p_.camera) - camera_centre_w(ref, p_.camera);
+  const Eigen::Vector3d axis = cur.q_wb.toRotationMatrix() * mount_rotation(p_.camera) * Eigen::Vector3d::UnitZ();
+  const double along = std::fabs(dc.dot(axis));
+  const double across = (dc - dc.dot(axis) * axis).norm();
+  return across >= p_.tracker.min_baseline_m && along <= p_.ingress.max_axial_baseline_ratio * across;
+}
+
+}  // namespace vision

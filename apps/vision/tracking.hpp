@@ -1,0 +1,84 @@
+// Feature tracking and reference-frame selection (paper section 3.1), no bus inside.
+//
+// Every processed frame's features are kept in a ring of tracker.history + 1 frames and
+// matched against the previous frame around their pose-predicted positions, so each feature
+// knows for how many frames it has been tracked continuously. The reference for a solve is the
+// oldest kept frame from which at least tracker.min_tracked features have been tracked and
+// whose camera baseline the mode accepts. All buffers are taken in init(); track() does not
+// touch the heap.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "camera_geometry.hpp"
+#include "features.hpp"
+#include "matcher.hpp"
+#include "vision_params.hpp"
+#include "vision_result.hpp"
+
+namespace vision {
+
+// One processed frame: its features, their tracks and the pose at its exposure.
+struct TrackedFrame {
+  std::vector<Feature> feats;
+  std::vector<std::int32_t> prev;   // index in the previous frame, -1 if new
+  std::vector<std::int32_t> track;  // frames tracked continuously before this one
+  int n = 0;
+  std::uint64_t time_us = 0;
+  VehiclePose pose;
+  bool pose_valid = false;
+  bool used = false;
+  cv::Mat gray;  // copy of the frame (correspondence refinement against a later frame)
+  // Start-up: room for max_features features and one width x height image.
+  void allocate(int max_features, int width, int height);
+};
+
+class FrameTracker {
+ public:
+  bool init(const VisionParams& p, Mode mode);
+  // Forgets every kept frame (e.g. after a mode change).
+  void reset();
+  // Features of one image into f, without tracking (explicit pairs). False for an image of
+  // the wrong type or size (f then has no features).
+  bool extract(const FrameIn& in, TrackedFrame& f);
+  // Descriptor matching of two frames without a track history (explicit pairs).
+  int match_pair(const TrackedFrame& a, const TrackedFrame& b, Match* out, int capacity);
+  // Adds the frame as the newest and tracks its features against the previous frame. False
+  // (and the frame not kept) for an unusable image.
+  bool track(const FrameIn& in);
+  const TrackedFrame& newest() const { return frames_[static_cast<std::size_t>(head_)]; }
+  // The kept frame `back` frames before the newest (0: the newest).
+  const TrackedFrame& frame_back(int back) const;
+  // Reference rule: the oldest kept frame with at least min_tracked features tracked from it
+  // to the newest and a baseline baseline_usable accepts. Returns how many frames back it is,
+  // -1 when there is none.
+  int select_reference() const;
+  // Ingress retry reference: the oldest frame younger than `back` within
+  // ingress.retry_baseline_m that baseline_usable accepts; -1 when none.
+  int retry_reference(int back) const;
+  // Correspondences newest <-> `back` frames before it: each continuous track followed back.
+  // Match::a indexes the older frame's features, Match::b the newest's.
+  int follow_tracks(int back, Match* out, int capacity) const;
+
+ private:
+  // Reference-frame rule: enough baseline (ingress: across the optical axis, little along it).
+  bool baseline_usable(const VehiclePose& ref, const VehiclePose& cur) const;
+  // The previous frame's features at their pose-predicted positions (pred_), or the features
+  // themselves when prediction is off or a pose is missing.
+  const Feature* predict_tracks(const TrackedFrame& prev, const VehiclePose& cur, bool cur_valid);
+
+  VisionParams p_;
+  Mode mode_ = Mode::kLanding;
+  FeatureExtractor extractor_;
+  Matcher matcher_;
+  std::vector<TrackedFrame> frames_;  // ring of history + 1 frames
+  int head_ = -1;                     // newest frame
+  int kept_ = 0;                      // frames in the ring
+  std::vector<Match> matches_;        // frame-to-frame tracking
+  std::vector<Feature> pred_;         // previous frame's features moved to where the pose predicts them
+};
+
+}  // namespace vision
