@@ -40,10 +40,10 @@ class FootprintReference {
  public:
   static constexpr int kRing = 16;          // ~1 s of solves: old views age out
   static constexpr double kPercentile = 0.75;
-  // Below this fraction of the reference area the footprint is a fragment. Low on purpose:
-  // stricter gates (0.75, 0.35) rejected most landing_a solves (its big top is often only
-  // partly tracked) and left it 58-80 mm off; 0.2 still rejects landing_c's 6 % fragments
-  // (0.07 x 0.05 m of 0.216 x 0.279). Partly tracked tops above it still bias the aim.
+  // Below this fraction of the reference area the footprint is a fragment. Low on purpose: a
+  // large top is often only partly tracked, and a stricter gate rejects most of its solves;
+  // 0.2 still rejects fragments of a few percent of the top. Partly tracked tops above it
+  // still bias the aim (docs/tuning.md, vision).
   static constexpr double kMinFraction = 0.2;
   void reset() { n_ = 0; head_ = 0; }
   void add(double area_m2);

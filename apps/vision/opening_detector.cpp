@@ -284,8 +284,8 @@ bool OpeningDetector::snap_edge(const cv::Mat& g, bool vertical, bool wall_at_a,
   // above the border's feature-free margin) takes the band too, when its wall end holds a run
   // of textured rows the wall's motion explains: that run is the wall, measured. The depth step
   // alone splits the gap where the residual's mean changes most, which behind a near surface of
-  // middling residual (a crate's face, a table under a window) is the far room above it: seed
-  // 62 run 14 read its bottom edge on the crate's top, 15 cm inside (session 7).
+  // middling residual (a crate's face, a table under a window) is the far room above it, so
+  // the edge would be read on the near surface's top, inside the opening.
   int wall_rows = 0;
   const bool found_band = wall_band(g, vertical, wall_at_a, lo, hi, t0, t1, c0, c1, wall_rows);
   const bool band = found_band && (wall_beside || wall_rows >= kMinOpenSideWallRows);
@@ -293,9 +293,9 @@ bool OpeningDetector::snap_edge(const cv::Mat& g, bool vertical, bool wall_at_a,
   // Across the wall's motion both apply. The depth step is kept when the intensity step it
   // snaps to lies in the band and is about as strong as the band's strongest (the same edge).
   // Past the band it is the room's (a crate's top under a vertical baseline); much weaker,
-  // the split fell on the room's first textured row past a uniform strip behind the edge
-  // (seed 8 run 29): then the band's step is the edge. (The band alone on every such side
-  // widened every campaign opening by ~6 mm: seed 3 and 8 medians 1 -> 7 mm.)
+  // the split fell on the room's first textured row past a uniform strip behind the edge:
+  // then the band's step is the edge. (The band's step on every such side, depth step or not,
+  // reads openings wider: docs/tuning.md, vision.)
   if (use_depth_step && depth_step(g, vertical, wall_at_a, lo, hi, t0, t1, step_at)) {
     int best = std::max(0, step_at - kDepthSnapPx - lo);
     for (int c = best; c <= std::min(hi - lo, step_at + kDepthSnapPx - lo); ++c) best = profile_[c] > profile_[best] ? c : best;
@@ -313,7 +313,7 @@ bool OpeningDetector::snap_edge(const cv::Mat& g, bool vertical, bool wall_at_a,
   // corner), which can be stronger than the wall's edge. In the band: its strongest step. The
   // band ends at the room's first textured row, so what lies beyond is out; what it may hold
   // besides the edge is wall texture the wall's motion could not confirm (a uniform blob's
-  // rim), weaker than the edge (seed 3 run 12 of the 60 cm series: width 0.621 -> 0.606 m).
+  // rim), weaker than the edge.
   if (!band) {
     c0 = 0;
     c1 = hi - lo;
@@ -377,8 +377,8 @@ bool OpeningDetector::row_residuals(const cv::Mat& g, bool vertical, int lo, int
   const int m = hi - lo;
   // The row's own texture along the wall's motion: the current image against itself shifted by
   // half the wall's motion at the side's middle (the room's parallax against the wall is of
-  // that order), either way. (Capping the shift at 8 px made left edges worse in ingress_eval:
-  // 2 -> 13 of 90 views placed > 3 px outside.)
+  // that order), either way. The shift is not capped: a capped shift places more edges outside
+  // the opening (docs/tuning.md, vision).
   const double mid_t = 0.5 * (t0 + t1), mid_c = 0.5 * (lo + hi);
   const double xm = vertical ? mid_c : mid_t, ym = vertical ? mid_t : mid_c;
   const Eigen::Vector3d qm = h_cr_ * Eigen::Vector3d(xm, ym, 1.0);
