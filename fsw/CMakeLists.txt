@@ -14,6 +14,8 @@ add_library(fsw_core STATIC
   src/clock.cpp
   src/event.cpp
   src/table.cpp
+  src/params.cpp
+  src/standard_app.cpp
   src/frame_pool.cpp
   src/worker.cpp
   src/app.cpp

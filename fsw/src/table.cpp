@@ -24,6 +24,16 @@ const char* to_string(ParamType t) {
   return "?";
 }
 
+const char* to_string(TableActivation a) {
+  switch (a) {
+    case TableActivation::kAppDefined: return "written by the app";
+    case TableActivation::kAnyCycle: return "at the start of any cycle";
+    case TableActivation::kWhenDisarmed: return "only while disarmed (held until then)";
+    case TableActivation::kOnGround: return "only on the ground (held until landed)";
+  }
+  return "?";
+}
+
 const char* to_string(TableStatus s) {
   switch (s) {
     case TableStatus::kOk: return "ok";
@@ -153,6 +163,18 @@ TableStatus Table::reject(TableStatus st, const char* src, const char* key, cons
 
 namespace {
 
+// The value an optional key takes when the file does not give it.
+void set_default(const ParamDesc& p, ParamValue& v) {
+  v = ParamValue{};
+  v.b = p.default_value != 0;
+  v.i = static_cast<std::int64_t>(p.default_value);
+  v.f = p.default_value;
+  std::snprintf(v.s, sizeof v.s, "%s", p.default_str ? p.default_str : "");
+  const std::size_t n = p.default_array != nullptr ? p.default_array_len : 0;
+  for (std::size_t k = 0; k < n && k < kTableMaxArray; ++k) v.arr[k] = p.default_array[k];
+  v.len = static_cast<std::uint16_t>(n < kTableMaxArray ? n : kTableMaxArray);
+}
+
 bool is_number(const toml::node& n) { return n.is_integer() || n.is_floating_point(); }
 double as_number(const toml::node& n) {
   if (n.is_integer()) return static_cast<double>(n.as_integer()->get());
@@ -250,11 +272,7 @@ TableStatus Table::load_string(const char* text, const char* src, EventService* 
     const toml::node* node = nv.node();
     if (node == nullptr) {
       if (p.required) return reject(TableStatus::kMissingKey, src, p.key, "required", events, app);
-      v.present = false;
-      v.b = p.default_value != 0;
-      v.i = static_cast<std::int64_t>(p.default_value);
-      v.f = p.default_value;
-      std::snprintf(v.s, sizeof v.s, "%s", p.default_str ? p.default_str : "");
+      set_default(p, v);
       continue;
     }
     v.present = true;
@@ -344,13 +362,7 @@ TableStatus Table::load_string(const char* text, const char* src, EventService* 
 TableStatus Table::load_defaults() {
   TableImage& img = bufs_[1 - active_idx_];
   for (std::size_t i = 0; i < schema_.param_count && i < kTableMaxParams; ++i) {
-    const ParamDesc& p = schema_.params[i];
-    ParamValue& v = img.values_[i];
-    v = ParamValue{};
-    v.b = p.default_value != 0;
-    v.i = static_cast<std::int64_t>(p.default_value);
-    v.f = p.default_value;
-    std::snprintf(v.s, sizeof v.s, "%s", p.default_str ? p.default_str : "");
+    set_default(schema_.params[i], img.values_[i]);
   }
   pending_ = true;
   staged_ = false;
@@ -451,6 +463,16 @@ bool TableCatalog::add(const TableSchema* s) {
   return true;
 }
 
+namespace {
+// The default elements as a TOML array, "[a, b, c]".
+void format_array_default(const ParamDesc& p, char* out, std::size_t cap) {
+  std::size_t at = put(out, cap, 0, "[");
+  const std::size_t n = p.default_array != nullptr ? p.default_array_len : 0;
+  for (std::size_t k = 0; k < n && at < cap; ++k) at = put(out, cap, at, k ? ", %g" : "%g", p.default_array[k]);
+  (void)put(out, cap, at, "]");
+}
+}  // namespace
+
 bool write_tables_markdown(const TableCatalog& cat, const char* path) {
   std::FILE* f = std::fopen(path, "w");
   if (f == nullptr) return false;
@@ -497,7 +519,11 @@ bool write_tables_markdown(const TableCatalog& cat, const char* path) {
   for (std::size_t i = 0; i < n; ++i) {
     const TableSchema& s = *order[i];
     std::fprintf(f, "\n## %s (`tables/%s`)\n\n%s\n\n", s.name, s.file, s.description);
-    std::fprintf(f, "| key | type | unit | range | required | default | description |\n| --- | --- | --- | --- | --- | --- | --- |\n");
+    std::fprintf(f, "A ground table is activated %s", to_string(s.activation));
+    std::fprintf(f, s.activation == TableActivation::kAppDefined ? ".\n\n"
+                                                                 : "; one that changes a start-up-only key is refused.\n\n");
+    std::fprintf(f, "| key | type | unit | range | required | default | start-up only | description |\n"
+                    "| --- | --- | --- | --- | --- | --- | --- | --- |\n");
     for (std::size_t k = 0; k < s.param_count; ++k) {
       const ParamDesc& p = s.params[k];
       char range[64] = "-";
@@ -518,12 +544,14 @@ bool write_tables_markdown(const TableCatalog& cat, const char* path) {
           std::snprintf(def, sizeof def, "\"%s\"", p.default_str ? p.default_str : "");
         } else if (p.type == ParamType::kBool) {
           std::snprintf(def, sizeof def, "%s", p.default_value != 0 ? "true" : "false");
+        } else if (p.type == ParamType::kFloatArray || p.type == ParamType::kIntArray) {
+          format_array_default(p, def, sizeof def);
         } else {
           std::snprintf(def, sizeof def, "%g", p.default_value);
         }
       }
-      std::fprintf(f, "| `%s` | %s | %s | %s | %s | %s | %s |\n", p.key, type, (p.unit && p.unit[0]) ? p.unit : "-", range,
-                   p.required ? "yes" : "no", def, p.description);
+      std::fprintf(f, "| `%s` | %s | %s | %s | %s | %s | %s | %s |\n", p.key, type, (p.unit && p.unit[0]) ? p.unit : "-",
+                   range, p.required ? "yes" : "no", def, p.startup_only ? "yes" : "-", p.description);
     }
     if (s.rule_count > 0) {
       std::fprintf(f, "\nCross-field rules:\n\n");

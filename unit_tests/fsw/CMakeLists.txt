@@ -23,3 +23,4 @@ fsw_add_cpputest(NAME fsw_table_service_tests SOURCES test_table_service.cpp LIB
 add_test(NAME docs_match_the_code
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_generated_docs.sh ${CMAKE_SOURCE_DIR} $<TARGET_FILE:fsw_dict>)
 set_tests_properties(docs_match_the_code PROPERTIES TIMEOUT 60)
+fsw_add_cpputest(NAME fsw_standard_app_tests SOURCES test_standard_app.cpp LIBS fsw_core TIMEOUT 60)

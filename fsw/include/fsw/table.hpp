@@ -43,6 +43,12 @@ struct ParamDesc {
   const char* default_str = "";
   std::uint16_t min_len = 1;  // arrays: allowed element counts
   std::uint16_t max_len = 1;
+  // A start-up-only parameter sizes memory, a pipe or a device at init: a ground table that
+  // changes it is refused by fsw::StandardApp (restart to change it).
+  bool startup_only = false;
+  // Optional arrays: the default elements (default_array_len of them; nullptr: none).
+  const double* default_array = nullptr;
+  std::uint16_t default_array_len = 0;
 };
 
 struct ParamValue {
@@ -64,6 +70,16 @@ struct CrossRule {
   bool (*check)(const TableImage& t, char* msg, std::size_t msg_cap) = nullptr;
 };
 
+// When a validated ground table may replace the active one. fsw::StandardApp applies the
+// policy its schema states; kAppDefined marks an app that still writes its own safe point.
+enum class TableActivation : std::uint8_t {
+  kAppDefined = 0,  // the app's own code decides (apps not on fsw::StandardApp)
+  kAnyCycle,        // at the start of the app's next cycle
+  kWhenDisarmed,    // held while the app reports armed(), taken at the first disarmed cycle
+  kOnGround,        // held while the app reports !on_ground(), taken at the first cycle on the ground
+};
+const char* to_string(TableActivation a);
+
 struct TableSchema {
   const char* name = "";         // e.g. "heartbeat"
   const char* file = "";         // default file under tables/, e.g. "heartbeat.toml"
@@ -72,6 +88,7 @@ struct TableSchema {
   std::size_t param_count = 0;
   const CrossRule* rules = nullptr;
   std::size_t rule_count = 0;
+  TableActivation activation = TableActivation::kAppDefined;
 };
 
 // The values of one table, indexed like schema.params.
