@@ -7,48 +7,35 @@
 
 namespace camera {
 
-CameraApp::CameraApp() : fsw::App("camera"), table_(kTableSchema) {}
-
-void CameraApp::register_tables(fsw::TableCatalog& cat) const { (void)cat.add(&kTableSchema); }
-void CameraApp::register_messages(fsw::MessageDictionary& dict) const { camera::register_messages(dict); }
-
 void CameraApp::on_reset_counters() {
   const std::uint32_t present = hk_.camera_present;
   hk_ = HkPkt{};
   hk_.camera_present = present;
 }
 
-fsw::Status CameraApp::init(fsw::AppContext& ctx) {
-  set_command_mid(kCmdMid);
-  if (ctx.sb->create_pipe("CAM_CMD", 8, cmd_pipe_) != fsw::SbStatus::kOk) return fsw::Status::kError;
-  if (ctx.sb->subscribe(cmd_pipe_, kCmdMid, 8) != fsw::SbStatus::kOk) return fsw::Status::kError;
+fsw::Status CameraApp::start(fsw::AppContext& ctx) {
   // Every pose sample (100 Hz) is kept so the exposure can be bracketed.
   if (ctx.sb->create_pipe("CAM_POSE", 16, pose_pipe_) != fsw::SbStatus::kOk) return fsw::Status::kError;
   if (ctx.sb->subscribe(pose_pipe_, pose::kPoseStateMid, 16) != fsw::SbStatus::kOk) return fsw::Status::kError;
-  char path[160];
-  if (!table_path(kTableSchema.file, path, sizeof path) || table_.load(path, ctx.events, name()) != fsw::TableStatus::kOk)
-    return fsw::Status::kError;
-  (void)table_.activate();
-  if (!params_from_table(table_.active(), params_)) return fsw::Status::kError;
-  cam_ = params_.forward ? ctx.devices.forward_camera : ctx.devices.down_camera;
+  cam_ = params().forward ? ctx.devices.forward_camera : ctx.devices.down_camera;
   hk_.camera_present = cam_ != nullptr ? 1 : 0;
   if (cam_ == nullptr) {
     // Keep running: HK says so and the vision app simply gets no frames.
     event(kEvtNoCamera, fsw::EventType::kError, "no %s camera attached: no frames will be published",
-          params_.forward ? "forward" : "down");
-  } else if (cam_->width() != params_.width || cam_->height() != params_.height) {
+          params().forward ? "forward" : "down");
+  } else if (cam_->width() != params().width || cam_->height() != params().height) {
     event(kEvtSizeMismatch, fsw::EventType::kError, "camera %ux%u != table %lldx%lld", cam_->width(), cam_->height(),
-          static_cast<long long>(params_.width), static_cast<long long>(params_.height));
+          static_cast<long long>(params().width), static_cast<long long>(params().height));
     cam_ = nullptr;
     hk_.camera_present = 0;
   }
-  if (ctx.frames == nullptr || ctx.frames->width() != params_.width || ctx.frames->height() != params_.height) {
+  if (ctx.frames == nullptr || ctx.frames->width() != params().width || ctx.frames->height() != params().height) {
     event(kEvtSizeMismatch, fsw::EventType::kError, "frame pool missing or not %lldx%lld",
-          static_cast<long long>(params_.width), static_cast<long long>(params_.height));
+          static_cast<long long>(params().width), static_cast<long long>(params().height));
     return fsw::Status::kError;
   }
-  event(kEvtInit, fsw::EventType::kInfo, "initialized: source %s, %s mount, %lldx%lld, fx %.1f", params_.source,
-        params_.mount, static_cast<long long>(params_.width), static_cast<long long>(params_.height), params_.fx);
+  event(kEvtInit, fsw::EventType::kInfo, "initialized: source %s, %s mount, %lldx%lld, fx %.1f", params().source,
+        params().mount, static_cast<long long>(params().width), static_cast<long long>(params().height), params().fx);
   return fsw::Status::kOk;
 }
 
@@ -67,7 +54,7 @@ void CameraApp::drain_poses() {
 
 std::uint32_t CameraApp::frame_tolerance_us() const {
   // Half a camera frame: see RateGate.
-  return params_.rate_hz > 0 ? static_cast<std::uint32_t>(0.5e6 / params_.rate_hz) : 0u;
+  return params().rate_hz > 0 ? static_cast<std::uint32_t>(0.5e6 / params().rate_hz) : 0u;
 }
 
 std::size_t CameraApp::command_length(std::uint8_t fc) const {
@@ -84,13 +71,13 @@ bool CameraApp::handle_command(std::uint8_t fc, const void* packet, std::size_t 
     return false;
   }
   event(kEvtDemand, fsw::EventType::kInfo, "consumer %u takes %s%u us frames%s", c.consumer,
-        c.period_us == 0 ? "no " : "", c.period_us, params_.grab_on_demand ? "" : " (every frame grabbed: grab_on_demand off)");
+        c.period_us == 0 ? "no " : "", c.period_us, params().grab_on_demand ? "" : " (every frame grabbed: grab_on_demand off)");
   return true;
 }
 
 void CameraApp::grab(std::uint64_t now_us) {
   if (cam_ == nullptr) return;
-  if (params_.grab_on_demand && !demand_.due(now_us)) {
+  if (params().grab_on_demand && !demand_.due(now_us)) {
     // Nobody takes this frame: leave it in the source (a sim camera then never renders it).
     hk_.frames_not_demanded++;
     not_grabbed_since_last_++;
@@ -137,7 +124,7 @@ void CameraApp::grab(std::uint64_t now_us) {
 void CameraApp::announce_ready(std::uint64_t now_us) {
   for (int i = 0; i < PendingFrames::kCapacity && !pending_.empty(); ++i) {
     const PendingFrame& f = pending_.oldest();
-    if (!frame_pose_ready(poses_, f.meta.exposure_mid_us, now_us, static_cast<std::uint64_t>(params_.pose_wait_us)))
+    if (!frame_pose_ready(poses_, f.meta.exposure_mid_us, now_us, static_cast<std::uint64_t>(params().pose_wait_us)))
       break;
     announce_oldest(now_us);
   }
@@ -151,7 +138,7 @@ void CameraApp::announce_oldest(std::uint64_t now_us) {
     hk_.grab_errors++;
     return;
   }
-  const PoseAt p = poses_.at(f.meta.exposure_mid_us, static_cast<std::uint64_t>(params_.pose_max_gap_us));
+  const PoseAt p = poses_.at(f.meta.exposure_mid_us, static_cast<std::uint64_t>(params().pose_max_gap_us));
   fsw::init_tlm(frame_, kFrameMid);
   fsw::set_timestamp_us(&frame_, now_us);
   frame_.handle = f.handle;
@@ -161,7 +148,7 @@ void CameraApp::announce_oldest(std::uint64_t now_us) {
   frame_.width = f.meta.width;
   frame_.height = f.meta.height;
   frame_.flags = (p.valid ? kFramePoseValid : 0u) | (p.extrapolated ? kFramePoseExtrap : 0u) |
-                 (params_.forward ? kFrameForward : 0u);
+                 (params().forward ? kFrameForward : 0u);
   std::memcpy(frame_.position_m, p.position_m, sizeof frame_.position_m);
   std::memcpy(frame_.quat_wxyz, p.quat_wxyz, sizeof frame_.quat_wxyz);
   if (p.extrapolated) hk_.frames_pose_nearest++;
@@ -173,20 +160,10 @@ void CameraApp::announce_oldest(std::uint64_t now_us) {
   hk_.frames_published++;
 }
 
-void CameraApp::cycle(std::uint64_t now_us) {
-  if (table_.activate()) {
-    Params p;
-    // Size and mount are start-up properties (frame pool, device); the rest applies now.
-    if (params_from_table(table_.active(), p) && p.width == params_.width && p.height == params_.height) {
-      params_ = p;
-      event(kEvtTableActivated, fsw::EventType::kInfo, "table activated, crc 0x%08X", table_.crc());
-    }
-  }
-  process_commands(cmd_pipe_);
+void CameraApp::step(std::uint64_t now_us) {
   drain_poses();
   grab(now_us);
   announce_ready(now_us);
-  if (++cycles_ % 30 == 0) publish_hk(now_us);
 }
 
 void CameraApp::publish_hk(std::uint64_t now_us) {
@@ -198,7 +175,7 @@ void CameraApp::publish_hk(std::uint64_t now_us) {
   std::memcpy(reinterpret_cast<std::uint8_t*>(&hk_) + off, reinterpret_cast<const std::uint8_t*>(&c) + off,
               sizeof(HkPkt) - off);
   fsw::set_timestamp_us(&hk_, now_us);
-  fill_hk_common(hk_.common, table_.crc());
+  fill_hk_common(hk_.common, table().crc());
   (void)ctx_->sb->publish(&hk_, sizeof hk_);
 }
 

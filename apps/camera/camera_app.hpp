@@ -9,8 +9,7 @@
 #include "camera_logic.hpp"
 #include "camera_msgs.hpp"
 #include "camera_table.hpp"
-#include "fsw/app.hpp"
-#include "fsw/table.hpp"
+#include "fsw/standard_app.hpp"
 
 namespace camera {
 
@@ -22,17 +21,16 @@ enum EventId : std::uint16_t {
   kEvtPoolFull = 14,
   kEvtNoPose = 15,
   kEvtSizeMismatch = 16,
-  kEvtTableActivated = 17,
   kEvtDemand = 18,
 };
 
-class CameraApp final : public fsw::App {
+class CameraApp final : public fsw::ParamApp<Params> {
  public:
-  CameraApp();
-  void register_messages(fsw::MessageDictionary& dict) const override;
-  void register_tables(fsw::TableCatalog& cat) const override;
-  fsw::Status init(fsw::AppContext& ctx) override;
-  void cycle(std::uint64_t now_us) override;
+  static constexpr std::uint32_t kHkEveryCycles = 30;  // 1 Hz at the 30 Hz slot
+
+  CameraApp() : ParamApp("camera", {kTableSchema, kCmdMid, "CAM_CMD", 8, kHkEveryCycles}) {}
+  void register_messages(fsw::MessageDictionary& dict) const override { camera::register_messages(dict); }
+  void register_tables(fsw::TableCatalog& cat) const override { (void)cat.add(&kTableSchema); }
   const HkPkt& hk() const { return hk_; }
 
  protected:
@@ -41,15 +39,18 @@ class CameraApp final : public fsw::App {
   bool handle_command(std::uint8_t fc, const void* packet, std::size_t len) override;
 
  private:
+  // Size, source, device and mount are start-up only (frame pool, device choice): a table
+  // changing them is refused by the base; the rest is read per frame.
+  void apply_params(const Params&, const Params*) override {}
+  fsw::Status start(fsw::AppContext& ctx) override;
+  void step(std::uint64_t now_us) override;
+  void publish_hk(std::uint64_t now_us) override;
   void drain_poses();
   void grab(std::uint64_t now_us);
   void announce_ready(std::uint64_t now_us);   // pending frames whose pose is ready, oldest first
   void announce_oldest(std::uint64_t now_us);  // pool publish + CAMERA.FRAME with the pose at exposure
   std::uint32_t frame_tolerance_us() const;
-  void publish_hk(std::uint64_t now_us);
 
-  fsw::Table table_;
-  Params params_;
   PoseInterpolator poses_;
   FrameDemand demand_;
   PendingFrames pending_;
@@ -57,10 +58,9 @@ class CameraApp final : public fsw::App {
   // is not a drop.
   std::uint32_t not_grabbed_since_last_ = 0;
   fsw::dev::CameraSource* cam_ = nullptr;
-  fsw::PipeId cmd_pipe_ = fsw::kInvalidPipe, pose_pipe_ = fsw::kInvalidPipe;
+  fsw::PipeId pose_pipe_ = fsw::kInvalidPipe;
   std::uint32_t last_source_seq_ = 0;
   bool have_seq_ = false;
-  std::uint32_t cycles_ = 0;
   HkPkt hk_{};
   FramePkt frame_{};
 };

@@ -8,33 +8,7 @@
 namespace camera {
 namespace {
 
-const fsw::ParamDesc kParams[] = {
-    {"source", fsw::ParamType::kString, "", 1, 15, true, "frame source: sim | v4l2 | replay"},
-    {"device", fsw::ParamType::kString, "", 1, 63, false, "V4L2 device path", 0, "/dev/video0"},
-    {"replay_path", fsw::ParamType::kString, "", 0, 95, false, "replay frame log (source = replay)", 0, ""},
-    {"width", fsw::ParamType::kInt, "px", 64, 2048, true, "image width"},
-    {"height", fsw::ParamType::kInt, "px", 64, 2048, true, "image height"},
-    {"exposure_us", fsw::ParamType::kInt, "us", 10, 100000, true, "exposure time requested from the driver"},
-    {"rate_hz", fsw::ParamType::kFloat, "Hz", 1, 120, true, "frame rate the schedule runs the app at"},
-    {"fx", fsw::ParamType::kFloat, "px", 10, 10000, true, "focal length x"},
-    {"fy", fsw::ParamType::kFloat, "px", 10, 10000, true, "focal length y"},
-    {"cx", fsw::ParamType::kFloat, "px", 0, 2048, true, "principal point x (pixel centres at integers)"},
-    {"cy", fsw::ParamType::kFloat, "px", 0, 2048, true, "principal point y"},
-    {"k1", fsw::ParamType::kFloat, "", -1, 1, true, "radial distortion r^2"},
-    {"k2", fsw::ParamType::kFloat, "", -1, 1, true, "radial distortion r^4"},
-    {"mount", fsw::ParamType::kString, "", 1, 15, true, "down | forward | custom"},
-    {"mount_rpy_deg", fsw::ParamType::kFloatArray, "deg", -180, 180, false,
-     "custom mount: camera-to-body rotation, roll pitch yaw (ZYX), applied to the down mount", 0, "", 3, 3},
-    {"lever_arm_m", fsw::ParamType::kFloatArray, "m", -1, 1, true, "camera centre in body frame (FLU)", 0, "", 3, 3},
-    {"pose_max_gap_us", fsw::ParamType::kInt, "us", 1000, 1000000, true,
-     "widest POSE.STATE bracket the exposure pose may be interpolated across"},
-    {"pose_wait_us", fsw::ParamType::kInt, "us", 0, 200000, false,
-     "longest a grabbed frame waits after its exposure for a pose state past it before it goes out with the nearest "
-     "older state (0: at once); at least the pose latency plus one pose period",
-     60000},
-    {"grab_on_demand", fsw::ParamType::kBool, "", 0, 0, false,
-     "grab only frames a registered consumer is due for (SIL: frames nobody takes are never rendered)", 0},
-};
+const fsw::ParamDesc kParams[] = {FSW_PARAM_DESCS(CAMERA_PARAMS)};
 
 bool rule_source(const fsw::TableImage& t, char* msg, std::size_t cap) {
   const char* s = t.get_string("source");
@@ -70,7 +44,8 @@ const fsw::CrossRule kRules[] = {
 
 const fsw::TableSchema kTableSchema = {"camera", "camera.toml",
                                        "Camera app: frame source, device keys, intrinsics and mount.", kParams,
-                                       std::size(kParams), kRules, std::size(kRules)};
+                                       std::size(kParams), kRules, std::size(kRules),
+                                       fsw::TableActivation::kAnyCycle};
 
 bool mount_rotation(const char* mount, const double rpy[3], double r[9]) {
   static const double kDown[9] = {0, -1, 0, -1, 0, 0, 0, 0, -1};
@@ -95,29 +70,12 @@ bool mount_rotation(const char* mount, const double rpy[3], double r[9]) {
   return true;
 }
 
-bool params_from_table(const fsw::TableImage& t, Params& o) {
-  if (t.index_of("fx") < 0 || t.index_of("lever_arm_m") < 0) return false;
-  std::snprintf(o.source, sizeof o.source, "%s", t.get_string("source"));
-  std::snprintf(o.device, sizeof o.device, "%s", t.get_string("device"));
-  std::snprintf(o.replay_path, sizeof o.replay_path, "%s", t.get_string("replay_path"));
-  std::snprintf(o.mount, sizeof o.mount, "%s", t.get_string("mount"));
-  o.width = t.get_int("width", o.width);
-  o.height = t.get_int("height", o.height);
-  o.exposure_us = t.get_int("exposure_us", o.exposure_us);
-  o.rate_hz = t.get_float("rate_hz", o.rate_hz);
-  o.fx = t.get_float("fx", o.fx);
-  o.fy = t.get_float("fy", o.fy);
-  o.cx = t.get_float("cx", o.cx);
-  o.cy = t.get_float("cy", o.cy);
-  o.k1 = t.get_float("k1", o.k1);
-  o.k2 = t.get_float("k2", o.k2);
-  o.pose_max_gap_us = t.get_int("pose_max_gap_us", o.pose_max_gap_us);
-  o.pose_wait_us = t.get_int("pose_wait_us", o.pose_wait_us);
-  o.grab_on_demand = t.get_bool("grab_on_demand", false);
-  if (t.get_array("mount_rpy_deg", o.mount_rpy_deg, 3) != 3) {
-    o.mount_rpy_deg[0] = o.mount_rpy_deg[1] = o.mount_rpy_deg[2] = 0;
+FSW_PARAM_READER(TableParams, CAMERA_PARAMS)
+
+bool read_params(const fsw::TableImage& t, Params& o) {
+  if (!read_params(t, static_cast<TableParams&>(o)) || o.lever_arm_m_count != 3 || o.mount_rpy_deg_count != 3) {
+    return false;
   }
-  if (t.get_array("lever_arm_m", o.lever_arm_m, 3) != 3) return false;
   o.forward = std::strcmp(o.mount, "forward") == 0;
   return mount_rotation(o.mount, o.mount_rpy_deg, o.r_cb);
 }

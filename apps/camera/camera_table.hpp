@@ -1,33 +1,58 @@
-// Camera table schema (tables/camera.toml): source, device keys, intrinsics and mount.
-// The vision app reads the same table (read-only) so both agree on the camera model.
+// Camera parameters (tables/camera.toml): declared once, here. The vision app reads the same
+// table (read-only) so both agree on the camera model.
 #pragma once
 
 #include <cstdint>
 
-#include "fsw/table.hpp"
+#include "fsw/params.hpp"
 
 namespace camera {
 
-struct Params {
-  char source[16] = "sim";          // "sim" | "v4l2" | "replay"
-  char device[64] = "/dev/video0";  // v4l2 device path
-  char replay_path[96] = "";        // replay: frame log
-  std::int64_t width = 640, height = 480;
-  std::int64_t exposure_us = 4000;
-  double rate_hz = 30.0;
-  double fx = 420, fy = 420, cx = 319.5, cy = 239.5, k1 = 0, k2 = 0;
-  char mount[16] = "down";          // "down" | "forward" | "custom" (uses mount_rpy_deg)
-  double mount_rpy_deg[3] = {0, 0, 0};  // custom camera-to-body rotation, ZYX roll/pitch/yaw
-  double lever_arm_m[3] = {0, 0, -0.05};  // camera centre in body frame
-  std::int64_t pose_max_gap_us = 50000;   // pose bracket wider than this: frame has no pose
-  std::int64_t pose_wait_us = 60000;      // a frame waits this long past exposure for a later pose
-  bool grab_on_demand = false;      // grab only frames a consumer (CAMERA.SET_DEMAND) is due for
-  bool forward = false;             // derived: mount == "forward"
-  double r_cb[9] = {0, -1, 0, -1, 0, 0, 0, 0, -1};  // derived camera-to-body rotation
+// name, [type,] unit, min, max, default, flags, description. The calibration of the fitted
+// camera (size, intrinsics, mount, lever arm) is required: a default would fly a wrong model.
+#define CAMERA_PARAMS(F, I, B, S, A)                                                                     \
+  S(source, 1, 15, "sim", fsw::kRequired | fsw::kStartupOnly, "frame source: sim | v4l2 | replay")       \
+  S(device, 1, 63, "/dev/video0", fsw::kStartupOnly, "V4L2 device path")                                \
+  S(replay_path, 0, 63, "", fsw::kStartupOnly, "replay frame log (source = replay)")                    \
+  I(width, std::int64_t, "px", 64, 2048, 640, fsw::kRequired | fsw::kStartupOnly, "image width")         \
+  I(height, std::int64_t, "px", 64, 2048, 480, fsw::kRequired | fsw::kStartupOnly, "image height")       \
+  I(exposure_us, std::int64_t, "us", 10, 100000, 4000, fsw::kStartupOnly,                                \
+    "exposure time requested from the driver")                                                          \
+  F(rate_hz, "Hz", 1, 120, 30.0, fsw::kTunable, "frame rate the schedule runs the app at")              \
+  F(fx, "px", 10, 10000, 420.0, fsw::kRequired, "focal length x")                                       \
+  F(fy, "px", 10, 10000, 420.0, fsw::kRequired, "focal length y")                                       \
+  F(cx, "px", 0, 2048, 319.5, fsw::kRequired, "principal point x (pixel centres at integers)")          \
+  F(cy, "px", 0, 2048, 239.5, fsw::kRequired, "principal point y")                                      \
+  F(k1, "", -1, 1, 0.0, fsw::kRequired, "radial distortion r^2")                                        \
+  F(k2, "", -1, 1, 0.0, fsw::kRequired, "radial distortion r^4")                                        \
+  S(mount, 1, 15, "down", fsw::kRequired | fsw::kStartupOnly, "down | forward | custom")                 \
+  A(mount_rpy_deg, double, "deg", -180, 180, 3, 3, (0.0, 0.0, 0.0), fsw::kTunable,                      \
+    "custom mount: camera-to-body rotation, roll pitch yaw (ZYX), applied to the down mount")           \
+  A(lever_arm_m, double, "m", -1, 1, 3, 3, (0.0, 0.0, -0.05), fsw::kRequired,                           \
+    "camera centre in body frame (FLU)")                                                                \
+  I(pose_max_gap_us, std::int64_t, "us", 1000, 1000000, 50000, fsw::kTunable,                           \
+    "widest POSE.STATE bracket the exposure pose may be interpolated across")                          \
+  I(pose_wait_us, std::int64_t, "us", 0, 200000, 60000, fsw::kTunable,                                  \
+    "longest a grabbed frame waits after its exposure for a pose state past it before it goes out "    \
+    "with the nearest older state (0: at once); at least the pose latency plus one pose period")       \
+  B(grab_on_demand, false, fsw::kTunable,                                                               \
+    "grab only frames a registered consumer is due for (SIL: frames nobody takes are never rendered)")
+
+struct TableParams {
+  FSW_PARAM_FIELDS(CAMERA_PARAMS)
+};
+
+// The table's values and what follows from them.
+struct Params : TableParams {
+  bool forward = false;                              // mount == "forward"
+  double r_cb[9] = {0, -1, 0, -1, 0, 0, 0, 0, -1};  // camera-to-body rotation of the mount
 };
 
 extern const fsw::TableSchema kTableSchema;
-bool params_from_table(const fsw::TableImage& t, Params& out);
+bool read_params(const fsw::TableImage& t, TableParams& out);
+// The table's values plus the derived mount; false if the mount is unknown.
+bool read_params(const fsw::TableImage& t, Params& out);
+inline bool params_from_table(const fsw::TableImage& t, Params& out) { return read_params(t, out); }
 // Camera-to-body rotation for a named mount (conventions.md) or roll/pitch/yaw in degrees.
 bool mount_rotation(const char* mount, const double rpy_deg[3], double r_cb[9]);
 

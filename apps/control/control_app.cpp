@@ -36,8 +36,6 @@ const fsw::FieldDesc kHkFields[] = {
 };
 }  // namespace
 
-ControlApp::ControlApp() : fsw::App("control"), table_(kControlTableSchema) {}
-
 std::unique_ptr<fsw::App> make_control_app() { return std::unique_ptr<fsw::App>(new ControlApp()); }
 
 void ControlApp::register_messages(fsw::MessageDictionary& d) const {
@@ -50,30 +48,20 @@ void ControlApp::register_messages(fsw::MessageDictionary& d) const {
           kHkFields);
 }
 
-void ControlApp::register_tables(fsw::TableCatalog& cat) const { cat.add(&kControlTableSchema); }
-
-fsw::Status ControlApp::init(fsw::AppContext& ctx) {
-  char path[256];
-  if (!table_path(kControlTableSchema.file, path, sizeof path)) return fsw::Status::kError;
-  if (table_.load(path, ctx.events, name()) != fsw::TableStatus::kOk || !table_.activate()) return fsw::Status::kError;
-  params_ = read_params(table_.active());
-  pid_.set_gains(params_.gains);
+fsw::Status ControlApp::start(fsw::AppContext& ctx) {
   fsw::SoftwareBus& sb = *ctx.sb;
-  if (sb.create_pipe("CTL_CMD", 8, cmd_pipe_) != fsw::SbStatus::kOk ||
-      sb.subscribe(cmd_pipe_, kControlCmdMid, 8) != fsw::SbStatus::kOk ||
-      sb.create_pipe("CTL_IN", 4, in_pipe_) != fsw::SbStatus::kOk ||
+  if (sb.create_pipe("CTL_IN", 4, in_pipe_) != fsw::SbStatus::kOk ||
       sb.subscribe_latest(in_pipe_, pose::kPoseStateMid) != fsw::SbStatus::kOk ||
       sb.subscribe_latest(in_pipe_, autonomy::kAutonomyStatusMid) != fsw::SbStatus::kOk) {
     return fsw::Status::kError;
   }
-  set_command_mid(kControlCmdMid);
   fsw::init_tlm(out_, kControlOutputMid);
   fsw::init_tlm(hk_, kControlHkMid);
   if (ctx.devices.attitude == nullptr) {
     event(kEvCtlSink, fsw::EventType::kError, "no attitude sink in this configuration");
   }
   event(kEvCtlStarted, fsw::EventType::kInfo, "control started: hover %.2f N, tilt %.2f rad", pid_.hover_thrust_n(),
-        params_.gains.max_tilt_rad);
+        params().max_tilt_rad);
   return fsw::Status::kOk;
 }
 
@@ -139,7 +127,7 @@ void ControlApp::drive_motor_switch(bool enable) {
 }
 
 OutputMode ControlApp::compute(std::uint64_t now_us, fsw::dev::AttitudeCommand& cmd) {
-  const bool sp_fresh = have_sp_ && now_us - sp_rx_us_ <= params_.setpoint_timeout_us;
+  const bool sp_fresh = have_sp_ && now_us - sp_rx_us_ <= params().setpoint_timeout_us;
   if (have_sp_ && !sp_fresh) ++hk_.stale_inputs;
   const bool motors = sp_fresh ? (sp_flags_ & autonomy::kStMotorsEnabled) != 0 : (last_mode_ != OutputMode::kOff);
   cmd = fsw::dev::AttitudeCommand{};
@@ -161,7 +149,7 @@ OutputMode ControlApp::compute(std::uint64_t now_us, fsw::dev::AttitudeCommand& 
   // Flying without a usable pose or without a fresh setpoint: level, slightly below hover,
   // so the vehicle settles down instead of drifting off at altitude.
   was_position_ = false;
-  cmd = pid_.blind_descent(now_us, state_.yaw_rad, params_.blind_hover_fraction);
+  cmd = pid_.blind_descent(now_us, state_.yaw_rad, params().blind_hover_fraction);
   ++hk_.blind_cycles;
   return OutputMode::kBlind;
 }
@@ -188,23 +176,13 @@ void ControlApp::publish(std::uint64_t now_us, OutputMode mode, const fsw::dev::
   ctx_->sb->publish(&out_, sizeof out_);
 }
 
-// Safe point for a ground-activated table: the start of a cycle, before any output is formed.
-void ControlApp::activate_pending_table() {
-  if (!table_.activate()) return;
-  params_ = read_params(table_.active());
-  pid_.set_gains(params_.gains);
-  event(kEvCtlTable, fsw::EventType::kInfo, "table activated, crc 0x%08X", table_.crc());
-}
-
-void ControlApp::cycle(std::uint64_t now_us) {
-  process_commands(cmd_pipe_);
-  activate_pending_table();
+void ControlApp::step(std::uint64_t now_us) {
   read_inputs(now_us);
   fsw::dev::AttitudeCommand cmd;
   const OutputMode mode = compute(now_us, cmd);
   if (mode != last_mode_ && mode == OutputMode::kBlind) {
     event(kEvCtlBlind, fsw::EventType::kError, "flying blind: level at %.0f%% hover thrust",
-          params_.blind_hover_fraction * 100.0);
+          params().blind_hover_fraction * 100.0);
   }
   drive_motor_switch(mode != OutputMode::kOff);
   fsw::dev::DevStatus st = fsw::dev::DevStatus::kNotOpen;
@@ -219,12 +197,12 @@ void ControlApp::cycle(std::uint64_t now_us) {
   publish(now_us, mode, cmd, st);
   last_mode_ = mode;
   last_cycle_us_ = now_us;
-  if (now_us >= next_hk_us_) {
-    fill_hk_common(hk_.common, table_.crc());
-    fsw::set_timestamp_us(&hk_, now_us);
-    ctx_->sb->publish(&hk_, sizeof hk_);
-    next_hk_us_ = now_us + params_.hk_period_us;
-  }
+}
+
+void ControlApp::publish_hk(std::uint64_t now_us) {
+  fill_hk_common(hk_.common, table().crc());
+  fsw::set_timestamp_us(&hk_, now_us);
+  ctx_->sb->publish(&hk_, sizeof hk_);
 }
 
 }  // namespace control

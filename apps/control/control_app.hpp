@@ -6,34 +6,34 @@
 
 #include "control_msgs.hpp"
 #include "control_table.hpp"
-#include "fsw/app.hpp"
+#include "fsw/standard_app.hpp"
 #include "position_controller.hpp"
 
 namespace control {
 
-class ControlApp final : public fsw::App {
+class ControlApp final : public fsw::ParamApp<ControlParams> {
  public:
-  ControlApp();
+  ControlApp() : ParamApp("control", {kControlTableSchema, kControlCmdMid, "CTL_CMD"}) {}
   void register_messages(fsw::MessageDictionary& dict) const override;
-  void register_tables(fsw::TableCatalog& cat) const override;
-  fsw::Status init(fsw::AppContext& ctx) override;
-  void cycle(std::uint64_t now_us) override;
+  void register_tables(fsw::TableCatalog& cat) const override { (void)cat.add(&kControlTableSchema); }
+  const PositionController& controller() const { return pid_; }
 
  protected:
   void on_reset_counters() override;
 
  private:
+  // New gains bumplessly (PositionController::set_gains rescales the integrator).
+  void apply_params(const ControlParams& p, const ControlParams*) override { pid_.set_gains(p); }
+  fsw::Status start(fsw::AppContext& ctx) override;
+  void step(std::uint64_t now_us) override;
+  void publish_hk(std::uint64_t now_us) override;
   void read_inputs(std::uint64_t cycle_us);
-  void activate_pending_table();
   void drive_motor_switch(bool enable);
   OutputMode compute(std::uint64_t now_us, fsw::dev::AttitudeCommand& cmd);
   void publish(std::uint64_t now_us, OutputMode mode, const fsw::dev::AttitudeCommand& cmd,
                fsw::dev::DevStatus sink_st);
 
-  fsw::Table table_;
-  ControlParams params_;
   PositionController pid_;
-  fsw::PipeId cmd_pipe_ = fsw::kInvalidPipe;
   fsw::PipeId in_pipe_ = fsw::kInvalidPipe;
   // Latest inputs.
   bool have_state_ = false, state_valid_ = false;
@@ -48,7 +48,6 @@ class ControlApp final : public fsw::App {
   OutputMode last_mode_ = OutputMode::kOff;
   ControlOutputPkt out_{};
   ControlHkPkt hk_{};
-  std::uint64_t next_hk_us_ = 0;
   alignas(8) std::uint8_t rx_[fsw::kMaxPacketSize];
 };
 

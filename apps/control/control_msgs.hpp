@@ -63,7 +63,6 @@ enum ControlEventId : std::uint16_t {
   kEvCtlMotor = 12,
   kEvCtlBlind = 13,
   kEvCtlStale = 14,
-  kEvCtlTable = 15,
 };
 
 }  // namespace control

@@ -16,6 +16,16 @@ double wrap_pi(double a) {
   return a;
 }
 
+void PositionController::set_gains(const ControlGains& g) {
+  const double ki_old[3] = {g_.ki_xy, g_.ki_xy, g_.ki_z};
+  const double ki_new[3] = {g.ki_xy, g.ki_xy, g.ki_z};
+  for (int i = 0; i < 3; ++i) {
+    if (ki_new[i] == ki_old[i]) continue;
+    integ_[i] = ki_new[i] > 0 ? integ_[i] * ki_old[i] / ki_new[i] : 0.0;
+  }
+  g_ = g;
+}
+
 void PositionController::reset(const ControlInput& in) {
   for (int i = 0; i < 3; ++i) {
     tracked_m_[i] = in.position_m[i];
@@ -32,7 +42,7 @@ void PositionController::slew_setpoint(const Setpoint& sp, double dt_s, double v
   // The tracked setpoint is a point mass with bounded speed and acceleration that brakes
   // into the target, so the PID sees a trajectory it can follow (velocity and acceleration
   // are fed forward) instead of a step.
-  const double a_max = g_.slew_decel_mps2;
+  const double a_max = g_.slew_accel_mps2;
   const double dx = sp.position_m[0] - tracked_m_[0];
   const double dy = sp.position_m[1] - tracked_m_[1];
   const double dist = std::sqrt(dx * dx + dy * dy);

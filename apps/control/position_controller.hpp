@@ -8,41 +8,10 @@
 
 #include <cstdint>
 
+#include "control_params.hpp"
 #include "fsw/devices.hpp"
 
 namespace control {
-
-struct ControlGains {
-  double kp_xy = 4.0;         // (m/s^2) per m
-  double ki_xy = 0.6;         // (m/s^2) per (m s)
-  double kd_xy = 4.0;         // (m/s^2) per (m/s)
-  // Lateral gains while the setpoint asks for a precise hold (ingress through a wall opening;
-  // 0: kp_xy / kd_xy). The table's loop (2 rad/s) lets gusts swing the vehicle +-50 mm, p95
-  // 70 mm in transit (gusty seed 21); at 8 / 5.6 (2.8 rad/s, damping 1) p95 29 mm.
-  double kp_xy_precise = 0;
-  double kd_xy_precise = 0;
-  double kp_z = 4.0;
-  double ki_z = 1.0;
-  double kd_z = 3.2;
-  double i_limit_xy_mps2 = 1.5;   // integrator contribution clamp
-  double i_limit_z_mps2 = 3.0;
-  // Lateral integrator zone: integrate only while the horizontal tracking error is inside
-  // it. The integrator is there for a steady push (wind, trim); integrating the transient of
-  // a move winds it up and the vehicle overshoots and creeps back for seconds (it put a
-  // landing_c touchdown 18 mm off the estimate with 12 mm of gear margin).
-  double i_zone_xy_m = 0.15;  // > the P-only offset of a 0.5 m/s^2 push (0.125 m at kp 4)
-  double max_tilt_rad = 0.35;
-  double thrust_min_n = 1.0;
-  double thrust_max_n = 24.0;
-  double mass_kg = 1.2;
-  double gravity_mps2 = 9.80665;
-  double max_speed_xy_mps = 1.0;  // setpoint slew limit
-  double max_speed_z_mps = 0.6;
-  double slew_decel_mps2 = 1.0;   // tracked setpoint accel/brake limit (no overshoot)
-  double max_accel_up_mps2 = 5.0;    // vertical demand clamp (before thrust limits)
-  double max_accel_down_mps2 = 9.0;  // near free fall: the final drop must be able to unload the rotors
-  double max_yaw_rate_radps = 1.0;
-};
 
 struct ControlInput {
   std::uint64_t time_us = 0;
@@ -71,7 +40,10 @@ struct ControlDiag {
 class PositionController {
  public:
   explicit PositionController(const ControlGains& g = ControlGains{}) : g_(g) {}
-  void set_gains(const ControlGains& g) { g_ = g; }
+  // New gains, bumpless: where an integral gain changes, the stored integral is rescaled so
+  // the integrator's contribution (ki * integral, m/s^2) is the same before and after; a zero
+  // gain clears it. Everything else takes effect at the next step.
+  void set_gains(const ControlGains& g);
   const ControlGains& gains() const { return g_; }
 
   // Start tracking from the vehicle's present state: slewed setpoint = current position,

@@ -46,69 +46,43 @@ void register_messages(fsw::MessageDictionary& dict) {
                    "Change the beat label", kLabel, 1);
 }
 
-HeartbeatApp::HeartbeatApp() : fsw::App("heartbeat"), table_(kTableSchema) {}
+void HeartbeatApp::apply_params(const Params& p, const Params*) {
+  logic_.configure(p);
+  set_hk_every_cycles(static_cast<std::uint32_t>(p.hk_divisor));
+}
 
-void HeartbeatApp::register_messages(fsw::MessageDictionary& dict) const { heartbeat::register_messages(dict); }
-void HeartbeatApp::register_tables(fsw::TableCatalog& cat) const { (void)cat.add(&kTableSchema); }
-
-fsw::Status HeartbeatApp::init(fsw::AppContext& ctx) {
-  set_command_mid(kCmdMid);
-  if (ctx.sb->create_pipe("HB_CMD", 8, cmd_pipe_) != fsw::SbStatus::kOk) return fsw::Status::kError;
-  if (ctx.sb->subscribe(cmd_pipe_, kCmdMid, 8) != fsw::SbStatus::kOk) return fsw::Status::kError;
-  char path[160];
-  if (!table_path(kTableSchema.file, path, sizeof path)) return fsw::Status::kError;
-  // A bad start-up table means the app cannot run safely: fail init (the executive reports
-  // it and schedules the rest).
-  if (table_.load(path, ctx.events, name()) != fsw::TableStatus::kOk) return fsw::Status::kError;
-  activate_pending_table();
+fsw::Status HeartbeatApp::start(fsw::AppContext&) {
+  // The example app reports its start-up table the way the base reports a ground one.
+  event(fsw::kEvtTableActivated, fsw::EventType::kInfo, "table activated, crc 0x%08X", table().crc());
   event(kEvtInit, fsw::EventType::kInfo, "initialized, %.3g Hz, beat every %lld cycle(s), table crc 0x%08X",
-        logic_.params().nominal_rate_hz, static_cast<long long>(logic_.params().beat_divisor), table_.crc());
+        params().nominal_rate_hz, static_cast<long long>(params().beat_divisor), table().crc());
   return fsw::Status::kOk;
 }
 
-void HeartbeatApp::activate_pending_table() {
-  // The safe point: between cycles, so a cycle never sees half a table.
-  if (!table_.activate()) return;
-  Params p;
-  if (!params_from_table(table_.active(), p)) return;
-  logic_.configure(p);
-  event(kEvtTableActivated, fsw::EventType::kInfo, "table activated, crc 0x%08X", table_.crc());
-}
-
-void HeartbeatApp::cycle(std::uint64_t now_us) {
-  activate_pending_table();
-  process_commands(cmd_pipe_);
+void HeartbeatApp::step(std::uint64_t now_us) {
   const StepResult r = logic_.step(now_us);
-  if (r.late) {
-    event(kEvtLate, fsw::EventType::kError, "late cycle: %u us since the previous one", r.interval_us);
-  }
-  if (r.beat) publish_beat(now_us, r);
-  if (r.send_hk) publish_hk(now_us);
-}
-
-void HeartbeatApp::publish_beat(std::uint64_t now_us, const StepResult& r) {
+  if (r.late) event(kEvtLate, fsw::EventType::kError, "late cycle: %u us since the previous one", r.interval_us);
+  if (!r.beat) return;
   fsw::init_tlm(beat_, kBeatMid);
   fsw::set_timestamp_us(&beat_, now_us);
   beat_.beat_number = logic_.beats();
   beat_.interval_us = r.interval_us;
   std::snprintf(beat_.label, sizeof beat_.label, "%s", logic_.params().label);
   (void)ctx_->sb->publish(&beat_, sizeof beat_);
-  if (logic_.params().beat_events) {
-    event(kEvtBeat, fsw::EventType::kInfo, "%s beat %u", logic_.params().label, logic_.beats());
-  }
+  if (logic_.params().beat_events) event(kEvtBeat, fsw::EventType::kInfo, "%s beat %u", logic_.params().label, logic_.beats());
 }
 
 void HeartbeatApp::publish_hk(std::uint64_t now_us) {
   fsw::init_tlm(hk_, kHkMid);
   fsw::set_timestamp_us(&hk_, now_us);
-  fill_hk_common(hk_.common, table_.crc());
+  fill_hk_common(hk_.common, table().crc());
   hk_.cycles = logic_.cycles();
   hk_.beats = logic_.beats();
   hk_.late_cycles = logic_.late_cycles();
   hk_.last_interval_us = logic_.last_interval_us();
   hk_.max_interval_us = logic_.max_interval_us();
-  hk_.table_loads = table_.load_count();
-  hk_.table_rejects = table_.reject_count();
+  hk_.table_loads = table().load_count();
+  hk_.table_rejects = table().reject_count();
   (void)ctx_->sb->publish(&hk_, sizeof hk_);
 }
 
@@ -138,13 +112,13 @@ bool HeartbeatApp::handle_command(std::uint8_t fc, const void* packet, std::size
       char path[160];
       if (!table_path(c.file, path, sizeof path)) return false;
       // Parsing allocates (toml++): acceptable for a ground-commanded maintenance action.
-      if (table_.load(path, ctx_->events, name()) != fsw::TableStatus::kOk) return false;
+      if (mutable_table().load(path, ctx_->events, name()) != fsw::TableStatus::kOk) return false;
       return true;
     }
     case kFcDumpTable: {
       DumpTableCmd c;
       std::memcpy(&c, packet, sizeof c);
-      if (!arg_string(c.path, sizeof c.path) || !table_.dump(c.path)) {
+      if (!arg_string(c.path, sizeof c.path) || !table().dump(c.path)) {
         event(kEvtTableDumpFailed, fsw::EventType::kError, "dump table failed");
         return false;
       }

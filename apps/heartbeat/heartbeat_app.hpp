@@ -1,11 +1,10 @@
-// Heartbeat app shell: wires HeartbeatLogic to the bus, its table and the schedule.
-// Copy this folder to start a new app (see docs/app_guide.md).
+// Heartbeat app shell: wires HeartbeatLogic to the bus, its table and the schedule on the
+// standard app base. Copy this folder to start a new app (see docs/app_guide.md).
 #pragma once
 
 #include <memory>
 
-#include "fsw/app.hpp"
-#include "fsw/table.hpp"
+#include "fsw/standard_app.hpp"
 #include "heartbeat_logic.hpp"
 #include "heartbeat_msgs.hpp"
 
@@ -15,23 +14,18 @@ enum EventId : std::uint16_t {
   kEvtInit = 10,
   kEvtBeat = 11,
   kEvtLate = 12,
-  kEvtTableActivated = 13,
   kEvtTableLoadFailed = 14,
   kEvtTableDumped = 15,
   kEvtTableDumpFailed = 16,
   kEvtLabel = 17,
 };
 
-class HeartbeatApp final : public fsw::App {
+class HeartbeatApp final : public fsw::ParamApp<Params> {
  public:
-  HeartbeatApp();
-  void register_messages(fsw::MessageDictionary& dict) const override;
-  void register_tables(fsw::TableCatalog& cat) const override;
-  fsw::Status init(fsw::AppContext& ctx) override;
-  void cycle(std::uint64_t now_us) override;
-
+  HeartbeatApp() : ParamApp("heartbeat", {kTableSchema, kCmdMid, "HB_CMD"}) {}
+  void register_messages(fsw::MessageDictionary& dict) const override { heartbeat::register_messages(dict); }
+  void register_tables(fsw::TableCatalog& cat) const override { (void)cat.add(&kTableSchema); }
   const HeartbeatLogic& logic() const { return logic_; }
-  const fsw::Table& table() const { return table_; }
 
  protected:
   std::size_t command_length(std::uint8_t fc) const override;
@@ -39,13 +33,12 @@ class HeartbeatApp final : public fsw::App {
   void on_reset_counters() override { logic_.reset_counters(); }
 
  private:
-  void activate_pending_table();
-  void publish_hk(std::uint64_t now_us);
-  void publish_beat(std::uint64_t now_us, const StepResult& r);
+  void apply_params(const Params& p, const Params* previous) override;
+  fsw::Status start(fsw::AppContext& ctx) override;
+  void step(std::uint64_t now_us) override;
+  void publish_hk(std::uint64_t now_us) override;
 
   HeartbeatLogic logic_;
-  fsw::Table table_;
-  fsw::PipeId cmd_pipe_ = fsw::kInvalidPipe;
   HkPacket hk_{};
   BeatPacket beat_{};
 };

@@ -24,7 +24,6 @@ StepResult HeartbeatLogic::step(std::uint64_t now_us) {
   prev_us_ = now_us;
   ++cycles_;
   r.beat = (cycles_ % static_cast<std::uint32_t>(params_.beat_divisor)) == 0;
-  r.send_hk = (cycles_ % static_cast<std::uint32_t>(params_.hk_divisor)) == 0;
   if (r.beat) ++beats_;
   return r;
 }

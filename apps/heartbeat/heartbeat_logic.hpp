@@ -1,5 +1,5 @@
-// Heartbeat logic: no bus, no OS. Counts cycles, decides when to beat and to send
-// housekeeping, and checks that cycles arrive at the expected interval.
+// Heartbeat logic: no bus, no OS. Counts cycles, decides when to beat, and checks that cycles
+// arrive at the expected interval.
 #pragma once
 
 #include <cstdint>
@@ -10,7 +10,6 @@ namespace heartbeat {
 
 struct StepResult {
   bool beat = false;
-  bool send_hk = false;
   bool late = false;              // this cycle came later than the tolerance allows
   std::uint32_t interval_us = 0;  // since the previous cycle (0 on the first)
 };

@@ -1,26 +1,29 @@
-// Heartbeat table schema (tables/heartbeat.toml) and its typed view.
+// Heartbeat parameters (tables/heartbeat.toml): declared once, here.
 #pragma once
 
 #include <cstdint>
 
-#include "fsw/table.hpp"
+#include "fsw/params.hpp"
 #include "heartbeat_msgs.hpp"
 
 namespace heartbeat {
 
+// name, [type,] unit, min, max, default, flags, description
+#define HEARTBEAT_PARAMS(F, I, B, S, A)                                                              \
+  F(nominal_rate_hz, "Hz", 0.1, 200.0, 1.0, fsw::kTunable,                                           \
+    "rate at which the schedule runs the app; sets the expected cycle interval")                     \
+  F(late_tolerance, "", 0.0, 1.0, 0.2, fsw::kTunable,                                                \
+    "a cycle later than (1 + tolerance) / rate after the previous one counts as late")               \
+  I(beat_divisor, std::int64_t, "cycles", 1, 1000, 1, fsw::kTunable, "publish a beat every N cycles") \
+  I(hk_divisor, std::int64_t, "cycles", 1, 1000, 1, fsw::kTunable, "publish housekeeping every N cycles") \
+  S(label, 1, kLabelMax - 1, "heartbeat", fsw::kTunable, "text carried in every beat")                          \
+  B(beat_events, true, fsw::kTunable, "raise an INFO event on every beat")
+
 struct Params {
-  double nominal_rate_hz = 1.0;   // rate the schedule runs the app at
-  double late_tolerance = 0.2;    // fraction of the period a cycle may be late
-  std::int64_t beat_divisor = 1;  // a beat every N cycles
-  std::int64_t hk_divisor = 1;    // housekeeping every N cycles
-  char label[kLabelMax] = "heartbeat";
-  bool beat_events = true;        // INFO event on every beat
+  FSW_PARAM_FIELDS(HEARTBEAT_PARAMS)
 };
 
 extern const fsw::TableSchema kTableSchema;
-
-// Copy the validated table into the typed view. Returns false if a key is missing from the
-// schema (a programming error caught by the unit tests).
-bool params_from_table(const fsw::TableImage& t, Params& out);
+bool read_params(const fsw::TableImage& t, Params& out);
 
 }  // namespace heartbeat

@@ -5,8 +5,7 @@
 
 #include <memory>
 
-#include "fsw/app.hpp"
-#include "fsw/table.hpp"
+#include "fsw/standard_app.hpp"
 #include "log_store.hpp"
 #include "logger_msgs.hpp"
 #include "logger_table.hpp"
@@ -14,13 +13,11 @@
 
 namespace logger {
 
-class LoggerApp final : public fsw::App {
+class LoggerApp final : public fsw::ParamApp<Params> {
  public:
-  LoggerApp();
-  void register_messages(fsw::MessageDictionary& dict) const override;
-  void register_tables(fsw::TableCatalog& cat) const override;
-  fsw::Status init(fsw::AppContext& ctx) override;
-  void cycle(std::uint64_t now_us) override;
+  LoggerApp() : ParamApp("logger", {kTableSchema, kCmdMid, "LOG_CMD"}) {}
+  void register_messages(fsw::MessageDictionary& dict) const override { logger::register_messages(dict); }
+  void register_tables(fsw::TableCatalog& cat) const override { (void)cat.add(&kTableSchema); }
   void shutdown() override { store_.close(); }
 
   const LogStore& store() const { return store_; }
@@ -32,17 +29,19 @@ class LoggerApp final : public fsw::App {
   void on_reset_counters() override;
 
  private:
+  // What to record, how often and whether to record at all can change in flight; the store
+  // and the data pipe cannot (their keys are start-up only).
+  void apply_params(const Params& p, const Params* previous) override;
+  fsw::Status start(fsw::AppContext& ctx) override;
+  void step(std::uint64_t now_us) override;
+  void publish_hk(std::uint64_t now_us) override;
   void drain_telemetry();
   void record_frame();
-  void take_ground_table();  // a ground-activated table, at the start of a cycle
-  void publish_hk(std::uint64_t now_us);
+  std::uint64_t total_bytes_cap() const { return static_cast<std::uint64_t>(params().max_total_mb) << 20; }
 
-  fsw::Table table_;
-  Params params_{};
   RecordPolicy policy_;
   LogStore store_;
   char session_[64] = {0};
-  fsw::PipeId cmd_pipe_ = fsw::kInvalidPipe;
   fsw::PipeId data_pipe_ = fsw::kInvalidPipe;
   fsw::PipeId pose_pipe_ = fsw::kInvalidPipe;
   bool recording_ = false;
@@ -52,7 +51,6 @@ class LoggerApp final : public fsw::App {
   std::uint32_t frames_missed_ = 0;
   std::uint32_t pipe_errors_ = 0;
   std::uint32_t last_write_errors_ = 0;
-  std::uint64_t next_hk_us_ = 0;
   alignas(8) std::uint8_t pkt_buf_[fsw::kMaxPacketSize];
   HkPacket hk_{};
 };

@@ -43,8 +43,7 @@ enum EventId : std::uint16_t {
   kEvtWriteError = 12,
   kEvtStarted = 13,
   kEvtStopped = 14,
-  kEvtTableActivated = 15,  // a ground-activated table taken at the cycle start
-  kEvtTableRefused = 16,    // a ground-activated table that changes what only start-up sets
+  kEvtTableActivated = 15,  // what a ground table changed (the base reports the activation itself)
 };
 
 void register_messages(fsw::MessageDictionary& dict);

@@ -29,8 +29,6 @@ const fsw::FieldDesc kHkFields[] = {
 
 }  // namespace
 
-PoseApp::PoseApp() : fsw::App("pose"), table_(kPoseTableSchema) {}
-
 std::unique_ptr<fsw::App> make_pose_app() { return std::unique_ptr<fsw::App>(new PoseApp()); }
 
 void PoseApp::register_messages(fsw::MessageDictionary& d) const {
@@ -42,22 +40,7 @@ void PoseApp::register_messages(fsw::MessageDictionary& d) const {
   fsw::add_message(d, "POSE.HK", kPoseHkMid, fsw::MsgKind::kTelemetry, 0, sizeof(PoseHkPkt), "pose housekeeping", kHkFields);
 }
 
-void PoseApp::register_tables(fsw::TableCatalog& cat) const { cat.add(&kPoseTableSchema); }
-
-fsw::Status PoseApp::init(fsw::AppContext& ctx) {
-  char path[256];
-  if (!table_path(kPoseTableSchema.file, path, sizeof path)) return fsw::Status::kError;
-  if (table_.load(path, ctx.events, name()) != fsw::TableStatus::kOk || !table_.activate()) {
-    event(kEvPoseTable, fsw::EventType::kError, "pose table rejected: %s", table_.last_error());
-    return fsw::Status::kError;
-  }
-  params_ = read_params(table_.active());
-  monitor_.configure(params_.monitor);
-  if (ctx.sb->create_pipe("POSE_CMD", 8, cmd_pipe_) != fsw::SbStatus::kOk ||
-      ctx.sb->subscribe(cmd_pipe_, kPoseCmdMid, 8) != fsw::SbStatus::kOk) {
-    return fsw::Status::kError;
-  }
-  set_command_mid(kPoseCmdMid);
+fsw::Status PoseApp::start(fsw::AppContext& ctx) {
   fsw::init_tlm(state_pkt_, kPoseStateMid);
   fsw::init_tlm(hk_, kPoseHkMid);
   if (ctx.devices.pose == nullptr) {
@@ -65,7 +48,7 @@ fsw::Status PoseApp::init(fsw::AppContext& ctx) {
     event(kEvPoseSourceError, fsw::EventType::kError, "no pose source in this configuration");
   }
   event(kEvPoseStarted, fsw::EventType::kInfo, "pose started: stale %llu us, jump gate %.1f m/s",
-        static_cast<unsigned long long>(params_.monitor.stale_timeout_us), params_.monitor.max_speed_mps);
+        static_cast<unsigned long long>(params().stale_timeout_us), params().max_speed_mps);
   return fsw::Status::kOk;
 }
 
@@ -127,7 +110,7 @@ void PoseApp::publish_state() {
 
 void PoseApp::publish_hk(std::uint64_t now_us) {
   const PoseMonitorCounters& c = monitor_.counters();
-  fill_hk_common(hk_.common, table_.crc());
+  fill_hk_common(hk_.common, table().crc());
   hk_.state_flags = state_pkt_.flags;
   hk_.samples_accepted = c.accepted;
   hk_.samples_rejected_jump = c.rejected_jump;
@@ -139,37 +122,18 @@ void PoseApp::publish_hk(std::uint64_t now_us) {
   ctx_->sb->publish(&hk_, sizeof(hk_));
 }
 
-// Safe point for a ground-activated table: the start of a cycle, before this cycle's sample,
-// so one sample is never judged half by the old gates and half by the new. Every pose key is
-// read per sample or per cycle (none sizes a buffer or a pipe), so none is start-up only; the
-// monitor keeps its state (seed, velocity filter, stale timer) and its counters across it.
-void PoseApp::activate_pending_table() {
-  if (!table_.pending()) return;
-  if (!table_.activate()) return;
-  params_ = read_params(table_.active());
-  monitor_.configure(params_.monitor);
-  event(kEvPoseTable, fsw::EventType::kInfo, "table activated, crc 0x%08X: stale %llu us, jump gate %.1f m/s",
-        table_.crc(), static_cast<unsigned long long>(params_.monitor.stale_timeout_us), params_.monitor.max_speed_mps);
-}
-
-void PoseApp::cycle(std::uint64_t now_us) {
-  activate_pending_table();
-  process_commands(cmd_pipe_);
+void PoseApp::step(std::uint64_t now_us) {
   const bool was_valid = monitor_.state().valid;
   poll_source();
   if (monitor_.tick(now_us)) {
     event(kEvPoseStale, fsw::EventType::kError, "pose stale: no sample for %llu us",
-          static_cast<unsigned long long>(params_.monitor.stale_timeout_us));
+          static_cast<unsigned long long>(params().stale_timeout_us));
   } else if (!was_valid && monitor_.state().valid && have_published_) {
     event(kEvPoseRecovered, fsw::EventType::kInfo, "pose valid again");
   }
   if (monitor_.counters().accepted > 0) {
     publish_state();
     have_published_ = true;
-  }
-  if (now_us >= next_hk_us_) {
-    publish_hk(now_us);
-    next_hk_us_ = now_us + params_.hk_period_us;
   }
 }
 

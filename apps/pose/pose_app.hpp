@@ -3,41 +3,36 @@
 
 #include <memory>
 
-#include "fsw/app.hpp"
+#include "fsw/standard_app.hpp"
 #include "pose_monitor.hpp"
 #include "pose_msgs.hpp"
 #include "pose_table.hpp"
 
 namespace pose {
 
-class PoseApp final : public fsw::App {
+class PoseApp final : public fsw::ParamApp<PoseParams> {
  public:
-  PoseApp();
+  PoseApp() : ParamApp("pose", {kPoseTableSchema, kPoseCmdMid, "POSE_CMD"}) {}
   void register_messages(fsw::MessageDictionary& dict) const override;
-  void register_tables(fsw::TableCatalog& cat) const override;
-  fsw::Status init(fsw::AppContext& ctx) override;
-  void cycle(std::uint64_t now_us) override;
-
+  void register_tables(fsw::TableCatalog& cat) const override { (void)cat.add(&kPoseTableSchema); }
   const PoseMonitor& monitor() const { return monitor_; }
-  const fsw::Table& table() const { return table_; }
-  const PoseParams& params() const { return params_; }
 
  protected:
   void on_reset_counters() override;
 
  private:
-  void activate_pending_table();
+  // New gates judge the next sample; the monitor keeps its state (seed, velocity filter,
+  // stale timer) and its counters across a new table.
+  void apply_params(const PoseParams& p, const PoseParams*) override { monitor_.configure(p); }
+  fsw::Status start(fsw::AppContext& ctx) override;
+  void step(std::uint64_t now_us) override;
+  void publish_hk(std::uint64_t now_us) override;
   void poll_source();
   void publish_state();
-  void publish_hk(std::uint64_t now_us);
 
-  fsw::Table table_;
-  PoseParams params_;
   PoseMonitor monitor_;
-  fsw::PipeId cmd_pipe_ = fsw::kInvalidPipe;
   VehicleStatePkt state_pkt_{};
   PoseHkPkt hk_{};
-  std::uint64_t next_hk_us_ = 0;
   std::uint32_t source_errors_ = 0;
   fsw::dev::DevStatus last_source_status_ = fsw::dev::DevStatus::kOk;
   bool have_published_ = false;

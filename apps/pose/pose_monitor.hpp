@@ -7,19 +7,10 @@
 #include <cstdint>
 
 #include "fsw/devices.hpp"
+#include "pose_params.hpp"
 
 namespace pose {
 
-struct PoseMonitorConfig {
-  std::uint64_t stale_timeout_us = 50000;  // no accepted sample for this long -> stale
-  double max_speed_mps = 6.0;              // fastest plausible vehicle speed (jump gate)
-  double jump_margin_m = 0.05;             // allowance for noise/latency on top of speed*dt
-  double max_rate_radps = 10.0;            // fastest plausible attitude rate (jump gate)
-  double jump_margin_rad = 0.1;
-  std::uint32_t reacquire_count = 5;       // consecutive consistent rejected samples -> re-seed
-  double velocity_tau_s = 0.03;            // first-order filter on differenced velocity
-  double quat_norm_tol = 0.05;             // |q| must be within 1 +- tol
-};
 
 enum class PoseVerdict : std::uint8_t {
   kAccepted = 0,

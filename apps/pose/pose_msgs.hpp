@@ -62,7 +62,6 @@ enum PoseEventId : std::uint16_t {
   kEvPoseInvalid = 14,
   kEvPoseSourceError = 15,
   kEvPoseRecovered = 16,
-  kEvPoseTable = 17,
 };
 
 struct PoseNoArgCmd {

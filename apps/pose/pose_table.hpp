@@ -1,18 +1,12 @@
-// pose table schema (tables/pose.toml) and its typed view.
+// pose table schema (tables/pose.toml), from the declarations in pose_params.hpp.
 #pragma once
 
 #include "fsw/table.hpp"
-#include "pose_monitor.hpp"
+#include "pose_params.hpp"
 
 namespace pose {
 
 extern const fsw::TableSchema kPoseTableSchema;
-
-struct PoseParams {
-  PoseMonitorConfig monitor;
-  std::uint64_t hk_period_us = 1000000;
-};
-
-PoseParams read_params(const fsw::TableImage& t);
+bool read_params(const fsw::TableImage& t, PoseParams& out);
 
 }  // namespace pose

@@ -1,5 +1,6 @@
 #include "touchdown_app.hpp"
 
+#include <cstdio>
 #include <cstring>
 
 #include "apps/autonomy/autonomy_msgs.hpp"
@@ -30,8 +31,6 @@ const fsw::FieldDesc kHkFields[] = {
 };
 }  // namespace
 
-TouchdownApp::TouchdownApp() : fsw::App("touchdown"), table_(kTouchdownTableSchema) {}
-
 std::unique_ptr<fsw::App> make_touchdown_app() { return std::unique_ptr<fsw::App>(new TouchdownApp()); }
 
 void TouchdownApp::register_messages(fsw::MessageDictionary& d) const {
@@ -44,26 +43,18 @@ void TouchdownApp::register_messages(fsw::MessageDictionary& d) const {
           "touchdown housekeeping", kHkFields);
 }
 
-void TouchdownApp::register_tables(fsw::TableCatalog& cat) const { cat.add(&kTouchdownTableSchema); }
+bool TouchdownApp::params_valid(const TouchdownParams& p, char* why, std::size_t cap) const {
+  if (TouchdownDetector::config_valid(p)) return true;
+  std::snprintf(why, cap, "touchdown detector parameters inconsistent");
+  return false;
+}
 
-fsw::Status TouchdownApp::init(fsw::AppContext& ctx) {
-  char path[256];
-  if (!table_path(kTouchdownTableSchema.file, path, sizeof path)) return fsw::Status::kError;
-  if (table_.load(path, ctx.events, name()) != fsw::TableStatus::kOk || !table_.activate()) return fsw::Status::kError;
-  params_ = read_params(table_.active());
-  if (!TouchdownDetector::config_valid(params_.detector)) {
-    event(kEvTdTable, fsw::EventType::kError, "touchdown detector parameters inconsistent");
-    return fsw::Status::kError;
-  }
-  det_.configure(params_.detector);
+fsw::Status TouchdownApp::start(fsw::AppContext& ctx) {
   fsw::SoftwareBus& sb = *ctx.sb;
-  if (sb.create_pipe("TD_CMD", 8, cmd_pipe_) != fsw::SbStatus::kOk ||
-      sb.subscribe(cmd_pipe_, kTouchdownCmdMid, 8) != fsw::SbStatus::kOk ||
-      sb.create_pipe("TD_IN", 2, in_pipe_) != fsw::SbStatus::kOk ||
+  if (sb.create_pipe("TD_IN", 2, in_pipe_) != fsw::SbStatus::kOk ||
       sb.subscribe_latest(in_pipe_, autonomy::kAutonomyStatusMid) != fsw::SbStatus::kOk) {
     return fsw::Status::kError;
   }
-  set_command_mid(kTouchdownCmdMid);
   fsw::init_tlm(status_, kTouchdownStatusMid);
   fsw::init_tlm(hk_, kTouchdownHkMid);
   if (ctx.devices.imu == nullptr) {
@@ -73,7 +64,7 @@ fsw::Status TouchdownApp::init(fsw::AppContext& ctx) {
     event(kEvTdCutFailed, fsw::EventType::kError, "no motor switch in this configuration");
   }
   event(kEvTdStarted, fsw::EventType::kInfo, "touchdown started: impulse %.1f m/s^2, jerk %.0f m/s^3",
-        params_.detector.impulse_mps2, params_.detector.jerk_mps3);
+        params().impulse_mps2, params().jerk_mps3);
   return fsw::Status::kOk;
 }
 
@@ -106,25 +97,7 @@ void TouchdownApp::cut_motors() {
   }
 }
 
-// Safe point for a ground-activated table: only while disarmed, so the detector's baseline
-// and persistence state never change under a descent in progress.
-void TouchdownApp::activate_pending_table() {
-  if (det_.status().armed || !table_.pending()) return;
-  const TouchdownParams next = read_params(table_.pending_image());
-  if (!TouchdownDetector::config_valid(next.detector)) {
-    event(kEvTdTable, fsw::EventType::kError, "staged touchdown table inconsistent; kept the active one");
-    table_.discard_pending();
-    return;
-  }
-  if (!table_.activate()) return;
-  params_ = next;
-  det_.configure(params_.detector);
-  event(kEvTdTable, fsw::EventType::kInfo, "table activated, crc 0x%08X", table_.crc());
-}
-
-void TouchdownApp::cycle(std::uint64_t now_us) {
-  process_commands(cmd_pipe_);
-  activate_pending_table();
+void TouchdownApp::step(std::uint64_t now_us) {
   read_arming();
   if (arm_request_ && !det_.status().armed) {
     det_.arm();
@@ -145,7 +118,7 @@ void TouchdownApp::cycle(std::uint64_t now_us) {
   hk_.imu_samples += static_cast<std::uint32_t>(n);
   if (det_.status().armed) {
     silent_cycles_ = (n == 0) ? silent_cycles_ + 1 : 0;
-    if (silent_cycles_ == params_.imu_silent_cycles) {
+    if (silent_cycles_ == params().imu_silent_cycles) {
       ++hk_.no_imu_cycles;
       event(kEvTdNoImu, fsw::EventType::kError, "armed but IMU silent for %u cycles", silent_cycles_);
     }
@@ -170,12 +143,12 @@ void TouchdownApp::cycle(std::uint64_t now_us) {
   status_.peak_rise_mps2 = static_cast<float>(ds.peak_rise_mps2);
   fsw::set_timestamp_us(&status_, now_us);
   ctx_->sb->publish(&status_, sizeof status_);
-  if (now_us >= next_hk_us_) {
-    fill_hk_common(hk_.common, table_.crc());
-    fsw::set_timestamp_us(&hk_, now_us);
-    ctx_->sb->publish(&hk_, sizeof hk_);
-    next_hk_us_ = now_us + params_.hk_period_us;
-  }
+}
+
+void TouchdownApp::publish_hk(std::uint64_t now_us) {
+  fill_hk_common(hk_.common, table().crc());
+  fsw::set_timestamp_us(&hk_, now_us);
+  ctx_->sb->publish(&hk_, sizeof hk_);
 }
 
 }  // namespace touchdown

@@ -4,36 +4,38 @@
 
 #include <memory>
 
-#include "fsw/app.hpp"
+#include "fsw/standard_app.hpp"
 #include "touchdown_detector.hpp"
 #include "touchdown_msgs.hpp"
 #include "touchdown_table.hpp"
 
 namespace touchdown {
 
-class TouchdownApp final : public fsw::App {
+class TouchdownApp final : public fsw::ParamApp<TouchdownParams> {
  public:
   static constexpr std::size_t kImuBatch = 64;  // > 2 kHz / 200 Hz with margin
 
-  TouchdownApp();
+  TouchdownApp() : ParamApp("touchdown", {kTouchdownTableSchema, kTouchdownCmdMid, "TD_CMD"}) {}
   void register_messages(fsw::MessageDictionary& dict) const override;
-  void register_tables(fsw::TableCatalog& cat) const override;
-  fsw::Status init(fsw::AppContext& ctx) override;
-  void cycle(std::uint64_t now_us) override;
+  void register_tables(fsw::TableCatalog& cat) const override { (void)cat.add(&kTouchdownTableSchema); }
   const TouchdownDetector& detector() const { return det_; }
 
  protected:
   void on_reset_counters() override;
 
  private:
+  // The table is only taken while disarmed (TableActivation::kWhenDisarmed), so the
+  // detector's baseline and persistence never change under a descent in progress.
+  bool armed() const override { return det_.status().armed; }
+  bool params_valid(const TouchdownParams& p, char* why, std::size_t cap) const override;
+  void apply_params(const TouchdownParams& p, const TouchdownParams*) override { det_.configure(p); }
+  fsw::Status start(fsw::AppContext& ctx) override;
+  void step(std::uint64_t now_us) override;
+  void publish_hk(std::uint64_t now_us) override;
   void read_arming();
-  void activate_pending_table();
   void cut_motors();
 
-  fsw::Table table_;
-  TouchdownParams params_;
   TouchdownDetector det_;
-  fsw::PipeId cmd_pipe_ = fsw::kInvalidPipe;
   fsw::PipeId in_pipe_ = fsw::kInvalidPipe;
   bool arm_request_ = false;
   bool motor_cut_ = false;
@@ -41,7 +43,6 @@ class TouchdownApp final : public fsw::App {
   fsw::dev::ImuSample batch_[kImuBatch];
   TouchdownStatusPkt status_{};
   TouchdownHkPkt hk_{};
-  std::uint64_t next_hk_us_ = 0;
   alignas(8) std::uint8_t rx_[fsw::kMaxPacketSize];
 };
 

@@ -17,18 +17,10 @@
 #include <cstdint>
 
 #include "fsw/devices.hpp"
+#include "touchdown_params.hpp"
 
 namespace touchdown {
 
-struct DetectorConfig {
-  double impulse_mps2 = 6.0;      // rise of filtered f_z above baseline
-  double jerk_mps3 = 900.0;       // rise over the jerk window divided by its duration
-  std::uint32_t jerk_window = 3;  // samples (<= kMaxWindow)
-  std::uint32_t persistence = 3;  // consecutive samples meeting (2) after (3) opened a candidate
-  double baseline_tau_s = 0.15;
-  std::uint32_t min_armed_samples = 10;  // baseline must settle after arming before firing
-  double max_dt_s = 0.02;         // a gap longer than this restarts the filters
-};
 
 struct DetectorStatus {
   bool armed = false;

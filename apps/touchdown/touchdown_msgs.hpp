@@ -53,7 +53,6 @@ enum TouchdownEventId : std::uint16_t {
   kEvTdDetected = 13,
   kEvTdCutFailed = 14,
   kEvTdNoImu = 15,
-  kEvTdTable = 16,
 };
 
 }  // namespace touchdown

@@ -72,18 +72,14 @@ TEST_GROUP_BASE(CameraApp, test_support::AppBusRig) {
 
   std::uint64_t next_pose_us = 0;
 
-  static void set_key(std::string& t, const char* from, const char* to) {
-    const std::size_t k = t.find(from);
-    CHECK(k != std::string::npos);
-    t.replace(k, std::strlen(from), to);
-  }
   // tables/camera.toml with grab_on_demand switched on, in a scratch tables directory. The
-  // demand tests announce at once (no pose source in them); the pose tests keep the shipped
-  // pose_wait_us.
+  // demand tests announce at once (no pose source in them); the pose tests keep the default
+  // pose_wait_us. The shipped file leaves both keys at their defaults, so they are appended.
   void write_table(bool wait_for_pose) {
     std::string t = read_text("tables/camera.toml");
-    set_key(t, "grab_on_demand = false", "grab_on_demand = true");
-    if (!wait_for_pose) set_key(t, "pose_wait_us = 60000", "pose_wait_us = 0");
+    CHECK(t.find("grab_on_demand =") == std::string::npos && t.find("pose_wait_us =") == std::string::npos);
+    t += "grab_on_demand = true\n";
+    if (!wait_for_pose) t += "pose_wait_us = 0\n";
     std::ofstream((std::string(dir) + "/camera.toml").c_str()) << t;
   }
   void start_app() {

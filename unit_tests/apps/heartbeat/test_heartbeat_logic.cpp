@@ -49,7 +49,7 @@ TEST(HeartbeatLogic, ShippedTableValidatesAndMapsToParams) {
   CHECK(fsw::TableStatus::kOk == t.load("tables/heartbeat.toml"));
   CHECK_TRUE(t.activate());
   heartbeat::Params q;
-  CHECK_TRUE(heartbeat::params_from_table(t.active(), q));
+  CHECK_TRUE(heartbeat::read_params(t.active(), q));
   DOUBLES_EQUAL(1.0, q.nominal_rate_hz, 0);
   STRCMP_EQUAL("heartbeat", q.label);
 }

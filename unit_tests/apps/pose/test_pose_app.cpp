@@ -111,9 +111,9 @@ TEST(PoseApp, GroundTableTakesEffectAtTheNextCycleAndKeepsTheState) {
   r.cycle(t += 10000, true);
   CHECK_FALSE(r.table->pending());
   CHECK(r.table->crc() != crc0);
-  CHECK_EQUAL(200000u, r.app.params().monitor.stale_timeout_us);
+  CHECK_EQUAL(200000u, r.app.params().stale_timeout_us);
   CHECK_TRUE(r.capture.contains("table activated"));
-  CHECK_EQUAL(1u, r.capture.count_id(pose::kEvPoseTable, "pose"));
+  CHECK_EQUAL(1u, r.capture.count_id(fsw::kEvtTableActivated, "pose"));
   CHECK_TRUE(r.app.monitor().state().valid);                         // not re-seeded
   CHECK_EQUAL(accepted + 1, r.app.monitor().counters().accepted);  // counters kept
   for (int i = 0; i < 10; ++i) r.cycle(t += 10000, false);           // 100 ms without a sample
@@ -152,7 +152,7 @@ TEST(PoseApp, AnInvalidGroundTableIsRefusedAndTheActiveOneStays) {
   CHECK_EQUAL(2u, r.table->reject_count());
   r.cycle(10000, true);
   CHECK_EQUAL(crc0, r.table->crc());
-  CHECK_EQUAL(50000u, r.app.params().monitor.stale_timeout_us);
-  CHECK_EQUAL(0u, r.capture.count_id(pose::kEvPoseTable, "pose"));
+  CHECK_EQUAL(50000u, r.app.params().stale_timeout_us);
+  CHECK_EQUAL(0u, r.capture.count_id(fsw::kEvtTableActivated, "pose"));
   CHECK_TRUE(r.capture.contains("stale_timeout_us"));
 }
