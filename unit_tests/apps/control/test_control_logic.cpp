@@ -238,3 +238,61 @@ TEST(PositionController, PreciseLateralGainsCutAGustsPush) {
   DOUBLES_EQUAL(plain, peak(true, 0.0), 1e-12);   // flag set but no precise gains: unchanged
   DOUBLES_EQUAL(plain, peak(false, 8.0), 1e-12);  // precise gains but no flag: unchanged
 }
+
+namespace {
+// A steady push the integrators have to hold: lateral wind and a heavier-than-modelled vehicle.
+void hold_against_push(PositionController& pc, PointMass& pm, const Setpoint& sp, int steps, int k0 = 0) {
+  pm.wind_accel[0] = 0.5;
+  pm.wind_accel[2] = -0.4;
+  for (int k = k0; k < k0 + steps; ++k) {
+    const auto cmd = pc.step(pm.input(static_cast<std::uint64_t>(k) * 10000, 0.0), sp, 0.01);
+    pm.step(cmd, 0.01);
+  }
+}
+}  // namespace
+
+TEST(PositionController, NewIntegralGainsAreTakenWithoutAJump) {
+  Setpoint sp;
+  sp.position_m[2] = 1.0;
+  hold_against_push(pc, pm, sp, 2500);  // 25 s: the integrators carry the push
+  const double before_x = pc.diag().integrator_mps2[0];
+  const double before_z = pc.diag().integrator_mps2[2];
+  CHECK(before_x < -0.3);  // pushing back against the +0.5 m/s^2 wind
+  CHECK(before_z > 0.2);
+  ControlGains g = pc.gains();
+  g.ki_xy *= 2.0;  // a ground table doubling ki, and one halving ki_z
+  g.ki_z *= 0.5;
+  pc.set_gains(g);
+  hold_against_push(pc, pm, sp, 1, 2500);
+  // One step later the contributions are where they were (only one step of new integration),
+  // not doubled / halved with the gain.
+  DOUBLES_EQUAL(before_x, pc.diag().integrator_mps2[0], 0.01 * std::fabs(before_x));
+  DOUBLES_EQUAL(before_z, pc.diag().integrator_mps2[2], 0.01 * std::fabs(before_z));
+  // A zero gain clears the contribution; raising it again starts from zero, not from the
+  // integral that kept accumulating meanwhile.
+  g.ki_xy = 0.0;
+  pc.set_gains(g);
+  hold_against_push(pc, pm, sp, 200, 2501);
+  DOUBLES_EQUAL(0.0, pc.diag().integrator_mps2[0], 0.0);
+  g.ki_xy = 0.6;
+  pc.set_gains(g);
+  hold_against_push(pc, pm, sp, 1, 2701);
+  CHECK(std::fabs(pc.diag().integrator_mps2[0]) < 0.01);
+}
+
+TEST(PositionController, ATableRepeatingTheGainsLeavesTheFlightBitIdentical) {
+  // A table that repeats the active gains (every flight that never changes ki in flight) must
+  // not change one bit of the output: the shipped scenarios' telemetry hashes rely on it.
+  PositionController other;
+  PointMass pm2;
+  Setpoint sp;
+  sp.position_m[2] = 1.0;
+  hold_against_push(pc, pm, sp, 1000);
+  hold_against_push(other, pm2, sp, 1000);
+  const ControlGains same = pc.gains();
+  pc.set_gains(same);
+  hold_against_push(pc, pm, sp, 500, 1000);
+  hold_against_push(other, pm2, sp, 500, 1000);
+  for (int i = 0; i < 3; ++i) CHECK_EQUAL(other.diag().integrator_mps2[i], pc.diag().integrator_mps2[i]);
+  for (int i = 0; i < 3; ++i) CHECK_EQUAL(pm2.p[i], pm.p[i]);
+}
