@@ -25,8 +25,6 @@ void register_messages(fsw::MessageDictionary& dict) {
       FSW_FIELD(BeatPacket, interval_us, kU32, "us", "interval since the previous cycle"),
       FSW_FIELD(BeatPacket, label, kChar, "", "label from the table"),
   };
-  static const FieldDesc kLoad[] = {FSW_FIELD(LoadTableCmd, file, kChar, "", "table file, relative to tables/")};
-  static const FieldDesc kDump[] = {FSW_FIELD(DumpTableCmd, path, kChar, "", "output file path")};
   static const FieldDesc kLabel[] = {FSW_FIELD(SetLabelCmd, label, kChar, "", "new label, 1..31 characters")};
 
   // Refused descriptions are counted by the dictionary; the executive then does not start us.
@@ -38,10 +36,6 @@ void register_messages(fsw::MessageDictionary& dict) {
                    "No-op: counts and raises an INFO event");
   fsw::add_message(dict, "HEARTBEAT.RESET_COUNTERS", kCmdMid, MsgKind::kCommand, fsw::kFcResetCounters,
                    sizeof(NoArgsCmd), "Reset command and lateness counters");
-  fsw::add_message(dict, "HEARTBEAT.LOAD_TABLE", kCmdMid, MsgKind::kCommand, kFcLoadTable, sizeof(LoadTableCmd),
-                   "Load and validate a table file; it becomes active at the next cycle", kLoad, 1);
-  fsw::add_message(dict, "HEARTBEAT.DUMP_TABLE", kCmdMid, MsgKind::kCommand, kFcDumpTable, sizeof(DumpTableCmd),
-                   "Write the active table as TOML", kDump, 1);
   fsw::add_message(dict, "HEARTBEAT.SET_LABEL", kCmdMid, MsgKind::kCommand, kFcSetLabel, sizeof(SetLabelCmd),
                    "Change the beat label", kLabel, 1);
 }
@@ -86,61 +80,22 @@ void HeartbeatApp::publish_hk(std::uint64_t now_us) {
   (void)ctx_->sb->publish(&hk_, sizeof hk_);
 }
 
-std::size_t HeartbeatApp::command_length(std::uint8_t fc) const {
-  switch (fc) {
-    case kFcLoadTable: return sizeof(LoadTableCmd);
-    case kFcDumpTable: return sizeof(DumpTableCmd);
-    case kFcSetLabel: return sizeof(SetLabelCmd);
-    default: return 0;
-  }
-}
+std::size_t HeartbeatApp::command_length(std::uint8_t fc) const { return fc == kFcSetLabel ? sizeof(SetLabelCmd) : 0; }
 
-namespace {
-// String arguments must be NUL-terminated inside their field and non-empty.
-bool arg_string(const char* field, std::size_t cap) { return field[0] != '\0' && std::memchr(field, '\0', cap) != nullptr; }
-}  // namespace
-
-bool HeartbeatApp::handle_command(std::uint8_t fc, const void* packet, std::size_t len) {
-  switch (fc) {
-    case kFcLoadTable: {
-      LoadTableCmd c;
-      std::memcpy(&c, packet, sizeof c);
-      if (!arg_string(c.file, sizeof c.file) || std::strstr(c.file, "..") != nullptr || c.file[0] == '/') {
-        event(kEvtTableLoadFailed, fsw::EventType::kError, "load table: file name must be relative, no '..'");
-        return false;
-      }
-      char path[160];
-      if (!table_path(c.file, path, sizeof path)) return false;
-      // Parsing allocates (toml++): acceptable for a ground-commanded maintenance action.
-      if (mutable_table().load(path, ctx_->events, name()) != fsw::TableStatus::kOk) return false;
-      return true;
-    }
-    case kFcDumpTable: {
-      DumpTableCmd c;
-      std::memcpy(&c, packet, sizeof c);
-      if (!arg_string(c.path, sizeof c.path) || !table().dump(c.path)) {
-        event(kEvtTableDumpFailed, fsw::EventType::kError, "dump table failed");
-        return false;
-      }
-      event(kEvtTableDumped, fsw::EventType::kInfo, "table dumped to %s", c.path);
-      return true;
-    }
-    case kFcSetLabel: {
-      SetLabelCmd c;
-      std::memcpy(&c, packet, sizeof c);
-      if (!arg_string(c.label, sizeof c.label)) {
-        event(kEvtLabel, fsw::EventType::kError, "set label: empty or unterminated");
-        return false;
-      }
-      Params p = logic_.params();
-      std::snprintf(p.label, sizeof p.label, "%s", c.label);
-      logic_.configure(p);
-      event(kEvtLabel, fsw::EventType::kInfo, "label set to '%s'", p.label);
-      return true;
-    }
-    default:
-      return false;
+bool HeartbeatApp::handle_command(std::uint8_t fc, const void* packet, std::size_t) {
+  if (fc != kFcSetLabel) return false;
+  SetLabelCmd c;
+  std::memcpy(&c, packet, sizeof c);
+  // The label must be NUL-terminated inside its field and non-empty.
+  if (c.label[0] == '\0' || std::memchr(c.label, '\0', sizeof c.label) == nullptr) {
+    event(kEvtLabel, fsw::EventType::kError, "set label: empty or unterminated");
+    return false;
   }
+  Params p = logic_.params();
+  std::snprintf(p.label, sizeof p.label, "%s", c.label);
+  logic_.configure(p);
+  event(kEvtLabel, fsw::EventType::kInfo, "label set to '%s'", p.label);
+  return true;
 }
 
 std::unique_ptr<fsw::App> make_app() { return std::make_unique<HeartbeatApp>(); }

@@ -14,9 +14,6 @@ enum EventId : std::uint16_t {
   kEvtInit = 10,
   kEvtBeat = 11,
   kEvtLate = 12,
-  kEvtTableLoadFailed = 14,
-  kEvtTableDumped = 15,
-  kEvtTableDumpFailed = 16,
   kEvtLabel = 17,
 };
 

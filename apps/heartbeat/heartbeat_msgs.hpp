@@ -13,26 +13,14 @@ constexpr fsw::MsgId kCmdMid = fsw::make_cmd_mid(kApid);  // 0x1810
 constexpr fsw::MsgId kHkMid = fsw::make_tlm_mid(kApid);   // 0x0810
 constexpr fsw::MsgId kBeatMid = fsw::make_tlm_mid(kApid + 1);  // 0x0811
 
-// Function codes (0 = no-op, 1 = reset counters are common to every app).
-constexpr std::uint8_t kFcLoadTable = 2;   // load + validate tables/<file>, activate next cycle
-constexpr std::uint8_t kFcDumpTable = 3;   // write the active table to a file
+// Function codes (0 = no-op, 1 = reset counters are common to every app). Tables are loaded,
+// activated and dumped through the executive's table service (EXEC.TABLE_*), for every app.
 constexpr std::uint8_t kFcSetLabel = 4;    // change the beat label (no table reload)
 
-constexpr std::size_t kPathMax = 64;
 constexpr std::size_t kLabelMax = 32;
 
 struct NoArgsCmd {
   fsw::CmdHeader hdr;
-};
-
-struct LoadTableCmd {
-  fsw::CmdHeader hdr;
-  char file[kPathMax];  // relative to the tables directory, NUL-terminated
-};
-
-struct DumpTableCmd {
-  fsw::CmdHeader hdr;
-  char path[kPathMax];  // output path, NUL-terminated
 };
 
 struct SetLabelCmd {

@@ -118,8 +118,8 @@ TEST(HeartbeatApp, BadCommandsCountErrorsAndRaiseEvents) {
   heartbeat::NoArgsCmd c = make_cmd<heartbeat::NoArgsCmd>(fsw::kFcNoop);
   c.hdr.checksum ^= 0x5A;
   send(c);
-  // Wrong length for fc 2 (no-args packet with fc 2).
-  send(make_cmd<heartbeat::NoArgsCmd>(heartbeat::kFcLoadTable));
+  // Wrong length for SET_LABEL (a no-args packet with its fc).
+  send(make_cmd<heartbeat::NoArgsCmd>(heartbeat::kFcSetLabel));
   // Unknown function code.
   send(make_cmd<heartbeat::NoArgsCmd>(77));
   // No-op with a payload (length must be exactly 8).
@@ -146,69 +146,51 @@ TEST(HeartbeatApp, TruncatedAndMismatchedPacketsRejectedBeforeParsing) {
   CHECK_EQUAL(1u, cap->count_id(fsw::kEvtCmdBadMid));
 }
 
-TEST(HeartbeatApp, LoadTableByCommandActivatesAtNextCycle) {
-  const char* file = "tables/hb_test_fast.toml";
+namespace {
+// A ground table the way EXEC.TABLE_LOAD + EXEC.TABLE_ACTIVATE hand it over: validated into
+// the inactive buffer, held, then released to the app's next cycle.
+fsw::TableStatus ground_table(heartbeat::HeartbeatApp& app, fsw::EventService* ev, const char* text) {
+  const char* file = "/tmp/hb_test_ground.toml";
   std::FILE* f = std::fopen(file, "w");
   CHECK(f != nullptr);
-  std::fputs("nominal_rate_hz = 2.0\nlate_tolerance = 0.1\nbeat_divisor = 2\nhk_divisor = 1\nlabel = \"fast\"\n", f);
+  std::fputs(text, f);
   std::fclose(f);
+  fsw::Table& t = const_cast<fsw::Table&>(app.table());
+  const fsw::TableStatus st = t.stage(file, ev, "heartbeat");
+  if (st == fsw::TableStatus::kOk) CHECK_TRUE(t.request_activate());
+  std::remove(file);
+  return st;
+}
+}  // namespace
+
+TEST(HeartbeatApp, GroundTableActivatesAtTheNextCycle) {
   const std::uint32_t old_crc = app->table().crc();
-  heartbeat::LoadTableCmd c;
-  fsw::init_packet(&c, heartbeat::kCmdMid, sizeof c);  // zeroes the packet: fill after
-  fsw::set_function_code(&c, heartbeat::kFcLoadTable);
-  std::snprintf(c.file, sizeof c.file, "hb_test_fast.toml");
-  fsw::set_checksum(&c, sizeof c);
-  send(c);
-  run_cycle(0);  // command processed in this cycle: pending, not active yet
+  // Only what differs from the defaults: the rest is declared in heartbeat_table.hpp.
+  CHECK(fsw::TableStatus::kOk == ground_table(*app, ev, "beat_divisor = 2\nlabel = \"fast\"\n"));
   STRCMP_EQUAL("heartbeat", app->logic().params().label);
   CHECK_TRUE(app->table().pending());
-  run_cycle(500000);  // safe point at the start of the next cycle
+  run_cycle(0);  // the safe point at the start of the cycle
   STRCMP_EQUAL("fast", app->logic().params().label);
   CHECK_TRUE(old_crc != app->table().crc());
   CHECK_EQUAL(2, app->logic().params().beat_divisor);
-  std::remove(file);
+  DOUBLES_EQUAL(1.0, app->logic().params().nominal_rate_hz, 0);  // default
+  CHECK_EQUAL(2u, cap->count_id(fsw::kEvtTableActivated, "heartbeat"));  // the start-up table, then this one
 }
 
-TEST(HeartbeatApp, BadTableByCommandKeepsActiveTable) {
-  const char* file = "tables/hb_test_bad.toml";
-  std::FILE* f = std::fopen(file, "w");
-  std::fputs("nominal_rate_hz = 900.0\nlate_tolerance = 0.1\nbeat_divisor = 2\nhk_divisor = 1\nlabel = \"bad\"\n", f);
-  std::fclose(f);
+TEST(HeartbeatApp, BadGroundTableKeepsActiveTable) {
   const std::uint32_t crc = app->table().crc();
-  heartbeat::LoadTableCmd c;
-  fsw::init_packet(&c, heartbeat::kCmdMid, sizeof c);  // zeroes the packet: fill after
-  fsw::set_function_code(&c, heartbeat::kFcLoadTable);
-  std::snprintf(c.file, sizeof c.file, "hb_test_bad.toml");
-  fsw::set_checksum(&c, sizeof c);
-  send(c);
+  CHECK(fsw::TableStatus::kOutOfRange == ground_table(*app, ev, "nominal_rate_hz = 900.0\n"));
   run_cycle(0);
   run_cycle(1000000);
   CHECK_EQUAL(crc, app->table().crc());
   const heartbeat::HkPacket hk = last_hk();
-  CHECK_EQUAL(1, hk.common.cmd_error_count);
   CHECK_EQUAL(1u, hk.table_rejects);
   CHECK_EQUAL(1u, cap->count_id(fsw::kTableRejectEventId, "heartbeat"));
   CHECK_TRUE(cap->contains("'nominal_rate_hz' out of range"));
-  std::remove(file);
 }
 
-TEST(HeartbeatApp, PathTraversalRefused) {
-  heartbeat::LoadTableCmd c;
-  fsw::init_packet(&c, heartbeat::kCmdMid, sizeof c);  // zeroes the packet: fill after
-  fsw::set_function_code(&c, heartbeat::kFcLoadTable);
-  std::snprintf(c.file, sizeof c.file, "../etc/passwd");
-  fsw::set_checksum(&c, sizeof c);
-  CHECK_FALSE(app->dispatch_command(&c, sizeof c));
-  CHECK_EQUAL(1u, cap->count_id(heartbeat::kEvtTableLoadFailed));
-}
-
-TEST(HeartbeatApp, DumpTableWritesReloadableToml) {
-  heartbeat::DumpTableCmd c;
-  fsw::init_packet(&c, heartbeat::kCmdMid, sizeof c);  // zeroes the packet: fill after
-  fsw::set_function_code(&c, heartbeat::kFcDumpTable);
-  std::snprintf(c.path, sizeof c.path, "/tmp/hb_dump_test.toml");
-  fsw::set_checksum(&c, sizeof c);
-  CHECK_TRUE(app->dispatch_command(&c, sizeof c));
+TEST(HeartbeatApp, ActiveTableDumpsToReloadableToml) {
+  CHECK_TRUE(app->table().dump("/tmp/hb_dump_test.toml"));
   fsw::Table t(heartbeat::kTableSchema);
   CHECK(fsw::TableStatus::kOk == t.load("/tmp/hb_dump_test.toml"));
   t.activate();
