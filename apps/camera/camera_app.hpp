@@ -39,8 +39,8 @@ class CameraApp final : public fsw::ParamApp<Params> {
   bool handle_command(std::uint8_t fc, const void* packet, std::size_t len) override;
 
  private:
-  // Size, source, device and mount are start-up only (frame pool, device choice): a table
-  // changing them is refused by the base; the rest is read per frame.
+  // Source, device, size and the camera model are start-up only (frame pool, device choice,
+  // vision's copy): a table changing them is refused by the base; the rest is read per frame.
   void apply_params(const Params&, const Params*) override {}
   fsw::Status start(fsw::AppContext& ctx) override;
   void step(std::uint64_t now_us) override;

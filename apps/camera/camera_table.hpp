@@ -10,6 +10,8 @@ namespace camera {
 
 // name, [type,] unit, min, max, default, flags, description. The calibration of the fitted
 // camera (size, intrinsics, mount, lever arm) is required: a default would fly a wrong model.
+// It is also start-up only: the vision app reads its copy of this table once at init, so a
+// ground table changing the camera model is refused rather than leaving vision on the old one.
 #define CAMERA_PARAMS(F, I, B, S, A)                                                                     \
   S(source, 1, 15, "sim", fsw::kRequired | fsw::kStartupOnly, "frame source: sim | v4l2 | replay")       \
   S(device, 1, 63, "/dev/video0", fsw::kStartupOnly, "V4L2 device path")                                \
@@ -19,16 +21,16 @@ namespace camera {
   I(exposure_us, std::int64_t, "us", 10, 100000, 4000, fsw::kStartupOnly,                                \
     "exposure time requested from the driver")                                                          \
   F(rate_hz, "Hz", 1, 120, 30.0, fsw::kTunable, "frame rate the schedule runs the app at")              \
-  F(fx, "px", 10, 10000, 420.0, fsw::kRequired, "focal length x")                                       \
-  F(fy, "px", 10, 10000, 420.0, fsw::kRequired, "focal length y")                                       \
-  F(cx, "px", 0, 2048, 319.5, fsw::kRequired, "principal point x (pixel centres at integers)")          \
-  F(cy, "px", 0, 2048, 239.5, fsw::kRequired, "principal point y")                                      \
-  F(k1, "", -1, 1, 0.0, fsw::kRequired, "radial distortion r^2")                                        \
-  F(k2, "", -1, 1, 0.0, fsw::kRequired, "radial distortion r^4")                                        \
+  F(fx, "px", 10, 10000, 420.0, fsw::kRequired | fsw::kStartupOnly, "focal length x")                                       \
+  F(fy, "px", 10, 10000, 420.0, fsw::kRequired | fsw::kStartupOnly, "focal length y")                                       \
+  F(cx, "px", 0, 2048, 319.5, fsw::kRequired | fsw::kStartupOnly, "principal point x (pixel centres at integers)")          \
+  F(cy, "px", 0, 2048, 239.5, fsw::kRequired | fsw::kStartupOnly, "principal point y")                                      \
+  F(k1, "", -1, 1, 0.0, fsw::kRequired | fsw::kStartupOnly, "radial distortion r^2")                                        \
+  F(k2, "", -1, 1, 0.0, fsw::kRequired | fsw::kStartupOnly, "radial distortion r^4")                                        \
   S(mount, 1, 15, "down", fsw::kRequired | fsw::kStartupOnly, "down | forward | custom")                 \
-  A(mount_rpy_deg, double, "deg", -180, 180, 3, 3, (0.0, 0.0, 0.0), fsw::kTunable,                      \
+  A(mount_rpy_deg, double, "deg", -180, 180, 3, 3, (0.0, 0.0, 0.0), fsw::kStartupOnly,                      \
     "custom mount: camera-to-body rotation, roll pitch yaw (ZYX), applied to the down mount")           \
-  A(lever_arm_m, double, "m", -1, 1, 3, 3, (0.0, 0.0, -0.05), fsw::kRequired,                           \
+  A(lever_arm_m, double, "m", -1, 1, 3, 3, (0.0, 0.0, -0.05), fsw::kRequired | fsw::kStartupOnly,                           \
     "camera centre in body frame (FLU)")                                                                \
   I(pose_max_gap_us, std::int64_t, "us", 1000, 1000000, 50000, fsw::kTunable,                           \
     "widest POSE.STATE bracket the exposure pose may be interpolated across")                          \
