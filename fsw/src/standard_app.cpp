@@ -46,23 +46,18 @@ bool StandardApp::read_hk_period() {
   return true;
 }
 
-bool StandardApp::held_by_policy() const {
-  switch (table_.schema().activation) {
-    case TableActivation::kWhenDisarmed: return armed();
-    case TableActivation::kOnGround: return !on_ground();
-    case TableActivation::kAnyCycle:
-    case TableActivation::kAppDefined: return false;
-  }
-  return false;
-}
-
 void StandardApp::take_pending_table() {
   // The safe point: the start of a cycle, before commands or inputs, so no cycle sees half a
   // table. A held table stays pending (the executive reports one that is never taken).
-  if (!table_.pending() || held_by_policy()) return;
+  if (!table_.pending()) return;
+  const TableActivation policy = table_.schema().activation;
+  if (policy == TableActivation::kWhenDisarmed && armed()) return;
   char why[96] = {0};
   const char* fixed = startup_only_change(table_.active(), table_.pending_image());
-  if (fixed != nullptr) {
+  if (policy == TableActivation::kOnGround && !on_ground()) {
+    // Refused, not held: a table must not take effect by itself at some later landing.
+    std::snprintf(why, sizeof why, "%s takes a table only on the ground; activate it again after landing", name());
+  } else if (fixed != nullptr) {
     std::snprintf(why, sizeof why, "%s is fixed at start-up (restart to change it)", fixed);
   } else if (!read_candidate(table_.pending_image(), why, sizeof why)) {
     if (why[0] == '\0') std::snprintf(why, sizeof why, "parameters inconsistent");

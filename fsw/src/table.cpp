@@ -29,7 +29,7 @@ const char* to_string(TableActivation a) {
     case TableActivation::kAppDefined: return "written by the app";
     case TableActivation::kAnyCycle: return "at the start of any cycle";
     case TableActivation::kWhenDisarmed: return "only while disarmed (held until then)";
-    case TableActivation::kOnGround: return "only on the ground (held until landed)";
+    case TableActivation::kOnGround: return "only on the ground (refused in flight)";
   }
   return "?";
 }

@@ -225,14 +225,19 @@ TEST(StandardApp, WhenDisarmedPolicyHoldsTheTableWhileArmed) {
   CHECK_FALSE(r.app->table().pending());
 }
 
-TEST(StandardApp, OnGroundPolicyHoldsTheTableInFlight) {
+TEST(StandardApp, OnGroundPolicyRefusesATableInFlightAndTakesOneOnTheGround) {
   Rig r(probe::kOnGround, "gain = 3.0\n");
   r.app->on_ground_ = false;
   CHECK(fsw::TableStatus::kOk == r.ground("gain = 5.0\n"));
   r.app->cycle(0);
   DOUBLES_EQUAL(3.0, r.app->params().gain, 0);
+  CHECK_FALSE(r.app->table().pending());  // nothing left to take effect at the landing
+  CHECK_TRUE(r.capture.contains("probe takes a table only on the ground"));
   r.app->on_ground_ = true;
   r.app->cycle(10000);
+  DOUBLES_EQUAL(3.0, r.app->params().gain, 0);
+  CHECK(fsw::TableStatus::kOk == r.ground("gain = 5.0\n"));
+  r.app->cycle(20000);
   DOUBLES_EQUAL(5.0, r.app->params().gain, 0);
 }
 

@@ -23,11 +23,12 @@
 //   schema must then declare an integer hk_period_us).
 // - table activation, by the policy the schema states (TableSchema::activation):
 //     kAnyCycle      a validated ground table is taken at the start of the next cycle;
-//     kWhenDisarmed  it is held while armed() is true;
-//     kOnGround      it is held while on_ground() is false.
-//   A table that changes a start-up-only parameter (fsw::kStartupOnly) or that params_valid()
-//   refuses is dropped with an ERROR event (id 9) naming the key or the reason, and the active
-//   table stays. Taken: apply_params() runs (the app re-derives what depends on the values,
+//     kWhenDisarmed  it is held (stays pending) while armed() is true, taken once disarmed;
+//     kOnGround      it is refused while on_ground() is false (activate it again after landing:
+//                    nothing stays pending to take effect by itself at a later landing).
+//   A refused table -- flight for kOnGround, a change to a start-up-only parameter
+//   (fsw::kStartupOnly), or params_valid() says no -- is dropped with an ERROR event (id 9)
+//   naming the reason or the key, and the active table stays. Taken: apply_params() runs (the app re-derives what depends on the values,
 //   e.g. an integrator rescaled to a new gain), then an INFO event (id 8) with the new CRC.
 // No heap: the table swap, the typed copy and the checks work on storage taken at start-up.
 #pragma once
@@ -84,7 +85,6 @@ class StandardApp : public App {
   virtual void commit_candidate(bool at_init) = 0;
 
   void take_pending_table();
-  bool held_by_policy() const;
   bool read_hk_period();
 
   Table table_;

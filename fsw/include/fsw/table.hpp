@@ -76,7 +76,7 @@ enum class TableActivation : std::uint8_t {
   kAppDefined = 0,  // the app's own code decides (apps not on fsw::StandardApp)
   kAnyCycle,        // at the start of the app's next cycle
   kWhenDisarmed,    // held while the app reports armed(), taken at the first disarmed cycle
-  kOnGround,        // held while the app reports !on_ground(), taken at the first cycle on the ground
+  kOnGround,        // refused while the app reports !on_ground(); taken at a cycle on the ground
 };
 const char* to_string(TableActivation a);
 
