@@ -26,7 +26,7 @@ const char* to_string(ParamType t) {
 
 const char* to_string(TableActivation a) {
   switch (a) {
-    case TableActivation::kAppDefined: return "written by the app";
+    case TableActivation::kAppDefined: return "the app's own code (not on the standard app base)";
     case TableActivation::kAnyCycle: return "at the start of any cycle";
     case TableActivation::kWhenDisarmed: return "only while disarmed (held until then)";
     case TableActivation::kOnGround: return "only on the ground (refused in flight)";
@@ -519,9 +519,10 @@ bool write_tables_markdown(const TableCatalog& cat, const char* path) {
   for (std::size_t i = 0; i < n; ++i) {
     const TableSchema& s = *order[i];
     std::fprintf(f, "\n## %s (`tables/%s`)\n\n%s\n\n", s.name, s.file, s.description);
-    std::fprintf(f, "A ground table is activated %s", to_string(s.activation));
-    std::fprintf(f, s.activation == TableActivation::kAppDefined ? ".\n\n"
-                                                                 : "; one that changes a start-up-only key is refused.\n\n");
+    std::fprintf(f, "Ground table activation: %s", to_string(s.activation));
+    std::fprintf(f, s.activation == TableActivation::kAppDefined
+                        ? "; see the app's documentation for what it refuses.\n\n"
+                        : "; a table that changes a start-up-only key is refused whole.\n\n");
     std::fprintf(f, "| key | type | unit | range | required | default | start-up only | description |\n"
                     "| --- | --- | --- | --- | --- | --- | --- | --- |\n");
     for (std::size_t k = 0; k < s.param_count; ++k) {
