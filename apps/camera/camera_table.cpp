@@ -10,34 +10,34 @@ namespace {
 
 const fsw::ParamDesc kParams[] = {FSW_PARAM_DESCS(CAMERA_PARAMS)};
 
-bool rule_source(const fsw::TableImage& t, char* msg, std::size_t cap) {
-  const char* s = t.get_string("source");
+bool source_known(const TableParams& p, char* msg, std::size_t cap) {
+  const char* s = p.source;
   if (!std::strcmp(s, "sim") || !std::strcmp(s, "v4l2") || !std::strcmp(s, "replay")) return true;
   std::snprintf(msg, cap, "source '%s' is not sim, v4l2 or replay", s);
   return false;
 }
-bool rule_mount(const fsw::TableImage& t, char* msg, std::size_t cap) {
-  const char* m = t.get_string("mount");
+bool mount_known(const TableParams& p, char* msg, std::size_t cap) {
+  const char* m = p.mount;
   if (!std::strcmp(m, "down") || !std::strcmp(m, "forward") || !std::strcmp(m, "custom")) return true;
   std::snprintf(msg, cap, "mount '%s' is not down, forward or custom", m);
   return false;
 }
-bool rule_principal(const fsw::TableImage& t, char* msg, std::size_t cap) {
-  if (t.get_float("cx") < t.get_int("width") && t.get_float("cy") < t.get_int("height")) return true;
+bool principal_inside(const TableParams& p, char* msg, std::size_t cap) {
+  if (p.cx < p.width && p.cy < p.height) return true;
   std::snprintf(msg, cap, "principal point outside the image");
   return false;
 }
-bool rule_replay(const fsw::TableImage& t, char* msg, std::size_t cap) {
-  if (std::strcmp(t.get_string("source"), "replay") != 0 || t.get_string("replay_path")[0] != '\0') return true;
+bool replay_has_path(const TableParams& p, char* msg, std::size_t cap) {
+  if (std::strcmp(p.source, "replay") != 0 || p.replay_path[0] != '\0') return true;
   std::snprintf(msg, cap, "source = replay needs replay_path");
   return false;
 }
 
 const fsw::CrossRule kRules[] = {
-    {"source_known", "source is sim, v4l2 or replay", rule_source},
-    {"mount_known", "mount is down, forward or custom", rule_mount},
-    {"principal_inside", "cx < width and cy < height", rule_principal},
-    {"replay_has_path", "replay source names its log", rule_replay},
+    {"source_known", "source is sim, v4l2 or replay", fsw::typed_rule<TableParams, &source_known>},
+    {"mount_known", "mount is down, forward or custom", fsw::typed_rule<TableParams, &mount_known>},
+    {"principal_inside", "cx < width and cy < height", fsw::typed_rule<TableParams, &principal_inside>},
+    {"replay_has_path", "replay source names its log", fsw::typed_rule<TableParams, &replay_has_path>},
 };
 
 }  // namespace

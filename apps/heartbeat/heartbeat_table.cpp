@@ -7,17 +7,16 @@ namespace {
 
 const fsw::ParamDesc kParams[] = {FSW_PARAM_DESCS(HEARTBEAT_PARAMS)};
 
-bool rule_hk_not_slower_than_beats(const fsw::TableImage& t, char* msg, std::size_t cap) {
-  const std::int64_t beat = t.get_int("beat_divisor");
-  const std::int64_t hk = t.get_int("hk_divisor");
-  if (hk <= beat) return true;
-  std::snprintf(msg, cap, "hk_divisor %lld > beat_divisor %lld", static_cast<long long>(hk), static_cast<long long>(beat));
+bool hk_not_slower_than_beats(const Params& p, char* msg, std::size_t cap) {
+  if (p.hk_divisor <= p.beat_divisor) return true;
+  std::snprintf(msg, cap, "hk_divisor %lld > beat_divisor %lld", static_cast<long long>(p.hk_divisor),
+                static_cast<long long>(p.beat_divisor));
   return false;
 }
 
 const fsw::CrossRule kRules[] = {
     {"hk_not_slower_than_beats", "hk_divisor <= beat_divisor, so every beat is covered by a housekeeping packet",
-     rule_hk_not_slower_than_beats},
+     fsw::typed_rule<Params, &hk_not_slower_than_beats>},
 };
 
 }  // namespace

@@ -7,14 +7,14 @@ namespace pose {
 
 namespace {
 // The stale timeout must cover at least two nominal 100 Hz samples, else jitter alone trips it.
-bool rule_stale(const fsw::TableImage& t, char* msg, std::size_t cap) {
-  if (t.get_int("stale_timeout_us") >= 20000) return true;
+bool stale_covers_two_samples(const PoseParams& p, char* msg, std::size_t cap) {
+  if (p.stale_timeout_us >= 20000) return true;
   std::snprintf(msg, cap, "stale_timeout_us must be >= 20000 (two 100 Hz samples)");
   return false;
 }
 
 const fsw::ParamDesc kParams[] = {FSW_PARAM_DESCS(POSE_MONITOR_PARAMS) FSW_PARAM_DESCS(POSE_APP_PARAMS)};
-const fsw::CrossRule kRules[] = {{"stale_covers_two_samples", "stale_timeout_us >= 20 ms", rule_stale}};
+const fsw::CrossRule kRules[] = {{"stale_covers_two_samples", "stale_timeout_us >= 20 ms", fsw::typed_rule<PoseParams, &stale_covers_two_samples>}};
 }  // namespace
 
 const fsw::TableSchema kPoseTableSchema = {"pose", "pose.toml", "Vehicle state from the pose source: staleness and jump gates",

@@ -105,6 +105,20 @@ bool param_read_array(const TableImage& t, const char* key, T (&out)[N], std::ui
   return ok;
 }
 
+// A cross-field rule written on the typed struct, so it names members the compiler checks
+// rather than key strings:  {"name", "what it requires", fsw::typed_rule<Params, &check>}
+// with bool check(const Params&, char* msg, std::size_t cap). P is read from the validated
+// image with read_params (found next to P); rules run at load, never on the scheduled path.
+template <class P, bool (*Check)(const P&, char*, std::size_t)>
+bool typed_rule(const TableImage& t, char* msg, std::size_t cap) {
+  P p{};
+  if (!read_params(t, p)) {
+    std::snprintf(msg, cap, "table does not match the parameter declaration");
+    return false;
+  }
+  return Check(p, msg, cap);
+}
+
 // The name of the first start-up-only parameter whose value differs between two images of the
 // same schema, or nullptr if none does.
 const char* startup_only_change(const TableImage& active, const TableImage& next);
