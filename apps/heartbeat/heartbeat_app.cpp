@@ -25,8 +25,6 @@ void register_messages(fsw::MessageDictionary& dict) {
       FSW_FIELD(BeatPacket, interval_us, kU32, "us", "interval since the previous cycle"),
       FSW_FIELD(BeatPacket, label, kChar, "", "label from the table"),
   };
-  static const FieldDesc kLoad[] = {FSW_FIELD(LoadTableCmd, file, kChar, "", "table file, relative to tables/")};
-  static const FieldDesc kDump[] = {FSW_FIELD(DumpTableCmd, path, kChar, "", "output file path")};
   static const FieldDesc kLabel[] = {FSW_FIELD(SetLabelCmd, label, kChar, "", "new label, 1..31 characters")};
 
   // Refused descriptions are counted by the dictionary; the executive then does not start us.
@@ -38,135 +36,66 @@ void register_messages(fsw::MessageDictionary& dict) {
                    "No-op: counts and raises an INFO event");
   fsw::add_message(dict, "HEARTBEAT.RESET_COUNTERS", kCmdMid, MsgKind::kCommand, fsw::kFcResetCounters,
                    sizeof(NoArgsCmd), "Reset command and lateness counters");
-  fsw::add_message(dict, "HEARTBEAT.LOAD_TABLE", kCmdMid, MsgKind::kCommand, kFcLoadTable, sizeof(LoadTableCmd),
-                   "Load and validate a table file; it becomes active at the next cycle", kLoad, 1);
-  fsw::add_message(dict, "HEARTBEAT.DUMP_TABLE", kCmdMid, MsgKind::kCommand, kFcDumpTable, sizeof(DumpTableCmd),
-                   "Write the active table as TOML", kDump, 1);
   fsw::add_message(dict, "HEARTBEAT.SET_LABEL", kCmdMid, MsgKind::kCommand, kFcSetLabel, sizeof(SetLabelCmd),
                    "Change the beat label", kLabel, 1);
 }
 
-HeartbeatApp::HeartbeatApp() : fsw::App("heartbeat"), table_(kTableSchema) {}
+void HeartbeatApp::apply_params(const Params& p, const Params*) {
+  logic_.configure(p);
+  set_hk_every_cycles(static_cast<std::uint32_t>(p.hk_divisor));
+}
 
-void HeartbeatApp::register_messages(fsw::MessageDictionary& dict) const { heartbeat::register_messages(dict); }
-void HeartbeatApp::register_tables(fsw::TableCatalog& cat) const { (void)cat.add(&kTableSchema); }
-
-fsw::Status HeartbeatApp::init(fsw::AppContext& ctx) {
-  set_command_mid(kCmdMid);
-  if (ctx.sb->create_pipe("HB_CMD", 8, cmd_pipe_) != fsw::SbStatus::kOk) return fsw::Status::kError;
-  if (ctx.sb->subscribe(cmd_pipe_, kCmdMid, 8) != fsw::SbStatus::kOk) return fsw::Status::kError;
-  char path[160];
-  if (!table_path(kTableSchema.file, path, sizeof path)) return fsw::Status::kError;
-  // A bad start-up table means the app cannot run safely: fail init (the executive reports
-  // it and schedules the rest).
-  if (table_.load(path, ctx.events, name()) != fsw::TableStatus::kOk) return fsw::Status::kError;
-  activate_pending_table();
+fsw::Status HeartbeatApp::start(fsw::AppContext&) {
+  // The example app reports its start-up table the way the base reports a ground one.
+  event(fsw::kEvtTableActivated, fsw::EventType::kInfo, "table activated, crc 0x%08X", table().crc());
   event(kEvtInit, fsw::EventType::kInfo, "initialized, %.3g Hz, beat every %lld cycle(s), table crc 0x%08X",
-        logic_.params().nominal_rate_hz, static_cast<long long>(logic_.params().beat_divisor), table_.crc());
+        params().nominal_rate_hz, static_cast<long long>(params().beat_divisor), table().crc());
   return fsw::Status::kOk;
 }
 
-void HeartbeatApp::activate_pending_table() {
-  // The safe point: between cycles, so a cycle never sees half a table.
-  if (!table_.activate()) return;
-  Params p;
-  if (!params_from_table(table_.active(), p)) return;
-  logic_.configure(p);
-  event(kEvtTableActivated, fsw::EventType::kInfo, "table activated, crc 0x%08X", table_.crc());
-}
-
-void HeartbeatApp::cycle(std::uint64_t now_us) {
-  activate_pending_table();
-  process_commands(cmd_pipe_);
+void HeartbeatApp::step(std::uint64_t now_us) {
   const StepResult r = logic_.step(now_us);
-  if (r.late) {
-    event(kEvtLate, fsw::EventType::kError, "late cycle: %u us since the previous one", r.interval_us);
-  }
-  if (r.beat) publish_beat(now_us, r);
-  if (r.send_hk) publish_hk(now_us);
-}
-
-void HeartbeatApp::publish_beat(std::uint64_t now_us, const StepResult& r) {
+  if (r.late) event(kEvtLate, fsw::EventType::kError, "late cycle: %u us since the previous one", r.interval_us);
+  if (!r.beat) return;
   fsw::init_tlm(beat_, kBeatMid);
   fsw::set_timestamp_us(&beat_, now_us);
   beat_.beat_number = logic_.beats();
   beat_.interval_us = r.interval_us;
   std::snprintf(beat_.label, sizeof beat_.label, "%s", logic_.params().label);
   (void)ctx_->sb->publish(&beat_, sizeof beat_);
-  if (logic_.params().beat_events) {
-    event(kEvtBeat, fsw::EventType::kInfo, "%s beat %u", logic_.params().label, logic_.beats());
-  }
+  if (logic_.params().beat_events) event(kEvtBeat, fsw::EventType::kInfo, "%s beat %u", logic_.params().label, logic_.beats());
 }
 
 void HeartbeatApp::publish_hk(std::uint64_t now_us) {
   fsw::init_tlm(hk_, kHkMid);
   fsw::set_timestamp_us(&hk_, now_us);
-  fill_hk_common(hk_.common, table_.crc());
+  fill_hk_common(hk_.common, table().crc());
   hk_.cycles = logic_.cycles();
   hk_.beats = logic_.beats();
   hk_.late_cycles = logic_.late_cycles();
   hk_.last_interval_us = logic_.last_interval_us();
   hk_.max_interval_us = logic_.max_interval_us();
-  hk_.table_loads = table_.load_count();
-  hk_.table_rejects = table_.reject_count();
+  hk_.table_loads = table().load_count();
+  hk_.table_rejects = table().reject_count();
   (void)ctx_->sb->publish(&hk_, sizeof hk_);
 }
 
-std::size_t HeartbeatApp::command_length(std::uint8_t fc) const {
-  switch (fc) {
-    case kFcLoadTable: return sizeof(LoadTableCmd);
-    case kFcDumpTable: return sizeof(DumpTableCmd);
-    case kFcSetLabel: return sizeof(SetLabelCmd);
-    default: return 0;
-  }
-}
+std::size_t HeartbeatApp::command_length(std::uint8_t fc) const { return fc == kFcSetLabel ? sizeof(SetLabelCmd) : 0; }
 
-namespace {
-// String arguments must be NUL-terminated inside their field and non-empty.
-bool arg_string(const char* field, std::size_t cap) { return field[0] != '\0' && std::memchr(field, '\0', cap) != nullptr; }
-}  // namespace
-
-bool HeartbeatApp::handle_command(std::uint8_t fc, const void* packet, std::size_t len) {
-  switch (fc) {
-    case kFcLoadTable: {
-      LoadTableCmd c;
-      std::memcpy(&c, packet, sizeof c);
-      if (!arg_string(c.file, sizeof c.file) || std::strstr(c.file, "..") != nullptr || c.file[0] == '/') {
-        event(kEvtTableLoadFailed, fsw::EventType::kError, "load table: file name must be relative, no '..'");
-        return false;
-      }
-      char path[160];
-      if (!table_path(c.file, path, sizeof path)) return false;
-      // Parsing allocates (toml++): acceptable for a ground-commanded maintenance action.
-      if (table_.load(path, ctx_->events, name()) != fsw::TableStatus::kOk) return false;
-      return true;
-    }
-    case kFcDumpTable: {
-      DumpTableCmd c;
-      std::memcpy(&c, packet, sizeof c);
-      if (!arg_string(c.path, sizeof c.path) || !table_.dump(c.path)) {
-        event(kEvtTableDumpFailed, fsw::EventType::kError, "dump table failed");
-        return false;
-      }
-      event(kEvtTableDumped, fsw::EventType::kInfo, "table dumped to %s", c.path);
-      return true;
-    }
-    case kFcSetLabel: {
-      SetLabelCmd c;
-      std::memcpy(&c, packet, sizeof c);
-      if (!arg_string(c.label, sizeof c.label)) {
-        event(kEvtLabel, fsw::EventType::kError, "set label: empty or unterminated");
-        return false;
-      }
-      Params p = logic_.params();
-      std::snprintf(p.label, sizeof p.label, "%s", c.label);
-      logic_.configure(p);
-      event(kEvtLabel, fsw::EventType::kInfo, "label set to '%s'", p.label);
-      return true;
-    }
-    default:
-      return false;
+bool HeartbeatApp::handle_command(std::uint8_t fc, const void* packet, std::size_t) {
+  if (fc != kFcSetLabel) return false;
+  SetLabelCmd c;
+  std::memcpy(&c, packet, sizeof c);
+  // The label must be NUL-terminated inside its field and non-empty.
+  if (c.label[0] == '\0' || std::memchr(c.label, '\0', sizeof c.label) == nullptr) {
+    event(kEvtLabel, fsw::EventType::kError, "set label: empty or unterminated");
+    return false;
   }
+  Params p = logic_.params();
+  std::snprintf(p.label, sizeof p.label, "%s", c.label);
+  logic_.configure(p);
+  event(kEvtLabel, fsw::EventType::kInfo, "label set to '%s'", p.label);
+  return true;
 }
 
 std::unique_ptr<fsw::App> make_app() { return std::make_unique<HeartbeatApp>(); }
