@@ -109,7 +109,7 @@ fsw::Status AutonomyApp::init(fsw::AppContext& ctx) {
   fsw::init_tlm(status_, kAutonomyStatusMid);
   fsw::init_tlm(hk_, kAutonomyHkMid);
   event(kEvAutStarted, fsw::EventType::kInfo, "autonomy started: mission %s, n_min %u",
-        params_.sm.mission == Mission::kIngress ? "ingress" : "landing", params_.sm.refine.n_min);
+        params_.sm.common.mission == MissionKind::kIngress ? "ingress" : "landing", params_.sm.common.refine.n_min);
   return fsw::Status::kOk;
 }
 
@@ -161,7 +161,7 @@ void AutonomyApp::read_inputs() {
 
 void AutonomyApp::drain_events() {
   AutonomyEvent e;
-  for (std::uint32_t k = 0; k < StateMachine::kEventQueue && sm_.pop_event(e); ++k) {
+  for (std::uint32_t k = 0; k < MissionCore::kEventQueue && sm_.pop_event(e); ++k) {
     if (e.id == kEvTransition) ++transitions_;
     event(e.id, severity(e.severity), "%s", e.text);
   }
@@ -181,7 +181,7 @@ void AutonomyApp::update_vision_activity() {
 void AutonomyApp::publish_status(std::uint64_t now_us) {
   const AutonomyOutput& o = sm_.output();
   status_.mode = static_cast<std::uint8_t>(o.mode);
-  status_.mission = static_cast<std::uint8_t>(params_.sm.mission);
+  status_.mission = static_cast<std::uint8_t>(params_.sm.common.mission);
   status_.outcome = static_cast<std::uint8_t>(sm_.outcome());
   double fin[3] = {0, 0, 0};
   const bool have_final = sm_.final_estimate(fin);
@@ -257,7 +257,7 @@ void AutonomyApp::take_ground_table() {
   params_ = next;
   sm_.configure(params_.sm);
   event(kEvAutTable, fsw::EventType::kInfo, "table activated in %s, crc 0x%08X: mission %s, n_min %u", to_string(m),
-        table_.crc(), params_.sm.mission == Mission::kIngress ? "ingress" : "landing", params_.sm.refine.n_min);
+        table_.crc(), params_.sm.common.mission == MissionKind::kIngress ? "ingress" : "landing", params_.sm.common.refine.n_min);
 }
 
 void AutonomyApp::cycle(std::uint64_t now_us) {
@@ -277,7 +277,7 @@ void AutonomyApp::cycle(std::uint64_t now_us) {
   publish_status(now_us);
   if (now_us >= next_hk_us_) {
     publish_hk(now_us);
-    next_hk_us_ = now_us + params_.hk_period_us;
+    next_hk_us_ = now_us + params_.app.hk_period_us;
   }
 }
 

@@ -1,4 +1,4 @@
-// autonomy app shell: 20 Hz. Feeds the state machine with POSE.STATE, vision waypoints,
+// autonomy app shell: 20 Hz. Feeds the mission core with POSE.STATE, vision waypoints,
 // TOUCHDOWN.STATUS and operator commands; publishes AUTONOMY.STATUS and its events.
 #pragma once
 
@@ -7,7 +7,7 @@
 #include "autonomy_msgs.hpp"
 #include "autonomy_table.hpp"
 #include "fsw/app.hpp"
-#include "state_machine.hpp"
+#include "mission_core.hpp"
 
 namespace autonomy {
 
@@ -28,7 +28,7 @@ class AutonomyApp final : public fsw::App {
   fsw::Status init(fsw::AppContext& ctx) override;
   void cycle(std::uint64_t now_us) override;
 
-  const StateMachine& state_machine() const { return sm_; }
+  const MissionCore& mission_core() const { return sm_; }
   const AutonomyParams& params() const { return params_; }
   // Tests and the SIL: table text instead of tables/autonomy.toml (call before init()).
   void set_table_text(const char* toml) { table_text_ = toml; }
@@ -50,7 +50,7 @@ class AutonomyApp final : public fsw::App {
 
   fsw::Table table_;
   AutonomyParams params_;
-  StateMachine sm_;
+  MissionCore sm_;
   const char* table_text_ = nullptr;
   fsw::PipeId cmd_pipe_ = fsw::kInvalidPipe;
   fsw::PipeId in_pipe_ = fsw::kInvalidPipe;   // latest pose + touchdown status

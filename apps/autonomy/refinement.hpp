@@ -8,6 +8,8 @@
 
 #include <cstdint>
 
+#include "autonomy_params.hpp"  // RefineConfig
+
 namespace autonomy {
 
 // SplitMix64: tiny, seedable, identical everywhere.
@@ -23,18 +25,6 @@ class Rng {
   std::uint64_t s_;
   bool have_spare_ = false;
   double spare_ = 0;
-};
-
-struct RefineConfig {
-  std::uint32_t n_min = 10;
-  double eps_horz_m = 0.01;
-  double eps_vert_m = 0.02;
-  double cutoff_m = 0.5;       // a drawn point farther than this from the mean is discarded
-  double min_sigma_m = 0.15;   // floor on the spread so the vantage point always changes
-  double max_sigma_m = 0.5;
-  double gate_m = 0.5;         // waypoint farther than this from the mean (n >= gate_min_n) is an outlier
-  std::uint32_t gate_min_n = 3;
-  std::uint32_t max_draws = 16;  // bounded rejection sampling
 };
 
 class WaypointStats {

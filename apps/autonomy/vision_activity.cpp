@@ -13,7 +13,7 @@
 namespace autonomy {
 
 bool vision_needed(Mode m) {
-  // StateMachine::on_waypoint() uses waypoints only in these two modes; the estimate is frozen
+  // MissionCore::on_waypoint() uses waypoints only in these two modes; the estimate is frozen
   // everywhere else, and the vision-loss check runs only in refinement, which is always
   // entered from detection with vision already processing.
   return m == Mode::kDetection || m == Mode::kRefinement;

@@ -23,7 +23,7 @@
 #include <string>
 
 #include "apps/autonomy/autonomy_app.hpp"
-#include "apps/autonomy/state_machine.hpp"
+#include "apps/autonomy/mission_types.hpp"
 #include "bench_runner.hpp"
 #include "plat/thread_acct.hpp"
 #include "driver_set.hpp"

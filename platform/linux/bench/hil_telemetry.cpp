@@ -2,7 +2,7 @@
 
 #include <cstring>
 
-#include "apps/autonomy/state_machine.hpp"
+#include "apps/autonomy/mission_types.hpp"
 #include "fsw/msg.hpp"
 
 namespace plat {

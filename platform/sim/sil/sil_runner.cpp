@@ -20,7 +20,7 @@
 #include "app_registry.hpp"
 #include "apps/autonomy/autonomy_app.hpp"
 #include "apps/autonomy/autonomy_msgs.hpp"
-#include "apps/autonomy/state_machine.hpp"
+#include "apps/autonomy/mission_types.hpp"
 #include "apps/control/control_msgs.hpp"
 #include "apps/pose/pose_msgs.hpp"
 #include "apps/touchdown/touchdown_msgs.hpp"

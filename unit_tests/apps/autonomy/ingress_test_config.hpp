@@ -5,24 +5,24 @@
 
 #include <cmath>
 
-#include "state_machine.hpp"
+#include "mission_core.hpp"
 
 namespace autonomy {
 
 inline AutonomyConfig ingress_test_config() {
   AutonomyConfig c;
-  c.mission = Mission::kIngress;
-  c.ingress_yaw_rad = M_PI / 2;
-  c.takeoff_alt_m = 1.2;
-  c.refine.n_min = 12;
-  c.refine.eps_horz_m = 0.01;
-  c.refine.eps_vert_m = 0.02;
-  c.refine_dwell_s = 0.0;
-  c.max_per_vantage = 2;
-  c.vehicle_width_m = 0.50;
-  c.vehicle_height_m = 0.50;
-  c.fit_margin_m = 0.02;
-  c.wall_standoff_m = 1.5;
+  c.common.mission = MissionKind::kIngress;
+  c.ingress.ingress_yaw_rad = M_PI / 2;
+  c.common.takeoff_alt_m = 1.2;
+  c.common.refine.n_min = 12;
+  c.common.refine.eps_horz_m = 0.01;
+  c.common.refine.eps_vert_m = 0.02;
+  c.common.refine_dwell_s = 0.0;
+  c.common.max_per_vantage = 2;
+  c.ingress.vehicle_width_m = 0.50;
+  c.ingress.vehicle_height_m = 0.50;
+  c.ingress.fit_margin_m = 0.02;
+  c.ingress.wall_standoff_m = 1.5;
   return c;
 }
 

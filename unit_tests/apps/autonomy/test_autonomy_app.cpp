@@ -55,5 +55,5 @@ TEST(AutonomyApp, MalformedCommandsRejectedBeforeDispatch) {
   reinterpret_cast<std::uint8_t*>(&c)[7] ^= 0x5A;  // corrupt the checksum
   CHECK_FALSE(app->dispatch_command(&c, sizeof c));
   CHECK_EQUAL(3, app->cmd_error_count());
-  CHECK_EQUAL(static_cast<int>(Mode::kIdle), static_cast<int>(app->state_machine().mode()));
+  CHECK_EQUAL(static_cast<int>(Mode::kIdle), static_cast<int>(app->mission_core().mode()));
 }

@@ -5,27 +5,27 @@
 #include <cmath>
 #include <cstring>
 
-#include "state_machine.hpp"
+#include "mission_core.hpp"
 
 using namespace autonomy;
 
 namespace {
 AutonomyConfig landing_cfg() {
   AutonomyConfig c;
-  c.mission = Mission::kLanding;
-  c.search_count = 4;
+  c.common.mission = MissionKind::kLanding;
+  c.common.search_count = 4;
   const double pts[4][3] = {{0, 0, 1.5}, {2, 0, 1.5}, {2, 2, 1.5}, {0, 2, 1.5}};
-  std::memcpy(c.search_m, pts, sizeof(pts));
-  c.refine.n_min = 8;
-  c.refine.eps_horz_m = 0.01;
-  c.refine.eps_vert_m = 0.02;
-  c.detection_timeout_s = 30;
-  c.refine_dwell_s = 0.2;
+  std::memcpy(c.common.search_m, pts, sizeof(pts));
+  c.common.refine.n_min = 8;
+  c.common.refine.eps_horz_m = 0.01;
+  c.common.refine.eps_vert_m = 0.02;
+  c.common.detection_timeout_s = 30;
+  c.common.refine_dwell_s = 0.2;
   return c;
 }
 
 struct Sim {
-  StateMachine sm;
+  MissionCore sm;
   double p[3] = {0, 0, 0};
   double yaw = 0;
   bool pose_ok = true;
@@ -175,13 +175,13 @@ TEST_GROUP(StateMachine) {};
 TEST(StateMachine, ConfigValidationNamesTheRule) {
   AutonomyConfig c = landing_cfg();
   const char* why = nullptr;
-  CHECK(StateMachine::config_valid(c, &why));
-  c.threshold_height_m = 2.0;
-  CHECK_FALSE(StateMachine::config_valid(c, &why));
+  CHECK(MissionCore::config_valid(c, &why));
+  c.landing.threshold_height_m = 2.0;
+  CHECK_FALSE(MissionCore::config_valid(c, &why));
   CHECK(std::strstr(why, "threshold_height_m") != nullptr);
   c = landing_cfg();
-  c.search_count = 0;
-  CHECK_FALSE(StateMachine::config_valid(c, &why));
+  c.common.search_count = 0;
+  CHECK_FALSE(MissionCore::config_valid(c, &why));
 }
 
 TEST(StateMachine, FullLandingSequence) {
@@ -247,10 +247,10 @@ AutonomyInput hold_at_threshold(Sim& s, double off_m) {
 // needs the offset inside drop_radial_tol_m, held for drop_settle_s.
 TEST(StateMachine, FinalDropWaitsForSettledSmallOffset) {
   AutonomyConfig c = landing_cfg();
-  c.radial_tol_m = 0.03;
-  c.threshold_height_m = 0.25;
-  c.drop_radial_tol_m = 0.008;
-  c.drop_settle_s = 0.5;
+  c.landing.radial_tol_m = 0.03;
+  c.landing.threshold_height_m = 0.25;
+  c.landing.drop_radial_tol_m = 0.008;
+  c.landing.drop_settle_s = 0.5;
   Sim s(c);
   AutonomyInput in = hold_at_threshold(s, 0.018);  // inside radial_tol_m, outside the drop tolerance
   for (int k = 0; k < 60; ++k) {
@@ -330,7 +330,7 @@ TEST(StateMachine, CommandsRejectedInWrongModeWithEvent) {
 
 TEST(StateMachine, DetectionTimeoutEndsInNoTargetHold) {
   AutonomyConfig c = landing_cfg();
-  c.detection_timeout_s = 10;
+  c.common.detection_timeout_s = 10;
   Sim s(c);
   s.vision_on = false;
   s.fly_to_hold();
@@ -396,8 +396,8 @@ TEST(StateMachine, PoseRegainedDuringEmergencyHolds) {
 
 TEST(StateMachine, VisionLossReturnsThenAborts) {
   AutonomyConfig c = landing_cfg();
-  c.refine.n_min = 1000;  // never converges
-  c.vision_loss_timeout_s = 2;
+  c.common.refine.n_min = 1000;  // never converges
+  c.common.vision_loss_timeout_s = 2;
   Sim s(c);
   s.fly_to_hold();
   s.cmd(Command::kStart);
@@ -453,11 +453,11 @@ TEST(StateMachine, SameSeedSameVantageSequence) {
 namespace {
 AutonomyConfig ingress_cfg() {
   AutonomyConfig c = landing_cfg();
-  c.mission = Mission::kIngress;
-  c.ingress_yaw_rad = M_PI / 2;  // wall ahead along +y
-  c.search_count = 2;
+  c.common.mission = MissionKind::kIngress;
+  c.ingress.ingress_yaw_rad = M_PI / 2;  // wall ahead along +y
+  c.common.search_count = 2;
   const double pts[2][3] = {{-1, 0, 1.2}, {3, 0, 1.2}};
-  std::memcpy(c.search_m, pts, sizeof(pts));
+  std::memcpy(c.common.search_m, pts, sizeof(pts));
   return c;
 }
 }  // namespace
@@ -476,7 +476,7 @@ TEST(StateMachine, IngressFlyThroughWhenOpeningFits) {
   CHECK(s.sm.mode() == Mode::kIngressDone);
   CHECK(s.p[1] > s.target[1] + 0.9);  // beyond the wall plane
   DOUBLES_EQUAL(s.target[0], s.p[0], 0.12);
-  DOUBLES_EQUAL(0.6, s.sm.width().mean(), 0.01);
+  DOUBLES_EQUAL(0.6, s.sm.ingress().width().mean(), 0.01);
 }
 
 TEST(StateMachine, IngressRefusesOpeningTooSmall) {
@@ -496,7 +496,7 @@ TEST(StateMachine, IngressRefusesOpeningTooSmall) {
 
 TEST(StateMachine, IngressPlainWallIsNoTarget) {
   AutonomyConfig c = ingress_cfg();
-  c.detection_timeout_s = 8;
+  c.common.detection_timeout_s = 8;
   Sim s(c);
   s.vision_on = false;
   s.fly_to_hold();
@@ -510,9 +510,9 @@ TEST(StateMachine, IngressPlainWallIsNoTarget) {
 // detection waypoint only seeds the first vantage point.
 TEST(StateMachine, RefinementUsesOnlyNearViewsAndDropsTheDetectionSeed) {
   AutonomyConfig c = landing_cfg();
-  c.max_view_offset_m = 0.15;
-  c.refine.cutoff_m = 0.2;  // tables/autonomy.toml: vantage points near the mean
-  c.refine.max_sigma_m = 0.15;
+  c.landing.max_view_offset_m = 0.15;
+  c.common.refine.cutoff_m = 0.2;  // tables/autonomy.toml: vantage points near the mean
+  c.common.refine.max_sigma_m = 0.15;
   Sim s(c);
   s.fly_to_hold();
   CHECK(s.cmd(Command::kStart));
@@ -563,8 +563,8 @@ TEST(StateMachine, RefinementUsesOnlyNearViewsAndDropsTheDetectionSeed) {
 // the drop waits for it.
 TEST(StateMachine, ApproachSquaresTheGearToThePlatformBeforeTheDrop) {
   AutonomyConfig c = landing_cfg();
-  c.align_gear_yaw = true;
-  c.yaw_tol_rad = 0.03;
+  c.landing.align_gear_yaw = true;
+  c.landing.yaw_tol_rad = 0.03;
   Sim s(c);
   // The vehicle's yaw lags the setpoint (the kinematic sim copies it each step): hold it at
   // the start heading to see the drop wait.
@@ -589,9 +589,9 @@ TEST(StateMachine, ApproachSquaresTheGearToThePlatformBeforeTheDrop) {
   // From heading 0 the nearest square heading is -20 deg (not +70).
   DOUBLES_EQUAL(-20.0 * M_PI / 180.0, s.sm.output().yaw_rad, 0.01);
   double g = 0;
-  CHECK(s.sm.gear_yaw(0.0, g));
+  CHECK(s.sm.landing().gear_yaw(0.0, g));
   DOUBLES_EQUAL(-20.0 * M_PI / 180.0, g, 0.01);
-  CHECK(s.sm.gear_yaw(M_PI / 2, g));
+  CHECK(s.sm.landing().gear_yaw(M_PI / 2, g));
   DOUBLES_EQUAL(70.0 * M_PI / 180.0, g, 0.01);
   // Over the estimate and low enough, but still at heading 0: no drop.
   for (int k = 0; k < 400; ++k) {
@@ -642,11 +642,11 @@ TEST(StateMachine, FinalHeightIsTheMedianOfTheWaypoints) {
 // was flying to) to the first vantage point and then end to end.
 TEST(StateMachine, LandingRefinementFliesLegsAtTheRefineSpeed) {
   AutonomyConfig c = landing_cfg();
-  c.refine_speed_mps = 0.1;
-  c.refine_dwell_s = 0.0;
-  c.refine.cutoff_m = 0.2;
-  c.refine.min_sigma_m = 0.12;
-  c.refine.max_sigma_m = 0.15;
+  c.landing.refine_speed_mps = 0.1;
+  c.common.refine_dwell_s = 0.0;
+  c.common.refine.cutoff_m = 0.2;
+  c.common.refine.min_sigma_m = 0.12;
+  c.common.refine.max_sigma_m = 0.15;
   Sim s(c);
   s.fly_to_hold();
   CHECK(s.cmd(Command::kStart));
@@ -683,8 +683,8 @@ namespace {
 // slowly (0.05 m/s) with true views; returns the final lateral estimate error.
 double fast_then_slow_refinement(double max_speed_mps, std::uint32_t* fast_out) {
   AutonomyConfig c = landing_cfg();
-  c.landing_max_speed_mps = max_speed_mps;
-  c.max_per_vantage = 1000;  // the vehicle here does not follow the vantage points
+  c.landing.landing_max_speed_mps = max_speed_mps;
+  c.common.max_per_vantage = 1000;  // the vehicle here does not follow the vantage points
   Sim s(c);
   s.wp_noise = 0.002;
   s.fly_to_hold();
@@ -727,15 +727,15 @@ TEST(StateMachine, LandingRefinementIgnoresViewsTakenAtSpeed) {
 
 TEST(StateMachine, LandingSpeedGateMustLieAboveTheRefineSpeed) {
   AutonomyConfig c = landing_cfg();
-  c.refine_speed_mps = 0.1;
-  c.landing_max_speed_mps = 0.1;
+  c.landing.refine_speed_mps = 0.1;
+  c.landing.landing_max_speed_mps = 0.1;
   const char* why = nullptr;
-  CHECK_FALSE(StateMachine::config_valid(c, &why));
+  CHECK_FALSE(MissionCore::config_valid(c, &why));
   STRCMP_CONTAINS("landing_max_speed_mps", why);
-  c.landing_max_speed_mps = 0.2;
-  CHECK(StateMachine::config_valid(c, &why));
-  c.refine_speed_mps = -0.1;
-  CHECK_FALSE(StateMachine::config_valid(c, &why));
+  c.landing.landing_max_speed_mps = 0.2;
+  CHECK(MissionCore::config_valid(c, &why));
+  c.landing.refine_speed_mps = -0.1;
+  CHECK_FALSE(MissionCore::config_valid(c, &why));
 }
 
 namespace {
@@ -743,8 +743,8 @@ namespace {
 // final lateral estimate error.
 double lateral_error_with_outliers(bool median_xy) {
   AutonomyConfig c = landing_cfg();
-  c.median_xy = median_xy;
-  c.refine.eps_horz_m = 0.03;  // converge while the outliers still weigh in the mean
+  c.landing.median_xy = median_xy;
+  c.common.refine.eps_horz_m = 0.03;  // converge while the outliers still weigh in the mean
   Sim s(c);
   s.fly_to_hold();
   CHECK(s.cmd(Command::kStart));
@@ -786,16 +786,16 @@ namespace {
 Mode refine_from_offset_seed(std::uint64_t rng_seed, double seed_off_m, double view_range_m, double seed_ring_m,
                              double first_vantage_out[2]) {
   AutonomyConfig c = landing_cfg();
-  c.seed_ring_radius_m = seed_ring_m;
-  c.rng_seed = rng_seed;
-  c.refine_speed_mps = 0.1;
-  c.refine_dwell_s = 0.0;
-  c.refine.cutoff_m = 0.2;  // tables/autonomy.toml
-  c.refine.min_sigma_m = 0.12;
-  c.refine.max_sigma_m = 0.15;
-  c.max_view_offset_m = 0.2;
-  c.max_per_vantage = 2;
-  c.vision_loss_timeout_s = 6.0;
+  c.landing.seed_ring_radius_m = seed_ring_m;
+  c.common.rng_seed = rng_seed;
+  c.landing.refine_speed_mps = 0.1;
+  c.common.refine_dwell_s = 0.0;
+  c.common.refine.cutoff_m = 0.2;  // tables/autonomy.toml
+  c.common.refine.min_sigma_m = 0.12;
+  c.common.refine.max_sigma_m = 0.15;
+  c.landing.max_view_offset_m = 0.2;
+  c.common.max_per_vantage = 2;
+  c.common.vision_loss_timeout_s = 6.0;
   Sim s(c);
   s.fly_to_hold();
   CHECK(s.cmd(Command::kStart));
@@ -881,8 +881,8 @@ namespace {
 // run 5; returns the squared gear heading's error against the true yaw, modulo 90 deg.
 double gear_yaw_error_deg(bool robust) {
   AutonomyConfig c = landing_cfg();
-  c.align_gear_yaw = true;
-  c.gear_yaw_robust = robust;
+  c.landing.align_gear_yaw = true;
+  c.landing.gear_yaw_robust = robust;
   Sim s(c);
   s.fly_to_hold();
   CHECK(s.cmd(Command::kStart));
@@ -905,7 +905,7 @@ double gear_yaw_error_deg(bool robust) {
   }
   CHECK(s.sm.mode() == Mode::kApproach);
   double g = 0;
-  CHECK(s.sm.gear_yaw(0.0, g));
+  CHECK(s.sm.landing().gear_yaw(0.0, g));
   return std::fabs(std::remainder(g * 180.0 / M_PI - true_deg, 90.0));
 }
 }  // namespace
@@ -926,13 +926,13 @@ namespace {
 // present and predicted (0.25 s ahead) offsets.
 double seconds_to_drop_in_gusts(double relax_after_s, double bias_m, double* off_at_drop_m, double* pred_at_drop_m) {
   AutonomyConfig c = landing_cfg();
-  c.radial_tol_m = 0.03;
-  c.drop_radial_tol_m = 0.008;
-  c.drop_settle_s = 0.5;
-  c.drop_relax_after_s = relax_after_s;
-  c.drop_gust_tol_m = 0.015;
-  c.drop_predict_s = 0.25;
-  c.approach_timeout_s = 60;
+  c.landing.radial_tol_m = 0.03;
+  c.landing.drop_radial_tol_m = 0.008;
+  c.landing.drop_settle_s = 0.5;
+  c.landing.drop_relax_after_s = relax_after_s;
+  c.landing.drop_gust_tol_m = 0.015;
+  c.landing.drop_predict_s = 0.25;
+  c.landing.approach_timeout_s = 60;
   Sim s(c);
   AutonomyInput in = hold_at_threshold(s, 0.0);
   double est[3];

@@ -61,7 +61,7 @@ TEST(AutonomyGroundTable, OnTheGroundTheNextTakeoffFliesTheNewTable) {
   CHECK_FALSE(table->pending());
   CHECK(table->crc() != crc0);
   CHECK_TRUE(cap.contains("table activated in idle"));
-  DOUBLES_EQUAL(2.0, app->params().sm.takeoff_alt_m, 1e-12);
+  DOUBLES_EQUAL(2.0, app->params().sm.common.takeoff_alt_m, 1e-12);
   send(kFcTakeoff);
   const AutonomyStatusPkt s = step();
   CHECK_EQUAL(static_cast<int>(Mode::kTakeoff), s.mode);
@@ -81,25 +81,25 @@ TEST(AutonomyGroundTable, InTheAirATableIsRefusedWholeAndNothingStaysPending) {
   CHECK_TRUE(cap.contains("ground table refused in takeoff"));
   CHECK_EQUAL(static_cast<int>(Mode::kTakeoff), s.mode);
   DOUBLES_EQUAL(1.5, s.setpoint_m[2], 1e-9);  // still climbing to the active table's height
-  DOUBLES_EQUAL(1.5, app->params().sm.takeoff_alt_m, 1e-12);
+  DOUBLES_EQUAL(1.5, app->params().sm.common.takeoff_alt_m, 1e-12);
 }
 
 TEST(AutonomyGroundTable, ATableTheStateMachineRefusesKeepsTheActiveOne) {
   pose(0.0);
   step();
   const std::uint32_t crc0 = table->crc();
-  // Passes the schema (range, cross rules) but not StateMachine::config_valid.
+  // Passes the schema (range, cross rules) but not MissionCore::config_valid.
   CHECK(ground_load(with("drop_radial_tol_m", "0.1")) == fsw::TableStatus::kOk);
   step();
   CHECK_FALSE(table->pending());
   CHECK_EQUAL(crc0, table->crc());
   CHECK_TRUE(cap.contains("ground table refused: drop_radial_tol_m"));
-  DOUBLES_EQUAL(0.008, app->params().sm.drop_radial_tol_m, 1e-12);
+  DOUBLES_EQUAL(0.008, app->params().sm.landing.drop_radial_tol_m, 1e-12);
 }
 
 TEST(AutonomyGroundTable, AnOutOfRangeTableNeverReachesTheApp) {
   CHECK(ground_load(with("takeoff_alt_m", "50.0")) == fsw::TableStatus::kOutOfRange);
   CHECK_FALSE(table->pending());
   step();
-  DOUBLES_EQUAL(1.5, app->params().sm.takeoff_alt_m, 1e-12);
+  DOUBLES_EQUAL(1.5, app->params().sm.common.takeoff_alt_m, 1e-12);
 }

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "ingress_test_config.hpp"
-#include "state_machine.hpp"
+#include "mission_core.hpp"
 
 using namespace autonomy;
 
@@ -18,17 +18,17 @@ namespace {
 // Wall along world x at y = 3, camera facing +y (yaw 90 deg); opening centre (0.4, 3, 1.2).
 AutonomyConfig cfg() {
   AutonomyConfig c = ingress_test_config();
-  c.search_count = 2;
+  c.common.search_count = 2;
   const double pts[2][3] = {{-1.0, 1.5, 1.2}, {2.0, 1.5, 1.2}};
-  std::memcpy(c.search_m, pts, sizeof(pts));
-  c.sweep_min_m = 0.12;
-  c.sweep_max_m = 0.25;
-  c.sweep_speed_mps = 0.25;
+  std::memcpy(c.common.search_m, pts, sizeof(pts));
+  c.ingress.sweep_min_m = 0.12;
+  c.ingress.sweep_max_m = 0.25;
+  c.ingress.sweep_speed_mps = 0.25;
   return c;
 }
 
 struct Flight {
-  StateMachine sm;
+  MissionCore sm;
   double p[3] = {0, 0, 0};
   std::uint64_t t_us = 0;
   double opening[3] = {0.4, 3.0, 1.2};
@@ -164,8 +164,8 @@ TEST_GROUP(IngressSweep) {};
 
 TEST(IngressSweep, LegsAlternateAroundTheMeanWithinTheViewCapAtBoundedSpeed) {
   AutonomyConfig c = cfg();
-  c.refine.n_min = 40;  // stay in refinement long enough to see several legs
-  c.refine.eps_horz_m = 1e-6;
+  c.common.refine.n_min = 40;  // stay in refinement long enough to see several legs
+  c.common.refine.eps_horz_m = 1e-6;
   Flight f(c);
   f.start();
   f.run(40);
@@ -176,7 +176,7 @@ TEST(IngressSweep, LegsAlternateAroundTheMeanWithinTheViewCapAtBoundedSpeed) {
     const double dt = f.sp_t[i] - f.sp_t[i - 1];
     if (dt > 0) vmax = std::fmax(vmax, std::fabs(f.sp_x[i] - f.sp_x[i - 1]) / dt);
   }
-  CHECK(vmax <= c.sweep_speed_mps + 1e-6);
+  CHECK(vmax <= c.ingress.sweep_speed_mps + 1e-6);
   // Turning points of the setpoint: alternate sides of the opening, inside [min, max].
   // (the setpoint rests at a vantage point while the vehicle arrives: skip flat steps).
   int turns = 0;
@@ -188,8 +188,8 @@ TEST(IngressSweep, LegsAlternateAroundTheMeanWithinTheViewCapAtBoundedSpeed) {
     dir = a;
     if (!turned) continue;
     const double off = f.sp_x[i - 1] - f.opening[0];
-    CHECK(std::fabs(off) <= c.sweep_max_m + 0.02);
-    CHECK(std::fabs(off) >= c.sweep_min_m - 0.02);
+    CHECK(std::fabs(off) <= c.ingress.sweep_max_m + 0.02);
+    CHECK(std::fabs(off) >= c.ingress.sweep_min_m - 0.02);
     if (last_side != 0) CHECK(off * last_side < 0);
     last_side = off;
     ++turns;
@@ -203,7 +203,7 @@ TEST(IngressSweep, WildWidthsDoNotChangeTheFitDecisionAndItFliesThrough) {
   f.wide_every = 4;   // ... a quarter of the frames see 1.07 m: the mean would be ~0.69
   f.start();
   f.run(120);
-  CHECK(f.sm.width().mean() > 0.6);
+  CHECK(f.sm.ingress().width().mean() > 0.6);
   // Each edge's median over the views: the wild quarter pushes both edges' medians out within
   // the good views' +-8 mm centre scatter (0.568-0.574 m, by which views a flight accepts).
   DOUBLES_EQUAL(0.56, f.sm.opening_width_m(), 0.015);
@@ -220,7 +220,7 @@ TEST(IngressSweep, MedianTooSmallIsRefusedAndHoldsInFrontOfTheWall) {
   f.wide_every = 3;   // ... even though a third of the frames say 1.07 m (mean ~0.7)
   f.start();
   f.run(120);
-  CHECK(f.sm.width().mean() > 0.6);
+  CHECK(f.sm.ingress().width().mean() > 0.6);
   CHECK(f.sm.outcome() == Outcome::kRefused);
   CHECK(f.sm.mode() == Mode::kHold);
   CHECK(f.p[1] < f.opening[1] - 1.0);
@@ -233,9 +233,9 @@ TEST(IngressSweep, LargeOpeningMovesTheVehicleBackAndShortensTheSweep) {
   // 2.02 * 0.48 - 0.4 - 0.12 = 0.45 m each side, capped at sweep_max_m 0.25 m. For 1.0 m the
   // standoff is 2.53 m. (A 0.93 m opening in a sparse wall was not found at 1.85 m.)
   AutonomyConfig c = cfg();
-  c.refine.n_min = 40;
-  c.refine.eps_horz_m = 1e-6;
-  c.sweep_max_m = 0.5;
+  c.common.refine.n_min = 40;
+  c.common.refine.eps_horz_m = 1e-6;
+  c.ingress.sweep_max_m = 0.5;
   Flight f(c);
   f.width = 0.8;
   f.height = 0.8;
@@ -273,7 +273,7 @@ TEST(IngressSweep, TheLegFromTheSearchLineIsNotAVisionLoss) {
   // no back-off (without it: a strike on arrival, and the sweep 0.4 m farther out at 1.9 m).
   AutonomyConfig c = cfg();
   const double pts[2][3] = {{-1.0, 0.0, 1.2}, {2.0, 0.0, 1.2}};
-  std::memcpy(c.search_m, pts, sizeof(pts));
+  std::memcpy(c.common.search_m, pts, sizeof(pts));
   Flight f(c);
   f.axial_blind = true;
   f.start();
@@ -300,8 +300,8 @@ TEST(IngressSweep, LegsJoinEndToEndSoTheVehiclesHeightErrorStaysOut) {
   // point, so the setpoint stays at the opening's height and the setpoint path is continuous.
   // Restarted at the vehicle, every leg began 8 cm high (and the vehicle swept ~12 cm high).
   AutonomyConfig c = cfg();
-  c.refine.n_min = 40;  // several legs
-  c.refine.eps_horz_m = 1e-6;
+  c.common.refine.n_min = 40;  // several legs
+  c.common.refine.eps_horz_m = 1e-6;
   Flight f(c);
   f.z_bias_m = 0.08;
   f.start();
@@ -316,7 +316,7 @@ TEST(IngressSweep, LegsJoinEndToEndSoTheVehiclesHeightErrorStaysOut) {
     if (dt > 0) jump_max = std::fmax(jump_max, step / dt);
   }
   CHECK(dz_max < 0.005);
-  CHECK(jump_max <= c.sweep_speed_mps + 1e-6);  // no jump back to the vehicle at a leg's start
+  CHECK(jump_max <= c.ingress.sweep_speed_mps + 1e-6);  // no jump back to the vehicle at a leg's start
 }
 
 TEST_GROUP(IngressSteadyPairs) {};
@@ -327,13 +327,13 @@ TEST(IngressSteadyPairs, VelocityFromTheRecentPositions) {
   f.run(2);  // flying along the wall (search line, then the first sweep leg)
   double v[3];
   const std::uint64_t t = f.t_us - 500000;
-  CHECK(f.sm.velocity_at(t, v));
+  CHECK(f.sm.history().velocity_at(t, v));
   const double vx = f.vx_at(t * 1e-6), vy = f.v_at(f.v_y, t * 1e-6);
   CHECK(std::sqrt(vx * vx + vy * vy) > 0.2);  // moving: the check below means something
   DOUBLES_EQUAL(vx, v[0], 0.01);
   DOUBLES_EQUAL(vy, v[1], 0.01);
-  CHECK_FALSE(f.sm.velocity_at(f.t_us - 10000000, v));  // older than the kept history
-  CHECK_FALSE(f.sm.velocity_at(f.t_us + 1000000, v));   // not flown yet
+  CHECK_FALSE(f.sm.history().velocity_at(f.t_us - 10000000, v));  // older than the kept history
+  CHECK_FALSE(f.sm.history().velocity_at(f.t_us + 1000000, v));   // not flown yet
 }
 
 TEST(IngressSteadyPairs, PairsAcrossAVelocityChangeDoNotMoveTheEstimate) {
@@ -346,7 +346,7 @@ TEST(IngressSteadyPairs, PairsAcrossAVelocityChangeDoNotMoveTheEstimate) {
     AutonomyConfig c = cfg();
     // The kinematic vehicle reverses instantly (a real one takes ~0.5 s), so the gate is set
     // tighter than the table's 0.15 m/s to see the whole effect of the velocity check.
-    c.ingress_max_dv_mps = gate == 0 ? 0.05 : 10.0;
+    c.ingress.ingress_max_dv_mps = gate == 0 ? 0.05 : 10.0;
     Flight f(c);
     f.depth_err_per_dv_m = 0.1;
     f.start();
@@ -373,9 +373,9 @@ TEST(IngressSteadyPairs, WithTheGateOffPairsAcrossTurnaroundsAreUsed) {
   std::uint32_t unsteady[2], used[2];
   for (int off = 0; off < 2; ++off) {
     AutonomyConfig c = cfg();
-    c.ingress_max_dv_mps = off ? 0.0 : 0.15;
+    c.ingress.ingress_max_dv_mps = off ? 0.0 : 0.15;
     const char* why = "";
-    CHECK_TEXT(StateMachine::config_valid(c, &why), why);  // 0 is a valid setting: off
+    CHECK_TEXT(MissionCore::config_valid(c, &why), why);  // 0 is a valid setting: off
     Flight f(c);
     f.ref_age_s = 1.2;
     f.start();
@@ -394,7 +394,7 @@ TEST(IngressSteadyPairs, WithTheGateOffPairsAcrossTurnaroundsAreUsed) {
 
 TEST(IngressSteadyPairs, WaypointWithoutAReferenceTimeIsNotUsed) {
   AutonomyConfig c = cfg();
-  c.ingress_max_dv_mps = 0.15;  // the steady-pair gate on (the logic default, like the flight table, is off)
+  c.ingress.ingress_max_dv_mps = 0.15;  // the steady-pair gate on (the logic default, like the flight table, is off)
   Flight f(c);
   f.ref_age_s = 0;  // ref time == frame time: the pair cannot be checked
   f.start();
@@ -409,7 +409,7 @@ TEST(IngressSearchAndPlausibility, SearchLineIsFlownAtTheSearchSpeed) {
   // At 1 m/s (the setpoint jumping to each search point) the 10 Hz frames move the wall ~37 px
   // and the opening is not found; the search line is flown at search_speed_mps instead.
   AutonomyConfig c = cfg();
-  c.search_speed_mps = 0.3;
+  c.ingress.search_speed_mps = 0.3;
   Flight f(c);
   f.vision_on = false;
   f.start();
@@ -434,7 +434,7 @@ TEST(IngressSearchAndPlausibility, AnOpeningFarBeyondTheWallIsDroppedAndCounted)
   // the vehicle would refine (and fly) towards a point behind the wall.
   for (int check = 0; check < 2; ++check) {
     AutonomyConfig c = cfg();
-    c.ingress_max_range_m = check ? 4.0 : 0.0;
+    c.ingress.ingress_max_range_m = check ? 4.0 : 0.0;
     Flight f(c);
     f.opening[1] = 6.0;  // search line at y 1.5
     f.start();
@@ -456,8 +456,8 @@ TEST(IngressSearchAndPlausibility, EdgeMediansKeepTheSizeAndCentreWhenOneEdgeSli
   // mean centre is pulled; the median of each edge keeps both.
   for (int edges = 0; edges < 2; ++edges) {
     AutonomyConfig c = cfg();
-    c.ingress_edge_median = edges == 1;
-    c.ingress_max_dv_mps = 0.15;  // flown with the steady-pair gate on, as when these checks were set
+    c.ingress.ingress_edge_median = edges == 1;
+    c.ingress.ingress_max_dv_mps = 0.15;  // flown with the steady-pair gate on, as when these checks were set
     Flight f(c);
     f.shrink_m = 0.08;
     f.start();

@@ -8,7 +8,7 @@
 #include <cstring>
 
 #include "ingress_test_config.hpp"
-#include "state_machine.hpp"
+#include "mission_core.hpp"
 
 using namespace autonomy;
 
@@ -19,14 +19,14 @@ constexpr double kOpening[3] = {0.4, 3.0, 1.2};
 
 AutonomyConfig pass_cfg(double hold_m) {
   AutonomyConfig c = ingress_test_config();
-  c.search_count = 1;
+  c.common.search_count = 1;
   const double pts[1][3] = {{0.4, 1.5, 1.2}};
-  std::memcpy(c.search_m, pts, sizeof(pts));
-  c.corridor_tol_m = 0.05;
-  c.transit_speed_mps = 0.4;
-  c.ingress_timeout_s = 30;
-  c.pass_hold_m = hold_m;
-  c.pass_tol_frac = 0.5;
+  std::memcpy(c.common.search_m, pts, sizeof(pts));
+  c.ingress.corridor_tol_m = 0.05;
+  c.ingress.transit_speed_mps = 0.4;
+  c.ingress.ingress_timeout_s = 30;
+  c.ingress.pass_hold_m = hold_m;
+  c.ingress.pass_tol_frac = 0.5;
   return c;
 }
 
@@ -40,7 +40,7 @@ struct Gust {
 };
 
 struct PassRig {
-  StateMachine sm;
+  MissionCore sm;
   Gust gust;
   double p[3] = {0.4, 0.0, 0.0};  // where the vehicle follows the setpoint to
   double d_x = 0;                 // gust displacement across the line
@@ -154,8 +154,8 @@ TEST(IngressPass, InCalmAirTheGateDoesNotStopThePass) {
   open.fly(120);
   CHECK(gated.sm.outcome() == Outcome::kPassed);
   CHECK(open.sm.outcome() == Outcome::kPassed);
-  CHECK(gated.sm.pass_committed());
-  CHECK_EQUAL(0u, gated.sm.pass_backoffs());
+  CHECK(gated.sm.ingress().pass_committed());
+  CHECK_EQUAL(0u, gated.sm.ingress().pass_backoffs());
   DOUBLES_EQUAL(0.0, gated.cross_err_m, 0.005);
   // Committed on its way (within kPassAtHoldM of the hold point), so no wait: the same time
   // through as without the gate, within a tick or two.
@@ -179,7 +179,7 @@ TEST(IngressPass, ASwayTheGateCannotPredictHoldsInFrontOfTheWall) {
   CHECK(std::fabs(open.cross_err_m) > 0.040);  // the control: the sway is a contact risk here
   gated.fly(120);
   CHECK_FALSE(gated.crossed);
-  CHECK_FALSE(gated.sm.pass_committed());
+  CHECK_FALSE(gated.sm.ingress().pass_committed());
   CHECK(gated.sm.outcome() == Outcome::kTimeout);
   CHECK(gated.sm.mode() == Mode::kHold);
   CHECK(gated.p[1] < kOpening[1] - 0.25);  // the body never reached the wall plane
@@ -217,7 +217,7 @@ TEST(IngressPass, PushedOffTheLineAfterTheCommitItBacksOffAndPassesLater) {
   CHECK(open.cross_err_m > 0.035);  // the control: through the plane 40-45 mm off
   gated.fly(120);
   CHECK(gated.push_t0_s > 0);
-  CHECK_EQUAL(1u, gated.sm.pass_backoffs());
+  CHECK_EQUAL(1u, gated.sm.ingress().pass_backoffs());
   CHECK(gated.min_to_plane_during_push_m > 0.25 - 0.07);  // stopped before the body met the plane
   CHECK(gated.sm.outcome() == Outcome::kPassed);
   DOUBLES_EQUAL(0.0, gated.cross_err_m, 0.005);
@@ -227,11 +227,11 @@ TEST(IngressPass, PushedOffTheLineAfterTheCommitItBacksOffAndPassesLater) {
 TEST(IngressPass, TheHoldPointMustLieAheadOfTheStandoff) {
   AutonomyConfig c = pass_cfg(0.05);
   const char* why = nullptr;
-  CHECK(StateMachine::config_valid(c, &why));
-  c.wall_standoff_m = 0.35;  // the hold point (0.25 + 0.05 m from the plane) would be behind it
-  CHECK_FALSE(StateMachine::config_valid(c, &why));
+  CHECK(MissionCore::config_valid(c, &why));
+  c.ingress.wall_standoff_m = 0.35;  // the hold point (0.25 + 0.05 m from the plane) would be behind it
+  CHECK_FALSE(MissionCore::config_valid(c, &why));
   STRCMP_CONTAINS("pass gate", why);
   c = pass_cfg(0.05);
-  c.pass_tol_frac = 0;
-  CHECK_FALSE(StateMachine::config_valid(c, &why));
+  c.ingress.pass_tol_frac = 0;
+  CHECK_FALSE(MissionCore::config_valid(c, &why));
 }

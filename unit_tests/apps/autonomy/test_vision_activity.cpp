@@ -66,23 +66,23 @@ TEST(AutonomyVisionActivity, IdleOnTheGroundAndInTakeoffProcessingFromTheStartOf
   send(kFcTakeoff);
   pose(0, 0, 0);
   step();
-  CHECK_EQUAL(static_cast<int>(Mode::kTakeoff), static_cast<int>(app->state_machine().mode()));
-  for (int i = 0; i < 40 && app->state_machine().mode() != Mode::kHold; ++i) {
+  CHECK_EQUAL(static_cast<int>(Mode::kTakeoff), static_cast<int>(app->mission_core().mode()));
+  for (int i = 0; i < 40 && app->mission_core().mode() != Mode::kHold; ++i) {
     pose(0, 0, 1.5);  // tables/autonomy.toml takeoff_alt_m
     step();
   }
-  CHECK_EQUAL(static_cast<int>(Mode::kHold), static_cast<int>(app->state_machine().mode()));
+  CHECK_EQUAL(static_cast<int>(Mode::kHold), static_cast<int>(app->mission_core().mode()));
   CHECK_EQUAL(std::string(""), sent());  // no change, no command
   send(kFcStart);
   pose(0, 0, 1.5);
   step();
-  CHECK_EQUAL(static_cast<int>(Mode::kDetection), static_cast<int>(app->state_machine().mode()));
+  CHECK_EQUAL(static_cast<int>(Mode::kDetection), static_cast<int>(app->mission_core().mode()));
   CHECK_EQUAL(std::string("1"), sent());
   CHECK(cap.contains("vision processing in detection"));
   // Operator hold: no waypoints needed, vision idles again.
   send(kFcHold);
   pose(0, 0, 1.5);
   step();
-  CHECK_EQUAL(static_cast<int>(Mode::kHold), static_cast<int>(app->state_machine().mode()));
+  CHECK_EQUAL(static_cast<int>(Mode::kHold), static_cast<int>(app->mission_core().mode()));
   CHECK_EQUAL(std::string("0"), sent());
 }

@@ -11,7 +11,7 @@
 #include <cstring>
 #include <vector>
 
-#include "apps/autonomy/state_machine.hpp"
+#include "apps/autonomy/mission_types.hpp"
 #include "hil_ground.hpp"
 #include "hil_telemetry.hpp"
 #include "wait_until.hpp"

@@ -1,0 +1,174 @@
+#include "estimators.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace autonomy {
+
+void ScalarMedian::add(double v) {
+  v_[n_ % kCap] = v;
+  ++n_;
+}
+
+double ScalarMedian::median() const {
+  const std::uint32_t m = n();
+  if (m == 0) return 0.0;
+  for (std::uint32_t i = 0; i < m; ++i) scratch_[i] = v_[i];
+  double* mid = scratch_ + m / 2;
+  std::nth_element(scratch_, mid, scratch_ + m);
+  if (m % 2 == 1) return *mid;
+  const double hi = *mid;
+  const double lo = *std::max_element(scratch_, mid);
+  return 0.5 * (lo + hi);
+}
+
+double ScalarMedian::mad() const {
+  const std::uint32_t m = n();
+  if (m == 0) return 0.0;
+  const double med = median();  // fills scratch_ with a permutation of the samples
+  for (std::uint32_t i = 0; i < m; ++i) scratch_[i] = std::fabs(v_[i] - med);
+  double* mid = scratch_ + m / 2;
+  std::nth_element(scratch_, mid, scratch_ + m);
+  if (m % 2 == 1) return *mid;
+  return 0.5 * (*std::max_element(scratch_, mid) + *mid);
+}
+
+void PositionHistory::record(std::uint64_t t_us, const double p_m[3]) {
+  if (n_ > 0 && t_us <= newest().t_us) return;  // one per time
+  Sample& s = s_[head_];
+  s.t_us = t_us;
+  for (int i = 0; i < 3; ++i) s.p_m[i] = p_m[i];
+  head_ = (head_ + 1) % kCap;
+  if (n_ < kCap) ++n_;
+}
+
+const double* PositionHistory::newest_m() const { return n_ > 0 ? newest().p_m : nullptr; }
+
+bool PositionHistory::velocity_at(std::uint64_t t_us, double v[3]) const {
+  // Central difference over +-kHalfUs (two ticks): one tick's difference carries the pose
+  // noise twice over 50 ms (0.5 mm -> 14 mm/s), too much for a 0.05 m/s gate.
+  constexpr std::uint64_t kHalfUs = 100000;
+  const Sample* a = nullptr;  // newest sample at or before t - h
+  const Sample* b = nullptr;  // oldest sample at or after t + h, else the newest one
+  for (std::uint32_t k = 0; k < n_; ++k) {  // bounded: the ring, oldest first
+    const Sample& s = s_[(head_ + kCap - n_ + k) % kCap];
+    if (s.t_us + kHalfUs <= t_us) a = &s;
+    if (b == nullptr && s.t_us >= t_us + kHalfUs) b = &s;
+  }
+  if (b == nullptr && n_ > 0) b = &newest();
+  // The newest position may predate a fresh frame's exposure by a tick: up to h is accepted.
+  if (a == nullptr || b == nullptr || b->t_us + kHalfUs < t_us || b->t_us - a->t_us < kHalfUs) return false;
+  const double dt_s = static_cast<double>(b->t_us - a->t_us) * 1e-6;
+  for (int i = 0; i < 3; ++i) v[i] = (b->p_m[i] - a->p_m[i]) / dt_s;
+  return true;
+}
+
+std::uint32_t PositionHistory::window_offset(std::uint64_t now_us, std::uint64_t window_us, const double ref_m[3],
+                                             double sum_xy_m[2], std::uint64_t* oldest_us) const {
+  double sx = 0, sy = 0;
+  std::uint32_t n = 0;
+  std::uint64_t oldest = now_us;
+  for (std::uint32_t k = 0; k < n_; ++k) {  // bounded: the ring, newest first
+    const Sample& s = s_[(head_ + kCap - 1 - k) % kCap];
+    if (s.t_us + window_us < now_us) break;  // the rest is older
+    sx += s.p_m[0] - ref_m[0];
+    sy += s.p_m[1] - ref_m[1];
+    oldest = s.t_us;
+    ++n;
+  }
+  sum_xy_m[0] = sx;
+  sum_xy_m[1] = sy;
+  if (oldest_us) *oldest_us = oldest;
+  return n;
+}
+
+bool steady_pair(const PositionHistory& h, const VisionWaypoint& w, double max_dv_mps) {
+  double va[3], vb[3];
+  if (w.ref_time_us == 0 || w.ref_time_us >= w.time_us || !h.velocity_at(w.ref_time_us, va) ||
+      !h.velocity_at(w.time_us, vb))
+    return false;
+  double d2 = 0;
+  for (int i = 0; i < 3; ++i) d2 += (vb[i] - va[i]) * (vb[i] - va[i]);
+  return std::sqrt(d2) <= max_dv_mps;
+}
+
+bool slow_pair(const PositionHistory& h, const VisionWaypoint& w, double max_speed_mps) {
+  double va[3], vb[3];
+  // An exposure outside the kept history has no known speed: not used.
+  if (w.ref_time_us == 0 || !h.velocity_at(w.ref_time_us, va) || !h.velocity_at(w.time_us, vb)) return false;
+  return std::hypot(va[0], va[1]) <= max_speed_mps && std::hypot(vb[0], vb[1]) <= max_speed_mps;
+}
+
+void PlatformYaw::add(double yaw_rad) {
+  c_ += std::cos(4.0 * yaw_rad);
+  s_ += std::sin(4.0 * yaw_rad);
+  yaw4_[n_ % kCap] = std::remainder(4.0 * yaw_rad, 2.0 * M_PI);
+  ++n_;
+}
+
+bool PlatformYaw::gear_yaw(double from_yaw_rad, bool robust, double& out_rad) const {
+  if (n_ == 0 || (!robust && std::hypot(c_, s_) < 1e-9)) return false;
+  const double plat = 0.25 * (robust ? robust_yaw4() : std::atan2(s_, c_));
+  // Nearest equivalent heading: the smallest turn, at most pi/4 either way.
+  const double q = M_PI / 2;
+  double d = std::fmod(plat - from_yaw_rad, q);
+  if (d < -q / 2) d += q;
+  if (d >= q / 2) d -= q;
+  out_rad = from_yaw_rad + d;
+  return true;
+}
+
+double PlatformYaw::robust_yaw4() const {
+  const std::uint32_t n = n_ < kCap ? n_ : kCap;
+  // n <= kCap, once per approach.
+  std::uint32_t best = 0;
+  double best_cost = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    double cost = 0;
+    for (std::uint32_t j = 0; j < n; ++j) cost += std::fabs(std::remainder(yaw4_[j] - yaw4_[i], 2.0 * M_PI));
+    if (i == 0 || cost < best_cost) {
+      best = i;
+      best_cost = cost;
+    }
+  }
+  const double m = yaw4_[best];
+  double c = 0, s = 0;
+  for (std::uint32_t j = 0; j < n; ++j) {
+    const double d = std::remainder(yaw4_[j] - m, 2.0 * M_PI);
+    if (std::fabs(d) <= kInlier4Rad) {
+      c += std::cos(d);
+      s += std::sin(d);
+    }
+  }
+  return m + std::atan2(s, c);  // the medoid itself is an inlier: c >= 1
+}
+
+void OpeningEdges::reset() {
+  lo_.reset();
+  hi_.reset();
+  bottom_.reset();
+  top_.reset();
+  depth_.reset();
+}
+
+void OpeningEdges::add(const VisionWaypoint& w, double heading_rad) {
+  const double c = std::cos(heading_rad), s = std::sin(heading_rad);
+  const double along_m = -s * w.position_m[0] + c * w.position_m[1];  // wall tangent: heading + 90 deg
+  lo_.add(along_m - 0.5 * w.width_m);
+  hi_.add(along_m + 0.5 * w.width_m);
+  bottom_.add(w.position_m[2] - 0.5 * w.height_m);
+  top_.add(w.position_m[2] + 0.5 * w.height_m);
+  depth_.add(c * w.position_m[0] + s * w.position_m[1]);
+}
+
+bool OpeningEdges::centre(double heading_rad, double out_m[3]) const {
+  if (lo_.n() == 0) return false;
+  const double c = std::cos(heading_rad), s = std::sin(heading_rad);
+  const double along_m = 0.5 * (lo_.median() + hi_.median()), depth_m = depth_.median();
+  out_m[0] = c * depth_m - s * along_m;
+  out_m[1] = s * depth_m + c * along_m;
+  out_m[2] = 0.5 * (bottom_.median() + top_.median());
+  return true;
+}
+
+}  // namespace autonomy

@@ -1,0 +1,100 @@
+// Small estimators the missions build on, each with fixed storage (no heap): a scalar
+// median, the vehicle's recent positions (velocity at a frame's exposure, windowed offsets),
+// the platform's yaw from the views (landing) and the opening's edges (ingress).
+#pragma once
+
+#include <cstdint>
+
+#include "mission_types.hpp"
+
+namespace autonomy {
+
+// Median of up to kCap samples: a few outliers must not move the estimate. Fixed storage.
+class ScalarMedian {
+ public:
+  static constexpr std::uint32_t kCap = 128;
+  void reset() { n_ = 0; }
+  void add(double v);  // beyond kCap the oldest samples are overwritten
+  std::uint32_t n() const { return n_ < kCap ? n_ : kCap; }
+  double median() const;  // 0 when empty
+  double mad() const;     // median absolute deviation from the median; 0 when empty
+
+ private:
+  double v_[kCap] = {};
+  mutable double scratch_[kCap] = {};
+  std::uint32_t n_ = 0;
+};
+
+// Recent vehicle positions, one per tick (kCap: 6.4 s at 20 Hz).
+class PositionHistory {
+ public:
+  static constexpr std::uint32_t kCap = 128;
+  // Keeps one sample per time: a sample not newer than the newest is dropped.
+  void record(std::uint64_t t_us, const double p_m[3]);
+  std::uint32_t size() const { return n_; }
+  // The newest position, nullptr when empty.
+  const double* newest_m() const;
+  // Velocity at t (central difference over +-0.1 s), m/s; false when t is outside the history.
+  bool velocity_at(std::uint64_t t_us, double v_mps[3]) const;
+  // Sum of the horizontal offsets from ref_m of the samples newer than now - window (newest
+  // first), their count, and the time of the oldest one summed (now when none).
+  std::uint32_t window_offset(std::uint64_t now_us, std::uint64_t window_us, const double ref_m[3],
+                              double sum_xy_m[2], std::uint64_t* oldest_us) const;
+
+ private:
+  struct Sample {
+    std::uint64_t t_us = 0;
+    double p_m[3] = {0, 0, 0};
+  };
+  const Sample& newest() const { return s_[(head_ + kCap - 1) % kCap]; }
+  Sample s_[kCap];
+  std::uint32_t head_ = 0, n_ = 0;  // head_: next slot to write
+};
+
+// A waypoint's frame pair: the velocities at its two exposures agree within max_dv_mps (a
+// pose-latency error in the pair's baseline is latency x velocity change). False when an
+// exposure is outside the history or the reference time is unknown.
+bool steady_pair(const PositionHistory& h, const VisionWaypoint& w, double max_dv_mps);
+// ... the horizontal speed at both exposures is at most max_speed_mps.
+bool slow_pair(const PositionHistory& h, const VisionWaypoint& w, double max_speed_mps);
+
+// Landing: the platform top's yaw from the views. A rectangle repeats every pi/2, so the
+// samples are 4 x yaw on the circle.
+class PlatformYaw {
+ public:
+  static constexpr std::uint32_t kCap = 128;  // beyond it the oldest samples are overwritten
+  void reset() { c_ = s_ = 0; n_ = 0; }
+  void add(double yaw_rad);
+  std::uint32_t n() const { return n_; }
+  // Yaw nearest to from_yaw_rad that squares the gear to the platform (the smallest turn, at
+  // most pi/4 either way); robust: circular medoid refined over its inliers, else the circular
+  // mean. False without a usable sample.
+  bool gear_yaw(double from_yaw_rad, bool robust, double& out_rad) const;
+
+ private:
+  // The medoid (least summed circular distance to the others), refined by the circular mean
+  // of the samples within kInlier4Rad (10 degrees of yaw) of it.
+  double robust_yaw4() const;
+  static constexpr double kInlier4Rad = 4.0 * 10.0 * 3.14159265358979323846 / 180.0;
+  double c_ = 0, s_ = 0;  // sums of cos / sin of 4 x yaw
+  double yaw4_[kCap] = {};  // 4 x yaw wrapped to (-pi, pi]
+  std::uint32_t n_ = 0;
+};
+
+// Ingress: each edge of the opening (left/right along the wall tangent, bottom/top in height)
+// and its depth along the heading, as medians over the sized waypoints.
+class OpeningEdges {
+ public:
+  void reset();
+  void add(const VisionWaypoint& w, double heading_rad);
+  std::uint32_t n() const { return lo_.n(); }
+  double width_m() const { return hi_.median() - lo_.median(); }
+  double height_m() const { return top_.median() - bottom_.median(); }
+  // Centre from the edge medians; false without any sized waypoint.
+  bool centre(double heading_rad, double out_m[3]) const;
+
+ private:
+  ScalarMedian lo_, hi_, bottom_, top_, depth_;
+};
+
+}  // namespace autonomy

@@ -1,0 +1,262 @@
+#include "landing_mission.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace autonomy {
+
+const char* LandingMission::invalid(const LandingConfig& c, const CommonConfig& common) {
+  if (!(c.refine_speed_mps >= 0 && c.refine_speed_mps <= 2)) return "refine_speed_mps out of [0, 2]";
+  if (!(c.landing_max_speed_mps >= 0) ||
+      (c.landing_max_speed_mps > 0 && c.refine_speed_mps > 0 && c.landing_max_speed_mps <= c.refine_speed_mps))
+    return "landing_max_speed_mps must be 0 (off) or above refine_speed_mps";
+  if (c.radial_tol_m <= 0) return "radial_tol_m must be > 0";
+  if (c.drop_radial_tol_m <= 0 || c.drop_radial_tol_m > c.radial_tol_m) return "drop_radial_tol_m must be in (0, radial_tol_m]";
+  if (c.drop_settle_s < 0) return "drop_settle_s must be >= 0";
+  if (!(c.drop_relax_after_s >= 0) ||
+      (c.drop_relax_after_s > 0 && (!(c.drop_gust_tol_m >= c.drop_radial_tol_m && c.drop_gust_tol_m <= c.radial_tol_m) ||
+                                    !(c.drop_predict_s >= 0 && c.drop_predict_s <= 2) || c.drop_settle_s < 0.1)))
+    return "gust drop rule: drop_relax_after_s >= 0, drop_radial_tol_m <= drop_gust_tol_m <= radial_tol_m, "
+           "drop_predict_s in [0, 2], drop_settle_s >= 0.1 s when relaxed";
+  if (c.threshold_height_m <= 0 || c.threshold_height_m >= c.refine_height_m)
+    return "threshold_height_m must be in (0, refine_height_m)";
+  if (c.drop_speed_mps < common.v_des_mps) return "drop_speed_mps must be >= v_des_mps";
+  if (c.approach_timeout_s <= 0 || c.final_descent_timeout_s <= 0) return "every phase timeout must be > 0";
+  if (!(c.seed_ring_radius_m >= 0 && c.seed_ring_radius_m <= 0.5)) return "seed_ring_radius_m must be in [0, 0.5] (0: off)";
+  return nullptr;
+}
+
+void LandingMission::reset_medians() {
+  z_med_.reset();
+  x_med_.reset();
+  y_med_.reset();
+}
+
+void LandingMission::on_takeoff() { reset_medians(); }
+
+void LandingMission::on_start() {
+  reset_medians();
+  seed_only_ = false;
+  ring_idx_ = kSeedRingPoints;
+  yaw_.reset();
+}
+
+WaypointUse LandingMission::screen(const VisionWaypoint& w, Mode m) {
+  // A pose-latency error in the pair's baseline is latency x velocity change: the platform
+  // height and, from aside, the aim point.
+  if (cfg_.landing_max_dv_mps > 0 && !steady_pair(history(), w, cfg_.landing_max_dv_mps)) return WaypointUse::kUnsteady;
+  if (m != Mode::kRefinement) return WaypointUse::kUse;
+  // Views taken while the vehicle is still fast (decelerating into a leg) are tilted.
+  if (cfg_.landing_max_speed_mps > 0 && !slow_pair(history(), w, cfg_.landing_max_speed_mps)) return WaypointUse::kFast;
+  if (seen_from_aside(w)) return WaypointUse::kAside;
+  return WaypointUse::kUse;
+}
+
+void LandingMission::before_use(Mode m) {
+  if (!seed_only_ || m != Mode::kRefinement) return;
+  restart_stats();  // the first near view: the search line's views only seeded the vantage point
+  reset_medians();
+  yaw_.reset();
+  seed_only_ = false;
+  if (ring_idx_ < kSeedRingPoints) {  // the seed ring found the top: back to draws and the usual loss clock
+    ring_idx_ = kSeedRingPoints;
+    hold_loss_clock_until(0);
+  }
+}
+
+void LandingMission::on_used(const VisionWaypoint& w) {
+  x_med_.add(w.position_m[0]);
+  y_med_.add(w.position_m[1]);
+  z_med_.add(w.position_m[2]);
+  if (w.has_platform_yaw && std::isfinite(w.platform_yaw_rad)) yaw_.add(w.platform_yaw_rad);
+}
+
+bool LandingMission::seen_from_aside(const VisionWaypoint& w) const {
+  const double* p_m = history().newest_m();
+  if (!(cfg_.max_view_offset_m > 0) || p_m == nullptr) return false;
+  // A cut view's waypoint lies between the platform and the camera (about half-way), so the
+  // distance to it understates the offset: the running mean of near views is the better
+  // reference once there is one.
+  const bool have_mean = !seed_only_ && stats().n() > 0;
+  const double offset_m = std::fmax(hdist(p_m, w.position_m), have_mean ? hdist(p_m, stats().mean()) : 0.0);
+  return offset_m > cfg_.max_view_offset_m;
+}
+
+void LandingMission::on_detected(const AutonomyInput& in) {
+  // With the aside gate, the detection waypoints (seen from the search line) only seed the
+  // first vantage point.
+  seed_only_ = cfg_.max_view_offset_m > 0;
+  seed_from_m_[0] = in.position_m[0];
+  seed_from_m_[1] = in.position_m[1];
+  ring_idx_ = kSeedRingPoints;
+}
+
+std::uint32_t LandingMission::plan_vantage(const AutonomyInput& in) {
+  const double* mu = stats().mean();
+  std::uint32_t discarded = 0;
+  double xy[2];
+  if (!next_ring_point(xy)) discarded = draw_vantage_xy(stats(), common().refine, rng(), xy);
+  if (cfg_.refine_speed_mps > 0) {
+    set_vantage(xy[0], xy[1], mu[2] + cfg_.refine_height_m);
+    // Legs join end to end at constant speed; from detection (a search point far ahead) or
+    // far off after a vision loss, the leg starts at the vehicle instead.
+    if (mode() != Mode::kRefinement || !arrived(in, common().arrive_tol_m)) {
+      set_sp(in.position_m[0], in.position_m[1], in.position_m[2], out().yaw_rad);
+    }
+  } else {
+    set_sp(xy[0], xy[1], mu[2] + cfg_.refine_height_m, out().yaw_rad);
+  }
+  return discarded;
+}
+
+void LandingMission::on_vision_loss(const AutonomyInput& in) {
+  if (start_seed_ring(in)) {
+    emit(kEvEstimate, 1, "seed ring: %u points at %.2f m around the seed", kSeedRingPoints, cfg_.seed_ring_radius_m);
+  }
+}
+
+bool LandingMission::start_seed_ring(const AutonomyInput& in) {
+  // With only the seed (no near view accepted), draws that stay on the seed's far side can
+  // keep the top cut by the frame border in every view. The ring starts beyond the seed as
+  // seen from where it was taken (a cut view aims toward the camera) and goes round.
+  if (!seed_only_ || !(cfg_.seed_ring_radius_m > 0) || ring_idx_ < kSeedRingPoints) return false;
+  const double* mu = stats().mean();
+  const double dx = mu[0] - seed_from_m_[0], dy = mu[1] - seed_from_m_[1];
+  ring_start_rad_ = std::hypot(dx, dy) > 1e-6 ? std::atan2(dy, dx) : 0.0;
+  ring_idx_ = 0;
+  // The second loss is not declared before the ring is flown: its legs (the first from the
+  // vehicle, then the ring's chords) plus one loss timeout. Bounded by the ring's size.
+  if (cfg_.refine_speed_mps > 0) {
+    const double r_m = cfg_.seed_ring_radius_m;
+    const double chord_m = 2.0 * r_m * std::sin(M_PI / kSeedRingPoints);
+    const double ring_m = hdist(in.position_m, mu) + r_m + (kSeedRingPoints - 1) * chord_m;
+    const double ring_s = std::fmin(ring_m / cfg_.refine_speed_mps, 60.0);
+    const std::uint64_t until_us = in.now_us + static_cast<std::uint64_t>(ring_s * 1e6);
+    const std::uint64_t loss_us = static_cast<std::uint64_t>(common().vision_loss_timeout_s * 1e6);
+    // Strike 2 fires vision_loss_timeout_s x 2 after the loss reference: one timeout after the ring.
+    if (until_us > loss_us) hold_loss_clock_until(std::max(loss_clock_hold_us(), until_us - loss_us));
+  }
+  return true;
+}
+
+bool LandingMission::next_ring_point(double xy[2]) {
+  if (!seed_only_ || ring_idx_ >= kSeedRingPoints) return false;
+  const double a = ring_start_rad_ + 2.0 * M_PI * ring_idx_ / kSeedRingPoints;
+  xy[0] = stats().mean()[0] + cfg_.seed_ring_radius_m * std::cos(a);
+  xy[1] = stats().mean()[1] + cfg_.seed_ring_radius_m * std::sin(a);
+  ++ring_idx_;
+  return true;
+}
+
+void LandingMission::fly_leg(const AutonomyInput& in) {
+  if (ramped_legs()) ramp_to_vantage(in, cfg_.refine_speed_mps, out().yaw_rad);
+}
+
+void LandingMission::final_estimate(double f[3]) const {
+  // Height: the median (a pair whose pose-derived baseline is off puts a waypoint centimetres
+  // off in depth). Laterally the mean stays (the paper's) unless median_xy.
+  if (z_med_.n() > 0) f[2] = z_med_.median();
+  if (cfg_.median_xy && x_med_.n() > 0) {
+    f[0] = x_med_.median();
+    f[1] = y_med_.median();
+  }
+}
+
+void LandingMission::begin_approach(const AutonomyInput& in) {
+  drop_ok_ = false;
+  at_threshold_ = false;
+  approach_yaw_rad_ = out().yaw_rad;
+  double gy = 0;
+  // The gear's square (feet at +-w, +-w in body x/y) squared to the top's sides leaves the
+  // most room to each edge of a small top; the drop waits for the yaw (yaw_tol_rad).
+  if (cfg_.align_gear_yaw && gear_yaw(out().yaw_rad, gy)) {
+    approach_yaw_rad_ = gy;
+    emit(kEvEstimate, 1, "platform yaw: gear squared at %.1f deg (%u views)", gy * 180.0 / M_PI, yaw_.n());
+  }
+  set_sp(final_m()[0], final_m()[1], in.position_m[2], approach_yaw_rad_);
+  enter(Mode::kApproach, in, "estimate stable");
+}
+
+void LandingMission::run(const AutonomyInput& in) {
+  if (mode() == Mode::kApproach) run_approach(in);
+  else if (mode() == Mode::kFinalDescent) run_final_descent(in);
+}
+
+void LandingMission::run_approach(const AutonomyInput& in) {
+  if (mode_time_s(in) > cfg_.approach_timeout_s) {
+    emit(kEvTimeout, 2, "approach timeout");
+    finish(Outcome::kTimeout);
+    abort_climb(in, "approach timeout");
+    return;
+  }
+  const double* fin = final_m();
+  const double dt_s = tick_dt_s(in);
+  const double e_r = hdist(in.position_m, fin);
+  const double floor_z = fin[2] + cfg_.threshold_height_m;
+  if (e_r <= cfg_.radial_tol_m && out().setpoint_m[2] > floor_z) {
+    // Descend only inside the radial tolerance (the paper's prescribed volume).
+    set_sp_z(std::fmax(out().setpoint_m[2] - common().v_des_mps * dt_s, floor_z));
+  }
+  set_max_speed_z(common().v_des_mps);
+  // The drop is short (~0.2 s) and cannot correct laterally: start it only from a settled hover.
+  if (e_r > cfg_.drop_radial_tol_m) {
+    drop_ok_ = false;
+  } else if (!drop_ok_) {
+    drop_ok_ = true;
+    drop_ok_since_us_ = in.now_us;
+  }
+  // Yaw error wrapped to (-pi, pi]: the drop also waits for the gear to be squared.
+  const double yaw_err = std::remainder(in.yaw_rad - approach_yaw_rad_, 2.0 * M_PI);
+  const bool yaw_ok = !cfg_.align_gear_yaw || std::fabs(yaw_err) <= cfg_.yaw_tol_rad;
+  const bool low_enough = in.position_m[2] - fin[2] <= cfg_.threshold_height_m + 0.02;
+  if (low_enough && !at_threshold_) {
+    at_threshold_ = true;
+    at_threshold_since_us_ = in.now_us;
+  }
+  bool settled = yaw_ok && drop_ok_ && static_cast<double>(in.now_us - drop_ok_since_us_) * 1e-6 >= cfg_.drop_settle_s;
+  // In gusts the position loop holds the vehicle farther from the estimate than the strict
+  // rule allows: after a bounded wait at the threshold height a gust lull will do (safe either
+  // way: the approach timeout still aborts if neither comes).
+  const bool relaxed = cfg_.drop_relax_after_s > 0 && at_threshold_ &&
+                       static_cast<double>(in.now_us - at_threshold_since_us_) * 1e-6 >= cfg_.drop_relax_after_s;
+  if (!settled && relaxed && yaw_ok && gust_lull(in)) {
+    settled = true;
+    emit(kEvEstimate, 1, "drop in a gust lull after %.1f s at the threshold height",
+         static_cast<double>(in.now_us - at_threshold_since_us_) * 1e-6);
+  }
+  if (low_enough && settled) {
+    set_sp(fin[0], fin[1], fin[2] - cfg_.drop_below_m, out().yaw_rad);
+    enter(Mode::kFinalDescent, in, "threshold height reached");
+    set_max_speed_z(cfg_.drop_speed_mps);
+  }
+}
+
+bool LandingMission::gust_lull(const AutonomyInput& in) const {
+  // Mean horizontal offset over the last drop_settle_s (the history holds 6.4 s at 20 Hz); the
+  // window must be covered (no averaging over a single sample after a gap).
+  const double* fin = final_m();
+  const std::uint64_t window_us = static_cast<std::uint64_t>(cfg_.drop_settle_s * 1e6);
+  double sum_m[2];
+  std::uint64_t oldest_us = in.now_us;
+  const std::uint32_t n = history().window_offset(in.now_us, window_us, fin, sum_m, &oldest_us);
+  if (n < 2 || in.now_us - oldest_us + 60000 < window_us) return false;
+  if (std::hypot(sum_m[0] / n, sum_m[1] / n) > cfg_.drop_radial_tol_m) return false;
+  // The short drop cannot correct laterally: the offset predicted drop_predict_s ahead is
+  // where it takes the gear.
+  double v[3];
+  if (!history().velocity_at(in.now_us, v)) return false;
+  const double px = in.position_m[0] + v[0] * cfg_.drop_predict_s - fin[0];
+  const double py = in.position_m[1] + v[1] * cfg_.drop_predict_s - fin[1];
+  return std::hypot(px, py) <= cfg_.drop_gust_tol_m && hdist(in.position_m, fin) <= cfg_.drop_gust_tol_m;
+}
+
+void LandingMission::run_final_descent(const AutonomyInput& in) {
+  set_max_speed_z(cfg_.drop_speed_mps);
+  if (mode_time_s(in) > cfg_.final_descent_timeout_s) {
+    emit(kEvTimeout, 3, "final descent timeout: no touchdown detected");
+    finish(Outcome::kTimeout);
+    abort_climb(in, "final descent timeout");
+  }
+}
+
+}  // namespace autonomy

@@ -1,0 +1,83 @@
+// Landing on the elevated platform (paper section 3.4): vantage points drawn around the
+// running mean (or a ring round the detection seed after a vision loss), waypoint gates for
+// views that bias the aim point, the final estimate from medians, then the approach inside
+// the radial tolerance and the fast final drop from a settled hover with the gear squared to
+// the platform.
+#pragma once
+
+#include <cstdint>
+
+#include "autonomy_params.hpp"
+#include "estimators.hpp"
+#include "mission.hpp"
+
+namespace autonomy {
+
+class LandingMission final : public Mission {
+ public:
+  explicit LandingMission(MissionCore& core) : Mission(core) {}
+  void configure(const LandingConfig& cfg) { cfg_ = cfg; }
+  // nullptr if the landing part is consistent (with the common part), else why not.
+  static const char* invalid(const LandingConfig& c, const CommonConfig& common);
+
+  double heading_rad() const override { return cfg_.search_yaw_rad; }
+  double search_speed_mps() const override { return 0; }
+  bool ramped_legs() const override { return cfg_.refine_speed_mps > 0; }
+  void on_takeoff() override;
+  void on_start() override;
+  WaypointUse screen(const VisionWaypoint& w, Mode m) override;
+  void before_use(Mode m) override;
+  void on_used(const VisionWaypoint& w) override;
+  void on_detected(const AutonomyInput& in) override;
+  std::uint32_t plan_vantage(const AutonomyInput& in) override;
+  void on_vision_loss(const AutonomyInput& in) override;
+  void fly_leg(const AutonomyInput& in) override;
+  void final_estimate(double final_m[3]) const override;
+  void begin_approach(const AutonomyInput& in) override;
+  void run(const AutonomyInput& in) override;
+  double opening_width_m() const override { return 0; }
+  double opening_height_m() const override { return 0; }
+
+  // Yaw nearest to from_yaw_rad that squares the gear to the platform; false if no accepted
+  // waypoint carried a platform yaw.
+  bool gear_yaw(double from_yaw_rad, double& out_rad) const {
+    return yaw_.gear_yaw(from_yaw_rad, cfg_.gear_yaw_robust, out_rad);
+  }
+
+ private:
+  void reset_medians();
+  // Refinement: the view was taken farther aside than max_view_offset_m (a cut view).
+  bool seen_from_aside(const VisionWaypoint& w) const;
+  // After a vision loss on the detection seed alone: start the seed ring (true if started).
+  bool start_seed_ring(const AutonomyInput& in);
+  bool next_ring_point(double xy[2]);
+  void run_approach(const AutonomyInput& in);
+  void run_final_descent(const AutonomyInput& in);
+  // Relaxed drop rule (drop_relax_after_s): mean offset over drop_settle_s and predicted offset.
+  bool gust_lull(const AutonomyInput& in) const;
+
+  LandingConfig cfg_;
+  // The accepted waypoints' x, y and heights: the final estimate is their median (height
+  // always, lateral with median_xy). A few views per run are far off (the top cut by the frame
+  // in one exposure of the pair) while most agree within millimetres: the median ignores them.
+  ScalarMedian x_med_, y_med_, z_med_;
+  PlatformYaw yaw_;
+  // The statistics hold only detection waypoints, seen from the search line (with
+  // max_view_offset_m): the first near view restarts them.
+  bool seed_only_ = false;
+  // Seed ring (seed_ring_radius_m): where the vehicle was when the seed was taken, the ring's
+  // first direction, and the next ring point (kSeedRingPoints: the ring is flown).
+  static constexpr std::uint32_t kSeedRingPoints = 6;
+  double seed_from_m_[2] = {0, 0};
+  double ring_start_rad_ = 0;
+  std::uint32_t ring_idx_ = kSeedRingPoints;
+  // Approach: the heading the gear is squared at, the radial offset inside the drop
+  // tolerance since, and the first tick at the threshold height.
+  double approach_yaw_rad_ = 0;
+  std::uint64_t drop_ok_since_us_ = 0;
+  bool drop_ok_ = false;
+  std::uint64_t at_threshold_since_us_ = 0;
+  bool at_threshold_ = false;
+};
+
+}  // namespace autonomy

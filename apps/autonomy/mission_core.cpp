@@ -1,0 +1,457 @@
+#include "mission_core.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+
+namespace autonomy {
+
+const char* to_string(Mode m) {
+  switch (m) {
+    case Mode::kIdle: return "idle";
+    case Mode::kTakeoff: return "takeoff";
+    case Mode::kHold: return "hold";
+    case Mode::kDetection: return "detection";
+    case Mode::kRefinement: return "refinement";
+    case Mode::kApproach: return "approach";
+    case Mode::kFinalDescent: return "final_descent";
+    case Mode::kTouchdown: return "touchdown";
+    case Mode::kMotorsOff: return "motors_off";
+    case Mode::kAbort: return "abort";
+    case Mode::kEmergencyLand: return "emergency_land";
+    case Mode::kLandHere: return "land_here";
+    case Mode::kIngressAlign: return "ingress_align";
+    case Mode::kIngressTransit: return "ingress_transit";
+    case Mode::kIngressDone: return "ingress_done";
+  }
+  return "?";
+}
+
+const char* to_string(Outcome o) {
+  switch (o) {
+    case Outcome::kNone: return "none";
+    case Outcome::kLanded: return "landed";
+    case Outcome::kAborted: return "aborted";
+    case Outcome::kNoTarget: return "no_target";
+    case Outcome::kRefused: return "refused";
+    case Outcome::kPassed: return "passed";
+    case Outcome::kTimeout: return "timeout";
+    case Outcome::kEmergency: return "emergency";
+  }
+  return "?";
+}
+
+MissionCore::MissionCore(const AutonomyConfig& cfg) : landing_(*this), ingress_(*this) { configure(cfg); }
+
+void MissionCore::configure(const AutonomyConfig& cfg) {
+  cfg_ = cfg.common;
+  landing_.configure(cfg.landing);
+  ingress_.configure(cfg.ingress);
+  active_ = cfg.common.mission == MissionKind::kIngress ? static_cast<Mission*>(&ingress_) : &landing_;
+  rng_.seed(cfg.common.rng_seed);
+}
+
+namespace {
+const char* common_invalid(const CommonConfig& c) {
+  if (c.takeoff_alt_m < 0.3 || c.takeoff_alt_m > 10) return "takeoff_alt_m out of [0.3, 10]";
+  if (c.search_count < 1 || c.search_count > kMaxSearchPoints) return "search pattern needs 1..16 points";
+  if (c.refine.n_min < 2) return "n_min must be >= 2";
+  if (c.refine.eps_horz_m <= 0 || c.refine.eps_vert_m <= 0) return "eps thresholds must be > 0";
+  if (c.refine.cutoff_m <= 0 || c.refine.min_sigma_m < 0 || c.refine.max_sigma_m < c.refine.min_sigma_m)
+    return "cutoff/sigma inconsistent";
+  if (c.refine.max_draws < 1 || c.refine.max_draws > 64) return "max_draws out of [1, 64]";
+  if (c.max_per_vantage < 1) return "max_per_vantage must be >= 1";
+  if (c.v_des_mps <= 0 || c.v_des_mps > 1.0) return "v_des_mps out of (0, 1]";
+  if (c.takeoff_timeout_s <= 0 || c.detection_timeout_s <= 0 || c.refinement_timeout_s <= 0 || c.abort_timeout_s <= 0)
+    return "every phase timeout must be > 0";
+  if (c.pose_loss_timeout_s <= 0 || c.vision_loss_timeout_s <= 0) return "loss timeouts must be > 0";
+  return nullptr;
+}
+}  // namespace
+
+bool MissionCore::config_valid(const AutonomyConfig& c, const char** why) {
+  const char* w = common_invalid(c.common);
+  if (w == nullptr) w = LandingMission::invalid(c.landing, c.common);
+  if (w == nullptr) w = IngressMission::invalid(c.ingress);
+  if (why) *why = w;
+  return w == nullptr;
+}
+
+void MissionCore::vemit(std::uint16_t id, std::uint8_t sev, const char* fmt, va_list ap) {
+  if (ev_count_ >= kEventQueue) {
+    ++ev_dropped_;
+    return;
+  }
+  AutonomyEvent& e = ev_[(ev_head_ + ev_count_) % kEventQueue];
+  e.id = id;
+  e.severity = sev;
+  const int n = std::vsnprintf(e.text, sizeof(e.text), fmt, ap);
+  if (n < 0) e.text[0] = '\0';
+  ++ev_count_;
+}
+
+void MissionCore::emit(std::uint16_t id, std::uint8_t sev, const char* fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  vemit(id, sev, fmt, ap);
+  va_end(ap);
+}
+
+bool MissionCore::pop_event(AutonomyEvent& e) {
+  if (ev_count_ == 0) return false;
+  e = ev_[ev_head_];
+  ev_head_ = (ev_head_ + 1) % kEventQueue;
+  --ev_count_;
+  return true;
+}
+
+void MissionCore::finish(Outcome o) {
+  outcome_ = o;
+  emit(kEvOutcome, o == Outcome::kLanded || o == Outcome::kPassed ? 1 : 2, "outcome %s", to_string(o));
+}
+
+void MissionCore::enter(Mode m, const AutonomyInput& in, const char* why) {
+  emit(kEvTransition, 1, "%s -> %s (%s)", to_string(out_.mode), to_string(m), why);
+  out_.mode = m;
+  mode_entry_us_ = in.now_us;
+  // Armed wherever the gear can meet the platform: the approach descends over it on an
+  // estimate that may be wrong in height, so a contact there must be seen and cut too.
+  out_.touchdown_armed = (m == Mode::kApproach || m == Mode::kFinalDescent || m == Mode::kEmergencyLand ||
+                          m == Mode::kLandHere);
+  out_.blind_descent = (m == Mode::kEmergencyLand);
+  out_.precise_xy = (m == Mode::kIngressAlign || m == Mode::kIngressTransit);
+  out_.max_speed_z_mps = 0;
+  const bool on_ground = (m == Mode::kIdle || m == Mode::kMotorsOff || m == Mode::kTouchdown);
+  out_.motors_enabled = !on_ground;
+  out_.control_active = !on_ground && m != Mode::kEmergencyLand;
+}
+
+double MissionCore::mode_time_s(const AutonomyInput& in) const {
+  return in.now_us > mode_entry_us_ ? static_cast<double>(in.now_us - mode_entry_us_) * 1e-6 : 0.0;
+}
+
+double MissionCore::tick_dt_s(const AutonomyInput& in) const {
+  return in.now_us > last_tick_us_ ? static_cast<double>(in.now_us - last_tick_us_) * 1e-6 : 0.0;
+}
+
+bool MissionCore::arrived(const AutonomyInput& in, double tol_m) const {
+  double d2 = 0;
+  for (int i = 0; i < 3; ++i) {
+    const double d = in.position_m[i] - out_.setpoint_m[i];
+    d2 += d * d;
+  }
+  return std::sqrt(d2) <= tol_m;
+}
+
+void MissionCore::set_sp(double x, double y, double z, double yaw) {
+  out_.setpoint_m[0] = x;
+  out_.setpoint_m[1] = y;
+  out_.setpoint_m[2] = z;
+  out_.yaw_rad = yaw;
+}
+
+bool MissionCore::airborne() const {
+  return !(out_.mode == Mode::kIdle || out_.mode == Mode::kMotorsOff || out_.mode == Mode::kTouchdown);
+}
+
+void MissionCore::abort_climb(const AutonomyInput& in, const char* why) {
+  const double z = std::fmax(in.position_m[2] + cfg_.abort_climb_m, cfg_.safe_alt_m);
+  set_sp(in.position_m[0], in.position_m[1], z, out_.yaw_rad);
+  enter(Mode::kAbort, in, why);
+}
+
+void MissionCore::hold_here(const AutonomyInput& in, const char* why) {
+  set_sp(in.position_m[0], in.position_m[1], in.position_m[2], out_.yaw_rad);
+  enter(Mode::kHold, in, why);
+}
+
+bool MissionCore::final_estimate(double o[3]) const {
+  if (!have_final_) return false;
+  for (int i = 0; i < 3; ++i) o[i] = final_m_[i];
+  return true;
+}
+
+bool MissionCore::command(Command c, const AutonomyInput& in) {
+  const Mode m = out_.mode;
+  switch (c) {
+    case Command::kTakeoff:
+      if ((m == Mode::kIdle || m == Mode::kMotorsOff) && in.pose_valid) {
+        outcome_ = Outcome::kNone;
+        have_final_ = false;
+        stats_.reset();
+        active_->on_takeoff();
+        set_sp(in.position_m[0], in.position_m[1], in.position_m[2] + cfg_.takeoff_alt_m, in.yaw_rad);
+        enter(Mode::kTakeoff, in, "takeoff command");
+        return true;
+      }
+      break;
+    case Command::kStart:
+      if (m == Mode::kHold && in.pose_valid && outcome_ != Outcome::kPassed) {
+        stats_.reset();
+        active_->on_start();
+        hop_until_us_ = 0;
+        have_final_ = false;
+        outcome_ = Outcome::kNone;
+        search_idx_ = 0;
+        const double yaw = active_->heading_rad();
+        set_sp(cfg_.search_m[0][0], cfg_.search_m[0][1], cfg_.search_m[0][2], yaw);
+        // A search flown at a set speed starts at the vehicle (run_detection moves it on).
+        if (active_->search_speed_mps() > 0) set_sp(in.position_m[0], in.position_m[1], in.position_m[2], yaw);
+        enter(Mode::kDetection, in, "start command");
+        return true;
+      }
+      break;
+    case Command::kAbort:
+      if (airborne() && m != Mode::kAbort && m != Mode::kEmergencyLand) {
+        finish(Outcome::kAborted);
+        abort_climb(in, "operator abort");
+        return true;
+      }
+      break;
+    case Command::kHold:
+      if (airborne() && m != Mode::kEmergencyLand && in.pose_valid) {
+        hold_here(in, "operator hold");
+        return true;
+      }
+      break;
+    case Command::kLandHere:
+      if (airborne() && m != Mode::kEmergencyLand && m != Mode::kFinalDescent && in.pose_valid) {
+        set_sp(in.position_m[0], in.position_m[1], in.position_m[2], out_.yaw_rad);
+        enter(Mode::kLandHere, in, "operator land here");
+        return true;
+      }
+      break;
+  }
+  emit(kEvCmdRejected, 2, "command %u rejected in mode %s", static_cast<unsigned>(c), to_string(m));
+  return false;
+}
+
+void MissionCore::reset_counters() {
+  waypoints_ignored_ = waypoints_unsteady_ = waypoints_out_of_range_ = waypoints_aside_ = waypoints_fast_ = 0;
+  waypoints_too_old_ = waypoints_no_size_ = waypoints_vantage_full_ = 0;
+  ev_dropped_ = 0;
+}
+
+void MissionCore::count_unused(WaypointUse use, std::uint64_t now_us) {
+  ++waypoints_ignored_;
+  // Every reason but a wall out of range means vision still sees the target: not a loss.
+  bool alive = out_.mode == Mode::kRefinement;
+  switch (use) {
+    case WaypointUse::kNoSize: ++waypoints_no_size_; break;
+    case WaypointUse::kOutOfRange: ++waypoints_out_of_range_; alive = false; break;
+    case WaypointUse::kUnsteady: ++waypoints_unsteady_; break;
+    case WaypointUse::kFast: ++waypoints_fast_; break;
+    case WaypointUse::kAside: ++waypoints_aside_; break;
+    case WaypointUse::kUse: break;
+  }
+  if (alive) last_waypoint_us_ = now_us;
+}
+
+void MissionCore::on_waypoint(const VisionWaypoint& w, std::uint64_t now_us) {
+  const Mode m = out_.mode;
+  if (m != Mode::kDetection && m != Mode::kRefinement) {
+    ++waypoints_ignored_;  // estimate is frozen outside detection/refinement
+    return;
+  }
+  const double age_s = now_us > w.time_us ? static_cast<double>(now_us - w.time_us) * 1e-6 : 0.0;
+  if (age_s > cfg_.waypoint_max_age_s) {
+    ++waypoints_ignored_;
+    ++waypoints_too_old_;
+    emit(kEvWaypointRejected, 0, "waypoint too old (%.2f s)", age_s);
+    return;
+  }
+  const WaypointUse use = active_->screen(w, m);
+  if (use != WaypointUse::kUse) {
+    count_unused(use, now_us);
+    return;
+  }
+  if (m == Mode::kRefinement && vantage_taken_ >= cfg_.max_per_vantage) {
+    ++waypoints_ignored_;  // enough from this viewpoint; wait for the next vantage point
+    ++waypoints_vantage_full_;
+    last_waypoint_us_ = now_us;  // vision is alive: not a vision loss
+    return;
+  }
+  active_->before_use(m);
+  if (!stats_.add(w.position_m, cfg_.refine)) {
+    emit(kEvWaypointRejected, 0, "waypoint gated out (%.2f %.2f %.2f)", w.position_m[0], w.position_m[1],
+         w.position_m[2]);
+    return;
+  }
+  active_->on_used(w);
+  last_waypoint_us_ = now_us;
+  new_waypoint_ = true;
+  ++vantage_taken_;
+}
+
+bool MissionCore::check_pose(const AutonomyInput& in) {
+  if (in.pose_valid) {
+    if (pose_lost_) {
+      pose_lost_ = false;
+      if (out_.mode == Mode::kEmergencyLand) hold_here(in, "pose regained");
+    }
+    return true;
+  }
+  if (!pose_lost_) {
+    pose_lost_ = true;
+    pose_lost_since_us_ = in.now_us;
+  }
+  const double lost_s = static_cast<double>(in.now_us - pose_lost_since_us_) * 1e-6;
+  if (airborne() && out_.mode != Mode::kEmergencyLand && lost_s >= cfg_.pose_loss_timeout_s) {
+    emit(kEvPoseLost, 3, "pose lost for %.2f s in %s", lost_s, to_string(out_.mode));
+    if (outcome_ == Outcome::kNone) outcome_ = Outcome::kEmergency;
+    enter(Mode::kEmergencyLand, in, "pose lost");
+  }
+  return false;
+}
+
+const AutonomyOutput& MissionCore::tick(const AutonomyInput& in) {
+  const bool pose_ok = check_pose(in);
+  if (pose_ok) history_.record(in.now_us, in.position_m);
+  if (in.touchdown_detected && out_.touchdown_armed) {
+    if (out_.mode == Mode::kApproach) {
+      emit(kEvEarlyContact, 2, "contact in approach at %.3f m above the estimate", in.position_m[2] - final_m_[2]);
+    }
+    if (out_.mode == Mode::kFinalDescent || out_.mode == Mode::kLandHere || out_.mode == Mode::kApproach) {
+      finish(Outcome::kLanded);
+    }
+    enter(Mode::kTouchdown, in, "touchdown detected");
+  }
+  if (!pose_ok && out_.mode != Mode::kEmergencyLand && out_.mode != Mode::kTouchdown) {
+    // Hold the last setpoint until the pose-loss timeout decides; nothing to steer with.
+    last_tick_us_ = in.now_us;
+    new_waypoint_ = false;
+    return out_;
+  }
+  switch (out_.mode) {
+    case Mode::kIdle: break;
+    case Mode::kTakeoff: run_takeoff(in); break;
+    case Mode::kHold: break;
+    case Mode::kDetection: run_detection(in); break;
+    case Mode::kRefinement: run_refinement(in); break;
+    case Mode::kApproach:
+    case Mode::kFinalDescent:
+    case Mode::kIngressAlign:
+    case Mode::kIngressTransit: active_->run(in); break;
+    case Mode::kTouchdown: enter(Mode::kMotorsOff, in, "motors cut"); break;
+    case Mode::kMotorsOff: break;
+    case Mode::kAbort: run_abort(in); break;
+    case Mode::kEmergencyLand: break;  // control flies level at reduced thrust; touchdown cuts the motors
+    case Mode::kLandHere: run_land_here(in); break;
+    case Mode::kIngressDone: break;
+  }
+  last_tick_us_ = in.now_us;
+  new_waypoint_ = false;
+  return out_;
+}
+
+void MissionCore::run_takeoff(const AutonomyInput& in) {
+  if (arrived(in, cfg_.arrive_tol_m)) {
+    enter(Mode::kHold, in, "takeoff complete");
+  } else if (mode_time_s(in) > cfg_.takeoff_timeout_s) {
+    emit(kEvTimeout, 2, "takeoff timeout");
+    hold_here(in, "takeoff timeout");
+  }
+}
+
+void MissionCore::run_detection(const AutonomyInput& in) {
+  if (stats_.n() >= 1) {
+    emit(kEvEstimate, 1, "first waypoint %.3f %.3f %.3f", stats_.mean()[0], stats_.mean()[1], stats_.mean()[2]);
+    active_->on_detected(in);
+    vision_strikes_ = 0;
+    enter(Mode::kRefinement, in, "target detected");
+    next_vantage(in);
+    return;
+  }
+  if (mode_time_s(in) > cfg_.detection_timeout_s) {
+    emit(kEvTimeout, 2, "detection timeout after %.1f s: no target", mode_time_s(in));
+    finish(Outcome::kNoTarget);
+    hold_here(in, "no target");
+    return;
+  }
+  const double speed_mps = active_->search_speed_mps();
+  if (speed_mps > 0) {
+    // The vehicle trails the moving setpoint by less than arrive_tol_m, so a search point is
+    // reached only when the setpoint is on it and the vehicle has caught up.
+    double sp[3] = {out_.setpoint_m[0], out_.setpoint_m[1], out_.setpoint_m[2]};
+    const double step_m = speed_mps * std::fmin(tick_dt_s(in), 0.2);
+    const bool at_point = step_toward(sp, cfg_.search_m[search_idx_], step_m);
+    set_sp(sp[0], sp[1], sp[2], out_.yaw_rad);
+    if (at_point && arrived(in, cfg_.arrive_tol_m)) search_idx_ = (search_idx_ + 1) % cfg_.search_count;
+    return;
+  }
+  if (arrived(in, cfg_.arrive_tol_m)) {
+    search_idx_ = (search_idx_ + 1) % cfg_.search_count;
+    const double* p = cfg_.search_m[search_idx_];
+    set_sp(p[0], p[1], p[2], out_.yaw_rad);
+  }
+}
+
+void MissionCore::next_vantage(const AutonomyInput& in) {
+  const std::uint32_t discarded = active_->plan_vantage(in);
+  vantage_arrived_ = false;
+  vantage_taken_ = 0;
+  if (discarded > 0) emit(kEvEstimate, 0, "vantage draw: %u discarded past cutoff", discarded);
+}
+
+bool MissionCore::vision_lost(const AutonomyInput& in) {
+  const std::uint64_t loss_ref_us = std::max(last_waypoint_us_, hop_until_us_);
+  const double since_wp_s = in.now_us > loss_ref_us ? static_cast<double>(in.now_us - loss_ref_us) * 1e-6 : 0.0;
+  if (!(since_wp_s > cfg_.vision_loss_timeout_s * (vision_strikes_ + 1))) return false;
+  ++vision_strikes_;
+  emit(kEvVisionLost, 2, "no waypoint for %.1f s (strike %u)", since_wp_s, vision_strikes_);
+  if (vision_strikes_ >= 2) {
+    finish(Outcome::kAborted);
+    abort_climb(in, "vision lost");
+    return true;
+  }
+  // Vision needs a moving camera (baseline): fly to a fresh vantage point where the target
+  // was last seen (the mission may change how: a ring, a back-off from the wall).
+  active_->on_vision_loss(in);
+  next_vantage(in);
+  return true;
+}
+
+void MissionCore::run_refinement(const AutonomyInput& in) {
+  if (new_waypoint_) {
+    vision_strikes_ = 0;
+    if (stats_.converged(cfg_.refine)) {
+      for (int i = 0; i < 3; ++i) final_m_[i] = stats_.mean()[i];
+      active_->final_estimate(final_m_);
+      have_final_ = true;
+      emit(kEvEstimate, 1, "estimate stable n=%u: %.3f %.3f %.3f", stats_.n(), final_m_[0], final_m_[1], final_m_[2]);
+      active_->begin_approach(in);
+      return;
+    }
+  }
+  if (mode_time_s(in) > cfg_.refinement_timeout_s) {
+    emit(kEvTimeout, 2, "refinement timeout (n=%u)", stats_.n());
+    finish(Outcome::kTimeout);
+    set_sp(in.position_m[0], in.position_m[1], std::fmax(in.position_m[2], cfg_.safe_alt_m), out_.yaw_rad);
+    enter(Mode::kAbort, in, "refinement timeout");
+    return;
+  }
+  if (vision_lost(in)) return;
+  active_->fly_leg(in);
+  const bool ramped = active_->ramped_legs();
+  if (!vantage_arrived_ && arrived(in, cfg_.arrive_tol_m) && (!ramped || hdist(out_.setpoint_m, vantage_m_) < 1e-6)) {
+    vantage_arrived_ = true;
+    vantage_arrive_us_ = in.now_us;
+  }
+  if (vantage_arrived_ && static_cast<double>(in.now_us - vantage_arrive_us_) * 1e-6 >= cfg_.refine_dwell_s) {
+    next_vantage(in);
+  }
+}
+
+void MissionCore::run_abort(const AutonomyInput& in) {
+  if (arrived(in, cfg_.arrive_tol_m) || mode_time_s(in) > cfg_.abort_timeout_s) hold_here(in, "abort climb complete");
+}
+
+void MissionCore::run_land_here(const AutonomyInput& in) {
+  // Keep the setpoint a bounded distance below the vehicle so contact stops it there.
+  const double z = out_.setpoint_m[2] - cfg_.v_des_mps * tick_dt_s(in);
+  out_.setpoint_m[2] = std::fmax(z, in.position_m[2] - 0.5);
+  out_.max_speed_z_mps = cfg_.v_des_mps;
+}
+
+}  // namespace autonomy
