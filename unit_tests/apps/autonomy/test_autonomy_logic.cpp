@@ -170,9 +170,9 @@ TEST(WaypointStats, VantageDrawsStayInsideCutoffAndAreSeeded) {
   DOUBLES_EQUAL(0.0, sumx / 500, 0.03);  // centred on the mean
 }
 
-TEST_GROUP(StateMachine) {};
+TEST_GROUP(MissionCore) {};
 
-TEST(StateMachine, ConfigValidationNamesTheRule) {
+TEST(MissionCore, ConfigValidationNamesTheRule) {
   AutonomyConfig c = landing_cfg();
   const char* why = nullptr;
   CHECK(MissionCore::config_valid(c, &why));
@@ -184,7 +184,7 @@ TEST(StateMachine, ConfigValidationNamesTheRule) {
   CHECK_FALSE(MissionCore::config_valid(c, &why));
 }
 
-TEST(StateMachine, FullLandingSequence) {
+TEST(MissionCore, FullLandingSequence) {
   Sim s(landing_cfg());
   CHECK(s.sm.mode() == Mode::kIdle);
   CHECK_FALSE(s.sm.output().motors_enabled);
@@ -206,7 +206,7 @@ TEST(StateMachine, FullLandingSequence) {
 
 // Armed wherever the gear can meet the platform (approach and final descent: a wrong height
 // estimate puts the contact in approach), never in takeoff, search or refinement.
-TEST(StateMachine, TouchdownMonitorArmedOnlyOverThePlatform) {
+TEST(MissionCore, TouchdownMonitorArmedOnlyOverThePlatform) {
   Sim s(landing_cfg());
   s.fly_to_hold();
   s.cmd(Command::kStart);
@@ -245,7 +245,7 @@ AutonomyInput hold_at_threshold(Sim& s, double off_m) {
 // landing_c (21.6 x 27.9 cm top, gear 15 cm square) crashed: the drop started 18 mm off the
 // estimate, inside radial_tol_m but past the 12 mm the gear has to the edge. The drop now
 // needs the offset inside drop_radial_tol_m, held for drop_settle_s.
-TEST(StateMachine, FinalDropWaitsForSettledSmallOffset) {
+TEST(MissionCore, FinalDropWaitsForSettledSmallOffset) {
   AutonomyConfig c = landing_cfg();
   c.landing.radial_tol_m = 0.03;
   c.landing.threshold_height_m = 0.25;
@@ -273,7 +273,7 @@ TEST(StateMachine, FinalDropWaitsForSettledSmallOffset) {
 
 // A contact in approach (height estimate too low) must end with the motors cut and the
 // outcome landed, never a vehicle pushing on the platform with the monitor disarmed.
-TEST(StateMachine, ContactInApproachCutsMotors) {
+TEST(MissionCore, ContactInApproachCutsMotors) {
   Sim s(landing_cfg());
   AutonomyInput in = hold_at_threshold(s, 0.0);
   in.position_m[2] += 0.3;  // well above the threshold: still descending in approach
@@ -300,7 +300,7 @@ TEST(StateMachine, ContactInApproachCutsMotors) {
   CHECK(touchdown);
 }
 
-TEST(StateMachine, DescendsOnlyInsideRadialTolerance) {
+TEST(MissionCore, DescendsOnlyInsideRadialTolerance) {
   Sim s(landing_cfg());
   s.fly_to_hold();
   s.cmd(Command::kStart);
@@ -317,7 +317,7 @@ TEST(StateMachine, DescendsOnlyInsideRadialTolerance) {
   DOUBLES_EQUAL(z0, s.sm.output().setpoint_m[2], 1e-12);
 }
 
-TEST(StateMachine, CommandsRejectedInWrongModeWithEvent) {
+TEST(MissionCore, CommandsRejectedInWrongModeWithEvent) {
   Sim s(landing_cfg());
   CHECK_FALSE(s.cmd(Command::kStart));
   CHECK_FALSE(s.cmd(Command::kAbort));
@@ -328,7 +328,7 @@ TEST(StateMachine, CommandsRejectedInWrongModeWithEvent) {
   CHECK_FALSE(s.cmd(Command::kTakeoff));  // no takeoff without pose
 }
 
-TEST(StateMachine, DetectionTimeoutEndsInNoTargetHold) {
+TEST(MissionCore, DetectionTimeoutEndsInNoTargetHold) {
   AutonomyConfig c = landing_cfg();
   c.common.detection_timeout_s = 10;
   Sim s(c);
@@ -343,7 +343,7 @@ TEST(StateMachine, DetectionTimeoutEndsInNoTargetHold) {
 
 // Every ignored waypoint is counted by its reason (AUTONOMY.HK), and RESET_COUNTERS zeroes
 // the counts without touching the flight.
-TEST(StateMachine, IgnoredWaypointsAreCountedByReasonAndResetKeepsTheFlight) {
+TEST(MissionCore, IgnoredWaypointsAreCountedByReasonAndResetKeepsTheFlight) {
   Sim s(landing_cfg());
   s.vision_on = false;
   s.fly_to_hold();
@@ -365,7 +365,7 @@ TEST(StateMachine, IgnoredWaypointsAreCountedByReasonAndResetKeepsTheFlight) {
   CHECK(s.sm.mode() == Mode::kDetection);
 }
 
-TEST(StateMachine, PoseLossGivesEmergencyLandWithMonitorArmed) {
+TEST(MissionCore, PoseLossGivesEmergencyLandWithMonitorArmed) {
   Sim s(landing_cfg());
   s.fly_to_hold();
   s.cmd(Command::kStart);
@@ -383,7 +383,7 @@ TEST(StateMachine, PoseLossGivesEmergencyLandWithMonitorArmed) {
   CHECK(s.sm.outcome() == Outcome::kEmergency);
 }
 
-TEST(StateMachine, PoseRegainedDuringEmergencyHolds) {
+TEST(MissionCore, PoseRegainedDuringEmergencyHolds) {
   Sim s(landing_cfg());
   s.fly_to_hold();
   s.pose_ok = false;
@@ -394,7 +394,7 @@ TEST(StateMachine, PoseRegainedDuringEmergencyHolds) {
   CHECK(s.sm.mode() == Mode::kHold);
 }
 
-TEST(StateMachine, VisionLossReturnsThenAborts) {
+TEST(MissionCore, VisionLossReturnsThenAborts) {
   AutonomyConfig c = landing_cfg();
   c.common.refine.n_min = 1000;  // never converges
   c.common.vision_loss_timeout_s = 2;
@@ -414,7 +414,7 @@ TEST(StateMachine, VisionLossReturnsThenAborts) {
   CHECK(s.p[2] > z_before + 0.2);
 }
 
-TEST(StateMachine, OperatorAbortClimbsThenHolds) {
+TEST(MissionCore, OperatorAbortClimbsThenHolds) {
   Sim s(landing_cfg());
   s.fly_to_hold();
   s.cmd(Command::kStart);
@@ -428,7 +428,7 @@ TEST(StateMachine, OperatorAbortClimbsThenHolds) {
   CHECK(s.sm.outcome() == Outcome::kAborted);
 }
 
-TEST(StateMachine, LandHereArmsMonitorAndLands) {
+TEST(MissionCore, LandHereArmsMonitorAndLands) {
   Sim s(landing_cfg());
   s.fly_to_hold();
   s.target[0] = s.p[0];
@@ -439,7 +439,7 @@ TEST(StateMachine, LandHereArmsMonitorAndLands) {
   CHECK(s.sm.mode() == Mode::kMotorsOff);
 }
 
-TEST(StateMachine, SameSeedSameVantageSequence) {
+TEST(MissionCore, SameSeedSameVantageSequence) {
   Sim a(landing_cfg()), b(landing_cfg());
   for (Sim* s : {&a, &b}) {
     s->fly_to_hold();
@@ -462,7 +462,7 @@ AutonomyConfig ingress_cfg() {
 }
 }  // namespace
 
-TEST(StateMachine, IngressFlyThroughWhenOpeningFits) {
+TEST(MissionCore, IngressFlyThroughWhenOpeningFits) {
   Sim s(ingress_cfg());
   s.target[0] = 1.0;
   s.target[1] = 1.5;
@@ -479,7 +479,7 @@ TEST(StateMachine, IngressFlyThroughWhenOpeningFits) {
   DOUBLES_EQUAL(0.6, s.sm.ingress().width().mean(), 0.01);
 }
 
-TEST(StateMachine, IngressRefusesOpeningTooSmall) {
+TEST(MissionCore, IngressRefusesOpeningTooSmall) {
   Sim s(ingress_cfg());
   s.target[1] = 1.5;
   s.target[2] = 1.2;
@@ -494,7 +494,7 @@ TEST(StateMachine, IngressRefusesOpeningTooSmall) {
   CHECK(s.p[1] < 1.0);  // never went near the wall plane
 }
 
-TEST(StateMachine, IngressPlainWallIsNoTarget) {
+TEST(MissionCore, IngressPlainWallIsNoTarget) {
   AutonomyConfig c = ingress_cfg();
   c.common.detection_timeout_s = 8;
   Sim s(c);
@@ -508,7 +508,7 @@ TEST(StateMachine, IngressPlainWallIsNoTarget) {
 // Views from aside cut the top and pull the aim toward the camera: with max_view_offset_m the
 // refinement uses only waypoints seen from near above them, and the search line's (far)
 // detection waypoint only seeds the first vantage point.
-TEST(StateMachine, RefinementUsesOnlyNearViewsAndDropsTheDetectionSeed) {
+TEST(MissionCore, RefinementUsesOnlyNearViewsAndDropsTheDetectionSeed) {
   AutonomyConfig c = landing_cfg();
   c.landing.max_view_offset_m = 0.15;
   c.common.refine.cutoff_m = 0.2;  // tables/autonomy.toml: vantage points near the mean
@@ -561,7 +561,7 @@ TEST(StateMachine, RefinementUsesOnlyNearViewsAndDropsTheDetectionSeed) {
 // Platform c leaves the 0.15 m gear 33 mm to each edge when squared and 2 mm at 45 degrees:
 // the approach turns to the nearest heading square to the top's sides (yaw modulo pi/2) and
 // the drop waits for it.
-TEST(StateMachine, ApproachSquaresTheGearToThePlatformBeforeTheDrop) {
+TEST(MissionCore, ApproachSquaresTheGearToThePlatformBeforeTheDrop) {
   AutonomyConfig c = landing_cfg();
   c.landing.align_gear_yaw = true;
   c.landing.yaw_tol_rad = 0.03;
@@ -612,7 +612,7 @@ TEST(StateMachine, ApproachSquaresTheGearToThePlatformBeforeTheDrop) {
 
 // A few waypoints from pairs with a wrong baseline are 5-10 cm off in depth: the final height
 // is the median of the accepted waypoints, not their mean.
-TEST(StateMachine, FinalHeightIsTheMedianOfTheWaypoints) {
+TEST(MissionCore, FinalHeightIsTheMedianOfTheWaypoints) {
   Sim s(landing_cfg());
   s.fly_to_hold();
   CHECK(s.cmd(Command::kStart));
@@ -640,7 +640,7 @@ TEST(StateMachine, FinalHeightIsTheMedianOfTheWaypoints) {
 // m/s and tilt, and views taken so were 60-90 mm off on platforms a/b. With refine_speed_mps
 // the setpoint moves along each leg at that speed, from the vehicle (not the search point it
 // was flying to) to the first vantage point and then end to end.
-TEST(StateMachine, LandingRefinementFliesLegsAtTheRefineSpeed) {
+TEST(MissionCore, LandingRefinementFliesLegsAtTheRefineSpeed) {
   AutonomyConfig c = landing_cfg();
   c.landing.refine_speed_mps = 0.1;
   c.common.refine_dwell_s = 0.0;
@@ -715,7 +715,7 @@ double fast_then_slow_refinement(double max_speed_mps, std::uint32_t* fast_out) 
 
 // Views taken while the vehicle moves fast (the deceleration from the search line, a gust)
 // are 60-100 mm off on platforms a/b: with landing_max_speed_mps they are not used.
-TEST(StateMachine, LandingRefinementIgnoresViewsTakenAtSpeed) {
+TEST(MissionCore, LandingRefinementIgnoresViewsTakenAtSpeed) {
   std::uint32_t fast = 0;
   const double err_gated = fast_then_slow_refinement(0.2, &fast);
   CHECK(fast > 40);
@@ -725,7 +725,7 @@ TEST(StateMachine, LandingRefinementIgnoresViewsTakenAtSpeed) {
   CHECK_TEXT(err_open > 0.03, ("ungated estimate error " + std::to_string(err_open)).c_str());
 }
 
-TEST(StateMachine, LandingSpeedGateMustLieAboveTheRefineSpeed) {
+TEST(MissionCore, LandingSpeedGateMustLieAboveTheRefineSpeed) {
   AutonomyConfig c = landing_cfg();
   c.landing.refine_speed_mps = 0.1;
   c.landing.landing_max_speed_mps = 0.1;
@@ -769,7 +769,7 @@ double lateral_error_with_outliers(bool median_xy) {
 }
 }  // namespace
 
-TEST(StateMachine, WithMedianXyTheFinalLateralEstimateIsTheMedianOfTheWaypoints) {
+TEST(MissionCore, WithMedianXyTheFinalLateralEstimateIsTheMedianOfTheWaypoints) {
   const double err_median = lateral_error_with_outliers(true);
   CHECK_TEXT(err_median < 0.004, ("median estimate error " + std::to_string(err_median)).c_str());
   // The mean carries a quarter of the 80 mm.
@@ -849,7 +849,7 @@ Mode refine_from_offset_seed(std::uint64_t rng_seed, double seed_off_m, double v
 // was at_edge, and the second vision loss aborted with one waypoint. With the seed ring the
 // vantage points after the first loss go round the seed at 0.15 m, one of them within the
 // range from which the top is whole in the view, and refinement converges on the top.
-TEST(StateMachine, AfterAVisionLossOnTheSeedTheRingAroundItFindsTheTop) {
+TEST(MissionCore, AfterAVisionLossOnTheSeedTheRingAroundItFindsTheTop) {
   const double seed_off_m = 0.21, view_range_m = 0.12;
   double first[2];
   std::uint32_t converged_ring = 0, converged_draws = 0;
@@ -863,7 +863,7 @@ TEST(StateMachine, AfterAVisionLossOnTheSeedTheRingAroundItFindsTheTop) {
 
 // The ring is only for a seed that vision never confirmed: a flight whose near views are in
 // flies the same with and without it (nothing to search for).
-TEST(StateMachine, TheSeedRingDoesNotChangeAFlightThatSeesTheTop) {
+TEST(MissionCore, TheSeedRingDoesNotChangeAFlightThatSeesTheTop) {
   double a[2], b[2];
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     const Mode ma = refine_from_offset_seed(seed, 0.05, 1.0, 0.0, a);
@@ -912,7 +912,7 @@ double gear_yaw_error_deg(bool robust) {
 
 // Platform c leaves the gear 33 mm to each edge when squared; 17 deg off (the circular mean of
 // seed 3 run 5's multi-modal view yaws) with an 11 mm estimate error put a foot over the edge.
-TEST(StateMachine, GearYawIsTheRobustCentreOfTheViewYaws) {
+TEST(MissionCore, GearYawIsTheRobustCentreOfTheViewYaws) {
   const double err_robust = gear_yaw_error_deg(true);
   CHECK_TEXT(err_robust < 1.0, ("robust yaw error deg " + std::to_string(err_robust)).c_str());
   const double err_mean = gear_yaw_error_deg(false);
@@ -959,7 +959,7 @@ double seconds_to_drop_in_gusts(double relax_after_s, double bias_m, double* off
 // strict rule (inside 8 mm for 0.5 s) is never met: 4-7 of 20 runs timed out in approach. After
 // drop_relax_after_s a gust lull will do: mean offset over 0.5 s inside 8 mm, present and
 // predicted offset inside 15 mm. A steady 20 mm push (mean off) still never drops.
-TEST(StateMachine, InGustsTheDropWaitsForALullAfterABoundedWait) {
+TEST(MissionCore, InGustsTheDropWaitsForALullAfterABoundedWait) {
   double off = 0, pred = 0;
   CHECK_EQUAL(-1.0, seconds_to_drop_in_gusts(0.0, 0.0, &off, &pred));  // strict only: never
   const double t_drop_s = seconds_to_drop_in_gusts(8.0, 0.0, &off, &pred);

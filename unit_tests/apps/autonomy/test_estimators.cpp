@@ -1,0 +1,90 @@
+// Estimators: median, position history (velocity at an exposure, windowed offset), platform
+// yaw for the gear, opening edges.
+#include <CppUTest/TestHarness.h>
+
+#include <cmath>
+
+#include "estimators.hpp"
+
+using namespace autonomy;
+
+TEST_GROUP(Estimators) {};
+
+TEST(Estimators, MedianIgnoresAFewOutliersAndKeepsTheNewestBeyondItsCapacity) {
+  ScalarMedian m;
+  DOUBLES_EQUAL(0.0, m.median(), 0);
+  const double v[] = {0.60, 0.61, 1.07, 0.59, 0.20};
+  for (double x : v) m.add(x);
+  DOUBLES_EQUAL(0.60, m.median(), 1e-12);
+  m.add(0.62);
+  DOUBLES_EQUAL(0.605, m.median(), 1e-12);  // even count: mean of the middle two
+  for (std::uint32_t k = 0; k < ScalarMedian::kCap; ++k) m.add(2.0);
+  CHECK_EQUAL(ScalarMedian::kCap, m.n());
+  DOUBLES_EQUAL(2.0, m.median(), 0);  // the old samples are overwritten
+  DOUBLES_EQUAL(0.0, m.mad(), 0);
+}
+
+TEST(Estimators, VelocityAtAnExposureFromTheHistory) {
+  PositionHistory h;
+  double v[3];
+  CHECK_FALSE(h.velocity_at(0, v));
+  for (int k = 0; k <= 40; ++k) {  // 0.3 m/s along x, 0.1 m/s down, 20 Hz
+    const double p[3] = {0.3 * k * 0.05, 1.0, 2.0 - 0.1 * k * 0.05};
+    h.record(static_cast<std::uint64_t>(k) * 50000, p);
+  }
+  const double stale[3] = {9, 9, 9};
+  h.record(1000000, stale);  // not newer than the newest: dropped
+  DOUBLES_EQUAL(2.0, h.newest_m()[0] / 0.3, 1e-9);
+  CHECK(h.velocity_at(1000000, v));
+  DOUBLES_EQUAL(0.3, v[0], 1e-9);
+  DOUBLES_EQUAL(0.0, v[1], 1e-9);
+  DOUBLES_EQUAL(-0.1, v[2], 1e-9);
+  CHECK_FALSE(h.velocity_at(5000000, v));  // far after the newest sample
+  const double ref[3] = {0.6, 1.0, 0};
+  double sum[2];
+  std::uint64_t oldest = 0;
+  const std::uint32_t n = h.window_offset(2000000, 100000, ref, sum, &oldest);
+  CHECK_EQUAL(3u, n);  // 1.9, 1.95, 2.0 s
+  CHECK_EQUAL(1900000u, oldest);
+  DOUBLES_EQUAL(3 * 0.6 - 3 * 0.6 + 0.3 * (1.9 + 1.95 + 2.0) - 3 * 0.6, sum[0], 1e-9);
+}
+
+TEST(Estimators, RobustGearYawFollowsTheMainModeWhereTheMeanIsPulledAway) {
+  PlatformYaw y;
+  double out = 0;
+  CHECK_FALSE(y.gear_yaw(0.0, true, out));
+  const double deg = M_PI / 180.0;
+  for (int k = 0; k < 8; ++k) y.add((47.0 + 0.4 * k) * deg);  // the top's side
+  const double others_deg[] = {4, 5, 6, 7, 8, 4, 65, 79};  // views of the wrong edges
+  for (double o : others_deg) y.add(o * deg);
+  CHECK(y.gear_yaw(0.0, true, out));
+  DOUBLES_EQUAL(48.4 - 90.0, out / deg, 0.5);  // nearest equivalent heading to 0: -41.6 deg
+  CHECK(y.gear_yaw(0.0, false, out));
+  CHECK(std::fabs(out / deg - (48.4 - 90.0)) > 5.0);  // the circular mean is pulled off (by ~6 deg)
+}
+
+TEST(Estimators, OpeningEdgesMeasureTheBoxFromEachEdgesMedian) {
+  OpeningEdges e;
+  double c[3];
+  CHECK_FALSE(e.centre(0.0, c));
+  for (int k = 0; k < 9; ++k) {
+    VisionWaypoint w;
+    w.has_size = true;
+    w.position_m[0] = 3.0;  // heading 0: the wall is ahead along x, its tangent along y
+    w.position_m[1] = 0.4;
+    w.position_m[2] = 1.2;
+    w.width_m = 0.6;
+    w.height_m = 0.6;
+    if (k % 3 == 0) {  // the right edge on the room behind: the box shrinks from that side only
+      w.width_m = 0.5;
+      w.position_m[1] = 0.35;
+    }
+    e.add(w, 0.0);
+  }
+  DOUBLES_EQUAL(0.6, e.width_m(), 1e-9);
+  DOUBLES_EQUAL(0.6, e.height_m(), 1e-9);
+  CHECK(e.centre(0.0, c));
+  DOUBLES_EQUAL(3.0, c[0], 1e-9);
+  DOUBLES_EQUAL(0.4, c[1], 1e-9);
+  DOUBLES_EQUAL(1.2, c[2], 1e-9);
+}
