@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace autonomy {
 
@@ -168,9 +169,7 @@ void IngressMission::run(const AutonomyInput& in) {
 
 void IngressMission::run_align(const AutonomyInput& in) {
   if (mode_time_s(in) > cfg_.ingress_timeout_s) {
-    emit(kEvTimeout, 2, "ingress align timeout");
-    finish(Outcome::kTimeout);
-    hold_here(in, "align timeout");
+    phase_timeout(in, 2, "ingress align timeout", SafeResponse::kHoldHere, "align timeout");
     return;
   }
   if (arrived(in, cfg_.corridor_tol_m)) {
@@ -246,9 +245,10 @@ void IngressMission::run_transit(const AutonomyInput& in) {
   const double r_m = vehicle_radius_m();
   const bool in_plane = std::fabs(standoff_m_ - along) < r_m + 0.05;
   if (mode_time_s(in) > cfg_.ingress_timeout_s && (!in_plane || mode_time_s(in) > 2 * cfg_.ingress_timeout_s)) {
-    emit(kEvTimeout, 2, "ingress transit timeout (%u back-offs, committed %d)", pass_backoffs_, pass_committed_ ? 1 : 0);
-    finish(Outcome::kTimeout);
-    hold_here(in, "transit timeout");
+    char text[sizeof(AutonomyEvent::text)];
+    std::snprintf(text, sizeof text, "ingress transit timeout (%u back-offs, committed %d)", pass_backoffs_,
+                  pass_committed_ ? 1 : 0);
+    phase_timeout(in, 2, text, SafeResponse::kHoldHere, "transit timeout");
     return;
   }
   const double dt_s = tick_dt_s(in);

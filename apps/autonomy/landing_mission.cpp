@@ -184,9 +184,7 @@ void LandingMission::run(const AutonomyInput& in) {
 
 void LandingMission::run_approach(const AutonomyInput& in) {
   if (mode_time_s(in) > cfg_.approach_timeout_s) {
-    emit(kEvTimeout, 2, "approach timeout");
-    finish(Outcome::kTimeout);
-    abort_climb(in, "approach timeout");
+    phase_timeout(in, 2, "approach timeout", SafeResponse::kAbortClimb, "approach timeout");
     return;
   }
   const double* fin = final_m();
@@ -253,9 +251,9 @@ bool LandingMission::gust_lull(const AutonomyInput& in) const {
 void LandingMission::run_final_descent(const AutonomyInput& in) {
   set_max_speed_z(cfg_.drop_speed_mps);
   if (mode_time_s(in) > cfg_.final_descent_timeout_s) {
-    emit(kEvTimeout, 3, "final descent timeout: no touchdown detected");
-    finish(Outcome::kTimeout);
-    abort_climb(in, "final descent timeout");
+    // No contact seen: never cut the motors blind in the air.
+    phase_timeout(in, 3, "final descent timeout: no touchdown detected", SafeResponse::kAbortClimb,
+                  "final descent timeout");
   }
 }
 

@@ -89,6 +89,10 @@ class Mission {
   // Climb abort_climb_m (at least to safe_alt_m) over the present position, then hold.
   void abort_climb(const AutonomyInput& in, const char* why);
   void hold_here(const AutonomyInput& in, const char* why);
+  // A phase of this mission timed out: the timeout event (severity, text), outcome timeout,
+  // then the safe response (an abort climb, or a hold where the vehicle is).
+  enum class SafeResponse : std::uint8_t { kAbortClimb, kHoldHere };
+  void phase_timeout(const AutonomyInput& in, std::uint8_t sev, const char* text, SafeResponse r, const char* why);
   const WaypointStats& stats() const;
   void restart_stats();  // the next accepted waypoint starts new statistics
   Rng& rng();

@@ -1,6 +1,6 @@
 // autonomy app shell: a ground-activated table (EXEC.TABLE_LOAD + TABLE_ACTIVATE stage and
 // release it) is taken only on the ground; in the air it is refused whole with an event, and
-// one the state machine's own checks refuse never replaces the active table.
+// one the mission core's checks refuse never replaces the active table.
 #include <CppUTest/TestHarness.h>
 
 #include <unistd.h>
@@ -17,11 +17,12 @@ using namespace autonomy;
 
 namespace {
 std::string shipped_table() { return test_support::read_text("tables/autonomy.toml"); }
-// The shipped table with one "key = value" line replaced.
+// The shipped table with one "key = value" line replaced (appended when the table leaves the
+// key at its default).
 std::string with(const std::string& key, const std::string& value) {
   std::string t = shipped_table();
   const std::size_t at = t.find("\n" + key + " ");
-  if (at == std::string::npos) return t;
+  if (at == std::string::npos) return t + key + " = " + value + "\n";
   const std::size_t eol = t.find('\n', at + 1);
   t.replace(at + 1, eol - at - 1, key + " = " + value);
   return t;
@@ -84,7 +85,7 @@ TEST(AutonomyGroundTable, InTheAirATableIsRefusedWholeAndNothingStaysPending) {
   DOUBLES_EQUAL(1.5, app->params().sm.common.takeoff_alt_m, 1e-12);
 }
 
-TEST(AutonomyGroundTable, ATableTheStateMachineRefusesKeepsTheActiveOne) {
+TEST(AutonomyGroundTable, ATableTheMissionCoreRefusesKeepsTheActiveOne) {
   pose(0.0);
   step();
   const std::uint32_t crc0 = table->crc();
