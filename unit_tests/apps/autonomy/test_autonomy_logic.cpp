@@ -5,27 +5,27 @@
 #include <cmath>
 #include <cstring>
 
-#include "state_machine.hpp"
+#include "mission_core.hpp"
 
 using namespace autonomy;
 
 namespace {
 AutonomyConfig landing_cfg() {
   AutonomyConfig c;
-  c.mission = Mission::kLanding;
-  c.search_count = 4;
+  c.common.mission = MissionKind::kLanding;
+  c.common.search_count = 4;
   const double pts[4][3] = {{0, 0, 1.5}, {2, 0, 1.5}, {2, 2, 1.5}, {0, 2, 1.5}};
-  std::memcpy(c.search_m, pts, sizeof(pts));
-  c.refine.n_min = 8;
-  c.refine.eps_horz_m = 0.01;
-  c.refine.eps_vert_m = 0.02;
-  c.detection_timeout_s = 30;
-  c.refine_dwell_s = 0.2;
+  std::memcpy(c.common.search_m, pts, sizeof(pts));
+  c.common.refine.n_min = 8;
+  c.common.refine.eps_horz_m = 0.01;
+  c.common.refine.eps_vert_m = 0.02;
+  c.common.detection_timeout_s = 30;
+  c.common.refine_dwell_s = 0.2;
   return c;
 }
 
 struct Sim {
-  StateMachine sm;
+  MissionCore sm;
   double p[3] = {0, 0, 0};
   double yaw = 0;
   bool pose_ok = true;
@@ -170,21 +170,21 @@ TEST(WaypointStats, VantageDrawsStayInsideCutoffAndAreSeeded) {
   DOUBLES_EQUAL(0.0, sumx / 500, 0.03);  // centred on the mean
 }
 
-TEST_GROUP(StateMachine) {};
+TEST_GROUP(MissionCore) {};
 
-TEST(StateMachine, ConfigValidationNamesTheRule) {
+TEST(MissionCore, ConfigValidationNamesTheRule) {
   AutonomyConfig c = landing_cfg();
   const char* why = nullptr;
-  CHECK(StateMachine::config_valid(c, &why));
-  c.threshold_height_m = 2.0;
-  CHECK_FALSE(StateMachine::config_valid(c, &why));
+  CHECK(MissionCore::config_valid(c, &why));
+  c.landing.threshold_height_m = 2.0;
+  CHECK_FALSE(MissionCore::config_valid(c, &why));
   CHECK(std::strstr(why, "threshold_height_m") != nullptr);
   c = landing_cfg();
-  c.search_count = 0;
-  CHECK_FALSE(StateMachine::config_valid(c, &why));
+  c.common.search_count = 0;
+  CHECK_FALSE(MissionCore::config_valid(c, &why));
 }
 
-TEST(StateMachine, FullLandingSequence) {
+TEST(MissionCore, FullLandingSequence) {
   Sim s(landing_cfg());
   CHECK(s.sm.mode() == Mode::kIdle);
   CHECK_FALSE(s.sm.output().motors_enabled);
@@ -206,7 +206,7 @@ TEST(StateMachine, FullLandingSequence) {
 
 // Armed wherever the gear can meet the platform (approach and final descent: a wrong height
 // estimate puts the contact in approach), never in takeoff, search or refinement.
-TEST(StateMachine, TouchdownMonitorArmedOnlyOverThePlatform) {
+TEST(MissionCore, TouchdownMonitorArmedOnlyOverThePlatform) {
   Sim s(landing_cfg());
   s.fly_to_hold();
   s.cmd(Command::kStart);
@@ -245,12 +245,12 @@ AutonomyInput hold_at_threshold(Sim& s, double off_m) {
 // landing_c (21.6 x 27.9 cm top, gear 15 cm square) crashed: the drop started 18 mm off the
 // estimate, inside radial_tol_m but past the 12 mm the gear has to the edge. The drop now
 // needs the offset inside drop_radial_tol_m, held for drop_settle_s.
-TEST(StateMachine, FinalDropWaitsForSettledSmallOffset) {
+TEST(MissionCore, FinalDropWaitsForSettledSmallOffset) {
   AutonomyConfig c = landing_cfg();
-  c.radial_tol_m = 0.03;
-  c.threshold_height_m = 0.25;
-  c.drop_radial_tol_m = 0.008;
-  c.drop_settle_s = 0.5;
+  c.landing.radial_tol_m = 0.03;
+  c.landing.threshold_height_m = 0.25;
+  c.landing.drop_radial_tol_m = 0.008;
+  c.landing.drop_settle_s = 0.5;
   Sim s(c);
   AutonomyInput in = hold_at_threshold(s, 0.018);  // inside radial_tol_m, outside the drop tolerance
   for (int k = 0; k < 60; ++k) {
@@ -273,7 +273,7 @@ TEST(StateMachine, FinalDropWaitsForSettledSmallOffset) {
 
 // A contact in approach (height estimate too low) must end with the motors cut and the
 // outcome landed, never a vehicle pushing on the platform with the monitor disarmed.
-TEST(StateMachine, ContactInApproachCutsMotors) {
+TEST(MissionCore, ContactInApproachCutsMotors) {
   Sim s(landing_cfg());
   AutonomyInput in = hold_at_threshold(s, 0.0);
   in.position_m[2] += 0.3;  // well above the threshold: still descending in approach
@@ -300,7 +300,7 @@ TEST(StateMachine, ContactInApproachCutsMotors) {
   CHECK(touchdown);
 }
 
-TEST(StateMachine, DescendsOnlyInsideRadialTolerance) {
+TEST(MissionCore, DescendsOnlyInsideRadialTolerance) {
   Sim s(landing_cfg());
   s.fly_to_hold();
   s.cmd(Command::kStart);
@@ -317,7 +317,7 @@ TEST(StateMachine, DescendsOnlyInsideRadialTolerance) {
   DOUBLES_EQUAL(z0, s.sm.output().setpoint_m[2], 1e-12);
 }
 
-TEST(StateMachine, CommandsRejectedInWrongModeWithEvent) {
+TEST(MissionCore, CommandsRejectedInWrongModeWithEvent) {
   Sim s(landing_cfg());
   CHECK_FALSE(s.cmd(Command::kStart));
   CHECK_FALSE(s.cmd(Command::kAbort));
@@ -328,9 +328,9 @@ TEST(StateMachine, CommandsRejectedInWrongModeWithEvent) {
   CHECK_FALSE(s.cmd(Command::kTakeoff));  // no takeoff without pose
 }
 
-TEST(StateMachine, DetectionTimeoutEndsInNoTargetHold) {
+TEST(MissionCore, DetectionTimeoutEndsInNoTargetHold) {
   AutonomyConfig c = landing_cfg();
-  c.detection_timeout_s = 10;
+  c.common.detection_timeout_s = 10;
   Sim s(c);
   s.vision_on = false;
   s.fly_to_hold();
@@ -343,7 +343,7 @@ TEST(StateMachine, DetectionTimeoutEndsInNoTargetHold) {
 
 // Every ignored waypoint is counted by its reason (AUTONOMY.HK), and RESET_COUNTERS zeroes
 // the counts without touching the flight.
-TEST(StateMachine, IgnoredWaypointsAreCountedByReasonAndResetKeepsTheFlight) {
+TEST(MissionCore, IgnoredWaypointsAreCountedByReasonAndResetKeepsTheFlight) {
   Sim s(landing_cfg());
   s.vision_on = false;
   s.fly_to_hold();
@@ -365,7 +365,7 @@ TEST(StateMachine, IgnoredWaypointsAreCountedByReasonAndResetKeepsTheFlight) {
   CHECK(s.sm.mode() == Mode::kDetection);
 }
 
-TEST(StateMachine, PoseLossGivesEmergencyLandWithMonitorArmed) {
+TEST(MissionCore, PoseLossGivesEmergencyLandWithMonitorArmed) {
   Sim s(landing_cfg());
   s.fly_to_hold();
   s.cmd(Command::kStart);
@@ -383,7 +383,7 @@ TEST(StateMachine, PoseLossGivesEmergencyLandWithMonitorArmed) {
   CHECK(s.sm.outcome() == Outcome::kEmergency);
 }
 
-TEST(StateMachine, PoseRegainedDuringEmergencyHolds) {
+TEST(MissionCore, PoseRegainedDuringEmergencyHolds) {
   Sim s(landing_cfg());
   s.fly_to_hold();
   s.pose_ok = false;
@@ -394,10 +394,10 @@ TEST(StateMachine, PoseRegainedDuringEmergencyHolds) {
   CHECK(s.sm.mode() == Mode::kHold);
 }
 
-TEST(StateMachine, VisionLossReturnsThenAborts) {
+TEST(MissionCore, VisionLossReturnsThenAborts) {
   AutonomyConfig c = landing_cfg();
-  c.refine.n_min = 1000;  // never converges
-  c.vision_loss_timeout_s = 2;
+  c.common.refine.n_min = 1000;  // never converges
+  c.common.vision_loss_timeout_s = 2;
   Sim s(c);
   s.fly_to_hold();
   s.cmd(Command::kStart);
@@ -414,7 +414,7 @@ TEST(StateMachine, VisionLossReturnsThenAborts) {
   CHECK(s.p[2] > z_before + 0.2);
 }
 
-TEST(StateMachine, OperatorAbortClimbsThenHolds) {
+TEST(MissionCore, OperatorAbortClimbsThenHolds) {
   Sim s(landing_cfg());
   s.fly_to_hold();
   s.cmd(Command::kStart);
@@ -428,7 +428,7 @@ TEST(StateMachine, OperatorAbortClimbsThenHolds) {
   CHECK(s.sm.outcome() == Outcome::kAborted);
 }
 
-TEST(StateMachine, LandHereArmsMonitorAndLands) {
+TEST(MissionCore, LandHereArmsMonitorAndLands) {
   Sim s(landing_cfg());
   s.fly_to_hold();
   s.target[0] = s.p[0];
@@ -439,7 +439,7 @@ TEST(StateMachine, LandHereArmsMonitorAndLands) {
   CHECK(s.sm.mode() == Mode::kMotorsOff);
 }
 
-TEST(StateMachine, SameSeedSameVantageSequence) {
+TEST(MissionCore, SameSeedSameVantageSequence) {
   Sim a(landing_cfg()), b(landing_cfg());
   for (Sim* s : {&a, &b}) {
     s->fly_to_hold();
@@ -453,16 +453,16 @@ TEST(StateMachine, SameSeedSameVantageSequence) {
 namespace {
 AutonomyConfig ingress_cfg() {
   AutonomyConfig c = landing_cfg();
-  c.mission = Mission::kIngress;
-  c.ingress_yaw_rad = M_PI / 2;  // wall ahead along +y
-  c.search_count = 2;
+  c.common.mission = MissionKind::kIngress;
+  c.ingress.ingress_yaw_rad = M_PI / 2;  // wall ahead along +y
+  c.common.search_count = 2;
   const double pts[2][3] = {{-1, 0, 1.2}, {3, 0, 1.2}};
-  std::memcpy(c.search_m, pts, sizeof(pts));
+  std::memcpy(c.common.search_m, pts, sizeof(pts));
   return c;
 }
 }  // namespace
 
-TEST(StateMachine, IngressFlyThroughWhenOpeningFits) {
+TEST(MissionCore, IngressFlyThroughWhenOpeningFits) {
   Sim s(ingress_cfg());
   s.target[0] = 1.0;
   s.target[1] = 1.5;
@@ -476,10 +476,10 @@ TEST(StateMachine, IngressFlyThroughWhenOpeningFits) {
   CHECK(s.sm.mode() == Mode::kIngressDone);
   CHECK(s.p[1] > s.target[1] + 0.9);  // beyond the wall plane
   DOUBLES_EQUAL(s.target[0], s.p[0], 0.12);
-  DOUBLES_EQUAL(0.6, s.sm.width().mean(), 0.01);
+  DOUBLES_EQUAL(0.6, s.sm.ingress().width().mean(), 0.01);
 }
 
-TEST(StateMachine, IngressRefusesOpeningTooSmall) {
+TEST(MissionCore, IngressRefusesOpeningTooSmall) {
   Sim s(ingress_cfg());
   s.target[1] = 1.5;
   s.target[2] = 1.2;
@@ -494,9 +494,9 @@ TEST(StateMachine, IngressRefusesOpeningTooSmall) {
   CHECK(s.p[1] < 1.0);  // never went near the wall plane
 }
 
-TEST(StateMachine, IngressPlainWallIsNoTarget) {
+TEST(MissionCore, IngressPlainWallIsNoTarget) {
   AutonomyConfig c = ingress_cfg();
-  c.detection_timeout_s = 8;
+  c.common.detection_timeout_s = 8;
   Sim s(c);
   s.vision_on = false;
   s.fly_to_hold();
@@ -508,11 +508,11 @@ TEST(StateMachine, IngressPlainWallIsNoTarget) {
 // Views from aside cut the top and pull the aim toward the camera: with max_view_offset_m the
 // refinement uses only waypoints seen from near above them, and the search line's (far)
 // detection waypoint only seeds the first vantage point.
-TEST(StateMachine, RefinementUsesOnlyNearViewsAndDropsTheDetectionSeed) {
+TEST(MissionCore, RefinementUsesOnlyNearViewsAndDropsTheDetectionSeed) {
   AutonomyConfig c = landing_cfg();
-  c.max_view_offset_m = 0.15;
-  c.refine.cutoff_m = 0.2;  // tables/autonomy.toml: vantage points near the mean
-  c.refine.max_sigma_m = 0.15;
+  c.landing.max_view_offset_m = 0.15;
+  c.common.refine.cutoff_m = 0.2;  // tables/autonomy.toml: vantage points near the mean
+  c.common.refine.max_sigma_m = 0.15;
   Sim s(c);
   s.fly_to_hold();
   CHECK(s.cmd(Command::kStart));
@@ -561,10 +561,10 @@ TEST(StateMachine, RefinementUsesOnlyNearViewsAndDropsTheDetectionSeed) {
 // Platform c leaves the 0.15 m gear 33 mm to each edge when squared and 2 mm at 45 degrees:
 // the approach turns to the nearest heading square to the top's sides (yaw modulo pi/2) and
 // the drop waits for it.
-TEST(StateMachine, ApproachSquaresTheGearToThePlatformBeforeTheDrop) {
+TEST(MissionCore, ApproachSquaresTheGearToThePlatformBeforeTheDrop) {
   AutonomyConfig c = landing_cfg();
-  c.align_gear_yaw = true;
-  c.yaw_tol_rad = 0.03;
+  c.landing.align_gear_yaw = true;
+  c.landing.yaw_tol_rad = 0.03;
   Sim s(c);
   // The vehicle's yaw lags the setpoint (the kinematic sim copies it each step): hold it at
   // the start heading to see the drop wait.
@@ -589,9 +589,9 @@ TEST(StateMachine, ApproachSquaresTheGearToThePlatformBeforeTheDrop) {
   // From heading 0 the nearest square heading is -20 deg (not +70).
   DOUBLES_EQUAL(-20.0 * M_PI / 180.0, s.sm.output().yaw_rad, 0.01);
   double g = 0;
-  CHECK(s.sm.gear_yaw(0.0, g));
+  CHECK(s.sm.landing().gear_yaw(0.0, g));
   DOUBLES_EQUAL(-20.0 * M_PI / 180.0, g, 0.01);
-  CHECK(s.sm.gear_yaw(M_PI / 2, g));
+  CHECK(s.sm.landing().gear_yaw(M_PI / 2, g));
   DOUBLES_EQUAL(70.0 * M_PI / 180.0, g, 0.01);
   // Over the estimate and low enough, but still at heading 0: no drop.
   for (int k = 0; k < 400; ++k) {
@@ -612,7 +612,7 @@ TEST(StateMachine, ApproachSquaresTheGearToThePlatformBeforeTheDrop) {
 
 // A few waypoints from pairs with a wrong baseline are 5-10 cm off in depth: the final height
 // is the median of the accepted waypoints, not their mean.
-TEST(StateMachine, FinalHeightIsTheMedianOfTheWaypoints) {
+TEST(MissionCore, FinalHeightIsTheMedianOfTheWaypoints) {
   Sim s(landing_cfg());
   s.fly_to_hold();
   CHECK(s.cmd(Command::kStart));
@@ -640,13 +640,13 @@ TEST(StateMachine, FinalHeightIsTheMedianOfTheWaypoints) {
 // m/s and tilt, and views taken so were 60-90 mm off on platforms a/b. With refine_speed_mps
 // the setpoint moves along each leg at that speed, from the vehicle (not the search point it
 // was flying to) to the first vantage point and then end to end.
-TEST(StateMachine, LandingRefinementFliesLegsAtTheRefineSpeed) {
+TEST(MissionCore, LandingRefinementFliesLegsAtTheRefineSpeed) {
   AutonomyConfig c = landing_cfg();
-  c.refine_speed_mps = 0.1;
-  c.refine_dwell_s = 0.0;
-  c.refine.cutoff_m = 0.2;
-  c.refine.min_sigma_m = 0.12;
-  c.refine.max_sigma_m = 0.15;
+  c.landing.refine_speed_mps = 0.1;
+  c.common.refine_dwell_s = 0.0;
+  c.common.refine.cutoff_m = 0.2;
+  c.common.refine.min_sigma_m = 0.12;
+  c.common.refine.max_sigma_m = 0.15;
   Sim s(c);
   s.fly_to_hold();
   CHECK(s.cmd(Command::kStart));
@@ -683,8 +683,8 @@ namespace {
 // slowly (0.05 m/s) with true views; returns the final lateral estimate error.
 double fast_then_slow_refinement(double max_speed_mps, std::uint32_t* fast_out) {
   AutonomyConfig c = landing_cfg();
-  c.landing_max_speed_mps = max_speed_mps;
-  c.max_per_vantage = 1000;  // the vehicle here does not follow the vantage points
+  c.landing.landing_max_speed_mps = max_speed_mps;
+  c.common.max_per_vantage = 1000;  // the vehicle here does not follow the vantage points
   Sim s(c);
   s.wp_noise = 0.002;
   s.fly_to_hold();
@@ -715,7 +715,7 @@ double fast_then_slow_refinement(double max_speed_mps, std::uint32_t* fast_out) 
 
 // Views taken while the vehicle moves fast (the deceleration from the search line, a gust)
 // are 60-100 mm off on platforms a/b: with landing_max_speed_mps they are not used.
-TEST(StateMachine, LandingRefinementIgnoresViewsTakenAtSpeed) {
+TEST(MissionCore, LandingRefinementIgnoresViewsTakenAtSpeed) {
   std::uint32_t fast = 0;
   const double err_gated = fast_then_slow_refinement(0.2, &fast);
   CHECK(fast > 40);
@@ -725,17 +725,17 @@ TEST(StateMachine, LandingRefinementIgnoresViewsTakenAtSpeed) {
   CHECK_TEXT(err_open > 0.03, ("ungated estimate error " + std::to_string(err_open)).c_str());
 }
 
-TEST(StateMachine, LandingSpeedGateMustLieAboveTheRefineSpeed) {
+TEST(MissionCore, LandingSpeedGateMustLieAboveTheRefineSpeed) {
   AutonomyConfig c = landing_cfg();
-  c.refine_speed_mps = 0.1;
-  c.landing_max_speed_mps = 0.1;
+  c.landing.refine_speed_mps = 0.1;
+  c.landing.landing_max_speed_mps = 0.1;
   const char* why = nullptr;
-  CHECK_FALSE(StateMachine::config_valid(c, &why));
+  CHECK_FALSE(MissionCore::config_valid(c, &why));
   STRCMP_CONTAINS("landing_max_speed_mps", why);
-  c.landing_max_speed_mps = 0.2;
-  CHECK(StateMachine::config_valid(c, &why));
-  c.refine_speed_mps = -0.1;
-  CHECK_FALSE(StateMachine::config_valid(c, &why));
+  c.landing.landing_max_speed_mps = 0.2;
+  CHECK(MissionCore::config_valid(c, &why));
+  c.landing.refine_speed_mps = -0.1;
+  CHECK_FALSE(MissionCore::config_valid(c, &why));
 }
 
 namespace {
@@ -743,8 +743,8 @@ namespace {
 // final lateral estimate error.
 double lateral_error_with_outliers(bool median_xy) {
   AutonomyConfig c = landing_cfg();
-  c.median_xy = median_xy;
-  c.refine.eps_horz_m = 0.03;  // converge while the outliers still weigh in the mean
+  c.landing.median_xy = median_xy;
+  c.common.refine.eps_horz_m = 0.03;  // converge while the outliers still weigh in the mean
   Sim s(c);
   s.fly_to_hold();
   CHECK(s.cmd(Command::kStart));
@@ -769,7 +769,7 @@ double lateral_error_with_outliers(bool median_xy) {
 }
 }  // namespace
 
-TEST(StateMachine, WithMedianXyTheFinalLateralEstimateIsTheMedianOfTheWaypoints) {
+TEST(MissionCore, WithMedianXyTheFinalLateralEstimateIsTheMedianOfTheWaypoints) {
   const double err_median = lateral_error_with_outliers(true);
   CHECK_TEXT(err_median < 0.004, ("median estimate error " + std::to_string(err_median)).c_str());
   // The mean carries a quarter of the 80 mm.
@@ -786,16 +786,16 @@ namespace {
 Mode refine_from_offset_seed(std::uint64_t rng_seed, double seed_off_m, double view_range_m, double seed_ring_m,
                              double first_vantage_out[2]) {
   AutonomyConfig c = landing_cfg();
-  c.seed_ring_radius_m = seed_ring_m;
-  c.rng_seed = rng_seed;
-  c.refine_speed_mps = 0.1;
-  c.refine_dwell_s = 0.0;
-  c.refine.cutoff_m = 0.2;  // tables/autonomy.toml
-  c.refine.min_sigma_m = 0.12;
-  c.refine.max_sigma_m = 0.15;
-  c.max_view_offset_m = 0.2;
-  c.max_per_vantage = 2;
-  c.vision_loss_timeout_s = 6.0;
+  c.landing.seed_ring_radius_m = seed_ring_m;
+  c.common.rng_seed = rng_seed;
+  c.landing.refine_speed_mps = 0.1;
+  c.common.refine_dwell_s = 0.0;
+  c.common.refine.cutoff_m = 0.2;  // tables/autonomy.toml
+  c.common.refine.min_sigma_m = 0.12;
+  c.common.refine.max_sigma_m = 0.15;
+  c.landing.max_view_offset_m = 0.2;
+  c.common.max_per_vantage = 2;
+  c.common.vision_loss_timeout_s = 6.0;
   Sim s(c);
   s.fly_to_hold();
   CHECK(s.cmd(Command::kStart));
@@ -849,7 +849,7 @@ Mode refine_from_offset_seed(std::uint64_t rng_seed, double seed_off_m, double v
 // was at_edge, and the second vision loss aborted with one waypoint. With the seed ring the
 // vantage points after the first loss go round the seed at 0.15 m, one of them within the
 // range from which the top is whole in the view, and refinement converges on the top.
-TEST(StateMachine, AfterAVisionLossOnTheSeedTheRingAroundItFindsTheTop) {
+TEST(MissionCore, AfterAVisionLossOnTheSeedTheRingAroundItFindsTheTop) {
   const double seed_off_m = 0.21, view_range_m = 0.12;
   double first[2];
   std::uint32_t converged_ring = 0, converged_draws = 0;
@@ -863,7 +863,7 @@ TEST(StateMachine, AfterAVisionLossOnTheSeedTheRingAroundItFindsTheTop) {
 
 // The ring is only for a seed that vision never confirmed: a flight whose near views are in
 // flies the same with and without it (nothing to search for).
-TEST(StateMachine, TheSeedRingDoesNotChangeAFlightThatSeesTheTop) {
+TEST(MissionCore, TheSeedRingDoesNotChangeAFlightThatSeesTheTop) {
   double a[2], b[2];
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     const Mode ma = refine_from_offset_seed(seed, 0.05, 1.0, 0.0, a);
@@ -881,8 +881,8 @@ namespace {
 // run 5; returns the squared gear heading's error against the true yaw, modulo 90 deg.
 double gear_yaw_error_deg(bool robust) {
   AutonomyConfig c = landing_cfg();
-  c.align_gear_yaw = true;
-  c.gear_yaw_robust = robust;
+  c.landing.align_gear_yaw = true;
+  c.landing.gear_yaw_robust = robust;
   Sim s(c);
   s.fly_to_hold();
   CHECK(s.cmd(Command::kStart));
@@ -905,14 +905,14 @@ double gear_yaw_error_deg(bool robust) {
   }
   CHECK(s.sm.mode() == Mode::kApproach);
   double g = 0;
-  CHECK(s.sm.gear_yaw(0.0, g));
+  CHECK(s.sm.landing().gear_yaw(0.0, g));
   return std::fabs(std::remainder(g * 180.0 / M_PI - true_deg, 90.0));
 }
 }  // namespace
 
 // Platform c leaves the gear 33 mm to each edge when squared; 17 deg off (the circular mean of
 // seed 3 run 5's multi-modal view yaws) with an 11 mm estimate error put a foot over the edge.
-TEST(StateMachine, GearYawIsTheRobustCentreOfTheViewYaws) {
+TEST(MissionCore, GearYawIsTheRobustCentreOfTheViewYaws) {
   const double err_robust = gear_yaw_error_deg(true);
   CHECK_TEXT(err_robust < 1.0, ("robust yaw error deg " + std::to_string(err_robust)).c_str());
   const double err_mean = gear_yaw_error_deg(false);
@@ -926,13 +926,13 @@ namespace {
 // present and predicted (0.25 s ahead) offsets.
 double seconds_to_drop_in_gusts(double relax_after_s, double bias_m, double* off_at_drop_m, double* pred_at_drop_m) {
   AutonomyConfig c = landing_cfg();
-  c.radial_tol_m = 0.03;
-  c.drop_radial_tol_m = 0.008;
-  c.drop_settle_s = 0.5;
-  c.drop_relax_after_s = relax_after_s;
-  c.drop_gust_tol_m = 0.015;
-  c.drop_predict_s = 0.25;
-  c.approach_timeout_s = 60;
+  c.landing.radial_tol_m = 0.03;
+  c.landing.drop_radial_tol_m = 0.008;
+  c.landing.drop_settle_s = 0.5;
+  c.landing.drop_relax_after_s = relax_after_s;
+  c.landing.drop_gust_tol_m = 0.015;
+  c.landing.drop_predict_s = 0.25;
+  c.landing.approach_timeout_s = 60;
   Sim s(c);
   AutonomyInput in = hold_at_threshold(s, 0.0);
   double est[3];
@@ -959,7 +959,7 @@ double seconds_to_drop_in_gusts(double relax_after_s, double bias_m, double* off
 // strict rule (inside 8 mm for 0.5 s) is never met: 4-7 of 20 runs timed out in approach. After
 // drop_relax_after_s a gust lull will do: mean offset over 0.5 s inside 8 mm, present and
 // predicted offset inside 15 mm. A steady 20 mm push (mean off) still never drops.
-TEST(StateMachine, InGustsTheDropWaitsForALullAfterABoundedWait) {
+TEST(MissionCore, InGustsTheDropWaitsForALullAfterABoundedWait) {
   double off = 0, pred = 0;
   CHECK_EQUAL(-1.0, seconds_to_drop_in_gusts(0.0, 0.0, &off, &pred));  // strict only: never
   const double t_drop_s = seconds_to_drop_in_gusts(8.0, 0.0, &off, &pred);
