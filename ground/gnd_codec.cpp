@@ -37,6 +37,24 @@ double read_scalar(fsw::FieldType t, const std::uint8_t* p) {
   return 0;
 }
 
+// Integer fields exactly (a double holds only 53 bits). Non-integer types leave both 0.
+void read_exact_integer(fsw::FieldType t, const std::uint8_t* p, std::uint64_t& u, std::int64_t& i) {
+  using fsw::FieldType;
+  u = 0;
+  i = 0;
+  switch (t) {
+    case FieldType::kU8: u = load<std::uint8_t>(p); break;
+    case FieldType::kU16: u = load<std::uint16_t>(p); break;
+    case FieldType::kU32: u = load<std::uint32_t>(p); break;
+    case FieldType::kU64: u = load<std::uint64_t>(p); break;
+    case FieldType::kI8: i = load<std::int8_t>(p); break;
+    case FieldType::kI16: i = load<std::int16_t>(p); break;
+    case FieldType::kI32: i = load<std::int32_t>(p); break;
+    case FieldType::kI64: i = load<std::int64_t>(p); break;
+    default: break;
+  }
+}
+
 template <typename T>
 void store(std::uint8_t* p, T v) {
   std::memcpy(p, &v, sizeof v);
@@ -193,7 +211,11 @@ std::vector<FieldValue> decode_fields(const fsw::MessageDesc& desc, const std::u
       FieldValue v;
       v.name = f.count == 1 ? std::string(f.name) : std::string(f.name) + "[" + std::to_string(k) + "]";
       v.unit = f.unit;
-      v.value = read_scalar(f.type, pkt + f.offset + k * elem);
+      const std::uint8_t* at = pkt + f.offset + k * elem;
+      v.value = read_scalar(f.type, at);
+      v.type = f.type;
+      v.is_integer = is_integer(f.type);
+      read_exact_integer(f.type, at, v.u64, v.i64);
       out.push_back(v);
     }
   }

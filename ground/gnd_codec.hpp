@@ -14,9 +14,13 @@ namespace gnd {
 struct FieldValue {
   std::string name;  // "position_m[2]" for array elements
   std::string unit;
-  double value = 0;
+  double value = 0;  // 64-bit integers above 2^53 are rounded here: use integer_text
   std::string text;  // kChar fields
   bool is_text = false;
+  fsw::FieldType type = fsw::FieldType::kF64;
+  bool is_integer = false;     // integer types: the exact value is in u64 / i64
+  std::uint64_t u64 = 0;       // unsigned integers
+  std::int64_t i64 = 0;        // signed integers
 };
 
 // Decodes every field of a telemetry (or command) packet. Fields past len are skipped.

@@ -4,11 +4,15 @@
 #include <cstdio>
 #include <memory>
 
+#include "gnd_serve.hpp"
 #include "gnd_tool.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"gnd: quadfsw ground command and telemetry tool (docs/ground.md)"};
   app.require_subcommand(1);
+  // Global options are accepted after the subcommand too (gnd cmd CI.NOOP --timeout 5):
+  // subcommands created below inherit this and hand options they do not know to gnd.
+  app.fallthrough();
   gnd::LinkOptions opt;
   app.add_option("--host", opt.host, "flight computer address (command ingest)")->capture_default_str();
   app.add_option("--cmd-port", opt.cmd_port, "command ingest UDP port")->capture_default_str();
@@ -34,8 +38,14 @@ int main(int argc, char** argv) {
   cmd->add_flag("--no-dev-key{false}", opt.create_dev_key, "never create a development key");
 
   double duration = 0;
+  gnd::TlmView view;
+  std::vector<std::string> packet_patterns, field_patterns;
   auto* tlm = app.add_subcommand("tlm", "show live telemetry (latest value of each field) and events");
   tlm->add_option("--duration", duration, "seconds (0 = until Ctrl-C)");
+  tlm->add_option("--packet", packet_patterns, "only packets matching this glob (CI.HK, 'AUTONOMY.*'); repeatable");
+  tlm->add_option("--field", field_patterns, "only fields matching this glob (cmd_count, 'CI.HK.rej_*'); repeatable");
+  tlm->add_flag("--full", view.full, "one field per line with units (default: compact)");
+  tlm->add_option("--width", view.width_chars, "compact view line width")->capture_default_str()->check(CLI::Range(40, 1000));
   auto* events = app.add_subcommand("events", "show events only");
   events->add_option("--duration", duration, "seconds (0 = until Ctrl-C)");
 
@@ -83,7 +93,24 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::Range(0.0, 10000000.0));
   flood->add_option("--seed", flood_seed, "random seed")->capture_default_str();
 
+  gnd::ServeOptions serve_opt;
+  auto* serve = app.add_subcommand("serve", "browser operator console on http://127.0.0.1:PORT (docs/ground.md)");
+  serve->add_option("--port", serve_opt.port, "HTTP port")->capture_default_str();
+  serve->add_option("--bind", serve_opt.bind_address, "address to serve on (beyond loopback needs --allow-remote)")
+      ->capture_default_str();
+  serve->add_flag("--allow-remote", serve_opt.allow_remote, "allow a non-loopback --bind (an access token is then required)");
+  serve->add_option("--token-file", serve_opt.token_file, "access token file (first line; default with --allow-remote: a new random token)");
+  serve->add_option("--replay", serve_opt.replay_file, "serve a recording (gnd record) with a time slider; commanding off");
+  serve->add_option("--command-log", serve_opt.command_log, "command log (default ~/.local/share/quadfsw/console_commands.log)");
+  serve->add_option("--queue-depth", serve_opt.queue_depth, "messages buffered per browser before drops")
+      ->capture_default_str()->check(CLI::Range(16, 1000000));
+  serve->add_option("--images", serve_opt.images_kept, "diagnostic images kept for scrubbing")
+      ->capture_default_str()->check(CLI::Range(1, 256));
+  serve->add_option("--duration", serve_opt.duration_s, "seconds (0 = until Ctrl-C)");
+
   CLI11_PARSE(app, argc, argv);
+  for (const std::string& p : packet_patterns) view.filter.add_packet_pattern(p);
+  for (const std::string& p : field_patterns) view.filter.add_field_pattern(p);
   // The flood needs no dictionary (and must start quickly next to a running flight).
   if (*flood) return gnd::cmd_flood(opt, flood_count, flood_rate_hz, flood_seed);
 
@@ -94,8 +121,9 @@ int main(int argc, char** argv) {
   if (*dict_cmd) return gnd::cmd_dict(*dict);
   if (*keygen) return gnd::cmd_keygen(opt, key_id);
   if (*cmd) return gnd::cmd_send(*dict, opt, cmd_name, cmd_args, !no_wait);
-  if (*tlm) return gnd::cmd_tlm(*dict, opt, false, duration);
-  if (*events) return gnd::cmd_tlm(*dict, opt, true, duration);
+  if (*tlm) return gnd::cmd_tlm(*dict, opt, false, duration, view);
+  if (*events) return gnd::cmd_tlm(*dict, opt, true, duration, view);
+  if (*serve) return gnd::cmd_serve(*dict, opt, serve_opt);
   if (*record) return gnd::cmd_record(opt, file, duration);
   if (*replay) return gnd::cmd_replay(*dict, file, to_host, to_port, speed, print);
   if (*plot) return gnd::cmd_plot(*dict, file, fields, out_dir);

@@ -23,6 +23,7 @@
 #include "ci_validator.hpp"
 #include "gnd_codec.hpp"
 #include "gnd_record.hpp"
+#include "gnd_segment.hpp"
 #include "to_image.hpp"
 #include "to_msgs.hpp"
 
@@ -44,6 +45,8 @@ std::string counter_path(const LinkOptions& o) {
   return o.counter_file.empty() ? ci::default_ground_counter_path() : ci::expand_home(o.counter_file);
 }
 
+}  // namespace
+
 bool open_listener(const LinkOptions& o, plat::UdpSocket& s, std::string& error) {
   plat::Endpoint ep;
   if (!plat::Endpoint::parse("127.0.0.1", o.tlm_port, ep)) return false;
@@ -60,6 +63,8 @@ bool open_listener(const LinkOptions& o, plat::UdpSocket& s, std::string& error)
   }
   return true;
 }
+
+namespace {
 
 // Receives one datagram, waiting at most timeout_s. False on timeout.
 bool receive(plat::UdpSocket& s, std::vector<std::uint8_t>& buf, std::size_t& len, double timeout_s) {
@@ -302,7 +307,8 @@ int cmd_send(const fsw::MessageDictionary& dict, const LinkOptions& opt, const s
   return 3;
 }
 
-int cmd_tlm(const fsw::MessageDictionary& dict, const LinkOptions& opt, bool events_only, double duration_s) {
+int cmd_tlm(const fsw::MessageDictionary& dict, const LinkOptions& opt, bool events_only, double duration_s,
+            const TlmView& view) {
   plat::UdpSocket s;
   std::string error;
   if (!open_listener(opt, s, error)) {
@@ -321,16 +327,11 @@ int cmd_tlm(const fsw::MessageDictionary& dict, const LinkOptions& opt, bool eve
     std::printf("---- telemetry at %.1f s (%zu packet types, %u unknown) ----\n", seconds_since(t0), latest.size(), unknown);
     for (const auto& kv : latest) {
       const fsw::MessageDesc* d = find_telemetry(dict, kv.first);
-      if (d == nullptr) continue;
-      std::printf("%s (0x%04X) x%u  t=%.3f s\n", d->name, kv.first, counts[kv.first],
-                  static_cast<double>(fsw::get_timestamp_us(kv.second.data())) * 1e-6);
-      for (const FieldValue& v : decode_fields(*d, kv.second.data(), kv.second.size())) {
-        if (v.is_text) {
-          std::printf("    %-28s %s\n", v.name.c_str(), v.text.c_str());
-        } else {
-          std::printf("    %-28s %.9g %s\n", v.name.c_str(), v.value, v.unit.c_str());
-        }
-      }
+      if (d == nullptr || !view.filter.packet_shown(*d)) continue;
+      const std::string text = render_packet(*d, decode_fields(*d, kv.second.data(), kv.second.size()), counts[kv.first],
+                                             static_cast<double>(fsw::get_timestamp_us(kv.second.data())) * 1e-6,
+                                             view.filter, view.full, view.width_chars);
+      std::fputs(text.c_str(), stdout);
     }
     std::fflush(stdout);
   };
@@ -416,7 +417,7 @@ int cmd_replay(const fsw::MessageDictionary& dict, const std::string& file, cons
       std::printf("%s (0x%04X) %zu bytes\n", d ? d->name : "unknown", mid, rec.bytes.size());
       if (d == nullptr) continue;
       for (const FieldValue& v : decode_fields(*d, rec.bytes.data(), rec.bytes.size())) {
-        if (!v.is_text) std::printf("    %-28s %.9g %s\n", v.name.c_str(), v.value, v.unit.c_str());
+        if (!v.is_text) std::printf("    %-28s %s %s\n", v.name.c_str(), format_value(v).c_str(), v.unit.c_str());
       }
       continue;
     }
@@ -558,45 +559,6 @@ bool save_image(const std::string& dir, const to::ImageReassembler& r) {
   std::ofstream out(dir + name, std::ios::binary);
   out.write(reinterpret_cast<const char*>(r.image()), static_cast<std::streamsize>(r.image_bytes()));
   return static_cast<bool>(out);
-}
-
-// Finds a field by any of its accepted names; -1 if none.
-int field_index(const fsw::MessageDesc& d, std::initializer_list<const char*> names) {
-  for (std::uint16_t i = 0; i < d.field_count; ++i) {
-    for (const char* n : names) {
-      if (std::strcmp(d.fields[i].name, n) == 0) return i;
-    }
-  }
-  return -1;
-}
-
-// Image segments are read through the dictionary, so any packet that describes
-// image_id / segment index / count / total bytes / valid bytes (TO.IMAGE_SEGMENT, or
-// vision's VISION.DIAG) reassembles the same way.
-bool segment_from_packet(const fsw::MessageDesc& d, const std::uint8_t* p, std::size_t len, to::SegmentView& v) {
-  const int id = field_index(d, {"image_id"});
-  const int idx = field_index(d, {"segment_index", "segment"});
-  const int cnt = field_index(d, {"segment_count"});
-  const int tot = field_index(d, {"image_bytes", "total_bytes"});
-  const int nb = field_index(d, {"data_bytes", "bytes"});
-  if (id < 0 || idx < 0 || cnt < 0 || tot < 0 || nb < 0 || len != d.size) return false;
-  double f[5];
-  const int which[5] = {id, idx, cnt, tot, nb};
-  for (int i = 0; i < 5; ++i) {
-    if (!read_field(d, p, len, d.fields[which[i]].name, f[i])) return false;
-  }
-  const int data = field_index(d, {"data"});
-  // Without a described data field the bytes follow the u16 count and a u16 spare.
-  const std::size_t data_offset = data >= 0 ? d.fields[data].offset : d.fields[nb].offset + 4u;
-  if (data_offset >= len) return false;
-  v.image_id = static_cast<std::uint32_t>(f[0]);
-  v.segment_index = static_cast<std::uint16_t>(f[1]);
-  v.segment_count = static_cast<std::uint16_t>(f[2]);
-  v.image_bytes = static_cast<std::uint32_t>(f[3]);
-  v.data_bytes = static_cast<std::uint16_t>(f[4]);
-  v.segment_capacity = data >= 0 ? d.fields[data].count : len - data_offset;
-  v.data = p + data_offset;
-  return v.data_bytes <= len - data_offset;
 }
 
 void feed_image(const fsw::MessageDictionary& dict, const std::string& dir, to::ImageReassembler& r,

@@ -6,6 +6,9 @@
 #include <vector>
 
 #include <fsw/msg.hpp>
+#include <plat/udp_socket.hpp>
+
+#include "gnd_tlm_view.hpp"
 
 namespace gnd {
 
@@ -20,6 +23,10 @@ struct LinkOptions {
   double timeout_s = 3.0;
 };
 
+// Binds the telemetry listener on 127.0.0.1:opt.tlm_port (GND_LISTEN_ADDRESS overrides the
+// address), without SO_REUSEADDR so no second listener can steal packets.
+bool open_listener(const LinkOptions& o, plat::UdpSocket& s, std::string& error);
+
 // Fills dict with every message of the flight configuration (the apps' own descriptions).
 void build_dictionary(fsw::MessageDictionary& dict);
 
@@ -27,7 +34,14 @@ int cmd_dict(const fsw::MessageDictionary& dict);
 int cmd_keygen(const LinkOptions& opt, std::uint16_t key_id);
 int cmd_send(const fsw::MessageDictionary& dict, const LinkOptions& opt, const std::string& name,
              const std::vector<std::string>& args, bool wait);
-int cmd_tlm(const fsw::MessageDictionary& dict, const LinkOptions& opt, bool events_only, double duration_s);
+// gnd tlm's view: which packets and fields, compact (default) or one field per line.
+struct TlmView {
+  TlmFilter filter;
+  bool full = false;
+  std::size_t width_chars = 110;
+};
+int cmd_tlm(const fsw::MessageDictionary& dict, const LinkOptions& opt, bool events_only, double duration_s,
+            const TlmView& view);
 int cmd_record(const LinkOptions& opt, const std::string& file, double duration_s);
 int cmd_replay(const fsw::MessageDictionary& dict, const std::string& file, const std::string& to_host,
                std::uint16_t to_port, double speed, bool print);
