@@ -6,12 +6,14 @@
 #include <httplib.h>
 #include <sodium.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <memory>
 #include <regex>
@@ -140,6 +142,7 @@ struct Server {
   std::unique_ptr<CommandRunner> runner;
   std::unique_ptr<ReplayPlayer> player;
   std::string link_text;
+  std::atomic<std::uint32_t> kernel_drops{0};  // telemetry lost before gnd read it (socket queue full)
 
   Server(const fsw::MessageDictionary& d, const LinkOptions& l, const ServeOptions& o)
       : dict(d), link(l), opt(o), state(d, o.images_kept, o.events_kept), hub(o.queue_depth, o.max_clients) {}
@@ -168,7 +171,8 @@ struct Server {
                     ",\"events\":" + std::to_string(c.events) + ",\"unknown\":" + std::to_string(c.unknown) +
                     ",\"malformed\":" + std::to_string(c.malformed) + ",\"images\":" + std::to_string(c.images) +
                     ",\"images_lost\":" + std::to_string(c.images_lost) + ",\"clients\":" + std::to_string(hub.clients()) +
-                    ",\"drops_total\":" + std::to_string(hub.drops_total()) + ",\"rss_kb\":" + std::to_string(rss) +
+                    ",\"drops_total\":" + std::to_string(hub.drops_total()) +
+                    ",\"kernel_drops\":" + std::to_string(kernel_drops.load()) + ",\"rss_kb\":" + std::to_string(rss) +
                     ",\"peak_kb\":" + std::to_string(peak) + ",\"commanding\":" + (runner ? "true" : "false") +
                     ",\"counts\":" + state.packet_counts_json();
     if (q != nullptr) {
@@ -335,15 +339,41 @@ void add_routes(httplib::Server& http, Server& s) {
   add_command_routes(http, s);
 }
 
+// Receives one datagram with recvmsg so the kernel's drop counter (SO_RXQ_OVFL: datagrams
+// lost because the socket queue was full) comes with it. False when nothing is queued.
+bool receive_counting_drops(int fd, std::vector<std::uint8_t>& buf, std::size_t& len, std::uint32_t& kernel_drops) {
+  iovec iov{buf.data(), buf.size()};
+  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(std::uint32_t))];
+  msghdr h{};
+  h.msg_iov = &iov;
+  h.msg_iovlen = 1;
+  h.msg_control = control;
+  h.msg_controllen = sizeof control;
+  const ssize_t n = ::recvmsg(fd, &h, MSG_DONTWAIT);
+  if (n < 0) return false;
+  len = static_cast<std::size_t>(n);
+  for (cmsghdr* c = CMSG_FIRSTHDR(&h); c != nullptr; c = CMSG_NXTHDR(&h, c)) {
+    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL && c->cmsg_len >= CMSG_LEN(sizeof(std::uint32_t))) {
+      std::memcpy(&kernel_drops, CMSG_DATA(c), sizeof kernel_drops);
+    }
+  }
+  return true;
+}
+
 void live_ingest(Server& s, plat::UdpSocket& sock) {
   std::vector<std::uint8_t> buf(65536);
+  const int one = 1;
+  if (::setsockopt(sock.fd(), SOL_SOCKET, SO_RXQ_OVFL, &one, sizeof one) != 0) {
+    std::fprintf(stderr, "gnd serve: SO_RXQ_OVFL refused: kernel drops will not be counted\n");
+  }
+  std::uint32_t kernel_drops = 0;
   while (!g_stop) {
     if (!sock.wait_readable(100000)) continue;
     // Drain what is queued before waiting again (bounded: at most 4096 per pass).
     for (int i = 0; i < 4096; ++i) {
       std::size_t len = 0;
-      const plat::NetStatus st = sock.recv_from(buf.data(), buf.size(), len, nullptr);
-      if (st != plat::NetStatus::kOk && st != plat::NetStatus::kTruncated) break;
+      if (!receive_counting_drops(sock.fd(), buf, len, kernel_drops)) break;
+      s.kernel_drops = kernel_drops;
       const std::uint64_t rx = now_unix_us();
       if (s.runner) s.runner->relay(buf.data(), len);
       s.ingest(buf.data(), len, rx);
@@ -407,6 +437,16 @@ int cmd_serve(const fsw::MessageDictionary& dict, const LinkOptions& link, const
   const std::size_t threads = opt.max_clients + 8;  // one per open stream, plus requests
   http.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
   http.set_payload_max_length(64 * 1024);
+  // cpp-httplib prefers brotli when the browser offers it, at brotli's slowest quality: an
+  // 84 kB dictionary then took over a second on a loaded machine. gzip is offered instead.
+  // (The request is the server's own object; the handler only narrows this header.)
+  http.set_pre_routing_handler([](const httplib::Request& req, httplib::Response&) {
+    auto& r = const_cast<httplib::Request&>(req);
+    const std::string enc = r.get_header_value("Accept-Encoding");
+    r.headers.erase("Accept-Encoding");
+    if (enc.find("gzip") != std::string::npos) r.headers.emplace("Accept-Encoding", "gzip");
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
   add_routes(http, *s);
   if (!http.bind_to_port(opt.bind_address.c_str(), opt.port)) {
     std::fprintf(stderr, "gnd serve: cannot listen on %s:%u (in use?)\n", opt.bind_address.c_str(), opt.port);

@@ -21,7 +21,9 @@ const C = {
 };
 
 // Counters the browser test reads.
-window.gnd = { ready: false, readyMs: null, received: {}, messages: 0, latencyMs: [], errors: [], C };
+// latencyMs: server receipt of the datagram to its value written on the page; arrivalMs: to
+// its arrival in the page's script (the difference is the page's own drawing).
+window.gnd = { ready: false, readyMs: null, received: {}, messages: 0, latencyMs: [], arrivalMs: [], errors: [], C };
 
 function formatValue(col, v) {
   if (v === null || v === undefined) return '-';
@@ -129,6 +131,7 @@ function onTelemetry(m) {
   if (C.rxWall[p.name] !== undefined) { const dt = (nowMs - C.rxWall[p.name]) / 1000; C.interval[p.name] = C.interval[p.name] ? 0.9 * C.interval[p.name] + 0.1 * dt : dt; }
   C.latest[p.name] = m; C.rxWall[p.name] = nowMs; C.dirty.add(p.name); C.pendingRx[p.name] = m.rx;
   window.gnd.received[m.m] = (window.gnd.received[m.m] || 0) + 1;
+  if (C.status && C.status.mode === 'live') { const a = window.gnd.arrivalMs; a.push(nowMs - m.rx); if (a.length > 5000) a.shift(); }
   if (!C.cards[p.name]) C.listDirty = true;
   C.plot.series.forEach((s) => { if (s.name === p.name) { const v = m.v[s.index]; C.plot.push(s, m.t, typeof v === 'number' ? v : Number(v)); } });
   Panels.onTelemetry(p.name, m);
@@ -153,8 +156,8 @@ function onStatus(s) {
   const pill = $('link'); pill.className = 'pill ' + (fresh ? 'ok' : 'bad');
   pill.textContent = (live ? 'LIVE' : 'REPLAY') + (fresh ? '' : ' - no telemetry for ' + (lastRx ? ((Date.now() - lastRx) / 1000).toFixed(0) + ' s' : 'ever'));
   pill.title = s.link;
-  $('stats').textContent = s.datagrams + ' datagrams, ' + s.images + ' images, stream drops ' + (s.drops || 0) + ' (queue ' + s.queue + '/' + s.queue_cap + ', all consoles ' + s.drops_total + '), server ' + (s.rss_kb / 1024).toFixed(0) + ' MiB';
-  $('stats').style.color = s.drops ? 'var(--warn)' : '';
+  $('stats').textContent = s.datagrams + ' datagrams, ' + s.images + ' images, drops: stream ' + (s.drops || 0) + ' (queue ' + s.queue + '/' + s.queue_cap + ', all consoles ' + s.drops_total + '), socket ' + s.kernel_drops + ', server ' + (s.rss_kb / 1024).toFixed(0) + ' MiB';
+  $('stats').style.color = s.drops || s.kernel_drops ? 'var(--warn)' : '';
   if (!s.commanding) { ['btn-abort', 'btn-hold', 'cmd-send'].forEach((id) => { $(id).disabled = true; $(id).title = 'replay: commanding is off'; }); }
   Panels.onStatus(s);
 }
@@ -181,10 +184,15 @@ function frame() {
 
 async function start() {
   const [dict, snap] = await Promise.all([fetch('/api/dict').then((r) => r.json()), fetch('/api/snapshot').then((r) => r.json())]);
+  performance.mark('gnd-dict');
   C.dict = dict; C.pendingRx = {};
   dict.packets.forEach((p) => { p.idx = {}; p.cols.forEach((c, i) => { p.idx[c.n] = i; }); C.byName[p.name] = p; C.byMid[p.mid] = p; });
-  const fl = $('field-list');
-  dict.packets.forEach((p) => p.cols.forEach((c) => { if (c.f !== 'text' && c.f !== 'bulk') { const o = el('option'); o.value = p.name + '.' + c.n; fl.appendChild(o); } }));
+  // The plot picker's list of every numeric field: built when the browser is idle.
+  setTimeout(() => {
+    const fl = $('field-list'), frag = document.createDocumentFragment();
+    dict.packets.forEach((p) => p.cols.forEach((c) => { if (c.f !== 'text' && c.f !== 'bulk') { const o = document.createElement('option'); o.value = p.name + '.' + c.n; frag.appendChild(o); } }));
+    fl.appendChild(frag);
+  }, 300);
   C.plot = new TimePlot($('plot')); C.map = new MapView($('map')); C.height = new HeightPlot($('height'));
   C.plot.onWindow = (w) => { $('plot-window').value = Math.round(w); };
   Panels.init(C);
@@ -194,13 +202,14 @@ async function start() {
   $('plot-clear').addEventListener('click', () => C.plot.clear());
   $('tlm-filter').addEventListener('input', renderTelemetryList); $('tlm-all').addEventListener('change', renderTelemetryList);
   $('ev-app').addEventListener('change', renderEvents); $('ev-sev').addEventListener('change', renderEvents);
+  performance.mark('gnd-init');
   onStatus(snap.status);
   snap.state.latest.forEach(onTelemetry); snap.state.events.forEach((e) => addEvent(e, true)); renderEvents();
   snap.state.images.forEach((i) => Panels.addImage(i)); snap.commands.forEach((c) => Panels.logCommand(c));
   C.pendingRx = {};
   const es = new EventSource('/api/stream');
   es.onmessage = (ev) => { try { onMessage(JSON.parse(ev.data)); } catch (e) { window.gnd.errors.push(String(e)); throw e; } };
-  es.onopen = () => { if (!window.gnd.ready) { window.gnd.ready = true; window.gnd.readyMs = performance.now();  // since navigation start } };
+  es.onopen = () => { if (!window.gnd.ready) { window.gnd.ready = true; window.gnd.readyMs = performance.now(); } };  // ms since navigation start
   es.onerror = () => { $('link').className = 'pill bad'; $('link').textContent = 'disconnected - retrying'; };
   C.listDirty = true;
   requestAnimationFrame(frame);

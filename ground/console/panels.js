@@ -18,9 +18,12 @@ const Panels = {
   },
 
   // ---- mission ------------------------------------------------------------------------
-  label(pkt, field) {
+  // A value with its dictionary label; a field without labels borrows those of the same
+  // field in `also` (AUTONOMY.HK's mode reads with AUTONOMY.STATUS's list).
+  label(pkt, field, also) {
     const C = this.C, v = C.val(pkt, field); if (v === undefined) return undefined;
-    const col = C.col(pkt, field); return col && col.enum && col.enum[v] !== undefined ? col.enum[v] : String(v);
+    let col = C.col(pkt, field); if ((!col || !col.enum) && also) col = C.col(also, field);
+    return col && col.enum && col.enum[v] !== undefined ? col.enum[v] : String(v);
   },
   bitsText(pkt, field) {
     const C = this.C, v = C.val(pkt, field), col = C.col(pkt, field);
@@ -39,7 +42,7 @@ const Panels = {
   },
   onTelemetry(name, msg) {
     const C = this.C;
-    if (name === 'AUTONOMY.STATUS' || name === 'AUTONOMY.HK') this.notePhase(this.label(name, 'mode'), msg.t);
+    if (name === 'AUTONOMY.STATUS' || name === 'AUTONOMY.HK') this.notePhase(this.label(name, 'mode', 'AUTONOMY.STATUS'), msg.t);
     if (name === 'POSE.STATE') {
       const x = C.val(name, 'position_m[0]'), y = C.val(name, 'position_m[1]'), z = C.val(name, 'position_m[2]');
       if (x !== undefined) { C.map.track.push(x, y); C.height.z.push(msg.t, z); C.map.dirty = C.height.dirty = true; }
@@ -61,12 +64,12 @@ const Panels = {
     const C = this.C, rows = [];
     const add = (k, v) => { if (v !== undefined && v !== null && v !== '') rows.push([k, v]); };
     const st = C.has('AUTONOMY.STATUS') ? 'AUTONOMY.STATUS' : 'AUTONOMY.HK';
-    const mode = this.label(st, 'mode');
+    const mode = this.label(st, 'mode', 'AUTONOMY.STATUS');
     $('phase').textContent = mode || '-';
     const tin = C.val('AUTONOMY.STATUS', 'time_in_mode_s');
     $('phase-time').textContent = tin !== undefined ? 'for ' + tin.toFixed(1) + ' s' : '';
     add('mission', this.label('AUTONOMY.STATUS', 'mission'));
-    add('outcome', this.label(st, 'outcome'));
+    add('outcome', this.label(st, 'outcome', 'AUTONOMY.STATUS'));
     add('flags', this.bitsText('AUTONOMY.STATUS', 'flags'));
     const wr = C.val('AUTONOMY.HK', 'waypoints_received'), wi = C.val('AUTONOMY.HK', 'waypoints_ignored');
     if (wr !== undefined) add('waypoints received / ignored', wr + ' / ' + wi);
