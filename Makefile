@@ -22,7 +22,8 @@ endif
 DEB_PACKAGES := build-essential cmake pkg-config \
 	libcpputest-dev libtomlplusplus-dev libcli11-dev libsodium-dev \
 	libopencv-dev libeigen3-dev libgpiod-dev libbenchmark-dev \
-	opencv-doc clang libclang-rt-14-dev tshark
+	opencv-doc clang libclang-rt-14-dev tshark \
+	libcpp-httplib-dev chromium python3-websocket
 
 .PHONY: all deps build test sim bench clean campaign fuzz hil flight check-deps
 

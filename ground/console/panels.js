@@ -66,6 +66,7 @@ const Panels = {
     const st = C.has('AUTONOMY.STATUS') ? 'AUTONOMY.STATUS' : 'AUTONOMY.HK';
     const mode = this.label(st, 'mode', 'AUTONOMY.STATUS');
     $('phase').textContent = mode || '-';
+    $('phase').className = 'phase' + (/abort|emergency/.test(mode || '') ? ' alarm' : /motors_off|ingress_done/.test(mode || '') ? ' done' : '');
     const tin = C.val('AUTONOMY.STATUS', 'time_in_mode_s');
     $('phase-time').textContent = tin !== undefined ? 'for ' + tin.toFixed(1) + ' s' : '';
     add('mission', this.label('AUTONOMY.STATUS', 'mission'));

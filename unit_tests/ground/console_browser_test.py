@@ -115,7 +115,15 @@ def main():
     env.pop("GND_LISTEN_ADDRESS", None)
     tables = prepare_tables()
     gnd = os.path.join(BUILD, "bin", "gnd")
-    serve = start([gnd, "serve", "--port", str(HTTP_PORT), "--tlm-port", str(TLM_PORT), "--cmd-port", str(CMD_PORT),
+    # An access token (required beyond loopback; here on loopback to exercise it).
+    token = "console-test-" + os.urandom(12).hex()
+    with open(os.path.join(WORK, "token"), "w") as f:
+        f.write(token + "\n")
+    refused = subprocess.run([gnd, "serve", "--bind", "0.0.0.0", "--port", str(HTTP_PORT), "--tlm-port", str(TLM_PORT)],
+                             capture_output=True, text=True, timeout=30, env=env)
+    check(refused.returncode == 2 and "--allow-remote" in refused.stderr,
+          "serving beyond loopback needs --allow-remote (exit %d)" % refused.returncode)
+    serve = start([gnd, "serve", "--port", str(HTTP_PORT), "--token-file", os.path.join(WORK, "token"), "--tlm-port", str(TLM_PORT), "--cmd-port", str(CMD_PORT),
                    "--counter-file", os.path.join(WORK, "gnd_counter"), "--command-log",
                    os.path.join(WORK, "commands.log"), "--duration", "170"], "serve.log", env)
     if not check(wait_log("serve.log", r"console on http", 20, serve), "gnd serve starts"):
@@ -123,9 +131,22 @@ def main():
     fsw = start([os.path.join(BUILD, "bin", "fsw"), "--scenario", "tables/scenarios/landing_a.toml", "--tables", tables,
                  "--realtime", "--quiet"], "fsw.log", env)
     browser = Browser()
+    url = "http://127.0.0.1:%d/" % HTTP_PORT
     try:
         url = "http://127.0.0.1:%d/" % HTTP_PORT
-        browser.navigate(url)
+        import urllib.error
+        import urllib.request
+
+        def http_status(path, data=None, headers=None):
+            try:
+                urllib.request.urlopen(urllib.request.Request(url + path, data=data, headers=headers or {}), timeout=10)
+                return 200
+            except urllib.error.HTTPError as e:
+                return e.code
+        check(http_status("") == 401 and http_status("api/stream") == 401 and
+              http_status("api/status", headers={"Authorization": "Bearer " + token}) == 200,
+              "without the access token nothing is served (401); with it, it is")
+        browser.navigate(url + "?token=" + token)
         ready = browser.wait_for("window.gnd && window.gnd.ready && window.gnd.readyMs", 30)
         results["page_ready_ms"] = ready
         check(bool(ready), "page ready (stream open) after %s ms" % (round(ready) if ready else None))
@@ -194,20 +215,14 @@ def main():
             return all.toLowerCase(); })()""")
         check(key_hex not in served and key_hex[:16] not in served, "no part of the command key in the page or the API")
 
-        # A request from elsewhere (no console header) cannot command.
-        import urllib.error
-        import urllib.request
-        try:
-            urllib.request.urlopen(urllib.request.Request(url + "api/cmd", data=b"operator=x&name=CI.NOOP"), timeout=10)
-            foreign = 200
-        except urllib.error.HTTPError as e:
-            foreign = e.code
+        # A request from elsewhere (no console header) cannot command, even with the token.
+        foreign = http_status("api/cmd", data=b"operator=x&name=CI.NOOP", headers={"Authorization": "Bearer " + token})
         check(foreign == 403, "a POST without the console's header is refused (%s)" % foreign)
 
         # Flood: 100,000 datagrams while a second stream is open and never read.
         stalled = socket.create_connection(("127.0.0.1", HTTP_PORT))
         stalled.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
-        stalled.sendall(b"GET /api/stream HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n")
+        stalled.sendall(("GET /api/stream HTTP/1.1\r\nHost: 127.0.0.1\r\nAuthorization: Bearer %s\r\n\r\n" % token).encode())
         time.sleep(0.5)
         rss_before = rss_kb(serve.pid)
         tx = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
