@@ -14,11 +14,15 @@ class Ring {
   clear() { this.n = 0; this.head = 0; }
 }
 
+// Sizes the canvas's backing store to its CSS width and its design height (the height
+// attribute in index.html, kept in data-css-height) at the device pixel ratio.
 function setupCanvas(canvas) {
   const ratio = window.devicePixelRatio || 1;
-  const w = canvas.clientWidth || canvas.width, h = canvas.height;
-  if (canvas.width !== Math.round(w * ratio)) { canvas.width = Math.round(w * ratio); canvas.style.height = h + 'px'; }
-  canvas.height = Math.round(h * ratio);
+  if (!canvas.dataset.cssHeight) { canvas.dataset.cssHeight = String(canvas.height); canvas.style.height = canvas.height + 'px'; }
+  const h = Number(canvas.dataset.cssHeight), w = canvas.clientWidth || canvas.width;
+  const bw = Math.round(w * ratio), bh = Math.round(h * ratio);
+  if (canvas.width !== bw) canvas.width = bw;
+  if (canvas.height !== bh) canvas.height = bh;
   const ctx = canvas.getContext('2d');
   ctx.setTransform(ratio, 0, 0, ratio, 0, 0);
   return { ctx, w, h };
@@ -134,10 +138,39 @@ class MapView {
     if (this.final) { ctx.strokeStyle = '#ef5350'; ctx.lineWidth = 2; const X = sx(this.final[0]), Y = sy(this.final[1]); ctx.beginPath(); ctx.moveTo(X - 6, Y - 6); ctx.lineTo(X + 6, Y + 6); ctx.moveTo(X - 6, Y + 6); ctx.lineTo(X + 6, Y - 6); ctx.stroke(); }
     const now = this.track.last();
     if (now) { ctx.fillStyle = '#ffffff'; ctx.beginPath(); ctx.arc(sx(now[0]), sy(now[1]), 4, 0, 2 * Math.PI); ctx.fill(); }
+    if (this.estimate) this.drawInset(ctx, box);
     ctx.fillStyle = '#8592a0'; ctx.font = '11px sans-serif';
     ctx.fillText('track ' + this.track.n + '  waypoints ' + this.waypoints.n + (this.estimate ? '  estimate (' + this.estimate[0].toFixed(3) + ', ' + this.estimate[1].toFixed(3) + ') m, 2σ ellipse' : ''), box.l + 6, box.t + 14);
   }
 }
+
+// The target close up (0.3 m across, centred on the estimate): raw waypoints, the 2-sigma
+// ellipse, the final estimate and the track near it, in the map's lower right corner.
+MapView.prototype.drawInset = function (ctx, box) {
+  const size = Math.min(170, box.h * 0.55), l = box.l + box.w - size - 6, t = box.t + box.h - size - 6, span = 0.3;
+  const [ex, ey] = this.estimate, k = size / span;
+  const X = (x) => l + size / 2 + (x - ex) * k, Y = (y) => t + size / 2 - (y - ey) * k;
+  ctx.save();
+  ctx.fillStyle = 'rgba(8,12,16,0.92)'; ctx.strokeStyle = '#3a4653'; ctx.fillRect(l, t, size, size); ctx.strokeRect(l, t, size, size);
+  ctx.beginPath(); ctx.rect(l, t, size, size); ctx.clip();
+  ctx.strokeStyle = '#1f2a35'; ctx.beginPath();
+  for (let g = -0.15; g <= 0.151; g += 0.05) { ctx.moveTo(X(ex + g), t); ctx.lineTo(X(ex + g), t + size); ctx.moveTo(l, Y(ey + g)); ctx.lineTo(l + size, Y(ey + g)); }
+  ctx.stroke();
+  ctx.strokeStyle = 'rgba(79,179,255,0.6)'; ctx.beginPath(); let first = true;
+  this.track.forEach((x, y) => { if (Math.abs(x - ex) > span || Math.abs(y - ey) > span) { first = true; return; } if (first) { ctx.moveTo(X(x), Y(y)); first = false; } else ctx.lineTo(X(x), Y(y)); });
+  ctx.stroke();
+  ctx.fillStyle = 'rgba(240,180,60,0.9)'; this.waypoints.forEach((x, y) => ctx.fillRect(X(x) - 2, Y(y) - 2, 4, 4));
+  if (this.cov) {
+    const [a, b, c] = this.cov, tr = a + c, det = a * c - b * b, disc = Math.sqrt(Math.max(0, tr * tr / 4 - det));
+    const l1 = tr / 2 + disc, l2 = Math.max(0, tr / 2 - disc), ang = 0.5 * Math.atan2(2 * b, a - c);
+    ctx.strokeStyle = '#46c46e'; ctx.lineWidth = 1.5; ctx.beginPath();
+    ctx.ellipse(X(ex), Y(ey), Math.max(1.5, 2 * Math.sqrt(l1) * k), Math.max(1.5, 2 * Math.sqrt(l2) * k), -ang, 0, 2 * Math.PI); ctx.stroke();
+  }
+  ctx.fillStyle = '#46c46e'; ctx.beginPath(); ctx.arc(X(ex), Y(ey), 3, 0, 2 * Math.PI); ctx.fill();
+  if (this.final) { ctx.strokeStyle = '#ef5350'; ctx.lineWidth = 2; const fx = X(this.final[0]), fy = Y(this.final[1]); ctx.beginPath(); ctx.moveTo(fx - 5, fy - 5); ctx.lineTo(fx + 5, fy + 5); ctx.moveTo(fx - 5, fy + 5); ctx.lineTo(fx + 5, fy - 5); ctx.stroke(); }
+  ctx.fillStyle = '#8592a0'; ctx.font = '10px sans-serif'; ctx.fillText('target, 5 cm grid', l + 4, t + 12);
+  ctx.restore();
+};
 
 // Height over time: vehicle z, raw waypoint z and the estimate's z.
 class HeightPlot {
