@@ -98,8 +98,10 @@ std::string packet_json(const fsw::MessageDesc& d) {
   return o + "]}";
 }
 
-bool is_integer_type(fsw::FieldType t) {
-  return t != fsw::FieldType::kF32 && t != fsw::FieldType::kF64 && t != fsw::FieldType::kChar;
+// Integer arguments (the page checks them as such): the types gnd tlm prints as integers.
+bool is_integer_type(const fsw::FieldDesc& f) {
+  const ValueFormat v = value_format(f.name, f.type);
+  return v == ValueFormat::kInteger || v == ValueFormat::kHex;
 }
 
 std::string command_json(const fsw::MessageDesc& d) {
@@ -111,7 +113,7 @@ std::string command_json(const fsw::MessageDesc& d) {
     o += std::string(i ? "," : "") + "{\"n\":" + json_string(f.name) + ",\"type\":" +
          json_string(fsw::to_string(f.type)) + ",\"count\":" + std::to_string(f.count) +
          ",\"u\":" + json_string(f.unit) + ",\"d\":" + json_string(f.description) +
-         ",\"int\":" + (is_integer_type(f.type) ? "true" : "false") + ",\"text\":" +
+         ",\"int\":" + (is_integer_type(f) ? "true" : "false") + ",\"text\":" +
          (f.type == fsw::FieldType::kChar ? "true" : "false") + ",\"range\":" + json_string(type_range_text(f));
     if (f.has_range) o += ",\"min\":" + num(f.min) + ",\"max\":" + num(f.max);
     o += "}";
