@@ -156,9 +156,9 @@ void CommandRunner::relay(const std::uint8_t* p, std::size_t len) {
 }
 
 void CommandRunner::finish(std::uint32_t id, const CommandRequest& req, const std::string& state,
-                           const std::string& text) {
+                           const std::string& text, bool log_it) {
   const std::string at = utc_now_text();
-  (void)append_log(at + "  id=" + std::to_string(id) + "  who=" + json_string(req.who) + "  " + req.summary + "  " +
+  if (log_it) (void)append_log(at + "  id=" + std::to_string(id) + "  who=" + json_string(req.who) + "  " + req.summary + "  " +
                    state + "  " + text);
   const std::string msg = "{\"k\":\"c\",\"id\":" + std::to_string(id) + ",\"at\":" + json_string(at) +
                           ",\"who\":" + json_string(req.who) + ",\"what\":" + json_string(req.summary) +
@@ -213,7 +213,7 @@ void CommandRunner::run(std::uint32_t id, CommandRequest req, std::size_t slot) 
     }
   }
   if (pid > 0) {
-    finish(id, req, "SENDING", "waiting for the target's housekeeping, then send and confirm");
+    finish(id, req, "SENDING", "waiting for the target's housekeeping, then send and confirm", false);
     // The child bounds itself (two timeouts); this bound only guards against a hung child.
     const auto limit = std::chrono::steady_clock::now() + std::chrono::duration<double>(2 * link_.timeout_s + 10);
     char buf[4096];
@@ -241,7 +241,7 @@ void CommandRunner::run(std::uint32_t id, CommandRequest req, std::size_t slot) 
     std::lock_guard<std::mutex> lock(mu_);
     slots_[slot].used = false;
   }
-  finish(id, req, state, text);
+  finish(id, req, state, text, true);
   --running_;
 }
 

@@ -46,7 +46,9 @@ class CommandRunner {
     std::uint16_t port = 0;
   };
   void run(std::uint32_t id, CommandRequest req, std::size_t slot);
-  void finish(std::uint32_t id, const CommandRequest& req, const std::string& state, const std::string& text);
+  // Tells every page; log_it also appends the line to the command log (the verdict).
+  void finish(std::uint32_t id, const CommandRequest& req, const std::string& state, const std::string& text,
+              bool log_it);
   bool append_log(const std::string& line);
 
   const LinkOptions link_;

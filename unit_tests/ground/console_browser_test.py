@@ -88,9 +88,9 @@ def telemetry_packet(mid, size, seq):
     return hdr + bytes(size - 6)
 
 
-def start(args, log, env):
+def start(args, log, env, cwd=None):
     f = open(os.path.join(WORK, log), "w")
-    p = subprocess.Popen(args, stdout=f, stderr=subprocess.STDOUT, env=env, cwd=ROOT)
+    p = subprocess.Popen(args, stdout=f, stderr=subprocess.STDOUT, env=env, cwd=cwd or ROOT)
     procs.append(p)
     return p
 
@@ -125,11 +125,18 @@ def main():
           "serving beyond loopback needs --allow-remote (exit %d)" % refused.returncode)
     serve = start([gnd, "serve", "--port", str(HTTP_PORT), "--token-file", os.path.join(WORK, "token"), "--tlm-port", str(TLM_PORT), "--cmd-port", str(CMD_PORT),
                    "--counter-file", os.path.join(WORK, "gnd_counter"), "--command-log",
-                   os.path.join(WORK, "commands.log"), "--duration", "170"], "serve.log", env)
+                   os.path.join(WORK, "commands.log"), "--duration", "170",
+                   # A smaller queue than the default, so the stalled stream of the flood check
+                   # overflows before cpp-httplib's 5 s write timeout closes it.
+                   "--queue-depth", "2048",
+                   # A global option after the subcommand: the confirmation timeout of the
+                   # console's commands, generous for a loaded machine.
+                   "--timeout", "10"], "serve.log", env)
     if not check(wait_log("serve.log", r"console on http", 20, serve), "gnd serve starts"):
         return 1
-    fsw = start([os.path.join(BUILD, "bin", "fsw"), "--scenario", "tables/scenarios/landing_a.toml", "--tables", tables,
-                 "--realtime", "--quiet"], "fsw.log", env)
+    # In the test's folder: EXEC.TABLE_DUMP writes into ./dump (a SIL run takes no --table-dump-dir).
+    fsw = start([os.path.join(BUILD, "bin", "fsw"), "--scenario", os.path.join(ROOT, "tables/scenarios/landing_a.toml"),
+                 "--tables", tables, "--realtime", "--quiet"], "fsw.log", env, cwd=WORK)
     browser = Browser()
     url = "http://127.0.0.1:%d/" % HTTP_PORT
     try:
@@ -176,14 +183,25 @@ def main():
         check(re.search(r"Z  id=\d+  who=\"browser-test @127\.0\.0\.1\"  CI\.NOOP  ACCEPTED", log) is not None,
               "command log names who and when: %s" % log.strip().splitlines()[-1:])
 
+        # A table dump from the Tables form: confirmed, and the file is written on the flight side.
+        browser.evaluate("""(() => { document.getElementById('tbl-action').value = 'dump';
+            document.getElementById('tbl-app').value = 'to'; document.getElementById('tbl-file').value = '';
+            document.querySelector('#tbl-form button').click(); return 1; })()""")
+        dump = browser.wait_for("(() => { const li = [...document.querySelectorAll('#cmd-log li')].find((l) => l.textContent.includes('table dump to') && !l.className.includes('SENDING')); return li ? li.textContent : ''; })()", 25)
+        check(bool(dump) and " ACCEPTED " in dump and os.path.exists(os.path.join(WORK, "dump", "to.toml")),
+              "table dump from the Tables form: %s" % dump)
+
         # Plot points: every POSE.STATE message the page received is a point of each series,
         # and the page received what the server did (no stream drops).
+        # On a loaded machine the page may lag the server by a few seconds: wait for it to
+        # catch up with the count the server had (drops would keep it short for ever).
         time.sleep(5)
-        plot = browser.evaluate("""(async () => { const s = await (await fetch('/api/status')).json();
-            await new Promise((r) => setTimeout(r, 400));
+        server_count = browser.evaluate("(async () => (await (await fetch('/api/status')).json()).counts['POSE.STATE'])()")
+        browser.wait_for("window.gnd.received[window.gnd.C.byName['POSE.STATE'].mid] >= %d" % server_count, 20)
+        plot = browser.evaluate("""(() => {
             const mid = window.gnd.C.byName['POSE.STATE'].mid, got = window.gnd.received[mid];
-            return { server: s.counts['POSE.STATE'], page: got, drops: window.gnd.C.status.drops,
-                     series: window.gnd.C.plot.series.map((x) => [x.ring.total, got - x.startCount]) }; })()""")
+            return { server: %d, page: got, drops: window.gnd.C.status.drops,
+                     series: window.gnd.C.plot.series.map((x) => [x.ring.total, got - x.startCount]) }; })()""" % server_count)
         results["plot"] = plot
         pts_ok = all(t == expect and t > 0 for t, expect in plot["series"])
         check(pts_ok and plot["page"] >= plot["server"] and plot["drops"] == 0,
