@@ -1,5 +1,6 @@
 #include "gnd_console.hpp"
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -29,6 +30,23 @@ std::string json_string(const std::string& s) {
     }
   }
   return o + "\"";
+}
+
+bool loopback_host(const std::string& host) {
+  const std::string name =
+      host.rfind('[', 0) == 0 ? host.substr(0, host.find(']') + 1) : host.substr(0, host.find(':'));
+  if (name == "localhost" || name == "[::1]") return true;
+  // 127.a.b.c as an address literal only: "127.0.0.1.example.org" is a name like any other.
+  if (name.rfind("127.", 0) != 0) return false;
+  std::size_t dots = 0;
+  for (const char ch : name) {
+    if (ch == '.') {
+      ++dots;
+    } else if (!std::isdigit(static_cast<unsigned char>(ch))) {
+      return false;
+    }
+  }
+  return dots == 3;
 }
 
 bool StreamQueue::push(const std::string& msg) {

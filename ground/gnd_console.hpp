@@ -21,6 +21,10 @@ namespace gnd {
 // JSON string literal (quotes included) with control characters escaped.
 std::string json_string(const std::string& s);
 
+// True for an HTTP Host header naming this machine's loopback: "127.0.0.1:8080",
+// "localhost:8080", "[::1]:8080" (the port is not checked).
+bool loopback_host(const std::string& host_header);
+
 // One browser's update stream. The ingest thread pushes; the client's HTTP thread pops.
 // When the queue is full the new message is dropped and counted (the page shows drops).
 class StreamQueue {

@@ -148,7 +148,9 @@ struct Server {
       : dict(d), link(l), opt(o), state(d, o.images_kept, o.events_kept), hub(o.queue_depth, o.max_clients) {}
 
   bool authorised(const httplib::Request& req) const {
-    if (token.empty()) return true;
+    // Without a token (loopback only) the page must also be addressed by a loopback name:
+    // another site's page reaching this port through DNS rebinding carries its own name.
+    if (token.empty()) return loopback_host(req.get_header_value("Host"));
     const std::string bearer = req.get_header_value("Authorization");
     if (bearer.rfind("Bearer ", 0) == 0 && same_secret(bearer.substr(7), token)) return true;
     if (same_secret(cookie_value(req, "gnd_token"), token)) return true;

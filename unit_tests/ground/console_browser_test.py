@@ -243,6 +243,7 @@ def main():
         stalled.sendall(("GET /api/stream HTTP/1.1\r\nHost: 127.0.0.1\r\nAuthorization: Bearer %s\r\n\r\n" % token).encode())
         time.sleep(0.5)
         rss_before = rss_kb(serve.pid)
+        before = browser.evaluate("(async () => await (await fetch('/api/status')).json())()")
         tx = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         pkt = [telemetry_packet(0x0880, 128, i) for i in range(64)]
         t0 = time.time()
@@ -261,10 +262,20 @@ def main():
                             "rss_after_kb": rss_after, "peak_kb": status["peak_kb"], "drops_total": status["drops_total"],
                             "kernel_drops": status["kernel_drops"],
                             "server_datagrams": status["datagrams"]}
-        shown = browser.wait_for("document.getElementById('stats').textContent.includes('all consoles ' + %d) || document.getElementById('stats').textContent.match(/all consoles [1-9]/)" % status["drops_total"], 5)
-        check(rss_after - rss_before < 64 * 1024 and status["drops_total"] > 0 and bool(shown),
-              "100,000-datagram flood: server RSS %d -> %d kB (peak %d), %d stream drops and %d socket drops counted and shown" %
-              (rss_before, rss_after, status["peak_kb"], status["drops_total"], status["kernel_drops"]))
+        # Every flood datagram is either read by gnd or counted as dropped by the kernel; what
+        # gnd read past a full stream queue is counted as a stream drop. Both are on the page.
+        accounted = (status["datagrams"] - before["datagrams"]) + (status["kernel_drops"] - before["kernel_drops"])
+        # The counters keep moving (the stalled stream still drops live telemetry): the page
+        # must show non-zero counts where the server has them.
+        shown = browser.wait_for("""(() => { const t = document.getElementById('stats').textContent;
+            return (%s ? /all consoles [1-9]/.test(t) : true) && (%s ? /socket [1-9]/.test(t) : true) ? t : ''; })()""" %
+                                 ("true" if status["drops_total"] else "false", "true" if status["kernel_drops"] else "false"), 5)
+        results["flood"]["accounted"] = accounted
+        check(rss_after - rss_before < 64 * 1024 and accounted >= 100000 and
+              status["drops_total"] + status["kernel_drops"] > 0 and bool(shown),
+              "100,000-datagram flood: server RSS %d -> %d kB (peak %d); %d read + dropped by the socket; %d stream "
+              "drops and %d socket drops counted and shown" %
+              (rss_before, rss_after, status["peak_kb"], accounted, status["drops_total"], status["kernel_drops"]))
         stalled.close()
         browser.screenshot(os.path.join(OUT, "console_after_flood.png"))
         check(not browser.errors, "no console errors (%s)" % browser.errors[:3])

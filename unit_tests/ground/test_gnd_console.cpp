@@ -155,6 +155,16 @@ TEST(GndConsole, DescriptionsYieldEnumerationsAndBitNames) {
   CHECK_TRUE(gnd::description_enum("bit0 valid, bit1 stale").empty());
 }
 
+TEST(GndConsole, OnlyLoopbackNamesAreLoopbackHosts) {
+  CHECK_TRUE(gnd::loopback_host("127.0.0.1:8080"));
+  CHECK_TRUE(gnd::loopback_host("localhost:8080"));
+  CHECK_TRUE(gnd::loopback_host("localhost"));
+  CHECK_TRUE(gnd::loopback_host("[::1]:8080"));
+  CHECK_FALSE(gnd::loopback_host("evil.example:8080"));  // a rebinding page's own name
+  CHECK_FALSE(gnd::loopback_host("127.0.0.1.evil.example"));
+  CHECK_FALSE(gnd::loopback_host(""));
+}
+
 TEST(GndConsole, VerdictsFollowGndCmdExitStatus) {
   STRCMP_EQUAL("ACCEPTED", gnd::verdict_name(0));
   STRCMP_EQUAL("REJECTED", gnd::verdict_name(1));
