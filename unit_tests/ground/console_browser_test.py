@@ -255,9 +255,17 @@ def main():
                 except BlockingIOError:
                     time.sleep(0.001)
         flood_s = time.time() - t0
-        time.sleep(3)
+        # On a loaded machine gnd may still be draining its socket after the last send: wait
+        # (bounded) until every flood datagram is read or counted as a socket drop.
+        status_js = "(async () => await (await fetch('/api/status')).json())()"
+        deadline = time.time() + 30
+        while True:
+            time.sleep(1)
+            status = browser.evaluate(status_js)
+            done = (status["datagrams"] - before["datagrams"]) + (status["kernel_drops"] - before["kernel_drops"])
+            if done >= 100000 or time.time() > deadline:
+                break
         rss_after = rss_kb(serve.pid)
-        status = browser.evaluate("(async () => await (await fetch('/api/status')).json())()")
         results["flood"] = {"datagrams": 100000, "send_s": round(flood_s, 2), "rss_before_kb": rss_before,
                             "rss_after_kb": rss_after, "peak_kb": status["peak_kb"], "drops_total": status["drops_total"],
                             "kernel_drops": status["kernel_drops"],
