@@ -106,13 +106,14 @@ struct Run {
   double start_delay_s = 1.0;
   double settle_s = 1.0;
   std::uint64_t duration_us = 0;
-  bool takeoff_sent = false, start_sent = false, was_armed = false, crashed = false, ended = false;
+  bool takeoff_sent = false, start_sent = false, ended = false;
   std::uint64_t end_at_us = 0, hold_since_us = 0, next_trace_us = 0, next_poll_us = 0;
   int last_mode = -1;
   std::size_t modes_reported = 0;
   bool td_fired = false;
   plat::MotorCutPath cut_path = plat::MotorCutPath::kNotCut;
   bool real_time_held = false;
+  sil::FlightWatch watch;  // truth along the run, scored as in SIL (run_scoring.hpp)
 };
 
 bool terminal_hold(const autonomy::AutonomyStatusPkt& s) {
@@ -131,11 +132,8 @@ bool after_step(void* user, std::uint64_t t) {
     (void)r.g->poll();
     r.next_poll_us = t + 5000;
   }
-  if (w.armed()) r.was_armed = true;
-  if (r.was_armed && !w.armed() && r.rep->motor_cut_s < 0) r.rep->motor_cut_s = t * 1e-6;
   const sim::VehicleState& v = w.truth();
-  const Eigen::Vector3d zb = v.q_wb * Eigen::Vector3d::UnitZ();
-  if (r.was_armed && zb.z() < std::cos(60.0 * M_PI / 180.0)) r.crashed = true;
+  r.watch.on_step(t, w.armed(), v.p_w, v.q_wb);
   if (t >= r.next_trace_us) {
     sil::TracePoint p;
     p.t_s = t * 1e-6;
@@ -161,11 +159,9 @@ bool after_step(void* user, std::uint64_t t) {
   const plat::TouchdownWitness& tw = tm.witness();
   if (tw.fired_seen && !r.td_fired) {
     r.td_fired = true;
-    r.rep->touchdown_detected = true;
-    const std::uint64_t first = w.first_touchdown_us();
     // fire_time_us is on the flight software's clock; both processes started within ~0.5 s,
     // so compare on the bench clock at reception instead (conservative).
-    if (first == sim::kNever || first > tw.seen_at_us) r.rep->false_touchdown = true;
+    r.watch.on_touchdown_fired(w.first_touchdown_us(), tw.seen_at_us);
   }
   if (!r.takeoff_sent && t >= static_cast<std::uint64_t>(r.takeoff_at_s * 1e6)) {
     r.takeoff_sent = r.g->send_autonomy_command(autonomy::kFcTakeoff);
@@ -179,7 +175,7 @@ bool after_step(void* user, std::uint64_t t) {
   }
   if (!r.ended && r.g->have_status()) {
     const auto m = static_cast<autonomy::Mode>(r.g->status().mode);
-    if (m == autonomy::Mode::kMotorsOff || (r.start_sent && terminal_hold(r.g->status())) || r.crashed) {
+    if (m == autonomy::Mode::kMotorsOff || (r.start_sent && terminal_hold(r.g->status())) || r.watch.tipped_over()) {
       r.ended = true;
       r.end_at_us = t + static_cast<std::uint64_t>(r.settle_s * 1e6);
     }
@@ -187,73 +183,21 @@ bool after_step(void* user, std::uint64_t t) {
   return (r.ended && t >= r.end_at_us) || t >= r.duration_us;
 }
 
+// The run's score (the SIL runner's scoring, platform/sim/sil/run_scoring.hpp) from the world
+// and the last AUTONOMY.STATUS the bench's ground received.
 void classify(Run& r, const sim::Scenario& sc) {
   sil::SilReport& rep = *r.rep;
   sim::World& w = r.w->world();
   const autonomy::AutonomyStatusPkt& s = r.g->status();
-  const auto ao = static_cast<autonomy::Outcome>(s.outcome);
-  rep.autonomy_outcome = autonomy::to_string(ao);
+  const sil::RunEnd end = sil::end_of_run(w, sc, r.g->have_status() ? &s : nullptr);
+  static_cast<sil::RunScore&>(rep) = sil::score_run(r.watch, end);
+  rep.autonomy_outcome = autonomy::to_string(end.autonomy_outcome);
   rep.waypoints = s.waypoints;
   rep.waypoints_received = r.g->waypoints_seen();
   rep.telemetry_packets = r.g->packets();
   const plat::HilTelemetry& tm = r.g->telemetry();
   rep.telemetry_drops = tm.status_gaps() + tm.touchdown_gaps();
-  r.cut_path = plat::attribute_motor_cut(tm.witness(), r.was_armed, w.armed());
-  for (int i = 0; i < 3; ++i) rep.final_estimate_m[i] = s.final_m[i];
-  const Eigen::Vector3d p = w.truth().p_w;
-  for (int i = 0; i < 3; ++i) rep.touchdown_pos_m[i] = p[i];
-  const std::uint64_t first = w.first_touchdown_us();
-  rep.first_contact_s = first == sim::kNever ? -1.0 : first * 1e-6;
-  if (first != sim::kNever && rep.motor_cut_s >= 0 && rep.touchdown_detected) {
-    rep.touchdown_detect_latency_s = rep.motor_cut_s - rep.first_contact_s;
-  }
-  const bool have_final = (s.flags & autonomy::kStFinalEstimate) != 0;
-  if (sc.mission.kind == sim::MissionKind::kLanding) {
-    rep.mission = "landing";
-    const sim::BoxTruth b = w.target_box_truth();
-    for (int i = 0; i < 3; ++i) rep.target_center_m[i] = b.top_center_w[i];
-    rep.platform_height_true_m = b.top_height_m;
-    if (have_final) {
-      rep.platform_height_est_m = s.final_m[2];
-      rep.estimate_lateral_err_m = std::hypot(s.final_m[0] - b.top_center_w.x(), s.final_m[1] - b.top_center_w.y());
-      rep.estimate_vertical_err_m = s.final_m[2] - b.top_height_m;
-    }
-    int bi = -1;
-    const bool on_box = w.resting_on_box(&bi);
-    const bool on_target = on_box && bi == sim::find_box(sc, sc.mission.target_box);
-    if (on_box || w.resting_on_floor()) {
-      rep.touchdown_lateral_err_m = std::hypot(p.x() - b.top_center_w.x(), p.y() - b.top_center_w.y());
-    }
-    if (!r.g->have_status()) rep.outcome = "no_telemetry";
-    else if (r.crashed) rep.outcome = "crashed";
-    else if (!w.armed() && on_target) rep.outcome = "landed_on_target";
-    else if (!w.armed() && (on_box || w.resting_on_floor()) && ao != autonomy::Outcome::kNone) rep.outcome = "landed_off_target";
-    else if (ao == autonomy::Outcome::kNoTarget) rep.outcome = "no_target";
-    else if (ao == autonomy::Outcome::kAborted || ao == autonomy::Outcome::kEmergency) rep.outcome = "aborted";
-    else rep.outcome = "timeout";
-    return;
-  }
-  rep.mission = "ingress";
-  const sim::OpeningTruth o = w.opening_truth();
-  const sim::PassageTruth& pt = w.passage();
-  rep.opening_width_true_m = o.width_m;
-  rep.opening_height_true_m = o.height_m;
-  for (int i = 0; i < 3; ++i) rep.target_center_m[i] = o.center_w[i];
-  rep.opening_width_est_m = s.width_m;
-  rep.opening_height_est_m = s.height_m;
-  if (have_final && o.exists) {
-    rep.opening_center_err_m = (Eigen::Vector3d(s.final_m[0], s.final_m[1], s.final_m[2]) - o.center_w).norm();
-  }
-  rep.passed_through = pt.crossed_through_opening;
-  rep.min_clearance_m = std::isfinite(pt.min_opening_clearance_m) ? pt.min_opening_clearance_m : -1.0;
-  rep.collided = pt.wall_collisions > 0 || pt.box_side_collisions > 0;
-  if (!r.g->have_status()) rep.outcome = "no_telemetry";
-  else if (r.crashed || rep.collided) rep.outcome = "crashed";
-  else if (ao == autonomy::Outcome::kPassed && rep.passed_through) rep.outcome = "passed_through";
-  else if (ao == autonomy::Outcome::kNoTarget) rep.outcome = "no_target";
-  else if (ao == autonomy::Outcome::kRefused) rep.outcome = "refused";
-  else if (ao == autonomy::Outcome::kAborted || ao == autonomy::Outcome::kEmergency) rep.outcome = "aborted";
-  else rep.outcome = "timeout";
+  r.cut_path = plat::attribute_motor_cut(tm.witness(), r.watch.was_armed(), w.armed());
 }
 
 // Where late steps' time went (docs/operations.md, "Bench stalls"): the histogram separates
@@ -466,6 +410,9 @@ int main(int argc, char** argv) {
   run.g = &ground;
   run.rep = &rep;
   run.duration_us = lc.max_duration_us;
+  if (sc.mission.kind == sim::MissionKind::kIngress) {
+    run.watch.set_target_opening(world.world().opening_truth(), sc.vehicle.body_radius_m);
+  }
   const auto wall0 = std::chrono::steady_clock::now();
   std::printf("bench_sim: %s (seed %llu), real time, links %s\n", sc.name.c_str(),
               static_cast<unsigned long long>(sc.seed), links.c_str());

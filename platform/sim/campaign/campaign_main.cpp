@@ -149,20 +149,23 @@ bool make_ingress(RunSpec& rs, const std::string& tables, std::uint64_t seed, bo
   return e.ok;
 }
 
-// Compact text dump of a report (child -> parent), plus the traces for the plots.
+// Compact text dump of a report (child -> parent), plus the traces for the plots. A scored
+// figure is "m KEY VALUE", or "m KEY null REASON" when it does not apply to the run.
 void write_dump(const sil::SilReport& r, const std::string& path) {
   std::ofstream f(path);
   f.precision(9);
   f << "outcome " << r.outcome << "\nmission " << r.mission << "\nautonomy " << r.autonomy_outcome << "\n";
-  f << "num " << r.touchdown_lateral_err_m << ' ' << r.estimate_lateral_err_m << ' ' << r.estimate_vertical_err_m
-    << ' ' << r.platform_height_est_m << ' ' << r.platform_height_true_m << ' ' << r.touchdown_detect_latency_s << ' '
-    << r.touchdown_detected << ' ' << r.false_touchdown << ' ' << r.waypoints << ' ' << r.sim_time_s << ' '
-    << r.wall_time_s << ' ' << r.opening_width_est_m << ' ' << r.opening_width_true_m << ' '
-    << r.opening_height_est_m << ' ' << r.opening_center_err_m << ' ' << r.passed_through << ' '
-    << r.min_clearance_m << ' ' << r.collided << ' ' << r.target_center_m[0] << ' ' << r.target_center_m[1] << ' '
-    << r.target_center_m[2] << ' ' << r.opening_height_true_m << ' ' << r.estimate_valid << ' ' << r.first_contact_s
-    << ' ' << r.touchdown_detected << ' ' << r.wall_crossed << ' ' << r.wall_crossing_offset_m[0] << ' '
-    << r.wall_crossing_offset_m[1] << ' ' << r.wall_crossing_clearance_m << "\n";
+  f << "flags " << r.touchdown_detected << ' ' << r.false_touchdown << ' ' << r.estimate_valid << ' ' << r.passed_through
+    << ' ' << r.collided << ' ' << r.wall_crossed << ' ' << r.have_target << "\n";
+  f << "num " << r.waypoints << ' ' << r.sim_time_s << ' ' << r.wall_time_s << ' ' << r.target_center_m[0] << ' '
+    << r.target_center_m[1] << ' ' << r.target_center_m[2] << "\n";
+  for (std::size_t i = 0; i < sil::measured_field_count(); ++i) {
+    const sil::MeasuredField& m = sil::measured_field(i);
+    const sil::Measured& v = r.*m.member;
+    f << "m " << m.key << ' ';
+    if (v.ok()) f << v.value << "\n";
+    else f << "null " << v.reason << "\n";
+  }
   f << "sha " << r.telemetry_sha256 << "\n";
   for (const auto& p : r.trajectory) f << "T " << p.t_s << ' ' << p.truth_m[0] << ' ' << p.truth_m[1] << ' ' << p.truth_m[2] << "\n";
   for (const auto& w : r.raw_waypoints)
@@ -172,10 +175,34 @@ void write_dump(const sil::SilReport& r, const std::string& path) {
     f << "E " << e.t_s << ' ' << e.mean_m[0] << ' ' << e.mean_m[1] << ' ' << e.mean_m[2] << ' ' << e.n << ' ' << e.width_m << "\n";
 }
 
+// One "m KEY ..." line back into its figure; false if the key or the value is not readable.
+bool read_measured(std::istringstream& s, sil::SilReport& r) {
+  std::string key, value;
+  s >> key >> value;
+  for (std::size_t i = 0; i < sil::measured_field_count(); ++i) {
+    const sil::MeasuredField& m = sil::measured_field(i);
+    if (key != m.key) continue;
+    sil::Measured& v = r.*m.member;
+    if (value == "null") {
+      std::string reason;
+      std::getline(s >> std::ws, reason);
+      v = sil::Measured::none(reason.empty() ? "not measured" : reason.c_str());
+      return true;
+    }
+    char* end = nullptr;
+    const double x = std::strtod(value.c_str(), &end);
+    if (end == value.c_str() || *end != '\0') return false;
+    v = sil::Measured::of(x);
+    return true;
+  }
+  return false;
+}
+
 bool read_dump(const std::string& path, sil::SilReport& r) {
   std::ifstream f(path);
   if (!f) return false;
   std::string line;
+  bool ok = true;
   while (std::getline(f, line)) {
     std::istringstream s(line);
     std::string tag;
@@ -184,14 +211,15 @@ bool read_dump(const std::string& path, sil::SilReport& r) {
     else if (tag == "mission") s >> r.mission;
     else if (tag == "autonomy") s >> r.autonomy_outcome;
     else if (tag == "sha") s >> r.telemetry_sha256;
-    else if (tag == "num") {
-      s >> r.touchdown_lateral_err_m >> r.estimate_lateral_err_m >> r.estimate_vertical_err_m >> r.platform_height_est_m >>
-          r.platform_height_true_m >> r.touchdown_detect_latency_s >> r.touchdown_detected >> r.false_touchdown >>
-          r.waypoints >> r.sim_time_s >> r.wall_time_s >> r.opening_width_est_m >> r.opening_width_true_m >>
-          r.opening_height_est_m >> r.opening_center_err_m >> r.passed_through >> r.min_clearance_m >> r.collided >>
-          r.target_center_m[0] >> r.target_center_m[1] >> r.target_center_m[2] >> r.opening_height_true_m >>
-          r.estimate_valid >> r.first_contact_s >> r.touchdown_detected >> r.wall_crossed >> r.wall_crossing_offset_m[0] >>
-          r.wall_crossing_offset_m[1] >> r.wall_crossing_clearance_m;
+    else if (tag == "flags") {
+      s >> r.touchdown_detected >> r.false_touchdown >> r.estimate_valid >> r.passed_through >> r.collided >> r.wall_crossed >>
+          r.have_target;
+      ok = ok && !s.fail();
+    } else if (tag == "num") {
+      s >> r.waypoints >> r.sim_time_s >> r.wall_time_s >> r.target_center_m[0] >> r.target_center_m[1] >> r.target_center_m[2];
+      ok = ok && !s.fail();
+    } else if (tag == "m") {
+      ok = read_measured(s, r) && ok;
     } else if (tag == "T") {
       sil::TracePoint p;
       s >> p.t_s >> p.truth_m[0] >> p.truth_m[1] >> p.truth_m[2];
@@ -206,7 +234,17 @@ bool read_dump(const std::string& path, sil::SilReport& r) {
       r.estimates.push_back(e);
     }
   }
-  return !r.outcome.empty();
+  if (!ok) std::fprintf(stderr, "campaign: %s: unreadable line(s)\n", path.c_str());
+  return ok && !r.outcome.empty();
+}
+
+// A figure as a CSV cell: empty when it does not apply to the run.
+std::string csv_cell(const sil::Measured& m) {
+  if (!m.ok()) return "";
+  std::ostringstream o;
+  o.precision(9);
+  o << m.value;
+  return o.str();
 }
 
 // JSON has no NaN: print null for statistics of empty sets.
@@ -341,14 +379,17 @@ int main(int argc, char** argv) {
       ++done;
       const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (r.rep.mission == "ingress") {
-        std::printf("[%3zu/%zu] %-18s %-16s width %.3f/%.3f m clearance %.3f m  (%.0f s)\n", done, res.size(),
-                    r.spec.sc.name.c_str(), r.ok ? r.rep.outcome.c_str() : "FAILED", r.rep.opening_width_est_m,
-                    r.rep.opening_width_true_m, r.rep.min_clearance_m, el);
-      } else {
-        std::printf("[%3zu/%zu] %-18s %-18s td %5.1f mm  h_err %+5.1f mm  det %3.0f ms  (%.0f s)\n", done, res.size(),
+        std::printf("[%3zu/%zu] %-18s %-16s width %s / %s clearance %s  (%.0f s)\n", done, res.size(),
                     r.spec.sc.name.c_str(), r.ok ? r.rep.outcome.c_str() : "FAILED",
-                    r.rep.touchdown_lateral_err_m * 1000, (r.rep.platform_height_est_m - r.rep.platform_height_true_m) * 1000,
-                    r.rep.touchdown_detect_latency_s * 1000, el);
+                    sil::format_measured(r.rep.opening_width_est_m, 1, "%.3f m").c_str(),
+                    sil::format_measured(r.rep.opening_width_true_m, 1, "%.3f m").c_str(),
+                    sil::format_measured(r.rep.min_clearance_m, 1, "%.3f m").c_str(), el);
+      } else {
+        std::printf("[%3zu/%zu] %-18s %-18s td %s  h_err %s  det %s  (%.0f s)\n", done, res.size(),
+                    r.spec.sc.name.c_str(), r.ok ? r.rep.outcome.c_str() : "FAILED",
+                    sil::format_measured(r.rep.touchdown_lateral_err_m, 1000, "%5.1f mm").c_str(),
+                    sil::format_measured(r.rep.estimate_vertical_err_m, 1000, "%+5.1f mm").c_str(),
+                    sil::format_measured(r.rep.touchdown_detect_latency_s, 1000, "%3.0f ms").c_str(), el);
       }
       std::fflush(stdout);
     }
@@ -365,26 +406,27 @@ int main(int argc, char** argv) {
   std::string fit_other_list;
   const double need_m = 0.54;  // tables/autonomy.toml: vehicle 0.50 m + 2 x 0.02 m margin
   std::ofstream csv(out + "/summary.csv");
-  csv << "run,kind,outcome,touchdown_lateral_err_m,estimate_lateral_err_m,platform_height_est_m,platform_height_true_m,"
-         "touchdown_detect_latency_s,false_touchdown,waypoints,sim_time_s,wall_time_s,opening_width_est_m,"
-         "opening_width_true_m,opening_center_err_m,passed_through,min_clearance_m,collided,telemetry_sha256,"
-         "wall_crossing_along_m,wall_crossing_vertical_m,wall_crossing_clearance_m\n";
+  // Columns: the run, its outcome and flags, then every scored figure (empty cell: does not
+  // apply to the run; the run's JSON report says why).
+  csv << "run,kind,outcome,false_touchdown,waypoints,sim_time_s,wall_time_s,passed_through,collided,telemetry_sha256";
+  for (std::size_t i = 0; i < sil::measured_field_count(); ++i) csv << ',' << sil::measured_field(i).key;
+  csv << "\n";
   for (const Result& r : res) {
     const sil::SilReport& p = r.rep;
     if (!r.ok) ++failed;
-    csv << r.spec.sc.name << ',' << r.spec.kind << ',' << (r.ok ? p.outcome : "failed") << ',' << p.touchdown_lateral_err_m
-        << ',' << p.estimate_lateral_err_m << ',' << p.platform_height_est_m << ',' << p.platform_height_true_m << ','
-        << p.touchdown_detect_latency_s << ',' << p.false_touchdown << ',' << p.waypoints << ',' << p.sim_time_s << ','
-        << p.wall_time_s << ',' << p.opening_width_est_m << ',' << p.opening_width_true_m << ','
-        << p.opening_center_err_m << ',' << p.passed_through << ',' << p.min_clearance_m << ',' << p.collided << ','
-        << p.telemetry_sha256 << ',' << p.wall_crossing_offset_m[0] << ',' << p.wall_crossing_offset_m[1] << ','
-        << p.wall_crossing_clearance_m << "\n";
+    csv << r.spec.sc.name << ',' << r.spec.kind << ',' << (r.ok ? p.outcome : "failed") << ',' << p.false_touchdown << ','
+        << p.waypoints << ',' << p.sim_time_s << ',' << p.wall_time_s << ',' << p.passed_through << ',' << p.collided
+        << ',' << p.telemetry_sha256;
+    for (std::size_t i = 0; i < sil::measured_field_count(); ++i) csv << ',' << csv_cell(p.*sil::measured_field(i).member);
+    csv << "\n";
     if (!r.ok) continue;
     if (p.sim_time_s > 0) wall_ratio.push_back(p.wall_time_s / p.sim_time_s);
     false_td += p.false_touchdown;
     if (p.mission == "ingress") {
       ++ingress_n;
-      if (p.opening_width_true_m >= need_m && p.opening_height_true_m >= need_m) {
+      const bool fits = p.opening_width_true_m.ok() && p.opening_width_true_m.value >= need_m &&
+                        p.opening_height_true_m.ok() && p.opening_height_true_m.value >= need_m;
+      if (fits) {
         ++fit_n;
         if (p.passed_through && !p.collided) {
           ++fit_passed;
@@ -400,22 +442,23 @@ int main(int argc, char** argv) {
       }
       passed += p.passed_through && !p.collided;
       collided += p.collided;
-      if (p.opening_width_est_m > 0) werr.push_back(std::fabs(p.opening_width_est_m - p.opening_width_true_m));
-      if (p.opening_center_err_m >= 0) cerr.push_back(p.opening_center_err_m);
-      if (p.wall_crossed) {
-        cross_off.push_back(std::fmax(std::fabs(p.wall_crossing_offset_m[0]), std::fabs(p.wall_crossing_offset_m[1])));
-        cross_clr.push_back(p.wall_crossing_clearance_m);
+      if (p.opening_width_est_m.ok() && p.opening_width_true_m.ok())
+        werr.push_back(std::fabs(p.opening_width_est_m.value - p.opening_width_true_m.value));
+      if (p.opening_center_err_m.ok()) cerr.push_back(p.opening_center_err_m.value);
+      if (p.wall_crossed && p.wall_crossing_along_m.ok() && p.wall_crossing_vertical_m.ok()) {
+        cross_off.push_back(std::fmax(std::fabs(p.wall_crossing_along_m.value), std::fabs(p.wall_crossing_vertical_m.value)));
+        if (p.wall_crossing_clearance_m.ok()) cross_clr.push_back(p.wall_crossing_clearance_m.value);
       }
       continue;
     }
     ++landing_n;
     on_target += p.outcome == "landed_on_target";
-    if (p.touchdown_lateral_err_m >= 0) td.push_back(p.touchdown_lateral_err_m);
-    if (p.estimate_valid) herr.push_back(std::fabs(p.platform_height_est_m - p.platform_height_true_m));
-    if (p.touchdown_detect_latency_s >= 0) lat.push_back(p.touchdown_detect_latency_s);
+    if (p.touchdown_lateral_err_m.ok()) td.push_back(p.touchdown_lateral_err_m.value);
+    if (p.estimate_vertical_err_m.ok()) herr.push_back(std::fabs(p.estimate_vertical_err_m.value));
+    const sil::Measured& latency = p.touchdown_detect_latency_s;
+    if (latency.ok() && latency.value >= 0) lat.push_back(latency.value);  // a cut before contact is "late"
     // Every run with a contact must have its touchdown detected within 100 ms of first contact.
-    if (p.first_contact_s >= 0 && !(p.touchdown_detect_latency_s >= 0 && p.touchdown_detect_latency_s <= 0.1))
-      ++detected_late;
+    if (p.first_contact_s.ok() && !(latency.ok() && latency.value >= 0 && latency.value <= 0.1)) ++detected_late;
   }
   const double total_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   auto vmax = [](const std::vector<double>& v) { return v.empty() ? NAN : *std::max_element(v.begin(), v.end()); };

@@ -125,9 +125,9 @@ bool plot_fig11(const sil::SilReport& r, const std::string& path) {
   Series truth{{}, {}, 0, 160, 0, false, false, "true height"};
   for (const auto& w : r.raw_waypoints) { raw.x.push_back(w.t_s); raw.y.push_back(w.p_m[2]); }
   for (const auto& e : r.estimates) { est.x.push_back(e.t_s); est.y.push_back(e.mean_m[2]); }
-  if (!r.estimates.empty()) {
+  if (!r.estimates.empty() && r.platform_height_true_m.ok()) {
     truth.x = {r.estimates.front().t_s, r.estimates.back().t_s};
-    truth.y = {r.platform_height_true_m, r.platform_height_true_m};
+    truth.y = {r.platform_height_true_m.value, r.platform_height_true_m.value};
   }
   PlotSpec s{"Landing spot height estimation: " + r.scenario, "t [s]", "height [m]"};
   return plot(s, {raw, est, truth}, path);
@@ -163,9 +163,9 @@ bool plot_fig12(const sil::SilReport& r, const std::string& path) {
     raw.y.push_back(w.width_m);
   }
   for (const auto& e : r.estimates) { est.x.push_back(e.t_s); est.y.push_back(e.width_m); }
-  if (!r.estimates.empty()) {
+  if (!r.estimates.empty() && r.opening_width_true_m.ok()) {
     truth.x = {r.estimates.front().t_s, r.estimates.back().t_s};
-    truth.y = {r.opening_width_true_m, r.opening_width_true_m};
+    truth.y = {r.opening_width_true_m.value, r.opening_width_true_m.value};
   }
   PlotSpec s{"Opening width estimation: " + r.scenario, "t [s]", "width [m]"};
   return plot(s, {raw, est, truth}, path);

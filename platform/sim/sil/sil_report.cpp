@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 namespace sil {
 
@@ -18,7 +19,63 @@ void boolean(std::FILE* f, const char* key, bool v) { std::fprintf(f, "  \"%s\":
 void vec3(std::FILE* f, const char* key, const double* v) {
   std::fprintf(f, "  \"%s\": [%.6f, %.6f, %.6f],\n", key, v[0], v[1], v[2]);
 }
+
+const MeasuredField kMeasured[] = {
+    {"touchdown_lateral_err_m", "touchdown_error_reason", false, &RunScore::touchdown_lateral_err_m},
+    {"estimate_lateral_err_m", "estimate_reason", false, &RunScore::estimate_lateral_err_m},
+    {"estimate_vertical_err_m", "estimate_reason", false, &RunScore::estimate_vertical_err_m},
+    {"platform_height_est_m", "estimate_reason", false, &RunScore::platform_height_est_m},
+    {"platform_height_true_m", "platform_reason", false, &RunScore::platform_height_true_m},
+    {"touchdown_detect_latency_s", "detect_latency_reason", false, &RunScore::touchdown_detect_latency_s},
+    {"first_contact_s", "first_contact_reason", false, &RunScore::first_contact_s},
+    {"motor_cut_s", "motor_cut_reason", false, &RunScore::motor_cut_s},
+    {"opening_width_est_m", "opening_estimate_reason", true, &RunScore::opening_width_est_m},
+    {"opening_height_est_m", "opening_estimate_reason", true, &RunScore::opening_height_est_m},
+    {"opening_width_true_m", "opening_truth_reason", true, &RunScore::opening_width_true_m},
+    {"opening_height_true_m", "opening_truth_reason", true, &RunScore::opening_height_true_m},
+    {"opening_center_err_m", "opening_center_err_reason", true, &RunScore::opening_center_err_m},
+    {"min_clearance_m", "min_clearance_reason", true, &RunScore::min_clearance_m},
+    {"wall_crossing_along_m", "wall_crossing_reason", true, &RunScore::wall_crossing_along_m},
+    {"wall_crossing_vertical_m", "wall_crossing_reason", true, &RunScore::wall_crossing_vertical_m},
+    {"wall_crossing_clearance_m", "wall_crossing_reason", true, &RunScore::wall_crossing_clearance_m},
+};
+
+// JSON string body: the reasons are fixed texts, but quotes and backslashes are escaped anyway.
+std::string escaped(const std::string& v) {
+  std::string o;
+  for (char c : v) {
+    if (c == '"' || c == '\\') o += '\\';
+    if (static_cast<unsigned char>(c) >= 0x20) o += c;
+  }
+  return o;
+}
+
+// The figures of one section: each value (null when it does not apply), and after each group
+// its reason (null when the figures hold).
+void measured_section(std::FILE* f, const SilReport& r, bool ingress) {
+  const std::size_t n = measured_field_count();
+  for (std::size_t i = 0; i < n; ++i) {
+    const MeasuredField& m = kMeasured[i];
+    if (m.ingress_only != ingress) continue;
+    const Measured& v = r.*m.member;
+    num(f, m.key, v.ok() ? v.value : NAN);
+    const bool last_of_group = i + 1 == n || std::strcmp(kMeasured[i + 1].reason_key, m.reason_key) != 0;
+    if (!last_of_group) continue;
+    if (v.ok()) std::fprintf(f, "  \"%s\": null,\n", m.reason_key);
+    else std::fprintf(f, "  \"%s\": \"%s\",\n", m.reason_key, escaped(v.reason).c_str());
+  }
+}
 }  // namespace
+
+std::size_t measured_field_count() { return sizeof kMeasured / sizeof kMeasured[0]; }
+const MeasuredField& measured_field(std::size_t i) { return kMeasured[i]; }
+
+std::string format_measured(const Measured& m, double scale, const char* fmt) {
+  if (!m.ok()) return "n/a (" + m.reason + ")";
+  char b[64];
+  std::snprintf(b, sizeof b, fmt, m.value * scale);
+  return b;
+}
 
 bool write_report_json(const SilReport& r, const std::string& path, bool with_traces) {
   std::FILE* f = std::fopen(path.c_str(), "w");
@@ -29,35 +86,22 @@ bool write_report_json(const SilReport& r, const std::string& path, bool with_tr
   str(f, "mission", r.mission);
   str(f, "outcome", r.outcome);
   str(f, "autonomy_outcome", r.autonomy_outcome);
-  num(f, "touchdown_lateral_err_m", r.touchdown_lateral_err_m);
   boolean(f, "estimate_valid", r.estimate_valid);
-  num(f, "estimate_lateral_err_m", r.estimate_lateral_err_m);
-  num(f, "estimate_vertical_err_m", r.estimate_vertical_err_m);
-  num(f, "platform_height_est_m", r.platform_height_est_m);
-  num(f, "platform_height_true_m", r.platform_height_true_m);
-  num(f, "touchdown_detect_latency_s", r.touchdown_detect_latency_s);
   boolean(f, "touchdown_detected", r.touchdown_detected);
   boolean(f, "false_touchdown", r.false_touchdown);
   std::fprintf(f, "  \"waypoints\": %u,\n", r.waypoints);
   std::fprintf(f, "  \"waypoints_received\": %u,\n", r.waypoints_received);
-  num(f, "first_contact_s", r.first_contact_s);
-  num(f, "motor_cut_s", r.motor_cut_s);
-  vec3(f, "final_estimate_m", r.final_estimate_m);
-  vec3(f, "target_center_m", r.target_center_m);
+  measured_section(f, r, false);
+  if (r.estimate_valid) vec3(f, "final_estimate_m", r.final_estimate_m);
+  else std::fprintf(f, "  \"final_estimate_m\": null,\n");
+  if (r.have_target) vec3(f, "target_center_m", r.target_center_m);
+  else std::fprintf(f, "  \"target_center_m\": null,\n");
   vec3(f, "touchdown_pos_m", r.touchdown_pos_m);
   if (r.mission == "ingress") {
-    num(f, "opening_width_est_m", r.opening_width_est_m);
-    num(f, "opening_width_true_m", r.opening_width_true_m);
-    num(f, "opening_height_est_m", r.opening_height_est_m);
-    num(f, "opening_height_true_m", r.opening_height_true_m);
-    num(f, "opening_center_err_m", r.opening_center_err_m);
     boolean(f, "passed_through", r.passed_through);
-    num(f, "min_clearance_m", r.min_clearance_m);
     boolean(f, "collided", r.collided);
     boolean(f, "wall_crossed", r.wall_crossed);
-    num(f, "wall_crossing_along_m", r.wall_crossing_offset_m[0]);
-    num(f, "wall_crossing_vertical_m", r.wall_crossing_offset_m[1]);
-    num(f, "wall_crossing_clearance_m", r.wall_crossing_clearance_m);
+    measured_section(f, r, true);
   }
   std::fprintf(f, "  \"phases\": [");
   for (std::size_t i = 0; i < r.phases.size(); ++i) {
@@ -99,24 +143,38 @@ void print_summary(const SilReport& r) {
   std::printf("\n");
   std::printf("waypoints: %u accepted of %u received\n", r.waypoints, r.waypoints_received);
   if (r.mission == "landing") {
-    std::printf("estimate: (%.3f, %.3f, %.3f) m  truth top centre: (%.3f, %.3f, %.3f) m\n", r.final_estimate_m[0],
-                r.final_estimate_m[1], r.final_estimate_m[2], r.target_center_m[0], r.target_center_m[1],
-                r.target_center_m[2]);
-    std::printf("estimate error: lateral %.1f mm, vertical %+.1f mm; platform height est %.3f m, true %.3f m\n",
-                r.estimate_lateral_err_m * 1000, r.estimate_vertical_err_m * 1000, r.platform_height_est_m,
-                r.platform_height_true_m);
-    std::printf("touchdown: lateral error %.1f mm, detected %s, latency %.0f ms after first contact, false %s\n",
-                r.touchdown_lateral_err_m * 1000, r.touchdown_detected ? "yes" : "no",
-                r.touchdown_detect_latency_s * 1000, r.false_touchdown ? "YES" : "no");
+    if (r.estimate_valid) {
+      std::printf("estimate: (%.3f, %.3f, %.3f) m  truth top centre: (%.3f, %.3f, %.3f) m\n", r.final_estimate_m[0],
+                  r.final_estimate_m[1], r.final_estimate_m[2], r.target_center_m[0], r.target_center_m[1],
+                  r.target_center_m[2]);
+    } else {
+      std::printf("estimate: n/a (%s)  truth top centre: (%.3f, %.3f, %.3f) m\n", r.estimate_lateral_err_m.reason.c_str(),
+                  r.target_center_m[0], r.target_center_m[1], r.target_center_m[2]);
+    }
+    std::printf("estimate error: lateral %s, vertical %s; platform height est %s, true %s\n",
+                format_measured(r.estimate_lateral_err_m, 1000, "%.1f mm").c_str(),
+                format_measured(r.estimate_vertical_err_m, 1000, "%+.1f mm").c_str(),
+                format_measured(r.platform_height_est_m, 1, "%.3f m").c_str(),
+                format_measured(r.platform_height_true_m, 1, "%.3f m").c_str());
+    std::printf("touchdown: lateral error %s, detected %s, latency %s after first contact, false %s\n",
+                format_measured(r.touchdown_lateral_err_m, 1000, "%.1f mm").c_str(), r.touchdown_detected ? "yes" : "no",
+                format_measured(r.touchdown_detect_latency_s, 1000, "%.0f ms").c_str(), r.false_touchdown ? "YES" : "no");
   } else {
-    std::printf("opening: width est %.3f m (true %.3f), height est %.3f m (true %.3f), centre error %.1f mm\n",
-                r.opening_width_est_m, r.opening_width_true_m, r.opening_height_est_m, r.opening_height_true_m,
-                r.opening_center_err_m * 1000);
-    std::printf("passed through: %s, min clearance %.3f m, collided: %s\n", r.passed_through ? "yes" : "no",
-                r.min_clearance_m, r.collided ? "YES" : "no");
+    std::printf("opening: width est %s (true %s), height est %s (true %s), centre error %s\n",
+                format_measured(r.opening_width_est_m, 1, "%.3f m").c_str(),
+                format_measured(r.opening_width_true_m, 1, "%.3f m").c_str(),
+                format_measured(r.opening_height_est_m, 1, "%.3f m").c_str(),
+                format_measured(r.opening_height_true_m, 1, "%.3f m").c_str(),
+                format_measured(r.opening_center_err_m, 1000, "%.1f mm").c_str());
+    std::printf("passed through: %s, min clearance %s, collided: %s\n", r.passed_through ? "yes" : "no",
+                format_measured(r.min_clearance_m, 1, "%.3f m").c_str(), r.collided ? "YES" : "no");
     if (r.wall_crossed) {
-      std::printf("wall plane crossed %+.1f mm along the wall, %+.1f mm in height off the opening centre; clearance there %.3f m\n",
-                  r.wall_crossing_offset_m[0] * 1000, r.wall_crossing_offset_m[1] * 1000, r.wall_crossing_clearance_m);
+      std::printf("wall plane crossed %s along the wall, %s in height off the opening centre; clearance there %s\n",
+                  format_measured(r.wall_crossing_along_m, 1000, "%+.1f mm").c_str(),
+                  format_measured(r.wall_crossing_vertical_m, 1000, "%+.1f mm").c_str(),
+                  format_measured(r.wall_crossing_clearance_m, 1, "%.3f m").c_str());
+    } else {
+      std::printf("wall plane: n/a (%s)\n", r.wall_crossing_along_m.reason.c_str());
     }
   }
   std::printf("outcome: %s (autonomy: %s)\n", r.outcome.c_str(), r.autonomy_outcome.c_str());

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "run_scoring.hpp"
+
 namespace sil {
 
 struct PhaseMark {
@@ -39,23 +41,12 @@ struct EstimateMark {
   double width_m = 0;
 };
 
-// Everything the report, the summary and the campaign plots need.
-struct SilReport {
+// Everything the report, the summary and the campaign plots need: the run's score
+// (run_scoring.hpp, the same for SIL and the bench) and the run's own record.
+struct SilReport : RunScore {
   std::string scenario;
   std::uint64_t seed = 0;
-  std::string mission;                 // "landing" or "ingress"
-  std::string outcome = "timeout";     // landed_on_target, landed_off_target, crashed, aborted, timeout,
-                                       // no_target, passed_through, refused
   std::string autonomy_outcome;        // the state machine's own verdict
-  double touchdown_lateral_err_m = -1;
-  bool estimate_valid = false;         // refinement produced a final estimate
-  double estimate_lateral_err_m = -1;
-  double estimate_vertical_err_m = 0;
-  double platform_height_est_m = 0;
-  double platform_height_true_m = 0;
-  double touchdown_detect_latency_s = -1;  // first contact -> motor cut; -1 if no contact or no cut
-  bool touchdown_detected = false;
-  bool false_touchdown = false;
   std::uint32_t waypoints = 0;             // accepted into the estimate
   std::uint32_t waypoints_received = 0;
   double sim_time_s = 0;
@@ -67,34 +58,27 @@ struct SilReport {
   std::string telemetry_sha256;
   std::uint64_t telemetry_packets = 0;
   std::uint32_t telemetry_drops = 0;
-  double first_contact_s = -1;
-  double motor_cut_s = -1;
-  double final_estimate_m[3] = {0, 0, 0};
-  double target_center_m[3] = {0, 0, 0};
-  double touchdown_pos_m[3] = {0, 0, 0};
-  // Ingress.
-  double opening_width_est_m = 0;
-  double opening_width_true_m = 0;
-  double opening_height_est_m = 0;
-  double opening_height_true_m = 0;
-  double opening_center_err_m = -1;
-  bool passed_through = false;
-  double min_clearance_m = -1;
-  bool collided = false;
-  // Where the vehicle's centre crossed the target wall's plane (first crossing): offset from
-  // the true opening centre along the wall and in height, and the clearance there (distance
-  // to the nearest opening edge in the plane - body radius). This is the contact model's own
-  // distance at the plane; min_clearance_m takes the in-plane distance anywhere within a
-  // radius of the plane and is stricter. -1: never crossed.
-  bool wall_crossed = false;
-  double wall_crossing_offset_m[2] = {0, 0};
-  double wall_crossing_clearance_m = -1;
   // Timeline and traces (campaign plots; not all written to JSON).
   std::vector<PhaseMark> phases;
   std::vector<TracePoint> trajectory;      // truth at 10 Hz
   std::vector<WaypointMark> raw_waypoints;
   std::vector<EstimateMark> estimates;     // after each accepted waypoint
 };
+
+// Every Measured figure of a score with its report key and the key of its reason (figures
+// that share a cause share a reason key). The report, the campaign's per-run files and its
+// CSV all walk this one list.
+struct MeasuredField {
+  const char* key;
+  const char* reason_key;
+  bool ingress_only;  // written for ingress runs only
+  Measured RunScore::*member;
+};
+std::size_t measured_field_count();
+const MeasuredField& measured_field(std::size_t i);
+
+// "12.3 mm" style text of a figure scaled by scale (e.g. 1000 for mm), or "n/a (reason)".
+std::string format_measured(const Measured& m, double scale, const char* fmt);
 
 bool write_report_json(const SilReport& r, const std::string& path, bool with_traces);
 void print_summary(const SilReport& r);

@@ -145,38 +145,11 @@ struct RunState {
   // Script and end.
   bool takeoff_sent = false, start_sent = false, vision_mode_sent = false;
   bool ingress = false;
-  bool was_armed = false;
   bool ended = false;
   std::uint64_t end_at_us = 0;
-  bool crashed = false;
   std::uint64_t next_trace_us = 0;
-  // Ingress: the vehicle centre's side of the target wall plane at the previous frame.
-  double last_wall_side_m = 0;
-  Eigen::Vector3d last_p_w = Eigen::Vector3d::Zero();
+  FlightWatch watch;  // truth along the run, for the scoring
 };
-
-// Ingress truth at the first crossing of the target wall plane, interpolated between frames
-// (30 Hz: a few mm of travel at the transit speed).
-void note_wall_crossing(RunState& rs, const Eigen::Vector3d& p_w) {
-  if (!rs.ingress || rs.rep->wall_crossed) return;
-  const sim::OpeningTruth o = rs.world->opening_truth();
-  if (!o.exists) return;
-  const double side_m = (p_w - o.center_w).dot(o.normal_w);
-  const double prev_m = rs.last_wall_side_m;
-  rs.last_wall_side_m = side_m;
-  const Eigen::Vector3d prev_p = rs.last_p_w;
-  rs.last_p_w = p_w;
-  if (prev_m == 0.0 || prev_m * side_m > 0.0) return;
-  const double f = prev_m / (prev_m - side_m);
-  const Eigen::Vector3d q = prev_p + f * (p_w - prev_p) - o.center_w;
-  const Eigen::Vector3d along(std::cos(o.wall_yaw_rad), std::sin(o.wall_yaw_rad), 0.0);
-  const double e_a = q.dot(along), e_z = q.z();
-  rs.rep->wall_crossed = true;
-  rs.rep->wall_crossing_offset_m[0] = e_a;
-  rs.rep->wall_crossing_offset_m[1] = e_z;
-  rs.rep->wall_crossing_clearance_m =
-      std::fmin(0.5 * o.width_m - std::fabs(e_a), 0.5 * o.height_m - std::fabs(e_z)) - rs.world->scenario().vehicle.body_radius_m;
-}
 
 // Start-up builds the scenario's textures through OpenCV: a dozen temporary float images of
 // 4-37 MB each. glibc serves blocks that large with fresh mmap()s and trims the heap top on
@@ -250,12 +223,7 @@ void on_packet(void* user, const std::uint8_t* pkt, std::size_t len) {
   } else if (mid == touchdown::kTouchdownStatusMid && len == sizeof(touchdown::TouchdownStatusPkt)) {
     touchdown::TouchdownStatusPkt t;
     std::memcpy(&t, pkt, sizeof t);
-    if (t.fired && !rs.td_fired) {
-      rs.rep->touchdown_detected = true;
-      // A detection with no foot on anything at the detection time is a false touchdown.
-      const std::uint64_t first = rs.world->first_touchdown_us();
-      if (first == sim::kNever || first > t.fire_time_us) rs.rep->false_touchdown = true;
-    }
+    if (t.fired && !rs.td_fired) rs.watch.on_touchdown_fired(rs.world->first_touchdown_us(), t.fire_time_us);
     rs.td_fired = t.fired != 0;
   } else if (mid == autonomy::vision_waypoint_mid()) {
     autonomy::VisionWaypoint w;
@@ -289,13 +257,8 @@ bool after_frame(void* user) {
   sim::World& w = *rs.world;
   const std::uint64_t now = w.now_us();
   rs.rec->drain(&on_packet, &rs);
-  // Truth bookkeeping.
-  if (w.armed()) rs.was_armed = true;
-  if (rs.was_armed && !w.armed() && rs.rep->motor_cut_s < 0) rs.rep->motor_cut_s = now * 1e-6;
   const sim::VehicleState& v = w.truth();
-  const Eigen::Vector3d zb = v.q_wb * Eigen::Vector3d::UnitZ();
-  if (rs.was_armed && zb.z() < std::cos(60.0 * M_PI / 180.0)) rs.crashed = true;  // tipped over
-  note_wall_crossing(rs, v.p_w);
+  rs.watch.on_step(now, w.armed(), v.p_w, v.q_wb);
   if (rs.opt->keep_traces && now >= rs.next_trace_us) {
     TracePoint p;
     p.t_s = now * 1e-6;
@@ -328,7 +291,7 @@ bool after_frame(void* user) {
   // End: motors off after landing, a terminal hold, or a crash; then settle.
   if (!rs.ended && rs.have_aut) {
     const auto m = static_cast<autonomy::Mode>(rs.aut.mode);
-    if (m == autonomy::Mode::kMotorsOff || (rs.start_sent && terminal_hold(rs.aut)) || rs.crashed) {
+    if (m == autonomy::Mode::kMotorsOff || (rs.start_sent && terminal_hold(rs.aut)) || rs.watch.tipped_over()) {
       rs.ended = true;
       rs.end_at_us = now + static_cast<std::uint64_t>(rs.opt->settle_after_end_s * 1e6);
     }
@@ -340,68 +303,15 @@ bool after_frame(void* user) {
   return rs.ended && now >= rs.end_at_us;
 }
 
+// The run's score from what the world and the last AUTONOMY.STATUS show at the end.
 void classify(RunState& rs, const sim::Scenario& sc) {
   SilReport& r = *rs.rep;
   sim::World& w = *rs.world;
   const autonomy::AutonomyStatusPkt& s = rs.aut;
-  const auto ao = static_cast<autonomy::Outcome>(s.outcome);
-  r.autonomy_outcome = autonomy::to_string(ao);
+  const RunEnd end = end_of_run(w, sc, rs.have_aut ? &s : nullptr);
+  static_cast<RunScore&>(r) = score_run(rs.watch, end);
+  r.autonomy_outcome = autonomy::to_string(end.autonomy_outcome);
   r.waypoints = s.waypoints;
-  for (int i = 0; i < 3; ++i) r.final_estimate_m[i] = s.final_m[i];
-  const Eigen::Vector3d p = w.truth().p_w;
-  for (int i = 0; i < 3; ++i) r.touchdown_pos_m[i] = p[i];
-  const std::uint64_t first = w.first_touchdown_us();
-  r.first_contact_s = first == sim::kNever ? -1.0 : first * 1e-6;
-  if (first != sim::kNever && r.motor_cut_s >= 0 && r.touchdown_detected) {
-    r.touchdown_detect_latency_s = r.motor_cut_s - r.first_contact_s;
-  }
-  const bool have_final = (s.flags & autonomy::kStFinalEstimate) != 0;
-  r.estimate_valid = have_final;
-  if (sc.mission.kind == sim::MissionKind::kLanding) {
-    r.mission = "landing";
-    const sim::BoxTruth b = w.target_box_truth();
-    for (int i = 0; i < 3; ++i) r.target_center_m[i] = b.top_center_w[i];
-    r.platform_height_true_m = b.top_height_m;
-    if (have_final) {
-      r.platform_height_est_m = s.final_m[2];
-      r.estimate_lateral_err_m = std::hypot(s.final_m[0] - b.top_center_w.x(), s.final_m[1] - b.top_center_w.y());
-      r.estimate_vertical_err_m = s.final_m[2] - b.top_height_m;
-    }
-    int bi = -1;
-    const bool on_box = w.resting_on_box(&bi);
-    const bool on_target = on_box && bi == sim::find_box(sc, sc.mission.target_box);
-    // Also after a cut that did not end at rest on the gear (fell off an edge, tipped over): the
-    // campaign's error statistics must see how far off it came down, not a -1 sentinel.
-    if (on_target || on_box || w.resting_on_floor() || (!w.armed() && rs.was_armed)) {
-      r.touchdown_lateral_err_m = std::hypot(p.x() - b.top_center_w.x(), p.y() - b.top_center_w.y());
-    }
-    if (rs.crashed) r.outcome = "crashed";
-    else if (!w.armed() && on_target) r.outcome = "landed_on_target";
-    else if (!w.armed() && (on_box || w.resting_on_floor()) && ao != autonomy::Outcome::kNone) r.outcome = "landed_off_target";
-    else if (!w.armed() && rs.was_armed && r.touchdown_detected) r.outcome = "crashed";  // cut, but not at rest: fell off an edge
-    else if (ao == autonomy::Outcome::kNoTarget) r.outcome = "no_target";
-    else if (ao == autonomy::Outcome::kAborted || ao == autonomy::Outcome::kEmergency) r.outcome = "aborted";
-    else r.outcome = "timeout";
-    return;
-  }
-  r.mission = "ingress";
-  const sim::OpeningTruth o = w.opening_truth();
-  const sim::PassageTruth& pt = w.passage();
-  r.opening_width_true_m = o.width_m;
-  r.opening_height_true_m = o.height_m;
-  for (int i = 0; i < 3; ++i) r.target_center_m[i] = o.center_w[i];
-  r.opening_width_est_m = s.width_m;
-  r.opening_height_est_m = s.height_m;
-  if (have_final && o.exists) r.opening_center_err_m = (Eigen::Vector3d(s.final_m[0], s.final_m[1], s.final_m[2]) - o.center_w).norm();
-  r.passed_through = pt.crossed_through_opening;
-  r.min_clearance_m = std::isfinite(pt.min_opening_clearance_m) ? pt.min_opening_clearance_m : -1.0;
-  r.collided = pt.wall_collisions > 0 || pt.box_side_collisions > 0;
-  if (rs.crashed || r.collided) r.outcome = "crashed";
-  else if (ao == autonomy::Outcome::kPassed && r.passed_through) r.outcome = "passed_through";
-  else if (ao == autonomy::Outcome::kNoTarget) r.outcome = "no_target";
-  else if (ao == autonomy::Outcome::kRefused) r.outcome = "refused";
-  else if (ao == autonomy::Outcome::kAborted || ao == autonomy::Outcome::kEmergency) r.outcome = "aborted";
-  else r.outcome = "timeout";
 }
 
 }  // namespace
@@ -483,6 +393,7 @@ int run_scenario(const sim::Scenario& sc, const SilOptions& opt, SilReport& out)
     rs.rec = &rec;
     rs.rep = &out;
     rs.ingress = sc.mission.kind == sim::MissionKind::kIngress;
+    if (rs.ingress) rs.watch.set_target_opening(world.opening_truth(), sc.vehicle.body_radius_m);
     rs.wall0 = std::chrono::steady_clock::now();
     rs.run_wall0 = wall0;
     rs.run_cpu0_s = cpu0_s;

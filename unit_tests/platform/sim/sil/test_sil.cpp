@@ -32,11 +32,13 @@ TEST(Sil, LandingALandsOnTargetAndDetectsTouchdownWithin100ms) {
   CHECK(a.waypoints >= 24);
   CHECK(a.touchdown_detected);
   CHECK_FALSE(a.false_touchdown);
-  CHECK(a.touchdown_detect_latency_s >= 0.0);
-  CHECK(a.touchdown_detect_latency_s <= 0.1);
-  CHECK(a.touchdown_lateral_err_m >= 0.0);
-  CHECK(a.touchdown_lateral_err_m < 0.06);  // inside the gear margin on the 27.9 cm side
-  CHECK(std::fabs(a.platform_height_est_m - a.platform_height_true_m) < 0.03);
+  CHECK_TEXT(a.touchdown_detect_latency_s.ok(), a.touchdown_detect_latency_s.reason.c_str());
+  CHECK(a.touchdown_detect_latency_s.value >= 0.0);
+  CHECK(a.touchdown_detect_latency_s.value <= 0.1);
+  CHECK_TEXT(a.touchdown_lateral_err_m.ok(), a.touchdown_lateral_err_m.reason.c_str());
+  CHECK(a.touchdown_lateral_err_m.value < 0.06);  // inside the gear margin on the 27.9 cm side
+  CHECK(a.estimate_vertical_err_m.ok());
+  CHECK(std::fabs(a.estimate_vertical_err_m.value) < 0.03);
   CHECK_EQUAL(0u, a.telemetry_drops);
 }
 
@@ -72,8 +74,9 @@ TEST(Sil, SameScenarioAndSeedGiveTheSameTelemetryHash) {
   STRCMP_EQUAL("landed_off_target", a.outcome.c_str());
   CHECK(a.touchdown_detected);
   CHECK_FALSE(a.false_touchdown);
-  CHECK(a.touchdown_detect_latency_s >= 0.0);
-  CHECK(a.touchdown_detect_latency_s <= 0.1);
+  CHECK(a.touchdown_detect_latency_s.ok());
+  CHECK(a.touchdown_detect_latency_s.value >= 0.0);
+  CHECK(a.touchdown_detect_latency_s.value <= 0.1);
   sc.seed += 1;  // a different seed is a different flight
   sil::SilReport c;
   CHECK_EQUAL(0, sil::run_scenario(sc, opt, c));
