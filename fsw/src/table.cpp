@@ -134,6 +134,8 @@ bool Table::request_activate() {
 
 TableStatus Table::reject(TableStatus st, const char* src, const char* key, const char* rule, EventService* ev,
                           const char* app) {
+  std::snprintf(last_error_key_, sizeof last_error_key_, "%s", key ? key : "-");
+  std::snprintf(last_error_rule_, sizeof last_error_rule_, "%s (%s)", to_string(st), rule ? rule : "");
   std::snprintf(last_error_, sizeof last_error_, "%s: key '%s': %s (%s)", src ? src : "?", key ? key : "-",
                 to_string(st), rule ? rule : "");
   ++rejects_;
@@ -338,6 +340,8 @@ TableStatus Table::load_string(const char* text, const char* src, EventService* 
   last_result_ = TableStatus::kOk;
   ++loads_;
   last_error_[0] = '\0';
+  last_error_key_[0] = '\0';
+  last_error_rule_[0] = '\0';
   return TableStatus::kOk;
 }
 

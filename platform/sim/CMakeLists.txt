@@ -1,6 +1,8 @@
 # The simulated world: scenario, vehicle, contact, sensors, camera renderer. No bus inside.
 add_library(sim_world STATIC
   scenario.cpp
+  scenario_load.cpp
+  scenario_schema.cpp
   camera_model.cpp
   texture.cpp
   renderer.cpp
@@ -9,7 +11,7 @@ add_library(sim_world STATIC
   world.cpp
   sim_devices.cpp)
 target_include_directories(sim_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sim_world PUBLIC fsw_devices Eigen3::Eigen ${OpenCV_LIBS} PRIVATE PkgConfig::TOMLPP)
+target_link_libraries(sim_world PUBLIC fsw_core fsw_devices Eigen3::Eigen ${OpenCV_LIBS} PRIVATE PkgConfig::TOMLPP)
 target_include_directories(sim_world SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 add_executable(sim_render tools/sim_render.cpp)

@@ -143,6 +143,10 @@ class Table {
   std::uint32_t load_count() const { return loads_; }
   std::uint32_t reject_count() const { return rejects_; }
   const char* last_error() const { return last_error_; }
+  // The parts of the last rejection, for callers that report it in their own words (the
+  // scenario loader prefixes the key with its section): the key ("-" if none) and the rule.
+  const char* last_error_key() const { return last_error_key_; }
+  const char* last_error_rule() const { return last_error_rule_; }
 
   // Write the active table as TOML. Returns false on I/O error or no active table.
   bool dump(const char* path) const;
@@ -168,6 +172,8 @@ class Table {
   std::uint32_t loads_ = 0;
   std::uint32_t rejects_ = 0;
   char last_error_[200] = {0};
+  char last_error_key_[64] = {0};
+  char last_error_rule_[128] = {0};
 };
 
 std::uint32_t crc32(const void* data, std::size_t len, std::uint32_t seed = 0);

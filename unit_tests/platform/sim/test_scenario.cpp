@@ -187,3 +187,34 @@ TEST(SimScenario, ProgrammaticBuildAndPerturb) {
   CHECK_FALSE(e.ok);
   STRCMP_EQUAL("scene.boxes[0].size_m", e.key.c_str());
 }
+
+// Every section is checked by the same schema machinery as the flight tables (fsw::Table):
+// choices, unknown keys inside inline tables and arrays of tables, element counts.
+TEST(SimScenario, RejectsAChoiceNotInItsList) {
+  std::string t = base_toml();
+  t.replace(t.find(R"(kind = "landing")"), 16, R"(kind = "lnding")");
+  sim::Scenario sc;
+  const sim::ScenarioError e = sim::load_scenario_string(t, sc);
+  CHECK_FALSE(e.ok);
+  STRCMP_EQUAL("mission.kind", e.key.c_str());
+  CHECK_TEXT(e.message.find("landing, ingress") != std::string::npos, e.message.c_str());
+}
+
+TEST(SimScenario, RejectsUnknownKeyInAnInlineTexture) {
+  std::string t = base_toml();
+  const std::string old_floor = R"(floor = { kind = "carpet", texel_m = 0.003, size_px = 256 })";
+  t.replace(t.find(old_floor), old_floor.size(), R"(floor = { kind = "carpet", colour = 3 })");
+  check_rejected(t, "scene.floor.colour");
+}
+
+TEST(SimScenario, RejectsAnArrayOfTheWrongLength) {
+  std::string t = base_toml();
+  t.replace(t.find("center_xy_m = [1.5, 0.5]"), 24, "center_xy_m = [1.5, 0.5, 0.0]");
+  check_rejected(t, "scene.boxes[0].center_xy_m");
+}
+
+TEST(SimScenario, RejectsAnExposureStepOutOfRange) {
+  std::string t = base_toml();
+  t += "\n[[camera.exposure_change]]\nt_s = 1.0\nexposure_us = 5.0\n";
+  check_rejected(t, "camera.exposure_change[0].exposure_us");
+}
