@@ -15,6 +15,9 @@ target_link_libraries(sim_world PUBLIC fsw_core fsw_devices Eigen3::Eigen ${Open
 target_include_directories(sim_world SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 add_executable(sim_render tools/sim_render.cpp)
+# docs/scenarios.md's key tables from the scenario schema (checked by sim_scenario_doc_check).
+add_executable(scenario_doc tools/scenario_doc.cpp)
+target_link_libraries(scenario_doc PRIVATE sim_world CLI11::CLI11)
 target_link_libraries(sim_render PRIVATE sim_world CLI11::CLI11)
 
 # The SIL speed benchmark needs the SIL runner, defined later (platform/sim/sil) and absent in

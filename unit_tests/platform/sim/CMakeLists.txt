@@ -1,5 +1,8 @@
 # Suites for the simulated world (platform/sim). Each runs in seconds.
 fsw_add_cpputest(NAME sim_scenario_tests SOURCES test_scenario.cpp LIBS sim_world TIMEOUT 60)
+# docs/scenarios.md's key tables are generated from the schema: fails when the doc drifts.
+add_test(NAME sim_scenario_doc_check COMMAND scenario_doc --check ${CMAKE_SOURCE_DIR}/docs/scenarios.md)
+set_tests_properties(sim_scenario_doc_check PROPERTIES TIMEOUT 30)
 fsw_add_cpputest(NAME sim_renderer_tests SOURCES test_renderer.cpp LIBS sim_world TIMEOUT 120)
 # Software-in-the-loop integration suite (landing engineer).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sil/CMakeLists.txt)
