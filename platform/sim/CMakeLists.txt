@@ -6,6 +6,7 @@ add_library(sim_world STATIC
   camera_model.cpp
   texture.cpp
   renderer.cpp
+  renderer_planes.cpp
   vehicle.cpp
   contact.cpp
   world.cpp
@@ -27,4 +28,4 @@ fsw_add_benchmark(NAME sim_bench_render JSON sim.json SOURCES bench/bench_render
 target_compile_definitions(sim_bench_render PRIVATE $<$<TARGET_EXISTS:sil_runner>:SIM_BENCH_SIL=1>)
 # The renderer's per-pixel loop needs no errno or FP-trap semantics; this lets floor/sqrt/
 # conversions inline. (Not -ffast-math: results stay IEEE and repeatable.)
-set_source_files_properties(renderer.cpp texture.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+set_source_files_properties(renderer.cpp renderer_planes.cpp texture.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
