@@ -116,12 +116,6 @@ struct Run {
   sil::FlightWatch watch;  // truth along the run, scored as in SIL (run_scoring.hpp)
 };
 
-bool terminal_hold(const autonomy::AutonomyStatusPkt& s) {
-  const auto o = static_cast<autonomy::Outcome>(s.outcome);
-  const auto m = static_cast<autonomy::Mode>(s.mode);
-  return (m == autonomy::Mode::kHold || m == autonomy::Mode::kIngressDone) && o != autonomy::Outcome::kNone;
-}
-
 // The operator script and the end rules follow the SIL runner's (platform/sim/sil), so the
 // bench run is judged like make sim.
 bool after_step(void* user, std::uint64_t t) {
@@ -174,8 +168,7 @@ bool after_step(void* user, std::uint64_t t) {
     std::printf("bench_sim: %7.2f s  operator: START %s\n", t * 1e-6, r.start_sent ? "sent" : "send failed");
   }
   if (!r.ended && r.g->have_status()) {
-    const auto m = static_cast<autonomy::Mode>(r.g->status().mode);
-    if (m == autonomy::Mode::kMotorsOff || (r.start_sent && terminal_hold(r.g->status())) || r.watch.tipped_over()) {
+    if (sil::mission_over(r.g->status(), r.start_sent, r.watch)) {
       r.ended = true;
       r.end_at_us = t + static_cast<std::uint64_t>(r.settle_s * 1e6);
     }
@@ -403,6 +396,7 @@ int main(int argc, char** argv) {
   sil::SilReport rep;
   rep.scenario = sc.name;
   rep.seed = sc.seed;
+  rep.telemetry_sha256_reason = "HIL bench: real-time telemetry is not repeatable, so it is not hashed";
   rep.trajectory.reserve(static_cast<std::size_t>(sc.duration_s * 10) + 16);
   rep.phases.reserve(256);
   Run run;

@@ -515,16 +515,21 @@ int main(int argc, char** argv) {
   }
   campaign::plot({"Touchdown position relative to the platform centre (all runs)", "dx [m]", "dy [m]", true}, {sc},
                  out + "/touchdown_scatter.png");
-  std::printf("\ncampaign: %d landing runs: %d landed on target; touchdown err p95 %.1f mm; height err p95 %.1f mm;\n"
-              "          touchdown latency max %.0f ms, late/missed %d, false %d; wall/sim max %.3f; failed %d\n",
-              landing_n, on_target, percentile(td, 0.95) * 1000, percentile(herr, 0.95) * 1000,
-              lat.empty() ? NAN : *std::max_element(lat.begin(), lat.end()) * 1000, detected_late, false_td,
-              wall_ratio.empty() ? NAN : *std::max_element(wall_ratio.begin(), wall_ratio.end()), failed);
+  // A statistic over the runs that have the figure, or "n/a (no runs with it)".
+  auto stat = [](const std::vector<double>& v, double value, double scale, const char* fmt) {
+    return sil::format_measured(v.empty() ? sil::Measured::none("no runs with it") : sil::Measured::of(value), scale, fmt);
+  };
+  std::printf("\ncampaign: %d landing runs: %d landed on target; touchdown err p95 %s; height err p95 %s;\n"
+              "          touchdown latency max %s, late/missed %d, false %d; wall/sim max %s; failed %d\n",
+              landing_n, on_target, stat(td, percentile(td, 0.95), 1000, "%.1f mm").c_str(),
+              stat(herr, percentile(herr, 0.95), 1000, "%.1f mm").c_str(), stat(lat, vmax(lat), 1000, "%.0f ms").c_str(),
+              detected_late, false_td, stat(wall_ratio, vmax(wall_ratio), 1, "%.3f").c_str(), failed);
   if (ingress_n > 0) {
     std::printf("          %d ingress runs (%d openings fit, %d too small): %d passed without collision, %d collided,\n"
-                "          %d of the too-small ones refused; width err p95 %.1f mm; centre err p95 %.1f mm\n",
-                ingress_n, fit_n, nofit_n, passed, collided, refused_ok, percentile(werr, 0.95) * 1000,
-                percentile(cerr, 0.95) * 1000);
+                "          %d of the too-small ones refused; width err p95 %s; centre err p95 %s\n",
+                ingress_n, fit_n, nofit_n, passed, collided, refused_ok,
+                stat(werr, percentile(werr, 0.95), 1000, "%.1f mm").c_str(),
+                stat(cerr, percentile(cerr, 0.95), 1000, "%.1f mm").c_str());
     std::printf("          fitting openings: %d passed, %d refused (false refusals), %d other failures%s%s%s\n", fit_passed,
                 fit_refused, fit_other, fit_other_list.empty() ? "" : " (", fit_other_list.c_str(),
                 fit_other_list.empty() ? "" : ")");

@@ -148,6 +148,14 @@ void score_ingress(const FlightWatch& w, const RunEnd& e, RunScore& s) {
 
 }  // namespace
 
+bool mission_over(const autonomy::AutonomyStatusPkt& s, bool start_sent, const FlightWatch& watch) {
+  const auto m = static_cast<autonomy::Mode>(s.mode);
+  const auto o = static_cast<autonomy::Outcome>(s.outcome);
+  const bool terminal_hold =
+      (m == autonomy::Mode::kHold || m == autonomy::Mode::kIngressDone) && o != autonomy::Outcome::kNone;
+  return m == autonomy::Mode::kMotorsOff || (start_sent && terminal_hold) || watch.tipped_over();
+}
+
 RunEnd end_of_run(const sim::World& world, const sim::Scenario& sc, const autonomy::AutonomyStatusPkt* last_status) {
   RunEnd end;
   end.mission = sc.mission.kind;

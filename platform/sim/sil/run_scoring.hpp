@@ -163,6 +163,10 @@ struct RunScore {
   Measured wall_crossing_clearance_m;
 };
 
+// Whether the mission is over (the runner then settles a little and stops): motors off after
+// a landing, a terminal hold with an outcome once START was sent, or a crash.
+bool mission_over(const autonomy::AutonomyStatusPkt& last_status, bool start_sent, const FlightWatch& watch);
+
 // The end of a run as the world shows it, with the flight software's last AUTONOMY.STATUS
 // (nullptr: none ever arrived). SIL and the bench both take their RunEnd from here.
 RunEnd end_of_run(const sim::World& world, const sim::Scenario& sc, const autonomy::AutonomyStatusPkt* last_status);

@@ -130,7 +130,13 @@ bool write_report_json(const SilReport& r, const std::string& path, bool with_tr
   num(f, "startup_wall_s", r.startup_wall_s);
   num(f, "cpu_time_s", r.cpu_time_s);
   num(f, "start_monotonic_s", r.start_monotonic_s);
-  std::fprintf(f, "  \"telemetry_sha256\": \"%s\"\n}\n", r.telemetry_sha256.c_str());
+  if (r.telemetry_sha256.empty()) {
+    std::fprintf(f, "  \"telemetry_sha256_reason\": \"%s\",\n", escaped(r.telemetry_sha256_reason).c_str());
+    std::fprintf(f, "  \"telemetry_sha256\": null\n}\n");
+  } else {
+    std::fprintf(f, "  \"telemetry_sha256_reason\": null,\n");
+    std::fprintf(f, "  \"telemetry_sha256\": \"%s\"\n}\n", r.telemetry_sha256.c_str());
+  }
   const bool ok = std::ferror(f) == 0;
   return std::fclose(f) == 0 && ok;
 }
@@ -181,7 +187,7 @@ void print_summary(const SilReport& r) {
   std::printf("time: %.1f s simulated in %.2f s wall (%.0fx)\n", r.sim_time_s, r.wall_time_s,
               r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0);
   std::printf("telemetry: %llu packets, sha256 %s\n", static_cast<unsigned long long>(r.telemetry_packets),
-              r.telemetry_sha256.c_str());
+              r.telemetry_sha256.empty() ? ("n/a (" + r.telemetry_sha256_reason + ")").c_str() : r.telemetry_sha256.c_str());
 }
 
 }  // namespace sil

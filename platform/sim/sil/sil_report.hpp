@@ -55,7 +55,8 @@ struct SilReport : RunScore {
   double cpu_time_s = 0;               // process CPU (all threads) over the run
   double start_monotonic_s = 0;        // CLOCK_MONOTONIC at the run's start (to line up a
                                        // `perf record -k mono` profile with the phases)
-  std::string telemetry_sha256;
+  std::string telemetry_sha256;        // empty: not hashed, telemetry_sha256_reason says why
+  std::string telemetry_sha256_reason = "not recorded";
   std::uint64_t telemetry_packets = 0;
   std::uint32_t telemetry_drops = 0;
   // Timeline and traces (campaign plots; not all written to JSON).

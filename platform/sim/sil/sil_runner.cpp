@@ -246,12 +246,6 @@ void on_packet(void* user, const std::uint8_t* pkt, std::size_t len) {
   }
 }
 
-bool terminal_hold(const autonomy::AutonomyStatusPkt& s) {
-  const auto o = static_cast<autonomy::Outcome>(s.outcome);
-  const auto m = static_cast<autonomy::Mode>(s.mode);
-  return (m == autonomy::Mode::kHold || m == autonomy::Mode::kIngressDone) && o != autonomy::Outcome::kNone;
-}
-
 bool after_frame(void* user) {
   RunState& rs = *static_cast<RunState*>(user);
   sim::World& w = *rs.world;
@@ -290,8 +284,7 @@ bool after_frame(void* user) {
   }
   // End: motors off after landing, a terminal hold, or a crash; then settle.
   if (!rs.ended && rs.have_aut) {
-    const auto m = static_cast<autonomy::Mode>(rs.aut.mode);
-    if (m == autonomy::Mode::kMotorsOff || (rs.start_sent && terminal_hold(rs.aut)) || rs.watch.tipped_over()) {
+    if (mission_over(rs.aut, rs.start_sent, rs.watch)) {
       rs.ended = true;
       rs.end_at_us = now + static_cast<std::uint64_t>(rs.opt->settle_after_end_s * 1e6);
     }

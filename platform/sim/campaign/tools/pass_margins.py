@@ -54,8 +54,9 @@ def main(dirs):
             if j.get('wall_crossed'):
                 off.append(max(abs(j['wall_crossing_along_m']), abs(j['wall_crossing_vertical_m'])))
                 clr.append(j['wall_crossing_clearance_m'])
-                minclr.append(j['min_clearance_m'])
-            if j['estimate_valid']:
+                if j.get('min_clearance_m') is not None:  # null: never straddled the plane
+                    minclr.append(j['min_clearance_m'])
+            if j['estimate_valid'] and j.get('opening_width_true_m') is not None:
                 g, t = zone(j, jf[:-5] + '.txt')
                 if g is not None:
                     gaps.append(g)
@@ -64,7 +65,7 @@ def main(dirs):
     if off:
         print(f"wall plane: {len(off)} crossings, offset p50 {1e3 * pct(off, .5):.1f} p95 {1e3 * pct(off, .95):.1f} "
               f"max {1e3 * max(off):.1f} mm; least clearance there {1e3 * min(clr):.1f} mm; "
-              f"least min_clearance_m {1e3 * min(minclr):.0f} mm")
+              f"least min_clearance_m {(1e3 * min(minclr)) if minclr else float('nan'):.0f} mm")
     if gaps:
         print(f"straddling the plane (10 Hz truth): least sphere-frame gap {1e3 * min(gaps):.0f} mm; worst lateral "
               f"tracking error p50 {1e3 * pct(tracks, .5):.0f} p95 {1e3 * pct(tracks, .95):.0f} "

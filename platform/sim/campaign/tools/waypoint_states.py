@@ -71,7 +71,8 @@ def main():
         if kind and not name.startswith("landing_" + kind):
             continue
         j = json.load(open(jf))
-        if not j.get("estimate_valid") or j["touchdown_lateral_err_m"] < 0:
+        # A figure that does not apply to a run is null in its report (with a *_reason key).
+        if not j.get("estimate_valid") or j.get("touchdown_lateral_err_m") is None:
             runs.append((name, j["outcome"], float("nan"), float("nan"), float("nan")))
             continue
         fe, tp, tc = j["final_estimate_m"], j["touchdown_pos_m"], j["target_center_m"]
