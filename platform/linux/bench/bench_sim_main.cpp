@@ -149,7 +149,7 @@ bool after_step(void* user, std::uint64_t t) {
     r.hold_since_us = t;
   }
   // The monitor's "fired" is latched per packet by HilTelemetry, so a window shorter than one
-  // telemetry burst is still seen (the session-2 "detected: no" run).
+  // telemetry burst is still seen.
   const plat::TouchdownWitness& tw = tm.witness();
   if (tw.fired_seen && !r.td_fired) {
     r.td_fired = true;
@@ -397,6 +397,7 @@ int main(int argc, char** argv) {
   rep.scenario = sc.name;
   rep.seed = sc.seed;
   rep.telemetry_sha256_reason = "HIL bench: real-time telemetry is not repeatable, so it is not hashed";
+  rep.raw_waypoints_reason = "HIL bench: waypoints are counted, not recorded";
   rep.trajectory.reserve(static_cast<std::size_t>(sc.duration_s * 10) + 16);
   rep.phases.reserve(256);
   Run run;
@@ -427,7 +428,7 @@ int main(int argc, char** argv) {
   plat::print_threads("bench_sim: thread:");
   print_motor_cut(run);
   if (!report_path.empty() &&
-      (!sil::write_report_json(rep, report_path, false) || !add_bench_report_fields(report_path, run))) {
+      (!sil::write_report_json(rep, report_path, true) || !add_bench_report_fields(report_path, run))) {
     std::fprintf(stderr, "bench_sim: cannot write %s\n", report_path.c_str());
     return 1;
   }

@@ -77,11 +77,12 @@ void run_sil(benchmark::State& state, const char* render_threads) {
 
 // landed_on_target 0, landed_off_target 1, crashed 2, aborted 3, no_target 4, timeout 5.
 double outcome_code(const std::string& o) {
-  static const char* const kNames[] = {"landed_on_target", "landed_off_target", "crashed", "aborted", "no_target"};
-  for (int i = 0; i < 5; ++i) {
+  static const char* const kNames[] = {"landed_on_target", "landed_off_target", "crashed",       "aborted",
+                                       "no_target",        "timeout",           "never_took_off", "no_telemetry"};
+  for (int i = 0; i < 8; ++i) {
     if (o == kNames[i]) return i;
   }
-  return 5;
+  return -1;  // an outcome this list does not know
 }
 
 void run_full(benchmark::State& state, bool every_frame) {

@@ -110,12 +110,17 @@ bool write_report_json(const SilReport& r, const std::string& path, bool with_tr
   }
   std::fprintf(f, "],\n");
   if (with_traces) {
-    std::fprintf(f, "  \"raw_waypoints\": [");
-    for (std::size_t i = 0; i < r.raw_waypoints.size(); ++i) {
-      const WaypointMark& w = r.raw_waypoints[i];
-      std::fprintf(f, "%s[%.3f, %.5f, %.5f, %.5f, %.5f]", i ? ", " : "", w.t_s, w.p_m[0], w.p_m[1], w.p_m[2], w.width_m);
+    if (!r.raw_waypoints_reason.empty()) {
+      std::fprintf(f, "  \"raw_waypoints\": null,\n  \"raw_waypoints_reason\": \"%s\",\n",
+                   escaped(r.raw_waypoints_reason).c_str());
+    } else {
+      std::fprintf(f, "  \"raw_waypoints\": [");
+      for (std::size_t i = 0; i < r.raw_waypoints.size(); ++i) {
+        const WaypointMark& w = r.raw_waypoints[i];
+        std::fprintf(f, "%s[%.3f, %.5f, %.5f, %.5f, %.5f]", i ? ", " : "", w.t_s, w.p_m[0], w.p_m[1], w.p_m[2], w.width_m);
+      }
+      std::fprintf(f, "],\n  \"raw_waypoints_reason\": null,\n");
     }
-    std::fprintf(f, "],\n");
     std::fprintf(f, "  \"trajectory\": [");
     for (std::size_t i = 0; i < r.trajectory.size(); ++i) {
       const TracePoint& p = r.trajectory[i];

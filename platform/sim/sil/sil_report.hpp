@@ -63,6 +63,7 @@ struct SilReport : RunScore {
   std::vector<PhaseMark> phases;
   std::vector<TracePoint> trajectory;      // truth at 10 Hz
   std::vector<WaypointMark> raw_waypoints;
+  std::string raw_waypoints_reason;        // non-empty: the run does not record them (why)
   std::vector<EstimateMark> estimates;     // after each accepted waypoint
 };
 

@@ -113,7 +113,8 @@ TEST(RunScoring, TippedOverWhileArmedIsACrash) {
   STRCMP_EQUAL("crashed", sil::score_run(w, e).outcome.c_str());
 }
 
-// The bench once said "timeout" with an error of -1 for this; SIL said "crashed".
+// Motors cut after a detection, but the vehicle is not at rest on anything: it fell off the
+// platform. That is a crash, and how far off it came down is still measured.
 TEST(RunScoring, CutAfterADetectionButNotAtRestFellOff) {
   FlightWatch w;
   const Eigen::Vector3d p(2.25, 0.5, 0.05);  // sliding off the platform's edge
