@@ -7,7 +7,7 @@
 // perturbed in code (validate_scenario), and the key tables of docs/scenarios.md
 // (build/bin/scenario_doc). Defaults are the struct initialisers in scenario.hpp; the docs
 // read them from a default-constructed struct. Cross-field rules (geometry, a rotation that
-// must be proper, ...) are code in scenario_rules.cpp.
+// must be proper, ...) are validate_scenario() in scenario.cpp.
 #pragma once
 
 #include <array>
