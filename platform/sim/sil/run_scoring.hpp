@@ -16,7 +16,7 @@
 #include <string>
 
 #include "apps/autonomy/autonomy_msgs.hpp"
-#include "apps/autonomy/state_machine.hpp"
+#include "apps/autonomy/mission_types.hpp"
 #include "scenario.hpp"
 #include "world.hpp"
 
