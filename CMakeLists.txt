@@ -85,8 +85,12 @@ if(FSW_FUZZ)
   get_property(_fuzzers GLOBAL PROPERTY FSW_FUZZERS)
   foreach(fz ${_fuzzers})
     add_dependencies(fuzz_targets ${fz})
+    get_property(_seeds GLOBAL PROPERTY FSW_FUZZ_CORPUS_${fz})
     add_custom_target(run_${fz}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/corpus/${fz}
       COMMAND $<TARGET_FILE:${fz}> -max_total_time=${FSW_FUZZ_SECONDS} -print_final_stats=1
+              ${CMAKE_BINARY_DIR}/corpus/${fz} ${_seeds}
+      WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
       DEPENDS ${fz} USES_TERMINAL)
     add_dependencies(run_fuzz run_${fz})
   endforeach()

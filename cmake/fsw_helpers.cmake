@@ -32,15 +32,39 @@ function(fsw_add_benchmark)
   set_property(GLOBAL APPEND PROPERTY FSW_BENCHMARKS "${B_NAME}|${B_JSON}")
 endfunction()
 
-# fsw_add_fuzzer(NAME <target> SOURCES <files...> LIBS <targets...>)
+# The fuzz build (make fuzz, build-fuzz/, clang): every library is compiled with coverage
+# feedback and ASan+UBSan, not only the harness, so libFuzzer sees the code under test.
+# Executables link the sanitizer runtimes; fuzzers add libFuzzer's main (fsw_add_fuzzer).
+if(FSW_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# fsw_add_fuzzer(NAME <target> SOURCES <files...> LIBS <targets...> [INCLUDES <dirs...>])
+# Fuzz build: a libFuzzer executable, run by make fuzz on fsw/fuzz/corpus/<name> (seeds kept
+# in the tree; new inputs go to build-fuzz/corpus/<name>). Every other build: <name>_replay,
+# the same harness under a plain main that runs every seed once, registered as a test so
+# make test replays the corpus (and finds a crash the fuzzer found once it is a seed).
 function(fsw_add_fuzzer)
-  cmake_parse_arguments(F "" "NAME" "SOURCES;LIBS" ${ARGN})
-  if(NOT FSW_FUZZ)
+  cmake_parse_arguments(F "" "NAME" "SOURCES;LIBS;INCLUDES" ${ARGN})
+  set(corpus ${CMAKE_SOURCE_DIR}/fsw/fuzz/corpus/${F_NAME})
+  if(FSW_FUZZ)
+    add_executable(${F_NAME} ${F_SOURCES})
+    target_compile_options(${F_NAME} PRIVATE -fsanitize=fuzzer)
+    target_link_options(${F_NAME} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_libraries(${F_NAME} PRIVATE ${F_LIBS})
+    target_include_directories(${F_NAME} PRIVATE ${CMAKE_SOURCE_DIR}/fsw/fuzz ${F_INCLUDES})
+    set_property(GLOBAL APPEND PROPERTY FSW_FUZZERS ${F_NAME})
+    set_property(GLOBAL PROPERTY FSW_FUZZ_CORPUS_${F_NAME} ${corpus})
     return()
   endif()
-  add_executable(${F_NAME} ${F_SOURCES})
-  target_compile_options(${F_NAME} PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_options(${F_NAME} PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(${F_NAME} PRIVATE ${F_LIBS})
-  set_property(GLOBAL APPEND PROPERTY FSW_FUZZERS ${F_NAME})
+  if(FSW_FLIGHT)
+    return()
+  endif()
+  add_executable(${F_NAME}_replay ${F_SOURCES} ${CMAKE_SOURCE_DIR}/fsw/fuzz/replay_main.cpp)
+  target_link_libraries(${F_NAME}_replay PRIVATE ${F_LIBS})
+  target_include_directories(${F_NAME}_replay PRIVATE ${CMAKE_SOURCE_DIR}/fsw/fuzz ${F_INCLUDES})
+  set_target_properties(${F_NAME}_replay PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  add_test(NAME fuzz_replay_${F_NAME} COMMAND ${F_NAME}_replay ${corpus} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(fuzz_replay_${F_NAME} PROPERTIES TIMEOUT 120 LABELS fuzz)
 endfunction()

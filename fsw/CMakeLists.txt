@@ -17,6 +17,8 @@ add_library(fsw_core STATIC
   src/frame_pool.cpp
   src/worker.cpp
   src/app.cpp
+  src/devices.cpp
+  src/command_ref.cpp
   src/scheduler.cpp
   src/executive.cpp)
 target_include_directories(fsw_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -43,6 +45,21 @@ fsw_add_benchmark(NAME fsw_bench JSON fsw.json
   SOURCES bench/fsw_bench.cpp
   LIBS fsw_core fsw_alloc_probe fsw_bench_main Threads::Threads)
 
-# Fuzzers (make fuzz; clang only).
+# Fuzzers of every parser a corrupt file or a hostile link reaches (make fuzz with clang;
+# corpus replay in make test otherwise). ci_ingest_fuzzer lives in apps/ci.
 fsw_add_fuzzer(NAME fsw_table_fuzzer SOURCES fuzz/fuzz_table.cpp LIBS fsw_core)
 fsw_add_fuzzer(NAME fsw_dispatch_fuzzer SOURCES fuzz/fuzz_dispatch.cpp LIBS fsw_core)
+fsw_add_fuzzer(NAME fsw_exec_dispatch_fuzzer SOURCES fuzz/fuzz_exec_dispatch.cpp LIBS fsw_core)
+fsw_add_fuzzer(NAME pose_udp_fuzzer SOURCES fuzz/fuzz_pose_udp.cpp LIBS platform_linux)
+fsw_add_fuzzer(NAME can_fuzzer SOURCES fuzz/fuzz_can.cpp LIBS platform_linux)
+fsw_add_fuzzer(NAME camera_udp_fuzzer SOURCES fuzz/fuzz_camera_udp.cpp LIBS platform_linux)
+fsw_add_fuzzer(NAME gnd_tlm_fuzzer
+  SOURCES fuzz/fuzz_gnd_tlm.cpp ${CMAKE_SOURCE_DIR}/ground/gnd_codec.cpp ${CMAKE_SOURCE_DIR}/ground/gnd_record.cpp
+  LIBS ci_app to_app
+  INCLUDES ${CMAKE_SOURCE_DIR}/ground)
+if(NOT FSW_FLIGHT)
+  fsw_add_fuzzer(NAME scenario_fuzzer
+    SOURCES fuzz/fuzz_scenario.cpp ${CMAKE_SOURCE_DIR}/platform/sim/scenario.cpp
+    LIBS PkgConfig::TOMLPP
+    INCLUDES ${CMAKE_SOURCE_DIR}/platform/sim)
+endif()

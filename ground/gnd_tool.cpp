@@ -16,7 +16,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <fsw/command_ref.hpp>
 #include <fsw/event.hpp>
+#include <fsw/executive.hpp>
 #include <plat/udp_socket.hpp>
 
 #include "ci_auth.hpp"
@@ -152,11 +154,16 @@ bool build_uplink(const fsw::MessageDictionary& dict, const LinkOptions& opt, co
     for (const std::string& c : closest_names(dict, name, fsw::MsgKind::kCommand, 3)) error += " " + c;
     return false;
   }
-  const EncodeResult enc = encode_command(*desc, args);
+  EncodeResult enc = encode_command(*desc, args);
   if (!enc.ok) {
     error = enc.error;
     return false;
   }
+  // A fresh sequence count per command (milliseconds of the wall clock, 14 bits): the flight
+  // side quotes it in every verdict about this command (fsw/command_ref.hpp), which is how
+  // cmd_send tells its own rejection from any other error.
+  fsw::set_sequence(enc.packet.data(), static_cast<std::uint16_t>((unix_now_us() / 1000u) & 0x3FFFu));
+  fsw::set_checksum(enc.packet.data(), enc.packet.size());
   if (opt.unsigned_cmd) {
     datagram = enc.packet;
     return true;
@@ -181,6 +188,16 @@ bool build_uplink(const fsw::MessageDictionary& dict, const LinkOptions& opt, co
 }
 
 
+int event_verdict(const fsw::CommandRef& sent, bool table_activate, const fsw::EventPacket& ev) {
+  fsw::CommandRef ref;
+  // Only an event that names this very command (id, function code, sequence count) is a
+  // verdict; any other error (another command's rejection, a drop report) is only printed.
+  if (!fsw::parse_command_ref(ev.text, ref) || ref != sent) return 0;
+  if (ev.type >= static_cast<std::uint8_t>(fsw::EventType::kError)) return -1;
+  if (table_activate && ev.event_id == fsw::kEvtExecTableActivated) return 1;
+  return 0;
+}
+
 namespace {
 
 struct Confirm {
@@ -191,8 +208,10 @@ struct Confirm {
   bool have_baseline = false;
   double base_cmd = 0;
   double base_err = 0;
-  char mid_text[8] = {0};  // "0x1880": how ci's events name the command
-  bool is_reset = false;  // RESET_COUNTERS zeroes the very counter we watch: use its event
+  fsw::CommandRef ref;       // the command as sent: only events tagged with it are verdicts
+  bool is_reset = false;     // RESET_COUNTERS zeroes the very counter we watch: use its event
+  bool is_table_activate = false;  // EXEC.TABLE_ACTIVATE: the verdict is the owning app's
+  bool activation_requested = false;
 };
 
 bool read_desc_field(const fsw::MessageDesc& d, const fsw::FieldDesc* f, const std::uint8_t* p, std::size_t len,
@@ -201,47 +220,49 @@ bool read_desc_field(const fsw::MessageDesc& d, const fsw::FieldDesc* f, const s
 }
 
 // 0: still waiting, 1: accepted, -1: rejected.
+int judge_event(Confirm& c, const fsw::EventPacket& ev) {
+  if (c.is_reset && upper(ev.app) == c.app && ev.event_id == fsw::kEvtResetCounters) {
+    std::printf("ACCEPTED: %s reports counters reset\n", ev.app);
+    return 1;
+  }
+  const int v = event_verdict(c.ref, c.is_table_activate, ev);
+  if (v < 0) std::printf("%s by %s: %s\n", c.is_table_activate ? "REFUSED" : "REJECTED", ev.app, ev.text);
+  if (v > 0) std::printf("ACTIVATED: %s\n", ev.text);
+  return v;
+}
+
 int judge(const fsw::MessageDictionary& dict, Confirm& c, const std::uint8_t* p, std::size_t len, bool sent) {
   const fsw::MsgId mid = fsw::get_msg_id(p);
   if (is_event(p, len)) {
-    const fsw::EventPacket ev = read_event(p, len);
-    // ci's rejection events name the message id; only those about our command count, so a
-    // flood of other rejections cannot be mistaken for ours.
-    const bool ci_about_us = upper(ev.app) == "CI" && std::strstr(ev.text, c.mid_text) != nullptr;
-    const bool ours = upper(ev.app) == c.app || ci_about_us;
-    if (sent) print_event(p, len);
-    if (sent && c.is_reset && upper(ev.app) == c.app && ev.event_id == fsw::kEvtResetCounters) {
-      std::printf("ACCEPTED: %s reports counters reset\n", ev.app);
-      return 1;
-    }
-    if (sent && ours && ev.type >= static_cast<std::uint8_t>(fsw::EventType::kError)) {
-      std::printf("REJECTED by %s: %s\n", ev.app, ev.text);
-      return -1;
-    }
-    return 0;
+    if (!sent) return 0;
+    print_event(p, len);
+    return judge_event(c, read_event(p, len));
   }
   if (c.hk == nullptr || mid != c.hk->mid) return 0;
   double cmd = 0, err = 0;
   if (!read_desc_field(*c.hk, c.cmd_count, p, len, cmd)) return 0;
   read_desc_field(*c.hk, c.err_count, p, len, err);
-  if (!sent) {
-    c.have_baseline = true;
-    c.base_cmd = cmd;
-    c.base_err = err;
-    return 0;
-  }
-  if (!c.have_baseline) {
+  if (!sent || !c.have_baseline) {
     c.have_baseline = true;
     c.base_cmd = cmd;
     c.base_err = err;
     return 0;
   }
   if (cmd != c.base_cmd) {
+    if (c.is_table_activate) {
+      // The executive took the request; the table is not active until the owning app says so.
+      if (!c.activation_requested) std::printf("activation requested: waiting for the owning app's verdict\n");
+      c.activation_requested = true;
+      return 0;
+    }
     std::printf("ACCEPTED: %s %s %.0f -> %.0f\n", c.hk->name, c.cmd_count->name, c.base_cmd, cmd);
     return 1;
   }
   if (c.err_count != nullptr && err > c.base_err) {
-    std::printf("REJECTED by %s: %s %.0f -> %.0f\n", c.app.c_str(), c.err_count->name, c.base_err, err);
+    // No tagged event arrived (events are rate-limited per app and id); the counter rose at
+    // the app this command went to, which is all the telemetry can say.
+    std::printf("REJECTED by %s: %s %.0f -> %.0f (no event naming this command arrived)\n", c.app.c_str(),
+                c.err_count->name, c.base_err, err);
     return -1;
   }
   return 0;
@@ -260,9 +281,13 @@ int cmd_send(const fsw::MessageDictionary& dict, const LinkOptions& opt, const s
   Confirm c;
   c.app = upper(name.substr(0, name.find('.')));
   c.hk = dict.find_by_name((c.app + ".HK").c_str());
-  std::snprintf(c.mid_text, sizeof c.mid_text, "0x%04X", fsw::get_msg_id(datagram.data()));
+  if (!fsw::command_ref_of(datagram.data(), datagram.size(), c.ref)) {
+    std::fprintf(stderr, "gnd cmd: %s is shorter than a command header\n", name.c_str());
+    return 2;
+  }
   const std::string uname = upper(name);
   c.is_reset = uname.size() > 15 && uname.compare(uname.size() - 15, 15, ".RESET_COUNTERS") == 0;
+  c.is_table_activate = uname == "EXEC.TABLE_ACTIVATE";
   if (c.hk != nullptr) {
     c.cmd_count = find_field_suffix(*c.hk, "cmd_count");
     c.err_count = find_field_suffix(*c.hk, "cmd_error_count");
@@ -288,8 +313,9 @@ int cmd_send(const fsw::MessageDictionary& dict, const LinkOptions& opt, const s
     std::fprintf(stderr, "gnd cmd: cannot send to %s:%u\n", opt.host.c_str(), opt.cmd_port);
     return 1;
   }
-  std::printf("sent %s (%zu bytes%s) to %s:%u\n", upper(name).c_str(), datagram.size(),
-              opt.unsigned_cmd ? ", UNSIGNED" : ", signed", opt.host.c_str(), opt.cmd_port);
+  std::printf("sent %s (%zu bytes%s, seq %u) to %s:%u\n", upper(name).c_str(), datagram.size(),
+              opt.unsigned_cmd ? ", UNSIGNED" : ", signed", static_cast<unsigned>(c.ref.sequence), opt.host.c_str(),
+              opt.cmd_port);
   if (!listening) return 0;
   const auto t1 = Clock::now();
   while (seconds_since(t1) < opt.timeout_s) {
@@ -297,8 +323,13 @@ int cmd_send(const fsw::MessageDictionary& dict, const LinkOptions& opt, const s
     const int verdict = judge(dict, c, buf.data(), len, true);
     if (verdict != 0) return verdict > 0 ? 0 : 1;
   }
-  std::printf("NOT CONFIRMED: no %s housekeeping change or error event within %.1f s\n",
-              c.hk != nullptr ? c.hk->name : (c.app + ".HK").c_str(), opt.timeout_s);
+  if (c.activation_requested) {
+    std::printf("NOT CONFIRMED: activation requested, but no verdict from the owning app within %.1f s\n",
+                opt.timeout_s);
+  } else {
+    std::printf("NOT CONFIRMED: no %s housekeeping change or event naming this command within %.1f s\n",
+                c.hk != nullptr ? c.hk->name : (c.app + ".HK").c_str(), opt.timeout_s);
+  }
   return 3;
 }
 

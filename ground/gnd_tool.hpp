@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include <fsw/command_ref.hpp>
+#include <fsw/event.hpp>
 #include <fsw/msg.hpp>
 
 namespace gnd {
@@ -40,6 +42,12 @@ int cmd_table(const fsw::MessageDictionary& dict, const LinkOptions& opt, const 
 // command's fields in the dictionary. False if the dictionary has no such command.
 bool table_command(const fsw::MessageDictionary& dict, const std::string& action, const std::string& app,
                    const std::string& file, std::string& name, std::vector<std::string>& args);
+
+// What an event says about the command gnd sent (tagged sent, fsw/command_ref.hpp):
+// -1 rejected (an ERROR or CRITICAL event naming it), 1 accepted (for EXEC.TABLE_ACTIVATE,
+// table_activate: the executive's "activated" verdict naming it), 0 not a verdict on it
+// (untagged, or tagged with another command).
+int event_verdict(const fsw::CommandRef& sent, bool table_activate, const fsw::EventPacket& ev);
 
 // Robustness test of the uplink: count malformed datagrams at rate_hz (0 = as fast as the
 // socket takes them) to opt.host:opt.cmd_port. Returns 0 if every one was sent.

@@ -16,18 +16,19 @@ endif()
 fsw_add_fuzzer(NAME ci_ingest_fuzzer
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/ci_ingest_fuzzer.cpp ${CMAKE_CURRENT_SOURCE_DIR}/ci_auth.cpp ${CMAKE_CURRENT_SOURCE_DIR}/ci_validator.cpp
           ${CMAKE_SOURCE_DIR}/fsw/src/msg.cpp
-  LIBS PkgConfig::SODIUM fsw_devices)
+  LIBS PkgConfig::SODIUM fsw_devices
+  INCLUDES ${CMAKE_CURRENT_SOURCE_DIR})
 if(TARGET ci_ingest_fuzzer)
   target_include_directories(ci_ingest_fuzzer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
 
 if(TARGET fsw_core AND TARGET platform_linux)
   add_library(ci_app STATIC ci_app.cpp ci_table.cpp)
-  target_link_libraries(ci_app PUBLIC ci_logic fsw_core platform_linux)
+  target_link_libraries(ci_app PUBLIC ci_logic fsw_core)
 endif()
 
 if(TARGET ci_app)
   fsw_add_benchmark(NAME ci_bench JSON ci.json
     SOURCES bench/ci_bench.cpp
-    LIBS ci_app)
+    LIBS ci_app platform_linux)
 endif()

@@ -1,7 +1,5 @@
 #include "ci_app.hpp"
 
-#include <sys/socket.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
@@ -128,28 +126,26 @@ void CiApp::load_keys() {
 }
 
 void CiApp::open_socket() {
-  plat::Endpoint ep;
-  if (!plat::Endpoint::parse(params_.bind_address, params_.port, ep)) return;
-  // No SO_REUSEADDR: a second process must not be able to share (and steal from) the
-  // command port; a busy port is reported and retried once a second instead.
-  const plat::NetStatus st = socket_.open(ep, false);
-  if (st != plat::NetStatus::kOk) {
+  if (link_ == nullptr) return;
+  fsw::dev::DatagramAddress addr;
+  if (!fsw::dev::parse_ipv4(params_.bind_address, params_.port, addr)) return;
+  // Exclusive: a second process must not be able to share (and steal from) the command
+  // port; a busy port is reported and retried once a second instead.
+  const fsw::dev::DevStatus st = link_->open(addr, false);
+  if (st != fsw::dev::DevStatus::kOk) {
     ++socket_errors_;
     event(kEvtSocketError, fsw::EventType::kError, "cannot bind command port %s:%u: %s (errno %d)",
-          params_.bind_address, params_.port, plat::to_string(st), socket_.last_errno());
+          params_.bind_address, params_.port, fsw::dev::to_string(st), link_->last_error());
     return;
   }
-  // A bigger kernel buffer rides out floods and bursts between 50 Hz cycles; failure is
-  // harmless (the default buffer still works), so it is only reported.
-  const int rcvbuf = static_cast<int>(params_.socket_rcvbuf_bytes);
-  if (::setsockopt(socket_.fd(), SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf) != 0) {
-    event(kEvtSocketError, fsw::EventType::kInfo, "SO_RCVBUF %d refused; using the default", rcvbuf);
-  }
-  // Ask the kernel to report its drop count with every datagram, so a flood that overflows
-  // the queue between cycles is counted, not silent. Without it ci still works.
-  const int one = 1;
-  if (::setsockopt(socket_.fd(), SOL_SOCKET, SO_RXQ_OVFL, &one, sizeof one) != 0) {
-    event(kEvtSocketError, fsw::EventType::kInfo, "SO_RXQ_OVFL refused: kernel drops will not be counted");
+  kernel_drops_total_ = 0;
+  kernel_drops_base_ = 0;
+  kernel_drops_reported_ = 0;
+  // A bigger receive queue rides out floods and bursts between 50 Hz cycles; failure is
+  // harmless (the default queue still works), so it is only reported.
+  if (link_->set_receive_queue(params_.socket_rcvbuf_bytes) != fsw::dev::DevStatus::kOk) {
+    event(kEvtSocketError, fsw::EventType::kInfo, "receive queue of %u bytes refused; using the default",
+          params_.socket_rcvbuf_bytes);
   }
 }
 
@@ -180,13 +176,20 @@ fsw::Status CiApp::init(fsw::AppContext& ctx) {
       ctx.sb->subscribe(pipe_, kCiCmdMid, 8) != fsw::SbStatus::kOk) {
     return fsw::Status::kError;
   }
+  link_ = ctx.devices.command_uplink;
+  if (link_ == nullptr) {
+    event(kEvtSocketError, fsw::EventType::kError, "no command uplink device: ground commands cannot arrive");
+  }
+  for (std::size_t i = 0; i < kRxBatch; ++i) {
+    slots_[i].data = rx_[i].data();
+  }
   open_socket();
   if (params_.allow_unauthenticated) {
     event(kEvtBenchUnauthenticated, fsw::EventType::kInfo,
           "BENCH: unauthenticated commands accepted (mode %s)", params_.mode);
   }
   event(kEvtStarted, fsw::EventType::kInfo, "ci listening on %s:%u, %zu key(s), auth %s",
-        params_.bind_address, socket_.local_port(), keys_.size(),
+        params_.bind_address, bound_port(), keys_.size(),
         params_.allow_unauthenticated ? "optional (bench)" : "required");
   return fsw::Status::kOk;
 }
@@ -203,68 +206,62 @@ void CiApp::refresh_catalog() {
   }
 }
 
-void CiApp::handle_verdict(const Verdict& v, std::size_t len) {
+void CiApp::handle_verdict(const Verdict& v, const std::uint8_t* datagram, std::size_t len) {
+  // The tag names the command as the ground sent it (id, function code, sequence count), so
+  // gnd matches this verdict to its own command; a datagram too short for a header has none.
+  char tag[fsw::kCommandRefTextMax + 1] = {0};
+  fsw::CommandRef ref;
+  if (fsw::command_ref_of(datagram, len, ref)) (void)fsw::format_command_ref(ref, tag, sizeof tag);
   if (v.ok()) {
     if (ctx_->sb->publish(cmd_.data(), v.command_bytes) != fsw::SbStatus::kOk) {
       // kNoRoute (nobody subscribed) lands here too: the command did not reach an app.
       ++publish_errors_;
-      event(kEvtPublishError, fsw::EventType::kError, "command 0x%04X fc %u not delivered by the bus",
+      event(kEvtPublishError, fsw::EventType::kError, "%scommand 0x%04X fc %u not delivered by the bus", tag,
             v.mid, v.function_code);
     }
     return;
   }
   event(static_cast<std::uint16_t>(kEvtRejectBase + static_cast<std::uint16_t>(v.reason)),
-        fsw::EventType::kError, "uplink rejected: %s (mid 0x%04X fc %u, %zu bytes)", describe(v.reason),
+        fsw::EventType::kError, "%suplink rejected: %s (mid 0x%04X fc %u, %zu bytes)", tag, describe(v.reason),
         v.mid, v.function_code, len);
 }
 
 void CiApp::prepare_batch(std::size_t count) {
-  // Re-armed before every call: recvmmsg writes msg_len and msg_flags back.
+  // One spare byte per slot exposes a datagram longer than max_packet_bytes.
   for (std::size_t i = 0; i < count; ++i) {
-    iov_[i].iov_base = rx_[i].data();
-    iov_[i].iov_len = params_.max_packet_bytes + 1;  // one spare byte exposes oversize
-    msgs_[i].msg_hdr = msghdr{};
-    msgs_[i].msg_hdr.msg_iov = &iov_[i];
-    msgs_[i].msg_hdr.msg_iovlen = 1;
-    msgs_[i].msg_hdr.msg_control = ctl_[i].bytes;
-    msgs_[i].msg_hdr.msg_controllen = sizeof ctl_[i].bytes;
-    msgs_[i].msg_len = 0;
+    slots_[i].capacity = params_.max_packet_bytes + 1;
+    slots_[i].length = 0;
+    slots_[i].truncated = false;
   }
 }
 
-void CiApp::note_kernel_drops(const msghdr& h) {
-  for (const cmsghdr* c = CMSG_FIRSTHDR(&h); c != nullptr; c = CMSG_NXTHDR(const_cast<msghdr*>(&h), const_cast<cmsghdr*>(c))) {
-    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL && c->cmsg_len >= CMSG_LEN(sizeof(std::uint32_t))) {
-      std::uint32_t total = 0;
-      std::memcpy(&total, CMSG_DATA(c), sizeof total);
-      kernel_drops_total_ = total;
-      return;  // one counter per datagram; the list holds nothing else we asked for
-    }
-  }
+void CiApp::read_queue_drops() {
+  if (link_ == nullptr || !link_->is_open()) return;
+  std::uint32_t total = 0;
+  if (link_->queue_drops(total) == fsw::dev::DevStatus::kOk) kernel_drops_total_ = total;
 }
 
 void CiApp::ingest_datagrams() {
-  if (!socket_.is_open()) return;
+  if (link_ == nullptr || !link_->is_open()) return;
   std::uint32_t n = 0;
   while (n < params_.max_packets_per_cycle) {
     const std::size_t want = std::min<std::size_t>(kRxBatch, params_.max_packets_per_cycle - n);
     prepare_batch(want);
-    const int got = ::recvmmsg(socket_.fd(), msgs_.data(), static_cast<unsigned>(want), MSG_DONTWAIT, nullptr);
-    if (got < 0) {
-      if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) ++socket_errors_;
+    std::size_t got = 0;
+    const fsw::dev::DevStatus st = link_->receive(slots_.data(), want, got);
+    if (st != fsw::dev::DevStatus::kOk) {
+      if (st != fsw::dev::DevStatus::kNoData) ++socket_errors_;
       break;
     }
-    for (int i = 0; i < got; ++i) {
+    for (std::size_t i = 0; i < got; ++i) {
       ++packets_received_;
-      note_kernel_drops(msgs_[static_cast<std::size_t>(i)].msg_hdr);
-      std::size_t len = msgs_[i].msg_len;
       // A truncated datagram holds max_packet_bytes + 1 bytes: the validator calls it too long.
-      if ((msgs_[i].msg_hdr.msg_flags & MSG_TRUNC) != 0) len = params_.max_packet_bytes + 1;
-      const Verdict v = validator_.validate(rx_[static_cast<std::size_t>(i)].data(), len, cmd_.data(), cmd_.size());
-      handle_verdict(v, len);
+      const std::size_t len = slots_[i].truncated ? params_.max_packet_bytes + 1 : slots_[i].length;
+      const Verdict v = validator_.validate(rx_[i].data(), len, cmd_.data(), cmd_.size());
+      handle_verdict(v, rx_[i].data(), len);
     }
     n += static_cast<std::uint32_t>(got);
-    if (static_cast<std::size_t>(got) < want) break;  // queue empty
+    if (got < want) break;  // queue empty
   }
   if (n >= params_.max_packets_per_cycle) ++budget_hits_;
 }
@@ -286,10 +283,12 @@ void CiApp::publish_hk(std::uint64_t now_us) {
   hk_.counter_persist_errors = c.counter_persist_errors + persister_.failures();
   hk_.cycle_budget_hits = budget_hits_;
   hk_.last_auth_counter = validator_.last_counter();
-  hk_.port = socket_.local_port();
+  hk_.port = bound_port();
   hk_.auth_required = params_.allow_unauthenticated ? 0 : 1;
-  hk_.socket_open = socket_.is_open() ? 1 : 0;
+  hk_.socket_open = (link_ != nullptr && link_->is_open()) ? 1 : 0;
   hk_.keys_loaded = static_cast<std::uint8_t>(keys_.size());
+  // Read now, not from the next datagram: a burst is reported in the period it happened.
+  read_queue_drops();
   hk_.kernel_drops = kernel_drops_total_ - kernel_drops_base_;
   if (hk_.kernel_drops != kernel_drops_reported_) {
     // At most once per housekeeping period: a flood must not also flood the event log.
@@ -318,11 +317,10 @@ void CiApp::take_ground_table() {
   if (!table_.activate()) return;
   const bool new_rcvbuf = next.socket_rcvbuf_bytes != params_.socket_rcvbuf_bytes;
   params_ = next;
-  if (new_rcvbuf && socket_.is_open()) {
-    const int rcvbuf = static_cast<int>(params_.socket_rcvbuf_bytes);
-    if (::setsockopt(socket_.fd(), SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf) != 0) {
-      event(kEvtSocketError, fsw::EventType::kInfo, "SO_RCVBUF %d refused; keeping the old size", rcvbuf);
-    }
+  if (new_rcvbuf && link_ != nullptr && link_->is_open() &&
+      link_->set_receive_queue(params_.socket_rcvbuf_bytes) != fsw::dev::DevStatus::kOk) {
+    event(kEvtSocketError, fsw::EventType::kInfo, "receive queue of %u bytes refused; keeping the old size",
+          params_.socket_rcvbuf_bytes);
   }
   event(kEvtTableActivated, fsw::EventType::kInfo, "table activated, crc 0x%08X: %u datagrams per cycle",
         table_.crc(), params_.max_packets_per_cycle);
@@ -332,7 +330,7 @@ void CiApp::cycle(std::uint64_t now_us) {
   take_ground_table();
   process_commands(pipe_);
   refresh_catalog();
-  if (!socket_.is_open() && now_us >= next_socket_retry_us_) {
+  if (link_ != nullptr && !link_->is_open() && now_us >= next_socket_retry_us_) {
     next_socket_retry_us_ = now_us + 1000000;  // retry once a second, not every cycle
     open_socket();
   }
@@ -344,7 +342,7 @@ void CiApp::cycle(std::uint64_t now_us) {
 }
 
 void CiApp::shutdown() {
-  socket_.close();
+  if (link_ != nullptr) link_->close();
   persister_.stop();  // flushes the last accepted counter
 }
 

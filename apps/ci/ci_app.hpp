@@ -2,16 +2,12 @@
 // what passes onto the software bus. Nothing malformed reaches another app.
 #pragma once
 
-#include <sys/socket.h>
-#include <sys/uio.h>
-
 #include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
 
 #include <fsw/app.hpp>
-#include <plat/udp_socket.hpp>
 
 #include "ci_auth.hpp"
 #include "ci_msgs.hpp"
@@ -30,7 +26,7 @@ class CiApp final : public fsw::App {
   void shutdown() override;
 
   // For tests and the ground tool's confirmation logic.
-  std::uint16_t bound_port() const { return socket_.local_port(); }
+  std::uint16_t bound_port() const { return link_ != nullptr ? link_->local_port() : 0; }
   const IngestCounters& ingest_counters() const { return validator_.counters(); }
   const CiHkPkt& last_hk() const { return hk_; }
   // Loads the table from text instead of tables/ci.toml (tests); call before init().
@@ -49,8 +45,8 @@ class CiApp final : public fsw::App {
   void ingest_datagrams();
   void take_ground_table();  // a ground-activated table, at the start of a cycle
   void prepare_batch(std::size_t count);
-  void note_kernel_drops(const msghdr& h);  // SO_RXQ_OVFL counter carried by a datagram
-  void handle_verdict(const Verdict& v, std::size_t len);
+  void read_queue_drops();  // the link's drop counter, every housekeeping period
+  void handle_verdict(const Verdict& v, const std::uint8_t* datagram, std::size_t len);
   void publish_hk(std::uint64_t now_us);
 
   fsw::Table table_;
@@ -61,7 +57,7 @@ class CiApp final : public fsw::App {
   std::unique_ptr<CounterFile> counter_file_;
   CounterPersister persister_;
   CommandValidator validator_;
-  plat::UdpSocket socket_;
+  fsw::dev::DatagramPort* link_ = nullptr;  // ctx.devices.command_uplink
   fsw::PipeId pipe_ = fsw::kInvalidPipe;
   std::uint64_t next_hk_us_ = 0;
   std::uint64_t next_socket_retry_us_ = 0;
@@ -69,23 +65,17 @@ class CiApp final : public fsw::App {
   std::uint32_t publish_errors_ = 0;
   std::uint32_t socket_errors_ = 0;
   std::uint32_t budget_hits_ = 0;
-  // The kernel's drop count is cumulative for the socket; reset-counters moves the base.
+  // The link's drop count is cumulative since it opened; reset-counters moves the base.
   std::uint32_t kernel_drops_total_ = 0;
   std::uint32_t kernel_drops_base_ = 0;
   std::uint32_t kernel_drops_reported_ = 0;
   const char* table_text_ = nullptr;
   CiHkPkt hk_{};
-  // recvmmsg batch: one syscall reads up to kRxBatch datagrams, which is what keeps the
+  // Batch receive: one link call reads up to kRxBatch datagrams, which is what keeps the
   // per-datagram cost low enough to drain a flood inside the slot budget (ci_bench).
   static constexpr std::size_t kRxBatch = 64;
   std::array<std::array<std::uint8_t, fsw::kMaxPacketSize + 1>, kRxBatch> rx_{};
-  std::array<mmsghdr, kRxBatch> msgs_{};
-  std::array<iovec, kRxBatch> iov_{};
-  // Per-datagram control buffer for the SO_RXQ_OVFL drop counter (one uint32 cmsg).
-  struct alignas(alignof(cmsghdr)) RxControl {
-    std::uint8_t bytes[CMSG_SPACE(sizeof(std::uint32_t))];
-  };
-  std::array<RxControl, kRxBatch> ctl_{};
+  std::array<fsw::dev::DatagramSlot, kRxBatch> slots_{};
   alignas(8) std::array<std::uint8_t, fsw::kMaxPacketSize> cmd_{};
 };
 

@@ -13,5 +13,5 @@ target_link_libraries(to_logic PUBLIC opencv_core opencv_imgcodecs)
 
 if(TARGET fsw_core AND TARGET platform_linux)
   add_library(to_app STATIC to_app.cpp to_table.cpp)
-  target_link_libraries(to_app PUBLIC to_logic fsw_core platform_linux)
+  target_link_libraries(to_app PUBLIC to_logic fsw_core)
 endif()

@@ -78,7 +78,7 @@ bool ToApp::load_table() {
   }
   if (st != fsw::TableStatus::kOk || !table_.activate()) return false;
   params_ = read_params(table_.active());
-  return plat::Endpoint::parse(params_.ground_address, params_.ground_port, ground_);
+  return fsw::dev::parse_ipv4(params_.ground_address, params_.ground_port, ground_);
 }
 
 fsw::Status ToApp::init(fsw::AppContext& ctx) {
@@ -91,10 +91,12 @@ fsw::Status ToApp::init(fsw::AppContext& ctx) {
     return fsw::Status::kError;
   }
   // Source port: any free one; the ground listens on ground_port.
-  const plat::NetStatus st = socket_.open(plat::Endpoint::any(0), false);
-  if (st != plat::NetStatus::kOk) {
-    event(kEvtSocketError, fsw::EventType::kError, "cannot open telemetry socket: %s (errno %d)",
-          plat::to_string(st), socket_.last_errno());
+  link_ = ctx.devices.telemetry_downlink;
+  const fsw::dev::DevStatus st =
+      link_ != nullptr ? link_->open(fsw::dev::DatagramAddress{0, 0}, false) : fsw::dev::DevStatus::kNotOpen;
+  if (st != fsw::dev::DevStatus::kOk) {
+    event(kEvtSocketError, fsw::EventType::kError, "cannot open the telemetry downlink: %s (errno %d)",
+          link_ != nullptr ? fsw::dev::to_string(st) : "no downlink device", link_ != nullptr ? link_->last_error() : 0);
   }
   build_routes();
   event(kEvtStarted, fsw::EventType::kInfo, "to sending to %s:%u, %zu routes",
@@ -137,9 +139,8 @@ void ToApp::forward_packets(std::uint64_t now_us) {
     if (ctx_->sb->receive(tlm_pipe_, buf_.data(), buf_.size(), len, 0) != fsw::SbStatus::kOk) break;
     ++pipe_packets_;
     if (len < fsw::kPrimaryHeaderSize || !router_.admit(fsw::get_msg_id(buf_.data()), now_us)) continue;
-    if (!socket_.is_open()) continue;
-    const plat::NetStatus st = socket_.send_to(ground_, buf_.data(), len);
-    if (st == plat::NetStatus::kOk) {
+    if (link_ == nullptr || !link_->is_open()) continue;
+    if (link_->send(ground_, buf_.data(), len) == fsw::dev::DevStatus::kOk) {
       ++forwarded_;
     } else {
       ++send_errors_;
@@ -160,8 +161,8 @@ void ToApp::publish_hk(std::uint64_t now_us) {
   hk_.pipe_packets = pipe_packets_;
   hk_.route_count = static_cast<std::uint16_t>(router_.route_count());
   hk_.ground_port = ground_.port;
-  hk_.ground_address = ground_.addr;
-  hk_.socket_open = socket_.is_open() ? 1 : 0;
+  hk_.ground_address = ground_.ipv4;
+  hk_.socket_open = (link_ != nullptr && link_->is_open()) ? 1 : 0;
   ctx_->sb->publish(&hk_, sizeof hk_);
 }
 
@@ -170,9 +171,9 @@ void ToApp::take_ground_table() {
   // the running app cannot apply is refused whole and the active one stays.
   if (!table_.pending()) return;
   const ToParams next = read_params(table_.pending_image());
-  plat::Endpoint ep;
+  fsw::dev::DatagramAddress ep;
   const char* why = nullptr;
-  if (!plat::Endpoint::parse(next.ground_address, next.ground_port, ep)) {
+  if (!fsw::dev::parse_ipv4(next.ground_address, next.ground_port, ep)) {
     why = "ground_address does not parse";
   } else if (next.pipe_depth != params_.pipe_depth) {
     why = "pipe_depth is fixed at start-up (restart to change it)";
@@ -208,6 +209,8 @@ void ToApp::cycle(std::uint64_t now_us) {
   forward_packets(now_us);
 }
 
-void ToApp::shutdown() { socket_.close(); }
+void ToApp::shutdown() {
+  if (link_ != nullptr) link_->close();
+}
 
 }  // namespace to

@@ -7,7 +7,6 @@
 #include <memory>
 
 #include <fsw/app.hpp>
-#include <plat/udp_socket.hpp>
 
 #include "to_msgs.hpp"
 #include "to_router.hpp"
@@ -28,7 +27,7 @@ class ToApp final : public fsw::App {
   const TelemetryRouter& router() const { return router_; }
   const ToHkPkt& last_hk() const { return hk_; }
   // Datagrams handed to the kernel for the ground (tests wait for exactly these to arrive).
-  std::uint32_t datagrams_sent() const { return socket_.counters().tx_datagrams; }
+  std::uint32_t datagrams_sent() const { return link_ != nullptr ? link_->counters().sent : 0; }
 
  protected:
   std::size_t command_length(std::uint8_t fc) const override;
@@ -46,8 +45,8 @@ class ToApp final : public fsw::App {
   TelemetryRouter router_;
   std::array<Route, TelemetryRouter::kMaxRoutes> routes_{};
   std::size_t dict_size_seen_ = 0;
-  plat::UdpSocket socket_;
-  plat::Endpoint ground_{};
+  fsw::dev::DatagramPort* link_ = nullptr;  // ctx.devices.telemetry_downlink
+  fsw::dev::DatagramAddress ground_{};
   fsw::PipeId cmd_pipe_ = fsw::kInvalidPipe;
   fsw::PipeId tlm_pipe_ = fsw::kInvalidPipe;
   std::uint64_t next_hk_us_ = 0;

@@ -15,12 +15,27 @@ bool App::event(std::uint16_t id, EventType t, const char* fmt, ...) {
   if (ctx_ == nullptr || ctx_->events == nullptr) return false;
   va_list ap;
   va_start(ap, fmt);
-  const bool ok = ctx_->events->vsend(name_, id, t, fmt, ap);
+  bool ok = false;
+  if (dispatching_valid_ && t >= EventType::kError) {
+    char text[kEventTextMax + 1];
+    const std::size_t n = format_command_ref(dispatching_, text, sizeof text);
+    (void)std::vsnprintf(text + n, sizeof text - n, fmt, ap);  // truncation keeps the tag
+    ok = ctx_->events->send(name_, id, t, "%s", text);
+  } else {
+    ok = ctx_->events->vsend(name_, id, t, fmt, ap);
+  }
   va_end(ap);
   return ok;
 }
 
 bool App::dispatch_command(const void* packet, std::size_t len) {
+  dispatching_valid_ = command_ref_of(packet, len, dispatching_);
+  const bool ok = dispatch_checked(packet, len);
+  dispatching_valid_ = false;
+  return ok;
+}
+
+bool App::dispatch_checked(const void* packet, std::size_t len) {
   // Length first: nothing else in the packet may be read before we know it is all there.
   if (packet == nullptr || len < kCmdHeaderSize) {
     ++cmd_err_count_;

@@ -228,6 +228,11 @@ class ExecApp final : public App {
     }
     awaiting_[idx] = true;
     waited_[idx] = 0;
+    activations_before_[idx] = t.activation_count();
+    crc_before_[idx] = t.crc();
+    // The verdict event comes cycles later, outside dispatch: it carries this command's tag
+    // itself so the ground can match it to the TABLE_ACTIVATE it sent.
+    if (!command_ref_of(packet, sizeof c, request_ref_[idx])) request_ref_[idx] = CommandRef{};
     event(kEvtExecTableActivateRequested, EventType::kInfo, "table %s: activation requested, %s swaps at its next cycle",
           t.schema().name, reg.app_at(static_cast<std::size_t>(idx)));
     return true;
@@ -273,15 +278,26 @@ class ExecApp final : public App {
       if (!awaiting_[i]) continue;
       if (t.pending()) {
         if (++waited_[i] == kExecActivateWaitCycles) {
+          char tag[kCommandRefTextMax + 1];
+          (void)format_command_ref(request_ref_[i], tag, sizeof tag);
           event(kEvtExecTableActivateStuck, EventType::kError,
-                "table %s: activation still pending after %u exec cycles; %s does not activate at its cycle",
+                "%stable %s: activation still pending after %u exec cycles; %s does not activate at its cycle", tag,
                 t.schema().name, static_cast<unsigned>(kExecActivateWaitCycles), reg.app_at(i));
         }
         continue;
       }
       awaiting_[i] = false;
-      event(kEvtExecTableActivated, EventType::kInfo, "table %s activated by %s, crc 0x%08X", t.schema().name,
-            reg.app_at(i), t.crc());
+      char tag[kCommandRefTextMax + 1];
+      (void)format_command_ref(request_ref_[i], tag, sizeof tag);
+      // The pending image is gone: either the app swapped it in (its activation count rose)
+      // or it refused it (discard_pending) and the old image is still the active one.
+      if (t.activation_count() == activations_before_[i]) {
+        event(kEvtExecTableRefused, EventType::kError, "%stable %s refused by %s; active crc 0x%08X unchanged", tag,
+              t.schema().name, reg.app_at(i), t.crc());
+        continue;
+      }
+      event(kEvtExecTableActivated, EventType::kInfo, "%stable %s activated by %s, crc 0x%08X (was 0x%08X)", tag,
+            t.schema().name, reg.app_at(i), t.crc(), crc_before_[i]);
     }
   }
 
@@ -379,6 +395,9 @@ class ExecApp final : public App {
   TablesHkPacket tbl_{};
   bool awaiting_[TableRegistry::kCapacity] = {false};  // activation requested, not yet confirmed
   std::uint16_t waited_[TableRegistry::kCapacity] = {0};  // exec cycles spent awaiting
+  std::uint32_t activations_before_[TableRegistry::kCapacity] = {0};  // activation_count() at the request
+  std::uint32_t crc_before_[TableRegistry::kCapacity] = {0};          // active crc at the request
+  CommandRef request_ref_[TableRegistry::kCapacity];                  // the TABLE_ACTIVATE command
 };
 
 std::atomic<bool> g_stop{false};

@@ -1,6 +1,7 @@
 #include "plat/udp_socket.hpp"
 
 #include <arpa/inet.h>
+#include <linux/sock_diag.h>
 #include <cerrno>
 #include <netinet/in.h>
 #include <poll.h>
@@ -182,6 +183,113 @@ bool UdpSocket::wait_readable(std::uint32_t timeout_us) const {
   pollfd p{fd_, POLLIN, 0};
   const int timeout_ms = static_cast<int>((timeout_us + 999u) / 1000u);
   return ::poll(&p, 1, timeout_ms) > 0 && (p.revents & POLLIN) != 0;
+}
+
+namespace {
+fsw::dev::DevStatus dev_status(NetStatus s) {
+  switch (s) {
+    case NetStatus::kOk: return fsw::dev::DevStatus::kOk;
+    case NetStatus::kWouldBlock: return fsw::dev::DevStatus::kNoData;
+    case NetStatus::kNotOpen: return fsw::dev::DevStatus::kNotOpen;
+    default: return fsw::dev::DevStatus::kError;
+  }
+}
+
+// The socket's cumulative drop count (queue full, bad checksum) from the kernel.
+bool read_kernel_drops(int fd, std::uint32_t& drops) {
+  std::uint32_t info[SK_MEMINFO_VARS] = {0};
+  socklen_t len = sizeof info;
+  if (::getsockopt(fd, SOL_SOCKET, SO_MEMINFO, info, &len) != 0 ||
+      len < (SK_MEMINFO_DROPS + 1) * sizeof(std::uint32_t)) {
+    return false;
+  }
+  drops = info[SK_MEMINFO_DROPS];
+  return true;
+}
+}  // namespace
+
+fsw::dev::DevStatus UdpDatagramPort::open(const fsw::dev::DatagramAddress& bind_to, bool shared) {
+  counters_ = fsw::dev::DatagramCounters{};
+  drops_at_open_ = 0;
+  const NetStatus st = socket_.open(Endpoint{bind_to.ipv4, bind_to.port}, shared);
+  last_error_ = socket_.last_errno();
+  if (st != NetStatus::kOk) return dev_status(st);
+  // A fresh socket has dropped nothing; the base only matters if the kernel counts from
+  // some earlier state (it does not today), so a failed read leaves it at 0.
+  (void)read_kernel_drops(socket_.fd(), drops_at_open_);
+  return fsw::dev::DevStatus::kOk;
+}
+
+fsw::dev::DevStatus UdpDatagramPort::set_receive_queue(std::uint32_t bytes) {
+  if (!socket_.is_open()) return fsw::dev::DevStatus::kNotOpen;
+  const int v = static_cast<int>(bytes);
+  if (v <= 0 || ::setsockopt(socket_.fd(), SOL_SOCKET, SO_RCVBUF, &v, sizeof v) != 0) {
+    last_error_ = v <= 0 ? EINVAL : errno;
+    return fsw::dev::DevStatus::kError;
+  }
+  return fsw::dev::DevStatus::kOk;
+}
+
+fsw::dev::DevStatus UdpDatagramPort::receive(fsw::dev::DatagramSlot* slots, std::size_t count, std::size_t& received) {
+  received = 0;
+  if (!socket_.is_open()) return fsw::dev::DevStatus::kNotOpen;
+  if (slots == nullptr || count == 0) return fsw::dev::DevStatus::kNoData;
+  const std::size_t want = count < kMaxBatch ? count : kMaxBatch;
+  // Re-armed before every call: recvmmsg writes msg_len, msg_flags and the name length back.
+  for (std::size_t i = 0; i < want; ++i) {
+    iov_[i].iov_base = slots[i].data;
+    iov_[i].iov_len = slots[i].capacity;
+    msgs_[i].msg_hdr = msghdr{};
+    msgs_[i].msg_hdr.msg_name = &from_[i];
+    msgs_[i].msg_hdr.msg_namelen = sizeof from_[i];
+    msgs_[i].msg_hdr.msg_iov = &iov_[i];
+    msgs_[i].msg_hdr.msg_iovlen = 1;
+    msgs_[i].msg_len = 0;
+  }
+  const int got = ::recvmmsg(socket_.fd(), msgs_.data(), static_cast<unsigned>(want), MSG_DONTWAIT, nullptr);
+  if (got < 0) {
+    if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return fsw::dev::DevStatus::kNoData;
+    last_error_ = errno;
+    ++counters_.receive_errors;
+    return fsw::dev::DevStatus::kError;
+  }
+  for (std::size_t i = 0; i < static_cast<std::size_t>(got); ++i) {
+    fsw::dev::DatagramSlot& s = slots[i];
+    s.truncated = (msgs_[i].msg_hdr.msg_flags & MSG_TRUNC) != 0;
+    s.length = msgs_[i].msg_len < s.capacity ? msgs_[i].msg_len : s.capacity;
+    s.from = fsw::dev::DatagramAddress{};
+    if (from_[i].ss_family == AF_INET) {
+      const sockaddr_in* sa = reinterpret_cast<const sockaddr_in*>(&from_[i]);
+      s.from.ipv4 = ntohl(sa->sin_addr.s_addr);
+      s.from.port = ntohs(sa->sin_port);
+    }
+    if (s.truncated) ++counters_.truncated;
+  }
+  received = static_cast<std::size_t>(got);
+  counters_.received += static_cast<std::uint32_t>(got);
+  return got > 0 ? fsw::dev::DevStatus::kOk : fsw::dev::DevStatus::kNoData;
+}
+
+fsw::dev::DevStatus UdpDatagramPort::send(const fsw::dev::DatagramAddress& to, const void* data, std::size_t length) {
+  const NetStatus st = socket_.send_to(Endpoint{to.ipv4, to.port}, data, length);
+  if (st == NetStatus::kOk) {
+    ++counters_.sent;
+    return fsw::dev::DevStatus::kOk;
+  }
+  last_error_ = socket_.last_errno();
+  ++counters_.send_errors;
+  return dev_status(st) == fsw::dev::DevStatus::kNoData ? fsw::dev::DevStatus::kError : dev_status(st);
+}
+
+fsw::dev::DevStatus UdpDatagramPort::queue_drops(std::uint32_t& total) {
+  if (!socket_.is_open()) return fsw::dev::DevStatus::kNotOpen;
+  std::uint32_t now = 0;
+  if (!read_kernel_drops(socket_.fd(), now)) {
+    last_error_ = errno;
+    return fsw::dev::DevStatus::kError;
+  }
+  total = now - drops_at_open_;
+  return fsw::dev::DevStatus::kOk;
 }
 
 }  // namespace plat

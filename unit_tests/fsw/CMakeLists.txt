@@ -8,6 +8,7 @@ fsw_add_cpputest(NAME fsw_sched_tests SOURCES test_scheduler.cpp LIBS fsw_core T
 fsw_add_cpputest(NAME fsw_worker_tests SOURCES test_worker.cpp LIBS fsw_core TIMEOUT 60)
 fsw_add_cpputest(NAME fsw_frame_pool_tests SOURCES test_frame_pool.cpp LIBS fsw_core TIMEOUT 60)
 fsw_add_cpputest(NAME fsw_exec_tests SOURCES test_executive.cpp LIBS fsw_core TIMEOUT 60)
+fsw_add_cpputest(NAME fsw_command_ref_tests SOURCES test_command_ref.cpp LIBS fsw_core TIMEOUT 60)
 
 # The flight executable itself: lockstep run of the example app, events on the console.
 add_test(NAME fsw_exec_smoke

@@ -26,9 +26,10 @@ const char* kSchedule =
     "minor_frame_hz = 200\nminor_frames = 200\n"
     "[[entry]]\napp = \"exec\"\nrate_hz = 10\nbudget_us = 5000\n"
     "[[entry]]\napp = \"heartbeat\"\nrate_hz = 10\nbudget_us = 5000\n"
-    "[[entry]]\napp = \"lazy\"\nrate_hz = 10\nbudget_us = 5000\n";
+    "[[entry]]\napp = \"lazy\"\nrate_hz = 10\nbudget_us = 5000\n"
+    "[[entry]]\napp = \"picky\"\nrate_hz = 10\nbudget_us = 5000\n";
 const char* kStartup =
-    "[frame_pool]\nslots = 1\nwidth = 16\nheight = 16\n[[app]]\nname = \"heartbeat\"\n[[app]]\nname = \"lazy\"\n";
+    "[frame_pool]\nslots = 1\nwidth = 16\nheight = 16\n[[app]]\nname = \"heartbeat\"\n[[app]]\nname = \"lazy\"\n[[app]]\nname = \"picky\"\n";
 const char* kHbStart =
     "nominal_rate_hz = 10.0\nlate_tolerance = 0.5\nbeat_divisor = 1\nhk_divisor = 1\nlabel = \"original\"\n"
     "beat_events = false\n";
@@ -58,6 +59,30 @@ class LazyApp final : public fsw::App {
   fsw::Table table_;
 };
 std::unique_ptr<fsw::App> make_lazy() { return std::make_unique<LazyApp>(); }
+
+// An app that checks a ground table at its cycle and refuses it (as ci and to refuse a table
+// that changes a start-up-only setting): the active table stays, and the executive must
+// report the refusal, not an activation.
+const fsw::TableSchema kPickySchema = {"picky_tbl", "picky.toml", "test table", kLazyParams, 1, nullptr, 0};
+class PickyApp final : public fsw::App {
+ public:
+  PickyApp() : fsw::App("picky"), table_(kPickySchema) {}
+  fsw::Status init(fsw::AppContext& ctx) override {
+    char path[160];
+    if (!table_path(kPickySchema.file, path, sizeof path)) return fsw::Status::kError;
+    return (table_.load(path, ctx.events, name()) == fsw::TableStatus::kOk && table_.activate()) ? fsw::Status::kOk
+                                                                                                 : fsw::Status::kError;
+  }
+  void cycle(std::uint64_t) override {
+    if (!table_.pending()) return;
+    table_.discard_pending();
+    event(20, fsw::EventType::kError, "ground table refused: gain is fixed at start-up");
+  }
+
+ private:
+  fsw::Table table_;
+};
+std::unique_ptr<fsw::App> make_picky() { return std::make_unique<PickyApp>(); }
 
 // One table's entry of TABLES.HK.
 struct TableEntry {
@@ -101,8 +126,11 @@ TEST_GROUP(TableService) {
     write(staging + "/hb_bad.toml", kHbBad);
     write(dir + "/lazy.toml", "gain = 1.0\n");
     write(staging + "/lazy2.toml", "gain = 2.0\n");
+    write(dir + "/picky.toml", "gain = 1.0\n");
+    write(staging + "/picky2.toml", "gain = 2.0\n");
     CHECK_TRUE(reg.add("heartbeat", &heartbeat::make_app));
     CHECK_TRUE(reg.add("lazy", &make_lazy));
+    CHECK_TRUE(reg.add("picky", &make_picky));
     fsw::ExecOptions o;
     o.tables_dir = dir.c_str();
     o.staging_dir = staging.c_str();
@@ -113,7 +141,7 @@ TEST_GROUP(TableService) {
     exec = new fsw::Executive(reg, o);
     exec->events().add_sink(&cap);
     CHECK(fsw::Status::kOk == exec->start());
-    CHECK_EQUAL(2u, exec->apps_started());
+    CHECK_EQUAL(3u, exec->apps_started());
     fsw::SoftwareBus& sb = exec->sb();
     CHECK(sb.create_pipe("TEST_TBL", 64, pipe) == fsw::SbStatus::kOk);
     CHECK(sb.subscribe(pipe, heartbeat::kBeatMid, 32) == fsw::SbStatus::kOk);
@@ -125,7 +153,7 @@ TEST_GROUP(TableService) {
     delete exec;
     exec = nullptr;
     for (const char* f : {"/schedule.toml", "/startup.toml", "/heartbeat.toml", "/staging/hb_new.toml",
-                          "/staging/hb_bad.toml", "/lazy.toml", "/staging/lazy2.toml", "/dump/heartbeat.toml", "/dump/hb_copy.toml"}) {
+                          "/staging/hb_bad.toml", "/lazy.toml", "/staging/lazy2.toml", "/picky.toml", "/staging/picky2.toml", "/dump/heartbeat.toml", "/dump/hb_copy.toml"}) {
       std::remove((dir + f).c_str());
     }
     rmdir(staging.c_str());
@@ -196,7 +224,7 @@ TEST_GROUP(TableService) {
 
 TEST(TableService, EveryAppTableIsRegisteredByNameWithItsOwner) {
   fsw::TableRegistry& r = exec->table_registry();
-  CHECK_EQUAL(2u, r.size());
+  CHECK_EQUAL(3u, r.size());
   STRCMP_EQUAL("heartbeat", r.app_at(0));
   STRCMP_EQUAL("heartbeat", r.table_at(0)->schema().name);
   STRCMP_EQUAL("lazy", r.app_at(1));
@@ -205,7 +233,7 @@ TEST(TableService, EveryAppTableIsRegisteredByNameWithItsOwner) {
   CHECK_EQUAL(-1, r.find("nosuch"));
   Seen s = run(100000);
   CHECK_TRUE(s.got_tbl);
-  CHECK_EQUAL(2, s.tbl.count);
+  CHECK_EQUAL(3, s.tbl.count);
 }
 
 TEST(TableService, ActivationNeverTakenByTheOwningAppIsReported) {
@@ -220,6 +248,37 @@ TEST(TableService, ActivationNeverTakenByTheOwningAppIsReported) {
   DOUBLES_EQUAL(1.0, t.active().get_float("gain"), 0);
 }
 
+TEST(TableService, TableTheOwningAppRefusesIsReportedRefusedWithTheActiveCrc) {
+  const int idx = exec->table_registry().find("picky");
+  CHECK(idx >= 0);
+  const fsw::Table& t = *exec->table_registry().table_at(static_cast<std::size_t>(idx));
+  const std::uint32_t crc0 = t.crc();
+  send(fsw::kExecFcTableLoad, "picky", "staging/picky2.toml");
+  send(fsw::kExecFcTableActivate, "picky", nullptr);
+  (void)run(1000000);
+  CHECK_EQUAL(1u, cap.count_id(fsw::kEvtExecTableActivateRequested));
+  CHECK_EQUAL(0u, cap.count_id(fsw::kEvtExecTableActivated));
+  CHECK_EQUAL(1u, cap.count_id(fsw::kEvtExecTableRefused));
+  CHECK_EQUAL(0u, cap.count_id(fsw::kEvtExecTableActivateStuck));
+  CHECK_FALSE(t.pending());
+  CHECK_EQUAL(crc0, t.crc());
+  DOUBLES_EQUAL(1.0, t.active().get_float("gain"), 0);
+  // The verdict names the TABLE_ACTIVATE command and the unchanged CRC.
+  const fsw::EventRecord* refused = nullptr;
+  for (std::size_t i = 0; i < cap.count(); ++i) {
+    if (cap.at(i).event_id == fsw::kEvtExecTableRefused) refused = &cap.at(i);
+  }
+  CHECK(refused != nullptr);
+  fsw::CommandRef ref;
+  CHECK_TRUE(fsw::parse_command_ref(refused->text, ref));
+  CHECK_EQUAL(fsw::kExecCmdMid, ref.mid);
+  CHECK_EQUAL(fsw::kExecFcTableActivate, ref.function_code);
+  char crc_text[16];
+  std::snprintf(crc_text, sizeof crc_text, "0x%08X", crc0);
+  CHECK_TRUE(std::strstr(refused->text, crc_text) != nullptr);
+  CHECK_TRUE(std::strstr(refused->text, "refused by picky") != nullptr);
+}
+
 TEST(TableService, GoodLoadIsStagedThenTheAppActivatesAtItsNextCycleAndBehaviourChanges) {
   Seen before = run(1000000);
   CHECK_EQUAL(10, before.beats);
@@ -227,7 +286,7 @@ TEST(TableService, GoodLoadIsStagedThenTheAppActivatesAtItsNextCycleAndBehaviour
   const std::uint32_t crc0 = before.hb_crc;
   CHECK(crc0 != 0);
   CHECK_EQUAL(crc0, before.tbl.active_crc);
-  STRCMP_EQUAL("heartbeat,lazy_tbl", before.tbl.names.c_str());
+  STRCMP_EQUAL("heartbeat,lazy_tbl,picky_tbl", before.tbl.names.c_str());
 
   send(fsw::kExecFcTableLoad, "heartbeat", "staging/hb_new.toml");
   Seen staged = run(1000000);
@@ -244,6 +303,10 @@ TEST(TableService, GoodLoadIsStagedThenTheAppActivatesAtItsNextCycleAndBehaviour
   Seen after = run(1000000);
   CHECK_EQUAL(1u, cap.count_id(fsw::kEvtExecTableActivateRequested));
   CHECK_EQUAL(1u, cap.count_id(fsw::kEvtExecTableActivated));
+  CHECK_EQUAL(0u, cap.count_id(fsw::kEvtExecTableRefused));
+  char crc_text[16];
+  std::snprintf(crc_text, sizeof crc_text, "crc 0x%08X", hb_table().crc());
+  CHECK_TRUE(cap.contains(crc_text));  // the activated event quotes the new CRC
   STRCMP_EQUAL("relabelled", after.last_label.c_str());
   CHECK(after.beats >= 4 && after.beats <= 6);  // beat_divisor 2 at 10 Hz: ~5 per second
   CHECK(after.hb_crc != crc0);

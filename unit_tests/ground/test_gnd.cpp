@@ -5,11 +5,13 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
@@ -325,4 +327,52 @@ TEST(GndTool, ImagesInAnotherDescribedSegmentLayoutReassembleToo) {
   std::ifstream in(dir + "/diag/image_000007.jpg", std::ios::binary);
   std::vector<std::uint8_t> got((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   CHECK_TRUE(got == jpeg);
+}
+
+namespace {
+fsw::EventPacket event_packet(const char* app, std::uint16_t id, fsw::EventType type, const std::string& text) {
+  fsw::EventPacket ev{};
+  std::snprintf(ev.app, sizeof ev.app, "%s", app);
+  ev.event_id = id;
+  ev.type = static_cast<std::uint8_t>(type);
+  std::snprintf(ev.text, sizeof ev.text, "%s", text.c_str());
+  return ev;
+}
+std::string tag_of(const fsw::CommandRef& r) {
+  char t[fsw::kCommandRefTextMax + 1];
+  (void)fsw::format_command_ref(r, t, sizeof t);
+  return t;
+}
+}  // namespace
+
+// gnd cmd's verdict comes only from an event that names the command it sent: an unrelated ci
+// ERROR (a kernel-drop report) or another command's rejection never makes it REJECTED.
+TEST(GndTool, OnlyAnEventNamingTheSentCommandIsItsVerdict) {
+  std::vector<std::uint8_t> a, b;
+  std::string err;
+  CHECK_TRUE(gnd::build_uplink(*dict, opt, "CI.NOOP", {}, a, err));
+  fsw::CommandRef sent;
+  CHECK_TRUE(fsw::command_ref_of(a.data(), a.size(), sent));
+  CHECK_EQUAL(ci::kCiCmdMid, sent.mid);
+  CHECK_EQUAL(0, sent.function_code);
+  const fsw::CommandRef other{sent.mid, sent.function_code, static_cast<std::uint16_t>((sent.sequence + 1) & 0x3FFF)};
+  CHECK_EQUAL(0, gnd::event_verdict(sent, false, event_packet("ci", 18, fsw::EventType::kError,
+                                                              "uplink queue overflowed: kernel dropped 3 datagram(s)")));
+  CHECK_EQUAL(0, gnd::event_verdict(sent, false, event_packet("ci", 29, fsw::EventType::kError,
+                                                              tag_of(other) + "uplink rejected: wrong HMAC")));
+  CHECK_EQUAL(0, gnd::event_verdict(sent, false, event_packet("ci", 1, fsw::EventType::kInfo, tag_of(sent) + "noted")));
+  CHECK_EQUAL(-1, gnd::event_verdict(sent, false, event_packet("ci", 29, fsw::EventType::kError,
+                                                               tag_of(sent) + "uplink rejected: wrong HMAC")));
+  // Table activation: the executive's verdict on the TABLE_ACTIVATE command.
+  fsw::CommandRef act{fsw::kExecCmdMid, fsw::kExecFcTableActivate, 77};
+  CHECK_EQUAL(1, gnd::event_verdict(act, true, event_packet("exec", fsw::kEvtExecTableActivated, fsw::EventType::kInfo,
+                                                            tag_of(act) + "table ci activated by ci")));
+  CHECK_EQUAL(-1, gnd::event_verdict(act, true, event_packet("exec", fsw::kEvtExecTableRefused, fsw::EventType::kError,
+                                                             tag_of(act) + "table ci refused by ci")));
+  CHECK_EQUAL(0, gnd::event_verdict(act, false, event_packet("exec", fsw::kEvtExecTableActivated, fsw::EventType::kInfo,
+                                                             tag_of(act) + "table ci activated by ci")));
+  // Each command gets its own sequence count (milliseconds): two sent 2 ms apart differ.
+  std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  CHECK_TRUE(gnd::build_uplink(*dict, opt, "CI.NOOP", {}, b, err));
+  CHECK(fsw::get_sequence(b.data()) != sent.sequence);
 }

@@ -110,6 +110,7 @@ struct CiRig {
   std::unique_ptr<fsw::EventService> events;
   std::unique_ptr<fsw::MessageDictionary> dict{new fsw::MessageDictionary()};
   fsw::AppContext ctx;
+  plat::UdpDatagramPort link;
   ci::CiApp app;
   std::string table;
   plat::UdpSocket tx;
@@ -125,6 +126,7 @@ struct CiRig {
     ctx.events = events.get();
     ctx.clock = &clock;
     ctx.dict = dict.get();
+    ctx.devices.command_uplink = &link;
     app.register_messages(*dict);
     table = "mode = \"sim\"\nbind_address = \"127.0.0.1\"\nport = 0\ncreate_dev_key = true\n"
             "max_packets_per_cycle = " + std::to_string(per_cycle) + "\nkey_file = \"" + std::string(dir) +

@@ -18,6 +18,7 @@
 #include <cstdint>
 
 #include "fsw/clock.hpp"
+#include "fsw/command_ref.hpp"
 #include "fsw/devices.hpp"
 #include "fsw/event.hpp"
 #include "fsw/msg.hpp"
@@ -41,6 +42,8 @@ struct DeviceSet {
   dev::MotorSwitch* motor = nullptr;
   dev::CameraSource* down_camera = nullptr;
   dev::CameraSource* forward_camera = nullptr;
+  dev::DatagramPort* command_uplink = nullptr;      // ci: ground commands in
+  dev::DatagramPort* telemetry_downlink = nullptr;  // to: telemetry out
 };
 
 // Creates background workers (the executive owns them and steps them in lockstep).
@@ -98,7 +101,9 @@ class App {
   virtual void cycle(std::uint64_t now_us) = 0;
   virtual void shutdown() {}
 
-  // Public so tests can drive it directly.
+  // Public so tests can drive it directly. While it runs, every ERROR or CRITICAL event the
+  // app raises starts with the command's tag (fsw/command_ref.hpp), so the ground can tell
+  // the rejection of its own command from any other error.
   bool dispatch_command(const void* packet, std::size_t len);
 
   std::uint16_t cmd_count() const { return cmd_count_; }
@@ -125,7 +130,10 @@ class App {
 
  private:
   friend class Executive;
+  bool dispatch_checked(const void* packet, std::size_t len);
   char name_[kAppNameMax];
+  CommandRef dispatching_{};       // the command dispatch_command() is handling
+  bool dispatching_valid_ = false;  // dispatching_ holds a command (inside dispatch_command)
   MsgId cmd_mid_ = 0;
   std::uint16_t cmd_count_ = 0;
   std::uint16_t cmd_err_count_ = 0;

@@ -101,4 +101,62 @@ class CameraSource {
   virtual DevStatus grab(std::uint8_t* pixels, std::size_t capacity_bytes, CameraFrameMeta& meta) = 0;
 };
 
+// IPv4 address and UDP port, both in host byte order (0x7F000001 is 127.0.0.1).
+struct DatagramAddress {
+  std::uint32_t ipv4 = 0;
+  std::uint16_t port = 0;
+  bool operator==(const DatagramAddress& o) const { return ipv4 == o.ipv4 && port == o.port; }
+  bool operator!=(const DatagramAddress& o) const { return !(*this == o); }
+};
+
+// Parses dotted-quad text ("127.0.0.1") into out with the given port. False (out untouched)
+// for anything else: missing or extra parts, a part above 255, signs, spaces, empty text.
+bool parse_ipv4(const char* dotted_quad, std::uint16_t port, DatagramAddress& out);
+
+// One datagram slot of a batch receive. The caller owns data (capacity bytes).
+struct DatagramSlot {
+  std::uint8_t* data = nullptr;
+  std::size_t capacity = 0;
+  std::size_t length = 0;      // bytes stored (<= capacity)
+  bool truncated = false;      // the datagram was longer than capacity; the excess is lost
+  DatagramAddress from{};
+};
+
+// Counters every implementation keeps from open() on (reset_counters() zeroes them).
+struct DatagramCounters {
+  std::uint32_t sent = 0;          // datagrams handed to the network
+  std::uint32_t send_errors = 0;   // send() calls that failed (buffer full counts here too)
+  std::uint32_t received = 0;      // datagrams delivered by receive()
+  std::uint32_t receive_errors = 0;
+  std::uint32_t truncated = 0;
+};
+
+// A datagram port: the ground command uplink (ci) and the telemetry downlink (to). Linux
+// implements it with a non-blocking UDP socket (platform/linux/udp_socket.hpp); tests use a
+// fake that queues datagrams in memory. Never blocks.
+class DatagramPort {
+ public:
+  virtual ~DatagramPort() = default;
+  // Binds the port (port 0: any free port, see local_port()). shared = true lets another
+  // process bind the same address; a command port is opened exclusive so nobody can steal
+  // its datagrams. Reopening closes the old binding first. kError: last_error() says why.
+  virtual DevStatus open(const DatagramAddress& bind_to, bool shared) = 0;
+  virtual void close() = 0;
+  virtual bool is_open() const = 0;
+  virtual std::uint16_t local_port() const = 0;
+  virtual int last_error() const = 0;  // errno-style code of the last failure, 0 if none
+  // Size of the receive queue in bytes (bursts between cycles). kError if refused.
+  virtual DevStatus set_receive_queue(std::uint32_t bytes) = 0;
+  // Fills up to count slots with queued datagrams, oldest first, and sets received to how
+  // many. kOk with received >= 1, kNoData when the queue is empty, kError, kNotOpen.
+  virtual DevStatus receive(DatagramSlot* slots, std::size_t count, std::size_t& received) = 0;
+  virtual DevStatus send(const DatagramAddress& to, const void* data, std::size_t length) = 0;
+  // Datagrams the receive queue dropped because it was full, counted since open(), read
+  // from the network stack at the time of the call (no datagram needs to arrive for it).
+  // kError if this system cannot say.
+  virtual DevStatus queue_drops(std::uint32_t& total) = 0;
+  virtual const DatagramCounters& counters() const = 0;
+  virtual void reset_counters() = 0;
+};
+
 }  // namespace fsw::dev

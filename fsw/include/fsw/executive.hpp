@@ -157,6 +157,7 @@ enum ExecEventId : std::uint16_t {
   kEvtExecTableUnknown = 55,
   kEvtExecTableBadPath = 56,
   kEvtExecTableActivateStuck = 57,  // requested activation not taken after kExecActivateWaitCycles
+  kEvtExecTableRefused = 58,        // the owning app discarded the requested table; the active one stays
 };
 // Exec cycles after TABLE_ACTIVATE without the owning app swapping before an ERROR event
 // (an app that only activates its table in init never takes a ground activation).

@@ -213,6 +213,8 @@ fsw::DeviceSet DriverSet::devices() {
   d.motor = motor_.get();
   if (cam_udp_ && report_.camera_ok) d.down_camera = cam_udp_.get();
   if (cam_v4l2_ && report_.camera_ok) d.down_camera = cam_v4l2_.get();
+  d.command_uplink = &uplink_;
+  d.telemetry_downlink = &downlink_;
   return d;
 }
 

@@ -22,6 +22,7 @@
 #include "plat/gpio.hpp"
 #include "plat/motor_switch.hpp"
 #include "plat/pose_udp.hpp"
+#include "plat/udp_socket.hpp"
 
 namespace plat {
 
@@ -104,6 +105,8 @@ class DriverSet {
   std::unique_ptr<GpioMotorSwitch> motor_;
   std::unique_ptr<UdpCameraSource> cam_udp_;
   std::unique_ptr<V4l2Camera> cam_v4l2_;
+  UdpDatagramPort uplink_;    // ci opens it on its table's address
+  UdpDatagramPort downlink_;  // to opens it on any free port
 };
 
 // Adapts the executive's fsw::Clock to the drivers' TimeSource.

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "fsw/app.hpp"
+#include "plat/udp_socket.hpp"
 #include "world.hpp"
 
 namespace sil {
@@ -63,6 +64,9 @@ class SimDevices {
     d.imu = &imu_;
     d.attitude = &att_;
     d.motor = &motor_;
+    // The ground links of a --realtime run (lockstep runs do not start ci and to).
+    d.command_uplink = &uplink_;
+    d.telemetry_downlink = &downlink_;
     if (w_.camera_present()) {
       if (w_.scenario().camera.mount == sim::MountKind::kForward) {
         d.forward_camera = &cam_;
@@ -79,6 +83,8 @@ class SimDevices {
   SimAttitude att_;
   SimMotor motor_;
   SimCamera cam_;
+  plat::UdpDatagramPort uplink_;
+  plat::UdpDatagramPort downlink_;
   sim::World& w_;
 };
 

@@ -6,7 +6,7 @@ fsw_add_cpputest(NAME ci_logic_tests
 if(TARGET ci_app)
   fsw_add_cpputest(NAME ci_app_tests
     SOURCES test_ci_app.cpp
-    LIBS ci_app
+    LIBS ci_app platform_linux
     TIMEOUT 300)
 endif()
 

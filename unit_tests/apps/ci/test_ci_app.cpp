@@ -17,6 +17,8 @@
 #include <plat/udp_socket.hpp>
 
 #include "ci_app.hpp"
+#include "fake_datagram_port.hpp"
+#include "fsw/command_ref.hpp"
 #include "test_helpers.hpp"
 #include "wait_until.hpp"
 
@@ -35,6 +37,7 @@ struct Rig {
   fsw::AppContext ctx;
   // The app's table registers here as under the executive (scope closed in the constructor).
   fsw::TableRegistry tables;
+  plat::UdpDatagramPort link;  // the real loopback uplink, as platform/linux wires it
   std::unique_ptr<fsw::TableRegistrationScope> scope{new fsw::TableRegistrationScope(tables, "ci")};
   ci::CiApp app;
   std::string table;
@@ -52,6 +55,7 @@ struct Rig {
     ctx.events = events.get();
     ctx.clock = &clock;
     ctx.dict = dict.get();
+    ctx.devices.command_uplink = &link;
     app.register_messages(*dict);
     fsw::MessageDesc d;
     d.name = "TEST.DO";
@@ -357,11 +361,17 @@ TEST(CiApp, KernelQueueOverflowIsCountedAndReported) {
   plat::UdpSocket flood;
   CHECK_TRUE(flood.open(plat::Endpoint::loopback(0), false) == plat::NetStatus::kOk);
   const std::vector<std::uint8_t> junk(20, 0xEE);
+  rig.capture.clear();
   constexpr std::uint32_t kSent = 3000;  // a 64 KiB queue (128 KiB in the kernel) holds a few hundred
+  std::uint32_t sent_ok = 0;
   for (std::uint32_t i = 0; i < kSent; ++i) {
-    (void)flood.send_to(plat::Endpoint::loopback(rig.app.bound_port()), junk.data(), junk.size());
+    if (flood.send_to(plat::Endpoint::loopback(rig.app.bound_port()), junk.data(), junk.size()) ==
+        plat::NetStatus::kOk) {
+      ++sent_ok;
+    }
   }
-  // Drain what the queue held; one late datagram then carries the final drop count.
+  // Drain what the queue held; the drop count is read from the socket at housekeeping, with
+  // no further datagram needed.
   std::uint32_t idle = 0;
   (void)test_support::wait_until([&] {
     const std::uint32_t b = rig.seen();
@@ -369,19 +379,11 @@ TEST(CiApp, KernelQueueOverflowIsCountedAndReported) {
     idle = rig.seen() == b ? idle + 1 : 0;
     return idle >= 20;
   });
-  const std::uint32_t before_last = rig.seen();
-  CHECK_TRUE(flood.send_to(plat::Endpoint::loopback(rig.app.bound_port()), junk.data(), junk.size()) ==
-             plat::NetStatus::kOk);
-  CHECK_TRUE(test_support::wait_until([&] {
-    rig.step();
-    return rig.seen() > before_last;
-  }));
   rig.clock.advance_to(rig.clock.now_us() + 2000000);
-  rig.capture.clear();
   rig.step();
   const ci::CiHkPkt& hk = rig.app.last_hk();
   CHECK_TRUE(hk.kernel_drops > 0);
-  CHECK_TRUE(hk.packets_received + hk.kernel_drops <= kSent + 1);
+  CHECK_EQUAL(sent_ok, hk.packets_received + hk.kernel_drops);  // every datagram read or counted
   CHECK_TRUE(rig.capture.contains("kernel dropped"));
 }
 
@@ -438,4 +440,71 @@ TEST(CiApp, GroundTableChangesTheLimitsAndIsRefusedForStartupSettings) {
   rig.send(ci_test::plain_cmd(kTestMid, 2, 4));  // still refused: the flight rule holds
   rig.step();
   CHECK_EQUAL(0u, rig.drain_target());
+}
+
+// The drop counter is read from the link every housekeeping period: a burst the queue could
+// not hold is reported in the period it happened, with no datagram needed to carry the count,
+// and the next valid command is not blamed for it.
+TEST(CiApp, QueueDropsAreReportedAtTheNextHousekeepingWithoutADatagram) {
+  Rig rig;
+  test_support::FakeDatagramPort fake;
+  rig.ctx.devices.command_uplink = &fake;
+  rig.start();
+  CHECK_FALSE(fake.shared());  // the command port is exclusive
+  rig.clock.advance_to(rig.clock.now_us() + 2000000);
+  rig.app.cycle(rig.clock.now_us());
+  CHECK_EQUAL(0u, rig.app.last_hk().kernel_drops);
+  fake.set_queue_drops(7);
+  rig.capture.clear();
+  rig.clock.advance_to(rig.clock.now_us() + 2000000);
+  rig.app.cycle(rig.clock.now_us());
+  CHECK_EQUAL(7u, rig.app.last_hk().kernel_drops);
+  CHECK_EQUAL(0u, rig.app.last_hk().packets_received);
+  CHECK_TRUE(rig.capture.contains("kernel dropped 7 datagram(s)"));
+  // A valid command after the burst: accepted, and no second drop report.
+  fake.deliver(rig.good(5));
+  rig.capture.clear();
+  rig.clock.advance_to(rig.clock.now_us() + 2000000);
+  rig.app.cycle(rig.clock.now_us());
+  CHECK_EQUAL(1u, rig.app.ingest_counters().accepted);
+  CHECK_EQUAL(1u, rig.drain_target());
+  CHECK_EQUAL(7u, rig.app.last_hk().kernel_drops);
+  CHECK_FALSE(rig.capture.contains("kernel dropped"));
+  CHECK_TRUE(fake.drop_reads >= 3);  // read at every housekeeping, not only with datagrams
+}
+
+// ci's rejection event names the command as the ground sent it, so gnd can match it.
+TEST(CiApp, RejectionEventNamesTheCommandItRejected) {
+  Rig rig;
+  test_support::FakeDatagramPort fake;
+  rig.ctx.devices.command_uplink = &fake;
+  rig.start();
+  std::vector<std::uint8_t> plain = ci_test::plain_cmd(kTestMid, 2, 4, 0x11);
+  fsw::set_sequence(plain.data(), 4321);
+  fsw::set_checksum(plain.data(), plain.size());
+  std::vector<std::uint8_t> bad = ci_test::signed_cmd(plain, *rig.keys.at(0), 9);
+  bad[bad.size() - 1] ^= 0x01;  // wrong MAC
+  fake.deliver(bad);
+  rig.capture.clear();
+  rig.clock.advance_to(rig.clock.now_us() + 20000);
+  rig.app.cycle(rig.clock.now_us());
+  CHECK_EQUAL(1u, rig.app.ingest_counters().rejected);
+  const fsw::EventRecord* ev = rig.capture.last();
+  CHECK(ev != nullptr);
+  fsw::CommandRef ref;
+  CHECK_TRUE(fsw::parse_command_ref(ev->text, ref));
+  CHECK_TRUE(ref == (fsw::CommandRef{kTestMid, 2, 4321}));
+  CHECK_TRUE(std::strstr(ev->text, "uplink rejected") != nullptr);
+}
+
+// Without a command uplink device ci still starts (housekeeping, its own commands over the
+// bus) and says why no ground command can arrive.
+TEST(CiApp, NoUplinkDeviceIsReported) {
+  Rig rig;
+  rig.ctx.devices.command_uplink = nullptr;
+  CHECK_EQUAL(static_cast<int>(fsw::Status::kOk), static_cast<int>(rig.app.init(rig.ctx)));
+  CHECK_TRUE(rig.capture.contains("no command uplink device"));
+  rig.clock.advance_to(rig.clock.now_us() + 2000000);
+  rig.app.cycle(rig.clock.now_us());
+  CHECK_EQUAL(0, rig.app.last_hk().socket_open);
 }

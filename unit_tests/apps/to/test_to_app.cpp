@@ -44,6 +44,7 @@ struct Rig {
   to::ToApp app;
   fsw::EventCapture capture;
   plat::UdpSocket ground;
+  plat::UdpDatagramPort link;  // the real downlink, as platform/linux wires it
   std::string table;
 
   Rig() {
@@ -56,6 +57,7 @@ struct Rig {
     ctx.events = events.get();
     ctx.clock = &clock;
     ctx.dict = dict.get();
+    ctx.devices.telemetry_downlink = &link;
     fsw::EventService::describe(*dict);
     app.register_messages(*dict);
     fsw::MessageDesc d;

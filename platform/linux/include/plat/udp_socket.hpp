@@ -5,8 +5,14 @@
 // NetStatus and a counter. All calls return immediately (the socket is O_NONBLOCK).
 #pragma once
 
+#include <sys/socket.h>
+#include <sys/uio.h>
+
+#include <array>
 #include <cstddef>
 #include <cstdint>
+
+#include <fsw/devices.hpp>
 
 namespace plat {
 
@@ -87,6 +93,36 @@ class UdpSocket {
   int last_errno_ = 0;
   std::uint16_t local_port_ = 0;
   UdpCounters counters_{};
+};
+
+// fsw::dev::DatagramPort over a UdpSocket: what ci (uplink) and to (downlink) are handed.
+// receive() reads a whole batch with one recvmmsg call (what keeps ci's per-datagram cost low
+// enough to drain a flood inside its slot); queue_drops() reads the kernel's drop counter of
+// the socket (SO_MEMINFO) at the time of the call, so drops are seen without a datagram.
+class UdpDatagramPort final : public fsw::dev::DatagramPort {
+ public:
+  static constexpr std::size_t kMaxBatch = 64;  // slots one receive() call fills at most
+
+  fsw::dev::DevStatus open(const fsw::dev::DatagramAddress& bind_to, bool shared) override;
+  void close() override { socket_.close(); }
+  bool is_open() const override { return socket_.is_open(); }
+  std::uint16_t local_port() const override { return socket_.local_port(); }
+  int last_error() const override { return last_error_; }
+  fsw::dev::DevStatus set_receive_queue(std::uint32_t bytes) override;
+  fsw::dev::DevStatus receive(fsw::dev::DatagramSlot* slots, std::size_t count, std::size_t& received) override;
+  fsw::dev::DevStatus send(const fsw::dev::DatagramAddress& to, const void* data, std::size_t length) override;
+  fsw::dev::DevStatus queue_drops(std::uint32_t& total) override;
+  const fsw::dev::DatagramCounters& counters() const override { return counters_; }
+  void reset_counters() override { counters_ = fsw::dev::DatagramCounters{}; }
+
+ private:
+  UdpSocket socket_;
+  int last_error_ = 0;
+  std::uint32_t drops_at_open_ = 0;
+  fsw::dev::DatagramCounters counters_{};
+  std::array<mmsghdr, kMaxBatch> msgs_{};
+  std::array<iovec, kMaxBatch> iov_{};
+  std::array<sockaddr_storage, kMaxBatch> from_{};
 };
 
 }  // namespace plat
