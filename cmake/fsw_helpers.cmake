@@ -15,8 +15,12 @@ function(fsw_add_cpputest)
   if(FSW_SANITIZE)
     math(EXPR T_TIMEOUT "${T_TIMEOUT} * 4")  # instrumented code runs 2-4 times slower
   endif()
-  set_tests_properties(${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT}
-    ENVIRONMENT "FSW_SOURCE_ROOT=${CMAKE_SOURCE_DIR};FSW_BUILD_DIR=${CMAKE_BINARY_DIR}")
+  set(T_ENV "FSW_SOURCE_ROOT=${CMAKE_SOURCE_DIR};FSW_BUILD_DIR=${CMAKE_BINARY_DIR}")
+  if(FSW_SANITIZE MATCHES "thread")
+    # Documented suppressions for uninstrumented libraries only (cmake/sanitizers/tsan.supp).
+    list(APPEND T_ENV "TSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/cmake/sanitizers/tsan.supp:second_deadlock_stack=1:halt_on_error=1")
+  endif()
+  set_tests_properties(${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT} ENVIRONMENT "${T_ENV}")
   if(T_LABELS)
     set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}")
   endif()
