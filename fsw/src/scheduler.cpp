@@ -5,6 +5,7 @@
 #include <pthread.h>
 #include <sched.h>
 #include <sys/prctl.h>
+#include <time.h>
 #include <cstdio>
 #include <cstring>
 #include <string_view>
@@ -267,9 +268,23 @@ bool Scheduler::add_worker(Worker* w) {
   return true;
 }
 
+namespace {
+// CPU time this thread has used, in ns (0 if the clock cannot be read).
+std::uint64_t thread_cpu_ns() {
+  timespec ts{};
+  if (::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0) return 0;
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(ts.tv_nsec);
+}
+}  // namespace
+
 void Scheduler::run_entry(std::size_t e, std::uint64_t now_us) {
   App* app = bound_[e];
   if (app == nullptr) return;
+  const bool check = !clock_.is_lockstep() || opt_.lockstep_check_budgets;
+  // The budget is wall time (the slot's deadline); the thread's CPU time is read as well so an
+  // overrun report says whether the app worked that long or was preempted (on a loaded
+  // machine without --rt-priority another process can hold the core for a whole time slice).
+  const std::uint64_t c0 = check ? thread_cpu_ns() : 0;
   const std::uint64_t t0 = RealClock::monotonic_ns();
   // Apps must not throw; this is the last line of defence so one faulty app cannot take the
   // schedule down. Zero-cost when nothing is thrown.
@@ -286,15 +301,19 @@ void Scheduler::run_entry(std::size_t e, std::uint64_t now_us) {
   AppRunStats& s = app_stats_[e];
   ++s.runs;
   s.last_time_us = static_cast<std::uint32_t>(dt_us);
-  const bool check = !clock_.is_lockstep() || opt_.lockstep_check_budgets;
   if (!check) return;
   if (dt_us > s.max_time_us) s.max_time_us = static_cast<std::uint32_t>(dt_us);
   if (dt_us > table_.entries[e].budget_us) {
     ++s.overruns;
     ++overruns_;
     if (events_) {
-      events_->send("SCHED", kEvtSchedOverrun, EventType::kError, "overrun: %s ran %llu us, budget %u us",
-                    table_.entries[e].app, static_cast<unsigned long long>(dt_us), table_.entries[e].budget_us);
+      const std::uint64_t c1 = thread_cpu_ns();
+      const std::uint64_t cpu_us = (c0 != 0 && c1 >= c0) ? (c1 - c0) / 1000u : 0;
+      const bool preempted = cpu_us <= table_.entries[e].budget_us;
+      events_->send("SCHED", kEvtSchedOverrun, EventType::kError, "overrun: %s ran %llu us (CPU %llu us%s), budget %u us",
+                    table_.entries[e].app, static_cast<unsigned long long>(dt_us),
+                    static_cast<unsigned long long>(cpu_us), preempted ? ": preempted, not working" : "",
+                    table_.entries[e].budget_us);
     }
   }
 }

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "fsw/app.hpp"
 #include "fsw/clock.hpp"
 #include "fsw/event.hpp"
@@ -244,6 +246,13 @@ void burn_budget(std::uint64_t) {
   while (fsw::RealClock::monotonic_ns() - t0 < 2000000) {
   }
 }
+// Over the budget in wall time without using the CPU, as a preempted app looks.
+void sleep_past_budget(std::uint64_t) {
+  const std::uint64_t t0 = fsw::RealClock::monotonic_ns();
+  while (fsw::RealClock::monotonic_ns() - t0 < 2000000) {
+    (void)::usleep(500);
+  }
+}
 }  // namespace
 
 namespace {
@@ -297,6 +306,7 @@ TEST(Scheduler, OverrunDetectedCountedAndEvented) {
   CHECK_TRUE(s.app_stats(1).max_time_us >= 2000);
   CHECK_EQUAL(1u, cap->count_id(fsw::kEvtSchedOverrun));
   STRCMP_CONTAINS("slow", cap->last()->text);
+  CHECK_FALSE(std::strstr(cap->last()->text, "preempted") != nullptr);  // it worked 2 ms
   fsw::SchedHkPacket hk;
   std::memset(&hk, 0, sizeof hk);
   s.fill_hk(hk);
@@ -304,6 +314,24 @@ TEST(Scheduler, OverrunDetectedCountedAndEvented) {
   CHECK_EQUAL(1u, hk.app_overruns[1]);
   CHECK_EQUAL(10u, hk.minor_cycles);
   CHECK_EQUAL(500u, hk.app_budget_us[1]);
+}
+
+// The overrun event tells a slot that ran long because the thread did not get the CPU from
+// one that worked past its budget: the CPU time the app used is in the text.
+TEST(Scheduler, OverrunWithoutCpuWorkIsReportedAsPreempted) {
+  fsw::LockstepClock clock;
+  fsw::SchedulerOptions opt;
+  opt.lockstep_check_budgets = true;
+  fsw::Scheduler s(*table, clock, ev, opt);
+  LogApp fast("fast", log), slow("slow", log);
+  s.bind(&fast);
+  s.bind(&slow);
+  slow.hook = sleep_past_budget;
+  s.run_lockstep(50000);
+  CHECK_EQUAL(1u, s.app_stats(1).overruns);  // the deadline was still missed
+  CHECK_EQUAL(1u, cap->count_id(fsw::kEvtSchedOverrun));
+  STRCMP_CONTAINS("slow ran", cap->last()->text);
+  STRCMP_CONTAINS(": preempted, not working), budget 500 us", cap->last()->text);
 }
 
 TEST(Scheduler, LockstepIgnoresWallTimeByDefault) {
