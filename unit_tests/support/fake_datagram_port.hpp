@@ -25,9 +25,10 @@ class FakeDatagramPort final : public fsw::dev::DatagramPort {
       return fsw::dev::DevStatus::kError;
     }
     open_ = true;
+    requested_ = bind_to;
     bound_ = bind_to;
     shared_ = shared;
-    if (bound_.port == 0) bound_.port = 40000;
+    if (bound_.port == 0) bound_.port = 40000;  // "any free port"
     return fsw::dev::DevStatus::kOk;
   }
   void close() override { open_ = false; }
@@ -79,7 +80,7 @@ class FakeDatagramPort final : public fsw::dev::DatagramPort {
   void deliver(const std::vector<std::uint8_t>& datagram) { queue_.push_back(datagram); }
   void set_queue_drops(std::uint32_t total) { drops_ = total; }
   std::size_t queued() const { return queue_.size(); }
-  const fsw::dev::DatagramAddress& bound() const { return bound_; }
+  const fsw::dev::DatagramAddress& requested() const { return requested_; }  // what open() asked for
   bool shared() const { return shared_; }
 
   bool refuse_open = false;
@@ -94,6 +95,7 @@ class FakeDatagramPort final : public fsw::dev::DatagramPort {
   bool shared_ = false;
   int last_error_ = 0;
   std::uint32_t drops_ = 0;
+  fsw::dev::DatagramAddress requested_{};
   fsw::dev::DatagramAddress bound_{};
   fsw::dev::DatagramCounters counters_{};
   std::deque<std::vector<std::uint8_t>> queue_;

@@ -18,6 +18,7 @@
 #include <fsw/table.hpp>
 #include <plat/udp_socket.hpp>
 
+#include "fake_datagram_port.hpp"
 #include "to_app.hpp"
 #include "wait_until.hpp"
 
@@ -47,7 +48,7 @@ struct Rig {
   plat::UdpDatagramPort link;  // the real downlink, as platform/linux wires it
   std::string table;
 
-  Rig() {
+  explicit Rig(fsw::dev::DatagramPort* downlink = nullptr) {
     fsw::EventConfig ec;
     scope.reset();
     ec.console = false;
@@ -57,7 +58,7 @@ struct Rig {
     ctx.events = events.get();
     ctx.clock = &clock;
     ctx.dict = dict.get();
-    ctx.devices.telemetry_downlink = &link;
+    ctx.devices.telemetry_downlink = downlink != nullptr ? downlink : &link;
     fsw::EventService::describe(*dict);
     app.register_messages(*dict);
     fsw::MessageDesc d;
@@ -288,4 +289,30 @@ TEST(ToApp, GroundTableIsTakenAtTheCycleStartAndOneItCannotApplyIsRefused) {
   CHECK_FALSE(t->pending());
   std::remove(good.c_str());
   std::remove(bad.c_str());
+}
+
+// to reaches the network only through its downlink device: every admitted packet is one
+// datagram to the table's ground address, and a send the device refuses is counted.
+TEST(ToApp, PacketsGoThroughTheDownlinkDeviceToTheGroundAddress) {
+  test_support::FakeDatagramPort fake;
+  Rig rig(&fake);
+  CHECK_TRUE(fake.is_open());
+  CHECK_EQUAL(0, fake.requested().port);  // any free source port
+  rig.step_ms(20);
+  fake.sent_datagrams.clear();
+  rig.publish(kFakeFastMid, 7);
+  rig.step_ms(200);
+  std::size_t fast = 0;
+  for (const auto& d : fake.sent_datagrams) {
+    CHECK_EQUAL(0x7F000001u, d.to.ipv4);
+    CHECK_EQUAL(rig.ground.local_port(), d.to.port);
+    if (fsw::get_msg_id(d.bytes.data()) == kFakeFastMid) ++fast;
+  }
+  CHECK_EQUAL(1u, fast);
+  const std::uint32_t errors_before = rig.app.last_hk().send_errors;
+  fake.refuse_send = true;
+  rig.publish(kFakeFastMid, 8);
+  rig.step_ms(200);
+  rig.step_ms(1000);  // housekeeping
+  CHECK_TRUE(rig.app.last_hk().send_errors > errors_before);
 }
