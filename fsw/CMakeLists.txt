@@ -62,6 +62,7 @@ fsw_add_fuzzer(NAME gnd_tlm_fuzzer
 if(NOT FSW_FLIGHT)
   fsw_add_fuzzer(NAME scenario_fuzzer
     SOURCES fuzz/fuzz_scenario.cpp ${CMAKE_SOURCE_DIR}/platform/sim/scenario.cpp
-    LIBS PkgConfig::TOMLPP
+            ${CMAKE_SOURCE_DIR}/platform/sim/scenario_load.cpp ${CMAKE_SOURCE_DIR}/platform/sim/scenario_schema.cpp
+    LIBS fsw_core PkgConfig::TOMLPP
     INCLUDES ${CMAKE_SOURCE_DIR}/platform/sim)
 endif()
