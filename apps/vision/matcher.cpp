@@ -179,7 +179,7 @@ int Matcher::match(const Feature* fa, int na, const Feature* fb, int nb, float r
   for (int i = 0; i < na && n < capacity; ++i) {
     const int j = best_a_idx_[i];
     if (j < 0 || best_a_[i] > p_.max_hamming) continue;
-    if (second_a_[i] < kBig && static_cast<float>(best_a_[i]) > p_.ratio * static_cast<float>(second_a_[i])) continue;
+    if (second_a_[i] < kBig && static_cast<float>(best_a_[i]) > static_cast<float>(p_.ratio) * static_cast<float>(second_a_[i])) continue;
     if (p_.mutual && best_b_idx_[j] != i) continue;
     out[n++] = Match{i, j, best_a_[i]};
   }

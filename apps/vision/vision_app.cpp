@@ -116,12 +116,12 @@ void VisionTask::fill_waypoint(const VisionResult& r, std::uint64_t now_us) {
 }
 
 void VisionTask::emit_diag(const cv::Mat& gray, std::uint64_t now_us, fsw::WorkerOutput& out) {
-  const std::int64_t period = params_.diag_period_frames;
+  const std::int64_t period = params_.diag.period_frames;
   if (jpeg_sent_ >= jpeg_len_ && period > 0 && processed % static_cast<std::uint32_t>(period) == 0) {
     // Encoding allocates inside OpenCV: worker thread only, at the low diagnostic rate.
     try {
       if (pipe_.draw_diagnostic_gray(gray, diag_img_)) {
-        const std::vector<int> q = {cv::IMWRITE_JPEG_QUALITY, static_cast<int>(params_.diag_jpeg_quality)};
+        const std::vector<int> q = {cv::IMWRITE_JPEG_QUALITY, static_cast<int>(params_.diag.jpeg_quality)};
         if (cv::imencode(".jpg", diag_img_, jpeg_, q) && jpeg_.size() <= 64 * kDiagSegmentBytes) {
           jpeg_len_ = jpeg_.size();
           jpeg_sent_ = 0;
@@ -191,28 +191,45 @@ void VisionTask::run(const void* input, std::size_t len, std::uint64_t now_us, f
 }
 
 // ------------------------------------------------------------------ app shell
-VisionApp::VisionApp() : fsw::App("vision"), table_(kTableSchema), camera_table_(camera::kTableSchema) {}
+VisionApp::VisionApp() : ParamApp("vision", {kTableSchema, kCmdMid, "VIS_CMD"}), camera_table_(camera::kTableSchema) {}
 
 void VisionApp::register_tables(fsw::TableCatalog& cat) const { (void)cat.add(&kTableSchema); }
 void VisionApp::register_messages(fsw::MessageDictionary& dict) const { vision::register_messages(dict); }
 
-bool VisionApp::load_params(AppParams& out) {
-  if (!params_from_table(table_.active(), out)) return false;
+AppParams VisionApp::with_camera(const AppParams& p) const {
+  AppParams full = p;
+  full.pipeline.camera = camera_;
+  full.camera_rate_hz = camera_rate_hz_;
+  return full;
+}
+
+bool VisionApp::load_camera(fsw::AppContext& ctx) {
+  char path[160];
+  if (!table_path(camera::kTableSchema.file, path, sizeof path) ||
+      camera_table_.load(path, ctx.events, name()) != fsw::TableStatus::kOk || !camera_table_.activate())
+    return false;
   camera::Params c;
   if (!camera::params_from_table(camera_table_.active(), c)) return false;
-  CameraModel& m = out.pipeline.camera;
-  m.width = static_cast<int>(c.width);
-  m.height = static_cast<int>(c.height);
-  m.fx = c.fx; m.fy = c.fy; m.cx = c.cx; m.cy = c.cy; m.k1 = c.k1; m.k2 = c.k2;
-  for (int i = 0; i < 9; ++i) m.r_cb[i] = c.r_cb[i];
-  for (int i = 0; i < 3; ++i) m.t_cb_m[i] = c.lever_arm_m[i];
-  out.camera_rate_hz = c.rate_hz;
-  char why[128];
-  if (!rate_valid(out, why, sizeof why)) {
-    event(kEvtRate, fsw::EventType::kError, "vision table refused: %s", why);
-    return false;
-  }
+  camera_.width = static_cast<int>(c.width);
+  camera_.height = static_cast<int>(c.height);
+  camera_.fx = c.fx; camera_.fy = c.fy; camera_.cx = c.cx; camera_.cy = c.cy; camera_.k1 = c.k1; camera_.k2 = c.k2;
+  for (int i = 0; i < 9; ++i) camera_.r_cb[i] = c.r_cb[i];
+  for (int i = 0; i < 3; ++i) camera_.t_cb_m[i] = c.lever_arm_m[i];
+  camera_rate_hz_ = c.rate_hz;
   return true;
+}
+
+bool VisionApp::params_valid(const AppParams& p, char* why, std::size_t cap) const {
+  // At init the camera table is not read yet: start() checks the start-up table's rate.
+  return camera_rate_hz_ <= 0 || rate_valid(with_camera(p), why, cap);
+}
+
+void VisionApp::apply_params(const AppParams& p, const AppParams* previous) {
+  set_hk_every_cycles(static_cast<std::uint32_t>(p.hk_divisor));
+  if (previous == nullptr) return;  // start-up: start() configures the worker and the rate
+  const AppParams full = with_camera(p);
+  task_.request(full);
+  apply_rate(full);
 }
 
 void VisionApp::apply_rate(const AppParams& p) {
@@ -248,22 +265,16 @@ void VisionApp::send_demand() {
   if (ctx_->sb->publish(&c, sizeof c) == fsw::SbStatus::kOk) demand_dirty_ = false;
 }
 
-fsw::Status VisionApp::init(fsw::AppContext& ctx) {
-  set_command_mid(kCmdMid);
-  if (ctx.sb->create_pipe("VIS_CMD", 8, cmd_pipe_) != fsw::SbStatus::kOk) return fsw::Status::kError;
-  if (ctx.sb->subscribe(cmd_pipe_, kCmdMid, 8) != fsw::SbStatus::kOk) return fsw::Status::kError;
+fsw::Status VisionApp::start(fsw::AppContext& ctx) {
   if (ctx.sb->create_pipe("VIS_FRAME", 1, frame_pipe_) != fsw::SbStatus::kOk) return fsw::Status::kError;
   if (ctx.sb->subscribe_latest(frame_pipe_, camera::kFrameMid) != fsw::SbStatus::kOk) return fsw::Status::kError;
-  char path[160];
-  if (!table_path(kTableSchema.file, path, sizeof path) || table_.load(path, ctx.events, name()) != fsw::TableStatus::kOk)
+  if (!load_camera(ctx)) return fsw::Status::kError;
+  const AppParams p = with_camera(params());
+  char why[128];
+  if (!rate_valid(p, why, sizeof why)) {
+    event(kEvtRate, fsw::EventType::kError, "vision table refused: %s", why);
     return fsw::Status::kError;
-  if (!table_path(camera::kTableSchema.file, path, sizeof path) ||
-      camera_table_.load(path, ctx.events, name()) != fsw::TableStatus::kOk)
-    return fsw::Status::kError;
-  (void)table_.activate();
-  (void)camera_table_.activate();
-  AppParams p;
-  if (!load_params(p)) return fsw::Status::kError;
+  }
   if (ctx.frames == nullptr || ctx.workers == nullptr) {
     event(kEvtPipelineInit, fsw::EventType::kError, "no frame pool or worker host: vision cannot run");
     return fsw::Status::kError;
@@ -277,31 +288,18 @@ fsw::Status VisionApp::init(fsw::AppContext& ctx) {
     event(kEvtPipelineInit, fsw::EventType::kError, "pipeline init failed (parameters)");
     return fsw::Status::kError;
   }
-  hk_divisor_ = p.hk_divisor;
   apply_rate(p);
   worker_ = ctx.workers->create_worker(task_, fsw::WorkerConfig{"vision", static_cast<std::uint64_t>(p.worker_latency_us)});
   if (worker_ == nullptr) return fsw::Status::kError;
   event(kEvtInit, fsw::EventType::kInfo, "initialized: %s, %d features, fx %.1f, %.1f Hz of %.1f Hz frames, table crc 0x%08X",
         p.mode == Mode::kIngress ? "ingress" : "landing", p.pipeline.detector.max_features, p.pipeline.camera.fx,
-        p.process_rate_hz, p.camera_rate_hz, table_.crc());
+        p.process_rate_hz, p.camera_rate_hz, table().crc());
   return fsw::Status::kOk;
 }
 
-void VisionApp::cycle(std::uint64_t now_us) {
-  if (table_.activate()) {
-    AppParams p;
-    if (load_params(p)) {
-      task_.request(p);
-      hk_divisor_ = p.hk_divisor;
-      apply_rate(p);
-      event(kEvtTableActivated, fsw::EventType::kInfo, "table activated, crc 0x%08X, %.1f Hz", table_.crc(),
-            p.process_rate_hz);
-    }
-  }
-  process_commands(cmd_pipe_);
+void VisionApp::step(std::uint64_t) {
   take_frame();
   send_demand();
-  if (++cycles_ % static_cast<std::uint32_t>(std::max<std::int64_t>(1, hk_divisor_)) == 0) publish_hk(now_us);
 }
 
 void VisionApp::take_frame() {
@@ -336,7 +334,7 @@ void VisionApp::take_frame() {
 void VisionApp::publish_hk(std::uint64_t now_us) {
   fsw::init_tlm(hk_, kHkMid);
   fsw::set_timestamp_us(&hk_, now_us);
-  fill_hk_common(hk_.common, table_.crc());
+  fill_hk_common(hk_.common, table().crc());
   hk_.frames_processed = task_.processed;
   hk_.waypoints_valid = task_.valid;
   hk_.frames_skipped = task_.skipped;
@@ -391,7 +389,9 @@ bool VisionApp::handle_command(std::uint8_t fc, const void* packet, std::size_t 
     std::memcpy(&c, packet, sizeof c);
     c.file[sizeof c.file - 1] = '\0';
     char path[160];
-    if (!table_path(c.file, path, sizeof path) || table_.load(path, ctx_->events, name()) != fsw::TableStatus::kOk) {
+    // Validated into the pending buffer; the base takes it at the next cycle (kAnyCycle).
+    if (!table_path(c.file, path, sizeof path) ||
+        mutable_table().load(path, ctx_->events, name()) != fsw::TableStatus::kOk) {
       event(kEvtTableLoadFailed, fsw::EventType::kError, "table %s rejected", c.file);
       return false;
     }

@@ -3,6 +3,15 @@
 // VisionTask::run() executes the pipeline there and publishes VISION.WAYPOINT (every
 // processed frame, valid or with its reject reason) and, at a low rate, VISION.DIAG
 // segments of an annotated JPEG. A slow pipeline only makes the worker skip frames.
+//
+// Table activation (fsw::StandardApp, kAnyCycle): a validated ground vision table is taken at
+// the start of the next cycle and reaches the worker at the start of its next run (the
+// pipeline is re-initialised there). Start-up only (a ground table that changes one is
+// refused): detector.kind, detector.num_scales, detector.max_features and tracker.history,
+// which size the buffers the pipeline takes at init, and worker_latency_us, with which the
+// worker is created. A table whose process_rate_hz exceeds the camera's rate is refused.
+// The camera model and rate come from tables/camera.toml, read once in start() and never
+// again (camera's schema makes the model start-up only for that reason).
 #pragma once
 
 #include <atomic>
@@ -10,8 +19,8 @@
 #include <mutex>
 #include <vector>
 
-#include "fsw/app.hpp"
 #include "fsw/frame_pool.hpp"
+#include "fsw/standard_app.hpp"
 #include "fsw/table.hpp"
 #include "fsw/worker.hpp"
 #include "../camera/camera_logic.hpp"
@@ -23,7 +32,6 @@ namespace vision {
 
 enum EventId : std::uint16_t {
   kEvtInit = 10,
-  kEvtTableActivated = 11,
   kEvtTableLoadFailed = 12,
   kEvtPipelineInit = 13,
   kEvtMode = 14,
@@ -81,13 +89,11 @@ class VisionTask final : public fsw::WorkerTask {
   bool debug_ = false;
 };
 
-class VisionApp final : public fsw::App {
+class VisionApp final : public fsw::ParamApp<AppParams> {
  public:
   VisionApp();
   void register_messages(fsw::MessageDictionary& dict) const override;
   void register_tables(fsw::TableCatalog& cat) const override;
-  fsw::Status init(fsw::AppContext& ctx) override;
-  void cycle(std::uint64_t now_us) override;
   const VisionTask& task() const { return task_; }
 
  protected:
@@ -99,22 +105,28 @@ class VisionApp final : public fsw::App {
   }
 
  private:
-  bool load_params(AppParams& out);
+  bool params_valid(const AppParams& p, char* why, std::size_t cap) const override;
+  void apply_params(const AppParams& p, const AppParams* previous) override;
+  fsw::Status start(fsw::AppContext& ctx) override;
+  void step(std::uint64_t now_us) override;
+  void publish_hk(std::uint64_t now_us) override;
+
+  // The table's parameters with the camera part (model, rate) read from camera.toml at start.
+  AppParams with_camera(const AppParams& p) const;
+  bool load_camera(fsw::AppContext& ctx);
   // Rate gate and camera demand from the active parameters.
   void apply_rate(const AppParams& p);
   void take_frame();
   void set_active(bool active);
   void send_demand();
-  void publish_hk(std::uint64_t now_us);
 
-  fsw::Table table_;
   fsw::Table camera_table_;
+  CameraModel camera_;
+  double camera_rate_hz_ = 0;  // 0 until start() has read camera.toml
   VisionTask task_;
   fsw::Worker* worker_ = nullptr;
-  fsw::PipeId cmd_pipe_ = fsw::kInvalidPipe, frame_pipe_ = fsw::kInvalidPipe;
+  fsw::PipeId frame_pipe_ = fsw::kInvalidPipe;
   std::uint32_t last_seq_ = 0;
-  std::uint32_t cycles_ = 0;
-  std::int64_t hk_divisor_ = 30;
   // Frame rate: the camera makes 30 Hz; vision takes a frame every process period.
   camera::RateGate gate_;
   std::uint32_t period_us_ = 0;

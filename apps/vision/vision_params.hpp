@@ -1,85 +1,175 @@
-// Parameters of the vision pipeline. The table loader (vision_table.cpp) fills these from
-// tables/vision.toml and validates them; the logic classes take them by value at start-up.
+// Parameters of the vision pipeline (tables/vision.toml): declared once, here.
+//
+// The vision table is sectioned ([detector], [matcher], ...; keys "detector.num_scales"), so
+// its rows carry the section as their first argument; otherwise they are the rows of
+// fsw/params.hpp:
+//   F(sec, name, unit, min, max, default, flags, description)           double
+//   I(sec, name, type, unit, min, max, default, flags, description)     integer of `type`
+//   B(sec, name, default, flags, description)                            bool
+//   E(sec, name, EnumType, kDefault, "default", flags, description)     a name in the table
+//       (string, 1..15 characters), an EnumType member in the struct; vision_table.cpp maps
+//       the names (the schema's names_known rule lists them)
+// A section `sec` gives the key prefix (VISION_KEY_<sec>) and where the member lives in
+// vision::AppParams (VISION_PATH_<sec>); `pipeline` and `top` are unprefixed keys. The macros
+// below turn a list into the logic's structs (VISION_FIELDS), the schema rows
+// (VISION_DESCS) and the reader (VISION_READ), by way of the fsw/params.hpp macros, so the
+// compiler checks every default against its range as it does for the other apps.
+//
+// The row order is the table's order: the order of Table::dump() and so of the CRC in
+// VISION.HK. Append new keys; do not reorder old ones.
 #pragma once
 
 #include <cstdint>
+
+#include "fsw/params.hpp"
 
 namespace vision {
 
 enum class DetectorKind : std::uint8_t { kCenSurE = 0, kOrb = 1, kFast = 2 };
 enum class DescriptorKind : std::uint8_t { kRingBinary = 0, kOrb = 1 };
 
+// Start-up only: sizes the feature, track and match buffers (and picks the detector object)
+// that the pipeline allocates once at init.
+constexpr unsigned kSizesBuffers = fsw::kStartupOnly;
+
+#define VISION_PIPELINE_PARAMS(F, I, B, E)                                                               \
+  B(pipeline, refine_correspondences, true, fsw::kTunable, "LK patch re-alignment under each plane's homography")
+
+#define VISION_DETECTOR_PARAMS(F, I, B, E)                                                               \
+  E(detector, kind, DetectorKind, kCenSurE, "censure", kSizesBuffers,                                     \
+    "censure | orb | fast (benchmark decides: censure); orb also selects the ORB descriptor")            \
+  I(detector, num_scales, int, "", 2, 6, 4, kSizesBuffers, "centre-surround scales n = 1..N")             \
+  F(detector, response_threshold, "grey", 0.5, 100, 6.0, fsw::kTunable, "minimum |centre - surround| mean") \
+  F(detector, harris_ratio_max, "", 1.5, 100, 10.0, fsw::kTunable,                                        \
+    "edge suppression: eigenvalue ratio limit (reject if tr^2/det >= (r+1)^2/r)")                         \
+  I(detector, max_features, int, "", 16, 2000, 600, kSizesBuffers, "features kept per frame (strongest after bucketing)") \
+  I(detector, bucket_cols, int, "", 1, 32, 8, fsw::kTunable, "bucketing grid columns (spreads features over the image)") \
+  I(detector, bucket_rows, int, "", 1, 32, 6, fsw::kTunable, "bucketing grid rows")                       \
+  I(detector, border_px, int, "px", 0, 64, 24, fsw::kTunable, "no features this close to the edge")
+
+#define VISION_MATCHER_PARAMS(F, I, B, E)                                                                \
+  I(matcher, max_hamming, int, "bits", 1, 256, 60, fsw::kTunable, "largest descriptor distance accepted (of 256)") \
+  F(matcher, ratio, "", 0.3, 1.0, 0.8, fsw::kTunable,                                                     \
+    "best / second-best distance ratio (compared in single precision)")                                  \
+  B(matcher, mutual, true, fsw::kTunable, "cross-check matches")                                          \
+  F(matcher, track_radius_px, "px", 2, 400, 144.0, fsw::kTunable,                                         \
+    "frame-to-frame search radius around the pose-predicted position (covers platform parallax and "     \
+    "pose noise left after the prediction)")                                                             \
+  I(matcher, max_scale_diff, int, "", 0, 5, 1, fsw::kTunable, "scale levels a match may jump")            \
+  B(matcher, predict_motion, true, fsw::kTunable,                                                         \
+    "track around the pose-predicted position (floor homography down, rotation forward)")
+
+#define VISION_RANSAC_PARAMS(F, I, B, E)                                                                 \
+  F(ransac, threshold_px, "px", 0.1, 20, 1.5, fsw::kTunable, "reprojection threshold")                    \
+  I(ransac, max_iterations, int, "", 10, 10000, 400, fsw::kTunable, "iteration cap")                      \
+  F(ransac, confidence, "", 0.5, 0.99999, 0.999, fsw::kTunable, "adaptive stop confidence")               \
+  I(ransac, refine_rounds, int, "", 0, 10, 3, fsw::kTunable, "inlier re-selection + least squares rounds") \
+  I(ransac, seed, std::uint32_t, "", 1, 2147483647, 12345, fsw::kTunable, "RNG seed (reproducible)")
+
+#define VISION_TRACKER_PARAMS(F, I, B, E)                                                                \
+  I(tracker, min_tracked, int, "", 8, 2000, 60, fsw::kTunable,                                            \
+    "continuous tracks the reference frame needs (the oldest frame with this many is taken)")            \
+  I(tracker, history, int, "frames", 1, 120, 20, kSizesBuffers, "frames kept for reference selection")    \
+  F(tracker, min_baseline_m, "m", 0.005, 5, 0.12, fsw::kTunable, "camera travel needed for a pair")       \
+  F(tracker, max_baseline_m, "m", 0.0, 5, 0.3, fsw::kTunable,                                             \
+    "landing: reference at most this far back (0 = oldest with min_tracked tracks); a top that entered " \
+    "the view after an older reference has no tracks to it")
+
+#define VISION_LANDING_PARAMS(F, I, B, E)                                                                \
+  I(landing, min_matches, int, "", 8, 2000, 40, fsw::kTunable, "fewer matches: too_few_matches")          \
+  I(landing, min_floor_inliers, int, "", 8, 2000, 30, fsw::kTunable, "dominant-plane support")            \
+  I(landing, min_platform_inliers, int, "", 4, 2000, 12, fsw::kTunable, "second-plane support = platform") \
+  F(landing, min_floor_inlier_ratio, "", 0.0, 1.0, 0.25, fsw::kTunable, "dominant-plane inliers / matches") \
+  B(landing, align_homographies, true, fsw::kTunable, "align both planes to one motion")                  \
+  F(landing, min_edge_margin_px, "px", 0, 200, 4.0, fsw::kTunable,                                        \
+    "platform features closer than this to the image border (inside detector.border_px): platform_at_edge") \
+  B(landing, aim_box_centre, true, fsw::kTunable, "aim at the features' box centre (else centroid)")      \
+  B(landing, parallel_platform, true, fsw::kTunable, "platform top parallel to the floor")                \
+  F(landing, max_rotation_disagreement_rad, "rad", 0.001, 1.0, 0.15, fsw::kTunable,                       \
+    "decomposition vs pose-source rotation")                                                             \
+  F(landing, max_normal_angle_rad, "rad", 0.01, 1.5, 0.35, fsw::kTunable, "platform vs floor normal")
+
+#define VISION_INGRESS_PARAMS(F, I, B, E)                                                                \
+  I(ingress, min_opening_outliers, int, "", 1, 1000, 16, fsw::kTunable, "outliers an opening block needs") \
+  I(ingress, max_inliers_in_opening, int, "", 0, 100, 2, fsw::kTunable, "wall inliers tolerated in the block") \
+  I(ingress, cell_px, int, "px", 4, 64, 16, fsw::kTunable, "inlier/outlier histogram cell side")          \
+  F(ingress, min_edge_step_dn, "DN", 0.5, 255, 6.0, fsw::kTunable, "mean intensity step an opening edge snap needs") \
+  F(ingress, min_opening_frac, "", 0.0, 1.0, 0.06, fsw::kTunable, "smallest block side / image size")     \
+  B(ingress, require_closed_box, true, fsw::kTunable,                                                     \
+    "wall inliers on the opening sides (one may be a depth step instead), box off the border")           \
+  F(ingress, max_axial_baseline_ratio, "", 0.0, 10.0, 0.5, fsw::kTunable,                                 \
+    "reference frame: baseline along / across the optical axis at most (only the baseline across the "   \
+    "axis separates wall and room)")                                                                     \
+  F(ingress, retry_baseline_m, "m", 0.0, 5, 0.2, fsw::kTunable,                                           \
+    "no opening against the oldest reference: solve again against the oldest within this baseline (0 = off)")
+
+// Key prefix and member path of each section (see the top of this file).
+#define VISION_KEY_top(name) name
+#define VISION_KEY_pipeline(name) name
+#define VISION_KEY_detector(name) detector.name
+#define VISION_KEY_matcher(name) matcher.name
+#define VISION_KEY_ransac(name) ransac.name
+#define VISION_KEY_tracker(name) tracker.name
+#define VISION_KEY_landing(name) landing.name
+#define VISION_KEY_ingress(name) ingress.name
+#define VISION_KEY_diag(name) diag.name
+#define VISION_PATH_top
+#define VISION_PATH_pipeline pipeline.
+#define VISION_PATH_detector pipeline.detector.
+#define VISION_PATH_matcher pipeline.matcher.
+#define VISION_PATH_ransac pipeline.ransac.
+#define VISION_PATH_tracker pipeline.tracker.
+#define VISION_PATH_landing pipeline.landing.
+#define VISION_PATH_ingress pipeline.ingress.
+#define VISION_PATH_diag diag.
+
+#define VISION_CALL(macro, args) macro args
+#define VISION_STR2(...) #__VA_ARGS__
+#define VISION_STR(...) VISION_STR2(__VA_ARGS__)
+
+// ---- struct members ----
+#define VISION_PF_F(sec, name, ...) FSW_PF_F(name, __VA_ARGS__)
+#define VISION_PF_I(sec, name, ...) FSW_PF_I(name, __VA_ARGS__)
+#define VISION_PF_B(sec, name, ...) FSW_PF_B(name, __VA_ARGS__)
+#define VISION_PF_E(sec, name, type, def, def_name, flags, desc) type name = type::def;
+#define VISION_FIELDS(LIST) LIST(VISION_PF_F, VISION_PF_I, VISION_PF_B, VISION_PF_E)
+
+// ---- schema rows (the key is the section's prefix + name) ----
+#define VISION_PD_F(sec, name, ...) VISION_CALL(FSW_PD_F, (VISION_KEY_##sec(name), __VA_ARGS__))
+#define VISION_PD_I(sec, name, ...) VISION_CALL(FSW_PD_I, (VISION_KEY_##sec(name), __VA_ARGS__))
+#define VISION_PD_B(sec, name, ...) VISION_CALL(FSW_PD_B, (VISION_KEY_##sec(name), __VA_ARGS__))
+#define VISION_PD_E(sec, name, type, def, def_name, flags, desc) \
+  VISION_CALL(FSW_PD_S, (VISION_KEY_##sec(name), 1, 15, def_name, flags, desc))
+#define VISION_DESCS(LIST) LIST(VISION_PD_F, VISION_PD_I, VISION_PD_B, VISION_PD_E)
+
+// ---- reader: `ok`, `t` (the image) and `out` (vision::AppParams) in scope ----
+#define VISION_PR_ONE(sec, name, ...) \
+  ok = ::fsw::param_read(t, VISION_STR(VISION_KEY_##sec(name)), out.VISION_PATH_##sec name) && ok;
+#define VISION_PR_E(sec, name, ...) \
+  ok = ::vision::read_name(t, VISION_STR(VISION_KEY_##sec(name)), out.VISION_PATH_##sec name) && ok;
+#define VISION_READ(LIST) LIST(VISION_PR_ONE, VISION_PR_ONE, VISION_PR_ONE, VISION_PR_E)
+
 struct DetectorParams {
-  DetectorKind kind = DetectorKind::kCenSurE;
-  int num_scales = 4;               // centre-surround box scales n = 1..num_scales
-  float response_threshold = 6.0f;  // |inner mean - surround mean|, grey levels
-  float harris_ratio_max = 10.0f;   // line suppression: reject if tr^2/det >= (r+1)^2/r
-  int max_features = 600;           // strongest kept after spatial bucketing
-  int bucket_cols = 8;              // bucketing grid: spreads features over the image
-  int bucket_rows = 6;
-  int border_px = 24;               // no features this close to the image edge
+  VISION_FIELDS(VISION_DETECTOR_PARAMS)
 };
-
 struct MatcherParams {
-  int max_hamming = 60;             // of 256 bits
-  float ratio = 0.8f;               // best / second-best distance
-  bool mutual = true;               // cross-check
-  float track_radius_px = 48.0f;    // frame-to-frame search radius (tracking)
-  int max_scale_diff = 1;           // scale levels a match may jump
-  bool predict_motion = false;      // search around where the pose predicts a feature moved (flight table: true)
+  VISION_FIELDS(VISION_MATCHER_PARAMS)
 };
-
 struct RansacParams {
-  double threshold_px = 1.5;        // reprojection threshold
-  int max_iterations = 400;
-  double confidence = 0.999;
-  int refine_rounds = 3;            // inlier re-selection + least-squares rounds
-  std::uint32_t seed = 12345u;
+  VISION_FIELDS(VISION_RANSAC_PARAMS)
 };
-
 struct TrackerParams {
-  int min_tracked = 60;             // reference frame: oldest with >= this many continuous tracks
-  int history = 20;                 // frames kept for reference selection
-  double min_baseline_m = 0.05;     // camera-centre separation needed for a usable pair
-  // Landing: the reference is the oldest frame within this separation (0: no cap). Flown fast
-  // over a small top, the oldest frame with min_tracked tracks is 0.4-0.8 m back and shares
-  // only a strip of floor with this frame: a top that entered the view since has no tracks.
-  double max_baseline_m = 0.0;
+  VISION_FIELDS(VISION_TRACKER_PARAMS)
 };
-
 struct LandingParams {
-  int min_matches = 40;             // fewer: kTooFewFeatures
-  int min_floor_inliers = 30;
-  int min_platform_inliers = 12;    // support on the second plane that means "platform"
-  double min_floor_inlier_ratio = 0.25;
-  bool align_homographies = true;   // the paper's accuracy step
-  double min_edge_margin_px = 20;   // platform features this close to the border: reject
-  bool aim_box_centre = true;       // aim at the platform features' box centre (else centroid)
-  bool parallel_platform = true;    // alignment constrains the platform top parallel to the floor
-  double max_rotation_disagreement_rad = 0.15;  // vs pose-source relative rotation
-  double max_normal_angle_rad = 0.35;           // platform normal vs floor normal
+  VISION_FIELDS(VISION_LANDING_PARAMS)
 };
-
 struct IngressParams {
-  int min_opening_outliers = 8;
-  int max_inliers_in_opening = 0;
-  int cell_px = 16;                       // inlier/outlier histogram cell side
-  double min_edge_step_dn = 6.0;          // mean intensity step an edge snap needs
-  double min_opening_frac = 0.06;         // block side, fraction of the image
-  bool require_closed_box = true;         // wall inliers on all four sides, off the border
-  // Forward camera: only the baseline across the optical axis makes wall/room parallax (motion
-  // towards the wall barely separates them near the focus of expansion). A reference frame
-  // needs min_baseline_m across the axis and at most this much along it per metre across.
-  double max_axial_baseline_ratio = 0.5;
-  // m, 0 = off. When the oldest usable reference shows no opening, the frame is solved again
-  // against the oldest younger frame at most this far back. On a straight search line the oldest
-  // reference is the whole history back (0.6 m at 0.3 m/s): the room seen through a 0.5-0.6 m
-  // opening slides ~half the opening's width against it over that baseline, and few room
-  // features stay tracked (5-7 per frame; 16 needed). Refinement's successful frames keep
-  // their long baselines: only frames that found nothing are solved twice.
-  double retry_baseline_m = 0.0;
+  VISION_FIELDS(VISION_INGRESS_PARAMS)
 };
 
+// Not in the vision table: the app fills it from tables/camera.toml at start-up (camera's
+// schema declares the calibration; these initialisers only serve tests and offline tools).
 struct CameraModel {
   double fx = 400, fy = 400, cx = 319.5, cy = 239.5;
   double k1 = 0, k2 = 0;
@@ -91,8 +181,9 @@ struct CameraModel {
 
 struct VisionParams {
   DetectorParams detector;
+  // Derived from detector.kind: orb pairs with the ORB descriptor, the others with the ring.
   DescriptorKind descriptor = DescriptorKind::kRingBinary;
-  bool refine_correspondences = true;  // LK patch re-alignment under each plane's homography
+  VISION_FIELDS(VISION_PIPELINE_PARAMS)
   MatcherParams matcher;
   RansacParams ransac;
   TrackerParams tracker;

@@ -1,6 +1,8 @@
-// Vision table schema (tables/vision.toml) and its typed view (vision::VisionParams).
+// Vision table schema (tables/vision.toml) and its typed view, vision::AppParams: the
+// pipeline's parameters (vision_params.hpp) plus the shell's own keys, declared once here.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include "fsw/table.hpp"
@@ -9,23 +11,41 @@
 
 namespace vision {
 
+#define VISION_MODE_PARAMS(F, I, B, E) \
+  E(top, mode, Mode, kLanding, "landing", fsw::kTunable, "landing | ingress (VISION.SET_MODE changes it in flight)")
+
+#define VISION_DIAG_PARAMS(F, I, B, E)                                                                   \
+  I(diag, period_frames, std::int64_t, "frames", 0, 10000, 30, fsw::kTunable, "diagnostic image every N frames (0 off)") \
+  I(diag, jpeg_quality, std::int64_t, "", 1, 100, 60, fsw::kTunable, "diagnostic JPEG quality")
+
+#define VISION_SHELL_PARAMS(F, I, B, E)                                                                  \
+  I(top, hk_divisor, std::int64_t, "cycles", 1, 1000, 30, fsw::kTunable, "housekeeping every N cycles")   \
+  I(top, worker_latency_us, std::int64_t, "us", 0, 1000000, 30000, fsw::kStartupOnly,                     \
+    "lockstep model of one pipeline run (the worker is created with it at init)")                        \
+  F(top, process_rate_hz, "Hz", 0.5, 120, 10.0, fsw::kTunable,                                            \
+    "frames processed per second (<= camera rate_hz; 30 Hz camera / 10 Hz = every 3rd frame)")           \
+  B(top, allow_idle, true, fsw::kTunable, "VISION.SET_ACTIVE may idle vision (false: always processing)")
+
+struct DiagParams {
+  VISION_FIELDS(VISION_DIAG_PARAMS)
+};
+
 struct AppParams {
-  VisionParams pipeline;       // camera part is filled from tables/camera.toml
-  Mode mode = Mode::kLanding;
-  std::int64_t diag_period_frames = 30;  // diagnostic image every N processed frames, 0 = off
-  std::int64_t diag_jpeg_quality = 60;
-  std::int64_t hk_divisor = 30;          // housekeeping every N cycles
-  std::int64_t worker_latency_us = 30000;  // lockstep model of one pipeline run
-  // Frames processed per second out of the camera's stream (every 3rd frame at 30 Hz). The
-  // paper's waypoints came at a few Hz; refinement takes <= max_per_vantage per vantage point.
-  double process_rate_hz = 10.0;
-  // false: VISION.SET_ACTIVE 0 is refused (vision processes all flight: ground debugging, A/B).
-  bool allow_idle = true;
+  VISION_FIELDS(VISION_MODE_PARAMS)
+  VisionParams pipeline;  // camera part is filled from tables/camera.toml
+  DiagParams diag;
+  VISION_FIELDS(VISION_SHELL_PARAMS)
   double camera_rate_hz = 30.0;  // from tables/camera.toml (rate check, frame tolerance)
 };
 
 extern const fsw::TableSchema kTableSchema;
-bool params_from_table(const fsw::TableImage& t, AppParams& out);
+// The copy of a validated vision table into the parameters (the camera part untouched);
+// false if the image is not a vision table. Also derives pipeline.descriptor.
+bool read_params(const fsw::TableImage& t, AppParams& out);
+inline bool params_from_table(const fsw::TableImage& t, AppParams& out) { return read_params(t, out); }
+// Names of the E rows; false (out unchanged) for a name the enum does not have.
+bool read_name(const fsw::TableImage& t, const char* key, Mode& out);
+bool read_name(const fsw::TableImage& t, const char* key, DetectorKind& out);
 // process_rate_hz against the camera's rate: false (why filled) if vision would ask for
 // frames faster than the camera makes them.
 bool rate_valid(const AppParams& p, char* why, std::size_t cap);

@@ -77,14 +77,19 @@ TEST_GROUP_BASE(VisionApp, test_support::AppBusRig) {
       (void)rmdir(dir);
     }
   }
-  // The flight tables with one vision.toml line replaced, in a scratch directory.
+  // The flight tables with one vision.toml line replaced (or, old_line nullptr, new_line
+  // added at the top: a key the flight file leaves at its default), in a scratch directory.
   void tables_with(const char* old_line, const char* new_line) {
     CHECK(mkdtemp(dir) != nullptr);
     have_dir = true;
     std::string v = read_text("tables/vision.toml");
-    const std::size_t k = v.find(old_line);
-    CHECK(k != std::string::npos);
-    v.replace(k, std::strlen(old_line), new_line);
+    if (old_line == nullptr) {
+      v = std::string(new_line) + "\n" + v;
+    } else {
+      const std::size_t k = v.find(old_line);
+      CHECK(k != std::string::npos);
+      v.replace(k, std::strlen(old_line), new_line);
+    }
     std::ofstream((std::string(dir) + "/vision.toml").c_str()) << v;
     std::ofstream((std::string(dir) + "/camera.toml").c_str()) << read_text("tables/camera.toml");
     ctx.tables_dir = dir;
@@ -197,7 +202,7 @@ TEST(VisionApp, BadActiveValueIsRefusedAndCounted) {
 }
 
 TEST(VisionApp, AllowIdleFalseRefusesIdle) {
-  tables_with("allow_idle = true", "allow_idle = false");
+  tables_with(nullptr, "allow_idle = false");
   CHECK(app->init(ctx) == fsw::Status::kOk);
   set_active(0);
   for (int i = 0; i < 6; ++i) tick();
@@ -228,14 +233,152 @@ TEST(VisionApp, RateOutsideTheSchemaRangeIsRefusedByTheTable) {
 
 TEST(VisionApp, IngressRetryBaselineBelowTheMinimumIsRefusedByTheTable) {
   // The retry could never find a reference: refused, not silently never tried.
-  tables_with("retry_baseline_m = 0.2", "retry_baseline_m = 0.08");
+  tables_with(nullptr, "ingress.retry_baseline_m = 0.08");
   CHECK(app->init(ctx) == fsw::Status::kError);
   CHECK(cap.contains("retry_baseline_m"));
 }
 
 TEST(VisionApp, ReferenceCapBelowTheMinimumBaselineIsRefusedByTheTable) {
   // No pair could ever be used: the table is refused, not flown blind.
-  tables_with("max_baseline_m = 0.3", "max_baseline_m = 0.05");
+  tables_with(nullptr, "tracker.max_baseline_m = 0.05");
   CHECK(app->init(ctx) == fsw::Status::kError);
   CHECK(cap.contains("max_baseline_m"));
+}
+
+namespace {
+
+// Every key of the vision table written out with the value the flight table flew before the
+// parameters were declared once. The declared defaults must reproduce it exactly: the same
+// dump, so the same CRC in VISION.HK and the same flight.
+const char* const kEveryKeyAsFlown = R"(mode = "landing"
+refine_correspondences = true
+hk_divisor = 30
+worker_latency_us = 30000
+process_rate_hz = 10.0
+allow_idle = true
+[detector]
+kind = "censure"
+num_scales = 4
+response_threshold = 6.0
+harris_ratio_max = 10.0
+max_features = 600
+bucket_cols = 8
+bucket_rows = 6
+border_px = 24
+[matcher]
+max_hamming = 60
+ratio = 0.8
+mutual = true
+track_radius_px = 144.0
+max_scale_diff = 1
+predict_motion = true
+[ransac]
+threshold_px = 1.5
+max_iterations = 400
+confidence = 0.999
+refine_rounds = 3
+seed = 12345
+[tracker]
+min_tracked = 60
+history = 20
+min_baseline_m = 0.12
+max_baseline_m = 0.3
+[landing]
+min_matches = 40
+min_floor_inliers = 30
+min_platform_inliers = 12
+min_floor_inlier_ratio = 0.25
+align_homographies = true
+parallel_platform = true
+aim_box_centre = true
+min_edge_margin_px = 4.0
+max_rotation_disagreement_rad = 0.15
+max_normal_angle_rad = 0.35
+[ingress]
+min_opening_outliers = 16
+max_inliers_in_opening = 2
+cell_px = 16
+min_edge_step_dn = 6.0
+min_opening_frac = 0.06
+require_closed_box = true
+max_axial_baseline_ratio = 0.5
+retry_baseline_m = 0.2
+[diag]
+period_frames = 30
+jpeg_quality = 60
+)";
+
+}  // namespace
+
+TEST(VisionApp, DeclaredDefaultsAreTheValuesTheFlightTableFlew) {
+  fsw::Table shipped(kTableSchema), every_key(kTableSchema);
+  CHECK(shipped.load("tables/vision.toml") == fsw::TableStatus::kOk);
+  CHECK(every_key.load_string(kEveryKeyAsFlown, "every_key") == fsw::TableStatus::kOk);
+  CHECK(shipped.activate());
+  CHECK(every_key.activate());
+  CHECK_EQUAL(every_key.crc(), shipped.crc());
+  AppParams p;
+  CHECK(read_params(shipped.active(), p));
+  CHECK_EQUAL(16, p.pipeline.ingress.min_opening_outliers);
+  DOUBLES_EQUAL(4.0, p.pipeline.landing.min_edge_margin_px, 0);
+  CHECK(p.pipeline.detector.kind == DetectorKind::kCenSurE);
+  CHECK(p.pipeline.descriptor == DescriptorKind::kRingBinary);
+  CHECK(p.mode == Mode::kLanding);
+}
+
+TEST(VisionApp, OrbDetectorNameSelectsTheOrbDescriptor) {
+  fsw::Table t(kTableSchema);
+  CHECK(t.load_string("mode = \"ingress\"\ndetector.kind = \"orb\"\n", "orb") == fsw::TableStatus::kOk);
+  CHECK(t.activate());
+  AppParams p;
+  CHECK(read_params(t.active(), p));
+  CHECK(p.pipeline.detector.kind == DetectorKind::kOrb);
+  CHECK(p.pipeline.descriptor == DescriptorKind::kOrb);
+  CHECK(p.mode == Mode::kIngress);
+}
+
+TEST(VisionApp, UnknownDetectorNameIsRefusedByTheTable) {
+  fsw::Table t(kTableSchema);
+  CHECK(t.load_string("detector.kind = \"sift\"\n", "sift") != fsw::TableStatus::kOk);
+}
+
+TEST(VisionApp, GroundTableIsTakenAtTheNextCycleAndItsRateApplied) {
+  CHECK(app->init(ctx) == fsw::Status::kOk);
+  const std::uint32_t crc0 = app->table().crc();
+  tables_with("process_rate_hz = 10.0", "process_rate_hz = 30.0");
+  fsw::Table& table = const_cast<fsw::Table&>(app->table());
+  CHECK(fsw::TableStatus::kOk == table.stage((std::string(dir) + "/vision.toml").c_str(), ev, "vision"));
+  CHECK(table.request_activate());
+  for (int i = 0; i < 6; ++i) tick();
+  CHECK(crc0 != app->table().crc());
+  CHECK(cap.contains("table activated"));
+  DOUBLES_EQUAL(30.0, app->params().process_rate_hz, 0);
+  CHECK_EQUAL(6u, posted());  // every frame from the first cycle on
+  CHECK_EQUAL(33333L, last_demand_us());
+}
+
+TEST(VisionApp, GroundTableChangingABufferSizeIsRefusedAndTheActiveOneKept) {
+  CHECK(app->init(ctx) == fsw::Status::kOk);
+  const std::uint32_t crc0 = app->table().crc();
+  tables_with(nullptr, "detector.max_features = 800");
+  fsw::Table& table = const_cast<fsw::Table&>(app->table());
+  CHECK(fsw::TableStatus::kOk == table.stage((std::string(dir) + "/vision.toml").c_str(), ev, "vision"));
+  CHECK(table.request_activate());
+  tick();
+  CHECK_EQUAL(crc0, app->table().crc());
+  CHECK(cap.contains("detector.max_features is fixed at start-up"));
+  CHECK_EQUAL(600, app->params().pipeline.detector.max_features);
+}
+
+TEST(VisionApp, GroundTableFasterThanTheCameraIsRefusedInFlight) {
+  CHECK(app->init(ctx) == fsw::Status::kOk);
+  const std::uint32_t crc0 = app->table().crc();
+  tables_with("process_rate_hz = 10.0", "process_rate_hz = 60.0");
+  fsw::Table& table = const_cast<fsw::Table&>(app->table());
+  CHECK(fsw::TableStatus::kOk == table.stage((std::string(dir) + "/vision.toml").c_str(), ev, "vision"));
+  CHECK(table.request_activate());
+  for (int i = 0; i < 3; ++i) tick();
+  CHECK_EQUAL(crc0, app->table().crc());
+  CHECK(cap.contains("process_rate_hz 60.00 must be > 0 and <= the camera rate_hz 30.00"));
+  CHECK_EQUAL(1u, posted());  // still 10 Hz
 }
