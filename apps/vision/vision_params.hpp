@@ -37,9 +37,9 @@ constexpr unsigned kSizesBuffers = fsw::kStartupOnly;
 
 #define VISION_DETECTOR_PARAMS(F, I, B, E)                                                               \
   E(detector, kind, DetectorKind, kCenSurE, "censure", kSizesBuffers,                                     \
-    "censure | orb | fast (benchmark decides: censure); orb also selects the ORB descriptor")            \
+    "censure, orb or fast (the benchmark picks censure); orb also selects the ORB descriptor")            \
   I(detector, num_scales, int, "", 2, 6, 4, kSizesBuffers, "centre-surround scales n = 1..N")             \
-  F(detector, response_threshold, "grey", 0.5, 100, 6.0, fsw::kTunable, "minimum |centre - surround| mean") \
+  F(detector, response_threshold, "grey", 0.5, 100, 6.0, fsw::kTunable, "minimum absolute difference of the centre and surround box means") \
   F(detector, harris_ratio_max, "", 1.5, 100, 10.0, fsw::kTunable,                                        \
     "edge suppression: eigenvalue ratio limit (reject if tr^2/det >= (r+1)^2/r)")                         \
   I(detector, max_features, int, "", 16, 2000, 600, kSizesBuffers, "features kept per frame (strongest after bucketing)") \

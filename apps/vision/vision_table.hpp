@@ -12,7 +12,7 @@
 namespace vision {
 
 #define VISION_MODE_PARAMS(F, I, B, E) \
-  E(top, mode, Mode, kLanding, "landing", fsw::kTunable, "landing | ingress (VISION.SET_MODE changes it in flight)")
+  E(top, mode, Mode, kLanding, "landing", fsw::kTunable, "landing or ingress (VISION.SET_MODE changes it in flight)")
 
 #define VISION_DIAG_PARAMS(F, I, B, E)                                                                   \
   I(diag, period_frames, std::int64_t, "frames", 0, 10000, 30, fsw::kTunable, "diagnostic image every N frames (0 off)") \

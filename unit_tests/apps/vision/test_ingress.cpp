@@ -137,7 +137,7 @@ TEST(VisionIngress, DetectorFindsTheFramedBlockDespiteFeaturelessPartAndWallOutl
   DOUBLES_EQUAL(150.0, box.top_px, 4.0);
   DOUBLES_EQUAL(350.0, box.bottom_px, 4.0);
   CHECK(box.left_is_line && box.right_is_line);
-  CHECK_EQUAL(0, box.inliers);
+  CHECK(box.inliers <= ip.max_inliers_in_opening);  // the flight limit (2): the box edges touch the wall
   CHECK(box.outliers >= 20);
 }
 
