@@ -20,14 +20,42 @@ const fsw::ParamDesc kParams[] = {
     VISION_DESCS(VISION_SHELL_PARAMS)      //
 };
 
+// The names the E rows accept (the names_known rule and read_name both use these).
+template <class E>
+struct NamedValue {
+  const char* name;
+  E value;
+};
+const NamedValue<Mode> kModeNames[] = {{"landing", Mode::kLanding}, {"ingress", Mode::kIngress}};
+const NamedValue<DetectorKind> kDetectorNames[] = {
+    {"censure", DetectorKind::kCenSurE}, {"orb", DetectorKind::kOrb}, {"fast", DetectorKind::kFast}};
+
+template <class E, std::size_t N>
+bool find_name(const char* name, const NamedValue<E> (&names)[N], E& out) {
+  for (const NamedValue<E>& n : names) {
+    if (std::strcmp(name, n.name) != 0) continue;
+    out = n.value;
+    return true;
+  }
+  return false;
+}
+
+template <class E, std::size_t N>
+bool read_named(const fsw::TableImage& t, const char* key, const NamedValue<E> (&names)[N], E& out) {
+  char name[16] = {0};
+  return fsw::param_read(t, key, name) && find_name(name, names, out);
+}
+
 bool rule_names(const fsw::TableImage& t, char* msg, std::size_t cap) {
   const char* m = t.get_string("mode");
   const char* d = t.get_string("detector.kind");
-  if (std::strcmp(m, "landing") && std::strcmp(m, "ingress")) {
+  Mode mode = Mode::kLanding;
+  DetectorKind kind = DetectorKind::kCenSurE;
+  if (!find_name(m, kModeNames, mode)) {
     std::snprintf(msg, cap, "mode '%s' is not landing or ingress", m);
     return false;
   }
-  if (std::strcmp(d, "censure") && std::strcmp(d, "orb") && std::strcmp(d, "fast")) {
+  if (!find_name(d, kDetectorNames, kind)) {
     std::snprintf(msg, cap, "detector.kind '%s' is not censure, orb or fast", d);
     return false;
   }
@@ -70,32 +98,9 @@ const fsw::TableSchema kTableSchema = {"vision", "vision.toml",
                                        kParams, std::size(kParams), kRules,
                                        std::size(kRules), fsw::TableActivation::kAnyCycle};
 
-bool read_name(const fsw::TableImage& t, const char* key, Mode& out) {
-  char name[16] = {0};
-  if (!fsw::param_read(t, key, name)) return false;
-  if (std::strcmp(name, "landing") == 0) {
-    out = Mode::kLanding;
-  } else if (std::strcmp(name, "ingress") == 0) {
-    out = Mode::kIngress;
-  } else {
-    return false;
-  }
-  return true;
-}
-
+bool read_name(const fsw::TableImage& t, const char* key, Mode& out) { return read_named(t, key, kModeNames, out); }
 bool read_name(const fsw::TableImage& t, const char* key, DetectorKind& out) {
-  char name[16] = {0};
-  if (!fsw::param_read(t, key, name)) return false;
-  if (std::strcmp(name, "censure") == 0) {
-    out = DetectorKind::kCenSurE;
-  } else if (std::strcmp(name, "orb") == 0) {
-    out = DetectorKind::kOrb;
-  } else if (std::strcmp(name, "fast") == 0) {
-    out = DetectorKind::kFast;
-  } else {
-    return false;
-  }
-  return true;
+  return read_named(t, key, kDetectorNames, out);
 }
 
 bool read_params(const fsw::TableImage& t, AppParams& out) {

@@ -146,6 +146,14 @@ TEST_GROUP_BASE(VisionApp, test_support::AppBusRig) {
     return p;
   }
   std::uint32_t posted() const { return host->worker->stats().posted; }
+  // A ground table (tables_with's scratch vision.toml) staged and released the way the
+  // executive's EXEC.TABLE_LOAD + TABLE_ACTIVATE do; the app decides at its next cycle.
+  void stage_ground_table(const char* old_line, const char* new_line) {
+    tables_with(old_line, new_line);
+    fsw::Table& table = const_cast<fsw::Table&>(app->table());
+    CHECK(fsw::TableStatus::kOk == table.stage((std::string(dir) + "/vision.toml").c_str(), ev, "vision"));
+    CHECK(table.request_activate());
+  }
 };
 
 TEST(VisionApp, TenHertzTakesEveryThirdFrameAndAsksTheCameraForThem) {
@@ -345,10 +353,7 @@ TEST(VisionApp, UnknownDetectorNameIsRefusedByTheTable) {
 TEST(VisionApp, GroundTableIsTakenAtTheNextCycleAndItsRateApplied) {
   CHECK(app->init(ctx) == fsw::Status::kOk);
   const std::uint32_t crc0 = app->table().crc();
-  tables_with("process_rate_hz = 10.0", "process_rate_hz = 30.0");
-  fsw::Table& table = const_cast<fsw::Table&>(app->table());
-  CHECK(fsw::TableStatus::kOk == table.stage((std::string(dir) + "/vision.toml").c_str(), ev, "vision"));
-  CHECK(table.request_activate());
+  stage_ground_table("process_rate_hz = 10.0", "process_rate_hz = 30.0");
   for (int i = 0; i < 6; ++i) tick();
   CHECK(crc0 != app->table().crc());
   CHECK(cap.contains("table activated"));
@@ -360,10 +365,7 @@ TEST(VisionApp, GroundTableIsTakenAtTheNextCycleAndItsRateApplied) {
 TEST(VisionApp, GroundTableChangingABufferSizeIsRefusedAndTheActiveOneKept) {
   CHECK(app->init(ctx) == fsw::Status::kOk);
   const std::uint32_t crc0 = app->table().crc();
-  tables_with(nullptr, "detector.max_features = 800");
-  fsw::Table& table = const_cast<fsw::Table&>(app->table());
-  CHECK(fsw::TableStatus::kOk == table.stage((std::string(dir) + "/vision.toml").c_str(), ev, "vision"));
-  CHECK(table.request_activate());
+  stage_ground_table(nullptr, "detector.max_features = 800");
   tick();
   CHECK_EQUAL(crc0, app->table().crc());
   CHECK(cap.contains("detector.max_features is fixed at start-up"));
@@ -373,10 +375,7 @@ TEST(VisionApp, GroundTableChangingABufferSizeIsRefusedAndTheActiveOneKept) {
 TEST(VisionApp, GroundTableFasterThanTheCameraIsRefusedInFlight) {
   CHECK(app->init(ctx) == fsw::Status::kOk);
   const std::uint32_t crc0 = app->table().crc();
-  tables_with("process_rate_hz = 10.0", "process_rate_hz = 60.0");
-  fsw::Table& table = const_cast<fsw::Table&>(app->table());
-  CHECK(fsw::TableStatus::kOk == table.stage((std::string(dir) + "/vision.toml").c_str(), ev, "vision"));
-  CHECK(table.request_activate());
+  stage_ground_table("process_rate_hz = 10.0", "process_rate_hz = 60.0");
   for (int i = 0; i < 3; ++i) tick();
   CHECK_EQUAL(crc0, app->table().crc());
   CHECK(cap.contains("process_rate_hz 60.00 must be > 0 and <= the camera rate_hz 30.00"));
