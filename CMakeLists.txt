@@ -45,6 +45,7 @@ include(CTest)
 # Each component owns its CMakeLists.txt; the root only visits them in dependency order.
 set(FSW_COMPONENT_DIRS
   fsw
+  msg
   platform/sim
   platform/linux
   apps

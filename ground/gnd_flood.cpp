@@ -14,7 +14,7 @@
 #include <plat/udp_socket.hpp>
 
 #include "ci_auth.hpp"
-#include "ci_msgs.hpp"
+#include "msg/ci_msgs.hpp"
 #include "ci_validator.hpp"
 #include "gnd_tool.hpp"
 

@@ -27,7 +27,7 @@
 #include "gnd_record.hpp"
 #include "gnd_segment.hpp"
 #include "to_image.hpp"
-#include "to_msgs.hpp"
+#include "msg/to_msgs.hpp"
 
 namespace gnd {
 

@@ -2,8 +2,8 @@
 
 #include <cstring>
 
-#include "apps/pose/pose_msgs.hpp"
-#include "apps/touchdown/touchdown_msgs.hpp"
+#include "msg/pose_msgs.hpp"
+#include "msg/touchdown_msgs.hpp"
 
 namespace autonomy {
 

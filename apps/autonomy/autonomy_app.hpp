@@ -4,7 +4,7 @@
 
 #include <memory>
 
-#include "autonomy_msgs.hpp"
+#include "msg/autonomy_msgs.hpp"
 #include "autonomy_table.hpp"
 #include "fsw/app.hpp"
 #include "mission_core.hpp"

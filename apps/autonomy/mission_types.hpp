@@ -80,7 +80,7 @@ struct AutonomyEvent {
   char text[96] = {0};
 };
 
-// Event ids (also in autonomy_msgs.hpp's docs).
+// Event ids (also in msg/autonomy_msgs.hpp's docs).
 enum EventId : std::uint16_t {
   kEvTransition = 10,
   kEvCmdRejected = 11,

@@ -5,8 +5,8 @@
 
 #include <cstring>
 
-#if __has_include("apps/vision/vision_msgs.hpp")
-#include "apps/vision/vision_msgs.hpp"
+#if __has_include("msg/vision_msgs.hpp")
+#include "msg/vision_msgs.hpp"
 #define AUTONOMY_HAVE_VISION_CMDS 1
 #endif
 

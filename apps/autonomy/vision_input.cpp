@@ -1,11 +1,11 @@
-// The one place that knows the vision app's VISION.WAYPOINT layout (apps/vision/vision_msgs.hpp).
+// The one place that knows the vision app's VISION.WAYPOINT layout (msg/vision_msgs.hpp).
 #include "autonomy_app.hpp"
 
 #include <cmath>
 #include <cstring>
 
-#if __has_include("apps/vision/vision_msgs.hpp")
-#include "apps/vision/vision_msgs.hpp"
+#if __has_include("msg/vision_msgs.hpp")
+#include "msg/vision_msgs.hpp"
 #define AUTONOMY_HAVE_VISION_MSGS 1
 #endif
 

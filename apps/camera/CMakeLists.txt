@@ -1,4 +1,5 @@
 add_library(camera_logic STATIC camera_logic.cpp camera_table.cpp)
+target_link_libraries(camera_logic PUBLIC fsw_msgs)
 target_include_directories(camera_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(camera_logic PUBLIC fsw_core)
 

@@ -3,7 +3,7 @@
 #include <cstddef>
 #include <cstring>
 
-#include "../pose/pose_msgs.hpp"
+#include "msg/pose_msgs.hpp"
 
 namespace camera {
 

@@ -7,7 +7,7 @@
 #include <memory>
 
 #include "camera_logic.hpp"
-#include "camera_msgs.hpp"
+#include "msg/camera_msgs.hpp"
 #include "camera_table.hpp"
 #include "fsw/standard_app.hpp"
 

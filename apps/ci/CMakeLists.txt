@@ -3,6 +3,7 @@
 add_library(ci_logic STATIC
   ci_auth.cpp
   ci_validator.cpp)
+target_link_libraries(ci_logic PUBLIC fsw_msgs)
 target_include_directories(ci_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ci_logic PUBLIC PkgConfig::SODIUM)
 if(TARGET fsw_core)

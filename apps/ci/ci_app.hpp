@@ -10,7 +10,7 @@
 #include <fsw/app.hpp>
 
 #include "ci_auth.hpp"
-#include "ci_msgs.hpp"
+#include "msg/ci_msgs.hpp"
 #include "ci_table.hpp"
 #include "ci_validator.hpp"
 

@@ -2,8 +2,8 @@
 
 #include <cstring>
 
-#include "apps/autonomy/autonomy_msgs.hpp"
-#include "apps/pose/pose_msgs.hpp"
+#include "msg/autonomy_msgs.hpp"
+#include "msg/pose_msgs.hpp"
 
 namespace control {
 

@@ -4,7 +4,7 @@
 
 #include <memory>
 
-#include "control_msgs.hpp"
+#include "msg/control_msgs.hpp"
 #include "control_table.hpp"
 #include "fsw/standard_app.hpp"
 #include "position_controller.hpp"

@@ -6,7 +6,7 @@
 
 #include "fsw/standard_app.hpp"
 #include "heartbeat_logic.hpp"
-#include "heartbeat_msgs.hpp"
+#include "msg/heartbeat_msgs.hpp"
 
 namespace heartbeat {
 

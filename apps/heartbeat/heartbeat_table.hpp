@@ -4,7 +4,7 @@
 #include <cstdint>
 
 #include "fsw/params.hpp"
-#include "heartbeat_msgs.hpp"
+#include "msg/heartbeat_msgs.hpp"
 
 namespace heartbeat {
 

@@ -7,7 +7,7 @@
 #include <ctime>
 
 #include "fsw/frame_pool.hpp"
-#include "pose_msgs.hpp"
+#include "msg/pose_msgs.hpp"
 
 namespace logger {
 

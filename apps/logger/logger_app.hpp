@@ -7,7 +7,7 @@
 
 #include "fsw/standard_app.hpp"
 #include "log_store.hpp"
-#include "logger_msgs.hpp"
+#include "msg/logger_msgs.hpp"
 #include "logger_table.hpp"
 #include "record_policy.hpp"
 

@@ -5,7 +5,7 @@
 
 #include "fsw/standard_app.hpp"
 #include "pose_monitor.hpp"
-#include "pose_msgs.hpp"
+#include "msg/pose_msgs.hpp"
 #include "pose_table.hpp"
 
 namespace pose {

@@ -3,6 +3,7 @@
 add_library(to_logic STATIC
   to_router.cpp
   to_image.cpp)
+target_link_libraries(to_logic PUBLIC fsw_msgs)
 target_include_directories(to_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 if(TARGET fsw_core)
   target_link_libraries(to_logic PUBLIC fsw_core)

@@ -8,7 +8,7 @@
 
 #include <fsw/app.hpp>
 
-#include "to_msgs.hpp"
+#include "msg/to_msgs.hpp"
 #include "to_router.hpp"
 #include "to_table.hpp"
 

@@ -121,7 +121,7 @@ void ImageReassembler::flush() {
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "to_msgs.hpp"
+#include "msg/to_msgs.hpp"
 
 namespace to {
 

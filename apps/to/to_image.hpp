@@ -9,26 +9,10 @@
 #include <cstdint>
 #include <vector>
 
-#include <fsw/msg.hpp>
+#include "msg/to_msgs.hpp"
 
 namespace to {
 
-constexpr std::size_t kSegmentDataBytes = 960;
-constexpr std::size_t kMaxSegments = 64;  // one bit each in a 64-bit received mask
-constexpr std::size_t kMaxImageBytes = kSegmentDataBytes * kMaxSegments;
-
-// TO.IMAGE_SEGMENT payload (host byte order, like every payload; see fsw/msg.hpp).
-struct ImageSegmentPkt {
-  fsw::TlmHeader hdr;
-  std::uint32_t image_id;
-  std::uint32_t image_bytes;     // size of the whole JPEG
-  std::uint16_t segment_index;   // 0 .. segment_count-1
-  std::uint16_t segment_count;
-  std::uint16_t data_bytes;      // valid bytes in data[]
-  std::uint16_t spare;
-  std::uint8_t data[kSegmentDataBytes];
-};
-static_assert(sizeof(ImageSegmentPkt) <= fsw::kMaxPacketSize, "segment fits a bus packet");
 
 // Flight side: holds one JPEG (copied into a buffer reserved at start-up) and hands out its
 // segments a few per cycle, so an image never bursts the downlink.

@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <cstring>
 
-#include "apps/autonomy/autonomy_msgs.hpp"
+#include "msg/autonomy_msgs.hpp"
 
 namespace touchdown {
 

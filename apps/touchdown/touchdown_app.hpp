@@ -6,7 +6,7 @@
 
 #include "fsw/standard_app.hpp"
 #include "touchdown_detector.hpp"
-#include "touchdown_msgs.hpp"
+#include "msg/touchdown_msgs.hpp"
 #include "touchdown_table.hpp"
 
 namespace touchdown {

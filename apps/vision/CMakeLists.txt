@@ -18,6 +18,7 @@ set(_vision_logic_src
   diagnostics.cpp
   pipeline.cpp)
 add_library(vision_logic STATIC ${_vision_logic_src})
+target_link_libraries(vision_logic PUBLIC fsw_msgs)
 target_include_directories(vision_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/fsw/include)
 target_link_libraries(vision_logic PUBLIC Eigen3::Eigen ${OpenCV_LIBS} PkgConfig::TOMLPP)
 target_include_directories(vision_logic SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

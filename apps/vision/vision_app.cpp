@@ -8,7 +8,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "../camera/camera_msgs.hpp"
+#include "msg/camera_msgs.hpp"
 #include "../camera/camera_table.hpp"
 
 namespace vision {

@@ -25,7 +25,7 @@
 #include "fsw/worker.hpp"
 #include "../camera/camera_logic.hpp"
 #include "pipeline.hpp"
-#include "vision_msgs.hpp"
+#include "msg/vision_msgs.hpp"
 #include "vision_table.hpp"
 
 namespace vision {

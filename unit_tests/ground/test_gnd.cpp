@@ -16,14 +16,14 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "ci_msgs.hpp"
+#include "msg/ci_msgs.hpp"
 #include "ci_validator.hpp"
 #include "fsw/executive.hpp"
 #include "gnd_codec.hpp"
 #include "gnd_record.hpp"
 #include "gnd_tool.hpp"
 #include "to_image.hpp"
-#include "to_msgs.hpp"
+#include "msg/to_msgs.hpp"
 
 namespace {
 

@@ -24,7 +24,7 @@
 #include "gnd_serve_replay.hpp"
 #include "gnd_tool.hpp"
 #include "to_image.hpp"
-#include "to_msgs.hpp"
+#include "msg/to_msgs.hpp"
 
 namespace {
 

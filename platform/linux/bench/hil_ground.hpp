@@ -5,8 +5,8 @@
 
 #include <cstdint>
 
-#include "apps/autonomy/autonomy_msgs.hpp"
-#include "apps/touchdown/touchdown_msgs.hpp"
+#include "msg/autonomy_msgs.hpp"
+#include "msg/touchdown_msgs.hpp"
 #include "hil_telemetry.hpp"
 #include "plat/udp_socket.hpp"
 

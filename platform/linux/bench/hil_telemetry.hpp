@@ -13,8 +13,8 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "apps/autonomy/autonomy_msgs.hpp"
-#include "apps/touchdown/touchdown_msgs.hpp"
+#include "msg/autonomy_msgs.hpp"
+#include "msg/touchdown_msgs.hpp"
 
 namespace plat {
 

@@ -15,7 +15,7 @@
 #include <cstdint>
 #include <string>
 
-#include "apps/autonomy/autonomy_msgs.hpp"
+#include "msg/autonomy_msgs.hpp"
 #include "apps/autonomy/mission_types.hpp"
 #include "scenario.hpp"
 #include "world.hpp"

@@ -6,7 +6,7 @@
 #include <cstring>
 
 #include "app_bus_rig.hpp"
-#include "apps/pose/pose_msgs.hpp"
+#include "msg/pose_msgs.hpp"
 #include "autonomy_app.hpp"
 #include "fsw/table.hpp"
 

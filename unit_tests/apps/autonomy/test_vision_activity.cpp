@@ -4,7 +4,7 @@
 
 #include <cstring>
 
-#include "apps/vision/vision_msgs.hpp"
+#include "msg/vision_msgs.hpp"
 #include "autonomy_shell_rig.hpp"
 
 using namespace autonomy;

@@ -14,7 +14,7 @@
 #include <string>
 
 #include "app_bus_rig.hpp"
-#include "../pose/pose_msgs.hpp"
+#include "msg/pose_msgs.hpp"
 #include "camera_app.hpp"
 #include "fsw/clock.hpp"
 #include "fsw/event.hpp"

@@ -8,8 +8,8 @@
 #include <memory>
 #include <string>
 
-#include "apps/autonomy/autonomy_msgs.hpp"
-#include "apps/pose/pose_msgs.hpp"
+#include "msg/autonomy_msgs.hpp"
+#include "msg/pose_msgs.hpp"
 #include "control_app.hpp"
 #include "fsw/clock.hpp"
 #include "fsw/event.hpp"

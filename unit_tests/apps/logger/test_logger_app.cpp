@@ -18,7 +18,7 @@
 #include "logger_app.hpp"
 #include "plat/camera.hpp"
 #include "plat/clock.hpp"
-#include "pose_msgs.hpp"
+#include "msg/pose_msgs.hpp"
 
 namespace {
 std::string tmpdir() {

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "app_bus_rig.hpp"
-#include "apps/autonomy/autonomy_msgs.hpp"
+#include "msg/autonomy_msgs.hpp"
 #include "fsw/clock.hpp"
 #include "fsw/event.hpp"
 #include "fsw/sb.hpp"

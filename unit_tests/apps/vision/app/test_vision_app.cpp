@@ -12,7 +12,7 @@
 #include <string>
 
 #include "app_bus_rig.hpp"
-#include "camera_msgs.hpp"
+#include "msg/camera_msgs.hpp"
 #include "fsw/clock.hpp"
 #include "fsw/event.hpp"
 #include "fsw/frame_pool.hpp"

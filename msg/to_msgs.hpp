@@ -1,19 +1,36 @@
 // to (telemetry output) messages and ids: block 0x1890 / 0x0890 (docs/conventions.md).
 //
 // TO.IMAGE_SEGMENT (0x0891) is the diagnostic-image downlink format: whoever owns an image
-// (vision) encodes it with to::ImageDownlink (to_image.hpp) and publishes the segments on the
+// (vision) encodes it with to::ImageDownlink (apps/to/to_image.hpp) and publishes the segments on the
 // bus; TO routes them to the ground like any other telemetry, and `gnd images DIR`
 // reassembles them.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include <fsw/app.hpp>
 #include <fsw/msg.hpp>
 
-#include "to_image.hpp"
-
 namespace to {
+
+// Diagnostic-image downlink segments (apps/to/to_image.hpp splits and reassembles them).
+constexpr std::size_t kSegmentDataBytes = 960;
+constexpr std::size_t kMaxSegments = 64;  // one bit each in a 64-bit received mask
+constexpr std::size_t kMaxImageBytes = kSegmentDataBytes * kMaxSegments;
+
+// TO.IMAGE_SEGMENT payload (host byte order, like every payload; see fsw/msg.hpp).
+struct ImageSegmentPkt {
+  fsw::TlmHeader hdr;
+  std::uint32_t image_id;
+  std::uint32_t image_bytes;     // size of the whole JPEG
+  std::uint16_t segment_index;   // 0 .. segment_count-1
+  std::uint16_t segment_count;
+  std::uint16_t data_bytes;      // valid bytes in data[]
+  std::uint16_t spare;
+  std::uint8_t data[kSegmentDataBytes];
+};
+static_assert(sizeof(ImageSegmentPkt) <= fsw::kMaxPacketSize, "segment fits a bus packet");
 
 constexpr fsw::MsgId kToCmdMid = fsw::make_cmd_mid(0x90);           // 0x1890
 constexpr fsw::MsgId kToHkMid = fsw::make_tlm_mid(0x90);            // 0x0890
