@@ -89,7 +89,7 @@ fsw::Status AutonomyApp::init(fsw::AppContext& ctx) {
   }
   if (st != fsw::TableStatus::kOk || !table_.activate()) return fsw::Status::kError;
   const char* why = nullptr;
-  if (!read_params(table_.active(), params_, &why)) {
+  if (!read_params(table_.active(), params_) || !MissionCore::config_valid(params_.sm, &why)) {
     event(kEvAutTable, fsw::EventType::kError, "autonomy table refused: %s", why ? why : "?");
     return fsw::Status::kError;
   }
@@ -247,7 +247,7 @@ void AutonomyApp::take_ground_table() {
   }
   AutonomyParams next;
   const char* why = nullptr;
-  if (!read_params(table_.pending_image(), next, &why)) {
+  if (!read_params(table_.pending_image(), next) || !MissionCore::config_valid(next.sm, &why)) {
     table_.discard_pending();
     event(kEvAutTable, fsw::EventType::kError, "ground table refused: %s; keeping crc 0x%08X", why ? why : "?",
           table_.crc());

@@ -28,6 +28,18 @@
 //       the struct (FSW_PARAM_READER2 for a struct that extends another list's struct).
 // Lists compose: a schema may concatenate FSW_PARAM_DESCS of several lists, and a struct may
 // derive from another list's struct (the logic's config plus the shell's own keys).
+//
+// A list in parts: when the keys of one table fill several structs but the table's order (its
+// canonical dump, and so its CRC) interleaves them, one list holds every row in table order and
+// names each row's part. Such a list takes one selector per part after F, I, B, S, A, and a row
+// is written part(F)(...), part(I)(...) and so on:
+//   #define PAD_PARAMS(F, I, B, S, A, frame, rotor)
+//     frame(F)(arm_m, "m", 0.05, 1, 0.2, fsw::kTunable, "arm length")
+//     rotor(I)(poles, std::uint32_t, "", 2, 40, 14, fsw::kTunable, "motor poles")
+//   struct Frame { FSW_PARAM_FIELDS_OF(PAD_PARAMS, FSW_PARAM_KEEP, FSW_PARAM_DROP) };
+//   const fsw::ParamDesc kParams[] = {FSW_PARAM_DESCS_OF(PAD_PARAMS, FSW_PARAM_KEEP, FSW_PARAM_KEEP)};
+//   FSW_PARAM_READER_OF(Frame, PAD_PARAMS, FSW_PARAM_KEEP, FSW_PARAM_DROP)
+// FSW_PARAM_KEEP takes the part's rows, FSW_PARAM_DROP leaves them out; the schema keeps all.
 #pragma once
 
 #include <cstddef>
@@ -192,4 +204,17 @@ const char* startup_only_change(const TableImage& active, const TableImage& next
     FSW_PARAM_READ_LIST(BASE_LIST)                                   \
     FSW_PARAM_READ_LIST(LIST)                                        \
     return ok;                                                       \
+  }
+
+// ---- lists in parts (see the header comment) ----
+#define FSW_PARAM_SWALLOW(...)
+#define FSW_PARAM_KEEP(M) M
+#define FSW_PARAM_DROP(M) FSW_PARAM_SWALLOW
+#define FSW_PARAM_FIELDS_OF(LIST, ...) LIST(FSW_PF_F, FSW_PF_I, FSW_PF_B, FSW_PF_S, FSW_PF_A, __VA_ARGS__)
+#define FSW_PARAM_DESCS_OF(LIST, ...) LIST(FSW_PD_F, FSW_PD_I, FSW_PD_B, FSW_PD_S, FSW_PD_A, __VA_ARGS__)
+#define FSW_PARAM_READER_OF(Type, LIST, ...)                                                \
+  bool read_params(const ::fsw::TableImage& t, Type& out) {                                 \
+    bool ok = true;                                                                         \
+    LIST(FSW_PR_ONE, FSW_PR_ONE, FSW_PR_ONE, FSW_PR_ONE, FSW_PR_A, __VA_ARGS__)             \
+    return ok;                                                                              \
   }
