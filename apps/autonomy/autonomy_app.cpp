@@ -1,5 +1,6 @@
 #include "autonomy_app.hpp"
 
+#include <cstdio>
 #include <cstring>
 
 #include "apps/pose/pose_msgs.hpp"
@@ -56,7 +57,7 @@ fsw::EventType severity(std::uint8_t s) {
 }
 }  // namespace
 
-AutonomyApp::AutonomyApp() : fsw::App("autonomy"), table_(kAutonomyTableSchema) {}
+AutonomyApp::AutonomyApp() : ParamApp("autonomy", {kAutonomyTableSchema, kAutonomyCmdMid, "AUT_CMD"}) {}
 
 std::unique_ptr<fsw::App> make_autonomy_app() { return std::unique_ptr<fsw::App>(new AutonomyApp()); }
 
@@ -78,26 +79,36 @@ void AutonomyApp::register_messages(fsw::MessageDictionary& d) const {
 
 void AutonomyApp::register_tables(fsw::TableCatalog& cat) const { cat.add(&kAutonomyTableSchema); }
 
-fsw::Status AutonomyApp::init(fsw::AppContext& ctx) {
-  fsw::TableStatus st;
-  if (table_text_ != nullptr) {
-    st = table_.load_string(table_text_, "autonomy.toml(text)", ctx.events, name());
-  } else {
-    char path[256];
-    if (!table_path(kAutonomyTableSchema.file, path, sizeof path)) return fsw::Status::kError;
-    st = table_.load(path, ctx.events, name());
-  }
-  if (st != fsw::TableStatus::kOk || !table_.activate()) return fsw::Status::kError;
-  const char* why = nullptr;
-  if (!read_params(table_.active(), params_) || !MissionCore::config_valid(params_.sm, &why)) {
-    event(kEvAutTable, fsw::EventType::kError, "autonomy table refused: %s", why ? why : "?");
-    return fsw::Status::kError;
-  }
-  sm_.configure(params_.sm);
+bool AutonomyApp::params_valid(const AutonomyParams& p, char* why, std::size_t cap) const {
+  const char* reason = nullptr;
+  if (MissionCore::config_valid(p.sm, &reason)) return true;
+  std::snprintf(why, cap, "%s", reason != nullptr ? reason : "mission configuration inconsistent");
+  return false;
+}
+
+// At init (previous == nullptr) and at a ground table the policy let through: the mission core
+// starts over from the new configuration, as it does at power-up.
+void AutonomyApp::apply_params(const AutonomyParams& p, const AutonomyParams* previous) {
+  sm_.configure(p.sm);
+  if (previous == nullptr) return;
+  event(kEvAutTable, fsw::EventType::kInfo, "table taken in %s: mission %s, n_min %u", to_string(sm_.mode()),
+        p.sm.common.mission == MissionKind::kIngress ? "ingress" : "landing", p.sm.common.refine.n_min);
+}
+
+// A ground table is taken only with the vehicle on the ground (idle, or motors off after a
+// landing): a mission, its search pattern, thresholds and timeouts changing under a flight in
+// progress would leave modes judged half by the old table and half by the new. In the air the
+// base refuses it whole with an event (the operator activates it again after landing; nothing is
+// left pending to surprise a later flight). The base takes it before the cycle's commands, so a
+// TAKEOFF in the same cycle already flies the new table.
+bool AutonomyApp::on_ground() const {
+  const Mode m = sm_.mode();
+  return m == Mode::kIdle || m == Mode::kMotorsOff;
+}
+
+fsw::Status AutonomyApp::start(fsw::AppContext& ctx) {
   fsw::SoftwareBus& sb = *ctx.sb;
-  if (sb.create_pipe("AUT_CMD", 8, cmd_pipe_) != fsw::SbStatus::kOk ||
-      sb.subscribe(cmd_pipe_, kAutonomyCmdMid, 8) != fsw::SbStatus::kOk ||
-      sb.create_pipe("AUT_IN", 4, in_pipe_) != fsw::SbStatus::kOk ||
+  if (sb.create_pipe("AUT_IN", 4, in_pipe_) != fsw::SbStatus::kOk ||
       sb.subscribe_latest(in_pipe_, pose::kPoseStateMid) != fsw::SbStatus::kOk ||
       sb.subscribe_latest(in_pipe_, touchdown::kTouchdownStatusMid) != fsw::SbStatus::kOk ||
       sb.create_pipe("AUT_WP", 16, wp_pipe_) != fsw::SbStatus::kOk ||
@@ -105,11 +116,10 @@ fsw::Status AutonomyApp::init(fsw::AppContext& ctx) {
     event(kEvAutTable, fsw::EventType::kError, "autonomy: bus setup failed");
     return fsw::Status::kError;
   }
-  set_command_mid(kAutonomyCmdMid);
   fsw::init_tlm(status_, kAutonomyStatusMid);
   fsw::init_tlm(hk_, kAutonomyHkMid);
   event(kEvAutStarted, fsw::EventType::kInfo, "autonomy started: mission %s, n_min %u",
-        params_.sm.common.mission == MissionKind::kIngress ? "ingress" : "landing", params_.sm.common.refine.n_min);
+        params().sm.common.mission == MissionKind::kIngress ? "ingress" : "landing", params().sm.common.refine.n_min);
   return fsw::Status::kOk;
 }
 
@@ -127,6 +137,9 @@ bool AutonomyApp::handle_command(std::uint8_t fc, const void*, std::size_t) {
     case kFcLandHere: c = Command::kLandHere; break;
     default: return false;
   }
+  // The command acts on this cycle's pose: the base handles commands before step(), and
+  // read_inputs() drains a latest-value pipe, so step()'s own call this cycle finds it empty.
+  read_inputs();
   in_.now_us = ctx_->clock->now_us();
   const bool ok = sm_.command(c, in_);
   if (!ok) ++refused_;
@@ -181,7 +194,7 @@ void AutonomyApp::update_vision_activity() {
 void AutonomyApp::publish_status(std::uint64_t now_us) {
   const AutonomyOutput& o = sm_.output();
   status_.mode = static_cast<std::uint8_t>(o.mode);
-  status_.mission = static_cast<std::uint8_t>(params_.sm.common.mission);
+  status_.mission = static_cast<std::uint8_t>(params().sm.common.mission);
   status_.outcome = static_cast<std::uint8_t>(sm_.outcome());
   double fin[3] = {0, 0, 0};
   const bool have_final = sm_.final_estimate(fin);
@@ -209,7 +222,7 @@ void AutonomyApp::publish_status(std::uint64_t now_us) {
 }
 
 void AutonomyApp::publish_hk(std::uint64_t now_us) {
-  fill_hk_common(hk_.common, table_.crc());
+  fill_hk_common(hk_.common, table().crc());
   hk_.transitions = transitions_;
   hk_.waypoints_received = wp_received_;
   hk_.waypoints_ignored = sm_.waypoints_ignored();
@@ -229,42 +242,9 @@ void AutonomyApp::publish_hk(std::uint64_t now_us) {
   ctx_->sb->publish(&hk_, sizeof hk_);
 }
 
-// A ground-activated table is taken only with the vehicle on the ground (idle, or motors off
-// after a landing): a mission, its search pattern, thresholds and timeouts changing under a
-// flight in progress would leave modes judged half by the old table and half by the new. In
-// the air it is refused whole with an event (the operator activates it again after landing;
-// nothing is left pending to surprise a later flight). Before this cycle's commands, so a
-// TAKEOFF in the same cycle already flies the new table.
-void AutonomyApp::take_ground_table() {
-  if (!table_.pending()) return;
-  const Mode m = sm_.mode();
-  if (m != Mode::kIdle && m != Mode::kMotorsOff) {
-    table_.discard_pending();
-    event(kEvAutTable, fsw::EventType::kError,
-          "ground table refused in %s: autonomy takes a table only on the ground (idle, motors_off); keeping crc 0x%08X",
-          to_string(m), table_.crc());
-    return;
-  }
-  AutonomyParams next;
-  const char* why = nullptr;
-  if (!read_params(table_.pending_image(), next) || !MissionCore::config_valid(next.sm, &why)) {
-    table_.discard_pending();
-    event(kEvAutTable, fsw::EventType::kError, "ground table refused: %s; keeping crc 0x%08X", why ? why : "?",
-          table_.crc());
-    return;
-  }
-  if (!table_.activate()) return;
-  params_ = next;
-  sm_.configure(params_.sm);
-  event(kEvAutTable, fsw::EventType::kInfo, "table activated in %s, crc 0x%08X: mission %s, n_min %u", to_string(m),
-        table_.crc(), params_.sm.common.mission == MissionKind::kIngress ? "ingress" : "landing", params_.sm.common.refine.n_min);
-}
-
-void AutonomyApp::cycle(std::uint64_t now_us) {
-  take_ground_table();
+void AutonomyApp::step(std::uint64_t now_us) {
   in_.now_us = now_us;
   read_inputs();
-  process_commands(cmd_pipe_);
   std::size_t len = 0;
   for (int k = 0; k < 16 && ctx_->sb->receive(wp_pipe_, rx_, sizeof rx_, len) == fsw::SbStatus::kOk; ++k) {
     VisionWaypoint w;
@@ -275,10 +255,6 @@ void AutonomyApp::cycle(std::uint64_t now_us) {
   drain_events();
   update_vision_activity();
   publish_status(now_us);
-  if (now_us >= next_hk_us_) {
-    publish_hk(now_us);
-    next_hk_us_ = now_us + params_.app.hk_period_us;
-  }
 }
 
 }  // namespace autonomy

@@ -1,12 +1,14 @@
-// autonomy app shell: 20 Hz. Feeds the mission core with POSE.STATE, vision waypoints,
-// TOUCHDOWN.STATUS and operator commands; publishes AUTONOMY.STATUS and its events.
+// autonomy app shell: 20 Hz, on the standard app base (fsw/standard_app.hpp). Feeds the mission
+// core with POSE.STATE, vision waypoints, TOUCHDOWN.STATUS and operator commands; publishes
+// AUTONOMY.STATUS and its events. Table policy: kOnGround (a ground table is taken only with
+// the vehicle idle or motors off, refused in flight); MissionCore::config_valid is the check.
 #pragma once
 
 #include <memory>
 
 #include "autonomy_msgs.hpp"
 #include "autonomy_table.hpp"
-#include "fsw/app.hpp"
+#include "fsw/standard_app.hpp"
 #include "mission_core.hpp"
 
 namespace autonomy {
@@ -20,18 +22,13 @@ bool vision_needed(Mode m);
 // VISION.SET_ACTIVE into buf; its length, or 0 if buf is too small or there is no vision app.
 std::size_t build_vision_active_cmd(bool active, void* buf, std::size_t cap);
 
-class AutonomyApp final : public fsw::App {
+class AutonomyApp final : public fsw::ParamApp<AutonomyParams> {
  public:
   AutonomyApp();
   void register_messages(fsw::MessageDictionary& dict) const override;
   void register_tables(fsw::TableCatalog& cat) const override;
-  fsw::Status init(fsw::AppContext& ctx) override;
-  void cycle(std::uint64_t now_us) override;
 
   const MissionCore& mission_core() const { return sm_; }
-  const AutonomyParams& params() const { return params_; }
-  // Tests and the SIL: table text instead of tables/autonomy.toml (call before init()).
-  void set_table_text(const char* toml) { table_text_ = toml; }
 
  protected:
   std::size_t command_length(std::uint8_t fc) const override;
@@ -39,26 +36,26 @@ class AutonomyApp final : public fsw::App {
   void on_reset_counters() override;
 
  private:
-  // Safe point for a ground-activated table: on the ground only (see autonomy_app.cpp).
-  void take_ground_table();
+  bool params_valid(const AutonomyParams& p, char* why, std::size_t cap) const override;
+  void apply_params(const AutonomyParams& p, const AutonomyParams* previous) override;
+  // The table policy's condition: idle, or motors off after a landing (see autonomy_app.cpp).
+  bool on_ground() const override;
+  fsw::Status start(fsw::AppContext& ctx) override;
+  void step(std::uint64_t now_us) override;
+  void publish_hk(std::uint64_t now_us) override;
+
   void read_inputs();
   void drain_events();
   void publish_status(std::uint64_t now_us);
-  void publish_hk(std::uint64_t now_us);
   // Tells vision to process or idle when the mode's need changes (retried until published).
   void update_vision_activity();
 
-  fsw::Table table_;
-  AutonomyParams params_;
   MissionCore sm_;
-  const char* table_text_ = nullptr;
-  fsw::PipeId cmd_pipe_ = fsw::kInvalidPipe;
   fsw::PipeId in_pipe_ = fsw::kInvalidPipe;   // latest pose + touchdown status
   fsw::PipeId wp_pipe_ = fsw::kInvalidPipe;   // vision waypoints, queued
   AutonomyInput in_{};
   AutonomyStatusPkt status_{};
   AutonomyHkPkt hk_{};
-  std::uint64_t next_hk_us_ = 0;
   std::uint32_t transitions_ = 0;
   std::uint32_t wp_received_ = 0;
   std::uint32_t refused_ = 0;

@@ -54,7 +54,7 @@ const fsw::CrossRule kRules[] = {
 
 const fsw::TableSchema kAutonomyTableSchema = {
     "autonomy", "autonomy.toml", "Mission state machine: search pattern, refinement, approach, timeouts, ingress",
-    kParams, std::size(kParams), kRules, std::size(kRules)};
+    kParams, std::size(kParams), kRules, std::size(kRules), fsw::TableActivation::kOnGround};
 
 bool read_params(const fsw::TableImage& t, AutonomyParams& out) {
   AutonomyConfig& c = out.sm;

@@ -26,6 +26,19 @@ TEST(AutonomyApp, TakeoffCommandArmsMotorsAndClimbs) {
   CHECK(cap.contains("idle -> takeoff"));
 }
 
+// The base handles commands before step(): a command still acts on the pose published before
+// this cycle, not on the previous cycle's.
+TEST(AutonomyApp, TakeoffInTheCycleOfTheFirstValidPoseIsTaken) {
+  pose(0.0, false);
+  step();
+  AutonomyShellRig::pose(0.4, -0.3, 0.0, true);
+  send(kFcTakeoff);
+  const AutonomyStatusPkt s = step();
+  CHECK_EQUAL(static_cast<int>(Mode::kTakeoff), s.mode);
+  DOUBLES_EQUAL(0.4, s.setpoint_m[0], 1e-9);
+  DOUBLES_EQUAL(-0.3, s.setpoint_m[1], 1e-9);
+}
+
 TEST(AutonomyApp, StartRefusedInIdleIsCountedAsError) {
   pose(0.0, true);
   step();

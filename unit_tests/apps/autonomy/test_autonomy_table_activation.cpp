@@ -1,6 +1,7 @@
 // autonomy app shell: a ground-activated table (EXEC.TABLE_LOAD + TABLE_ACTIVATE stage and
-// release it) is taken only on the ground; in the air it is refused whole with an event, and
-// one the mission core's checks refuse never replaces the active table.
+// release it) is taken only on the ground (the base's kOnGround policy); in the air it is
+// refused whole with an event, and one the mission core's checks refuse never replaces the
+// active table.
 #include <CppUTest/TestHarness.h>
 
 #include <unistd.h>
@@ -61,7 +62,8 @@ TEST(AutonomyGroundTable, OnTheGroundTheNextTakeoffFliesTheNewTable) {
   step();
   CHECK_FALSE(table->pending());
   CHECK(table->crc() != crc0);
-  CHECK_TRUE(cap.contains("table activated in idle"));
+  CHECK_TRUE(cap.contains("table taken in idle"));  // autonomy's event: mode and mission
+  CHECK_TRUE(cap.contains("table activated, crc"));  // the base's (fsw::kEvtTableActivated)
   DOUBLES_EQUAL(2.0, app->params().sm.common.takeoff_alt_m, 1e-12);
   send(kFcTakeoff);
   const AutonomyStatusPkt s = step();
@@ -79,7 +81,7 @@ TEST(AutonomyGroundTable, InTheAirATableIsRefusedWholeAndNothingStaysPending) {
   const AutonomyStatusPkt s = step();
   CHECK_FALSE(table->pending());
   CHECK_EQUAL(crc0, table->crc());
-  CHECK_TRUE(cap.contains("ground table refused in takeoff"));
+  CHECK_TRUE(cap.contains("ground table refused: autonomy takes a table only on the ground"));
   CHECK_EQUAL(static_cast<int>(Mode::kTakeoff), s.mode);
   DOUBLES_EQUAL(1.5, s.setpoint_m[2], 1e-9);  // still climbing to the active table's height
   DOUBLES_EQUAL(1.5, app->params().sm.common.takeoff_alt_m, 1e-12);
@@ -103,4 +105,52 @@ TEST(AutonomyGroundTable, AnOutOfRangeTableNeverReachesTheApp) {
   CHECK_FALSE(table->pending());
   step();
   DOUBLES_EQUAL(1.5, app->params().sm.common.takeoff_alt_m, 1e-12);
+}
+
+// The one declaration (autonomy_params.hpp) fills each part's struct from that part's rows,
+// types the plan (mission name, search arrays) and keeps the cross-field rules.
+TEST_GROUP(AutonomyTableRead) {
+  AutonomyParams read(const std::string& text, fsw::TableStatus expect = fsw::TableStatus::kOk) {
+    fsw::Table t(kAutonomyTableSchema);
+    CHECK(t.load_string(text.c_str(), "autonomy.toml(test)") == expect);
+    AutonomyParams p{};
+    if (expect == fsw::TableStatus::kOk) {
+      CHECK_TRUE(t.activate());
+      CHECK_TRUE(read_params(t.active(), p));
+    }
+    return p;
+  }
+};
+
+TEST(AutonomyTableRead, ShippedTableFillsEveryPart) {
+  const AutonomyParams p = read(shipped_table());
+  CHECK(p.sm.common.mission == MissionKind::kLanding);
+  CHECK_EQUAL(5u, p.sm.common.search_count);
+  DOUBLES_EQUAL(2.5, p.sm.common.search_m[2][0], 1e-12);
+  DOUBLES_EQUAL(1.0, p.sm.common.search_m[2][1], 1e-12);
+  DOUBLES_EQUAL(1.5, p.sm.common.search_m[2][2], 1e-12);
+  DOUBLES_EQUAL(90.0, p.sm.common.detection_timeout_s, 1e-12);  // common
+  CHECK_EQUAL(24u, p.sm.common.refine.n_min);                    // refine
+  CHECK_TRUE(p.sm.landing.gear_yaw_robust);                       // landing
+  DOUBLES_EQUAL(1.3, p.sm.landing.refine_height_m, 1e-12);
+  DOUBLES_EQUAL(4.0, p.sm.ingress.ingress_max_range_m, 1e-12);  // ingress
+  DOUBLES_EQUAL(0.05, p.sm.ingress.pass_hold_m, 1e-12);         // ingress, left at its default
+  CHECK_EQUAL(1000000u, p.app.hk_period_us);                    // app, left at its default
+  const char* why = nullptr;
+  CHECK_TRUE(MissionCore::config_valid(p.sm, &why));
+}
+
+TEST(AutonomyTableRead, IngressMissionIsTyped) {
+  std::string t = shipped_table();
+  t.replace(t.find("mission = \"landing\""), std::strlen("mission = \"landing\""), "mission = \"ingress\"");
+  CHECK(read(t).sm.common.mission == MissionKind::kIngress);
+}
+
+TEST(AutonomyTableRead, CrossRulesStillRefuse) {
+  read(with("search_z_m", "[1.5, 1.5]"), fsw::TableStatus::kRuleFailed);
+  read(with("threshold_height_m", "1.5"), fsw::TableStatus::kRuleFailed);
+  read(with("max_sigma_m", "0.1"), fsw::TableStatus::kRuleFailed);
+  std::string t = shipped_table();
+  t.replace(t.find("mission = \"landing\""), std::strlen("mission = \"landing\""), "mission = \"takeoff\"");
+  read(t, fsw::TableStatus::kRuleFailed);
 }
