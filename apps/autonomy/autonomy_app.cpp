@@ -86,8 +86,9 @@ bool AutonomyApp::params_valid(const AutonomyParams& p, char* why, std::size_t c
   return false;
 }
 
-// At init (previous == nullptr) and at a ground table the policy let through: the mission core
-// starts over from the new configuration, as it does at power-up.
+// At init (previous == nullptr) and at a ground table the policy let through (on the ground):
+// the mission core takes the new configuration -- the mission it flies and the vantage
+// generator reseeded from rng_seed; its mode and counters stay.
 void AutonomyApp::apply_params(const AutonomyParams& p, const AutonomyParams* previous) {
   sm_.configure(p.sm);
   if (previous == nullptr) return;
