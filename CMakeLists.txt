@@ -22,6 +22,11 @@ set(FSW_SANITIZE "" CACHE STRING "Comma-separated sanitizers, e.g. address,undef
 set(FSW_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzzer runs under make fuzz")
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# No fused multiply-add anywhere: aarch64 has FMA in its baseline and GCC fuses a*b+c into it by
+# default (in C++ even with -std=c++17), which rounds once instead of twice and makes the board
+# build fly a different trajectory from the x86-64 build. The x86-64 baseline and the AVX2
+# clones (fsw/simd_dispatch.hpp) have no FMA, so there the flag changes no instruction.
+add_compile_options(-ffp-contract=off)
 if(FSW_SANITIZE)
   add_compile_options(-fsanitize=${FSW_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${FSW_SANITIZE})

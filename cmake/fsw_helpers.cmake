@@ -1,8 +1,52 @@
 # Shared build helpers. One way to add a test, a benchmark, a fuzzer.
 
+# _fsw_reaches_non_flight(<out> <targets...>): TRUE when any of the targets, or any library
+# they link (followed through LINK_LIBRARIES and INTERFACE_LINK_LIBRARIES), is defined under a
+# folder the flight executable never links: the simulator (platform/sim) or the ground tool.
+function(_fsw_reaches_non_flight out)
+  set(pending ${ARGN})
+  set(seen "")
+  set(result FALSE)
+  set(guard 0)
+  while(pending AND guard LESS 2000)  # bounded: a few hundred targets at most
+    math(EXPR guard "${guard} + 1")
+    list(POP_FRONT pending t)
+    string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" t "${t}")
+    if(NOT TARGET "${t}" OR "${t}" IN_LIST seen)
+      continue()
+    endif()
+    list(APPEND seen "${t}")
+    get_target_property(imported "${t}" IMPORTED)
+    if(imported)
+      continue()
+    endif()
+    get_target_property(dir "${t}" SOURCE_DIR)
+    file(RELATIVE_PATH rel "${CMAKE_SOURCE_DIR}" "${dir}")
+    if(rel MATCHES "^(platform/sim|ground)(/|$)")
+      set(result TRUE)
+      break()
+    endif()
+    foreach(prop LINK_LIBRARIES INTERFACE_LINK_LIBRARIES)
+      get_target_property(deps "${t}" ${prop})
+      if(deps)
+        list(APPEND pending ${deps})
+      endif()
+    endforeach()
+  endwhile()
+  set(${out} ${result} PARENT_SCOPE)
+endfunction()
+
 # fsw_add_cpputest(NAME <name> SOURCES <files...> LIBS <targets...> [TIMEOUT s] [LABELS l...])
 # Builds a CppUTest executable (with the shared main in unit_tests/support) and registers it
 # with CTest. Tests run from the source root so relative paths to tables/ resolve.
+# A suite that reaches neither the simulator nor the ground tool also gets the label `flight`
+# and is a dependency of the `flight_tests` target: the set `make test ARCH=arm64` cross-builds
+# and runs under qemu (ctest -L flight). Cross-built suites run under CMAKE_CROSSCOMPILING_EMULATOR
+# and get FSW_EMULATED_TIMEOUT_FACTOR times their time limit.
+set(FSW_EMULATED_TIMEOUT_FACTOR 10 CACHE STRING "Time-limit factor for tests run under an emulator (qemu-user)")
+if(NOT TARGET flight_tests)
+  add_custom_target(flight_tests)
+endif()
 function(fsw_add_cpputest)
   cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
@@ -15,8 +59,17 @@ function(fsw_add_cpputest)
   if(FSW_SANITIZE)
     math(EXPR T_TIMEOUT "${T_TIMEOUT} * 4")  # instrumented code runs 2-4 times slower
   endif()
+  if(CMAKE_CROSSCOMPILING_EMULATOR)
+    math(EXPR T_TIMEOUT "${T_TIMEOUT} * ${FSW_EMULATED_TIMEOUT_FACTOR}")
+  endif()
   set_tests_properties(${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT}
     ENVIRONMENT "FSW_SOURCE_ROOT=${CMAKE_SOURCE_DIR};FSW_BUILD_DIR=${CMAKE_BINARY_DIR}")
+  file(RELATIVE_PATH _rel "${CMAKE_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}")
+  _fsw_reaches_non_flight(_non_flight ${T_LIBS})
+  if(NOT _non_flight AND NOT _rel MATCHES "^unit_tests/(platform/sim|ground)(/|$)")
+    list(APPEND T_LABELS flight)
+    add_dependencies(flight_tests ${T_NAME})
+  endif()
   if(T_LABELS)
     set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}")
   endif()

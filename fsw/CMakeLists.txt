@@ -7,6 +7,9 @@
 #   fsw_bench        Google Benchmark suite (build/bench/fsw.json)
 add_library(fsw_devices INTERFACE)
 target_include_directories(fsw_devices INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# fsw/simd_dispatch.hpp alone: how the vision and renderer hot kernels are dispatched per target.
+add_library(fsw_simd INTERFACE)
+target_include_directories(fsw_simd INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
 add_library(fsw_core STATIC
   src/msg.cpp
@@ -32,6 +35,13 @@ target_include_directories(fsw_alloc_probe PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/te
 add_executable(fsw exec/main.cpp exec/run_mode.cpp)
 target_include_directories(fsw PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/exec)
 target_link_libraries(fsw PRIVATE fsw_core app_registry CLI11::CLI11)
+if(FSW_FLIGHT)
+  set(_fsw_configuration flight)
+else()
+  set(_fsw_configuration full)
+endif()
+target_compile_definitions(fsw PRIVATE FSW_VERSION="${PROJECT_VERSION}"
+  FSW_TARGET_PROCESSOR="${CMAKE_SYSTEM_PROCESSOR}" FSW_CONFIGURATION="${_fsw_configuration}")
 
 add_executable(fsw_dict exec/dict_main.cpp)
 target_link_libraries(fsw_dict PRIVATE fsw_core app_registry CLI11::CLI11)

@@ -11,7 +11,7 @@ foreach(_f geometry.cpp ingress.cpp pipeline.cpp refine.cpp)
 endforeach()
 add_library(vision_logic STATIC ${_vision_logic_src})
 target_include_directories(vision_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(vision_logic PUBLIC Eigen3::Eigen ${OpenCV_LIBS} PkgConfig::TOMLPP)
+target_link_libraries(vision_logic PUBLIC Eigen3::Eigen ${OpenCV_LIBS} PkgConfig::TOMLPP PRIVATE fsw_simd)
 target_include_directories(vision_logic SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 # App shell (needs the framework): table schema + worker task + bus wiring.

@@ -6,6 +6,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "fsw/simd_dispatch.hpp"
+
 namespace vision {
 namespace {
 
@@ -24,14 +26,10 @@ inline int box_sum_mat(const cv::Mat& ii, int x0, int y0, int x1, int y1) {
   return r1[x1 + 1] - r0[x1 + 1] - r1[x0] + r0[x0];
 }
 
-// The two per-pixel kernels of the detector (about half its time) are also compiled for AVX2
-// and picked at load time on x86-64 (GCC function multi-versioning); elsewhere, or on a CPU
-// without AVX2, the baseline build runs. No FMA in either, so both give identical results.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#define VISION_HOT_KERNEL __attribute__((target_clones("avx2", "default")))
-#else
-#define VISION_HOT_KERNEL
-#endif
+// The two per-pixel kernels of the detector (about half its time) are dispatched as
+// fsw/simd_dispatch.hpp decides (AVX2 clones on x86-64, the NEON baseline on aarch64); every
+// path gives identical results.
+#define VISION_HOT_KERNEL FSW_SIMD_KERNEL
 
 // Centre-surround response of one row at scale n from four integral-image rows.
 VISION_HOT_KERNEL void response_row(const std::int32_t* __restrict i0, const std::int32_t* __restrict i1,

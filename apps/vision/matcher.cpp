@@ -4,21 +4,18 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "fsw/simd_dispatch.hpp"
+
 namespace vision {
 namespace {
 constexpr std::int32_t kBig = 1 << 20;
 }
 
 // The two scans spend their time in gate tests and 256-bit Hamming distances. The x86-64
-// baseline has no popcount instruction (GCC calls a libgcc routine per 64-bit word), so the
-// scans are also compiled for AVX2 (which includes POPCNT) and for POPCNT alone, picked at
-// load time (GCC function multi-versioning, as the detector's kernels; no FMA). Every build
-// gives the same matches.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#define VISION_MATCH_KERNEL __attribute__((target_clones("avx2", "popcnt", "default")))
-#else
-#define VISION_MATCH_KERNEL
-#endif
+// baseline has no popcount instruction (GCC calls a libgcc routine per 64-bit word), so on
+// x86-64 the scans also get AVX2 and POPCNT clones; aarch64 has a native popcount. The choice
+// is fsw/simd_dispatch.hpp's; every build gives the same matches.
+#define VISION_MATCH_KERNEL FSW_SIMD_POPCOUNT_KERNEL
 
 bool Matcher::init(int max_features, const MatcherParams& p) {
   if (max_features < 1 || p.max_hamming < 1 || p.max_hamming > 256 || p.ratio <= 0.f || p.ratio > 1.f) return false;

@@ -3,6 +3,7 @@
 //   fsw --lockstep-seconds 5     same apps on the lockstep clock, 5 simulated s, flat out
 //   fsw --quiet                  no console events (they are still published on the bus)
 //   fsw --rt-priority 50         real clock, scheduler thread SCHED_FIFO 50 (flight setting)
+//   fsw --version                version, target CPU and configuration, then exit
 // Further run modes register themselves (see run_mode.hpp).
 #include <CLI/CLI.hpp>
 #include <cmath>
@@ -34,6 +35,9 @@ int main(int argc, char** argv) {
   cli.add_flag("--quiet", quiet, "do not print events on the console");
   cli.add_option("--rt-priority", rt_priority, "real clock: run the scheduler SCHED_FIFO at this priority (0 = normal)")
       ->check(CLI::Range(0, 99));
+  // "quadfsw 0.1.0 aarch64 flight": the project version, the CPU it was built for and whether
+  // this is the flight configuration (no simulator) or the full one (fsw/CMakeLists.txt).
+  cli.set_version_flag("--version", "quadfsw " FSW_VERSION " " FSW_TARGET_PROCESSOR " " FSW_CONFIGURATION);
   for (std::size_t i = 0; i < fsw::exec::run_mode_count(); ++i) fsw::exec::run_mode_at(i)->add_options(cli);
   try {
     cli.parse(argc, argv);

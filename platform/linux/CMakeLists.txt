@@ -13,13 +13,15 @@ add_library(platform_linux STATIC
   camera.cpp
   camera_udp.cpp
   bench_can.cpp
-  thread_acct.cpp)
+  thread_acct.cpp
+  cpu_affinity.cpp)
 target_include_directories(platform_linux PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(platform_linux PUBLIC fsw_devices Threads::Threads PRIVATE PkgConfig::GPIOD ${OpenCV_LIBS})
 
 # Drivers table + the run modes of build/bin/fsw that use the real drivers (--hil, --flight).
 if(TARGET fsw_core)
-  add_library(platform_linux_exec STATIC exec/driver_set.cpp exec/driver_health.cpp)
+  add_library(platform_linux_exec STATIC exec/driver_set.cpp exec/driver_health.cpp exec/preflight.cpp
+    exec/preflight_probe.cpp)
   target_include_directories(platform_linux_exec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/exec)
   target_link_libraries(platform_linux_exec PUBLIC platform_linux fsw_core)
 endif()

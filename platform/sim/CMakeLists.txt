@@ -9,7 +9,7 @@ add_library(sim_world STATIC
   world.cpp
   sim_devices.cpp)
 target_include_directories(sim_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sim_world PUBLIC fsw_devices Eigen3::Eigen ${OpenCV_LIBS} PRIVATE PkgConfig::TOMLPP)
+target_link_libraries(sim_world PUBLIC fsw_devices Eigen3::Eigen ${OpenCV_LIBS} PRIVATE PkgConfig::TOMLPP fsw_simd)
 target_include_directories(sim_world SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 add_executable(sim_render tools/sim_render.cpp)

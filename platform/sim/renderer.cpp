@@ -9,20 +9,16 @@
 #include <system_error>
 #include <thread>
 
+#include "fsw/simd_dispatch.hpp"
 #include "rng.hpp"
 
 namespace sim {
 namespace {
 
-// The per-pixel shading loop is also compiled for AVX2 and picked at load time on x86-64 (GCC
-// function multi-versioning, as the vision detector's kernels): the baseline SSE2 build has no
-// 32-bit lane multiply, which the texel addressing needs. No FMA in either build (GCC's avx2
-// target does not enable it), so both give the same frames bit for bit.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#define SIM_HOT_KERNEL __attribute__((target_clones("avx2", "default")))
-#else
-#define SIM_HOT_KERNEL
-#endif
+// The per-pixel shading loop gets an AVX2 clone on x86-64 (the baseline SSE2 build has no
+// 32-bit lane multiply, which the texel addressing needs); fsw/simd_dispatch.hpp decides, and
+// every path gives the same frames bit for bit.
+#define SIM_HOT_KERNEL FSW_SIMD_KERNEL
 
 constexpr float kNearM = 0.005f;  // nearest distance along the optical axis that is drawn
 constexpr float kFar = 1e30f;

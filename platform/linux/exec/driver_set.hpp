@@ -84,6 +84,7 @@ class DriverSet {
   CanBus* can_bus() { return can_bus_.get(); }
   UdpPoseSource* pose() { return pose_.get(); }
   GpioMotorSwitch* motor() { return motor_.get(); }
+  GpioLine* kill_line() { return kill_.get(); }  // null until open(); for the pre-flight read-back
 
  private:
   void open_can(const DriverConfig& cfg);
