@@ -15,15 +15,20 @@
 #include "preflight.hpp"
 
 namespace plat {
+namespace {
+// The soft limit of one resource: false if unreadable; unlimited for RLIM_INFINITY (value 0).
+bool read_soft_limit(int resource, bool& unlimited, std::uint64_t& value) {
+  rlimit rl{};
+  if (getrlimit(static_cast<__rlimit_resource_t>(resource), &rl) != 0) return false;
+  unlimited = rl.rlim_cur == RLIM_INFINITY;
+  value = unlimited ? 0 : static_cast<std::uint64_t>(rl.rlim_cur);
+  return true;
+}
+}  // namespace
 
 RtFacts probe_rt_priority(int priority) {
   RtFacts f;
-  rlimit rl{};
-  if (getrlimit(RLIMIT_RTPRIO, &rl) == 0) {
-    f.limit_known = true;
-    f.unlimited = rl.rlim_cur == RLIM_INFINITY;
-    f.rtprio_limit = f.unlimited ? 0 : static_cast<std::uint64_t>(rl.rlim_cur);
-  }
+  f.limit_known = read_soft_limit(RLIMIT_RTPRIO, f.unlimited, f.rtprio_limit);
   // Ask for the real thing on this thread, then give it back.
   int old_policy = 0;
   sched_param old_param{};
@@ -44,12 +49,7 @@ RtFacts probe_rt_priority(int priority) {
 
 MemlockFacts probe_memlock() {
   MemlockFacts f;
-  rlimit rl{};
-  if (getrlimit(RLIMIT_MEMLOCK, &rl) == 0) {
-    f.limit_known = true;
-    f.unlimited = rl.rlim_cur == RLIM_INFINITY;
-    f.limit_bytes = f.unlimited ? 0 : static_cast<std::uint64_t>(rl.rlim_cur);
-  }
+  f.limit_known = read_soft_limit(RLIMIT_MEMLOCK, f.unlimited, f.limit_bytes);
   if (mlockall(MCL_CURRENT) == 0) {
     f.lock_probe_ok = true;
     munlockall();
