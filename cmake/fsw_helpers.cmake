@@ -44,6 +44,11 @@ endfunction()
 # and runs under qemu (ctest -L flight). Cross-built suites run under CMAKE_CROSSCOMPILING_EMULATOR
 # and get FSW_EMULATED_TIMEOUT_FACTOR times their time limit.
 set(FSW_EMULATED_TIMEOUT_FACTOR 10 CACHE STRING "Time-limit factor for tests run under an emulator (qemu-user)")
+# Test cases that cannot pass under qemu-user because the emulator lacks a kernel interface the
+# case measures (not because the code differs on aarch64); "suite|case|why". Each is left out with
+# CppUTest's -xn only when the suites run under CMAKE_CROSSCOMPILING_EMULATOR.
+set(FSW_EMULATOR_EXCLUDED_CASES
+  "ci_app_tests|KernelQueueOverflowIsCountedAndReported|qemu-user refuses setsockopt(SO_RXQ_OVFL) (ENOPROTOOPT), so the kernel's drop counter never arrives: ci reports that as an INFO event and counts nothing, as designed")
 if(NOT TARGET flight_tests)
   add_custom_target(flight_tests)
 endif()
@@ -52,7 +57,18 @@ function(fsw_add_cpputest)
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE fsw_test_support ${T_LIBS})
   set_target_properties(${T_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  add_test(NAME ${T_NAME} COMMAND ${T_NAME} -v WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set(_args -v)
+  if(CMAKE_CROSSCOMPILING_EMULATOR)
+    foreach(_entry ${FSW_EMULATOR_EXCLUDED_CASES})
+      string(REPLACE "|" ";" _parts "${_entry}")
+      list(GET _parts 0 _suite)
+      list(GET _parts 1 _case)
+      if(_suite STREQUAL T_NAME)
+        list(APPEND _args -xn ${_case})
+      endif()
+    endforeach()
+  endif()
+  add_test(NAME ${T_NAME} COMMAND ${T_NAME} ${_args} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
