@@ -23,8 +23,8 @@ class EventService;
 enum class ParamType : std::uint8_t { kBool, kInt, kFloat, kString, kFloatArray, kIntArray };
 const char* to_string(ParamType t);
 
-// The autonomy table (landing + ingress) reached 64 in session 4; 96 keeps one TableImage
-// under 36 KB (ParamValue ~370 bytes).
+// The largest table (autonomy: landing + ingress, 71 keys) fits with room to grow; 96 keeps one
+// TableImage under 36 KB (ParamValue ~370 bytes).
 constexpr std::size_t kTableMaxParams = 96;
 constexpr std::size_t kTableMaxArray = 32;
 constexpr std::size_t kTableMaxString = 64;

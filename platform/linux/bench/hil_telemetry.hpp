@@ -4,7 +4,7 @@
 // about four 200 Hz TOUCHDOWN.STATUS packets per datagram burst) and the bench reads its socket
 // every 5 ms or after a stall. TOUCHDOWN.STATUS.fired is latched only until autonomy disarms
 // the monitor, which can be one 5 ms minor frame after the detection. Keeping only the newest
-// packet of a burst lost that window (make hil session 2, run 1: "detected: no" after a landing
+// packet of a burst can lose that window (the bench then reports "detected: no" for a landing
 // the monitor did detect). Here the edges are latched as each packet arrives.
 //
 // No sockets, no clock: HilGround feeds it datagrams; unit tests feed it packet streams.
