@@ -59,6 +59,11 @@ set(FSW_COMPONENT_DIRS
   platform/sim/sil
   platform/sim/campaign
   ground)
+if(CMAKE_CROSSCOMPILING)
+  # A cross-build is for the board; the ground tool (and its HTTP console) runs on the ground
+  # machine and is built natively there.
+  list(REMOVE_ITEM FSW_COMPONENT_DIRS ground)
+endif()
 if(FSW_FLIGHT)
   list(REMOVE_ITEM FSW_COMPONENT_DIRS platform/sim platform/sim/sil platform/sim/campaign)
   # Every library sees it, so flight-only refusals (e.g. ci's bench/sim modes) are compiled in.
