@@ -18,8 +18,9 @@ constexpr fsw::MsgId kAutonomyHkMid = fsw::make_tlm_mid(0x50);      // 0x0850
 constexpr fsw::MsgId kAutonomyStatusMid = fsw::make_tlm_mid(0x51);  // 0x0851
 
 // Function codes on kAutonomyCmdMid (all without arguments).
-constexpr std::uint8_t kFcNoop = 0;
-constexpr std::uint8_t kFcResetCounters = 1;
+// NOOP and RESET_COUNTERS are the base class's common commands (fsw/app.hpp).
+using fsw::kFcNoop;
+using fsw::kFcResetCounters;
 constexpr std::uint8_t kFcTakeoff = 2;
 constexpr std::uint8_t kFcStart = 3;     // start the mission (landing or ingress, per table)
 constexpr std::uint8_t kFcAbort = 4;

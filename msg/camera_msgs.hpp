@@ -17,8 +17,9 @@ constexpr fsw::MsgId kCmdMid = fsw::make_cmd_mid(kApid);        // 0x1830
 constexpr fsw::MsgId kHkMid = fsw::make_tlm_mid(kApid);         // 0x0830
 constexpr fsw::MsgId kFrameMid = fsw::make_tlm_mid(kApid + 1);  // 0x0831
 
-constexpr std::uint8_t kFcNoop = 0;
-constexpr std::uint8_t kFcResetCounters = 1;
+// NOOP and RESET_COUNTERS are the base class's common commands (fsw/app.hpp).
+using fsw::kFcNoop;
+using fsw::kFcResetCounters;
 constexpr std::uint8_t kFcSetDemand = 2;   // SetDemandCmd: a consumer's frame period (0 = none)
 
 // Consumer ids for CAMERA.SET_DEMAND (FrameDemand::kMaxConsumers slots).

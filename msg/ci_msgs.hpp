@@ -12,8 +12,9 @@ namespace ci {
 constexpr fsw::MsgId kCiCmdMid = fsw::make_cmd_mid(0x80);  // 0x1880
 constexpr fsw::MsgId kCiHkMid = fsw::make_tlm_mid(0x80);   // 0x0880
 
-constexpr std::uint8_t kFcNoop = 0;
-constexpr std::uint8_t kFcResetCounters = 1;
+// NOOP and RESET_COUNTERS are the base class's common commands (fsw/app.hpp).
+using fsw::kFcNoop;
+using fsw::kFcResetCounters;
 
 // Event ids (1..9 belong to the fsw::App base class).
 enum CiEventId : std::uint16_t {

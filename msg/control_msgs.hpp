@@ -13,8 +13,9 @@ constexpr fsw::MsgId kControlCmdMid = fsw::make_cmd_mid(0x60);     // 0x1860
 constexpr fsw::MsgId kControlHkMid = fsw::make_tlm_mid(0x60);      // 0x0860
 constexpr fsw::MsgId kControlOutputMid = fsw::make_tlm_mid(0x61);  // 0x0861
 
-constexpr std::uint8_t kFcNoop = 0;
-constexpr std::uint8_t kFcResetCounters = 1;
+// NOOP and RESET_COUNTERS are the base class's common commands (fsw/app.hpp).
+using fsw::kFcNoop;
+using fsw::kFcResetCounters;
 
 // ControlOutputPkt::mode
 enum class OutputMode : std::uint8_t {

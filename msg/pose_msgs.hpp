@@ -19,8 +19,9 @@ constexpr fsw::MsgId kPoseHkMid = fsw::make_tlm_mid(0x20);     // 0x0820
 constexpr fsw::MsgId kPoseStateMid = fsw::make_tlm_mid(0x21);  // 0x0821
 
 // Function codes on kPoseCmdMid.
-constexpr std::uint8_t kFcNoop = 0;
-constexpr std::uint8_t kFcResetCounters = 1;
+// NOOP and RESET_COUNTERS are the base class's common commands (fsw/app.hpp).
+using fsw::kFcNoop;
+using fsw::kFcResetCounters;
 
 // State flag bits (VehicleStatePkt::flags).
 constexpr std::uint32_t kFlagValid = 1u << 0;        // state usable for control

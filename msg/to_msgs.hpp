@@ -36,8 +36,9 @@ constexpr fsw::MsgId kToCmdMid = fsw::make_cmd_mid(0x90);           // 0x1890
 constexpr fsw::MsgId kToHkMid = fsw::make_tlm_mid(0x90);            // 0x0890
 constexpr fsw::MsgId kToImageSegmentMid = fsw::make_tlm_mid(0x91);  // 0x0891
 
-constexpr std::uint8_t kFcNoop = 0;
-constexpr std::uint8_t kFcResetCounters = 1;
+// NOOP and RESET_COUNTERS are the base class's common commands (fsw/app.hpp).
+using fsw::kFcNoop;
+using fsw::kFcResetCounters;
 
 enum ToEventId : std::uint16_t {
   kEvtStarted = 10,

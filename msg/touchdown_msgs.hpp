@@ -13,8 +13,9 @@ constexpr fsw::MsgId kTouchdownCmdMid = fsw::make_cmd_mid(0x70);     // 0x1870
 constexpr fsw::MsgId kTouchdownHkMid = fsw::make_tlm_mid(0x70);      // 0x0870
 constexpr fsw::MsgId kTouchdownStatusMid = fsw::make_tlm_mid(0x71);  // 0x0871
 
-constexpr std::uint8_t kFcNoop = 0;
-constexpr std::uint8_t kFcResetCounters = 1;
+// NOOP and RESET_COUNTERS are the base class's common commands (fsw/app.hpp).
+using fsw::kFcNoop;
+using fsw::kFcResetCounters;
 
 // TOUCHDOWN.STATUS, 200 Hz: monitor state and the motor cut.
 struct TouchdownStatusPkt {

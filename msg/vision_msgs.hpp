@@ -18,8 +18,9 @@ constexpr fsw::MsgId kHkMid = fsw::make_tlm_mid(kApid);            // 0x0840
 constexpr fsw::MsgId kWaypointMid = fsw::make_tlm_mid(kApid + 1);  // 0x0841
 constexpr fsw::MsgId kDiagMid = fsw::make_tlm_mid(kApid + 2);      // 0x0842
 
-constexpr std::uint8_t kFcNoop = 0;
-constexpr std::uint8_t kFcResetCounters = 1;
+// NOOP and RESET_COUNTERS are the base class's common commands (fsw/app.hpp).
+using fsw::kFcNoop;
+using fsw::kFcResetCounters;
 constexpr std::uint8_t kFcSetMode = 2;   // SetModeCmd: 0 landing, 1 ingress (clears tracking)
 constexpr std::uint8_t kFcLoadTable = 3; // LoadTableCmd
 constexpr std::uint8_t kFcSetActive = 4; // SetActiveCmd: 1 process frames, 0 idle (autonomy)

@@ -54,7 +54,6 @@ extern const fsw::TableSchema kTableSchema;
 bool read_params(const fsw::TableImage& t, TableParams& out);
 // The table's values plus the derived mount; false if the mount is unknown.
 bool read_params(const fsw::TableImage& t, Params& out);
-inline bool params_from_table(const fsw::TableImage& t, Params& out) { return read_params(t, out); }
 // Camera-to-body rotation for a named mount (conventions.md) or roll/pitch/yaw in degrees.
 bool mount_rotation(const char* mount, const double rpy_deg[3], double r_cb[9]);
 

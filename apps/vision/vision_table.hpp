@@ -42,7 +42,6 @@ extern const fsw::TableSchema kTableSchema;
 // The copy of a validated vision table into the parameters (the camera part untouched);
 // false if the image is not a vision table. Also derives pipeline.descriptor.
 bool read_params(const fsw::TableImage& t, AppParams& out);
-inline bool params_from_table(const fsw::TableImage& t, AppParams& out) { return read_params(t, out); }
 // Names of the E rows; false (out unchanged) for a name the enum does not have.
 bool read_name(const fsw::TableImage& t, const char* key, Mode& out);
 bool read_name(const fsw::TableImage& t, const char* key, DetectorKind& out);

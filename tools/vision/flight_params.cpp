@@ -15,7 +15,7 @@ bool load_flight_params(const std::string& vision_table_path, VisionParams& out,
     return false;
   }
   AppParams app;
-  if (!params_from_table(table->active(), app)) {
+  if (!read_params(table->active(), app)) {
     err = vision_table_path + ": not a vision table (detector.kind or worker_latency_us missing)";
     return false;
   }

@@ -1,6 +1,6 @@
 // The vision pipeline parameters exactly as the flight app takes them, for the evaluation
 // tools: tables/vision.toml read through the vision app's own schema (range and cross-field
-// rules included) and vision::params_from_table. The camera model is not in that table; the
+// rules included) and vision::read_params. The camera model is not in that table; the
 // tools take it from their scenario.
 #pragma once
 
