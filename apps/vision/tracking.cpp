@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace vision {
 
@@ -20,6 +21,7 @@ bool FrameTracker::init(const VisionParams& p, Mode mode) {
   if (!extractor_.init(p) || !matcher_.init(nf, p.matcher)) return false;
   frames_.resize(static_cast<std::size_t>(p.tracker.history + 1));
   for (TrackedFrame& f : frames_) f.allocate(nf, p.camera.width, p.camera.height);
+  incoming_.allocate(nf, p.camera.width, p.camera.height);
   matches_.assign(static_cast<std::size_t>(nf), Match{});
   pred_.assign(static_cast<std::size_t>(nf), Feature{});
   reset();
@@ -30,6 +32,7 @@ void FrameTracker::reset() {
   head_ = -1;
   kept_ = 0;
   for (TrackedFrame& f : frames_) f.used = false;
+  incoming_.used = false;
 }
 
 bool FrameTracker::extract(const FrameIn& in, TrackedFrame& f) {
@@ -56,14 +59,12 @@ const TrackedFrame& FrameTracker::frame_back(int back) const {
 }
 
 bool FrameTracker::track(const FrameIn& in) {
-  const int nf = static_cast<int>(frames_.size());
-  const int cur_i = (head_ + 1) % nf;
-  TrackedFrame& cur = frames_[static_cast<std::size_t>(cur_i)];
+  TrackedFrame& cur = incoming_;
   if (!extract(in, cur)) {
     cur.used = false;
     return false;
   }
-  // Track against the previous frame inside a search radius.
+  // Track against the previous processed frame inside a search radius.
   const bool has_prev = head_ >= 0 && frames_[static_cast<std::size_t>(head_)].used;
   for (int j = 0; j < cur.n; ++j) { cur.prev[j] = -1; cur.track[j] = 0; }
   if (has_prev) {
@@ -76,25 +77,55 @@ bool FrameTracker::track(const FrameIn& in) {
       cur.track[matches_[k].b] = prev.track[matches_[k].a] + 1;
     }
   }
-  head_ = cur_i;
+  if (has_prev && kept_ >= 2 && !is_keyframe(frames_[static_cast<std::size_t>(head_)], frame_back(1))) {
+    // The previous frame is not kept: the new one takes its place, its tracks continued
+    // through it to the kept frame before.
+    const TrackedFrame& prev = frames_[static_cast<std::size_t>(head_)];
+    for (int j = 0; j < cur.n; ++j) {
+      const int a = cur.prev[j];
+      if (a < 0) continue;
+      cur.prev[j] = prev.prev[a];
+      cur.track[j] = prev.prev[a] < 0 ? 0 : prev.track[a];
+    }
+    std::swap(frames_[static_cast<std::size_t>(head_)], cur);
+    return true;
+  }
+  const int nf = static_cast<int>(frames_.size());
+  head_ = (head_ + 1) % nf;
+  std::swap(frames_[static_cast<std::size_t>(head_)], cur);
   kept_ = std::min(kept_ + 1, nf);
   return true;
 }
 
+bool FrameTracker::is_keyframe(const TrackedFrame& f, const TrackedFrame& kept) const {
+  if (!(p_.tracker.keyframe_spacing_m > 0) || !f.pose_valid || !kept.used || !kept.pose_valid) return true;
+  return scale_from_pose(kept.pose, f.pose, p_.camera) >= p_.tracker.keyframe_spacing_m;
+}
+
 int FrameTracker::select_reference() const {
-  // Oldest past frame with enough continuous tracks and enough baseline (landing: within
-  // tracker.max_baseline_m, so a small top that entered the view since still has tracks).
+  // Landing: of the kept frames with enough continuous tracks and a usable baseline, the one
+  // whose baseline is nearest tracker.preferred_baseline_m (0: the oldest). The choice then
+  // depends on camera travel, not on how many frames the processing rate kept. Ingress: the
+  // oldest usable frame (the widest baseline across the axis separates wall and room best).
   const TrackedFrame& cur = newest();
-  for (int k = kept_ - 1; k >= 1; --k) {
+  const double preferred_m = mode_ == Mode::kLanding ? p_.tracker.preferred_baseline_m : 0.0;
+  int best = -1;
+  double best_miss_m = 0;
+  for (int k = kept_ - 1; k >= 1; --k) {  // bounded: the history, oldest first
     const TrackedFrame& ref = frame_back(k);
     if (!ref.used || !ref.pose_valid) continue;
     int tracked = 0;
     for (int j = 0; j < cur.n; ++j) tracked += cur.track[j] >= k ? 1 : 0;
     if (tracked < p_.tracker.min_tracked) continue;
     if (!baseline_usable(ref.pose, cur.pose)) continue;
-    return k;
+    if (!(preferred_m > 0)) return k;
+    const double miss_m = std::fabs(scale_from_pose(ref.pose, cur.pose, p_.camera) - preferred_m);
+    if (best < 0 || miss_m < best_miss_m) {
+      best = k;
+      best_miss_m = miss_m;
+    }
   }
-  return -1;
+  return best;
 }
 
 int FrameTracker::retry_reference(int back) const {

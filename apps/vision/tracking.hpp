@@ -1,11 +1,14 @@
 // Feature tracking and reference-frame selection (paper section 3.1), no bus inside.
 //
-// Every processed frame's features are kept in a ring of tracker.history + 1 frames and
-// matched against the previous frame around their pose-predicted positions, so each feature
-// knows for how many frames it has been tracked continuously. The reference for a solve is the
-// oldest kept frame from which at least tracker.min_tracked features have been tracked and
-// whose camera baseline the mode accepts. All buffers are taken in init(); track() does not
-// touch the heap.
+// Every processed frame's features are matched against the previous processed frame around
+// their pose-predicted positions. The ring of tracker.history + 1 kept frames holds key
+// frames spaced by camera travel (tracker.keyframe_spacing_m) plus the newest frame: a frame
+// that moved less than the spacing from the kept frame before it is replaced by the next one,
+// its tracks continued through it. So the history spans camera travel, not a frame count, and
+// the same table serves any processing rate. Each feature knows across how many kept frames it
+// has been tracked continuously. The reference for a solve is the oldest kept frame from which
+// at least tracker.min_tracked features have been tracked and whose camera baseline the mode
+// accepts. All buffers are taken in init(); track() does not touch the heap.
 #pragma once
 
 #include <cstdint>
@@ -25,7 +28,7 @@ namespace vision {
 struct TrackedFrame {
   std::vector<Feature> feats;
   std::vector<std::int32_t> prev;   // index in the previous frame, -1 if new
-  std::vector<std::int32_t> track;  // frames tracked continuously before this one
+  std::vector<std::int32_t> track;  // kept frames tracked continuously before this one
   int n = 0;
   std::uint64_t time_us = 0;
   VehiclePose pose;
@@ -50,11 +53,12 @@ class FrameTracker {
   // (and the frame not kept) for an unusable image.
   bool track(const FrameIn& in);
   const TrackedFrame& newest() const { return frames_[static_cast<std::size_t>(head_)]; }
-  // The kept frame `back` frames before the newest (0: the newest).
+  // The kept frame `back` kept frames before the newest (0: the newest).
   const TrackedFrame& frame_back(int back) const;
-  // Reference rule: the oldest kept frame with at least min_tracked features tracked from it
-  // to the newest and a baseline baseline_usable accepts. Returns how many frames back it is,
-  // -1 when there is none.
+  // Reference rule: of the kept frames with at least min_tracked features tracked from it to
+  // the newest and a baseline baseline_usable accepts, landing takes the one with the baseline
+  // nearest tracker.preferred_baseline_m, ingress the oldest. Returns how many kept frames back
+  // it is, -1 when there is none.
   int select_reference() const;
   // Ingress retry reference: the oldest frame younger than `back` within
   // ingress.retry_baseline_m that baseline_usable accepts; -1 when none.
@@ -66,6 +70,9 @@ class FrameTracker {
  private:
   // Reference-frame rule: enough baseline (ingress: across the optical axis, little along it).
   bool baseline_usable(const VehiclePose& ref, const VehiclePose& cur) const;
+  // f stays in the history: its camera moved at least keyframe_spacing_m from `kept` (or a
+  // pose is missing, or the spacing is 0: every frame kept).
+  bool is_keyframe(const TrackedFrame& f, const TrackedFrame& kept) const;
   // The previous frame's features at their pose-predicted positions (pred_), or the features
   // themselves when prediction is off or a pose is missing.
   const Feature* predict_tracks(const TrackedFrame& prev, const VehiclePose& cur, bool cur_valid);
@@ -74,7 +81,8 @@ class FrameTracker {
   Mode mode_ = Mode::kLanding;
   FeatureExtractor extractor_;
   Matcher matcher_;
-  std::vector<TrackedFrame> frames_;  // ring of history + 1 frames
+  std::vector<TrackedFrame> frames_;  // ring of history + 1 kept frames
+  TrackedFrame incoming_;             // the frame being tracked (swapped into the ring)
   int head_ = -1;                     // newest frame
   int kept_ = 0;                      // frames in the ring
   std::vector<Match> matches_;        // frame-to-frame tracking

@@ -220,6 +220,7 @@ bool VisionApp::load_camera(fsw::AppContext& ctx) {
 }
 
 bool VisionApp::params_valid(const AppParams& p, char* why, std::size_t cap) const {
+  if (!tracker_valid(p, why, cap)) return false;
   // At init the camera table is not read yet: start() checks the start-up table's rate.
   return camera_rate_hz_ <= 0 || rate_valid(with_camera(p), why, cap);
 }

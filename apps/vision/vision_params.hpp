@@ -69,11 +69,18 @@ constexpr unsigned kSizesBuffers = fsw::kStartupOnly;
 #define VISION_TRACKER_PARAMS(F, I, B, E)                                                                \
   I(tracker, min_tracked, int, "", 8, 2000, 60, fsw::kTunable,                                            \
     "continuous tracks the reference frame needs (the oldest frame with this many is taken)")            \
-  I(tracker, history, int, "frames", 1, 120, 20, kSizesBuffers, "frames kept for reference selection")    \
+  I(tracker, history, int, "frames", 1, 120, 20, kSizesBuffers,                                         \
+    "key frames kept for reference selection (history x keyframe_spacing_m must reach max_baseline_m)")  \
+  F(tracker, keyframe_spacing_m, "m", 0.0, 0.5, 0.02, fsw::kTunable,                                      \
+    "camera travel between kept frames (0 = keep every processed frame); frames in between are "        \
+    "tracked through, so the history spans travel at any processing rate")                              \
   F(tracker, min_baseline_m, "m", 0.005, 5, 0.12, fsw::kTunable, "camera travel needed for a pair")       \
   F(tracker, max_baseline_m, "m", 0.0, 5, 0.3, fsw::kTunable,                                             \
     "landing: reference at most this far back (0 = oldest with min_tracked tracks); a top that entered " \
-    "the view after an older reference has no tracks to it")
+    "the view after an older reference has no tracks to it")                                            \
+  F(tracker, preferred_baseline_m, "m", 0.0, 5, 0.2, fsw::kTunable,                                       \
+    "landing: of the usable references, the one with the baseline nearest this (0 = the oldest); "      \
+    "longer pairs keep fewer tracks on the top and bias its centre")
 
 #define VISION_LANDING_PARAMS(F, I, B, E)                                                                \
   I(landing, min_matches, int, "", 8, 2000, 40, fsw::kTunable, "fewer matches: too_few_matches")          \

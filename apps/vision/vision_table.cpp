@@ -128,6 +128,15 @@ bool rate_valid(const AppParams& p, char* why, std::size_t cap) {
   return false;
 }
 
+bool tracker_valid(const AppParams& p, char* why, std::size_t cap) {
+  const TrackerParams& t = p.pipeline.tracker;
+  if (!(t.keyframe_spacing_m > 0) || !(t.max_baseline_m > 0) || t.history * t.keyframe_spacing_m >= t.max_baseline_m)
+    return true;
+  std::snprintf(why, cap, "tracker.history %d x keyframe_spacing_m %.3f m spans less than max_baseline_m %.3f m",
+                t.history, t.keyframe_spacing_m, t.max_baseline_m);
+  return false;
+}
+
 std::uint32_t process_period_us(const AppParams& p) {
   return p.process_rate_hz > 0 ? static_cast<std::uint32_t>(1e6 / p.process_rate_hz + 0.5) : 0u;
 }

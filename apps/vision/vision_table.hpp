@@ -48,6 +48,9 @@ bool read_name(const fsw::TableImage& t, const char* key, DetectorKind& out);
 // process_rate_hz against the camera's rate: false (why filled) if vision would ask for
 // frames faster than the camera makes them.
 bool rate_valid(const AppParams& p, char* why, std::size_t cap);
+// The key-frame history reaches the landing reference's largest baseline: false (why
+// filled) if tracker.history x keyframe_spacing_m < max_baseline_m.
+bool tracker_valid(const AppParams& p, char* why, std::size_t cap);
 // Frame period vision takes (us) and the half-camera-frame tolerance of camera::RateGate.
 std::uint32_t process_period_us(const AppParams& p);
 std::uint32_t frame_tolerance_us(const AppParams& p);

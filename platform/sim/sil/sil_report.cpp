@@ -91,6 +91,10 @@ bool write_report_json(const SilReport& r, const std::string& path, bool with_tr
   boolean(f, "false_touchdown", r.false_touchdown);
   std::fprintf(f, "  \"waypoints\": %u,\n", r.waypoints);
   std::fprintf(f, "  \"waypoints_received\": %u,\n", r.waypoints_received);
+  std::fprintf(f, "  \"waypoint_reasons\": {");
+  for (std::size_t i = 0; i < r.waypoint_reasons.size(); ++i)
+    std::fprintf(f, "%s\"%s\": %u", i ? ", " : "", escaped(r.waypoint_reasons[i].first).c_str(), r.waypoint_reasons[i].second);
+  std::fprintf(f, "},\n");
   measured_section(f, r, false);
   if (r.estimate_valid) vec3(f, "final_estimate_m", r.final_estimate_m);
   else std::fprintf(f, "  \"final_estimate_m\": null,\n");

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "run_scoring.hpp"
@@ -49,6 +50,8 @@ struct SilReport : RunScore {
   std::string autonomy_outcome;        // the state machine's own verdict
   std::uint32_t waypoints = 0;             // accepted into the estimate
   std::uint32_t waypoints_received = 0;
+  // VISION.WAYPOINT packets by reject reason (vision::to_string names; "none" = valid).
+  std::vector<std::pair<std::string, std::uint32_t>> waypoint_reasons;
   double sim_time_s = 0;
   double wall_time_s = 0;
   double startup_wall_s = 0;           // world init + tables + executive start, part of wall_time_s

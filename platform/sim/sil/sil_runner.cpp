@@ -25,6 +25,7 @@
 #include "msg/pose_msgs.hpp"
 #include "msg/touchdown_msgs.hpp"
 #include "msg/vision_msgs.hpp"
+#include "apps/vision/vision_result.hpp"
 #include "sil_devices.hpp"
 #include "sil_tables.hpp"
 #include "telemetry_recorder.hpp"
@@ -194,6 +195,19 @@ void send_cmd(fsw::SoftwareBus& sb, std::uint8_t fc) {
   (void)sb.publish(&c, sizeof c);
 }
 
+// Counts one VISION.WAYPOINT by its reject reason (the report's waypoint_reasons).
+void count_reason(SilReport& rep, const std::uint8_t* pkt) {
+  vision::WaypointPkt wp;
+  std::memcpy(&wp, pkt, sizeof wp);
+  const char* name = wp.reject_reason < vision::kRejectCount
+                         ? vision::to_string(static_cast<vision::Reject>(wp.reject_reason))
+                         : "unknown";
+  for (auto& r : rep.waypoint_reasons) {
+    if (r.first == name) { ++r.second; return; }
+  }
+  rep.waypoint_reasons.emplace_back(name, 1u);
+}
+
 void on_packet(void* user, const std::uint8_t* pkt, std::size_t len) {
   RunState& rs = *static_cast<RunState*>(user);
   const fsw::MsgId mid = fsw::get_msg_id(pkt);
@@ -228,6 +242,7 @@ void on_packet(void* user, const std::uint8_t* pkt, std::size_t len) {
   } else if (mid == autonomy::vision_waypoint_mid()) {
     autonomy::VisionWaypoint w;
     ++rs.rep->waypoints_received;
+    if (len == sizeof(vision::WaypointPkt)) count_reason(*rs.rep, pkt);
     if (rs.opt->keep_traces && autonomy::decode_vision_waypoint(pkt, len, w)) {
       WaypointMark m;
       m.t_s = t_s;
