@@ -32,6 +32,9 @@ constexpr int kNumRejectReasons = 15;
 constexpr std::uint8_t kModeLanding = 0;
 constexpr std::uint8_t kModeIngress = 1;
 constexpr std::uint8_t kEdgesPlatformYaw = 4;  // WaypointPkt::edges_valid, landing
+// WaypointPkt::edges_valid, landing, valid = 0: part of a top was seen at the image border and
+// waypoint_m is the centroid of that part (a sighting the search may fly toward, not an aim).
+constexpr std::uint8_t kEdgesSighting = 8;
 
 struct WaypointPkt {
   fsw::TlmHeader hdr;
@@ -57,7 +60,7 @@ struct WaypointPkt {
   std::uint8_t reject_reason;       // vision::Reject
   std::uint8_t mode;                // kModeLanding / kModeIngress
   std::uint8_t edges_valid;         // ingress bits: 1 width measured, 2 height measured;
-                                    // landing bit 4: platform_yaw_rad measured
+                                    // landing bit 4: platform_yaw_rad measured, bit 8: sighting
   float platform_yaw_rad;           // landing: world direction of a side of the top's footprint,
                                     // [0, pi/2) (a rectangle: defined modulo pi/2)
 };

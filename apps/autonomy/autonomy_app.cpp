@@ -250,7 +250,10 @@ void AutonomyApp::step(std::uint64_t now_us) {
   for (int k = 0; k < 16 && ctx_->sb->receive(wp_pipe_, rx_, sizeof rx_, len) == fsw::SbStatus::kOk; ++k) {
     VisionWaypoint w;
     ++wp_received_;
-    if (decode_vision_waypoint(rx_, len, w)) sm_.on_waypoint(w, now_us);
+    if (!decode_vision_waypoint(rx_, len, w)) continue;
+    sm_.on_vision_frame(w.time_us);
+    if (w.valid) sm_.on_waypoint(w, now_us);
+    else if (w.sighting) sm_.on_sighting(w, now_us);
   }
   sm_.tick(in_);
   drain_events();

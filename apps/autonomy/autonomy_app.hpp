@@ -14,7 +14,8 @@
 namespace autonomy {
 
 // Decodes one vision waypoint packet (vision_input.cpp, the only file that knows the vision
-// app's packet layout). False if the packet is not a usable waypoint.
+// app's packet layout). False if the packet is not a well-formed VISION.WAYPOINT (or a valid
+// one has a non-finite position); out.valid false for a frame vision rejected (time_us set).
 bool decode_vision_waypoint(const void* pkt, std::size_t len, VisionWaypoint& out);
 fsw::MsgId vision_waypoint_mid();
 // Modes whose logic consumes vision waypoints (vision_activity.cpp); vision idles elsewhere.

@@ -42,6 +42,17 @@ constexpr std::uint32_t kMaxSearchPoints = 16;
   landing(F)(search_yaw_rad, "rad", -3.1416, 3.1416, 0, fsw::kRequired, "yaw held while landing")                      \
   common(F)(detection_timeout_s, "s", 1, 600, 60, fsw::kRequired,                                                      \
       "no waypoint for this long in detection: no_target")                                                             \
+  common(F)(search_travel_per_frame_m, "m", 0.01, 1, 0.25, fsw::kTunable,                                             \
+      "detection: camera travel between two processed vision frames at most (the search speed is this over the "       \
+      "measured frame period; keep it within vision's tracker.max_baseline_m so consecutive frames make a pair)")      \
+  common(F)(vision_period_assumed_s, "s", 0.03, 5, 0.5, fsw::kTunable,                                                \
+      "vision frame period assumed until it is measured from VISION.WAYPOINT exposure times (the slowest vision "     \
+      "the mission is flown with)")                                                                                    \
+  common(F)(sighting_separation_m, "m", 0, 10, 0.5, fsw::kTunable,                                                   \
+      "detection: a sighting (part of a target at the image border) farther than this from every sighting flown "     \
+      "to turns the search toward it (0 = sightings ignored)")                                                         \
+  landing(F)(landing_search_speed_mps, "m/s", 0, 2, 1.0, fsw::kTunable,                                               \
+      "landing detection: setpoint speed cap along the search line (0 = no cap but the travel per frame)")             \
   refine(I)(n_min, std::uint32_t, "", 2, 1000, 10, fsw::kRequired,                                                     \
       "eq. 7: minimum waypoints before the estimate can be stable")                                                    \
   refine(F)(eps_horz_m, "m", 0.0001, 1, 0.01, fsw::kRequired, "eq. 8: horizontal change of the mean")                  \

@@ -44,6 +44,26 @@ void PositionHistory::record(std::uint64_t t_us, const double p_m[3]) {
 
 const double* PositionHistory::newest_m() const { return n_ > 0 ? newest().p_m : nullptr; }
 
+bool PositionHistory::position_at(std::uint64_t t_us, double p[3]) const {
+  constexpr std::uint64_t kTickUs = 100000;  // a frame newer than the newest tick by less: the newest
+  if (n_ == 0) return false;
+  const Sample* before = nullptr;
+  for (std::uint32_t k = 0; k < n_; ++k) {  // bounded: the ring, oldest first
+    const Sample& s = s_[(head_ + kCap - n_ + k) % kCap];
+    if (s.t_us <= t_us) {
+      before = &s;
+      continue;
+    }
+    if (before == nullptr) return false;  // older than the history
+    const double f = static_cast<double>(t_us - before->t_us) / static_cast<double>(s.t_us - before->t_us);
+    for (int i = 0; i < 3; ++i) p[i] = before->p_m[i] + f * (s.p_m[i] - before->p_m[i]);
+    return true;
+  }
+  if (t_us > before->t_us + kTickUs) return false;
+  for (int i = 0; i < 3; ++i) p[i] = before->p_m[i];
+  return true;
+}
+
 bool PositionHistory::velocity_at(std::uint64_t t_us, double v[3]) const {
   // Central difference over +-kHalfUs (two ticks): one tick's difference carries the pose
   // noise twice over 50 ms (0.5 mm -> 14 mm/s), too much for a 0.05 m/s gate.
@@ -80,6 +100,24 @@ std::uint32_t PositionHistory::window_offset(std::uint64_t now_us, std::uint64_t
   sum_xy_m[1] = sy;
   if (oldest_us) *oldest_us = oldest;
   return n;
+}
+
+void FramePeriod::record(std::uint64_t exposure_us) {
+  if (have_last_ && exposure_us > last_us_ && exposure_us - last_us_ <= kGapUs) {
+    dt_s_[n_ % kCap] = static_cast<double>(exposure_us - last_us_) * 1e-6;
+    ++n_;
+  }
+  if (!have_last_ || exposure_us > last_us_) last_us_ = exposure_us;
+  have_last_ = true;
+}
+
+double FramePeriod::period_s(double assumed_s) const {
+  const std::uint32_t m = intervals();
+  if (m == 0) return assumed_s;
+  double v[kCap];
+  for (std::uint32_t i = 0; i < m; ++i) v[i] = dt_s_[i];
+  std::sort(v, v + m);
+  return m % 2 == 1 ? v[m / 2] : 0.5 * (v[m / 2 - 1] + v[m / 2]);
 }
 
 bool steady_pair(const PositionHistory& h, const VisionWaypoint& w, double max_dv_mps) {

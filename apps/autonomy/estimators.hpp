@@ -34,6 +34,9 @@ class PositionHistory {
   std::uint32_t size() const { return n_; }
   // The newest position, nullptr when empty.
   const double* newest_m() const;
+  // Position at t, linearly interpolated between the samples around it (the newest when t is
+  // at most one tick past it); false when t is outside the history.
+  bool position_at(std::uint64_t t_us, double p_m[3]) const;
   // Velocity at t (central difference over +-0.1 s), m/s; false when t is outside the history.
   bool velocity_at(std::uint64_t t_us, double v_mps[3]) const;
   // Sum of the horizontal offsets from ref_m of the samples newer than now - window (newest
@@ -49,6 +52,27 @@ class PositionHistory {
   const Sample& newest() const { return s_[(head_ + kCap - 1) % kCap]; }
   Sample s_[kCap];
   std::uint32_t head_ = 0, n_ = 0;  // head_: next slot to write
+};
+
+// Vision's processing period, measured from the exposure times of the frames it processed
+// (every VISION.WAYPOINT, valid or not): the median of the last kCap intervals. Intervals
+// longer than kGapUs span an idle vision (autonomy idles it outside detection and
+// refinement) and are not intervals of processing.
+class FramePeriod {
+ public:
+  static constexpr std::uint32_t kCap = 8;
+  static constexpr std::uint64_t kGapUs = 5000000;
+  void reset() { n_ = 0; have_last_ = false; }
+  void record(std::uint64_t exposure_us);
+  // The measured period, or assumed_s while fewer than two frames have been seen.
+  double period_s(double assumed_s) const;
+  std::uint32_t intervals() const { return n_ < kCap ? n_ : kCap; }
+
+ private:
+  double dt_s_[kCap] = {};
+  std::uint32_t n_ = 0;
+  std::uint64_t last_us_ = 0;
+  bool have_last_ = false;
 };
 
 // A waypoint's frame pair: the velocities at its two exposures agree within max_dv_mps (a

@@ -43,8 +43,10 @@ void IngressMission::on_start() {
 
 bool IngressMission::in_range(const VisionWaypoint& w) const {
   if (!(cfg_.ingress_max_range_m > 0)) return true;
-  const double* p_m = history().newest_m();
-  if (p_m == nullptr) return false;  // no vehicle position yet: nothing to measure the range from
+  // The range from where the vehicle was at the frame's exposure (a waypoint is as old as its
+  // frame); none known: nothing to measure the range from.
+  double p_m[3];
+  if (!history().position_at(w.time_us, p_m)) return false;
   const double ahead_m = (w.position_m[0] - p_m[0]) * std::cos(cfg_.ingress_yaw_rad) +
                          (w.position_m[1] - p_m[1]) * std::sin(cfg_.ingress_yaw_rad);
   return ahead_m > 0 && ahead_m <= cfg_.ingress_max_range_m;

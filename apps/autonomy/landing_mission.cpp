@@ -72,8 +72,9 @@ void LandingMission::on_used(const VisionWaypoint& w) {
 }
 
 bool LandingMission::seen_from_aside(const VisionWaypoint& w) const {
-  const double* p_m = history().newest_m();
-  if (!(cfg_.max_view_offset_m > 0) || p_m == nullptr) return false;
+  // Where the vehicle was at the frame's exposure: a waypoint is as old as its frame.
+  double p_m[3];
+  if (!(cfg_.max_view_offset_m > 0) || !history().position_at(w.time_us, p_m)) return false;
   // A cut view's waypoint lies between the platform and the camera (about half-way), so the
   // distance to it understates the offset: the running mean of near views is the better
   // reference once there is one.

@@ -21,7 +21,7 @@ class LandingMission final : public Mission {
   static const char* invalid(const LandingConfig& c, const CommonConfig& common);
 
   double heading_rad() const override { return cfg_.search_yaw_rad; }
-  double search_speed_mps() const override { return 0; }
+  double search_speed_mps() const override { return cfg_.landing_search_speed_mps; }
   bool ramped_legs() const override { return cfg_.refine_speed_mps > 0; }
   void on_takeoff() override;
   void on_start() override;

@@ -37,7 +37,8 @@ class Mission {
 
   // Heading held in detection and refinement.
   virtual double heading_rad() const = 0;
-  // Detection flies the search line at a set speed (a moving setpoint); 0: it jumps.
+  // Detection flies the search line at a moving setpoint at most this fast (0: no cap but the
+  // core's travel per vision frame, MissionCore::search_speed_mps).
   virtual double search_speed_mps() const = 0;
   // Refinement moves the setpoint along a leg to the vantage point instead of jumping.
   virtual bool ramped_legs() const = 0;

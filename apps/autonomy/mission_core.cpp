@@ -194,10 +194,12 @@ bool MissionCore::command(Command c, const AutonomyInput& in) {
         have_final_ = false;
         outcome_ = Outcome::kNone;
         search_idx_ = 0;
+        detour_ = false;
+        sightings_flown_ = 0;
         const double yaw = active_->heading_rad();
         set_sp(cfg_.search_m[0][0], cfg_.search_m[0][1], cfg_.search_m[0][2], yaw);
-        // A search flown at a set speed starts at the vehicle (run_detection moves it on).
-        if (active_->search_speed_mps() > 0) set_sp(in.position_m[0], in.position_m[1], in.position_m[2], yaw);
+        // The search is flown at a set speed from the vehicle (run_detection moves it on).
+        set_sp(in.position_m[0], in.position_m[1], in.position_m[2], yaw);
         enter(Mode::kDetection, in, "start command");
         return true;
       }
@@ -369,23 +371,60 @@ void MissionCore::run_detection(const AutonomyInput& in) {
     hold_here(in, "no target");
     return;
   }
-  const double speed_mps = active_->search_speed_mps();
-  if (speed_mps > 0) {
-    // The vehicle trails the moving setpoint by less than arrive_tol_m, so a search point is
-    // reached only when the setpoint is on it and the vehicle has caught up.
-    double sp[3] = {out_.setpoint_m[0], out_.setpoint_m[1], out_.setpoint_m[2]};
-    const double step_m = speed_mps * std::fmin(tick_dt_s(in), 0.2);
-    const bool at_point = step_toward(sp, cfg_.search_m[search_idx_], step_m);
-    set_sp(sp[0], sp[1], sp[2], out_.yaw_rad);
-    if (at_point && arrived(in, cfg_.arrive_tol_m)) search_idx_ = (search_idx_ + 1) % cfg_.search_count;
+  // The vehicle trails the moving setpoint by less than arrive_tol_m, so a search point is
+  // reached only when the setpoint is on it and the vehicle has caught up.
+  double sp[3] = {out_.setpoint_m[0], out_.setpoint_m[1], out_.setpoint_m[2]};
+  const double step_m = search_speed_mps() * std::fmin(tick_dt_s(in), 0.2);
+  const double* point = cfg_.search_m[search_idx_];
+  const double detour[3] = {detour_m_[0], detour_m_[1], point[2]};
+  const bool at_point = step_toward(sp, detour_ ? detour : point, step_m);
+  set_sp(sp[0], sp[1], sp[2], out_.yaw_rad);
+  if (!at_point || !arrived(in, cfg_.arrive_tol_m)) return;
+  if (detour_) {
+    detour_ = false;  // over the sighting without a detection: the pattern goes on from here
+    emit(kEvSighting, 0, "sighting at %.2f %.2f flown over: search resumes", detour_m_[0], detour_m_[1]);
     return;
   }
-  if (arrived(in, cfg_.arrive_tol_m)) {
-    search_idx_ = (search_idx_ + 1) % cfg_.search_count;
-    const double* p = cfg_.search_m[search_idx_];
-    set_sp(p[0], p[1], p[2], out_.yaw_rad);
-  }
+  search_idx_ = (search_idx_ + 1) % cfg_.search_count;
 }
+
+void MissionCore::on_sighting(const VisionWaypoint& w, std::uint64_t now_us) {
+  if (out_.mode != Mode::kDetection || !(cfg_.sighting_separation_m > 0)) return;
+  const double age_s = now_us > w.time_us ? static_cast<double>(now_us - w.time_us) * 1e-6 : 0.0;
+  if (age_s > cfg_.waypoint_max_age_s) return;
+  if (detour_) {
+    // Nearer views place the top better: the detour follows the newest sighting of it.
+    if (std::hypot(w.position_m[0] - detour_m_[0], w.position_m[1] - detour_m_[1]) <= cfg_.sighting_separation_m) {
+      detour_m_[0] = w.position_m[0];
+      detour_m_[1] = w.position_m[1];
+    }
+    return;
+  }
+  const std::uint32_t known = std::min(sightings_flown_, kMaxSightings);
+  for (std::uint32_t i = 0; i < known; ++i) {  // bounded: kMaxSightings
+    if (std::hypot(w.position_m[0] - sighted_m_[i][0], w.position_m[1] - sighted_m_[i][1]) <= cfg_.sighting_separation_m)
+      return;  // flown to already
+  }
+  detour_ = true;
+  detour_m_[0] = w.position_m[0];
+  detour_m_[1] = w.position_m[1];
+  double* slot = sighted_m_[sightings_flown_ % kMaxSightings];
+  slot[0] = w.position_m[0];
+  slot[1] = w.position_m[1];
+  ++sightings_flown_;
+  emit(kEvSighting, 1, "sighting at %.2f %.2f: search turns toward it", w.position_m[0], w.position_m[1]);
+}
+
+double MissionCore::search_speed_mps() const {
+  // Consecutive processed frames must be at most search_travel_per_frame_m apart, whatever
+  // rate vision runs at: the speed follows the measured frame period.
+  const double period_s = frame_period_.period_s(cfg_.vision_period_assumed_s);
+  const double frame_limit_mps = cfg_.search_travel_per_frame_m / std::fmax(period_s, 1e-3);
+  const double cap_mps = active_->search_speed_mps();
+  return cap_mps > 0 ? std::fmin(cap_mps, frame_limit_mps) : frame_limit_mps;
+}
+
+void MissionCore::on_vision_frame(std::uint64_t exposure_us) { frame_period_.record(exposure_us); }
 
 void MissionCore::next_vantage(const AutonomyInput& in) {
   const std::uint32_t discarded = active_->plan_vantage(in);

@@ -51,6 +51,17 @@ class MissionCore {
   // Returns false (and queues an event) if the command is not allowed in this mode.
   bool command(Command c, const AutonomyInput& in);
   void on_waypoint(const VisionWaypoint& w, std::uint64_t now_us);
+  // Every frame vision processed (valid waypoint or not): measures vision's frame period.
+  void on_vision_frame(std::uint64_t exposure_us);
+  // Part of a target seen at the image border (detection): the search turns toward it once
+  // per place (sighting_separation_m), then resumes its pattern.
+  void on_sighting(const VisionWaypoint& w, std::uint64_t now_us);
+  bool sighting_detour() const { return detour_; }
+  std::uint32_t sightings_flown() const { return sightings_flown_; }
+  // Detection's setpoint speed along the search line: the mission's cap, and at most
+  // search_travel_per_frame_m per measured vision frame period.
+  double search_speed_mps() const;
+  const FramePeriod& frame_period() const { return frame_period_; }
   const AutonomyOutput& tick(const AutonomyInput& in);
 
   Mode mode() const { return out_.mode; }
@@ -120,12 +131,19 @@ class MissionCore {
   Outcome outcome_ = Outcome::kNone;
   WaypointStats stats_;
   PositionHistory history_;
+  FramePeriod frame_period_;
   Rng rng_;
   std::uint64_t mode_entry_us_ = 0;
   std::uint64_t last_tick_us_ = 0;
   std::uint64_t pose_lost_since_us_ = 0;
   bool pose_lost_ = false;
   std::uint32_t search_idx_ = 0;
+  // Sighting detours of the search (on_sighting): the target, and the places flown to.
+  static constexpr std::uint32_t kMaxSightings = 8;
+  bool detour_ = false;
+  double detour_m_[2] = {0, 0};
+  double sighted_m_[kMaxSightings][2] = {};
+  std::uint32_t sightings_flown_ = 0;
   // Refinement: the vantage point (leg target), arrival there, waypoints taken from it, the
   // last accepted waypoint's arrival (vision alive), and the vision-loss strikes.
   double vantage_m_[3] = {0, 0, 0};

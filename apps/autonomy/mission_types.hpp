@@ -48,6 +48,9 @@ struct AutonomyInput {
 };
 
 struct VisionWaypoint {
+  bool valid = true;          // false: vision processed the frame but has no waypoint from it
+  // Landing, valid false: position_m is where part of a top was seen at the image border.
+  bool sighting = false;
   std::uint64_t time_us = 0;  // exposure time of the frame it came from
   std::uint64_t ref_time_us = 0;  // exposure time of the pair's reference frame (0: unknown)
   double position_m[3] = {0, 0, 0};
@@ -91,7 +94,8 @@ enum EventId : std::uint16_t {
   kEvEstimate = 16,
   kEvNoFit = 17,
   kEvOutcome = 18,
-  kEvEarlyContact = 19,  // touchdown detected in approach (before the final drop)
+  kEvEarlyContact = 19,
+  kEvSighting = 20,      // detection turned toward part of a target seen at the image border  // touchdown detected in approach (before the final drop)
 };
 
 }  // namespace autonomy

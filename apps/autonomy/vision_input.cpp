@@ -18,13 +18,19 @@ bool decode_vision_waypoint(const void* pkt, std::size_t len, VisionWaypoint& ou
   if (len != sizeof(vision::WaypointPkt) || fsw::get_msg_id(pkt) != vision::kWaypointMid) return false;
   vision::WaypointPkt w;
   std::memcpy(&w, pkt, sizeof w);
-  if (w.valid != 1) return false;  // rejected frames carry their reason, not a waypoint
+  out.time_us = w.frame_time_us;
+  out.ref_time_us = w.ref_time_us;
+  out.valid = w.valid == 1;
+  out.sighting = !out.valid && w.mode == vision::kModeLanding && (w.edges_valid & vision::kEdgesSighting) != 0 &&
+                 std::isfinite(w.waypoint_m[0]) && std::isfinite(w.waypoint_m[1]) && std::isfinite(w.waypoint_m[2]);
+  if (out.sighting) {
+    for (int i = 0; i < 3; ++i) out.position_m[i] = w.waypoint_m[i];
+  }
+  if (!out.valid) return true;  // a rejected frame carries its reason, not a waypoint
   for (int i = 0; i < 3; ++i) {
     if (!std::isfinite(w.waypoint_m[i])) return false;
     out.position_m[i] = w.waypoint_m[i];
   }
-  out.time_us = w.frame_time_us;
-  out.ref_time_us = w.ref_time_us;
   // Ingress needs both edges pairs measured to judge the fit.
   out.has_size = w.mode == vision::kModeIngress && (w.edges_valid & 3u) == 3u && std::isfinite(w.opening_width_m) &&
                  std::isfinite(w.opening_height_m);

@@ -22,7 +22,8 @@ bool LandingSolver::solve(const TrackedFrame& ref, const TrackedFrame& cur, bool
   if (!planes_in_cam2(ref, cur, align, fit, c, r, floor_c, plat_c)) return false;
   const int n_plat = r.n_plane2_inliers;
   double ax = 0, ay = 0;
-  if (!aim_ray(ref, cur, plat_c, c, r, ax, ay)) return false;
+  const Aim aim = aim_ray(ref, cur, plat_c, c, r, ax, ay);
+  if (aim == Aim::kNone) return false;
   Eigen::Vector3d X_c;
   if (!ray_plane(plat_c, ax, ay, X_c) || floor_c.d_m <= 0) { r.reason = Reject::kBadGeometry; return false; }
   r.platform_height_m = floor_c.d_m - floor_c.n.dot(X_c);
@@ -34,6 +35,13 @@ bool LandingSolver::solve(const TrackedFrame& ref, const TrackedFrame& cur, bool
     return false;
   }
   r.waypoint_w = cam_to_world(cur.pose, p_.camera, X_c);
+  if (aim == Aim::kPartial) {
+    // Part of the top is out of view: not a waypoint, but a sighting of where a top is (the
+    // centroid of the part seen), which the search can fly toward.
+    r.reason = Reject::kPlatformAtEdge;
+    r.sighting = true;
+    return false;
+  }
   if (p_.landing.aim_box_centre) {
     r.has_platform_yaw = true;  // the footprint passed the completeness and view checks
     r.platform_yaw_rad = last_footprint_.yaw_rad;
@@ -99,8 +107,8 @@ bool LandingSolver::planes_in_cam2(const TrackedFrame& ref, const TrackedFrame& 
   return true;
 }
 
-bool LandingSolver::aim_ray(const TrackedFrame& ref, const TrackedFrame& cur, const CamPlane& plat_c,
-                            Correspondences& c, VisionResult& r, double& ax, double& ay) {
+LandingSolver::Aim LandingSolver::aim_ray(const TrackedFrame& ref, const TrackedFrame& cur, const CamPlane& plat_c,
+                                          Correspondences& c, VisionResult& r, double& ax, double& ay) {
   const int np = c.n;
   // Aim point: centre of the platform's features in the current frame.
   double au = 0, av = 0;
@@ -131,16 +139,19 @@ bool LandingSolver::aim_ray(const TrackedFrame& ref, const TrackedFrame& cur, co
     const double mg = p_.detector.border_px + p_.landing.min_edge_margin_px;
     if (u0 < mg || v0 < mg || u1 > p_.camera.width - 1 - mg || v1 > p_.camera.height - 1 - mg) {
       r.reason = Reject::kPlatformAtEdge;
-      return false;
+      return Aim::kPartial;  // ax, ay: the centroid of the part in view
     }
+    const double cx_n = ax, cy_n = ay;
     // Platform centre: the minimum-area rectangle of the features on the top plane.
     if (!aim_at_footprint(cur, plat_c, c, ax, ay)) {
       r.reason = Reject::kBadGeometry;
-      return false;
+      return Aim::kNone;
     }
     if (!footprint_in_view(ref, cur)) {
       r.reason = Reject::kPlatformAtEdge;
-      return false;
+      ax = cx_n;
+      ay = cy_n;
+      return Aim::kPartial;
     }
     // Features over only part of the top (the rest not tracked since the reference frame)
     // give a small footprint whose centre is off the platform's: counted as partly in view.
@@ -151,7 +162,9 @@ bool LandingSolver::aim_ray(const TrackedFrame& ref, const TrackedFrame& cur, co
     footprint_ref_.add(area_m2);
     if (!complete) {
       r.reason = Reject::kPlatformAtEdge;
-      return false;
+      ax = cx_n;
+      ay = cy_n;
+      return Aim::kPartial;
     }
     const Point2 a = project_normalised(p_.camera, ax, ay);
     au = a.x;
@@ -159,7 +172,7 @@ bool LandingSolver::aim_ray(const TrackedFrame& ref, const TrackedFrame& cur, co
   }
   r.aim_px = Eigen::Vector3d(au, av, 1.0);
   c.aim_px = r.aim_px;
-  return true;
+  return Aim::kWhole;
 }
 
 int LandingSolver::swap_if_top_dominant(Correspondences& c, PlaneMotion& floor_m, double& alpha,

@@ -37,8 +37,10 @@ class LandingSolver {
                       Correspondences& c, VisionResult& r, CamPlane& floor_c, CamPlane& plat_c);
   // The aim ray (normalised ax, ay in the current camera) and r.aim_px: the top's features'
   // centroid, or with landing.aim_box_centre the centre of its footprint, which must be
-  // whole and inside both frames.
-  bool aim_ray(const TrackedFrame& ref, const TrackedFrame& cur, const CamPlane& plat_c, Correspondences& c,
+  // whole and inside both frames (kWhole). kPartial: the top reaches a border or its footprint
+  // is incomplete; ax, ay is then the centroid of the part in view (a sighting).
+  enum class Aim : std::uint8_t { kNone, kPartial, kWhole };
+  Aim aim_ray(const TrackedFrame& ref, const TrackedFrame& cur, const CamPlane& plat_c, Correspondences& c,
                VisionResult& r, double& ax, double& ay);
   // Parallel model: when no plane nearer than the dominant one has support, the dominant
   // plane may be the top. Finds a farther parallel plane with floor support and swaps the

@@ -111,7 +111,8 @@ void VisionTask::fill_waypoint(const VisionResult& r, std::uint64_t now_us) {
   wp_.reject_reason = static_cast<std::uint8_t>(r.reason);
   wp_.mode = static_cast<std::uint8_t>(r.mode);
   wp_.edges_valid = static_cast<std::uint8_t>((r.width_valid ? 1 : 0) | (r.height_valid ? 2 : 0) |
-                                              (r.has_platform_yaw ? kEdgesPlatformYaw : 0));
+                                              (r.has_platform_yaw ? kEdgesPlatformYaw : 0) |
+                                              (r.sighting ? kEdgesSighting : 0));
   wp_.platform_yaw_rad = static_cast<float>(r.has_platform_yaw ? r.platform_yaw_rad : 0.0);
 }
 
@@ -425,7 +426,7 @@ void register_messages(fsw::MessageDictionary& dict) {
       FSW_FIELD(WaypointPkt, valid, kU8, "", "1 = waypoint usable"),
       FSW_FIELD(WaypointPkt, reject_reason, kU8, "", "vision::Reject (docs/vision.md)"),
       FSW_FIELD(WaypointPkt, mode, kU8, "", "0 landing, 1 ingress"),
-      FSW_FIELD(WaypointPkt, edges_valid, kU8, "", "bit0 width measured, bit1 height measured, bit2 platform yaw"),
+      FSW_FIELD(WaypointPkt, edges_valid, kU8, "", "bit0 width measured, bit1 height measured, bit2 platform yaw, bit3 sighting (landing, not valid: waypoint_m is where part of a top was seen)"),
       FSW_FIELD(WaypointPkt, platform_yaw_rad, kF32, "rad", "landing: top side direction, world, [0, pi/2)"),
   };
   static const FieldDesc kHk[] = {

@@ -49,6 +49,9 @@ struct VisionResult {
   Mode mode = Mode::kLanding;
   std::uint64_t frame_time_us = 0, ref_time_us = 0;
   Eigen::Vector3d waypoint_w = Eigen::Vector3d::Zero();  // landing: aim point on the platform
+  // Landing, not valid (platform_at_edge): waypoint_w is the centroid of the part of a top in
+  // view, a sighting to fly toward, never an aim point.
+  bool sighting = false;
   double platform_height_m = 0;                          // above the floor plane
   bool has_platform_yaw = false;                         // landing: footprint side direction
   double platform_yaw_rad = 0;                           // world, [0, pi/2)

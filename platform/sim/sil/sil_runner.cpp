@@ -199,6 +199,10 @@ void send_cmd(fsw::SoftwareBus& sb, std::uint8_t fc) {
 void count_reason(SilReport& rep, const std::uint8_t* pkt) {
   vision::WaypointPkt wp;
   std::memcpy(&wp, pkt, sizeof wp);
+  if (std::getenv("SIL_WP_DEBUG"))
+    std::fprintf(stderr, "WP %.3f ref %.3f r%u feat %u m %u p1 %u p2 %u base %.3f wp %.3f %.3f %.3f\n", wp.frame_time_us * 1e-6,
+                 wp.ref_time_us * 1e-6, wp.reject_reason, wp.n_features, wp.n_matches, wp.n_plane1_inliers, wp.n_plane2_inliers,
+                 wp.baseline_m, wp.waypoint_m[0], wp.waypoint_m[1], wp.waypoint_m[2]);
   const char* name = wp.reject_reason < vision::kRejectCount
                          ? vision::to_string(static_cast<vision::Reject>(wp.reject_reason))
                          : "unknown";
@@ -243,7 +247,7 @@ void on_packet(void* user, const std::uint8_t* pkt, std::size_t len) {
     autonomy::VisionWaypoint w;
     ++rs.rep->waypoints_received;
     if (len == sizeof(vision::WaypointPkt)) count_reason(*rs.rep, pkt);
-    if (rs.opt->keep_traces && autonomy::decode_vision_waypoint(pkt, len, w)) {
+    if (rs.opt->keep_traces && autonomy::decode_vision_waypoint(pkt, len, w) && w.valid) {
       WaypointMark m;
       m.t_s = t_s;
       for (int i = 0; i < 3; ++i) m.p_m[i] = w.position_m[i];
