@@ -122,8 +122,8 @@ bool read_params(const fsw::TableImage& t, AppParams& out) {
 
 bool rate_valid(const AppParams& p, char* why, std::size_t cap) {
   // 1 % slack: 30 Hz in both tables must pass however the decimals round.
-  if (p.camera_rate_hz > 0 && p.process_rate_hz > 0 && p.process_rate_hz <= p.camera_rate_hz * 1.01) return true;
-  std::snprintf(why, cap, "process_rate_hz %.2f must be > 0 and <= the camera rate_hz %.2f", p.process_rate_hz,
+  if (p.camera_rate_hz > 0 && p.process_rate_hz >= 0 && p.process_rate_hz <= p.camera_rate_hz * 1.01) return true;
+  std::snprintf(why, cap, "process_rate_hz %.2f must be 0 (uncapped) or <= the camera rate_hz %.2f", p.process_rate_hz,
                 p.camera_rate_hz);
   return false;
 }
@@ -138,7 +138,9 @@ bool tracker_valid(const AppParams& p, char* why, std::size_t cap) {
 }
 
 std::uint32_t process_period_us(const AppParams& p) {
-  return p.process_rate_hz > 0 ? static_cast<std::uint32_t>(1e6 / p.process_rate_hz + 0.5) : 0u;
+  // Uncapped: every camera frame is offered; the worker takes the newest whenever it is free.
+  const double rate_hz = p.process_rate_hz > 0 ? p.process_rate_hz : p.camera_rate_hz;
+  return rate_hz > 0 ? static_cast<std::uint32_t>(1e6 / rate_hz + 0.5) : 0u;
 }
 
 std::uint32_t frame_tolerance_us(const AppParams& p) {

@@ -20,10 +20,12 @@ namespace vision {
 
 #define VISION_SHELL_PARAMS(F, I, B, E)                                                                  \
   I(top, hk_divisor, std::int64_t, "cycles", 1, 1000, 30, fsw::kTunable, "housekeeping every N cycles")   \
-  I(top, worker_latency_us, std::int64_t, "us", 0, 1000000, 30000, fsw::kStartupOnly,                     \
-    "lockstep model of one pipeline run (the worker is created with it at init)")                        \
-  F(top, process_rate_hz, "Hz", 0.5, 120, 10.0, fsw::kTunable,                                            \
-    "frames processed per second (<= camera rate_hz; 30 Hz camera / 10 Hz = every 3rd frame)")           \
+  I(top, worker_latency_us, std::int64_t, "us", 0, 1000000, 100000, fsw::kStartupOnly,                    \
+    "SIL and bench lockstep: the modelled time of one pipeline run on the target board (the worker is "  \
+    "created with it at init; on the board the pipeline takes what it takes)")                          \
+  F(top, process_rate_hz, "Hz", 0, 120, 0.0, fsw::kTunable,                                               \
+    "rate cap, frames per second (<= camera rate_hz); 0 = uncapped: the worker takes the newest frame "  \
+    "whenever it is free, as fast as the CPU allows")                                                    \
   B(top, allow_idle, true, fsw::kTunable, "VISION.SET_ACTIVE may idle vision (false: always processing)")
 
 struct DiagParams {

@@ -107,6 +107,7 @@ struct Flight {
           w.height_m -= shrink_m;
           w.position_m[2] += (n_wp % 10 < 3 ? 0.5 : -0.5) * shrink_m;  // bottom up / top down
         }
+        sm.on_vision_frame(w.time_us);
         sm.on_waypoint(w, t_us);
       }
       sm.tick(in());
@@ -337,8 +338,8 @@ TEST(IngressSteadyPairs, VelocityFromTheRecentPositions) {
 }
 
 TEST(IngressSteadyPairs, PairsAcrossAVelocityChangeDoNotMoveTheEstimate) {
-  // Every pair that straddles a turnaround of the sweep reports the wall 0.1 m nearer per m/s
-  // of velocity change (the pose latency's baseline error): 2.5 cm at a 0.25 m/s reversal.
+  // Every pair that straddles a turnaround of the sweep reports the wall 0.5 m nearer per m/s
+  // of velocity change (a large pose-latency error in the baseline): 12 cm at a 0.25 m/s reversal.
   // Gated, the estimate stays on the wall; with the gate wide open it is pulled off it.
   double err_m[2];
   std::uint32_t unsteady[2];
@@ -348,7 +349,7 @@ TEST(IngressSteadyPairs, PairsAcrossAVelocityChangeDoNotMoveTheEstimate) {
     // tighter than the table's 0.15 m/s to see the whole effect of the velocity check.
     c.ingress.ingress_max_dv_mps = gate == 0 ? 0.05 : 10.0;
     Flight f(c);
-    f.depth_err_per_dv_m = 0.1;
+    f.depth_err_per_dv_m = 0.5;
     f.start();
     f.run(120);
     double est[3];
@@ -358,7 +359,7 @@ TEST(IngressSteadyPairs, PairsAcrossAVelocityChangeDoNotMoveTheEstimate) {
     unsteady[gate] = f.sm.waypoints_unsteady();
   }
   CHECK(err_m[0] < 0.002);
-  CHECK(err_m[1] > 0.005);
+  CHECK_TEXT(err_m[1] > 0.005, std::to_string(err_m[1]).c_str());
   CHECK(unsteady[0] > 0);
   CHECK_EQUAL(0u, unsteady[1]);
 }

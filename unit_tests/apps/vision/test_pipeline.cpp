@@ -234,6 +234,7 @@ TEST(VisionPipeline, FastPassOverASmallTopIsFoundWithTheReferenceCapped) {
     p.tracker.min_tracked = 60;
     p.tracker.min_baseline_m = 0.12;
     p.tracker.max_baseline_m = cap_m;
+    p.tracker.preferred_baseline_m = 0;  // the oldest usable frame: the cap alone decides
     p.matcher.predict_motion = true;  // as the flight table: 10 cm of travel per frame
     p.matcher.track_radius_px = 144.0f;
     vision::VisionPipeline pipe;

@@ -46,6 +46,7 @@ TEST_GROUP(FrameTracker){};
 TEST(FrameTracker, LandingReferenceIsTheOldestFrameWithinTheBaselineCap) {
   const vision::CameraModel cam = vision::synth::eval_camera();
   vision::VisionParams p = blank_params(cam);
+  p.tracker.preferred_baseline_m = 0;  // the oldest usable frame
   // 0.04 m per frame: k frames back is 0.04 k m away.
   p.tracker.max_baseline_m = 0.25;  // k <= 6
   vision::FrameTracker capped;
@@ -55,6 +56,43 @@ TEST(FrameTracker, LandingReferenceIsTheOldestFrameWithinTheBaselineCap) {
   vision::FrameTracker uncapped;
   CHECK(uncapped.init(p, vision::Mode::kLanding));
   CHECK_EQUAL(7, reference_after(uncapped, cam, 8, 0.04, 1, 0, 0));
+}
+
+TEST(FrameTracker, LandingReferenceHasTheBaselineNearestThePreferredOne) {
+  const vision::CameraModel cam = vision::synth::eval_camera();
+  vision::VisionParams p = blank_params(cam);
+  p.tracker.max_baseline_m = 0;
+  p.tracker.preferred_baseline_m = 0.2;  // 5 frames back at 0.04 m per frame
+  vision::FrameTracker t;
+  CHECK(t.init(p, vision::Mode::kLanding));
+  CHECK_EQUAL(5, reference_after(t, cam, 8, 0.04, 1, 0, 0));
+}
+
+// Blank frames every step_m along x: the camera travel between the newest frame and its
+// reference (m), -1 when there is none.
+double reference_baseline_after(const vision::VisionParams& p, const vision::CameraModel& cam, int n, double step_m) {
+  vision::FrameTracker t;
+  CHECK(t.init(p, vision::Mode::kLanding));
+  const int back = reference_after(t, cam, n, step_m, 1, 0, 0);
+  if (back < 0) return -1;
+  return (t.newest().pose.p_w - t.frame_back(back).pose.p_w).norm();
+}
+
+TEST(FrameTracker, KeyFramesMakeTheReferenceDependOnTravelNotOnTheFrameRate) {
+  // The same 0.4 m of travel flown at 1 cm and at 5 cm per frame (a vision five times faster,
+  // or a vehicle five times slower): with key frames 2 cm apart both get a reference 0.2 m
+  // back. Keeping every frame, the fast vision's 8-frame history spans only 7 cm: none.
+  const vision::CameraModel cam = vision::synth::eval_camera();
+  vision::VisionParams p = blank_params(cam);
+  p.tracker.history = 16;
+  p.tracker.max_baseline_m = 0.3;
+  p.tracker.preferred_baseline_m = 0.2;
+  p.tracker.keyframe_spacing_m = 0.02;
+  DOUBLES_EQUAL(0.2, reference_baseline_after(p, cam, 41, 0.01), 0.011);
+  DOUBLES_EQUAL(0.2, reference_baseline_after(p, cam, 9, 0.05), 1e-9);
+  p.tracker.keyframe_spacing_m = 0;
+  p.tracker.history = 8;
+  DOUBLES_EQUAL(-1, reference_baseline_after(p, cam, 41, 0.01), 1e-12);
 }
 
 TEST(FrameTracker, NoReferenceUntilTheCameraHasMovedTheMinimumBaseline) {

@@ -42,6 +42,11 @@ class TestHost final : public fsw::WorkerHost {
 }  // namespace
 
 using test_support::frame_us;
+
+namespace {
+// A 10 Hz cap with the pipeline modelled at 30 ms: every third frame of the 30 Hz stream.
+const char* const kTenHertz = "process_rate_hz = 10.0\nworker_latency_us = 30000";
+}  // namespace
 using test_support::read_text;
 
 TEST_GROUP_BASE(VisionApp, test_support::AppBusRig) {
@@ -67,8 +72,8 @@ TEST_GROUP_BASE(VisionApp, test_support::AppBusRig) {
     app->attach(ctx);
   }
   void teardown() override {
+    delete host;  // the worker references the app's task: destroyed first (as the executive does)
     delete app;
-    delete host;
     delete pool;
     close_bus();
     if (have_dir) {
@@ -156,8 +161,21 @@ TEST_GROUP_BASE(VisionApp, test_support::AppBusRig) {
   }
 };
 
+TEST(VisionApp, UncappedVisionIsOfferedEveryFrameAndRunsTheNewestWhenFree) {
+  // The flight default: process_rate_hz 0, the worker modelled at 100 ms a frame. Every frame
+  // is offered; the worker runs the newest whenever it is free (about one in three or four).
+  CHECK(app->init(ctx) == fsw::Status::kOk);
+  for (int i = 0; i < 30; ++i) tick();
+  CHECK_EQUAL(30u, posted());
+  const std::uint32_t processed = app->task().processed.load();
+  CHECK_TEXT(processed >= 7 && processed <= 10, std::to_string(processed).c_str());
+  CHECK(host->worker->stats().skipped >= 30u - processed - 1);
+  CHECK_EQUAL(33333L, last_demand_us());
+}
+
 TEST(VisionApp, TenHertzTakesEveryThirdFrameAndAsksTheCameraForThem) {
-  CHECK(app->init(ctx) == fsw::Status::kOk);  // tables/vision.toml: process_rate_hz = 10
+  tables_with(nullptr, kTenHertz);
+  CHECK(app->init(ctx) == fsw::Status::kOk);
   for (int i = 0; i < 30; ++i) tick();
   CHECK_EQUAL(10u, posted());
   CHECK_EQUAL(10u, app->task().processed.load());
@@ -165,6 +183,7 @@ TEST(VisionApp, TenHertzTakesEveryThirdFrameAndAsksTheCameraForThem) {
 }
 
 TEST(VisionApp, IdleTakesNoFramesTellsTheCameraAndResumesAtOnce) {
+  tables_with(nullptr, kTenHertz);
   CHECK(app->init(ctx) == fsw::Status::kOk);
   tick();
   CHECK_EQUAL(1u, posted());
@@ -210,7 +229,7 @@ TEST(VisionApp, BadActiveValueIsRefusedAndCounted) {
 }
 
 TEST(VisionApp, AllowIdleFalseRefusesIdle) {
-  tables_with(nullptr, "allow_idle = false");
+  tables_with(nullptr, "allow_idle = false\nprocess_rate_hz = 10.0\nworker_latency_us = 30000");
   CHECK(app->init(ctx) == fsw::Status::kOk);
   set_active(0);
   for (int i = 0; i < 6; ++i) tick();
@@ -220,7 +239,7 @@ TEST(VisionApp, AllowIdleFalseRefusesIdle) {
 }
 
 TEST(VisionApp, FullCameraRateTakesEveryFrame) {
-  tables_with("process_rate_hz = 10.0", "process_rate_hz = 30.0");
+  tables_with(nullptr, "process_rate_hz = 30.0\nworker_latency_us = 30000");
   CHECK(app->init(ctx) == fsw::Status::kOk);
   for (int i = 0; i < 12; ++i) tick();
   CHECK_EQUAL(12u, posted());
@@ -228,13 +247,13 @@ TEST(VisionApp, FullCameraRateTakesEveryFrame) {
 }
 
 TEST(VisionApp, RateAboveTheCameraRateIsRefusedAtStartUp) {
-  tables_with("process_rate_hz = 10.0", "process_rate_hz = 60.0");
+  tables_with(nullptr, "process_rate_hz = 60.0");
   CHECK(app->init(ctx) == fsw::Status::kError);
-  CHECK(cap.contains("process_rate_hz 60.00 must be > 0 and <= the camera rate_hz 30.00"));
+  CHECK(cap.contains("process_rate_hz 60.00 must be 0 (uncapped) or <= the camera rate_hz 30.00"));
 }
 
 TEST(VisionApp, RateOutsideTheSchemaRangeIsRefusedByTheTable) {
-  tables_with("process_rate_hz = 10.0", "process_rate_hz = 0.1");
+  tables_with(nullptr, "process_rate_hz = -1.0");
   CHECK(app->init(ctx) == fsw::Status::kError);
   CHECK(cap.contains("process_rate_hz"));
 }
@@ -261,8 +280,8 @@ namespace {
 const char* const kEveryKeyAsFlown = R"(mode = "landing"
 refine_correspondences = true
 hk_divisor = 30
-worker_latency_us = 30000
-process_rate_hz = 10.0
+worker_latency_us = 100000
+process_rate_hz = 0.0
 allow_idle = true
 [detector]
 kind = "censure"
@@ -289,8 +308,10 @@ seed = 12345
 [tracker]
 min_tracked = 60
 history = 20
+keyframe_spacing_m = 0.02
 min_baseline_m = 0.12
 max_baseline_m = 0.3
+preferred_baseline_m = 0.2
 [landing]
 min_matches = 40
 min_floor_inliers = 30
@@ -353,13 +374,13 @@ TEST(VisionApp, UnknownDetectorNameIsRefusedByTheTable) {
 TEST(VisionApp, GroundTableIsTakenAtTheNextCycleAndItsRateApplied) {
   CHECK(app->init(ctx) == fsw::Status::kOk);
   const std::uint32_t crc0 = app->table().crc();
-  stage_ground_table("process_rate_hz = 10.0", "process_rate_hz = 30.0");
+  stage_ground_table(nullptr, "process_rate_hz = 10.0");
   for (int i = 0; i < 6; ++i) tick();
   CHECK(crc0 != app->table().crc());
   CHECK(cap.contains("table activated"));
-  DOUBLES_EQUAL(30.0, app->params().process_rate_hz, 0);
-  CHECK_EQUAL(6u, posted());  // every frame from the first cycle on
-  CHECK_EQUAL(33333L, last_demand_us());
+  DOUBLES_EQUAL(10.0, app->params().process_rate_hz, 0);
+  CHECK_EQUAL(2u, posted());  // every third frame from the first cycle on
+  CHECK_EQUAL(100000L, last_demand_us());
 }
 
 TEST(VisionApp, GroundTableChangingABufferSizeIsRefusedAndTheActiveOneKept) {
@@ -375,9 +396,9 @@ TEST(VisionApp, GroundTableChangingABufferSizeIsRefusedAndTheActiveOneKept) {
 TEST(VisionApp, GroundTableFasterThanTheCameraIsRefusedInFlight) {
   CHECK(app->init(ctx) == fsw::Status::kOk);
   const std::uint32_t crc0 = app->table().crc();
-  stage_ground_table("process_rate_hz = 10.0", "process_rate_hz = 60.0");
+  stage_ground_table(nullptr, "process_rate_hz = 60.0");
   for (int i = 0; i < 3; ++i) tick();
   CHECK_EQUAL(crc0, app->table().crc());
-  CHECK(cap.contains("process_rate_hz 60.00 must be > 0 and <= the camera rate_hz 30.00"));
-  CHECK_EQUAL(1u, posted());  // still 10 Hz
+  CHECK(cap.contains("process_rate_hz 60.00 must be 0 (uncapped) or <= the camera rate_hz 30.00"));
+  CHECK_EQUAL(3u, posted());  // still uncapped: every frame offered
 }
