@@ -1,6 +1,7 @@
 // build/bin/campaign: Monte Carlo software-in-the-loop campaign.
 //
-//   campaign --runs N [--seed S] [--out DIR] [--jobs J] [--variant nominal|gusty] [--ingress M]
+//   campaign --runs N [--seed S] [--out DIR] [--jobs J] [--variant nominal|gusty|rategrid] [--ingress M]
+//            [--vision-rate-hz R] [--vision-latency-us L]
 //
 // Each run perturbs one of the three paper platforms (tables/scenarios/landing_{a,b,c}.toml):
 // platform position and yaw, floor/platform textures, pose/IMU/camera noise, wind and gusts,
@@ -8,6 +9,9 @@
 // machine's 2 cores by default), each writing its report; the parent prints progress, then a
 // summary JSON + CSV and PNG plots (paper figures 10 and 11, trajectories from above and side).
 // --ingress M adds M ingress runs (opening 0.5..1.0 m, random wall placement) and figure 12.
+// --vision-rate-hz / --vision-latency-us fly every run with that vision rate cap and modelled
+// time per frame; --variant rategrid flies the campaign at each point of the rate grid
+// (rate_grid.hpp) and prints the grid's table.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -23,6 +27,7 @@
 #include <vector>
 
 #include "plots.hpp"
+#include "rate_grid.hpp"
 #include "rng.hpp"
 #include "scenario.hpp"
 #include "sil_report.hpp"
@@ -281,8 +286,16 @@ int main(int argc, char** argv) {
   cli.add_option("--out", out, "output directory")->capture_default_str();
   cli.add_option("--jobs", jobs, "parallel runs")->check(CLI::Range(1, 64))->capture_default_str();
   cli.add_option("--tables", tables, "tables directory")->capture_default_str();
-  cli.add_option("--variant", variant, "nominal or gusty (strong gusts + vibration)")
-      ->check(CLI::IsMember({"nominal", "gusty"}));
+  cli.add_option("--variant", variant,
+                 "nominal, gusty (strong gusts + vibration) or rategrid (the nominal campaign at each vision rate "
+                 "and latency of the grid)")
+      ->check(CLI::IsMember({"nominal", "gusty", "rategrid"}));
+  double vision_rate_hz = -1;
+  std::int64_t vision_latency_us = -1;
+  cli.add_option("--vision-rate-hz", vision_rate_hz, "every run: vision.toml process_rate_hz (0 = uncapped)")
+      ->check(CLI::Range(0.0, 120.0));
+  cli.add_option("--vision-latency-us", vision_latency_us, "every run: vision.toml worker_latency_us (time per frame)")
+      ->check(CLI::Range(0, 1000000));
   cli.add_option("--ingress", ingress_runs, "ingress runs (in addition)")->check(CLI::Range(0, 100000));
   double ingress_side_m = 0;
   cli.add_option("--ingress-width", ingress_side_m, "every ingress opening this size (square), m; 0: drawn 0.5..1.0")
@@ -293,6 +306,24 @@ int main(int argc, char** argv) {
   bool record = false;
   cli.add_flag("--record", record, "also write each run's telemetry stream to runs/NAME.tlm (gnd replay --print)");
   CLI11_PARSE(cli, argc, argv);
+  if (variant == "rategrid") {
+    campaign::RateGridArgs g;
+    char self[4096];
+    const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (n <= 0) {
+      std::fprintf(stderr, "campaign: cannot find this program's path for the rate grid\n");
+      return 1;
+    }
+    self[n] = '\0';
+    g.self_exe = self;
+    g.out = out;
+    g.tables = tables;
+    g.seed = seed;
+    g.runs = runs;
+    g.ingress_runs = ingress_runs;
+    g.jobs = jobs;
+    return campaign::run_rate_grid(g);
+  }
   const bool gusty = variant == "gusty";
   if (std::system(("mkdir -p '" + out + "/runs'").c_str()) != 0) {
     std::fprintf(stderr, "campaign: cannot create %s\n", out.c_str());
@@ -348,6 +379,9 @@ int main(int argc, char** argv) {
       if (pid == 0) {
         sil::SilOptions opt;
         opt.tables_dir = tables;
+        if (vision_rate_hz >= 0) opt.vision_overrides.emplace_back("process_rate_hz", std::to_string(vision_rate_hz));
+        if (vision_latency_us >= 0)
+          opt.vision_overrides.emplace_back("worker_latency_us", std::to_string(vision_latency_us));
         opt.quiet = std::getenv("CAMPAIGN_VERBOSE") == nullptr;  // events on the console for debugging
         if (record) opt.record_path = out + "/runs/" + res[next].spec.sc.name + ".tlm";
         sil::SilReport rep;
@@ -399,6 +433,8 @@ int main(int argc, char** argv) {
   // Ingress: offset from the opening centre (larger of along-wall and vertical) and clearance
   // where the vehicle crossed the wall plane.
   std::vector<double> cross_off, cross_clr;
+  std::vector<double> detection_s;
+  int crashed = 0, off_target = 0;
   int on_target = 0, false_td = 0, detected_late = 0, landing_n = 0, ingress_n = 0, passed = 0, collided = 0, failed = 0;
   int fit_n = 0, nofit_n = 0, refused_ok = 0;
   // Fitting openings by result: through cleanly, refused (a false refusal), or another failure.
@@ -453,6 +489,9 @@ int main(int argc, char** argv) {
     }
     ++landing_n;
     on_target += p.outcome == "landed_on_target";
+    crashed += p.outcome == "crashed";
+    off_target += p.outcome == "landed_off_target";
+    if (p.detection_time_s.ok()) detection_s.push_back(p.detection_time_s.value);
     if (p.touchdown_lateral_err_m.ok()) td.push_back(p.touchdown_lateral_err_m.value);
     if (p.estimate_vertical_err_m.ok()) herr.push_back(std::fabs(p.estimate_vertical_err_m.value));
     const sil::Measured& latency = p.touchdown_detect_latency_s;
@@ -465,7 +504,10 @@ int main(int argc, char** argv) {
   std::ofstream js(out + "/summary.json");
   js << "{\n  \"runs\": " << res.size() << ",\n  \"variant\": \"" << variant << "\",\n  \"seed\": " << seed
      << ",\n  \"failed_runs\": " << failed << ",\n  \"landing_runs\": " << landing_n
-     << ",\n  \"landed_on_target\": " << on_target
+     << ",\n  \"landed_on_target\": " << on_target << ",\n  \"landed_off_target\": " << off_target
+     << ",\n  \"landing_crashed\": " << crashed
+     << ",\n  \"detection_time_p50_s\": " << jnum(percentile(detection_s, 0.5))
+     << ",\n  \"detection_time_max_s\": " << jnum(vmax(detection_s))
      << ",\n  \"touchdown_lateral_err_p50_m\": " << jnum(percentile(td, 0.5))
      << ",\n  \"touchdown_lateral_err_p95_m\": " << jnum(percentile(td, 0.95))
      << ",\n  \"touchdown_lateral_err_max_m\": " << jnum(vmax(td))
@@ -519,9 +561,11 @@ int main(int argc, char** argv) {
   auto stat = [](const std::vector<double>& v, double value, double scale, const char* fmt) {
     return sil::format_measured(v.empty() ? sil::Measured::none("no runs with it") : sil::Measured::of(value), scale, fmt);
   };
-  std::printf("\ncampaign: %d landing runs: %d landed on target; touchdown err p95 %s; height err p95 %s;\n"
+  std::printf("\ncampaign: %d landing runs: %d landed on target, %d off target, %d crashed; touchdown err p95 %s;\n"
+              "          detection p50 %s; height err p95 %s;\n"
               "          touchdown latency max %s, late/missed %d, false %d; wall/sim max %s; failed %d\n",
-              landing_n, on_target, stat(td, percentile(td, 0.95), 1000, "%.1f mm").c_str(),
+              landing_n, on_target, off_target, crashed, stat(td, percentile(td, 0.95), 1000, "%.1f mm").c_str(),
+              stat(detection_s, percentile(detection_s, 0.5), 1, "%.1f s").c_str(),
               stat(herr, percentile(herr, 0.95), 1000, "%.1f mm").c_str(), stat(lat, vmax(lat), 1000, "%.0f ms").c_str(),
               detected_late, false_td, stat(wall_ratio, vmax(wall_ratio), 1, "%.3f").c_str(), failed);
   if (ingress_n > 0) {

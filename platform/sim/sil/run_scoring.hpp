@@ -133,6 +133,8 @@ struct RunScore {
   bool have_target = false;                // false: an ingress wall without an opening
   double target_center_m[3] = {0, 0, 0};   // landing: top centre of the box; ingress: opening centre
   double touchdown_pos_m[3] = {0, 0, 0};   // truth position at the end
+  // From the start of detection to the first waypoint (the start of refinement), s.
+  Measured detection_time_s;
   // Landing.
   Measured touchdown_lateral_err_m;        // end position to the target top centre, horizontal
   Measured estimate_lateral_err_m;

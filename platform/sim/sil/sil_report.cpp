@@ -21,6 +21,7 @@ void vec3(std::FILE* f, const char* key, const double* v) {
 }
 
 const MeasuredField kMeasured[] = {
+    {"detection_time_s", "detection_time_reason", false, &RunScore::detection_time_s},
     {"touchdown_lateral_err_m", "touchdown_error_reason", false, &RunScore::touchdown_lateral_err_m},
     {"estimate_lateral_err_m", "estimate_reason", false, &RunScore::estimate_lateral_err_m},
     {"estimate_vertical_err_m", "estimate_reason", false, &RunScore::estimate_vertical_err_m},

@@ -315,6 +315,16 @@ bool after_frame(void* user) {
   return rs.ended && now >= rs.end_at_us;
 }
 
+// Detection start to refinement start (the first waypoint), from the phase record.
+Measured detection_time(const std::vector<PhaseMark>& phases) {
+  for (std::size_t i = 0; i + 1 < phases.size(); ++i) {
+    if (phases[i].mode != "detection") continue;
+    if (phases[i + 1].mode == "refinement") return Measured::of(phases[i + 1].t_s - phases[i].t_s);
+    return Measured::none("detection ended without a waypoint");
+  }
+  return Measured::none("no detection phase");
+}
+
 // The run's score from what the world and the last AUTONOMY.STATUS show at the end.
 void classify(RunState& rs, const sim::Scenario& sc) {
   SilReport& r = *rs.rep;
@@ -322,6 +332,7 @@ void classify(RunState& rs, const sim::Scenario& sc) {
   const autonomy::AutonomyStatusPkt& s = rs.aut;
   const RunEnd end = end_of_run(w, sc, rs.have_aut ? &s : nullptr);
   static_cast<RunScore&>(r) = score_run(rs.watch, end);
+  r.detection_time_s = detection_time(r.phases);
   r.autonomy_outcome = autonomy::to_string(end.autonomy_outcome);
   r.waypoints = s.waypoints;
 }
