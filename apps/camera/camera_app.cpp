@@ -29,9 +29,12 @@ fsw::Status CameraApp::start(fsw::AppContext& ctx) {
     cam_ = nullptr;
     hk_.camera_present = 0;
   }
-  if (ctx.frames == nullptr || ctx.frames->width() != params().width || ctx.frames->height() != params().height) {
-    event(kEvtSizeMismatch, fsw::EventType::kError, "frame pool missing or not %lldx%lld",
-          static_cast<long long>(params().width), static_cast<long long>(params().height));
+  // The camera table is the one source of the image size: the pool takes it here (start-up).
+  if (ctx.frames == nullptr ||
+      !ctx.frames->size_for_camera(static_cast<std::uint16_t>(params().width), static_cast<std::uint16_t>(params().height))) {
+    event(kEvtSizeMismatch, fsw::EventType::kError, "frame pool missing or not %lldx%lld (it is %ux%u)",
+          static_cast<long long>(params().width), static_cast<long long>(params().height),
+          ctx.frames ? ctx.frames->width() : 0u, ctx.frames ? ctx.frames->height() : 0u);
     return fsw::Status::kError;
   }
   event(kEvtInit, fsw::EventType::kInfo, "initialized: source %s, %s mount, %lldx%lld, fx %.1f", params().source,

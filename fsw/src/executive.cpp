@@ -479,9 +479,11 @@ Status Executive::read_startup(char names[][kAppNameMax], std::size_t& n) {
     const std::int64_t slots = fp->get("slots") ? (*fp)["slots"].value_or<std::int64_t>(-1) : opt_.frames.slots;
     const std::int64_t w = fp->get("width") ? (*fp)["width"].value_or<std::int64_t>(-1) : opt_.frames.width;
     const std::int64_t h = fp->get("height") ? (*fp)["height"].value_or<std::int64_t>(-1) : opt_.frames.height;
-    if (slots < 1 || slots > 64 || w < 16 || w > 4096 || h < 16 || h > 4096) {
+    // width/height are optional: left out, the camera app sizes the pool from its table.
+    const bool size_ok = (w == 0 && h == 0) || (w >= 16 && w <= 4096 && h >= 16 && h <= 4096);
+    if (slots < 1 || slots > 64 || !size_ok) {
       events_->send("EXEC", kEvtExecStartupTable, EventType::kCritical,
-                    "start-up table %s: frame_pool needs slots 1..64, width/height 16..4096", path);
+                    "start-up table %s: frame_pool needs slots 1..64 and width/height 16..4096 (or neither)", path);
       return Status::kError;
     }
     opt_.frames.slots = static_cast<std::uint16_t>(slots);

@@ -4,16 +4,31 @@ namespace fsw {
 
 FramePool::FramePool(const FramePoolConfig& cfg) : cfg_(cfg) {
   if (cfg_.slots == 0) cfg_.slots = 1;
-  if (cfg_.width == 0) cfg_.width = 1;
-  if (cfg_.height == 0) cfg_.height = 1;
-  pixels_.reset(new std::uint8_t[frame_bytes() * cfg_.slots]());
   slots_.reset(new Slot[cfg_.slots]());
+  if (cfg_.width != 0 && cfg_.height != 0) pixels_.reset(new std::uint8_t[frame_bytes() * cfg_.slots]());
+  else cfg_.width = cfg_.height = 0;
+}
+
+bool FramePool::size_for_camera(std::uint16_t width, std::uint16_t height) {
+  std::lock_guard<std::mutex> lk(mu_);
+  if (pixels_) return width == cfg_.width && height == cfg_.height;
+  if (width < 16 || width > 4096 || height < 16 || height > 4096) return false;
+  cfg_.width = width;
+  cfg_.height = height;
+  pixels_.reset(new std::uint8_t[frame_bytes() * cfg_.slots]());
+  return true;
 }
 
 FramePool::~FramePool() = default;
 
 bool FramePool::acquire(FrameHandle& out, std::uint8_t*& pixels) {
   std::lock_guard<std::mutex> lk(mu_);
+  if (!pixels_) {  // not sized yet: no frame can be written
+    ++acquire_failures_;
+    out = FrameHandle{};
+    pixels = nullptr;
+    return false;
+  }
   for (std::uint16_t i = 0; i < cfg_.slots; ++i) {
     Slot& s = slots_[i];
     if (s.refs != 0) continue;

@@ -124,3 +124,26 @@ TEST(FramePool, WriterAndReaderThreadsNeverSeeTornFrames) {
   CHECK_EQUAL(0, torn.load());
   CHECK_TRUE(reads.load() >= kMinReads);
 }
+
+TEST_GROUP(FramePoolSizing){};
+
+TEST(FramePoolSizing, AnUnsizedPoolTakesTheCameraSizeOnceAndRefusesAnother) {
+  fsw::FramePoolConfig cfg;
+  cfg.slots = 2;  // no width/height: the camera table sizes it
+  fsw::FramePool pool(cfg);
+  CHECK_FALSE(pool.sized());
+  fsw::FrameHandle h;
+  std::uint8_t* px = nullptr;
+  CHECK_FALSE(pool.acquire(h, px));  // nothing to write into yet
+  CHECK_EQUAL(1u, pool.acquire_failures());
+  CHECK_FALSE(pool.size_for_camera(8, 480));  // below the 16 px floor
+  CHECK(pool.size_for_camera(752, 480));
+  CHECK(pool.sized());
+  CHECK_EQUAL(752, pool.width());
+  CHECK_EQUAL(752u * 480u, pool.frame_bytes());
+  CHECK(pool.size_for_camera(752, 480));        // the same size again: fine
+  CHECK_FALSE(pool.size_for_camera(1280, 720));  // another camera: refused, size kept
+  CHECK_EQUAL(480, pool.height());
+  CHECK(pool.acquire(h, px));
+  CHECK(px != nullptr);
+}

@@ -25,10 +25,12 @@ struct FrameHandle {
 };
 static_assert(sizeof(FrameHandle) == 8, "FrameHandle goes in bus packets");
 
+// width/height 0: the pool is sized at start-up by the camera app from its table (the one
+// source of the image size), through size_for_camera().
 struct FramePoolConfig {
   std::uint16_t slots = 8;
-  std::uint16_t width = 640;
-  std::uint16_t height = 480;
+  std::uint16_t width = 0;
+  std::uint16_t height = 0;
 };
 
 class FramePool {
@@ -38,8 +40,14 @@ class FramePool {
   FramePool(const FramePool&) = delete;
   FramePool& operator=(const FramePool&) = delete;
 
+  // Start-up (the camera app's init, before any frame): takes the slots' memory for
+  // width x height frames. True if the pool is now that size: it was unsized, or already sized
+  // so; false for a size outside 16..4096 or one that differs from the pool's.
+  bool size_for_camera(std::uint16_t width, std::uint16_t height);
+  bool sized() const { return pixels_ != nullptr; }
+
   // Writer side.
-  bool acquire(FrameHandle& out, std::uint8_t*& pixels);  // false if every slot is in use
+  bool acquire(FrameHandle& out, std::uint8_t*& pixels);  // false if every slot is in use (or unsized)
   bool publish(const FrameHandle& h, const dev::CameraFrameMeta& meta);
   void abandon(const FrameHandle& h);  // give back an acquired slot without publishing
 

@@ -61,7 +61,7 @@ TEST_GROUP_BASE(VisionApp, test_support::AppBusRig) {
 
   void setup() override {
     open_bus();
-    pool = new fsw::FramePool(fsw::FramePoolConfig{});
+    pool = new fsw::FramePool(fsw::FramePoolConfig{8, 640, 480});
     host = new TestHost(*sb, clock);
     ctx.tables_dir = "tables";
     ctx.frames = pool;
