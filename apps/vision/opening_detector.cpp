@@ -36,8 +36,10 @@ double camera_roll_rad(const VehiclePose& pose, const CameraModel& cam) {
 }
 
 bool OpeningDetector::init(int width, int height, const IngressParams& p, int max_points) {
-  if (width < 32 || height < 32 || p.min_opening_outliers < 1 || p.cell_px < 4 || width / p.cell_px >= kMaxCuts ||
-      height / p.cell_px >= kMaxCuts || !(p.min_edge_step_dn > 0) || max_points < 1)
+  // Any image size: the histogram grid is capped at kMaxCuts - 1 cells a side (detect_upright
+  // widens the cells of a large image beyond cell_px).
+  if (width < 32 || height < 32 || p.min_opening_outliers < 1 || p.cell_px < 4 || !(p.min_edge_step_dn > 0) ||
+      max_points < 1)
     return false;
   p_ = p;
   width_ = width;

@@ -80,7 +80,7 @@ class OpeningDetector {
  private:
   static constexpr int kSideReachCells = 4;  // wall inliers this many cells out close a side
   static constexpr int kMaxOpenSides = 1;    // sides without wall features (edge from the depth step)
-  static constexpr int kMaxProfile = 640;  // widest gap searched for an edge, px
+  static constexpr int kMaxProfile = 2048;  // widest gap searched for an edge, px (a 1280 px image's opening)
   static constexpr int kChunkPx = 8;       // gradient summed signed over this many px along a side
   static constexpr double kNarrowGapPx = 6.0;
   static constexpr int kDepthSnapPx = 3;  // intensity snap window around the depth step

@@ -64,11 +64,15 @@ bool FrameTracker::track(const FrameIn& in) {
     cur.used = false;
     return false;
   }
-  // Track against the previous processed frame inside a search radius.
-  const bool has_prev = head_ >= 0 && frames_[static_cast<std::size_t>(head_)].used;
+  // The newest kept frame stays only if it moved keyframe_spacing_m from the key frame before
+  // it; otherwise this frame takes its place and is matched to that key frame directly. A
+  // track then runs through key frames only, so how many survive depends on camera travel,
+  // not on how many frames the processing rate put in between.
+  const bool has_head = head_ >= 0 && frames_[static_cast<std::size_t>(head_)].used;
+  const bool replace_head = has_head && kept_ >= 2 && !is_keyframe(frames_[static_cast<std::size_t>(head_)], frame_back(1));
+  const TrackedFrame& prev = replace_head ? frame_back(1) : frames_[static_cast<std::size_t>(head_ < 0 ? 0 : head_)];
   for (int j = 0; j < cur.n; ++j) { cur.prev[j] = -1; cur.track[j] = 0; }
-  if (has_prev) {
-    const TrackedFrame& prev = frames_[static_cast<std::size_t>(head_)];
+  if (has_head && prev.used) {
     const int nm = matcher_.match(predict_tracks(prev, in.pose, in.pose_valid), prev.n, cur.feats.data(), cur.n,
                                   p_.matcher.track_radius_px,
                                   matches_.data(), static_cast<int>(matches_.size()));
@@ -77,16 +81,7 @@ bool FrameTracker::track(const FrameIn& in) {
       cur.track[matches_[k].b] = prev.track[matches_[k].a] + 1;
     }
   }
-  if (has_prev && kept_ >= 2 && !is_keyframe(frames_[static_cast<std::size_t>(head_)], frame_back(1))) {
-    // The previous frame is not kept: the new one takes its place, its tracks continued
-    // through it to the kept frame before.
-    const TrackedFrame& prev = frames_[static_cast<std::size_t>(head_)];
-    for (int j = 0; j < cur.n; ++j) {
-      const int a = cur.prev[j];
-      if (a < 0) continue;
-      cur.prev[j] = prev.prev[a];
-      cur.track[j] = prev.prev[a] < 0 ? 0 : prev.track[a];
-    }
+  if (replace_head) {
     std::swap(frames_[static_cast<std::size_t>(head_)], cur);
     return true;
   }
@@ -103,12 +98,13 @@ bool FrameTracker::is_keyframe(const TrackedFrame& f, const TrackedFrame& kept) 
 }
 
 int FrameTracker::select_reference() const {
-  // Landing: of the kept frames with enough continuous tracks and a usable baseline, the one
-  // whose baseline is nearest tracker.preferred_baseline_m (0: the oldest). The choice then
-  // depends on camera travel, not on how many frames the processing rate kept. Ingress: the
-  // oldest usable frame (the widest baseline across the axis separates wall and room best).
+  // Of the kept frames with enough continuous tracks and a usable baseline, the one whose
+  // baseline is nearest tracker.preferred_baseline_m (0: the oldest). The choice then depends
+  // on camera travel, not on how many frames the processing rate kept: an old reference that
+  // still has min_tracked tracks keeps only the features that never left the view (landing:
+  // few on the top; ingress: none in the room behind the opening).
   const TrackedFrame& cur = newest();
-  const double preferred_m = mode_ == Mode::kLanding ? p_.tracker.preferred_baseline_m : 0.0;
+  const double preferred_m = p_.tracker.preferred_baseline_m;
   int best = -1;
   double best_miss_m = 0;
   for (int k = kept_ - 1; k >= 1; --k) {  // bounded: the history, oldest first

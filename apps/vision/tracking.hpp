@@ -1,11 +1,11 @@
 // Feature tracking and reference-frame selection (paper section 3.1), no bus inside.
 //
-// Every processed frame's features are matched against the previous processed frame around
-// their pose-predicted positions. The ring of tracker.history + 1 kept frames holds key
-// frames spaced by camera travel (tracker.keyframe_spacing_m) plus the newest frame: a frame
-// that moved less than the spacing from the kept frame before it is replaced by the next one,
-// its tracks continued through it. So the history spans camera travel, not a frame count, and
-// the same table serves any processing rate. Each feature knows across how many kept frames it
+// The ring of tracker.history + 1 kept frames holds key frames spaced by camera travel
+// (tracker.keyframe_spacing_m) plus the newest frame: a newest frame that moved less than the
+// spacing from the key frame before it is replaced by the next one, which is matched to that
+// key frame directly (around the pose-predicted positions of its features). So the history
+// spans camera travel and tracks run through key frames only, not through every frame: the
+// same table serves any processing rate. Each feature knows across how many kept frames it
 // has been tracked continuously. The reference for a solve is the oldest kept frame from which
 // at least tracker.min_tracked features have been tracked and whose camera baseline the mode
 // accepts. All buffers are taken in init(); track() does not touch the heap.
@@ -56,9 +56,9 @@ class FrameTracker {
   // The kept frame `back` kept frames before the newest (0: the newest).
   const TrackedFrame& frame_back(int back) const;
   // Reference rule: of the kept frames with at least min_tracked features tracked from it to
-  // the newest and a baseline baseline_usable accepts, landing takes the one with the baseline
-  // nearest tracker.preferred_baseline_m, ingress the oldest. Returns how many kept frames back
-  // it is, -1 when there is none.
+  // the newest and a baseline baseline_usable accepts, the one with the baseline nearest
+  // tracker.preferred_baseline_m (0: the oldest). Returns how many kept frames back it is, -1
+  // when there is none.
   int select_reference() const;
   // Ingress retry reference: the oldest frame younger than `back` within
   // ingress.retry_baseline_m that baseline_usable accepts; -1 when none.

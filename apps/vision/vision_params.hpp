@@ -79,8 +79,8 @@ constexpr unsigned kSizesBuffers = fsw::kStartupOnly;
     "landing: reference at most this far back (0 = oldest with min_tracked tracks); a top that entered " \
     "the view after an older reference has no tracks to it")                                            \
   F(tracker, preferred_baseline_m, "m", 0.0, 5, 0.2, fsw::kTunable,                                       \
-    "landing: of the usable references, the one with the baseline nearest this (0 = the oldest); "      \
-    "longer pairs keep fewer tracks on the top and bias its centre")
+    "of the usable references, the one with the baseline nearest this (0 = the oldest); longer pairs "  \
+    "keep fewer tracks on the top (a biased centre) or in the room behind an opening")
 
 #define VISION_LANDING_PARAMS(F, I, B, E)                                                                \
   I(landing, min_matches, int, "", 8, 2000, 40, fsw::kTunable, "fewer matches: too_few_matches")          \
