@@ -26,7 +26,7 @@ vision::VehiclePose facing_wall(double y_m) {
 }
 
 // The flight table's tracking and ingress values (tables/vision.toml).
-vision::VisionParams flight_like(const vision::CameraModel& cam, double retry_m) {
+vision::VisionParams flight_like(const vision::CameraModel& cam, double retry_m, double preferred_m) {
   vision::VisionParams p;
   p.camera = cam;
   p.tracker.history = 20;
@@ -37,6 +37,7 @@ vision::VisionParams flight_like(const vision::CameraModel& cam, double retry_m)
   p.ingress.min_opening_outliers = 16;
   p.ingress.max_inliers_in_opening = 2;
   p.ingress.retry_baseline_m = retry_m;
+  p.tracker.preferred_baseline_m = preferred_m;  // 0: the oldest usable reference
   return p;
 }
 
@@ -69,9 +70,9 @@ struct SearchLine {
     int found = 0, long_refs = 0;
     double max_baseline_m = 0, worst_centre_m = 0;
   };
-  Pass fly(double retry_m) {
+  Pass fly(double retry_m, double preferred_m) {
     vision::VisionPipeline pipe;
-    CHECK(pipe.init(flight_like(cam, retry_m), vision::Mode::kIngress));
+    CHECK(pipe.init(flight_like(cam, retry_m, preferred_m), vision::Mode::kIngress));
     Pass out;
     for (int k = 0; k < kFrames; ++k) {
       const vision::VisionResult r =
@@ -92,25 +93,29 @@ TEST_GROUP(IngressSearch){};
 
 TEST(IngressSearch, OnAStraightSearchLineANearerReferenceFindsTheOpening) {
   SearchLine line(true);
-  const SearchLine::Pass off = line.fly(0.0), on = line.fly(0.2);
-  const std::string msg = "found off " + std::to_string(off.found) + " on " + std::to_string(on.found) +
-                          ", long refs " + std::to_string(off.long_refs) + ", on worst centre " +
-                          std::to_string(on.worst_centre_m);
-  // The flight's situation: the oldest reference is the whole history back, where 2-9 room
-  // features stay tracked. Measured: off 0 found, on 14 of 30 solved frames (baseline 0.18 m,
-  // 18-23 outliers in the opening).
-  CHECK_TEXT(off.long_refs >= 5, msg.c_str());
-  CHECK_TEXT(off.found == 0, msg.c_str());
-  CHECK_TEXT(on.found >= 8, msg.c_str());
-  CHECK_TEXT(on.max_baseline_m <= 0.2 + 1e-9, msg.c_str());
+  const SearchLine::Pass oldest = line.fly(0.0, 0.0), retry = line.fly(0.2, 0.0), preferred = line.fly(0.0, 0.2);
+  const std::string msg = "found oldest " + std::to_string(oldest.found) + " retry " + std::to_string(retry.found) +
+                          " preferred " + std::to_string(preferred.found) + ", long refs " +
+                          std::to_string(oldest.long_refs) + ", worst centre retry " +
+                          std::to_string(retry.worst_centre_m) + " preferred " + std::to_string(preferred.worst_centre_m);
+  // The oldest reference is the whole history back, where only a few room features stay
+  // tracked: no opening. A nearer reference keeps the room: the retry within 0.2 m finds it,
+  // and so does the reference nearest the preferred 0.2 m baseline without a retry.
+  CHECK_TEXT(oldest.long_refs >= 5, msg.c_str());
+  CHECK_TEXT(oldest.found == 0, msg.c_str());
+  CHECK_TEXT(retry.found >= 8, msg.c_str());
+  CHECK_TEXT(retry.max_baseline_m <= 0.2 + 1e-9, msg.c_str());
+  CHECK_TEXT(preferred.found >= 8, msg.c_str());
+  CHECK_TEXT(preferred.max_baseline_m <= 0.3, msg.c_str());
   // A detection seeds refinement, which re-measures from the standoff: within 0.1 m.
-  CHECK_TEXT(on.worst_centre_m < 0.1, msg.c_str());
+  CHECK_TEXT(retry.worst_centre_m < 0.1, msg.c_str());
+  CHECK_TEXT(preferred.worst_centre_m < 0.1, msg.c_str());
 }
 
 TEST(IngressSearch, TheRetryFindsNoOpeningOnAPlainWall) {
   // Zero false openings: the nearer reference has less wall/room parallax, never more outliers
   // on a wall without an opening.
   SearchLine line(false);
-  const SearchLine::Pass on = line.fly(0.2);
+  const SearchLine::Pass on = line.fly(0.2, 0.2);
   CHECK_EQUAL(0, on.found);
 }

@@ -211,7 +211,9 @@ TEST(VisionPipeline, TrackedPassOverALargeTopGivesCentredWaypoints) {
     if (!r.valid) continue;
     ++valid;
     worst = std::fmax(worst, centre_offset(r, 0, 0));
-    DOUBLES_EQUAL(h, r.platform_height_m, 0.01);
+    // One pair's height at a 0.12-0.13 m baseline 0.9 m above the top: within 5 % (the
+    // flight takes the median of many; the campaign measures the flown figure).
+    DOUBLES_EQUAL(h, r.platform_height_m, 0.015);
   }
   CHECK_TEXT(valid >= 3, ("valid " + std::to_string(valid)).c_str());
   CHECK_TEXT(worst < 0.015, ("worst offset " + std::to_string(worst)).c_str());

@@ -109,6 +109,7 @@ TEST(FrameTracker, IngressNeedsBaselineAcrossTheForwardCameraAxis) {
   vision::CameraModel cam = vision::synth::eval_camera();
   vision::synth::set_forward_mount(cam, 0.1, 0, 0);  // optical axis along body x
   vision::VisionParams p = blank_params(cam);
+  p.tracker.preferred_baseline_m = 0;  // the oldest usable frame: the axis rule alone decides
   p.ingress.max_axial_baseline_ratio = 0.5;
   vision::FrameTracker toward;
   CHECK(toward.init(p, vision::Mode::kIngress));
