@@ -36,51 +36,46 @@ constexpr std::uint32_t kStFinalEstimate = 1u << 4;  // final_m is valid
 constexpr std::uint32_t kStPoseValid = 1u << 5;
 constexpr std::uint32_t kStPreciseXy = 1u << 6;  // ingress align/transit: control's precise lateral gains
 
-struct AutonomyStatusPkt {
-  fsw::TlmHeader hdr;
-  std::uint8_t mode;          // autonomy::Mode
-  std::uint8_t mission;       // 0 landing, 1 ingress
-  std::uint8_t outcome;       // autonomy::Outcome
-  std::uint8_t spare;
-  std::uint32_t flags;        // kSt* bits
-  std::uint32_t waypoints;    // accepted waypoints in the current estimate
-  std::uint32_t waypoints_rejected;
-  double setpoint_m[3];       // position setpoint, world frame
-  double yaw_sp_rad;
-  double max_speed_z_mps;     // 0 = control's table default
-  double estimate_m[3];       // running mean of the waypoints
-  double cov_xy_m2[3];        // xx, xy, yy of the waypoints
-  double final_m[3];          // frozen final estimate (approach target)
-  double width_m;             // ingress: median opening width over refinement
-  double height_m;            // ingress: median opening height over refinement
-  double time_in_mode_s;
-};
+#define AUTONOMY_STATUS_PACKET(F, A, R, P, M, D) \
+  F(std::uint8_t, mode, "", "mode (0 idle,1 takeoff,2 hold,3 detection,4 refinement,5 approach,6 final_descent,7 touchdown,8 motors_off,9 abort,10 emergency_land,11 land_here,12 ingress_align,13 ingress_transit,14 ingress_done)") /* autonomy::Mode */ \
+  F(std::uint8_t, mission, "", "0 landing, 1 ingress") \
+  F(std::uint8_t, outcome, "", "0 none,1 landed,2 aborted,3 no_target,4 refused,5 passed,6 timeout,7 emergency") /* autonomy::Outcome */ \
+  P(std::uint8_t, spare, 1) \
+  F(std::uint32_t, flags, "", "bit0 motors, bit1 control, bit2 blind descent, bit3 touchdown armed, bit4 final estimate, bit5 pose valid, bit6 precise lateral gains (ingress pass)") /* kSt* bits */ \
+  F(std::uint32_t, waypoints, "", "waypoints in the estimate") \
+  F(std::uint32_t, waypoints_rejected, "", "waypoints gated out") \
+  A(double, setpoint_m, 3, "m", "position setpoint (world)") \
+  F(double, yaw_sp_rad, "rad", "yaw setpoint") \
+  F(double, max_speed_z_mps, "m/s", "vertical slew override (0 = default)") /* 0 = control's table default */ \
+  A(double, estimate_m, 3, "m", "running mean of the waypoints") \
+  A(double, cov_xy_m2, 3, "m^2", "waypoint covariance xx, xy, yy") /* xx, xy, yy of the waypoints */ \
+  A(double, final_m, 3, "m", "final refined estimate") /* frozen final estimate (approach target) */ \
+  F(double, width_m, "m", "ingress: median opening width over refinement") \
+  F(double, height_m, "m", "ingress: median opening height over refinement") \
+  F(double, time_in_mode_s, "s", "time since the last transition")
+FSW_TLM_PACKET(AutonomyStatusPkt, AUTONOMY_STATUS_PACKET);
 
-struct AutonomyHkPkt {
-  fsw::TlmHeader hdr;
-  fsw::AppHkCommon common;
-  std::uint32_t transitions;
-  std::uint32_t waypoints_received;
-  std::uint32_t waypoints_ignored;
-  std::uint32_t commands_refused;   // valid packets refused by the state machine (wrong mode)
-  std::uint32_t events_dropped;
-  std::uint8_t mode;
-  std::uint8_t outcome;
-  std::uint8_t vision_active;       // last VISION.SET_ACTIVE sent: 1 processing, 0 idle
-  std::uint8_t spare;
-  // Why waypoints were ignored (the rest of waypoints_ignored: outside detection/refinement).
-  std::uint32_t waypoints_too_old;
-  std::uint32_t waypoints_no_size;
-  std::uint32_t waypoints_out_of_range;
-  std::uint32_t waypoints_unsteady;
-  std::uint32_t waypoints_fast;
-  std::uint32_t waypoints_aside;
-  std::uint32_t waypoints_vantage_full;
-};
+#define AUTONOMY_HK_PACKET(F, A, R, P, M, D) \
+  F(std::uint32_t, transitions, "", "mode transitions") \
+  F(std::uint32_t, waypoints_received, "", "vision waypoints received") \
+  F(std::uint32_t, waypoints_ignored, "", "waypoints ignored (wrong mode, too old, no size)") \
+  F(std::uint32_t, commands_refused, "", "commands refused in the current mode") /* valid packets refused by the state machine (wrong mode) */ \
+  F(std::uint32_t, events_dropped, "", "state-machine events lost to a full queue") \
+  F(std::uint8_t, mode, "", "current mode") \
+  F(std::uint8_t, outcome, "", "current outcome") \
+  F(std::uint8_t, vision_active, "", "1 vision asked to process (detection, refinement), 0 idled") /* last VISION.SET_ACTIVE sent: 1 processing, 0 idle */ \
+  P(std::uint8_t, spare, 1) \
+  /* why waypoints were ignored (the rest of waypoints_ignored: outside detection/refinement) */ \
+  F(std::uint32_t, waypoints_too_old, "", "ignored: older than waypoint_max_age_s") \
+  F(std::uint32_t, waypoints_no_size, "", "ignored: ingress waypoint without an opening size") \
+  F(std::uint32_t, waypoints_out_of_range, "", "ignored: ingress opening not on a wall within ingress_max_range_m") \
+  F(std::uint32_t, waypoints_unsteady, "", "ignored: velocity changed between the pair's exposures") \
+  F(std::uint32_t, waypoints_fast, "", "ignored: landing refinement faster than landing_max_speed_mps") \
+  F(std::uint32_t, waypoints_aside, "", "ignored: landing refinement seen from beyond max_view_offset_m") \
+  F(std::uint32_t, waypoints_vantage_full, "", "ignored: max_per_vantage already taken at this vantage point")
+FSW_HK_PACKET(AutonomyHkPkt, AUTONOMY_HK_PACKET);
 
-struct AutonomyNoArgCmd {
-  fsw::CmdHeader hdr;
-};
+FSW_CMD_NO_ARGS(AutonomyNoArgCmd);
 
 enum AutonomyAppEventId : std::uint16_t {
   kEvAutStarted = 30,

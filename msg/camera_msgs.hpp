@@ -22,54 +22,52 @@ using fsw::kFcNoop;
 using fsw::kFcResetCounters;
 constexpr std::uint8_t kFcSetDemand = 2;   // SetDemandCmd: a consumer's frame period (0 = none)
 
-// Consumer ids for CAMERA.SET_DEMAND (FrameDemand::kMaxConsumers slots).
+// Consumer ids for CAMERA.SET_DEMAND: kMaxDemandConsumers slots (FrameDemand in the camera
+// logic holds one per id; camera_app.cpp checks the two agree).
+constexpr std::uint8_t kMaxDemandConsumers = 4;
 constexpr std::uint8_t kConsumerVision = 0;
 
 constexpr std::uint32_t kFramePoseValid = 1u << 0;    // pose interpolated between two states
 constexpr std::uint32_t kFramePoseExtrap = 1u << 1;   // nearest state used (no bracket), short gap
 constexpr std::uint32_t kFrameForward = 1u << 2;      // forward camera (else down)
 
-struct FramePkt {
-  fsw::TlmHeader hdr;
-  fsw::FrameHandle handle;        // fsw::FramePool slot + sequence
-  std::uint64_t exposure_mid_us;  // mission clock
-  std::uint32_t exposure_us;
-  std::uint32_t sequence;         // source's frame counter
-  std::uint16_t width;
-  std::uint16_t height;
-  std::uint32_t flags;            // kFrame* bits
-  double position_m[3];           // vehicle position at mid-exposure, world frame
-  double quat_wxyz[4];            // vehicle attitude at mid-exposure, body-to-world
-};
+#define CAMERA_FRAME_PACKET(F, A, R, P, M, D) \
+  M(fsw::FrameHandle, handle) \
+  D(handle.slot, "", "frame-pool slot") \
+  D(handle.sequence, "", "frame-pool sequence") \
+  F(std::uint64_t, exposure_mid_us, "us", "mid-exposure, mission clock") \
+  F(std::uint32_t, exposure_us, "us", "exposure time") \
+  F(std::uint32_t, sequence, "", "source frame counter") \
+  F(std::uint16_t, width, "px", "width") \
+  F(std::uint16_t, height, "px", "height") \
+  F(std::uint32_t, flags, "", "bit0 pose interpolated, bit1 pose nearest, bit2 forward camera") /* kFrame* bits */ \
+  A(double, position_m, 3, "m", "vehicle position at exposure, world") \
+  A(double, quat_wxyz, 4, "", "vehicle attitude at exposure, body-to-world")
+FSW_TLM_PACKET(FramePkt, CAMERA_FRAME_PACKET);
 
-struct HkPkt {
-  fsw::TlmHeader hdr;
-  fsw::AppHkCommon common;
-  std::uint32_t frames_published;
-  std::uint32_t frames_no_data;     // grab() returned kNoData at a tick
-  std::uint32_t frames_dropped;     // source sequence gaps
-  std::uint32_t grab_errors;        // kError / kNotOpen / kStale
-  std::uint32_t pool_full;          // no free frame-pool slot
-  std::uint32_t frames_no_pose;     // published without a usable pose
-  std::uint32_t camera_present;     // 1 if a camera source is attached
-  std::uint32_t frames_not_demanded;  // on-demand grabbing: ticks no consumer was due (not grabbed)
-  std::uint32_t frames_pose_nearest;  // no pose state past the exposure within pose_wait_us: nearest used
-  std::uint32_t frames_pending;       // grabbed, waiting for a pose past their exposure (now)
-};
+#define CAMERA_HK_PACKET(F, A, R, P, M, D) \
+  F(std::uint32_t, frames_published, "", "CAMERA.FRAME packets") \
+  F(std::uint32_t, frames_no_data, "", "ticks without a new frame") /* grab() returned kNoData at a tick */ \
+  F(std::uint32_t, frames_dropped, "", "source sequence gaps") \
+  F(std::uint32_t, grab_errors, "", "grab errors") /* kError / kNotOpen / kStale */ \
+  F(std::uint32_t, pool_full, "", "no free frame-pool slot") \
+  F(std::uint32_t, frames_no_pose, "", "frames without a pose at exposure") \
+  F(std::uint32_t, camera_present, "", "1 if a camera is attached") \
+  F(std::uint32_t, frames_not_demanded, "", "grab_on_demand: ticks no consumer was due (frame not grabbed)") \
+  F(std::uint32_t, frames_pose_nearest, "", "frames sent with the nearest older pose: no state past the exposure within pose_wait_us") \
+  F(std::uint32_t, frames_pending, "", "frames grabbed and waiting for a pose past their exposure")
+FSW_HK_PACKET(HkPkt, CAMERA_HK_PACKET);
 
-struct NoArgsCmd {
-  fsw::CmdHeader hdr;
-};
+FSW_CMD_NO_ARGS(NoArgsCmd);
 
 // A frame consumer (vision) says how often it takes a frame. With grab_on_demand (camera
 // table) the app grabs only frames some consumer is due for; without it every frame is
 // grabbed and the demand is only recorded. period_us 0: this consumer takes none for now.
-struct SetDemandCmd {
-  fsw::CmdHeader hdr;
-  std::uint8_t consumer;   // kConsumer* id, < FrameDemand::kMaxConsumers
-  std::uint8_t spare[3];
-  std::uint32_t period_us; // 0, or 1000 .. 60,000,000
-};
+#define CAMERA_SET_DEMAND_CMD(F, A, R, P, M, D) \
+  R(std::uint8_t, consumer, "", 0, kMaxDemandConsumers - 1, "consumer id (0 vision)") /* kConsumer* id */ \
+  P(std::uint8_t, spare, 3) \
+  F(std::uint32_t, period_us, "us", "frame period this consumer takes; 0 = none") /* 0, or 1000 .. 60,000,000 */
+FSW_CMD_PACKET(SetDemandCmd, CAMERA_SET_DEMAND_CMD);
 
 void register_messages(fsw::MessageDictionary& dict);
 

@@ -33,42 +33,37 @@ enum CiEventId : std::uint16_t {
   kEvtRejectBase = 20,
 };
 
-struct CiHkPkt {
-  fsw::TlmHeader hdr;
-  fsw::AppHkCommon common;
-  std::uint32_t packets_received;   // datagrams read from the socket
-  std::uint32_t commands_accepted;  // validated and published onto the bus
-  std::uint32_t commands_rejected;  // sum of the rej_* counters
-  std::uint32_t rej_too_short;
-  std::uint32_t rej_too_long;
-  std::uint32_t rej_bad_header;
-  std::uint32_t rej_length_mismatch;
-  std::uint32_t rej_unknown_msg_id;
-  std::uint32_t rej_bad_checksum;
-  std::uint32_t rej_not_authenticated;
-  std::uint32_t rej_unknown_key;
-  std::uint32_t rej_bad_mac;
-  std::uint32_t rej_replay;
-  std::uint32_t rej_bad_function_code;
-  std::uint32_t rej_bad_arg_length;
-  std::uint32_t publish_errors;          // bus refused a validated command
-  std::uint32_t socket_errors;
-  std::uint32_t counter_persist_errors;  // last accepted counter could not be saved
-  std::uint32_t cycle_budget_hits;       // cycles that stopped at max_packets_per_cycle
-  std::uint64_t last_auth_counter;
-  std::uint16_t port;
-  std::uint8_t auth_required;   // 1: flight rule, every command must be signed
-  std::uint8_t socket_open;
-  std::uint8_t keys_loaded;
-  std::uint8_t spare[3];
-  // Datagrams the kernel dropped because the socket queue was full (SO_RXQ_OVFL): what a
-  // flood costs beyond max_packets_per_cycle, since the rest is left queued in the kernel.
-  std::uint32_t kernel_drops;
-  std::uint32_t spare2;
-};
+#define CI_HK_PACKET(F, A, R, P, M, D) \
+  F(std::uint32_t, packets_received, "", "uplink datagrams read") /* datagrams read from the socket */ \
+  F(std::uint32_t, commands_accepted, "", "uplink commands validated and published") /* validated and published onto the bus */ \
+  F(std::uint32_t, commands_rejected, "", "uplink datagrams rejected (all reasons)") /* sum of the rej_* counters */ \
+  F(std::uint32_t, rej_too_short, "", "rejected: shorter than a command header") \
+  F(std::uint32_t, rej_too_long, "", "rejected: longer than max_packet_bytes") \
+  F(std::uint32_t, rej_bad_header, "", "rejected: not a CCSDS command header") \
+  F(std::uint32_t, rej_length_mismatch, "", "rejected: length field vs bytes received") \
+  F(std::uint32_t, rej_unknown_msg_id, "", "rejected: unknown message id") \
+  F(std::uint32_t, rej_bad_checksum, "", "rejected: checksum") \
+  F(std::uint32_t, rej_not_authenticated, "", "rejected: no authentication trailer") \
+  F(std::uint32_t, rej_unknown_key, "", "rejected: unknown key id") \
+  F(std::uint32_t, rej_bad_mac, "", "rejected: wrong HMAC") \
+  F(std::uint32_t, rej_replay, "", "rejected: replayed or old counter") \
+  F(std::uint32_t, rej_bad_function_code, "", "rejected: unknown function code") \
+  F(std::uint32_t, rej_bad_arg_length, "", "rejected: argument length") \
+  F(std::uint32_t, publish_errors, "", "validated commands the bus refused") \
+  F(std::uint32_t, socket_errors, "", "socket open/receive errors") \
+  F(std::uint32_t, counter_persist_errors, "", "failures saving the anti-replay counter") /* last accepted counter could not be saved */ \
+  F(std::uint32_t, cycle_budget_hits, "", "cycles that hit max_packets_per_cycle") \
+  F(std::uint64_t, last_auth_counter, "", "last accepted authentication counter") \
+  F(std::uint16_t, port, "", "UDP command port") \
+  F(std::uint8_t, auth_required, "", "1 if every command must be signed") \
+  F(std::uint8_t, socket_open, "", "1 if the command socket is open") \
+  F(std::uint8_t, keys_loaded, "", "number of authentication keys loaded") \
+  P(std::uint8_t, spare, 3) \
+  /* SO_RXQ_OVFL: what a flood costs beyond max_packets_per_cycle (the rest stays queued in the kernel) */ \
+  F(std::uint32_t, kernel_drops, "", "uplink datagrams the kernel dropped (socket queue full)") \
+  P(std::uint32_t, spare2, 1)
+FSW_HK_PACKET(CiHkPkt, CI_HK_PACKET);
 
-struct CiNoArgCmd {
-  fsw::CmdHeader hdr;
-};
+FSW_CMD_NO_ARGS(CiNoArgCmd);
 
 }  // namespace ci

@@ -26,37 +26,32 @@ enum class OutputMode : std::uint8_t {
 };
 
 // CONTROL.OUTPUT, 100 Hz: what was sent to the inner loop and why.
-struct ControlOutputPkt {
-  fsw::TlmHeader hdr;
-  std::uint8_t mode;            // OutputMode
-  std::uint8_t tilt_limited;
-  std::uint8_t thrust_limited;
-  std::uint8_t sink_status;     // fsw::dev::DevStatus of the last send
-  float roll_rad;
-  float pitch_rad;
-  float yaw_rad;
-  float thrust_n;
-  float tracked_setpoint_m[3];  // slewed setpoint the PID tracks
-  float accel_demand_mps2[3];   // world frame, after limits
-  float integrator_mps2[3];
-};
+#define CONTROL_OUTPUT_PACKET(F, A, R, P, M, D) \
+  F(std::uint8_t, mode, "", "0 off, 1 position, 2 blind, 3 idle") /* OutputMode */ \
+  F(std::uint8_t, tilt_limited, "", "1 if the tilt limit was hit") \
+  F(std::uint8_t, thrust_limited, "", "1 if a thrust limit was hit") \
+  F(std::uint8_t, sink_status, "", "DevStatus of the attitude sink") /* fsw::dev::DevStatus of the last send */ \
+  F(float, roll_rad, "rad", "roll command") \
+  F(float, pitch_rad, "rad", "pitch command") \
+  F(float, yaw_rad, "rad", "yaw command") \
+  F(float, thrust_n, "N", "collective thrust command") \
+  A(float, tracked_setpoint_m, 3, "m", "slewed setpoint") /* slewed setpoint the PID tracks */ \
+  A(float, accel_demand_mps2, 3, "m/s^2", "acceleration demand (world)") /* world frame, after limits */ \
+  A(float, integrator_mps2, 3, "m/s^2", "integrator contribution")
+FSW_TLM_PACKET(ControlOutputPkt, CONTROL_OUTPUT_PACKET);
 
-struct ControlHkPkt {
-  fsw::TlmHeader hdr;
-  fsw::AppHkCommon common;
-  std::uint32_t commands_sent;
-  std::uint32_t sink_errors;
-  std::uint32_t blind_cycles;     // cycles flown level without pose
-  std::uint32_t tilt_limited;     // cycles at the tilt limit
-  std::uint32_t thrust_limited;   // cycles at a thrust limit
-  std::uint32_t motor_arms;
-  std::uint32_t motor_cuts;
-  std::uint32_t stale_inputs;     // cycles with autonomy status older than the limit
-};
+#define CONTROL_HK_PACKET(F, A, R, P, M, D) \
+  F(std::uint32_t, commands_sent, "", "attitude commands sent") \
+  F(std::uint32_t, sink_errors, "", "attitude sink errors") \
+  F(std::uint32_t, blind_cycles, "", "cycles flown level without pose") \
+  F(std::uint32_t, tilt_limited, "", "cycles at the tilt limit") \
+  F(std::uint32_t, thrust_limited, "", "cycles at a thrust limit") \
+  F(std::uint32_t, motor_arms, "", "motor switch arms") \
+  F(std::uint32_t, motor_cuts, "", "motor switch cuts") \
+  F(std::uint32_t, stale_inputs, "", "cycles with stale autonomy status") /* cycles with autonomy status older than the limit */
+FSW_HK_PACKET(ControlHkPkt, CONTROL_HK_PACKET);
 
-struct ControlNoArgCmd {
-  fsw::CmdHeader hdr;
-};
+FSW_CMD_NO_ARGS(ControlNoArgCmd);
 
 enum ControlEventId : std::uint16_t {
   kEvCtlStarted = 10,

@@ -19,34 +19,28 @@ constexpr std::uint8_t kFcSetLabel = 4;    // change the beat label (no table re
 
 constexpr std::size_t kLabelMax = 32;
 
-struct NoArgsCmd {
-  fsw::CmdHeader hdr;
-};
+FSW_CMD_NO_ARGS(NoArgsCmd);
 
-struct SetLabelCmd {
-  fsw::CmdHeader hdr;
-  char label[kLabelMax];
-};
+#define HEARTBEAT_SET_LABEL_CMD(F, A, R, P, M, D) \
+  A(char, label, kLabelMax, "", "new label, 1..31 characters")
+FSW_CMD_PACKET(SetLabelCmd, HEARTBEAT_SET_LABEL_CMD);
 
-struct HkPacket {
-  fsw::TlmHeader hdr;
-  fsw::AppHkCommon common;
-  std::uint32_t cycles;
-  std::uint32_t beats;
-  std::uint32_t late_cycles;         // cycle interval beyond the table's tolerance
-  std::uint32_t last_interval_us;
-  std::uint32_t max_interval_us;
-  std::uint32_t table_loads;
-  std::uint32_t table_rejects;
-  std::uint32_t spare;
-};
+#define HEARTBEAT_HK_PACKET(F, A, R, P, M, D) \
+  F(std::uint32_t, cycles, "", "scheduled cycles run") \
+  F(std::uint32_t, beats, "", "beats published") \
+  F(std::uint32_t, late_cycles, "", "cycles later than the table's tolerance") \
+  F(std::uint32_t, last_interval_us, "us", "interval between the last two cycles") \
+  F(std::uint32_t, max_interval_us, "us", "largest interval since reset") \
+  F(std::uint32_t, table_loads, "", "tables validated") \
+  F(std::uint32_t, table_rejects, "", "tables rejected") \
+  P(std::uint32_t, spare, 1)
+FSW_HK_PACKET(HkPacket, HEARTBEAT_HK_PACKET);
 
-struct BeatPacket {
-  fsw::TlmHeader hdr;
-  std::uint32_t beat_number;
-  std::uint32_t interval_us;
-  char label[kLabelMax];
-};
+#define HEARTBEAT_BEAT_PACKET(F, A, R, P, M, D) \
+  F(std::uint32_t, beat_number, "", "beat counter") \
+  F(std::uint32_t, interval_us, "us", "interval since the previous cycle") \
+  A(char, label, kLabelMax, "", "label from the table")
+FSW_TLM_PACKET(BeatPacket, HEARTBEAT_BEAT_PACKET);
 
 void register_messages(fsw::MessageDictionary& dict);
 

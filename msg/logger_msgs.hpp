@@ -16,26 +16,22 @@ constexpr fsw::MsgId kHkMid = fsw::make_tlm_mid(kApid);   // 0x08A0
 constexpr std::uint8_t kFcStart = 2;  // resume recording
 constexpr std::uint8_t kFcStop = 3;   // pause recording (files stay closed-consistent)
 
-struct NoArgsCmd {
-  fsw::CmdHeader hdr;
-};
+FSW_CMD_NO_ARGS(NoArgsCmd);
 
-struct HkPacket {
-  fsw::TlmHeader hdr;
-  fsw::AppHkCommon common;
-  std::uint8_t recording;        // 1 while recording
-  std::uint8_t store_open;       // 0 when the log directory could not be created
-  std::uint16_t spare;
-  std::uint32_t packets_written;
-  std::uint32_t frames_written;
-  std::uint32_t write_errors;
-  std::uint32_t units_deleted;   // oldest files/segments removed to respect max_total_mb
-  std::uint32_t rejected_oversize;
-  std::uint32_t frames_missed;   // frames the pool recycled before the logger could retain them
-  std::uint32_t pipe_errors;
-  std::uint64_t bytes_used;
-  std::uint64_t bytes_cap;
-};
+#define LOGGER_HK_PACKET(F, A, R, P, M, D) \
+  F(std::uint8_t, recording, "", "1 while recording") \
+  F(std::uint8_t, store_open, "", "0 if the log directory could not be opened") \
+  P(std::uint16_t, spare, 1) \
+  F(std::uint32_t, packets_written, "", "telemetry packets recorded") \
+  F(std::uint32_t, frames_written, "", "camera frames recorded") \
+  F(std::uint32_t, write_errors, "", "failed writes (disk full, I/O error)") \
+  F(std::uint32_t, units_deleted, "", "oldest files/segments deleted to respect the cap") /* oldest files/segments removed to respect max_total_mb */ \
+  F(std::uint32_t, rejected_oversize, "", "records too large for a file") \
+  F(std::uint32_t, frames_missed, "", "frames recycled before they could be retained") /* frames the pool recycled before the logger could retain them */ \
+  F(std::uint32_t, pipe_errors, "", "bus receive errors") \
+  F(std::uint64_t, bytes_used, "B", "bytes on disk in this session") \
+  F(std::uint64_t, bytes_cap, "B", "max_total_mb in bytes")
+FSW_HK_PACKET(HkPacket, LOGGER_HK_PACKET);
 
 enum EventId : std::uint16_t {
   kEvtInit = 10,

@@ -30,29 +30,26 @@ constexpr std::uint32_t kFlagJump = 1u << 2;         // newest sample rejected a
 constexpr std::uint32_t kFlagReacquired = 1u << 3;   // state re-seeded after a jump run
 constexpr std::uint32_t kFlagVelocityValid = 1u << 4;  // at least two samples differenced
 
-struct VehicleStatePkt {
-  fsw::TlmHeader hdr;
-  std::uint64_t time_us;        // time of validity of the pose sample (mission clock)
-  double position_m[3];         // world frame
-  double velocity_mps[3];       // world frame, filtered difference of positions
-  double quat_wxyz[4];          // body-to-world
-  double euler_rad[3];          // roll, pitch, yaw (ZYX)
-  std::uint32_t frame_number;   // source sequence number of the sample
-  std::uint32_t flags;          // kFlag* bits
-};
+#define POSE_VEHICLE_STATE_PACKET(F, A, R, P, M, D) \
+  F(std::uint64_t, time_us, "us", "time of validity of the pose sample") \
+  A(double, position_m, 3, "m", "position, world frame") \
+  A(double, velocity_mps, 3, "m/s", "velocity, world frame (filtered difference)") \
+  A(double, quat_wxyz, 4, "", "attitude quaternion body-to-world (w,x,y,z)") \
+  A(double, euler_rad, 3, "rad", "roll, pitch, yaw (ZYX)") \
+  F(std::uint32_t, frame_number, "", "pose source frame number") /* source sequence number of the sample */ \
+  F(std::uint32_t, flags, "", "bit0 valid, bit1 stale, bit2 jump, bit3 reacquired, bit4 velocity valid") /* kFlag* bits */
+FSW_TLM_PACKET(VehicleStatePkt, POSE_VEHICLE_STATE_PACKET);
 
-struct PoseHkPkt {
-  fsw::TlmHeader hdr;
-  fsw::AppHkCommon common;      // command/error counters, table CRC
-  std::uint32_t state_flags;    // newest VehicleStatePkt::flags
-  std::uint32_t samples_accepted;
-  std::uint32_t samples_rejected_jump;
-  std::uint32_t samples_rejected_invalid;  // bad quaternion, non-finite, time going backwards
-  std::uint32_t stale_events;
-  std::uint32_t reacquisitions;
-  std::uint32_t source_errors;            // PoseSource::poll returned kError/kNotOpen/kStale
-  std::uint32_t spare;
-};
+#define POSE_HK_PACKET(F, A, R, P, M, D) \
+  F(std::uint32_t, state_flags, "", "newest POSE.STATE flags") \
+  F(std::uint32_t, samples_accepted, "", "pose samples accepted") \
+  F(std::uint32_t, samples_rejected_jump, "", "samples rejected as implausible jumps") \
+  F(std::uint32_t, samples_rejected_invalid, "", "samples rejected: bad quaternion, NaN, time backwards") /* bad quaternion, non-finite, time going backwards */ \
+  F(std::uint32_t, stale_events, "", "times the state went stale") \
+  F(std::uint32_t, reacquisitions, "", "re-seeds after a consistent run of jumps") \
+  F(std::uint32_t, source_errors, "", "pose source errors (kError/kStale/kNotOpen)") /* PoseSource::poll returned kError/kNotOpen/kStale */ \
+  P(std::uint32_t, spare, 1)
+FSW_HK_PACKET(PoseHkPkt, POSE_HK_PACKET);
 
 // Event ids (10+; 1..9 belong to the App base).
 enum PoseEventId : std::uint16_t {
@@ -65,8 +62,6 @@ enum PoseEventId : std::uint16_t {
   kEvPoseRecovered = 16,
 };
 
-struct PoseNoArgCmd {
-  fsw::CmdHeader hdr;
-};
+FSW_CMD_NO_ARGS(PoseNoArgCmd);
 
 }  // namespace pose

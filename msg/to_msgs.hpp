@@ -20,16 +20,15 @@ constexpr std::size_t kMaxSegments = 64;  // one bit each in a 64-bit received m
 constexpr std::size_t kMaxImageBytes = kSegmentDataBytes * kMaxSegments;
 
 // TO.IMAGE_SEGMENT payload (host byte order, like every payload; see fsw/msg.hpp).
-struct ImageSegmentPkt {
-  fsw::TlmHeader hdr;
-  std::uint32_t image_id;
-  std::uint32_t image_bytes;     // size of the whole JPEG
-  std::uint16_t segment_index;   // 0 .. segment_count-1
-  std::uint16_t segment_count;
-  std::uint16_t data_bytes;      // valid bytes in data[]
-  std::uint16_t spare;
-  std::uint8_t data[kSegmentDataBytes];
-};
+#define TO_IMAGE_SEGMENT_PACKET(F, A, R, P, M, D) \
+  F(std::uint32_t, image_id, "", "diagnostic image number") \
+  F(std::uint32_t, image_bytes, "bytes", "size of the whole JPEG") \
+  F(std::uint16_t, segment_index, "", "this segment, 0-based") /* 0 .. segment_count-1 */ \
+  F(std::uint16_t, segment_count, "", "segments in the image") \
+  F(std::uint16_t, data_bytes, "bytes", "valid bytes in data") \
+  P(std::uint16_t, spare, 1) \
+  A(std::uint8_t, data, kSegmentDataBytes, "", "JPEG bytes of this segment")
+FSW_TLM_PACKET(ImageSegmentPkt, TO_IMAGE_SEGMENT_PACKET);
 static_assert(sizeof(ImageSegmentPkt) <= fsw::kMaxPacketSize, "segment fits a bus packet");
 
 constexpr fsw::MsgId kToCmdMid = fsw::make_cmd_mid(0x90);           // 0x1890
@@ -49,23 +48,19 @@ enum ToEventId : std::uint16_t {
   kEvtTableRefused = 15,    // a ground-activated table that cannot be applied while running
 };
 
-struct ToHkPkt {
-  fsw::TlmHeader hdr;
-  fsw::AppHkCommon common;
-  std::uint32_t packets_forwarded;  // sent to the ground
-  std::uint32_t rate_dropped;       // held back by a route's rate limit (not an error)
-  std::uint32_t unrouted;           // received but not in the route table
-  std::uint32_t send_errors;        // socket refused the datagram
-  std::uint32_t pipe_packets;       // read from the bus pipe
-  std::uint16_t route_count;
-  std::uint16_t ground_port;
-  std::uint32_t ground_address;     // IPv4, host order
-  std::uint8_t socket_open;
-  std::uint8_t spare[7];
-};
+#define TO_HK_PACKET(F, A, R, P, M, D) \
+  F(std::uint32_t, packets_forwarded, "", "packets sent to the ground") \
+  F(std::uint32_t, rate_dropped, "", "packets held back by a route's rate limit") \
+  F(std::uint32_t, unrouted, "", "packets received that no route takes") /* received but not in the route table */ \
+  F(std::uint32_t, send_errors, "", "datagrams the socket refused") \
+  F(std::uint32_t, pipe_packets, "", "packets read from the bus") \
+  F(std::uint16_t, route_count, "", "active routes") \
+  F(std::uint16_t, ground_port, "", "ground UDP port") \
+  F(std::uint32_t, ground_address, "", "ground IPv4 address (host order)") \
+  F(std::uint8_t, socket_open, "", "1 if the telemetry socket is open") \
+  P(std::uint8_t, spare, 7)
+FSW_HK_PACKET(ToHkPkt, TO_HK_PACKET);
 
-struct ToNoArgCmd {
-  fsw::CmdHeader hdr;
-};
+FSW_CMD_NO_ARGS(ToNoArgCmd);
 
 }  // namespace to

@@ -18,34 +18,29 @@ using fsw::kFcNoop;
 using fsw::kFcResetCounters;
 
 // TOUCHDOWN.STATUS, 200 Hz: monitor state and the motor cut.
-struct TouchdownStatusPkt {
-  fsw::TlmHeader hdr;
-  std::uint8_t armed;          // armed by autonomy (final descent, land here, emergency land)
-  std::uint8_t fired;          // touchdown detected (latched until disarmed)
-  std::uint8_t motor_cut;      // 1 once the motor switch accepted cut()
-  std::uint8_t spare;
-  std::uint32_t candidates;    // impulse candidates opened since arming
-  std::uint64_t fire_time_us;  // IMU sample time of the detection
-  float filtered_fz_mps2;      // median-filtered body-z specific force
-  float baseline_fz_mps2;
-  float peak_rise_mps2;        // largest rise above baseline since arming
-  float spare_f;
-};
+#define TOUCHDOWN_STATUS_PACKET(F, A, R, P, M, D) \
+  F(std::uint8_t, armed, "", "monitor armed") /* armed by autonomy (final descent, land here, emergency land) */ \
+  F(std::uint8_t, fired, "", "touchdown detected (latched)") \
+  F(std::uint8_t, motor_cut, "", "motor switch accepted the cut") \
+  P(std::uint8_t, spare, 1) \
+  F(std::uint32_t, candidates, "", "impulse candidates since arming") \
+  F(std::uint64_t, fire_time_us, "us", "IMU time of the detection") \
+  F(float, filtered_fz_mps2, "m/s^2", "median-filtered body-z specific force") \
+  F(float, baseline_fz_mps2, "m/s^2", "baseline") \
+  F(float, peak_rise_mps2, "m/s^2", "largest rise since arming") \
+  P(float, spare_f, 1)
+FSW_TLM_PACKET(TouchdownStatusPkt, TOUCHDOWN_STATUS_PACKET);
 
-struct TouchdownHkPkt {
-  fsw::TlmHeader hdr;
-  fsw::AppHkCommon common;
-  std::uint32_t imu_samples;       // samples drained from the IMU
-  std::uint32_t imu_dropped;       // source's own drop counter
-  std::uint32_t detections;
-  std::uint32_t arm_count;
-  std::uint32_t cut_errors;        // MotorSwitch::cut() did not return kOk
-  std::uint32_t no_imu_cycles;     // armed cycles with no sample (IMU silent)
-};
+#define TOUCHDOWN_HK_PACKET(F, A, R, P, M, D) \
+  F(std::uint32_t, imu_samples, "", "IMU samples drained") \
+  F(std::uint32_t, imu_dropped, "", "IMU samples dropped by the source") /* source's own drop counter */ \
+  F(std::uint32_t, detections, "", "touchdowns detected") \
+  F(std::uint32_t, arm_count, "", "times armed") \
+  F(std::uint32_t, cut_errors, "", "motor cut failures") /* MotorSwitch::cut() did not return kOk */ \
+  F(std::uint32_t, no_imu_cycles, "", "armed cycles without an IMU sample") /* armed cycles with no sample (IMU silent) */
+FSW_HK_PACKET(TouchdownHkPkt, TOUCHDOWN_HK_PACKET);
 
-struct TouchdownNoArgCmd {
-  fsw::CmdHeader hdr;
-};
+FSW_CMD_NO_ARGS(TouchdownNoArgCmd);
 
 enum TouchdownEventId : std::uint16_t {
   kEvTdStarted = 10,

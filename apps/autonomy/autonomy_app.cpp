@@ -9,43 +9,6 @@
 namespace autonomy {
 
 namespace {
-const fsw::FieldDesc kStatusFields[] = {
-    FSW_FIELD(AutonomyStatusPkt, mode, kU8, "", "mode (0 idle,1 takeoff,2 hold,3 detection,4 refinement,5 approach,6 final_descent,7 touchdown,8 motors_off,9 abort,10 emergency_land,11 land_here,12 ingress_align,13 ingress_transit,14 ingress_done)"),
-    FSW_FIELD(AutonomyStatusPkt, mission, kU8, "", "0 landing, 1 ingress"),
-    FSW_FIELD(AutonomyStatusPkt, outcome, kU8, "", "0 none,1 landed,2 aborted,3 no_target,4 refused,5 passed,6 timeout,7 emergency"),
-    FSW_FIELD(AutonomyStatusPkt, flags, kU32, "", "bit0 motors, bit1 control, bit2 blind descent, bit3 touchdown armed, bit4 final estimate, bit5 pose valid, bit6 precise lateral gains (ingress pass)"),
-    FSW_FIELD(AutonomyStatusPkt, waypoints, kU32, "", "waypoints in the estimate"),
-    FSW_FIELD(AutonomyStatusPkt, waypoints_rejected, kU32, "", "waypoints gated out"),
-    FSW_FIELD(AutonomyStatusPkt, setpoint_m, kF64, "m", "position setpoint (world)"),
-    FSW_FIELD(AutonomyStatusPkt, yaw_sp_rad, kF64, "rad", "yaw setpoint"),
-    FSW_FIELD(AutonomyStatusPkt, max_speed_z_mps, kF64, "m/s", "vertical slew override (0 = default)"),
-    FSW_FIELD(AutonomyStatusPkt, estimate_m, kF64, "m", "running mean of the waypoints"),
-    FSW_FIELD(AutonomyStatusPkt, cov_xy_m2, kF64, "m^2", "waypoint covariance xx, xy, yy"),
-    FSW_FIELD(AutonomyStatusPkt, final_m, kF64, "m", "final refined estimate"),
-    FSW_FIELD(AutonomyStatusPkt, width_m, kF64, "m", "ingress: median opening width over refinement"),
-    FSW_FIELD(AutonomyStatusPkt, height_m, kF64, "m", "ingress: median opening height over refinement"),
-    FSW_FIELD(AutonomyStatusPkt, time_in_mode_s, kF64, "s", "time since the last transition"),
-};
-const fsw::FieldDesc kHkFields[] = {
-    FSW_FIELD(AutonomyHkPkt, common.cmd_count, kU16, "", "commands accepted"),
-    FSW_FIELD(AutonomyHkPkt, common.cmd_error_count, kU16, "", "commands rejected"),
-    FSW_FIELD(AutonomyHkPkt, common.table_crc, kU32, "", "CRC-32 of the active autonomy table"),
-    FSW_FIELD(AutonomyHkPkt, transitions, kU32, "", "mode transitions"),
-    FSW_FIELD(AutonomyHkPkt, waypoints_received, kU32, "", "vision waypoints received"),
-    FSW_FIELD(AutonomyHkPkt, waypoints_ignored, kU32, "", "waypoints ignored (wrong mode, too old, no size)"),
-    FSW_FIELD(AutonomyHkPkt, commands_refused, kU32, "", "commands refused in the current mode"),
-    FSW_FIELD(AutonomyHkPkt, events_dropped, kU32, "", "state-machine events lost to a full queue"),
-    FSW_FIELD(AutonomyHkPkt, mode, kU8, "", "current mode"),
-    FSW_FIELD(AutonomyHkPkt, outcome, kU8, "", "current outcome"),
-    FSW_FIELD(AutonomyHkPkt, vision_active, kU8, "", "1 vision asked to process (detection, refinement), 0 idled"),
-    FSW_FIELD(AutonomyHkPkt, waypoints_too_old, kU32, "", "ignored: older than waypoint_max_age_s"),
-    FSW_FIELD(AutonomyHkPkt, waypoints_no_size, kU32, "", "ignored: ingress waypoint without an opening size"),
-    FSW_FIELD(AutonomyHkPkt, waypoints_out_of_range, kU32, "", "ignored: ingress opening not on a wall within ingress_max_range_m"),
-    FSW_FIELD(AutonomyHkPkt, waypoints_unsteady, kU32, "", "ignored: velocity changed between the pair's exposures"),
-    FSW_FIELD(AutonomyHkPkt, waypoints_fast, kU32, "", "ignored: landing refinement faster than landing_max_speed_mps"),
-    FSW_FIELD(AutonomyHkPkt, waypoints_aside, kU32, "", "ignored: landing refinement seen from beyond max_view_offset_m"),
-    FSW_FIELD(AutonomyHkPkt, waypoints_vantage_full, kU32, "", "ignored: max_per_vantage already taken at this vantage point"),
-};
 
 fsw::EventType severity(std::uint8_t s) {
   switch (s) {
@@ -62,19 +25,15 @@ AutonomyApp::AutonomyApp() : ParamApp("autonomy", {kAutonomyTableSchema, kAutono
 std::unique_ptr<fsw::App> make_autonomy_app() { return std::unique_ptr<fsw::App>(new AutonomyApp()); }
 
 void AutonomyApp::register_messages(fsw::MessageDictionary& d) const {
-  const fsw::MsgKind C = fsw::MsgKind::kCommand;
-  const std::size_t n = sizeof(AutonomyNoArgCmd);
-  fsw::add_message(d, "AUTONOMY.NOOP", kAutonomyCmdMid, C, kFcNoop, n, "No-op");
-  fsw::add_message(d, "AUTONOMY.RESET_COUNTERS", kAutonomyCmdMid, C, kFcResetCounters, n, "Zero autonomy counters");
-  fsw::add_message(d, "AUTONOMY.TAKEOFF", kAutonomyCmdMid, C, kFcTakeoff, n, "Arm motors and climb takeoff_alt_m (idle only, pose valid)");
-  fsw::add_message(d, "AUTONOMY.START", kAutonomyCmdMid, C, kFcStart, n, "Start the mission from hold: detection, refinement, approach");
-  fsw::add_message(d, "AUTONOMY.ABORT", kAutonomyCmdMid, C, kFcAbort, n, "Abort: climb abort_climb_m (>= safe_alt_m), then hold");
-  fsw::add_message(d, "AUTONOMY.HOLD", kAutonomyCmdMid, C, kFcHold, n, "Hold the present position");
-  fsw::add_message(d, "AUTONOMY.LAND_HERE", kAutonomyCmdMid, C, kFcLandHere, n, "Descend at v_des here, touchdown monitor armed");
-  fsw::add_message(d, "AUTONOMY.STATUS", kAutonomyStatusMid, fsw::MsgKind::kTelemetry, 0, sizeof(AutonomyStatusPkt),
-          "Mode, setpoint and estimate at 20 Hz (also control's and touchdown's input)", kStatusFields);
-  fsw::add_message(d, "AUTONOMY.HK", kAutonomyHkMid, fsw::MsgKind::kTelemetry, 0, sizeof(AutonomyHkPkt),
-          "autonomy housekeeping", kHkFields);
+  fsw::add_cmd<AutonomyNoArgCmd>(d, "AUTONOMY.NOOP", kAutonomyCmdMid, kFcNoop, "No-op");
+  fsw::add_cmd<AutonomyNoArgCmd>(d, "AUTONOMY.RESET_COUNTERS", kAutonomyCmdMid, kFcResetCounters, "Zero autonomy counters");
+  fsw::add_cmd<AutonomyNoArgCmd>(d, "AUTONOMY.TAKEOFF", kAutonomyCmdMid, kFcTakeoff, "Arm motors and climb takeoff_alt_m (idle only, pose valid)");
+  fsw::add_cmd<AutonomyNoArgCmd>(d, "AUTONOMY.START", kAutonomyCmdMid, kFcStart, "Start the mission from hold: detection, refinement, approach");
+  fsw::add_cmd<AutonomyNoArgCmd>(d, "AUTONOMY.ABORT", kAutonomyCmdMid, kFcAbort, "Abort: climb abort_climb_m (>= safe_alt_m), then hold");
+  fsw::add_cmd<AutonomyNoArgCmd>(d, "AUTONOMY.HOLD", kAutonomyCmdMid, kFcHold, "Hold the present position");
+  fsw::add_cmd<AutonomyNoArgCmd>(d, "AUTONOMY.LAND_HERE", kAutonomyCmdMid, kFcLandHere, "Descend at v_des here, touchdown monitor armed");
+  fsw::add_tlm<AutonomyStatusPkt>(d, "AUTONOMY.STATUS", kAutonomyStatusMid, "Mode, setpoint and estimate at 20 Hz (also control's and touchdown's input)");
+  fsw::add_tlm<AutonomyHkPkt>(d, "AUTONOMY.HK", kAutonomyHkMid, "autonomy housekeeping");
 }
 
 void AutonomyApp::register_tables(fsw::TableCatalog& cat) const { cat.add(&kAutonomyTableSchema); }

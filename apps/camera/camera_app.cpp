@@ -7,6 +7,8 @@
 
 namespace camera {
 
+static_assert(FrameDemand::kMaxConsumers == kMaxDemandConsumers, "CAMERA.SET_DEMAND accepts one consumer id per FrameDemand slot");
+
 void CameraApp::on_reset_counters() {
   const std::uint32_t present = hk_.camera_present;
   hk_ = HkPkt{};
@@ -180,47 +182,11 @@ void CameraApp::publish_hk(std::uint64_t now_us) {
 }
 
 void register_messages(fsw::MessageDictionary& dict) {
-  static const fsw::FieldDesc kFrame[] = {
-      FSW_FIELD(FramePkt, handle.slot, kU16, "", "frame-pool slot"),
-      FSW_FIELD(FramePkt, handle.sequence, kU32, "", "frame-pool sequence"),
-      FSW_FIELD(FramePkt, exposure_mid_us, kU64, "us", "mid-exposure, mission clock"),
-      FSW_FIELD(FramePkt, exposure_us, kU32, "us", "exposure time"),
-      FSW_FIELD(FramePkt, sequence, kU32, "", "source frame counter"),
-      FSW_FIELD(FramePkt, width, kU16, "px", "width"),
-      FSW_FIELD(FramePkt, height, kU16, "px", "height"),
-      FSW_FIELD(FramePkt, flags, kU32, "", "bit0 pose interpolated, bit1 pose nearest, bit2 forward camera"),
-      FSW_FIELD(FramePkt, position_m, kF64, "m", "vehicle position at exposure, world"),
-      FSW_FIELD(FramePkt, quat_wxyz, kF64, "", "vehicle attitude at exposure, body-to-world"),
-  };
-  static const fsw::FieldDesc kHk[] = {
-      FSW_FIELD(HkPkt, common.cmd_count, kU16, "", "commands accepted"),
-      FSW_FIELD(HkPkt, common.cmd_error_count, kU16, "", "commands rejected"),
-      FSW_FIELD(HkPkt, common.table_crc, kU32, "", "CRC-32 of the active camera table"),
-      FSW_FIELD(HkPkt, frames_published, kU32, "", "CAMERA.FRAME packets"),
-      FSW_FIELD(HkPkt, frames_no_data, kU32, "", "ticks without a new frame"),
-      FSW_FIELD(HkPkt, frames_dropped, kU32, "", "source sequence gaps"),
-      FSW_FIELD(HkPkt, grab_errors, kU32, "", "grab errors"),
-      FSW_FIELD(HkPkt, pool_full, kU32, "", "no free frame-pool slot"),
-      FSW_FIELD(HkPkt, frames_no_pose, kU32, "", "frames without a pose at exposure"),
-      FSW_FIELD(HkPkt, camera_present, kU32, "", "1 if a camera is attached"),
-      FSW_FIELD(HkPkt, frames_not_demanded, kU32, "", "grab_on_demand: ticks no consumer was due (frame not grabbed)"),
-      FSW_FIELD(HkPkt, frames_pose_nearest, kU32, "",
-                "frames sent with the nearest older pose: no state past the exposure within pose_wait_us"),
-      FSW_FIELD(HkPkt, frames_pending, kU32, "", "frames grabbed and waiting for a pose past their exposure"),
-  };
-  static const fsw::FieldDesc kDemand[] = {
-      FSW_FIELD_RANGE(SetDemandCmd, consumer, kU8, "", "consumer id (0 vision)", 0, FrameDemand::kMaxConsumers - 1),
-      FSW_FIELD(SetDemandCmd, period_us, kU32, "us", "frame period this consumer takes; 0 = none"),
-  };
-  const fsw::MsgKind T = fsw::MsgKind::kTelemetry, C = fsw::MsgKind::kCommand;
-  (void)fsw::add_message(dict, "CAMERA.FRAME", kFrameMid, T, 0, sizeof(FramePkt),
-                         "New frame in the frame pool with the pose at exposure", kFrame);
-  (void)fsw::add_message(dict, "CAMERA.HK", kHkMid, T, 0, sizeof(HkPkt), "Camera housekeeping", kHk);
-  (void)fsw::add_message(dict, "CAMERA.NOOP", kCmdMid, C, fsw::kFcNoop, sizeof(NoArgsCmd), "No-op");
-  (void)fsw::add_message(dict, "CAMERA.RESET_COUNTERS", kCmdMid, C, fsw::kFcResetCounters, sizeof(NoArgsCmd),
-                         "Reset counters");
-  (void)fsw::add_message(dict, "CAMERA.SET_DEMAND", kCmdMid, C, kFcSetDemand, sizeof(SetDemandCmd),
-                         "A frame consumer's period (grab_on_demand grabs only frames a consumer is due for)", kDemand);
+  (void)fsw::add_tlm<FramePkt>(dict, "CAMERA.FRAME", kFrameMid, "New frame in the frame pool with the pose at exposure");
+  (void)fsw::add_tlm<HkPkt>(dict, "CAMERA.HK", kHkMid, "Camera housekeeping");
+  (void)fsw::add_cmd<NoArgsCmd>(dict, "CAMERA.NOOP", kCmdMid, fsw::kFcNoop, "No-op");
+  (void)fsw::add_cmd<NoArgsCmd>(dict, "CAMERA.RESET_COUNTERS", kCmdMid, fsw::kFcResetCounters, "Reset counters");
+  (void)fsw::add_cmd<SetDemandCmd>(dict, "CAMERA.SET_DEMAND", kCmdMid, kFcSetDemand, "A frame consumer's period (grab_on_demand grabs only frames a consumer is due for)");
 }
 
 std::unique_ptr<fsw::App> make_app() { return std::make_unique<CameraApp>(); }

@@ -9,36 +9,6 @@ namespace ci {
 
 namespace {
 
-const fsw::FieldDesc kHkFields[] = {
-    FSW_FIELD(CiHkPkt, common.cmd_count, kU16, "", "ci commands accepted"),
-    FSW_FIELD(CiHkPkt, common.cmd_error_count, kU16, "", "ci commands rejected"),
-    FSW_FIELD(CiHkPkt, common.table_crc, kU32, "", "CRC-32 of the active ci table"),
-    FSW_FIELD(CiHkPkt, packets_received, kU32, "", "uplink datagrams read"),
-    FSW_FIELD(CiHkPkt, commands_accepted, kU32, "", "uplink commands validated and published"),
-    FSW_FIELD(CiHkPkt, commands_rejected, kU32, "", "uplink datagrams rejected (all reasons)"),
-    FSW_FIELD(CiHkPkt, rej_too_short, kU32, "", "rejected: shorter than a command header"),
-    FSW_FIELD(CiHkPkt, rej_too_long, kU32, "", "rejected: longer than max_packet_bytes"),
-    FSW_FIELD(CiHkPkt, rej_bad_header, kU32, "", "rejected: not a CCSDS command header"),
-    FSW_FIELD(CiHkPkt, rej_length_mismatch, kU32, "", "rejected: length field vs bytes received"),
-    FSW_FIELD(CiHkPkt, rej_unknown_msg_id, kU32, "", "rejected: unknown message id"),
-    FSW_FIELD(CiHkPkt, rej_bad_checksum, kU32, "", "rejected: checksum"),
-    FSW_FIELD(CiHkPkt, rej_not_authenticated, kU32, "", "rejected: no authentication trailer"),
-    FSW_FIELD(CiHkPkt, rej_unknown_key, kU32, "", "rejected: unknown key id"),
-    FSW_FIELD(CiHkPkt, rej_bad_mac, kU32, "", "rejected: wrong HMAC"),
-    FSW_FIELD(CiHkPkt, rej_replay, kU32, "", "rejected: replayed or old counter"),
-    FSW_FIELD(CiHkPkt, rej_bad_function_code, kU32, "", "rejected: unknown function code"),
-    FSW_FIELD(CiHkPkt, rej_bad_arg_length, kU32, "", "rejected: argument length"),
-    FSW_FIELD(CiHkPkt, publish_errors, kU32, "", "validated commands the bus refused"),
-    FSW_FIELD(CiHkPkt, socket_errors, kU32, "", "socket open/receive errors"),
-    FSW_FIELD(CiHkPkt, counter_persist_errors, kU32, "", "failures saving the anti-replay counter"),
-    FSW_FIELD(CiHkPkt, cycle_budget_hits, kU32, "", "cycles that hit max_packets_per_cycle"),
-    FSW_FIELD(CiHkPkt, last_auth_counter, kU64, "", "last accepted authentication counter"),
-    FSW_FIELD(CiHkPkt, port, kU16, "", "UDP command port"),
-    FSW_FIELD(CiHkPkt, auth_required, kU8, "", "1 if every command must be signed"),
-    FSW_FIELD(CiHkPkt, socket_open, kU8, "", "1 if the command socket is open"),
-    FSW_FIELD(CiHkPkt, keys_loaded, kU8, "", "number of authentication keys loaded"),
-    FSW_FIELD(CiHkPkt, kernel_drops, kU32, "", "uplink datagrams the kernel dropped (socket queue full)"),
-};
 
 std::uint32_t* reason_slot(CiHkPkt& hk, Reject r) {
   switch (r) {
@@ -65,14 +35,10 @@ CiApp::CiApp() : fsw::App("ci"), table_(kCiTableSchema), validator_(catalog_, ke
 std::unique_ptr<fsw::App> make_ci_app() { return std::unique_ptr<fsw::App>(new CiApp()); }
 
 void CiApp::register_messages(fsw::MessageDictionary& dict) const {
-  using fsw::MsgKind;
   // Refused descriptions are counted by the dictionary; the executive then does not start us.
-  fsw::add_message(dict, "CI.NOOP", kCiCmdMid, MsgKind::kCommand, kFcNoop, sizeof(CiNoArgCmd),
-                   "No-op: increments the ci command counter");
-  fsw::add_message(dict, "CI.RESET_COUNTERS", kCiCmdMid, MsgKind::kCommand, kFcResetCounters, sizeof(CiNoArgCmd),
-                   "Zero ci's command and rejection counters (not the anti-replay counter)");
-  fsw::add_message(dict, "CI.HK", kCiHkMid, MsgKind::kTelemetry, 0, sizeof(CiHkPkt),
-                   "Command ingest housekeeping: rejection counters by reason", kHkFields);
+  fsw::add_cmd<CiNoArgCmd>(dict, "CI.NOOP", kCiCmdMid, kFcNoop, "No-op: increments the ci command counter");
+  fsw::add_cmd<CiNoArgCmd>(dict, "CI.RESET_COUNTERS", kCiCmdMid, kFcResetCounters, "Zero ci's command and rejection counters (not the anti-replay counter)");
+  fsw::add_tlm<CiHkPkt>(dict, "CI.HK", kCiHkMid, "Command ingest housekeeping: rejection counters by reason");
 }
 
 void CiApp::register_tables(fsw::TableCatalog& cat) const { cat.add(&kCiTableSchema); }

@@ -8,44 +8,15 @@
 namespace control {
 
 namespace {
-const fsw::FieldDesc kOutFields[] = {
-    FSW_FIELD(ControlOutputPkt, mode, kU8, "", "0 off, 1 position, 2 blind, 3 idle"),
-    FSW_FIELD(ControlOutputPkt, tilt_limited, kU8, "", "1 if the tilt limit was hit"),
-    FSW_FIELD(ControlOutputPkt, thrust_limited, kU8, "", "1 if a thrust limit was hit"),
-    FSW_FIELD(ControlOutputPkt, sink_status, kU8, "", "DevStatus of the attitude sink"),
-    FSW_FIELD(ControlOutputPkt, roll_rad, kF32, "rad", "roll command"),
-    FSW_FIELD(ControlOutputPkt, pitch_rad, kF32, "rad", "pitch command"),
-    FSW_FIELD(ControlOutputPkt, yaw_rad, kF32, "rad", "yaw command"),
-    FSW_FIELD(ControlOutputPkt, thrust_n, kF32, "N", "collective thrust command"),
-    FSW_FIELD(ControlOutputPkt, tracked_setpoint_m, kF32, "m", "slewed setpoint"),
-    FSW_FIELD(ControlOutputPkt, accel_demand_mps2, kF32, "m/s^2", "acceleration demand (world)"),
-    FSW_FIELD(ControlOutputPkt, integrator_mps2, kF32, "m/s^2", "integrator contribution"),
-};
-const fsw::FieldDesc kHkFields[] = {
-    FSW_FIELD(ControlHkPkt, common.cmd_count, kU16, "", "commands accepted"),
-    FSW_FIELD(ControlHkPkt, common.cmd_error_count, kU16, "", "commands rejected"),
-    FSW_FIELD(ControlHkPkt, common.table_crc, kU32, "", "CRC-32 of the active control table"),
-    FSW_FIELD(ControlHkPkt, commands_sent, kU32, "", "attitude commands sent"),
-    FSW_FIELD(ControlHkPkt, sink_errors, kU32, "", "attitude sink errors"),
-    FSW_FIELD(ControlHkPkt, blind_cycles, kU32, "", "cycles flown level without pose"),
-    FSW_FIELD(ControlHkPkt, tilt_limited, kU32, "", "cycles at the tilt limit"),
-    FSW_FIELD(ControlHkPkt, thrust_limited, kU32, "", "cycles at a thrust limit"),
-    FSW_FIELD(ControlHkPkt, motor_arms, kU32, "", "motor switch arms"),
-    FSW_FIELD(ControlHkPkt, motor_cuts, kU32, "", "motor switch cuts"),
-    FSW_FIELD(ControlHkPkt, stale_inputs, kU32, "", "cycles with stale autonomy status"),
-};
 }  // namespace
 
 std::unique_ptr<fsw::App> make_control_app() { return std::unique_ptr<fsw::App>(new ControlApp()); }
 
 void ControlApp::register_messages(fsw::MessageDictionary& d) const {
-  fsw::add_message(d, "CONTROL.NOOP", kControlCmdMid, fsw::MsgKind::kCommand, kFcNoop, sizeof(ControlNoArgCmd), "No-op");
-  fsw::add_message(d, "CONTROL.RESET_COUNTERS", kControlCmdMid, fsw::MsgKind::kCommand, kFcResetCounters,
-          sizeof(ControlNoArgCmd), "Zero control counters");
-  fsw::add_message(d, "CONTROL.OUTPUT", kControlOutputMid, fsw::MsgKind::kTelemetry, 0, sizeof(ControlOutputPkt),
-          "Inner-loop command sent, 100 Hz", kOutFields);
-  fsw::add_message(d, "CONTROL.HK", kControlHkMid, fsw::MsgKind::kTelemetry, 0, sizeof(ControlHkPkt), "control housekeeping",
-          kHkFields);
+  fsw::add_cmd<ControlNoArgCmd>(d, "CONTROL.NOOP", kControlCmdMid, kFcNoop, "No-op");
+  fsw::add_cmd<ControlNoArgCmd>(d, "CONTROL.RESET_COUNTERS", kControlCmdMid, kFcResetCounters, "Zero control counters");
+  fsw::add_tlm<ControlOutputPkt>(d, "CONTROL.OUTPUT", kControlOutputMid, "Inner-loop command sent, 100 Hz");
+  fsw::add_tlm<ControlHkPkt>(d, "CONTROL.HK", kControlHkMid, "control housekeeping");
 }
 
 fsw::Status ControlApp::start(fsw::AppContext& ctx) {

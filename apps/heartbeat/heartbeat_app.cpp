@@ -6,38 +6,13 @@
 namespace heartbeat {
 
 void register_messages(fsw::MessageDictionary& dict) {
-  using fsw::FieldDesc;
-  using fsw::MsgKind;
-  static const FieldDesc kHk[] = {
-      FSW_FIELD(HkPacket, common.cmd_count, kU16, "", "commands accepted"),
-      FSW_FIELD(HkPacket, common.cmd_error_count, kU16, "", "commands rejected"),
-      FSW_FIELD(HkPacket, common.table_crc, kU32, "", "CRC-32 of the active heartbeat table"),
-      FSW_FIELD(HkPacket, cycles, kU32, "", "scheduled cycles run"),
-      FSW_FIELD(HkPacket, beats, kU32, "", "beats published"),
-      FSW_FIELD(HkPacket, late_cycles, kU32, "", "cycles later than the table's tolerance"),
-      FSW_FIELD(HkPacket, last_interval_us, kU32, "us", "interval between the last two cycles"),
-      FSW_FIELD(HkPacket, max_interval_us, kU32, "us", "largest interval since reset"),
-      FSW_FIELD(HkPacket, table_loads, kU32, "", "tables validated"),
-      FSW_FIELD(HkPacket, table_rejects, kU32, "", "tables rejected"),
-  };
-  static const FieldDesc kBeat[] = {
-      FSW_FIELD(BeatPacket, beat_number, kU32, "", "beat counter"),
-      FSW_FIELD(BeatPacket, interval_us, kU32, "us", "interval since the previous cycle"),
-      FSW_FIELD(BeatPacket, label, kChar, "", "label from the table"),
-  };
-  static const FieldDesc kLabel[] = {FSW_FIELD(SetLabelCmd, label, kChar, "", "new label, 1..31 characters")};
-
   // Refused descriptions are counted by the dictionary; the executive then does not start us.
-  fsw::add_message(dict, "HEARTBEAT.HK", kHkMid, MsgKind::kTelemetry, 0, sizeof(HkPacket),
-                   "Heartbeat housekeeping", kHk);
-  fsw::add_message(dict, "HEARTBEAT.BEAT", kBeatMid, MsgKind::kTelemetry, 0, sizeof(BeatPacket),
-                   "One beat (every beat_divisor cycles)", kBeat);
-  fsw::add_message(dict, "HEARTBEAT.NOOP", kCmdMid, MsgKind::kCommand, fsw::kFcNoop, sizeof(NoArgsCmd),
-                   "No-op: counts and raises an INFO event");
-  fsw::add_message(dict, "HEARTBEAT.RESET_COUNTERS", kCmdMid, MsgKind::kCommand, fsw::kFcResetCounters,
-                   sizeof(NoArgsCmd), "Reset command and lateness counters");
-  fsw::add_message(dict, "HEARTBEAT.SET_LABEL", kCmdMid, MsgKind::kCommand, kFcSetLabel, sizeof(SetLabelCmd),
-                   "Change the beat label", kLabel, 1);
+  fsw::add_tlm<HkPacket>(dict, "HEARTBEAT.HK", kHkMid, "Heartbeat housekeeping");
+  fsw::add_tlm<BeatPacket>(dict, "HEARTBEAT.BEAT", kBeatMid, "One beat (every beat_divisor cycles)");
+  fsw::add_cmd<NoArgsCmd>(dict, "HEARTBEAT.NOOP", kCmdMid, fsw::kFcNoop, "No-op: counts and raises an INFO event");
+  fsw::add_cmd<NoArgsCmd>(dict, "HEARTBEAT.RESET_COUNTERS", kCmdMid, fsw::kFcResetCounters,
+                          "Reset command and lateness counters");
+  fsw::add_cmd<SetLabelCmd>(dict, "HEARTBEAT.SET_LABEL", kCmdMid, kFcSetLabel, "Change the beat label");
 }
 
 void HeartbeatApp::apply_params(const Params& p, const Params*) {

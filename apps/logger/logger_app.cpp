@@ -12,32 +12,11 @@
 namespace logger {
 
 void register_messages(fsw::MessageDictionary& dict) {
-  using fsw::FieldDesc;
-  using fsw::MsgKind;
-  static const FieldDesc kHk[] = {
-      FSW_FIELD(HkPacket, common.cmd_count, kU16, "", "commands accepted"),
-      FSW_FIELD(HkPacket, common.cmd_error_count, kU16, "", "commands rejected"),
-      FSW_FIELD(HkPacket, common.table_crc, kU32, "", "CRC-32 of the active logger table"),
-      FSW_FIELD(HkPacket, recording, kU8, "", "1 while recording"),
-      FSW_FIELD(HkPacket, store_open, kU8, "", "0 if the log directory could not be opened"),
-      FSW_FIELD(HkPacket, packets_written, kU32, "", "telemetry packets recorded"),
-      FSW_FIELD(HkPacket, frames_written, kU32, "", "camera frames recorded"),
-      FSW_FIELD(HkPacket, write_errors, kU32, "", "failed writes (disk full, I/O error)"),
-      FSW_FIELD(HkPacket, units_deleted, kU32, "", "oldest files/segments deleted to respect the cap"),
-      FSW_FIELD(HkPacket, rejected_oversize, kU32, "", "records too large for a file"),
-      FSW_FIELD(HkPacket, frames_missed, kU32, "", "frames recycled before they could be retained"),
-      FSW_FIELD(HkPacket, pipe_errors, kU32, "", "bus receive errors"),
-      FSW_FIELD(HkPacket, bytes_used, kU64, "B", "bytes on disk in this session"),
-      FSW_FIELD(HkPacket, bytes_cap, kU64, "B", "max_total_mb in bytes"),
-  };
-  fsw::add_message(dict, "LOGGER.HK", kHkMid, MsgKind::kTelemetry, 0, sizeof(HkPacket),
-                   "Logger housekeeping: disk use against the cap, write errors", kHk);
-  fsw::add_message(dict, "LOGGER.NOOP", kCmdMid, MsgKind::kCommand, fsw::kFcNoop, sizeof(NoArgsCmd),
-                   "No-op: counts and raises an INFO event");
-  fsw::add_message(dict, "LOGGER.RESET_COUNTERS", kCmdMid, MsgKind::kCommand, fsw::kFcResetCounters,
-                   sizeof(NoArgsCmd), "Reset command and store counters");
-  fsw::add_message(dict, "LOGGER.START", kCmdMid, MsgKind::kCommand, kFcStart, sizeof(NoArgsCmd), "Resume recording");
-  fsw::add_message(dict, "LOGGER.STOP", kCmdMid, MsgKind::kCommand, kFcStop, sizeof(NoArgsCmd), "Pause recording");
+  fsw::add_tlm<HkPacket>(dict, "LOGGER.HK", kHkMid, "Logger housekeeping: disk use against the cap, write errors");
+  fsw::add_cmd<NoArgsCmd>(dict, "LOGGER.NOOP", kCmdMid, fsw::kFcNoop, "No-op: counts and raises an INFO event");
+  fsw::add_cmd<NoArgsCmd>(dict, "LOGGER.RESET_COUNTERS", kCmdMid, fsw::kFcResetCounters, "Reset command and store counters");
+  fsw::add_cmd<NoArgsCmd>(dict, "LOGGER.START", kCmdMid, kFcStart, "Resume recording");
+  fsw::add_cmd<NoArgsCmd>(dict, "LOGGER.STOP", kCmdMid, kFcStop, "Pause recording");
 }
 
 void LoggerApp::apply_params(const Params& p, const Params* previous) {

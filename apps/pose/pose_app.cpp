@@ -5,39 +5,16 @@
 namespace pose {
 
 namespace {
-const fsw::FieldDesc kStateFields[] = {
-    FSW_FIELD(VehicleStatePkt, time_us, kU64, "us", "time of validity of the pose sample"),
-    FSW_FIELD(VehicleStatePkt, position_m, kF64, "m", "position, world frame"),
-    FSW_FIELD(VehicleStatePkt, velocity_mps, kF64, "m/s", "velocity, world frame (filtered difference)"),
-    FSW_FIELD(VehicleStatePkt, quat_wxyz, kF64, "", "attitude quaternion body-to-world (w,x,y,z)"),
-    FSW_FIELD(VehicleStatePkt, euler_rad, kF64, "rad", "roll, pitch, yaw (ZYX)"),
-    FSW_FIELD(VehicleStatePkt, frame_number, kU32, "", "pose source frame number"),
-    FSW_FIELD(VehicleStatePkt, flags, kU32, "", "bit0 valid, bit1 stale, bit2 jump, bit3 reacquired, bit4 velocity valid"),
-};
-const fsw::FieldDesc kHkFields[] = {
-    FSW_FIELD(PoseHkPkt, common.cmd_count, kU16, "", "pose commands accepted"),
-    FSW_FIELD(PoseHkPkt, common.cmd_error_count, kU16, "", "pose commands rejected"),
-    FSW_FIELD(PoseHkPkt, common.table_crc, kU32, "", "CRC-32 of the active pose table"),
-    FSW_FIELD(PoseHkPkt, state_flags, kU32, "", "newest POSE.STATE flags"),
-    FSW_FIELD(PoseHkPkt, samples_accepted, kU32, "", "pose samples accepted"),
-    FSW_FIELD(PoseHkPkt, samples_rejected_jump, kU32, "", "samples rejected as implausible jumps"),
-    FSW_FIELD(PoseHkPkt, samples_rejected_invalid, kU32, "", "samples rejected: bad quaternion, NaN, time backwards"),
-    FSW_FIELD(PoseHkPkt, stale_events, kU32, "", "times the state went stale"),
-    FSW_FIELD(PoseHkPkt, reacquisitions, kU32, "", "re-seeds after a consistent run of jumps"),
-    FSW_FIELD(PoseHkPkt, source_errors, kU32, "", "pose source errors (kError/kStale/kNotOpen)"),
-};
 
 }  // namespace
 
 std::unique_ptr<fsw::App> make_pose_app() { return std::unique_ptr<fsw::App>(new PoseApp()); }
 
 void PoseApp::register_messages(fsw::MessageDictionary& d) const {
-  fsw::add_message(d, "POSE.NOOP", kPoseCmdMid, fsw::MsgKind::kCommand, kFcNoop, sizeof(PoseNoArgCmd), "No-op");
-  fsw::add_message(d, "POSE.RESET_COUNTERS", kPoseCmdMid, fsw::MsgKind::kCommand, kFcResetCounters, sizeof(PoseNoArgCmd),
-          "Zero pose counters");
-  fsw::add_message(d, "POSE.STATE", kPoseStateMid, fsw::MsgKind::kTelemetry, 0, sizeof(VehicleStatePkt),
-          "Vehicle state at 100 Hz", kStateFields);
-  fsw::add_message(d, "POSE.HK", kPoseHkMid, fsw::MsgKind::kTelemetry, 0, sizeof(PoseHkPkt), "pose housekeeping", kHkFields);
+  fsw::add_cmd<PoseNoArgCmd>(d, "POSE.NOOP", kPoseCmdMid, kFcNoop, "No-op");
+  fsw::add_cmd<PoseNoArgCmd>(d, "POSE.RESET_COUNTERS", kPoseCmdMid, kFcResetCounters, "Zero pose counters");
+  fsw::add_tlm<VehicleStatePkt>(d, "POSE.STATE", kPoseStateMid, "Vehicle state at 100 Hz");
+  fsw::add_tlm<PoseHkPkt>(d, "POSE.HK", kPoseHkMid, "pose housekeeping");
 }
 
 fsw::Status PoseApp::start(fsw::AppContext& ctx) {

@@ -6,29 +6,7 @@ namespace to {
 
 namespace {
 
-const fsw::FieldDesc kHkFields[] = {
-    FSW_FIELD(ToHkPkt, common.cmd_count, kU16, "", "to commands accepted"),
-    FSW_FIELD(ToHkPkt, common.cmd_error_count, kU16, "", "to commands rejected"),
-    FSW_FIELD(ToHkPkt, common.table_crc, kU32, "", "CRC-32 of the active to table"),
-    FSW_FIELD(ToHkPkt, packets_forwarded, kU32, "", "packets sent to the ground"),
-    FSW_FIELD(ToHkPkt, rate_dropped, kU32, "", "packets held back by a route's rate limit"),
-    FSW_FIELD(ToHkPkt, unrouted, kU32, "", "packets received that no route takes"),
-    FSW_FIELD(ToHkPkt, send_errors, kU32, "", "datagrams the socket refused"),
-    FSW_FIELD(ToHkPkt, pipe_packets, kU32, "", "packets read from the bus"),
-    FSW_FIELD(ToHkPkt, route_count, kU16, "", "active routes"),
-    FSW_FIELD(ToHkPkt, ground_port, kU16, "", "ground UDP port"),
-    FSW_FIELD(ToHkPkt, ground_address, kU32, "", "ground IPv4 address (host order)"),
-    FSW_FIELD(ToHkPkt, socket_open, kU8, "", "1 if the telemetry socket is open"),
-};
 
-const fsw::FieldDesc kImageFields[] = {
-    FSW_FIELD(ImageSegmentPkt, image_id, kU32, "", "diagnostic image number"),
-    FSW_FIELD(ImageSegmentPkt, image_bytes, kU32, "bytes", "size of the whole JPEG"),
-    FSW_FIELD(ImageSegmentPkt, segment_index, kU16, "", "this segment, 0-based"),
-    FSW_FIELD(ImageSegmentPkt, segment_count, kU16, "", "segments in the image"),
-    FSW_FIELD(ImageSegmentPkt, data_bytes, kU16, "bytes", "valid bytes in data"),
-    FSW_FIELD(ImageSegmentPkt, data, kU8, "", "JPEG bytes of this segment"),
-};
 
 bool ends_with_hk(const char* name) {
   const std::size_t n = std::strlen(name);
@@ -42,16 +20,11 @@ ToApp::ToApp() : fsw::App("to"), table_(kToTableSchema) {}
 std::unique_ptr<fsw::App> make_to_app() { return std::unique_ptr<fsw::App>(new ToApp()); }
 
 void ToApp::register_messages(fsw::MessageDictionary& dict) const {
-  using fsw::MsgKind;
   // Refused descriptions are counted by the dictionary; the executive then does not start us.
-  fsw::add_message(dict, "TO.NOOP", kToCmdMid, MsgKind::kCommand, kFcNoop, sizeof(ToNoArgCmd),
-                   "No-op: increments the to command counter");
-  fsw::add_message(dict, "TO.RESET_COUNTERS", kToCmdMid, MsgKind::kCommand, kFcResetCounters, sizeof(ToNoArgCmd),
-                   "Zero to's counters");
-  fsw::add_message(dict, "TO.HK", kToHkMid, MsgKind::kTelemetry, 0, sizeof(ToHkPkt), "Telemetry output housekeeping",
-                   kHkFields);
-  fsw::add_message(dict, "TO.IMAGE_SEGMENT", kToImageSegmentMid, MsgKind::kTelemetry, 0, sizeof(ImageSegmentPkt),
-                   "One segment of a downlinked diagnostic JPEG (gnd images reassembles)", kImageFields);
+  fsw::add_cmd<ToNoArgCmd>(dict, "TO.NOOP", kToCmdMid, kFcNoop, "No-op: increments the to command counter");
+  fsw::add_cmd<ToNoArgCmd>(dict, "TO.RESET_COUNTERS", kToCmdMid, kFcResetCounters, "Zero to's counters");
+  fsw::add_tlm<ToHkPkt>(dict, "TO.HK", kToHkMid, "Telemetry output housekeeping");
+  fsw::add_tlm<ImageSegmentPkt>(dict, "TO.IMAGE_SEGMENT", kToImageSegmentMid, "One segment of a downlinked diagnostic JPEG (gnd images reassembles)");
 }
 
 void ToApp::register_tables(fsw::TableCatalog& cat) const { cat.add(&kToTableSchema); }

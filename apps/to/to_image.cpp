@@ -28,7 +28,7 @@ bool ImageSegmenter::next(ImageSegmentPkt& pkt) {
   pkt.segment_index = next_;
   pkt.segment_count = count_;
   pkt.data_bytes = static_cast<std::uint16_t>(n);
-  pkt.spare = 0;
+  pkt.spare[0] = 0;
   std::memcpy(pkt.data, buf_.data() + offset, n);
   if (n < kSegmentDataBytes) std::memset(pkt.data + n, 0, kSegmentDataBytes - n);
   ++next_;

@@ -8,39 +8,15 @@
 namespace touchdown {
 
 namespace {
-const fsw::FieldDesc kStatusFields[] = {
-    FSW_FIELD(TouchdownStatusPkt, armed, kU8, "", "monitor armed"),
-    FSW_FIELD(TouchdownStatusPkt, fired, kU8, "", "touchdown detected (latched)"),
-    FSW_FIELD(TouchdownStatusPkt, motor_cut, kU8, "", "motor switch accepted the cut"),
-    FSW_FIELD(TouchdownStatusPkt, candidates, kU32, "", "impulse candidates since arming"),
-    FSW_FIELD(TouchdownStatusPkt, fire_time_us, kU64, "us", "IMU time of the detection"),
-    FSW_FIELD(TouchdownStatusPkt, filtered_fz_mps2, kF32, "m/s^2", "median-filtered body-z specific force"),
-    FSW_FIELD(TouchdownStatusPkt, baseline_fz_mps2, kF32, "m/s^2", "baseline"),
-    FSW_FIELD(TouchdownStatusPkt, peak_rise_mps2, kF32, "m/s^2", "largest rise since arming"),
-};
-const fsw::FieldDesc kHkFields[] = {
-    FSW_FIELD(TouchdownHkPkt, common.cmd_count, kU16, "", "commands accepted"),
-    FSW_FIELD(TouchdownHkPkt, common.cmd_error_count, kU16, "", "commands rejected"),
-    FSW_FIELD(TouchdownHkPkt, common.table_crc, kU32, "", "CRC-32 of the active touchdown table"),
-    FSW_FIELD(TouchdownHkPkt, imu_samples, kU32, "", "IMU samples drained"),
-    FSW_FIELD(TouchdownHkPkt, imu_dropped, kU32, "", "IMU samples dropped by the source"),
-    FSW_FIELD(TouchdownHkPkt, detections, kU32, "", "touchdowns detected"),
-    FSW_FIELD(TouchdownHkPkt, arm_count, kU32, "", "times armed"),
-    FSW_FIELD(TouchdownHkPkt, cut_errors, kU32, "", "motor cut failures"),
-    FSW_FIELD(TouchdownHkPkt, no_imu_cycles, kU32, "", "armed cycles without an IMU sample"),
-};
 }  // namespace
 
 std::unique_ptr<fsw::App> make_touchdown_app() { return std::unique_ptr<fsw::App>(new TouchdownApp()); }
 
 void TouchdownApp::register_messages(fsw::MessageDictionary& d) const {
-  fsw::add_message(d, "TOUCHDOWN.NOOP", kTouchdownCmdMid, fsw::MsgKind::kCommand, kFcNoop, sizeof(TouchdownNoArgCmd), "No-op");
-  fsw::add_message(d, "TOUCHDOWN.RESET_COUNTERS", kTouchdownCmdMid, fsw::MsgKind::kCommand, kFcResetCounters,
-          sizeof(TouchdownNoArgCmd), "Zero touchdown counters");
-  fsw::add_message(d, "TOUCHDOWN.STATUS", kTouchdownStatusMid, fsw::MsgKind::kTelemetry, 0, sizeof(TouchdownStatusPkt),
-          "Touchdown monitor state, 200 Hz", kStatusFields);
-  fsw::add_message(d, "TOUCHDOWN.HK", kTouchdownHkMid, fsw::MsgKind::kTelemetry, 0, sizeof(TouchdownHkPkt),
-          "touchdown housekeeping", kHkFields);
+  fsw::add_cmd<TouchdownNoArgCmd>(d, "TOUCHDOWN.NOOP", kTouchdownCmdMid, kFcNoop, "No-op");
+  fsw::add_cmd<TouchdownNoArgCmd>(d, "TOUCHDOWN.RESET_COUNTERS", kTouchdownCmdMid, kFcResetCounters, "Zero touchdown counters");
+  fsw::add_tlm<TouchdownStatusPkt>(d, "TOUCHDOWN.STATUS", kTouchdownStatusMid, "Touchdown monitor state, 200 Hz");
+  fsw::add_tlm<TouchdownHkPkt>(d, "TOUCHDOWN.HK", kTouchdownHkMid, "touchdown housekeeping");
 }
 
 bool TouchdownApp::params_valid(const TouchdownParams& p, char* why, std::size_t cap) const {

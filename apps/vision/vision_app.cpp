@@ -401,71 +401,14 @@ bool VisionApp::handle_command(std::uint8_t fc, const void* packet, std::size_t 
 }
 
 void register_messages(fsw::MessageDictionary& dict) {
-  using fsw::FieldDesc;
-  static const FieldDesc kWp[] = {
-      FSW_FIELD(WaypointPkt, frame_time_us, kU64, "us", "mid-exposure of the current frame"),
-      FSW_FIELD(WaypointPkt, ref_time_us, kU64, "us", "mid-exposure of the reference frame"),
-      FSW_FIELD(WaypointPkt, waypoint_m, kF64, "m", "world waypoint: platform aim point / opening centre"),
-      FSW_FIELD(WaypointPkt, platform_height_m, kF64, "m", "platform top above the floor plane"),
-      FSW_FIELD(WaypointPkt, opening_width_m, kF64, "m", "opening width on the wall"),
-      FSW_FIELD(WaypointPkt, opening_height_m, kF64, "m", "opening height on the wall"),
-      FSW_FIELD(WaypointPkt, opening_left_m, kF64, "m", "left edge point, world"),
-      FSW_FIELD(WaypointPkt, opening_right_m, kF64, "m", "right edge point, world"),
-      FSW_FIELD(WaypointPkt, opening_top_m, kF64, "m", "top edge point, world"),
-      FSW_FIELD(WaypointPkt, opening_bottom_m, kF64, "m", "bottom edge point, world"),
-      FSW_FIELD(WaypointPkt, plane1_inlier_ratio, kF32, "", "dominant-plane inliers / matches"),
-      FSW_FIELD(WaypointPkt, plane2_inlier_ratio, kF32, "", "second-plane / opening support ratio"),
-      FSW_FIELD(WaypointPkt, quality, kF32, "", "0..1"),
-      FSW_FIELD(WaypointPkt, baseline_m, kF32, "m", "camera travel between the frames"),
-      FSW_FIELD(WaypointPkt, n_features, kU16, "", "features in the current frame"),
-      FSW_FIELD(WaypointPkt, n_matches, kU16, "", "correspondences with the reference"),
-      FSW_FIELD(WaypointPkt, n_plane1_inliers, kU16, "", "floor / wall inliers"),
-      FSW_FIELD(WaypointPkt, n_plane2_inliers, kU16, "", "platform inliers / opening outliers"),
-      FSW_FIELD(WaypointPkt, valid, kU8, "", "1 = waypoint usable"),
-      FSW_FIELD(WaypointPkt, reject_reason, kU8, "", "vision::Reject (docs/vision.md)"),
-      FSW_FIELD(WaypointPkt, mode, kU8, "", "0 landing, 1 ingress"),
-      FSW_FIELD(WaypointPkt, edges_valid, kU8, "", "bit0 width measured, bit1 height measured, bit2 platform yaw"),
-      FSW_FIELD(WaypointPkt, platform_yaw_rad, kF32, "rad", "landing: top side direction, world, [0, pi/2)"),
-  };
-  static const FieldDesc kHk[] = {
-      FSW_FIELD(HkPkt, common.cmd_count, kU16, "", "commands accepted"),
-      FSW_FIELD(HkPkt, common.cmd_error_count, kU16, "", "commands rejected"),
-      FSW_FIELD(HkPkt, common.table_crc, kU32, "", "CRC-32 of the active vision table"),
-      FSW_FIELD(HkPkt, frames_processed, kU32, "", "pipeline runs"),
-      FSW_FIELD(HkPkt, waypoints_valid, kU32, "", "runs with a valid waypoint"),
-      FSW_FIELD(HkPkt, frames_skipped, kU32, "", "frames not processed (recycled, replaced, bad size)"),
-      FSW_FIELD(HkPkt, last_process_us, kU32, "us", "wall time of the last run"),
-      FSW_FIELD(HkPkt, reject_counts, kU32, "", "rejects by vision::Reject index"),
-      FSW_FIELD(HkPkt, mode, kU8, "", "0 landing, 1 ingress"),
-      FSW_FIELD(HkPkt, active, kU8, "", "1 processing at process_rate_hz, 0 idle"),
-      FSW_FIELD(HkPkt, frames_not_due, kU32, "", "frames passed over (not due at process_rate_hz, or idle)"),
-  };
-  static const FieldDesc kDiag[] = {
-      FSW_FIELD(DiagPkt, image_id, kU32, "", "image number"),
-      FSW_FIELD(DiagPkt, segment, kU16, "", "segment index"),
-      FSW_FIELD(DiagPkt, segment_count, kU16, "", "segments in the image"),
-      FSW_FIELD(DiagPkt, total_bytes, kU32, "", "JPEG size"),
-      FSW_FIELD(DiagPkt, bytes, kU16, "", "valid bytes in data"),
-  };
-  static const FieldDesc kMode[] = {FSW_FIELD_RANGE(SetModeCmd, mode, kU8, "", "0 landing, 1 ingress", 0, 1)};
-  static const FieldDesc kActive[] = {FSW_FIELD_RANGE(SetActiveCmd, active, kU8, "", "1 process frames, 0 idle", 0, 1)};
-  static const FieldDesc kLoad[] = {FSW_FIELD(LoadTableCmd, file, kChar, "", "table file, relative to tables/")};
-  const fsw::MsgKind T = fsw::MsgKind::kTelemetry, C = fsw::MsgKind::kCommand;
-  (void)fsw::add_message(dict, "VISION.WAYPOINT", kWaypointMid, T, 0, sizeof(WaypointPkt),
-                         "Vision result per processed frame (valid or with reject reason)", kWp);
-  (void)fsw::add_message(dict, "VISION.HK", kHkMid, T, 0, sizeof(HkPkt), "Vision housekeeping", kHk);
-  (void)fsw::add_message(dict, "VISION.DIAG", kDiagMid, T, 0, sizeof(DiagPkt),
-                         "Diagnostic JPEG segment (features by plane, aim point)", kDiag);
-  (void)fsw::add_message(dict, "VISION.NOOP", kCmdMid, C, fsw::kFcNoop, sizeof(NoArgsCmd), "No-op");
-  (void)fsw::add_message(dict, "VISION.RESET_COUNTERS", kCmdMid, C, fsw::kFcResetCounters, sizeof(NoArgsCmd),
-                         "Reset command and reject counters");
-  (void)fsw::add_message(dict, "VISION.SET_MODE", kCmdMid, C, kFcSetMode, sizeof(SetModeCmd),
-                         "Landing or ingress (clears tracking)", kMode, 1);
-  (void)fsw::add_message(dict, "VISION.SET_ACTIVE", kCmdMid, C, kFcSetActive, sizeof(SetActiveCmd),
-                         "Process frames (1) or idle (0); autonomy idles vision outside detection and refinement", kActive,
-                         1);
-  (void)fsw::add_message(dict, "VISION.LOAD_TABLE", kCmdMid, C, kFcLoadTable, sizeof(LoadTableCmd),
-                         "Load and validate a vision table; active at the next cycle", kLoad, 1);
+  (void)fsw::add_tlm<WaypointPkt>(dict, "VISION.WAYPOINT", kWaypointMid, "Vision result per processed frame (valid or with reject reason)");
+  (void)fsw::add_tlm<HkPkt>(dict, "VISION.HK", kHkMid, "Vision housekeeping");
+  (void)fsw::add_tlm<DiagPkt>(dict, "VISION.DIAG", kDiagMid, "Diagnostic JPEG segment (features by plane, aim point)");
+  (void)fsw::add_cmd<NoArgsCmd>(dict, "VISION.NOOP", kCmdMid, fsw::kFcNoop, "No-op");
+  (void)fsw::add_cmd<NoArgsCmd>(dict, "VISION.RESET_COUNTERS", kCmdMid, fsw::kFcResetCounters, "Reset command and reject counters");
+  (void)fsw::add_cmd<SetModeCmd>(dict, "VISION.SET_MODE", kCmdMid, kFcSetMode, "Landing or ingress (clears tracking)");
+  (void)fsw::add_cmd<SetActiveCmd>(dict, "VISION.SET_ACTIVE", kCmdMid, kFcSetActive, "Process frames (1) or idle (0); autonomy idles vision outside detection and refinement");
+  (void)fsw::add_cmd<LoadTableCmd>(dict, "VISION.LOAD_TABLE", kCmdMid, kFcLoadTable, "Load and validate a vision table; active at the next cycle");
 }
 
 std::unique_ptr<fsw::App> make_app() { return std::make_unique<VisionApp>(); }

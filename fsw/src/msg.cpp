@@ -154,6 +154,12 @@ DictStatus MessageDictionary::add_checked(const MessageDesc& d) {
     const std::size_t end = f.offset + field_type_size(f.type) * f.count;
     if (f.offset < hdr || end > d.size || f.count == 0) return DictStatus::kBadDesc;
   }
+  // A declared packet (fsw::add_tlm / add_cmd) also carries its struct's members: the fields
+  // must describe exactly those.
+  if (d.members != nullptr &&
+      layout_error(d.fields, d.field_count, d.members, d.member_count, d.size) != nullptr) {
+    return DictStatus::kBadDesc;
+  }
   for (std::size_t i = 0; i < count_; ++i) {
     const MessageDesc& e = entries_[i];
     if (std::strcmp(e.name, d.name) == 0) {

@@ -72,6 +72,16 @@ struct AppHkCommon {
   std::uint32_t table_crc;  // CRC-32 of the app's active table (0 if none)
 };
 
+// An app's housekeeping packet: fsw::TlmHeader hdr, fsw::AppHkCommon common (its three rows
+// written here, once, for every app), then the app's own rows (LIST as in fsw/msg.hpp).
+#define FSW_HK_COMMON_FIELDS                                                                           \
+  FSW_MSG_FIELD_ROW(common.cmd_count, "", "commands accepted", false, 0, 0)                            \
+  FSW_MSG_FIELD_ROW(common.cmd_error_count, "", "commands rejected", false, 0, 0)                      \
+  FSW_MSG_FIELD_ROW(common.table_crc, "", "CRC-32 of the app's active table", false, 0, 0)
+#define FSW_HK_PACKET(NAME, LIST)                                                                  \
+  FSW_MSG_PACKET(NAME, ::fsw::TlmHeader hdr; ::fsw::AppHkCommon common;, FSW_HK_COMMON_FIELDS,     \
+                 FSW_MSG_HEAD_LAYOUT FSW_MSG_MEMBER_ROW(common, ::fsw::MemberKind::kStruct), LIST)
+
 constexpr std::uint8_t kFcNoop = 0;
 constexpr std::uint8_t kFcResetCounters = 1;
 

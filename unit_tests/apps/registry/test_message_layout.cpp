@@ -1,0 +1,111 @@
+// Every message the flight executable registers is described by its packet declaration
+// (msg/<app>_msgs.hpp, FSW_*_PACKET), and the dictionary rows match the struct's members: the
+// offsets, sizes and types docs/icd.md and the ground tool read are the compiler's.
+#include <CppUTest/TestHarness.h>
+
+#include <cstring>
+#include <memory>
+#include <string>
+
+#include "app_registry.hpp"
+#include "fsw/executive.hpp"
+#include "msg/heartbeat_msgs.hpp"
+
+namespace {
+
+// Framework packets still written as FSW_FIELD rows (not an app's): EVS, SCHED, EXEC, SB,
+// TABLES, DRIVERS.
+bool framework_message(const char* name) {
+  static const char* const kPrefixes[] = {"EVS.", "SCHED.", "EXEC.", "SB.", "TABLES.", "DRIVERS."};
+  for (const char* p : kPrefixes) {
+    if (std::strncmp(name, p, std::strlen(p)) == 0) return true;
+  }
+  return false;
+}
+
+struct Described {
+  std::unique_ptr<fsw::MessageDictionary> dict = std::make_unique<fsw::MessageDictionary>();
+  fsw::TableCatalog cat;
+  Described() {
+    fsw::AppRegistry registry;
+    register_all_apps(registry);
+    fsw::describe_all(registry, *dict, cat);
+  }
+};
+
+}  // namespace
+
+TEST_GROUP(MessageLayout){};
+
+TEST(MessageLayout, EveryAppMessageComesFromItsDeclarationAndMatchesItsStruct) {
+  Described d;
+  CHECK_EQUAL(0u, d.dict->rejected_count());
+  std::size_t app_messages = 0;
+  for (std::size_t i = 0; i < d.dict->size(); ++i) {
+    const fsw::MessageDesc& m = d.dict->at(i);
+    if (framework_message(m.name)) continue;
+    ++app_messages;
+    const std::string who = m.name;
+    CHECK_TEXT(m.members != nullptr, (who + ": registered without its packet declaration").c_str());
+    const char* why = fsw::layout_error(m.fields, m.field_count, m.members, m.member_count, m.size);
+    CHECK_TEXT(why == nullptr, (who + ": " + (why ? why : "")).c_str());
+    // The struct's first member is its header, the size of a command or telemetry header.
+    const std::size_t hdr = m.kind == fsw::MsgKind::kCommand ? fsw::kCmdHeaderSize : fsw::kTlmHeaderSize;
+    CHECK_EQUAL(hdr, m.members[0].size);
+  }
+  // The ten apps register 51 messages: a registry that lost an app would pass the loop above vacuously.
+  CHECK_EQUAL(51u, app_messages);
+}
+
+TEST(MessageLayout, HeartbeatRowsAreTheStructsOffsetsAndSizes) {
+  Described d;
+  const fsw::MessageDesc* hk = d.dict->find_by_name("HEARTBEAT.HK");
+  CHECK(hk != nullptr);
+  CHECK_EQUAL(sizeof(heartbeat::HkPacket), hk->size);
+  CHECK_EQUAL(10, hk->field_count);  // three common rows + seven of its own; spare is not a field
+  STRCMP_EQUAL("common.cmd_count", hk->fields[0].name);
+  CHECK_EQUAL(offsetof(heartbeat::HkPacket, common.cmd_count), hk->fields[0].offset);
+  STRCMP_EQUAL("cycles", hk->fields[3].name);
+  CHECK_EQUAL(offsetof(heartbeat::HkPacket, cycles), hk->fields[3].offset);
+  CHECK(fsw::FieldType::kU32 == hk->fields[3].type);
+  const fsw::MessageDesc* beat = d.dict->find_by_name("HEARTBEAT.BEAT");
+  CHECK(beat != nullptr);
+  const fsw::FieldDesc& label = beat->fields[2];
+  STRCMP_EQUAL("label", label.name);
+  CHECK(fsw::FieldType::kChar == label.type);
+  CHECK_EQUAL(heartbeat::kLabelMax, label.count);
+  CHECK_EQUAL(offsetof(heartbeat::BeatPacket, label), label.offset);
+}
+
+// The check itself: each kind of drift is caught, and the dictionary refuses the message.
+TEST(MessageLayout, ADriftedRowIsCaughtAndRefused) {
+  using Decl = fsw::PacketDecl<heartbeat::HkPacket>;
+  fsw::FieldDesc rows[Decl::kFieldCount];
+  for (std::size_t i = 0; i < Decl::kFieldCount; ++i) rows[i] = Decl::kFields[i];
+  auto error = [&]() {
+    return fsw::layout_error(rows, Decl::kFieldCount, Decl::kMembers, Decl::kMemberCount, sizeof(heartbeat::HkPacket));
+  };
+  CHECK(error() == nullptr);
+
+  rows[4].offset = static_cast<std::uint16_t>(rows[4].offset + 2);  // a row that moved
+  CHECK(error() != nullptr);
+  rows[4] = Decl::kFields[4];
+  rows[4].type = fsw::FieldType::kU16;  // a row whose type no longer matches the member
+  CHECK(error() != nullptr);
+  rows[4] = Decl::kFields[4];
+  rows[9].count = 2;  // a row that runs into the next member
+  CHECK(error() != nullptr);
+  rows[9] = Decl::kFields[9];
+  // A struct that grew a member the rows do not describe.
+  CHECK(fsw::layout_error(rows, Decl::kFieldCount - 1, Decl::kMembers, Decl::kMemberCount,
+                          sizeof(heartbeat::HkPacket)) != nullptr);
+
+  rows[4].offset = static_cast<std::uint16_t>(rows[4].offset + 4);
+  auto dict = std::make_unique<fsw::MessageDictionary>();
+  fsw::MessageDesc m{"TEST.HK", heartbeat::kHkMid, fsw::MsgKind::kTelemetry, 0, sizeof(heartbeat::HkPacket), "test",
+                     rows, Decl::kFieldCount, Decl::kMembers, Decl::kMemberCount};
+  CHECK(fsw::DictStatus::kBadDesc == dict->add(m));
+  CHECK_EQUAL(1u, dict->rejected_count());
+  rows[4] = Decl::kFields[4];
+  CHECK(fsw::DictStatus::kOk == dict->add(m));
+}
