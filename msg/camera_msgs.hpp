@@ -58,8 +58,6 @@ FSW_TLM_PACKET(FramePkt, CAMERA_FRAME_PACKET);
   F(std::uint32_t, frames_pending, "", "frames grabbed and waiting for a pose past their exposure")
 FSW_HK_PACKET(HkPkt, CAMERA_HK_PACKET);
 
-FSW_CMD_NO_ARGS(NoArgsCmd);
-
 // A frame consumer (vision) says how often it takes a frame. With grab_on_demand (camera
 // table) the app grabs only frames some consumer is due for; without it every frame is
 // grabbed and the demand is only recorded. period_us 0: this consumer takes none for now.

@@ -51,8 +51,6 @@ FSW_TLM_PACKET(ControlOutputPkt, CONTROL_OUTPUT_PACKET);
   F(std::uint32_t, stale_inputs, "", "cycles with stale autonomy status") /* cycles with autonomy status older than the limit */
 FSW_HK_PACKET(ControlHkPkt, CONTROL_HK_PACKET);
 
-FSW_CMD_NO_ARGS(ControlNoArgCmd);
-
 enum ControlEventId : std::uint16_t {
   kEvCtlStarted = 10,
   kEvCtlSink = 11,

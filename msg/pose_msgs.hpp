@@ -62,6 +62,4 @@ enum PoseEventId : std::uint16_t {
   kEvPoseRecovered = 16,
 };
 
-FSW_CMD_NO_ARGS(PoseNoArgCmd);
-
 }  // namespace pose

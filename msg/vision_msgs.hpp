@@ -85,7 +85,6 @@ constexpr std::size_t kDiagSegmentBytes = 800;
   A(std::uint8_t, data, kDiagSegmentBytes, "", "JPEG bytes of this segment (the first `bytes` are valid)")
 FSW_TLM_PACKET(DiagPkt, VISION_DIAG_PACKET);
 
-FSW_CMD_NO_ARGS(NoArgsCmd);
 #define VISION_SET_MODE_CMD(F, A, R, P, M, D) \
   R(std::uint8_t, mode, "", 0, 1, "0 landing, 1 ingress") \
   P(std::uint8_t, spare, 7)

@@ -24,9 +24,7 @@ AutonomyApp::AutonomyApp() : ParamApp("autonomy", {kAutonomyTableSchema, kAutono
 
 std::unique_ptr<fsw::App> make_autonomy_app() { return std::unique_ptr<fsw::App>(new AutonomyApp()); }
 
-void AutonomyApp::register_messages(fsw::MessageDictionary& d) const {
-  fsw::add_cmd<AutonomyNoArgCmd>(d, "AUTONOMY.NOOP", kAutonomyCmdMid, kFcNoop, "No-op");
-  fsw::add_cmd<AutonomyNoArgCmd>(d, "AUTONOMY.RESET_COUNTERS", kAutonomyCmdMid, kFcResetCounters, "Zero autonomy counters");
+void AutonomyApp::register_app_messages(fsw::MessageDictionary& d) const {
   fsw::add_cmd<AutonomyNoArgCmd>(d, "AUTONOMY.TAKEOFF", kAutonomyCmdMid, kFcTakeoff, "Arm motors and climb takeoff_alt_m (idle only, pose valid)");
   fsw::add_cmd<AutonomyNoArgCmd>(d, "AUTONOMY.START", kAutonomyCmdMid, kFcStart, "Start the mission from hold: detection, refinement, approach");
   fsw::add_cmd<AutonomyNoArgCmd>(d, "AUTONOMY.ABORT", kAutonomyCmdMid, kFcAbort, "Abort: climb abort_climb_m (>= safe_alt_m), then hold");

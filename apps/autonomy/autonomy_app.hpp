@@ -25,7 +25,7 @@ std::size_t build_vision_active_cmd(bool active, void* buf, std::size_t cap);
 class AutonomyApp final : public fsw::ParamApp<AutonomyParams> {
  public:
   AutonomyApp();
-  void register_messages(fsw::MessageDictionary& dict) const override;
+  void register_app_messages(fsw::MessageDictionary& dict) const override;
   void register_tables(fsw::TableCatalog& cat) const override;
 
   const MissionCore& mission_core() const { return sm_; }

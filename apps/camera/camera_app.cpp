@@ -184,8 +184,6 @@ void CameraApp::publish_hk(std::uint64_t now_us) {
 void register_messages(fsw::MessageDictionary& dict) {
   (void)fsw::add_tlm<FramePkt>(dict, "CAMERA.FRAME", kFrameMid, "New frame in the frame pool with the pose at exposure");
   (void)fsw::add_tlm<HkPkt>(dict, "CAMERA.HK", kHkMid, "Camera housekeeping");
-  (void)fsw::add_cmd<NoArgsCmd>(dict, "CAMERA.NOOP", kCmdMid, fsw::kFcNoop, "No-op");
-  (void)fsw::add_cmd<NoArgsCmd>(dict, "CAMERA.RESET_COUNTERS", kCmdMid, fsw::kFcResetCounters, "Reset counters");
   (void)fsw::add_cmd<SetDemandCmd>(dict, "CAMERA.SET_DEMAND", kCmdMid, kFcSetDemand, "A frame consumer's period (grab_on_demand grabs only frames a consumer is due for)");
 }
 

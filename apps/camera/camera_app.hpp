@@ -29,7 +29,7 @@ class CameraApp final : public fsw::ParamApp<Params> {
   static constexpr std::uint32_t kHkEveryCycles = 30;  // 1 Hz at the 30 Hz slot
 
   CameraApp() : ParamApp("camera", {kTableSchema, kCmdMid, "CAM_CMD", 8, kHkEveryCycles}) {}
-  void register_messages(fsw::MessageDictionary& dict) const override { camera::register_messages(dict); }
+  void register_app_messages(fsw::MessageDictionary& dict) const override { camera::register_messages(dict); }
   void register_tables(fsw::TableCatalog& cat) const override { (void)cat.add(&kTableSchema); }
   const HkPkt& hk() const { return hk_; }
 

@@ -36,8 +36,8 @@ std::unique_ptr<fsw::App> make_ci_app() { return std::unique_ptr<fsw::App>(new C
 
 void CiApp::register_messages(fsw::MessageDictionary& dict) const {
   // Refused descriptions are counted by the dictionary; the executive then does not start us.
-  fsw::add_cmd<CiNoArgCmd>(dict, "CI.NOOP", kCiCmdMid, kFcNoop, "No-op: increments the ci command counter");
-  fsw::add_cmd<CiNoArgCmd>(dict, "CI.RESET_COUNTERS", kCiCmdMid, kFcResetCounters, "Zero ci's command and rejection counters (not the anti-replay counter)");
+  fsw::add_common_commands(dict, name(), kCiCmdMid,
+                           "Reset the command counters and ci's rejection counters (not the anti-replay counter)");
   fsw::add_tlm<CiHkPkt>(dict, "CI.HK", kCiHkMid, "Command ingest housekeeping: rejection counters by reason");
 }
 

@@ -12,9 +12,7 @@ namespace {
 
 std::unique_ptr<fsw::App> make_control_app() { return std::unique_ptr<fsw::App>(new ControlApp()); }
 
-void ControlApp::register_messages(fsw::MessageDictionary& d) const {
-  fsw::add_cmd<ControlNoArgCmd>(d, "CONTROL.NOOP", kControlCmdMid, kFcNoop, "No-op");
-  fsw::add_cmd<ControlNoArgCmd>(d, "CONTROL.RESET_COUNTERS", kControlCmdMid, kFcResetCounters, "Zero control counters");
+void ControlApp::register_app_messages(fsw::MessageDictionary& d) const {
   fsw::add_tlm<ControlOutputPkt>(d, "CONTROL.OUTPUT", kControlOutputMid, "Inner-loop command sent, 100 Hz");
   fsw::add_tlm<ControlHkPkt>(d, "CONTROL.HK", kControlHkMid, "control housekeeping");
 }

@@ -14,7 +14,7 @@ namespace control {
 class ControlApp final : public fsw::ParamApp<ControlParams> {
  public:
   ControlApp() : ParamApp("control", {kControlTableSchema, kControlCmdMid, "CTL_CMD"}) {}
-  void register_messages(fsw::MessageDictionary& dict) const override;
+  void register_app_messages(fsw::MessageDictionary& dict) const override;
   void register_tables(fsw::TableCatalog& cat) const override { (void)cat.add(&kControlTableSchema); }
   const PositionController& controller() const { return pid_; }
 

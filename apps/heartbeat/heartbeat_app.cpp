@@ -9,9 +9,6 @@ void register_messages(fsw::MessageDictionary& dict) {
   // Refused descriptions are counted by the dictionary; the executive then does not start us.
   fsw::add_tlm<HkPacket>(dict, "HEARTBEAT.HK", kHkMid, "Heartbeat housekeeping");
   fsw::add_tlm<BeatPacket>(dict, "HEARTBEAT.BEAT", kBeatMid, "One beat (every beat_divisor cycles)");
-  fsw::add_cmd<NoArgsCmd>(dict, "HEARTBEAT.NOOP", kCmdMid, fsw::kFcNoop, "No-op: counts and raises an INFO event");
-  fsw::add_cmd<NoArgsCmd>(dict, "HEARTBEAT.RESET_COUNTERS", kCmdMid, fsw::kFcResetCounters,
-                          "Reset command and lateness counters");
   fsw::add_cmd<SetLabelCmd>(dict, "HEARTBEAT.SET_LABEL", kCmdMid, kFcSetLabel, "Change the beat label");
 }
 

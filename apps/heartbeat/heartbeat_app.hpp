@@ -20,7 +20,7 @@ enum EventId : std::uint16_t {
 class HeartbeatApp final : public fsw::ParamApp<Params> {
  public:
   HeartbeatApp() : ParamApp("heartbeat", {kTableSchema, kCmdMid, "HB_CMD"}) {}
-  void register_messages(fsw::MessageDictionary& dict) const override { heartbeat::register_messages(dict); }
+  void register_app_messages(fsw::MessageDictionary& dict) const override { heartbeat::register_messages(dict); }
   void register_tables(fsw::TableCatalog& cat) const override { (void)cat.add(&kTableSchema); }
   const HeartbeatLogic& logic() const { return logic_; }
 

@@ -13,8 +13,6 @@ namespace logger {
 
 void register_messages(fsw::MessageDictionary& dict) {
   fsw::add_tlm<HkPacket>(dict, "LOGGER.HK", kHkMid, "Logger housekeeping: disk use against the cap, write errors");
-  fsw::add_cmd<NoArgsCmd>(dict, "LOGGER.NOOP", kCmdMid, fsw::kFcNoop, "No-op: counts and raises an INFO event");
-  fsw::add_cmd<NoArgsCmd>(dict, "LOGGER.RESET_COUNTERS", kCmdMid, fsw::kFcResetCounters, "Reset command and store counters");
   fsw::add_cmd<NoArgsCmd>(dict, "LOGGER.START", kCmdMid, kFcStart, "Resume recording");
   fsw::add_cmd<NoArgsCmd>(dict, "LOGGER.STOP", kCmdMid, kFcStop, "Pause recording");
 }

@@ -16,7 +16,7 @@ namespace logger {
 class LoggerApp final : public fsw::ParamApp<Params> {
  public:
   LoggerApp() : ParamApp("logger", {kTableSchema, kCmdMid, "LOG_CMD"}) {}
-  void register_messages(fsw::MessageDictionary& dict) const override { logger::register_messages(dict); }
+  void register_app_messages(fsw::MessageDictionary& dict) const override { logger::register_messages(dict); }
   void register_tables(fsw::TableCatalog& cat) const override { (void)cat.add(&kTableSchema); }
   void shutdown() override { store_.close(); }
 

@@ -10,9 +10,7 @@ namespace {
 
 std::unique_ptr<fsw::App> make_pose_app() { return std::unique_ptr<fsw::App>(new PoseApp()); }
 
-void PoseApp::register_messages(fsw::MessageDictionary& d) const {
-  fsw::add_cmd<PoseNoArgCmd>(d, "POSE.NOOP", kPoseCmdMid, kFcNoop, "No-op");
-  fsw::add_cmd<PoseNoArgCmd>(d, "POSE.RESET_COUNTERS", kPoseCmdMid, kFcResetCounters, "Zero pose counters");
+void PoseApp::register_app_messages(fsw::MessageDictionary& d) const {
   fsw::add_tlm<VehicleStatePkt>(d, "POSE.STATE", kPoseStateMid, "Vehicle state at 100 Hz");
   fsw::add_tlm<PoseHkPkt>(d, "POSE.HK", kPoseHkMid, "pose housekeeping");
 }

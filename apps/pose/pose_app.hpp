@@ -13,7 +13,7 @@ namespace pose {
 class PoseApp final : public fsw::ParamApp<PoseParams> {
  public:
   PoseApp() : ParamApp("pose", {kPoseTableSchema, kPoseCmdMid, "POSE_CMD"}) {}
-  void register_messages(fsw::MessageDictionary& dict) const override;
+  void register_app_messages(fsw::MessageDictionary& dict) const override;
   void register_tables(fsw::TableCatalog& cat) const override { (void)cat.add(&kPoseTableSchema); }
   const PoseMonitor& monitor() const { return monitor_; }
 

@@ -21,8 +21,7 @@ std::unique_ptr<fsw::App> make_to_app() { return std::unique_ptr<fsw::App>(new T
 
 void ToApp::register_messages(fsw::MessageDictionary& dict) const {
   // Refused descriptions are counted by the dictionary; the executive then does not start us.
-  fsw::add_cmd<ToNoArgCmd>(dict, "TO.NOOP", kToCmdMid, kFcNoop, "No-op: increments the to command counter");
-  fsw::add_cmd<ToNoArgCmd>(dict, "TO.RESET_COUNTERS", kToCmdMid, kFcResetCounters, "Zero to's counters");
+  fsw::add_common_commands(dict, name(), kToCmdMid, "Reset the command counters and to's own counters");
   fsw::add_tlm<ToHkPkt>(dict, "TO.HK", kToHkMid, "Telemetry output housekeeping");
   fsw::add_tlm<ImageSegmentPkt>(dict, "TO.IMAGE_SEGMENT", kToImageSegmentMid, "One segment of a downlinked diagnostic JPEG (gnd images reassembles)");
 }

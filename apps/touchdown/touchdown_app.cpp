@@ -12,9 +12,7 @@ namespace {
 
 std::unique_ptr<fsw::App> make_touchdown_app() { return std::unique_ptr<fsw::App>(new TouchdownApp()); }
 
-void TouchdownApp::register_messages(fsw::MessageDictionary& d) const {
-  fsw::add_cmd<TouchdownNoArgCmd>(d, "TOUCHDOWN.NOOP", kTouchdownCmdMid, kFcNoop, "No-op");
-  fsw::add_cmd<TouchdownNoArgCmd>(d, "TOUCHDOWN.RESET_COUNTERS", kTouchdownCmdMid, kFcResetCounters, "Zero touchdown counters");
+void TouchdownApp::register_app_messages(fsw::MessageDictionary& d) const {
   fsw::add_tlm<TouchdownStatusPkt>(d, "TOUCHDOWN.STATUS", kTouchdownStatusMid, "Touchdown monitor state, 200 Hz");
   fsw::add_tlm<TouchdownHkPkt>(d, "TOUCHDOWN.HK", kTouchdownHkMid, "touchdown housekeeping");
 }

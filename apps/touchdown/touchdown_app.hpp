@@ -16,7 +16,7 @@ class TouchdownApp final : public fsw::ParamApp<TouchdownParams> {
   static constexpr std::size_t kImuBatch = 64;  // > 2 kHz / 200 Hz with margin
 
   TouchdownApp() : ParamApp("touchdown", {kTouchdownTableSchema, kTouchdownCmdMid, "TD_CMD"}) {}
-  void register_messages(fsw::MessageDictionary& dict) const override;
+  void register_app_messages(fsw::MessageDictionary& dict) const override;
   void register_tables(fsw::TableCatalog& cat) const override { (void)cat.add(&kTouchdownTableSchema); }
   const TouchdownDetector& detector() const { return det_; }
 

@@ -194,7 +194,7 @@ void VisionTask::run(const void* input, std::size_t len, std::uint64_t now_us, f
 VisionApp::VisionApp() : ParamApp("vision", {kTableSchema, kCmdMid, "VIS_CMD"}), camera_table_(camera::kTableSchema) {}
 
 void VisionApp::register_tables(fsw::TableCatalog& cat) const { (void)cat.add(&kTableSchema); }
-void VisionApp::register_messages(fsw::MessageDictionary& dict) const { vision::register_messages(dict); }
+void VisionApp::register_app_messages(fsw::MessageDictionary& dict) const { vision::register_messages(dict); }
 
 AppParams VisionApp::with_camera(const AppParams& p) const {
   AppParams full = p;
@@ -404,8 +404,6 @@ void register_messages(fsw::MessageDictionary& dict) {
   (void)fsw::add_tlm<WaypointPkt>(dict, "VISION.WAYPOINT", kWaypointMid, "Vision result per processed frame (valid or with reject reason)");
   (void)fsw::add_tlm<HkPkt>(dict, "VISION.HK", kHkMid, "Vision housekeeping");
   (void)fsw::add_tlm<DiagPkt>(dict, "VISION.DIAG", kDiagMid, "Diagnostic JPEG segment (features by plane, aim point)");
-  (void)fsw::add_cmd<NoArgsCmd>(dict, "VISION.NOOP", kCmdMid, fsw::kFcNoop, "No-op");
-  (void)fsw::add_cmd<NoArgsCmd>(dict, "VISION.RESET_COUNTERS", kCmdMid, fsw::kFcResetCounters, "Reset command and reject counters");
   (void)fsw::add_cmd<SetModeCmd>(dict, "VISION.SET_MODE", kCmdMid, kFcSetMode, "Landing or ingress (clears tracking)");
   (void)fsw::add_cmd<SetActiveCmd>(dict, "VISION.SET_ACTIVE", kCmdMid, kFcSetActive, "Process frames (1) or idle (0); autonomy idles vision outside detection and refinement");
   (void)fsw::add_cmd<LoadTableCmd>(dict, "VISION.LOAD_TABLE", kCmdMid, kFcLoadTable, "Load and validate a vision table; active at the next cycle");

@@ -92,7 +92,7 @@ class VisionTask final : public fsw::WorkerTask {
 class VisionApp final : public fsw::ParamApp<AppParams> {
  public:
   VisionApp();
-  void register_messages(fsw::MessageDictionary& dict) const override;
+  void register_app_messages(fsw::MessageDictionary& dict) const override;
   void register_tables(fsw::TableCatalog& cat) const override;
   const VisionTask& task() const { return task_; }
 

@@ -1,10 +1,26 @@
 #include "fsw/app.hpp"
 
+#include <cctype>
 #include <cstdarg>
 #include <cstdio>
 #include <cstring>
 
 namespace fsw {
+
+void add_common_commands(MessageDictionary& dict, const char* app_name, MsgId cmd_mid, const char* reset_description) {
+  static const char* const kSuffix[] = {".NOOP", ".RESET_COUNTERS"};
+  for (std::uint8_t fc = kFcNoop; fc <= kFcResetCounters; ++fc) {
+    char name[kAppNameMax + 24];
+    std::size_t n = 0;
+    for (const char* p = app_name; *p != '\0' && n < kAppNameMax; ++p) {
+      name[n++] = static_cast<char>(std::toupper(static_cast<unsigned char>(*p)));
+    }
+    std::snprintf(name + n, sizeof name - n, "%s", kSuffix[fc]);
+    // A full name store leaves the name null: the dictionary refuses and counts it.
+    (void)add_cmd<CommonCmd>(dict, dict.store_name(name), cmd_mid, fc,
+                             fc == kFcNoop ? "No-op: counts and raises an INFO event" : reset_description);
+  }
+}
 
 App::App(const char* name) {
   std::snprintf(name_, sizeof name_, "%s", name ? name : "?");

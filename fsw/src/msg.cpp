@@ -118,6 +118,16 @@ DictStatus MessageDictionary::add(const MessageDesc& d) {
   return st;
 }
 
+const char* MessageDictionary::store_name(const char* text) {
+  if (text == nullptr) return nullptr;
+  const std::size_t n = std::strlen(text) + 1;
+  if (n > kNameStoreBytes - name_store_used_) return nullptr;
+  char* out = name_store_ + name_store_used_;
+  std::memcpy(out, text, n);
+  name_store_used_ += n;
+  return out;
+}
+
 const char* to_string(DictStatus s) {
   switch (s) {
     case DictStatus::kOk: return "ok";

@@ -12,6 +12,11 @@ StandardApp::StandardApp(const char* name, const AppSpec& spec)
       cmd_depth_(spec.cmd_depth),
       hk_every_cycles_(spec.hk_every_cycles) {}
 
+void StandardApp::register_messages(MessageDictionary& dict) const {
+  add_common_commands(dict, name(), cmd_mid_, reset_counters_description());
+  register_app_messages(dict);
+}
+
 Status StandardApp::init(AppContext& ctx) {
   set_command_mid(cmd_mid_);
   if (ctx.sb == nullptr || ctx.sb->create_pipe(cmd_pipe_name_, cmd_depth_, cmd_pipe_) != SbStatus::kOk ||

@@ -85,6 +85,15 @@ struct AppHkCommon {
 constexpr std::uint8_t kFcNoop = 0;
 constexpr std::uint8_t kFcResetCounters = 1;
 
+// The packet of the two common commands (no arguments).
+FSW_CMD_NO_ARGS(CommonCmd);
+
+// Adds "<APP>.NOOP" and "<APP>.RESET_COUNTERS" (APP: app_name in upper case) on cmd_mid, the
+// two commands fsw::App answers for every app; reset_description says what the reset zeroes.
+// A refusal is counted by the dictionary like any other (the executive then does not start
+// the app).
+void add_common_commands(MessageDictionary& dict, const char* app_name, MsgId cmd_mid, const char* reset_description);
+
 // Event ids 1..9 are reserved for the base class.
 enum BaseEventId : std::uint16_t {
   kEvtNoop = 1,

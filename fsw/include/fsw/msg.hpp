@@ -207,10 +207,16 @@ class MessageDictionary {
   std::size_t rejected_count() const { return rejected_; }
   const char* last_rejected_name() const { return last_rejected_name_; }
   DictStatus last_rejected_status() const { return last_rejected_status_; }
+  // A copy of text in the dictionary's own storage, for names built at start-up (the common
+  // commands' "<APP>.NOOP"), so they outlive the app that described them; nullptr when full.
+  const char* store_name(const char* text);
+  static constexpr std::size_t kNameStoreBytes = 4096;
 
  private:
   DictStatus add_checked(const MessageDesc& d);
   MessageDesc entries_[kCapacity];
+  char name_store_[kNameStoreBytes] = {};
+  std::size_t name_store_used_ = 0;
   std::size_t count_ = 0;
   std::size_t rejected_ = 0;
   const char* last_rejected_name_ = "";

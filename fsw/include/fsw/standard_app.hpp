@@ -12,6 +12,9 @@
 //   };
 //
 // The base owns:
+// - the dictionary rows of NOOP and RESET_COUNTERS ("<APP>.NOOP", "<APP>.RESET_COUNTERS");
+//   the app adds its own messages in register_app_messages(). (The HK common block's rows
+//   come with FSW_HK_PACKET, fsw/app.hpp.)
 // - init: the command pipe (spec.cmd_pipe, subscribed to spec.cmd_mid), the start-up table
 //   (tables/<schema.file>, validated; a table that fails, or that params_valid() refuses, fails
 //   init with an ERROR event), then the app's start().
@@ -58,11 +61,17 @@ class StandardApp : public App {
  public:
   Status init(AppContext& ctx) final;
   void cycle(std::uint64_t now_us) final;
+  // The common commands' rows, then the app's own (register_app_messages).
+  void register_messages(MessageDictionary& dict) const final;
   const Table& table() const { return table_; }
 
  protected:
   StandardApp(const char* name, const AppSpec& spec);
 
+  // The app's own messages (telemetry and its function codes >= 2).
+  virtual void register_app_messages(MessageDictionary& dict) const {}
+  // What RESET_COUNTERS zeroes, for the dictionary (the base's counters, then on_reset_counters()).
+  virtual const char* reset_counters_description() const { return "Reset the command counters and the app's own counters"; }
   // The app's own start-up after the command pipe and the table (pipes, devices, init event).
   virtual Status start(AppContext& ctx) { return Status::kOk; }
   virtual void step(std::uint64_t now_us) = 0;

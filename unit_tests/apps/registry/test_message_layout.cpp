@@ -109,3 +109,25 @@ TEST(MessageLayout, ADriftedRowIsCaughtAndRefused) {
   rows[4] = Decl::kFields[4];
   CHECK(fsw::DictStatus::kOk == dict->add(m));
 }
+
+// NOOP and RESET_COUNTERS come from the base for every app that takes commands: one row each
+// per command id, named after the app, 8 bytes, with their declaration.
+TEST(MessageLayout, EveryAppCommandIdHasTheCommonCommands) {
+  Described d;
+  std::size_t command_ids = 0;
+  for (std::size_t i = 0; i < d.dict->size(); ++i) {
+    const fsw::MessageDesc& m = d.dict->at(i);
+    if (m.kind != fsw::MsgKind::kCommand || framework_message(m.name) || m.function_code != fsw::kFcNoop) continue;
+    ++command_ids;
+    const std::string noop = m.name;
+    const std::string app = noop.substr(0, noop.find('.'));
+    STRCMP_EQUAL((app + ".NOOP").c_str(), m.name);
+    CHECK_EQUAL(fsw::kCmdHeaderSize, m.size);
+    CHECK(m.members != nullptr);
+    const fsw::MessageDesc* reset = d.dict->find(m.mid, fsw::kFcResetCounters);
+    CHECK_TEXT(reset != nullptr, (app + ": no RESET_COUNTERS").c_str());
+    STRCMP_EQUAL((app + ".RESET_COUNTERS").c_str(), reset->name);
+    CHECK_EQUAL(fsw::kCmdHeaderSize, reset->size);
+  }
+  CHECK_EQUAL(10u, command_ids);  // every app of the registry takes commands
+}
