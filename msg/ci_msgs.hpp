@@ -22,12 +22,11 @@ enum CiEventId : std::uint16_t {
   kEvtSocketError = 11,
   kEvtKeyError = 12,
   kEvtCounterError = 13,
-  kEvtTableError = 14,
   kEvtPublishError = 15,
   kEvtBenchUnauthenticated = 16,
   kEvtCatalogOverflow = 17,
   kEvtKernelDrops = 18,  // the uplink queue overflowed since the last housekeeping
-  kEvtTableActivated = 19,  // a ground-activated table taken at the cycle start
+  kEvtTableActivated = 19,  // what a ground table changed (the base reports the activation itself)
   // A rejected uplink packet raises kEvtRejectBase + reason (so each reason is rate-limited
   // on its own by the event service: a flood of one kind cannot hide another).
   kEvtRejectBase = 20,

@@ -44,8 +44,7 @@ enum ToEventId : std::uint16_t {
   kEvtSocketError = 11,
   kEvtRouteError = 12,
   kEvtSendError = 13,
-  kEvtTableActivated = 14,  // a ground-activated table taken at the cycle start
-  kEvtTableRefused = 15,    // a ground-activated table that cannot be applied while running
+  kEvtTableActivated = 14,  // what a ground table changed (the base reports the activation itself)
 };
 
 #define TO_HK_PACKET(F, A, R, P, M, D) \

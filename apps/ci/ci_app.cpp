@@ -30,24 +30,16 @@ std::uint32_t* reason_slot(CiHkPkt& hk, Reject r) {
 
 }  // namespace
 
-CiApp::CiApp() : fsw::App("ci"), table_(kCiTableSchema), validator_(catalog_, keys_, nullptr) {}
+CiApp::CiApp()
+    : ParamApp("ci", {kCiTableSchema, kCiCmdMid, "CI_CMD"}), validator_(catalog_, keys_, nullptr) {}
 
 std::unique_ptr<fsw::App> make_ci_app() { return std::unique_ptr<fsw::App>(new CiApp()); }
 
-void CiApp::register_messages(fsw::MessageDictionary& dict) const {
-  // Refused descriptions are counted by the dictionary; the executive then does not start us.
-  fsw::add_common_commands(dict, name(), kCiCmdMid,
-                           "Reset the command counters and ci's rejection counters (not the anti-replay counter)");
+void CiApp::register_app_messages(fsw::MessageDictionary& dict) const {
   fsw::add_tlm<CiHkPkt>(dict, "CI.HK", kCiHkMid, "Command ingest housekeeping: rejection counters by reason");
 }
 
 void CiApp::register_tables(fsw::TableCatalog& cat) const { cat.add(&kCiTableSchema); }
-
-std::size_t CiApp::command_length(std::uint8_t fc) const {
-  return (fc == kFcNoop || fc == kFcResetCounters) ? sizeof(CiNoArgCmd) : 0;
-}
-
-bool CiApp::handle_command(std::uint8_t, const void*, std::size_t) { return false; }
 
 void CiApp::on_reset_counters() {
   validator_.reset_counters();
@@ -59,34 +51,43 @@ void CiApp::on_reset_counters() {
   kernel_drops_reported_ = 0;
 }
 
-bool CiApp::load_table() {
-  fsw::TableStatus st;
-  if (table_text_ != nullptr) {
-    st = table_.load_string(table_text_, "ci.toml(test)", ctx_->events, name());
-  } else {
-    char path[256];
-    if (!table_path(kCiTableSchema.file, path, sizeof path)) return false;
-    st = table_.load(path, ctx_->events, name());
-  }
-  if (st != fsw::TableStatus::kOk || !table_.activate()) return false;
-  params_ = read_params(table_.active());
+bool CiApp::params_valid(const CiParams& p, char* why, std::size_t cap) const {
 #ifdef FSW_FLIGHT_BUILD
-  if (std::strcmp(params_.mode, "flight") != 0) {
-    event(kEvtTableError, fsw::EventType::kCritical, "flight build refuses ci mode '%s'", params_.mode);
+  if (std::strcmp(p.mode, "flight") != 0) {
+    std::snprintf(why, cap, "flight build refuses ci mode '%s'", p.mode);
     return false;
   }
+#else
+  (void)p;
+  (void)why;
+  (void)cap;
 #endif
   return true;
 }
 
+// At init the socket, keys and validator are set up by start() from params(). A ground table
+// reaches here only with tunable changes (the base refused any start-up-only one): the new
+// receive queue size is applied to the open socket; the packet bound and the housekeeping
+// period are read from params() every cycle.
+void CiApp::apply_params(const CiParams& p, const CiParams* previous) {
+  if (previous == nullptr) return;
+  if (p.socket_rcvbuf_bytes != previous->socket_rcvbuf_bytes && link_ != nullptr && link_->is_open() &&
+      link_->set_receive_queue(p.socket_rcvbuf_bytes) != fsw::dev::DevStatus::kOk) {
+    event(kEvtSocketError, fsw::EventType::kInfo, "receive queue of %u bytes refused; keeping the old size",
+          p.socket_rcvbuf_bytes);
+  }
+  event(kEvtTableActivated, fsw::EventType::kInfo, "ground table applied: %u datagrams per cycle",
+        p.max_packets_per_cycle);
+}
+
 void CiApp::load_keys() {
   std::string err;
-  const std::string path = params_.key_file[0] == '\0' ? default_key_path() : expand_home(params_.key_file);
-  const KeyFileStatus st = params_.create_dev_key ? load_or_create_dev_key(path, keys_, &err)
+  const std::string path = params().key_file[0] == '\0' ? default_key_path() : expand_home(params().key_file);
+  const KeyFileStatus st = params().create_dev_key ? load_or_create_dev_key(path, keys_, &err)
                                                   : load_key_file(path, keys_, &err);
   if (st != KeyFileStatus::kOk) {
     keys_.clear();
-    event(kEvtKeyError, params_.allow_unauthenticated ? fsw::EventType::kInfo : fsw::EventType::kError,
+    event(kEvtKeyError, params().allow_unauthenticated ? fsw::EventType::kInfo : fsw::EventType::kError,
           "no command key: %s", err.c_str());
   }
 }
@@ -94,14 +95,14 @@ void CiApp::load_keys() {
 void CiApp::open_socket() {
   if (link_ == nullptr) return;
   fsw::dev::DatagramAddress addr;
-  if (!fsw::dev::parse_ipv4(params_.bind_address, params_.port, addr)) return;
+  if (!fsw::dev::parse_ipv4(params().bind_address, params().port, addr)) return;
   // Exclusive: a second process must not be able to share (and steal from) the command
   // port; a busy port is reported and retried once a second instead.
   const fsw::dev::DevStatus st = link_->open(addr, false);
   if (st != fsw::dev::DevStatus::kOk) {
     ++socket_errors_;
     event(kEvtSocketError, fsw::EventType::kError, "cannot bind command port %s:%u: %s (errno %d)",
-          params_.bind_address, params_.port, fsw::dev::to_string(st), link_->last_error());
+          params().bind_address, params().port, fsw::dev::to_string(st), link_->last_error());
     return;
   }
   kernel_drops_total_ = 0;
@@ -109,38 +110,31 @@ void CiApp::open_socket() {
   kernel_drops_reported_ = 0;
   // A bigger receive queue rides out floods and bursts between 50 Hz cycles; failure is
   // harmless (the default queue still works), so it is only reported.
-  if (link_->set_receive_queue(params_.socket_rcvbuf_bytes) != fsw::dev::DevStatus::kOk) {
+  if (link_->set_receive_queue(params().socket_rcvbuf_bytes) != fsw::dev::DevStatus::kOk) {
     event(kEvtSocketError, fsw::EventType::kInfo, "receive queue of %u bytes refused; using the default",
-          params_.socket_rcvbuf_bytes);
+          params().socket_rcvbuf_bytes);
   }
 }
 
-fsw::Status CiApp::init(fsw::AppContext& ctx) {
-  ctx_ = &ctx;
-  set_command_mid(kCiCmdMid);
+fsw::Status CiApp::start(fsw::AppContext& ctx) {
   if (!crypto_init()) return fsw::Status::kError;
-  if (!load_table()) return fsw::Status::kError;
   load_keys();
   ValidatorConfig vc;
-  vc.max_packet_bytes = params_.max_packet_bytes;
-  vc.allow_unauthenticated = params_.allow_unauthenticated;
-  vc.counter_fsync = params_.counter_fsync;
+  vc.max_packet_bytes = params().max_packet_bytes;
+  vc.allow_unauthenticated = params().allow_unauthenticated;
+  vc.counter_fsync = params().counter_fsync;
   const std::string counter_path =
-      params_.counter_file[0] == '\0' ? default_flight_counter_path() : expand_home(params_.counter_file);
+      params().counter_file[0] == '\0' ? default_flight_counter_path() : expand_home(params().counter_file);
   counter_file_.reset(new CounterFile(counter_path));
   validator_.set_counter_file(counter_file_.get());
   std::string err;
   if (!validator_.init(vc, &err)) {
     event(kEvtCounterError, fsw::EventType::kCritical, "%s: signed commands refused", err.c_str());
   }
-  if (persister_.start(counter_file_.get(), params_.counter_fsync)) {
+  if (persister_.start(counter_file_.get(), params().counter_fsync)) {
     validator_.set_persister(&persister_);
   } else {
     event(kEvtCounterError, fsw::EventType::kError, "counter writer thread not started: writing inline");
-  }
-  if (ctx.sb->create_pipe("CI_CMD", 8, pipe_) != fsw::SbStatus::kOk ||
-      ctx.sb->subscribe(pipe_, kCiCmdMid, 8) != fsw::SbStatus::kOk) {
-    return fsw::Status::kError;
   }
   link_ = ctx.devices.command_uplink;
   if (link_ == nullptr) {
@@ -150,13 +144,13 @@ fsw::Status CiApp::init(fsw::AppContext& ctx) {
     slots_[i].data = rx_[i].data();
   }
   open_socket();
-  if (params_.allow_unauthenticated) {
+  if (params().allow_unauthenticated) {
     event(kEvtBenchUnauthenticated, fsw::EventType::kInfo,
-          "BENCH: unauthenticated commands accepted (mode %s)", params_.mode);
+          "BENCH: unauthenticated commands accepted (mode %s)", params().mode);
   }
   event(kEvtStarted, fsw::EventType::kInfo, "ci listening on %s:%u, %zu key(s), auth %s",
-        params_.bind_address, bound_port(), keys_.size(),
-        params_.allow_unauthenticated ? "optional (bench)" : "required");
+        params().bind_address, bound_port(), keys_.size(),
+        params().allow_unauthenticated ? "optional (bench)" : "required");
   return fsw::Status::kOk;
 }
 
@@ -195,7 +189,7 @@ void CiApp::handle_verdict(const Verdict& v, const std::uint8_t* datagram, std::
 void CiApp::prepare_batch(std::size_t count) {
   // One spare byte per slot exposes a datagram longer than max_packet_bytes.
   for (std::size_t i = 0; i < count; ++i) {
-    slots_[i].capacity = params_.max_packet_bytes + 1;
+    slots_[i].capacity = params().max_packet_bytes + 1;
     slots_[i].length = 0;
     slots_[i].truncated = false;
   }
@@ -210,8 +204,8 @@ void CiApp::read_queue_drops() {
 void CiApp::ingest_datagrams() {
   if (link_ == nullptr || !link_->is_open()) return;
   std::uint32_t n = 0;
-  while (n < params_.max_packets_per_cycle) {
-    const std::size_t want = std::min<std::size_t>(kRxBatch, params_.max_packets_per_cycle - n);
+  while (n < params().max_packets_per_cycle) {
+    const std::size_t want = std::min<std::size_t>(kRxBatch, params().max_packets_per_cycle - n);
     prepare_batch(want);
     std::size_t got = 0;
     const fsw::dev::DevStatus st = link_->receive(slots_.data(), want, got);
@@ -222,20 +216,20 @@ void CiApp::ingest_datagrams() {
     for (std::size_t i = 0; i < got; ++i) {
       ++packets_received_;
       // A truncated datagram holds max_packet_bytes + 1 bytes: the validator calls it too long.
-      const std::size_t len = slots_[i].truncated ? params_.max_packet_bytes + 1 : slots_[i].length;
+      const std::size_t len = slots_[i].truncated ? params().max_packet_bytes + 1 : slots_[i].length;
       const Verdict v = validator_.validate(rx_[i].data(), len, cmd_.data(), cmd_.size());
       handle_verdict(v, rx_[i].data(), len);
     }
     n += static_cast<std::uint32_t>(got);
     if (got < want) break;  // queue empty
   }
-  if (n >= params_.max_packets_per_cycle) ++budget_hits_;
+  if (n >= params().max_packets_per_cycle) ++budget_hits_;
 }
 
 void CiApp::publish_hk(std::uint64_t now_us) {
   fsw::init_tlm(hk_, kCiHkMid);
   fsw::set_timestamp_us(&hk_, now_us);
-  fill_hk_common(hk_.common, table_.crc());
+  fill_hk_common(hk_.common, table().crc());
   const IngestCounters& c = validator_.counters();
   hk_.packets_received = packets_received_;
   hk_.commands_accepted = c.accepted;
@@ -250,7 +244,7 @@ void CiApp::publish_hk(std::uint64_t now_us) {
   hk_.cycle_budget_hits = budget_hits_;
   hk_.last_auth_counter = validator_.last_counter();
   hk_.port = bound_port();
-  hk_.auth_required = params_.allow_unauthenticated ? 0 : 1;
+  hk_.auth_required = params().allow_unauthenticated ? 0 : 1;
   hk_.socket_open = (link_ != nullptr && link_->is_open()) ? 1 : 0;
   hk_.keys_loaded = static_cast<std::uint8_t>(keys_.size());
   // Read now, not from the next datagram: a burst is reported in the period it happened.
@@ -266,45 +260,13 @@ void CiApp::publish_hk(std::uint64_t now_us) {
   ctx_->sb->publish(&hk_, sizeof hk_);
 }
 
-void CiApp::take_ground_table() {
-  // The safe point: the start of a cycle, before any datagram is read. Only the limits can
-  // change while running; the socket, keys, counter file and authentication rules are set up
-  // once, and a table that would change them is refused whole (the active one stays).
-  if (!table_.pending()) return;
-  const CiParams next = read_params(table_.pending_image());
-  const char* fixed = startup_only_change(params_, next);
-  if (fixed != nullptr) {
-    table_.discard_pending();
-    event(kEvtTableError, fsw::EventType::kError,
-          "ground table refused: %s is fixed at start-up (restart ci to change it); keeping crc 0x%08X", fixed,
-          table_.crc());
-    return;
-  }
-  if (!table_.activate()) return;
-  const bool new_rcvbuf = next.socket_rcvbuf_bytes != params_.socket_rcvbuf_bytes;
-  params_ = next;
-  if (new_rcvbuf && link_ != nullptr && link_->is_open() &&
-      link_->set_receive_queue(params_.socket_rcvbuf_bytes) != fsw::dev::DevStatus::kOk) {
-    event(kEvtSocketError, fsw::EventType::kInfo, "receive queue of %u bytes refused; keeping the old size",
-          params_.socket_rcvbuf_bytes);
-  }
-  event(kEvtTableActivated, fsw::EventType::kInfo, "table activated, crc 0x%08X: %u datagrams per cycle",
-        table_.crc(), params_.max_packets_per_cycle);
-}
-
-void CiApp::cycle(std::uint64_t now_us) {
-  take_ground_table();
-  process_commands(pipe_);
+void CiApp::step(std::uint64_t now_us) {
   refresh_catalog();
   if (link_ != nullptr && !link_->is_open() && now_us >= next_socket_retry_us_) {
     next_socket_retry_us_ = now_us + 1000000;  // retry once a second, not every cycle
     open_socket();
   }
   ingest_datagrams();
-  if (now_us >= next_hk_us_) {
-    next_hk_us_ = now_us + params_.hk_period_us;
-    publish_hk(now_us);
-  }
 }
 
 void CiApp::shutdown() {

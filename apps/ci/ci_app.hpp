@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include <fsw/app.hpp>
+#include <fsw/standard_app.hpp>
 
 #include "ci_auth.hpp"
 #include "msg/ci_msgs.hpp"
@@ -16,41 +16,42 @@
 
 namespace ci {
 
-class CiApp final : public fsw::App {
+// On the standard app base (fsw::ParamApp): policy kAnyCycle. A ground table that changes a
+// start-up-only key (the socket, the keys, the counter file, the authentication rules) is
+// refused whole; max_packets_per_cycle, socket_rcvbuf_bytes and hk_period_us are taken at the
+// start of the next cycle, before any datagram is read.
+class CiApp final : public fsw::ParamApp<CiParams> {
  public:
   CiApp();
-  void register_messages(fsw::MessageDictionary& dict) const override;
+  void register_app_messages(fsw::MessageDictionary& dict) const override;
   void register_tables(fsw::TableCatalog& cat) const override;
-  fsw::Status init(fsw::AppContext& ctx) override;
-  void cycle(std::uint64_t now_us) override;
   void shutdown() override;
 
   // For tests and the ground tool's confirmation logic.
   std::uint16_t bound_port() const { return link_ != nullptr ? link_->local_port() : 0; }
   const IngestCounters& ingest_counters() const { return validator_.counters(); }
   const CiHkPkt& last_hk() const { return hk_; }
-  // Loads the table from text instead of tables/ci.toml (tests); call before init().
-  void use_table_text(const char* toml) { table_text_ = toml; }
 
  protected:
-  std::size_t command_length(std::uint8_t fc) const override;
-  bool handle_command(std::uint8_t fc, const void* packet, std::size_t len) override;
   void on_reset_counters() override;
+  const char* reset_counters_description() const override {
+    return "Reset the command counters and ci's rejection counters (not the anti-replay counter)";
+  }
 
  private:
-  bool load_table();
+  bool params_valid(const CiParams& p, char* why, std::size_t cap) const override;
+  void apply_params(const CiParams& p, const CiParams* previous) override;
+  fsw::Status start(fsw::AppContext& ctx) override;
+  void step(std::uint64_t now_us) override;
+  void publish_hk(std::uint64_t now_us) override;
   void load_keys();
   void open_socket();
   void refresh_catalog();
   void ingest_datagrams();
-  void take_ground_table();  // a ground-activated table, at the start of a cycle
   void prepare_batch(std::size_t count);
   void read_queue_drops();  // the link's drop counter, every housekeeping period
   void handle_verdict(const Verdict& v, const std::uint8_t* datagram, std::size_t len);
-  void publish_hk(std::uint64_t now_us);
 
-  fsw::Table table_;
-  CiParams params_;
   CommandCatalog catalog_;
   std::size_t catalog_dict_size_ = 0;
   KeyRing keys_;
@@ -58,8 +59,6 @@ class CiApp final : public fsw::App {
   CounterPersister persister_;
   CommandValidator validator_;
   fsw::dev::DatagramPort* link_ = nullptr;  // ctx.devices.command_uplink
-  fsw::PipeId pipe_ = fsw::kInvalidPipe;
-  std::uint64_t next_hk_us_ = 0;
   std::uint64_t next_socket_retry_us_ = 0;
   std::uint32_t packets_received_ = 0;
   std::uint32_t publish_errors_ = 0;
@@ -69,7 +68,6 @@ class CiApp final : public fsw::App {
   std::uint32_t kernel_drops_total_ = 0;
   std::uint32_t kernel_drops_base_ = 0;
   std::uint32_t kernel_drops_reported_ = 0;
-  const char* table_text_ = nullptr;
   CiHkPkt hk_{};
   // Batch receive: one link call reads up to kRxBatch datagrams, which is what keeps the
   // per-datagram cost low enough to drain a flood inside the slot budget (ci_bench).

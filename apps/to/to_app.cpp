@@ -1,12 +1,11 @@
 #include "to_app.hpp"
 
+#include <cstdio>
 #include <cstring>
 
 namespace to {
 
 namespace {
-
-
 
 bool ends_with_hk(const char* name) {
   const std::size_t n = std::strlen(name);
@@ -15,22 +14,17 @@ bool ends_with_hk(const char* name) {
 
 }  // namespace
 
-ToApp::ToApp() : fsw::App("to"), table_(kToTableSchema) {}
+ToApp::ToApp() : ParamApp("to", {kToTableSchema, kToCmdMid, "TO_CMD", 8, 0, true}) {}
 
 std::unique_ptr<fsw::App> make_to_app() { return std::unique_ptr<fsw::App>(new ToApp()); }
 
-void ToApp::register_messages(fsw::MessageDictionary& dict) const {
-  // Refused descriptions are counted by the dictionary; the executive then does not start us.
-  fsw::add_common_commands(dict, name(), kToCmdMid, "Reset the command counters and to's own counters");
+void ToApp::register_app_messages(fsw::MessageDictionary& dict) const {
   fsw::add_tlm<ToHkPkt>(dict, "TO.HK", kToHkMid, "Telemetry output housekeeping");
-  fsw::add_tlm<ImageSegmentPkt>(dict, "TO.IMAGE_SEGMENT", kToImageSegmentMid, "One segment of a downlinked diagnostic JPEG (gnd images reassembles)");
+  fsw::add_tlm<ImageSegmentPkt>(dict, "TO.IMAGE_SEGMENT", kToImageSegmentMid,
+                                "One segment of a downlinked diagnostic JPEG (gnd images reassembles)");
 }
 
 void ToApp::register_tables(fsw::TableCatalog& cat) const { cat.add(&kToTableSchema); }
-
-std::size_t ToApp::command_length(std::uint8_t fc) const {
-  return (fc == kFcNoop || fc == kFcResetCounters) ? sizeof(ToNoArgCmd) : 0;
-}
 
 void ToApp::on_reset_counters() {
   router_.reset_counters();
@@ -39,29 +33,32 @@ void ToApp::on_reset_counters() {
   pipe_packets_ = 0;
 }
 
-bool ToApp::load_table() {
-  fsw::TableStatus st;
-  if (table_text_ != nullptr) {
-    st = table_.load_string(table_text_, "to.toml(test)", ctx_->events, name());
-  } else {
-    char path[256];
-    if (!table_path(kToTableSchema.file, path, sizeof path)) return false;
-    st = table_.load(path, ctx_->events, name());
-  }
-  if (st != fsw::TableStatus::kOk || !table_.activate()) return false;
-  params_ = read_params(table_.active());
-  return fsw::dev::parse_ipv4(params_.ground_address, params_.ground_port, ground_);
+// The schema's rule has checked the dotted quad; this is the parse the downlink will use.
+bool ToApp::params_valid(const ToParams& p, char* why, std::size_t cap) const {
+  fsw::dev::DatagramAddress ep;
+  if (fsw::dev::parse_ipv4(p.ground_address, p.ground_port, ep)) return true;
+  std::snprintf(why, cap, "ground_address does not parse");
+  return false;
 }
 
-fsw::Status ToApp::init(fsw::AppContext& ctx) {
-  ctx_ = &ctx;
-  set_command_mid(kToCmdMid);
-  if (!load_table()) return fsw::Status::kError;
-  if (ctx.sb->create_pipe("TO_CMD", 8, cmd_pipe_) != fsw::SbStatus::kOk ||
-      ctx.sb->subscribe(cmd_pipe_, kToCmdMid, 8) != fsw::SbStatus::kOk ||
-      ctx.sb->create_pipe("TO_TLM", params_.pipe_depth, tlm_pipe_) != fsw::SbStatus::kOk) {
-    return fsw::Status::kError;
+// At init start() builds the routes; a ground table re-routes at once: the routes it no longer
+// has stop reaching the pipe, the new ones are subscribed, and the new address is used.
+void ToApp::apply_params(const ToParams& p, const ToParams* previous) {
+  (void)fsw::dev::parse_ipv4(p.ground_address, p.ground_port, ground_);  // params_valid() parsed it
+  if (previous == nullptr) return;
+  for (std::size_t i = 0; i < router_.route_count(); ++i) {
+    const fsw::MsgId mid = router_.stats(i).mid;
+    bool kept = false;
+    for (std::size_t j = 0; j < p.route_count && !kept; ++j) kept = p.routes[j].mid == mid;
+    if (!kept) (void)ctx_->sb->unsubscribe(tlm_pipe_, mid);
   }
+  build_routes();
+  event(kEvtTableActivated, fsw::EventType::kInfo, "ground table applied: %s:%u, %zu routes", p.ground_address,
+        p.ground_port, router_.route_count());
+}
+
+fsw::Status ToApp::start(fsw::AppContext& ctx) {
+  if (ctx.sb->create_pipe("TO_TLM", params().pipe_depth, tlm_pipe_) != fsw::SbStatus::kOk) return fsw::Status::kError;
   // Source port: any free one; the ground listens on ground_port.
   link_ = ctx.devices.telemetry_downlink;
   const fsw::dev::DevStatus st =
@@ -71,8 +68,8 @@ fsw::Status ToApp::init(fsw::AppContext& ctx) {
           link_ != nullptr ? fsw::dev::to_string(st) : "no downlink device", link_ != nullptr ? link_->last_error() : 0);
   }
   build_routes();
-  event(kEvtStarted, fsw::EventType::kInfo, "to sending to %s:%u, %zu routes",
-        params_.ground_address, params_.ground_port, router_.route_count());
+  event(kEvtStarted, fsw::EventType::kInfo, "to sending to %s:%u, %zu routes", params().ground_address,
+        params().ground_port, router_.route_count());
   return fsw::Status::kOk;
 }
 
@@ -80,9 +77,9 @@ void ToApp::build_routes() {
   // Table routes first (they win), then every *.HK in the dictionary if asked. Called again
   // when the dictionary grows, so apps started after to are covered too.
   std::size_t n = 0;
-  for (std::size_t i = 0; i < params_.route_count && n < routes_.size(); ++i) routes_[n++] = params_.routes[i];
-  if (params_.downlink_all_hk && ctx_->dict != nullptr) {
-    const std::uint32_t hk_interval = interval_from_rate(params_.hk_max_rate_hz);
+  for (std::size_t i = 0; i < params().route_count && n < routes_.size(); ++i) routes_[n++] = params().routes[i];
+  if (params().downlink_all_hk && ctx_->dict != nullptr) {
+    const std::uint32_t hk_interval = interval_from_rate(params().hk_max_rate_hz);
     for (std::size_t i = 0; i < ctx_->dict->size() && n < routes_.size(); ++i) {
       const fsw::MessageDesc& d = ctx_->dict->at(i);
       if (d.kind != fsw::MsgKind::kTelemetry || !ends_with_hk(d.name)) continue;
@@ -97,7 +94,7 @@ void ToApp::build_routes() {
     return;
   }
   for (std::size_t i = 0; i < n; ++i) {
-    const fsw::SbStatus s = ctx_->sb->subscribe(tlm_pipe_, routes_[i].mid, params_.pipe_depth);
+    const fsw::SbStatus s = ctx_->sb->subscribe(tlm_pipe_, routes_[i].mid, params().pipe_depth);
     if (s != fsw::SbStatus::kOk && s != fsw::SbStatus::kDuplicate) {
       event(kEvtRouteError, fsw::EventType::kError, "cannot subscribe 0x%04X: %s", routes_[i].mid,
             fsw::to_string(s));
@@ -106,7 +103,7 @@ void ToApp::build_routes() {
 }
 
 void ToApp::forward_packets(std::uint64_t now_us) {
-  for (std::uint32_t i = 0; i < params_.max_packets_per_cycle; ++i) {
+  for (std::uint32_t i = 0; i < params().max_packets_per_cycle; ++i) {
     std::size_t len = 0;
     if (ctx_->sb->receive(tlm_pipe_, buf_.data(), buf_.size(), len, 0) != fsw::SbStatus::kOk) break;
     ++pipe_packets_;
@@ -123,7 +120,7 @@ void ToApp::forward_packets(std::uint64_t now_us) {
 void ToApp::publish_hk(std::uint64_t now_us) {
   fsw::init_tlm(hk_, kToHkMid);
   fsw::set_timestamp_us(&hk_, now_us);
-  fill_hk_common(hk_.common, table_.crc());
+  fill_hk_common(hk_.common, table().crc());
   hk_.packets_forwarded = forwarded_;
   std::uint32_t rate_dropped = 0;
   for (std::size_t i = 0; i < router_.route_count(); ++i) rate_dropped += router_.stats(i).rate_dropped;
@@ -138,46 +135,8 @@ void ToApp::publish_hk(std::uint64_t now_us) {
   ctx_->sb->publish(&hk_, sizeof hk_);
 }
 
-void ToApp::take_ground_table() {
-  // The safe point: the start of a cycle, so no packet is routed under half a table. A table
-  // the running app cannot apply is refused whole and the active one stays.
-  if (!table_.pending()) return;
-  const ToParams next = read_params(table_.pending_image());
-  fsw::dev::DatagramAddress ep;
-  const char* why = nullptr;
-  if (!fsw::dev::parse_ipv4(next.ground_address, next.ground_port, ep)) {
-    why = "ground_address does not parse";
-  } else if (next.pipe_depth != params_.pipe_depth) {
-    why = "pipe_depth is fixed at start-up (restart to change it)";
-  }
-  if (why != nullptr) {
-    table_.discard_pending();
-    event(kEvtTableRefused, fsw::EventType::kError, "ground table refused: %s; keeping crc 0x%08X", why, table_.crc());
-    return;
-  }
-  if (!table_.activate()) return;
-  // Routes the new table no longer has stop reaching the pipe at all.
-  for (std::size_t i = 0; i < router_.route_count(); ++i) {
-    const fsw::MsgId mid = router_.stats(i).mid;
-    bool kept = false;
-    for (std::size_t j = 0; j < next.route_count && !kept; ++j) kept = next.routes[j].mid == mid;
-    if (!kept) (void)ctx_->sb->unsubscribe(tlm_pipe_, mid);
-  }
-  params_ = next;
-  ground_ = ep;
-  build_routes();
-  event(kEvtTableActivated, fsw::EventType::kInfo, "table activated, crc 0x%08X: %s:%u, %zu routes", table_.crc(),
-        params_.ground_address, params_.ground_port, router_.route_count());
-}
-
-void ToApp::cycle(std::uint64_t now_us) {
-  take_ground_table();
-  process_commands(cmd_pipe_);
-  if (ctx_->dict != nullptr && ctx_->dict->size() != dict_size_seen_ && params_.downlink_all_hk) build_routes();
-  if (now_us >= next_hk_us_) {
-    next_hk_us_ = now_us + params_.hk_period_us;
-    publish_hk(now_us);
-  }
+void ToApp::step(std::uint64_t now_us) {
+  if (ctx_->dict != nullptr && ctx_->dict->size() != dict_size_seen_ && params().downlink_all_hk) build_routes();
   forward_packets(now_us);
 }
 

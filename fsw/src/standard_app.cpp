@@ -10,7 +10,8 @@ StandardApp::StandardApp(const char* name, const AppSpec& spec)
       cmd_mid_(spec.cmd_mid),
       cmd_pipe_name_(spec.cmd_pipe),
       cmd_depth_(spec.cmd_depth),
-      hk_every_cycles_(spec.hk_every_cycles) {}
+      hk_every_cycles_(spec.hk_every_cycles),
+      hk_before_step_(spec.hk_before_step) {}
 
 void StandardApp::register_messages(MessageDictionary& dict) const {
   add_common_commands(dict, name(), cmd_mid_, reset_counters_description());
@@ -23,10 +24,8 @@ Status StandardApp::init(AppContext& ctx) {
       ctx.sb->subscribe(cmd_pipe_, cmd_mid_, cmd_depth_) != SbStatus::kOk) {
     return Status::kError;
   }
-  char path[160];
-  if (!table_path(table_.schema().file, path, sizeof path)) return Status::kError;
   // A start-up table that fails validation has raised event 30 (file, key, rule) already.
-  if (table_.load(path, ctx.events, name()) != TableStatus::kOk) return Status::kError;
+  if (!load_startup_table(ctx)) return Status::kError;
   char why[96] = {0};
   if (!read_candidate(table_.pending_image(), why, sizeof why)) {
     table_.discard_pending();
@@ -41,6 +40,17 @@ Status StandardApp::init(AppContext& ctx) {
     return Status::kError;
   }
   return start(ctx);
+}
+
+bool StandardApp::load_startup_table(AppContext& ctx) {
+  if (table_text_ != nullptr) {
+    char label[96];
+    std::snprintf(label, sizeof label, "%s(text)", table_.schema().file);
+    return table_.load_string(table_text_, label, ctx.events, name()) == TableStatus::kOk;
+  }
+  char path[160];
+  if (!table_path(table_.schema().file, path, sizeof path)) return false;
+  return table_.load(path, ctx.events, name()) == TableStatus::kOk;
 }
 
 bool StandardApp::read_hk_period() {
@@ -79,16 +89,17 @@ void StandardApp::take_pending_table() {
 void StandardApp::cycle(std::uint64_t now_us) {
   take_pending_table();
   (void)process_commands(cmd_pipe_);
+  if (hk_before_step_ && hk_due(now_us, cycles_ + 1)) publish_hk(now_us);
   step(now_us);
   ++cycles_;
-  bool due = false;
-  if (hk_every_cycles_ != 0) {
-    due = cycles_ % hk_every_cycles_ == 0;
-  } else if (now_us >= next_hk_us_) {
-    due = true;
-    next_hk_us_ = now_us + hk_period_us_;
-  }
-  if (due) publish_hk(now_us);
+  if (!hk_before_step_ && hk_due(now_us, cycles_)) publish_hk(now_us);
+}
+
+bool StandardApp::hk_due(std::uint64_t now_us, std::uint32_t cycle_count) {
+  if (hk_every_cycles_ != 0) return cycle_count % hk_every_cycles_ == 0;
+  if (now_us < next_hk_us_) return false;
+  next_hk_us_ = now_us + hk_period_us_;
+  return true;
 }
 
 }  // namespace fsw

@@ -261,3 +261,71 @@ TEST(StandardApp, AGroundTableTheAppRefusesKeepsTheActiveOne) {
   CHECK_EQUAL(1u, r.capture.count_id(fsw::kEvtTableRefused, "probe"));
   CHECK_EQUAL(0u, r.capture.count_id(fsw::kEvtTableActivated, "probe"));
 }
+
+namespace probe {
+// Records the order of step and housekeeping within each cycle.
+class OrderApp final : public fsw::ParamApp<Params> {
+ public:
+  explicit OrderApp(bool hk_first) : ParamApp("order", {kAnyCycle, kCmdMid, "ORDER_CMD", 8, 1, hk_first}) {}
+  std::string order;
+
+ private:
+  void apply_params(const Params&, const Params*) override {}
+  void step(std::uint64_t) override { order += 'S'; }
+  void publish_hk(std::uint64_t) override { order += 'H'; }
+};
+}  // namespace probe
+
+TEST_GROUP(StandardAppBase) {};
+
+// The base writes the two common commands' dictionary rows, named after the app.
+TEST(StandardAppBase, DictionaryGetsTheCommonCommandsFromTheBase) {
+  probe::ProbeApp app(probe::kAnyCycle);
+  auto dict = std::make_unique<fsw::MessageDictionary>();
+  app.register_messages(*dict);
+  const fsw::MessageDesc* noop = dict->find(probe::kCmdMid, fsw::kFcNoop);
+  const fsw::MessageDesc* reset = dict->find(probe::kCmdMid, fsw::kFcResetCounters);
+  CHECK(noop != nullptr);
+  CHECK(reset != nullptr);
+  STRCMP_EQUAL("PROBE.NOOP", noop->name);
+  STRCMP_EQUAL("PROBE.RESET_COUNTERS", reset->name);
+  CHECK_EQUAL(fsw::kCmdHeaderSize, reset->size);
+  CHECK_EQUAL(0u, dict->rejected_count());
+}
+
+// A full name store refuses the rows, counted like any refused description (no crash, no
+// dangling name).
+TEST(StandardAppBase, AFullNameStoreIsACountedRefusal) {
+  auto dict = std::make_unique<fsw::MessageDictionary>();
+  const std::string filler(fsw::MessageDictionary::kNameStoreBytes - 1, 'x');
+  CHECK(dict->store_name(filler.c_str()) != nullptr);
+  fsw::add_common_commands(*dict, "probe", probe::kCmdMid, "reset");
+  CHECK_EQUAL(0u, dict->size());
+  CHECK_EQUAL(2u, dict->rejected_count());
+}
+
+TEST(StandardAppBase, HousekeepingAfterTheStepUnlessTheSpecAsksFirst) {
+  for (const bool first : {false, true}) {
+    Rig r(probe::kAnyCycle, "gain = 1.0\n");  // writes probe.toml for the order app too
+    probe::OrderApp app(first);
+    app.attach(r.ctx);
+    CHECK(app.init(r.ctx) == fsw::Status::kOk);
+    app.cycle(0);
+    app.cycle(1000);
+    STRCMP_EQUAL(first ? "HSHS" : "SHSH", app.order.c_str());
+  }
+}
+
+TEST(StandardAppBase, StartupTableFromText) {
+  Rig r(probe::kAnyCycle, "gain = 1.0\n");
+  probe::ProbeApp app(probe::kAnyCycle);
+  app.use_table_text("gain = 7.5\nlabel = \"text\"\n");
+  app.attach(r.ctx);
+  CHECK(app.init(r.ctx) == fsw::Status::kOk);
+  DOUBLES_EQUAL(7.5, app.params().gain, 0);
+  STRCMP_EQUAL("text", app.params().label);
+  probe::ProbeApp bad(probe::kAnyCycle);
+  bad.use_table_text("gain = 70\n");  // out of range: init fails with the table's event
+  bad.attach(r.ctx);
+  CHECK(bad.init(r.ctx) == fsw::Status::kError);
+}

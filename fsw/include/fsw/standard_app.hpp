@@ -20,7 +20,7 @@
 //   init with an ERROR event), then the app's start().
 // - cycle: (1) the table safe point, (2) at most 8 commands (NOOP, RESET_COUNTERS and the
 //   length/checksum/id checks of fsw::App; other function codes reach handle_command()),
-//   (3) step(now_us), (4) publish_hk() when due.
+//   (3) step(now_us), (4) publish_hk() when due (before step() with spec.hk_before_step).
 // - housekeeping timing: every spec.hk_every_cycles cycles if non-zero (set_hk_every_cycles()
 //   changes it), else every `hk_period_us` microseconds, read from the active table (the
 //   schema must then declare an integer hk_period_us).
@@ -55,6 +55,9 @@ struct AppSpec {
   const char* cmd_pipe;               // pipe name, e.g. "HB_CMD"
   std::uint16_t cmd_depth = 8;        // command pipe depth and subscription limit
   std::uint32_t hk_every_cycles = 0;  // 0: every hk_period_us (table key) instead
+  // Publish housekeeping before step() instead of after it: for an app whose step forwards bus
+  // packets (to), so its own HK reports the counters at the cycle start and leaves this cycle.
+  bool hk_before_step = false;
 };
 
 class StandardApp : public App {
@@ -64,6 +67,9 @@ class StandardApp : public App {
   // The common commands' rows, then the app's own (register_app_messages).
   void register_messages(MessageDictionary& dict) const final;
   const Table& table() const { return table_; }
+  // Load the start-up table from this text instead of tables/<schema.file> (tests and
+  // benchmarks); call before init(). The text must outlive init().
+  void use_table_text(const char* toml) { table_text_ = toml; }
 
  protected:
   StandardApp(const char* name, const AppSpec& spec);
@@ -94,13 +100,18 @@ class StandardApp : public App {
   virtual void commit_candidate(bool at_init) = 0;
 
   void take_pending_table();
+  bool load_startup_table(AppContext& ctx);
   bool read_hk_period();
+  // Housekeeping due in the cycle that will have run cycle_count cycles (moves the period on).
+  bool hk_due(std::uint64_t now_us, std::uint32_t cycle_count);
 
   Table table_;
   MsgId cmd_mid_;
   const char* cmd_pipe_name_;
   std::uint16_t cmd_depth_;
   std::uint32_t hk_every_cycles_;
+  bool hk_before_step_;
+  const char* table_text_ = nullptr;
   std::uint64_t hk_period_us_ = 0;
   std::uint64_t next_hk_us_ = 0;
   std::uint32_t cycles_ = 0;
