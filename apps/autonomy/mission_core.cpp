@@ -52,26 +52,18 @@ void MissionCore::configure(const AutonomyConfig& cfg) {
   rng_.seed(cfg.common.rng_seed);
 }
 
-namespace {
-const char* common_invalid(const CommonConfig& c) {
-  if (c.takeoff_alt_m < 0.3 || c.takeoff_alt_m > 10) return "takeoff_alt_m out of [0.3, 10]";
-  if (c.search_count < 1 || c.search_count > kMaxSearchPoints) return "search pattern needs 1..16 points";
-  if (c.refine.n_min < 2) return "n_min must be >= 2";
-  if (c.refine.eps_horz_m <= 0 || c.refine.eps_vert_m <= 0) return "eps thresholds must be > 0";
-  if (c.refine.cutoff_m <= 0 || c.refine.min_sigma_m < 0 || c.refine.max_sigma_m < c.refine.min_sigma_m)
-    return "cutoff/sigma inconsistent";
-  if (c.refine.max_draws < 1 || c.refine.max_draws > 64) return "max_draws out of [1, 64]";
-  if (c.max_per_vantage < 1) return "max_per_vantage must be >= 1";
-  if (c.v_des_mps <= 0 || c.v_des_mps > 1.0) return "v_des_mps out of (0, 1]";
-  if (c.takeoff_timeout_s <= 0 || c.detection_timeout_s <= 0 || c.refinement_timeout_s <= 0 || c.abort_timeout_s <= 0)
-    return "every phase timeout must be > 0";
-  if (c.pose_loss_timeout_s <= 0 || c.vision_loss_timeout_s <= 0) return "loss timeouts must be > 0";
-  return nullptr;
-}
-}  // namespace
-
+// Only what the schema cannot check. Every common key's range (takeoff altitude, refinement
+// thresholds and sigmas, draws, vantage count, descent rate, phase and loss timeouts) is its
+// row in autonomy_params.hpp, and the schema's rules (autonomy_table.cpp) hold the search
+// arrays to one length of 1..kMaxSearchPoints and min_sigma_m <= max_sigma_m; a table has
+// passed them before it gets here. What remains:
+// - search_count: derived from the arrays, not a key; the search loop indexes search_m with it
+//   and steps modulo it, so a configuration built without a table must not reach that with 0.
+// - each mission's own consistency (LandingMission::invalid, which also compares
+//   drop_speed_mps with the common v_des_mps; IngressMission::invalid).
 bool MissionCore::config_valid(const AutonomyConfig& c, const char** why) {
-  const char* w = common_invalid(c.common);
+  const char* w = nullptr;
+  if (c.common.search_count < 1 || c.common.search_count > kMaxSearchPoints) w = "search pattern needs 1..16 points";
   if (w == nullptr) w = LandingMission::invalid(c.landing, c.common);
   if (w == nullptr) w = IngressMission::invalid(c.ingress);
   if (why) *why = w;

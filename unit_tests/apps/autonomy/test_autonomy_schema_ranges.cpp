@@ -1,0 +1,50 @@
+// MissionCore::config_valid leaves the common part's ranges to the schema: each value it no
+// longer checks is refused by the table itself (row range or rule) before a table reaches the
+// mission core, and the shipped table passes.
+#include <CppUTest/TestHarness.h>
+
+#include <string>
+
+#include "autonomy_table.hpp"
+#include "fsw/table.hpp"
+#include "app_bus_rig.hpp"
+
+namespace {
+std::string shipped_table() { return test_support::read_text("tables/autonomy.toml"); }
+// The shipped table with one "key = value" line replaced (appended when the table leaves the
+// key at its default).
+std::string with(const std::string& key, const std::string& value) {
+  std::string t = shipped_table();
+  const std::size_t at = t.find("\n" + key + " ");
+  if (at == std::string::npos) return t + key + " = " + value + "\n";
+  const std::size_t eol = t.find('\n', at + 1);
+  t.replace(at + 1, eol - at - 1, key + " = " + value);
+  return t;
+}
+fsw::TableStatus load(const std::string& text) {
+  fsw::Table t(autonomy::kAutonomyTableSchema);
+  return t.load_string(text.c_str(), "autonomy.toml(test)");
+}
+}  // namespace
+
+TEST_GROUP(AutonomySchemaRanges) {};
+
+TEST(AutonomySchemaRanges, TheShippedTablePasses) { CHECK(load(shipped_table()) == fsw::TableStatus::kOk); }
+
+TEST(AutonomySchemaRanges, EachCommonRangeConfigValidNoLongerChecksIsTheSchemas) {
+  const char* const kBad[][2] = {
+      {"takeoff_alt_m", "0.2"},      {"takeoff_alt_m", "10.5"},      {"n_min", "1"},
+      {"eps_horz_m", "0.0"},         {"eps_vert_m", "0.0"},          {"cutoff_m", "0.0"},
+      {"min_sigma_m", "-0.1"},       {"max_draws", "0"},             {"max_draws", "65"},
+      {"max_per_vantage", "0"},      {"v_des_mps", "0.0"},           {"v_des_mps", "1.1"},
+      {"takeoff_timeout_s", "0.0"},  {"detection_timeout_s", "0.0"}, {"refinement_timeout_s", "0.0"},
+      {"abort_timeout_s", "0.0"},    {"pose_loss_timeout_s", "0.0"}, {"vision_loss_timeout_s", "0.0"},
+      {"max_sigma_m", "0.01"},  // below min_sigma_m: rule sigma_order
+      {"search_y_m", "[0.0]"},  // a different length from search_x_m: rule search_lengths
+      {"search_x_m", "[]"},     // no search point
+  };
+  for (const auto& kv : kBad) {
+    const std::string what = std::string(kv[0]) + " = " + kv[1];
+    CHECK_TEXT(load(with(kv[0], kv[1])) != fsw::TableStatus::kOk, (what + " was accepted").c_str());
+  }
+}
