@@ -148,14 +148,7 @@ void EventService::reset_filters() {
 }
 
 void EventService::describe(MessageDictionary& dict) {
-  static const FieldDesc kFields[] = {
-      FSW_FIELD(EventPacket, app, kChar, "", "app that raised the event"),
-      FSW_FIELD(EventPacket, event_id, kU16, "", "event id (per app)"),
-      FSW_FIELD(EventPacket, type, kU8, "", "severity: 1 DEBUG, 2 INFO, 3 ERROR, 4 CRITICAL"),
-      FSW_FIELD(EventPacket, text, kChar, "", "message text, NUL-terminated, at most 122 characters"),
-  };
-  (void)add_message(dict, "EVS.EVENT", kEventMid, MsgKind::kTelemetry, 0, sizeof(EventPacket),
-                    "Event message (every app, rate-limited per app and event id)", kFields);
+  (void)add_tlm<EventPacket>(dict, "EVS.EVENT", kEventMid, "Event message (every app, rate-limited per app and event id)");
 }
 
 void EventCapture::on_event(const EventRecord& ev) {

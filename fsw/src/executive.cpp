@@ -33,77 +33,18 @@ AppFactory AppRegistry::find(const char* name) const {
 namespace {
 
 void describe_table_service(MessageDictionary& dict) {
-  static const FieldDesc kLoad[] = {
-      FSW_FIELD(ExecTableFileCmd, table, kChar, "", "table name or owning app name"),
-      FSW_FIELD(ExecTableFileCmd, file, kChar, "", "NAME.toml (tables dir) or staging/NAME.toml"),
-  };
-  static const FieldDesc kAct[] = {FSW_FIELD(ExecTableCmd, table, kChar, "", "table name or owning app name")};
-  static const FieldDesc kDump[] = {
-      FSW_FIELD(ExecTableFileCmd, table, kChar, "", "table name or owning app name"),
-      FSW_FIELD(ExecTableFileCmd, file, kChar, "", "NAME.toml in the dump dir; empty = <table>.toml"),
-  };
-  static const FieldDesc kHk[] = {
-      FSW_FIELD(TablesHkPacket, count, kU16, "", "tables registered"),
-      FSW_FIELD(TablesHkPacket, shown, kU16, "", "entries filled (at most 24)"),
-      FSW_FIELD(TablesHkPacket, names, kChar, "", "table names, comma-separated, in entry order"),
-      FSW_FIELD(TablesHkPacket, active_crc, kU32, "", "CRC-32 of each active table"),
-      FSW_FIELD(TablesHkPacket, loads, kU32, "", "validated loads per table"),
-      FSW_FIELD(TablesHkPacket, rejects, kU32, "", "loads rejected by validation per table"),
-      FSW_FIELD(TablesHkPacket, activations, kU32, "", "activations by the owning app per table"),
-      FSW_FIELD(TablesHkPacket, last_result, kU8, "", "TableStatus of the last load (0 ok, 9 rule; docs/tables.md)"),
-      FSW_FIELD(TablesHkPacket, staged, kU8, "", "1: ground load validated, waiting for TABLE_ACTIVATE"),
-      FSW_FIELD(TablesHkPacket, pending, kU8, "", "1: activation requested, waiting for the app's cycle"),
-      FSW_FIELD(TablesHkPacket, has_active, kU8, "", "1: the table has an active image"),
-  };
-  (void)add_message(dict, "TABLES.HK", kTablesHkMid, MsgKind::kTelemetry, 0, sizeof(TablesHkPacket),
-                    "Status of every registered table (executive table service), each exec cycle", kHk);
-  (void)add_message(dict, "EXEC.TABLE_LOAD", kExecCmdMid, MsgKind::kCommand, kExecFcTableLoad,
-                    sizeof(ExecTableFileCmd),
-                    "Parse + validate a table file into the table's inactive buffer and hold it for TABLE_ACTIVATE",
-                    kLoad);
-  (void)add_message(dict, "EXEC.TABLE_ACTIVATE", kExecCmdMid, MsgKind::kCommand, kExecFcTableActivate,
-                    sizeof(ExecTableCmd), "Release the loaded table: the owning app swaps it in at its next cycle",
-                    kAct);
-  (void)add_message(dict, "EXEC.TABLE_DUMP", kExecCmdMid, MsgKind::kCommand, kExecFcTableDump,
-                    sizeof(ExecTableFileCmd),
-                    "Write the active table as TOML into the dump directory; the event reports its CRC", kDump);
+  (void)add_tlm<TablesHkPacket>(dict, "TABLES.HK", kTablesHkMid, "Status of every registered table (executive table service), each exec cycle");
+  (void)add_cmd<ExecTableFileCmd>(dict, "EXEC.TABLE_LOAD", kExecCmdMid, kExecFcTableLoad, "Parse + validate a table file into the table's inactive buffer and hold it for TABLE_ACTIVATE");
+  (void)add_cmd<ExecTableCmd>(dict, "EXEC.TABLE_ACTIVATE", kExecCmdMid, kExecFcTableActivate, "Release the loaded table: the owning app swaps it in at its next cycle");
+  (void)add_cmd<ExecTableFileCmd>(dict, "EXEC.TABLE_DUMP", kExecCmdMid, kExecFcTableDump, "Write the active table as TOML into the dump directory; the event reports its CRC");
 }
 
 // String arguments must be NUL-terminated inside their field.
 bool terminated(const char* field, std::size_t cap) { return std::memchr(field, '\0', cap) != nullptr; }
 
 void describe_exec(MessageDictionary& dict) {
-  static const FieldDesc kHk[] = {
-      FSW_FIELD(ExecHkPacket, common.cmd_count, kU16, "", "commands accepted"),
-      FSW_FIELD(ExecHkPacket, common.cmd_error_count, kU16, "", "commands rejected"),
-      FSW_FIELD(ExecHkPacket, common.table_crc, kU32, "", "unused (0)"),
-      FSW_FIELD(ExecHkPacket, uptime_us, kU64, "us", "mission time"),
-      FSW_FIELD(ExecHkPacket, apps_started, kU16, "", "apps whose init succeeded"),
-      FSW_FIELD(ExecHkPacket, apps_failed, kU16, "", "apps that failed to start (not scheduled)"),
-      FSW_FIELD(ExecHkPacket, events_sent, kU32, "", "events emitted"),
-      FSW_FIELD(ExecHkPacket, events_suppressed, kU32, "", "events suppressed by rate limit"),
-  };
-  static const FieldDesc kSb[] = {
-      FSW_FIELD(SbStatsPacket, publish_count, kU32, "", "packets published"),
-      FSW_FIELD(SbStatsPacket, no_route_count, kU32, "", "published with no subscriber"),
-      FSW_FIELD(SbStatsPacket, drop_count, kU32, "", "deliveries dropped (pipe full, limit, no buffer)"),
-      FSW_FIELD(SbStatsPacket, bad_packet_count, kU32, "", "publish calls rejected for bad length"),
-      FSW_FIELD(SbStatsPacket, buffers_in_use, kU32, "", "pool buffers in use"),
-      FSW_FIELD(SbStatsPacket, buffers_high_water, kU32, "", "pool buffers high-water mark"),
-      FSW_FIELD(SbStatsPacket, pipe_count, kU16, "", "pipes created"),
-      FSW_FIELD(SbStatsPacket, mid_count, kU16, "", "valid entries in mid[]"),
-      FSW_FIELD(SbStatsPacket, pipe_depth, kU16, "", "depth per pipe (pipe id order)"),
-      FSW_FIELD(SbStatsPacket, pipe_in_use, kU16, "", "messages queued per pipe"),
-      FSW_FIELD(SbStatsPacket, pipe_high_water, kU16, "", "high-water mark per pipe"),
-      FSW_FIELD(SbStatsPacket, pipe_drops, kU32, "", "drops per pipe"),
-      FSW_FIELD(SbStatsPacket, mid, kU16, "", "message ids with traffic, ascending"),
-      FSW_FIELD(SbStatsPacket, mid_publish_count, kU32, "", "publish count per listed mid"),
-      FSW_FIELD(SbStatsPacket, mid_drop_count, kU32, "", "drop count per listed mid"),
-  };
-  (void)add_message(dict, "EXEC.HK", kExecHkMid, MsgKind::kTelemetry, 0, sizeof(ExecHkPacket),
-                    "Executive housekeeping", kHk);
-  (void)add_message(dict, "SB.STATS", kSbStatsMid, MsgKind::kTelemetry, 0, sizeof(SbStatsPacket),
-                    "Software bus statistics: per pipe depth, high-water mark, drops; per msg id counts", kSb);
+  (void)add_tlm<ExecHkPacket>(dict, "EXEC.HK", kExecHkMid, "Executive housekeeping");
+  (void)add_tlm<SbStatsPacket>(dict, "SB.STATS", kSbStatsMid, "Software bus statistics: per pipe depth, high-water mark, drops; per msg id counts");
   static const char* const kNames[] = {"EXEC.NOOP", "EXEC.RESET_COUNTERS", "EXEC.RESET_SCHED_STATS",
                                        "EXEC.RESET_EVENT_FILTERS"};
   static const char* const kDesc[] = {"No-op: increments the command counter, raises an INFO event",
@@ -111,7 +52,7 @@ void describe_exec(MessageDictionary& dict) {
                                       "Reset scheduler statistics (lateness, slips, max times)",
                                       "Clear event rate-limit filters"};
   for (std::uint8_t fc = 0; fc < 4; ++fc) {
-    (void)add_message(dict, kNames[fc], kExecCmdMid, MsgKind::kCommand, fc, kCmdHeaderSize, kDesc[fc]);
+    (void)add_cmd<CommonCmd>(dict, kNames[fc], kExecCmdMid, fc, kDesc[fc]);
   }
   describe_table_service(dict);
 }

@@ -462,27 +462,7 @@ void Scheduler::reset_stats() {
 }
 
 void Scheduler::describe(MessageDictionary& dict) {
-  static const FieldDesc kFields[] = {
-      FSW_FIELD(SchedHkPacket, minor_cycles, kU32, "", "minor frames run"),
-      FSW_FIELD(SchedHkPacket, major_cycles, kU32, "", "major frames completed"),
-      FSW_FIELD(SchedHkPacket, slips, kU32, "", "minor frames skipped by the catch-up rule"),
-      FSW_FIELD(SchedHkPacket, overruns, kU32, "", "app budget overruns, all apps"),
-      FSW_FIELD(SchedHkPacket, max_latency_us, kU32, "us", "max minor-frame wake-up lateness"),
-      FSW_FIELD(SchedHkPacket, p99_latency_us, kU32, "us", "99th percentile wake-up lateness"),
-      FSW_FIELD(SchedHkPacket, group_count, kU16, "", "rate groups in use"),
-      FSW_FIELD(SchedHkPacket, entry_count, kU16, "", "schedule entries in use"),
-      FSW_FIELD(SchedHkPacket, group_rate_mhz, kU32, "mHz", "rate of each rate group"),
-      FSW_FIELD(SchedHkPacket, group_cycles, kU32, "", "RgCycles: frames in which the group ran"),
-      FSW_FIELD(SchedHkPacket, group_slips, kU32, "", "RgCycleSlips: group frames skipped"),
-      FSW_FIELD(SchedHkPacket, group_max_latency_us, kU32, "us", "max wake-up lateness per group"),
-      FSW_FIELD(SchedHkPacket, group_p99_latency_us, kU32, "us", "p99 wake-up lateness per group"),
-      FSW_FIELD(SchedHkPacket, app_runs, kU32, "", "runs per schedule entry (table order)"),
-      FSW_FIELD(SchedHkPacket, app_overruns, kU32, "", "budget overruns per entry"),
-      FSW_FIELD(SchedHkPacket, app_max_time_us, kU32, "us", "RgMaxTime: max execution time per entry"),
-      FSW_FIELD(SchedHkPacket, app_budget_us, kU32, "us", "time budget per entry"),
-  };
-  (void)add_message(dict, "SCHED.HK", kSchedHkMid, MsgKind::kTelemetry, 0, sizeof(SchedHkPacket),
-                    "Scheduler housekeeping: frames, slips, wake-up lateness, per-app execution times", kFields);
+  (void)add_tlm<SchedHkPacket>(dict, "SCHED.HK", kSchedHkMid, "Scheduler housekeeping: frames, slips, wake-up lateness, per-app execution times");
 }
 
 }  // namespace fsw

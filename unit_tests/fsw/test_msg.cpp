@@ -4,6 +4,7 @@
 #include <cstring>
 #include <string>
 
+#include "field_rows.hpp"
 #include "fsw/msg.hpp"
 
 namespace {

@@ -18,6 +18,7 @@
 
 #include "msg/ci_msgs.hpp"
 #include "ci_validator.hpp"
+#include "field_rows.hpp"
 #include "fsw/executive.hpp"
 #include "gnd_codec.hpp"
 #include "gnd_record.hpp"

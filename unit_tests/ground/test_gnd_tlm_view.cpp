@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "field_rows.hpp"
 #include "gnd_codec.hpp"
 #include "gnd_tlm_view.hpp"
 

@@ -36,14 +36,13 @@ struct EventRecord {
 
 // EVS.EVENT telemetry packet (mid 0x0801).
 constexpr MsgId kEventMid = make_tlm_mid(0x001);
-struct EventPacket {
-  TlmHeader hdr;
-  char app[kAppNameMax];
-  std::uint16_t event_id;
-  std::uint8_t type;
-  std::uint8_t spare;
-  char text[kEventTextMax + 2];  // NUL-terminated, 124 bytes keeps the packet 8-aligned
-};
+#define FSW_EVENT_PACKET(F, A, R, P, M, D) \
+  A(char, app, kAppNameMax, "", "app that raised the event") \
+  F(std::uint16_t, event_id, "", "event id (per app)") \
+  F(std::uint8_t, type, "", "severity: 1 DEBUG, 2 INFO, 3 ERROR, 4 CRITICAL") \
+  P(std::uint8_t, spare, 1) \
+  A(char, text, kEventTextMax + 2, "", "message text, NUL-terminated, at most 122 characters") /* NUL-terminated, 124 bytes keeps the packet 8-aligned */
+FSW_TLM_PACKET(EventPacket, FSW_EVENT_PACKET);
 
 class EventSink {
  public:

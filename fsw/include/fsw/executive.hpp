@@ -75,69 +75,67 @@ constexpr std::uint8_t kExecFcTableDump = 6;      // ExecTableFileCmd: active ta
 constexpr MsgId kTablesHkMid = make_tlm_mid(0x004);
 constexpr std::size_t kExecFileArgMax = 64;
 
-struct ExecTableCmd {
-  CmdHeader hdr;
-  char table[kTableNameMax];  // NUL-terminated
-};
-struct ExecTableFileCmd {
-  CmdHeader hdr;
-  char table[kTableNameMax];
-  char file[kExecFileArgMax];  // load: NAME.toml | staging/NAME.toml; dump: NAME.toml or "" (= <table>.toml)
-};
+#define FSW_EXEC_TABLE_CMD(F, A, R, P, M, D) \
+  A(char, table, kTableNameMax, "", "table name or owning app name") /* NUL-terminated */
+FSW_CMD_PACKET(ExecTableCmd, FSW_EXEC_TABLE_CMD);
+#define FSW_EXEC_TABLE_FILE_CMD(F, A, R, P, M, D) \
+  A(char, table, kTableNameMax, "", "table name or owning app name") \
+  A(char, file, kExecFileArgMax, "", "load: NAME.toml (tables dir) or staging/NAME.toml; dump: NAME.toml in the dump dir, empty = <table>.toml")
+FSW_CMD_PACKET(ExecTableFileCmd, FSW_EXEC_TABLE_FILE_CMD);
 
 // TABLES.HK (0x0804): status of every registered table (index order), each exec cycle. One
 // packet for all tables so the telemetry output's per-id rate limit cannot hide any of them.
 constexpr std::size_t kTablesHkMax = 24;        // tables reported (the registry holds more)
 constexpr std::size_t kTablesHkNamesMax = 400;  // "name0,name1,..." in index order
-struct TablesHkPacket {
-  TlmHeader hdr;
-  std::uint16_t count;   // tables registered
-  std::uint16_t shown;   // entries filled below (min(count, kTablesHkMax))
-  std::uint32_t spare;
-  char names[kTablesHkNamesMax];
-  std::uint32_t active_crc[kTablesHkMax];
-  std::uint32_t loads[kTablesHkMax];       // validated loads (start-up, app and ground)
-  std::uint32_t rejects[kTablesHkMax];
-  std::uint32_t activations[kTablesHkMax];
-  std::uint8_t last_result[kTablesHkMax];  // TableStatus of the last load (0 = ok)
-  std::uint8_t staged[kTablesHkMax];       // 1: loaded by ground, waiting for TABLE_ACTIVATE
-  std::uint8_t pending[kTablesHkMax];      // 1: activation requested, waiting for the app's cycle
-  std::uint8_t has_active[kTablesHkMax];
-};
+#define FSW_TABLES_HK_PACKET(F, A, R, P, M, D) \
+  F(std::uint16_t, count, "", "tables registered") \
+  F(std::uint16_t, shown, "", "entries filled (at most 24)") /* entries filled below (min(count, kTablesHkMax)) */ \
+  P(std::uint32_t, spare, 1) \
+  A(char, names, kTablesHkNamesMax, "", "table names, comma-separated, in entry order") \
+  A(std::uint32_t, active_crc, kTablesHkMax, "", "CRC-32 of each active table") \
+  A(std::uint32_t, loads, kTablesHkMax, "", "validated loads per table") /* validated loads (start-up, app and ground) */ \
+  A(std::uint32_t, rejects, kTablesHkMax, "", "loads rejected by validation per table") \
+  A(std::uint32_t, activations, kTablesHkMax, "", "activations by the owning app per table") \
+  A(std::uint8_t, last_result, kTablesHkMax, "", "TableStatus of the last load (0 ok, 9 rule; docs/tables.md)") \
+  A(std::uint8_t, staged, kTablesHkMax, "", "1: ground load validated, waiting for TABLE_ACTIVATE") \
+  A(std::uint8_t, pending, kTablesHkMax, "", "1: activation requested, waiting for the app's cycle") \
+  A(std::uint8_t, has_active, kTablesHkMax, "", "1: the table has an active image")
+FSW_TLM_PACKET(TablesHkPacket, FSW_TABLES_HK_PACKET);
 static_assert(sizeof(TablesHkPacket) <= kMaxPacketSize, "TABLES.HK must fit a bus packet");
 
-struct ExecHkPacket {
-  TlmHeader hdr;
-  AppHkCommon common;
-  std::uint64_t uptime_us;
-  std::uint16_t apps_started;
-  std::uint16_t apps_failed;
-  std::uint32_t events_sent;
-  std::uint32_t events_suppressed;
-  std::uint32_t spare;
-};
+#define FSW_EXEC_HK_PACKET(F, A, R, P, M, D) \
+  M(AppHkCommon, common) \
+  D(common.cmd_count, "", "commands accepted") \
+  D(common.cmd_error_count, "", "commands rejected") \
+  D(common.table_crc, "", "unused (0)") \
+  F(std::uint64_t, uptime_us, "us", "mission time") \
+  F(std::uint16_t, apps_started, "", "apps whose init succeeded") \
+  F(std::uint16_t, apps_failed, "", "apps that failed to start (not scheduled)") \
+  F(std::uint32_t, events_sent, "", "events emitted") \
+  F(std::uint32_t, events_suppressed, "", "events suppressed by rate limit") \
+  P(std::uint32_t, spare, 1)
+FSW_TLM_PACKET(ExecHkPacket, FSW_EXEC_HK_PACKET);
 
 constexpr std::size_t kSbStatsPipes = 32;
 constexpr std::size_t kSbStatsMids = 48;
-struct SbStatsPacket {
-  TlmHeader hdr;
-  std::uint32_t publish_count;
-  std::uint32_t no_route_count;
-  std::uint32_t drop_count;
-  std::uint32_t bad_packet_count;
-  std::uint32_t buffers_in_use;
-  std::uint32_t buffers_high_water;
-  std::uint16_t pipe_count;
-  std::uint16_t mid_count;
-  std::uint32_t spare;
-  std::uint16_t pipe_depth[kSbStatsPipes];
-  std::uint16_t pipe_in_use[kSbStatsPipes];
-  std::uint16_t pipe_high_water[kSbStatsPipes];
-  std::uint32_t pipe_drops[kSbStatsPipes];
-  std::uint16_t mid[kSbStatsMids];            // ids with traffic, ascending
-  std::uint32_t mid_publish_count[kSbStatsMids];
-  std::uint32_t mid_drop_count[kSbStatsMids];
-};
+#define FSW_SB_STATS_PACKET(F, A, R, P, M, D) \
+  F(std::uint32_t, publish_count, "", "packets published") \
+  F(std::uint32_t, no_route_count, "", "published with no subscriber") \
+  F(std::uint32_t, drop_count, "", "deliveries dropped (pipe full, limit, no buffer)") \
+  F(std::uint32_t, bad_packet_count, "", "publish calls rejected for bad length") \
+  F(std::uint32_t, buffers_in_use, "", "pool buffers in use") \
+  F(std::uint32_t, buffers_high_water, "", "pool buffers high-water mark") \
+  F(std::uint16_t, pipe_count, "", "pipes created") \
+  F(std::uint16_t, mid_count, "", "valid entries in mid[]") \
+  P(std::uint32_t, spare, 1) \
+  A(std::uint16_t, pipe_depth, kSbStatsPipes, "", "depth per pipe (pipe id order)") \
+  A(std::uint16_t, pipe_in_use, kSbStatsPipes, "", "messages queued per pipe") \
+  A(std::uint16_t, pipe_high_water, kSbStatsPipes, "", "high-water mark per pipe") \
+  A(std::uint32_t, pipe_drops, kSbStatsPipes, "", "drops per pipe") \
+  A(std::uint16_t, mid, kSbStatsMids, "", "message ids with traffic, ascending") \
+  A(std::uint32_t, mid_publish_count, kSbStatsMids, "", "publish count per listed mid") \
+  A(std::uint32_t, mid_drop_count, kSbStatsMids, "", "drop count per listed mid")
+FSW_TLM_PACKET(SbStatsPacket, FSW_SB_STATS_PACKET);
 
 enum ExecEventId : std::uint16_t {
   kEvtExecAppStarted = 40,

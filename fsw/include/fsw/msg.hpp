@@ -296,17 +296,6 @@ bool write_dictionary_markdown(const MessageDictionary& dict, const char* path);
 
 }  // namespace fsw
 
-// Hand-written field rows for framework packets not yet declared with FSW_*_PACKET:
-// FSW_FIELD(Packet, member, type, unit, description). Apps declare their packets instead.
-#define FSW_FIELD(PKT, MEMBER, TYPE, UNIT, DESC) \
-  ::fsw::FieldDesc { #MEMBER, ::fsw::FieldType::TYPE, static_cast<std::uint16_t>(offsetof(PKT, MEMBER)), \
-                     static_cast<std::uint16_t>(sizeof(PKT::MEMBER) / ::fsw::field_type_size(::fsw::FieldType::TYPE)), \
-                     UNIT, DESC, false, 0, 0 }
-#define FSW_FIELD_RANGE(PKT, MEMBER, TYPE, UNIT, DESC, MIN, MAX) \
-  ::fsw::FieldDesc { #MEMBER, ::fsw::FieldType::TYPE, static_cast<std::uint16_t>(offsetof(PKT, MEMBER)), \
-                     static_cast<std::uint16_t>(sizeof(PKT::MEMBER) / ::fsw::field_type_size(::fsw::FieldType::TYPE)), \
-                     UNIT, DESC, true, MIN, MAX }
-
 // ---- One declaration per packet ----
 //
 // A packet is one X-macro list in msg/<app>_msgs.hpp; each row is one member of the struct and

@@ -108,27 +108,26 @@ struct GroupStats {
 
 // SCHED.HK (mid 0x0802)
 constexpr MsgId kSchedHkMid = make_tlm_mid(0x002);
-struct SchedHkPacket {
-  TlmHeader hdr;
-  std::uint32_t minor_cycles;
-  std::uint32_t major_cycles;
-  std::uint32_t slips;
-  std::uint32_t overruns;
-  std::uint32_t max_latency_us;
-  std::uint32_t p99_latency_us;
-  std::uint16_t group_count;
-  std::uint16_t entry_count;
-  std::uint32_t spare;
-  std::uint32_t group_rate_mhz[kSchedMaxGroups];
-  std::uint32_t group_cycles[kSchedMaxGroups];
-  std::uint32_t group_slips[kSchedMaxGroups];       // RgCycleSlips
-  std::uint32_t group_max_latency_us[kSchedMaxGroups];
-  std::uint32_t group_p99_latency_us[kSchedMaxGroups];
-  std::uint32_t app_runs[kSchedMaxEntries];
-  std::uint32_t app_overruns[kSchedMaxEntries];
-  std::uint32_t app_max_time_us[kSchedMaxEntries];  // RgMaxTime
-  std::uint32_t app_budget_us[kSchedMaxEntries];
-};
+#define FSW_SCHED_HK_PACKET(F, A, R, P, M, D) \
+  F(std::uint32_t, minor_cycles, "", "minor frames run") \
+  F(std::uint32_t, major_cycles, "", "major frames completed") \
+  F(std::uint32_t, slips, "", "minor frames skipped by the catch-up rule") \
+  F(std::uint32_t, overruns, "", "app budget overruns, all apps") \
+  F(std::uint32_t, max_latency_us, "us", "max minor-frame wake-up lateness") \
+  F(std::uint32_t, p99_latency_us, "us", "99th percentile wake-up lateness") \
+  F(std::uint16_t, group_count, "", "rate groups in use") \
+  F(std::uint16_t, entry_count, "", "schedule entries in use") \
+  P(std::uint32_t, spare, 1) \
+  A(std::uint32_t, group_rate_mhz, kSchedMaxGroups, "mHz", "rate of each rate group") \
+  A(std::uint32_t, group_cycles, kSchedMaxGroups, "", "RgCycles: frames in which the group ran") \
+  A(std::uint32_t, group_slips, kSchedMaxGroups, "", "RgCycleSlips: group frames skipped") \
+  A(std::uint32_t, group_max_latency_us, kSchedMaxGroups, "us", "max wake-up lateness per group") \
+  A(std::uint32_t, group_p99_latency_us, kSchedMaxGroups, "us", "p99 wake-up lateness per group") \
+  A(std::uint32_t, app_runs, kSchedMaxEntries, "", "runs per schedule entry (table order)") \
+  A(std::uint32_t, app_overruns, kSchedMaxEntries, "", "budget overruns per entry") \
+  A(std::uint32_t, app_max_time_us, kSchedMaxEntries, "us", "RgMaxTime: max execution time per entry") \
+  A(std::uint32_t, app_budget_us, kSchedMaxEntries, "us", "time budget per entry")
+FSW_TLM_PACKET(SchedHkPacket, FSW_SCHED_HK_PACKET);
 
 struct SchedulerOptions {
   bool lockstep_check_budgets = false;

@@ -69,46 +69,10 @@ void DriverHealthMonitor::rebase() {
 }
 
 void register_drivers_messages(fsw::MessageDictionary& dict) {
-  using fsw::FieldDesc;
-  using fsw::MsgKind;
-  static const FieldDesc kHk[] = {
-      FSW_FIELD(DriversHkPacket, common.cmd_count, kU16, "", "commands accepted"),
-      FSW_FIELD(DriversHkPacket, common.cmd_error_count, kU16, "", "commands rejected"),
-      FSW_FIELD(DriversHkPacket, present, kU8, "", "bit 0 CAN, bit 1 pose link, bit 2 motor switch"),
-      FSW_FIELD(DriversHkPacket, can_state, kU8, "", "0 ok, 1 silent, 2 error-passive, 3 bus-off, 4 channel down"),
-      FSW_FIELD(DriversHkPacket, motor_armed, kU8, "", "1 while armed"),
-      FSW_FIELD(DriversHkPacket, motor_last_refusal, kU8, "",
-                "last arm refusal: 0 none, 1 kill line not open, 2 arm switch off, 3 switch unreadable, "
-                "4 kill write failed, 5 ESC arm failed"),
-      FSW_FIELD(DriversHkPacket, can_rx_frames, kU32, "", "CAN frames received"),
-      FSW_FIELD(DriversHkPacket, can_tx_frames, kU32, "", "CAN frames sent"),
-      FSW_FIELD(DriversHkPacket, can_tx_errors, kU32, "", "CAN send failures"),
-      FSW_FIELD(DriversHkPacket, can_rx_bad_frames, kU32, "", "malformed CAN frames"),
-      FSW_FIELD(DriversHkPacket, can_error_frames, kU32, "", "CAN error frames"),
-      FSW_FIELD(DriversHkPacket, can_bus_off_events, kU32, "", "bus-off episodes"),
-      FSW_FIELD(DriversHkPacket, can_error_passive_events, kU32, "", "error-passive episodes"),
-      FSW_FIELD(DriversHkPacket, can_silent_events, kU32, "", "silent-bus episodes (no IMU)"),
-      FSW_FIELD(DriversHkPacket, can_imu_seq_gaps, kU32, "", "IMU frames lost on the bus"),
-      FSW_FIELD(DriversHkPacket, can_imu_overflow_drops, kU32, "", "IMU samples dropped (drain too late)"),
-      FSW_FIELD(DriversHkPacket, pose_accepted, kU32, "", "pose packets accepted"),
-      FSW_FIELD(DriversHkPacket, pose_lost, kU32, "", "pose frames lost (frame-number gaps)"),
-      FSW_FIELD(DriversHkPacket, pose_reordered, kU32, "", "pose frames out of order, discarded"),
-      FSW_FIELD(DriversHkPacket, pose_duplicates, kU32, "", "duplicate pose frames"),
-      FSW_FIELD(DriversHkPacket, pose_stale_events, kU32, "", "stale-pose episodes"),
-      FSW_FIELD(DriversHkPacket, pose_rejected, kU32, "", "pose packets rejected (size, magic, CRC, value)"),
-      FSW_FIELD(DriversHkPacket, motor_arm_accepted, kU32, "", "arms accepted"),
-      FSW_FIELD(DriversHkPacket, motor_arm_refused, kU32, "", "arms refused"),
-      FSW_FIELD(DriversHkPacket, motor_cuts, kU32, "", "motor cuts"),
-      FSW_FIELD(DriversHkPacket, motor_cut_failures, kU32, "", "cuts whose GPIO or CAN path failed"),
-  };
   // Refused descriptions are counted by the dictionary; the executive then does not start us.
-  fsw::add_message(dict, "DRIVERS.HK", kDriversHkMid, MsgKind::kTelemetry, 0, sizeof(DriversHkPacket),
-                   "Real-driver health: CAN bus state, pose link counters, motor switch (bench and flight only)",
-                   kHk);
-  fsw::add_message(dict, "DRIVERS.NOOP", kDriversCmdMid, MsgKind::kCommand, fsw::kFcNoop, sizeof(fsw::CmdHeader),
-                   "No-op: counts and raises an INFO event");
-  fsw::add_message(dict, "DRIVERS.RESET_COUNTERS", kDriversCmdMid, MsgKind::kCommand, fsw::kFcResetCounters,
-                   sizeof(fsw::CmdHeader), "Reset command counters and the drivers' counters");
+  fsw::add_tlm<DriversHkPacket>(dict, "DRIVERS.HK", kDriversHkMid,
+                                "Real-driver health: CAN bus state, pose link counters, motor switch (bench and flight only)");
+  fsw::add_common_commands(dict, "drivers", kDriversCmdMid, "Reset command counters and the drivers' counters");
 }
 
 void DriversApp::register_messages(fsw::MessageDictionary& dict) const { register_drivers_messages(dict); }

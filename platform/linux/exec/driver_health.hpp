@@ -25,35 +25,36 @@ constexpr std::uint16_t kDriversApid = 0x0B0;
 constexpr fsw::MsgId kDriversCmdMid = fsw::make_cmd_mid(kDriversApid);  // 0x18B0
 constexpr fsw::MsgId kDriversHkMid = fsw::make_tlm_mid(kDriversApid);   // 0x08B0
 
-struct DriversHkPacket {
-  fsw::TlmHeader hdr;
-  fsw::AppHkCommon common;
-  std::uint8_t present;          // bit 0 CAN bus, bit 1 pose link, bit 2 motor switch
-  std::uint8_t can_state;        // plat::CanBusState
-  std::uint8_t motor_armed;
-  std::uint8_t motor_last_refusal;  // plat::ArmRefusal
-  std::uint8_t spare[4];
-  std::uint32_t can_rx_frames;
-  std::uint32_t can_tx_frames;
-  std::uint32_t can_tx_errors;
-  std::uint32_t can_rx_bad_frames;
-  std::uint32_t can_error_frames;
-  std::uint32_t can_bus_off_events;
-  std::uint32_t can_error_passive_events;
-  std::uint32_t can_silent_events;
-  std::uint32_t can_imu_seq_gaps;
-  std::uint32_t can_imu_overflow_drops;
-  std::uint32_t pose_accepted;
-  std::uint32_t pose_lost;
-  std::uint32_t pose_reordered;
-  std::uint32_t pose_duplicates;
-  std::uint32_t pose_stale_events;
-  std::uint32_t pose_rejected;   // size + magic/version + CRC + value
-  std::uint32_t motor_arm_accepted;
-  std::uint32_t motor_arm_refused;
-  std::uint32_t motor_cuts;
-  std::uint32_t motor_cut_failures;  // GPIO or CAN path of a cut failed
-};
+#define DRIVERS_HK_PACKET(F, A, R, P, M, D) \
+  M(fsw::AppHkCommon, common) /* no table: table_crc stays 0 and is not described */ \
+  D(common.cmd_count, "", "commands accepted") \
+  D(common.cmd_error_count, "", "commands rejected") \
+  F(std::uint8_t, present, "", "bit 0 CAN, bit 1 pose link, bit 2 motor switch") \
+  F(std::uint8_t, can_state, "", "0 ok, 1 silent, 2 error-passive, 3 bus-off, 4 channel down") /* plat::CanBusState */ \
+  F(std::uint8_t, motor_armed, "", "1 while armed") \
+  F(std::uint8_t, motor_last_refusal, "", "last arm refusal: 0 none, 1 kill line not open, 2 arm switch off, 3 switch unreadable, 4 kill write failed, 5 ESC arm failed") /* plat::ArmRefusal */ \
+  P(std::uint8_t, spare, 4) \
+  F(std::uint32_t, can_rx_frames, "", "CAN frames received") \
+  F(std::uint32_t, can_tx_frames, "", "CAN frames sent") \
+  F(std::uint32_t, can_tx_errors, "", "CAN send failures") \
+  F(std::uint32_t, can_rx_bad_frames, "", "malformed CAN frames") \
+  F(std::uint32_t, can_error_frames, "", "CAN error frames") \
+  F(std::uint32_t, can_bus_off_events, "", "bus-off episodes") \
+  F(std::uint32_t, can_error_passive_events, "", "error-passive episodes") \
+  F(std::uint32_t, can_silent_events, "", "silent-bus episodes (no IMU)") \
+  F(std::uint32_t, can_imu_seq_gaps, "", "IMU frames lost on the bus") \
+  F(std::uint32_t, can_imu_overflow_drops, "", "IMU samples dropped (drain too late)") \
+  F(std::uint32_t, pose_accepted, "", "pose packets accepted") \
+  F(std::uint32_t, pose_lost, "", "pose frames lost (frame-number gaps)") \
+  F(std::uint32_t, pose_reordered, "", "pose frames out of order, discarded") \
+  F(std::uint32_t, pose_duplicates, "", "duplicate pose frames") \
+  F(std::uint32_t, pose_stale_events, "", "stale-pose episodes") \
+  F(std::uint32_t, pose_rejected, "", "pose packets rejected (size, magic, CRC, value)") \
+  F(std::uint32_t, motor_arm_accepted, "", "arms accepted") \
+  F(std::uint32_t, motor_arm_refused, "", "arms refused") \
+  F(std::uint32_t, motor_cuts, "", "motor cuts") \
+  F(std::uint32_t, motor_cut_failures, "", "cuts whose GPIO or CAN path failed")
+FSW_TLM_PACKET(DriversHkPacket, DRIVERS_HK_PACKET);
 
 enum DriversEventId : std::uint16_t {
   kEvtDriversInit = 10,

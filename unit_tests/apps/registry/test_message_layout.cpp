@@ -1,5 +1,5 @@
 // Every message the flight executable registers is described by its packet declaration
-// (msg/<app>_msgs.hpp, FSW_*_PACKET), and the dictionary rows match the struct's members: the
+// (msg/<app>_msgs.hpp and the framework's headers, FSW_*_PACKET), and the dictionary rows match the struct's members: the
 // offsets, sizes and types docs/icd.md and the ground tool read are the compiler's.
 #include <CppUTest/TestHarness.h>
 
@@ -12,16 +12,6 @@
 #include "msg/heartbeat_msgs.hpp"
 
 namespace {
-
-// Framework packets still written as FSW_FIELD rows (not an app's): EVS, SCHED, EXEC, SB,
-// TABLES, DRIVERS.
-bool framework_message(const char* name) {
-  static const char* const kPrefixes[] = {"EVS.", "SCHED.", "EXEC.", "SB.", "TABLES.", "DRIVERS."};
-  for (const char* p : kPrefixes) {
-    if (std::strncmp(name, p, std::strlen(p)) == 0) return true;
-  }
-  return false;
-}
 
 struct Described {
   std::unique_ptr<fsw::MessageDictionary> dict = std::make_unique<fsw::MessageDictionary>();
@@ -37,14 +27,13 @@ struct Described {
 
 TEST_GROUP(MessageLayout){};
 
-TEST(MessageLayout, EveryAppMessageComesFromItsDeclarationAndMatchesItsStruct) {
+TEST(MessageLayout, EveryMessageComesFromItsDeclarationAndMatchesItsStruct) {
   Described d;
   CHECK_EQUAL(0u, d.dict->rejected_count());
-  std::size_t app_messages = 0;
+  std::size_t messages = 0;
   for (std::size_t i = 0; i < d.dict->size(); ++i) {
     const fsw::MessageDesc& m = d.dict->at(i);
-    if (framework_message(m.name)) continue;
-    ++app_messages;
+    ++messages;
     const std::string who = m.name;
     CHECK_TEXT(m.members != nullptr, (who + ": registered without its packet declaration").c_str());
     const char* why = fsw::layout_error(m.fields, m.field_count, m.members, m.member_count, m.size);
@@ -53,8 +42,9 @@ TEST(MessageLayout, EveryAppMessageComesFromItsDeclarationAndMatchesItsStruct) {
     const std::size_t hdr = m.kind == fsw::MsgKind::kCommand ? fsw::kCmdHeaderSize : fsw::kTlmHeaderSize;
     CHECK_EQUAL(hdr, m.members[0].size);
   }
-  // The ten apps register 51 messages: a registry that lost an app would pass the loop above vacuously.
-  CHECK_EQUAL(51u, app_messages);
+  // The framework's 12, platform/linux's drivers' 3 and the ten apps' 51: a registry that lost
+  // an app would pass the loop above vacuously.
+  CHECK_EQUAL(66u, messages);
 }
 
 TEST(MessageLayout, HeartbeatRowsAreTheStructsOffsetsAndSizes) {
@@ -110,14 +100,14 @@ TEST(MessageLayout, ADriftedRowIsCaughtAndRefused) {
   CHECK(fsw::DictStatus::kOk == dict->add(m));
 }
 
-// NOOP and RESET_COUNTERS come from the base for every app that takes commands: one row each
-// per command id, named after the app, 8 bytes, with their declaration.
+// NOOP and RESET_COUNTERS for every command id (from the base for the apps): one row each,
+// named after the app, 8 bytes, with their declaration.
 TEST(MessageLayout, EveryAppCommandIdHasTheCommonCommands) {
   Described d;
   std::size_t command_ids = 0;
   for (std::size_t i = 0; i < d.dict->size(); ++i) {
     const fsw::MessageDesc& m = d.dict->at(i);
-    if (m.kind != fsw::MsgKind::kCommand || framework_message(m.name) || m.function_code != fsw::kFcNoop) continue;
+    if (m.kind != fsw::MsgKind::kCommand || m.function_code != fsw::kFcNoop) continue;
     ++command_ids;
     const std::string noop = m.name;
     const std::string app = noop.substr(0, noop.find('.'));
@@ -129,5 +119,5 @@ TEST(MessageLayout, EveryAppCommandIdHasTheCommonCommands) {
     STRCMP_EQUAL((app + ".RESET_COUNTERS").c_str(), reset->name);
     CHECK_EQUAL(fsw::kCmdHeaderSize, reset->size);
   }
-  CHECK_EQUAL(10u, command_ids);  // every app of the registry takes commands
+  CHECK_EQUAL(12u, command_ids);  // every app of the registry, the drivers and the executive take commands
 }
