@@ -7,20 +7,11 @@
 
 #include "autonomy_table.hpp"
 #include "fsw/table.hpp"
-#include "app_bus_rig.hpp"
+#include "autonomy_table_text.hpp"
 
 namespace {
-std::string shipped_table() { return test_support::read_text("tables/autonomy.toml"); }
-// The shipped table with one "key = value" line replaced (appended when the table leaves the
-// key at its default).
-std::string with(const std::string& key, const std::string& value) {
-  std::string t = shipped_table();
-  const std::size_t at = t.find("\n" + key + " ");
-  if (at == std::string::npos) return t + key + " = " + value + "\n";
-  const std::size_t eol = t.find('\n', at + 1);
-  t.replace(at + 1, eol - at - 1, key + " = " + value);
-  return t;
-}
+using test_support::shipped_autonomy_table;
+std::string with(const std::string& key, const std::string& value) { return test_support::autonomy_table_with(key, value); }
 fsw::TableStatus load(const std::string& text) {
   fsw::Table t(autonomy::kAutonomyTableSchema);
   return t.load_string(text.c_str(), "autonomy.toml(test)");
@@ -29,7 +20,7 @@ fsw::TableStatus load(const std::string& text) {
 
 TEST_GROUP(AutonomySchemaRanges) {};
 
-TEST(AutonomySchemaRanges, TheShippedTablePasses) { CHECK(load(shipped_table()) == fsw::TableStatus::kOk); }
+TEST(AutonomySchemaRanges, TheShippedTablePasses) { CHECK(load(shipped_autonomy_table()) == fsw::TableStatus::kOk); }
 
 TEST(AutonomySchemaRanges, EachCommonRangeConfigValidNoLongerChecksIsTheSchemas) {
   const char* const kBad[][2] = {

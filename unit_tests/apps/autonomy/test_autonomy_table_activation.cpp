@@ -13,21 +13,13 @@
 #include <string>
 
 #include "autonomy_shell_rig.hpp"
+#include "autonomy_table_text.hpp"
 
 using namespace autonomy;
 
 namespace {
-std::string shipped_table() { return test_support::read_text("tables/autonomy.toml"); }
-// The shipped table with one "key = value" line replaced (appended when the table leaves the
-// key at its default).
-std::string with(const std::string& key, const std::string& value) {
-  std::string t = shipped_table();
-  const std::size_t at = t.find("\n" + key + " ");
-  if (at == std::string::npos) return t + key + " = " + value + "\n";
-  const std::size_t eol = t.find('\n', at + 1);
-  t.replace(at + 1, eol - at - 1, key + " = " + value);
-  return t;
-}
+using test_support::shipped_autonomy_table;
+std::string with(const std::string& key, const std::string& value) { return test_support::autonomy_table_with(key, value); }
 }  // namespace
 
 TEST_GROUP_BASE(AutonomyGroundTable, test_support::AutonomyShellRig) {
@@ -123,7 +115,7 @@ TEST_GROUP(AutonomyTableRead) {
 };
 
 TEST(AutonomyTableRead, ShippedTableFillsEveryPart) {
-  const AutonomyParams p = read(shipped_table());
+  const AutonomyParams p = read(shipped_autonomy_table());
   CHECK(p.sm.common.mission == MissionKind::kLanding);
   CHECK_EQUAL(5u, p.sm.common.search_count);
   DOUBLES_EQUAL(2.5, p.sm.common.search_m[2][0], 1e-12);
@@ -141,7 +133,7 @@ TEST(AutonomyTableRead, ShippedTableFillsEveryPart) {
 }
 
 TEST(AutonomyTableRead, IngressMissionIsTyped) {
-  std::string t = shipped_table();
+  std::string t = shipped_autonomy_table();
   t.replace(t.find("mission = \"landing\""), std::strlen("mission = \"landing\""), "mission = \"ingress\"");
   CHECK(read(t).sm.common.mission == MissionKind::kIngress);
 }
@@ -150,7 +142,7 @@ TEST(AutonomyTableRead, CrossRulesStillRefuse) {
   read(with("search_z_m", "[1.5, 1.5]"), fsw::TableStatus::kRuleFailed);
   read(with("threshold_height_m", "1.5"), fsw::TableStatus::kRuleFailed);
   read(with("max_sigma_m", "0.1"), fsw::TableStatus::kRuleFailed);
-  std::string t = shipped_table();
+  std::string t = shipped_autonomy_table();
   t.replace(t.find("mission = \"landing\""), std::strlen("mission = \"landing\""), "mission = \"takeoff\"");
   read(t, fsw::TableStatus::kRuleFailed);
 }
