@@ -118,6 +118,16 @@ DictStatus MessageDictionary::add(const MessageDesc& d) {
   return st;
 }
 
+const char* MessageDictionary::store_name(const char* text) {
+  if (text == nullptr) return nullptr;
+  const std::size_t n = std::strlen(text) + 1;
+  if (n > kNameStoreBytes - name_store_used_) return nullptr;
+  char* out = name_store_ + name_store_used_;
+  std::memcpy(out, text, n);
+  name_store_used_ += n;
+  return out;
+}
+
 const char* to_string(DictStatus s) {
   switch (s) {
     case DictStatus::kOk: return "ok";
@@ -153,6 +163,12 @@ DictStatus MessageDictionary::add_checked(const MessageDesc& d) {
     const FieldDesc& f = d.fields[i];
     const std::size_t end = f.offset + field_type_size(f.type) * f.count;
     if (f.offset < hdr || end > d.size || f.count == 0) return DictStatus::kBadDesc;
+  }
+  // A declared packet (fsw::add_tlm / add_cmd) also carries its struct's members: the fields
+  // must describe exactly those.
+  if (d.members != nullptr &&
+      layout_error(d.fields, d.field_count, d.members, d.member_count, d.size) != nullptr) {
+    return DictStatus::kBadDesc;
   }
   for (std::size_t i = 0; i < count_; ++i) {
     const MessageDesc& e = entries_[i];
