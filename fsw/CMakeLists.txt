@@ -73,6 +73,7 @@ if(NOT FSW_FLIGHT)
   fsw_add_fuzzer(NAME scenario_fuzzer
     SOURCES fuzz/fuzz_scenario.cpp ${CMAKE_SOURCE_DIR}/platform/sim/scenario.cpp
             ${CMAKE_SOURCE_DIR}/platform/sim/scenario_load.cpp ${CMAKE_SOURCE_DIR}/platform/sim/scenario_schema.cpp
-    LIBS fsw_core PkgConfig::TOMLPP
-    INCLUDES ${CMAKE_SOURCE_DIR}/platform/sim)
+            ${CMAKE_SOURCE_DIR}/platform/sim/faults.cpp
+    LIBS fsw_core PkgConfig::TOMLPP autonomy_logic
+    INCLUDES ${CMAKE_SOURCE_DIR}/platform/sim ${CMAKE_SOURCE_DIR})
 endif()

@@ -21,8 +21,10 @@ using fsw::kFcResetCounters;
 enum class OutputMode : std::uint8_t {
   kOff = 0,       // motors disabled: zero thrust, switch cut
   kPosition = 1,  // PID on the autonomy setpoint
-  kBlind = 2,     // no usable pose: level attitude, reduced thrust
+  kBlind = 2,     // no usable pose or setpoint: blind descent (level, open-loop thrust)
   kIdle = 3,      // motors enabled, control not active (spin-up)
+  kCut = 4,       // blind-descent bound reached: motors cut by control, latched until
+                  // autonomy next turns the motors off (then a take-off may arm again)
 };
 
 // CONTROL.OUTPUT, 100 Hz: what was sent to the inner loop and why.
@@ -63,7 +65,9 @@ enum ControlEventId : std::uint16_t {
   kEvCtlSink = 11,
   kEvCtlMotor = 12,
   kEvCtlBlind = 13,
-  kEvCtlStale = 14,
+  kEvCtlStale = 14,     // control's own pose-age check: the pose state went stale
+  kEvCtlBlindCut = 15,  // blind-descent bound reached: motors cut (what was lost, the bound)
+  kEvCtlBlindEnd = 16,  // usable pose and setpoint again: blind descent ended
 };
 
 }  // namespace control

@@ -23,7 +23,7 @@ struct TouchdownStatusPkt {
   std::uint8_t armed;          // armed by autonomy (final descent, land here, emergency land)
   std::uint8_t fired;          // touchdown detected (latched until disarmed)
   std::uint8_t motor_cut;      // 1 once the motor switch accepted cut()
-  std::uint8_t spare;
+  std::uint8_t imu_silent;     // 1: no IMU sample for imu_silent_cycles cycles (or no IMU), armed or not
   std::uint32_t candidates;    // impulse candidates opened since arming
   std::uint64_t fire_time_us;  // IMU sample time of the detection
   float filtered_fz_mps2;      // median-filtered body-z specific force

@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include "msg/camera_msgs.hpp"
+#include "msg/control_msgs.hpp"
 #include "msg/pose_msgs.hpp"
 #include "msg/touchdown_msgs.hpp"
 
@@ -109,9 +111,11 @@ bool AutonomyApp::on_ground() const {
 
 fsw::Status AutonomyApp::start(fsw::AppContext& ctx) {
   fsw::SoftwareBus& sb = *ctx.sb;
-  if (sb.create_pipe("AUT_IN", 4, in_pipe_) != fsw::SbStatus::kOk ||
+  if (sb.create_pipe("AUT_IN", kInputMids, in_pipe_) != fsw::SbStatus::kOk ||
       sb.subscribe_latest(in_pipe_, pose::kPoseStateMid) != fsw::SbStatus::kOk ||
       sb.subscribe_latest(in_pipe_, touchdown::kTouchdownStatusMid) != fsw::SbStatus::kOk ||
+      sb.subscribe_latest(in_pipe_, control::kControlOutputMid) != fsw::SbStatus::kOk ||
+      sb.subscribe_latest(in_pipe_, camera::kHkMid) != fsw::SbStatus::kOk ||
       sb.create_pipe("AUT_WP", 16, wp_pipe_) != fsw::SbStatus::kOk ||
       sb.subscribe(wp_pipe_, vision_waypoint_mid(), 16) != fsw::SbStatus::kOk) {
     event(kEvAutTable, fsw::EventType::kError, "autonomy: bus setup failed");
@@ -157,7 +161,8 @@ void AutonomyApp::on_reset_counters() {
 
 void AutonomyApp::read_inputs() {
   std::size_t len = 0;
-  for (int k = 0; k < 4 && ctx_->sb->receive(in_pipe_, rx_, sizeof rx_, len) == fsw::SbStatus::kOk; ++k) {
+  for (std::uint32_t k = 0; k < kInputMids && ctx_->sb->receive(in_pipe_, rx_, sizeof rx_, len) == fsw::SbStatus::kOk;
+       ++k) {
     const fsw::MsgId mid = fsw::get_msg_id(rx_);
     if (mid == pose::kPoseStateMid && len == sizeof(pose::VehicleStatePkt)) {
       pose::VehicleStatePkt p;
@@ -169,6 +174,16 @@ void AutonomyApp::read_inputs() {
       touchdown::TouchdownStatusPkt t;
       std::memcpy(&t, rx_, sizeof t);
       in_.touchdown_detected = t.fired != 0;
+      in_.ready.imu_live = t.imu_silent == 0;
+    } else if (mid == control::kControlOutputMid && len == sizeof(control::ControlOutputPkt)) {
+      control::ControlOutputPkt c;
+      std::memcpy(&c, rx_, sizeof c);
+      in_.motors_cut_by_control = c.mode == static_cast<std::uint8_t>(control::OutputMode::kCut);
+      in_.ready.motor_link = ctx_->devices.motor != nullptr && c.sink_status == static_cast<std::uint8_t>(fsw::dev::DevStatus::kOk);
+    } else if (mid == camera::kHkMid && len == sizeof(camera::HkPkt)) {
+      camera::HkPkt h;
+      std::memcpy(&h, rx_, sizeof h);
+      in_.ready.camera = h.camera_present != 0;
     }
   }
 }

@@ -4,6 +4,7 @@
 // the vehicle idle or motors off, refused in flight); MissionCore::config_valid is the check.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 
 #include "msg/autonomy_msgs.hpp"
@@ -51,7 +52,10 @@ class AutonomyApp final : public fsw::ParamApp<AutonomyParams> {
   void update_vision_activity();
 
   MissionCore sm_;
-  fsw::PipeId in_pipe_ = fsw::kInvalidPipe;   // latest pose + touchdown status
+  // Latest pose, touchdown status, control output and camera HK (the last three: the
+  // pre-flight gates' IMU, motor link and camera, and control's blind-descent cut).
+  static constexpr std::uint32_t kInputMids = 4;
+  fsw::PipeId in_pipe_ = fsw::kInvalidPipe;
   fsw::PipeId wp_pipe_ = fsw::kInvalidPipe;   // vision waypoints, queued
   AutonomyInput in_{};
   AutonomyStatusPkt status_{};

@@ -172,8 +172,28 @@ bool MissionCore::final_estimate(double o[3]) const {
   return true;
 }
 
+namespace {
+// Pre-flight gate: what the mission needs that is missing (nullptr: nothing).
+const char* preflight_missing(const AutonomyInput& in) {
+  if (!in.pose_valid) return "no valid pose";
+  if (!in.ready.imu_live) return "IMU silent (touchdown cannot be detected)";
+  if (!in.ready.motor_link) return "no motor link (motor switch or inner-loop command path)";
+  if (!in.ready.camera) return "no camera (the mission cannot see its target)";
+  return nullptr;
+}
+}  // namespace
+
 bool MissionCore::command(Command c, const AutonomyInput& in) {
   const Mode m = out_.mode;
+  // TAKEOFF and START where the mode allows them, refused if the mission lacks what it needs;
+  // nothing is latched, so the same command is taken once the cause has cleared.
+  const bool gated = (c == Command::kTakeoff && (m == Mode::kIdle || m == Mode::kMotorsOff)) ||
+                     (c == Command::kStart && m == Mode::kHold && outcome_ != Outcome::kPassed);
+  const char* missing = gated ? preflight_missing(in) : nullptr;
+  if (missing != nullptr) {
+    emit(kEvCmdRejected, 2, "%s refused: %s", c == Command::kTakeoff ? "takeoff" : "start", missing);
+    return false;
+  }
   switch (c) {
     case Command::kTakeoff:
       if ((m == Mode::kIdle || m == Mode::kMotorsOff) && in.pose_valid) {
@@ -306,6 +326,11 @@ bool MissionCore::check_pose(const AutonomyInput& in) {
 }
 
 const AutonomyOutput& MissionCore::tick(const AutonomyInput& in) {
+  if (in.motors_cut_by_control && airborne() && out_.mode != Mode::kTouchdown) {
+    // Control reached its blind-descent bound and cut: nothing is flying any more.
+    if (outcome_ == Outcome::kNone) outcome_ = Outcome::kEmergency;
+    enter(Mode::kMotorsOff, in, "motors cut by control at its blind-descent bound");
+  }
   const bool pose_ok = check_pose(in);
   if (pose_ok) history_.record(in.now_us, in.position_m);
   if (in.touchdown_detected && out_.touchdown_armed) {

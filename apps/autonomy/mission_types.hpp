@@ -39,12 +39,24 @@ const char* to_string(Outcome o);
 
 enum class Command : std::uint8_t { kTakeoff = 2, kStart = 3, kAbort = 4, kHold = 5, kLandHere = 6 };
 
+// What the mission needs besides the pose, as the shell last heard it: TAKEOFF and START are
+// refused (the rejection event says what is missing) unless all of it is there.
+struct Readiness {
+  bool imu_live = false;     // the touchdown monitor is getting IMU samples (contact detection)
+  bool motor_link = false;   // a motor switch is attached and the inner loop takes commands
+  bool camera = false;       // a camera is attached (vision has frames to look for the target)
+};
+inline Readiness all_ready() { return Readiness{true, true, true}; }
+
 struct AutonomyInput {
   std::uint64_t now_us = 0;
   bool pose_valid = false;
   double position_m[3] = {0, 0, 0};
   double yaw_rad = 0;
   bool touchdown_detected = false;
+  // Control cut the motors at its blind-descent bound (CONTROL.OUTPUT mode cut).
+  bool motors_cut_by_control = false;
+  Readiness ready;
 };
 
 struct VisionWaypoint {

@@ -9,7 +9,7 @@ namespace control {
 
 namespace {
 const fsw::FieldDesc kOutFields[] = {
-    FSW_FIELD(ControlOutputPkt, mode, kU8, "", "0 off, 1 position, 2 blind, 3 idle"),
+    FSW_FIELD(ControlOutputPkt, mode, kU8, "", "0 off, 1 position, 2 blind descent, 3 idle, 4 cut at the blind-descent bound"),
     FSW_FIELD(ControlOutputPkt, tilt_limited, kU8, "", "1 if the tilt limit was hit"),
     FSW_FIELD(ControlOutputPkt, thrust_limited, kU8, "", "1 if a thrust limit was hit"),
     FSW_FIELD(ControlOutputPkt, sink_status, kU8, "", "DevStatus of the attitude sink"),
@@ -76,8 +76,11 @@ void ControlApp::read_inputs(std::uint64_t cycle_us) {
     if (mid == pose::kPoseStateMid && len == sizeof(pose::VehicleStatePkt)) {
       pose::VehicleStatePkt p;
       std::memcpy(&p, rx_, sizeof p);
+      const bool valid = (p.flags & pose::kFlagValid) != 0 && (p.flags & pose::kFlagVelocityValid) != 0;
+      // Fresh: valid and newer than the last one (a pose app repeating an old sample is not).
+      if (valid && (!have_state_ || p.time_us > state_.time_us)) pose_rx_us_ = cycle_us;
       have_state_ = true;
-      state_valid_ = (p.flags & pose::kFlagValid) != 0 && (p.flags & pose::kFlagVelocityValid) != 0;
+      state_valid_ = valid;
       state_.time_us = p.time_us;
       for (int i = 0; i < 3; ++i) {
         state_.position_m[i] = p.position_m[i];
@@ -111,6 +114,7 @@ void ControlApp::drive_motor_switch(bool enable) {
     const fsw::dev::DevStatus st = m->arm();
     if (st == fsw::dev::DevStatus::kOk) {
       ++hk_.motor_arms;
+      blind_.note_takeoff_point(pose_problem(last_cycle_us_) == BlindCause::kNone, state_.position_m[2]);
       event(kEvCtlMotor, fsw::EventType::kInfo, "motors armed");
     } else {
       event(kEvCtlMotor, fsw::EventType::kError, "motor arm failed: %s", fsw::dev::to_string(st));
@@ -126,32 +130,83 @@ void ControlApp::drive_motor_switch(bool enable) {
   }
 }
 
+BlindCause ControlApp::pose_problem(std::uint64_t now_us) const {
+  if (!have_state_ || !state_valid_) return BlindCause::kPoseInvalid;
+  if (now_us > pose_rx_us_ && now_us - pose_rx_us_ > params().pose_timeout_us) return BlindCause::kPoseStale;
+  return BlindCause::kNone;
+}
+
 OutputMode ControlApp::compute(std::uint64_t now_us, fsw::dev::AttitudeCommand& cmd) {
   const bool sp_fresh = have_sp_ && now_us - sp_rx_us_ <= params().setpoint_timeout_us;
   if (have_sp_ && !sp_fresh) ++hk_.stale_inputs;
-  const bool motors = sp_fresh ? (sp_flags_ & autonomy::kStMotorsEnabled) != 0 : (last_mode_ != OutputMode::kOff);
   cmd = fsw::dev::AttitudeCommand{};
   cmd.time_us = now_us;
+  if (cut_latched_) {
+    // Cut at the blind-descent bound: stays cut until autonomy itself turns the motors off.
+    if (!(sp_fresh && (sp_flags_ & autonomy::kStMotorsEnabled) == 0)) return OutputMode::kCut;
+    cut_latched_ = false;
+  }
+  const bool motors = sp_fresh ? (sp_flags_ & autonomy::kStMotorsEnabled) != 0 : (last_mode_ != OutputMode::kOff);
   if (!motors) {
     was_position_ = false;
+    blind_.end();
     return OutputMode::kOff;
   }
-  const bool want_position = sp_fresh && (sp_flags_ & autonomy::kStControlActive) != 0 &&
-                             (sp_flags_ & autonomy::kStBlindDescent) == 0;
-  if (want_position && have_state_ && state_valid_) {
-    if (!was_position_) pid_.reset(state_);
-    const double dt_s = (last_cycle_us_ != 0 && now_us > last_cycle_us_) ? (now_us - last_cycle_us_) * 1e-6 : 0.01;
-    cmd = pid_.step(state_, sp_, dt_s > 0.05 ? 0.05 : dt_s);
-    cmd.time_us = now_us;
-    was_position_ = true;
-    return OutputMode::kPosition;
+  const BlindCause pose_cause = pose_problem(now_us);
+  if (pose_cause == BlindCause::kPoseStale && !pose_stale_reported_) {
+    pose_stale_reported_ = true;
+    event(kEvCtlStale, fsw::EventType::kError, "pose state %.0f ms old (limit %.0f ms): not flown on",
+          static_cast<double>(now_us - pose_rx_us_) * 1e-3, static_cast<double>(params().pose_timeout_us) * 1e-3);
+  } else if (pose_cause == BlindCause::kNone) {
+    pose_stale_reported_ = false;
   }
-  // Flying without a usable pose or without a fresh setpoint: level, slightly below hover,
-  // so the vehicle settles down instead of drifting off at altitude.
-  was_position_ = false;
-  cmd = pid_.blind_descent(now_us, state_.yaw_rad, params().blind_hover_fraction);
+  BlindCause cause = pose_cause;
+  if (!sp_fresh) {
+    cause = BlindCause::kSetpointStale;
+  } else if ((sp_flags_ & autonomy::kStControlActive) == 0 || (sp_flags_ & autonomy::kStBlindDescent) != 0) {
+    cause = BlindCause::kCommanded;
+  }
+  if (cause != BlindCause::kNone) {
+    was_position_ = false;
+    return fly_blind(now_us, cause, cmd);
+  }
+  if (blind_.active()) end_blind(now_us);
+  blind_.note_valid_state(state_.position_m[2], state_.velocity_mps[2]);
+  if (!was_position_) pid_.reset(state_);
+  const double dt_s = (last_cycle_us_ != 0 && now_us > last_cycle_us_) ? (now_us - last_cycle_us_) * 1e-6 : 0.01;
+  cmd = pid_.step(state_, sp_, dt_s > 0.05 ? 0.05 : dt_s);
+  cmd.time_us = now_us;
+  was_position_ = true;
+  return OutputMode::kPosition;
+}
+
+// Level, open-loop thrust (BlindDescent), and the motors cut once its bound is reached: an
+// aircraft with nothing to steer by comes down and stops its rotors within a known time.
+OutputMode ControlApp::fly_blind(std::uint64_t now_us, BlindCause cause, fsw::dev::AttitudeCommand& cmd) {
+  if (!blind_.active()) {
+    blind_.begin(now_us, cause);
+    const BlindDescentConfig& c = blind_.config();
+    event(kEvCtlBlind, fsw::EventType::kError,
+          "blind descent (%s): cut within %.1f s = %.2f m above take-off / %.2f m/s + entry %.1f s + margin %.1f s",
+          to_string(cause), blind_.bound_s(), blind_.height_m(), c.rate_mps, blind_.entry_s(), c.margin_s);
+  }
+  if (blind_.expired(now_us)) {
+    event(kEvCtlBlindCut, fsw::EventType::kCritical, "blind descent bound %.1f s reached (%s): cutting the motors",
+          blind_.bound_s(), to_string(blind_.cause()));
+    blind_.end();
+    cut_latched_ = true;
+    return OutputMode::kCut;
+  }
+  cmd.yaw_rad = static_cast<float>(state_.yaw_rad);
+  cmd.collective_thrust_n = static_cast<float>(blind_.thrust_n(now_us));
   ++hk_.blind_cycles;
   return OutputMode::kBlind;
+}
+
+void ControlApp::end_blind(std::uint64_t now_us) {
+  event(kEvCtlBlindEnd, fsw::EventType::kInfo, "blind descent (%s) ended after %.2f s: pose and setpoint usable",
+        to_string(blind_.cause()), blind_.elapsed_s(now_us));
+  blind_.end();
 }
 
 void ControlApp::publish(std::uint64_t now_us, OutputMode mode, const fsw::dev::AttitudeCommand& cmd,
@@ -180,11 +235,7 @@ void ControlApp::step(std::uint64_t now_us) {
   read_inputs(now_us);
   fsw::dev::AttitudeCommand cmd;
   const OutputMode mode = compute(now_us, cmd);
-  if (mode != last_mode_ && mode == OutputMode::kBlind) {
-    event(kEvCtlBlind, fsw::EventType::kError, "flying blind: level at %.0f%% hover thrust",
-          params().blind_hover_fraction * 100.0);
-  }
-  drive_motor_switch(mode != OutputMode::kOff);
+  drive_motor_switch(mode != OutputMode::kOff && mode != OutputMode::kCut);
   fsw::dev::DevStatus st = fsw::dev::DevStatus::kNotOpen;
   if (ctx_->devices.attitude != nullptr) {
     st = ctx_->devices.attitude->send(cmd);

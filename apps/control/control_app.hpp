@@ -7,6 +7,7 @@
 #include "msg/control_msgs.hpp"
 #include "control_table.hpp"
 #include "fsw/standard_app.hpp"
+#include "blind_descent.hpp"
 #include "position_controller.hpp"
 
 namespace control {
@@ -17,27 +18,41 @@ class ControlApp final : public fsw::ParamApp<ControlParams> {
   void register_messages(fsw::MessageDictionary& dict) const override;
   void register_tables(fsw::TableCatalog& cat) const override { (void)cat.add(&kControlTableSchema); }
   const PositionController& controller() const { return pid_; }
+  const BlindDescent& blind() const { return blind_; }
 
  protected:
   void on_reset_counters() override;
 
  private:
   // New gains bumplessly (PositionController::set_gains rescales the integrator).
-  void apply_params(const ControlParams& p, const ControlParams*) override { pid_.set_gains(p); }
+  void apply_params(const ControlParams& p, const ControlParams*) override {
+    pid_.set_gains(p);
+    blind_.configure(blind_config_from(p));
+  }
   fsw::Status start(fsw::AppContext& ctx) override;
   void step(std::uint64_t now_us) override;
   void publish_hk(std::uint64_t now_us) override;
   void read_inputs(std::uint64_t cycle_us);
   void drive_motor_switch(bool enable);
   OutputMode compute(std::uint64_t now_us, fsw::dev::AttitudeCommand& cmd);
+  // Why there is no usable pose this cycle (kNone: there is one).
+  BlindCause pose_problem(std::uint64_t now_us) const;
+  OutputMode fly_blind(std::uint64_t now_us, BlindCause cause, fsw::dev::AttitudeCommand& cmd);
+  void end_blind(std::uint64_t now_us);
   void publish(std::uint64_t now_us, OutputMode mode, const fsw::dev::AttitudeCommand& cmd,
                fsw::dev::DevStatus sink_st);
 
   PositionController pid_;
+  BlindDescent blind_;
   fsw::PipeId in_pipe_ = fsw::kInvalidPipe;
   // Latest inputs.
   bool have_state_ = false, state_valid_ = false;
   ControlInput state_{};
+  // Control's own pose-age check: the cycle a valid state with a newer time_us last arrived.
+  std::uint64_t pose_rx_us_ = 0;
+  bool pose_stale_reported_ = false;
+  // The blind-descent bound cut the motors: kCut until autonomy turns the motors off.
+  bool cut_latched_ = false;
   bool have_sp_ = false;
   std::uint64_t sp_rx_us_ = 0;
   std::uint32_t sp_flags_ = 0;

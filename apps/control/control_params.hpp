@@ -40,7 +40,17 @@ namespace control {
   F(max_yaw_rate_radps, "rad/s", 0.05, 5, 1.0, fsw::kTunable, "yaw setpoint slew rate")
 
 #define CONTROL_APP_PARAMS(F, I, B, S, A)                                                                \
-  F(blind_hover_fraction, "", 0.5, 1.0, 0.92, fsw::kTunable, "thrust fraction of hover flying blind (pose lost)") \
+  F(blind_hover_fraction, "", 0.5, 0.99, 0.92, fsw::kTunable,                                        \
+    "blind descent entry: hover +- (1 - this) until the last known vertical speed is a descent at blind_descent_rate_mps") \
+  F(blind_hold_fraction, "", 0.5, 0.99, 0.97, fsw::kTunable,                                         \
+    "blind descent after the entry: this fraction of hover (below 1: keeps descending on a hover-thrust error)") \
+  F(blind_descent_rate_mps, "m/s", 0.1, 2, 0.5, fsw::kTunable, "descent rate the blind entry aims for")  \
+  F(blind_margin_s, "s", 0, 30, 2.0, fsw::kTunable,                                                   \
+    "blind descent: motors cut at height / blind_descent_rate_mps + entry time + this")                 \
+  F(blind_default_height_m, "m", 0.5, 20, 3.0, fsw::kTunable,                                         \
+    "height above the take-off point assumed when no valid pose was seen since arming")                 \
+  I(pose_timeout_us, std::uint64_t, "us", 20000, 1000000, 100000, fsw::kTunable,                      \
+    "no fresh valid POSE.STATE for this long: control flies its blind descent")                          \
   I(setpoint_timeout_us, std::uint64_t, "us", 50000, 2000000, 200000, fsw::kTunable,                     \
     "autonomy status older than this: blind response")                                                   \
   I(hk_period_us, std::uint64_t, "us", 100000, 10000000, 1000000, fsw::kTunable, "housekeeping period")

@@ -158,13 +158,4 @@ fsw::dev::AttitudeCommand PositionController::step(const ControlInput& in, const
   return cmd;
 }
 
-fsw::dev::AttitudeCommand PositionController::blind_descent(std::uint64_t time_us, double yaw_rad,
-                                                            double hover_fraction) const {
-  fsw::dev::AttitudeCommand cmd;
-  cmd.time_us = time_us;
-  cmd.yaw_rad = static_cast<float>(yaw_rad);
-  cmd.collective_thrust_n = static_cast<float>(clampd(hover_thrust_n() * hover_fraction, g_.thrust_min_n, g_.thrust_max_n));
-  return cmd;
-}
-
 }  // namespace control

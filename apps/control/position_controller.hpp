@@ -51,8 +51,6 @@ class PositionController {
   void reset(const ControlInput& in);
   // One control step of length dt_s (> 0, bounded by the caller).
   fsw::dev::AttitudeCommand step(const ControlInput& in, const Setpoint& sp, double dt_s);
-  // Level attitude at a fraction of hover thrust: the response to lost pose.
-  fsw::dev::AttitudeCommand blind_descent(std::uint64_t time_us, double yaw_rad, double hover_fraction) const;
   double hover_thrust_n() const { return g_.mass_kg * g_.gravity_mps2; }
 
   const ControlDiag& diag() const { return diag_; }

@@ -12,6 +12,7 @@ const fsw::FieldDesc kStatusFields[] = {
     FSW_FIELD(TouchdownStatusPkt, armed, kU8, "", "monitor armed"),
     FSW_FIELD(TouchdownStatusPkt, fired, kU8, "", "touchdown detected (latched)"),
     FSW_FIELD(TouchdownStatusPkt, motor_cut, kU8, "", "motor switch accepted the cut"),
+    FSW_FIELD(TouchdownStatusPkt, imu_silent, kU8, "", "1: no IMU sample for imu_silent_cycles cycles (autonomy's pre-flight gate)"),
     FSW_FIELD(TouchdownStatusPkt, candidates, kU32, "", "impulse candidates since arming"),
     FSW_FIELD(TouchdownStatusPkt, fire_time_us, kU64, "us", "IMU time of the detection"),
     FSW_FIELD(TouchdownStatusPkt, filtered_fz_mps2, kF32, "m/s^2", "median-filtered body-z specific force"),
@@ -116,6 +117,8 @@ void TouchdownApp::step(std::uint64_t now_us) {
     hk_.imu_dropped = ctx_->devices.imu->dropped_count();
   }
   hk_.imu_samples += static_cast<std::uint32_t>(n);
+  quiet_cycles_ = (n == 0) ? (quiet_cycles_ < params().imu_silent_cycles ? quiet_cycles_ + 1 : quiet_cycles_) : 0;
+  status_.imu_silent = (ctx_->devices.imu == nullptr || quiet_cycles_ >= params().imu_silent_cycles) ? 1 : 0;
   if (det_.status().armed) {
     silent_cycles_ = (n == 0) ? silent_cycles_ + 1 : 0;
     if (silent_cycles_ == params().imu_silent_cycles) {

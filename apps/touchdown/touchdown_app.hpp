@@ -39,7 +39,8 @@ class TouchdownApp final : public fsw::ParamApp<TouchdownParams> {
   fsw::PipeId in_pipe_ = fsw::kInvalidPipe;
   bool arm_request_ = false;
   bool motor_cut_ = false;
-  std::uint32_t silent_cycles_ = 0;
+  std::uint32_t silent_cycles_ = 0;  // armed cycles without a sample (the armed error event)
+  std::uint32_t quiet_cycles_ = 0;   // cycles without a sample, armed or not (saturates)
   fsw::dev::ImuSample batch_[kImuBatch];
   TouchdownStatusPkt status_{};
   TouchdownHkPkt hk_{};

@@ -10,9 +10,11 @@ add_library(sim_world STATIC
   vehicle.cpp
   contact.cpp
   world.cpp
+  faults.cpp
   sim_devices.cpp)
 target_include_directories(sim_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sim_world PUBLIC fsw_core fsw_devices Eigen3::Eigen ${OpenCV_LIBS} PRIVATE PkgConfig::TOMLPP fsw_simd)
+# autonomy_logic: the autonomy phase names a [[faults]] trigger may give (one source).
+target_link_libraries(sim_world PUBLIC fsw_core fsw_devices Eigen3::Eigen ${OpenCV_LIBS} PRIVATE PkgConfig::TOMLPP fsw_simd autonomy_logic)
 target_include_directories(sim_world SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 add_executable(sim_render tools/sim_render.cpp)

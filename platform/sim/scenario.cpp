@@ -3,9 +3,11 @@
 #include "scenario.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
+#include "apps/autonomy/mission_types.hpp"
 #include "scenario_schema.hpp"
 
 namespace sim {
@@ -207,6 +209,30 @@ void check_mission(Check& c, const Scenario& sc) {
 
 }  // namespace
 
+namespace {
+bool is_autonomy_phase(const std::string& name) {
+  for (int m = 0; m < 64; ++m) {
+    const char* n = autonomy::to_string(static_cast<autonomy::Mode>(m));
+    if (std::strcmp(n, "?") == 0) break;
+    if (name == n) return true;
+  }
+  return false;
+}
+
+void check_faults(Check& c, const Scenario& sc) {
+  c.rule(sc.faults.size() <= kMaxFaults, "faults", "at most 8 faults");
+  for (std::size_t i = 0; i < sc.faults.size() && c.err.ok; ++i) {
+    const FaultSpec& f = sc.faults[i];
+    const std::string k = "faults[" + std::to_string(i) + "]";
+    c.ranges(schema::fault_section(), f, k);
+    const bool timed = f.at_s >= 0.0, phased = !f.at_phase.empty();
+    c.rule(timed != phased, k, "give exactly one trigger: at_s >= 0 or at_phase");
+    c.rule(!phased || is_autonomy_phase(f.at_phase), k + ".at_phase",
+           "'" + f.at_phase + "' is not an autonomy phase (idle, takeoff, hold, detection, refinement, ...)");
+  }
+}
+}  // namespace
+
 ScenarioError validate_scenario(const Scenario& sc) {
   Check c;
   c.rule(!sc.name.empty(), "scenario.name", "must not be empty");
@@ -215,6 +241,7 @@ ScenarioError validate_scenario(const Scenario& sc) {
   check_sensors(c, sc);
   check_scene(c, sc.scene);
   check_mission(c, sc);
+  check_faults(c, sc);
   return c.err;
 }
 

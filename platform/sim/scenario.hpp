@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "faults.hpp"
+
 namespace sim {
 
 // A texture is procedural (drawn from the scenario seed plus its own seed) or an image file.
@@ -173,6 +175,7 @@ struct Scenario {
   WindSpec wind;
   SceneSpec scene;
   MissionSpec mission;
+  std::vector<FaultSpec> faults;  // [[faults]]: injected on a schedule (empty: none)
 };
 
 constexpr std::size_t kMaxBoxes = 8;

@@ -141,7 +141,7 @@ ScenarioError read_root(const toml::table& root, Scenario& sc) {
   // Start from an empty scene so that a file describes everything it shows.
   sc = Scenario{};
   static const char* const kSections[] = {"scenario", "vehicle", "contact", "camera", "pose",
-                                          "imu",      "wind",    "scene",   "mission"};
+                                          "imu",      "wind",    "scene",   "mission", "faults"};
   for (const auto& kv : root) {
     bool known = false;
     for (const char* s : kSections) known = known || kv.first.str() == s;
@@ -159,6 +159,13 @@ ScenarioError read_root(const toml::table& root, Scenario& sc) {
   read_top(root, "wind", schema::wind_section(), sc.wind, err);
   read_scene(root, sc.scene, err);
   read_top(root, "mission", schema::mission_section(), sc.mission, err);
+  const toml::array* faults = table_array(root, "faults", "", err);
+  for (std::size_t i = 0; faults != nullptr && i < faults->size() && err.ok; ++i) {
+    FaultSpec f;
+    if (read_section(*(*faults)[i].as_table(), element_path("", "faults", i), schema::fault_section(), f, err)) {
+      sc.faults.push_back(f);
+    }
+  }
   return err;
 }
 

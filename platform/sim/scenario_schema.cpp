@@ -76,6 +76,7 @@ namespace {
 const char* name_of(TextureKind k) { return to_string(k); }
 const char* name_of_mount(MountKind k) { return to_string(k); }
 const char* name_of_mission(MissionKind k) { return to_string(k); }
+const char* name_of_fault(FaultKind k) { return to_string(k); }
 }  // namespace
 
 const Section<Scenario>& scenario_section() {
@@ -303,6 +304,26 @@ const Section<MissionSpec>& mission_section() {
       field<&S::search_radius_m>("search_radius_m", "m", 0.0, 50.0, "hint: how far from the centre to search"),
       field<&S::search_heading_deg>("search_heading_deg", "deg", -360.0, 360.0,
                                     "hint: heading to face while searching (ingress: toward the wall)"),
+  });
+  return s;
+}
+
+const Section<FaultSpec>& fault_section() {
+  using S = FaultSpec;
+  static const Section<S> s("faults", "a fault injected on a schedule (at most 8; docs/safety.md)", {
+      choice<&S::kind, &parse_fault_kind, &name_of_fault>(
+          "kind",
+          "pose_loss, imu_loss, link_loss, pose_jump, camera_stall, camera_loss, frames_late, accel_saturation, "
+          "attitude_link_loss",
+          "what fails (link_loss: pose and IMU together)"),
+      field<&S::at_s>("at_s", "s", -1.0, 86400.0, "starts at this time (-1: at at_phase instead)"),
+      field<&S::at_phase>("at_phase", "", kNoRange, kNoRange,
+                          "starts when autonomy first enters this phase (a mode name, e.g. \"refinement\")"),
+      field<&S::duration_s>("duration_s", "s", 0.0, 86400.0, "lasts this long (0: for ever)"),
+      field<&S::jump_m>("jump_m", "m", -10.0, 10.0, "pose_jump: offset of the delivered positions along world x"),
+      field<&S::late_ms>("late_ms", "ms", 1.0, 5000.0, "frames_late: a frame is delivered this long after its exposure"),
+      field<&S::saturation_mps2>("saturation_mps2", "m/s^2", 1.0, 200.0,
+                                 "accel_saturation: accelerometer axes clip at +- this"),
   });
   return s;
 }

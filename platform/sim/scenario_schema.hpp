@@ -195,10 +195,12 @@ const Section<BoxSpec>& box_section();
 const Section<WallSpec>& wall_section();
 const Section<OpeningSpec>& opening_section();
 const Section<MissionSpec>& mission_section();
+const Section<FaultSpec>& fault_section();
 
 bool parse_texture_kind(const std::string& s, TextureKind& k);
 bool parse_mount(const std::string& s, MountKind& k);
 bool parse_mission_kind(const std::string& s, MissionKind& k);
+// parse_fault_kind: faults.hpp
 
 // ---- using a section ----
 

@@ -98,6 +98,9 @@ bool World::init(const Scenario& sc, std::string* err, bool render_camera) {
   frame_pending_ = false;
   exposure_override_us_ = 0.0;
 
+  faults_.configure(sc.faults);
+  armed_cuts_ = 0;
+  max_cut_clearance_m_ = std::numeric_limits<double>::quiet_NaN();
   airborne_since_us_ = kNever;
   was_airborne_long_ = false;
   first_touchdown_us_ = kNever;
@@ -143,6 +146,7 @@ void World::step() {
   a_step_w_ = a_sum / n;
   now_us_ += kStep_us;
   ++step_count_;
+  faults_.update(now_us_);
   const double hover_motor = vehicle_.hover_thrust_n() / 4.0;
   for (int i = 0; i < 4; ++i) {
     const double ratio = std::max(0.0, vehicle_.state().motor_thrust_n[i] / hover_motor);
@@ -172,6 +176,10 @@ InnerSetpoint World::setpoint_from(const fsw::dev::AttitudeCommand& c, bool& cla
 
 DevStatus World::command_attitude(const fsw::dev::AttitudeCommand& c) {
   if (!ready_) return DevStatus::kNotOpen;
+  if (faults_.active(FaultKind::kAttitudeLinkLoss)) {
+    ++rejected_cmds_;  // the inner loop never hears it and keeps its last setpoint
+    return DevStatus::kError;
+  }
   if (!finite(c.roll_rad) || !finite(c.pitch_rad) || !finite(c.yaw_rad) || !finite(c.yaw_rate_radps) ||
       !finite(c.collective_thrust_n)) {
     ++rejected_cmds_;  // the inner loop keeps its last good setpoint
@@ -195,6 +203,11 @@ DevStatus World::arm() {
 }
 
 DevStatus World::cut() {
+  if (armed_ && ready_) {
+    ++armed_cuts_;
+    const double c = feet_clearance_m();
+    if (std::isnan(max_cut_clearance_m_) || c > max_cut_clearance_m_) max_cut_clearance_m_ = c;
+  }
   armed_ = false;
   return ready_ ? DevStatus::kOk : DevStatus::kNotOpen;
 }
@@ -243,9 +256,14 @@ void World::sample_pose() {
 
 DevStatus World::poll_pose(fsw::dev::PoseSample& out) {
   if (!ready_) return DevStatus::kNotOpen;
+  if (faults_.active(FaultKind::kPoseLoss) || faults_.active(FaultKind::kLinkLoss)) {
+    latest_pose_new_ = false;  // the sample never reaches the flight software
+    return DevStatus::kNoData;
+  }
   if (!latest_pose_new_) return DevStatus::kNoData;
   out = latest_pose_;
   latest_pose_new_ = false;
+  if (const FaultSpec* jump = faults_.active_spec(FaultKind::kPoseJump)) out.position_m[0] += jump->jump_m;
   return DevStatus::kOk;
 }
 
@@ -280,6 +298,10 @@ void World::sample_imu() {
 
 std::size_t World::drain_imu(fsw::dev::ImuSample* out, std::size_t capacity) {
   if (!ready_) return 0;
+  if (faults_.active(FaultKind::kImuLoss) || faults_.active(FaultKind::kLinkLoss)) {
+    imu_head_ = imu_count_ = 0;  // the link is gone: nothing reaches the flight software
+    return 0;
+  }
   std::size_t n = 0;
   while (imu_count_ > 0) {
     if (out != nullptr && n < capacity) {
@@ -289,6 +311,12 @@ std::size_t World::drain_imu(fsw::dev::ImuSample* out, std::size_t capacity) {
     }
     imu_head_ = (imu_head_ + 1) % kImuQueue;
     --imu_count_;
+  }
+  if (const FaultSpec* sat = faults_.active_spec(FaultKind::kAccelSaturation)) {
+    const float lim = static_cast<float>(sat->saturation_mps2);
+    for (std::size_t k = 0; k < n; ++k) {
+      for (float& f : out[k].specific_force_mps2) f = std::clamp(f, -lim, lim);
+    }
   }
   return n;
 }
@@ -311,6 +339,10 @@ void World::sample_camera() {
     ++frames_dropped_;
     return;
   }
+  if (frame_pending_ && faults_.active(FaultKind::kFramesLate)) {
+    ++frames_dropped_;  // the late frame still in the driver is delivered first; this one is lost
+    return;
+  }
   // The frame is rendered lazily at grab() from the pose stored here (mid-exposure), so the
   // trajectory does not depend on whether anyone grabs frames. A newer frame replaces one
   // that was never grabbed, as a camera driver keeps only the newest.
@@ -323,9 +355,12 @@ void World::sample_camera() {
 }
 
 DevStatus World::grab_frame(std::uint8_t* pixels, std::size_t capacity, fsw::dev::CameraFrameMeta& meta) {
-  if (!ready_ || !camera_present()) return DevStatus::kNotOpen;
+  if (!ready_ || !camera_present() || faults_.active(FaultKind::kCameraLoss)) return DevStatus::kNotOpen;
   if (pixels == nullptr || capacity < renderer_.frame_bytes()) return DevStatus::kError;
-  if (!frame_pending_) return DevStatus::kNoData;
+  if (!frame_pending_ || faults_.active(FaultKind::kCameraStall)) return DevStatus::kNoData;
+  if (const FaultSpec* late = faults_.active_spec(FaultKind::kFramesLate)) {
+    if (static_cast<double>(now_us_) < static_cast<double>(pending_mid_us_) + late->late_ms * 1000.0) return DevStatus::kNoData;
+  }
   frame_pending_ = false;
   if (!renderer_.render_body(pending_R_wb_, pending_p_wb_, pending_exposure_us_, pending_seq_, pixels, capacity)) {
     return DevStatus::kError;
@@ -339,6 +374,20 @@ DevStatus World::grab_frame(std::uint8_t* pixels, std::size_t capacity, fsw::dev
 }
 
 // ---- truth ----------------------------------------------------------------------------
+
+double World::feet_clearance_m() const {
+  const Eigen::Vector3d& p = vehicle_.state().p_w;
+  double surface_m = 0.0;  // the floor
+  for (const BoxSpec& b : sc_.scene.boxes) {
+    const double yaw = b.yaw_deg * M_PI / 180.0;
+    const double dx = p.x() - b.center_xy_m[0], dy = p.y() - b.center_xy_m[1];
+    const double bx = std::cos(yaw) * dx + std::sin(yaw) * dy;
+    const double by = -std::sin(yaw) * dx + std::cos(yaw) * dy;
+    const double top_m = b.base_z_m + b.size_m[2];
+    if (std::fabs(bx) <= 0.5 * b.size_m[0] && std::fabs(by) <= 0.5 * b.size_m[1] && top_m > surface_m) surface_m = top_m;
+  }
+  return p.z() - sc_.vehicle.gear_height_m - surface_m;
+}
 
 int World::feet_in_contact() const {
   int n = 0;

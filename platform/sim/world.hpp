@@ -17,6 +17,7 @@
 #include <Eigen/Dense>
 
 #include "contact.hpp"
+#include "faults.hpp"
 #include "renderer.hpp"
 #include "rng.hpp"
 #include "scenario.hpp"
@@ -112,6 +113,16 @@ class World {
   bool resting_on_floor() const;
   const PassageTruth& passage() const { return passage_; }
   BoxTruth box_truth(int box_index) const;
+  // Height of the feet (vehicle level) above the floor or box top under the vehicle, m.
+  double feet_clearance_m() const;
+  // Motor cuts of an armed vehicle: how many, and the largest feet clearance at one (NaN: none).
+  std::uint32_t armed_cuts() const { return armed_cuts_; }
+  double max_cut_clearance_m() const { return max_cut_clearance_m_; }
+
+  // --- faults on a schedule (the scenario's [[faults]]) ---
+  // The flight software entered this autonomy phase (the SIL runner, from AUTONOMY.STATUS).
+  void note_phase(const char* phase) { faults_.note_phase(phase, now_us_); }
+  const FaultSchedule& faults() const { return faults_; }
   BoxTruth target_box_truth() const;   // the mission's target box
   OpeningTruth opening_truth() const;  // the mission's target opening (exists=false if none)
   const BodyContact& body_contact() const { return contact_.body(); }
@@ -189,6 +200,10 @@ class World {
   Eigen::Matrix3d pending_R_wb_ = Eigen::Matrix3d::Identity();
   Eigen::Vector3d pending_p_wb_ = Eigen::Vector3d::Zero();
   double exposure_override_us_ = 0.0;
+
+  FaultSchedule faults_;
+  std::uint32_t armed_cuts_ = 0;
+  double max_cut_clearance_m_ = std::numeric_limits<double>::quiet_NaN();
 
   // Truth bookkeeping.
   std::uint64_t airborne_since_us_ = kNever;

@@ -41,6 +41,17 @@ struct EstimateMark {
   double width_m = 0;
 };
 
+// The scenario's [[faults]] and the motor cuts, for the fault campaign (docs/safety.md).
+struct SafetyRecord {
+  std::uint32_t faults_triggered = 0;  // faults that started
+  double first_fault_s = 0;            // start of the first (with faults_triggered > 0)
+  std::uint32_t armed_cuts = 0;        // motor cuts of an armed vehicle
+  double max_cut_clearance_m = 0;      // largest feet clearance at a cut (NaN: no cut)
+  bool armed_at_end = false;
+  int final_mode = -1;                 // last AUTONOMY.STATUS mode (-1: none arrived)
+  bool pose_valid_at_end = false;      // its pose-valid flag
+};
+
 // Everything the report, the summary and the campaign plots need: the run's score
 // (run_scoring.hpp, the same for SIL and the bench) and the run's own record.
 struct SilReport : RunScore {
@@ -65,6 +76,7 @@ struct SilReport : RunScore {
   std::vector<WaypointMark> raw_waypoints;
   std::string raw_waypoints_reason;        // non-empty: the run does not record them (why)
   std::vector<EstimateMark> estimates;     // after each accepted waypoint
+  SafetyRecord safety;
 };
 
 // Every Measured figure of a score with its report key and the key of its reason (figures

@@ -210,6 +210,7 @@ void on_packet(void* user, const std::uint8_t* pkt, std::size_t len) {
       pm.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - rs.run_wall0).count();
       pm.cpu_s = process_cpu_s() - rs.run_cpu0_s;
       rs.rep->phases.push_back(pm);
+      rs.world->note_phase(pm.mode.c_str());  // [[faults]] triggered by a phase start now
     }
     if (rs.aut.waypoints != rs.last_wp_n && rs.opt->keep_traces) {
       rs.last_wp_n = rs.aut.waypoints;
@@ -403,6 +404,13 @@ int run_scenario(const sim::Scenario& sc, const SilOptions& opt, SilReport& out)
     out.telemetry_drops = rec.pipe_drops(exec.sb());
     out.sim_time_s = world.now_us() * 1e-6;
     classify(rs, sc);
+    out.safety.faults_triggered = world.faults().record().triggered;
+    if (out.safety.faults_triggered > 0) out.safety.first_fault_s = world.faults().record().first_start_us * 1e-6;
+    out.safety.armed_cuts = world.armed_cuts();
+    out.safety.max_cut_clearance_m = world.max_cut_clearance_m();
+    out.safety.armed_at_end = world.armed();
+    out.safety.final_mode = rs.have_aut ? rs.aut.mode : -1;
+    out.safety.pose_valid_at_end = rs.have_aut && (rs.aut.flags & autonomy::kStPoseValid) != 0;
   }
   remove_run_tables(tables);
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

@@ -75,6 +75,7 @@ std::vector<Block> all_blocks() {
       {s::wall_section().name(), keys_table(s::wall_section())},
       {s::opening_section().name(), keys_table(s::opening_section())},
       {s::mission_section().name(), keys_table(s::mission_section())},
+      {s::fault_section().name(), keys_table(s::fault_section())},
   };
 }
 

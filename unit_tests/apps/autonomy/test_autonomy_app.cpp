@@ -70,3 +70,80 @@ TEST(AutonomyApp, MalformedCommandsRejectedBeforeDispatch) {
   CHECK_EQUAL(3, app->cmd_error_count());
   CHECK_EQUAL(static_cast<int>(Mode::kIdle), static_cast<int>(app->mission_core().mode()));
 }
+
+// ---- pre-flight gates: the rejection event names what is missing; a retry is taken once
+// the cause has cleared ----
+namespace {
+const char* last_rejection(const fsw::EventCapture& cap) {
+  for (std::size_t i = cap.count(); i-- > 0;) {
+    if (cap.at(i).event_id == kEvCmdRejected) return cap.at(i).text;
+  }
+  return "";
+}
+}  // namespace
+
+TEST(AutonomyApp, TakeoffWithoutCameraRefusedWithTheReasonThenTakenOnceItIsBack) {
+  camera_present = false;
+  pose(0.0, true);
+  step();
+  send(kFcTakeoff);
+  CHECK_EQUAL(static_cast<int>(Mode::kIdle), step().mode);
+  CHECK_EQUAL(1, app->cmd_error_count());
+  STRCMP_CONTAINS("takeoff refused: no camera", last_rejection(cap));
+  STRCMP_CONTAINS("[0x1850 fc 2 seq", last_rejection(cap));  // tagged: gnd cmd prints it as its verdict
+  camera_present = true;
+  step();
+  send(kFcTakeoff);
+  CHECK_EQUAL(static_cast<int>(Mode::kTakeoff), step().mode);
+}
+
+TEST(AutonomyApp, TakeoffRefusedForEachMissingNeedWithItsOwnReason) {
+  pose(0.0, true);
+  step();
+  imu_live = false;
+  send(kFcTakeoff);
+  CHECK_EQUAL(static_cast<int>(Mode::kIdle), step().mode);
+  STRCMP_CONTAINS("takeoff refused: IMU silent", last_rejection(cap));
+  imu_live = true;
+  motor_link = false;
+  send(kFcTakeoff);
+  CHECK_EQUAL(static_cast<int>(Mode::kIdle), step().mode);
+  STRCMP_CONTAINS("takeoff refused: no motor link", last_rejection(cap));
+  motor_link = true;
+  pose(0.0, false);
+  send(kFcTakeoff);
+  CHECK_EQUAL(static_cast<int>(Mode::kIdle), step().mode);
+  STRCMP_CONTAINS("takeoff refused: no valid pose", last_rejection(cap));
+  CHECK_EQUAL(3, app->cmd_error_count());
+}
+
+TEST(AutonomyApp, StartRefusedInHoldWhenTheCameraIsGone) {
+  pose(0.0, true);
+  step();
+  send(kFcTakeoff);
+  CHECK_EQUAL(static_cast<int>(Mode::kTakeoff), step().mode);
+  for (int k = 0; k < 10; ++k) {
+    pose(1.5, true);
+    step();
+  }
+  pose(1.5, true);
+  CHECK_EQUAL(static_cast<int>(Mode::kHold), step().mode);
+  camera_present = false;
+  pose(1.5, true);
+  send(kFcStart);
+  CHECK_EQUAL(static_cast<int>(Mode::kHold), step().mode);
+  STRCMP_CONTAINS("start refused: no camera", last_rejection(cap));
+}
+
+TEST(AutonomyApp, ControlsBlindDescentCutEndsTheFlightInMotorsOff) {
+  pose(0.0, true);
+  step();
+  send(kFcTakeoff);
+  CHECK_EQUAL(static_cast<int>(Mode::kTakeoff), step().mode);
+  control_mode = control::OutputMode::kCut;
+  const AutonomyStatusPkt s = step();
+  CHECK_EQUAL(static_cast<int>(Mode::kMotorsOff), s.mode);
+  CHECK_FALSE(s.flags & kStMotorsEnabled);
+  CHECK_EQUAL(static_cast<int>(Outcome::kEmergency), s.outcome);
+  CHECK(cap.contains("motors cut by control at its blind-descent bound"));
+}

@@ -58,6 +58,7 @@ struct Flight {
   explicit Flight(const AutonomyConfig& c) : sm(c) {}
   AutonomyInput in() const {
     AutonomyInput i;
+    i.ready = all_ready();
     i.now_us = t_us;
     i.pose_valid = true;
     for (int k = 0; k < 3; ++k) i.position_m[k] = p[k];

@@ -56,6 +56,7 @@ struct PassRig {
   double x() const { return p[0] + d_x; }
   AutonomyInput in() const {
     AutonomyInput i;
+    i.ready = all_ready();
     i.now_us = t_us;
     i.pose_valid = true;
     i.position_m[0] = x();

@@ -71,6 +71,7 @@ struct Rig {
   explicit Rig(const AutonomyConfig& c) : core(c) {}
   AutonomyInput in() const {
     AutonomyInput i;
+    i.ready = all_ready();
     i.now_us = t_us;
     i.pose_valid = pose_ok;
     for (int k = 0; k < 3; ++k) i.position_m[k] = p[k];

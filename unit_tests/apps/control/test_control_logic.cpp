@@ -151,14 +151,6 @@ TEST(PositionController, ThrustClampedAndIntegratorDoesNotWindUp) {
   CHECK(cmd.collective_thrust_n > g.mass_kg * (g.gravity_mps2 - g.i_limit_z_mps2) - 1e-6);
 }
 
-TEST(PositionController, BlindDescentIsLevelAndBelowHover) {
-  const auto cmd = pc.blind_descent(5, 0.7, 0.9);
-  DOUBLES_EQUAL(0.0, cmd.roll_rad, 0);
-  DOUBLES_EQUAL(0.0, cmd.pitch_rad, 0);
-  DOUBLES_EQUAL(0.7, cmd.yaw_rad, 1e-6);
-  CHECK(cmd.collective_thrust_n < pc.hover_thrust_n());
-}
-
 TEST(PositionController, YawSlewedAndWrapped) {
   Setpoint sp;
   sp.position_m[2] = 1.0;

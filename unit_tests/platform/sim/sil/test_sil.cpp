@@ -83,16 +83,17 @@ TEST(Sil, SameScenarioAndSeedGiveTheSameTelemetryHash) {
   CHECK(std::strcmp(a.telemetry_sha256.c_str(), c.telemetry_sha256.c_str()) != 0);
 }
 
-TEST(Sil, NoCameraMeansNoTargetNeverALanding) {
+TEST(Sil, NoCameraRefusesTheTakeoffNeverASearch) {
   sim::Scenario sc = load("tables/scenarios/landing_a.toml");
   sc.camera.present = false;
-  sc.duration_s = 120.0;
+  sc.duration_s = 10.0;
   sil::SilOptions opt;
   opt.keep_traces = false;
   sil::SilReport r;
   CHECK_EQUAL(0, sil::run_scenario(sc, opt, r));
-  CHECK_TEXT(r.outcome == "no_target", r.outcome.c_str());
-  CHECK(r.sim_time_s > 90.0);  // flew the whole detection timeout
+  // The pre-flight gate refuses TAKEOFF (no camera): the vehicle never leaves the ground.
+  CHECK_TEXT(r.outcome == "never_took_off", r.outcome.c_str());
   CHECK_FALSE(r.touchdown_detected);
   CHECK_EQUAL(0u, r.waypoints);
+  CHECK_EQUAL(1u, r.phases.size());  // idle only
 }
