@@ -23,8 +23,8 @@ enum class OutputMode : std::uint8_t {
   kPosition = 1,  // PID on the autonomy setpoint
   kBlind = 2,     // no usable pose or setpoint: blind descent (level, open-loop thrust)
   kIdle = 3,      // motors enabled, control not active (spin-up)
-  kCut = 4,       // blind-descent bound reached: motors cut by control, latched until
-                  // autonomy next turns the motors off (then a take-off may arm again)
+  kCut = 4,       // motors cut by control (blind-descent bound reached, or the inner loop
+                  // refusing commands), latched until autonomy next turns the motors off
 };
 
 // CONTROL.OUTPUT, 100 Hz: what was sent to the inner loop and why.
@@ -68,6 +68,7 @@ enum ControlEventId : std::uint16_t {
   kEvCtlStale = 14,     // control's own pose-age check: the pose state went stale
   kEvCtlBlindCut = 15,  // blind-descent bound reached: motors cut (what was lost, the bound)
   kEvCtlBlindEnd = 16,  // usable pose and setpoint again: blind descent ended
+  kEvCtlLinkCut = 17,   // the inner loop refused sink_error_cut_cycles commands in a row: motors cut
 };
 
 }  // namespace control

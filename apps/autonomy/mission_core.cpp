@@ -327,9 +327,9 @@ bool MissionCore::check_pose(const AutonomyInput& in) {
 
 const AutonomyOutput& MissionCore::tick(const AutonomyInput& in) {
   if (in.motors_cut_by_control && airborne() && out_.mode != Mode::kTouchdown) {
-    // Control reached its blind-descent bound and cut: nothing is flying any more.
+    // Control cut the motors (its blind-descent bound, or the inner loop lost): nothing flies.
     if (outcome_ == Outcome::kNone) outcome_ = Outcome::kEmergency;
-    enter(Mode::kMotorsOff, in, "motors cut by control at its blind-descent bound");
+    enter(Mode::kMotorsOff, in, "motors cut by control");
   }
   const bool pose_ok = check_pose(in);
   if (pose_ok) history_.record(in.now_us, in.position_m);

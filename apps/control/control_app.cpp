@@ -9,7 +9,7 @@ namespace control {
 
 namespace {
 const fsw::FieldDesc kOutFields[] = {
-    FSW_FIELD(ControlOutputPkt, mode, kU8, "", "0 off, 1 position, 2 blind descent, 3 idle, 4 cut at the blind-descent bound"),
+    FSW_FIELD(ControlOutputPkt, mode, kU8, "", "0 off, 1 position, 2 blind descent, 3 idle, 4 cut by control (blind-descent bound, inner loop lost)"),
     FSW_FIELD(ControlOutputPkt, tilt_limited, kU8, "", "1 if the tilt limit was hit"),
     FSW_FIELD(ControlOutputPkt, thrust_limited, kU8, "", "1 if a thrust limit was hit"),
     FSW_FIELD(ControlOutputPkt, sink_status, kU8, "", "DevStatus of the attitude sink"),
@@ -245,9 +245,28 @@ void ControlApp::step(std::uint64_t now_us) {
       ++hk_.sink_errors;
     }
   }
+  check_command_path(mode, st);
   publish(now_us, mode, cmd, st);
   last_mode_ = mode;
   last_cycle_us_ = now_us;
+}
+
+// An armed vehicle whose inner loop no longer takes commands flies on its last setpoint with
+// nothing steering it: after sink_error_cut_cycles refusals in a row the kill line cuts.
+void ControlApp::check_command_path(OutputMode mode, fsw::dev::DevStatus st) {
+  const bool flying = mode == OutputMode::kPosition || mode == OutputMode::kBlind || mode == OutputMode::kIdle;
+  // No sink at all is the configuration (start-up ERROR event; autonomy's gate refuses TAKEOFF).
+  if (st == fsw::dev::DevStatus::kOk || !flying || ctx_->devices.attitude == nullptr) {
+    sink_errors_in_row_ = 0;
+    return;
+  }
+  if (++sink_errors_in_row_ < params().sink_error_cut_cycles) return;
+  event(kEvCtlLinkCut, fsw::EventType::kCritical, "inner loop refused %u commands in a row (%s): cutting the motors",
+        sink_errors_in_row_, fsw::dev::to_string(st));
+  sink_errors_in_row_ = 0;
+  blind_.end();
+  cut_latched_ = true;
+  drive_motor_switch(false);
 }
 
 void ControlApp::publish_hk(std::uint64_t now_us) {

@@ -39,6 +39,7 @@ class ControlApp final : public fsw::ParamApp<ControlParams> {
   BlindCause pose_problem(std::uint64_t now_us) const;
   OutputMode fly_blind(std::uint64_t now_us, BlindCause cause, fsw::dev::AttitudeCommand& cmd);
   void end_blind(std::uint64_t now_us);
+  void check_command_path(OutputMode mode, fsw::dev::DevStatus st);
   void publish(std::uint64_t now_us, OutputMode mode, const fsw::dev::AttitudeCommand& cmd,
                fsw::dev::DevStatus sink_st);
 
@@ -53,6 +54,7 @@ class ControlApp final : public fsw::ParamApp<ControlParams> {
   bool pose_stale_reported_ = false;
   // The blind-descent bound cut the motors: kCut until autonomy turns the motors off.
   bool cut_latched_ = false;
+  std::uint32_t sink_errors_in_row_ = 0;
   bool have_sp_ = false;
   std::uint64_t sp_rx_us_ = 0;
   std::uint32_t sp_flags_ = 0;

@@ -49,6 +49,8 @@ namespace control {
     "blind descent: motors cut at height / blind_descent_rate_mps + entry time + this")                 \
   F(blind_default_height_m, "m", 0.5, 20, 3.0, fsw::kTunable,                                         \
     "height above the take-off point assumed when no valid pose was seen since arming")                 \
+  I(sink_error_cut_cycles, std::uint32_t, "cycles", 1, 1000, 20, fsw::kTunable,                      \
+    "armed cycles in a row the inner loop refuses commands before control cuts the motors")              \
   I(pose_timeout_us, std::uint64_t, "us", 20000, 1000000, 100000, fsw::kTunable,                      \
     "no fresh valid POSE.STATE for this long: control flies its blind descent")                          \
   I(setpoint_timeout_us, std::uint64_t, "us", 50000, 2000000, 200000, fsw::kTunable,                     \

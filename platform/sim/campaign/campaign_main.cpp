@@ -1,6 +1,6 @@
 // build/bin/campaign: Monte Carlo software-in-the-loop campaign.
 //
-//   campaign --runs N [--seed S] [--out DIR] [--jobs J] [--variant nominal|gusty] [--ingress M]
+//   campaign --runs N [--seed S] [--out DIR] [--jobs J] [--variant nominal|gusty|faults] [--ingress M]
 //
 // Each run perturbs one of the three paper platforms (tables/scenarios/landing_{a,b,c}.toml):
 // platform position and yaw, floor/platform textures, pose/IMU/camera noise, wind and gusts,
@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "fault_campaign.hpp"
 #include "plots.hpp"
 #include "rng.hpp"
 #include "scenario.hpp"
@@ -282,7 +283,7 @@ int main(int argc, char** argv) {
   cli.add_option("--jobs", jobs, "parallel runs")->check(CLI::Range(1, 64))->capture_default_str();
   cli.add_option("--tables", tables, "tables directory")->capture_default_str();
   cli.add_option("--variant", variant, "nominal or gusty (strong gusts + vibration)")
-      ->check(CLI::IsMember({"nominal", "gusty"}));
+      ->check(CLI::IsMember({"nominal", "gusty", "faults"}));
   cli.add_option("--ingress", ingress_runs, "ingress runs (in addition)")->check(CLI::Range(0, 100000));
   double ingress_side_m = 0;
   cli.add_option("--ingress-width", ingress_side_m, "every ingress opening this size (square), m; 0: drawn 0.5..1.0")
@@ -293,6 +294,8 @@ int main(int argc, char** argv) {
   bool record = false;
   cli.add_flag("--record", record, "also write each run's telemetry stream to runs/NAME.tlm (gnd replay --print)");
   CLI11_PARSE(cli, argc, argv);
+  // --variant faults: every fault kind in every phase (fault_campaign.hpp); --runs counts its runs.
+  if (variant == "faults") return campaign::run_fault_campaign({runs, seed, out, tables, jobs});
   const bool gusty = variant == "gusty";
   if (std::system(("mkdir -p '" + out + "/runs'").c_str()) != 0) {
     std::fprintf(stderr, "campaign: cannot create %s\n", out.c_str());

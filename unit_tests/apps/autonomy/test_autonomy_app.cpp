@@ -145,5 +145,5 @@ TEST(AutonomyApp, ControlsBlindDescentCutEndsTheFlightInMotorsOff) {
   CHECK_EQUAL(static_cast<int>(Mode::kMotorsOff), s.mode);
   CHECK_FALSE(s.flags & kStMotorsEnabled);
   CHECK_EQUAL(static_cast<int>(Outcome::kEmergency), s.outcome);
-  CHECK(cap.contains("motors cut by control at its blind-descent bound"));
+  CHECK(cap.contains("motors cut by control"));
 }

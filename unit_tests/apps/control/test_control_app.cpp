@@ -116,6 +116,12 @@ class FakeMotor final : public fsw::dev::MotorSwitch {
   bool armed_ = false;
 };
 
+class FakeSink final : public fsw::dev::AttitudeSink {
+ public:
+  fsw::dev::DevStatus send(const fsw::dev::AttitudeCommand&) override { return refuse ? fsw::dev::DevStatus::kError : fsw::dev::DevStatus::kOk; }
+  bool refuse = false;
+};
+
 struct Flight {
   fsw::SoftwareBus sb;
   fsw::LockstepClock clock{0};
@@ -123,6 +129,7 @@ struct Flight {
   fsw::EventCapture capture;
   fsw::AppContext ctx;
   FakeMotor motor;
+  FakeSink sink;
   control::ControlApp app;
   fsw::PipeId out = fsw::kInvalidPipe;
   alignas(8) std::uint8_t rx[fsw::kMaxPacketSize];
@@ -139,6 +146,7 @@ struct Flight {
     ctx.clock = &clock;
     ctx.tables_dir = "tables";
     ctx.devices.motor = &motor;
+    ctx.devices.attitude = &sink;
     app.attach(ctx);
     CHECK(fsw::Status::kOk == app.init(ctx));
     CHECK(fsw::SbStatus::kOk == sb.create_pipe("TEST_OUT", 4, out));
@@ -287,4 +295,23 @@ TEST(ControlBlindDescent, AfterACutANewTakeoffArmsAgainOnceAutonomyTurnedTheMoto
   f.take_off();
   CHECK_EQUAL(2, f.motor.arms);
   CHECK_TRUE(f.motor.armed());
+}
+
+TEST(ControlBlindDescent, AnInnerLoopRefusingCommandsIsCutAfterTheStatedCycles) {
+  Flight f;
+  f.take_off();
+  f.sink.refuse = true;
+  int cycles = 0;
+  while (f.motor.armed() && cycles < 100) {
+    f.pose(1.5, true);
+    f.status(Flight::kFlying);
+    f.cycle();
+    ++cycles;
+  }
+  CHECK_EQUAL(20, cycles);  // sink_error_cut_cycles
+  CHECK_EQUAL(1u, f.capture.count_id(control::kEvCtlLinkCut, "control"));
+  CHECK_TRUE(f.capture.contains("inner loop refused 20 commands in a row"));
+  f.pose(1.5, true);
+  f.status(Flight::kFlying);
+  CHECK(control::OutputMode::kCut == f.cycle());
 }
