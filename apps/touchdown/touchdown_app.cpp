@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "msg/autonomy_msgs.hpp"
+#include "msg/pose_msgs.hpp"
 
 namespace touchdown {
 
@@ -53,7 +54,8 @@ bool TouchdownApp::params_valid(const TouchdownParams& p, char* why, std::size_t
 fsw::Status TouchdownApp::start(fsw::AppContext& ctx) {
   fsw::SoftwareBus& sb = *ctx.sb;
   if (sb.create_pipe("TD_IN", 2, in_pipe_) != fsw::SbStatus::kOk ||
-      sb.subscribe_latest(in_pipe_, autonomy::kAutonomyStatusMid) != fsw::SbStatus::kOk) {
+      sb.subscribe_latest(in_pipe_, autonomy::kAutonomyStatusMid) != fsw::SbStatus::kOk ||
+      sb.subscribe_latest(in_pipe_, pose::kPoseStateMid) != fsw::SbStatus::kOk) {
     return fsw::Status::kError;
   }
   fsw::init_tlm(status_, kTouchdownStatusMid);
@@ -77,14 +79,44 @@ void TouchdownApp::on_reset_counters() {
   hk_.no_imu_cycles = 0;
 }
 
-void TouchdownApp::read_arming() {
+void TouchdownApp::read_inputs() {
   std::size_t len = 0;
   for (int k = 0; k < 2 && ctx_->sb->receive(in_pipe_, rx_, sizeof rx_, len) == fsw::SbStatus::kOk; ++k) {
-    if (fsw::get_msg_id(rx_) != autonomy::kAutonomyStatusMid || len != sizeof(autonomy::AutonomyStatusPkt)) continue;
-    autonomy::AutonomyStatusPkt s;
-    std::memcpy(&s, rx_, sizeof s);
-    arm_request_ = (s.flags & autonomy::kStTouchdownArmed) != 0;
+    const fsw::MsgId mid = fsw::get_msg_id(rx_);
+    if (mid == autonomy::kAutonomyStatusMid && len == sizeof(autonomy::AutonomyStatusPkt)) {
+      autonomy::AutonomyStatusPkt s;
+      std::memcpy(&s, rx_, sizeof s);
+      arm_request_ = (s.flags & autonomy::kStTouchdownArmed) != 0;
+      setpoint_z_m_ = s.setpoint_m[2];
+    } else if (mid == pose::kPoseStateMid && len == sizeof(pose::VehicleStatePkt)) {
+      pose::VehicleStatePkt p;
+      std::memcpy(&p, rx_, sizeof p);
+      pose_new_ = true;
+      pose_valid_ = (p.flags & pose::kFlagValid) != 0;
+      pose_time_us_ = p.time_us;
+      pose_z_m_ = p.position_m[2];
+    }
   }
+}
+
+// Armed with the IMU silent: the accelerometer cannot see the contact, the pose can (a
+// vehicle held up although commanded below). Without this an IMU loss in a descent would
+// leave the motors running on the ground.
+void TouchdownApp::check_pose_contact() {
+  // Latched like the detector's own verdict: reported as fired until the monitor is disarmed.
+  if (!det_.status().armed) pose_contact_.reset();
+  const bool use = det_.status().armed && status_.imu_silent != 0 && !motor_cut_;
+  if (!use || !pose_new_) {
+    pose_new_ = false;
+    return;
+  }
+  pose_new_ = false;
+  if (!pose_contact_.feed(pose_time_us_, pose_valid_, pose_z_m_, setpoint_z_m_)) return;
+  ++hk_.detections;
+  cut_motors();
+  event(kEvTdPoseContact, fsw::EventType::kInfo,
+        "contact seen by pose (IMU silent): still %.1f s at %.3f m, commanded %.2f m below: motors cut",
+        params().pose_contact_still_s, pose_z_m_, pose_z_m_ - setpoint_z_m_);
 }
 
 void TouchdownApp::cut_motors() {
@@ -99,7 +131,7 @@ void TouchdownApp::cut_motors() {
 }
 
 void TouchdownApp::step(std::uint64_t now_us) {
-  read_arming();
+  read_inputs();
   if (arm_request_ && !det_.status().armed) {
     det_.arm();
     motor_cut_ = false;
@@ -135,9 +167,10 @@ void TouchdownApp::step(std::uint64_t now_us) {
       }
     }
   }
+  check_pose_contact();
   const DetectorStatus& ds = det_.status();
   status_.armed = ds.armed ? 1 : 0;
-  status_.fired = ds.fired ? 1 : 0;
+  status_.fired = (ds.fired || pose_contact_.fired()) ? 1 : 0;
   status_.motor_cut = motor_cut_ ? 1 : 0;
   status_.candidates = ds.candidates;
   status_.fire_time_us = ds.fire_time_us;

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "fsw/standard_app.hpp"
+#include "pose_contact.hpp"
 #include "touchdown_detector.hpp"
 #include "msg/touchdown_msgs.hpp"
 #include "touchdown_table.hpp"
@@ -28,14 +29,23 @@ class TouchdownApp final : public fsw::ParamApp<TouchdownParams> {
   // detector's baseline and persistence never change under a descent in progress.
   bool armed() const override { return det_.status().armed; }
   bool params_valid(const TouchdownParams& p, char* why, std::size_t cap) const override;
-  void apply_params(const TouchdownParams& p, const TouchdownParams*) override { det_.configure(p); }
+  void apply_params(const TouchdownParams& p, const TouchdownParams*) override {
+    det_.configure(p);
+    pose_contact_.configure({p.pose_contact_still_s, p.pose_contact_tol_m, p.pose_contact_below_m});
+  }
   fsw::Status start(fsw::AppContext& ctx) override;
   void step(std::uint64_t now_us) override;
   void publish_hk(std::uint64_t now_us) override;
-  void read_arming();
+  void read_inputs();
+  void check_pose_contact();
   void cut_motors();
 
   TouchdownDetector det_;
+  PoseContact pose_contact_;
+  // Latest POSE.STATE (new since the last cycle?) and the commanded height from AUTONOMY.STATUS.
+  bool pose_new_ = false, pose_valid_ = false;
+  std::uint64_t pose_time_us_ = 0;
+  double pose_z_m_ = 0, setpoint_z_m_ = 0;
   fsw::PipeId in_pipe_ = fsw::kInvalidPipe;
   bool arm_request_ = false;
   bool motor_cut_ = false;

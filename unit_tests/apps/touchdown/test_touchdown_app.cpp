@@ -9,6 +9,7 @@
 
 #include "app_bus_rig.hpp"
 #include "msg/autonomy_msgs.hpp"
+#include "msg/pose_msgs.hpp"
 #include "fsw/clock.hpp"
 #include "fsw/event.hpp"
 #include "fsw/sb.hpp"
@@ -72,11 +73,26 @@ TEST_GROUP_BASE(TouchdownApp, test_support::AppBusRig) {
     delete app;
     close_bus();
   }
-  void publish_arming(bool armed) {
+  void publish_arming(bool armed, double setpoint_z_m = 0.0) {
     autonomy::AutonomyStatusPkt s{};
     fsw::init_tlm(s, autonomy::kAutonomyStatusMid);
     s.flags = autonomy::kStMotorsEnabled | (armed ? autonomy::kStTouchdownArmed : 0);
+    s.setpoint_m[2] = setpoint_z_m;
     sb->publish(&s, sizeof s);
+  }
+  void publish_pose(double z_m) {
+    pose::VehicleStatePkt p{};
+    fsw::init_tlm(p, pose::kPoseStateMid);
+    p.time_us = t_us;
+    p.position_m[2] = z_m;
+    p.flags = pose::kFlagValid | pose::kFlagVelocityValid;
+    sb->publish(&p, sizeof p);
+  }
+  // One 200 Hz cycle with no IMU sample.
+  void silent_cycle() {
+    t_us += 5000;
+    clock.advance_to(t_us);
+    app->cycle(t_us);
   }
   // One 200 Hz cycle with five 1 kHz samples of body-z specific force fz.
   void cycle(float fz) {
@@ -165,4 +181,47 @@ TEST(TouchdownApp, GroundTableActivationWaitsUntilDisarmed) {
   CHECK(t->crc() != crc_before);
   CHECK_TRUE(cap.contains("table activated"));
   std::remove(path);
+}
+
+TEST(TouchdownApp, WithTheImuSilentAVehicleHeldUpWhileCommandedBelowIsCutByPose) {
+  int cycles = 0;
+  touchdown::TouchdownStatusPkt st{};
+  while (motor.on && cycles < 1000) {
+    publish_arming(true, -0.3);  // final descent: commanded below the platform top
+    publish_pose(0.19);          // resting on it
+    silent_cycle();
+    st = status();
+    ++cycles;
+  }
+  CHECK_FALSE(motor.on);
+  CHECK_EQUAL(1, st.imu_silent);
+  CHECK_EQUAL(1, st.fired);
+  CHECK(cycles >= 200 && cycles <= 210);  // 1 s still (pose_contact_still_s) after the IMU went silent
+  CHECK(cap.count_id(touchdown::kEvTdPoseContact) == 1);
+  // Reported as fired until disarmed (autonomy reads it at 20 Hz).
+  for (int k = 0; k < 10; ++k) {
+    publish_arming(true, -0.3);
+    silent_cycle();
+    CHECK_EQUAL(1, status().fired);
+  }
+}
+
+TEST(TouchdownApp, WithTheImuSilentAHoverAtTheSetpointIsNeverCut) {
+  for (int k = 0; k < 1000; ++k) {
+    publish_arming(true, 1.0);
+    publish_pose(1.0);
+    silent_cycle();
+  }
+  CHECK(motor.on);
+  CHECK_EQUAL(0, status().fired);
+}
+
+TEST(TouchdownApp, WithTheImuLiveThePoseCheckStaysOut) {
+  for (int k = 0; k < 400; ++k) {
+    publish_arming(true, -0.3);
+    publish_pose(0.19);
+    cycle(9.8f);  // resting, IMU live, no impulse
+  }
+  CHECK(motor.on);
+  CHECK_EQUAL(0, status().imu_silent);
 }
