@@ -282,7 +282,7 @@ int main(int argc, char** argv) {
   cli.add_option("--out", out, "output directory")->capture_default_str();
   cli.add_option("--jobs", jobs, "parallel runs")->check(CLI::Range(1, 64))->capture_default_str();
   cli.add_option("--tables", tables, "tables directory")->capture_default_str();
-  cli.add_option("--variant", variant, "nominal or gusty (strong gusts + vibration)")
+  cli.add_option("--variant", variant, "nominal, gusty (strong gusts + vibration) or faults (docs/safety.md)")
       ->check(CLI::IsMember({"nominal", "gusty", "faults"}));
   cli.add_option("--ingress", ingress_runs, "ingress runs (in addition)")->check(CLI::Range(0, 100000));
   double ingress_side_m = 0;
