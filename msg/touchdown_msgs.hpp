@@ -54,7 +54,7 @@ enum TouchdownEventId : std::uint16_t {
   kEvTdDetected = 13,
   kEvTdCutFailed = 14,
   kEvTdNoImu = 15,
-  kEvTdPoseContact = 16,  // IMU silent: contact seen from the pose, motors cut
+  kEvTdPoseContact = 16,  // contact seen from the pose (IMU silent, or no impulse seen): motors cut
 };
 
 }  // namespace touchdown

@@ -1,9 +1,9 @@
-// Contact seen from the pose, for when the accelerometer is silent: the vehicle has stopped
-// going down although it is commanded below where it is.
+// Contact seen from the pose, the accelerometer detector's backup (a silent IMU, an impulse
+// clipped by a saturated one): the vehicle has stopped going down although it is commanded
+// below where it is.
 //
-// Pure logic. While the touchdown monitor is armed in a descent that must end on a surface
-// (final descent, land here) and the IMU is silent, the shell feeds every valid pose with the
-// commanded height. It fires when, for pose_contact_still_s, the height stayed within
+// Pure logic. While the touchdown monitor is armed and the accelerometer has not fired, the
+// shell feeds every pose with the commanded height. It fires when, for pose_contact_still_s, the height stayed within
 // pose_contact_tol_m of where the window began and the setpoint stayed at least
 // pose_contact_below_m below the vehicle: held up by something, not hovering where told.
 // Any invalid pose, a setpoint not below, or a move beyond the tolerance restarts the window.

@@ -99,13 +99,15 @@ void TouchdownApp::read_inputs() {
   }
 }
 
-// Armed with the IMU silent: the accelerometer cannot see the contact, the pose can (a
-// vehicle held up although commanded below). Without this an IMU loss in a descent would
-// leave the motors running on the ground.
+// The accelerometer's backup while armed: a silent IMU cannot see the contact and a saturated
+// one can clip the impulse below the detector's rise, the pose still shows a vehicle held up
+// although commanded below. Without it such a descent would end with the motors running on
+// the ground (or an abort climb). The impulse, when it shows, is seen within milliseconds,
+// long before the pose window closes.
 void TouchdownApp::check_pose_contact() {
   // Latched like the detector's own verdict: reported as fired until the monitor is disarmed.
   if (!det_.status().armed) pose_contact_.reset();
-  const bool use = det_.status().armed && status_.imu_silent != 0 && !motor_cut_;
+  const bool use = det_.status().armed && !det_.status().fired && !motor_cut_;
   if (!use || !pose_new_) {
     pose_new_ = false;
     return;
@@ -115,8 +117,9 @@ void TouchdownApp::check_pose_contact() {
   ++hk_.detections;
   cut_motors();
   event(kEvTdPoseContact, fsw::EventType::kInfo,
-        "contact seen by pose (IMU silent): still %.1f s at %.3f m, commanded %.2f m below: motors cut",
-        params().pose_contact_still_s, pose_z_m_, pose_z_m_ - setpoint_z_m_);
+        "contact seen by pose (%s): still %.1f s at %.3f m, commanded %.2f m below: motors cut",
+        status_.imu_silent != 0 ? "IMU silent" : "no impulse seen", params().pose_contact_still_s, pose_z_m_,
+        pose_z_m_ - setpoint_z_m_);
 }
 
 void TouchdownApp::cut_motors() {

@@ -22,12 +22,12 @@ namespace touchdown {
 
 #define TOUCHDOWN_APP_PARAMS(F, I, B, S, A)                                                            \
   I(imu_silent_cycles, std::uint32_t, "", 1, 1000, 4, fsw::kTunable,                                  \
-    "cycles with no IMU sample: IMU silent (an error event if armed; the pose contact check takes over)") \
+    "cycles with no IMU sample: IMU silent (an error event if armed)") \
   F(pose_contact_still_s, "s", 0.2, 5, 1.0, fsw::kTunable,                                            \
-    "IMU silent: contact when the pose height holds this long while commanded below")                  \
-  F(pose_contact_tol_m, "m", 0.002, 0.2, 0.02, fsw::kTunable, "IMU silent: height change that counts as still") \
+    "pose backup: contact when the pose height holds this long while commanded below")                  \
+  F(pose_contact_tol_m, "m", 0.002, 0.2, 0.02, fsw::kTunable, "pose backup: height change that counts as still") \
   F(pose_contact_below_m, "m", 0.02, 1, 0.1, fsw::kTunable,                                           \
-    "IMU silent: the setpoint must be at least this far below the vehicle")                            \
+    "pose backup: the setpoint must be at least this far below the vehicle")                            \
   I(hk_period_us, std::uint64_t, "us", 100000, 10000000, 1000000, fsw::kTunable, "housekeeping period")
 
 struct DetectorConfig {

@@ -60,9 +60,12 @@ double transient_s(sim::FaultKind k) {
 
 // The documented terminal state of a fault that lasts for ever once airborne: a cut when
 // nothing can steer (no pose, no inner loop); else the mission's own end or a hold.
+// The inner loop refusing commands longer than control's sink_error_cut_cycles is cut
+// whether or not it would have come back (its transient lasts 3 s).
 bool must_disarm(sim::FaultKind k, bool permanent, const char* phase) {
-  if (!permanent || std::string(phase) == "idle") return false;
-  return k == sim::FaultKind::kPoseLoss || k == sim::FaultKind::kLinkLoss || k == sim::FaultKind::kAttitudeLinkLoss;
+  if (std::string(phase) == "idle") return false;
+  if (k == sim::FaultKind::kAttitudeLinkLoss) return true;
+  return permanent && (k == sim::FaultKind::kPoseLoss || k == sim::FaultKind::kLinkLoss);
 }
 
 struct Bounds {

@@ -216,12 +216,32 @@ TEST(TouchdownApp, WithTheImuSilentAHoverAtTheSetpointIsNeverCut) {
   CHECK_EQUAL(0, status().fired);
 }
 
-TEST(TouchdownApp, WithTheImuLiveThePoseCheckStaysOut) {
+TEST(TouchdownApp, AContactWhoseImpulseWasMissedIsStillCutByPose) {
+  int cycles = 0;
+  while (motor.on && cycles < 1000) {
+    publish_arming(true, -0.3);
+    publish_pose(0.19);
+    cycle(9.8f);  // resting, IMU live, no impulse (e.g. clipped by a saturated accelerometer)
+    ++cycles;
+  }
+  CHECK_FALSE(motor.on);
+  CHECK(cycles >= 200 && cycles <= 202);
+  CHECK_EQUAL(0, status().imu_silent);
+  CHECK(cap.contains("contact seen by pose (no impulse seen)"));
+}
+
+TEST(TouchdownApp, AnImpulseDetectionLeavesThePoseBackupOut) {
+  publish_arming(true, -0.3);
+  for (int k = 0; k < 20; ++k) cycle(1.5f);
+  cycle(25.0f);
+  cycle(12.0f);
+  CHECK_FALSE(motor.on);
   for (int k = 0; k < 400; ++k) {
     publish_arming(true, -0.3);
     publish_pose(0.19);
-    cycle(9.8f);  // resting, IMU live, no impulse
+    cycle(9.8f);
   }
-  CHECK(motor.on);
-  CHECK_EQUAL(0, status().imu_silent);
+  CHECK_EQUAL(1, motor.cuts);
+  CHECK(cap.count_id(touchdown::kEvTdPoseContact) == 0);
+  CHECK(cap.count_id(touchdown::kEvTdDetected) == 1);
 }
