@@ -276,7 +276,8 @@ int run_fault_campaign(const FaultCampaignOptions& o) {
       std::printf("[%3zu/%zu] %-40s %-12s %s in %6.1f s (bound %6.1f s)%s%s  %s  (%.0f s)\n", done, runs.size(),
                   runs[i].sc.name.c_str(), ok[i] ? v.terminal.c_str() : "FAILED",
                   v.triggered ? "reached" : "(not triggered)", v.t_terminal_s, v.bound_s,
-                  v.expected_state && v.within ? "" : "  NOT AS DOCUMENTED", v.armed_end ? "  ARMED AT END" : "",
+                  !v.triggered || (v.expected_state && v.within) ? "" : "  NOT AS DOCUMENTED",
+                  v.armed_end ? "  ARMED AT END" : "",
                   v.outcome.c_str(), el);
       std::fflush(stdout);
     }
