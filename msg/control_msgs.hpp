@@ -21,13 +21,15 @@ using fsw::kFcResetCounters;
 enum class OutputMode : std::uint8_t {
   kOff = 0,       // motors disabled: zero thrust, switch cut
   kPosition = 1,  // PID on the autonomy setpoint
-  kBlind = 2,     // no usable pose: level attitude, reduced thrust
+  kBlind = 2,     // no usable pose or setpoint: blind descent (level, open-loop thrust)
   kIdle = 3,      // motors enabled, control not active (spin-up)
+  kCut = 4,       // motors cut by control (blind-descent bound reached, or the inner loop
+                  // refusing commands), latched until autonomy next turns the motors off
 };
 
 // CONTROL.OUTPUT, 100 Hz: what was sent to the inner loop and why.
 #define CONTROL_OUTPUT_PACKET(F, A, R, P, M, D) \
-  F(std::uint8_t, mode, "", "0 off, 1 position, 2 blind, 3 idle") /* OutputMode */ \
+  F(std::uint8_t, mode, "", "0 off, 1 position, 2 blind descent, 3 idle, 4 cut by control (blind-descent bound, inner loop lost)") /* OutputMode */ \
   F(std::uint8_t, tilt_limited, "", "1 if the tilt limit was hit") \
   F(std::uint8_t, thrust_limited, "", "1 if a thrust limit was hit") \
   F(std::uint8_t, sink_status, "", "DevStatus of the attitude sink") /* fsw::dev::DevStatus of the last send */ \
@@ -56,7 +58,10 @@ enum ControlEventId : std::uint16_t {
   kEvCtlSink = 11,
   kEvCtlMotor = 12,
   kEvCtlBlind = 13,
-  kEvCtlStale = 14,
+  kEvCtlStale = 14,     // control's own pose-age check: the pose state went stale
+  kEvCtlBlindCut = 15,  // blind-descent bound reached: motors cut (what was lost, the bound)
+  kEvCtlBlindEnd = 16,  // usable pose and setpoint again: blind descent ended
+  kEvCtlLinkCut = 17,   // the inner loop refused sink_error_cut_cycles commands in a row: motors cut
 };
 
 }  // namespace control

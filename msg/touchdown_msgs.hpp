@@ -22,7 +22,7 @@ using fsw::kFcResetCounters;
   F(std::uint8_t, armed, "", "monitor armed") /* armed by autonomy (final descent, land here, emergency land) */ \
   F(std::uint8_t, fired, "", "touchdown detected (latched)") \
   F(std::uint8_t, motor_cut, "", "motor switch accepted the cut") \
-  P(std::uint8_t, spare, 1) \
+  F(std::uint8_t, imu_silent, "", "1: no IMU sample for imu_silent_cycles cycles (autonomy's pre-flight gate)") /* or no IMU, armed or not */ \
   F(std::uint32_t, candidates, "", "impulse candidates since arming") \
   F(std::uint64_t, fire_time_us, "us", "IMU time of the detection") \
   F(float, filtered_fz_mps2, "m/s^2", "median-filtered body-z specific force") \
@@ -49,6 +49,7 @@ enum TouchdownEventId : std::uint16_t {
   kEvTdDetected = 13,
   kEvTdCutFailed = 14,
   kEvTdNoImu = 15,
+  kEvTdPoseContact = 16,  // contact seen from the pose (IMU silent, or no impulse seen): motors cut
 };
 
 }  // namespace touchdown

@@ -32,7 +32,9 @@ BlindDescentConfig blind_config_from(const ControlParams& p) {
 void BlindDescent::note_takeoff_point(bool valid, double z_m) {
   have_takeoff_ = valid;
   takeoff_z_m_ = valid ? z_m : 0.0;
-  have_state_ = false;
+  have_state_ = valid;
+  last_z_m_ = takeoff_z_m_;
+  last_vz_mps_ = 0.0;
 }
 
 void BlindDescent::note_valid_state(double z_m, double vz_mps) {

@@ -1,7 +1,7 @@
 // build/bin/campaign: Monte Carlo software-in-the-loop campaign.
 //
-//   campaign --runs N [--seed S] [--out DIR] [--jobs J] [--variant nominal|gusty|rategrid] [--ingress M]
-//            [--vision-rate-hz R] [--vision-latency-us L]
+//   campaign --runs N [--seed S] [--out DIR] [--jobs J] [--variant nominal|gusty|faults|rategrid]
+//            [--ingress M] [--vision-rate-hz R] [--vision-latency-us L]
 //
 // Each run perturbs one of the three paper platforms (tables/scenarios/landing_{a,b,c}.toml):
 // platform position and yaw, floor/platform textures, pose/IMU/camera noise, wind and gusts,
@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "fault_campaign.hpp"
 #include "plots.hpp"
 #include "rate_grid.hpp"
 #include "rng.hpp"
@@ -287,9 +288,9 @@ int main(int argc, char** argv) {
   cli.add_option("--jobs", jobs, "parallel runs")->check(CLI::Range(1, 64))->capture_default_str();
   cli.add_option("--tables", tables, "tables directory")->capture_default_str();
   cli.add_option("--variant", variant,
-                 "nominal, gusty (strong gusts + vibration) or rategrid (the nominal campaign at each vision rate "
-                 "and latency of the grid)")
-      ->check(CLI::IsMember({"nominal", "gusty", "rategrid"}));
+                 "nominal, gusty (strong gusts + vibration), faults (docs/safety.md) or rategrid (the nominal "
+                 "campaign at each vision rate and latency of the grid)")
+      ->check(CLI::IsMember({"nominal", "gusty", "faults", "rategrid"}));
   double vision_rate_hz = -1;
   std::int64_t vision_latency_us = -1;
   cli.add_option("--vision-rate-hz", vision_rate_hz, "every run: vision.toml process_rate_hz (0 = uncapped)")
@@ -306,6 +307,8 @@ int main(int argc, char** argv) {
   bool record = false;
   cli.add_flag("--record", record, "also write each run's telemetry stream to runs/NAME.tlm (gnd replay --print)");
   CLI11_PARSE(cli, argc, argv);
+  // --variant faults: every fault kind in every phase (fault_campaign.hpp); --runs counts its runs.
+  if (variant == "faults") return campaign::run_fault_campaign({runs, seed, out, tables, jobs});
   if (variant == "rategrid") {
     campaign::RateGridArgs g;
     char self[4096];
