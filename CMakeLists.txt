@@ -51,6 +51,7 @@ include(CTest)
 set(FSW_COMPONENT_DIRS
   fsw
   msg
+  lib
   platform/sim
   platform/linux
   apps

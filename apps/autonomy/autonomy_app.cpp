@@ -22,7 +22,8 @@ fsw::EventType severity(std::uint8_t s) {
 }
 }  // namespace
 
-AutonomyApp::AutonomyApp() : ParamApp("autonomy", {kAutonomyTableSchema, kAutonomyCmdMid, "AUT_CMD"}) {}
+AutonomyApp::AutonomyApp()
+    : ParamApp("autonomy", {kAutonomyTableSchema, kAutonomyCmdMid, "AUT_CMD"}), camera_table_(camera::kTableSchema) {}
 
 std::unique_ptr<fsw::App> make_autonomy_app() { return std::unique_ptr<fsw::App>(new AutonomyApp()); }
 
@@ -48,8 +49,26 @@ bool AutonomyApp::params_valid(const AutonomyParams& p, char* why, std::size_t c
 // At init (previous == nullptr) and at a ground table the policy let through (on the ground):
 // the mission core takes the new configuration -- the mission it flies and the vantage
 // generator reseeded from rng_seed; its mode and counters stay.
+AutonomyConfig AutonomyApp::with_camera(const AutonomyConfig& c) const {
+  AutonomyConfig out = c;
+  out.ingress.view_tan_half_w = camera_view_.tan_half_w;
+  out.ingress.view_tan_half_h = camera_view_.tan_half_h;
+  return out;
+}
+
+bool AutonomyApp::load_camera_view(fsw::AppContext& ctx) {
+  char path[160];
+  if (!table_path(camera::kTableSchema.file, path, sizeof path) ||
+      camera_table_.load(path, ctx.events, name()) != fsw::TableStatus::kOk || !camera_table_.activate())
+    return false;
+  camera::Params c;
+  if (!camera::read_params(camera_table_.active(), c)) return false;
+  camera_view_ = camera::camera_view(c);
+  return true;
+}
+
 void AutonomyApp::apply_params(const AutonomyParams& p, const AutonomyParams* previous) {
-  sm_.configure(p.sm);
+  sm_.configure(with_camera(p.sm));
   if (previous == nullptr) return;
   event(kEvAutTable, fsw::EventType::kInfo, "table taken in %s: mission %s, n_min %u", to_string(sm_.mode()),
         p.sm.common.mission == MissionKind::kIngress ? "ingress" : "landing", p.sm.common.refine.n_min);
@@ -78,6 +97,12 @@ fsw::Status AutonomyApp::start(fsw::AppContext& ctx) {
     event(kEvAutTable, fsw::EventType::kError, "autonomy: bus setup failed");
     return fsw::Status::kError;
   }
+  if (!load_camera_view(ctx)) {
+    event(kEvAutTable, fsw::EventType::kError, "autonomy: camera table %s unreadable: the field of view is unknown",
+          camera::kTableSchema.file);
+    return fsw::Status::kError;
+  }
+  sm_.configure(with_camera(params().sm));  // on the ground, before any command
   fsw::init_tlm(status_, kAutonomyStatusMid);
   fsw::init_tlm(hk_, kAutonomyHkMid);
   event(kEvAutStarted, fsw::EventType::kInfo, "autonomy started: mission %s, n_min %u",

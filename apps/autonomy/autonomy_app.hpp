@@ -46,6 +46,12 @@ class AutonomyApp final : public fsw::ParamApp<AutonomyParams> {
   void step(std::uint64_t now_us) override;
   void publish_hk(std::uint64_t now_us) override;
 
+  // The camera's field of view from tables/camera.toml (the calibration's one source); false
+  // if the table cannot be read.
+  bool load_camera_view(fsw::AppContext& ctx);
+  // The table's mission configuration with the camera's field of view.
+  AutonomyConfig with_camera(const AutonomyConfig& c) const;
+
   void read_inputs();
   void drain_events();
   void publish_status(std::uint64_t now_us);
@@ -53,6 +59,8 @@ class AutonomyApp final : public fsw::ParamApp<AutonomyParams> {
   void update_vision_activity();
 
   MissionCore sm_;
+  fsw::Table camera_table_;
+  camera::CameraView camera_view_ = camera::camera_view(camera::Params{});
   // Latest pose, touchdown status, control output and camera HK (the last three: the
   // pre-flight gates' IMU, motor link and camera, and control's blind-descent cut).
   static constexpr std::uint32_t kInputMids = 4;

@@ -17,6 +17,7 @@
 
 #include <cstdint>
 
+#include "camera_calibration.hpp"
 #include "fsw/params.hpp"
 
 namespace autonomy {
@@ -71,6 +72,9 @@ constexpr std::uint32_t kMaxSearchPoints = 16;
       "landing: setpoint speed along each leg to the next vantage point (0 = jump; fast hops tilt the views)")         \
   common(I)(max_per_vantage, std::uint32_t, "", 1, 100, 3, fsw::kRequired,                                             \
       "waypoints taken per vantage point (decorrelates the mean)")                                                     \
+  common(F)(vantage_sample_spacing_s, "s", 0, 10, 0.0, fsw::kTunable,                                                 \
+      "refinement: waypoints taken from one vantage leg at least this far apart in exposure time (frames closer "     \
+      "share their error whatever the vision rate; 0 = consecutive frames)")                                          \
   landing(F)(max_view_offset_m, "m", 0, 2, 0.0, fsw::kTunable,                                                         \
       "landing: refinement ignores waypoints seen from farther aside (0 = off; views from aside cut the top)")         \
   landing(F)(landing_max_dv_mps, "m/s", 0, 1, 0.0, fsw::kTunable,                                                      \
@@ -141,8 +145,6 @@ constexpr std::uint32_t kMaxSearchPoints = 16;
       "ingress refinement: setpoint speed along the wall")                                                             \
   ingress(F)(search_speed_mps, "m/s", 0, 2, 0.0, fsw::kTunable,                                                        \
       "ingress detection: setpoint speed along the search line (0 = jump to each search point)")                       \
-  ingress(F)(view_tan_half_w, "", 0.05, 5, 0.48, fsw::kTunable, "ingress: forward camera half image width / fx")       \
-  ingress(F)(view_tan_half_h, "", 0.05, 5, 0.36, fsw::kTunable, "ingress: forward camera half image height / fy")      \
   ingress(F)(view_margin_m, "m", 0, 2, 0.20, fsw::kTunable, "ingress: wall kept in view around the opening")           \
   ingress(F)(ingress_max_dv_mps, "m/s", 0, 1, 0.0, fsw::kTunable,                                                      \
       "ingress: waypoint used only if the velocity at its two exposures agrees within this (0 = off)")                 \
@@ -196,6 +198,11 @@ struct IngressConfig {
   // the room behind the opening shrinks the box from that side only. Not a table key: false
   // only in the tests of the old rule.
   bool ingress_edge_median = true;
+  // The camera's field of view, half image size over focal length (CameraView), from the
+  // camera calibration (tables/camera.toml) at start-up. Not a table key; defaults: the
+  // calibration's declared ones.
+  double view_tan_half_w = camera_view(camera::Params{}).tan_half_w;
+  double view_tan_half_h = camera_view(camera::Params{}).tan_half_h;
 };
 
 struct AutonomyConfig {

@@ -280,7 +280,11 @@ void MissionCore::on_waypoint(const VisionWaypoint& w, std::uint64_t now_us) {
     count_unused(use, now_us);
     return;
   }
-  if (m == Mode::kRefinement && vantage_taken_ >= cfg_.max_per_vantage) {
+  // One vantage leg gives at most max_per_vantage waypoints, their exposures spaced in time:
+  // a faster vision does not put more correlated samples of one view into the mean.
+  const bool too_close = m == Mode::kRefinement && vantage_taken_ > 0 &&
+                         w.time_us < last_taken_exposure_us_ + static_cast<std::uint64_t>(cfg_.vantage_sample_spacing_s * 1e6);
+  if (m == Mode::kRefinement && (vantage_taken_ >= cfg_.max_per_vantage || too_close)) {
     ++waypoints_ignored_;  // enough from this viewpoint; wait for the next vantage point
     ++waypoints_vantage_full_;
     last_waypoint_us_ = now_us;  // vision is alive: not a vision loss
@@ -294,6 +298,7 @@ void MissionCore::on_waypoint(const VisionWaypoint& w, std::uint64_t now_us) {
   }
   active_->on_used(w);
   last_waypoint_us_ = now_us;
+  last_taken_exposure_us_ = w.time_us;
   new_waypoint_ = true;
   ++vantage_taken_;
 }

@@ -132,6 +132,7 @@ class MissionCore {
   WaypointStats stats_;
   PositionHistory history_;
   FramePeriod frame_period_;
+  std::uint64_t last_taken_exposure_us_ = 0;  // exposure of the last waypoint the statistics took
   Rng rng_;
   std::uint64_t mode_entry_us_ = 0;
   std::uint64_t last_tick_us_ = 0;

@@ -8,7 +8,7 @@
 
 #include "camera_logic.hpp"
 #include "msg/camera_msgs.hpp"
-#include "camera_table.hpp"
+#include "camera_calibration.hpp"
 #include "fsw/standard_app.hpp"
 
 namespace camera {

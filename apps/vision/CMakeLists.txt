@@ -19,12 +19,14 @@ set(_vision_logic_src
   pipeline.cpp)
 add_library(vision_logic STATIC ${_vision_logic_src})
 target_link_libraries(vision_logic PUBLIC fsw_msgs)
-target_include_directories(vision_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/fsw/include)
+# The camera calibration's declaration (header only here: CameraModel's defaults).
+target_include_directories(vision_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/fsw/include
+                           ${PROJECT_SOURCE_DIR}/lib/camera_model)
 target_link_libraries(vision_logic PUBLIC Eigen3::Eigen ${OpenCV_LIBS} PkgConfig::TOMLPP PRIVATE fsw_simd)
 target_include_directories(vision_logic SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 # App shell (needs the framework): table schema + worker task + bus wiring.
 if(TARGET fsw_core AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vision_app.cpp)
   add_library(vision_app STATIC vision_app.cpp vision_table.cpp)
-  target_link_libraries(vision_app PUBLIC vision_logic camera_logic fsw_core)
+  target_link_libraries(vision_app PUBLIC vision_logic camera_model fsw_core)
 endif()

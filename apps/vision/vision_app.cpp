@@ -9,7 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "msg/camera_msgs.hpp"
-#include "../camera/camera_table.hpp"
+#include "camera_calibration.hpp"
 
 namespace vision {
 

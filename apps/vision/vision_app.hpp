@@ -23,7 +23,7 @@
 #include "fsw/standard_app.hpp"
 #include "fsw/table.hpp"
 #include "fsw/worker.hpp"
-#include "../camera/camera_logic.hpp"
+#include "rate_gate.hpp"
 #include "pipeline.hpp"
 #include "msg/vision_msgs.hpp"
 #include "vision_table.hpp"

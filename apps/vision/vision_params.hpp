@@ -21,6 +21,7 @@
 
 #include <cstdint>
 
+#include "camera_calibration.hpp"
 #include "fsw/params.hpp"
 
 namespace vision {
@@ -175,15 +176,18 @@ struct IngressParams {
   VISION_FIELDS(VISION_INGRESS_PARAMS)
 };
 
-// Not in the vision table: the app fills it from tables/camera.toml at start-up (camera's
-// schema declares the calibration; these initialisers only serve tests and offline tools).
+// Not in the vision table: the app fills it from tables/camera.toml at start-up (the camera
+// calibration's schema, lib/camera_model, declares it; the defaults serve tests and tools).
 struct CameraModel {
-  double fx = 400, fy = 400, cx = 319.5, cy = 239.5;
-  double k1 = 0, k2 = 0;
+  // Defaults: the camera table's declared calibration (lib/camera_model), never a second copy.
+  double fx = camera::TableParams{}.fx, fy = camera::TableParams{}.fy;
+  double cx = camera::TableParams{}.cx, cy = camera::TableParams{}.cy;
+  double k1 = camera::TableParams{}.k1, k2 = camera::TableParams{}.k2;
   // camera-to-body rotation R_c (row-major) and lever arm t_c (camera centre, body frame, m)
-  double r_cb[9] = {0, -1, 0, -1, 0, 0, 0, 0, -1};  // down camera (conventions.md)
-  double t_cb_m[3] = {0, 0, -0.05};
-  int width = 640, height = 480;
+  double r_cb[9] = {0, -1, 0, -1, 0, 0, 0, 0, -1};  // the down mount (conventions.md)
+  double t_cb_m[3] = {camera::TableParams{}.lever_arm_m[0], camera::TableParams{}.lever_arm_m[1],
+                      camera::TableParams{}.lever_arm_m[2]};
+  int width = static_cast<int>(camera::TableParams{}.width), height = static_cast<int>(camera::TableParams{}.height);
 };
 
 struct VisionParams {

@@ -23,6 +23,10 @@ inline AutonomyConfig ingress_test_config() {
   c.ingress.vehicle_height_m = 0.50;
   c.ingress.fit_margin_m = 0.02;
   c.ingress.wall_standoff_m = 1.5;
+  // The SIL forward camera's field of view (640 x 480, fx = fy = 667): the app takes it from
+  // the camera table; the tests' geometry is written for it.
+  c.ingress.view_tan_half_w = 0.48;
+  c.ingress.view_tan_half_h = 0.36;
   return c;
 }
 

@@ -29,8 +29,10 @@ TEST_GROUP_BASE(AutonomyGroundTable, test_support::AutonomyShellRig) {
 
   void setup() override {
     open_autonomy(&tables, 100);
-    CHECK_EQUAL(1u, tables.size());
+    // Its own table, then its read-only copy of the camera calibration (the field of view).
+    CHECK_EQUAL(2u, tables.size());
     table = tables.table_at(0);
+    STRCMP_EQUAL("autonomy.toml", table->schema().file);
   }
   void teardown() override {
     std::remove(staged_path.c_str());

@@ -88,3 +88,34 @@ TEST(Estimators, OpeningEdgesMeasureTheBoxFromEachEdgesMedian) {
   DOUBLES_EQUAL(0.4, c[1], 1e-9);
   DOUBLES_EQUAL(1.2, c[2], 1e-9);
 }
+
+TEST(Estimators, ThePositionAtAFramesExposureIsInterpolatedFromTheHistory) {
+  // A waypoint 450 ms old is placed where the vehicle was 450 ms ago, not where it is now.
+  PositionHistory h;
+  for (int k = 0; k <= 20; ++k) {  // 1 m/s along x, 20 Hz
+    const double p[3] = {0.05 * k, 0.0, 1.5};
+    h.record(static_cast<std::uint64_t>(k) * 50000u, p);
+  }
+  double p[3];
+  CHECK(h.position_at(1000000u - 450000u, p));
+  DOUBLES_EQUAL(0.55, p[0], 1e-9);
+  CHECK(h.position_at(1020000u, p));  // just past the newest sample: the newest
+  DOUBLES_EQUAL(1.0, p[0], 1e-12);
+  CHECK_FALSE(h.position_at(1200000u, p));  // beyond it
+  PositionHistory empty;
+  CHECK_FALSE(empty.position_at(0, p));
+}
+
+TEST(Estimators, FramePeriodIsTheMedianIntervalAndIgnoresIdleGaps) {
+  FramePeriod f;
+  DOUBLES_EQUAL(0.5, f.period_s(0.5), 1e-12);
+  f.record(0);
+  DOUBLES_EQUAL(0.5, f.period_s(0.5), 1e-12);  // one frame: no interval yet
+  f.record(100000);
+  f.record(200000);
+  f.record(450000);  // one late frame
+  f.record(550000);
+  DOUBLES_EQUAL(0.1, f.period_s(0.5), 1e-12);
+  f.record(550000 + 10000000);  // vision idle for 10 s
+  CHECK_EQUAL(4u, f.intervals());
+}

@@ -240,3 +240,78 @@ TEST(MissionCoreWithFakeMission, TheMissionFliesItsModesAndTheCoreCutsTheMotorsA
   CHECK(r.saw_event(kEvEarlyContact));
   CHECK_FALSE(r.core.output().motors_enabled);
 }
+
+TEST_GROUP(MissionCoreVisionRate) {};
+
+TEST(MissionCoreVisionRate, AVantageLegTakesWaypointsSpacedInTimeAtAnyVisionRate) {
+  // 30 frames a second or 3: within one vantage leg the statistics take a waypoint only
+  // vantage_sample_spacing_s after the one before, so a fast vision adds no correlated copies.
+  for (int rate_hz : {3, 30}) {
+    AutonomyConfig c = core_cfg();
+    c.common.refine.n_min = 50;  // stay in refinement
+    c.common.refine_dwell_s = 5.0;  // one leg for the whole test
+    c.common.max_per_vantage = 100;
+    c.common.vantage_sample_spacing_s = 0.3;
+    Rig r(c);
+    r.to_refinement();
+    const std::uint32_t n0 = r.core.stats().n();
+    const std::uint64_t frame_us = 1000000u / static_cast<std::uint64_t>(rate_hz);
+    for (std::uint64_t t = 0; t < 1500000; t += frame_us) {  // 1.5 s of frames
+      VisionWaypoint w;
+      w.time_us = r.t_us + t;
+      w.position_m[0] = 1.0;
+      w.position_m[2] = 0.2;
+      r.core.on_waypoint(w, r.t_us + t);
+    }
+    const std::uint32_t taken = r.core.stats().n() - n0;
+    // 0, 0.3, 0.6, 0.9, 1.2 s at 30 Hz; every third-of-a-second frame at 3 Hz (0.33 s apart).
+    CHECK_TEXT(taken == 5, (std::to_string(rate_hz) + " Hz took " + std::to_string(taken)).c_str());
+  }
+}
+
+TEST(MissionCoreVisionRate, TheSearchSpeedFollowsTheMeasuredFramePeriod) {
+  AutonomyConfig c = core_cfg();
+  c.common.search_travel_per_frame_m = 0.25;
+  c.common.vision_period_assumed_s = 0.5;
+  Rig r(c);
+  DOUBLES_EQUAL(0.5, r.core.search_speed_mps(), 1e-9);  // nothing measured: the assumed 2 Hz
+  for (int k = 0; k < 10; ++k) r.core.on_vision_frame(1000000u + 100000u * static_cast<std::uint64_t>(k));
+  DOUBLES_EQUAL(2.5, r.core.search_speed_mps(), 1e-9);  // 10 Hz: 0.25 m a frame
+  // A pause (vision idled) is not a frame period; 2 Hz after it.
+  for (int k = 0; k < 10; ++k) r.core.on_vision_frame(20000000u + 500000u * static_cast<std::uint64_t>(k));
+  DOUBLES_EQUAL(0.5, r.core.search_speed_mps(), 1e-9);
+}
+
+TEST(MissionCoreVisionRate, ASightingTurnsTheSearchTowardItOnceThenThePatternResumes) {
+  AutonomyConfig c = core_cfg();
+  c.common.search_count = 2;
+  c.common.search_m[0][0] = 3.0;  // a long first leg along x
+  c.common.search_m[1][0] = 0.0;
+  c.common.search_m[0][2] = c.common.search_m[1][2] = 1.5;
+  c.common.sighting_separation_m = 0.5;
+  c.common.detection_timeout_s = 60;
+  Rig r(c);
+  CHECK(r.core.command(Command::kTakeoff, r.in()));
+  r.run_s(0.2);
+  CHECK(r.core.command(Command::kStart, r.in()));
+  r.run_s(0.2);
+  CHECK(r.core.mode() == Mode::kDetection);
+  VisionWaypoint s;
+  s.valid = false;
+  s.sighting = true;
+  s.time_us = r.t_us;
+  s.position_m[0] = 0.5;
+  s.position_m[1] = 1.0;  // off the search line
+  r.core.on_sighting(s, r.t_us);
+  CHECK(r.core.sighting_detour());
+  CHECK(r.saw_event(kEvSighting));
+  r.run_s(10);
+  // Flown over (the rig's vehicle is on its setpoint), then back to the pattern.
+  CHECK_FALSE(r.core.sighting_detour());
+  CHECK_EQUAL(1u, r.core.sightings_flown());
+  s.time_us = r.t_us;
+  s.position_m[0] = 0.6;  // the same place seen again: not a second detour
+  r.core.on_sighting(s, r.t_us);
+  CHECK_FALSE(r.core.sighting_detour());
+  CHECK(r.core.mode() == Mode::kDetection);
+}

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "camera_logic.hpp"
-#include "camera_table.hpp"
+#include "camera_calibration.hpp"
 
 TEST_GROUP(CameraPose){};
 

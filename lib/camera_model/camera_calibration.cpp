@@ -1,4 +1,4 @@
-#include "camera_table.hpp"
+#include "camera_calibration.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -1,5 +1,7 @@
-// Camera parameters (tables/camera.toml): declared once, here. The vision app reads the same
-// table (read-only) so both agree on the camera model.
+// Camera parameters (tables/camera.toml), declared once, here: the one source of the image size,
+// intrinsics, distortion, mount and lever arm. The camera app owns the table; the vision app
+// (its camera model) and autonomy (the field of view its vantage points keep the target in)
+// read the same file at start-up, read-only, so every app flies the same calibration.
 #pragma once
 
 #include <cstdint>
@@ -49,6 +51,18 @@ struct Params : TableParams {
   bool forward = false;                              // mount == "forward"
   double r_cb[9] = {0, -1, 0, -1, 0, 0, 0, 0, -1};  // camera-to-body rotation of the mount
 };
+
+// The field of view around the principal point: the nearer image border on each axis over
+// the focal length (tan of the half angle a target stays in view within).
+struct CameraView {
+  double tan_half_w = 0;
+  double tan_half_h = 0;
+};
+inline CameraView camera_view(const TableParams& c) {
+  const double half_w_px = c.cx + 0.5 < c.width - 0.5 - c.cx ? c.cx + 0.5 : c.width - 0.5 - c.cx;
+  const double half_h_px = c.cy + 0.5 < c.height - 0.5 - c.cy ? c.cy + 0.5 : c.height - 0.5 - c.cy;
+  return CameraView{half_w_px / c.fx, half_h_px / c.fy};
+}
 
 extern const fsw::TableSchema kTableSchema;
 bool read_params(const fsw::TableImage& t, TableParams& out);
