@@ -58,11 +58,10 @@ AutonomyConfig AutonomyApp::with_camera(const AutonomyConfig& c) const {
 
 bool AutonomyApp::load_camera_view(fsw::AppContext& ctx) {
   char path[160];
-  if (!table_path(camera::kTableSchema.file, path, sizeof path) ||
-      camera_table_.load(path, ctx.events, name()) != fsw::TableStatus::kOk || !camera_table_.activate())
-    return false;
   camera::Params c;
-  if (!camera::read_params(camera_table_.active(), c)) return false;
+  if (!table_path(camera::kTableSchema.file, path, sizeof path) ||
+      !camera::load_calibration(camera_table_, path, ctx.events, name(), c))
+    return false;
   camera_view_ = camera::camera_view(c);
   return true;
 }

@@ -206,11 +206,10 @@ AppParams VisionApp::with_camera(const AppParams& p) const {
 
 bool VisionApp::load_camera(fsw::AppContext& ctx) {
   char path[160];
-  if (!table_path(camera::kTableSchema.file, path, sizeof path) ||
-      camera_table_.load(path, ctx.events, name()) != fsw::TableStatus::kOk || !camera_table_.activate())
-    return false;
   camera::Params c;
-  if (!camera::read_params(camera_table_.active(), c)) return false;
+  if (!table_path(camera::kTableSchema.file, path, sizeof path) ||
+      !camera::load_calibration(camera_table_, path, ctx.events, name(), c))
+    return false;
   camera_.width = static_cast<int>(c.width);
   camera_.height = static_cast<int>(c.height);
   camera_.fx = c.fx; camera_.fy = c.fy; camera_.cx = c.cx; camera_.cy = c.cy; camera_.k1 = c.k1; camera_.k2 = c.k2;

@@ -80,4 +80,8 @@ bool read_params(const fsw::TableImage& t, Params& o) {
   return mount_rotation(o.mount, o.mount_rpy_deg, o.r_cb);
 }
 
+bool load_calibration(fsw::Table& t, const char* path, fsw::EventService* events, const char* app, Params& out) {
+  return t.load(path, events, app) == fsw::TableStatus::kOk && t.activate() && read_params(t.active(), out);
+}
+
 }  // namespace camera

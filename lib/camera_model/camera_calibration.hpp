@@ -68,6 +68,10 @@ extern const fsw::TableSchema kTableSchema;
 bool read_params(const fsw::TableImage& t, TableParams& out);
 // The table's values plus the derived mount; false if the mount is unknown.
 bool read_params(const fsw::TableImage& t, Params& out);
+// An app's read-only copy of the calibration: loads and activates the table file at path
+// into t and reads it into out; false if the file is missing or invalid or the mount unknown
+// (the table's load events name the app).
+bool load_calibration(fsw::Table& t, const char* path, fsw::EventService* events, const char* app, Params& out);
 // Camera-to-body rotation for a named mount (conventions.md) or roll/pitch/yaw in degrees.
 bool mount_rotation(const char* mount, const double rpy_deg[3], double r_cb[9]);
 

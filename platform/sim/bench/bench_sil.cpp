@@ -10,10 +10,11 @@
 //
 // SIM_LockstepLandingFull_ratio flies landing_a, landing_b and landing_c to their ends (one
 // iteration; counters over the three runs, plus each run's outcome code and ratio), with the
-// tables as they are: vision at process_rate_hz, idle outside detection and refinement, the
-// camera rendering only frames vision takes. SIM_LockstepLandingFull_ratio_every_frame is the
-// same three flights with vision taking every 30 Hz frame and never idle (the session-2
-// configuration): the in-process baseline for the rate and idle design.
+// tables as they are: vision uncapped on the modelled board (worker_latency_us), idle outside
+// detection and refinement, the camera rendering only frames vision takes.
+// SIM_LockstepLandingFull_ratio_every_frame is the same three flights with vision taking every
+// 30 Hz frame and never idle: they must land too (outcome codes), and the pair is the
+// in-process baseline for the rate and idle design.
 #ifdef SIM_BENCH_SIL
 
 #include <sys/resource.h>
@@ -90,7 +91,10 @@ void run_full(benchmark::State& state, bool every_frame) {
   sil::SilOptions opt;
   opt.keep_traces = false;
   opt.quiet = true;
-  if (every_frame) opt.vision_overrides = {{"process_rate_hz", "30.0"}, {"allow_idle", "false"}};
+  // Every frame: a cap at the camera rate, the pipeline modelled at 30 ms (within one frame),
+  // never idle.
+  if (every_frame)
+    opt.vision_overrides = {{"process_rate_hz", "30.0"}, {"worker_latency_us", "30000"}, {"allow_idle", "false"}};
   double wall_s = 0.0, sim_s = 0.0;
   const double c0 = process_cpu_s();
   for (auto _ : state) {
