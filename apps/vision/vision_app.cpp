@@ -235,7 +235,15 @@ void VisionApp::apply_params(const AppParams& p, const AppParams* previous) {
 
 void VisionApp::apply_rate(const AppParams& p) {
   const std::uint32_t period = process_period_us(p);
-  if (period != period_us_) demand_dirty_ = true;
+  // What vision asks the camera to grab: its period; uncapped on a lockstep worker, a frame
+  // each modelled pipeline run (a SIL camera then renders no frame the worker could not
+  // take). A board with grab_on_demand off grabs every frame whatever the demand.
+  std::uint32_t demand = period;
+  if (!(p.process_rate_hz > 0) && worker_ != nullptr && worker_->lockstep() &&
+      p.worker_latency_us > static_cast<std::int64_t>(demand))
+    demand = static_cast<std::uint32_t>(p.worker_latency_us);
+  if (demand != demand_period_us_) demand_dirty_ = true;
+  demand_period_us_ = demand;
   period_us_ = period;
   gate_.configure(period, frame_tolerance_us(p));
   allow_idle_ = p.allow_idle;
@@ -260,7 +268,7 @@ void VisionApp::send_demand() {
   fsw::init_packet(&c, camera::kCmdMid, sizeof c);
   fsw::set_function_code(&c, camera::kFcSetDemand);
   c.consumer = camera::kConsumerVision;
-  c.period_us = active_ ? period_us_ : 0u;
+  c.period_us = active_ ? demand_period_us_ : 0u;
   fsw::set_checksum(&c, sizeof c);
   // A full camera command pipe: try again next cycle.
   if (ctx_->sb->publish(&c, sizeof c) == fsw::SbStatus::kOk) demand_dirty_ = false;
@@ -289,9 +297,9 @@ fsw::Status VisionApp::start(fsw::AppContext& ctx) {
     event(kEvtPipelineInit, fsw::EventType::kError, "pipeline init failed (parameters)");
     return fsw::Status::kError;
   }
-  apply_rate(p);
   worker_ = ctx.workers->create_worker(task_, fsw::WorkerConfig{"vision", static_cast<std::uint64_t>(p.worker_latency_us)});
   if (worker_ == nullptr) return fsw::Status::kError;
+  apply_rate(p);
   event(kEvtInit, fsw::EventType::kInfo, "initialized: %s, %d features, fx %.1f, %.1f Hz of %.1f Hz frames, table crc 0x%08X",
         p.mode == Mode::kIngress ? "ingress" : "landing", p.pipeline.detector.max_features, p.pipeline.camera.fx,
         p.process_rate_hz, p.camera_rate_hz, table().crc());

@@ -129,7 +129,8 @@ class VisionApp final : public fsw::ParamApp<AppParams> {
   std::uint32_t last_seq_ = 0;
   // Frame rate: the camera makes 30 Hz; vision takes a frame every process period.
   camera::RateGate gate_;
-  std::uint32_t period_us_ = 0;
+  std::uint32_t period_us_ = 0;         // vision's own frame gate
+  std::uint32_t demand_period_us_ = 0;  // what it asks the camera to grab (CAMERA.SET_DEMAND)
   bool allow_idle_ = true;    // table allow_idle
   bool active_ = true;        // SET_ACTIVE: autonomy idles vision outside detection/refinement
   bool demand_dirty_ = true;  // CAMERA.SET_DEMAND still to be sent (retried until published)

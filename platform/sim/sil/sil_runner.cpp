@@ -199,10 +199,6 @@ void send_cmd(fsw::SoftwareBus& sb, std::uint8_t fc) {
 void count_reason(SilReport& rep, const std::uint8_t* pkt) {
   vision::WaypointPkt wp;
   std::memcpy(&wp, pkt, sizeof wp);
-  if (std::getenv("SIL_WP_DEBUG"))
-    std::fprintf(stderr, "WP %.3f ref %.3f r%u feat %u m %u p1 %u p2 %u base %.3f wp %.3f %.3f %.3f\n", wp.frame_time_us * 1e-6,
-                 wp.ref_time_us * 1e-6, wp.reject_reason, wp.n_features, wp.n_matches, wp.n_plane1_inliers, wp.n_plane2_inliers,
-                 wp.baseline_m, wp.waypoint_m[0], wp.waypoint_m[1], wp.waypoint_m[2]);
   const char* name = wp.reject_reason < vision::kRejectCount
                          ? vision::to_string(static_cast<vision::Reject>(wp.reject_reason))
                          : "unknown";

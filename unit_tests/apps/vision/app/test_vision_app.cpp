@@ -170,7 +170,8 @@ TEST(VisionApp, UncappedVisionIsOfferedEveryFrameAndRunsTheNewestWhenFree) {
   const std::uint32_t processed = app->task().processed.load();
   CHECK_TEXT(processed >= 7 && processed <= 10, std::to_string(processed).c_str());
   CHECK(host->worker->stats().skipped >= 30u - processed - 1);
-  CHECK_EQUAL(33333L, last_demand_us());
+  // The lockstep camera is asked for a frame each modelled run: no frame rendered for nothing.
+  CHECK_EQUAL(100000L, last_demand_us());
 }
 
 TEST(VisionApp, TenHertzTakesEveryThirdFrameAndAsksTheCameraForThem) {
