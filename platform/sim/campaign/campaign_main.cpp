@@ -1,7 +1,8 @@
 // build/bin/campaign: Monte Carlo software-in-the-loop campaign.
 //
 //   campaign --runs N [--seed S] [--out DIR] [--jobs J] [--variant nominal|gusty|faults|rategrid]
-//            [--ingress M] [--vision-rate-hz R] [--vision-latency-us L]
+//            [--ingress M] [--vision-rate-hz R] [--vision-latency-us L] [--shard I/N]
+//   campaign merge --out DIR SHARD_DIR...
 //
 // Each run perturbs one of the three paper platforms (tables/scenarios/landing_{a,b,c}.toml):
 // platform position and yaw, floor/platform textures, pose/IMU/camera noise, wind and gusts,
@@ -12,6 +13,7 @@
 // --vision-rate-hz / --vision-latency-us fly every run with that vision rate cap and modelled
 // time per frame; --variant rategrid flies the campaign at each point of the rate grid
 // (rate_grid.hpp) and prints the grid's table.
+#include <dirent.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -27,6 +29,7 @@
 #include <vector>
 
 #include "fault_campaign.hpp"
+#include "campaign_runs.hpp"
 #include "plots.hpp"
 #include "rate_grid.hpp"
 #include "rng.hpp"
@@ -36,11 +39,12 @@
 
 namespace {
 
-struct RunSpec {
-  int index = 0;
-  std::string kind;  // "a", "b", "c", "ingress"
-  sim::Scenario sc;
-};
+using campaign::Result;
+using campaign::RunSpec;
+using campaign::read_dump;
+using campaign::write_dump;
+
+
 
 // Deterministic uniform draws for the perturbations (independent of the sim's own RNG).
 struct Draw {
@@ -155,95 +159,6 @@ bool make_ingress(RunSpec& rs, const std::string& tables, std::uint64_t seed, bo
   return e.ok;
 }
 
-// Compact text dump of a report (child -> parent), plus the traces for the plots. A scored
-// figure is "m KEY VALUE", or "m KEY null REASON" when it does not apply to the run.
-void write_dump(const sil::SilReport& r, const std::string& path) {
-  std::ofstream f(path);
-  f.precision(9);
-  f << "outcome " << r.outcome << "\nmission " << r.mission << "\nautonomy " << r.autonomy_outcome << "\n";
-  f << "flags " << r.touchdown_detected << ' ' << r.false_touchdown << ' ' << r.estimate_valid << ' ' << r.passed_through
-    << ' ' << r.collided << ' ' << r.wall_crossed << ' ' << r.have_target << "\n";
-  f << "num " << r.waypoints << ' ' << r.sim_time_s << ' ' << r.wall_time_s << ' ' << r.target_center_m[0] << ' '
-    << r.target_center_m[1] << ' ' << r.target_center_m[2] << "\n";
-  for (std::size_t i = 0; i < sil::measured_field_count(); ++i) {
-    const sil::MeasuredField& m = sil::measured_field(i);
-    const sil::Measured& v = r.*m.member;
-    f << "m " << m.key << ' ';
-    if (v.ok()) f << v.value << "\n";
-    else f << "null " << v.reason << "\n";
-  }
-  f << "sha " << r.telemetry_sha256 << "\n";
-  for (const auto& p : r.trajectory) f << "T " << p.t_s << ' ' << p.truth_m[0] << ' ' << p.truth_m[1] << ' ' << p.truth_m[2] << "\n";
-  for (const auto& w : r.raw_waypoints)
-    f << "W " << w.t_s << ' ' << w.p_m[0] << ' ' << w.p_m[1] << ' ' << w.p_m[2] << ' ' << w.width_m << ' '
-      << w.frame_t_s << ' ' << w.ref_t_s << ' ' << w.baseline_m << "\n";
-  for (const auto& e : r.estimates)
-    f << "E " << e.t_s << ' ' << e.mean_m[0] << ' ' << e.mean_m[1] << ' ' << e.mean_m[2] << ' ' << e.n << ' ' << e.width_m << "\n";
-}
-
-// One "m KEY ..." line back into its figure; false if the key or the value is not readable.
-bool read_measured(std::istringstream& s, sil::SilReport& r) {
-  std::string key, value;
-  s >> key >> value;
-  for (std::size_t i = 0; i < sil::measured_field_count(); ++i) {
-    const sil::MeasuredField& m = sil::measured_field(i);
-    if (key != m.key) continue;
-    sil::Measured& v = r.*m.member;
-    if (value == "null") {
-      std::string reason;
-      std::getline(s >> std::ws, reason);
-      v = sil::Measured::none(reason.empty() ? "not measured" : reason.c_str());
-      return true;
-    }
-    char* end = nullptr;
-    const double x = std::strtod(value.c_str(), &end);
-    if (end == value.c_str() || *end != '\0') return false;
-    v = sil::Measured::of(x);
-    return true;
-  }
-  return false;
-}
-
-bool read_dump(const std::string& path, sil::SilReport& r) {
-  std::ifstream f(path);
-  if (!f) return false;
-  std::string line;
-  bool ok = true;
-  while (std::getline(f, line)) {
-    std::istringstream s(line);
-    std::string tag;
-    s >> tag;
-    if (tag == "outcome") s >> r.outcome;
-    else if (tag == "mission") s >> r.mission;
-    else if (tag == "autonomy") s >> r.autonomy_outcome;
-    else if (tag == "sha") s >> r.telemetry_sha256;
-    else if (tag == "flags") {
-      s >> r.touchdown_detected >> r.false_touchdown >> r.estimate_valid >> r.passed_through >> r.collided >> r.wall_crossed >>
-          r.have_target;
-      ok = ok && !s.fail();
-    } else if (tag == "num") {
-      s >> r.waypoints >> r.sim_time_s >> r.wall_time_s >> r.target_center_m[0] >> r.target_center_m[1] >> r.target_center_m[2];
-      ok = ok && !s.fail();
-    } else if (tag == "m") {
-      ok = read_measured(s, r) && ok;
-    } else if (tag == "T") {
-      sil::TracePoint p;
-      s >> p.t_s >> p.truth_m[0] >> p.truth_m[1] >> p.truth_m[2];
-      r.trajectory.push_back(p);
-    } else if (tag == "W") {
-      sil::WaypointMark w;
-      s >> w.t_s >> w.p_m[0] >> w.p_m[1] >> w.p_m[2] >> w.width_m >> w.frame_t_s >> w.ref_t_s >> w.baseline_m;
-      r.raw_waypoints.push_back(w);
-    } else if (tag == "E") {
-      sil::EstimateMark e;
-      s >> e.t_s >> e.mean_m[0] >> e.mean_m[1] >> e.mean_m[2] >> e.n >> e.width_m;
-      r.estimates.push_back(e);
-    }
-  }
-  if (!ok) std::fprintf(stderr, "campaign: %s: unreadable line(s)\n", path.c_str());
-  return ok && !r.outcome.empty();
-}
-
 // A figure as a CSV cell: empty when it does not apply to the run.
 std::string csv_cell(const sil::Measured& m) {
   if (!m.ok()) return "";
@@ -269,15 +184,173 @@ double percentile(std::vector<double> v, double p) {
   return v[lo] + (v[hi] - v[lo]) * (idx - lo);
 }
 
-struct Result {
-  RunSpec spec;
-  sil::SilReport rep;
-  bool ok = false;
-};
+
 
 }  // namespace
 
+// The campaign's summary (summary.json, summary.csv, plots, console) over the runs flown or
+// merged; 0 when every run flew, 3 when some failed to.
+int campaign::summarize(const std::vector<Result>& res, const std::string& out, const std::string& variant, std::uint64_t seed,
+              double total_wall) {
+  std::vector<double> td, herr, lat, wall_ratio, werr, cerr;
+  // Ingress: offset from the opening centre (larger of along-wall and vertical) and clearance
+  // where the vehicle crossed the wall plane.
+  std::vector<double> cross_off, cross_clr;
+  std::vector<double> detection_s;
+  int crashed = 0, off_target = 0;
+  int on_target = 0, false_td = 0, detected_late = 0, landing_n = 0, ingress_n = 0, passed = 0, collided = 0, failed = 0;
+  int fit_n = 0, nofit_n = 0, refused_ok = 0;
+  // Fitting openings by result: through cleanly, refused (a false refusal), or another failure.
+  int fit_passed = 0, fit_refused = 0, fit_other = 0;
+  std::string fit_other_list;
+  const double need_m = 0.54;  // tables/autonomy.toml: vehicle 0.50 m + 2 x 0.02 m margin
+  std::ofstream csv(out + "/summary.csv");
+  // Columns: the run, its outcome and flags, then every scored figure (empty cell: does not
+  // apply to the run; the run's JSON report says why).
+  csv << "run,kind,outcome,false_touchdown,waypoints,sim_time_s,wall_time_s,passed_through,collided,telemetry_sha256";
+  for (std::size_t i = 0; i < sil::measured_field_count(); ++i) csv << ',' << sil::measured_field(i).key;
+  csv << "\n";
+  for (const Result& r : res) {
+    const sil::SilReport& p = r.rep;
+    if (!r.ok) ++failed;
+    csv << r.spec.sc.name << ',' << r.spec.kind << ',' << (r.ok ? p.outcome : "failed") << ',' << p.false_touchdown << ','
+        << p.waypoints << ',' << p.sim_time_s << ',' << p.wall_time_s << ',' << p.passed_through << ',' << p.collided
+        << ',' << p.telemetry_sha256;
+    for (std::size_t i = 0; i < sil::measured_field_count(); ++i) csv << ',' << csv_cell(p.*sil::measured_field(i).member);
+    csv << "\n";
+    if (!r.ok) continue;
+    if (p.sim_time_s > 0) wall_ratio.push_back(p.wall_time_s / p.sim_time_s);
+    false_td += p.false_touchdown;
+    if (p.mission == "ingress") {
+      ++ingress_n;
+      const bool fits = p.opening_width_true_m.ok() && p.opening_width_true_m.value >= need_m &&
+                        p.opening_height_true_m.ok() && p.opening_height_true_m.value >= need_m;
+      if (fits) {
+        ++fit_n;
+        if (p.passed_through && !p.collided) {
+          ++fit_passed;
+        } else if (p.outcome == "refused") {
+          ++fit_refused;
+        } else {
+          ++fit_other;
+          fit_other_list += (fit_other_list.empty() ? "" : ", ") + r.spec.sc.name + " " + p.outcome;
+        }
+      } else {
+        ++nofit_n;
+        refused_ok += p.outcome == "refused";
+      }
+      passed += p.passed_through && !p.collided;
+      collided += p.collided;
+      if (p.opening_width_est_m.ok() && p.opening_width_true_m.ok())
+        werr.push_back(std::fabs(p.opening_width_est_m.value - p.opening_width_true_m.value));
+      if (p.opening_center_err_m.ok()) cerr.push_back(p.opening_center_err_m.value);
+      if (p.wall_crossed && p.wall_crossing_along_m.ok() && p.wall_crossing_vertical_m.ok()) {
+        cross_off.push_back(std::fmax(std::fabs(p.wall_crossing_along_m.value), std::fabs(p.wall_crossing_vertical_m.value)));
+        if (p.wall_crossing_clearance_m.ok()) cross_clr.push_back(p.wall_crossing_clearance_m.value);
+      }
+      continue;
+    }
+    ++landing_n;
+    on_target += p.outcome == "landed_on_target";
+    crashed += p.outcome == "crashed";
+    off_target += p.outcome == "landed_off_target";
+    if (p.detection_time_s.ok()) detection_s.push_back(p.detection_time_s.value);
+    if (p.touchdown_lateral_err_m.ok()) td.push_back(p.touchdown_lateral_err_m.value);
+    if (p.estimate_vertical_err_m.ok()) herr.push_back(std::fabs(p.estimate_vertical_err_m.value));
+    const sil::Measured& latency = p.touchdown_detect_latency_s;
+    if (latency.ok() && latency.value >= 0) lat.push_back(latency.value);  // a cut before contact is "late"
+    // Every run with a contact must have its touchdown detected within 100 ms of first contact.
+    if (p.first_contact_s.ok() && !(latency.ok() && latency.value >= 0 && latency.value <= 0.1)) ++detected_late;
+  }
+  auto vmax = [](const std::vector<double>& v) { return v.empty() ? NAN : *std::max_element(v.begin(), v.end()); };
+  std::ofstream js(out + "/summary.json");
+  js << "{\n  \"runs\": " << res.size() << ",\n  \"variant\": \"" << variant << "\",\n  \"seed\": " << seed
+     << ",\n  \"failed_runs\": " << failed << ",\n  \"landing_runs\": " << landing_n
+     << ",\n  \"landed_on_target\": " << on_target << ",\n  \"landed_off_target\": " << off_target
+     << ",\n  \"landing_crashed\": " << crashed
+     << ",\n  \"detection_time_p50_s\": " << jnum(percentile(detection_s, 0.5))
+     << ",\n  \"detection_time_max_s\": " << jnum(vmax(detection_s))
+     << ",\n  \"touchdown_lateral_err_p50_m\": " << jnum(percentile(td, 0.5))
+     << ",\n  \"touchdown_lateral_err_p95_m\": " << jnum(percentile(td, 0.95))
+     << ",\n  \"touchdown_lateral_err_max_m\": " << jnum(vmax(td))
+     << ",\n  \"platform_height_err_p50_m\": " << jnum(percentile(herr, 0.5))
+     << ",\n  \"platform_height_err_p95_m\": " << jnum(percentile(herr, 0.95))
+     << ",\n  \"touchdown_latency_p50_s\": " << jnum(percentile(lat, 0.5))
+     << ",\n  \"touchdown_latency_max_s\": " << jnum(vmax(lat))
+     << ",\n  \"touchdown_late_or_missed\": " << detected_late << ",\n  \"false_touchdowns\": " << false_td
+     << ",\n  \"wall_over_sim_max\": " << jnum(vmax(wall_ratio))
+     << ",\n  \"wall_over_sim_p50\": " << jnum(percentile(wall_ratio, 0.5))
+     << ",\n  \"ingress_runs\": " << ingress_n << ",\n  \"ingress_passed_clean\": " << passed
+     << ",\n  \"ingress_collided\": " << collided << ",\n  \"ingress_fitting_openings\": " << fit_n
+     << ",\n  \"ingress_fitting_passed\": " << fit_passed << ",\n  \"ingress_fitting_refused\": " << fit_refused
+     << ",\n  \"ingress_fitting_other_failure\": " << fit_other
+     << ",\n  \"ingress_too_small\": " << nofit_n << ",\n  \"ingress_too_small_refused\": " << refused_ok
+     << ",\n  \"opening_width_err_p95_m\": " << jnum(percentile(werr, 0.95))
+     << ",\n  \"opening_center_err_p95_m\": " << jnum(percentile(cerr, 0.95))
+     << ",\n  \"wall_crossings\": " << cross_off.size()
+     << ",\n  \"wall_crossing_offset_p50_m\": " << jnum(percentile(cross_off, 0.5))
+     << ",\n  \"wall_crossing_offset_p95_m\": " << jnum(percentile(cross_off, 0.95))
+     << ",\n  \"wall_crossing_offset_max_m\": " << jnum(vmax(cross_off))
+     << ",\n  \"wall_crossing_clearance_min_m\": " << jnum(cross_clr.empty() ? NAN : *std::min_element(cross_clr.begin(), cross_clr.end()))
+     << ",\n  \"campaign_wall_s\": " << jnum(total_wall) << "\n}\n";
+  js.close();
+  // Plots: the first run of each kind, plus the touchdown scatter of all landing runs.
+  std::vector<std::string> plotted;
+  for (const Result& r : res) {
+    if (!r.ok || std::find(plotted.begin(), plotted.end(), r.spec.kind) != plotted.end()) continue;
+    plotted.push_back(r.spec.kind);
+    const std::string base = out + "/" + r.spec.sc.name;
+    bool ok = campaign::plot_trajectory_top(r.rep, base + "_traj_top.png") &&
+              campaign::plot_trajectory_side(r.rep, base + "_traj_side.png");
+    if (r.rep.mission == "ingress") {
+      ok = ok && campaign::plot_fig12(r.rep, base + "_fig12_width.png");
+    } else {
+      ok = ok && campaign::plot_fig10(r.rep, base + "_fig10_refinement.png") &&
+           campaign::plot_fig11(r.rep, base + "_fig11_height.png");
+    }
+    if (!ok) std::fprintf(stderr, "campaign: some plots for %s failed\n", r.spec.sc.name.c_str());
+  }
+  campaign::Series sc{{}, {}, 200, 60, 60, true, false, "touchdown - platform centre"};
+  for (const Result& r : res) {
+    if (!r.ok || r.rep.mission != "landing" || r.rep.trajectory.empty()) continue;
+    const sil::TracePoint& last = r.rep.trajectory.back();
+    sc.x.push_back(last.truth_m[0] - r.rep.target_center_m[0]);
+    sc.y.push_back(last.truth_m[1] - r.rep.target_center_m[1]);
+  }
+  campaign::plot({"Touchdown position relative to the platform centre (all runs)", "dx [m]", "dy [m]", true}, {sc},
+                 out + "/touchdown_scatter.png");
+  // A statistic over the runs that have the figure, or "n/a (no runs with it)".
+  auto stat = [](const std::vector<double>& v, double value, double scale, const char* fmt) {
+    return sil::format_measured(v.empty() ? sil::Measured::none("no runs with it") : sil::Measured::of(value), scale, fmt);
+  };
+  std::printf("\ncampaign: %d landing runs: %d landed on target, %d off target, %d crashed; touchdown err p95 %s;\n"
+              "          detection p50 %s; height err p95 %s;\n"
+              "          touchdown latency max %s, late/missed %d, false %d; wall/sim max %s; failed %d\n",
+              landing_n, on_target, off_target, crashed, stat(td, percentile(td, 0.95), 1000, "%.1f mm").c_str(),
+              stat(detection_s, percentile(detection_s, 0.5), 1, "%.1f s").c_str(),
+              stat(herr, percentile(herr, 0.95), 1000, "%.1f mm").c_str(), stat(lat, vmax(lat), 1000, "%.0f ms").c_str(),
+              detected_late, false_td, stat(wall_ratio, vmax(wall_ratio), 1, "%.3f").c_str(), failed);
+  if (ingress_n > 0) {
+    std::printf("          %d ingress runs (%d openings fit, %d too small): %d passed without collision, %d collided,\n"
+                "          %d of the too-small ones refused; width err p95 %s; centre err p95 %s\n",
+                ingress_n, fit_n, nofit_n, passed, collided, refused_ok,
+                stat(werr, percentile(werr, 0.95), 1000, "%.1f mm").c_str(),
+                stat(cerr, percentile(cerr, 0.95), 1000, "%.1f mm").c_str());
+    std::printf("          fitting openings: %d passed, %d refused (false refusals), %d other failures%s%s%s\n", fit_passed,
+                fit_refused, fit_other, fit_other_list.empty() ? "" : " (", fit_other_list.c_str(),
+                fit_other_list.empty() ? "" : ")");
+    if (!cross_off.empty()) {
+      std::printf("          wall plane: %zu crossings, offset from the opening centre p50 %.1f / p95 %.1f / max %.1f mm, "
+                  "least clearance there %.1f mm\n",
+                  cross_off.size(), percentile(cross_off, 0.5) * 1000, percentile(cross_off, 0.95) * 1000,
+                  vmax(cross_off) * 1000, *std::min_element(cross_clr.begin(), cross_clr.end()) * 1000);
+    }
+  }
+  std::printf("campaign: summary in %s/summary.json and summary.csv, plots in %s\n", out.c_str(), out.c_str());
+  return failed == 0 ? 0 : 3;
+}
 int main(int argc, char** argv) {
+  if (argc > 1 && std::strcmp(argv[1], "merge") == 0) return campaign::merge_shards(argc - 1, argv + 1);
   CLI::App cli{"Monte Carlo SIL campaign over the paper's landing platforms (and ingress)"};
   int runs = 100, jobs = 2, ingress_runs = 0;
   std::uint64_t seed = 1;
@@ -304,6 +377,10 @@ int main(int argc, char** argv) {
   std::vector<int> only;
   cli.add_option("--only", only, "fly only these run indexes (same draws as the full campaign), e.g. --only 4,11")
       ->delimiter(',');
+  std::string shard;
+  cli.add_option("--shard", shard,
+                 "I/N: fly only the I-th of N slices of the same draws (run indexes i with i % N == I - 1); "
+                 "`campaign merge --out DIR SHARD_DIRS...` gives the whole campaign's summary");
   bool record = false;
   cli.add_flag("--record", record, "also write each run's telemetry stream to runs/NAME.tlm (gnd replay --print)");
   CLI11_PARSE(cli, argc, argv);
@@ -342,6 +419,17 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "campaign: cannot build run %d\n", i);
       return 1;
     }
+  }
+  if (!shard.empty()) {
+    int shard_i = 0, shard_n = 0;
+    if (!campaign::parse_shard(shard, shard_i, shard_n)) {
+      std::fprintf(stderr, "campaign: --shard %s: expected I/N with 1 <= I <= N\n", shard.c_str());
+      return 1;
+    }
+    std::vector<Result> kept;
+    for (const Result& r : res)
+      if (r.spec.index % shard_n == shard_i - 1) kept.push_back(r);
+    res.swap(kept);
   }
   if (!only.empty()) {
     std::vector<Result> kept;
@@ -431,162 +519,6 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
     }
   }
-  // Summary.
-  std::vector<double> td, herr, lat, wall_ratio, werr, cerr;
-  // Ingress: offset from the opening centre (larger of along-wall and vertical) and clearance
-  // where the vehicle crossed the wall plane.
-  std::vector<double> cross_off, cross_clr;
-  std::vector<double> detection_s;
-  int crashed = 0, off_target = 0;
-  int on_target = 0, false_td = 0, detected_late = 0, landing_n = 0, ingress_n = 0, passed = 0, collided = 0, failed = 0;
-  int fit_n = 0, nofit_n = 0, refused_ok = 0;
-  // Fitting openings by result: through cleanly, refused (a false refusal), or another failure.
-  int fit_passed = 0, fit_refused = 0, fit_other = 0;
-  std::string fit_other_list;
-  const double need_m = 0.54;  // tables/autonomy.toml: vehicle 0.50 m + 2 x 0.02 m margin
-  std::ofstream csv(out + "/summary.csv");
-  // Columns: the run, its outcome and flags, then every scored figure (empty cell: does not
-  // apply to the run; the run's JSON report says why).
-  csv << "run,kind,outcome,false_touchdown,waypoints,sim_time_s,wall_time_s,passed_through,collided,telemetry_sha256";
-  for (std::size_t i = 0; i < sil::measured_field_count(); ++i) csv << ',' << sil::measured_field(i).key;
-  csv << "\n";
-  for (const Result& r : res) {
-    const sil::SilReport& p = r.rep;
-    if (!r.ok) ++failed;
-    csv << r.spec.sc.name << ',' << r.spec.kind << ',' << (r.ok ? p.outcome : "failed") << ',' << p.false_touchdown << ','
-        << p.waypoints << ',' << p.sim_time_s << ',' << p.wall_time_s << ',' << p.passed_through << ',' << p.collided
-        << ',' << p.telemetry_sha256;
-    for (std::size_t i = 0; i < sil::measured_field_count(); ++i) csv << ',' << csv_cell(p.*sil::measured_field(i).member);
-    csv << "\n";
-    if (!r.ok) continue;
-    if (p.sim_time_s > 0) wall_ratio.push_back(p.wall_time_s / p.sim_time_s);
-    false_td += p.false_touchdown;
-    if (p.mission == "ingress") {
-      ++ingress_n;
-      const bool fits = p.opening_width_true_m.ok() && p.opening_width_true_m.value >= need_m &&
-                        p.opening_height_true_m.ok() && p.opening_height_true_m.value >= need_m;
-      if (fits) {
-        ++fit_n;
-        if (p.passed_through && !p.collided) {
-          ++fit_passed;
-        } else if (p.outcome == "refused") {
-          ++fit_refused;
-        } else {
-          ++fit_other;
-          fit_other_list += (fit_other_list.empty() ? "" : ", ") + r.spec.sc.name + " " + p.outcome;
-        }
-      } else {
-        ++nofit_n;
-        refused_ok += p.outcome == "refused";
-      }
-      passed += p.passed_through && !p.collided;
-      collided += p.collided;
-      if (p.opening_width_est_m.ok() && p.opening_width_true_m.ok())
-        werr.push_back(std::fabs(p.opening_width_est_m.value - p.opening_width_true_m.value));
-      if (p.opening_center_err_m.ok()) cerr.push_back(p.opening_center_err_m.value);
-      if (p.wall_crossed && p.wall_crossing_along_m.ok() && p.wall_crossing_vertical_m.ok()) {
-        cross_off.push_back(std::fmax(std::fabs(p.wall_crossing_along_m.value), std::fabs(p.wall_crossing_vertical_m.value)));
-        if (p.wall_crossing_clearance_m.ok()) cross_clr.push_back(p.wall_crossing_clearance_m.value);
-      }
-      continue;
-    }
-    ++landing_n;
-    on_target += p.outcome == "landed_on_target";
-    crashed += p.outcome == "crashed";
-    off_target += p.outcome == "landed_off_target";
-    if (p.detection_time_s.ok()) detection_s.push_back(p.detection_time_s.value);
-    if (p.touchdown_lateral_err_m.ok()) td.push_back(p.touchdown_lateral_err_m.value);
-    if (p.estimate_vertical_err_m.ok()) herr.push_back(std::fabs(p.estimate_vertical_err_m.value));
-    const sil::Measured& latency = p.touchdown_detect_latency_s;
-    if (latency.ok() && latency.value >= 0) lat.push_back(latency.value);  // a cut before contact is "late"
-    // Every run with a contact must have its touchdown detected within 100 ms of first contact.
-    if (p.first_contact_s.ok() && !(latency.ok() && latency.value >= 0 && latency.value <= 0.1)) ++detected_late;
-  }
   const double total_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  auto vmax = [](const std::vector<double>& v) { return v.empty() ? NAN : *std::max_element(v.begin(), v.end()); };
-  std::ofstream js(out + "/summary.json");
-  js << "{\n  \"runs\": " << res.size() << ",\n  \"variant\": \"" << variant << "\",\n  \"seed\": " << seed
-     << ",\n  \"failed_runs\": " << failed << ",\n  \"landing_runs\": " << landing_n
-     << ",\n  \"landed_on_target\": " << on_target << ",\n  \"landed_off_target\": " << off_target
-     << ",\n  \"landing_crashed\": " << crashed
-     << ",\n  \"detection_time_p50_s\": " << jnum(percentile(detection_s, 0.5))
-     << ",\n  \"detection_time_max_s\": " << jnum(vmax(detection_s))
-     << ",\n  \"touchdown_lateral_err_p50_m\": " << jnum(percentile(td, 0.5))
-     << ",\n  \"touchdown_lateral_err_p95_m\": " << jnum(percentile(td, 0.95))
-     << ",\n  \"touchdown_lateral_err_max_m\": " << jnum(vmax(td))
-     << ",\n  \"platform_height_err_p50_m\": " << jnum(percentile(herr, 0.5))
-     << ",\n  \"platform_height_err_p95_m\": " << jnum(percentile(herr, 0.95))
-     << ",\n  \"touchdown_latency_p50_s\": " << jnum(percentile(lat, 0.5))
-     << ",\n  \"touchdown_latency_max_s\": " << jnum(vmax(lat))
-     << ",\n  \"touchdown_late_or_missed\": " << detected_late << ",\n  \"false_touchdowns\": " << false_td
-     << ",\n  \"wall_over_sim_max\": " << jnum(vmax(wall_ratio))
-     << ",\n  \"wall_over_sim_p50\": " << jnum(percentile(wall_ratio, 0.5))
-     << ",\n  \"ingress_runs\": " << ingress_n << ",\n  \"ingress_passed_clean\": " << passed
-     << ",\n  \"ingress_collided\": " << collided << ",\n  \"ingress_fitting_openings\": " << fit_n
-     << ",\n  \"ingress_fitting_passed\": " << fit_passed << ",\n  \"ingress_fitting_refused\": " << fit_refused
-     << ",\n  \"ingress_fitting_other_failure\": " << fit_other
-     << ",\n  \"ingress_too_small\": " << nofit_n << ",\n  \"ingress_too_small_refused\": " << refused_ok
-     << ",\n  \"opening_width_err_p95_m\": " << jnum(percentile(werr, 0.95))
-     << ",\n  \"opening_center_err_p95_m\": " << jnum(percentile(cerr, 0.95))
-     << ",\n  \"wall_crossings\": " << cross_off.size()
-     << ",\n  \"wall_crossing_offset_p50_m\": " << jnum(percentile(cross_off, 0.5))
-     << ",\n  \"wall_crossing_offset_p95_m\": " << jnum(percentile(cross_off, 0.95))
-     << ",\n  \"wall_crossing_offset_max_m\": " << jnum(vmax(cross_off))
-     << ",\n  \"wall_crossing_clearance_min_m\": " << jnum(cross_clr.empty() ? NAN : *std::min_element(cross_clr.begin(), cross_clr.end()))
-     << ",\n  \"campaign_wall_s\": " << jnum(total_wall) << "\n}\n";
-  js.close();
-  // Plots: the first run of each kind, plus the touchdown scatter of all landing runs.
-  std::vector<std::string> plotted;
-  for (const Result& r : res) {
-    if (!r.ok || std::find(plotted.begin(), plotted.end(), r.spec.kind) != plotted.end()) continue;
-    plotted.push_back(r.spec.kind);
-    const std::string base = out + "/" + r.spec.sc.name;
-    bool ok = campaign::plot_trajectory_top(r.rep, base + "_traj_top.png") &&
-              campaign::plot_trajectory_side(r.rep, base + "_traj_side.png");
-    if (r.rep.mission == "ingress") {
-      ok = ok && campaign::plot_fig12(r.rep, base + "_fig12_width.png");
-    } else {
-      ok = ok && campaign::plot_fig10(r.rep, base + "_fig10_refinement.png") &&
-           campaign::plot_fig11(r.rep, base + "_fig11_height.png");
-    }
-    if (!ok) std::fprintf(stderr, "campaign: some plots for %s failed\n", r.spec.sc.name.c_str());
-  }
-  campaign::Series sc{{}, {}, 200, 60, 60, true, false, "touchdown - platform centre"};
-  for (const Result& r : res) {
-    if (!r.ok || r.rep.mission != "landing" || r.rep.trajectory.empty()) continue;
-    const sil::TracePoint& last = r.rep.trajectory.back();
-    sc.x.push_back(last.truth_m[0] - r.rep.target_center_m[0]);
-    sc.y.push_back(last.truth_m[1] - r.rep.target_center_m[1]);
-  }
-  campaign::plot({"Touchdown position relative to the platform centre (all runs)", "dx [m]", "dy [m]", true}, {sc},
-                 out + "/touchdown_scatter.png");
-  // A statistic over the runs that have the figure, or "n/a (no runs with it)".
-  auto stat = [](const std::vector<double>& v, double value, double scale, const char* fmt) {
-    return sil::format_measured(v.empty() ? sil::Measured::none("no runs with it") : sil::Measured::of(value), scale, fmt);
-  };
-  std::printf("\ncampaign: %d landing runs: %d landed on target, %d off target, %d crashed; touchdown err p95 %s;\n"
-              "          detection p50 %s; height err p95 %s;\n"
-              "          touchdown latency max %s, late/missed %d, false %d; wall/sim max %s; failed %d\n",
-              landing_n, on_target, off_target, crashed, stat(td, percentile(td, 0.95), 1000, "%.1f mm").c_str(),
-              stat(detection_s, percentile(detection_s, 0.5), 1, "%.1f s").c_str(),
-              stat(herr, percentile(herr, 0.95), 1000, "%.1f mm").c_str(), stat(lat, vmax(lat), 1000, "%.0f ms").c_str(),
-              detected_late, false_td, stat(wall_ratio, vmax(wall_ratio), 1, "%.3f").c_str(), failed);
-  if (ingress_n > 0) {
-    std::printf("          %d ingress runs (%d openings fit, %d too small): %d passed without collision, %d collided,\n"
-                "          %d of the too-small ones refused; width err p95 %s; centre err p95 %s\n",
-                ingress_n, fit_n, nofit_n, passed, collided, refused_ok,
-                stat(werr, percentile(werr, 0.95), 1000, "%.1f mm").c_str(),
-                stat(cerr, percentile(cerr, 0.95), 1000, "%.1f mm").c_str());
-    std::printf("          fitting openings: %d passed, %d refused (false refusals), %d other failures%s%s%s\n", fit_passed,
-                fit_refused, fit_other, fit_other_list.empty() ? "" : " (", fit_other_list.c_str(),
-                fit_other_list.empty() ? "" : ")");
-    if (!cross_off.empty()) {
-      std::printf("          wall plane: %zu crossings, offset from the opening centre p50 %.1f / p95 %.1f / max %.1f mm, "
-                  "least clearance there %.1f mm\n",
-                  cross_off.size(), percentile(cross_off, 0.5) * 1000, percentile(cross_off, 0.95) * 1000,
-                  vmax(cross_off) * 1000, *std::min_element(cross_clr.begin(), cross_clr.end()) * 1000);
-    }
-  }
-  std::printf("campaign: summary in %s/summary.json and summary.csv, plots in %s\n", out.c_str(), out.c_str());
-  return failed == 0 ? 0 : 3;
+  return summarize(res, out, variant, seed, total_wall);
 }

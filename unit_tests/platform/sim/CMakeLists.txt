@@ -10,3 +10,10 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sil/CMakeLists.txt)
 endif()
 fsw_add_cpputest(NAME sim_world_tests SOURCES test_world.cpp LIBS sim_world TIMEOUT 120)
 fsw_add_cpputest(NAME sim_fault_tests SOURCES test_faults.cpp LIBS sim_world TIMEOUT 60)
+if(TARGET campaign)
+  # Campaign shards (--shard I/N) merged (campaign merge) give the whole campaign's summary.
+  add_test(NAME sim_campaign_shard_merge
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaign_shard_merge.sh $<TARGET_FILE:campaign>
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(sim_campaign_shard_merge PROPERTIES TIMEOUT 300 LABELS sil)
+endif()
