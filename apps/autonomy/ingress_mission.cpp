@@ -11,20 +11,14 @@ double radius_of(const IngressConfig& c) { return 0.5 * std::fmax(c.vehicle_widt
 }  // namespace
 
 const char* IngressMission::invalid(const IngressConfig& c) {
-  if (c.ingress_timeout_s <= 0) return "every phase timeout must be > 0";
-  if (c.vehicle_width_m <= 0 || c.vehicle_height_m <= 0 || c.fit_margin_m < 0) return "vehicle size invalid";
-  if (c.wall_standoff_m <= 0.3 || c.beyond_m <= 0 || c.transit_speed_mps <= 0) return "ingress geometry invalid";
-  if (!(c.pass_hold_m >= 0 && c.pass_hold_m <= 1) || !(c.pass_tol_frac > 0 && c.pass_tol_frac <= 1) ||
-      (c.pass_hold_m > 0 && c.wall_standoff_m < radius_of(c) + c.pass_hold_m + 0.1))
-    return "ingress pass gate: pass_hold_m in [0, 1] and the hold point ahead of the standoff, pass_tol_frac in (0, 1]";
-  if (c.sweep_min_m < 0 || c.sweep_max_m < c.sweep_min_m || c.sweep_speed_mps <= 0 || c.sweep_speed_mps > 2)
-    return "ingress sweep invalid (0 <= sweep_min_m <= sweep_max_m, speed in (0, 2])";
-  if (!(c.ingress_max_dv_mps >= 0)) return "ingress_max_dv_mps must be >= 0 (0: off)";
-  if (!(c.search_speed_mps >= 0 && c.search_speed_mps <= 2)) return "search_speed_mps out of [0, 2]";
-  if (!(c.ingress_max_range_m >= 0 && c.ingress_max_range_m <= 50)) return "ingress_max_range_m out of [0, 50]";
-  if (!(c.view_tan_half_w > 0.05 && c.view_tan_half_w < 5 && c.view_tan_half_h > 0.05 && c.view_tan_half_h < 5) ||
-      c.view_margin_m < 0)
-    return "ingress view geometry invalid";
+  // Only what relates keys to each other, what the logic divides by, and the field of view
+  // (derived from the camera table, not a key): each key's own range is its schema row's.
+  if ((c.pass_hold_m > 0 && c.wall_standoff_m < radius_of(c) + c.pass_hold_m + 0.1) || !(c.pass_tol_frac > 0))
+    return "ingress pass gate: the hold point ahead of the standoff, pass_tol_frac > 0";
+  if (c.sweep_max_m < c.sweep_min_m || !(c.sweep_speed_mps > 0))
+    return "ingress sweep invalid (sweep_min_m <= sweep_max_m, sweep_speed_mps > 0)";
+  if (!(c.view_tan_half_w > 0.05 && c.view_tan_half_w < 5 && c.view_tan_half_h > 0.05 && c.view_tan_half_h < 5))
+    return "ingress view geometry invalid (the camera table's field of view)";
   return nullptr;
 }
 

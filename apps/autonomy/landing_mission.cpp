@@ -6,23 +6,17 @@
 namespace autonomy {
 
 const char* LandingMission::invalid(const LandingConfig& c, const CommonConfig& common) {
-  if (!(c.refine_speed_mps >= 0 && c.refine_speed_mps <= 2)) return "refine_speed_mps out of [0, 2]";
-  if (!(c.landing_max_speed_mps >= 0) ||
-      (c.landing_max_speed_mps > 0 && c.refine_speed_mps > 0 && c.landing_max_speed_mps <= c.refine_speed_mps))
+  // Only what relates keys to each other: each key's own range is its schema row's
+  // (autonomy_params.hpp), checked when a table is loaded.
+  if (c.landing_max_speed_mps > 0 && c.refine_speed_mps > 0 && c.landing_max_speed_mps <= c.refine_speed_mps)
     return "landing_max_speed_mps must be 0 (off) or above refine_speed_mps";
-  if (c.radial_tol_m <= 0) return "radial_tol_m must be > 0";
-  if (c.drop_radial_tol_m <= 0 || c.drop_radial_tol_m > c.radial_tol_m) return "drop_radial_tol_m must be in (0, radial_tol_m]";
-  if (c.drop_settle_s < 0) return "drop_settle_s must be >= 0";
-  if (!(c.drop_relax_after_s >= 0) ||
-      (c.drop_relax_after_s > 0 && (!(c.drop_gust_tol_m >= c.drop_radial_tol_m && c.drop_gust_tol_m <= c.radial_tol_m) ||
-                                    !(c.drop_predict_s >= 0 && c.drop_predict_s <= 2) || c.drop_settle_s < 0.1)))
-    return "gust drop rule: drop_relax_after_s >= 0, drop_radial_tol_m <= drop_gust_tol_m <= radial_tol_m, "
-           "drop_predict_s in [0, 2], drop_settle_s >= 0.1 s when relaxed";
-  if (c.threshold_height_m <= 0 || c.threshold_height_m >= c.refine_height_m)
-    return "threshold_height_m must be in (0, refine_height_m)";
+  if (c.drop_radial_tol_m > c.radial_tol_m) return "drop_radial_tol_m must be in (0, radial_tol_m]";
+  if (c.drop_relax_after_s > 0 &&
+      (!(c.drop_gust_tol_m >= c.drop_radial_tol_m && c.drop_gust_tol_m <= c.radial_tol_m) || c.drop_settle_s < 0.1))
+    return "gust drop rule: drop_radial_tol_m <= drop_gust_tol_m <= radial_tol_m and drop_settle_s >= 0.1 s when "
+           "drop_relax_after_s > 0";
+  if (c.threshold_height_m >= c.refine_height_m) return "threshold_height_m must be in (0, refine_height_m)";
   if (c.drop_speed_mps < common.v_des_mps) return "drop_speed_mps must be >= v_des_mps";
-  if (c.approach_timeout_s <= 0 || c.final_descent_timeout_s <= 0) return "every phase timeout must be > 0";
-  if (!(c.seed_ring_radius_m >= 0 && c.seed_ring_radius_m <= 0.5)) return "seed_ring_radius_m must be in [0, 0.5] (0: off)";
   return nullptr;
 }
 

@@ -39,3 +39,20 @@ TEST(AutonomySchemaRanges, EachCommonRangeConfigValidNoLongerChecksIsTheSchemas)
     CHECK_TEXT(load(with(kv[0], kv[1])) != fsw::TableStatus::kOk, (what + " was accepted").c_str());
   }
 }
+
+TEST(AutonomySchemaRanges, EachMissionRangeTheMissionsNoLongerCheckIsTheSchemas) {
+  // LandingMission::invalid and IngressMission::invalid keep only the rules between keys.
+  const char* const kBad[][2] = {
+      {"refine_speed_mps", "-0.1"},      {"refine_speed_mps", "2.5"},      {"radial_tol_m", "0.0"},
+      {"drop_settle_s", "-1.0"},         {"drop_relax_after_s", "-1.0"},   {"drop_predict_s", "2.5"},
+      {"approach_timeout_s", "0.0"},     {"final_descent_timeout_s", "0.0"}, {"seed_ring_radius_m", "0.6"},
+      {"ingress_timeout_s", "0.0"},      {"vehicle_width_m", "0.0"},       {"fit_margin_m", "-0.1"},
+      {"wall_standoff_m", "0.3"},        {"beyond_m", "0.0"},              {"transit_speed_mps", "0.0"},
+      {"sweep_speed_mps", "2.5"},        {"ingress_max_dv_mps", "-0.1"},   {"search_speed_mps", "2.5"},
+      {"ingress_max_range_m", "51.0"},   {"view_margin_m", "-0.1"},        {"pass_hold_m", "1.5"},
+  };
+  for (const auto& kv : kBad) {
+    const std::string what = std::string(kv[0]) + " = " + kv[1];
+    CHECK_TEXT(load(with(kv[0], kv[1])) != fsw::TableStatus::kOk, (what + " was accepted").c_str());
+  }
+}
