@@ -27,12 +27,12 @@ bool check_search(const AutonomyParams& p, char* msg, std::size_t cap) {
   return false;
 }
 bool check_heights(const AutonomyParams& p, char* msg, std::size_t cap) {
-  if (p.sm.landing.threshold_height_m < p.sm.landing.refine_height_m) return true;
+  if (LandingMission::threshold_below_refine(p.sm.landing)) return true;
   std::snprintf(msg, cap, "threshold_height_m must be below refine_height_m");
   return false;
 }
 bool check_speeds(const AutonomyParams& p, char* msg, std::size_t cap) {
-  if (p.sm.landing.drop_speed_mps >= p.sm.common.v_des_mps) return true;
+  if (LandingMission::drop_faster_than_descent(p.sm.landing, p.sm.common)) return true;
   std::snprintf(msg, cap, "drop_speed_mps must be >= v_des_mps");
   return false;
 }

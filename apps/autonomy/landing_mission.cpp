@@ -15,8 +15,8 @@ const char* LandingMission::invalid(const LandingConfig& c, const CommonConfig& 
       (!(c.drop_gust_tol_m >= c.drop_radial_tol_m && c.drop_gust_tol_m <= c.radial_tol_m) || c.drop_settle_s < 0.1))
     return "gust drop rule: drop_radial_tol_m <= drop_gust_tol_m <= radial_tol_m and drop_settle_s >= 0.1 s when "
            "drop_relax_after_s > 0";
-  if (c.threshold_height_m >= c.refine_height_m) return "threshold_height_m must be in (0, refine_height_m)";
-  if (c.drop_speed_mps < common.v_des_mps) return "drop_speed_mps must be >= v_des_mps";
+  if (!threshold_below_refine(c)) return "threshold_height_m must be in (0, refine_height_m)";
+  if (!drop_faster_than_descent(c, common)) return "drop_speed_mps must be >= v_des_mps";
   return nullptr;
 }
 

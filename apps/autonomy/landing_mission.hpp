@@ -19,6 +19,12 @@ class LandingMission final : public Mission {
   void configure(const LandingConfig& cfg) { cfg_ = cfg; }
   // nullptr if the landing part is consistent (with the common part), else why not.
   static const char* invalid(const LandingConfig& c, const CommonConfig& common);
+  // The two rules the table schema also states (autonomy_table.cpp calls these): the fast
+  // drop starts below the vantage height, and drops at least as fast as the approach descends.
+  static bool threshold_below_refine(const LandingConfig& c) { return c.threshold_height_m < c.refine_height_m; }
+  static bool drop_faster_than_descent(const LandingConfig& c, const CommonConfig& common) {
+    return c.drop_speed_mps >= common.v_des_mps;
+  }
 
   double heading_rad() const override { return cfg_.search_yaw_rad; }
   double search_speed_mps() const override { return cfg_.landing_search_speed_mps; }
