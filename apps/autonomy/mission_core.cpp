@@ -208,10 +208,8 @@ bool MissionCore::command(Command c, const AutonomyInput& in) {
         search_idx_ = 0;
         detour_ = false;
         sightings_flown_ = 0;
-        const double yaw = active_->heading_rad();
-        set_sp(cfg_.search_m[0][0], cfg_.search_m[0][1], cfg_.search_m[0][2], yaw);
         // The search is flown at a set speed from the vehicle (run_detection moves it on).
-        set_sp(in.position_m[0], in.position_m[1], in.position_m[2], yaw);
+        set_sp(in.position_m[0], in.position_m[1], in.position_m[2], active_->heading_rad());
         enter(Mode::kDetection, in, "start command");
         return true;
       }
@@ -262,13 +260,17 @@ void MissionCore::count_unused(WaypointUse use, std::uint64_t now_us) {
   if (alive) last_waypoint_us_ = now_us;
 }
 
+double MissionCore::waypoint_age_s(const VisionWaypoint& w, std::uint64_t now_us) {
+  return now_us > w.time_us ? static_cast<double>(now_us - w.time_us) * 1e-6 : 0.0;
+}
+
 void MissionCore::on_waypoint(const VisionWaypoint& w, std::uint64_t now_us) {
   const Mode m = out_.mode;
   if (m != Mode::kDetection && m != Mode::kRefinement) {
     ++waypoints_ignored_;  // estimate is frozen outside detection/refinement
     return;
   }
-  const double age_s = now_us > w.time_us ? static_cast<double>(now_us - w.time_us) * 1e-6 : 0.0;
+  const double age_s = waypoint_age_s(w, now_us);
   if (age_s > cfg_.waypoint_max_age_s) {
     ++waypoints_ignored_;
     ++waypoints_too_old_;
@@ -412,11 +414,13 @@ void MissionCore::run_detection(const AutonomyInput& in) {
 
 void MissionCore::on_sighting(const VisionWaypoint& w, std::uint64_t now_us) {
   if (out_.mode != Mode::kDetection || !(cfg_.sighting_separation_m > 0)) return;
-  const double age_s = now_us > w.time_us ? static_cast<double>(now_us - w.time_us) * 1e-6 : 0.0;
-  if (age_s > cfg_.waypoint_max_age_s) return;
+  if (waypoint_age_s(w, now_us) > cfg_.waypoint_max_age_s) return;
+  auto same_place = [&](const double xy[2]) {
+    return std::hypot(w.position_m[0] - xy[0], w.position_m[1] - xy[1]) <= cfg_.sighting_separation_m;
+  };
   if (detour_) {
     // Nearer views place the top better: the detour follows the newest sighting of it.
-    if (std::hypot(w.position_m[0] - detour_m_[0], w.position_m[1] - detour_m_[1]) <= cfg_.sighting_separation_m) {
+    if (same_place(detour_m_)) {
       detour_m_[0] = w.position_m[0];
       detour_m_[1] = w.position_m[1];
     }
@@ -424,8 +428,7 @@ void MissionCore::on_sighting(const VisionWaypoint& w, std::uint64_t now_us) {
   }
   const std::uint32_t known = std::min(sightings_flown_, kMaxSightings);
   for (std::uint32_t i = 0; i < known; ++i) {  // bounded: kMaxSightings
-    if (std::hypot(w.position_m[0] - sighted_m_[i][0], w.position_m[1] - sighted_m_[i][1]) <= cfg_.sighting_separation_m)
-      return;  // flown to already
+    if (same_place(sighted_m_[i])) return;  // flown to already
   }
   detour_ = true;
   detour_m_[0] = w.position_m[0];

@@ -102,6 +102,8 @@ class MissionCore {
   friend class Mission;  // the missions' services (mission.hpp)
 
   void enter(Mode m, const AutonomyInput& in, const char* why);
+  // Time since the waypoint's frame was exposed, s (0 for a frame stamped after now).
+  static double waypoint_age_s(const VisionWaypoint& w, std::uint64_t now_us);
   void emit(std::uint16_t id, std::uint8_t sev, const char* fmt, ...) __attribute__((format(printf, 4, 5)));
   void vemit(std::uint16_t id, std::uint8_t sev, const char* fmt, va_list ap);
   void finish(Outcome o);

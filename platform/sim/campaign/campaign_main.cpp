@@ -13,8 +13,6 @@
 // --vision-rate-hz / --vision-latency-us fly every run with that vision rate cap and modelled
 // time per frame; --variant rategrid flies the campaign at each point of the rate grid
 // (rate_grid.hpp) and prints the grid's table.
-#include <dirent.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -458,67 +456,46 @@ int main(int argc, char** argv) {
                   w.texture.mean_dn, w.texture.seed, sc.mission.search_center_xy_m[0], sc.mission.search_center_xy_m[1],
                   static_cast<unsigned long long>(sc.seed));
     }
-    std::fflush(stdout);  // before fork: a child must not inherit (and print again) the buffer
   }
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<pid_t> pids(res.size(), -1);
-  std::size_t next = 0, done = 0, running = 0;
-  while (done < res.size()) {
-    while (running < static_cast<std::size_t>(jobs) && next < res.size()) {
-      const std::string dump = out + "/runs/" + res[next].spec.sc.name + ".txt";
-      const pid_t pid = fork();
-      if (pid == 0) {
-        sil::SilOptions opt;
-        opt.tables_dir = tables;
-        if (vision_rate_hz >= 0) opt.vision_overrides.emplace_back("process_rate_hz", std::to_string(vision_rate_hz));
-        if (vision_latency_us >= 0)
-          opt.vision_overrides.emplace_back("worker_latency_us", std::to_string(vision_latency_us));
-        opt.quiet = std::getenv("CAMPAIGN_VERBOSE") == nullptr;  // events on the console for debugging
-        if (record) opt.record_path = out + "/runs/" + res[next].spec.sc.name + ".tlm";
-        sil::SilReport rep;
-        const int rc = sil::run_scenario(res[next].spec.sc, opt, rep);
-        if (rc == 0) {
-          write_dump(rep, dump);
-          sil::write_report_json(rep, out + "/runs/" + res[next].spec.sc.name + ".json", false);
-        }
-        std::fflush(nullptr);
-        _exit(rc);
-      }
-      if (pid < 0) {
-        std::perror("campaign: fork");
-        return 1;
-      }
-      pids[next++] = pid;
-      ++running;
+  std::size_t done = 0;
+  auto fly = [&](std::size_t k) {
+    sil::SilOptions opt;
+    opt.tables_dir = tables;
+    if (vision_rate_hz >= 0) opt.vision_overrides.emplace_back("process_rate_hz", std::to_string(vision_rate_hz));
+    if (vision_latency_us >= 0) opt.vision_overrides.emplace_back("worker_latency_us", std::to_string(vision_latency_us));
+    opt.quiet = std::getenv("CAMPAIGN_VERBOSE") == nullptr;  // events on the console for debugging
+    if (record) opt.record_path = out + "/runs/" + res[k].spec.sc.name + ".tlm";
+    sil::SilReport rep;
+    const int rc = sil::run_scenario(res[k].spec.sc, opt, rep);
+    if (rc == 0) {
+      write_dump(rep, out + "/runs/" + res[k].spec.sc.name + ".txt");
+      sil::write_report_json(rep, out + "/runs/" + res[k].spec.sc.name + ".json", false);
     }
-    int status = 0;
-    const pid_t pid = wait(&status);
-    if (pid < 0) break;
-    --running;
-    for (std::size_t i = 0; i < res.size(); ++i) {
-      if (pids[i] != pid) continue;
-      Result& r = res[i];
-      r.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 &&
-             read_dump(out + "/runs/" + r.spec.sc.name + ".txt", r.rep);
-      r.rep.scenario = r.spec.sc.name;
-      ++done;
-      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (r.rep.mission == "ingress") {
-        std::printf("[%3zu/%zu] %-18s %-16s width %s / %s clearance %s  (%.0f s)\n", done, res.size(),
-                    r.spec.sc.name.c_str(), r.ok ? r.rep.outcome.c_str() : "FAILED",
-                    sil::format_measured(r.rep.opening_width_est_m, 1, "%.3f m").c_str(),
-                    sil::format_measured(r.rep.opening_width_true_m, 1, "%.3f m").c_str(),
-                    sil::format_measured(r.rep.min_clearance_m, 1, "%.3f m").c_str(), el);
-      } else {
-        std::printf("[%3zu/%zu] %-18s %-18s td %s  h_err %s  det %s  (%.0f s)\n", done, res.size(),
-                    r.spec.sc.name.c_str(), r.ok ? r.rep.outcome.c_str() : "FAILED",
-                    sil::format_measured(r.rep.touchdown_lateral_err_m, 1000, "%5.1f mm").c_str(),
-                    sil::format_measured(r.rep.estimate_vertical_err_m, 1000, "%+5.1f mm").c_str(),
-                    sil::format_measured(r.rep.touchdown_detect_latency_s, 1000, "%3.0f ms").c_str(), el);
-      }
-      std::fflush(stdout);
+    return rc;
+  };
+  auto report = [&](std::size_t k, bool exited_ok) {
+    Result& r = res[k];
+    r.ok = exited_ok && read_dump(out + "/runs/" + r.spec.sc.name + ".txt", r.rep);
+    r.rep.scenario = r.spec.sc.name;
+    ++done;
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (r.rep.mission == "ingress") {
+      std::printf("[%3zu/%zu] %-18s %-16s width %s / %s clearance %s  (%.0f s)\n", done, res.size(),
+                  r.spec.sc.name.c_str(), r.ok ? r.rep.outcome.c_str() : "FAILED",
+                  sil::format_measured(r.rep.opening_width_est_m, 1, "%.3f m").c_str(),
+                  sil::format_measured(r.rep.opening_width_true_m, 1, "%.3f m").c_str(),
+                  sil::format_measured(r.rep.min_clearance_m, 1, "%.3f m").c_str(), el);
+    } else {
+      std::printf("[%3zu/%zu] %-18s %-18s td %s  h_err %s  det %s  (%.0f s)\n", done, res.size(),
+                  r.spec.sc.name.c_str(), r.ok ? r.rep.outcome.c_str() : "FAILED",
+                  sil::format_measured(r.rep.touchdown_lateral_err_m, 1000, "%5.1f mm").c_str(),
+                  sil::format_measured(r.rep.estimate_vertical_err_m, 1000, "%+5.1f mm").c_str(),
+                  sil::format_measured(r.rep.touchdown_detect_latency_s, 1000, "%3.0f ms").c_str(), el);
     }
-  }
+    std::fflush(stdout);
+  };
+  if (!campaign::run_in_children(res.size(), jobs, fly, report)) return 1;
   const double total_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return summarize(res, out, variant, seed, total_wall);
 }

@@ -1,4 +1,6 @@
 #include <dirent.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -37,6 +39,44 @@ bool read_measured(std::istringstream& s, sil::SilReport& r) {
   return false;
 }
 
+}  // namespace
+
+bool run_in_children(std::size_t n, int jobs, const std::function<int(std::size_t)>& child,
+                     const std::function<void(std::size_t, bool)>& done) {
+  std::vector<pid_t> pids(n, -1);
+  std::size_t next = 0, finished = 0, running = 0;
+  bool forked_all = true;
+  while (finished < next || (forked_all && next < n)) {
+    while (forked_all && running < static_cast<std::size_t>(jobs) && next < n) {
+      std::fflush(nullptr);  // a child must not inherit (and print again) the parent's buffers
+      const pid_t pid = fork();
+      if (pid == 0) {
+        const int rc = child(next);
+        std::fflush(nullptr);
+        _exit(rc);
+      }
+      if (pid < 0) {
+        std::perror("campaign: fork");
+        forked_all = false;
+        break;
+      }
+      pids[next++] = pid;
+      ++running;
+    }
+    if (running == 0) break;
+    int status = 0;
+    const pid_t pid = wait(&status);
+    if (pid < 0) break;
+    --running;
+    for (std::size_t i = 0; i < next; ++i) {
+      if (pids[i] != pid) continue;
+      ++finished;
+      done(i, WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    }
+  }
+  return forked_all;
+}
+
 // A field of a flat summary.json ("key": "value" or "key": number), empty if absent.
 std::string summary_field(const std::string& dir, const char* key) {
   std::ifstream f(dir + "/summary.json");
@@ -50,8 +90,6 @@ std::string summary_field(const std::string& dir, const char* key) {
   else e = t.find_first_of(",\n}", b);
   return e == std::string::npos ? "" : t.substr(b, e - b);
 }
-
-}  // namespace
 
 void write_dump(const sil::SilReport& r, const std::string& path) {
   std::ofstream f(path);

@@ -3,7 +3,9 @@
 // shards of one campaign merged into that summary.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -34,6 +36,17 @@ bool read_dump(const std::string& path, sil::SilReport& r);
 // merged; 0 when every run flew, 3 when some failed to (campaign_main.cpp).
 int summarize(const std::vector<Result>& res, const std::string& out, const std::string& variant, std::uint64_t seed,
               double total_wall);
+
+// Flies n runs in forked child processes, at most `jobs` at a time. child(i) runs in the child
+// and returns its exit code; done(i, ok) runs in the parent as each child ends (in the order
+// they end), ok when it exited with 0. False if a fork failed (the children started are
+// waited for first).
+bool run_in_children(std::size_t n, int jobs, const std::function<int(std::size_t)>& child,
+                     const std::function<void(std::size_t, bool)>& done);
+
+// A field of DIR/summary.json as written ("key": "value" gives value, "key": 12.5 gives 12.5),
+// empty if the file or the key is missing.
+std::string summary_field(const std::string& dir, const char* key);
 
 // "I/N" (1 <= I <= N): the shard that flies the run indexes i with i % N == I - 1.
 bool parse_shard(const std::string& text, int& index, int& count);

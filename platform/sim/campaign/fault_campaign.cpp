@@ -1,8 +1,5 @@
 #include "fault_campaign.hpp"
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -14,6 +11,7 @@
 
 #include "apps/control/control_table.hpp"
 #include "apps/autonomy/mission_types.hpp"
+#include "campaign_runs.hpp"
 #include "faults.hpp"
 #include "fsw/table.hpp"
 #include "scenario.hpp"
@@ -237,51 +235,31 @@ int run_fault_campaign(const FaultCampaignOptions& o) {
   }
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<Verdict> verdicts(runs.size());
-  std::vector<pid_t> pids(runs.size(), -1);
   std::vector<bool> ok(runs.size(), false);
-  std::size_t next = 0, done = 0, running = 0;
-  while (done < runs.size()) {
-    while (running < static_cast<std::size_t>(o.jobs) && next < runs.size()) {
-      const std::string path = o.out + "/faults/" + runs[next].sc.name + ".txt";
-      std::fflush(nullptr);
-      const pid_t pid = fork();
-      if (pid == 0) {
-        sil::SilOptions opt;
-        opt.tables_dir = o.tables;
-        opt.quiet = std::getenv("CAMPAIGN_VERBOSE") == nullptr;
-        sil::SilReport rep;
-        const int rc = sil::run_scenario(runs[next].sc, opt, rep);
-        if (rc == 0) write_verdict(judge(runs[next], rep, b), path);
-        std::fflush(nullptr);
-        _exit(rc);
-      }
-      if (pid < 0) {
-        std::perror("campaign: fork");
-        return 2;
-      }
-      pids[next++] = pid;
-      ++running;
-    }
-    int status = 0;
-    const pid_t pid = wait(&status);
-    if (pid < 0) break;
-    --running;
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      if (pids[i] != pid) continue;
-      ok[i] = WIFEXITED(status) && WEXITSTATUS(status) == 0 &&
-              read_verdict(o.out + "/faults/" + runs[i].sc.name + ".txt", verdicts[i]);
-      ++done;
-      const Verdict& v = verdicts[i];
-      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::printf("[%3zu/%zu] %-40s %-12s %s in %6.1f s (bound %6.1f s)%s%s  %s  (%.0f s)\n", done, runs.size(),
-                  runs[i].sc.name.c_str(), ok[i] ? v.terminal.c_str() : "FAILED",
-                  v.triggered ? "reached" : "(not triggered)", v.t_terminal_s, v.bound_s,
-                  !v.triggered || (v.expected_state && v.within) ? "" : "  NOT AS DOCUMENTED",
-                  v.armed_end ? "  ARMED AT END" : "",
-                  v.outcome.c_str(), el);
-      std::fflush(stdout);
-    }
-  }
+  std::size_t done = 0;
+  auto fly = [&](std::size_t k) {
+    sil::SilOptions opt;
+    opt.tables_dir = o.tables;
+    opt.quiet = std::getenv("CAMPAIGN_VERBOSE") == nullptr;
+    sil::SilReport rep;
+    const int rc = sil::run_scenario(runs[k].sc, opt, rep);
+    if (rc == 0) write_verdict(judge(runs[k], rep, b), o.out + "/faults/" + runs[k].sc.name + ".txt");
+    return rc;
+  };
+  auto report = [&](std::size_t i, bool exited_ok) {
+    ok[i] = exited_ok && read_verdict(o.out + "/faults/" + runs[i].sc.name + ".txt", verdicts[i]);
+    ++done;
+    const Verdict& v = verdicts[i];
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("[%3zu/%zu] %-40s %-12s %s in %6.1f s (bound %6.1f s)%s%s  %s  (%.0f s)\n", done, runs.size(),
+                runs[i].sc.name.c_str(), ok[i] ? v.terminal.c_str() : "FAILED",
+                v.triggered ? "reached" : "(not triggered)", v.t_terminal_s, v.bound_s,
+                !v.triggered || (v.expected_state && v.within) ? "" : "  NOT AS DOCUMENTED",
+                v.armed_end ? "  ARMED AT END" : "",
+                v.outcome.c_str(), el);
+    std::fflush(stdout);
+  };
+  if (!run_in_children(runs.size(), o.jobs, fly, report)) return 2;
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // The table: fault kind x phase.
   std::vector<Cell> table(cells);

@@ -1,5 +1,7 @@
 #include "rate_grid.hpp"
 
+#include "campaign_runs.hpp"
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -57,34 +59,28 @@ bool fly_point(const RateGridArgs& a, const RatePoint& p, const std::string& dir
   return WEXITSTATUS(status) == 0 || WEXITSTATUS(status) == 3;  // 3: some runs failed to fly
 }
 
-// A number of the flat summary.json ("key": value); NAN when absent or null.
-double json_number(const std::string& text, const char* key) {
-  const std::string k = std::string("\"") + key + "\":";
-  const std::size_t at = text.find(k);
-  if (at == std::string::npos) return NAN;
-  const char* s = text.c_str() + at + k.size();
+// A number of DIR/summary.json (campaign::summary_field); NAN when the file or key is missing
+// or the value is null.
+double summary_number(const std::string& dir, const char* key) {
+  const std::string v = summary_field(dir, key);
   char* end = nullptr;
-  const double v = std::strtod(s, &end);
-  return end == s ? NAN : v;
+  const double x = std::strtod(v.c_str(), &end);
+  return end == v.c_str() ? NAN : x;
 }
 
+// False when the point's summary.json is missing or lacks its run counts.
 bool read_point(const std::string& dir, RatePointResult& r) {
-  std::ifstream f(dir + "/summary.json");
-  if (!f) return false;
-  std::stringstream ss;
-  ss << f.rdbuf();
-  const std::string t = ss.str();
   auto count = [&](const char* key) {
-    const double v = json_number(t, key);
+    const double v = summary_number(dir, key);
     return std::isfinite(v) ? static_cast<int>(v) : -1;
   };
   r.landing_runs = count("landing_runs");
   r.on_target = count("landed_on_target");
   r.crashed = count("landing_crashed");
   r.off_target = count("landed_off_target");
-  r.td_p95_m = json_number(t, "touchdown_lateral_err_p95_m");
-  r.td_max_m = json_number(t, "touchdown_lateral_err_max_m");
-  r.detection_p50_s = json_number(t, "detection_time_p50_s");
+  r.td_p95_m = summary_number(dir, "touchdown_lateral_err_p95_m");
+  r.td_max_m = summary_number(dir, "touchdown_lateral_err_max_m");
+  r.detection_p50_s = summary_number(dir, "detection_time_p50_s");
   r.ingress_runs = count("ingress_runs");
   r.fitting = count("ingress_fitting_openings");
   r.fitting_passed = count("ingress_fitting_passed");
