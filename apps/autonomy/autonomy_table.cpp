@@ -7,14 +7,6 @@
 namespace autonomy {
 
 namespace {
-// The typed copy of each part (the rows of autonomy_params.hpp that name it).
-FSW_PARAM_READER_OF(MissionPlanKeys, AUTONOMY_PARAMS, AUTONOMY_PART_PLAN)
-FSW_PARAM_READER_OF(CommonConfig, AUTONOMY_PARAMS, AUTONOMY_PART_COMMON)
-FSW_PARAM_READER_OF(RefineConfig, AUTONOMY_PARAMS, AUTONOMY_PART_REFINE)
-FSW_PARAM_READER_OF(LandingConfig, AUTONOMY_PARAMS, AUTONOMY_PART_LANDING)
-FSW_PARAM_READER_OF(IngressConfig, AUTONOMY_PARAMS, AUTONOMY_PART_INGRESS)
-FSW_PARAM_READER_OF(AutonomyAppConfig, AUTONOMY_PARAMS, AUTONOMY_PART_APP)
-
 bool check_mission(const AutonomyParams& p, char* msg, std::size_t cap) {
   if (std::strcmp(p.plan.mission, "landing") == 0 || std::strcmp(p.plan.mission, "ingress") == 0) return true;
   std::snprintf(msg, cap, "mission must be \"landing\" or \"ingress\"");
@@ -28,12 +20,12 @@ bool check_search(const AutonomyParams& p, char* msg, std::size_t cap) {
 }
 bool check_heights(const AutonomyParams& p, char* msg, std::size_t cap) {
   if (LandingMission::threshold_below_refine(p.sm.landing)) return true;
-  std::snprintf(msg, cap, "threshold_height_m must be below refine_height_m");
+  std::snprintf(msg, cap, "landing.threshold_height_m must be below landing.refine_height_m");
   return false;
 }
 bool check_speeds(const AutonomyParams& p, char* msg, std::size_t cap) {
   if (LandingMission::drop_faster_than_descent(p.sm.landing, p.sm.common)) return true;
-  std::snprintf(msg, cap, "drop_speed_mps must be >= v_des_mps");
+  std::snprintf(msg, cap, "landing.drop_speed_mps must be >= v_des_mps");
   return false;
 }
 bool check_sigma(const AutonomyParams& p, char* msg, std::size_t cap) {
@@ -42,12 +34,20 @@ bool check_sigma(const AutonomyParams& p, char* msg, std::size_t cap) {
   return false;
 }
 
-const fsw::ParamDesc kParams[] = {FSW_PARAM_DESCS_OF(AUTONOMY_PARAMS, AUTONOMY_PART_ALL)};
+// The root's keys first, then [landing] and [ingress]: the table's dump and CRC order.
+const fsw::ParamDesc kParams[] = {
+    FSW_SECTION_DESCS(AUTONOMY_PLAN_PARAMS)     //
+    FSW_SECTION_DESCS(AUTONOMY_COMMON_PARAMS)   //
+    FSW_SECTION_DESCS(AUTONOMY_REFINE_PARAMS)   //
+    FSW_SECTION_DESCS(AUTONOMY_APP_PARAMS)      //
+    FSW_SECTION_DESCS(AUTONOMY_LANDING_PARAMS)  //
+    FSW_SECTION_DESCS(AUTONOMY_INGRESS_PARAMS)  //
+};
 const fsw::CrossRule kRules[] = {
     {"mission_known", "mission is landing or ingress", fsw::typed_rule<AutonomyParams, &check_mission>},
     {"search_lengths", "search arrays have equal length", fsw::typed_rule<AutonomyParams, &check_search>},
-    {"threshold_below_refine", "threshold_height_m < refine_height_m", fsw::typed_rule<AutonomyParams, &check_heights>},
-    {"drop_faster_than_descent", "drop_speed_mps >= v_des_mps", fsw::typed_rule<AutonomyParams, &check_speeds>},
+    {"threshold_below_refine", "landing.threshold_height_m < landing.refine_height_m", fsw::typed_rule<AutonomyParams, &check_heights>},
+    {"drop_faster_than_descent", "landing.drop_speed_mps >= v_des_mps", fsw::typed_rule<AutonomyParams, &check_speeds>},
     {"sigma_order", "max_sigma_m >= min_sigma_m", fsw::typed_rule<AutonomyParams, &check_sigma>},
 };
 }  // namespace
@@ -58,12 +58,13 @@ const fsw::TableSchema kAutonomyTableSchema = {
 
 bool read_params(const fsw::TableImage& t, AutonomyParams& out) {
   AutonomyConfig& c = out.sm;
-  bool ok = read_params(t, out.plan);
-  ok = read_params(t, c.common) && ok;
-  ok = read_params(t, c.common.refine) && ok;
-  ok = read_params(t, c.landing) && ok;
-  ok = read_params(t, c.ingress) && ok;
-  ok = read_params(t, out.app) && ok;
+  bool ok = true;
+  FSW_SECTION_READ(AUTONOMY_PLAN_PARAMS, out.plan)
+  FSW_SECTION_READ(AUTONOMY_COMMON_PARAMS, c.common)
+  FSW_SECTION_READ(AUTONOMY_REFINE_PARAMS, c.common.refine)
+  FSW_SECTION_READ(AUTONOMY_APP_PARAMS, out.app)
+  FSW_SECTION_READ(AUTONOMY_LANDING_PARAMS, c.landing)
+  FSW_SECTION_READ(AUTONOMY_INGRESS_PARAMS, c.ingress)
   c.common.mission = std::strcmp(out.plan.mission, "ingress") == 0 ? MissionKind::kIngress : MissionKind::kLanding;
   // The search_lengths rule holds the three arrays to one length.
   const std::uint16_t n = out.plan.search_x_m_count;

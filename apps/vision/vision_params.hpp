@@ -1,22 +1,20 @@
 // Parameters of the vision pipeline (tables/vision.toml): declared once, here.
 //
-// The vision table is sectioned ([detector], [matcher], ...; keys "detector.num_scales"), so
-// its rows carry the section as their first argument; otherwise they are the rows of
-// fsw/params.hpp:
+// The vision table is sectioned ([detector], [matcher], ...; keys "detector.num_scales"): each
+// section is one list in the framework's sectioned form (fsw/params.hpp, "A table in
+// sections"), the section first in every row:
 //   F(sec, name, unit, min, max, default, flags, description)           double
 //   I(sec, name, type, unit, min, max, default, flags, description)     integer of `type`
 //   B(sec, name, default, flags, description)                            bool
-//   E(sec, name, EnumType, kDefault, "default", flags, description)     a name in the table
-//       (string, 1..15 characters), an EnumType member in the struct; vision_table.cpp maps
-//       the names (the schema's names_known rule lists them)
-// A section `sec` gives the key prefix (VISION_KEY_<sec>) and where the member lives in
-// vision::AppParams (VISION_PATH_<sec>); `pipeline` and `top` are unprefixed keys. The macros
-// below turn a list into the logic's structs (VISION_FIELDS), the schema rows
-// (VISION_DESCS) and the reader (VISION_READ), by way of the fsw/params.hpp macros, so the
-// compiler checks every default against its range as it does for the other apps.
+//   E(sec, name, EnumType, kDefault, "default", flags, description)     a name in the table,
+//       an EnumType member in the struct (vision_table.cpp maps the names; the schema's
+//       names_known rule lists them)
+// From each list come the logic's struct (FSW_SECTION_FIELDS), the schema rows
+// (FSW_SECTION_DESCS) and the reader (FSW_SECTION_READ); the compiler checks every default
+// against its range as it does for the other apps.
 //
-// The row order is the table's order: the order of Table::dump() and so of the CRC in
-// VISION.HK. Append new keys; do not reorder old ones.
+// The lists' order in vision_table.cpp is the table's order: the order of Table::dump() and so
+// of the CRC in VISION.HK. Append new keys; do not reorder old ones.
 #pragma once
 
 #include <cstdint>
@@ -33,10 +31,10 @@ enum class DescriptorKind : std::uint8_t { kRingBinary = 0, kOrb = 1 };
 // that the pipeline allocates once at init.
 constexpr unsigned kSizesBuffers = fsw::kStartupOnly;
 
-#define VISION_PIPELINE_PARAMS(F, I, B, E)                                                               \
+#define VISION_PIPELINE_PARAMS(F, I, B, S, A, E)                                                               \
   B(pipeline, refine_correspondences, true, fsw::kTunable, "LK patch re-alignment under each plane's homography")
 
-#define VISION_DETECTOR_PARAMS(F, I, B, E)                                                               \
+#define VISION_DETECTOR_PARAMS(F, I, B, S, A, E)                                                               \
   E(detector, kind, DetectorKind, kCenSurE, "censure", kSizesBuffers,                                     \
     "censure, orb or fast (the benchmark picks censure); orb also selects the ORB descriptor")            \
   I(detector, num_scales, int, "", 2, 6, 4, kSizesBuffers, "centre-surround scales n = 1..N")             \
@@ -48,7 +46,7 @@ constexpr unsigned kSizesBuffers = fsw::kStartupOnly;
   I(detector, bucket_rows, int, "", 1, 32, 6, fsw::kTunable, "bucketing grid rows")                       \
   I(detector, border_px, int, "px", 0, 64, 24, fsw::kTunable, "no features this close to the edge")
 
-#define VISION_MATCHER_PARAMS(F, I, B, E)                                                                \
+#define VISION_MATCHER_PARAMS(F, I, B, S, A, E)                                                                \
   I(matcher, max_hamming, int, "bits", 1, 256, 60, fsw::kTunable, "largest descriptor distance accepted (of 256)") \
   F(matcher, ratio, "", 0.3, 1.0, 0.8, fsw::kTunable,                                                     \
     "best / second-best distance ratio (compared in single precision)")                                  \
@@ -60,14 +58,14 @@ constexpr unsigned kSizesBuffers = fsw::kStartupOnly;
   B(matcher, predict_motion, true, fsw::kTunable,                                                         \
     "track around the pose-predicted position (floor homography down, rotation forward)")
 
-#define VISION_RANSAC_PARAMS(F, I, B, E)                                                                 \
+#define VISION_RANSAC_PARAMS(F, I, B, S, A, E)                                                                 \
   F(ransac, threshold_px, "px", 0.1, 20, 1.5, fsw::kTunable, "reprojection threshold")                    \
   I(ransac, max_iterations, int, "", 10, 10000, 400, fsw::kTunable, "iteration cap")                      \
   F(ransac, confidence, "", 0.5, 0.99999, 0.999, fsw::kTunable, "adaptive stop confidence")               \
   I(ransac, refine_rounds, int, "", 0, 10, 3, fsw::kTunable, "inlier re-selection + least squares rounds") \
   I(ransac, seed, std::uint32_t, "", 1, 2147483647, 12345, fsw::kTunable, "RNG seed (reproducible)")
 
-#define VISION_TRACKER_PARAMS(F, I, B, E)                                                                \
+#define VISION_TRACKER_PARAMS(F, I, B, S, A, E)                                                                \
   I(tracker, min_tracked, int, "", 8, 2000, 60, fsw::kTunable,                                            \
     "continuous tracks the reference frame needs (the oldest frame with this many is taken)")            \
   I(tracker, history, int, "frames", 1, 120, 20, kSizesBuffers,                                         \
@@ -83,7 +81,7 @@ constexpr unsigned kSizesBuffers = fsw::kStartupOnly;
     "of the usable references, the one with the baseline nearest this (0 = the oldest); longer pairs "  \
     "keep fewer tracks on the top (a biased centre) or in the room behind an opening")
 
-#define VISION_LANDING_PARAMS(F, I, B, E)                                                                \
+#define VISION_LANDING_PARAMS(F, I, B, S, A, E)                                                                \
   I(landing, min_matches, int, "", 8, 2000, 40, fsw::kTunable, "fewer matches: too_few_matches")          \
   I(landing, min_floor_inliers, int, "", 8, 2000, 30, fsw::kTunable, "dominant-plane support")            \
   I(landing, min_platform_inliers, int, "", 4, 2000, 12, fsw::kTunable, "second-plane support = platform") \
@@ -97,7 +95,7 @@ constexpr unsigned kSizesBuffers = fsw::kStartupOnly;
     "decomposition vs pose-source rotation")                                                             \
   F(landing, max_normal_angle_rad, "rad", 0.01, 1.5, 0.35, fsw::kTunable, "platform vs floor normal")
 
-#define VISION_INGRESS_PARAMS(F, I, B, E)                                                                \
+#define VISION_INGRESS_PARAMS(F, I, B, S, A, E)                                                                \
   I(ingress, min_opening_outliers, int, "", 1, 1000, 16, fsw::kTunable, "outliers an opening block needs") \
   I(ingress, max_inliers_in_opening, int, "", 0, 100, 2, fsw::kTunable, "wall inliers tolerated in the block") \
   I(ingress, cell_px, int, "px", 4, 64, 16, fsw::kTunable, "inlier/outlier histogram cell side")          \
@@ -111,69 +109,34 @@ constexpr unsigned kSizesBuffers = fsw::kStartupOnly;
   F(ingress, retry_baseline_m, "m", 0.0, 5, 0.2, fsw::kTunable,                                           \
     "no opening against the oldest reference: solve again against the oldest within this baseline (0 = off)")
 
-// Key prefix and member path of each section (see the top of this file).
-#define VISION_KEY_top(name) name
-#define VISION_KEY_pipeline(name) name
-#define VISION_KEY_detector(name) detector.name
-#define VISION_KEY_matcher(name) matcher.name
-#define VISION_KEY_ransac(name) ransac.name
-#define VISION_KEY_tracker(name) tracker.name
-#define VISION_KEY_landing(name) landing.name
-#define VISION_KEY_ingress(name) ingress.name
-#define VISION_KEY_diag(name) diag.name
-#define VISION_PATH_top
-#define VISION_PATH_pipeline pipeline.
-#define VISION_PATH_detector pipeline.detector.
-#define VISION_PATH_matcher pipeline.matcher.
-#define VISION_PATH_ransac pipeline.ransac.
-#define VISION_PATH_tracker pipeline.tracker.
-#define VISION_PATH_landing pipeline.landing.
-#define VISION_PATH_ingress pipeline.ingress.
-#define VISION_PATH_diag diag.
-
-#define VISION_CALL(macro, args) macro args
-#define VISION_STR2(...) #__VA_ARGS__
-#define VISION_STR(...) VISION_STR2(__VA_ARGS__)
-
-// ---- struct members ----
-#define VISION_PF_F(sec, name, ...) FSW_PF_F(name, __VA_ARGS__)
-#define VISION_PF_I(sec, name, ...) FSW_PF_I(name, __VA_ARGS__)
-#define VISION_PF_B(sec, name, ...) FSW_PF_B(name, __VA_ARGS__)
-#define VISION_PF_E(sec, name, type, def, def_name, flags, desc) type name = type::def;
-#define VISION_FIELDS(LIST) LIST(VISION_PF_F, VISION_PF_I, VISION_PF_B, VISION_PF_E)
-
-// ---- schema rows (the key is the section's prefix + name) ----
-#define VISION_PD_F(sec, name, ...) VISION_CALL(FSW_PD_F, (VISION_KEY_##sec(name), __VA_ARGS__))
-#define VISION_PD_I(sec, name, ...) VISION_CALL(FSW_PD_I, (VISION_KEY_##sec(name), __VA_ARGS__))
-#define VISION_PD_B(sec, name, ...) VISION_CALL(FSW_PD_B, (VISION_KEY_##sec(name), __VA_ARGS__))
-#define VISION_PD_E(sec, name, type, def, def_name, flags, desc) \
-  VISION_CALL(FSW_PD_S, (VISION_KEY_##sec(name), 1, 15, def_name, flags, desc))
-#define VISION_DESCS(LIST) LIST(VISION_PD_F, VISION_PD_I, VISION_PD_B, VISION_PD_E)
-
-// ---- reader: `ok`, `t` (the image) and `out` (vision::AppParams) in scope ----
-#define VISION_PR_ONE(sec, name, ...) \
-  ok = ::fsw::param_read(t, VISION_STR(VISION_KEY_##sec(name)), out.VISION_PATH_##sec name) && ok;
-#define VISION_PR_E(sec, name, ...) \
-  ok = ::vision::read_name(t, VISION_STR(VISION_KEY_##sec(name)), out.VISION_PATH_##sec name) && ok;
-#define VISION_READ(LIST) LIST(VISION_PR_ONE, VISION_PR_ONE, VISION_PR_ONE, VISION_PR_E)
+// The sections of the vision table (fsw/params.hpp, "A table in sections"); `pipeline` keys
+// have no prefix although the pipeline's struct holds them.
+#define FSW_PARAM_KEY_pipeline(name) name
+#define FSW_PARAM_KEY_detector(name) detector.name
+#define FSW_PARAM_KEY_matcher(name) matcher.name
+#define FSW_PARAM_KEY_ransac(name) ransac.name
+#define FSW_PARAM_KEY_tracker(name) tracker.name
+#define FSW_PARAM_KEY_landing(name) landing.name
+#define FSW_PARAM_KEY_ingress(name) ingress.name
+#define FSW_PARAM_KEY_diag(name) diag.name
 
 struct DetectorParams {
-  VISION_FIELDS(VISION_DETECTOR_PARAMS)
+  FSW_SECTION_FIELDS(VISION_DETECTOR_PARAMS)
 };
 struct MatcherParams {
-  VISION_FIELDS(VISION_MATCHER_PARAMS)
+  FSW_SECTION_FIELDS(VISION_MATCHER_PARAMS)
 };
 struct RansacParams {
-  VISION_FIELDS(VISION_RANSAC_PARAMS)
+  FSW_SECTION_FIELDS(VISION_RANSAC_PARAMS)
 };
 struct TrackerParams {
-  VISION_FIELDS(VISION_TRACKER_PARAMS)
+  FSW_SECTION_FIELDS(VISION_TRACKER_PARAMS)
 };
 struct LandingParams {
-  VISION_FIELDS(VISION_LANDING_PARAMS)
+  FSW_SECTION_FIELDS(VISION_LANDING_PARAMS)
 };
 struct IngressParams {
-  VISION_FIELDS(VISION_INGRESS_PARAMS)
+  FSW_SECTION_FIELDS(VISION_INGRESS_PARAMS)
 };
 
 // Not in the vision table: the app fills it from tables/camera.toml at start-up (the camera
@@ -194,7 +157,7 @@ struct VisionParams {
   DetectorParams detector;
   // Derived from detector.kind: orb pairs with the ORB descriptor, the others with the ring.
   DescriptorKind descriptor = DescriptorKind::kRingBinary;
-  VISION_FIELDS(VISION_PIPELINE_PARAMS)
+  FSW_SECTION_FIELDS(VISION_PIPELINE_PARAMS)
   MatcherParams matcher;
   RansacParams ransac;
   TrackerParams tracker;

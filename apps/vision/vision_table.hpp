@@ -11,14 +11,14 @@
 
 namespace vision {
 
-#define VISION_MODE_PARAMS(F, I, B, E) \
+#define VISION_MODE_PARAMS(F, I, B, S, A, E) \
   E(top, mode, Mode, kLanding, "landing", fsw::kTunable, "landing or ingress (VISION.SET_MODE changes it in flight)")
 
-#define VISION_DIAG_PARAMS(F, I, B, E)                                                                   \
+#define VISION_DIAG_PARAMS(F, I, B, S, A, E)                                                                   \
   I(diag, period_frames, std::int64_t, "frames", 0, 10000, 30, fsw::kTunable, "diagnostic image every N frames (0 off)") \
   I(diag, jpeg_quality, std::int64_t, "", 1, 100, 60, fsw::kTunable, "diagnostic JPEG quality")
 
-#define VISION_SHELL_PARAMS(F, I, B, E)                                                                  \
+#define VISION_SHELL_PARAMS(F, I, B, S, A, E)                                                                  \
   I(top, hk_divisor, std::int64_t, "cycles", 1, 1000, 30, fsw::kTunable, "housekeeping every N cycles")   \
   I(top, worker_latency_us, std::int64_t, "us", 0, 1000000, 100000, fsw::kStartupOnly,                    \
     "SIL and bench lockstep: the modelled time of one pipeline run on the target board (the worker is "  \
@@ -29,14 +29,14 @@ namespace vision {
   B(top, allow_idle, true, fsw::kTunable, "VISION.SET_ACTIVE may idle vision (false: always processing)")
 
 struct DiagParams {
-  VISION_FIELDS(VISION_DIAG_PARAMS)
+  FSW_SECTION_FIELDS(VISION_DIAG_PARAMS)
 };
 
 struct AppParams {
-  VISION_FIELDS(VISION_MODE_PARAMS)
+  FSW_SECTION_FIELDS(VISION_MODE_PARAMS)
   VisionParams pipeline;  // camera part is filled from tables/camera.toml
   DiagParams diag;
-  VISION_FIELDS(VISION_SHELL_PARAMS)
+  FSW_SECTION_FIELDS(VISION_SHELL_PARAMS)
   double camera_rate_hz = 30.0;  // from tables/camera.toml (rate check, frame tolerance)
 };
 

@@ -29,17 +29,26 @@
 // Lists compose: a schema may concatenate FSW_PARAM_DESCS of several lists, and a struct may
 // derive from another list's struct (the logic's config plus the shell's own keys).
 //
-// A list in parts: when the keys of one table fill several structs but the table's order (its
-// canonical dump, and so its CRC) interleaves them, one list holds every row in table order and
-// names each row's part. Such a list takes one selector per part after F, I, B, S, A, and a row
-// is written part(F)(...), part(I)(...) and so on:
-//   #define PAD_PARAMS(F, I, B, S, A, frame, rotor)
-//     frame(F)(arm_m, "m", 0.05, 1, 0.2, fsw::kTunable, "arm length")
-//     rotor(I)(poles, std::uint32_t, "", 2, 40, 14, fsw::kTunable, "motor poles")
-//   struct Frame { FSW_PARAM_FIELDS_OF(PAD_PARAMS, FSW_PARAM_KEEP, FSW_PARAM_DROP) };
-//   const fsw::ParamDesc kParams[] = {FSW_PARAM_DESCS_OF(PAD_PARAMS, FSW_PARAM_KEEP, FSW_PARAM_KEEP)};
-//   FSW_PARAM_READER_OF(Frame, PAD_PARAMS, FSW_PARAM_KEEP, FSW_PARAM_DROP)
-// FSW_PARAM_KEEP takes the part's rows, FSW_PARAM_DROP leaves them out; the schema keeps all.
+// A table in sections: when a table's keys fall into TOML sections ([landing], [detector], ...;
+// the key of `name` in section `sec` is "sec.name"), each section is its own list and every row
+// names its section first. The rows are those above with the section in front, plus E:
+//   #define PAD_FRAME_PARAMS(F, I, B, S, A, E)
+//     F(frame, arm_m, "m", 0.05, 1, 0.2, fsw::kTunable, "arm length")        key frame.arm_m
+//     E(frame, kind, FrameKind, kQuad, "quad", fsw::kTunable, "quad or hex")
+//   E(sec, name, EnumType, kDefault, "default", flags, description): a name in the table (a
+//       string of 1..15 characters), an EnumType member in the struct; the list's owner
+//       declares bool read_name(const fsw::TableImage&, const char* key, EnumType&), found by
+//       argument-dependent lookup, and a rule that refuses unknown names.
+// Section `top` is the file's root (no prefix). Every other section is declared once, next to
+// the lists that use it, by the line that gives its prefix:
+//   #define FSW_PARAM_KEY_frame(name) frame.name
+// (two apps may both declare a section of the same name: the lines are then identical.)
+// From each list, with no second copy:
+//   struct Frame { FSW_SECTION_FIELDS(PAD_FRAME_PARAMS) };        the typed struct
+//   FSW_SECTION_DESCS(PAD_FRAME_PARAMS)                           schema rows (concatenate the
+//       sections' rows in one ParamDesc array: that order is the table's dump and CRC order)
+//   FSW_SECTION_READ(PAD_FRAME_PARAMS, out.frame)                 the copy into the struct, a
+//       statement for a function with `const fsw::TableImage& t` and `bool ok` in scope
 #pragma once
 
 #include <cstddef>
@@ -206,15 +215,42 @@ const char* startup_only_change(const TableImage& active, const TableImage& next
     return ok;                                                       \
   }
 
-// ---- lists in parts (see the header comment) ----
-#define FSW_PARAM_SWALLOW(...)
-#define FSW_PARAM_KEEP(M) M
-#define FSW_PARAM_DROP(M) FSW_PARAM_SWALLOW
-#define FSW_PARAM_FIELDS_OF(LIST, ...) LIST(FSW_PF_F, FSW_PF_I, FSW_PF_B, FSW_PF_S, FSW_PF_A, __VA_ARGS__)
-#define FSW_PARAM_DESCS_OF(LIST, ...) LIST(FSW_PD_F, FSW_PD_I, FSW_PD_B, FSW_PD_S, FSW_PD_A, __VA_ARGS__)
-#define FSW_PARAM_READER_OF(Type, LIST, ...)                                                \
-  bool read_params(const ::fsw::TableImage& t, Type& out) {                                 \
-    bool ok = true;                                                                         \
-    LIST(FSW_PR_ONE, FSW_PR_ONE, FSW_PR_ONE, FSW_PR_ONE, FSW_PR_A, __VA_ARGS__)             \
-    return ok;                                                                              \
+// ---- tables in sections (see the header comment) ----
+#define FSW_PARAM_CALL(macro, args) macro args
+#define FSW_PARAM_STR2(...) #__VA_ARGS__
+#define FSW_PARAM_STR(...) FSW_PARAM_STR2(__VA_ARGS__)
+#define FSW_PARAM_KEY_top(name) name
+#define FSW_PARAM_KEY(sec, name) FSW_PARAM_KEY_##sec(name)
+
+#define FSW_PSF_F(sec, name, ...) FSW_PF_F(name, __VA_ARGS__)
+#define FSW_PSF_I(sec, name, ...) FSW_PF_I(name, __VA_ARGS__)
+#define FSW_PSF_B(sec, name, ...) FSW_PF_B(name, __VA_ARGS__)
+#define FSW_PSF_S(sec, name, ...) FSW_PF_S(name, __VA_ARGS__)
+#define FSW_PSF_A(sec, name, ...) FSW_PF_A(name, __VA_ARGS__)
+#define FSW_PSF_E(sec, name, type, def, def_name, flags, desc)                                           \
+  static_assert(::fsw::param_string_fits(def_name, 1, 15), #name ": default name outside 1..15 characters"); \
+  type name = type::def;
+#define FSW_SECTION_FIELDS(LIST) LIST(FSW_PSF_F, FSW_PSF_I, FSW_PSF_B, FSW_PSF_S, FSW_PSF_A, FSW_PSF_E)
+
+#define FSW_PSD_F(sec, name, ...) FSW_PARAM_CALL(FSW_PD_F, (FSW_PARAM_KEY(sec, name), __VA_ARGS__))
+#define FSW_PSD_I(sec, name, ...) FSW_PARAM_CALL(FSW_PD_I, (FSW_PARAM_KEY(sec, name), __VA_ARGS__))
+#define FSW_PSD_B(sec, name, ...) FSW_PARAM_CALL(FSW_PD_B, (FSW_PARAM_KEY(sec, name), __VA_ARGS__))
+#define FSW_PSD_S(sec, name, ...) FSW_PARAM_CALL(FSW_PD_S, (FSW_PARAM_KEY(sec, name), __VA_ARGS__))
+#define FSW_PSD_A(sec, name, ...) FSW_PARAM_CALL(FSW_PD_A, (FSW_PARAM_KEY(sec, name), __VA_ARGS__))
+#define FSW_PSD_E(sec, name, type, def, def_name, flags, desc) \
+  FSW_PARAM_CALL(FSW_PD_S, (FSW_PARAM_KEY(sec, name), 1, 15, def_name, flags, desc))
+#define FSW_SECTION_DESCS(LIST) LIST(FSW_PSD_F, FSW_PSD_I, FSW_PSD_B, FSW_PSD_S, FSW_PSD_A, FSW_PSD_E)
+
+#define FSW_PSR_ONE(sec, name, ...) \
+  ok = ::fsw::param_read(t, FSW_PARAM_STR(FSW_PARAM_KEY(sec, name)), fsw_section_out.name) && ok;
+#define FSW_PSR_A(sec, name, ...)                                                                      \
+  ok = ::fsw::param_read_array(t, FSW_PARAM_STR(FSW_PARAM_KEY(sec, name)), fsw_section_out.name,        \
+                               fsw_section_out.name##_count) &&                                        \
+       ok;
+#define FSW_PSR_E(sec, name, ...) \
+  ok = read_name(t, FSW_PARAM_STR(FSW_PARAM_KEY(sec, name)), fsw_section_out.name) && ok;
+#define FSW_SECTION_READ(LIST, obj)                                                        \
+  {                                                                                        \
+    auto& fsw_section_out = (obj);                                                         \
+    LIST(FSW_PSR_ONE, FSW_PSR_ONE, FSW_PSR_ONE, FSW_PSR_ONE, FSW_PSR_A, FSW_PSR_E)         \
   }

@@ -4,7 +4,7 @@ if(TARGET sim_world AND TARGET fsw_core AND TARGET fsw AND EXISTS ${CMAKE_SOURCE
   # Scenario overrides of the flight tables: shared with the HIL bench (bench_sim).
   add_library(sil_tables STATIC sil_tables.cpp)
   target_include_directories(sil_tables PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(sil_tables PUBLIC sim_world)
+  target_link_libraries(sil_tables PUBLIC sim_world table_text)
   # The one scoring of a run (SIL, campaigns, HIL bench) and the report it fills.
   add_library(run_scoring STATIC run_scoring.cpp sil_report.cpp)
   target_include_directories(run_scoring PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR})

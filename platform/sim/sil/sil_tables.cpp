@@ -23,29 +23,6 @@ bool write_file(const std::string& path, const std::string& text) {
   return static_cast<bool>(f);
 }
 
-// Replaces the value of a top-level "key = value" line (keeps the comment-free rest);
-// appends the line if the key is absent.
-void set_key(std::string& toml, const std::string& key, const std::string& value) {
-  std::istringstream in(toml);
-  std::ostringstream out;
-  std::string line;
-  bool done = false;
-  while (std::getline(in, line)) {
-    std::size_t p = line.find_first_not_of(" \t");
-    if (!done && p != std::string::npos && line.compare(p, key.size(), key) == 0) {
-      const std::size_t q = line.find_first_not_of(" \t", p + key.size());
-      if (q != std::string::npos && line[q] == '=') {
-        out << key << " = " << value << "\n";
-        done = true;
-        continue;
-      }
-    }
-    out << line << "\n";
-  }
-  if (!done) out << key << " = " << value << "\n";
-  toml = out.str();
-}
-
 std::string fmt(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.6f", v);
@@ -70,7 +47,7 @@ void ingress_overrides(std::string& aut, const sim::Scenario& sc) {
   const double ys[3] = {cy - ty * r, cy + ty * r, cy};
   const double zs[3] = {z, z, z};
   set_key(aut, "mission", "\"ingress\"");
-  set_key(aut, "ingress_yaw_rad", fmt(h));
+  set_key(aut, "ingress.ingress_yaw_rad", fmt(h));
   set_key(aut, "search_x_m", array_of(xs, 3));
   set_key(aut, "search_y_m", array_of(ys, 3));
   set_key(aut, "search_z_m", array_of(zs, 3));

@@ -1,20 +1,21 @@
 // A scenario's settings applied to a copy of the flight tables, shared by the SIL runner
 // (sil_runner.cpp: per-run temp copy) and the HIL bench (bench_sim --prepare-tables), so a
-// bench run flies exactly the configuration make sim flies. Text edits on top-level TOML
-// "key = value" lines; not on the scheduled path (start-up tooling only).
+// bench run flies exactly the configuration make sim flies. Text edits of single keys
+// (lib/table_text); not on the scheduled path (start-up tooling only).
 #pragma once
 
 #include <string>
 
 #include "scenario.hpp"
+#include "table_text.hpp"
 
 namespace sil {
 
 bool read_file(const std::string& path, std::string& out);
 bool write_file(const std::string& path, const std::string& text);
 
-// Replaces the value of a top-level "key = value" line; appends the line if absent.
-void set_key(std::string& toml, const std::string& key, const std::string& value);
+// One key set as text, section-aware ("landing.refine_height_m" goes into [landing]).
+using table_text::set_key;
 
 std::string fmt(double v);                              // "%.6f", the text both runners write
 std::string array_of(const double* v, std::size_t n);   // "[a, b, c]"

@@ -5,19 +5,17 @@
 #include <string>
 
 #include "app_bus_rig.hpp"
+#include "table_text.hpp"
 
 namespace test_support {
 
 inline std::string shipped_autonomy_table() { return read_text("tables/autonomy.toml"); }
 
-// The shipped table with one "key = value" line replaced (appended when the table leaves the
-// key at its default).
+// The shipped table with one key set (lib/table_text: "landing.refine_height_m" goes into
+// [landing]; a key the table leaves at its default is added where it belongs).
 inline std::string autonomy_table_with(const std::string& key, const std::string& value) {
   std::string t = shipped_autonomy_table();
-  const std::size_t at = t.find("\n" + key + " ");
-  if (at == std::string::npos) return t + key + " = " + value + "\n";
-  const std::size_t eol = t.find('\n', at + 1);
-  t.replace(at + 1, eol - at - 1, key + " = " + value);
+  table_text::set_key(t, key, value);
   return t;
 }
 

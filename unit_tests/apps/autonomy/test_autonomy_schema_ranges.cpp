@@ -43,13 +43,13 @@ TEST(AutonomySchemaRanges, EachCommonRangeConfigValidNoLongerChecksIsTheSchemas)
 TEST(AutonomySchemaRanges, EachMissionRangeTheMissionsNoLongerCheckIsTheSchemas) {
   // LandingMission::invalid and IngressMission::invalid keep only the rules between keys.
   const char* const kBad[][2] = {
-      {"refine_speed_mps", "-0.1"},      {"refine_speed_mps", "2.5"},      {"radial_tol_m", "0.0"},
-      {"drop_settle_s", "-1.0"},         {"drop_relax_after_s", "-1.0"},   {"drop_predict_s", "2.5"},
-      {"approach_timeout_s", "0.0"},     {"final_descent_timeout_s", "0.0"}, {"seed_ring_radius_m", "0.6"},
-      {"ingress_timeout_s", "0.0"},      {"vehicle_width_m", "0.0"},       {"fit_margin_m", "-0.1"},
-      {"wall_standoff_m", "0.3"},        {"beyond_m", "0.0"},              {"transit_speed_mps", "0.0"},
-      {"sweep_speed_mps", "2.5"},        {"ingress_max_dv_mps", "-0.1"},   {"search_speed_mps", "2.5"},
-      {"ingress_max_range_m", "51.0"},   {"view_margin_m", "-0.1"},        {"pass_hold_m", "1.5"},
+      {"landing.refine_speed_mps", "-0.1"},      {"landing.refine_speed_mps", "2.5"},      {"landing.radial_tol_m", "0.0"},
+      {"landing.drop_settle_s", "-1.0"},         {"landing.drop_relax_after_s", "-1.0"},   {"landing.drop_predict_s", "2.5"},
+      {"landing.approach_timeout_s", "0.0"},     {"landing.final_descent_timeout_s", "0.0"}, {"landing.seed_ring_radius_m", "0.6"},
+      {"ingress.ingress_timeout_s", "0.0"},      {"ingress.vehicle_width_m", "0.0"},       {"ingress.fit_margin_m", "-0.1"},
+      {"ingress.wall_standoff_m", "0.3"},        {"ingress.beyond_m", "0.0"},              {"ingress.transit_speed_mps", "0.0"},
+      {"ingress.sweep_speed_mps", "2.5"},        {"ingress.ingress_max_dv_mps", "-0.1"},   {"ingress.search_speed_mps", "2.5"},
+      {"ingress.ingress_max_range_m", "51.0"},   {"ingress.view_margin_m", "-0.1"},        {"ingress.pass_hold_m", "1.5"},
   };
   for (const auto& kv : kBad) {
     const std::string what = std::string(kv[0]) + " = " + kv[1];

@@ -86,7 +86,7 @@ TEST(AutonomyGroundTable, ATableTheMissionCoreRefusesKeepsTheActiveOne) {
   step();
   const std::uint32_t crc0 = table->crc();
   // Passes the schema (range, cross rules) but not MissionCore::config_valid.
-  CHECK(ground_load(with("drop_radial_tol_m", "0.1")) == fsw::TableStatus::kOk);
+  CHECK(ground_load(with("landing.drop_radial_tol_m", "0.1")) == fsw::TableStatus::kOk);
   step();
   CHECK_FALSE(table->pending());
   CHECK_EQUAL(crc0, table->crc());
@@ -142,7 +142,7 @@ TEST(AutonomyTableRead, IngressMissionIsTyped) {
 
 TEST(AutonomyTableRead, CrossRulesStillRefuse) {
   read(with("search_z_m", "[1.5, 1.5]"), fsw::TableStatus::kRuleFailed);
-  read(with("threshold_height_m", "1.5"), fsw::TableStatus::kRuleFailed);
+  read(with("landing.threshold_height_m", "1.5"), fsw::TableStatus::kRuleFailed);
   read(with("max_sigma_m", "0.1"), fsw::TableStatus::kRuleFailed);
   std::string t = shipped_autonomy_table();
   t.replace(t.find("mission = \"landing\""), std::strlen("mission = \"landing\""), "mission = \"takeoff\"");
