@@ -66,9 +66,9 @@ fsw_add_fuzzer(NAME pose_udp_fuzzer SOURCES fuzz/fuzz_pose_udp.cpp LIBS platform
 fsw_add_fuzzer(NAME can_fuzzer SOURCES fuzz/fuzz_can.cpp LIBS platform_linux)
 fsw_add_fuzzer(NAME camera_udp_fuzzer SOURCES fuzz/fuzz_camera_udp.cpp LIBS platform_linux)
 fsw_add_fuzzer(NAME gnd_tlm_fuzzer
-  SOURCES fuzz/fuzz_gnd_tlm.cpp ${CMAKE_SOURCE_DIR}/ground/gnd_codec.cpp ${CMAKE_SOURCE_DIR}/ground/gnd_record.cpp
+  SOURCES fuzz/fuzz_gnd_tlm.cpp ${CMAKE_SOURCE_DIR}/ground/gnd_codec.cpp ${CMAKE_SOURCE_DIR}/lib/tlm_record/tlm_record.cpp
   LIBS ci_app to_app
-  INCLUDES ${CMAKE_SOURCE_DIR}/ground)
+  INCLUDES ${CMAKE_SOURCE_DIR}/ground ${CMAKE_SOURCE_DIR}/lib/tlm_record)
 if(NOT FSW_FLIGHT)
   fsw_add_fuzzer(NAME scenario_fuzzer
     SOURCES fuzz/fuzz_scenario.cpp ${CMAKE_SOURCE_DIR}/platform/sim/scenario.cpp

@@ -13,11 +13,11 @@ if(TARGET fsw_core AND TARGET platform_linux AND TARGET ci_app AND TARGET to_app
     DEPENDS ${GND_CONSOLE_ASSETS} ${CMAKE_CURRENT_SOURCE_DIR}/console/embed_assets.cmake
     COMMENT "Embedding the console page"
     VERBATIM)
-  add_library(gnd_ground STATIC gnd_codec.cpp gnd_record.cpp gnd_tool.cpp gnd_dict.cpp gnd_flood.cpp
+  add_library(gnd_ground STATIC gnd_codec.cpp gnd_tool.cpp gnd_dict.cpp gnd_flood.cpp
               gnd_segment.cpp gnd_tlm_view.cpp gnd_console.cpp gnd_console_dict.cpp
               gnd_serve.cpp gnd_serve_cmd.cpp gnd_serve_replay.cpp ${GND_CONSOLE_ASSETS_CPP})
   target_include_directories(gnd_ground PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(gnd_ground PUBLIC ci_logic to_logic ci_app to_app fsw_core platform_linux
+  target_link_libraries(gnd_ground PUBLIC tlm_record ci_logic to_logic ci_app to_app fsw_core platform_linux
                         opencv_core opencv_imgproc opencv_imgcodecs PkgConfig::HTTPLIB)
   if(TARGET app_registry)
     # Same registry as build/bin/fsw: the dictionary is the flight configuration's own.

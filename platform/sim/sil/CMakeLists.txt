@@ -11,7 +11,7 @@ if(TARGET sim_world AND TARGET fsw_core AND TARGET fsw AND EXISTS ${CMAKE_SOURCE
   target_link_libraries(run_scoring PUBLIC sim_world)
   add_library(sil_runner STATIC sil_runner.cpp telemetry_recorder.cpp)
   target_include_directories(sil_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR})
-  target_link_libraries(sil_runner PUBLIC run_scoring sil_tables sim_world fsw_core app_registry autonomy_app PkgConfig::SODIUM)
+  target_link_libraries(sil_runner PUBLIC run_scoring sil_tables tlm_record sim_world fsw_core app_registry autonomy_app PkgConfig::SODIUM)
   # The SIL run mode registers itself with the flight executable (fsw/exec/run_mode.hpp).
   target_sources(fsw PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/sil_run_mode.cpp)
   target_link_libraries(fsw PRIVATE sil_runner)

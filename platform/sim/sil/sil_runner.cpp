@@ -266,7 +266,7 @@ bool after_frame(void* user) {
   RunState& rs = *static_cast<RunState*>(user);
   sim::World& w = *rs.world;
   const std::uint64_t now = w.now_us();
-  rs.rec->drain(&on_packet, &rs);
+  rs.rec->drain(&on_packet, &rs, now);
   const sim::VehicleState& v = w.truth();
   rs.watch.on_step(now, w.armed(), v.p_w, v.q_wb);
   if (rs.opt->keep_traces && now >= rs.next_trace_us) {
@@ -420,7 +420,7 @@ int run_scenario(const sim::Scenario& sc, const SilOptions& opt, SilReport& out)
     out.startup_wall_s = std::chrono::duration<double>(rs.wall0 - wall0).count();
     if (rc == 0) {
       exec.run_lockstep(static_cast<std::uint64_t>(sc.duration_s * 1e6), &after_frame, &rs);
-      rec.drain(&on_packet, &rs);
+      rec.drain(&on_packet, &rs, world.now_us());
     }
     exec.shutdown();
     char hex[65];

@@ -8,9 +8,7 @@ TelemetryRecorder::TelemetryRecorder() {
   crypto_hash_sha256_init(&st_);
 }
 
-TelemetryRecorder::~TelemetryRecorder() {
-  if (file_ != nullptr) std::fclose(file_);
-}
+TelemetryRecorder::~TelemetryRecorder() = default;
 
 bool TelemetryRecorder::attach(fsw::SoftwareBus& sb, const fsw::MsgId* mids, std::size_t n, std::uint16_t depth) {
   sb_ = &sb;
@@ -22,23 +20,20 @@ bool TelemetryRecorder::attach(fsw::SoftwareBus& sb, const fsw::MsgId* mids, std
 }
 
 bool TelemetryRecorder::open_file(const char* path) {
-  file_ = std::fopen(path, "wb");
-  return file_ != nullptr;
+  recording_ = file_.open(path, nullptr);
+  return recording_;
 }
 
-std::size_t TelemetryRecorder::drain(PacketFn on_packet, void* user) {
+std::size_t TelemetryRecorder::drain(PacketFn on_packet, void* user, std::uint64_t now_us) {
   if (sb_ == nullptr) return 0;
   std::size_t n = 0;
   std::size_t len = 0;
   // Bounded by the pipe depth: receive() returns kEmpty when the pipe is drained.
   for (std::size_t k = 0; k < 4096 && sb_->receive(pipe_, buf_, sizeof buf_, len) == fsw::SbStatus::kOk; ++k) {
     crypto_hash_sha256_update(&st_, buf_, len);
-    if (file_ != nullptr) {
-      const std::uint32_t l = static_cast<std::uint32_t>(len);
-      if (std::fwrite(&l, sizeof l, 1, file_) != 1 || std::fwrite(buf_, 1, len, file_) != len) {
-        std::fclose(file_);
-        file_ = nullptr;  // stop recording to file; the hash continues
-      }
+    if (recording_ && !file_.write(now_us, buf_, len)) {
+      file_.close();
+      recording_ = false;  // stop recording to file; the hash continues
     }
     if (on_packet != nullptr) on_packet(user, buf_, len);
     ++packets_;
@@ -59,10 +54,8 @@ void TelemetryRecorder::finish(char hex[65]) {
   hex[64] = '\0';
   if (!sodium_ok_) std::snprintf(hex, 65, "sodium_init_failed");
   finished_ = true;
-  if (file_ != nullptr) {
-    std::fclose(file_);
-    file_ = nullptr;
-  }
+  file_.close();
+  recording_ = false;
 }
 
 std::uint32_t TelemetryRecorder::pipe_drops(const fsw::SoftwareBus& sb) const {

@@ -1,6 +1,7 @@
 // Records the SIL run's telemetry stream: every packet of the chosen message ids, in bus
-// order, hashed with SHA-256 (libsodium) as it goes, optionally written to a file as
-// length-prefixed CCSDS packets (the format the ground tool replays).
+// order, hashed with SHA-256 (libsodium) as it goes, optionally written to a .tlm recording
+// (lib/tlm_record, the format `gnd replay`, `gnd plot` and the console read) stamped with the
+// simulated time.
 //
 // Only deterministic telemetry is recorded: scheduler/executive housekeeping carries wall
 // clock execution times and is left out, so the same scenario and seed give the same hash.
@@ -14,6 +15,7 @@
 
 #include "fsw/msg.hpp"
 #include "fsw/sb.hpp"
+#include "tlm_record.hpp"
 
 namespace sil {
 
@@ -28,10 +30,12 @@ class TelemetryRecorder {
 
   // Creates the pipe and subscribes (start-up). False if the bus refused.
   bool attach(fsw::SoftwareBus& sb, const fsw::MsgId* mids, std::size_t n, std::uint16_t depth);
+  // Also writes every packet to a recording at path (start-up). False if it cannot be written.
   bool open_file(const char* path);
-  // Receives everything queued; calls on_packet for each (may be null). Returns packets read.
+  // Receives everything queued; calls on_packet for each (may be null); a recording stamps
+  // each packet with now_us, the simulated time. Returns packets read.
   using PacketFn = void (*)(void* user, const std::uint8_t* pkt, std::size_t len);
-  std::size_t drain(PacketFn on_packet, void* user);
+  std::size_t drain(PacketFn on_packet, void* user, std::uint64_t now_us);
   // Final hash as 64 lowercase hex characters + NUL.
   void finish(char hex_out[65]);
 
@@ -43,7 +47,8 @@ class TelemetryRecorder {
   fsw::SoftwareBus* sb_ = nullptr;
   fsw::PipeId pipe_ = fsw::kInvalidPipe;
   crypto_hash_sha256_state st_;
-  std::FILE* file_ = nullptr;
+  tlm_record::Writer file_;
+  bool recording_ = false;
   std::uint64_t packets_ = 0;
   std::uint64_t bytes_ = 0;
   bool finished_ = false;

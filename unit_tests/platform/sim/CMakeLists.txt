@@ -17,3 +17,10 @@ if(TARGET campaign)
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(sim_campaign_shard_merge PROPERTIES TIMEOUT 300 LABELS sil)
 endif()
+if(TARGET fsw AND TARGET gnd)
+  # A SIL recording is the ground tool's .tlm format (lib/tlm_record): gnd replay reads it whole.
+  add_test(NAME sim_sil_record_replay
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sil_record_replay.sh $<TARGET_FILE:fsw> $<TARGET_FILE:gnd>
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(sim_sil_record_replay PROPERTIES TIMEOUT 120 LABELS sil)
+endif()

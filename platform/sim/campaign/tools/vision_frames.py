@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """Per-frame vision results of one recorded SIL run, against the vehicle's distance to a point.
 
-Record with `campaign ... --only I --record` (runs/NAME.tlm: the SIL recorder's stream, 4-byte
-little-endian length + CCSDS packet; `gnd replay` reads only its own recordings). Offsets are
-docs/icd.md's VISION.WAYPOINT (0x0841) and POSE.STATE (0x0821) layouts.
+Record with `campaign ... --only I --record` (runs/NAME.tlm, the recording format of
+lib/tlm_record/tlm_record.hpp that `gnd replay` also reads: "QFSWTLM1", then per packet a
+little-endian u64 time, u32 length and the CCSDS packet). Offsets are docs/icd.md's
+VISION.WAYPOINT (0x0841) and POSE.STATE (0x0821) layouts.
 Usage: vision_frames.py RUN.tlm X Y [RADIUS_M]
   counts reject reasons over the run and within RADIUS_M (default 0.6) of (X, Y), e.g. the
   platform centre that `campaign --only` prints, and lists the frames within RADIUS_M.
@@ -18,13 +19,18 @@ REJECTS = ['none', 'bad_image', 'no_pose', 'too_few_features', 'no_reference', '
            'no_decomposition', 'inconsistent_motion', 'bad_geometry', 'no_opening', 'platform_at_edge']
 
 
+MAGIC = b'QFSWTLM1'
+
+
 def packets(path):
     data = open(path, 'rb').read()
-    i = 0
-    while i + 4 <= len(data):
-        (n,) = struct.unpack_from('<I', data, i)
-        p = data[i + 4:i + 4 + n]
-        i += 4 + n
+    if not data.startswith(MAGIC):
+        sys.exit('%s is not a telemetry recording (no QFSWTLM1 header)' % path)
+    i = len(MAGIC)
+    while i + 12 <= len(data):
+        (n,) = struct.unpack_from('<I', data, i + 8)
+        p = data[i + 12:i + 12 + n]
+        i += 12 + n
         if len(p) >= 16:
             yield struct.unpack_from('>H', p, 0)[0] & 0x1FFF, p
 

@@ -1,9 +1,9 @@
-#include "gnd_record.hpp"
+#include "tlm_record.hpp"
 
 #include <chrono>
 #include <cstring>
 
-namespace gnd {
+namespace tlm_record {
 
 namespace {
 constexpr char kMagic[8] = {'Q', 'F', 'S', 'W', 'T', 'L', 'M', '1'};
@@ -16,9 +16,9 @@ std::uint64_t unix_now_us() {
                                         .count());
 }
 
-RecordWriter::~RecordWriter() { close(); }
+Writer::~Writer() { close(); }
 
-bool RecordWriter::open(const std::string& path, std::string* error) {
+bool Writer::open(const std::string& path, std::string* error) {
   close();
   f_ = std::fopen(path.c_str(), "wb");
   if (f_ == nullptr || std::fwrite(kMagic, 1, sizeof kMagic, f_) != sizeof kMagic) {
@@ -29,7 +29,7 @@ bool RecordWriter::open(const std::string& path, std::string* error) {
   return true;
 }
 
-bool RecordWriter::write(std::uint64_t t, const std::uint8_t* data, std::size_t len) {
+bool Writer::write(std::uint64_t t, const std::uint8_t* data, std::size_t len) {
   if (f_ == nullptr || len > kMaxRecordBytes) return false;
   const std::uint32_t n = static_cast<std::uint32_t>(len);
   bool ok = std::fwrite(&t, sizeof t, 1, f_) == 1 && std::fwrite(&n, sizeof n, 1, f_) == 1;
@@ -37,16 +37,16 @@ bool RecordWriter::write(std::uint64_t t, const std::uint8_t* data, std::size_t 
   return ok && std::fflush(f_) == 0;
 }
 
-void RecordWriter::close() {
+void Writer::close() {
   if (f_ != nullptr) std::fclose(f_);
   f_ = nullptr;
 }
 
-RecordReader::~RecordReader() {
+Reader::~Reader() {
   if (f_ != nullptr) std::fclose(f_);
 }
 
-bool RecordReader::open(const std::string& path, std::string* error) {
+bool Reader::open(const std::string& path, std::string* error) {
   f_ = std::fopen(path.c_str(), "rb");
   char magic[8];
   if (f_ == nullptr) {
@@ -62,7 +62,7 @@ bool RecordReader::open(const std::string& path, std::string* error) {
   return true;
 }
 
-bool RecordReader::next(Record& r, bool* truncated) {
+bool Reader::next(Record& r, bool* truncated) {
   if (truncated) *truncated = false;
   if (f_ == nullptr) return false;
   std::uint32_t n = 0;
@@ -79,4 +79,4 @@ bool RecordReader::next(Record& r, bool* truncated) {
   return true;
 }
 
-}  // namespace gnd
+}  // namespace tlm_record
