@@ -85,6 +85,9 @@ void check_sensors(Check& c, const Scenario& sc) {
   c.ranges(schema::imu_section(), sc.imu, "imu");
   c.rule(std::fabs(1000.0 / sc.imu.rate_hz - std::round(1000.0 / sc.imu.rate_hz)) < 1e-9, "imu.rate_hz",
          "must divide the 1 kHz physics rate (500 or 1000)");
+  c.ranges(schema::range_section(), sc.range, "range");
+  c.rule(sc.range.min_range_m < sc.range.max_range_m, "range.min_range_m", "must be below range.max_range_m");
+  c.ranges(schema::baro_section(), sc.baro, "baro");
   c.ranges(schema::wind_section(), sc.wind, "wind");
 }
 

@@ -134,6 +134,29 @@ struct ImuSpec {
   double gyro_noise_radps = 0.003;
 };
 
+// Downward range sensor (time-of-flight or lidar altimeter): range along the body's down axis
+// to the first surface the beam meets (floor or box), ray-cast against the scene.
+struct RangeSpec {
+  bool present = true;
+  double rate_hz = 50.0;
+  double noise_m = 0.005;                // white noise sigma
+  double noise_per_m = 0.002;            // extra sigma per metre of range
+  double max_range_m = 4.0;              // beyond this: the sample says out of range
+  double min_range_m = 0.02;             // closer than this: out of range (the sensor's dead zone)
+  double dropout_probability = 0.0;      // a due sample is lost
+  std::array<double, 3> offset_b_m{0.0, 0.0, 0.0};  // sensor position in the body frame (FLU)
+};
+
+// Barometer: altitude from static pressure, with white noise and a slow random-walk drift.
+struct BaroSpec {
+  bool present = true;
+  double rate_hz = 50.0;
+  double noise_m = 0.10;                 // white noise sigma
+  double drift_m_per_sqrt_s = 0.005;     // random-walk drift of the altitude reading
+  double offset_m = 0.0;                 // reading at the floor at t = 0 (reference error)
+  double dropout_probability = 0.0;
+};
+
 struct WindSpec {
   std::array<double, 3> mean_mps{0.0, 0.0, 0.0};
   double gust_sigma_mps = 0.0;
@@ -172,6 +195,8 @@ struct Scenario {
   CameraSpec camera;
   PoseSpec pose;
   ImuSpec imu;
+  RangeSpec range;
+  BaroSpec baro;
   WindSpec wind;
   SceneSpec scene;
   MissionSpec mission;

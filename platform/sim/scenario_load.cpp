@@ -141,7 +141,8 @@ ScenarioError read_root(const toml::table& root, Scenario& sc) {
   // Start from an empty scene so that a file describes everything it shows.
   sc = Scenario{};
   static const char* const kSections[] = {"scenario", "vehicle", "contact", "camera", "pose",
-                                          "imu",      "wind",    "scene",   "mission", "faults"};
+                                          "imu",      "range",   "baro",    "wind",    "scene",
+                                          "mission",  "faults"};
   for (const auto& kv : root) {
     bool known = false;
     for (const char* s : kSections) known = known || kv.first.str() == s;
@@ -156,6 +157,8 @@ ScenarioError read_root(const toml::table& root, Scenario& sc) {
   read_camera(root, sc.camera, err);
   read_top(root, "pose", schema::pose_section(), sc.pose, err);
   read_top(root, "imu", schema::imu_section(), sc.imu, err);
+  read_top(root, "range", schema::range_section(), sc.range, err);
+  read_top(root, "baro", schema::baro_section(), sc.baro, err);
   read_top(root, "wind", schema::wind_section(), sc.wind, err);
   read_scene(root, sc.scene, err);
   read_top(root, "mission", schema::mission_section(), sc.mission, err);

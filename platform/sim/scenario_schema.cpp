@@ -209,6 +209,37 @@ const Section<ImuSpec>& imu_section() {
   return s;
 }
 
+const Section<RangeSpec>& range_section() {
+  using S = RangeSpec;
+  static const Section<S> s("range", "downward range sensor (ray-cast against floor and boxes)", {
+      field<&S::present>("present", "", kNoRange, kNoRange, "false: the range device reports kNotOpen"),
+      field<&S::rate_hz>("rate_hz", "Hz", 1.0, 200.0, "sample rate"),
+      field<&S::noise_m>("noise_m", "m", 0.0, 1.0, "white noise sigma"),
+      field<&S::noise_per_m>("noise_per_m", "m/m", 0.0, 0.2, "extra noise sigma per metre of range"),
+      field<&S::max_range_m>("max_range_m", "m", 0.1, 100.0,
+                             "first surface farther along the beam than this: the sample is out of range"),
+      field<&S::min_range_m>("min_range_m", "m", 0.0, 1.0, "nearer than this (dead zone): out of range"),
+      field<&S::dropout_probability>("dropout_probability", "", 0.0, 1.0, "chance a due sample is lost"),
+      field<&S::offset_b_m>("offset_b_m", "m", -0.5, 0.5,
+                            "sensor position in the body frame (FLU); the beam points along -z body"),
+  });
+  return s;
+}
+
+const Section<BaroSpec>& baro_section() {
+  using S = BaroSpec;
+  static const Section<S> s("baro", "barometric altimeter", {
+      field<&S::present>("present", "", kNoRange, kNoRange, "false: the barometer device reports kNotOpen"),
+      field<&S::rate_hz>("rate_hz", "Hz", 1.0, 200.0, "sample rate"),
+      field<&S::noise_m>("noise_m", "m", 0.0, 10.0, "white noise sigma of the altitude"),
+      field<&S::drift_m_per_sqrt_s>("drift_m_per_sqrt_s", "m/sqrt(s)", 0.0, 1.0,
+                                    "random-walk drift of the altitude reading (weather, temperature)"),
+      field<&S::offset_m>("offset_m", "m", -1000.0, 1000.0, "altitude reading at floor level at t = 0"),
+      field<&S::dropout_probability>("dropout_probability", "", 0.0, 1.0, "chance a due sample is lost"),
+  });
+  return s;
+}
+
 const Section<WindSpec>& wind_section() {
   using S = WindSpec;
   static const Section<S> s("wind", "steady wind and gusts", {

@@ -188,6 +188,8 @@ const Section<CameraSpec>& camera_section();
 const Section<CameraSpec::ExposureChange>& exposure_change_section();
 const Section<PoseSpec>& pose_section();
 const Section<ImuSpec>& imu_section();
+const Section<RangeSpec>& range_section();
+const Section<BaroSpec>& baro_section();
 const Section<WindSpec>& wind_section();
 const Section<SceneSpec>& scene_section();
 const Section<TextureSpec>& texture_section();

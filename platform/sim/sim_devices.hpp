@@ -30,6 +30,38 @@ class SimImuSource final : public fsw::dev::ImuSource {
   World& w_;
 };
 
+// The estimator's reader of the same IMU stream (its own queue in the world).
+class SimNavImuSource final : public fsw::dev::ImuSource {
+ public:
+  explicit SimNavImuSource(World& w) : w_(w) {}
+  std::size_t drain(fsw::dev::ImuSample* out, std::size_t capacity) override { return w_.drain_nav_imu(out, capacity); }
+  std::uint32_t dropped_count() const override { return w_.nav_imu_dropped(); }
+
+ private:
+  World& w_;
+};
+
+// Downward range sensor: ray cast along -z body against floor and boxes, with noise, window
+// and dropouts. kNotOpen if the scenario has none (range.present = false).
+class SimRangeSource final : public fsw::dev::RangeSource {
+ public:
+  explicit SimRangeSource(World& w) : w_(w) {}
+  fsw::dev::DevStatus poll(fsw::dev::RangeSample& out) override { return w_.poll_range(out); }
+
+ private:
+  World& w_;
+};
+
+// Barometric altimeter with offset, drift, noise and dropouts (baro.present = false: kNotOpen).
+class SimBaroSource final : public fsw::dev::BaroSource {
+ public:
+  explicit SimBaroSource(World& w) : w_(w) {}
+  fsw::dev::DevStatus poll(fsw::dev::BaroSample& out) override { return w_.poll_baro(out); }
+
+ private:
+  World& w_;
+};
+
 // Camera: renders the vehicle's pose at each frame's mid-exposure time through the mount.
 // kNotOpen if the scenario has no camera (camera.present = false).
 class SimCamera final : public fsw::dev::CameraSource {

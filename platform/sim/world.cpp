@@ -15,6 +15,9 @@ constexpr double kMaxYawRate_radps = 4.0;
 constexpr double kRestSpeed_mps = 0.05;
 constexpr double kRestRate_radps = 0.2;
 constexpr double kHoverRotorHz = 100.0;  // rotor rotation rate at hover thrust (vibration line)
+// Random stream ids of the range sensor and the barometer (distinct from every other stream).
+constexpr std::uint64_t kRangeStream = 0x52414E47u;
+constexpr std::uint64_t kBaroStream = 0x4241524Fu;
 
 std::uint64_t period_tick(std::uint64_t k, double rate_hz) {
   return static_cast<std::uint64_t>(std::llround(static_cast<double>(k) * 1e6 / rate_hz));
@@ -78,8 +81,8 @@ bool World::init(const Scenario& sc, std::string* err, bool render_camera) {
   pose_frame_ = 0;
   latest_pose_new_ = false;
 
-  imu_head_ = imu_count_ = 0;
-  imu_dropped_ = 0;
+  imu_.clear();
+  nav_imu_.clear();
   imu_every_steps_ = static_cast<std::uint64_t>(std::llround(1000.0 / sc.imu.rate_hz));
   for (int i = 0; i < 3; ++i) accel_bias_[i] = imu_rng_.normal() * sc.imu.accel_bias_mps2;
   gyro_bias_.setZero();
@@ -90,6 +93,14 @@ bool World::init(const Scenario& sc, std::string* err, bool render_camera) {
     vib_dir_[i] = d.norm() > 1e-9 ? Eigen::Vector3d(d.normalized()) : Eigen::Vector3d::UnitX();
   }
   a_step_w_.setZero();
+
+  range_rng_.reseed(stream_seed(sc.seed, kRangeStream));
+  baro_rng_.reseed(stream_seed(sc.seed, kBaroStream));
+  range_k_ = baro_k_ = 0;
+  next_range_us_ = next_baro_us_ = last_baro_us_ = 0;
+  latest_range_new_ = latest_baro_new_ = false;
+  range_dropped_ = baro_dropped_ = 0;
+  baro_drift_m_ = 0.0;
 
   cam_k_ = 0;
   next_frame_us_ = 0;
@@ -155,6 +166,8 @@ void World::step() {
   if (step_count_ % imu_every_steps_ == 0) sample_imu();
   sample_pose();
   sample_camera();
+  sample_range();
+  sample_baro();
   update_truth();
 }
 
@@ -287,31 +300,47 @@ void World::sample_imu() {
       smp.angular_rate_radps[i] = static_cast<float>(s.w_b[i] + gyro_bias_[i] + sc_.imu.gyro_noise_radps * imu_rng_.normal());
     }
   }
-  if (imu_count_ == kImuQueue) {  // nobody drained for half a second: lose the oldest, count it
-    imu_head_ = (imu_head_ + 1) % kImuQueue;
-    --imu_count_;
-    ++imu_dropped_;
-  }
-  imu_q_[(imu_head_ + imu_count_) % kImuQueue] = smp;
-  ++imu_count_;
+  imu_.push(smp);
+  nav_imu_.push(smp);
 }
 
-std::size_t World::drain_imu(fsw::dev::ImuSample* out, std::size_t capacity) {
+void World::ImuRing::push(const fsw::dev::ImuSample& s) {
+  if (count == kImuQueue) {  // nobody drained for two seconds: lose the oldest, count it
+    head = (head + 1) % kImuQueue;
+    --count;
+    ++dropped;
+  }
+  q[(head + count) % kImuQueue] = s;
+  ++count;
+}
+
+std::size_t World::ImuRing::drain(fsw::dev::ImuSample* out, std::size_t capacity) {
+  std::size_t n = 0;
+  while (count > 0) {
+    if (out != nullptr && n < capacity) {
+      out[n++] = q[head];
+    } else {
+      ++dropped;
+    }
+    head = (head + 1) % kImuQueue;
+    --count;
+  }
+  return n;
+}
+
+std::size_t World::drain_imu(fsw::dev::ImuSample* out, std::size_t capacity) { return drain_ring(imu_, out, capacity); }
+
+std::size_t World::drain_nav_imu(fsw::dev::ImuSample* out, std::size_t capacity) {
+  return drain_ring(nav_imu_, out, capacity);
+}
+
+std::size_t World::drain_ring(ImuRing& ring, fsw::dev::ImuSample* out, std::size_t capacity) {
   if (!ready_) return 0;
   if (faults_.active(FaultKind::kImuLoss) || faults_.active(FaultKind::kLinkLoss)) {
-    imu_head_ = imu_count_ = 0;  // the link is gone: nothing reaches the flight software
+    ring.head = ring.count = 0;  // the link is gone: nothing reaches the flight software
     return 0;
   }
-  std::size_t n = 0;
-  while (imu_count_ > 0) {
-    if (out != nullptr && n < capacity) {
-      out[n++] = imu_q_[imu_head_];
-    } else {
-      ++imu_dropped_;
-    }
-    imu_head_ = (imu_head_ + 1) % kImuQueue;
-    --imu_count_;
-  }
+  const std::size_t n = ring.drain(out, capacity);
   if (const FaultSpec* sat = faults_.active_spec(FaultKind::kAccelSaturation)) {
     const float lim = static_cast<float>(sat->saturation_mps2);
     for (std::size_t k = 0; k < n; ++k) {
@@ -319,6 +348,110 @@ std::size_t World::drain_imu(fsw::dev::ImuSample* out, std::size_t capacity) {
     }
   }
   return n;
+}
+
+void World::sample_range() {
+  const RangeSpec& r = sc_.range;
+  if (!r.present || now_us_ < next_range_us_) return;
+  ++range_k_;
+  next_range_us_ = period_tick(range_k_, r.rate_hz);
+  // Both draws every sample, so the stream does not depend on what the beam hits.
+  const double unit_noise = range_rng_.normal();
+  const bool lost = range_rng_.bernoulli(r.dropout_probability);
+  if (lost) {
+    ++range_dropped_;
+    return;
+  }
+  double d = 0.0;
+  const bool hit = range_truth_m(d);
+  fsw::dev::RangeSample smp;
+  smp.time_us = now_us_;
+  smp.in_range = hit && d >= r.min_range_m && d <= r.max_range_m;
+  smp.range_m = smp.in_range ? static_cast<float>(d + (r.noise_m + r.noise_per_m * d) * unit_noise) : 0.0f;
+  latest_range_ = smp;
+  latest_range_new_ = true;
+}
+
+DevStatus World::poll_range(fsw::dev::RangeSample& out) {
+  if (!ready_ || !sc_.range.present) return DevStatus::kNotOpen;
+  if (!latest_range_new_) return DevStatus::kNoData;
+  out = latest_range_;
+  latest_range_new_ = false;
+  return DevStatus::kOk;
+}
+
+void World::sample_baro() {
+  const BaroSpec& b = sc_.baro;
+  if (!b.present || now_us_ < next_baro_us_) return;
+  ++baro_k_;
+  next_baro_us_ = period_tick(baro_k_, b.rate_hz);
+  const double dt_s = static_cast<double>(now_us_ - last_baro_us_) * 1e-6;
+  last_baro_us_ = now_us_;
+  baro_drift_m_ += b.drift_m_per_sqrt_s * std::sqrt(dt_s) * baro_rng_.normal();
+  const double unit_noise = baro_rng_.normal();
+  if (baro_rng_.bernoulli(b.dropout_probability)) {
+    ++baro_dropped_;
+    return;
+  }
+  latest_baro_.time_us = now_us_;
+  latest_baro_.altitude_m = static_cast<float>(vehicle_.state().p_w.z() + b.offset_m + baro_drift_m_ + b.noise_m * unit_noise);
+  latest_baro_new_ = true;
+}
+
+DevStatus World::poll_baro(fsw::dev::BaroSample& out) {
+  if (!ready_ || !sc_.baro.present) return DevStatus::kNotOpen;
+  if (!latest_baro_new_) return DevStatus::kNoData;
+  out = latest_baro_;
+  latest_baro_new_ = false;
+  return DevStatus::kOk;
+}
+
+bool World::ray_cast_m(const Eigen::Vector3d& o, const Eigen::Vector3d& dir, double& distance_m) const {
+  bool any = false;
+  double best = std::numeric_limits<double>::infinity();
+  if (dir.z() < -1e-12 && o.z() >= 0.0) {  // the floor plane z = 0, inside its square
+    const double t = -o.z() / dir.z();
+    const Eigen::Vector3d p = o + t * dir;
+    const double half = sc_.scene.floor_half_size_m;
+    if (std::fabs(p.x()) <= half && std::fabs(p.y()) <= half) {
+      best = t;
+      any = true;
+    }
+  }
+  for (const BoxSpec& b : sc_.scene.boxes) {
+    // Slab test in the box's own frame (yawed about world z).
+    const double yaw = b.yaw_deg * M_PI / 180.0, c = std::cos(yaw), s = std::sin(yaw);
+    const double rx = o.x() - b.center_xy_m[0], ry = o.y() - b.center_xy_m[1];
+    const double lo[3] = {c * rx + s * ry, -s * rx + c * ry, o.z() - b.base_z_m - 0.5 * b.size_m[2]};
+    const double ld[3] = {c * dir.x() + s * dir.y(), -s * dir.x() + c * dir.y(), dir.z()};
+    double t_enter = -std::numeric_limits<double>::infinity(), t_exit = std::numeric_limits<double>::infinity();
+    bool miss = false;
+    for (int k = 0; k < 3 && !miss; ++k) {
+      const double h = 0.5 * b.size_m[static_cast<std::size_t>(k)];
+      if (std::fabs(ld[k]) < 1e-12) {
+        miss = std::fabs(lo[k]) > h;
+        continue;
+      }
+      const double t1 = (-h - lo[k]) / ld[k], t2 = (h - lo[k]) / ld[k];
+      t_enter = std::max(t_enter, std::min(t1, t2));
+      t_exit = std::min(t_exit, std::max(t1, t2));
+    }
+    if (miss || t_exit < t_enter || t_exit < 0.0) continue;
+    const double t = std::max(t_enter, 0.0);  // inside the box: the surface is at the sensor
+    if (t < best) {
+      best = t;
+      any = true;
+    }
+  }
+  if (any) distance_m = best;
+  return any;
+}
+
+bool World::range_truth_m(double& distance_m) const {
+  const VehicleState& st = vehicle_.state();
+  const Eigen::Matrix3d R = st.q_wb.toRotationMatrix();
+  const Eigen::Vector3d offset(sc_.range.offset_b_m[0], sc_.range.offset_b_m[1], sc_.range.offset_b_m[2]);
+  return ray_cast_m(st.p_w + R * offset, -R.col(2), distance_m);
 }
 
 double World::exposure_us_at(std::uint64_t t_us) const {

@@ -90,7 +90,15 @@ class World {
   // --- sensors (used by the device shells) ---
   fsw::dev::DevStatus poll_pose(fsw::dev::PoseSample& out);
   std::size_t drain_imu(fsw::dev::ImuSample* out, std::size_t capacity);
-  std::uint32_t imu_dropped() const { return imu_dropped_; }
+  std::uint32_t imu_dropped() const { return imu_.dropped; }
+  // The estimator's reader of the same IMU stream: its own queue, so neither reader starves
+  // the other (same samples, same faults).
+  std::size_t drain_nav_imu(fsw::dev::ImuSample* out, std::size_t capacity);
+  std::uint32_t nav_imu_dropped() const { return nav_imu_.dropped; }
+  fsw::dev::DevStatus poll_range(fsw::dev::RangeSample& out);
+  fsw::dev::DevStatus poll_baro(fsw::dev::BaroSample& out);
+  std::uint32_t range_dropped() const { return range_dropped_; }
+  std::uint32_t baro_dropped() const { return baro_dropped_; }
   fsw::dev::DevStatus grab_frame(std::uint8_t* pixels, std::size_t capacity, fsw::dev::CameraFrameMeta& meta);
   bool camera_present() const { return sc_.camera.present && render_; }
   std::uint16_t camera_width() const { return static_cast<std::uint16_t>(sc_.camera.width_px); }
@@ -115,6 +123,12 @@ class World {
   BoxTruth box_truth(int box_index) const;
   // Height of the feet (vehicle level) above the floor or box top under the vehicle, m.
   double feet_clearance_m() const;
+  // Distance from origin_w along the unit vector dir_w to the first floor or box surface;
+  // false if the ray meets none (pointing up, or off the floor's edge).
+  bool ray_cast_m(const Eigen::Vector3d& origin_w, const Eigen::Vector3d& dir_w, double& distance_m) const;
+  // What a perfect range sensor would read now (the beam along -z body from the sensor);
+  // false if it meets no surface.
+  bool range_truth_m(double& distance_m) const;
   // Motor cuts of an armed vehicle: how many, and the largest feet clearance at one (NaN: none).
   std::uint32_t armed_cuts() const { return armed_cuts_; }
   double max_cut_clearance_m() const { return max_cut_clearance_m_; }
@@ -135,6 +149,8 @@ class World {
   void sample_pose();
   void sample_imu();
   void sample_camera();
+  void sample_range();
+  void sample_baro();
   void update_truth();
   InnerSetpoint setpoint_from(const fsw::dev::AttitudeCommand& c, bool& clamped) const;
 
@@ -176,10 +192,19 @@ class World {
   bool latest_pose_new_ = false;
 
   // IMU.
+  // One reader's queue of IMU samples; a full queue loses its oldest sample and counts it.
+  struct ImuRing {
+    std::array<fsw::dev::ImuSample, kImuQueue> q{};
+    std::size_t head = 0, count = 0;
+    std::uint32_t dropped = 0;
+    void clear() { head = count = 0; dropped = 0; }
+    void push(const fsw::dev::ImuSample& s);
+    std::size_t drain(fsw::dev::ImuSample* out, std::size_t capacity);
+  };
+  std::size_t drain_ring(ImuRing& ring, fsw::dev::ImuSample* out, std::size_t capacity);
   Rng imu_rng_;
-  std::array<fsw::dev::ImuSample, kImuQueue> imu_q_{};
-  std::size_t imu_head_ = 0, imu_count_ = 0;
-  std::uint32_t imu_dropped_ = 0;
+  ImuRing imu_;
+  ImuRing nav_imu_;
   std::uint64_t imu_every_steps_ = 1;
   Eigen::Vector3d accel_bias_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d gyro_bias_ = Eigen::Vector3d::Zero();
@@ -200,6 +225,22 @@ class World {
   Eigen::Matrix3d pending_R_wb_ = Eigen::Matrix3d::Identity();
   Eigen::Vector3d pending_p_wb_ = Eigen::Vector3d::Zero();
   double exposure_override_us_ = 0.0;
+
+  // Range sensor and barometer (own streams: they never change another source's numbers).
+  Rng range_rng_;
+  std::uint64_t range_k_ = 0;
+  std::uint64_t next_range_us_ = 0;
+  fsw::dev::RangeSample latest_range_{};
+  bool latest_range_new_ = false;
+  std::uint32_t range_dropped_ = 0;
+  Rng baro_rng_;
+  std::uint64_t baro_k_ = 0;
+  std::uint64_t next_baro_us_ = 0;
+  std::uint64_t last_baro_us_ = 0;
+  double baro_drift_m_ = 0.0;
+  fsw::dev::BaroSample latest_baro_{};
+  bool latest_baro_new_ = false;
+  std::uint32_t baro_dropped_ = 0;
 
   FaultSchedule faults_;
   std::uint32_t armed_cuts_ = 0;

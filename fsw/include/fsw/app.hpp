@@ -38,6 +38,11 @@ enum class Status : std::uint8_t { kOk = 0, kError = 1 };
 struct DeviceSet {
   dev::PoseSource* pose = nullptr;
   dev::ImuSource* imu = nullptr;
+  // The state estimator's own reader of the same IMU stream (draining `imu` would starve the
+  // touchdown app); null where the platform offers no second reader.
+  dev::ImuSource* nav_imu = nullptr;
+  dev::RangeSource* range = nullptr;
+  dev::BaroSource* baro = nullptr;
   dev::AttitudeSink* attitude = nullptr;
   dev::MotorSwitch* motor = nullptr;
   dev::CameraSource* down_camera = nullptr;

@@ -56,6 +56,36 @@ class ImuSource {
   virtual std::uint32_t dropped_count() const = 0;
 };
 
+// Downward range sensor (time-of-flight or lidar altimeter): distance along the body's down
+// axis (-z body) from the sensor to the first surface the beam meets. The surface may be the
+// floor, a box top or anything else below; the reading jumps when the beam crosses an edge.
+struct RangeSample {
+  std::uint64_t time_us = 0;     // time of validity on the mission clock
+  float range_m = 0;             // metres along the beam; meaningful only when in_range
+  bool in_range = false;         // false: nothing within the sensor's window (too far or too near)
+};
+
+class RangeSource {
+ public:
+  virtual ~RangeSource() = default;
+  // Newest sample since the last call (kNoData if none). Never blocks.
+  virtual DevStatus poll(RangeSample& out) = 0;
+};
+
+// Barometric altimeter: altitude from static pressure, metres, with an unknown offset and a
+// slow drift (weather, temperature); only its changes over minutes are trustworthy.
+struct BaroSample {
+  std::uint64_t time_us = 0;
+  float altitude_m = 0;
+};
+
+class BaroSource {
+ public:
+  virtual ~BaroSource() = default;
+  // Newest sample since the last call (kNoData if none). Never blocks.
+  virtual DevStatus poll(BaroSample& out) = 0;
+};
+
 // Setpoint for the aircraft's inner attitude loop (the low-level autopilot).
 struct AttitudeCommand {
   std::uint64_t time_us = 0;

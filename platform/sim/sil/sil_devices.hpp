@@ -4,6 +4,7 @@
 
 #include "fsw/app.hpp"
 #include "plat/udp_socket.hpp"
+#include "sim_devices.hpp"
 #include "world.hpp"
 
 namespace sil {
@@ -57,11 +58,15 @@ class SimCamera final : public fsw::dev::CameraSource {
 
 class SimDevices {
  public:
-  explicit SimDevices(sim::World& w) : pose_(w), imu_(w), att_(w), motor_(w), cam_(w), w_(w) {}
+  explicit SimDevices(sim::World& w)
+      : pose_(w), imu_(w), nav_imu_(w), range_(w), baro_(w), att_(w), motor_(w), cam_(w), w_(w) {}
   fsw::DeviceSet device_set() {
     fsw::DeviceSet d;
     d.pose = &pose_;
     d.imu = &imu_;
+    d.nav_imu = &nav_imu_;
+    d.range = &range_;
+    d.baro = &baro_;
     d.attitude = &att_;
     d.motor = &motor_;
     // The ground links of a --realtime run (lockstep runs do not start ci and to).
@@ -80,6 +85,9 @@ class SimDevices {
  private:
   SimPose pose_;
   SimImu imu_;
+  sim::SimNavImuSource nav_imu_;
+  sim::SimRangeSource range_;
+  sim::SimBaroSource baro_;
   SimAttitude att_;
   SimMotor motor_;
   SimCamera cam_;

@@ -68,6 +68,8 @@ std::vector<Block> all_blocks() {
       {s::exposure_change_section().name(), keys_table(s::exposure_change_section())},
       {s::pose_section().name(), keys_table(s::pose_section())},
       {s::imu_section().name(), keys_table(s::imu_section())},
+      {s::range_section().name(), keys_table(s::range_section())},
+      {s::baro_section().name(), keys_table(s::baro_section())},
       {s::wind_section().name(), keys_table(s::wind_section())},
       {s::scene_section().name(), keys_table(s::scene_section())},
       {s::texture_section().name(), keys_table(s::texture_section())},
