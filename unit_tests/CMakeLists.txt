@@ -4,7 +4,7 @@ target_compile_definitions(fsw_test_support PUBLIC CPPUTEST_MEM_LEAK_DETECTION_D
 target_include_directories(fsw_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
 # Suites mirror the source tree; each folder with a CMakeLists.txt is visited.
-foreach(dir fsw platform apps ground)
+foreach(dir fsw lib platform apps ground)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
