@@ -8,3 +8,7 @@ endif()
 if(TARGET ci_app)
   fsw_add_benchmark(NAME ci_bench JSON ci.json SOURCES ci/ci_bench.cpp LIBS ci_app platform_linux)
 endif()
+if(TARGET estimation)
+  fsw_add_benchmark(NAME estimation_bench JSON estimation.json SOURCES estimation/estimation_bench.cpp
+    LIBS estimation fsw_bench_main)
+endif()

@@ -212,9 +212,11 @@ void PoseApp::step(std::uint64_t now_us) {
                                                                 : mocap_seen && onboard_seen;
   if (!have_state) return;
   publish_state(now_us);
-  if (!was_valid && (state_pkt_.flags & kFlagValid) && have_published_) {
+  const bool valid = (state_pkt_.flags & kFlagValid) != 0;
+  if (!was_valid && valid && have_published_ && ever_valid_) {
     event(kEvPoseRecovered, fsw::EventType::kInfo, "pose valid again");
   }
+  ever_valid_ = ever_valid_ || valid;
   have_published_ = true;
 }
 

@@ -62,6 +62,7 @@ class PoseApp final : public fsw::ParamApp<PoseParams> {
   std::uint32_t source_errors_ = 0;
   fsw::dev::DevStatus last_source_status_ = fsw::dev::DevStatus::kOk;
   bool have_published_ = false;
+  bool ever_valid_ = false;  // "valid again" only after the state was valid once
 };
 
 std::unique_ptr<fsw::App> make_pose_app();

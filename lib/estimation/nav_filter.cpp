@@ -70,7 +70,10 @@ void NavFilter::reset(const double start_position_m[3], double start_yaw_rad, do
   surface_m_ = surface_height_m;
   P_.setZero();
   surface_run_ = 0;
-  surface_step_m_ = 0.0;
+  surface_step_m_ = surface_step_sum_m_ = 0.0;
+  for (double& h : surfaces_m_) h = surface_height_m;
+  surface_count_ = 1;
+  next_surface_slot_ = 1;
   last_imu_us_ = last_range_us_ = last_baro_us_ = last_velocity_us_ = 0;
   last_range_used_us_ = last_baro_used_us_ = last_velocity_used_us_ = 0;
   innov_ = Innovations{};
@@ -250,18 +253,47 @@ Verdict NavFilter::update_range(const fsw::dev::RangeSample& s) {
   // samples that agree on one step moves the surface, not the height estimate.
   if (surface_run_ > 0 && std::fabs(innovation - surface_step_m_) <= cfg_.surface_agree_m) {
     ++surface_run_;
+    surface_step_sum_m_ += innovation;
   } else {
     surface_run_ = 1;
+    surface_step_sum_m_ = innovation;
   }
   surface_step_m_ = innovation;
   if (surface_run_ >= cfg_.surface_confirm_samples) {
-    surface_m_ -= innovation;
+    change_surface(surface_step_sum_m_ / static_cast<double>(surface_run_));
     surface_run_ = 0;
-    ++counters_.surface_changes;
     last_range_used_us_ = s.time_us;
     return Verdict::kSurfaceChange;
   }
   return count(counters_.range, Verdict::kGated);
+}
+
+void NavFilter::change_surface(double mean_step_m) {
+  // The step h_measured - (z - s) = nu means the new surface is at s - nu (the height
+  // estimate is kept). A surface seen before, within surface_agree_m, is taken as it was:
+  // coming back to the start surface re-ties the height to it.
+  const double new_m = surface_m_ - mean_step_m;
+  ++counters_.surface_changes;
+  int nearest = -1;
+  double nearest_d = cfg_.surface_agree_m;
+  for (int k = 0; k < surface_count_; ++k) {
+    const double d = std::fabs(surfaces_m_[k] - new_m);
+    if (d <= nearest_d) {
+      nearest = k;
+      nearest_d = d;
+    }
+  }
+  if (nearest >= 0) {
+    surface_m_ = surfaces_m_[nearest];
+    return;
+  }
+  surface_m_ = new_m;
+  if (surface_count_ < kMaxSurfaces) {
+    surfaces_m_[surface_count_++] = new_m;
+    return;
+  }
+  surfaces_m_[next_surface_slot_] = new_m;
+  next_surface_slot_ = next_surface_slot_ + 1 < kMaxSurfaces ? next_surface_slot_ + 1 : 1;
 }
 
 Verdict NavFilter::update_baro(const fsw::dev::BaroSample& s) {

@@ -25,6 +25,9 @@
 namespace estimation {
 
 constexpr int kStates = 16;
+// Surfaces the range beam has seen (the start surface first), remembered so that a return to
+// one re-ties the height to it instead of re-anchoring afresh.
+constexpr int kMaxSurfaces = 4;
 constexpr int kP = 0, kV = 3, kTh = 6, kBa = 9, kBg = 12, kBb = 15;  // error-state offsets
 
 using StateCov = Eigen::Matrix<double, kStates, kStates>;
@@ -118,6 +121,8 @@ class NavFilter {
 
  private:
   Verdict level(const fsw::dev::ImuSample& s);
+  // A confirmed step of mean_step_m under the beam: to a known surface, or a new one.
+  void change_surface(double mean_step_m);
   Verdict check_time(std::uint64_t t_us, std::uint64_t& last_seen_us) const;
   // Scalar update z - h(x) = innovation with H = e_index^T-like row and variance r.
   bool scalar_update(const Eigen::Matrix<double, 1, kStates>& H, double innovation, double variance,
@@ -148,6 +153,10 @@ class NavFilter {
   // Range steps waiting for confirmation as a surface change.
   std::uint32_t surface_run_ = 0;
   double surface_step_m_ = 0.0;
+  double surface_step_sum_m_ = 0.0;
+  double surfaces_m_[kMaxSurfaces] = {0, 0, 0, 0};
+  int surface_count_ = 1;
+  int next_surface_slot_ = 1;  // the start surface (slot 0) is never replaced
 
   std::uint64_t last_imu_us_ = 0, last_range_us_ = 0, last_baro_us_ = 0, last_velocity_us_ = 0;
   std::uint64_t last_range_used_us_ = 0, last_baro_used_us_ = 0, last_velocity_used_us_ = 0;

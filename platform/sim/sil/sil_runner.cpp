@@ -392,6 +392,7 @@ int run_scenario(const sim::Scenario& sc, const SilOptions& opt, SilReport& out)
     const fsw::MsgId mids[] = {fsw::kEventMid,
                                pose::kPoseStateMid,
                                pose::kPoseHkMid,
+                               pose::kPoseNavMid,  // onboard sources only
                                autonomy::kAutonomyStatusMid,
                                autonomy::kAutonomyHkMid,
                                control::kControlOutputMid,

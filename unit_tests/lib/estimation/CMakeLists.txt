@@ -1,1 +1,1 @@
-fsw_add_cpputest(NAME estimation_nav_filter_tests SOURCES test_nav_filter.cpp LIBS estimation TIMEOUT 60)
+fsw_add_cpputest(NAME estimation_nav_filter_tests SOURCES test_nav_filter.cpp LIBS estimation fsw_alloc_probe TIMEOUT 60)

@@ -6,6 +6,7 @@
 
 #include <CppUTest/TestHarness.h>
 
+#include "alloc_probe.hpp"
 #include "nav_filter.hpp"
 
 namespace {
@@ -194,6 +195,22 @@ TEST(NavFilterHeight, ABoxEdgeUnderTheBeamMovesTheSurfaceNotTheHeight) {
   DOUBLES_EQUAL(z_before, f.filter.position_m().z(), 0.02);
 }
 
+TEST(NavFilterHeight, BackOverTheFloorTheHeightIsTiedToTheFloorAgain) {
+  Flight f(1.0);
+  level_on_ground(f);
+  const double go[3] = {0.6, 0, 0}, back[3] = {-0.6, 0, 0}, cruise[3] = {0, 0, 0};
+  double worst = 0;
+  auto track = [&](const NavFilter& n, const Truth& t) { worst = std::fmax(worst, std::fabs(n.position_m().z() - t.p[2])); };
+  f.fly(0.5, go, track);  // 0.3 m/s towards the box
+  f.fly(5.0, cruise, track);
+  f.fly(1.0, back, track);  // 0.3 m/s back
+  f.fly(5.0, cruise, track);
+  CHECK(f.truth.p[0] < kBoxEdgeX_m - 0.3);  // over the floor again
+  CHECK_EQUAL(2u, f.filter.counters().surface_changes);
+  DOUBLES_EQUAL(0.0, f.filter.surface_height_m(), 1e-12);  // the remembered floor, exactly
+  CHECK(worst < 0.02);
+}
+
 TEST(NavFilterHeight, BarometerBiasIsLearntAndItsDriftDoesNotMoveTheHeight) {
   Flight f(1.0);
   f.baro_drift_m_per_rts = 0.05;  // ten times the default: 0.4 m over a minute
@@ -369,4 +386,17 @@ TEST(NavFilterCovariance, HeightSigmaMatchesTheActualError) {
     if (std::fabs(nf.position_m().z() - t.p[2]) > 3.0 * nf.sigma(estimation::kP + 2)) ++outside;
   });
   CHECK(outside < n / 100);
+}
+
+TEST_GROUP(NavFilterMemory){};
+
+TEST(NavFilterMemory, NothingIsAllocatedPerSample) {
+  if (!fsw::test::AllocProbe::enabled()) return;  // sanitizer builds own malloc
+  Flight f(0.0);
+  f.velocity_aid = true;
+  level_on_ground(f);
+  const double up[3] = {0.3, 0, 0.5};
+  const std::uint64_t before = fsw::test::AllocProbe::thread_allocs();
+  f.fly(2.0, up, [](const NavFilter&, const Truth&) {});  // 2000 IMU samples, 100 of each update
+  CHECK_EQUAL(before, fsw::test::AllocProbe::thread_allocs());
 }
