@@ -79,8 +79,11 @@ void OnboardPose::state(std::uint64_t now_us, const VehicleState* mocap, Vehicle
   const bool fresh = imu_fresh(now_us);
   const bool vertical = filter_.vertical_valid() && fresh;
   if (kind_ == PoseSourceKind::kOnboardHeight && mocap != nullptr) {
+    // POSE.STATE carries the mocap sample's time of validity, older than the filter's
+    // newest IMU sample by the mocap latency: the height is taken back to that time.
     out = *mocap;
-    out.position_m[2] = filter_.position_m().z();
+    const double back_s = filter_.time_us() > mocap->time_us ? static_cast<double>(filter_.time_us() - mocap->time_us) * 1e-6 : 0.0;
+    out.position_m[2] = filter_.position_m().z() - filter_.velocity_mps().z() * back_s;
     out.velocity_mps[2] = filter_.velocity_mps().z();
     out.valid = mocap->valid && vertical;
     out.velocity_valid = mocap->velocity_valid && vertical;

@@ -2,13 +2,15 @@
 //   ESTIMATION_BaselineCopyImuSample: a plain copy of one IMU sample into a ring (what the
 //     mocap path costs per IMU sample: nothing but moving it)
 //   ESTIMATION_PropagatePerImuSample: NavFilter::propagate on one 1 kHz sample (16-state
-//     covariance propagation included); reports propagate_over_copy
+//     covariance propagation included); reports propagate_cpu_ns and propagate_over_copy
+//     (thread CPU time of both, so the ratio holds on a shared machine)
 //   ESTIMATION_RangeUpdate, ESTIMATION_BaroUpdate, ESTIMATION_BodyVelocityUpdate: one
 //     measurement update each (after a propagation, so the filter time moves on)
 // The per-cycle cost of the pose app at 100 Hz is about 10 propagations + 1 range + 1 baro.
 #include <benchmark/benchmark.h>
 
-#include <chrono>
+#include <time.h>
+
 #include <cmath>
 
 #include "bench_main.hpp"
@@ -18,6 +20,13 @@ namespace {
 
 constexpr double kG = 9.80665;
 double g_copy_ns = -1.0;
+
+// This thread's CPU time: the ratio holds on a machine shared with other work.
+double thread_cpu_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e9 + static_cast<double>(ts.tv_nsec);
+}
 
 fsw::dev::ImuSample hover_sample(std::uint64_t t_us, std::uint64_t k) {
   fsw::dev::ImuSample s;
@@ -55,27 +64,25 @@ estimation::NavFilter ready_filter(std::uint64_t& t_us) {
 void ESTIMATION_BaselineCopyImuSample(benchmark::State& state) {
   fsw::dev::ImuSample ring[128];
   std::uint64_t t = 0, k = 0;
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = thread_cpu_ns();
   for (auto _ : state) {
     const fsw::dev::ImuSample s = hover_sample(t += 1000, k);
     ring[k++ % 128] = s;
     benchmark::DoNotOptimize(ring);
   }
-  const auto t1 = std::chrono::steady_clock::now();
-  g_copy_ns = std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(state.iterations());
+  g_copy_ns = (thread_cpu_ns() - t0) / static_cast<double>(state.iterations());
 }
 BENCHMARK(ESTIMATION_BaselineCopyImuSample);
 
 void ESTIMATION_PropagatePerImuSample(benchmark::State& state) {
   std::uint64_t t = 0, k = 0;
   estimation::NavFilter f = ready_filter(t);
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = thread_cpu_ns();
   for (auto _ : state) {
     benchmark::DoNotOptimize(f.propagate(hover_sample(t += 1000, k++)));
   }
-  const auto t1 = std::chrono::steady_clock::now();
-  const double ns = std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(state.iterations());
-  state.counters["propagate_ns"] = ns;
+  const double ns = (thread_cpu_ns() - t0) / static_cast<double>(state.iterations());
+  state.counters["propagate_cpu_ns"] = ns;
   if (g_copy_ns > 0.0) state.counters["propagate_over_copy"] = ns / g_copy_ns;
 }
 BENCHMARK(ESTIMATION_PropagatePerImuSample);

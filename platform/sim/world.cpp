@@ -25,6 +25,16 @@ std::uint64_t period_tick(std::uint64_t k, double rate_hz) {
 
 bool finite(float v) { return std::isfinite(v); }
 
+// A polled sensor's newest sample, once: kNotOpen if the device is absent, kNoData if nothing new.
+template <class Sample>
+DevStatus take_newest(bool open, bool& is_new, const Sample& newest, Sample& out) {
+  if (!open) return DevStatus::kNotOpen;
+  if (!is_new) return DevStatus::kNoData;
+  out = newest;
+  is_new = false;
+  return DevStatus::kOk;
+}
+
 Eigen::Quaterniond small_rotation(const Eigen::Vector3d& rv) {
   const double a = rv.norm();
   if (a < 1e-15) return Eigen::Quaterniond::Identity();
@@ -373,11 +383,7 @@ void World::sample_range() {
 }
 
 DevStatus World::poll_range(fsw::dev::RangeSample& out) {
-  if (!ready_ || !sc_.range.present) return DevStatus::kNotOpen;
-  if (!latest_range_new_) return DevStatus::kNoData;
-  out = latest_range_;
-  latest_range_new_ = false;
-  return DevStatus::kOk;
+  return take_newest(ready_ && sc_.range.present, latest_range_new_, latest_range_, out);
 }
 
 void World::sample_baro() {
@@ -399,11 +405,7 @@ void World::sample_baro() {
 }
 
 DevStatus World::poll_baro(fsw::dev::BaroSample& out) {
-  if (!ready_ || !sc_.baro.present) return DevStatus::kNotOpen;
-  if (!latest_baro_new_) return DevStatus::kNoData;
-  out = latest_baro_;
-  latest_baro_new_ = false;
-  return DevStatus::kOk;
+  return take_newest(ready_ && sc_.baro.present, latest_baro_new_, latest_baro_, out);
 }
 
 bool World::ray_cast_m(const Eigen::Vector3d& o, const Eigen::Vector3d& dir, double& distance_m) const {

@@ -7,7 +7,7 @@ usage: pose_vs_truth.py RECORD REPORT
           at 10 Hz)
 
 Prints, over the time the vehicle is airborne (truth more than 5 cm above its start height),
-the vertical and horizontal error of POSE.STATE at the packet's publication time (p50, p95,
+the vertical and horizontal error of POSE.STATE at the packet's time of validity (p50, p95,
 max), the share of packets marked valid, and the newest POSE.NAV counters if there are any.
 """
 import bisect
@@ -30,9 +30,8 @@ def packets(path):
         i += n
 
 
-def stamp_s(pkt):
-    sec, sub = struct.unpack_from('>IH', pkt, 6)
-    return sec + sub / 65536.0
+def validity_s(pkt):
+    return struct.unpack_from('<Q', pkt, HEADER)[0] * 1e-6
 
 
 def truth_at(traj, t):
@@ -67,7 +66,7 @@ def main():
             continue
         if mid != POSE_STATE_MID:
             continue
-        t = stamp_s(p)
+        t = validity_s(p)
         truth = truth_at(traj, t)
         if truth is None or truth[2] < z0 + 0.05:
             continue
