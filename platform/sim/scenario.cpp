@@ -79,6 +79,14 @@ void check_sensors(Check& c, const Scenario& sc) {
     c.ranges(schema::exposure_change_section(), m.exposure_changes[i], k);
     last_t = m.exposure_changes[i].t_s;
   }
+  const FlightCameraSpec& f = sc.flight_camera;
+  c.ranges(schema::flight_camera_section(), f, "flight_camera");
+  const double flight_cx = m.cx_px + f.cx_error_px, flight_cy = m.cy_px + f.cy_error_px;
+  c.rule(flight_cx >= 0.0 && flight_cx <= m.width_px - 1.0, "flight_camera.cx_error_px",
+         "camera.cx_px + cx_error_px must lie inside the image");
+  c.rule(flight_cy >= 0.0 && flight_cy <= m.height_px - 1.0, "flight_camera.cy_error_px",
+         "camera.cy_px + cy_error_px must lie inside the image");
+  c.rule(std::fabs(m.k1 + f.k1_error) <= 1.0, "flight_camera.k1_error", "camera.k1 + k1_error must lie in [-1, 1]");
   c.ranges(schema::pose_section(), sc.pose, "pose");
   c.rule(sc.pose.latency_ms * sc.pose.rate_hz / 1000.0 < 60.0, "pose.latency_ms",
          "more than 60 samples in flight (latency x rate)");

@@ -86,6 +86,26 @@ struct CameraSpec {
   std::vector<ExposureChange> exposure_changes;  // sorted by t_s
 };
 
+// What the flight software believes about its camera, as errors against the true camera of
+// [camera] (the one the renderer draws with). All zero (the default): the flight camera table
+// carries the true calibration. SIL writes true + error into the flight camera table
+// (sil_tables.cpp), so a calibration error reaches the flight and never the simulated image.
+struct FlightCameraSpec {
+  double fx_error_frac = 0.0;   // flight fx = true fx x (1 + this)
+  double fy_error_frac = 0.0;   // flight fy = true fy x (1 + this)
+  double cx_error_px = 0.0;     // flight cx = true cx + this
+  double cy_error_px = 0.0;     // flight cy = true cy + this
+  double k1_error = 0.0;        // flight k1 = true k1 + this
+  // Believed mount = R(roll, pitch, yaw; ZYX, body frame) x true camera-to-body rotation.
+  std::array<double, 3> mount_error_rpy_deg{0.0, 0.0, 0.0};
+  std::array<double, 3> lever_arm_error_m{0.0, 0.0, 0.0};  // flight lever arm = true + this
+  bool any() const {
+    return fx_error_frac != 0.0 || fy_error_frac != 0.0 || cx_error_px != 0.0 || cy_error_px != 0.0 ||
+           k1_error != 0.0 || mount_error_rpy_deg != std::array<double, 3>{0.0, 0.0, 0.0} ||
+           lever_arm_error_m != std::array<double, 3>{0.0, 0.0, 0.0};
+  }
+};
+
 struct VehicleSpec {
   std::array<double, 2> start_xy_m{0.0, 0.0};
   double start_height_m = 0.0;   // height of the feet above the floor at start
@@ -170,6 +190,7 @@ struct Scenario {
   VehicleSpec vehicle;
   ContactSpec contact;
   CameraSpec camera;
+  FlightCameraSpec flight_camera;  // [flight_camera]: the flight tables' calibration error
   PoseSpec pose;
   ImuSpec imu;
   WindSpec wind;

@@ -140,8 +140,9 @@ ScenarioError read_root(const toml::table& root, Scenario& sc) {
   ScenarioError err;
   // Start from an empty scene so that a file describes everything it shows.
   sc = Scenario{};
-  static const char* const kSections[] = {"scenario", "vehicle", "contact", "camera", "pose",
-                                          "imu",      "wind",    "scene",   "mission", "faults"};
+  static const char* const kSections[] = {"scenario", "vehicle", "contact", "camera",  "flight_camera",
+                                          "pose",     "imu",     "wind",    "scene",   "mission",
+                                          "faults"};
   for (const auto& kv : root) {
     bool known = false;
     for (const char* s : kSections) known = known || kv.first.str() == s;
@@ -154,6 +155,7 @@ ScenarioError read_root(const toml::table& root, Scenario& sc) {
   read_top(root, "vehicle", schema::vehicle_section(), sc.vehicle, err);
   read_top(root, "contact", schema::contact_section(), sc.contact, err);
   read_camera(root, sc.camera, err);
+  read_top(root, "flight_camera", schema::flight_camera_section(), sc.flight_camera, err);
   read_top(root, "pose", schema::pose_section(), sc.pose, err);
   read_top(root, "imu", schema::imu_section(), sc.imu, err);
   read_top(root, "wind", schema::wind_section(), sc.wind, err);

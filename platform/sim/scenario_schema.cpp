@@ -180,6 +180,25 @@ const Section<CameraSpec::ExposureChange>& exposure_change_section() {
   return s;
 }
 
+const Section<FlightCameraSpec>& flight_camera_section() {
+  using S = FlightCameraSpec;
+  static const Section<S> s("flight_camera",
+                            "the calibration the flight camera table carries, as errors against [camera]", {
+      field<&S::fx_error_frac>("fx_error_frac", "", -0.2, 0.2, "flight fx = camera.fx_px x (1 + this)"),
+      field<&S::fy_error_frac>("fy_error_frac", "", -0.2, 0.2, "flight fy = camera.fy_px x (1 + this)"),
+      field<&S::cx_error_px>("cx_error_px", "px", -100.0, 100.0,
+                             "flight cx = camera.cx_px + this; the sum stays inside the image"),
+      field<&S::cy_error_px>("cy_error_px", "px", -100.0, 100.0,
+                             "flight cy = camera.cy_px + this; the sum stays inside the image"),
+      field<&S::k1_error>("k1_error", "", -0.5, 0.5, "flight k1 = camera.k1 + this; the sum stays in [-1, 1]"),
+      field<&S::mount_error_rpy_deg>("mount_error_rpy_deg", "deg", -10.0, 10.0,
+                                     "believed camera-to-body rotation = R(roll, pitch, yaw; ZYX, body frame) "
+                                     "x the true one"),
+      field<&S::lever_arm_error_m>("lever_arm_error_m", "m", -0.2, 0.2, "flight lever arm = camera.lever_arm_m + this"),
+  });
+  return s;
+}
+
 const Section<PoseSpec>& pose_section() {
   using S = PoseSpec;
   static const Section<S> s("pose", "motion-capture stand-in", {

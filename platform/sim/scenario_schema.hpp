@@ -186,6 +186,7 @@ const Section<VehicleSpec>& vehicle_section();
 const Section<ContactSpec>& contact_section();
 const Section<CameraSpec>& camera_section();
 const Section<CameraSpec::ExposureChange>& exposure_change_section();
+const Section<FlightCameraSpec>& flight_camera_section();
 const Section<PoseSpec>& pose_section();
 const Section<ImuSpec>& imu_section();
 const Section<WindSpec>& wind_section();

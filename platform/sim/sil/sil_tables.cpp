@@ -6,6 +6,10 @@
 #include <fstream>
 #include <sstream>
 
+#include <Eigen/Geometry>
+
+#include "camera_model.hpp"
+
 namespace sil {
 
 bool read_file(const std::string& path, std::string& out) {
@@ -77,31 +81,49 @@ void ingress_overrides(std::string& aut, const sim::Scenario& sc) {
   set_key(aut, "takeoff_alt_m", fmt(z));
 }
 
-// The scenario defines the camera in SIL: intrinsics, size, mount and lever arm.
+// ZYX roll/pitch/yaw (degrees) of a rotation matrix, and back.
+Eigen::Vector3d rpy_deg_of(const Eigen::Matrix3d& r) {
+  return Eigen::Vector3d(std::atan2(r(2, 1), r(2, 2)), std::asin(-r(2, 0)), std::atan2(r(1, 0), r(0, 0))) * 180.0 / M_PI;
+}
+Eigen::Matrix3d rotation_of_rpy_deg(const std::array<double, 3>& rpy_deg) {
+  const double d2r = M_PI / 180.0;
+  return (Eigen::AngleAxisd(rpy_deg[2] * d2r, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(rpy_deg[1] * d2r, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(rpy_deg[0] * d2r, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+// The scenario defines the camera in SIL: size and exposure from [camera]; intrinsics, mount and
+// lever arm are what the flight believes: [camera] plus the [flight_camera] errors (all zero by
+// default, so the flight table carries the true calibration).
 void camera_overrides(std::string& cam, const sim::Scenario& sc) {
   const sim::CameraSpec& c = sc.camera;
+  const sim::FlightCameraSpec& e = sc.flight_camera;
   set_key(cam, "source", "\"sim\"");
   set_key(cam, "width", std::to_string(c.width_px));
   set_key(cam, "height", std::to_string(c.height_px));
-  set_key(cam, "fx", fmt(c.fx_px));
-  set_key(cam, "fy", fmt(c.fy_px));
-  set_key(cam, "cx", fmt(c.cx_px));
-  set_key(cam, "cy", fmt(c.cy_px));
-  set_key(cam, "k1", fmt(c.k1));
+  set_key(cam, "fx", fmt(c.fx_px * (1.0 + e.fx_error_frac)));
+  set_key(cam, "fy", fmt(c.fy_px * (1.0 + e.fy_error_frac)));
+  set_key(cam, "cx", fmt(c.cx_px + e.cx_error_px));
+  set_key(cam, "cy", fmt(c.cy_px + e.cy_error_px));
+  set_key(cam, "k1", fmt(c.k1 + e.k1_error));
   set_key(cam, "k2", fmt(c.k2));
   set_key(cam, "exposure_us", std::to_string(static_cast<long>(c.exposure_us)));
-  set_key(cam, "lever_arm_m", array_of(c.lever_arm_m.data(), 3));
+  double lever_arm[3];
+  for (std::size_t i = 0; i < 3; ++i) lever_arm[i] = c.lever_arm_m[i] + e.lever_arm_error_m[i];
+  set_key(cam, "lever_arm_m", array_of(lever_arm, 3));
   // Grabbing renders in the simulated world: only frames a consumer takes (vision's
   // process_rate_hz, nothing while vision is idle) are worth drawing. The logger, which takes
   // any frame without a demand, is off in SIL (sil_runner.cpp).
   set_key(cam, "grab_on_demand", "true");
-  if (c.mount == sim::MountKind::kCustom) {
-    // Camera-to-body rotation -> ZYX roll/pitch/yaw degrees for the camera table.
-    const double* r = c.rotation_cb.data();
-    const double rpy[3] = {std::atan2(r[7], r[8]) * 180.0 / M_PI, std::asin(-r[6]) * 180.0 / M_PI,
-                           std::atan2(r[3], r[0]) * 180.0 / M_PI};
+  const bool mount_error = e.mount_error_rpy_deg != std::array<double, 3>{0.0, 0.0, 0.0};
+  if (c.mount == sim::MountKind::kCustom || mount_error) {
+    // The table's custom mount is R(mount_rpy_deg) x the down mount (lib/camera_model), so the
+    // believed camera-to-body rotation R_err x R_true is written as R(rpy) = R_err R_true R_down^T.
+    const Eigen::Matrix3d believed = rotation_of_rpy_deg(e.mount_error_rpy_deg) * sim::CameraModel::from_spec(c).R_cb();
+    const Eigen::Vector3d rpy = rpy_deg_of(believed * sim::CameraModel::down_mount().transpose());
     set_key(cam, "mount", "\"custom\"");
-    set_key(cam, "mount_rpy_deg", array_of(rpy, 3));
+    set_key(cam, "mount_rpy_deg", array_of(rpy.data(), 3));
   } else {
     set_key(cam, "mount", c.mount == sim::MountKind::kForward ? "\"forward\"" : "\"down\"");
   }

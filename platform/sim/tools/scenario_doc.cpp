@@ -66,6 +66,7 @@ std::vector<Block> all_blocks() {
       {s::contact_section().name(), keys_table(s::contact_section())},
       {s::camera_section().name(), keys_table(s::camera_section())},
       {s::exposure_change_section().name(), keys_table(s::exposure_change_section())},
+      {s::flight_camera_section().name(), keys_table(s::flight_camera_section())},
       {s::pose_section().name(), keys_table(s::pose_section())},
       {s::imu_section().name(), keys_table(s::imu_section())},
       {s::wind_section().name(), keys_table(s::wind_section())},

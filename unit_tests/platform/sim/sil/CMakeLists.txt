@@ -6,3 +6,7 @@ if(TARGET sil_runner)
   fsw_add_cpputest(NAME sil_touchdown_sim_tests SOURCES test_touchdown_sim.cpp
     LIBS sim_world control_logic touchdown_logic TIMEOUT 60 LABELS sil)
 endif()
+if(TARGET sil_tables)
+  # The flight camera table SIL writes: true camera plus the scenario's [flight_camera] errors.
+  fsw_add_cpputest(NAME sil_tables_tests SOURCES test_sil_tables.cpp LIBS sil_tables camera_model TIMEOUT 30)
+endif()
