@@ -50,10 +50,12 @@ const fsw::TableSchema kTableSchema = {"camera", "camera.toml",
 bool mount_rotation(const char* mount, const double rpy[3], double r[9]) {
   static const double kDown[9] = {0, -1, 0, -1, 0, 0, 0, 0, -1};
   static const double kForward[9] = {0, 0, 1, -1, 0, 0, 0, -1, 0};
-  if (!std::strcmp(mount, "down")) { std::memcpy(r, kDown, sizeof kDown); return true; }
-  if (!std::strcmp(mount, "forward")) { std::memcpy(r, kForward, sizeof kForward); return true; }
-  if (std::strcmp(mount, "custom") != 0) return false;
-  // Body-frame rotation (ZYX) applied after the down mount: R_c = Rz Ry Rx * R_down.
+  const double* base = nullptr;
+  if (!std::strcmp(mount, "down") || !std::strcmp(mount, "custom")) base = kDown;
+  if (!std::strcmp(mount, "forward")) base = kForward;
+  if (base == nullptr) return false;
+  // Body-frame rotation (ZYX) applied after the mount: R_c = Rz Ry Rx * R_mount (custom: the
+  // down mount). With zero angles the named mount itself.
   const double d2r = M_PI / 180.0;
   const double cr = std::cos(rpy[0] * d2r), sr = std::sin(rpy[0] * d2r);
   const double cp = std::cos(rpy[1] * d2r), sp = std::sin(rpy[1] * d2r);
@@ -64,7 +66,7 @@ bool mount_rotation(const char* mount, const double rpy[3], double r[9]) {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
       double s = 0;
-      for (int k = 0; k < 3; ++k) s += R[i * 3 + k] * kDown[k * 3 + j];
+      for (int k = 0; k < 3; ++k) s += R[i * 3 + k] * base[k * 3 + j];
       r[i * 3 + j] = s;
     }
   return true;

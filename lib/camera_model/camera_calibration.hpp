@@ -31,7 +31,7 @@ namespace camera {
   F(k2, "", -1, 1, 0.0, fsw::kRequired | fsw::kStartupOnly, "radial distortion r^4")                                        \
   S(mount, 1, 15, "down", fsw::kRequired | fsw::kStartupOnly, "down | forward | custom")                 \
   A(mount_rpy_deg, double, "deg", -180, 180, 3, 3, (0.0, 0.0, 0.0), fsw::kStartupOnly,                      \
-    "custom mount: camera-to-body rotation, roll pitch yaw (ZYX), applied to the down mount")           \
+    "mount misalignment: body-frame rotation, roll pitch yaw (ZYX), applied after the mount (custom: after the down mount)")           \
   A(lever_arm_m, double, "m", -1, 1, 3, 3, (0.0, 0.0, -0.05), fsw::kRequired | fsw::kStartupOnly,                           \
     "camera centre in body frame (FLU)")                                                                \
   I(pose_max_gap_us, std::int64_t, "us", 1000, 1000000, 50000, fsw::kTunable,                           \
@@ -72,7 +72,8 @@ bool read_params(const fsw::TableImage& t, Params& out);
 // into t and reads it into out; false if the file is missing or invalid or the mount unknown
 // (the table's load events name the app).
 bool load_calibration(fsw::Table& t, const char* path, fsw::EventService* events, const char* app, Params& out);
-// Camera-to-body rotation for a named mount (conventions.md) or roll/pitch/yaw in degrees.
+// Camera-to-body rotation: the named mount (conventions.md; custom = down) followed by the
+// body-frame roll/pitch/yaw in degrees (zero: the named mount itself).
 bool mount_rotation(const char* mount, const double rpy_deg[3], double r_cb[9]);
 
 }  // namespace camera

@@ -117,16 +117,18 @@ void camera_overrides(std::string& cam, const sim::Scenario& sc) {
   // any frame without a demand, is off in SIL (sil_runner.cpp).
   set_key(cam, "grab_on_demand", "true");
   const bool mount_error = e.mount_error_rpy_deg != std::array<double, 3>{0.0, 0.0, 0.0};
-  if (c.mount == sim::MountKind::kCustom || mount_error) {
+  if (c.mount == sim::MountKind::kCustom) {
     // The table's custom mount is R(mount_rpy_deg) x the down mount (lib/camera_model), so the
     // believed camera-to-body rotation R_err x R_true is written as R(rpy) = R_err R_true R_down^T.
     const Eigen::Matrix3d believed = rotation_of_rpy_deg(e.mount_error_rpy_deg) * sim::CameraModel::from_spec(c).R_cb();
     const Eigen::Vector3d rpy = rpy_deg_of(believed * sim::CameraModel::down_mount().transpose());
     set_key(cam, "mount", "\"custom\"");
     set_key(cam, "mount_rpy_deg", array_of(rpy.data(), 3));
-  } else {
-    set_key(cam, "mount", c.mount == sim::MountKind::kForward ? "\"forward\"" : "\"down\"");
+    return;
   }
+  set_key(cam, "mount", c.mount == sim::MountKind::kForward ? "\"forward\"" : "\"down\"");
+  // A named mount's misalignment is the rotation applied after it: the error itself.
+  if (mount_error) set_key(cam, "mount_rpy_deg", array_of(e.mount_error_rpy_deg.data(), 3));
 }
 
 // Landing: a lawnmower over the scenario's search square (centre +- radius), lanes 1 m apart

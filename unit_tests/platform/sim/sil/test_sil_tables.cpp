@@ -103,6 +103,19 @@ TEST(FlightCamera, AMountErrorRotatesTheBelievedMountInTheBodyFrame) {
   CHECK(max_abs_diff(p.r_cb, sim::CameraModel::down_mount()) > 0.01);       // and it is not the true one
 }
 
+TEST(FlightCamera, AForwardCameraWithAMountErrorStaysTheForwardCamera) {
+  // The camera app picks the forward device by the mount's name: a misaligned forward camera
+  // must still be "forward", with the error as the misalignment after the mount.
+  sim::Scenario sc = load("[flight_camera]\nmount_error_rpy_deg = [0.0, 1.0, 0.0]\n");
+  sc.camera.mount = sim::MountKind::kForward;
+  camera::Params p;
+  CHECK(flight_calibration(sc, p));
+  STRCMP_EQUAL("forward", p.mount);
+  CHECK(p.forward);
+  const Eigen::Matrix3d err = Eigen::AngleAxisd(M_PI / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  CHECK(max_abs_diff(p.r_cb, err * sim::CameraModel::forward_mount()) < 1e-9);
+}
+
 TEST(FlightCamera, ACustomTrueMountReachesTheFlightUnchanged) {
   // A forward camera tilted 20 degrees down, given as a custom rotation.
   const double t = 20.0 * M_PI / 180.0;
