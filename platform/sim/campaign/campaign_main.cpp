@@ -1,8 +1,10 @@
 // build/bin/campaign: Monte Carlo software-in-the-loop campaign.
 //
-//   campaign --runs N [--seed S] [--out DIR] [--jobs J] [--variant nominal|gusty|faults|rategrid]
+//   campaign --runs N [--seed S] [--out DIR] [--jobs J] [--variant nominal|gusty|faults|rategrid|envelope]
 //            [--ingress M] [--vision-rate-hz R] [--vision-latency-us L] [--shard I/N]
+//            [--slice all|calibration|hints] [--photos DIR]
 //   campaign merge --out DIR SHARD_DIR...
+//   campaign --print-envelope-ranges
 //
 // Each run perturbs one of the three paper platforms (tables/scenarios/landing_{a,b,c}.toml):
 // platform position and yaw, floor/platform textures, pose/IMU/camera noise, wind and gusts,
@@ -12,7 +14,8 @@
 // --ingress M adds M ingress runs (opening 0.5..1.0 m, random wall placement) and figure 12.
 // --vision-rate-hz / --vision-latency-us fly every run with that vision rate cap and modelled
 // time per frame; --variant rategrid flies the campaign at each point of the rate grid
-// (rate_grid.hpp) and prints the grid's table.
+// (rate_grid.hpp) and prints the grid's table. --variant envelope draws every run from the
+// operating envelope's ranges on top of the nominal run (envelope_campaign.hpp).
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -28,6 +31,7 @@
 
 #include "fault_campaign.hpp"
 #include "campaign_runs.hpp"
+#include "envelope_campaign.hpp"
 #include "plots.hpp"
 #include "rate_grid.hpp"
 #include "rng.hpp"
@@ -207,6 +211,12 @@ int campaign::summarize(const std::vector<Result>& res, const std::string& out, 
   // apply to the run; the run's JSON report says why).
   csv << "run,kind,outcome,false_touchdown,waypoints,sim_time_s,wall_time_s,passed_through,collided,telemetry_sha256";
   for (std::size_t i = 0; i < sil::measured_field_count(); ++i) csv << ',' << sil::measured_field(i).key;
+  // Then the drawn parameters (envelope variant), every key any run has, in the order first seen.
+  std::vector<std::string> drawn_keys;
+  for (const Result& r : res)
+    for (const sil::DrawnValue& d : r.rep.drawn)
+      if (std::find(drawn_keys.begin(), drawn_keys.end(), d.key) == drawn_keys.end()) drawn_keys.push_back(d.key);
+  for (const std::string& k : drawn_keys) csv << ",drawn." << k;
   csv << "\n";
   for (const Result& r : res) {
     const sil::SilReport& p = r.rep;
@@ -215,6 +225,14 @@ int campaign::summarize(const std::vector<Result>& res, const std::string& out, 
         << p.waypoints << ',' << p.sim_time_s << ',' << p.wall_time_s << ',' << p.passed_through << ',' << p.collided
         << ',' << p.telemetry_sha256;
     for (std::size_t i = 0; i < sil::measured_field_count(); ++i) csv << ',' << csv_cell(p.*sil::measured_field(i).member);
+    for (const std::string& k : drawn_keys) {
+      csv << ',';
+      for (const sil::DrawnValue& d : p.drawn) {
+        if (d.key != k) continue;
+        if (d.text.empty()) csv << csv_cell(sil::Measured::of(d.value));
+        else csv << d.text;
+      }
+    }
     csv << "\n";
     if (!r.ok) continue;
     if (p.sim_time_s > 0) wall_ratio.push_back(p.wall_time_s / p.sim_time_s);
@@ -290,7 +308,10 @@ int campaign::summarize(const std::vector<Result>& res, const std::string& out, 
      << ",\n  \"wall_crossing_offset_p95_m\": " << jnum(percentile(cross_off, 0.95))
      << ",\n  \"wall_crossing_offset_max_m\": " << jnum(vmax(cross_off))
      << ",\n  \"wall_crossing_clearance_min_m\": " << jnum(cross_clr.empty() ? NAN : *std::min_element(cross_clr.begin(), cross_clr.end()))
-     << ",\n  \"campaign_wall_s\": " << jnum(total_wall) << "\n}\n";
+     << ",\n  \"campaign_wall_s\": " << jnum(total_wall);
+  // The envelope's breakdown by bins of the drawn values (and its PNG plots).
+  if (campaign::is_envelope_variant(variant)) js << ",\n  \"bins\": " << campaign::envelope_bins(res, out);
+  js << "\n}\n";
   js.close();
   // Plots: the first run of each kind, plus the touchdown scatter of all landing runs.
   std::vector<std::string> plotted;
@@ -361,7 +382,18 @@ int main(int argc, char** argv) {
   cli.add_option("--variant", variant,
                  "nominal, gusty (strong gusts + vibration), faults (docs/safety.md) or rategrid (the nominal "
                  "campaign at each vision rate and latency of the grid)")
-      ->check(CLI::IsMember({"nominal", "gusty", "faults", "rategrid"}));
+      ->check(CLI::IsMember({"nominal", "gusty", "faults", "rategrid", "envelope"}));
+  std::string slice_text = "all", photos_dir = "/usr/share/doc/opencv-doc/examples/data";
+  cli.add_option("--slice", slice_text,
+                 "envelope: all (every group drawn), calibration (only the calibration error) or hints (only the "
+                 "search and ingress hint errors); the rest stays the nominal campaign's run")
+      ->check(CLI::IsMember({"all", "calibration", "hints"}))
+      ->capture_default_str();
+  cli.add_option("--photos", photos_dir,
+                 "envelope: folder of photographs (.jpg, .png) the textures draw from (Debian opencv-doc, `make deps`)")
+      ->capture_default_str();
+  bool print_ranges = false;
+  cli.add_flag("--print-envelope-ranges", print_ranges, "print the envelope's ranges as a markdown table and exit");
   double vision_rate_hz = -1;
   std::int64_t vision_latency_us = -1;
   cli.add_option("--vision-rate-hz", vision_rate_hz, "every run: vision.toml process_rate_hz (0 = uncapped)")
@@ -382,6 +414,10 @@ int main(int argc, char** argv) {
   bool record = false;
   cli.add_flag("--record", record, "also write each run's telemetry stream to runs/NAME.tlm (gnd replay --print)");
   CLI11_PARSE(cli, argc, argv);
+  if (print_ranges) {
+    std::fputs(campaign::envelope_ranges_markdown().c_str(), stdout);
+    return 0;
+  }
   // --variant faults: every fault kind in every phase (fault_campaign.hpp); --runs counts its runs.
   if (variant == "faults") return campaign::run_fault_campaign({runs, seed, out, tables, jobs});
   if (variant == "rategrid") {
@@ -403,6 +439,16 @@ int main(int argc, char** argv) {
     return campaign::run_rate_grid(g);
   }
   const bool gusty = variant == "gusty";
+  const bool envelope = variant == "envelope";
+  campaign::EnvelopeOptions env;
+  env.seed = seed;
+  if (envelope) {
+    (void)campaign::parse_envelope_slice(slice_text, env.slice);  // checked by the option
+    env.photos = campaign::list_photos(photos_dir);
+    if (env.photos.empty())
+      std::fprintf(stderr, "campaign: no photographs in %s: the envelope draws procedural textures only\n", photos_dir.c_str());
+    variant = campaign::envelope_variant_name(env.slice);
+  }
   if (std::system(("mkdir -p '" + out + "/runs'").c_str()) != 0) {
     std::fprintf(stderr, "campaign: cannot create %s\n", out.c_str());
     return 1;
@@ -411,8 +457,9 @@ int main(int argc, char** argv) {
   for (int i = 0; i < runs + ingress_runs; ++i) {
     Result& r = res[static_cast<std::size_t>(i)];
     r.spec.index = i;
-    const bool ok =
+    bool ok =
         i < runs ? make_landing(r.spec, tables, seed, gusty) : make_ingress(r.spec, tables, seed, gusty, ingress_side_m);
+    if (ok && envelope) ok = i < runs ? campaign::draw_envelope_landing(r.spec, env) : campaign::draw_envelope_ingress(r.spec, env);
     if (!ok) {
       std::fprintf(stderr, "campaign: cannot build run %d\n", i);
       return 1;
@@ -445,6 +492,10 @@ int main(int argc, char** argv) {
                     sc.scene.floor.kind == sim::TextureKind::kGravel ? "gravel" : "carpet", sc.scene.floor.seed,
                     b.top.seed, static_cast<unsigned long long>(sc.seed));
       }
+      for (const sil::DrawnValue& d : r.spec.drawn) {
+        if (d.text.empty()) std::printf("%s: drawn %s = %.6g\n", sc.name.c_str(), d.key.c_str(), d.value);
+        else std::printf("%s: drawn %s = %s\n", sc.name.c_str(), d.key.c_str(), d.text.c_str());
+      }
       const int wi = sim::find_wall(sc, sc.mission.target_wall);
       if (r.spec.kind != "ingress" || wi < 0) continue;
       const sim::WallSpec& w = sc.scene.walls[static_cast<std::size_t>(wi)];
@@ -468,6 +519,7 @@ int main(int argc, char** argv) {
     if (record) opt.record_path = out + "/runs/" + res[k].spec.sc.name + ".tlm";
     sil::SilReport rep;
     const int rc = sil::run_scenario(res[k].spec.sc, opt, rep);
+    rep.drawn = res[k].spec.drawn;
     if (rc == 0) {
       write_dump(rep, out + "/runs/" + res[k].spec.sc.name + ".txt");
       sil::write_report_json(rep, out + "/runs/" + res[k].spec.sc.name + ".json", false);

@@ -107,6 +107,8 @@ void write_dump(const sil::SilReport& r, const std::string& path) {
     else f << "null " << v.reason << "\n";
   }
   f << "sha " << r.telemetry_sha256 << "\n";
+  // A drawn value: "D KEY VALUE [TEXT]" (TEXT: the rest of the line, no newlines in it).
+  for (const sil::DrawnValue& d : r.drawn) f << "D " << d.key << ' ' << d.value << (d.text.empty() ? "" : " " + d.text) << "\n";
   for (const auto& p : r.trajectory) f << "T " << p.t_s << ' ' << p.truth_m[0] << ' ' << p.truth_m[1] << ' ' << p.truth_m[2] << "\n";
   for (const auto& w : r.raw_waypoints)
     f << "W " << w.t_s << ' ' << w.p_m[0] << ' ' << w.p_m[1] << ' ' << w.p_m[2] << ' ' << w.width_m << ' '
@@ -137,6 +139,12 @@ bool read_dump(const std::string& path, sil::SilReport& r) {
       ok = ok && !s.fail();
     } else if (tag == "m") {
       ok = read_measured(s, r) && ok;
+    } else if (tag == "D") {
+      sil::DrawnValue d;
+      s >> d.key >> d.value;
+      ok = ok && !s.fail();
+      std::getline(s >> std::ws, d.text);
+      r.drawn.push_back(d);
     } else if (tag == "T") {
       sil::TracePoint p;
       s >> p.t_s >> p.truth_m[0] >> p.truth_m[1] >> p.truth_m[2];

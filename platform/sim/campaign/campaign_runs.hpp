@@ -16,8 +16,9 @@ namespace campaign {
 
 struct RunSpec {
   int index = 0;
-  std::string kind;  // "a", "b", "c", "ingress"
+  std::string kind;  // "a", "b", "c", "ingress"; "env": an envelope platform
   sim::Scenario sc;
+  std::vector<sil::DrawnValue> drawn;  // what the envelope variant drew (empty: other variants)
 };
 
 struct Result {

@@ -97,6 +97,15 @@ bool write_report_json(const SilReport& r, const std::string& path, bool with_tr
     std::fprintf(f, "%s\"%s\": %u", i ? ", " : "", escaped(r.waypoint_reasons[i].first).c_str(), r.waypoint_reasons[i].second);
   std::fprintf(f, "},\n");
   measured_section(f, r, false);
+  if (!r.drawn.empty()) {
+    std::fprintf(f, "  \"drawn\": {");
+    for (std::size_t i = 0; i < r.drawn.size(); ++i) {
+      const DrawnValue& d = r.drawn[i];
+      if (d.text.empty()) std::fprintf(f, "%s\"%s\": %.9g", i ? ", " : "", escaped(d.key).c_str(), d.value);
+      else std::fprintf(f, "%s\"%s\": \"%s\"", i ? ", " : "", escaped(d.key).c_str(), escaped(d.text).c_str());
+    }
+    std::fprintf(f, "},\n");
+  }
   if (r.estimate_valid) vec3(f, "final_estimate_m", r.final_estimate_m);
   else std::fprintf(f, "  \"final_estimate_m\": null,\n");
   if (r.have_target) vec3(f, "target_center_m", r.target_center_m);

@@ -53,6 +53,14 @@ struct SafetyRecord {
   bool pose_valid_at_end = false;      // its pose-valid flag
 };
 
+// One parameter a campaign drew for the run (campaign --variant envelope): a number, and for a
+// choice the name it stands for (a texture kind, a photograph's file name).
+struct DrawnValue {
+  std::string key;
+  double value = 0;
+  std::string text;  // empty: the number is the value
+};
+
 // Everything the report, the summary and the campaign plots need: the run's score
 // (run_scoring.hpp, the same for SIL and the bench) and the run's own record.
 struct SilReport : RunScore {
@@ -80,6 +88,7 @@ struct SilReport : RunScore {
   std::string raw_waypoints_reason;        // non-empty: the run does not record them (why)
   std::vector<EstimateMark> estimates;     // after each accepted waypoint
   SafetyRecord safety;
+  std::vector<DrawnValue> drawn;           // the campaign's draw for the run (empty: none)
 };
 
 // Every Measured figure of a score with its report key and the key of its reason (figures

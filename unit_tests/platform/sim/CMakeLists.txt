@@ -16,4 +16,17 @@ if(TARGET campaign)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaign_shard_merge.sh $<TARGET_FILE:campaign>
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(sim_campaign_shard_merge PROPERTIES TIMEOUT 300 LABELS sil)
+  # The same for the envelope variant: its draws and bins survive the shards and the merge.
+  add_test(NAME sim_campaign_envelope_shard_merge
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaign_shard_merge.sh $<TARGET_FILE:campaign> --variant envelope
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(sim_campaign_envelope_shard_merge PROPERTIES TIMEOUT 300 LABELS sil)
+endif()
+if(TARGET campaign)
+  # docs/autonomy.md's table of envelope ranges is the campaign's own: fails when they drift.
+  add_test(NAME sim_envelope_ranges_doc_check
+           COMMAND bash -c "diff <(\"$0\" --print-envelope-ranges) <(sed -n '/<!-- envelope-ranges -->/,/<!-- end envelope-ranges -->/p' docs/autonomy.md | sed '1d;$d')"
+                   $<TARGET_FILE:campaign>
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(sim_envelope_ranges_doc_check PROPERTIES TIMEOUT 30)
 endif()
