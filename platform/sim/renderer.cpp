@@ -150,17 +150,25 @@ bool Renderer::init(const Scenario& sc, std::string* err) {
     return false;
   }
   // Texture order matches build_scene_planes: floor, then top/side per box, then walls.
+  // Box sides and walls are vertical (their v axis runs up): photographs on them stand upright.
   std::vector<const TextureSpec*> specs;
+  std::vector<Texture::ImageRows> rows;
   specs.push_back(&sc.scene.floor);
+  rows.push_back(Texture::ImageRows::kAlongV);
   for (const auto& b : sc.scene.boxes) {
     specs.push_back(&b.top);
+    rows.push_back(Texture::ImageRows::kAlongV);
     specs.push_back(&b.side);
+    rows.push_back(Texture::ImageRows::kUpright);
   }
-  for (const auto& w : sc.scene.walls) specs.push_back(&w.texture);
+  for (const auto& w : sc.scene.walls) {
+    specs.push_back(&w.texture);
+    rows.push_back(Texture::ImageRows::kUpright);
+  }
   textures_.assign(specs.size(), Texture());
   for (std::size_t i = 0; i < specs.size(); ++i) {
     // Each surface gets its own stream: the same kind on two surfaces still looks different.
-    if (!textures_[i].build(*specs[i], stream_seed(sc.seed, 100 + i), err)) return false;
+    if (!textures_[i].build(*specs[i], stream_seed(sc.seed, 100 + i), err, rows[i])) return false;
   }
   const int W = cam_.width_px(), Hh = cam_.height_px();
   // +4: a partial quad at the frame's last pixel reads up to three entries past it.

@@ -147,7 +147,8 @@ void make_checker(cv::Mat& img, double square_texels) {
 
 }  // namespace
 
-bool Texture::fill_level0(const TextureSpec& spec, std::uint64_t seed, std::vector<float>& out, std::string* err) {
+bool Texture::fill_level0(const TextureSpec& spec, std::uint64_t seed, ImageRows rows, std::vector<float>& out,
+                          std::string* err) {
   cv::Mat img;
   if (spec.kind == TextureKind::kFile) {
     cv::Mat raw = cv::imread(spec.file, cv::IMREAD_GRAYSCALE);
@@ -158,6 +159,7 @@ bool Texture::fill_level0(const TextureSpec& spec, std::uint64_t seed, std::vect
     const int w = floor_pow2(raw.cols), h = floor_pow2(raw.rows);
     cv::Mat resized;
     cv::resize(raw, resized, cv::Size(w, h), 0, 0, cv::INTER_AREA);
+    if (rows == ImageRows::kUpright) cv::flip(resized, resized, 0);  // bottom row first: v runs up
     resized.convertTo(img, CV_32F);
     // Images keep their own brightness, scaled by contrast about their mean, then shifted to mean_dn.
     const double m = cv::mean(img)[0];
@@ -235,11 +237,11 @@ void Texture::build_mips(const std::vector<float>& img0) {
   }
 }
 
-bool Texture::build(const TextureSpec& spec, std::uint64_t scenario_seed, std::string* err) {
+bool Texture::build(const TextureSpec& spec, std::uint64_t scenario_seed, std::string* err, ImageRows rows) {
   texel_m_ = spec.texel_m;
   std::vector<float> img0;
   try {
-    if (!fill_level0(spec, scenario_seed, img0, err)) return false;
+    if (!fill_level0(spec, scenario_seed, rows, img0, err)) return false;
   } catch (const std::exception& e) {
     if (err) *err = std::string("texture generation failed: ") + e.what();
     return false;

@@ -21,9 +21,16 @@ class Texture {
  public:
   static constexpr int kMaxLevels = 13;
 
+  // Where an image file's first row goes on the surface. Texel rows are laid out along the
+  // surface's v axis; on walls and box sides v runs up (+Z) while a photograph's rows run down,
+  // so there a file's rows are stored bottom row first and the photograph stands upright.
+  // Procedural textures have no up and are stored as made either way.
+  enum class ImageRows : std::uint8_t { kAlongV, kUpright };
+
   // Builds the texture and its mip chain. Returns false with a message on failure (missing or
   // unreadable file, bad size). Never throws.
-  bool build(const TextureSpec& spec, std::uint64_t scenario_seed, std::string* err);
+  bool build(const TextureSpec& spec, std::uint64_t scenario_seed, std::string* err,
+             ImageRows rows = ImageRows::kAlongV);
 
   int width() const { return w_[0]; }
   int height() const { return h_[0]; }
@@ -184,7 +191,7 @@ class Texture {
   }
 
  private:
-  bool fill_level0(const TextureSpec& spec, std::uint64_t seed, std::vector<float>& img, std::string* err);
+  bool fill_level0(const TextureSpec& spec, std::uint64_t seed, ImageRows rows, std::vector<float>& img, std::string* err);
   void build_mips(const std::vector<float>& img0);
 
   std::vector<std::uint8_t> data_;

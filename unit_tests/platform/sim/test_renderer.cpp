@@ -6,8 +6,10 @@
 #include <CppUTest/TestHarness.h>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
+#include <unistd.h>
 
 #include "renderer.hpp"
 #include "rng.hpp"
@@ -198,6 +200,36 @@ TEST(SimRenderer, PlatformOccludesFloorAndLooksDifferent) {
   const double corner_mean = cv::mean(m(cv::Rect(0, 0, 60, 60)))[0];
   // Paper top (mean 175 DN) is much brighter than the carpet floor (105 DN).
   CHECK_TEXT(centre_mean > corner_mean + 30, (std::to_string(centre_mean) + " vs " + std::to_string(corner_mean)).c_str());
+}
+
+TEST(SimRenderer, APhotographOnAWallStandsUpright) {
+  // A photograph whose top half is bright and bottom half dark, one repeat covering the wall.
+  const std::string path = "/tmp/sim_renderer_upright_" + std::to_string(getpid()) + ".png";
+  cv::Mat photo(64, 64, CV_8UC1, cv::Scalar(40));
+  photo(cv::Rect(0, 0, 64, 32)).setTo(cv::Scalar(220));  // image rows 0..31: the top
+  CHECK(cv::imwrite(path, photo));
+  sim::Scenario sc = sim::default_ingress_scenario();
+  sim::WallSpec& w = sc.scene.walls[0];
+  w.texture.kind = sim::TextureKind::kFile;
+  w.texture.file = path;
+  w.texture.contrast = 1.0;
+  w.texture.texel_m = w.height_m / 64.0;
+  sc.camera.noise_dn = 0.0;
+  sim::Renderer r;
+  std::string err;
+  const bool ok = r.init(sc, &err);
+  std::remove(path.c_str());
+  CHECK_TEXT(ok, err.c_str());
+  std::vector<std::uint8_t> img(r.frame_bytes());
+  // Facing the wall from 1.5 m with the camera at the wall's half height.
+  const double half_m = w.base_z_m + 0.5 * w.height_m;
+  const Eigen::Vector3d pos(1.5, 0.0, half_m);
+  CHECK(r.render_body(Eigen::Matrix3d::Identity(), pos, sc.camera.exposure_us, 0, img.data(), img.size()));
+  cv::Mat m(r.height(), r.width(), CV_8UC1, img.data());
+  // Left of the opening: 0.4 m above and below the camera's height on the wall.
+  const double up = cv::mean(m(cv::Rect(60, 40, 20, 20)))[0];
+  const double down = cv::mean(m(cv::Rect(60, 420, 20, 20)))[0];
+  CHECK_TEXT(up > 2.0 * down, (std::to_string(up) + " above / " + std::to_string(down) + " below").c_str());
 }
 
 TEST(SimRenderer, OpeningShowsWhatIsBehind) {
