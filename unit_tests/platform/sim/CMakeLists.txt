@@ -10,6 +10,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sil/CMakeLists.txt)
 endif()
 fsw_add_cpputest(NAME sim_world_tests SOURCES test_world.cpp LIBS sim_world TIMEOUT 120)
 fsw_add_cpputest(NAME sim_fault_tests SOURCES test_faults.cpp LIBS sim_world TIMEOUT 60)
+add_subdirectory(campaign)
 if(TARGET campaign)
   # Campaign shards (--shard I/N) merged (campaign merge) give the whole campaign's summary.
   add_test(NAME sim_campaign_shard_merge
