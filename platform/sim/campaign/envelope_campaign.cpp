@@ -89,6 +89,7 @@ const EnvelopeRange* find_range(const char* key) {
 // Fairness margins (what "fair" means for a draw).
 constexpr double kGearMarginM = 0.015;       // each side between the gear and the top's edge
 constexpr double kStartClearanceM = 0.30;    // a box's circle from the vehicle's body at the start
+constexpr double kHintPreferenceM = 0.3;     // a distractor the gear fits: this much farther from the hint
 constexpr double kSearchViewM = 0.5;         // the down camera's half view across a lane (1.5 m up)
 constexpr double kCorridorMarginM = 0.10;    // crates: beyond the body sphere either side of the pass
 constexpr double kRoomWallMarginM = 0.10;    // crates: from the room's walls
@@ -292,8 +293,14 @@ void draw_distractors(Drawer& dr, sim::Scenario& sc, const EnvelopeOptions& o, s
       const double a = dr.raw(0.0, 2.0 * M_PI);
       const double r = circle_radius(p) + circle_radius(b) + gap;
       b.center_xy_m = {p.center_xy_m[0] + r * std::cos(a), p.center_xy_m[1] + r * std::sin(a)};
-      // Fair: clear of the start, of the target (the gap) and of every other box.
+      // Fair: clear of the start, of the target (the gap) and of every other box; one the gear
+      // would fit on is farther from the search hint than the target, so the documented choice
+      // (a candidate the gear fits, nearest the hint) names the target.
       bool clear = clear_of_start(sc, b);
+      if (gear_fits(sc, b)) {
+        clear = clear && distance(b.center_xy_m, sc.mission.search_center_xy_m) >=
+                             distance(p.center_xy_m, sc.mission.search_center_xy_m) + kHintPreferenceM;
+      }
       for (std::size_t j = 0; clear && j < sc.scene.boxes.size(); ++j) {
         if (j == target) continue;
         clear = distance(b.center_xy_m, sc.scene.boxes[j].center_xy_m) >=
@@ -303,6 +310,8 @@ void draw_distractors(Drawer& dr, sim::Scenario& sc, const EnvelopeOptions& o, s
       draw_texture(dr, "side_texture", el, o, b.top);
       b.side = b.top;
       b.side.seed = static_cast<std::uint32_t>(dr.raw(0.0, 1e9));
+      dr.record(el + "_x_m", b.center_xy_m[0], "");
+      dr.record(el + "_y_m", b.center_xy_m[1], "");
       sc.scene.boxes.push_back(b);
       ++placed;
       break;

@@ -72,6 +72,12 @@ TEST(EnvelopeDraws, EveryLandingDrawIsInsideItsRangesAndFair) {
       // A distractor never covers or touches the target: 0.3 m between the circles at least.
       const double gap = std::hypot(b.center_xy_m[0] - p.center_xy_m[0], b.center_xy_m[1] - p.center_xy_m[1]) - circle(b) - circle(p);
       CHECK_TEXT(gap >= 0.3 - 1e-9, (sc.name + " gap " + std::to_string(gap)).c_str());
+      // One the gear fits on is 0.3 m farther from the search hint than the target.
+      if (std::fmin(b.size_m[0], b.size_m[1]) >= 2.0 * sc.vehicle.gear_half_width_m + 0.03) {
+        const auto& h = sc.mission.search_center_xy_m;
+        CHECK(std::hypot(b.center_xy_m[0] - h[0], b.center_xy_m[1] - h[1]) >=
+              std::hypot(p.center_xy_m[0] - h[0], p.center_xy_m[1] - h[1]) + 0.3 - 1e-9);
+      }
     }
   }
 }
