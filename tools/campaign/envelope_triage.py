@@ -62,6 +62,19 @@ def ingress_row(r):
         drawn(r, "crate_count"), drawn(r, "wall_texture"), cal_rms(r))
 
 
+def near_distractor(r, p):
+    """Index of the distractor whose footprint circle (plus 0.2 m) holds point p, else None."""
+    d = r.get("drawn", {})
+    for i in range(2):
+        x, y = d.get("distractor%d_x_m" % i), d.get("distractor%d_y_m" % i)
+        if x is None or y is None:
+            continue
+        radius = 0.5 * math.hypot(d.get("distractor%d_side_x_m" % i, 0), d.get("distractor%d_side_y_m" % i, 0))
+        if math.hypot(p[0] - x, p[1] - y) <= radius + 0.2:
+            return i
+    return None
+
+
 def classify_landing(r):
     o = r["outcome"]
     est = r.get("final_estimate_m")
@@ -75,14 +88,17 @@ def classify_landing(r):
                 e * 1000, (r.get("estimate_lateral_err_m") or 0) * 1000)
         return None, None
     if o == "landed_off_target":
-        if td[2] > 0.02 + 0.08 and est_off is not None and est_off >= 0.3:
+        if near_distractor(r, td) is not None or (td[2] > 0.02 + 0.08 and est_off is not None and est_off >= 0.3):
             return "landed on another box", "estimate %.2f m from the target" % est_off
         return "landed beside the target", "estimate off %s" % ("%.0f mm" % (est_off * 1000) if est_off is not None else "-")
     if o == "crashed":
         if est_off is not None and est_off < 0.5:
             return "crashed at the target (gear on its edge)", "estimate off %.0f mm, td error %s" % (
                 est_off * 1000, "%.0f mm" % (r["touchdown_lateral_err_m"] * 1000) if r.get("touchdown_lateral_err_m") else "-")
-        return "crashed elsewhere", "last phase %s" % last_phase(r)
+        if near_distractor(r, td) is not None or (est and near_distractor(r, est) is not None):
+            return "crashed at another box (aimed at a distractor)", "estimate %.2f m from the target" % est_off
+        return "crashed elsewhere", "estimate %s from the target, last phase %s" % (
+            "%.2f m" % est_off if est_off is not None else "-", last_phase(r))
     if o == "no_target":
         return "no target", reasons(r)
     if o == "aborted":

@@ -646,7 +646,7 @@ const BinSpec kBins[] = {
     {"search_hint_offset_m", "search centre hint offset [m]", false, 0.0, 1.0, 3, &search_offset},
     {"ingress_calibration_rms_share", "ingress: calibration error, rms share", true, 0.0, 1.0, 4, &calibration_rms_share},
     {"ingress_mount_error_deg", "ingress: mount error angle [deg]", true, 0.0, 1.8, 3, &mount_error},
-    {"takeoff_alt_hint_error_abs_m", "ingress: |take-off altitude hint error| [m]", true, 0.0, 0.8, 4, &alt_hint},
+    {"takeoff_alt_hint_error_abs_m", "ingress: |take-off altitude hint error| [m]", true, 0.0, 0.5, 3, &alt_hint},
     {"wall_yaw_abs_deg", "ingress: |wall yaw from the heading hint| [deg]", true, 0.0, 30.0, 3, &wall_yaw},
     {"opening_min_side_m", "ingress: opening's shorter side [m]", true, 0.45, 1.0, 4, &opening_min},
 };
