@@ -49,6 +49,9 @@ def reasons(r):
 
 
 def landing_row(r):
+    if "platform_side_x_m" not in r.get("drawn", {}):  # a slice: the nominal run's platform
+        return "platform %s (nominal), cal rms %s, hint off %s m" % (
+            r["scenario"].split("_")[1], cal_rms(r), drawn(r, "search_center_offset_m"))
     return "platform %s x %s x %s m, top %s, floor %s, distractors %s, cal rms %s, hint off %s m" % (
         drawn(r, "platform_side_x_m"), drawn(r, "platform_side_y_m"), drawn(r, "platform_height_m"),
         drawn(r, "top_texture"), drawn(r, "floor_texture"), drawn(r, "distractor_count"), cal_rms(r),
@@ -56,6 +59,9 @@ def landing_row(r):
 
 
 def ingress_row(r):
+    if "opening_width_m" not in r.get("drawn", {}):  # a slice: the nominal run's opening
+        return "nominal opening, wall yaw %s deg, alt hint err %s m, cal rms %s" % (
+            drawn(r, "wall_yaw_from_heading_deg"), drawn(r, "takeoff_alt_hint_error_m"), cal_rms(r))
     return "opening %s x %s m at %s m, wall yaw %s deg, alt hint err %s m, room %s m, crates %s, wall %s, cal rms %s" % (
         drawn(r, "opening_width_m"), drawn(r, "opening_height_m"), drawn(r, "opening_center_height_m"),
         drawn(r, "wall_yaw_from_heading_deg"), drawn(r, "takeoff_alt_hint_error_m"), drawn(r, "room_depth_m"),

@@ -31,6 +31,7 @@
 
 #include "fault_campaign.hpp"
 #include "campaign_runs.hpp"
+#include "campaign_stats.hpp"
 #include "envelope_campaign.hpp"
 #include "plots.hpp"
 #include "rate_grid.hpp"
@@ -170,21 +171,8 @@ std::string csv_cell(const sil::Measured& m) {
   return o.str();
 }
 
-// JSON has no NaN: print null for statistics of empty sets.
-std::string jnum(double v) {
-  if (!std::isfinite(v)) return "null";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.5f", v);
-  return b;
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const double idx = p * (v.size() - 1);
-  const std::size_t lo = static_cast<std::size_t>(std::floor(idx)), hi = static_cast<std::size_t>(std::ceil(idx));
-  return v[lo] + (v[hi] - v[lo]) * (idx - lo);
-}
+std::string jnum(double v) { return campaign::json_number(v); }
+using campaign::percentile;
 
 
 

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "campaign_stats.hpp"
 #include "plots.hpp"
 #include "rng.hpp"
 
@@ -283,8 +284,8 @@ void draw_distractors(Drawer& dr, sim::Scenario& sc, const EnvelopeOptions& o, s
   for (int i = 0; i < n; ++i) {
     for (int k = 0; k < kMaxTries; ++k) {
       sim::BoxSpec b;
-      b.name = "distractor" + std::to_string(i);
       const std::string el = "distractor" + std::to_string(i);
+      b.name = el;
       b.size_m = {dr.uniform_as("distractor_side_m", el + "_side_x_m"), dr.uniform_as("distractor_side_m", el + "_side_y_m"),
                   dr.uniform_as("distractor_height_m", el + "_height_m")};
       b.yaw_deg = dr.raw(0.0, 360.0);
@@ -374,8 +375,8 @@ void draw_crates(Drawer& dr, sim::Scenario& sc, const sim::WallSpec& front, doub
   for (int i = 0; i < n; ++i) {
     for (int k = 0; k < kMaxTries; ++k) {
       sim::BoxSpec b;
-      b.name = "crate" + std::to_string(i);
       const std::string el = "crate" + std::to_string(i);
+      b.name = el;
       b.size_m = {dr.uniform_as("crate_side_m", el + "_side_x_m"), dr.uniform_as("crate_side_m", el + "_side_y_m"),
                   dr.uniform_as("crate_height_m", el + "_height_m")};
       b.yaw_deg = front.yaw_deg + dr.raw(-20.0, 20.0);
@@ -662,20 +663,8 @@ struct BinCounts {
 
 const double kNeedM = 0.54;  // the summary's fitting rule (campaign_main.cpp): vehicle + margins
 
-double p95(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const double idx = 0.95 * (v.size() - 1);
-  const std::size_t lo = static_cast<std::size_t>(std::floor(idx)), hi = static_cast<std::size_t>(std::ceil(idx));
-  return v[lo] + (v[hi] - v[lo]) * (idx - lo);
-}
-
-std::string num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.5f", v);
-  return b;
-}
+double p95(const std::vector<double>& v) { return percentile(v, 0.95); }
+std::string num(double v) { return json_number(v); }
 
 }  // namespace
 
