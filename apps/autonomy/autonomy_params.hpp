@@ -67,8 +67,6 @@ constexpr std::uint32_t kMaxSearchPoints = 16;
       "the outlier gate applies from this many waypoints")                                                             \
   refine(I)(max_draws, std::uint32_t, "", 1, 64, 16, fsw::kRequired, "bounded rejection sampling of vantage points")   \
   landing(F)(refine_height_m, "m", 0.3, 5, 1.0, fsw::kRequired, "landing: vantage height above the estimate")          \
-  landing(F)(refine_height_max_m, "m", 0.3, 5, 2.5, fsw::kTunable,                                                     \
-      "landing: highest vantage height the measured top may ask for (whole top plus max_view_offset_m in view)")      \
   common(F)(refine_dwell_s, "s", 0, 10, 1.0, fsw::kRequired, "time at a vantage point before the next draw")           \
   landing(F)(refine_speed_mps, "m/s", 0, 2, 0.0, fsw::kTunable,                                                        \
       "landing: setpoint speed along each leg to the next vantage point (0 = jump; fast hops tilt the views)")         \
@@ -189,10 +187,6 @@ struct CommonConfig {
 // Landing on the platform: vantage legs, waypoint gates, final estimate, approach and drop.
 struct LandingConfig {
   FSW_PARAM_FIELDS_OF(AUTONOMY_PARAMS, AUTONOMY_PART_LANDING)
-  // The camera's field of view (CameraView) from the calibration at start-up, as for ingress:
-  // the vantage height keeps the measured top in it. Not a table key.
-  double view_tan_half_w = camera_view(camera::Params{}).tan_half_w;
-  double view_tan_half_h = camera_view(camera::Params{}).tan_half_h;
 };
 
 // Flying through the opening: sweep, fit check, alignment and the pass.

@@ -16,13 +16,11 @@ const char* LandingMission::invalid(const LandingConfig& c, const CommonConfig& 
     return "gust drop rule: drop_radial_tol_m <= drop_gust_tol_m <= radial_tol_m and drop_settle_s >= 0.1 s when "
            "drop_relax_after_s > 0";
   if (!threshold_below_refine(c)) return "threshold_height_m must be in (0, refine_height_m)";
-  if (c.refine_height_max_m < c.refine_height_m) return "refine_height_max_m must be >= refine_height_m";
   if (!drop_faster_than_descent(c, common)) return "drop_speed_mps must be >= v_des_mps";
   return nullptr;
 }
 
 void LandingMission::reset_medians() {
-  top_radius_med_.reset();
   z_med_.reset();
   x_med_.reset();
   y_med_.reset();
@@ -65,15 +63,6 @@ void LandingMission::on_used(const VisionWaypoint& w) {
   y_med_.add(w.position_m[1]);
   z_med_.add(w.position_m[2]);
   if (w.has_platform_yaw && std::isfinite(w.platform_yaw_rad)) yaw_.add(w.platform_yaw_rad);
-  if (w.has_platform_yaw && w.platform_length_m > 0 && w.platform_width_m > 0)
-    top_radius_med_.add(0.5 * std::hypot(w.platform_length_m, w.platform_width_m));
-}
-
-double LandingMission::vantage_height_m() const {
-  if (top_radius_med_.n() == 0) return cfg_.refine_height_m;
-  const double tan_half = std::fmin(cfg_.view_tan_half_w, cfg_.view_tan_half_h);
-  const double need_m = (top_radius_med_.median() + cfg_.max_view_offset_m) / tan_half;
-  return std::fmin(cfg_.refine_height_max_m, std::fmax(cfg_.refine_height_m, need_m));
 }
 
 bool LandingMission::seen_from_aside(const VisionWaypoint& w) const {
@@ -103,14 +92,14 @@ std::uint32_t LandingMission::plan_vantage(const AutonomyInput& in) {
   double xy[2];
   if (!next_ring_point(xy)) discarded = draw_vantage_xy(stats(), common().refine, rng(), xy);
   if (cfg_.refine_speed_mps > 0) {
-    set_vantage(xy[0], xy[1], mu[2] + vantage_height_m());
+    set_vantage(xy[0], xy[1], mu[2] + cfg_.refine_height_m);
     // Legs join end to end at constant speed; from detection (a search point far ahead) or
     // far off after a vision loss, the leg starts at the vehicle instead.
     if (mode() != Mode::kRefinement || !arrived(in, common().arrive_tol_m)) {
       set_sp(in.position_m[0], in.position_m[1], in.position_m[2], out().yaw_rad);
     }
   } else {
-    set_sp(xy[0], xy[1], mu[2] + vantage_height_m(), out().yaw_rad);
+    set_sp(xy[0], xy[1], mu[2] + cfg_.refine_height_m, out().yaw_rad);
   }
   return discarded;
 }

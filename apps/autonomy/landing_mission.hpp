@@ -52,10 +52,6 @@ class LandingMission final : public Mission {
 
  private:
   void reset_medians();
-  // Vantage height above the estimate: the whole measured top, seen from up to
-  // max_view_offset_m aside, inside the camera's field of view; refine_height_m until a
-  // footprint was measured (and never lower), refine_height_max_m at most.
-  double vantage_height_m() const;
   // Refinement: the view was taken farther aside than max_view_offset_m (a cut view).
   bool seen_from_aside(const VisionWaypoint& w) const;
   // After a vision loss on the detection seed alone: start the seed ring (true if started).
@@ -71,9 +67,6 @@ class LandingMission final : public Mission {
   // always, lateral with median_xy). A few views per run are far off (the top cut by the frame
   // in one exposure of the pair) while most agree within millimetres: the median ignores them.
   ScalarMedian x_med_, y_med_, z_med_;
-  // Half diagonal of each accepted waypoint's measured footprint (the top's circumscribed
-  // radius: the view must hold it at any yaw of the vehicle).
-  ScalarMedian top_radius_med_;
   PlatformYaw yaw_;
   // The statistics hold only detection waypoints, seen from the search line (with
   // max_view_offset_m): the first near view restarts them.

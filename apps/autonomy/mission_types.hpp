@@ -73,9 +73,6 @@ struct VisionWaypoint {
   // the value is defined modulo pi/2).
   bool has_platform_yaw = false;
   double platform_yaw_rad = 0;
-  // Landing, with has_platform_yaw: the measured footprint's sides (the whole top was in view).
-  double platform_length_m = 0;
-  double platform_width_m = 0;
 };
 
 struct AutonomyOutput {

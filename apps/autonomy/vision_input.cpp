@@ -38,10 +38,6 @@ bool decode_vision_waypoint(const void* pkt, std::size_t len, VisionWaypoint& ou
   out.has_platform_yaw = w.mode == vision::kModeLanding && (w.edges_valid & vision::kEdgesPlatformYaw) != 0 &&
                          std::isfinite(w.platform_yaw_rad);
   out.platform_yaw_rad = out.has_platform_yaw ? w.platform_yaw_rad : 0.0;
-  const bool sides_ok = out.has_platform_yaw && std::isfinite(w.platform_length_m) && std::isfinite(w.platform_width_m) &&
-                        w.platform_length_m >= 0.0f && w.platform_width_m >= 0.0f;
-  out.platform_length_m = sides_ok ? w.platform_length_m : 0.0;
-  out.platform_width_m = sides_ok ? w.platform_width_m : 0.0;
   out.height_m = out.has_size ? w.opening_height_m : 0.0;
   return true;
 }

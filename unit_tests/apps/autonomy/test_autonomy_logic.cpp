@@ -637,57 +637,6 @@ TEST(MissionCore, FinalHeightIsTheMedianOfTheWaypoints) {
   DOUBLES_EQUAL(s.target[2], est[2], 0.005);
 }
 
-namespace {
-// Highest refinement setpoint above the platform while vision reports a square top of side_m.
-double highest_vantage_above_top(double side_m) {
-  AutonomyConfig c = landing_cfg();
-  c.landing.refine_speed_mps = 0.0;  // setpoints jump to each vantage point
-  c.landing.refine_height_m = 1.0;
-  c.landing.refine_height_max_m = 2.5;
-  c.landing.max_view_offset_m = 0.2;
-  c.landing.view_tan_half_w = 0.48;  // 640 x 480 at f = 667 px
-  c.landing.view_tan_half_h = 0.36;
-  Sim s(c);
-  s.fly_to_hold();
-  CHECK(s.cmd(Command::kStart));
-  double highest = 0;
-  for (int k = 0; k < 3000 && s.sm.mode() != Mode::kApproach; ++k) {
-    s.t_us += 50000;
-    s.step_vehicle(0.05);
-    if (k % 4 == 0 && std::hypot(s.p[0] - s.target[0], s.p[1] - s.target[1]) < 1.0) {
-      VisionWaypoint w;
-      w.time_us = s.t_us - 20000;
-      for (int i = 0; i < 3; ++i) w.position_m[i] = s.target[i] + 0.002 * s.noise.normal();
-      w.has_platform_yaw = true;
-      w.platform_length_m = side_m;
-      w.platform_width_m = side_m;
-      s.sm.on_waypoint(w, s.t_us);
-    }
-    s.sm.tick(s.in());
-    if (s.sm.mode() == Mode::kRefinement) highest = std::fmax(highest, s.sm.output().setpoint_m[2] - s.target[2]);
-  }
-  return highest;
-}
-}  // namespace
-
-// The vantage height keeps the whole measured top in view from max_view_offset_m aside: a
-// small top keeps refine_height_m, a 0.7 m one climbs to (0.495 + 0.2) / 0.36 = 1.93 m, and the
-// climb stops at refine_height_max_m.
-TEST(MissionCore, VantageHeightKeepsTheMeasuredTopInView) {
-  DOUBLES_EQUAL(1.0, highest_vantage_above_top(0.2), 0.02);
-  DOUBLES_EQUAL((0.5 * std::hypot(0.7, 0.7) + 0.2) / 0.36, highest_vantage_above_top(0.7), 0.02);
-  DOUBLES_EQUAL(2.5, highest_vantage_above_top(1.2), 0.02);
-}
-
-TEST(MissionCore, ARefinementCeilingBelowTheVantageHeightIsRefused) {
-  AutonomyConfig c = landing_cfg();
-  c.landing.refine_height_m = 1.3;
-  c.landing.refine_height_max_m = 1.2;
-  const char* why = nullptr;
-  CHECK_FALSE(MissionCore::config_valid(c, &why));
-  CHECK(why != nullptr && std::strstr(why, "refine_height_max_m") != nullptr);
-}
-
 // A setpoint that jumps to each vantage point makes the position loop accelerate to 0.3-0.6
 // m/s and tilt, and views taken so were 60-90 mm off on platforms a/b. With refine_speed_mps
 // the setpoint moves along each leg at that speed, from the vehicle (not the search point it
