@@ -150,7 +150,8 @@ bool Renderer::init(const Scenario& sc, std::string* err) {
     return false;
   }
   // Texture order matches build_scene_planes: floor, then top/side per box, then walls.
-  // Box sides and walls are vertical (their v axis runs up): photographs on them stand upright.
+  // Box sides and walls are vertical (their v axis runs up): photographs on them stand upright,
+  // and on a wall read as printed from its normal's side (texture.hpp ImageRows).
   std::vector<const TextureSpec*> specs;
   std::vector<Texture::ImageRows> rows;
   specs.push_back(&sc.scene.floor);
@@ -163,7 +164,7 @@ bool Renderer::init(const Scenario& sc, std::string* err) {
   }
   for (const auto& w : sc.scene.walls) {
     specs.push_back(&w.texture);
-    rows.push_back(Texture::ImageRows::kUpright);
+    rows.push_back(Texture::ImageRows::kUprightFacingNormal);
   }
   textures_.assign(specs.size(), Texture());
   for (std::size_t i = 0; i < specs.size(); ++i) {

@@ -160,6 +160,7 @@ bool Texture::fill_level0(const TextureSpec& spec, std::uint64_t seed, ImageRows
     cv::Mat resized;
     cv::resize(raw, resized, cv::Size(w, h), 0, 0, cv::INTER_AREA);
     if (rows == ImageRows::kUpright) cv::flip(resized, resized, 0);  // bottom row first: v runs up
+    if (rows == ImageRows::kUprightFacingNormal) cv::flip(resized, resized, -1);  // and right to left
     resized.convertTo(img, CV_32F);
     // Images keep their own brightness, scaled by contrast about their mean, then shifted to mean_dn.
     const double m = cv::mean(img)[0];

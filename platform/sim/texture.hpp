@@ -21,11 +21,14 @@ class Texture {
  public:
   static constexpr int kMaxLevels = 13;
 
-  // Where an image file's first row goes on the surface. Texel rows are laid out along the
-  // surface's v axis; on walls and box sides v runs up (+Z) while a photograph's rows run down,
-  // so there a file's rows are stored bottom row first and the photograph stands upright.
-  // Procedural textures have no up and are stored as made either way.
-  enum class ImageRows : std::uint8_t { kAlongV, kUpright };
+  // How an image file lies on its surface. Texel rows are laid out along the surface's v axis
+  // and columns along u. kAlongV: as stored (floor, box tops). On vertical surfaces v runs up
+  // (+z) while a photograph's rows run down: kUpright stores it bottom row first (box sides,
+  // whose u runs to the right of a viewer outside the box). A wall's u runs to the left of a
+  // viewer on its normal's side (scenario.hpp): kUprightFacingNormal also stores the columns
+  // right to left, so the photograph reads as printed from there. Procedural textures have no
+  // up and no handedness and are stored as made in every case.
+  enum class ImageRows : std::uint8_t { kAlongV, kUpright, kUprightFacingNormal };
 
   // Builds the texture and its mip chain. Returns false with a message on failure (missing or
   // unreadable file, bad size). Never throws.

@@ -202,18 +202,18 @@ TEST(SimRenderer, PlatformOccludesFloorAndLooksDifferent) {
   CHECK_TEXT(centre_mean > corner_mean + 30, (std::to_string(centre_mean) + " vs " + std::to_string(corner_mean)).c_str());
 }
 
-TEST(SimRenderer, APhotographOnAWallStandsUpright) {
-  // A photograph whose top half is bright and bottom half dark, one repeat covering the wall.
+TEST(SimRenderer, APhotographOnAWallStandsUprightAndReadsAsPrintedFromItsFront) {
+  // A photograph bright in its top-left quarter only, one repeat covering the wall's width.
   const std::string path = "/tmp/sim_renderer_upright_" + std::to_string(getpid()) + ".png";
-  cv::Mat photo(64, 64, CV_8UC1, cv::Scalar(40));
-  photo(cv::Rect(0, 0, 64, 32)).setTo(cv::Scalar(220));  // image rows 0..31: the top
+  cv::Mat photo(32, 64, CV_8UC1, cv::Scalar(40));
+  photo(cv::Rect(0, 0, 32, 16)).setTo(cv::Scalar(220));  // image rows 0..15, columns 0..31
   CHECK(cv::imwrite(path, photo));
   sim::Scenario sc = sim::default_ingress_scenario();
   sim::WallSpec& w = sc.scene.walls[0];
   w.texture.kind = sim::TextureKind::kFile;
   w.texture.file = path;
   w.texture.contrast = 1.0;
-  w.texture.texel_m = w.height_m / 64.0;
+  w.texture.texel_m = w.width_m / 64.0;  // 4 m wide, 2 m high: rows 0..15 from 1 to 2 m up
   sc.camera.noise_dn = 0.0;
   sim::Renderer r;
   std::string err;
@@ -221,15 +221,19 @@ TEST(SimRenderer, APhotographOnAWallStandsUpright) {
   std::remove(path.c_str());
   CHECK_TEXT(ok, err.c_str());
   std::vector<std::uint8_t> img(r.frame_bytes());
-  // Facing the wall from 1.5 m with the camera at the wall's half height.
-  const double half_m = w.base_z_m + 0.5 * w.height_m;
-  const Eigen::Vector3d pos(1.5, 0.0, half_m);
+  // From the wall's front (its normal's side, the start side), facing it 1.5 m away, 1 m up.
+  const Eigen::Vector3d pos(1.5, 0.0, 1.0);
   CHECK(r.render_body(Eigen::Matrix3d::Identity(), pos, sc.camera.exposure_us, 0, img.data(), img.size()));
   cv::Mat m(r.height(), r.width(), CV_8UC1, img.data());
-  // Left of the opening: 0.4 m above and below the camera's height on the wall.
-  const double up = cv::mean(m(cv::Rect(60, 40, 20, 20)))[0];
-  const double down = cv::mean(m(cv::Rect(60, 420, 20, 20)))[0];
-  CHECK_TEXT(up > 2.0 * down, (std::to_string(up) + " above / " + std::to_string(down) + " below").c_str());
+  // About 1.3 m up, 0.55 m left and right of the wall's centre (beside the opening); and 0.7 m
+  // up on the left.
+  const double upper_left = cv::mean(m(cv::Rect(50, 90, 20, 20)))[0];
+  const double upper_right = cv::mean(m(cv::Rect(570, 90, 20, 20)))[0];
+  const double lower_left = cv::mean(m(cv::Rect(50, 380, 20, 20)))[0];
+  CHECK_TEXT(upper_left > 2.0 * upper_right && upper_left > 2.0 * lower_left,
+             (std::to_string(upper_left) + " upper left, " + std::to_string(upper_right) + " upper right, " +
+              std::to_string(lower_left) + " lower left")
+                 .c_str());
 }
 
 TEST(SimRenderer, OpeningShowsWhatIsBehind) {
