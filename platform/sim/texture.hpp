@@ -21,9 +21,19 @@ class Texture {
  public:
   static constexpr int kMaxLevels = 13;
 
+  // How an image file lies on its surface. Texel rows are laid out along the surface's v axis
+  // and columns along u. kAlongV: as stored (floor, box tops). On vertical surfaces v runs up
+  // (+z) while a photograph's rows run down: kUpright stores it bottom row first (box sides,
+  // whose u runs to the right of a viewer outside the box). A wall's u runs to the left of a
+  // viewer on its normal's side (scenario.hpp): kUprightFacingNormal also stores the columns
+  // right to left, so the photograph reads as printed from there. Procedural textures have no
+  // up and no handedness and are stored as made in every case.
+  enum class ImageRows : std::uint8_t { kAlongV, kUpright, kUprightFacingNormal };
+
   // Builds the texture and its mip chain. Returns false with a message on failure (missing or
   // unreadable file, bad size). Never throws.
-  bool build(const TextureSpec& spec, std::uint64_t scenario_seed, std::string* err);
+  bool build(const TextureSpec& spec, std::uint64_t scenario_seed, std::string* err,
+             ImageRows rows = ImageRows::kAlongV);
 
   int width() const { return w_[0]; }
   int height() const { return h_[0]; }
@@ -184,7 +194,7 @@ class Texture {
   }
 
  private:
-  bool fill_level0(const TextureSpec& spec, std::uint64_t seed, std::vector<float>& img, std::string* err);
+  bool fill_level0(const TextureSpec& spec, std::uint64_t seed, ImageRows rows, std::vector<float>& img, std::string* err);
   void build_mips(const std::vector<float>& img0);
 
   std::vector<std::uint8_t> data_;

@@ -6,8 +6,10 @@
 #include <CppUTest/TestHarness.h>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
+#include <unistd.h>
 
 #include "renderer.hpp"
 #include "rng.hpp"
@@ -198,6 +200,40 @@ TEST(SimRenderer, PlatformOccludesFloorAndLooksDifferent) {
   const double corner_mean = cv::mean(m(cv::Rect(0, 0, 60, 60)))[0];
   // Paper top (mean 175 DN) is much brighter than the carpet floor (105 DN).
   CHECK_TEXT(centre_mean > corner_mean + 30, (std::to_string(centre_mean) + " vs " + std::to_string(corner_mean)).c_str());
+}
+
+TEST(SimRenderer, APhotographOnAWallStandsUprightAndReadsAsPrintedFromItsFront) {
+  // A photograph bright in its top-left quarter only, one repeat covering the wall's width.
+  const std::string path = "/tmp/sim_renderer_upright_" + std::to_string(getpid()) + ".png";
+  cv::Mat photo(32, 64, CV_8UC1, cv::Scalar(40));
+  photo(cv::Rect(0, 0, 32, 16)).setTo(cv::Scalar(220));  // image rows 0..15, columns 0..31
+  CHECK(cv::imwrite(path, photo));
+  sim::Scenario sc = sim::default_ingress_scenario();
+  sim::WallSpec& w = sc.scene.walls[0];
+  w.texture.kind = sim::TextureKind::kFile;
+  w.texture.file = path;
+  w.texture.contrast = 1.0;
+  w.texture.texel_m = w.width_m / 64.0;  // 4 m wide, 2 m high: rows 0..15 from 1 to 2 m up
+  sc.camera.noise_dn = 0.0;
+  sim::Renderer r;
+  std::string err;
+  const bool ok = r.init(sc, &err);
+  std::remove(path.c_str());
+  CHECK_TEXT(ok, err.c_str());
+  std::vector<std::uint8_t> img(r.frame_bytes());
+  // From the wall's front (its normal's side, the start side), facing it 1.5 m away, 1 m up.
+  const Eigen::Vector3d pos(1.5, 0.0, 1.0);
+  CHECK(r.render_body(Eigen::Matrix3d::Identity(), pos, sc.camera.exposure_us, 0, img.data(), img.size()));
+  cv::Mat m(r.height(), r.width(), CV_8UC1, img.data());
+  // About 1.3 m up, 0.55 m left and right of the wall's centre (beside the opening); and 0.7 m
+  // up on the left.
+  const double upper_left = cv::mean(m(cv::Rect(50, 90, 20, 20)))[0];
+  const double upper_right = cv::mean(m(cv::Rect(570, 90, 20, 20)))[0];
+  const double lower_left = cv::mean(m(cv::Rect(50, 380, 20, 20)))[0];
+  CHECK_TEXT(upper_left > 2.0 * upper_right && upper_left > 2.0 * lower_left,
+             (std::to_string(upper_left) + " upper left, " + std::to_string(upper_right) + " upper right, " +
+              std::to_string(lower_left) + " lower left")
+                 .c_str());
 }
 
 TEST(SimRenderer, OpeningShowsWhatIsBehind) {
