@@ -235,6 +235,7 @@ void AutonomyApp::publish_hk(std::uint64_t now_us) {
   hk_.waypoints_fast = sm_.waypoints_fast();
   hk_.waypoints_aside = sm_.waypoints_aside();
   hk_.waypoints_vantage_full = sm_.waypoints_vantage_full();
+  hk_.waypoints_fragment = sm_.waypoints_fragment();
   fsw::set_timestamp_us(&hk_, now_us);
   ctx_->sb->publish(&hk_, sizeof hk_);
 }

@@ -140,7 +140,11 @@ constexpr std::uint32_t kMaxSearchPoints = 16;
   F(landing, drop_speed_mps, "m/s", 0.05, 5, 1.5, fsw::kRequired, "setpoint speed of the fast final drop")         \
   F(landing, drop_below_m, "m", 0.05, 2, 0.5, fsw::kRequired, "final setpoint below the estimated top")            \
   F(landing, approach_timeout_s, "s", 1, 600, 40, fsw::kRequired, "approach phase timeout (-> abort)")             \
-  F(landing, final_descent_timeout_s, "s", 0.5, 60, 5, fsw::kRequired, "no touchdown in this time: abort (climb)")
+  F(landing, final_descent_timeout_s, "s", 0.5, 60, 5, fsw::kRequired, "no touchdown in this time: abort (climb)") \
+  F(landing, max_fragment_bias_m, "m", 0, 0.5, 0.0, fsw::kTunable,                                                 \
+      "landing refinement: a view whose footprint may put the aim more than this far off the top's centre (half the "        \
+      "shortfall of a side against the largest size several views showed) covers only part of the top: not used, " \
+      "and waypoints taken from such views are dropped once the top's size shows it (0 = off)")
 
 // [ingress]: sweep, fit check, alignment and the pass.
 #define AUTONOMY_INGRESS_PARAMS(F, I, B, S, A, E)                                                                    \

@@ -209,4 +209,31 @@ bool OpeningEdges::centre(double heading_rad, double out_m[3]) const {
   return true;
 }
 
+void TopSize::add(double long_m, double short_m) {
+  if (!std::isfinite(long_m) || !std::isfinite(short_m) || !(long_m > 0) || !(short_m > 0)) return;
+  long_[head_] = std::fmax(long_m, short_m);
+  short_[head_] = std::fmin(long_m, short_m);
+  head_ = (head_ + 1) % kCap;
+  if (n_ < kCap) ++n_;
+}
+
+bool TopSize::size(double& long_m, double& short_m) const {
+  if (n_ < kConfirmViews) return false;
+  for (std::uint32_t i = 0; i < n_; ++i) order_[i] = static_cast<std::uint16_t>(i);
+  const std::uint32_t k = kConfirmViews - 1;
+  std::nth_element(order_, order_ + k, order_ + n_, [this](std::uint16_t a, std::uint16_t b) {
+    return long_[a] * short_[a] > long_[b] * short_[b];
+  });
+  long_m = long_[order_[k]];
+  short_m = short_[order_[k]];
+  return true;
+}
+
+double TopSize::fragment_bias_m(double long_m, double short_m) const {
+  double top_long_m = 0, top_short_m = 0;
+  if (!size(top_long_m, top_short_m)) return 0.0;
+  const double a = std::fmax(long_m, short_m), b = std::fmin(long_m, short_m);
+  return std::fmax(0.0, 0.5 * std::fmax(top_long_m - a, top_short_m - b));
+}
+
 }  // namespace autonomy

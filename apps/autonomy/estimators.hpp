@@ -82,6 +82,32 @@ bool steady_pair(const PositionHistory& h, const VisionWaypoint& w, double max_d
 // ... the horizontal speed at both exposures is at most max_speed_mps.
 bool slow_pair(const PositionHistory& h, const VisionWaypoint& w, double max_speed_mps);
 
+// Landing: the platform top's size from the views' footprints, and how far a view's aim point
+// may be off because its footprint covers only part of the top. A view that tracked features
+// over part of the top gives a footprint with shorter sides, and its centre is off the top's
+// centre by up to half of what is missing along each side. The top's size is the footprint
+// of the kConfirmViews-th largest area the views have shown: a footprint inflated by stray
+// floor matches is seen once or twice, the whole top many times; and one view's two sides
+// together, because a long thin stray footprint is not a top either.
+class TopSize {
+ public:
+  static constexpr std::uint32_t kCap = 256;         // beyond it the oldest views are overwritten
+  static constexpr std::uint32_t kConfirmViews = 3;  // the size must be seen this often
+  void reset() { n_ = head_ = 0; }
+  void add(double long_m, double short_m);  // ignored unless both are finite and positive
+  std::uint32_t views() const { return n_; }
+  // The sides of the footprint with the kConfirmViews-th largest area; false while fewer views.
+  bool size(double& long_m, double& short_m) const;
+  // Up to how far the centre of a footprint with these sides can be off the top's centre:
+  // half of the largest shortfall against size(); 0 while the size is not known.
+  double fragment_bias_m(double long_m, double short_m) const;
+
+ private:
+  double long_[kCap] = {}, short_[kCap] = {};
+  mutable std::uint16_t order_[kCap] = {};
+  std::uint32_t n_ = 0, head_ = 0;
+};
+
 // Landing: the platform top's yaw from the views. A rectangle repeats every pi/2, so the
 // samples are 4 x yaw on the circle.
 class PlatformYaw {

@@ -24,18 +24,25 @@ void LandingMission::reset_medians() {
   z_med_.reset();
   x_med_.reset();
   y_med_.reset();
+  taken_n_ = 0;
 }
 
-void LandingMission::on_takeoff() { reset_medians(); }
+void LandingMission::on_takeoff() {
+  reset_medians();
+  top_size_.reset();
+}
 
 void LandingMission::on_start() {
   reset_medians();
+  top_size_.reset();
   seed_only_ = false;
   ring_idx_ = kSeedRingPoints;
   yaw_.reset();
 }
 
 WaypointUse LandingMission::screen(const VisionWaypoint& w, Mode m) {
+  // Every view's footprint teaches the top's size, whatever the waypoint's use.
+  top_size_.add(w.footprint_long_m, w.footprint_short_m);
   // A pose-latency error in the pair's baseline is latency x velocity change: the platform
   // height and, from aside, the aim point.
   if (cfg_.landing_max_dv_mps > 0 && !steady_pair(history(), w, cfg_.landing_max_dv_mps)) return WaypointUse::kUnsteady;
@@ -43,14 +50,43 @@ WaypointUse LandingMission::screen(const VisionWaypoint& w, Mode m) {
   // Views taken while the vehicle is still fast (decelerating into a leg) are tilted.
   if (cfg_.landing_max_speed_mps > 0 && !slow_pair(history(), w, cfg_.landing_max_speed_mps)) return WaypointUse::kFast;
   if (seen_from_aside(w)) return WaypointUse::kAside;
+  if (fragment(w.footprint_long_m, w.footprint_short_m)) return WaypointUse::kFragment;
   return WaypointUse::kUse;
 }
 
-void LandingMission::before_use(Mode m) {
-  if (!seed_only_ || m != Mode::kRefinement) return;
-  restart_stats();  // the first near view: the search line's views only seeded the vantage point
+bool LandingMission::fragment(double long_m, double short_m) const {
+  if (!(cfg_.max_fragment_bias_m > 0) || !(long_m > 0) || !(short_m > 0)) return false;
+  return top_size_.fragment_bias_m(long_m, short_m) > cfg_.max_fragment_bias_m;
+}
+
+void LandingMission::restart_estimate() {
+  restart_stats();
   reset_medians();
   yaw_.reset();
+}
+
+bool LandingMission::drop_fragments() {
+  std::uint32_t dropped = 0;
+  for (std::uint32_t i = 0; i < taken_n_ && i < kTakenCap; ++i) {
+    if (fragment(taken_long_m_[i], taken_short_m_[i])) ++dropped;
+  }
+  if (dropped == 0) return false;
+  double top_long_m = 0, top_short_m = 0;
+  top_size_.size(top_long_m, top_short_m);
+  emit(kEvEstimate, 1, "estimate restarted: %u of %u waypoints saw part of the %.2f x %.2f m top", dropped, taken_n_,
+       top_long_m, top_short_m);
+  restart_estimate();
+  return true;
+}
+
+void LandingMission::before_use(Mode m) {
+  if (m != Mode::kRefinement) return;
+  // Waypoints taken before the top's size was known may come from views of part of it.
+  if (!seed_only_) {
+    drop_fragments();
+    return;
+  }
+  restart_estimate();  // the first near view: the search line's views only seeded the vantage point
   seed_only_ = false;
   if (ring_idx_ < kSeedRingPoints) {  // the seed ring found the top: back to draws and the usual loss clock
     ring_idx_ = kSeedRingPoints;
@@ -59,6 +95,11 @@ void LandingMission::before_use(Mode m) {
 }
 
 void LandingMission::on_used(const VisionWaypoint& w) {
+  if (taken_n_ < kTakenCap) {
+    taken_long_m_[taken_n_] = w.footprint_long_m;
+    taken_short_m_[taken_n_] = w.footprint_short_m;
+    ++taken_n_;
+  }
   x_med_.add(w.position_m[0]);
   y_med_.add(w.position_m[1]);
   z_med_.add(w.position_m[2]);

@@ -54,6 +54,13 @@ class LandingMission final : public Mission {
   void reset_medians();
   // Refinement: the view was taken farther aside than max_view_offset_m (a cut view).
   bool seen_from_aside(const VisionWaypoint& w) const;
+  // The view's footprint covers only part of the top (max_fragment_bias_m; false when off or
+  // the view has no footprint).
+  bool fragment(double long_m, double short_m) const;
+  // Restarts the statistics when a waypoint already taken is, by the top's size known now, a
+  // fragment; true if it did.
+  bool drop_fragments();
+  void restart_estimate();
   // After a vision loss on the detection seed alone: start the seed ring (true if started).
   bool start_seed_ring(const AutonomyInput& in);
   bool next_ring_point(double xy[2]);
@@ -68,6 +75,12 @@ class LandingMission final : public Mission {
   // in one exposure of the pair) while most agree within millimetres: the median ignores them.
   ScalarMedian x_med_, y_med_, z_med_;
   PlatformYaw yaw_;
+  // The top's size from every view of this mission, and the footprint sides of the waypoints
+  // in the statistics (0: the view had none), in the order taken.
+  TopSize top_size_;
+  static constexpr std::uint32_t kTakenCap = ScalarMedian::kCap;
+  double taken_long_m_[kTakenCap] = {}, taken_short_m_[kTakenCap] = {};
+  std::uint32_t taken_n_ = 0;
   // The statistics hold only detection waypoints, seen from the search line (with
   // max_view_offset_m): the first near view restarts them.
   bool seed_only_ = false;

@@ -27,6 +27,7 @@ enum class WaypointUse : std::uint8_t {
   kUnsteady,    // the velocity changed between the pair's exposures (alive)
   kFast,        // landing refinement: vehicle faster than landing_max_speed_mps (alive)
   kAside,       // landing refinement: seen from beyond max_view_offset_m (alive)
+  kFragment,    // landing refinement: the view's footprint covers only part of the top (alive)
 };
 
 class Mission {

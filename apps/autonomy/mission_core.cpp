@@ -241,7 +241,7 @@ bool MissionCore::command(Command c, const AutonomyInput& in) {
 
 void MissionCore::reset_counters() {
   waypoints_ignored_ = waypoints_unsteady_ = waypoints_out_of_range_ = waypoints_aside_ = waypoints_fast_ = 0;
-  waypoints_too_old_ = waypoints_no_size_ = waypoints_vantage_full_ = 0;
+  waypoints_too_old_ = waypoints_no_size_ = waypoints_vantage_full_ = waypoints_fragment_ = 0;
   ev_dropped_ = 0;
 }
 
@@ -255,6 +255,7 @@ void MissionCore::count_unused(WaypointUse use, std::uint64_t now_us) {
     case WaypointUse::kUnsteady: ++waypoints_unsteady_; break;
     case WaypointUse::kFast: ++waypoints_fast_; break;
     case WaypointUse::kAside: ++waypoints_aside_; break;
+    case WaypointUse::kFragment: ++waypoints_fragment_; break;
     case WaypointUse::kUse: break;
   }
   if (alive) last_waypoint_us_ = now_us;

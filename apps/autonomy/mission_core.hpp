@@ -87,6 +87,7 @@ class MissionCore {
   std::uint32_t waypoints_too_old() const { return waypoints_too_old_; }
   std::uint32_t waypoints_no_size() const { return waypoints_no_size_; }
   std::uint32_t waypoints_vantage_full() const { return waypoints_vantage_full_; }
+  std::uint32_t waypoints_fragment() const { return waypoints_fragment_; }
   // Zero the waypoint and event-drop counters (the app's RESET_COUNTERS); flight state is kept.
   void reset_counters();
 
@@ -168,6 +169,7 @@ class MissionCore {
   std::uint32_t waypoints_too_old_ = 0;
   std::uint32_t waypoints_no_size_ = 0;
   std::uint32_t waypoints_vantage_full_ = 0;
+  std::uint32_t waypoints_fragment_ = 0;
   AutonomyEvent ev_[kEventQueue];
   std::uint32_t ev_head_ = 0, ev_count_ = 0, ev_dropped_ = 0;
 };

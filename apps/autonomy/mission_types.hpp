@@ -73,6 +73,10 @@ struct VisionWaypoint {
   // the value is defined modulo pi/2).
   bool has_platform_yaw = false;
   double platform_yaw_rad = 0;
+  // Landing, with the platform yaw: the sides of the top's footprint seen in this view (long,
+  // short). A view that tracked only part of the top gives shorter sides, and its aim point is
+  // off the top's centre by up to half of what is missing.
+  double footprint_long_m = 0, footprint_short_m = 0;
 };
 
 struct AutonomyOutput {

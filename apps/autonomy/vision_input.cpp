@@ -38,6 +38,10 @@ bool decode_vision_waypoint(const void* pkt, std::size_t len, VisionWaypoint& ou
   out.has_platform_yaw = w.mode == vision::kModeLanding && (w.edges_valid & vision::kEdgesPlatformYaw) != 0 &&
                          std::isfinite(w.platform_yaw_rad);
   out.platform_yaw_rad = out.has_platform_yaw ? w.platform_yaw_rad : 0.0;
+  const bool sides = out.has_platform_yaw && std::isfinite(w.footprint_long_m) && std::isfinite(w.footprint_short_m) &&
+                     w.footprint_long_m > 0 && w.footprint_short_m > 0;
+  out.footprint_long_m = sides ? w.footprint_long_m : 0.0;
+  out.footprint_short_m = sides ? w.footprint_short_m : 0.0;
   out.height_m = out.has_size ? w.opening_height_m : 0.0;
   return true;
 }

@@ -45,6 +45,8 @@ bool LandingSolver::solve(const TrackedFrame& ref, const TrackedFrame& cur, bool
   if (p_.landing.aim_box_centre) {
     r.has_platform_yaw = true;  // the footprint passed the completeness and view checks
     r.platform_yaw_rad = last_footprint_.yaw_rad;
+    r.footprint_long_m = std::max(last_footprint_.length_m, last_footprint_.width_m);
+    r.footprint_short_m = std::min(last_footprint_.length_m, last_footprint_.width_m);
   }
   const double support = std::min(1.0, static_cast<double>(n_plat) / (3.0 * p_.landing.min_platform_inliers));
   r.quality = std::clamp(r.plane1_inlier_ratio, 0.0, 1.0) * support * std::exp(-r.rot_err_rad / 0.05);

@@ -114,6 +114,8 @@ void VisionTask::fill_waypoint(const VisionResult& r, std::uint64_t now_us) {
                                               (r.has_platform_yaw ? kEdgesPlatformYaw : 0) |
                                               (r.sighting ? kEdgesSighting : 0));
   wp_.platform_yaw_rad = static_cast<float>(r.has_platform_yaw ? r.platform_yaw_rad : 0.0);
+  wp_.footprint_long_m = static_cast<float>(r.has_platform_yaw ? r.footprint_long_m : 0.0);
+  wp_.footprint_short_m = static_cast<float>(r.has_platform_yaw ? r.footprint_short_m : 0.0);
 }
 
 void VisionTask::emit_diag(const cv::Mat& gray, std::uint64_t now_us, fsw::WorkerOutput& out) {

@@ -55,6 +55,7 @@ struct VisionResult {
   double platform_height_m = 0;                          // above the floor plane
   bool has_platform_yaw = false;                         // landing: footprint side direction
   double platform_yaw_rad = 0;                           // world, [0, pi/2)
+  double footprint_long_m = 0, footprint_short_m = 0;    // landing, with the yaw: footprint sides
   int n_features = 0, n_matches = 0, n_plane1_inliers = 0, n_plane2_inliers = 0;
   double plane1_inlier_ratio = 0, plane2_inlier_ratio = 0;
   double quality = 0;              // 0..1

@@ -559,6 +559,53 @@ TEST(MissionCore, RefinementUsesOnlyNearViewsAndDropsTheDetectionSeed) {
   CHECK(s.sm.waypoints_aside() > aside_before);
 }
 
+// Views that tracked features over only part of the top give a shorter footprint and an aim
+// point off the top's centre by up to half of what is missing. Here every view from the -x side
+// of the top sees 0.31 of its 0.44 m and aims 0.065 m off; the others see it whole. With
+// max_fragment_bias_m the refinement leaves those views out, and the waypoints taken before
+// the top's size was known are dropped once it is: the estimate stays on the centre.
+namespace {
+double landing_error_with_fragments(double max_fragment_bias_m, std::uint32_t& fragments_ignored) {
+  AutonomyConfig c = landing_cfg();
+  c.landing.max_fragment_bias_m = max_fragment_bias_m;
+  Sim s(c);
+  s.fly_to_hold();
+  CHECK(s.cmd(Command::kStart));
+  s.vision_on = false;
+  for (int k = 0; k < 4000 && s.sm.mode() != Mode::kApproach; ++k) {
+    s.t_us += 50000;
+    s.step_vehicle(0.05);
+    const double dx = s.p[0] - s.target[0], dy = s.p[1] - s.target[1];
+    if (k % 4 == 0 && std::hypot(dx, dy) < 1.0) {
+      VisionWaypoint w;
+      w.time_us = s.t_us - 20000;
+      for (int i = 0; i < 3; ++i) w.position_m[i] = s.target[i] + 0.002 * s.noise.normal();
+      const bool part = dx < 0;
+      w.footprint_long_m = (part ? 0.31 : 0.44) + 0.003 * s.noise.normal();
+      w.footprint_short_m = 0.27 + 0.003 * s.noise.normal();
+      if (part) w.position_m[0] -= 0.065;
+      s.sm.on_waypoint(w, s.t_us);
+    }
+    s.sm.tick(s.in());
+  }
+  CHECK(s.sm.mode() == Mode::kApproach);
+  double est[3] = {0, 0, 0};
+  CHECK(s.sm.final_estimate(est));
+  fragments_ignored = s.sm.waypoints_fragment();
+  return std::hypot(est[0] - s.target[0], est[1] - s.target[1]);
+}
+}  // namespace
+
+TEST(MissionCore, ViewsOfPartOfTheTopAreLeftOutOfTheEstimate) {
+  std::uint32_t ignored_on = 0, ignored_off = 0;
+  const double err_on_m = landing_error_with_fragments(0.02, ignored_on);
+  const double err_off_m = landing_error_with_fragments(0.0, ignored_off);
+  CHECK_TEXT(err_on_m < 0.01, ("estimate error with the fragment gate " + std::to_string(err_on_m)).c_str());
+  CHECK_TEXT(err_off_m > 0.015, ("estimate error without it " + std::to_string(err_off_m)).c_str());
+  CHECK(ignored_on > 0);
+  CHECK_EQUAL(0u, ignored_off);
+}
+
 // Platform c leaves the 0.15 m gear 33 mm to each edge when squared and 2 mm at 45 degrees:
 // the approach turns to the nearest heading square to the top's sides (yaw modulo pi/2) and
 // the drop waits for it.
