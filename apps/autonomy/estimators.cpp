@@ -209,31 +209,52 @@ bool OpeningEdges::centre(double heading_rad, double out_m[3]) const {
   return true;
 }
 
-void TopSize::add(double long_m, double short_m) {
+void TopSize::add(double long_m, double short_m, std::uint64_t time_us) {
   if (!std::isfinite(long_m) || !std::isfinite(short_m) || !(long_m > 0) || !(short_m > 0)) return;
   long_[head_] = std::fmax(long_m, short_m);
   short_[head_] = std::fmin(long_m, short_m);
+  time_us_[head_] = time_us;
   head_ = (head_ + 1) % kCap;
   if (n_ < kCap) ++n_;
+  update_size();
+}
+
+void TopSize::update_size() {
+  // Of the footprints with enough agreeing views spread over time, the largest area.
+  known_ = false;
+  double best_area = 0;
+  for (std::uint32_t i = 0; i < n_; ++i) {
+    const double area = long_[i] * short_[i];
+    if (known_ && area <= best_area) continue;
+    std::uint32_t agree = 0;
+    std::uint64_t t0 = time_us_[i], t1 = time_us_[i];
+    for (std::uint32_t j = 0; j < n_; ++j) {
+      if (std::fabs(long_[j] - long_[i]) > kSameSizeM || std::fabs(short_[j] - short_[i]) > kSameSizeM) continue;
+      ++agree;
+      t0 = std::min(t0, time_us_[j]);
+      t1 = std::max(t1, time_us_[j]);
+    }
+    if (agree < kConfirmViews || t1 - t0 < kConfirmSpanUs) continue;
+    if (!known_ || area > best_area) {
+      known_ = true;
+      best_area = area;
+      size_long_m_ = long_[i];
+      size_short_m_ = short_[i];
+    }
+  }
 }
 
 bool TopSize::size(double& long_m, double& short_m) const {
-  if (n_ < kConfirmViews) return false;
-  for (std::uint32_t i = 0; i < n_; ++i) order_[i] = static_cast<std::uint16_t>(i);
-  const std::uint32_t k = kConfirmViews - 1;
-  std::nth_element(order_, order_ + k, order_ + n_, [this](std::uint16_t a, std::uint16_t b) {
-    return long_[a] * short_[a] > long_[b] * short_[b];
-  });
-  long_m = long_[order_[k]];
-  short_m = short_[order_[k]];
+  if (!known_) return false;
+  long_m = size_long_m_;
+  short_m = size_short_m_;
   return true;
 }
 
 double TopSize::fragment_bias_m(double long_m, double short_m) const {
-  double top_long_m = 0, top_short_m = 0;
-  if (!size(top_long_m, top_short_m)) return 0.0;
+  if (!known_) return 0.0;
   const double a = std::fmax(long_m, short_m), b = std::fmin(long_m, short_m);
-  return std::fmax(0.0, 0.5 * std::fmax(top_long_m - a, top_short_m - b));
+  return std::fmax(0.0, 0.5 * std::fmax(size_long_m_ - a, size_short_m_ - b));
 }
 
 }  // namespace autonomy

@@ -85,27 +85,36 @@ bool slow_pair(const PositionHistory& h, const VisionWaypoint& w, double max_spe
 // Landing: the platform top's size from the views' footprints, and how far a view's aim point
 // may be off because its footprint covers only part of the top. A view that tracked features
 // over part of the top gives a footprint with shorter sides, and its centre is off the top's
-// centre by up to half of what is missing along each side. The top's size is the footprint
-// of the kConfirmViews-th largest area the views have shown: a footprint inflated by stray
-// floor matches is seen once or twice, the whole top many times; and one view's two sides
-// together, because a long thin stray footprint is not a top either.
+// centre by up to half of what is missing along each side.
+// The top's size is the largest footprint that views spread over time agree on: at least
+// kConfirmViews views within kSameSizeM of it in both sides, spanning at least kConfirmSpanUs.
+// A footprint inflated by stray floor matches comes from one frame pair and the few frames
+// that share its reference (a fraction of a second); the whole top is seen again from every
+// vantage leg. Fragments agree too, but on a smaller size.
 class TopSize {
  public:
-  static constexpr std::uint32_t kCap = 256;         // beyond it the oldest views are overwritten
-  static constexpr std::uint32_t kConfirmViews = 3;  // the size must be seen this often
-  void reset() { n_ = head_ = 0; }
-  void add(double long_m, double short_m);  // ignored unless both are finite and positive
+  static constexpr std::uint32_t kCap = 256;          // beyond it the oldest views are overwritten
+  static constexpr std::uint32_t kConfirmViews = 3;   // views that must agree on a size
+  static constexpr double kSameSizeM = 0.02;          // footprints this close in both sides agree
+  static constexpr std::uint64_t kConfirmSpanUs = 2000000;  // ... over at least this long
+  void reset() { n_ = head_ = 0; known_ = false; }
+  // A view's footprint sides (either order) at its exposure time; ignored unless both are
+  // finite and positive. Recomputes the size: O(kCap^2), once per view.
+  void add(double long_m, double short_m, std::uint64_t time_us);
   std::uint32_t views() const { return n_; }
-  // The sides of the footprint with the kConfirmViews-th largest area; false while fewer views.
+  // The largest size views spread over time agree on; false while none does.
   bool size(double& long_m, double& short_m) const;
   // Up to how far the centre of a footprint with these sides can be off the top's centre:
   // half of the largest shortfall against size(); 0 while the size is not known.
   double fragment_bias_m(double long_m, double short_m) const;
 
  private:
+  void update_size();
   double long_[kCap] = {}, short_[kCap] = {};
-  mutable std::uint16_t order_[kCap] = {};
+  std::uint64_t time_us_[kCap] = {};
   std::uint32_t n_ = 0, head_ = 0;
+  bool known_ = false;
+  double size_long_m_ = 0, size_short_m_ = 0;
 };
 
 // Landing: the platform top's yaw from the views. A rectangle repeats every pi/2, so the

@@ -568,6 +568,7 @@ namespace {
 double landing_error_with_fragments(double max_fragment_bias_m, std::uint32_t& fragments_ignored) {
   AutonomyConfig c = landing_cfg();
   c.landing.max_fragment_bias_m = max_fragment_bias_m;
+  c.common.refine.n_min = 24;  // tables/autonomy.toml: the whole top's views agree over seconds
   Sim s(c);
   s.fly_to_hold();
   CHECK(s.cmd(Command::kStart));

@@ -121,29 +121,31 @@ TEST(Estimators, FramePeriodIsTheMedianIntervalAndIgnoresIdleGaps) {
 }
 
 // A view that tracked features over only part of the top has a shorter footprint, and its
-// centre can be off by half of what is missing: the top's size is the footprint of the largest
-// area several views confirm, so a footprint inflated by stray matches, or a long thin one,
-// does not make every view a fragment.
-TEST(Estimators, TopSizeIsTheLargestSeveralViewsShowAndMeasuresAFragmentsBias) {
+// centre can be off by half of what is missing. The top's size is the largest footprint views
+// spread over time agree on: a burst of inflated footprints from one reference frame, or a
+// long thin line of stray matches seen once, is not the top.
+TEST(Estimators, TopSizeIsTheLargestSizeViewsSpreadOverTimeAgreeOn) {
   TopSize t;
   double l = 0, s = 0;
+  std::uint64_t t_us = 0;
   CHECK_FALSE(t.size(l, s));
   DOUBLES_EQUAL(0.0, t.fragment_bias_m(0.1, 0.1), 0);  // size unknown: no bias claimed
-  for (int i = 0; i < 20; ++i) t.add(0.31, 0.27);       // part of a 0.44 x 0.27 top
-  t.add(0.64, 0.27);                                     // once: inflated by stray matches
-  for (int i = 0; i < 5; ++i) t.add(0.50, 0.12);         // long and thin: stray matches in a line
-  t.add(0.27, 0.44);                                     // the whole top once, sides in either order
+  for (int i = 0; i < 20; ++i, t_us += 200000) t.add(0.31, 0.27, t_us);  // part of a 0.44 x 0.27 top, 4 s
   CHECK(t.size(l, s));
-  DOUBLES_EQUAL(0.31, l, 1e-12);  // one whole view and one inflated one are not three views
-  t.add(0.44, 0.27);
+  DOUBLES_EQUAL(0.31, l, 1e-12);  // all it has seen so far
+  for (int i = 0; i < 5; ++i, t_us += 100000) t.add(0.42, 0.33, t_us);  // a 0.4 s burst, one reference
+  t.add(0.64, 0.27, t_us);                                            // once: inflated by stray matches
+  t.add(0.50, 0.12, t_us += 100000);                                  // once: a thin line of matches
   CHECK(t.size(l, s));
-  DOUBLES_EQUAL(0.44, l, 1e-12);  // three views reach 0.44 x 0.27 m (the inflated one among them)
+  DOUBLES_EQUAL(0.31, l, 1e-12);
+  for (int i = 0; i < 3; ++i, t_us += 1000000) t.add(i % 2 ? 0.27 : 0.44, i % 2 ? 0.44 : 0.27, t_us);  // the whole top
+  CHECK(t.size(l, s));
+  DOUBLES_EQUAL(0.44, l, 1e-12);
   DOUBLES_EQUAL(0.27, s, 1e-12);
-  DOUBLES_EQUAL(0.075, t.fragment_bias_m(0.50, 0.12), 1e-12);  // the thin stray: (0.27 - 0.12) / 2
-  t.add(0.44, 0.27);
   DOUBLES_EQUAL(0.065, t.fragment_bias_m(0.31, 0.27), 1e-12);  // (0.44 - 0.31) / 2
+  DOUBLES_EQUAL(0.075, t.fragment_bias_m(0.50, 0.12), 1e-12);  // the thin stray: (0.27 - 0.12) / 2
   DOUBLES_EQUAL(0.0, t.fragment_bias_m(0.27, 0.45), 1e-12);    // as large: no shortfall
-  t.add(std::nan(""), 0.3);
-  t.add(-1.0, 0.3);
-  CHECK_EQUAL(29u, t.views());  // non-finite and non-positive sides are not views
+  t.add(std::nan(""), 0.3, t_us);
+  t.add(-1.0, 0.3, t_us);
+  CHECK_EQUAL(30u, t.views());  // non-finite and non-positive sides are not views
 }
