@@ -15,7 +15,8 @@ constexpr KindName kKindNames[kFaultKinds] = {
     {FaultKind::kLinkLoss, "link_loss"},       {FaultKind::kPoseJump, "pose_jump"},
     {FaultKind::kCameraStall, "camera_stall"}, {FaultKind::kCameraLoss, "camera_loss"},
     {FaultKind::kFramesLate, "frames_late"},   {FaultKind::kAccelSaturation, "accel_saturation"},
-    {FaultKind::kAttitudeLinkLoss, "attitude_link_loss"},
+    {FaultKind::kAttitudeLinkLoss, "attitude_link_loss"}, {FaultKind::kVisionHang, "vision_hang"},
+    {FaultKind::kVisionThrow, "vision_throw"},
 };
 }  // namespace
 
@@ -43,7 +44,8 @@ void FaultSchedule::configure(const std::vector<FaultSpec>& faults) {
     started_[i] = ended_[i] = false;
     end_us_[i] = 0;
   }
-  active_mask_ = 0;
+  active_mask_.store(0);
+  vision_hang_end_us_.store(0);
   record_ = FaultRecord{};
 }
 
@@ -57,10 +59,15 @@ void FaultSchedule::start(std::size_t i, std::uint64_t now_us) {
 
 void FaultSchedule::refresh_mask() {
   std::uint32_t m = 0;
+  std::uint64_t hang_end_us = 0;
   for (std::size_t i = 0; i < n_; ++i) {
-    if (started_[i] && !ended_[i]) m |= 1u << static_cast<unsigned>(spec_[i].kind);
+    if (started_[i] && !ended_[i]) {
+      m |= 1u << static_cast<unsigned>(spec_[i].kind);
+      if (spec_[i].kind == FaultKind::kVisionHang && end_us_[i] > hang_end_us) hang_end_us = end_us_[i];
+    }
   }
-  active_mask_ = m;
+  vision_hang_end_us_.store(hang_end_us, std::memory_order_relaxed);
+  active_mask_.store(m, std::memory_order_relaxed);
 }
 
 void FaultSchedule::update(std::uint64_t now_us) {
@@ -78,6 +85,14 @@ void FaultSchedule::note_phase(const char* phase, std::uint64_t now_us) {
     if (!started_[i] && spec_[i].at_s < 0 && spec_[i].at_phase == phase) start(i, now_us);
   }
   refresh_mask();
+}
+
+bool FaultSchedule::camera_link_cut() const {
+  if (active(FaultKind::kCameraLoss)) return true;
+  for (std::size_t i = 0; i < n_; ++i) {
+    if (spec_[i].kind == FaultKind::kLinkLoss && spec_[i].camera && started_[i] && !ended_[i]) return true;
+  }
+  return false;
 }
 
 const FaultSpec* FaultSchedule::active_spec(FaultKind k) const {

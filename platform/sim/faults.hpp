@@ -6,15 +6,19 @@
 // Kinds and their effect while active (docs/safety.md gives the aircraft's response):
 //   pose_loss         no motion-capture sample is delivered
 //   imu_loss          no IMU sample is delivered (the queue is emptied: the link is gone)
-//   link_loss         both (the bench link to the vehicle cut)
+//   link_loss         both (the bench link to the vehicle cut); with camera = true the camera too
 //   pose_jump         delivered positions are offset by jump_m along world x
 //   camera_stall      the camera delivers no new frame (grab: no data)
 //   camera_loss       the camera is gone (grab: not open)
 //   frames_late       each frame is held until late_ms after its exposure (newer ones are lost)
 //   accel_saturation  accelerometer axes clip at +-saturation_mps2
 //   attitude_link_loss the inner loop refuses every attitude command (keeps its last one)
+//   vision_hang       each vision pipeline run started while active does not return until
+//                     the fault ends (the worker fault seam, fsw/devices.hpp)
+//   vision_throw      each vision pipeline run started while active throws
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -31,8 +35,10 @@ enum class FaultKind : std::uint8_t {
   kFramesLate,
   kAccelSaturation,
   kAttitudeLinkLoss,
+  kVisionHang,
+  kVisionThrow,
 };
-constexpr std::size_t kFaultKinds = 9;
+constexpr std::size_t kFaultKinds = 11;
 const char* to_string(FaultKind k);
 bool parse_fault_kind(const std::string& s, FaultKind& k);
 
@@ -44,6 +50,7 @@ struct FaultSpec {
   double jump_m = 0.5;            // pose_jump
   double late_ms = 200.0;         // frames_late
   double saturation_mps2 = 12.0;  // accel_saturation
+  bool camera = false;            // link_loss: the camera link is cut as well
 };
 
 constexpr std::size_t kMaxFaults = 8;
@@ -62,7 +69,18 @@ class FaultSchedule {
   void update(std::uint64_t now_us);
   // The flight software entered this autonomy phase (first entry starts its faults).
   void note_phase(const char* phase, std::uint64_t now_us);
-  bool active(FaultKind k) const { return (active_mask_ & (1u << static_cast<unsigned>(k))) != 0; }
+  // Read from the vision worker's thread too (the SIL fault seam): the mask is atomic.
+  bool active(FaultKind k) const {
+    return (active_mask_.load(std::memory_order_relaxed) & (1u << static_cast<unsigned>(k))) != 0;
+  }
+  // End of the active fault of this kind, mission time (UINT64_MAX: for ever; 0: not active).
+  // Thread-safe like active().
+  std::uint64_t vision_hang_end_us() const { return vision_hang_end_us_.load(std::memory_order_relaxed); }
+  // What reaches the flight software now: the pose, IMU and camera links (a link_loss cuts
+  // pose and IMU, and the camera when its spec says camera = true; camera_loss the camera).
+  bool pose_link_cut() const { return active(FaultKind::kPoseLoss) || active(FaultKind::kLinkLoss); }
+  bool imu_link_cut() const { return active(FaultKind::kImuLoss) || active(FaultKind::kLinkLoss); }
+  bool camera_link_cut() const;
   bool any() const { return n_ > 0; }
   // Parameters of the active fault of this kind (the first one listed if several).
   const FaultSpec* active_spec(FaultKind k) const;
@@ -77,7 +95,8 @@ class FaultSchedule {
   bool ended_[kMaxFaults] = {};
   std::uint64_t end_us_[kMaxFaults] = {};
   std::size_t n_ = 0;
-  std::uint32_t active_mask_ = 0;
+  std::atomic<std::uint32_t> active_mask_{0};
+  std::atomic<std::uint64_t> vision_hang_end_us_{0};
   FaultRecord record_;
 };
 

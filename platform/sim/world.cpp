@@ -256,7 +256,7 @@ void World::sample_pose() {
 
 DevStatus World::poll_pose(fsw::dev::PoseSample& out) {
   if (!ready_) return DevStatus::kNotOpen;
-  if (faults_.active(FaultKind::kPoseLoss) || faults_.active(FaultKind::kLinkLoss)) {
+  if (faults_.pose_link_cut()) {
     latest_pose_new_ = false;  // the sample never reaches the flight software
     return DevStatus::kNoData;
   }
@@ -298,7 +298,7 @@ void World::sample_imu() {
 
 std::size_t World::drain_imu(fsw::dev::ImuSample* out, std::size_t capacity) {
   if (!ready_) return 0;
-  if (faults_.active(FaultKind::kImuLoss) || faults_.active(FaultKind::kLinkLoss)) {
+  if (faults_.imu_link_cut()) {
     imu_head_ = imu_count_ = 0;  // the link is gone: nothing reaches the flight software
     return 0;
   }
@@ -355,7 +355,7 @@ void World::sample_camera() {
 }
 
 DevStatus World::grab_frame(std::uint8_t* pixels, std::size_t capacity, fsw::dev::CameraFrameMeta& meta) {
-  if (!ready_ || !camera_present() || faults_.active(FaultKind::kCameraLoss)) return DevStatus::kNotOpen;
+  if (!ready_ || !camera_present() || faults_.camera_link_cut()) return DevStatus::kNotOpen;
   if (pixels == nullptr || capacity < renderer_.frame_bytes()) return DevStatus::kError;
   if (!frame_pending_ || faults_.active(FaultKind::kCameraStall)) return DevStatus::kNoData;
   if (const FaultSpec* late = faults_.active_spec(FaultKind::kFramesLate)) {

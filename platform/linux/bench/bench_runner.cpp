@@ -35,6 +35,10 @@ void BenchRunner::send_pose() {
   for (int i = 0; i < 16; ++i) {
     fsw::dev::PoseSample s;
     if (world_.pose().poll(s) != DevStatus::kOk) return;  // sim dropouts are the world's business
+    if (cut_.pose) {
+      ++counters_.pose_withheld;
+      continue;
+    }
     PosePacket p;
     p.frame_number = s.frame_number;
     p.source_time_us = s.time_us;
@@ -52,6 +56,10 @@ void BenchRunner::send_pose() {
 
 void BenchRunner::send_imu() {
   const std::size_t n = world_.imu().drain(imu_buf_, sizeof imu_buf_ / sizeof imu_buf_[0]);
+  if (cut_.imu) {
+    counters_.imu_samples_withheld += static_cast<std::uint32_t>(n);
+    return;
+  }
   for (std::size_t i = 0; i < n; ++i) {
     can_frame fr[2];
     const int k = can::make_imu_frames(imu_buf_[i], imu_counter_++, fr);
@@ -70,11 +78,21 @@ void BenchRunner::send_camera(std::uint64_t t_us) {
   if (cam == nullptr || frame_.empty()) return;
   fsw::dev::CameraFrameMeta meta{};
   if (cam->grab(frame_.data(), frame_.size(), meta) != DevStatus::kOk) return;
+  if (cut_.camera) {
+    ++counters_.camera_frames_withheld;
+    return;
+  }
   if (cam_tx_.send_frame(frame_.data(), cam->width(), cam->height(), meta, t_us) == NetStatus::kOk) {
     ++counters_.camera_frames_sent;
   } else {
     ++counters_.send_errors;
   }
+}
+
+void BenchRunner::set_link_cut(const BenchLinkCut& cut) {
+  if (cut.any() && !cut_.any()) ++counters_.link_cuts;
+  if (!cut.any() && cut_.any()) ++counters_.link_restores;
+  cut_ = cut;
 }
 
 void BenchRunner::service_fsw_frames(std::uint64_t t_us) {

@@ -58,6 +58,16 @@ struct BenchLinkConfig {
   std::uint32_t min_sleep_after_overrun_us = 200;
 };
 
+// Which of the bench's links to the flight software are cut (a cable pulled: the scenario's
+// [[faults]] on the bench). A cut link sends nothing; the world's samples are still taken and
+// dropped, so a restored link carries only samples newer than the restore.
+struct BenchLinkCut {
+  bool pose = false;
+  bool imu = false;     // the IMU frames on the CAN bus (ESC status and fsw's frames go on)
+  bool camera = false;
+  bool any() const { return pose || imu || camera; }
+};
+
 struct BenchCounters {
   std::uint64_t steps = 0;
   std::uint32_t overruns = 0;          // a step that started after its deadline
@@ -71,6 +81,11 @@ struct BenchCounters {
   std::uint32_t arms = 0;
   std::uint32_t malformed_from_fsw = 0;
   std::uint32_t send_errors = 0;
+  std::uint32_t pose_withheld = 0;         // samples the world made while the pose link was cut
+  std::uint32_t imu_samples_withheld = 0;  // the same for the IMU
+  std::uint32_t camera_frames_withheld = 0;
+  std::uint32_t link_cuts = 0;             // cut edges (any link going from up to cut)
+  std::uint32_t link_restores = 0;         // restore edges (every link up again)
   std::uint64_t first_att_cmd_us = 0;
   std::uint64_t last_att_cmd_us = 0;
 };
@@ -81,6 +96,9 @@ class BenchRunner {
   bool open();  // binds the sockets and allocates the camera buffer
   // One step at time t_us (world advance, then every link). Public for tests.
   void step(std::uint64_t t_us);
+  // Cuts or restores links from the next step on (counted at each edge).
+  void set_link_cut(const BenchLinkCut& cut);
+  const BenchLinkCut& link_cut() const { return cut_; }
   // Called after every step; returning true ends the run (the bench's ground script).
   using StepHook = bool (*)(void* user, std::uint64_t t_us);
   // Real-time loop until the world is finished, the hook says so, max_duration_us, or stop.
@@ -108,6 +126,7 @@ class BenchRunner {
   std::uint64_t next_esc_us_ = 0;
   std::uint64_t last_t_us_ = 0;
   BenchCounters counters_{};
+  BenchLinkCut cut_{};
   // Wall time of each stage of the current step (filled by step(), read by run()).
   std::uint64_t stage_us_[static_cast<int>(LoopStage::kCount)] = {};
   StallMonitor stalls_;

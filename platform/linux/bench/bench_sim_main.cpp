@@ -113,8 +113,56 @@ struct Run {
   bool td_fired = false;
   plat::MotorCutPath cut_path = plat::MotorCutPath::kNotCut;
   bool real_time_held = false;
+  plat::BenchRunner* runner = nullptr;
+  // The scenario's [[faults]] on the bench's links (bench clock): the first cut, the last
+  // restore, and the first motor cut after a cut that found the motors armed.
+  std::uint64_t link_cut_at_us = 0, link_restored_at_us = 0, motors_cut_at_us = 0;
+  bool link_ever_cut = false, link_ever_restored = false, armed_at_cut = false, motors_cut_after_cut = false;
   sil::FlightWatch watch;  // truth along the run, scored as in SIL (run_scoring.hpp)
 };
+
+const char* cut_links_text(const plat::BenchLinkCut& c) {
+  if (c.pose && c.imu) return c.camera ? "pose, IMU and camera" : "pose and IMU";
+  if (c.pose) return c.camera ? "pose and camera" : "pose";
+  if (c.imu) return c.camera ? "IMU and camera" : "IMU";
+  return c.camera ? "camera" : "none";
+}
+
+// The scenario's link faults (the world's schedule says which are active) cut the bench's
+// own links: nothing is sent on a cut link, as with a pulled cable. Edges are printed and the
+// time from the first cut to the motor cut is measured on the bench clock.
+void apply_link_faults(Run& r, std::uint64_t t) {
+  sim::World& w = r.w->world();
+  const sim::FaultSchedule& f = w.faults();
+  plat::BenchLinkCut want;
+  want.pose = f.pose_link_cut();
+  want.imu = f.imu_link_cut();
+  want.camera = f.camera_link_cut();
+  const plat::BenchLinkCut& had = r.runner->link_cut();
+  if (want.pose != had.pose || want.imu != had.imu || want.camera != had.camera) {
+    if (want.any()) {
+      std::printf("bench_sim: %7.2f s  link cut: %s (scenario fault)\n", t * 1e-6, cut_links_text(want));
+      if (!r.link_ever_cut) {
+        r.link_ever_cut = true;
+        r.link_cut_at_us = t;
+        r.armed_at_cut = w.armed();
+      }
+    } else {
+      std::printf("bench_sim: %7.2f s  link restored\n", t * 1e-6);
+      r.link_ever_restored = true;
+      r.link_restored_at_us = t;
+    }
+    std::fflush(stdout);
+    r.runner->set_link_cut(want);
+  }
+  if (r.link_ever_cut && r.armed_at_cut && !r.motors_cut_after_cut && !w.armed()) {
+    r.motors_cut_after_cut = true;
+    r.motors_cut_at_us = t;
+    std::printf("bench_sim: %7.2f s  motors cut %.2f s after the link cut\n", t * 1e-6,
+                (t - r.link_cut_at_us) * 1e-6);
+    std::fflush(stdout);
+  }
+}
 
 // The operator script and the end rules follow the SIL runner's (platform/sim/sil), so the
 // bench run is judged like make sim.
@@ -143,7 +191,9 @@ bool after_step(void* user, std::uint64_t t) {
     r.rep->phases.push_back({mk.t_us * 1e-6, name});
     std::printf("bench_sim: %7.2f s  autonomy %s\n", mk.t_us * 1e-6, name);
     std::fflush(stdout);
+    w.note_phase(name);  // [[faults]] triggered by a phase start now, as in SIL
   }
+  apply_link_faults(r, t);
   if (tm.have_status() && tm.status().mode != r.last_mode) {
     r.last_mode = tm.status().mode;
     r.hold_since_us = t;
@@ -249,6 +299,33 @@ void print_motor_cut(const Run& r) {
               static_cast<unsigned long long>(tm.packets()), tm.status_gaps(), tm.touchdown_gaps(), r.g->rejected());
 }
 
+// The bench link cut's times (bench clock, s): null with the reason when they do not apply.
+std::string json_time_or_null(const char* key, bool have, std::uint64_t t_us, const char* why_not) {
+  char buf[256];
+  if (have) {
+    std::snprintf(buf, sizeof buf, "  \"%s\": %.3f,\n", key, t_us * 1e-6);
+  } else {
+    std::snprintf(buf, sizeof buf, "  \"%s\": null,\n  \"%s_reason\": \"%s\",\n", key, key, why_not);
+  }
+  return buf;
+}
+
+std::string link_cut_report_fields(const Run& r) {
+  std::string out = ",\n";
+  out += json_time_or_null("bench_link_cut_s", r.link_ever_cut, r.link_cut_at_us, "no link fault started");
+  out += json_time_or_null("bench_link_restored_s", r.link_ever_restored, r.link_restored_at_us,
+                           r.link_ever_cut ? "the link stayed cut" : "no link fault started");
+  const char* why = !r.link_ever_cut ? "no link fault started"
+                    : !r.armed_at_cut ? "the motors were not armed at the cut"
+                                      : "the motors were still armed at the end";
+  out += json_time_or_null("bench_link_cut_to_motor_cut_s", r.motors_cut_after_cut,
+                           r.motors_cut_at_us - r.link_cut_at_us, why);
+  char cnt[64];
+  std::snprintf(cnt, sizeof cnt, "  \"bench_link_cuts\": %u\n", r.runner->counters().link_cuts);
+  out += cnt;
+  return out;
+}
+
 // The SIL report format (platform/sim/sil) has no field for the cut path: add the bench's own
 // keys to the written JSON object (before its closing brace) so the report says which path.
 bool add_bench_report_fields(const std::string& path, const Run& r) {
@@ -266,7 +343,7 @@ bool add_bench_report_fields(const std::string& path, const Run& r) {
                 r.real_time_held ? "true" : "false", plat::to_string(r.cut_path),
                 tw.mode_at_fire == 0xFF ? "none" : autonomy::to_string(static_cast<autonomy::Mode>(tw.mode_at_fire)),
                 tw.fired_packets, r.g->telemetry().touchdown_gaps());
-  text = text.substr(0, last + 1) + extra + "}\n";
+  text = text.substr(0, last + 1) + extra + link_cut_report_fields(r) + "}\n";
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out << text;
   return static_cast<bool>(out);
@@ -405,6 +482,7 @@ int main(int argc, char** argv) {
   run.g = &ground;
   run.rep = &rep;
   run.duration_us = lc.max_duration_us;
+  run.runner = &runner;
   if (sc.mission.kind == sim::MissionKind::kIngress) {
     run.watch.set_target_opening(world.world().opening_truth(), sc.vehicle.body_radius_m);
   }
@@ -423,6 +501,10 @@ int main(int argc, char** argv) {
               c.camera_frames_sent, c.att_cmds, c.arms, c.kills);
   std::printf("bench_sim: camera renders skipped (renderer behind): %u, link send errors %u\n",
               world.camera_frames_skipped(), c.send_errors);
+  if (c.link_cuts > 0) {
+    std::printf("bench_sim: link cuts %u, restores %u; withheld at the link (the world's faulted devices drop pose and IMU first): pose %u, IMU samples %u, camera frames %u\n",
+                c.link_cuts, c.link_restores, c.pose_withheld, c.imu_samples_withheld, c.camera_frames_withheld);
+  }
   run.real_time_held = print_realtime_health(c, world.camera_frames_skipped(), lc.pose_deadline_us);
   print_stalls(runner);
   plat::print_threads("bench_sim: thread:");

@@ -185,3 +185,82 @@ TEST(BenchRunner, SocketCanBenchWithoutTheInterfaceFailsToOpen) {
   BenchRunner bench(world, lc);
   CHECK_FALSE(bench.open());
 }
+
+// The bench's scheduled link cut ([[faults]] link_loss on the bench): while cut, nothing of
+// pose, IMU or camera reaches the flight side (it calls the pose stale and the IMU gone), the
+// flight side's commands still reach the world; after the restore fresh samples flow again.
+TEST(BenchRunner, ACutLinkSendsNothingAndARestoredOneCarriesFreshSamples) {
+  const char* table =
+      "pose_port = 47190\npose_stale_after_us = 200000\ncan_transport = \"udp\"\ncan_fsw_port = 47191\n"
+      "can_bench_port = 47192\ncan_silent_timeout_us = 200000\ncamera_port = 47193\ncamera_width = 64\n"
+      "camera_height = 48\ngpio = \"sim\"\n";
+  char path[] = "/tmp/bench_ut_XXXXXX";
+  const int fd = mkstemp(path);
+  CHECK(fd >= 0);
+  CHECK(write(fd, table, std::strlen(table)) == static_cast<ssize_t>(std::strlen(table)));
+  close(fd);
+  DriverConfig cfg;
+  std::string err;
+  CHECK_TEXT(load_driver_config(path, cfg, err), err.c_str());
+  unlink(path);
+  ManualClock clock;
+  clock.set(1000000);
+  DriverSet fsw_side(clock, DriverProfile::kBench);
+  CHECK(fsw_side.open(cfg));
+  fsw::DeviceSet dev = fsw_side.devices();
+  FakeWorld world;
+  BenchLinkConfig lc;
+  lc.fsw_pose = Endpoint::loopback(47190);
+  lc.fsw_can = Endpoint::loopback(47191);
+  lc.bench_can_port = 47192;
+  lc.fsw_camera = Endpoint::loopback(47193);
+  BenchRunner bench(world, lc);
+  CHECK(bench.open());
+  fsw::dev::PoseSample pose{};
+  fsw::dev::ImuSample imu[32];
+  clock.advance(2000);
+  bench.step(clock.now_us());
+  CHECK(test_support::wait_until([&] { return dev.pose->poll(pose) == DevStatus::kOk; }));
+
+  BenchLinkCut cut;
+  cut.pose = cut.imu = cut.camera = true;
+  bench.set_link_cut(cut);
+  const std::uint32_t pose_before = bench.counters().pose_sent;
+  const std::uint32_t imu_before = bench.counters().imu_frames_sent;
+  const std::uint32_t cam_before = bench.counters().camera_frames_sent;
+  fsw::dev::AttitudeCommand cmd{};
+  cmd.collective_thrust_n = 10.0f;
+  CHECK(dev.attitude->send(cmd) == DevStatus::kOk);
+  // 150 steps of 2 ms (0.3 s, past the 200 ms bounds) with the link cut; the command still
+  // reaches the world (the bench reads fsw's frames whatever is cut).
+  std::size_t imu_during_cut = 0;
+  for (int i = 0; i < 150; ++i) {
+    clock.advance(2000);
+    bench.step(clock.now_us());
+    const std::size_t n = dev.imu->drain(imu, 32);
+    if (i >= 10) imu_during_cut += n;  // frames sent before the cut may still be in flight
+  }
+  (void)test_support::wait_until([&] {
+    bench.step(clock.now_us());
+    return world.att_.n >= 1;
+  });
+  CHECK_EQUAL(1, world.att_.n);
+  CHECK_EQUAL(pose_before, bench.counters().pose_sent);
+  CHECK_EQUAL(imu_before, bench.counters().imu_frames_sent);
+  CHECK_EQUAL(cam_before, bench.counters().camera_frames_sent);
+  CHECK(bench.counters().pose_withheld >= 150);
+  CHECK(bench.counters().imu_samples_withheld >= 150);
+  CHECK(bench.counters().camera_frames_withheld >= 1);
+  CHECK_EQUAL(1u, bench.counters().link_cuts);
+  CHECK_EQUAL(0u, imu_during_cut);
+  CHECK(dev.pose->poll(pose) == DevStatus::kStale);
+
+  bench.set_link_cut(BenchLinkCut{});
+  CHECK_EQUAL(1u, bench.counters().link_restores);
+  const std::uint64_t restored_us = clock.now_us();
+  clock.advance(2000);
+  bench.step(clock.now_us());
+  CHECK(test_support::wait_until([&] { return dev.pose->poll(pose) == DevStatus::kOk; }));
+  CHECK(pose.time_us > restored_us);  // a fresh sample, not one held back during the cut
+  CHECK(bench.counters().pose_sent > pose_before);
+}
