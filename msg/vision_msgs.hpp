@@ -70,7 +70,8 @@ FSW_TLM_PACKET(WaypointPkt, VISION_WAYPOINT_PACKET);
   A(std::uint32_t, reject_counts, kNumRejectReasons, "", "rejects by vision::Reject index") \
   F(std::uint8_t, mode, "", "0 landing, 1 ingress") \
   F(std::uint8_t, active, "", "1 processing at process_rate_hz, 0 idle") \
-  P(std::uint8_t, spare, 2) \
+  F(std::uint8_t, worker_state, "", "0 ok, 1 hung (a run past its 1 s deadline), 2 threw (no run completed since); 1 and 2: vision unavailable") \
+  F(std::uint8_t, worker_exceptions, "", "pipeline runs that threw, saturating at 255") \
   F(std::uint32_t, frames_not_due, "", "frames passed over (not due at process_rate_hz, or idle)")
 FSW_HK_PACKET(HkPkt, VISION_HK_PACKET);
 

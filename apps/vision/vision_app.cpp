@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <stdexcept>
+#include <thread>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -73,6 +75,8 @@ void VisionTask::reset_counters() {
   processed = 0;
   valid = 0;
   skipped = 0;
+  exceptions = 0;
+  hangs = 0;
   for (auto& r : rejects) r = 0;
 }
 
@@ -154,10 +158,45 @@ void VisionTask::run(const void* input, std::size_t len, std::uint64_t now_us, f
   if (len != sizeof(FrameInput) || pool_ == nullptr) return;
   FrameInput in;
   std::memcpy(&in, input, sizeof in);
+  std::uint64_t hang_until_us = 0;
+  const fsw::dev::WorkerFault fault =
+      seam_ != nullptr ? seam_->at_run(now_us, hang_until_us) : fsw::dev::WorkerFault::kNone;
+  if (fault == fsw::dev::WorkerFault::kHang) {
+    hang(now_us, hang_until_us, out);
+  } else {
+    try {
+      if (fault == fsw::dev::WorkerFault::kThrow) throw std::runtime_error("vision worker fault seam: injected throw");
+      process(in, now_us, out);
+    } catch (...) {
+      out.clear();  // a run that threw publishes nothing (a half-filled output is not a result)
+      exceptions++;
+    }
+  }
+  pool_->release(in.handle);
+}
+
+// A hung run: no output until hang_until_us. In lockstep the worker holds the (empty) result
+// for the hang's length, so it stays busy exactly as a blocked thread would; in real time the
+// thread sleeps, bounded by kMaxHangUs.
+void VisionTask::hang(std::uint64_t now_us, std::uint64_t until_us, fsw::WorkerOutput& out) {
+  constexpr std::uint64_t kMaxHangUs = 600000000;  // 10 min: longer than any flight
+  hangs++;
+  const std::uint64_t left_us = until_us > now_us ? std::min(until_us - now_us, kMaxHangUs) : 0;
+  out.clear();
+  if (lockstep_) {
+    out.set_latency_us(left_us > 0 ? left_us : 1);
+    return;
+  }
+  const auto end = std::chrono::steady_clock::now() + std::chrono::microseconds(left_us);
+  for (std::uint64_t i = 0; i <= kMaxHangUs / 1000 && std::chrono::steady_clock::now() < end; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+}
+
+void VisionTask::process(const FrameInput& in, std::uint64_t now_us, fsw::WorkerOutput& out) {
   const std::uint8_t* px = pool_->pixels(in.handle);
   const CameraModel& cam = params_.pipeline.camera;
   if (px == nullptr || in.width != cam.width || in.height != cam.height) {
-    pool_->release(in.handle);
     skipped++;
     return;
   }
@@ -186,7 +225,6 @@ void VisionTask::run(const void* input, std::size_t len, std::uint64_t now_us, f
   fill_waypoint(r, now_us);
   (void)out.add(&wp_, sizeof wp_);
   emit_diag(gray, now_us, out);
-  pool_->release(in.handle);
   last_us = static_cast<std::uint32_t>(
       std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0).count());
 }
@@ -299,6 +337,7 @@ fsw::Status VisionApp::start(fsw::AppContext& ctx) {
   }
   worker_ = ctx.workers->create_worker(task_, fsw::WorkerConfig{"vision", static_cast<std::uint64_t>(p.worker_latency_us)});
   if (worker_ == nullptr) return fsw::Status::kError;
+  task_.set_fault_seam(ctx.devices.vision_worker_fault, worker_->lockstep());
   apply_rate(p);
   event(kEvtInit, fsw::EventType::kInfo, "initialized: %s, %d features, fx %.1f, %.1f Hz of %.1f Hz frames, table crc 0x%08X",
         p.mode == Mode::kIngress ? "ingress" : "landing", p.pipeline.detector.max_features, p.pipeline.camera.fx,
@@ -306,9 +345,45 @@ fsw::Status VisionApp::start(fsw::AppContext& ctx) {
   return fsw::Status::kOk;
 }
 
-void VisionApp::step(std::uint64_t) {
+void VisionApp::step(std::uint64_t now_us) {
+  check_worker(now_us);
   take_frame();
   send_demand();
+}
+
+// Hung: a run older than kWorkerDeadlineUs. Threw: a run threw since the last check, until a
+// later run completes. Either way vision is unavailable (VISION.HK worker_state) and no
+// waypoint comes, which autonomy meets as it meets a lost camera (vision-lost strikes,
+// detection timeout). One event per change of health, not per run.
+void VisionApp::check_worker(std::uint64_t now_us) {
+  if (worker_ == nullptr) return;
+  const fsw::WorkerStats st = worker_->stats();
+  const std::uint32_t exc = task_.exceptions.load();
+  const std::uint32_t processed = task_.processed.load();
+  WorkerHealth h = WorkerHealth::kOk;
+  if (st.busy && now_us > st.run_started_us && now_us - st.run_started_us > kWorkerDeadlineUs) {
+    h = WorkerHealth::kHung;
+  } else if (exc != exceptions_seen_) {
+    exceptions_seen_ = exc;
+    processed_at_throw_ = processed;
+    h = WorkerHealth::kThrew;
+  } else if (worker_health_ == WorkerHealth::kThrew && processed == processed_at_throw_) {
+    h = WorkerHealth::kThrew;  // no run has completed since the throw
+  }
+  if (h == worker_health_) return;
+  if (h == WorkerHealth::kHung) {
+    event(kEvtWorker, fsw::EventType::kError,
+          "vision worker hung: run started %.2f s ago (deadline %.2f s); vision unavailable",
+          (now_us - st.run_started_us) * 1e-6, kWorkerDeadlineUs * 1e-6);
+  } else if (h == WorkerHealth::kThrew) {
+    event(kEvtWorker, fsw::EventType::kError,
+          "vision worker threw (%u run(s) so far): run dropped; vision unavailable until a run completes", exc);
+  } else {
+    event(kEvtWorker, fsw::EventType::kInfo, "vision worker back (%s for %.2f s)",
+          worker_health_ == WorkerHealth::kHung ? "hung" : "throwing", (now_us - worker_bad_since_us_) * 1e-6);
+  }
+  if (h != WorkerHealth::kOk && worker_health_ == WorkerHealth::kOk) worker_bad_since_us_ = now_us;
+  worker_health_ = h;
 }
 
 void VisionApp::take_frame() {
@@ -352,6 +427,8 @@ void VisionApp::publish_hk(std::uint64_t now_us) {
   hk_.mode = task_.mode;
   hk_.active = active_ ? 1 : 0;
   hk_.frames_not_due = frames_not_due_;
+  hk_.worker_state = static_cast<std::uint8_t>(worker_health_);
+  hk_.worker_exceptions = static_cast<std::uint8_t>(std::min<std::uint32_t>(task_.exceptions.load(), 255u));
   (void)ctx_->sb->publish(&hk_, sizeof hk_);
 }
 

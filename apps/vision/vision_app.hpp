@@ -39,7 +39,16 @@ enum EventId : std::uint16_t {
   kEvtFirstWaypoint = 16,
   kEvtActive = 17,
   kEvtRate = 18,
+  kEvtWorker = 19,
 };
+
+// A pipeline run still going this long after it started is a hung worker: the pipeline takes
+// tens of milliseconds on the target (worker_latency_us models 100 ms), so 1 s is far beyond
+// any real run and short against the mission's 6 s vision-lost bound.
+constexpr std::uint64_t kWorkerDeadlineUs = 1000000;
+
+// The worker's health as VISION.HK worker_state reports it.
+enum class WorkerHealth : std::uint8_t { kOk = 0, kHung = 1, kThrew = 2 };
 
 struct FrameInput {  // what cycle() posts to the worker
   fsw::FrameHandle handle;
@@ -59,16 +68,28 @@ class VisionTask final : public fsw::WorkerTask {
   void request_mode(Mode m);
   // Clears the tracking history at the start of the next run() (vision back from idle).
   void request_reset();
+  // The fault seam (SIL only; null elsewhere) and whether the worker runs in lockstep (a hang
+  // is then modelled as a run whose result is held until the hang ends).
+  void set_fault_seam(fsw::dev::WorkerFaultSeam* seam, bool lockstep) {
+    seam_ = seam;
+    lockstep_ = lockstep;
+  }
+  // The worker boundary: nothing the pipeline throws leaves run(); the frame is released and
+  // the run counted in exceptions.
   void run(const void* input, std::size_t len, std::uint64_t now_us, fsw::WorkerOutput& out) override;
   void discard(const void* input, std::size_t len) override;
   void reset_counters();
 
   std::atomic<std::uint32_t> processed{0}, valid{0}, skipped{0}, last_us{0};
+  std::atomic<std::uint32_t> exceptions{0};  // runs that threw (output dropped)
+  std::atomic<std::uint32_t> hangs{0};       // runs the fault seam hung
   std::atomic<std::uint32_t> rejects[kNumRejectReasons] = {};
   std::atomic<std::uint8_t> mode{0};
 
  private:
   void apply_pending();
+  void process(const FrameInput& in, std::uint64_t now_us, fsw::WorkerOutput& out);
+  void hang(std::uint64_t now_us, std::uint64_t until_us, fsw::WorkerOutput& out);
   void fill_waypoint(const VisionResult& r, std::uint64_t now_us);
   void emit_diag(const cv::Mat& gray, std::uint64_t now_us, fsw::WorkerOutput& out);
 
@@ -87,6 +108,8 @@ class VisionTask final : public fsw::WorkerTask {
   std::size_t jpeg_len_ = 0, jpeg_sent_ = 0;
   std::uint32_t image_id_ = 0;
   bool debug_ = false;
+  fsw::dev::WorkerFaultSeam* seam_ = nullptr;
+  bool lockstep_ = false;
 };
 
 class VisionApp final : public fsw::ParamApp<AppParams> {
@@ -102,6 +125,7 @@ class VisionApp final : public fsw::ParamApp<AppParams> {
   void on_reset_counters() override {
     task_.reset_counters();
     frames_not_due_ = 0;
+    exceptions_seen_ = 0;
   }
 
  private:
@@ -119,6 +143,8 @@ class VisionApp final : public fsw::ParamApp<AppParams> {
   void take_frame();
   void set_active(bool active);
   void send_demand();
+  // The worker's health against its deadline and its exception count (events at each change).
+  void check_worker(std::uint64_t now_us);
 
   fsw::Table camera_table_;
   CameraModel camera_;
@@ -135,6 +161,10 @@ class VisionApp final : public fsw::ParamApp<AppParams> {
   bool active_ = true;        // SET_ACTIVE: autonomy idles vision outside detection/refinement
   bool demand_dirty_ = true;  // CAMERA.SET_DEMAND still to be sent (retried until published)
   std::uint32_t frames_not_due_ = 0;
+  WorkerHealth worker_health_ = WorkerHealth::kOk;
+  std::uint64_t worker_bad_since_us_ = 0;
+  std::uint32_t exceptions_seen_ = 0;
+  std::uint32_t processed_at_throw_ = 0;
   HkPkt hk_{};
 };
 

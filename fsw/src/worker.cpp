@@ -105,13 +105,15 @@ void Worker::thread_main() {
     current_len_ = pending_len_;
     has_pending_ = false;
     stats_.busy = true;
+    const std::uint64_t started_us = clock_.now_us();
+    stats_.run_started_us = started_us;
     lk.unlock();
     std::uint32_t exceptions = 0;
     // The task runs without the lock, so post() from the scheduled path never waits on it.
     const std::uint64_t t0 = RealClock::monotonic_ns();
     out_.clear();
     try {
-      task_.run(current_, current_len_, clock_.now_us(), out_);
+      task_.run(current_, current_len_, started_us, out_);
     } catch (...) {
       out_.clear();  // a throwing task loses this run's output, never the thread
       ++exceptions;
@@ -154,6 +156,7 @@ void Worker::step(std::uint64_t now_us) {
   current_len_ = pending_len_;
   has_pending_ = false;
   stats_.busy = true;
+  stats_.run_started_us = now_us;
   out_.clear();
   lk.unlock();
   std::uint32_t exceptions = 0;

@@ -44,6 +44,7 @@ struct DeviceSet {
   dev::CameraSource* forward_camera = nullptr;
   dev::DatagramPort* command_uplink = nullptr;      // ci: ground commands in
   dev::DatagramPort* telemetry_downlink = nullptr;  // to: telemetry out
+  dev::WorkerFaultSeam* vision_worker_fault = nullptr;  // SIL fault injection only (devices.hpp)
 };
 
 // Creates background workers (the executive owns them and steps them in lockstep).

@@ -159,4 +159,21 @@ class DatagramPort {
   virtual void reset_counters() = 0;
 };
 
+// A fault seam at a background worker's boundary (the vision pipeline): what the task is to
+// do at the start of one run. Compiled into every build and inert unless a device set
+// provides one: only the SIL wires it, to a scenario's [[faults]] (vision_hang, vision_throw);
+// flight and bench device sets leave it null. Called on the worker's thread.
+enum class WorkerFault : std::uint8_t {
+  kNone = 0,
+  kHang = 1,   // the run does not return until hang_until_us (mission time)
+  kThrow = 2,  // the run throws an exception
+};
+
+class WorkerFaultSeam {
+ public:
+  virtual ~WorkerFaultSeam() = default;
+  // hang_until_us is set for kHang (UINT64_MAX: for ever).
+  virtual WorkerFault at_run(std::uint64_t now_us, std::uint64_t& hang_until_us) = 0;
+};
+
 }  // namespace fsw::dev

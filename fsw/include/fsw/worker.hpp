@@ -78,6 +78,7 @@ struct WorkerStats {
   std::uint32_t exceptions = 0;      // run() threw (a defect in the task); output dropped
   std::uint64_t last_run_us = 0;     // real execution time of the last run (real mode)
   std::uint64_t max_run_us = 0;
+  std::uint64_t run_started_us = 0;  // mission time the current (or last) run started
   bool busy = false;
 };
 

@@ -55,9 +55,26 @@ class SimCamera final : public fsw::dev::CameraSource {
   sim::World& w_;
 };
 
+// The vision worker's fault seam over the world's [[faults]] (vision_hang, vision_throw).
+// Called on the worker's thread: reads only the schedule's atomic state.
+class SimVisionWorkerFault final : public fsw::dev::WorkerFaultSeam {
+ public:
+  explicit SimVisionWorkerFault(sim::World& w) : w_(w) {}
+  fsw::dev::WorkerFault at_run(std::uint64_t, std::uint64_t& hang_until_us) override {
+    const sim::FaultSchedule& f = w_.faults();
+    if (f.active(sim::FaultKind::kVisionHang)) {
+      hang_until_us = f.vision_hang_end_us();
+      return fsw::dev::WorkerFault::kHang;
+    }
+    return f.active(sim::FaultKind::kVisionThrow) ? fsw::dev::WorkerFault::kThrow : fsw::dev::WorkerFault::kNone;
+  }
+ private:
+  sim::World& w_;
+};
+
 class SimDevices {
  public:
-  explicit SimDevices(sim::World& w) : pose_(w), imu_(w), att_(w), motor_(w), cam_(w), w_(w) {}
+  explicit SimDevices(sim::World& w) : pose_(w), imu_(w), att_(w), motor_(w), cam_(w), vision_fault_(w), w_(w) {}
   fsw::DeviceSet device_set() {
     fsw::DeviceSet d;
     d.pose = &pose_;
@@ -67,6 +84,7 @@ class SimDevices {
     // The ground links of a --realtime run (lockstep runs do not start ci and to).
     d.command_uplink = &uplink_;
     d.telemetry_downlink = &downlink_;
+    d.vision_worker_fault = &vision_fault_;
     if (w_.camera_present()) {
       if (w_.scenario().camera.mount == sim::MountKind::kForward) {
         d.forward_camera = &cam_;
@@ -83,6 +101,7 @@ class SimDevices {
   SimAttitude att_;
   SimMotor motor_;
   SimCamera cam_;
+  SimVisionWorkerFault vision_fault_;
   plat::UdpDatagramPort uplink_;
   plat::UdpDatagramPort downlink_;
   sim::World& w_;

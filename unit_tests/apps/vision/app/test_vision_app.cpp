@@ -403,3 +403,130 @@ TEST(VisionApp, GroundTableFasterThanTheCameraIsRefusedInFlight) {
   CHECK(cap.contains("process_rate_hz 60.00 must be 0 (uncapped) or <= the camera rate_hz 30.00"));
   CHECK_EQUAL(3u, posted());  // still uncapped: every frame offered
 }
+
+// The worker's fault seam (the SIL wires it to a scenario's vision_hang / vision_throw): a
+// hung run is caught by its 1 s deadline, a throwing run at the worker boundary; either makes
+// VISION.HK report vision unavailable with one event, no waypoint comes, and the frame slots
+// all come back; health returns with the first run that completes.
+namespace {
+class FakeSeam final : public fsw::dev::WorkerFaultSeam {
+ public:
+  fsw::dev::WorkerFault fault = fsw::dev::WorkerFault::kNone;
+  std::uint64_t until_us = 0;
+  fsw::dev::WorkerFault at_run(std::uint64_t, std::uint64_t& hang_until_us) override {
+    hang_until_us = until_us;
+    return fault;
+  }
+};
+}  // namespace
+
+TEST_GROUP_BASE(VisionWorkerFault, test_support::AppBusRig) {
+  fsw::FramePool* pool = nullptr;
+  TestHost* host = nullptr;
+  VisionApp* app = nullptr;
+  FakeSeam seam;
+  fsw::PipeId wp = fsw::kInvalidPipe, hk = fsw::kInvalidPipe;
+  int frame_i = 0;
+  std::uint32_t seq = 0;
+  void setup() override {
+    open_bus();
+    pool = new fsw::FramePool(fsw::FramePoolConfig{8, 640, 480});
+    host = new TestHost(*sb, clock);
+    ctx.tables_dir = "tables";
+    ctx.frames = pool;
+    ctx.workers = host;
+    ctx.devices.vision_worker_fault = &seam;
+    sb->create_pipe("T_WP", 64, wp);
+    sb->subscribe(wp, kWaypointMid, 64);
+    sb->create_pipe("T_HK", 4, hk);
+    sb->subscribe_latest(hk, kHkMid);
+    app = new VisionApp();
+    app->attach(ctx);
+    CHECK(app->init(ctx) == fsw::Status::kOk);
+  }
+  void teardown() override {
+    delete host;
+    delete app;
+    delete pool;
+    close_bus();
+  }
+  void tick() {
+    const std::uint64_t t = frame_us(frame_i++);
+    clock.advance_to(t);
+    fsw::FrameHandle h;
+    std::uint8_t* px = nullptr;
+    CHECK(pool->acquire(h, px));
+    std::memset(px, 128, pool->frame_bytes());
+    fsw::dev::CameraFrameMeta meta;
+    meta.exposure_mid_us = t;
+    meta.sequence = ++seq;
+    meta.width = 640;
+    meta.height = 480;
+    CHECK(pool->publish(h, meta));
+    camera::FramePkt f{};
+    fsw::init_tlm(f, camera::kFrameMid);
+    f.handle = h;
+    f.exposure_mid_us = t;
+    f.sequence = seq;
+    f.width = 640;
+    f.height = 480;
+    f.quat_wxyz[0] = 1;
+    f.flags = camera::kFramePoseValid;
+    sb->publish(&f, sizeof f);
+    app->cycle(t);
+    host->worker->step(t);
+  }
+  std::size_t waypoints() {
+    std::size_t n = 0, len = 0;
+    alignas(8) std::uint8_t buf[fsw::kMaxPacketSize];
+    while (sb->receive(wp, buf, sizeof buf, len) == fsw::SbStatus::kOk) ++n;
+    return n;
+  }
+  HkPkt last_hk() {
+    HkPkt p{};
+    alignas(8) std::uint8_t buf[fsw::kMaxPacketSize];
+    std::size_t len = 0;
+    if (sb->receive(hk, buf, sizeof buf, len) == fsw::SbStatus::kOk && len == sizeof p) std::memcpy(&p, buf, sizeof p);
+    return p;
+  }
+};
+
+TEST(VisionWorkerFault, AHungWorkerIsCaughtByItsDeadlineAndComesBack) {
+  for (int i = 0; i < 15; ++i) tick();
+  CHECK(waypoints() > 0);
+  const int free_before = pool->free_count();
+  seam.fault = fsw::dev::WorkerFault::kHang;
+  seam.until_us = frame_us(frame_i) + 2000000;  // 2 s from now
+  for (int i = 0; i < 45; ++i) tick();  // to 2.0 s: the hang (to 2.5 s) goes on
+  seam.fault = fsw::dev::WorkerFault::kNone;
+  CHECK(cap.contains("vision worker hung"));
+  CHECK_EQUAL(1u, cap.count_id(kEvtWorker, "vision"));
+  // Only the run in progress when the hang started may have published.
+  CHECK(waypoints() <= 1u);
+  for (int i = 0; i < 45; ++i) tick();  // past the hang's end: runs complete again
+  CHECK(waypoints() > 0u);
+  CHECK(cap.contains("vision worker back (hung"));
+  CHECK_EQUAL(0, static_cast<int>(last_hk().worker_state));
+  CHECK(app->task().hangs.load() >= 1u);
+  CHECK_EQUAL(free_before, static_cast<int>(pool->free_count()));  // every slot came back
+}
+
+TEST(VisionWorkerFault, AThrowingWorkerIsCaughtAtItsBoundaryCountedAndReported) {
+  for (int i = 0; i < 15; ++i) tick();
+  (void)waypoints();
+  const int free_before = pool->free_count();
+  seam.fault = fsw::dev::WorkerFault::kThrow;
+  for (int i = 0; i < 30; ++i) tick();
+  CHECK(waypoints() <= 1u);  // the run started before the fault may still publish
+  const HkPkt bad = last_hk();
+  CHECK_EQUAL(static_cast<int>(WorkerHealth::kThrew), static_cast<int>(bad.worker_state));
+  CHECK(bad.worker_exceptions >= 5);
+  CHECK_EQUAL(1u, cap.count_id(kEvtWorker, "vision"));  // one event, not one per run
+  CHECK(cap.contains("vision worker threw"));
+  seam.fault = fsw::dev::WorkerFault::kNone;
+  for (int i = 0; i < 30; ++i) tick();
+  CHECK(waypoints() > 0);
+  CHECK_EQUAL(0, static_cast<int>(last_hk().worker_state));
+  CHECK(cap.contains("vision worker back (throwing"));
+  CHECK_EQUAL(free_before, static_cast<int>(pool->free_count()));
+}
