@@ -17,6 +17,8 @@ const char* to_string(CanBusState s) {
     case CanBusState::kErrorPassive: return "error_passive";
     case CanBusState::kBusOff: return "bus_off";
     case CanBusState::kChannelDown: return "channel_down";
+    case CanBusState::kEscSilent: return "esc_silent";
+    case CanBusState::kEscFault: return "esc_fault";
   }
   return "unknown";
 }
@@ -142,7 +144,9 @@ void CanBus::handle_esc_status(const can_frame& f, std::uint64_t now_us) {
   const can::Signal* s = can::kMsgEscStatus.signals;
   esc_.valid = true;
   esc_.armed = can::get_raw(f.data, s[can::sig::kEscArmed]) != 0;
-  esc_.fault = can::get_raw(f.data, s[can::sig::kEscFault]) != 0;
+  const bool fault = can::get_raw(f.data, s[can::sig::kEscFault]) != 0;
+  if (fault && !esc_.fault) ++counters_.esc_fault_events;
+  esc_.fault = fault;
   esc_.bus_voltage_v = static_cast<float>(can::decode(f.data, s[can::sig::kEscBusVoltage]));
   esc_.time_us = now_us;
 }
@@ -151,12 +155,19 @@ void CanBus::update_state(std::uint64_t now_us) {
   const bool silent = !heard_imu_ || (now_us - last_imu_us_) > cfg_.silent_timeout_us;
   if (silent && !silent_reported_) ++counters_.silent_events;
   silent_reported_ = silent;
+  const bool esc_silent = esc_.valid && now_us > esc_.time_us && now_us - esc_.time_us > cfg_.esc_silent_timeout_us;
+  if (esc_silent && !esc_silent_) ++counters_.esc_silent_events;
+  esc_silent_ = esc_silent;
   if (channel_failed_ || !ch_.is_open()) {
     state_ = CanBusState::kChannelDown;
   } else if (bus_off_) {
     state_ = CanBusState::kBusOff;
   } else if (silent) {
     state_ = CanBusState::kSilent;
+  } else if (esc_.fault) {
+    state_ = CanBusState::kEscFault;
+  } else if (esc_silent) {
+    state_ = CanBusState::kEscSilent;
   } else if (error_passive_) {
     state_ = CanBusState::kErrorPassive;
   } else {
@@ -209,6 +220,11 @@ DevStatus CanBus::send(const fsw::dev::AttitudeCommand& cmd) {
   can::put_raw(f.data, s[can::sig::kAttCounter], att_counter_);
   att_counter_ = static_cast<std::uint8_t>((att_counter_ + 1u) & 0x7u);
   if (clamped) ++counters_.saturated_commands;
+  update_state(clock_.now_us());  // the ESC link's age as of now, not of the last service()
+  if (esc_link_lost()) {
+    ++counters_.commands_refused;
+    return DevStatus::kError;
+  }
   return transmit(f, false);
 }
 

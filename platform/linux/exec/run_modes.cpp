@@ -25,9 +25,11 @@ namespace {
 void print_summary(DriverSet& d) {
   if (d.can_bus() != nullptr) {
     const CanBusCounters& c = d.can_bus()->counters();
-    std::printf("can: state %s, rx %u tx %u, bad %u, error frames %u, bus-off %u, silent %u, imu gaps %u\n",
+    std::printf("can: state %s, rx %u tx %u, bad %u, error frames %u, bus-off %u, silent %u, imu gaps %u, "
+                "esc silent %u, esc faults %u, commands refused %u\n",
                 to_string(d.can_bus()->state()), c.rx_frames, c.tx_frames, c.rx_bad_frames, c.error_frames,
-                c.bus_off_events, c.silent_events, c.imu_seq_gaps);
+                c.bus_off_events, c.silent_events, c.imu_seq_gaps, c.esc_silent_events, c.esc_fault_events,
+                c.commands_refused);
   }
   if (d.pose() != nullptr) {
     const PoseUdpCounters& p = d.pose()->counters();

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # HIL: kill the bench simulator mid-flight; the flight software (a separate process) must see
 # the pose stream and the CAN bus go quiet and fly its pose-loss safe response
-# (autonomy -> emergency_land: blind level descent with the touchdown monitor armed).
+# (autonomy -> emergency_land), which the silent ESC link then ends in a motor cut.
 #   hil_kill_test.sh SOURCE_ROOT BUILD_DIR
 set -u
 ROOT=${1:?source root}
@@ -87,7 +87,12 @@ tail -n +"$((LINES_AT_KILL + 1))" "$WORK/fsw.log" >"$WORK/after.log"
 [ "$STALE_BEFORE" = 0 ] || echo "note: pose went stale $STALE_BEFORE time(s) while the bench was running (machine load)"
 grep -q "pose stale" "$WORK/after.log" || grep -q "pose stale" <(tail -n 40 "$WORK/fsw.log") || fail "no pose-stale event"
 LAST_MODE=$(grep "autonomy .* -> " "$WORK/fsw.log" | tail -1)
-echo "$LAST_MODE" | grep -q -- "-> emergency_land (pose lost)" || fail "autonomy's last transition is not emergency_land: $LAST_MODE"
+grep -q -- "-> emergency_land (pose lost)" "$WORK/after.log" || fail "autonomy did not go to emergency_land: $LAST_MODE"
+# The ESCs' status stopped with the bench too: the CAN driver refuses attitude commands 0.25 s
+# later and control cuts after its 0.2 s of refused commands, so emergency_land may already
+# have ended in motors_off (docs/safety.md, CAN link silent).
+echo "$LAST_MODE" | grep -q -E -- "-> emergency_land \(pose lost\)|emergency_land -> motors_off" ||
+  fail "autonomy's last transition is neither emergency_land nor its end in motors_off: $LAST_MODE"
 grep -E -q "^can: state (silent|channel_down)" "$WORK/fsw.log" || fail "CAN bus not reported silent"
 grep -E -q "^pose: .*stale events [1-9]" "$WORK/fsw.log" || fail "pose driver counted no stale episode"
 grep -m1 "pose stale" "$WORK/after.log"

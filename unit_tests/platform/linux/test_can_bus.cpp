@@ -278,3 +278,73 @@ TEST(CanChannels, SignalPackingHandlesOddBitFields) {
   DOUBLES_EQUAL(-3.5, can::decode(d, n), 1e-9);
   CHECK_EQUAL(5u, can::get_raw(d, s));  // neighbouring field untouched
 }
+
+namespace {
+can_frame esc_status_frame(bool armed, bool fault) {
+  can_frame f{};
+  f.can_id = can::kIdEscStatus;
+  f.can_dlc = 4;
+  can::put_raw(f.data, can::kMsgEscStatus.signals[can::sig::kEscArmed], armed ? 1 : 0);
+  can::put_raw(f.data, can::kMsgEscStatus.signals[can::sig::kEscFault], fault ? 1 : 0);
+  can::encode(f.data, can::kMsgEscStatus.signals[can::sig::kEscBusVoltage], 16.8);
+  return f;
+}
+}  // namespace
+
+// The motor controllers' link: ESC_STATUS every 50 ms keeps it up; 250 ms without one (IMU
+// still heard) is a silent ESC link, counted once, and attitude commands are refused (the
+// inner loop behind it cannot be trusted), while the kill still goes out. A new status
+// restores it.
+TEST(CanBus, SilentEscLinkRefusesCommandsButNotTheKill) {
+  fsw::dev::AttitudeCommand cmd{};
+  CHECK(bus->send(cmd) == DevStatus::kOk);  // no ESC heard yet: not a loss (pre-flight gates it)
+  for (int i = 0; i < 5; ++i) {
+    inject(accel_frame(0, 0, 9.8f, static_cast<std::uint8_t>(i)));
+    inject(esc_status_frame(true, false));
+    bus->service();
+    clock.advance(40000);
+  }
+  CHECK(bus->state() == CanBusState::kOk);
+  CHECK(bus->send(cmd) == DevStatus::kOk);
+  for (int i = 0; i < 7; ++i) {  // 280 ms of IMU only
+    inject(accel_frame(0, 0, 9.8f, static_cast<std::uint8_t>(5 + i)));
+    bus->service();
+    clock.advance(40000);
+  }
+  CHECK(bus->state() == CanBusState::kEscSilent);
+  CHECK(bus->esc_link_lost());
+  CHECK(bus->send(cmd) == DevStatus::kError);
+  CHECK(bus->send(cmd) == DevStatus::kError);
+  CHECK_EQUAL(2u, bus->counters().commands_refused);
+  CHECK_EQUAL(1u, bus->counters().esc_silent_events);
+  const std::uint32_t tx = bus->counters().tx_frames;
+  CHECK(bus->esc_kill() == DevStatus::kOk);
+  CHECK_EQUAL(tx + 1, bus->counters().tx_frames);
+  inject(accel_frame(0, 0, 9.8f, 12));
+  inject(esc_status_frame(true, false));
+  bus->service();
+  CHECK(bus->state() == CanBusState::kOk);
+  CHECK(bus->send(cmd) == DevStatus::kOk);
+  CHECK_EQUAL(1u, bus->counters().esc_silent_events);
+}
+
+// A motor controller fault frame: the state says so, the fault is counted once per rising
+// edge and commands are refused until the ESCs report no fault.
+TEST(CanBus, EscFaultFrameRefusesCommandsUntilCleared) {
+  fsw::dev::AttitudeCommand cmd{};
+  inject(accel_frame(0, 0, 9.8f, 1));
+  inject(esc_status_frame(true, true));
+  inject(esc_status_frame(true, true));
+  bus->service();
+  CHECK(bus->state() == CanBusState::kEscFault);
+  STRCMP_EQUAL("esc_fault", to_string(bus->state()));
+  CHECK_EQUAL(1u, bus->counters().esc_fault_events);
+  CHECK(bus->send(cmd) == DevStatus::kError);
+  CHECK(bus->esc_kill() == DevStatus::kOk);
+  inject(accel_frame(0, 0, 9.8f, 2));
+  inject(esc_status_frame(true, false));
+  bus->service();
+  CHECK(bus->state() == CanBusState::kOk);
+  CHECK(bus->send(cmd) == DevStatus::kOk);
+  CHECK_EQUAL(1u, bus->counters().commands_refused);
+}

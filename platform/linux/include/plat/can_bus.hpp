@@ -4,6 +4,11 @@
 // Out: ATT_CMD (fsw::dev::AttitudeSink), ESC_ARM, ESC_KILL.
 // Health: bus-off and error-passive from error frames, a silent bus (no IMU frame within
 // silent_timeout_us), sequence gaps, bad frames -- all counted and visible in health().
+// The motor controllers: once an ESC_STATUS has been heard, none for esc_silent_timeout_us
+// (the ESCs send at 20 Hz) is a silent ESC link, and an ESC_STATUS with the fault bit a
+// motor controller fault. Either way the inner loop behind the bus cannot be trusted to fly
+// the commands, so send() refuses them (kError, counted) and control cuts the motors after
+// its sink_error_cut_cycles (docs/safety.md); the kill still goes out.
 //
 // service() drains the channel (bounded per call) and must be called from the owning app's
 // cycle; drain() calls it too so an ImuSource user needs nothing else. Single-threaded.
@@ -24,6 +29,7 @@ namespace plat {
 struct CanBusConfig {
   std::uint32_t silent_timeout_us = 50000;  // no IMU frame for this long = silent bus
   std::uint16_t max_frames_per_service = 64;  // bounds one service() call
+  std::uint32_t esc_silent_timeout_us = 250000;  // no ESC_STATUS (20 Hz) for this long = ESCs gone
 };
 
 enum class CanBusState : std::uint8_t {
@@ -32,6 +38,8 @@ enum class CanBusState : std::uint8_t {
   kErrorPassive = 2,  // controller reported error-passive / warning
   kBusOff = 3,        // controller is bus-off: nothing we send reaches the bus
   kChannelDown = 4,   // the channel itself failed (read error, peer gone, not open)
+  kEscSilent = 5,     // IMU heard, but the ESCs' status stopped (after it was heard)
+  kEscFault = 6,      // the ESCs report a fault
 };
 
 const char* to_string(CanBusState s);
@@ -49,6 +57,9 @@ struct CanBusCounters {
   std::uint32_t imu_seq_gaps = 0;       // IMU frames lost on the bus (counter gaps)
   std::uint32_t imu_overflow_drops = 0;  // samples lost because drain() was too late
   std::uint32_t saturated_commands = 0;  // ATT_CMD fields clamped to the DBC range
+  std::uint32_t esc_silent_events = 0;   // transitions into a silent ESC link
+  std::uint32_t esc_fault_events = 0;    // ESC_STATUS fault bit rising edges
+  std::uint32_t commands_refused = 0;    // ATT_CMD refused: ESC link silent or faulted
 };
 
 struct EscStatus {
@@ -86,6 +97,8 @@ class CanBus final : public fsw::dev::ImuSource, public fsw::dev::AttitudeSink, 
   void reset_counters() { counters_ = CanBusCounters{}; }
   const EscStatus& esc_status() const { return esc_; }
   std::uint64_t last_imu_rx_us() const { return last_imu_us_; }
+  // The ESC link as of the last service(): true when commands are refused (see above).
+  bool esc_link_lost() const { return esc_silent_ || esc_.fault; }
 
  private:
   void handle_frame(const can_frame& f, std::uint64_t now_us);
@@ -105,6 +118,7 @@ class CanBus final : public fsw::dev::ImuSource, public fsw::dev::AttitudeSink, 
   bool channel_failed_ = false;
   bool heard_imu_ = false;
   bool silent_reported_ = true;  // starts silent: the first silent period is not an "event"
+  bool esc_silent_ = false;
   std::uint64_t last_imu_us_ = 0;
   CanBusCounters counters_{};
   EscStatus esc_{};
