@@ -39,6 +39,10 @@ void ControlApp::on_reset_counters() {
 }
 
 void ControlApp::read_inputs(std::uint64_t cycle_us) {
+  // A clock behind the inputs' arrival has stepped back: their ages count from now, so a step
+  // back can keep an old pose or setpoint alive for one timeout at most, never for the step.
+  if (cycle_us < pose_rx_us_) pose_rx_us_ = cycle_us;
+  if (cycle_us < sp_rx_us_) sp_rx_us_ = cycle_us;
   std::size_t len = 0;
   for (int k = 0; k < 4 && ctx_->sb->receive(in_pipe_, rx_, sizeof rx_, len) == fsw::SbStatus::kOk; ++k) {
     const fsw::MsgId mid = fsw::get_msg_id(rx_);
@@ -46,8 +50,9 @@ void ControlApp::read_inputs(std::uint64_t cycle_us) {
       pose::VehicleStatePkt p;
       std::memcpy(&p, rx_, sizeof p);
       const bool valid = (p.flags & pose::kFlagValid) != 0 && (p.flags & pose::kFlagVelocityValid) != 0;
-      // Fresh: valid and newer than the last one (a pose app repeating an old sample is not).
-      if (valid && (!have_state_ || p.time_us > state_.time_us)) pose_rx_us_ = cycle_us;
+      // Fresh: valid and not the last one again (a pose app repeating an old sample is not).
+      // Not "newer": after a clock step back every new sample is older than the last one.
+      if (valid && (!have_state_ || p.time_us != state_.time_us)) pose_rx_us_ = cycle_us;
       have_state_ = true;
       state_valid_ = valid;
       state_.time_us = p.time_us;

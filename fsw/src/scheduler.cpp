@@ -390,7 +390,20 @@ void Scheduler::run_real(const std::atomic<bool>& stop) {
   t0_us_ = clock_.now_us() + period;  // first frame one period from now: a clean start
   std::uint64_t k = 0;
   while (!stop.load(std::memory_order_acquire)) {
-    const std::uint64_t t_k = t0_us_ + k * period;
+    std::uint64_t t_k = t0_us_ + k * period;
+    const std::uint64_t before = clock_.now_us();
+    if (t_k > before + 2 * period) {
+      // Stepped back: frame k is re-based to one period from now. Unsigned arithmetic wraps
+      // consistently, so t0 + k * period is exactly the new frame time.
+      ++clock_steps_back_;
+      if (events_) {
+        events_->send("SCHED", kEvtSchedClockStep, EventType::kError,
+                      "clock stepped back %llu us before frame %llu: schedule re-based, not waited out",
+                      static_cast<unsigned long long>(t_k - before - period), static_cast<unsigned long long>(k));
+      }
+      t0_us_ = before + period - k * period;
+      t_k = before + period;
+    }
     clock_.sleep_until_us(t_k);
     const std::uint64_t now = clock_.now_us();
     run_frame(k, now > t_k ? now - t_k : 0);
@@ -458,6 +471,7 @@ void Scheduler::reset_stats() {
   }
   latency_.reset();
   slips_ = 0;
+  clock_steps_back_ = 0;
   overruns_ = 0;
 }
 

@@ -374,3 +374,81 @@ TEST(Scheduler, ThrowingAppIsContainedCountedAndEvented) {
   CHECK_EQUAL(2u, cap->count_id(fsw::kEvtSchedAppException));
   CHECK(fsw::EventType::kCritical == cap->last()->type);
 }
+
+// A clock step through the clock seam (the fake real clock): the mission clock is
+// CLOCK_MONOTONIC, which a wall-clock change cannot step, but a stepped clock must still
+// neither stall the schedule (waiting out a backward step) nor burst it (running the frames
+// a forward step skipped).
+namespace {
+bool g_stepped = false;
+// fast's hook: steps the clock once, then stops the run 100 ms (stepped clock) later.
+void step_forward_10s_at_50ms(std::uint64_t now) {
+  if (g_stepped && now >= 10150000) g_stop_flag->store(true);
+  if (!g_stepped && now >= 50000) {
+    g_stepped = true;
+    g_fake->now += 10000000;
+  }
+}
+void step_back_10s_at_10050ms(std::uint64_t now) {
+  if (g_stepped && now >= 150000 && now < 10000000) g_stop_flag->store(true);
+  if (!g_stepped && now >= 10050000) {
+    g_stepped = true;
+    g_fake->now -= 10000000;
+  }
+}
+}  // namespace
+
+TEST(Scheduler, ClockStepForwardSkipsFramesWithoutABurst) {
+  FakeRealClock clock;
+  g_fake = &clock;
+  g_stepped = false;
+  fsw::Scheduler s(*table, clock, ev);
+  LogApp fast("fast", log), slow("slow", log);
+  s.bind(&fast);
+  s.bind(&slow);
+  fast.hook = step_forward_10s_at_50ms;
+  std::atomic<bool> stop{false};
+  g_stop_flag = &stop;
+  s.run_real(stop);
+  // fast ran at 5..45 ms and at 55 ms (the stepping run); after the step it resumes on the
+  // 10 ms grid at the new time: no run between 55 ms and 10.055 s, then one every 10 ms.
+  std::size_t after_step = 0;
+  for (std::size_t i = 0; i < log->n; ++i) {
+    if (std::strcmp(log->names[i], "fast") != 0) continue;
+    CHECK_FALSE(log->times[i] > 55000 && log->times[i] < 10055000);
+    if (log->times[i] >= 10055000) ++after_step;
+    if (i > 0 && std::strcmp(log->names[i - 1], "fast") == 0) CHECK(log->times[i] > log->times[i - 1]);
+  }
+  CHECK(after_step >= 9 && after_step <= 11);  // 10.055 .. 10.150 s at 100 Hz: no burst
+  CHECK(s.slips() >= 1999);                     // the 10 s are counted as lost frames
+  CHECK_EQUAL(0u, s.clock_steps_back());
+}
+
+TEST(Scheduler, ClockStepBackIsRebasedNotWaitedOut) {
+  FakeRealClock clock;
+  clock.now = 10000000;
+  g_fake = &clock;
+  g_stepped = false;
+  fsw::Scheduler s(*table, clock, ev);
+  LogApp fast("fast", log), slow("slow", log);
+  s.bind(&fast);
+  s.bind(&slow);
+  fast.hook = step_back_10s_at_10050ms;
+  std::atomic<bool> stop{false};
+  g_stop_flag = &stop;
+  s.run_real(stop);
+  CHECK_EQUAL(1u, s.clock_steps_back());
+  CHECK_EQUAL(1u, cap->count_id(fsw::kEvtSchedClockStep));
+  // The first run after the step is one period after it (about 55 ms on the new clock), not
+  // 10 s later: find the first fast run below 1 s.
+  std::uint64_t first_after = 0;
+  std::size_t runs_after = 0;
+  for (std::size_t i = 0; i < log->n; ++i) {
+    if (std::strcmp(log->names[i], "fast") != 0 || log->times[i] >= 1000000) continue;
+    if (first_after == 0) first_after = log->times[i];
+    ++runs_after;
+  }
+  CHECK(first_after >= 50000 && first_after <= 65000);
+  CHECK(runs_after >= 9 && runs_after <= 11);  // 0.055 .. 0.150 s at 100 Hz: steady
+  CHECK_EQUAL(0u, s.slips());
+}

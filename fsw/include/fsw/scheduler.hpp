@@ -144,6 +144,7 @@ enum SchedEventId : std::uint16_t {
   kEvtSchedTable = 23,
   kEvtSchedPriority = 24,
   kEvtSchedAppException = 25,
+  kEvtSchedClockStep = 26,
 };
 
 class Scheduler {
@@ -162,6 +163,9 @@ class Scheduler {
   void run_frame(std::uint64_t k, std::uint64_t latency_us);
 
   // Real clock: run until stop becomes true. t0 = clock now at entry (aligned to us).
+  // A clock that jumps forward is a stall: the lost frames are skipped (slips), never run in
+  // a burst. A clock found behind the next frame's time by more than two periods has stepped
+  // back: the schedule is re-based one period from now (counted, event), never waited out.
   void run_real(const std::atomic<bool>& stop);
   // Lockstep: run frames until simulated time reaches end (relative to the first frame),
   // or stop(user) returns true after a frame. Returns the number of frames run.
@@ -174,6 +178,7 @@ class Scheduler {
   const GroupStats& group_stats(std::size_t g) const { return group_stats_[g]; }
   std::uint64_t minor_cycles() const { return minor_cycles_; }
   std::uint64_t slips() const { return slips_; }
+  std::uint64_t clock_steps_back() const { return clock_steps_back_; }
   const LatencyHistogram& latency() const { return latency_; }
   std::uint64_t next_frame() const { return next_frame_; }
   void fill_hk(SchedHkPacket& pkt) const;
@@ -201,6 +206,7 @@ class Scheduler {
   std::uint64_t overruns_ = 0;
   std::uint64_t next_frame_ = 0;
   std::uint64_t t0_us_ = 0;
+  std::uint64_t clock_steps_back_ = 0;
 };
 
 }  // namespace fsw

@@ -315,3 +315,43 @@ TEST(ControlBlindDescent, AnInnerLoopRefusingCommandsIsCutAfterTheStatedCycles) 
   f.status(Flight::kFlying);
   CHECK(control::OutputMode::kCut == f.cycle());
 }
+
+// A step of the clock (the mission clock is CLOCK_MONOTONIC, but the age checks must not
+// depend on that): back 2 s, the states that keep arriving are older than the last one yet
+// fresh, so position control goes on; forward 5 s, the last state is stale for at most one
+// cycle until the next one arrives. Neither ends in a cut, neither is fooled for long.
+TEST(ControlBlindDescent, AClockStepBackOrForwardIsNotTakenForAStaleOrFreshPose) {
+  Flight f;
+  f.take_off();
+  f.t_us -= 2000000;
+  int blind = 0;
+  for (int k = 0; k < 100; ++k) {
+    f.pose(1.5, true);
+    f.status(Flight::kFlying);
+    if (f.cycle() != control::OutputMode::kPosition) ++blind;
+  }
+  CHECK(blind <= 1);
+  CHECK(control::OutputMode::kPosition == f.cycle());
+  f.t_us += 5000000;
+  blind = 0;
+  for (int k = 0; k < 100; ++k) {
+    f.pose(1.5, true);
+    f.status(Flight::kFlying);
+    if (f.cycle() != control::OutputMode::kPosition) ++blind;
+  }
+  CHECK(blind <= 1);
+  // Back 2 s again with no new state after it: the last state's age counts from the step,
+  // so the age check still fires within its 100 ms, not 2 s later.
+  f.t_us -= 2000000;
+  int position_cycles = 0;
+  control::OutputMode m = control::OutputMode::kPosition;
+  for (int k = 0; k < 50 && m == control::OutputMode::kPosition; ++k) {
+    f.status(Flight::kFlying);
+    m = f.cycle();
+    if (m == control::OutputMode::kPosition) ++position_cycles;
+  }
+  CHECK(control::OutputMode::kBlind == m);
+  CHECK(position_cycles <= 11);
+  CHECK_TRUE(f.motor.armed());
+  CHECK_EQUAL(0, f.motor.cuts);
+}
