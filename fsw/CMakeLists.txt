@@ -69,6 +69,11 @@ fsw_add_fuzzer(NAME gnd_tlm_fuzzer
   SOURCES fuzz/fuzz_gnd_tlm.cpp ${CMAKE_SOURCE_DIR}/ground/gnd_codec.cpp ${CMAKE_SOURCE_DIR}/ground/gnd_record.cpp
   LIBS ci_app to_app
   INCLUDES ${CMAKE_SOURCE_DIR}/ground)
+# The bench's reader of fsw's telemetry (the bench link, fsw -> bench).
+fsw_add_fuzzer(NAME hil_telemetry_fuzzer
+  SOURCES fuzz/fuzz_hil_telemetry.cpp ${CMAKE_SOURCE_DIR}/platform/linux/bench/hil_telemetry.cpp
+  LIBS platform_linux autonomy_app
+  INCLUDES ${CMAKE_SOURCE_DIR}/platform/linux/bench ${CMAKE_SOURCE_DIR})
 if(NOT FSW_FLIGHT)
   fsw_add_fuzzer(NAME scenario_fuzzer
     SOURCES fuzz/fuzz_scenario.cpp ${CMAKE_SOURCE_DIR}/platform/sim/scenario.cpp
