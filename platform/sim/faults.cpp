@@ -16,7 +16,7 @@ constexpr KindName kKindNames[kFaultKinds] = {
     {FaultKind::kCameraStall, "camera_stall"}, {FaultKind::kCameraLoss, "camera_loss"},
     {FaultKind::kFramesLate, "frames_late"},   {FaultKind::kAccelSaturation, "accel_saturation"},
     {FaultKind::kAttitudeLinkLoss, "attitude_link_loss"}, {FaultKind::kVisionHang, "vision_hang"},
-    {FaultKind::kVisionThrow, "vision_throw"},
+    {FaultKind::kVisionThrow, "vision_throw"},     {FaultKind::kTableActivation, "table_activation"},
 };
 }  // namespace
 
@@ -41,7 +41,7 @@ void FaultSchedule::configure(const std::vector<FaultSpec>& faults) {
   n_ = faults.size() < kMaxFaults ? faults.size() : kMaxFaults;
   for (std::size_t i = 0; i < n_; ++i) {
     spec_[i] = faults[i];
-    started_[i] = ended_[i] = false;
+    started_[i] = ended_[i] = served_[i] = false;
     end_us_[i] = 0;
   }
   active_mask_.store(0);
@@ -93,6 +93,22 @@ bool FaultSchedule::camera_link_cut() const {
     if (spec_[i].kind == FaultKind::kLinkLoss && spec_[i].camera && started_[i] && !ended_[i]) return true;
   }
   return false;
+}
+
+const FaultSpec* FaultSchedule::table_activation_due() const {
+  for (std::size_t i = 0; i < n_; ++i) {
+    if (spec_[i].kind == FaultKind::kTableActivation && started_[i] && !served_[i]) return &spec_[i];
+  }
+  return nullptr;
+}
+
+void FaultSchedule::mark_table_activation_served() {
+  for (std::size_t i = 0; i < n_; ++i) {
+    if (spec_[i].kind == FaultKind::kTableActivation && started_[i] && !served_[i]) {
+      served_[i] = true;
+      return;
+    }
+  }
 }
 
 const FaultSpec* FaultSchedule::active_spec(FaultKind k) const {

@@ -16,6 +16,9 @@
 //   vision_hang       each vision pipeline run started while active does not return until
 //                     the fault ends (the worker fault seam, fsw/devices.hpp)
 //   vision_throw      each vision pipeline run started while active throws
+//   table_activation  at its start the SIL runner loads and activates a changed copy of the
+//                     run's control or autonomy table (`table`) through EXEC.TABLE_LOAD and
+//                     TABLE_ACTIVATE, as the ground would; the app's activation policy decides
 #pragma once
 
 #include <atomic>
@@ -37,8 +40,9 @@ enum class FaultKind : std::uint8_t {
   kAttitudeLinkLoss,
   kVisionHang,
   kVisionThrow,
+  kTableActivation,
 };
-constexpr std::size_t kFaultKinds = 11;
+constexpr std::size_t kFaultKinds = 12;
 const char* to_string(FaultKind k);
 bool parse_fault_kind(const std::string& s, FaultKind& k);
 
@@ -51,6 +55,7 @@ struct FaultSpec {
   double late_ms = 200.0;         // frames_late
   double saturation_mps2 = 12.0;  // accel_saturation
   bool camera = false;            // link_loss: the camera link is cut as well
+  std::string table = "control";  // table_activation: "control" or "autonomy"
 };
 
 constexpr std::size_t kMaxFaults = 8;
@@ -85,6 +90,10 @@ class FaultSchedule {
   // Parameters of the active fault of this kind (the first one listed if several).
   const FaultSpec* active_spec(FaultKind k) const;
   const FaultRecord& record() const { return record_; }
+  // The first table_activation fault that has started and not been served yet (null if none);
+  // mark_served() records that the runner sent its commands.
+  const FaultSpec* table_activation_due() const;
+  void mark_table_activation_served();
 
  private:
   void start(std::size_t i, std::uint64_t now_us);
@@ -93,6 +102,7 @@ class FaultSchedule {
   FaultSpec spec_[kMaxFaults];
   bool started_[kMaxFaults] = {};
   bool ended_[kMaxFaults] = {};
+  bool served_[kMaxFaults] = {};
   std::uint64_t end_us_[kMaxFaults] = {};
   std::size_t n_ = 0;
   std::atomic<std::uint32_t> active_mask_{0};

@@ -230,6 +230,7 @@ void check_faults(Check& c, const Scenario& sc) {
     c.rule(!phased || is_autonomy_phase(f.at_phase), k + ".at_phase",
            "'" + f.at_phase + "' is not an autonomy phase (idle, takeoff, hold, detection, refinement, ...)");
     c.rule(!f.camera || f.kind == FaultKind::kLinkLoss, k + ".camera", "only a link_loss cuts the camera link as well");
+    c.rule(f.table == "control" || f.table == "autonomy", k + ".table", "'" + f.table + "' is not control or autonomy");
   }
 }
 }  // namespace

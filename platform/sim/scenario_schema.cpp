@@ -314,7 +314,7 @@ const Section<FaultSpec>& fault_section() {
       choice<&S::kind, &parse_fault_kind, &name_of_fault>(
           "kind",
           "pose_loss, imu_loss, link_loss, pose_jump, camera_stall, camera_loss, frames_late, accel_saturation, "
-          "attitude_link_loss, vision_hang, vision_throw",
+          "attitude_link_loss, vision_hang, vision_throw, table_activation",
           "what fails (link_loss: pose and IMU together)"),
       field<&S::at_s>("at_s", "s", -1.0, 86400.0, "starts at this time (-1: at at_phase instead)"),
       field<&S::at_phase>("at_phase", "", kNoRange, kNoRange,
@@ -325,6 +325,8 @@ const Section<FaultSpec>& fault_section() {
       field<&S::saturation_mps2>("saturation_mps2", "m/s^2", 1.0, 200.0,
                                  "accel_saturation: accelerometer axes clip at +- this"),
       field<&S::camera>("camera", "", kNoRange, kNoRange, "link_loss: the camera link is cut as well"),
+      field<&S::table>("table", "", kNoRange, kNoRange,
+                       "table_activation: \"control\" or \"autonomy\", activated changed mid-flight"),
   });
   return s;
 }

@@ -123,6 +123,8 @@ class World {
   // The flight software entered this autonomy phase (the SIL runner, from AUTONOMY.STATUS).
   void note_phase(const char* phase) { faults_.note_phase(phase, now_us_); }
   const FaultSchedule& faults() const { return faults_; }
+  // The SIL runner served a table_activation fault (faults.hpp).
+  void mark_table_activation_served() { faults_.mark_table_activation_served(); }
   BoxTruth target_box_truth() const;   // the mission's target box
   OpeningTruth opening_truth() const;  // the mission's target opening (exists=false if none)
   const BodyContact& body_contact() const { return contact_.body(); }

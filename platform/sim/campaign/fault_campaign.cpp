@@ -127,6 +127,9 @@ bool build(Run& r, const std::string& tables, std::uint64_t seed) {
   if (std::string(ph.name) == "idle") f.at_s = kIdleFaultAtS;
   else f.at_phase = ph.name;
   f.duration_s = r.permanent ? 0.0 : transient_s(f.kind);
+  // table_activation: the control table (taken bumplessly in flight) on even repetitions,
+  // the autonomy table (refused in flight) on odd ones.
+  if (f.kind == sim::FaultKind::kTableActivation) f.table = rep % 2 == 0 ? "control" : "autonomy";
   r.sc.faults = {f};
   r.sc.name = std::string(sim::to_string(f.kind)) + "_" + ph.name + (r.permanent ? "_perm" : "_trans") + "_run" +
               std::to_string(r.index);

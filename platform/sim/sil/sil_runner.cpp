@@ -150,6 +150,7 @@ struct RunState {
   std::uint64_t end_at_us = 0;
   std::uint64_t next_trace_us = 0;
   FlightWatch watch;  // truth along the run, for the scoring
+  std::string tables_dir;  // the run's own copy of the tables
 };
 
 // Start-up builds the scenario's textures through OpenCV: a dozen temporary float images of
@@ -193,6 +194,45 @@ void send_cmd(fsw::SoftwareBus& sb, std::uint8_t fc) {
   autonomy::AutonomyNoArgCmd c{};
   fsw::init_cmd(c, autonomy::kAutonomyCmdMid, fc);
   (void)sb.publish(&c, sizeof c);
+}
+
+// A table_activation fault ([[faults]]): a changed copy of the run's control table (ki_xy
+// doubled) or autonomy table (detection timeout 60 s) is loaded and activated through the
+// executive's table service, as the ground's EXEC.TABLE_LOAD and TABLE_ACTIVATE would; what
+// happens then is the owning app's activation policy (docs/safety.md).
+void serve_table_fault(RunState& rs) {
+  const sim::FaultSpec* f = rs.world->faults().table_activation_due();
+  if (f == nullptr) return;
+  const std::string table = f->table;
+  rs.world->mark_table_activation_served();
+  std::string text;
+  if (!read_file(rs.tables_dir + "/" + table + ".toml", text)) {
+    std::fprintf(stderr, "sil: table_activation: cannot read the run's %s.toml\n", table.c_str());
+    return;
+  }
+  if (table == "control") set_key(text, "ki_xy", "1.2");
+  else set_key(text, "detection_timeout_s", "60.0");
+  const std::string file = table + "_changed.toml";
+  {
+    std::ofstream out(rs.tables_dir + "/" + file, std::ios::binary | std::ios::trunc);
+    out << text;
+    if (!out) {
+      std::fprintf(stderr, "sil: table_activation: cannot write %s\n", file.c_str());
+      return;
+    }
+  }
+  fsw::SoftwareBus& sb = rs.exec->sb();
+  fsw::ExecTableFileCmd load{};
+  fsw::init_cmd(load, fsw::kExecCmdMid, fsw::kExecFcTableLoad);
+  std::snprintf(load.table, sizeof load.table, "%s", table.c_str());
+  std::snprintf(load.file, sizeof load.file, "%s", file.c_str());
+  fsw::set_checksum(&load, sizeof load);
+  (void)sb.publish(&load, sizeof load);
+  fsw::ExecTableCmd act{};
+  fsw::init_cmd(act, fsw::kExecCmdMid, fsw::kExecFcTableActivate);
+  std::snprintf(act.table, sizeof act.table, "%s", table.c_str());
+  fsw::set_checksum(&act, sizeof act);
+  (void)sb.publish(&act, sizeof act);
 }
 
 // Counts one VISION.WAYPOINT by its reject reason (the report's waypoint_reasons).
@@ -298,6 +338,7 @@ bool after_frame(void* user) {
     send_cmd(sb, rs.opt->script == SilOptions::Script::kLandHere ? autonomy::kFcLandHere : autonomy::kFcStart);
     rs.start_sent = true;
   }
+  serve_table_fault(rs);
   // End: motors off after landing, a terminal hold, or a crash; then settle.
   if (!rs.ended && rs.have_aut) {
     if (mission_over(rs.aut, rs.start_sent, rs.watch)) {
@@ -408,6 +449,7 @@ int run_scenario(const sim::Scenario& sc, const SilOptions& opt, SilReport& out)
     }
     RunState rs;
     rs.opt = &opt;
+    rs.tables_dir = tables;
     rs.world = &world;
     rs.exec = &exec;
     rs.rec = &rec;
