@@ -39,6 +39,30 @@ class TestHost final : public fsw::WorkerHost {
   const fsw::Clock& clock_;
 };
 
+// The camera's part of one 30 Hz tick at time t: a frame in the pool and CAMERA.FRAME.
+void publish_frame(fsw::FramePool& pool, fsw::SoftwareBus& sb, std::uint64_t t, std::uint32_t seq) {
+  fsw::FrameHandle h;
+  std::uint8_t* px = nullptr;
+  CHECK(pool.acquire(h, px));
+  std::memset(px, 128, pool.frame_bytes());
+  fsw::dev::CameraFrameMeta meta;
+  meta.exposure_mid_us = t;
+  meta.sequence = seq;
+  meta.width = 640;
+  meta.height = 480;
+  CHECK(pool.publish(h, meta));
+  camera::FramePkt f{};
+  fsw::init_tlm(f, camera::kFrameMid);
+  f.handle = h;
+  f.exposure_mid_us = t;
+  f.sequence = seq;
+  f.width = 640;
+  f.height = 480;
+  f.quat_wxyz[0] = 1;
+  f.flags = camera::kFramePoseValid;
+  sb.publish(&f, sizeof f);
+}
+
 }  // namespace
 
 using test_support::frame_us;
@@ -104,26 +128,7 @@ TEST_GROUP_BASE(VisionApp, test_support::AppBusRig) {
   void tick() {
     const std::uint64_t t = frame_us(frame_i++);
     clock.advance_to(t);
-    fsw::FrameHandle h;
-    std::uint8_t* px = nullptr;
-    CHECK(pool->acquire(h, px));
-    std::memset(px, 128, pool->frame_bytes());
-    fsw::dev::CameraFrameMeta meta;
-    meta.exposure_mid_us = t;
-    meta.sequence = ++seq;
-    meta.width = 640;
-    meta.height = 480;
-    CHECK(pool->publish(h, meta));
-    camera::FramePkt f{};
-    fsw::init_tlm(f, camera::kFrameMid);
-    f.handle = h;
-    f.exposure_mid_us = t;
-    f.sequence = seq;
-    f.width = 640;
-    f.height = 480;
-    f.quat_wxyz[0] = 1;
-    f.flags = camera::kFramePoseValid;
-    sb->publish(&f, sizeof f);
+    publish_frame(*pool, *sb, t, ++seq);
     app->cycle(t);
     host->worker->step(t);
   }
@@ -453,26 +458,7 @@ TEST_GROUP_BASE(VisionWorkerFault, test_support::AppBusRig) {
   void tick() {
     const std::uint64_t t = frame_us(frame_i++);
     clock.advance_to(t);
-    fsw::FrameHandle h;
-    std::uint8_t* px = nullptr;
-    CHECK(pool->acquire(h, px));
-    std::memset(px, 128, pool->frame_bytes());
-    fsw::dev::CameraFrameMeta meta;
-    meta.exposure_mid_us = t;
-    meta.sequence = ++seq;
-    meta.width = 640;
-    meta.height = 480;
-    CHECK(pool->publish(h, meta));
-    camera::FramePkt f{};
-    fsw::init_tlm(f, camera::kFrameMid);
-    f.handle = h;
-    f.exposure_mid_us = t;
-    f.sequence = seq;
-    f.width = 640;
-    f.height = 480;
-    f.quat_wxyz[0] = 1;
-    f.flags = camera::kFramePoseValid;
-    sb->publish(&f, sizeof f);
+    publish_frame(*pool, *sb, t, ++seq);
     app->cycle(t);
     host->worker->step(t);
   }
