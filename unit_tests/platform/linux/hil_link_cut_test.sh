@@ -69,14 +69,14 @@ fly() {
     sleep 0.1
   done
   after_cut | grep -E -q "$until" || fail "$name: the bench never printed '$until' after its link cut"
-  kill -INT "$BENCH_PID" 2>/dev/null
-  wait "$BENCH_PID"
-  BENCH_PID=""
-  sleep 0.3
+  # fsw first: a bench stopped first would look like one more (permanent) link loss to it.
   kill -INT "$FSW_PID"
   wait "$FSW_PID"
   local rc=$?
   FSW_PID=""
+  kill -INT "$BENCH_PID" 2>/dev/null
+  wait "$BENCH_PID"
+  BENCH_PID=""
   [ "$rc" = 0 ] || fail "$name: fsw exit code $rc after SIGINT"
   cp "$WORK/fsw.log" "$WORK/$name.fsw.log"
   cp "$WORK/bench.log" "$WORK/$name.bench.log"
