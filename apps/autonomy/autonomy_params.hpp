@@ -142,9 +142,12 @@ constexpr std::uint32_t kMaxSearchPoints = 16;
   F(landing, approach_timeout_s, "s", 1, 600, 40, fsw::kRequired, "approach phase timeout (-> abort)")             \
   F(landing, final_descent_timeout_s, "s", 0.5, 60, 5, fsw::kRequired, "no touchdown in this time: abort (climb)") \
   F(landing, max_fragment_bias_m, "m", 0, 0.5, 0.0, fsw::kTunable,                                                 \
-      "landing refinement: a view whose footprint may put the aim more than this far off the top's centre (half the "        \
-      "shortfall of a side against the largest size several views showed) covers only part of the top: not used, " \
-      "and waypoints taken from such views are dropped once the top's size shows it (0 = off)")
+      "landing refinement: a view whose footprint may put the aim more than this far off the top's centre (half "  \
+      "the shortfall of a side against the size views spread over time agree on) covers only part of the top: "    \
+      "not used, and waypoints taken from such views are dropped once the size shows it; on a top wider than the " \
+      "gear the limit grows to half the gear's margin to the top's edge (0 = off)")                                 \
+  F(landing, gear_width_m, "m", 0.02, 1, 0.15, fsw::kTunable,                                                       \
+      "landing: side of the landing gear's square footprint (the margin to the top's edge is measured from it)")
 
 // [ingress]: sweep, fit check, alignment and the pass.
 #define AUTONOMY_INGRESS_PARAMS(F, I, B, S, A, E)                                                                    \

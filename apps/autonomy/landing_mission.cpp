@@ -56,7 +56,14 @@ WaypointUse LandingMission::screen(const VisionWaypoint& w, Mode m) {
 
 bool LandingMission::fragment(double long_m, double short_m) const {
   if (!(cfg_.max_fragment_bias_m > 0) || !(long_m > 0) || !(short_m > 0)) return false;
-  return top_size_.fragment_bias_m(long_m, short_m) > cfg_.max_fragment_bias_m;
+  // An aim error costs only what the gear's margin to the top's edge can take: on a top much
+  // wider than the gear, half that margin is allowed, never less than max_fragment_bias_m.
+  double top_long_m = 0, top_short_m = 0;
+  double limit_m = cfg_.max_fragment_bias_m;
+  if (top_size_.size(top_long_m, top_short_m)) {
+    limit_m = std::fmax(limit_m, 0.25 * (top_short_m - cfg_.gear_width_m));
+  }
+  return top_size_.fragment_bias_m(long_m, short_m) > limit_m;
 }
 
 void LandingMission::restart_estimate() {
