@@ -41,8 +41,9 @@ void LandingMission::on_start() {
 }
 
 WaypointUse LandingMission::screen(const VisionWaypoint& w, Mode m) {
-  // Every view's footprint teaches the top's size, whatever the waypoint's use.
-  top_size_.add(w.footprint_long_m, w.footprint_short_m, w.time_us);
+  // Every view's footprint teaches the top's size, whatever the waypoint's use (only the
+  // fragment gate reads it: with the gate off the O(kCap^2) update is not paid per view).
+  if (cfg_.max_fragment_bias_m > 0) top_size_.add(w.footprint_long_m, w.footprint_short_m, w.time_us);
   // A pose-latency error in the pair's baseline is latency x velocity change: the platform
   // height and, from aside, the aim point.
   if (cfg_.landing_max_dv_mps > 0 && !steady_pair(history(), w, cfg_.landing_max_dv_mps)) return WaypointUse::kUnsteady;
