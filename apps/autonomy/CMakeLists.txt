@@ -1,5 +1,5 @@
 # autonomy: mission core, landing and ingress missions, estimators (pure logic) + app shell.
-add_library(autonomy_logic STATIC refinement.cpp estimators.cpp mission.cpp mission_core.cpp landing_mission.cpp ingress_mission.cpp)
+add_library(autonomy_logic STATIC refinement.cpp estimators.cpp candidates.cpp mission.cpp mission_core.cpp landing_mission.cpp ingress_mission.cpp)
 target_link_libraries(autonomy_logic PUBLIC fsw_msgs)
 target_include_directories(autonomy_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR})
 target_link_libraries(autonomy_logic PUBLIC fsw_devices)

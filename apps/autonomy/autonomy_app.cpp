@@ -53,6 +53,8 @@ AutonomyConfig AutonomyApp::with_camera(const AutonomyConfig& c) const {
   AutonomyConfig out = c;
   out.ingress.view_tan_half_w = camera_view_.tan_half_w;
   out.ingress.view_tan_half_h = camera_view_.tan_half_h;
+  out.landing.view_tan_half_w = camera_view_.tan_half_w;
+  out.landing.view_tan_half_h = camera_view_.tan_half_h;
   return out;
 }
 

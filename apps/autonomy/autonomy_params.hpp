@@ -103,7 +103,14 @@ constexpr std::uint32_t kMaxSearchPoints = 16;
   F(landing, search_yaw_rad, "rad", -3.1416, 3.1416, 0, fsw::kRequired, "yaw held while landing")                  \
   F(landing, landing_search_speed_mps, "m/s", 0, 2, 1.0, fsw::kTunable,                                            \
       "landing detection: setpoint speed cap along the search line (0 = no cap but the travel per frame)")         \
-  F(landing, refine_height_m, "m", 0.3, 5, 1.0, fsw::kRequired, "landing: vantage height above the estimate")      \
+  F(landing, refine_height_m, "m", 0.3, 5, 1.0, fsw::kRequired,                                                   \
+      "landing: vantage height above the estimate (with refine_view_fill: the lowest one)")                        \
+  F(landing, refine_view_fill, "", 0, 1, 0.0, fsw::kTunable,                                                       \
+      "landing: the vantage height puts the top (its measured size, circumscribed circle) seen from "              \
+      "max_view_offset_m aside within this fraction of the camera's narrower half view, and climbs when views "    \
+      "show the top cut by the frame (0 = refine_height_m always)")                                                \
+  F(landing, refine_max_height_m, "m", 0.3, 10, 3.0, fsw::kTunable,                                                \
+      "landing: highest vantage above the estimate the derived height and the climbs on cut views go to")          \
   F(landing, refine_speed_mps, "m/s", 0, 2, 0.0, fsw::kTunable,                                                    \
       "landing: setpoint speed along each leg to the next vantage point (0 = jump; fast hops tilt the views)")     \
   F(landing, max_view_offset_m, "m", 0, 2, 0.0, fsw::kTunable,                                                     \
@@ -147,7 +154,14 @@ constexpr std::uint32_t kMaxSearchPoints = 16;
       "not used, and waypoints taken from such views are dropped once the size shows it; on a top wider than the " \
       "gear the limit grows to half the gear's margin to the top's edge (0 = off)")                                 \
   F(landing, gear_width_m, "m", 0.02, 1, 0.15, fsw::kTunable,                                                       \
-      "landing: side of the landing gear's square footprint (the margin to the top's edge is measured from it)")
+      "landing: side of the landing gear's square footprint (the margin to the top's edge is measured from it)")    \
+  B(landing, choose_target, false, fsw::kTunable,                                                                  \
+      "landing detection: fly the whole search pattern once keeping every top seen as a candidate, then fly to "    \
+      "the one the gear fits nearest the search pattern's centre; a refused top sends the search on to the next "   \
+      "(false: the first waypoint starts refinement)")                                                            \
+  F(landing, gear_fit_margin_m, "m", 0, 0.2, 0.0, fsw::kTunable,                                                    \
+      "landing: at the stable estimate the top must be at least gear_width_m + 2 x this across its shorter side, "  \
+      "as its near views agree; else it is refused (with choose_target: the search goes on; 0 = no check)")
 
 // [ingress]: sweep, fit check, alignment and the pass.
 #define AUTONOMY_INGRESS_PARAMS(F, I, B, S, A, E)                                                                    \
@@ -206,6 +220,9 @@ struct CommonConfig {
 // Landing on the platform: vantage legs, waypoint gates, final estimate, approach and drop.
 struct LandingConfig {
   FSW_SECTION_FIELDS(AUTONOMY_LANDING_PARAMS)
+  // The camera's field of view (as IngressConfig's): from tables/camera.toml at start-up.
+  double view_tan_half_w = camera_view(camera::Params{}).tan_half_w;
+  double view_tan_half_h = camera_view(camera::Params{}).tan_half_h;
 };
 
 // Flying through the opening: sweep, fit check, alignment and the pass.

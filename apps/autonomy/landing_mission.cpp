@@ -35,18 +35,34 @@ void LandingMission::on_takeoff() {
 void LandingMission::on_start() {
   reset_medians();
   top_size_.reset();
+  candidates_.reset();
+  chosen_ = -1;
+  cut_views_ = 0;
+  climb_scale_ = 1.0;
+  size_wait_ = false;
   seed_only_ = false;
   ring_idx_ = kSeedRingPoints;
   yaw_.reset();
 }
 
 WaypointUse LandingMission::screen(const VisionWaypoint& w, Mode m) {
-  // Every view's footprint teaches the top's size, whatever the waypoint's use (only the
-  // fragment gate reads it: with the gate off the O(kCap^2) update is not paid per view).
-  if (cfg_.max_fragment_bias_m > 0) top_size_.add(w.footprint_long_m, w.footprint_short_m, w.time_us);
+  const bool choosing = cfg_.choose_target && m == Mode::kDetection;
+  // Every view's footprint teaches the top's size, whatever the waypoint's use (the fragment
+  // gate and the gear-fit check read it: with both off the O(kCap^2) update is not paid per
+  // view). Choosing a target, only views of the chosen top count.
+  const bool sized = cfg_.max_fragment_bias_m > 0 || cfg_.gear_fit_margin_m > 0;
+  const bool of_target = !choosing && (!cfg_.choose_target || of_chosen_top(w));
+  if (sized && of_target) top_size_.add(w.footprint_long_m, w.footprint_short_m, w.time_us);
+  if (of_target && m == Mode::kRefinement) cut_views_ = 0;  // the whole top was in this view
   // A pose-latency error in the pair's baseline is latency x velocity change: the platform
   // height and, from aside, the aim point.
   if (cfg_.landing_max_dv_mps > 0 && !steady_pair(history(), w, cfg_.landing_max_dv_mps)) return WaypointUse::kUnsteady;
+  if (choosing) {
+    // Every top any view shows is a candidate; a view of none starts one (min_join_m: a top
+    // the gear can land on is at least the gear wide).
+    (void)candidates_.add(w, cfg_.gear_width_m);
+    return WaypointUse::kCandidate;
+  }
   if (m != Mode::kRefinement) return WaypointUse::kUse;
   // Views taken while the vehicle is still fast (decelerating into a leg) are tilted.
   if (cfg_.landing_max_speed_mps > 0 && !slow_pair(history(), w, cfg_.landing_max_speed_mps)) return WaypointUse::kFast;
@@ -103,6 +119,7 @@ void LandingMission::before_use(Mode m) {
 }
 
 void LandingMission::on_used(const VisionWaypoint& w) {
+  cut_views_ = 0;
   if (taken_n_ < kTakenCap) {
     taken_long_m_[taken_n_] = w.footprint_long_m;
     taken_short_m_[taken_n_] = w.footprint_short_m;
@@ -141,19 +158,26 @@ std::uint32_t LandingMission::plan_vantage(const AutonomyInput& in) {
   double xy[2];
   if (!next_ring_point(xy)) discarded = draw_vantage_xy(stats(), common().refine, rng(), xy);
   if (cfg_.refine_speed_mps > 0) {
-    set_vantage(xy[0], xy[1], mu[2] + cfg_.refine_height_m);
+    set_vantage(xy[0], xy[1], mu[2] + vantage_height_m());
     // Legs join end to end at constant speed; from detection (a search point far ahead) or
     // far off after a vision loss, the leg starts at the vehicle instead.
     if (mode() != Mode::kRefinement || !arrived(in, common().arrive_tol_m)) {
       set_sp(in.position_m[0], in.position_m[1], in.position_m[2], out().yaw_rad);
     }
   } else {
-    set_sp(xy[0], xy[1], mu[2] + cfg_.refine_height_m, out().yaw_rad);
+    set_sp(xy[0], xy[1], mu[2] + vantage_height_m(), out().yaw_rad);
   }
   return discarded;
 }
 
 void LandingMission::on_vision_loss(const AutonomyInput& in) {
+  // A top larger than the view at this height shows no edge at all (no sighting either), and a
+  // seed that is off leaves the top outside it: a higher vantage sees more of the ground.
+  if (cfg_.refine_view_fill > 0 && vantage_height_m() < cfg_.refine_max_height_m) {
+    const double before_m = vantage_height_m();
+    climb_scale_ *= kLossClimbFactor;
+    emit(kEvEstimate, 1, "vision lost: vantage %.2f -> %.2f m above the top", before_m, vantage_height_m());
+  }
   if (start_seed_ring(in)) {
     emit(kEvEstimate, 1, "seed ring: %u points at %.2f m around the seed", kSeedRingPoints, cfg_.seed_ring_radius_m);
   }
@@ -206,7 +230,103 @@ void LandingMission::final_estimate(double f[3]) const {
   }
 }
 
+bool LandingMission::of_chosen_top(const VisionWaypoint& w) const {
+  const double* ref_m = (!seed_only_ && stats().n() > 0) ? stats().mean() : candidates_.position_m(chosen_);
+  const double join_m = std::fmax(cfg_.gear_width_m, 0.5 * std::fmax(w.footprint_long_m, candidates_.long_m(chosen_)));
+  return hdist(w.position_m, ref_m) <= join_m;
+}
+
+double LandingMission::vantage_height_m() const {
+  if (!(cfg_.refine_view_fill > 0)) return cfg_.refine_height_m;
+  // The top's size: what near views agree on, or the chosen candidate's largest view, the
+  // larger (a view of part of the top reads it small; a top cut by the frame gives none).
+  double long_m = 0, short_m = 0;
+  if (!top_size_.size(long_m, short_m)) long_m = short_m = 0;
+  const double r_top_m = 0.5 * std::fmax(std::hypot(long_m, short_m),
+                                         std::hypot(candidates_.long_m(chosen_), candidates_.short_m(chosen_)));
+  const double tan_half = std::fmin(cfg_.view_tan_half_w, cfg_.view_tan_half_h);
+  const double fit_m = (cfg_.max_view_offset_m + r_top_m) / (cfg_.refine_view_fill * tan_half);
+  return std::fmin(std::fmax(cfg_.refine_height_m, fit_m) * climb_scale_, cfg_.refine_max_height_m);
+}
+
+bool LandingMission::on_cut_view(const VisionWaypoint& w) {
+  if (!(cfg_.refine_view_fill > 0)) return false;
+  if (cfg_.choose_target && !of_chosen_top(w)) return false;  // part of another top
+  // Seen from aside the top is cut by the frame whatever the height; seen from over the
+  // estimate (within max_view_offset_m) it is cut because it is too large for the height.
+  double p_m[3];
+  if (!history().position_at(w.time_us, p_m) || hdist(p_m, stats().mean()) > cfg_.max_view_offset_m) return false;
+  // Only views from the vantage itself: not while the leg (or the last climb) is under way.
+  if (std::fabs(p_m[2] - vantage_m()[2]) > common().arrive_tol_m || hdist(p_m, vantage_m()) > common().arrive_tol_m) {
+    return true;
+  }
+  const double before_m = vantage_height_m();
+  if (!(before_m < cfg_.refine_max_height_m)) return false;  // as high as it goes: the loss clock decides
+  if (++cut_views_ < kCutViewsToClimb) return true;
+  cut_views_ = 0;
+  climb_scale_ *= kClimbFactor;
+  const double* mu = stats().mean();
+  if (cfg_.refine_speed_mps > 0) {
+    const double* v = vantage_m();
+    set_vantage(v[0], v[1], mu[2] + vantage_height_m());
+  } else {
+    set_sp(out().setpoint_m[0], out().setpoint_m[1], mu[2] + vantage_height_m(), out().yaw_rad);
+  }
+  emit(kEvEstimate, 1, "top cut by the frame: vantage %.2f -> %.2f m above it", before_m, vantage_height_m());
+  return true;
+}
+
+bool LandingMission::choose_target(const AutonomyInput& in, bool lap_complete, double seed_m[3]) {
+  (void)in;
+  if (!cfg_.choose_target || !lap_complete) return false;
+  const int pick = candidates_.choose(search_center_m(), min_top_short_m());
+  if (pick < 0) return false;  // nothing seen (or every top refused): the search goes on
+  if (pick != chosen_) {
+    const double* p = candidates_.position_m(pick);
+    const double* c = search_center_m();
+    emit(kEvTarget, 1, "target %d of %u: %.2f %.2f, %.2f m from the search centre, top %.2f x %.2f m", pick,
+         candidates_.count(), p[0], p[1], std::hypot(p[0] - c[0], p[1] - c[1]), candidates_.long_m(pick),
+         candidates_.short_m(pick));
+    chosen_ = pick;
+  }
+  for (int k = 0; k < 3; ++k) seed_m[k] = candidates_.position_m(pick)[k];
+  return true;
+}
+
+bool LandingMission::gear_fits(const AutonomyInput& in) {
+  if (!(cfg_.gear_fit_margin_m > 0)) return true;
+  double top_long_m = 0, top_short_m = 0;
+  if (!top_size_.size(top_long_m, top_short_m)) {
+    // Refinement goes on (to its timeout at most) until views spread over time agree on a size.
+    if (!size_wait_) emit(kEvTarget, 1, "stable estimate: waiting for the top's size (%u views)", top_size_.views());
+    size_wait_ = true;
+    return false;
+  }
+  if (top_short_m >= min_top_short_m()) return true;
+  emit(kEvTarget, 2, "top refused: %.3f x %.3f m, the gear needs %.3f m across", top_long_m, top_short_m,
+       min_top_short_m());
+  if (cfg_.choose_target) {
+    candidates_.refuse(chosen_);
+    chosen_ = -1;
+    cut_views_ = 0;
+    climb_scale_ = 1.0;
+    size_wait_ = false;
+    reset_medians();
+    top_size_.reset();
+    yaw_.reset();
+    seed_only_ = false;
+    ring_idx_ = kSeedRingPoints;
+    resume_search(in, "top refused");
+  } else {
+    finish(Outcome::kRefused);
+    hold_here(in, "top refused");
+  }
+  return false;
+}
+
 void LandingMission::begin_approach(const AutonomyInput& in) {
+  if (!gear_fits(in)) return;
+  size_wait_ = false;
   drop_ok_ = false;
   at_threshold_ = false;
   approach_yaw_rad_ = out().yaw_rad;

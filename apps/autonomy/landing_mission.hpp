@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "autonomy_params.hpp"
+#include "candidates.hpp"
 #include "estimators.hpp"
 #include "mission.hpp"
 
@@ -41,6 +42,15 @@ class LandingMission final : public Mission {
   void final_estimate(double final_m[3]) const override;
   void begin_approach(const AutonomyInput& in) override;
   void run(const AutonomyInput& in) override;
+  bool choose_target(const AutonomyInput& in, bool lap_complete, double seed_m[3]) override;
+  bool on_cut_view(const VisionWaypoint& w) override;
+  // Vantage height above the estimate (refine_view_fill): from the top's measured size and the
+  // camera's field of view, raised by the climbs on cut views, within
+  // [refine_height_m, refine_max_height_m].
+  double vantage_height_m() const;
+  const TargetCandidates& candidates() const { return candidates_; }
+  // The shorter side a top needs for the gear with its margin each side (gear_fit_margin_m).
+  double min_top_short_m() const { return cfg_.gear_width_m + 2.0 * cfg_.gear_fit_margin_m; }
   double opening_width_m() const override { return 0; }
   double opening_height_m() const override { return 0; }
 
@@ -52,6 +62,13 @@ class LandingMission final : public Mission {
 
  private:
   void reset_medians();
+  // Refinement with choose_target: the view is of the chosen top (near the running mean, or the
+  // seed before one), not of another in the frame.
+  bool of_chosen_top(const VisionWaypoint& w) const;
+  // At the stable estimate: true if the gear fits the top (or no check is asked for). False
+  // while no size is known yet (refinement goes on), or when the top is refused: the search
+  // goes on (or, without choose_target, the vehicle holds with outcome refused).
+  bool gear_fits(const AutonomyInput& in);
   // Refinement: the view was taken farther aside than max_view_offset_m (a cut view).
   bool seen_from_aside(const VisionWaypoint& w) const;
   // The view's footprint covers only part of the top (max_fragment_bias_m; false when off or
@@ -78,6 +95,17 @@ class LandingMission final : public Mission {
   // The top's size from every view of this mission, and the footprint sides of the waypoints
   // in the statistics (0: the view had none), in the order taken.
   TopSize top_size_;
+  // choose_target: the tops detection saw, and the one chosen (-1: none yet).
+  TargetCandidates candidates_;
+  int chosen_ = -1;
+  // Cut views (refine_view_fill): this many of the target in a row from the vantage point,
+  // with no whole view between, and the vantage climbs by kClimbFactor.
+  static constexpr std::uint32_t kCutViewsToClimb = 5;
+  static constexpr double kClimbFactor = 1.25;
+  static constexpr double kLossClimbFactor = 1.5;  // at a vision loss in refinement
+  std::uint32_t cut_views_ = 0;
+  bool size_wait_ = false;  // the stable estimate waits for the top's size (gear_fit_margin_m)
+  double climb_scale_ = 1.0;
   static constexpr std::uint32_t kTakenCap = ScalarMedian::kCap;
   double taken_long_m_[kTakenCap] = {}, taken_short_m_[kTakenCap] = {};
   std::uint32_t taken_n_ = 0;

@@ -38,6 +38,8 @@ double Mission::tick_step_m(const AutonomyInput& in, double speed_mps) const {
 bool Mission::arrived(const AutonomyInput& in, double tol_m) const { return core_.arrived(in, tol_m); }
 void Mission::abort_climb(const AutonomyInput& in, const char* why) { core_.abort_climb(in, why); }
 void Mission::hold_here(const AutonomyInput& in, const char* why) { core_.hold_here(in, why); }
+void Mission::resume_search(const AutonomyInput& in, const char* why) { core_.resume_search(in, why); }
+const double* Mission::search_center_m() const { return core_.search_center_m_; }
 void Mission::phase_timeout(const AutonomyInput& in, std::uint8_t sev, const char* text, SafeResponse r,
                             const char* why) {
   core_.emit(kEvTimeout, sev, "%s", text);

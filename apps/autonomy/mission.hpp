@@ -28,6 +28,7 @@ enum class WaypointUse : std::uint8_t {
   kFast,        // landing refinement: vehicle faster than landing_max_speed_mps (alive)
   kAside,       // landing refinement: seen from beyond max_view_offset_m (alive)
   kFragment,    // landing refinement: the view's footprint covers only part of the top (alive)
+  kCandidate,   // landing detection: kept as a view of a candidate target (not in the statistics)
 };
 
 class Mission {
@@ -66,6 +67,22 @@ class Mission {
   virtual void begin_approach(const AutonomyInput& in) = 0;
   // Ticks of this mission's own modes (approach, final descent, align, transit).
   virtual void run(const AutonomyInput& in) = 0;
+  // Detection, every tick: a mission that keeps its own candidates (screen() returning
+  // kCandidate) says here which target to refine, with its seed position; lap_complete is true
+  // once every search point has been reached since the start command. false: none chosen yet
+  // (the default: the first waypoint in the statistics starts refinement).
+  virtual bool choose_target(const AutonomyInput& in, bool lap_complete, double seed_m[3]) {
+    (void)in;
+    (void)lap_complete;
+    (void)seed_m;
+    return false;
+  }
+  // Refinement: a view that saw part of the target at the image border (a sighting). True if
+  // the mission acts on it (vision sees the target: not a vision loss). Default: ignored.
+  virtual bool on_cut_view(const VisionWaypoint& w) {
+    (void)w;
+    return false;
+  }
   // Measured opening size reported in status (0 when the mission measures none).
   virtual double opening_width_m() const = 0;
   virtual double opening_height_m() const = 0;
@@ -91,6 +108,11 @@ class Mission {
   // Climb abort_climb_m (at least to safe_alt_m) over the present position, then hold.
   void abort_climb(const AutonomyInput& in, const char* why);
   void hold_here(const AutonomyInput& in, const char* why);
+  // Back to detection from where the vehicle is: the search goes on from its next point (the
+  // refined target was refused); the statistics and the final estimate are dropped.
+  void resume_search(const AutonomyInput& in, const char* why);
+  // Centre of the search pattern's points (the search hint), m.
+  const double* search_center_m() const;
   // A phase of this mission timed out: the timeout event (severity, text), outcome timeout,
   // then the safe response (an abort climb, or a hold where the vehicle is).
   enum class SafeResponse : std::uint8_t { kAbortClimb, kHoldHere };

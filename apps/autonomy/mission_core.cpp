@@ -50,6 +50,16 @@ void MissionCore::configure(const AutonomyConfig& cfg) {
   ingress_.configure(cfg.ingress);
   active_ = cfg.common.mission == MissionKind::kIngress ? static_cast<Mission*>(&ingress_) : &landing_;
   rng_.seed(cfg.common.rng_seed);
+  // The search hint: the middle of the pattern's bounding box (the pattern is laid round it).
+  const std::uint32_t n = std::min(cfg_.search_count, kMaxSearchPoints);
+  for (int k = 0; k < 3; ++k) {
+    double lo = 0, hi = 0;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      lo = i == 0 ? cfg_.search_m[i][k] : std::fmin(lo, cfg_.search_m[i][k]);
+      hi = i == 0 ? cfg_.search_m[i][k] : std::fmax(hi, cfg_.search_m[i][k]);
+    }
+    search_center_m_[k] = 0.5 * (lo + hi);
+  }
 }
 
 // Only what the schema cannot check. Every common key's range (takeoff altitude, refinement
@@ -158,6 +168,15 @@ void MissionCore::hold_here(const AutonomyInput& in, const char* why) {
   enter(Mode::kHold, in, why);
 }
 
+void MissionCore::resume_search(const AutonomyInput& in, const char* why) {
+  stats_.reset();
+  have_final_ = false;
+  hop_until_us_ = 0;
+  detour_ = false;
+  set_sp(in.position_m[0], in.position_m[1], in.position_m[2], active_->heading_rad());
+  enter(Mode::kDetection, in, why);
+}
+
 bool MissionCore::final_estimate(double o[3]) const {
   if (!have_final_) return false;
   for (int i = 0; i < 3; ++i) o[i] = final_m_[i];
@@ -206,6 +225,7 @@ bool MissionCore::command(Command c, const AutonomyInput& in) {
         have_final_ = false;
         outcome_ = Outcome::kNone;
         search_idx_ = 0;
+        search_points_reached_ = 0;
         detour_ = false;
         sightings_flown_ = 0;
         // The search is flown at a set speed from the vehicle (run_detection moves it on).
@@ -256,6 +276,7 @@ void MissionCore::count_unused(WaypointUse use, std::uint64_t now_us) {
     case WaypointUse::kFast: ++waypoints_fast_; break;
     case WaypointUse::kAside: ++waypoints_aside_; break;
     case WaypointUse::kFragment: ++waypoints_fragment_; break;
+    case WaypointUse::kCandidate:
     case WaypointUse::kUse: break;
   }
   if (alive) last_waypoint_us_ = now_us;
@@ -279,6 +300,7 @@ void MissionCore::on_waypoint(const VisionWaypoint& w, std::uint64_t now_us) {
     return;
   }
   const WaypointUse use = active_->screen(w, m);
+  if (use == WaypointUse::kCandidate) return;  // the mission keeps it (choose_target decides)
   if (use != WaypointUse::kUse) {
     count_unused(use, now_us);
     return;
@@ -381,13 +403,33 @@ void MissionCore::run_takeoff(const AutonomyInput& in) {
   }
 }
 
+void MissionCore::enter_refinement(const AutonomyInput& in) {
+  emit(kEvEstimate, 1, "first waypoint %.3f %.3f %.3f", stats_.mean()[0], stats_.mean()[1], stats_.mean()[2]);
+  active_->on_detected(in);
+  vision_strikes_ = 0;
+  enter(Mode::kRefinement, in, "target detected");
+  next_vantage(in);
+}
+
+bool MissionCore::fly_to_chosen(const AutonomyInput& in) {
+  double seed_m[3];
+  if (!active_->choose_target(in, search_points_reached_ >= cfg_.search_count, seed_m)) return false;
+  double sp[3] = {out_.setpoint_m[0], out_.setpoint_m[1], out_.setpoint_m[2]};
+  const double over_m[3] = {seed_m[0], seed_m[1], sp[2]};  // at the altitude the search flies
+  const bool at_point = step_toward(sp, over_m, search_speed_mps() * std::fmin(tick_dt_s(in), 0.2));
+  set_sp(sp[0], sp[1], sp[2], out_.yaw_rad);
+  if (at_point && arrived(in, cfg_.arrive_tol_m)) {
+    stats_.reset();
+    (void)stats_.add(seed_m, cfg_.refine);  // the first waypoint is never gated
+    last_waypoint_us_ = in.now_us;  // the vision-loss clock starts over the chosen top
+    enter_refinement(in);
+  }
+  return true;
+}
+
 void MissionCore::run_detection(const AutonomyInput& in) {
   if (stats_.n() >= 1) {
-    emit(kEvEstimate, 1, "first waypoint %.3f %.3f %.3f", stats_.mean()[0], stats_.mean()[1], stats_.mean()[2]);
-    active_->on_detected(in);
-    vision_strikes_ = 0;
-    enter(Mode::kRefinement, in, "target detected");
-    next_vantage(in);
+    enter_refinement(in);
     return;
   }
   if (mode_time_s(in) > cfg_.detection_timeout_s) {
@@ -396,6 +438,7 @@ void MissionCore::run_detection(const AutonomyInput& in) {
     hold_here(in, "no target");
     return;
   }
+  if (fly_to_chosen(in)) return;
   // The vehicle trails the moving setpoint by less than arrive_tol_m, so a search point is
   // reached only when the setpoint is on it and the vehicle has caught up.
   double sp[3] = {out_.setpoint_m[0], out_.setpoint_m[1], out_.setpoint_m[2]};
@@ -411,11 +454,16 @@ void MissionCore::run_detection(const AutonomyInput& in) {
     return;
   }
   search_idx_ = (search_idx_ + 1) % cfg_.search_count;
+  if (search_points_reached_ < cfg_.search_count) ++search_points_reached_;
 }
 
 void MissionCore::on_sighting(const VisionWaypoint& w, std::uint64_t now_us) {
-  if (out_.mode != Mode::kDetection || !(cfg_.sighting_separation_m > 0)) return;
   if (waypoint_age_s(w, now_us) > cfg_.waypoint_max_age_s) return;
+  if (out_.mode == Mode::kRefinement) {
+    if (active_->on_cut_view(w)) last_waypoint_us_ = now_us;  // vision sees the target
+    return;
+  }
+  if (out_.mode != Mode::kDetection || !(cfg_.sighting_separation_m > 0)) return;
   auto same_place = [&](const double xy[2]) {
     return std::hypot(w.position_m[0] - xy[0], w.position_m[1] - xy[1]) <= cfg_.sighting_separation_m;
   };

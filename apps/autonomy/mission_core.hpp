@@ -115,6 +115,11 @@ class MissionCore {
   bool airborne() const;
   void abort_climb(const AutonomyInput& in, const char* why);
   void hold_here(const AutonomyInput& in, const char* why);
+  void resume_search(const AutonomyInput& in, const char* why);
+  // The mission's chosen target (Mission::choose_target): fly to it at the search altitude,
+  // then refine from over it. True while it does.
+  bool fly_to_chosen(const AutonomyInput& in);
+  void enter_refinement(const AutonomyInput& in);
   bool check_pose(const AutonomyInput& in);
   void count_unused(WaypointUse use, std::uint64_t now_us);
 
@@ -142,6 +147,8 @@ class MissionCore {
   std::uint64_t pose_lost_since_us_ = 0;
   bool pose_lost_ = false;
   std::uint32_t search_idx_ = 0;
+  std::uint32_t search_points_reached_ = 0;  // since the start command (a lap: search_count)
+  double search_center_m_[3] = {0, 0, 0};     // centre of the search points' bounding box
   // Sighting detours of the search (on_sighting): the target, and the places flown to.
   static constexpr std::uint32_t kMaxSightings = 8;
   bool detour_ = false;

@@ -111,7 +111,8 @@ enum EventId : std::uint16_t {
   kEvNoFit = 17,
   kEvOutcome = 18,
   kEvEarlyContact = 19,
-  kEvSighting = 20,      // detection turned toward part of a target seen at the image border  // touchdown detected in approach (before the final drop)
+  kEvSighting = 20,      // detection turned toward part of a target seen at the image border
+  kEvTarget = 21,        // landing: a target chosen among the candidates, or refused (the search goes on)
 };
 
 }  // namespace autonomy

@@ -15,3 +15,4 @@ fsw_add_cpputest(NAME ut_autonomy_estimators SOURCES test_estimators.cpp LIBS au
 if(TARGET autonomy_app)
   fsw_add_cpputest(NAME ut_autonomy_schema_ranges SOURCES test_autonomy_schema_ranges.cpp LIBS autonomy_app table_text TIMEOUT 60)
 endif()
+fsw_add_cpputest(NAME ut_autonomy_target_choice SOURCES test_target_choice.cpp LIBS autonomy_logic TIMEOUT 60)

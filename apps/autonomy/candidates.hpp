@@ -1,0 +1,65 @@
+// Landing: the tops detection has seen, one candidate per top, and the choice among them.
+//
+// A detection waypoint is the centre of the top it saw; views of the same top lie within half
+// that top's long side of each other (a view of part of it is off by at most that), while two
+// different tops a gear can land on stand at least their half sides apart. So a waypoint joins
+// the nearest candidate within half the longer of the two footprints' long sides (at least
+// min_join_m: a view without a footprint), or starts a new one.
+//
+// The choice rule (docs/landing.md "Choosing the target"): among the candidates not refused,
+// one whose views show a top the gear fits comes before one whose views do not; then the one
+// nearest the search centre. A view of part of a top reads it smaller, so "fits" here ranks;
+// the refusal is refinement's, on the size near views agree on.
+//
+// Pure logic, fixed memory: kCap candidates; a top seen after that is counted, not kept.
+#pragma once
+
+#include <cstdint>
+
+#include "mission_types.hpp"
+
+namespace autonomy {
+
+class TargetCandidates {
+ public:
+  static constexpr std::uint32_t kCap = 8;
+
+  void reset() { n_ = 0; dropped_ = 0; }
+  // Index of the candidate the waypoint joined or started; -1 if it had no finite position or
+  // the set was full (counted in dropped()).
+  int add(const VisionWaypoint& w, double min_join_m);
+  void refuse(int i) { if (i >= 0 && static_cast<std::uint32_t>(i) < n_) c_[i].refused = true; }
+  // The candidate the rule picks, -1 if none is left. min_short_m: the top's shorter side the
+  // gear needs (gear width plus the margin each side).
+  int choose(const double center_xy_m[2], double min_short_m) const;
+
+  std::uint32_t count() const { return n_; }
+  std::uint32_t dropped() const { return dropped_; }
+  std::uint32_t refused_count() const;
+  bool refused(int i) const { return valid(i) && c_[i].refused; }
+  std::uint32_t views(int i) const { return valid(i) ? c_[i].views : 0; }
+  // The mean aim of the candidate's most complete views: those whose footprint is at least
+  // kCompleteShare of the largest one's area (the newest view while none had a footprint).
+  const double* position_m(int i) const { return valid(i) ? c_[i].pos_m : kZero; }
+  // The largest footprint its views showed (0 x 0 if none had one).
+  double long_m(int i) const { return valid(i) ? c_[i].long_m : 0.0; }
+  double short_m(int i) const { return valid(i) ? c_[i].short_m : 0.0; }
+
+ private:
+  static constexpr double kCompleteShare = 0.8;
+  struct Candidate {
+    double pos_m[3] = {0, 0, 0};
+    double sum_m[3] = {0, 0, 0};  // of the complete views' aims
+    std::uint32_t complete = 0;   // complete views in sum_m
+    double long_m = 0, short_m = 0;
+    std::uint32_t views = 0;
+    bool refused = false;
+  };
+  static constexpr double kZero[3] = {0, 0, 0};
+  bool valid(int i) const { return i >= 0 && static_cast<std::uint32_t>(i) < n_; }
+  Candidate c_[kCap];
+  std::uint32_t n_ = 0;
+  std::uint32_t dropped_ = 0;
+};
+
+}  // namespace autonomy
