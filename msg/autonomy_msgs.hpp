@@ -17,7 +17,7 @@ constexpr fsw::MsgId kAutonomyCmdMid = fsw::make_cmd_mid(0x50);     // 0x1850
 constexpr fsw::MsgId kAutonomyHkMid = fsw::make_tlm_mid(0x50);      // 0x0850
 constexpr fsw::MsgId kAutonomyStatusMid = fsw::make_tlm_mid(0x51);  // 0x0851
 
-// Function codes on kAutonomyCmdMid (all without arguments).
+// Function codes on kAutonomyCmdMid (without arguments but SELECT_TARGET).
 // NOOP and RESET_COUNTERS are the base class's common commands (fsw/app.hpp).
 using fsw::kFcNoop;
 using fsw::kFcResetCounters;
@@ -26,6 +26,7 @@ constexpr std::uint8_t kFcStart = 3;     // start the mission (landing or ingres
 constexpr std::uint8_t kFcAbort = 4;
 constexpr std::uint8_t kFcHold = 5;
 constexpr std::uint8_t kFcLandHere = 6;
+constexpr std::uint8_t kFcSelectTarget = 7;  // SelectTargetCmd: the operator names the landing target
 
 // AutonomyStatusPkt::flags bits.
 constexpr std::uint32_t kStMotorsEnabled = 1u << 0;
@@ -77,6 +78,14 @@ FSW_TLM_PACKET(AutonomyStatusPkt, AUTONOMY_STATUS_PACKET);
 FSW_HK_PACKET(AutonomyHkPkt, AUTONOMY_HK_PACKET);
 
 FSW_CMD_NO_ARGS(AutonomyNoArgCmd);
+// Landing with choose_target: the top nearest this point (within its half side) is the target,
+// taken as soon as detection sees it; clear = 1 hands the choice back to the rule.
+#define AUTONOMY_SELECT_TARGET_CMD(F, A, R, P, M, D)                            \
+  R(double, x_m, "m", -1000, 1000, "world x of the top to land on")             \
+  R(double, y_m, "m", -1000, 1000, "world y of the top to land on")             \
+  R(std::uint8_t, clear, "", 0, 1, "1: forget the named target (the rule picks)") \
+  P(std::uint8_t, spare, 7)
+FSW_CMD_PACKET(SelectTargetCmd, AUTONOMY_SELECT_TARGET_CMD);
 
 enum AutonomyAppEventId : std::uint16_t {
   kEvAutStarted = 30,

@@ -33,6 +33,8 @@ void AutonomyApp::register_app_messages(fsw::MessageDictionary& d) const {
   fsw::add_cmd<AutonomyNoArgCmd>(d, "AUTONOMY.ABORT", kAutonomyCmdMid, kFcAbort, "Abort: climb abort_climb_m (>= safe_alt_m), then hold");
   fsw::add_cmd<AutonomyNoArgCmd>(d, "AUTONOMY.HOLD", kAutonomyCmdMid, kFcHold, "Hold the present position");
   fsw::add_cmd<AutonomyNoArgCmd>(d, "AUTONOMY.LAND_HERE", kAutonomyCmdMid, kFcLandHere, "Descend at v_des here, touchdown monitor armed");
+  fsw::add_cmd<SelectTargetCmd>(d, "AUTONOMY.SELECT_TARGET", kAutonomyCmdMid, kFcSelectTarget,
+                                "Landing: land on the top nearest x_m, y_m (before refinement; clear = 1: the rule picks)");
   fsw::add_tlm<AutonomyStatusPkt>(d, "AUTONOMY.STATUS", kAutonomyStatusMid, "Mode, setpoint and estimate at 20 Hz (also control's and touchdown's input)");
   fsw::add_tlm<AutonomyHkPkt>(d, "AUTONOMY.HK", kAutonomyHkMid, "autonomy housekeeping");
 }
@@ -112,10 +114,21 @@ fsw::Status AutonomyApp::start(fsw::AppContext& ctx) {
 }
 
 std::size_t AutonomyApp::command_length(std::uint8_t fc) const {
+  if (fc == kFcSelectTarget) return sizeof(SelectTargetCmd);
   return (fc >= kFcTakeoff && fc <= kFcLandHere) ? sizeof(AutonomyNoArgCmd) : 0;
 }
 
-bool AutonomyApp::handle_command(std::uint8_t fc, const void*, std::size_t) {
+bool AutonomyApp::handle_command(std::uint8_t fc, const void* pkt, std::size_t len) {
+  if (fc == kFcSelectTarget) {
+    if (len != sizeof(SelectTargetCmd)) return false;  // the base checked it; never read past it
+    SelectTargetCmd c;
+    std::memcpy(&c, pkt, sizeof c);
+    const double xy_m[2] = {c.x_m, c.y_m};
+    const bool ok = sm_.select_target(xy_m, c.clear != 0);
+    if (!ok) ++refused_;
+    drain_events();
+    return ok;
+  }
   Command c;
   switch (fc) {
     case kFcTakeoff: c = Command::kTakeoff; break;

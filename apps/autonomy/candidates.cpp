@@ -74,6 +74,21 @@ int TargetCandidates::choose(const double center_xy_m[2], double min_short_m) co
   return best;
 }
 
+int TargetCandidates::nearest(const double xy_m[2], double min_join_m) const {
+  int best = -1;
+  double best_d = 0;
+  for (std::uint32_t i = 0; i < n_; ++i) {  // bounded: kCap
+    const Candidate& c = c_[i];
+    const double d = std::hypot(c.pos_m[0] - xy_m[0], c.pos_m[1] - xy_m[1]);
+    if (c.refused || d > std::fmax(min_join_m, 0.5 * c.long_m)) continue;
+    if (best < 0 || d < best_d) {
+      best = static_cast<int>(i);
+      best_d = d;
+    }
+  }
+  return best;
+}
+
 std::uint32_t TargetCandidates::refused_count() const {
   std::uint32_t k = 0;
   for (std::uint32_t i = 0; i < n_; ++i) k += c_[i].refused ? 1u : 0u;

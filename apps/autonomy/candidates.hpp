@@ -33,6 +33,10 @@ class TargetCandidates {
   // gear needs (gear width plus the margin each side).
   int choose(const double center_xy_m[2], double min_short_m) const;
 
+  // The candidate not refused nearest xy_m whose top covers it (within half its long side, at
+  // least min_join_m); -1 if none.
+  int nearest(const double xy_m[2], double min_join_m) const;
+
   std::uint32_t count() const { return n_; }
   std::uint32_t dropped() const { return dropped_; }
   std::uint32_t refused_count() const;

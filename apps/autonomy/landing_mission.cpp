@@ -276,10 +276,25 @@ bool LandingMission::on_cut_view(const VisionWaypoint& w) {
   return true;
 }
 
+void LandingMission::name_target(const double xy_m[2], bool clear) {
+  named_ = !clear;
+  if (named_) {
+    named_xy_m_[0] = xy_m[0];
+    named_xy_m_[1] = xy_m[1];
+    emit(kEvTarget, 1, "operator names the target at %.2f %.2f", xy_m[0], xy_m[1]);
+  } else {
+    emit(kEvTarget, 1, "named target cleared: the choice rule picks");
+  }
+  chosen_ = -1;
+}
+
 bool LandingMission::choose_target(const AutonomyInput& in, bool lap_complete, double seed_m[3]) {
   (void)in;
-  if (!cfg_.choose_target || !lap_complete) return false;
-  const int pick = candidates_.choose(search_center_m(), min_top_short_m());
+  if (!cfg_.choose_target) return false;
+  // A named top is taken on sight; the rule waits for the whole pattern.
+  const int pick = named_ ? candidates_.nearest(named_xy_m_, cfg_.gear_width_m)
+                   : lap_complete ? candidates_.choose(search_center_m(), min_top_short_m())
+                                  : -1;
   if (pick < 0) return false;  // nothing seen (or every top refused): the search goes on
   if (pick != chosen_) {
     const double* p = candidates_.position_m(pick);

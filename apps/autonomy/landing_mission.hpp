@@ -44,6 +44,11 @@ class LandingMission final : public Mission {
   void run(const AutonomyInput& in) override;
   bool choose_target(const AutonomyInput& in, bool lap_complete, double seed_m[3]) override;
   bool on_cut_view(const VisionWaypoint& w) override;
+  bool choosing() const { return cfg_.choose_target; }
+  // The operator's target (AUTONOMY.SELECT_TARGET): the candidate nearest the point within its
+  // half side is taken as soon as detection sees it; clear hands the choice back to the rule.
+  void name_target(const double xy_m[2], bool clear);
+  bool target_named() const { return named_; }
   // Vantage height above the estimate (refine_view_fill): from the top's measured size and the
   // camera's field of view, raised by the climbs on cut views, within
   // [refine_height_m, refine_max_height_m].
@@ -98,6 +103,8 @@ class LandingMission final : public Mission {
   // choose_target: the tops detection saw, and the one chosen (-1: none yet).
   TargetCandidates candidates_;
   int chosen_ = -1;
+  bool named_ = false;
+  double named_xy_m_[2] = {0, 0};
   // Cut views (refine_view_fill): this many of the target in a row from the vantage point,
   // with no whole view between, and the vantage climbs by kClimbFactor.
   static constexpr std::uint32_t kCutViewsToClimb = 5;

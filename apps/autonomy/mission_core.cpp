@@ -259,6 +259,23 @@ bool MissionCore::command(Command c, const AutonomyInput& in) {
   return false;
 }
 
+bool MissionCore::select_target(const double xy_m[2], bool clear) {
+  const Mode m = out_.mode;
+  const bool before_refinement = m == Mode::kIdle || m == Mode::kMotorsOff || m == Mode::kTakeoff ||
+                                 m == Mode::kHold || m == Mode::kDetection;
+  const char* why = nullptr;
+  if (active_ != &landing_) why = "not a landing mission";
+  else if (!landing_.choosing()) why = "the landing table has choose_target off";
+  else if (!before_refinement) why = "only before refinement";
+  else if (!clear && !(std::isfinite(xy_m[0]) && std::isfinite(xy_m[1]))) why = "position not finite";
+  if (why != nullptr) {
+    emit(kEvCmdRejected, 2, "select target refused in %s: %s", to_string(m), why);
+    return false;
+  }
+  landing_.name_target(xy_m, clear);
+  return true;
+}
+
 void MissionCore::reset_counters() {
   waypoints_ignored_ = waypoints_unsteady_ = waypoints_out_of_range_ = waypoints_aside_ = waypoints_fast_ = 0;
   waypoints_too_old_ = waypoints_no_size_ = waypoints_vantage_full_ = waypoints_fragment_ = 0;

@@ -50,6 +50,9 @@ class MissionCore {
 
   // Returns false (and queues an event) if the command is not allowed in this mode.
   bool command(Command c, const AutonomyInput& in);
+  // The operator names the landing target (LandingMission::name_target): accepted before
+  // refinement on a landing with choose_target, else false with an event.
+  bool select_target(const double xy_m[2], bool clear);
   void on_waypoint(const VisionWaypoint& w, std::uint64_t now_us);
   // Every frame vision processed (valid waypoint or not): measures vision's frame period.
   void on_vision_frame(std::uint64_t exposure_us);

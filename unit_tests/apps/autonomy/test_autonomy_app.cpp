@@ -71,6 +71,21 @@ TEST(AutonomyApp, MalformedCommandsRejectedBeforeDispatch) {
   CHECK_EQUAL(static_cast<int>(Mode::kIdle), static_cast<int>(app->mission_core().mode()));
 }
 
+// AUTONOMY.SELECT_TARGET carries a position: its length is checked before dispatch, and the
+// mission's refusal (the flight table here has choose_target on) counts as a command error.
+TEST(AutonomyApp, SelectTargetIsLengthCheckedAndTakenBeforeRefinement) {
+  SelectTargetCmd c{};
+  fsw::init_cmd(c, kAutonomyCmdMid, kFcSelectTarget);
+  c.x_m = 1.5;
+  c.y_m = -0.5;
+  fsw::set_checksum(&c, sizeof c);
+  CHECK_FALSE(app->dispatch_command(&c, sizeof(AutonomyNoArgCmd)));
+  CHECK_EQUAL(1, app->cmd_error_count());
+  const bool taken = app->dispatch_command(&c, sizeof c);
+  CHECK_EQUAL(app->mission_core().landing().choosing(), taken);
+  CHECK_EQUAL(app->mission_core().landing().choosing(), app->mission_core().landing().target_named());
+}
+
 // ---- pre-flight gates: the rejection event names what is missing; a retry is taken once
 // the cause has cleared ----
 namespace {

@@ -268,3 +268,34 @@ TEST(TargetChoice, TheVantageHeightFollowsTheTopsSizeAndTheFieldOfView) {
     DOUBLES_EQUAL(expect_m, w.sm.landing().vantage_height_m(), 1e-6);
   }
 }
+
+// The operator names a top: it is taken as soon as detection sees it, whatever the rule says;
+// the command is refused once refinement has started.
+TEST(TargetChoice, AnOperatorNamedTopIsLandedOnAndTheCommandIsRefusedInRefinement) {
+  World w(choice_cfg());
+  w.tops[0] = {{0.2, 0.1, 0.2}, 0.40, 0.30, 0.30};   // the rule's choice: nearest the centre
+  w.tops[1] = {{1.3, -1.3, 0.3}, 0.35, 0.25, 0.25};  // the operator's
+  w.n_tops = 2;
+  const double named[2] = {1.25, -1.25};
+  CHECK(w.sm.select_target(named, false));
+  w.start();
+  for (int k = 0; k < 60 * 20 && w.sm.mode() != Mode::kRefinement; ++k) w.run(0.05);
+  CHECK(w.sm.mode() == Mode::kRefinement);
+  CHECK(w.sm.stats().mean()[0] > 1.0);  // refining the named top, before the lap is flown
+  CHECK_FALSE(w.sm.select_target(named, true));
+  w.run(200);
+  CHECK(w.sm.outcome() == Outcome::kLanded);
+  CHECK_EQUAL(1, w.landed_on);
+}
+
+TEST(TargetChoice, NamingATargetNeedsChooseTargetAndAFinitePoint) {
+  AutonomyConfig c = choice_cfg();
+  World w(c);
+  const double bad[2] = {NAN, 0};
+  CHECK_FALSE(w.sm.select_target(bad, false));
+  CHECK(w.sm.select_target(bad, true));  // clearing needs no point
+  c.landing.choose_target = false;
+  World off(c);
+  const double p[2] = {1, 1};
+  CHECK_FALSE(off.sm.select_target(p, false));
+}
