@@ -173,7 +173,9 @@ std::uint32_t LandingMission::plan_vantage(const AutonomyInput& in) {
 void LandingMission::on_vision_loss(const AutonomyInput& in) {
   // A top larger than the view at this height shows no edge at all (no sighting either), and a
   // seed that is off leaves the top outside it: a higher vantage sees more of the ground.
-  if (cfg_.refine_view_fill > 0 && vantage_height_m() < cfg_.refine_max_height_m) {
+  // Only while no near view has been taken: once the top was seen whole from a vantage point,
+  // a loss is not the height's doing.
+  if (cfg_.refine_view_fill > 0 && seed_only_ && vantage_height_m() < cfg_.refine_max_height_m) {
     const double before_m = vantage_height_m();
     climb_scale_ *= kLossClimbFactor;
     emit(kEvEstimate, 1, "vision lost: vantage %.2f -> %.2f m above the top", before_m, vantage_height_m());
@@ -252,6 +254,8 @@ double LandingMission::vantage_height_m() const {
 bool LandingMission::on_cut_view(const VisionWaypoint& w) {
   if (!(cfg_.refine_view_fill > 0)) return false;
   if (cfg_.choose_target && !of_chosen_top(w)) return false;  // part of another top
+  // Once a near view saw the top whole, a cut one is the vantage point's offset, not the height.
+  if (!seed_only_) return false;
   // Seen from aside the top is cut by the frame whatever the height; seen from over the
   // estimate (within max_view_offset_m) it is cut because it is too large for the height.
   double p_m[3];
