@@ -299,3 +299,18 @@ TEST(TargetChoice, NamingATargetNeedsChooseTargetAndAFinitePoint) {
   const double p[2] = {1, 1};
   CHECK_FALSE(off.sm.select_target(p, false));
 }
+
+// Floor texture read as a "top" a centimetre above the take-off ground is not a candidate.
+TEST(TargetChoice, ATopAtFloorLevelIsNotACandidate) {
+  AutonomyConfig c = choice_cfg();
+  c.landing.min_platform_height_m = 0.03;
+  World w(c);
+  w.tops[0] = {{0.1, 0.1, 0.01}, 0.60, 0.40, 0.40};  // nearest the centre, on the floor
+  w.tops[1] = {{1.2, 1.2, 0.25}, 0.35, 0.25, 0.25};
+  w.n_tops = 2;
+  w.start();
+  w.run(200);
+  CHECK(w.sm.outcome() == Outcome::kLanded);
+  CHECK_EQUAL(1, w.landed_on);
+  CHECK_EQUAL(1u, w.sm.landing().candidates().count());
+}
