@@ -61,7 +61,8 @@ constexpr std::uint8_t kEdgesSighting = 8;
   F(std::uint8_t, edges_valid, "", "bit0 width measured, bit1 height measured, bit2 platform yaw, bit3 sighting (landing, valid = 0: waypoint_m is where part of a top was seen)") /* ingress bits: 1 width measured, 2 height measured; landing bit 4: platform_yaw_rad measured, bit 8: sighting */ \
   F(float, platform_yaw_rad, "rad", "landing: top side direction, world, [0, pi/2)") /* landing: world direction of a side of the top's footprint, [0, pi/2) (a rectangle: defined modulo pi/2) */ \
   F(float, footprint_long_m, "m", "landing (bit2 set): longer side of the top's footprint seen in this view") /* the minimum-area rectangle of the top's points: a view that tracks only part of the top gives a shorter side */ \
-  F(float, footprint_short_m, "m", "landing (bit2 set): shorter side of the top's footprint seen in this view")
+  F(float, footprint_short_m, "m", "landing (bit2 set): shorter side of the top's footprint seen in this view") \
+  A(float, wall_normal, 3, "", "ingress: unit normal of the wall plane, world, toward the camera (0: none)")
 FSW_TLM_PACKET(WaypointPkt, VISION_WAYPOINT_PACKET);
 
 #define VISION_HK_PACKET(F, A, R, P, M, D) \

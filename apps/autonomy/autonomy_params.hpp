@@ -158,7 +158,8 @@ constexpr std::uint32_t kMaxSearchPoints = 16;
   F(ingress, vehicle_width_m, "m", 0.05, 3, 0.50, fsw::kRequired, "ingress: vehicle width incl. rotors")             \
   F(ingress, vehicle_height_m, "m", 0.05, 3, 0.50, fsw::kRequired, "ingress: vehicle height")                        \
   F(ingress, fit_margin_m, "m", 0, 1, 0.02, fsw::kRequired, "ingress: clearance required on each side")              \
-  F(ingress, beyond_m, "m", 0.1, 10, 1.0, fsw::kRequired, "ingress: hold point past the wall plane")                 \
+  F(ingress, beyond_m, "m", 0.1, 10, 0.45, fsw::kRequired,                                                           \
+      "ingress: hold point past the wall plane (at least the vehicle's half size + 0.05 m: the body clear of it)")   \
   F(ingress, transit_speed_mps, "m/s", 0.05, 2, 0.4, fsw::kRequired, "ingress: speed through the opening")           \
   F(ingress, corridor_tol_m, "m", 0.005, 0.5, 0.05, fsw::kRequired,                                                  \
       "ingress: cross-track error allowed while advancing")                                                          \

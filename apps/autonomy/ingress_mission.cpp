@@ -8,6 +8,7 @@ namespace autonomy {
 
 namespace {
 double radius_of(const IngressConfig& c) { return 0.5 * std::fmax(c.vehicle_width_m, c.vehicle_height_m); }
+double wrap_pi(double a) { return std::remainder(a, 2.0 * M_PI); }
 }  // namespace
 
 const char* IngressMission::invalid(const IngressConfig& c) {
@@ -15,6 +16,8 @@ const char* IngressMission::invalid(const IngressConfig& c) {
   // (derived from the camera table, not a key): each key's own range is its schema row's.
   if ((c.pass_hold_m > 0 && c.wall_standoff_m < radius_of(c) + c.pass_hold_m + 0.1) || !(c.pass_tol_frac > 0))
     return "ingress pass gate: the hold point ahead of the standoff, pass_tol_frac > 0";
+  if (c.beyond_m < radius_of(c) + kMinClearPastWallM)
+    return "ingress beyond_m must put the whole vehicle past the wall plane (half size + 0.05 m)";
   if (c.sweep_max_m < c.sweep_min_m || !(c.sweep_speed_mps > 0))
     return "ingress sweep invalid (sweep_min_m <= sweep_max_m, sweep_speed_mps > 0)";
   if (!(c.view_tan_half_w > 0.05 && c.view_tan_half_w < 5 && c.view_tan_half_h > 0.05 && c.view_tan_half_h < 5))
@@ -30,9 +33,32 @@ void IngressMission::on_start() {
   width_med_.reset();
   height_med_.reset();
   edges_.reset();
+  wall_yaw_off_.reset();
+  leg_yaw_rad_ = cfg_.ingress_yaw_rad;
+  pass_yaw_rad_ = cfg_.ingress_yaw_rad;
+  off_level_views_ = 0;
   sweep_side_ = 1.0;
   standoff_m_ = cfg_.wall_standoff_m;
   backoff_m_ = 0;
+}
+
+bool IngressMission::wall_yaw_offset(const VisionWaypoint& w, double& off_rad) const {
+  if (!w.has_wall_normal || std::fabs(w.wall_normal[2]) > kMaxWallNormalZ) return false;
+  // The camera faces the wall looking against its normal (the normal points toward the camera).
+  const double facing_rad = std::atan2(-w.wall_normal[1], -w.wall_normal[0]);
+  off_rad = wrap_pi(facing_rad - cfg_.ingress_yaw_rad);
+  return std::fabs(off_rad) <= kMaxWallYawOffRad;
+}
+
+double IngressMission::wall_yaw_rad() const {
+  if (wall_yaw_off_.n() == 0) return cfg_.ingress_yaw_rad;
+  return wrap_pi(cfg_.ingress_yaw_rad + wall_yaw_off_.median());
+}
+
+bool IngressMission::level_view(const VisionWaypoint& w) const {
+  double p_m[3];
+  if (!w.has_size || !history().position_at(w.time_us, p_m)) return false;
+  return std::fabs(p_m[2] - w.position_m[2]) <= kLevelFrac * 0.5 * w.height_m;
 }
 
 bool IngressMission::in_range(const VisionWaypoint& w) const {
@@ -41,12 +67,12 @@ bool IngressMission::in_range(const VisionWaypoint& w) const {
   // frame); none known: nothing to measure the range from.
   double p_m[3];
   if (!history().position_at(w.time_us, p_m)) return false;
-  const double ahead_m = (w.position_m[0] - p_m[0]) * std::cos(cfg_.ingress_yaw_rad) +
-                         (w.position_m[1] - p_m[1]) * std::sin(cfg_.ingress_yaw_rad);
+  const double ahead_m = (w.position_m[0] - p_m[0]) * std::cos(leg_yaw_rad_) +
+                         (w.position_m[1] - p_m[1]) * std::sin(leg_yaw_rad_);
   return ahead_m > 0 && ahead_m <= cfg_.ingress_max_range_m;
 }
 
-WaypointUse IngressMission::screen(const VisionWaypoint& w, Mode) {
+WaypointUse IngressMission::screen(const VisionWaypoint& w, Mode m) {
   if (!w.has_size) return WaypointUse::kNoSize;
   if (!in_range(w)) {
     emit(kEvWaypointRejected, 1, "opening waypoint not on a wall in range (%.2f %.2f %.2f)", w.position_m[0],
@@ -56,11 +82,21 @@ WaypointUse IngressMission::screen(const VisionWaypoint& w, Mode) {
   // A pose-latency error in the pair's baseline is latency x velocity change: the wall's
   // depth and so the opening's scale.
   if (cfg_.ingress_max_dv_mps > 0 && !steady_pair(history(), w, cfg_.ingress_max_dv_mps)) return WaypointUse::kUnsteady;
+  // Refinement flies level with the estimate; a view from above or below it (the first legs
+  // from the search height) stays out of the estimate. Detection takes the first sighting
+  // wherever the search line is.
+  if (m == Mode::kRefinement && !level_view(w)) return WaypointUse::kAside;
   return WaypointUse::kUse;
 }
 
 void IngressMission::on_used(const VisionWaypoint& w) {
   if (!w.has_size) return;
+  double off_rad = 0;
+  if (wall_yaw_offset(w, off_rad)) wall_yaw_off_.add(off_rad);
+  if (!level_view(w)) {
+    ++off_level_views_;  // the wall's normal is kept, its size and centre are not
+    return;
+  }
   width_.add(w.width_m);
   height_.add(w.height_m);
   width_med_.add(w.width_m);
@@ -94,8 +130,12 @@ double IngressMission::sweep_cap_m() {
 std::uint32_t IngressMission::plan_vantage(const AutonomyInput& in) {
   const double* mu = stats().mean();
   std::uint32_t discarded = 0;
-  // Along the wall: tangent is the heading rotated +90 deg; stand off along the normal.
-  const double c = std::cos(cfg_.ingress_yaw_rad), s = std::sin(cfg_.ingress_yaw_rad);
+  // Turn toward the measured wall, a bounded step per leg; the vantage point lies on the
+  // camera's axis through the estimate, so the opening stays in the middle of the view.
+  leg_yaw_rad_ = wrap_pi(leg_yaw_rad_ + std::clamp(wrap_pi(wall_yaw_rad() - leg_yaw_rad_), -kMaxLegYawStepRad,
+                                                   kMaxLegYawStepRad));
+  // Along the wall: tangent is the leg's yaw rotated +90 deg; stand off along the normal.
+  const double c = std::cos(leg_yaw_rad_), s = std::sin(leg_yaw_rad_);
   const double tx = -s, ty = c;
   const WaypointStats& st = stats();
   const double var_t = st.cov(0, 0) * tx * tx + 2 * st.cov(0, 1) * tx * ty + st.cov(1, 1) * ty * ty;
@@ -113,7 +153,7 @@ std::uint32_t IngressMission::plan_vantage(const AutonomyInput& in) {
   // vehicle, which trails the setpoint and rises at each reversal, would carry its height
   // error into every leg (views above the centre read the bottom edge inside).
   if (!arrived(in, common().arrive_tol_m)) {
-    set_sp(in.position_m[0], in.position_m[1], in.position_m[2], cfg_.ingress_yaw_rad);
+    set_sp(in.position_m[0], in.position_m[1], in.position_m[2], leg_yaw_rad_);
   }
   // A leg mostly along the camera's axis (the one from the search line, the back-off after a
   // loss) gives vision no reference: its baseline must be across the axis. The vision-loss
@@ -135,7 +175,7 @@ void IngressMission::on_vision_loss(const AutonomyInput&) {
   backoff_m_ = std::fmin(backoff_m_ + kVisionLossBackoffM, cfg_.wall_standoff_m);
 }
 
-void IngressMission::fly_leg(const AutonomyInput& in) { ramp_to_vantage(in, cfg_.sweep_speed_mps, cfg_.ingress_yaw_rad); }
+void IngressMission::fly_leg(const AutonomyInput& in) { ramp_to_vantage(in, cfg_.sweep_speed_mps, leg_yaw_rad_); }
 
 void IngressMission::final_estimate(double f[3]) const {
   if (cfg_.ingress_edge_median) (void)edges_.centre(cfg_.ingress_yaw_rad, f);
@@ -152,9 +192,13 @@ void IngressMission::begin_approach(const AutonomyInput& in) {
     hold_here(in, "opening too small");
     return;
   }
-  const double c = std::cos(cfg_.ingress_yaw_rad), s = std::sin(cfg_.ingress_yaw_rad);
+  // The pass line: through the opening's centre along the measured wall normal.
+  pass_yaw_rad_ = wall_yaw_rad();
+  emit(kEvEstimate, 1, "wall faces %.1f deg from the heading hint (%u views); %u views not level left out",
+       wrap_pi(pass_yaw_rad_ - cfg_.ingress_yaw_rad) * 180.0 / M_PI, wall_yaw_off_.n(), off_level_views_);
+  const double c = std::cos(pass_yaw_rad_), s = std::sin(pass_yaw_rad_);
   const double* fin = final_m();
-  set_sp(fin[0] - c * standoff_m_, fin[1] - s * standoff_m_, fin[2], cfg_.ingress_yaw_rad);
+  set_sp(fin[0] - c * standoff_m_, fin[1] - s * standoff_m_, fin[2], pass_yaw_rad_);
   enter(Mode::kIngressAlign, in, "estimate stable, opening fits");
 }
 
@@ -189,7 +233,7 @@ bool IngressMission::pass_gate(const AutonomyInput& in, double along_m, double c
     // On the way to the hold point: the corridor rule (the carrot waits while far off the line).
     return std::fabs(cross_m) <= cfg_.corridor_tol_m && std::fabs(vert_m) <= cfg_.corridor_tol_m;
   }
-  const double c = std::cos(cfg_.ingress_yaw_rad), s = std::sin(cfg_.ingress_yaw_rad);
+  const double c = std::cos(pass_yaw_rad_), s = std::sin(pass_yaw_rad_);
   double v[3];
   const bool have_v = history().velocity_at(in.now_us, v);
   const double v_cross = have_v ? -v[0] * s + v[1] * c : 0.0, v_vert = have_v ? v[2] : 0.0;
@@ -228,7 +272,7 @@ bool IngressMission::pass_gate(const AutonomyInput& in, double along_m, double c
 }
 
 void IngressMission::run_transit(const AutonomyInput& in) {
-  const double c = std::cos(cfg_.ingress_yaw_rad), s = std::sin(cfg_.ingress_yaw_rad);
+  const double c = std::cos(pass_yaw_rad_), s = std::sin(pass_yaw_rad_);
   const double total_m = standoff_m_ + cfg_.beyond_m;
   const double* fin = final_m();
   // Cross-track error from the centre line through the opening.
@@ -259,7 +303,7 @@ void IngressMission::run_transit(const AutonomyInput& in) {
   // Not committed: the carrot waits at the hold point (a gust that pushes the vehicle past it
   // is pulled back, not taken as a commit).
   if (cfg_.pass_hold_m > 0 && !pass_committed_) transit_s_m_ = std::fmin(transit_s_m_, pass_hold_s_m());
-  set_sp(sx + c * transit_s_m_, sy + s * transit_s_m_, fin[2], cfg_.ingress_yaw_rad);
+  set_sp(sx + c * transit_s_m_, sy + s * transit_s_m_, fin[2], pass_yaw_rad_);
   if (transit_s_m_ >= total_m && arrived(in, common().arrive_tol_m)) {
     finish(Outcome::kPassed);
     enter(Mode::kIngressDone, in, "through the opening");

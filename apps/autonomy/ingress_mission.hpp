@@ -1,7 +1,8 @@
-// Flying through a wall opening (ingress): a sweep along the wall in front of the opening
-// with the standoff and sweep sized to keep it in view, the opening measured from each edge's
-// median, the fit check against the vehicle plus margins, alignment on the opening's normal
-// and the transit, with a pass gate that waits for a lull in gusts before the wall plane.
+// Flying through a wall opening (ingress): a sweep along the measured wall in front of the
+// opening with the standoff and sweep sized to keep it in view, the opening measured from each
+// edge's median over the views level with it, the fit check against the vehicle plus margins,
+// alignment on the measured wall normal through the opening's centre and the transit along it,
+// with a pass gate that waits for a lull in gusts before the wall plane.
 #pragma once
 
 #include <cstdint>
@@ -39,6 +40,18 @@ class IngressMission final : public Mission {
   double opening_width_m() const override;
   double opening_height_m() const override;
 
+  // The wall's facing yaw (the camera looking along minus its normal): the heading hint plus
+  // the median of the views' measured offsets from it; the hint until a view measured the wall.
+  double wall_yaw_rad() const;
+  std::uint32_t wall_normal_views() const { return wall_yaw_off_.n(); }
+  // The yaw the pass line is flown along, fixed when the approach begins.
+  double pass_yaw_rad() const { return pass_yaw_rad_; }
+  // Sized views left out of the opening's size and centre because they were not level with it.
+  std::uint32_t off_level_views() const { return off_level_views_; }
+  // A view is level with the opening when the camera's height at its exposure is within
+  // kLevelFrac of the opening's half height (that view's) from the opening's centre.
+  bool level_view(const VisionWaypoint& w) const;
+
   const ScalarMean& width() const { return width_; }
   const ScalarMean& height() const { return height_; }
   // Pass gate: times the vehicle backed off from the wall after committing.
@@ -46,6 +59,10 @@ class IngressMission final : public Mission {
   bool pass_committed() const { return pass_committed_; }
 
  private:
+  // A view's measured wall facing yaw minus the heading hint (rad, wrapped); false when the
+  // view has no normal, the wall is not near vertical, or it faces more than kMaxWallYawOffRad
+  // away from the hint (not the wall the hint faces).
+  bool wall_yaw_offset(const VisionWaypoint& w, double& off_rad) const;
   // The waypoint lies ahead of the newest vehicle position along the heading, no farther than
   // ingress_max_range_m (a wall seen through the opening is farther).
   bool in_range(const VisionWaypoint& w) const;
@@ -79,6 +96,19 @@ class IngressMission final : public Mission {
   static constexpr double kPassStopM = 0.07;
   // The commit is judged with the vehicle at the hold point (along-track), not on its way.
   static constexpr double kPassAtHoldM = 0.10;
+  // The hold point past the wall leaves the body at least this clear of the wall plane.
+  static constexpr double kMinClearPastWallM = 0.05;
+  // A wall normal more than this from horizontal is not a wall (sin of 20 deg).
+  static constexpr double kMaxWallNormalZ = 0.34;
+  // The measured wall may face this far from the heading hint (60 deg); beyond it the plane is
+  // another surface.
+  static constexpr double kMaxWallYawOffRad = 1.047;
+  // Each refinement leg turns the camera at most this far toward the measured wall (10 deg),
+  // so that consecutive frames keep most features in view for vision's pairs.
+  static constexpr double kMaxLegYawStepRad = 0.1745;
+  // Level view: the camera within the middle half of the opening's height. From farther above
+  // or below, the room seen past the sill or lintel reads the height low.
+  static constexpr double kLevelFrac = 0.5;
 
   IngressConfig cfg_;
   ScalarMean width_, height_;
@@ -86,6 +116,10 @@ class IngressMission final : public Mission {
   // must not move the size the fit check uses.
   ScalarMedian width_med_, height_med_;
   OpeningEdges edges_;
+  ScalarMedian wall_yaw_off_;       // views' wall facing yaw - heading hint, rad
+  double leg_yaw_rad_ = 0;          // camera yaw of the refinement leg being flown
+  double pass_yaw_rad_ = 0;         // the pass line's yaw (the measured wall's, at the approach)
+  std::uint32_t off_level_views_ = 0;
   double sweep_side_ = 1.0;   // side of the mean the next vantage point is on
   double standoff_m_ = 1.5;   // distance from the wall for this opening's size
   double backoff_m_ = 0;      // added to the standoff after a vision loss

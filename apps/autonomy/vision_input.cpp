@@ -43,6 +43,12 @@ bool decode_vision_waypoint(const void* pkt, std::size_t len, VisionWaypoint& ou
   out.footprint_long_m = sides ? w.footprint_long_m : 0.0;
   out.footprint_short_m = sides ? w.footprint_short_m : 0.0;
   out.height_m = out.has_size ? w.opening_height_m : 0.0;
+  // Ingress: the wall's normal, used only as a unit vector (a zero or non-finite one is none).
+  const double nn = std::sqrt(static_cast<double>(w.wall_normal[0]) * w.wall_normal[0] +
+                              static_cast<double>(w.wall_normal[1]) * w.wall_normal[1] +
+                              static_cast<double>(w.wall_normal[2]) * w.wall_normal[2]);
+  out.has_wall_normal = w.mode == vision::kModeIngress && std::isfinite(nn) && std::fabs(nn - 1.0) < 0.01;
+  for (int i = 0; i < 3; ++i) out.wall_normal[i] = out.has_wall_normal ? w.wall_normal[i] / nn : 0.0;
   return true;
 }
 #else

@@ -112,6 +112,9 @@ bool IngressSolver::solve(const TrackedFrame& ref, const TrackedFrame& cur, cons
     r.reason = Reject::kBadGeometry;
     return false;
   }
+  // The plane's normal points from the camera toward the wall (n . X = d > 0 in camera 2);
+  // the world normal is reported toward the camera, the side the vehicle approaches from.
+  r.wall_normal_w = -(cur.pose.q_wb.toRotationMatrix() * mount_rotation(p_.camera) * wall_c.n).normalized();
   r.opening_width_m = (r.opening_right_w - r.opening_left_w).norm();
   r.opening_height_m = (r.opening_top_w - r.opening_bottom_w).norm();
   // An edge on the image border is where the view ends, not where the opening ends.

@@ -99,6 +99,7 @@ void VisionTask::fill_waypoint(const VisionResult& r, std::uint64_t now_us) {
     wp_.opening_right_m[i] = r.opening_right_w(i);
     wp_.opening_top_m[i] = r.opening_top_w(i);
     wp_.opening_bottom_m[i] = r.opening_bottom_w(i);
+    wp_.wall_normal[i] = static_cast<float>(r.wall_normal_w(i));
   }
   wp_.platform_height_m = r.platform_height_m;
   wp_.opening_width_m = r.opening_width_m;

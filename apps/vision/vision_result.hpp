@@ -67,6 +67,9 @@ struct VisionResult {
   double opening_width_m = 0, opening_height_m = 0;
   Eigen::Vector3d opening_left_w = Eigen::Vector3d::Zero(), opening_right_w = Eigen::Vector3d::Zero();
   Eigen::Vector3d opening_top_w = Eigen::Vector3d::Zero(), opening_bottom_w = Eigen::Vector3d::Zero();
+  // The wall plane's unit normal in the world, pointing from the wall toward the camera
+  // (zero when no wall was measured).
+  Eigen::Vector3d wall_normal_w = Eigen::Vector3d::Zero();
   OpeningBox box;
   bool width_valid = false, height_valid = false;
 };

@@ -560,7 +560,13 @@ void World::update_truth() {
   const double margin = contact_.opening_margin(target_wall_, p, k);
   const double r = sc_.vehicle.body_radius_m;
   if (std::fabs(side) < r && k >= 0) {
-    const double clearance = margin - r;
+    // The body sphere straddles the wall plane: its clearance is the distance from its centre
+    // to the nearest solid part of the (zero-thickness) wall, less its radius. Inside the
+    // opening's outline that part is the nearest opening edge, hypot(side, margin) away (an
+    // angled pass is near an edge only while the centre is near the plane); outside it, the
+    // wall itself is |side| away.
+    const double to_solid_m = margin > 0.0 ? std::hypot(side, margin) : std::fabs(side);
+    const double clearance = to_solid_m - r;
     if (std::isnan(passage_.min_opening_clearance_m) || clearance < passage_.min_opening_clearance_m) {
       passage_.min_opening_clearance_m = clearance;
     }

@@ -55,7 +55,8 @@ struct PassageTruth {
   bool crossed_through_opening = false;   // ... inside the target opening
   std::uint64_t crossing_us = kNever;
   // Minimum over the time the body sphere straddled the target wall plane of (distance from
-  // the centre to the nearest opening edge) - body radius; NaN if it never straddled.
+  // the centre to the nearest solid point of the wall: an opening edge, in 3-D) - body radius;
+  // negative is contact; NaN if it never straddled.
   double min_opening_clearance_m = std::numeric_limits<double>::quiet_NaN();
 };
 

@@ -475,7 +475,7 @@ TEST(MissionCore, IngressFlyThroughWhenOpeningFits) {
   s.run(120);
   CHECK(s.sm.outcome() == Outcome::kPassed);
   CHECK(s.sm.mode() == Mode::kIngressDone);
-  CHECK(s.p[1] > s.target[1] + 0.9);  // beyond the wall plane
+  CHECK(s.p[1] > s.target[1] + ingress_cfg().ingress.beyond_m - 0.1);  // beyond the wall plane
   DOUBLES_EQUAL(s.target[0], s.p[0], 0.12);
   DOUBLES_EQUAL(0.6, s.sm.ingress().width().mean(), 0.01);
 }

@@ -47,6 +47,26 @@ struct Flight {
   double z_bias_m = 0;
   int vision_lost_events = 0;
   double ref_age_s = 0.5;  // the pair's reference frame this much older than its current frame
+  // The wall faces this far from the heading hint (rad, about the opening's centre); every
+  // waypoint then carries the wall's normal. 0 with has_normal false: no normal measured.
+  double wall_off_rad = 0;
+  bool has_normal = false;
+  double normal_err_rad = 0;  // the reported normal turned this far from the true one
+  // Views taken from more than 0.15 m above or below the opening's centre read its height this
+  // much low and its centre half of it low (the room behind seen past the sill).
+  double off_level_height_err_m = 0;
+  // Pass log: the vehicle's along-wall and vertical offset from the opening's centre where it
+  // first crossed the wall plane, and the transit's setpoint yaw.
+  bool crossed = false;
+  double cross_along_m = 0, cross_vert_m = 0, transit_yaw_rad = 0, prev_ahead_m = 0;
+  double facing_rad() const { return M_PI / 2 + wall_off_rad; }
+  // Vehicle distance in front of the wall (along its facing direction) and along it.
+  double ahead_m() const {
+    return std::cos(facing_rad()) * (opening[0] - p[0]) + std::sin(facing_rad()) * (opening[1] - p[1]);
+  }
+  double along_m() const {
+    return -std::sin(facing_rad()) * (p[0] - opening[0]) + std::cos(facing_rad()) * (p[1] - opening[1]);
+  }
   // Pose latency model: a pair whose two exposures saw different velocities has its wall depth
   // off by this much per m/s of velocity change (towards the camera).
   double depth_err_per_dv_m = 0.0;
@@ -93,7 +113,7 @@ struct Flight {
       t_us += 50000;
       step(0.05);
       const bool axial = axial_blind && !v_t.empty() && std::fabs(v_y.back()) > 0.5 * std::fabs(v_x.back());
-      if (vision_on && !axial && k % 2 == 0 && std::fabs(p[0] - opening[0]) < 0.8 && p[1] < opening[1]) {
+      if (vision_on && !axial && k % 2 == 0 && std::fabs(along_m()) < 0.8 && ahead_m() > 0) {
         VisionWaypoint w;
         w.time_us = t_us - 30000;
         w.ref_time_us = w.time_us - static_cast<std::uint64_t>(ref_age_s * 1e6);
@@ -104,6 +124,15 @@ struct Flight {
         ++n_wp;
         w.width_m = (wide_every > 0 && n_wp % wide_every == 0) ? 1.07 : width + 0.002 * ((n_wp % 3) - 1);
         w.height_m = height;
+        if (has_normal) {
+          w.has_wall_normal = true;
+          w.wall_normal[0] = -std::cos(facing_rad() + normal_err_rad);
+          w.wall_normal[1] = -std::sin(facing_rad() + normal_err_rad);
+        }
+        if (std::fabs(p[2] - opening[2]) > 0.15) {
+          w.height_m -= off_level_height_err_m;
+          w.position_m[2] -= 0.5 * off_level_height_err_m;
+        }
         if (shrink_m > 0 && n_wp % 10 < 6) {
           w.height_m -= shrink_m;
           w.position_m[2] += (n_wp % 10 < 3 ? 0.5 : -0.5) * shrink_m;  // bottom up / top down
@@ -118,6 +147,14 @@ struct Flight {
         sp_z.push_back(sm.output().setpoint_m[2]);
         sp_t.push_back(t_us * 1e-6);
       }
+      if (sm.mode() == Mode::kIngressTransit) transit_yaw_rad = sm.output().yaw_rad;
+      const double ahead = ahead_m();
+      if (!crossed && prev_ahead_m > 0 && ahead <= 0) {
+        crossed = true;
+        cross_along_m = along_m();
+        cross_vert_m = p[2] - opening[2];
+      }
+      prev_ahead_m = ahead;
       if (sm.mode() == Mode::kDetection) {
         det_sp_x.push_back(sm.output().setpoint_m[0]);
         det_t.push_back(t_us * 1e-6);
@@ -211,7 +248,7 @@ TEST(IngressSweep, WildWidthsDoNotChangeTheFitDecisionAndItFliesThrough) {
   DOUBLES_EQUAL(0.56, f.sm.opening_width_m(), 0.015);
   CHECK(f.sm.outcome() == Outcome::kPassed);
   CHECK(f.sm.mode() == Mode::kIngressDone);
-  CHECK(f.p[1] > f.opening[1] + 0.9);            // holding beyond the wall plane
+  CHECK(f.p[1] > f.opening[1] + cfg().ingress.beyond_m - 0.1);  // holding beyond the wall plane
   DOUBLES_EQUAL(f.opening[0], f.p[0], 0.02);     // on the opening's centre line
   DOUBLES_EQUAL(f.opening[2], f.p[2], 0.02);
 }
@@ -302,8 +339,7 @@ TEST(IngressSweep, LegsJoinEndToEndSoTheVehiclesHeightErrorStaysOut) {
   // point, so the setpoint stays at the opening's height and the setpoint path is continuous.
   // Restarted at the vehicle, every leg began 8 cm high (and the vehicle swept ~12 cm high).
   AutonomyConfig c = cfg();
-  c.common.refine.n_min = 40;  // several legs
-  c.common.refine.eps_horz_m = 1e-6;
+  c.common.refine.n_min = 1000;  // several legs: refinement does not end in the 40 s flown
   Flight f(c);
   f.z_bias_m = 0.08;
   f.start();
@@ -478,4 +514,73 @@ TEST(IngressSearchAndPlausibility, EdgeMediansKeepTheSizeAndCentreWhenOneEdgeSli
       DOUBLES_EQUAL(0.52, f.sm.opening_height_m(), 0.002);
     }
   }
+}
+
+TEST_GROUP(IngressMeasuredWall) {};
+
+TEST(IngressMeasuredWall, ThePassIsFlownAlongTheMeasuredNormalNotTheHint) {
+  // The wall faces 25 deg away from the heading hint. Every view carries its normal: the
+  // sweep turns toward it, the transit holds the wall's yaw, its path is square to the wall
+  // and it crosses the plane on the opening's centre.
+  Flight f(cfg());
+  f.wall_off_rad = 25.0 * M_PI / 180.0;
+  f.has_normal = true;
+  f.start();
+  f.run(150);
+  CHECK(f.sm.outcome() == Outcome::kPassed);
+  DOUBLES_EQUAL(f.facing_rad(), f.sm.ingress().wall_yaw_rad(), 1e-6);
+  DOUBLES_EQUAL(f.facing_rad(), f.sm.ingress().pass_yaw_rad(), 1e-6);
+  DOUBLES_EQUAL(f.facing_rad(), f.transit_yaw_rad, 1e-6);
+  CHECK(f.crossed);
+  DOUBLES_EQUAL(0.0, f.cross_along_m, 0.01);
+  DOUBLES_EQUAL(0.0, f.cross_vert_m, 0.01);
+  // Holding past the plane on the opening's centre line (the normal through its centre).
+  DOUBLES_EQUAL(0.0, f.along_m(), 0.02);
+  CHECK(-f.ahead_m() > cfg().ingress.beyond_m - 0.1);
+}
+
+TEST(IngressMeasuredWall, WithoutANormalThePassFollowsTheHint) {
+  Flight f(cfg());
+  f.wall_off_rad = 0.0;
+  f.start();
+  f.run(120);
+  CHECK(f.sm.outcome() == Outcome::kPassed);
+  CHECK_EQUAL(0u, f.sm.ingress().wall_normal_views());
+  DOUBLES_EQUAL(M_PI / 2, f.transit_yaw_rad, 1e-9);
+}
+
+TEST(IngressMeasuredWall, ANormalFarFromTheHintIsNotTheWall) {
+  // A plane facing 80 deg from the hint (beyond kMaxWallYawOffRad) is not taken for the wall's
+  // direction: the sweep and the pass keep the hint's.
+  Flight f(cfg());
+  f.has_normal = true;
+  f.normal_err_rad = 80.0 * M_PI / 180.0;
+  f.start();
+  f.run(120);
+  CHECK(f.sm.outcome() == Outcome::kPassed);
+  CHECK_EQUAL(0u, f.sm.ingress().wall_normal_views());
+  DOUBLES_EQUAL(M_PI / 2, f.transit_yaw_rad, 1e-9);
+  DOUBLES_EQUAL(M_PI / 2, f.sm.ingress().wall_yaw_rad(), 1e-9);
+}
+
+TEST(IngressMeasuredWall, TheHeightIsMeasuredFromViewsLevelWithTheOpening) {
+  // The take-off hint and search line are 0.5 m below the opening's centre; views from there
+  // read the height 8 cm low and the centre 4 cm low. Refinement flies level with the
+  // estimate and only level views size and centre the opening.
+  AutonomyConfig c = cfg();
+  const double pts[2][3] = {{-1.0, 1.5, 0.7}, {2.0, 1.5, 0.7}};
+  std::memcpy(c.common.search_m, pts, sizeof(pts));
+  c.common.takeoff_alt_m = 0.7;
+  Flight f(c);
+  f.off_level_height_err_m = 0.08;
+  f.start();
+  f.run(150);
+  CHECK(f.sm.outcome() == Outcome::kPassed);
+  CHECK(f.sm.ingress().off_level_views() >= 1);
+  CHECK(f.sm.waypoints_aside() >= 1);
+  DOUBLES_EQUAL(0.60, f.sm.opening_height_m(), 0.002);
+  double est[3];
+  CHECK(f.sm.final_estimate(est));
+  DOUBLES_EQUAL(f.opening[2], est[2], 0.003);
+  DOUBLES_EQUAL(0.0, f.cross_vert_m, 0.01);
 }
