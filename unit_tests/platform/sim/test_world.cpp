@@ -458,11 +458,13 @@ TEST(SimDeterminism, SameSeedSameTrajectoryBitForBit) {
 TEST_GROUP(SimIngress){};
 
 namespace {
-// Flies level at the opening height toward the wall (+x) with lateral offset y_m.
-sim::PassageTruth fly_at_wall(double y_m) {
+// Flies level at the opening height toward the wall (+x) with lateral offset y_m where it
+// crosses the wall plane (x = 3), on a line turned angle_rad from the wall's normal.
+sim::PassageTruth fly_at_wall(double y_m, double angle_rad = 0.0) {
   sim::Scenario sc;
   CHECK(sim::load_scenario_file("tables/scenarios/ingress_60cm.toml", sc).ok);
-  sc.vehicle.start_xy_m = {1.5, y_m};
+  const double slope = std::tan(angle_rad);
+  sc.vehicle.start_xy_m = {1.5, y_m + (1.5 - 3.0) * slope};
   sc.vehicle.start_height_m = 1.2 - sc.vehicle.gear_height_m;
   sc.vehicle.start_armed = true;
   sim::World w;
@@ -476,7 +478,8 @@ sim::PassageTruth fly_at_wall(double y_m) {
   for (int ms = 1; ms <= 5000; ++ms) {
     const sim::VehicleState& s = w.truth();
     const double pitch = std::clamp(0.3 * (0.6 - s.v_w.x()), -0.2, 0.2);
-    const double roll = std::clamp(-(0.5 * (y_m - s.p_w.y()) - 0.8 * s.v_w.y()), -0.1, 0.1);
+    const double y_ref = y_m + (s.p_w.x() - 3.0) * slope, vy_ref = s.v_w.x() * slope;
+    const double roll = std::clamp(-(0.5 * (y_ref - s.p_w.y()) + 0.8 * (vy_ref - s.v_w.y())), -0.1, 0.1);
     w.command_attitude(hold_altitude(w, 1.2, roll, pitch));
     w.advance_to(static_cast<std::uint64_t>(ms) * 1000);
   }
@@ -491,6 +494,18 @@ TEST(SimIngress, ThroughTheOpeningWithClearance) {
   CHECK_EQUAL(0u, p.wall_collisions);
   // Centred: 30 cm to the edges minus the 25 cm body radius (a little less: tracking error).
   CHECK(p.min_opening_clearance_m > 0.02 && p.min_opening_clearance_m <= 0.05 + 1e-9);
+}
+
+TEST(SimIngress, AnAngledPassIsJudgedAgainstTheEdgeIn3D) {
+  // 20 deg off the normal through the centre of the 60 cm opening: the body's least distance
+  // to the jamb is 0.3 x cos(20 deg) = 0.282 m, 32 mm clear of the 0.25 m sphere. The
+  // in-plane margin alone (the sphere's centre 0.25 m before the plane is already 91 mm
+  // toward the jamb) would say -41 mm, a contact that does not happen.
+  const sim::PassageTruth p = fly_at_wall(0.0, 20.0 * M_PI / 180.0);
+  CHECK(p.crossed_through_opening);
+  CHECK_EQUAL(0u, p.wall_collisions);
+  CHECK(p.min_opening_clearance_m > 0.0);
+  CHECK(p.min_opening_clearance_m <= 0.3 * std::cos(20.0 * M_PI / 180.0) - 0.25 + 0.003);
 }
 
 TEST(SimIngress, OffsetHitsTheWall) {
