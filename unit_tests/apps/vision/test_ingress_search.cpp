@@ -8,6 +8,7 @@
 #include <CppUTest/TestHarness.h>
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -69,6 +70,7 @@ struct SearchLine {
   struct Pass {
     int found = 0, long_refs = 0;
     double max_baseline_m = 0, worst_centre_m = 0;
+    double worst_normal_deg = 0;  // the reported wall normal against the wall's (-x, toward the camera)
   };
   Pass fly(double retry_m, double preferred_m) {
     vision::VisionPipeline pipe;
@@ -82,6 +84,8 @@ struct SearchLine {
       ++out.found;
       out.max_baseline_m = std::max(out.max_baseline_m, r.baseline_m);
       out.worst_centre_m = std::max(out.worst_centre_m, (r.waypoint_w - Eigen::Vector3d(kWallM, 0.0, 1.2)).norm());
+      const double cos_n = std::clamp(r.wall_normal_w.dot(Eigen::Vector3d(-1.0, 0.0, 0.0)), -1.0, 1.0);
+      out.worst_normal_deg = std::max(out.worst_normal_deg, std::acos(cos_n) * 180.0 / M_PI);
     }
     return out;
   }
@@ -110,6 +114,11 @@ TEST(IngressSearch, OnAStraightSearchLineANearerReferenceFindsTheOpening) {
   // A detection seeds refinement, which re-measures from the standoff: within 0.1 m.
   CHECK_TEXT(retry.worst_centre_m < 0.1, msg.c_str());
   CHECK_TEXT(preferred.worst_centre_m < 0.1, msg.c_str());
+  // Every waypoint carries the wall plane's normal, pointing toward the camera.
+  const std::string nmsg = "worst normal retry " + std::to_string(retry.worst_normal_deg) + " deg, preferred " +
+                           std::to_string(preferred.worst_normal_deg) + " deg";
+  CHECK_TEXT(retry.worst_normal_deg < 3.0, nmsg.c_str());
+  CHECK_TEXT(preferred.worst_normal_deg < 3.0, nmsg.c_str());
 }
 
 TEST(IngressSearch, TheRetryFindsNoOpeningOnAPlainWall) {
