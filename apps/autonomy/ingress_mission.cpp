@@ -37,6 +37,8 @@ void IngressMission::on_start() {
   leg_yaw_rad_ = cfg_.ingress_yaw_rad;
   pass_yaw_rad_ = cfg_.ingress_yaw_rad;
   off_level_views_ = 0;
+  newest_off_level_ = false;
+  off_level_z_m_ = 0;
   sweep_side_ = 1.0;
   standoff_m_ = cfg_.wall_standoff_m;
   backoff_m_ = 0;
@@ -85,7 +87,11 @@ WaypointUse IngressMission::screen(const VisionWaypoint& w, Mode m) {
   // Refinement flies level with the estimate; a view from above or below it (the first legs
   // from the search height) stays out of the estimate. Detection takes the first sighting
   // wherever the search line is.
-  if (m == Mode::kRefinement && !level_view(w)) return WaypointUse::kAside;
+  if (m == Mode::kRefinement && !level_view(w)) {
+    off_level_z_m_ = w.position_m[2];  // where the next leg goes to be level with it
+    newest_off_level_ = true;
+    return WaypointUse::kAside;
+  }
   return WaypointUse::kUse;
 }
 
@@ -95,8 +101,11 @@ void IngressMission::on_used(const VisionWaypoint& w) {
   if (wall_yaw_offset(w, off_rad)) wall_yaw_off_.add(off_rad);
   if (!level_view(w)) {
     ++off_level_views_;  // the wall's normal is kept, its size and centre are not
+    off_level_z_m_ = w.position_m[2];
+    newest_off_level_ = true;
     return;
   }
+  newest_off_level_ = false;
   width_.add(w.width_m);
   height_.add(w.height_m);
   width_med_.add(w.width_m);
@@ -146,7 +155,7 @@ std::uint32_t IngressMission::plan_vantage(const AutonomyInput& in) {
   const double cap_m = sweep_cap_m();
   const double o = sweep_side_ * std::clamp(std::fabs(o_draw), std::fmin(cfg_.sweep_min_m, cap_m), cap_m);
   sweep_side_ = -sweep_side_;
-  set_vantage(mu[0] - c * standoff_m_ + o * tx, mu[1] - s * standoff_m_ + o * ty, mu[2]);
+  set_vantage(mu[0] - c * standoff_m_ + o * tx, mu[1] - s * standoff_m_ + o * ty, vantage_z_m(mu[2]));
   const double* vantage = vantage_m();
   // Legs join end to end: the setpoint ramps on from where it is while the vehicle is within
   // arrive_tol_m of it, else (from far off) from the vehicle. Restarting every leg at the
@@ -169,6 +178,16 @@ std::uint32_t IngressMission::plan_vantage(const AutonomyInput& in) {
     hold_loss_clock_until(in.now_us + static_cast<std::uint64_t>(std::fmin(leg_m / cfg_.sweep_speed_mps, 60.0) * 1e6));
   }
   return discarded;
+}
+
+double IngressMission::vantage_z_m(double mean_z_m) const {
+  // Level with the opening: while the newest sized view was not level, at that view's centre
+  // (the estimate may hold only a detection view from far below or above, and a leg to its
+  // height may never see the opening level); else at the level views' edge medians.
+  if (newest_off_level_) return off_level_z_m_;
+  double centre_m[3];
+  if (edges_.n() > 0 && edges_.centre(cfg_.ingress_yaw_rad, centre_m)) return centre_m[2];
+  return mean_z_m;
 }
 
 void IngressMission::on_vision_loss(const AutonomyInput&) {

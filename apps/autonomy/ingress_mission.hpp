@@ -66,6 +66,8 @@ class IngressMission final : public Mission {
   // The waypoint lies ahead of the newest vehicle position along the heading, no farther than
   // ingress_max_range_m (a wall seen through the opening is farther).
   bool in_range(const VisionWaypoint& w) const;
+  // Height of the next vantage point (mean_z_m: the statistics' mean).
+  double vantage_z_m(double mean_z_m) const;
   // Standoff and largest sweep offset that keep the measured opening in view.
   double sweep_cap_m();
   void run_align(const AutonomyInput& in);
@@ -120,6 +122,8 @@ class IngressMission final : public Mission {
   double leg_yaw_rad_ = 0;          // camera yaw of the refinement leg being flown
   double pass_yaw_rad_ = 0;         // the pass line's yaw (the measured wall's, at the approach)
   std::uint32_t off_level_views_ = 0;
+  bool newest_off_level_ = false;   // the newest sized view was not level: off_level_z_m_ is its centre
+  double off_level_z_m_ = 0;
   double sweep_side_ = 1.0;   // side of the mean the next vantage point is on
   double standoff_m_ = 1.5;   // distance from the wall for this opening's size
   double backoff_m_ = 0;      // added to the standoff after a vision loss
