@@ -55,6 +55,7 @@ struct Flight {
   // Views taken from more than 0.15 m above or below the opening's centre read its height this
   // much low and its centre half of it low (the room behind seen past the sill).
   double off_level_height_err_m = 0;
+  double first_view_z_err_m = 0;  // the views in detection read the centre this far off
   // Pass log: the vehicle's along-wall and vertical offset from the opening's centre where it
   // first crossed the wall plane, and the transit's setpoint yaw.
   bool crossed = false;
@@ -133,6 +134,7 @@ struct Flight {
           w.height_m -= off_level_height_err_m;
           w.position_m[2] -= 0.5 * off_level_height_err_m;
         }
+        if (sm.mode() == Mode::kDetection) w.position_m[2] += first_view_z_err_m;
         if (shrink_m > 0 && n_wp % 10 < 6) {
           w.height_m -= shrink_m;
           w.position_m[2] += (n_wp % 10 < 3 ? 0.5 : -0.5) * shrink_m;  // bottom up / top down
@@ -582,5 +584,27 @@ TEST(IngressMeasuredWall, TheHeightIsMeasuredFromViewsLevelWithTheOpening) {
   double est[3];
   CHECK(f.sm.final_estimate(est));
   DOUBLES_EQUAL(f.opening[2], est[2], 0.003);
+  DOUBLES_EQUAL(0.0, f.cross_vert_m, 0.01);
+}
+
+TEST(IngressMeasuredWall, AWrongDetectionHeightDoesNotHoldTheSweepBelowTheOpening) {
+  // The detection view, from a search line 0.45 m below the opening's centre, reads the centre
+  // 0.5 m low: level with the camera, so it is taken. Every view from the first vantage point
+  // (at that height) is then 0.5 m below the opening: not level. The next leg goes to the
+  // height those views read, where they are level, and the pass is flown on the centre.
+  AutonomyConfig c = cfg();
+  const double pts[2][3] = {{-1.0, 1.5, 0.75}, {2.0, 1.5, 0.75}};
+  std::memcpy(c.common.search_m, pts, sizeof(pts));
+  c.common.takeoff_alt_m = 0.75;
+  Flight f(c);
+  f.first_view_z_err_m = -0.5;
+  f.start();
+  f.run(150);
+  CHECK(f.sm.outcome() == Outcome::kPassed);
+  CHECK(f.sm.waypoints_aside() >= 1);
+  double est[3];
+  CHECK(f.sm.final_estimate(est));
+  DOUBLES_EQUAL(f.opening[2], est[2], 0.003);
+  DOUBLES_EQUAL(0.60, f.sm.opening_height_m(), 0.002);
   DOUBLES_EQUAL(0.0, f.cross_vert_m, 0.01);
 }
