@@ -565,20 +565,19 @@ TEST(IngressMeasuredWall, ANormalFarFromTheHintIsNotTheWall) {
   DOUBLES_EQUAL(M_PI / 2, f.sm.ingress().wall_yaw_rad(), 1e-9);
 }
 
-TEST(IngressMeasuredWall, TheHeightIsMeasuredFromViewsLevelWithTheOpening) {
-  // The take-off hint and search line are 0.5 m below the opening's centre; views from there
-  // read the height 8 cm low and the centre 4 cm low. Refinement flies level with the
-  // estimate and only level views size and centre the opening.
+namespace {
+// Take-off and search line at z_m (the opening's centre is at 1.2 m).
+AutonomyConfig search_at_height(double z_m) {
   AutonomyConfig c = cfg();
-  const double pts[2][3] = {{-1.0, 1.5, 0.7}, {2.0, 1.5, 0.7}};
+  const double pts[2][3] = {{-1.0, 1.5, z_m}, {2.0, 1.5, z_m}};
   std::memcpy(c.common.search_m, pts, sizeof(pts));
-  c.common.takeoff_alt_m = 0.7;
-  Flight f(c);
-  f.off_level_height_err_m = 0.08;
-  f.start();
-  f.run(150);
+  c.common.takeoff_alt_m = z_m;
+  return c;
+}
+// Passed, some views screened out as not level, and the opening's height, centre and the
+// crossing as if every view had been level.
+void passed_level_with_the_opening(const Flight& f) {
   CHECK(f.sm.outcome() == Outcome::kPassed);
-  CHECK(f.sm.ingress().off_level_views() >= 1);
   CHECK(f.sm.waypoints_aside() >= 1);
   DOUBLES_EQUAL(0.60, f.sm.opening_height_m(), 0.002);
   double est[3];
@@ -586,25 +585,28 @@ TEST(IngressMeasuredWall, TheHeightIsMeasuredFromViewsLevelWithTheOpening) {
   DOUBLES_EQUAL(f.opening[2], est[2], 0.003);
   DOUBLES_EQUAL(0.0, f.cross_vert_m, 0.01);
 }
+}  // namespace
+
+TEST(IngressMeasuredWall, TheHeightIsMeasuredFromViewsLevelWithTheOpening) {
+  // The take-off hint and search line are 0.5 m below the opening's centre; views from there
+  // read the height 8 cm low and the centre 4 cm low. Refinement flies level with the
+  // estimate and only level views size and centre the opening.
+  Flight f(search_at_height(0.7));
+  f.off_level_height_err_m = 0.08;
+  f.start();
+  f.run(150);
+  CHECK(f.sm.ingress().off_level_views() >= 1);
+  passed_level_with_the_opening(f);
+}
 
 TEST(IngressMeasuredWall, AWrongDetectionHeightDoesNotHoldTheSweepBelowTheOpening) {
   // The detection view, from a search line 0.45 m below the opening's centre, reads the centre
   // 0.5 m low: level with the camera, so it is taken. Every view from the first vantage point
   // (at that height) is then 0.5 m below the opening: not level. The next leg goes to the
   // height those views read, where they are level, and the pass is flown on the centre.
-  AutonomyConfig c = cfg();
-  const double pts[2][3] = {{-1.0, 1.5, 0.75}, {2.0, 1.5, 0.75}};
-  std::memcpy(c.common.search_m, pts, sizeof(pts));
-  c.common.takeoff_alt_m = 0.75;
-  Flight f(c);
+  Flight f(search_at_height(0.75));
   f.first_view_z_err_m = -0.5;
   f.start();
   f.run(150);
-  CHECK(f.sm.outcome() == Outcome::kPassed);
-  CHECK(f.sm.waypoints_aside() >= 1);
-  double est[3];
-  CHECK(f.sm.final_estimate(est));
-  DOUBLES_EQUAL(f.opening[2], est[2], 0.003);
-  DOUBLES_EQUAL(0.60, f.sm.opening_height_m(), 0.002);
-  DOUBLES_EQUAL(0.0, f.cross_vert_m, 0.01);
+  passed_level_with_the_opening(f);
 }
