@@ -32,6 +32,8 @@ void IngressMission::on_start() {
   height_.reset();
   width_med_.reset();
   height_med_.reset();
+  seen_width_med_.reset();
+  seen_height_med_.reset();
   edges_.reset();
   wall_yaw_off_.reset();
   leg_yaw_rad_ = cfg_.ingress_yaw_rad;
@@ -90,6 +92,8 @@ WaypointUse IngressMission::screen(const VisionWaypoint& w, Mode m) {
   if (m == Mode::kRefinement && !level_view(w)) {
     off_level_z_m_ = w.position_m[2];  // where the next leg goes to be level with it
     newest_off_level_ = true;
+    seen_width_med_.add(w.width_m);
+    seen_height_med_.add(w.height_m);
     return WaypointUse::kAside;
   }
   return WaypointUse::kUse;
@@ -97,6 +101,8 @@ WaypointUse IngressMission::screen(const VisionWaypoint& w, Mode m) {
 
 void IngressMission::on_used(const VisionWaypoint& w) {
   if (!w.has_size) return;
+  seen_width_med_.add(w.width_m);
+  seen_height_med_.add(w.height_m);
   double off_rad = 0;
   if (wall_yaw_offset(w, off_rad)) wall_yaw_off_.add(off_rad);
   if (!level_view(w)) {
@@ -124,9 +130,11 @@ double IngressMission::opening_height_m() const {
 }
 
 double IngressMission::sweep_cap_m() {
-  // Until a size is measured, assume the opening just fills the configured sweep.
-  const double w_m = width_med_.n() > 0 ? opening_width_m() : 0.0;
-  const double h_m = height_med_.n() > 0 ? opening_height_m() : 0.0;
+  // The level views' size; before there is one, the size any view saw (a view from above or
+  // below reads the height somewhat low, but a tall opening must still fit the view); before
+  // any, assume the opening just fills the configured sweep.
+  const double w_m = width_med_.n() > 0 ? opening_width_m() : seen_width_med_.median();
+  const double h_m = height_med_.n() > 0 ? opening_height_m() : seen_height_med_.median();
   const double need_w = (0.5 * w_m + cfg_.view_margin_m + cfg_.sweep_min_m) / cfg_.view_tan_half_w;
   const double need_h = std::fmax((0.5 * h_m + cfg_.view_margin_m) / cfg_.view_tan_half_h,
                                   0.5 * h_m / (kMaxViewFill * cfg_.view_tan_half_h));

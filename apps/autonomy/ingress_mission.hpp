@@ -117,6 +117,8 @@ class IngressMission final : public Mission {
   // Opening width / height medians: a few frames with an edge on the room behind the opening
   // must not move the size the fit check uses.
   ScalarMedian width_med_, height_med_;
+  // Every sized view's width / height, level or not: the standoff before a level view is in.
+  ScalarMedian seen_width_med_, seen_height_med_;
   OpeningEdges edges_;
   ScalarMedian wall_yaw_off_;       // views' wall facing yaw - heading hint, rad
   double leg_yaw_rad_ = 0;          // camera yaw of the refinement leg being flown
