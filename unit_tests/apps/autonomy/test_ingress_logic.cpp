@@ -610,3 +610,22 @@ TEST(IngressMeasuredWall, AWrongDetectionHeightDoesNotHoldTheSweepBelowTheOpenin
   f.run(150);
   passed_level_with_the_opening(f);
 }
+
+TEST(IngressMeasuredWall, ATallOpeningSeenOnlyFromAboveStillSetsTheStandoff) {
+  // A 0.9 m high opening seen from a search line 0.45 m above its centre: no view is level
+  // before the first legs, but the standoff is sized from the views seen so far (0.45 m / (0.55
+  // x 0.36) = 2.27 m, kMaxViewFill), not left at wall_standoff_m (1.5 m, where it would fill
+  // 83 % of the view's height).
+  AutonomyConfig c = search_at_height(1.65);
+  c.common.refine.n_min = 1000;  // stay in refinement
+  Flight f(c);
+  f.height = 0.9;
+  f.start();
+  f.run(20);
+  CHECK(f.sm.mode() == Mode::kRefinement);
+  CHECK(f.sm.waypoints_aside() >= 1);
+  // From the take-off point 3 m out the first leg goes in to that standoff, not to 1.5 m.
+  double min_standoff_m = 1e9;
+  for (std::size_t k = 0; k < f.sp_y.size(); ++k) min_standoff_m = std::fmin(min_standoff_m, f.opening[1] - f.sp_y[k]);
+  CHECK(min_standoff_m > 0.45 / (0.55 * 0.36) - 0.02);
+}
