@@ -71,7 +71,7 @@ FSW_TLM_PACKET(AutonomyStatusPkt, AUTONOMY_STATUS_PACKET);
   F(std::uint32_t, waypoints_out_of_range, "", "ignored: ingress opening not on a wall within ingress_max_range_m") \
   F(std::uint32_t, waypoints_unsteady, "", "ignored: velocity changed between the pair's exposures") \
   F(std::uint32_t, waypoints_fast, "", "ignored: landing refinement faster than landing_max_speed_mps") \
-  F(std::uint32_t, waypoints_aside, "", "ignored: landing refinement seen from beyond max_view_offset_m") \
+  F(std::uint32_t, waypoints_aside, "", "ignored: refinement view from aside (landing: beyond max_view_offset_m; ingress: not level with the opening)") \
   F(std::uint32_t, waypoints_vantage_full, "", "ignored: max_per_vantage already taken at this vantage point") \
   F(std::uint32_t, waypoints_fragment, "", "ignored: landing refinement view of part of the top (aim bias beyond max_fragment_bias_m)")
 FSW_HK_PACKET(AutonomyHkPkt, AUTONOMY_HK_PACKET);

@@ -26,7 +26,7 @@ enum class WaypointUse : std::uint8_t {
   kOutOfRange,  // ingress: not on a wall within ingress_max_range_m
   kUnsteady,    // the velocity changed between the pair's exposures (alive)
   kFast,        // landing refinement: vehicle faster than landing_max_speed_mps (alive)
-  kAside,       // landing refinement: seen from beyond max_view_offset_m (alive)
+  kAside,       // refinement, seen from aside (alive): landing beyond max_view_offset_m, ingress not level
   kFragment,    // landing refinement: the view's footprint covers only part of the top (alive)
 };
 
