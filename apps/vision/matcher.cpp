@@ -27,6 +27,13 @@ bool Matcher::init(int max_features, const MatcherParams& p) {
   second_a_.assign(n, 0);
   best_b_.assign(n, 0);
   best_b_idx_.assign(n, -1);
+  wbest_a_.assign(n, 0);
+  wbest_a_idx_.assign(n, -1);
+  wsecond_a_.assign(n, 0);
+  wbest_b_.assign(n, 0);
+  wbest_b_idx_.assign(n, -1);
+  window_match_a_.assign(n, 0);
+  taken_b_.assign(n, 0);
   const auto cells = static_cast<std::size_t>(kMaxGridSide * kMaxGridSide);
   cell_start_.assign(cells + 1, 0);
   cell_fill_.assign(cells, 0);
@@ -56,6 +63,21 @@ __attribute__((always_inline)) inline void Matcher::note(std::int32_t d, int i, 
     best.b2 = d;
   }
   if (d < best_b_[j]) { best_b_[j] = d; best_b_idx_[j] = i; }
+}
+
+// The same bookkeeping for the candidates inside a pose window.
+__attribute__((always_inline)) inline void Matcher::note_window(std::int32_t d, int i, int j, Best& best) {
+  if (d < best.b1) {
+    best.b2 = best.b1;
+    best.b1 = d;
+    best.bi = j;
+  } else if (d == best.b1) {
+    best.b2 = d;
+    best.bi = std::min(best.bi, static_cast<std::int32_t>(j));
+  } else if (d < best.b2) {
+    best.b2 = d;
+  }
+  if (d < wbest_b_[j]) { wbest_b_[j] = d; wbest_b_idx_[j] = i; }
 }
 
 __attribute__((always_inline)) inline void Matcher::consider(const Feature& a, int i, const Feature& b, int j, Best& best) {
@@ -109,7 +131,8 @@ void Matcher::build_grid(const Feature* fb, int nb, float radius_px) {
   }
 }
 
-VISION_MATCH_KERNEL void Matcher::scan_grid(const Feature* fa, int na, const Feature* fb, int nb, float radius_px) {
+VISION_MATCH_KERNEL void Matcher::scan_grid(const Feature* fa, int na, const Feature* fb, int nb, float radius_px,
+                                             const PoseWindow* windows) {
   build_grid(fb, nb, radius_px);
   const float r2 = radius_px * radius_px;
   // Cell range from a slightly wider square, so float rounding at the gate's rim never
@@ -127,6 +150,16 @@ VISION_MATCH_KERNEL void Matcher::scan_grid(const Feature* fa, int na, const Fea
   for (int i = 0; i < na; ++i) {
     const Feature& a = fa[i];
     Best best{kBig, kBig, -1};
+    Best wbest{kBig, kBig, -1};
+    // Pose window: a candidate inside it is one the gate passes that also lies within the
+    // window's radius of its centre (no window: a radius no distance is within).
+    const float wx = windows != nullptr ? windows[i].x : 0.f, wy = windows != nullptr ? windows[i].y : 0.f;
+    const float wr = windows != nullptr && windows[i].radius_px > 0.f ? windows[i].radius_px : -1.f;
+    const float wr2 = wr > 0.f ? wr * wr : -1.f;
+    // Band of a window: the gate's candidates are only those within wr of the line through
+    // the centre along (bx, by), the feature's epipolar line.
+    const bool band = wr > 0.f && (windows[i].band_dx != 0.f || windows[i].band_dy != 0.f);
+    const float bx = band ? windows[i].band_dx : 0.f, by = band ? windows[i].band_dy : 0.f;
     // Cells overlapping the gate's square; a cell is >= one radius wide, so at most 3x3. The
     // cells cx0..cx1 of one grid row are consecutive in grid order: one stretch per row.
     const int cx0 = std::max(0, static_cast<int>(std::floor((a.x - reach - min_x_) / cell_px_)));
@@ -153,31 +186,70 @@ VISION_MATCH_KERNEL void Matcher::scan_grid(const Feature* fa, int na, const Fea
         const std::uint64_t* d = gdesc + static_cast<std::size_t>(k) * kDescWords;
         const std::int32_t dist = __builtin_popcountll(a.desc[0] ^ d[0]) + __builtin_popcountll(a.desc[1] ^ d[1]) +
                                   __builtin_popcountll(a.desc[2] ^ d[2]) + __builtin_popcountll(a.desc[3] ^ d[3]);
+        const float ex = gx[k] - wx, ey = gy[k] - wy;
+        if (ex * ex + ey * ey <= wr2) note_window(dist, i, gidx[k], wbest);
+        if (band) {
+          const float across = ex * by - ey * bx;
+          if (across > wr || across < -wr) continue;
+        }
         note(dist, i, gidx[k], best);
       }
     }
     best_a_[i] = best.b1;
     second_a_[i] = best.b2;
     best_a_idx_[i] = best.bi;
+    wbest_a_[i] = wbest.b1;
+    wsecond_a_[i] = wbest.b2;
+    wbest_a_idx_[i] = wbest.bi;
   }
   comparisons_last_ += comparisons;
   (void)nb;
 }
 
 int Matcher::match(const Feature* fa, int na, const Feature* fb, int nb, float radius_px, Match* out, int capacity) {
+  return match(fa, na, fb, nb, radius_px, nullptr, out, capacity);
+}
+
+bool Matcher::window_accepts(int i) const {
+  const int j = wbest_a_idx_[i];
+  if (j < 0 || wbest_a_[i] > p_.max_hamming) return false;
+  if (wsecond_a_[i] < kBig && static_cast<float>(wbest_a_[i]) > static_cast<float>(p_.ratio) * static_cast<float>(wsecond_a_[i]))
+    return false;
+  return !p_.mutual || wbest_b_idx_[j] == i;
+}
+
+int Matcher::match(const Feature* fa, int na, const Feature* fb, int nb, float radius_px, const PoseWindow* windows,
+                   Match* out, int capacity) {
+  window_matches_last_ = 0;
   if (fa == nullptr || fb == nullptr || out == nullptr || na < 0 || nb < 0) return 0;
   na = std::min(na, max_);
   nb = std::min(nb, max_);
   comparisons_last_ = 0;
-  for (int j = 0; j < nb; ++j) { best_b_[j] = kBig; best_b_idx_[j] = -1; }
-  if (radius_px > 0.f && nb > 0 && std::isfinite(radius_px)) scan_grid(fa, na, fb, nb, radius_px);
+  for (int j = 0; j < nb; ++j) { best_b_[j] = kBig; best_b_idx_[j] = -1; wbest_b_[j] = kBig; wbest_b_idx_[j] = -1; taken_b_[j] = 0; }
+  const bool gated = radius_px > 0.f && nb > 0 && std::isfinite(radius_px);
+  if (gated) scan_grid(fa, na, fb, nb, radius_px, windows);
   else scan_all(fa, na, fb, nb);
+  // Window matches first (they take their feature of b), then, in the same order of a, the
+  // gate's matches of the features without a window match, on features of b not yet taken.
+  const bool windowed = gated && windows != nullptr;
+  for (int i = 0; i < na; ++i) {
+    window_match_a_[i] = 0;
+    if (!windowed || !window_accepts(i)) continue;
+    window_match_a_[i] = 1;
+    taken_b_[wbest_a_idx_[i]] = 1;
+  }
   int n = 0;
   for (int i = 0; i < na && n < capacity; ++i) {
+    if (window_match_a_[i] != 0) {
+      out[n++] = Match{i, wbest_a_idx_[i], wbest_a_[i]};
+      ++window_matches_last_;
+      continue;
+    }
     const int j = best_a_idx_[i];
     if (j < 0 || best_a_[i] > p_.max_hamming) continue;
     if (second_a_[i] < kBig && static_cast<float>(best_a_[i]) > static_cast<float>(p_.ratio) * static_cast<float>(second_a_[i])) continue;
     if (p_.mutual && best_b_idx_[j] != i) continue;
+    if (taken_b_[j] != 0) continue;
     out[n++] = Match{i, j, best_a_[i]};
   }
   return n;

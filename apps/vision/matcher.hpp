@@ -5,6 +5,18 @@
 // feature of the first set is compared only with the 3x3 cells around it. The result is
 // identical to the brute-force scan: ties are broken towards the lowest index explicitly, so
 // the order in which candidates are visited does not matter.
+//
+// Pose windows (tracking, optional): each feature of the first set may also carry a smaller
+// window, where its pose prediction puts it and how far the prediction's uncertainty lets it
+// be (PoseWindow). On a repeated texture every repeat inside the gate looks alike, and the
+// ratio test then passes or fails by chance, so a gate match there is a repeat picked at
+// random; the window tells which repeat is the feature. A feature with a window is matched
+// inside it first: the same distance limit, the ratio test among the candidates inside the
+// window (within the gate too), and the mutual check among the features whose windows hold
+// the candidate. Without a match there, its gate is only the band of the window's radius
+// about its epipolar line (the positions any other depth would put it at; PoseWindow band_dx,
+// band_dy), so a repeat off that line is never a candidate; the gate's tests then run on the
+// band. Gate matches never take a feature of the second set that a window match took.
 #pragma once
 
 #include <cstdint>
@@ -20,6 +32,15 @@ struct Match {
   std::int32_t dist = 0;
 };
 
+// A first-set feature's pose window: centre (pixels, second image) and radius; radius_px <= 0
+// means none (no pose, or no depth to put it at). band_dx, band_dy: unit direction (pixels)
+// of the feature's epipolar line through the centre; both 0: no band, the whole gate.
+struct PoseWindow {
+  float x = 0.f, y = 0.f;
+  float radius_px = 0.f;
+  float band_dx = 0.f, band_dy = 0.f;
+};
+
 class Matcher {
  public:
   static constexpr int kMaxGridSide = 64;  // cells per axis (grid memory is fixed at init)
@@ -28,6 +49,12 @@ class Matcher {
   // radius_px <= 0: no spatial gate (wide-baseline pairs); > 0: tracking between frames.
   // Returns the number of matches written to out (<= capacity).
   int match(const Feature* fa, int na, const Feature* fb, int nb, float radius_px, Match* out, int capacity);
+  // The same, and with a gate (radius_px > 0) each fa[i] with a window matched inside
+  // windows[i] first (see above). windows == nullptr: as match() above.
+  int match(const Feature* fa, int na, const Feature* fb, int nb, float radius_px, const PoseWindow* windows,
+            Match* out, int capacity);
+  // Matches the last match() call made inside a pose window (profiling, tests).
+  int window_matches_last() const { return window_matches_last_; }
   // Pairs whose descriptors were compared in the last match() call (profiling, tests).
   long comparisons_last() const { return comparisons_last_; }
 
@@ -36,16 +63,25 @@ class Matcher {
     std::int32_t b1, b2, bi;
   };
   void note(std::int32_t d, int i, int j, Best& best);
+  void note_window(std::int32_t d, int i, int j, Best& best);
   void consider(const Feature& a, int i, const Feature& b, int j, Best& best);
   void scan_all(const Feature* fa, int na, const Feature* fb, int nb);
-  void scan_grid(const Feature* fa, int na, const Feature* fb, int nb, float radius_px);
+  void scan_grid(const Feature* fa, int na, const Feature* fb, int nb, float radius_px, const PoseWindow* windows);
+  // Whether fa[i]'s best candidate inside its pose window passes the limit, ratio and mutual tests.
+  bool window_accepts(int i) const;
   void build_grid(const Feature* fb, int nb, float radius_px);
 
   MatcherParams p_;
   int max_ = 0;
   long comparisons_last_ = 0;
+  int window_matches_last_ = 0;
   std::vector<std::int32_t> best_a_, best_a_idx_, second_a_;  // per feature of a
   std::vector<std::int32_t> best_b_, best_b_idx_;             // per feature of b
+  // The same inside the pose windows: per feature of a, and per feature of b over the
+  // features of a whose window holds it.
+  std::vector<std::int32_t> wbest_a_, wbest_a_idx_, wsecond_a_;
+  std::vector<std::int32_t> wbest_b_, wbest_b_idx_;
+  std::vector<std::uint8_t> window_match_a_, taken_b_;  // a matched in its window; b already matched
   // Counting-sort grid of the second set: cell_start_[c]..cell_start_[c+1] index order_.
   std::vector<std::int32_t> cell_start_, cell_fill_, order_, cell_of_;
   // The second set copied in grid order (struct of arrays): the gate scan then reads each

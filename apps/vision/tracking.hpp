@@ -6,7 +6,10 @@
 // key frame directly (around the pose-predicted positions of its features). So the history
 // spans camera travel and tracks run through key frames only, not through every frame: the
 // same table serves any processing rate. Each feature knows across how many kept frames it
-// has been tracked continuously. The reference for a solve is the oldest kept frame from which
+// has been tracked continuously, and at what inverse depth (a per-track filter of the depths its
+// matches measured under the pose's motion): the depth puts the feature's pose window, where
+// the next frame must show it (matcher.hpp, PoseWindow), so on a repeated texture the pose
+// decides which repeat is the feature. The reference for a solve is the oldest kept frame from which
 // at least tracker.min_tracked features have been tracked and whose camera baseline the mode
 // accepts. All buffers are taken in init(); track() does not touch the heap.
 #pragma once
@@ -29,6 +32,9 @@ struct TrackedFrame {
   std::vector<Feature> feats;
   std::vector<std::int32_t> prev;   // index in the previous frame, -1 if new
   std::vector<std::int32_t> track;  // kept frames tracked continuously before this one
+  // Inverse depth along the feature's ray in this frame's camera (1/m) and its variance
+  // (1/m^2) from the track's matches; variance 0: not measured (a new feature).
+  std::vector<float> inv_depth, inv_depth_var;
   int n = 0;
   std::uint64_t time_us = 0;
   VehiclePose pose;
@@ -74,8 +80,24 @@ class FrameTracker {
   // pose is missing, or the spacing is 0: every frame kept).
   bool is_keyframe(const TrackedFrame& f, const TrackedFrame& kept) const;
   // The previous frame's features at their pose-predicted positions (pred_), or the features
-  // themselves when prediction is off or a pose is missing.
+  // themselves when prediction is off or a pose is missing. With the pose, also the motion
+  // (motion_R_, motion_T_) and, with matcher.pose_window, each feature's pose window
+  // (windows_): none when the pose window is off or the motion unknown.
   const Feature* predict_tracks(const TrackedFrame& prev, const VehiclePose& cur, bool cur_valid);
+  // The pose window of one previous-frame feature at normalised position a with inverse depth
+  // w (variance var_w) under the motion: centre and radius from the pose's and the features'
+  // noise and the depth's uncertainty.
+  // With the direction of its epipolar line (PoseWindow::band_dx, band_dy).
+  PoseWindow pose_window(const Point2& a, double w, double var_w) const;
+  // The inverse depth of each matched feature of cur, measured from its match under the
+  // motion and fused with the previous frame's value of the track.
+  void update_depths(const TrackedFrame& prev, TrackedFrame& cur, int n_matches) const;
+  // The feature of prev nearest feature i (within matcher.depth_neighbour_px) whose track
+  // measured its depth; -1 when none.
+  int nearest_measured(const TrackedFrame& prev, int i) const;
+  // Variance of one feature's predicted position in normalised image units (both exposures'
+  // pose noise and both features' position noise) at inverse depth w.
+  double prediction_var_norm(double w) const;
 
   VisionParams p_;
   Mode mode_ = Mode::kLanding;
@@ -87,6 +109,14 @@ class FrameTracker {
   int kept_ = 0;                      // frames in the ring
   std::vector<Match> matches_;        // frame-to-frame tracking
   std::vector<Feature> pred_;         // previous frame's features moved to where the pose predicts them
+  std::vector<PoseWindow> windows_;   // their pose windows (matcher.pose_window)
+  bool windows_valid_ = false;        // windows_ hold this frame pair's windows
+  std::vector<std::int32_t> measured_;  // previous frame's features with a measured depth
+  int n_measured_ = 0;
+  bool motion_valid_ = false;         // motion_R_, motion_T_ hold this frame pair's motion
+  Eigen::Matrix3d motion_R_ = Eigen::Matrix3d::Identity();  // previous camera -> current: X2 = R X1 + T
+  Eigen::Vector3d motion_T_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d floor_n_ = Eigen::Vector3d::Zero();        // landing: n . X1 = 1 on the floor (0: unknown)
 };
 
 }  // namespace vision

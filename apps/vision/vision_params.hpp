@@ -56,7 +56,21 @@ constexpr unsigned kSizesBuffers = fsw::kStartupOnly;
     "pose noise left after the prediction)")                                                             \
   I(matcher, max_scale_diff, int, "", 0, 5, 1, fsw::kTunable, "scale levels a match may jump")            \
   B(matcher, predict_motion, true, fsw::kTunable,                                                         \
-    "track around the pose-predicted position (floor homography down, rotation forward)")
+    "track around the pose-predicted position (floor homography down, rotation forward)")                \
+  B(matcher, pose_window, true, fsw::kTunable,                                                            \
+    "a feature the radius leaves ambiguous (a repeated texture) is matched inside the window its pose "  \
+    "prediction and depth allow (needs predict_motion)")                                                 \
+  F(matcher, pose_sigma_m, "m", 0.0, 0.1, 0.001, fsw::kTunable,                                           \
+    "pose source: position noise at one exposure, per axis (sizes the pose window)")                     \
+  F(matcher, pose_sigma_rad, "rad", 0.0, 0.1, 0.002, fsw::kTunable,                                       \
+    "pose source: attitude noise at one exposure, per axis (sizes the pose window)")                     \
+  F(matcher, feature_sigma_px, "px", 0.05, 5, 0.5, fsw::kTunable,                                         \
+    "a feature's position noise in one image (sizes the pose window and the depth of a track)")         \
+  F(matcher, window_sigmas, "", 1, 10, 3.0, fsw::kTunable,                                                \
+    "pose window radius in standard deviations of the predicted position")                               \
+  F(matcher, depth_neighbour_px, "px", 0, 400, 32.0, fsw::kTunable,                                       \
+    "a new feature's window is at the depth of the nearest tracked feature within this (the same "       \
+    "surface, most likely), else at the floor's (0 = always the floor's)")
 
 #define VISION_RANSAC_PARAMS(F, I, B, S, A, E)                                                                 \
   F(ransac, threshold_px, "px", 0.1, 20, 1.5, fsw::kTunable, "reprojection threshold")                    \
