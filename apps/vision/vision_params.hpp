@@ -58,8 +58,8 @@ constexpr unsigned kSizesBuffers = fsw::kStartupOnly;
   B(matcher, predict_motion, true, fsw::kTunable,                                                         \
     "track around the pose-predicted position (floor homography down, rotation forward)")                \
   B(matcher, pose_window, true, fsw::kTunable,                                                            \
-    "a feature the radius leaves ambiguous (a repeated texture) is matched inside the window its pose "  \
-    "prediction and depth allow (needs predict_motion)")                                                 \
+    "landing: match each feature first inside the window its pose prediction and depth allow, else "     \
+    "along its epipolar line (repeated textures; needs predict_motion)")                                 \
   F(matcher, pose_sigma_m, "m", 0.0, 0.1, 0.001, fsw::kTunable,                                           \
     "pose source: position noise at one exposure, per axis (sizes the pose window)")                     \
   F(matcher, pose_sigma_rad, "rad", 0.0, 0.1, 0.002, fsw::kTunable,                                       \

@@ -126,7 +126,7 @@ TEST(FrameTracker, IngressNeedsBaselineAcrossTheForwardCameraAxis) {
 TEST(FrameTracker, TracksFollowedBackPairTheSameFloorPoints) {
   const vision::synth::PlatformSpec spec = vision::synth::platform_for("landing_a");
   const vision::CameraModel cam = vision::synth::eval_camera();
-  const vision::synth::Scene scene = vision::synth::landing_scene(0.6, 0.6, spec.sx_m, spec.sy_m, spec.height_m);
+  const vision::synth::Scene scene = vision::synth::landing_scene(1.2, 1.2, spec.sx_m, spec.sy_m, spec.height_m);
   vision::VisionParams p;
   p.camera = cam;
   p.tracker.history = 6;
@@ -148,7 +148,8 @@ TEST(FrameTracker, TracksFollowedBackPairTheSameFloorPoints) {
   std::vector<vision::Match> m(static_cast<std::size_t>(p.detector.max_features));
   const int nm = t.follow_tracks(back, m.data(), static_cast<int>(m.size()));
   CHECK(nm >= p.tracker.min_tracked);
-  // Level flight over the floor (the platform is out of the way at x, y = 0.6): every pair's
+  // Level flight over the floor (the platform, whose features move with their own parallax, is
+  // out of view at x, y = 1.2): every pair's
   // image motion is the camera's travel over the floor, 0.03 m x back at 1.4 m.
   const vision::TrackedFrame& ref = t.frame_back(back);
   const vision::TrackedFrame& cur = t.newest();
