@@ -48,10 +48,10 @@ bool Matcher::init(int max_features, const MatcherParams& p) {
   return true;
 }
 
-// Records distance d between a[i] and b[j]: lowest distance, second lowest (a tie counts as
-// the second), lowest index on ties; and the best i for j (i is visited in increasing order,
-// so a strict '<' keeps the lowest i on ties).
-__attribute__((always_inline)) inline void Matcher::note(std::int32_t d, int i, int j, Best& best) {
+namespace {
+// Lowest distance, second lowest (a tie counts as the second), lowest index on ties.
+template <typename BestT>
+__attribute__((always_inline)) inline void keep_best(std::int32_t d, int j, BestT& best) {
   if (d < best.b1) {
     best.b2 = best.b1;
     best.b1 = d;
@@ -62,21 +62,19 @@ __attribute__((always_inline)) inline void Matcher::note(std::int32_t d, int i, 
   } else if (d < best.b2) {
     best.b2 = d;
   }
+}
+}  // namespace
+
+// Records distance d between a[i] and b[j] (keep_best), and the best i for j (i is visited in
+// increasing order, so a strict '<' keeps the lowest i on ties).
+__attribute__((always_inline)) inline void Matcher::note(std::int32_t d, int i, int j, Best& best) {
+  keep_best(d, j, best);
   if (d < best_b_[j]) { best_b_[j] = d; best_b_idx_[j] = i; }
 }
 
 // The same bookkeeping for the candidates inside a pose window.
 __attribute__((always_inline)) inline void Matcher::note_window(std::int32_t d, int i, int j, Best& best) {
-  if (d < best.b1) {
-    best.b2 = best.b1;
-    best.b1 = d;
-    best.bi = j;
-  } else if (d == best.b1) {
-    best.b2 = d;
-    best.bi = std::min(best.bi, static_cast<std::int32_t>(j));
-  } else if (d < best.b2) {
-    best.b2 = d;
-  }
+  keep_best(d, j, best);
   if (d < wbest_b_[j]) { wbest_b_[j] = d; wbest_b_idx_[j] = i; }
 }
 
@@ -156,10 +154,6 @@ VISION_MATCH_KERNEL void Matcher::scan_grid(const Feature* fa, int na, const Fea
     const float wx = windows != nullptr ? windows[i].x : 0.f, wy = windows != nullptr ? windows[i].y : 0.f;
     const float wr = windows != nullptr && windows[i].radius_px > 0.f ? windows[i].radius_px : -1.f;
     const float wr2 = wr > 0.f ? wr * wr : -1.f;
-    // Band of a window: the gate's candidates are only those within wr of the line through
-    // the centre along (bx, by), the feature's epipolar line.
-    const bool band = wr > 0.f && (windows[i].band_dx != 0.f || windows[i].band_dy != 0.f);
-    const float bx = band ? windows[i].band_dx : 0.f, by = band ? windows[i].band_dy : 0.f;
     // Cells overlapping the gate's square; a cell is >= one radius wide, so at most 3x3. The
     // cells cx0..cx1 of one grid row are consecutive in grid order: one stretch per row.
     const int cx0 = std::max(0, static_cast<int>(std::floor((a.x - reach - min_x_) / cell_px_)));
@@ -188,10 +182,6 @@ VISION_MATCH_KERNEL void Matcher::scan_grid(const Feature* fa, int na, const Fea
                                   __builtin_popcountll(a.desc[2] ^ d[2]) + __builtin_popcountll(a.desc[3] ^ d[3]);
         const float ex = gx[k] - wx, ey = gy[k] - wy;
         if (ex * ex + ey * ey <= wr2) note_window(dist, i, gidx[k], wbest);
-        if (band) {
-          const float across = ex * by - ey * bx;
-          if (across > wr || across < -wr) continue;
-        }
         note(dist, i, gidx[k], best);
       }
     }
@@ -208,6 +198,12 @@ VISION_MATCH_KERNEL void Matcher::scan_grid(const Feature* fa, int na, const Fea
 
 int Matcher::match(const Feature* fa, int na, const Feature* fb, int nb, float radius_px, Match* out, int capacity) {
   return match(fa, na, fb, nb, radius_px, nullptr, out, capacity);
+}
+
+bool Matcher::on_band(const PoseWindow& w, const Feature& b) {
+  if (!(w.radius_px > 0.f) || (w.band_dx == 0.f && w.band_dy == 0.f)) return true;
+  const float across = (b.x - w.x) * w.band_dy - (b.y - w.y) * w.band_dx;
+  return across <= w.radius_px && across >= -w.radius_px;
 }
 
 bool Matcher::window_accepts(int i) const {
@@ -250,6 +246,7 @@ int Matcher::match(const Feature* fa, int na, const Feature* fb, int nb, float r
     if (second_a_[i] < kBig && static_cast<float>(best_a_[i]) > static_cast<float>(p_.ratio) * static_cast<float>(second_a_[i])) continue;
     if (p_.mutual && best_b_idx_[j] != i) continue;
     if (taken_b_[j] != 0) continue;
+    if (windowed && !on_band(windows[i], fb[j])) continue;
     out[n++] = Match{i, j, best_a_[i]};
   }
   return n;

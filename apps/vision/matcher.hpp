@@ -13,10 +13,12 @@
 // random; the window tells which repeat is the feature. A feature with a window is matched
 // inside it first: the same distance limit, the ratio test among the candidates inside the
 // window (within the gate too), and the mutual check among the features whose windows hold
-// the candidate. Without a match there, its gate is only the band of the window's radius
-// about its epipolar line (the positions any other depth would put it at; PoseWindow band_dx,
-// band_dy), so a repeat off that line is never a candidate; the gate's tests then run on the
-// band. Gate matches never take a feature of the second set that a window match took.
+// the candidate. Without a match there, the gate's match (its tests as without windows) stands
+// only if it lies within the window's radius of the feature's epipolar line (the positions any
+// other depth would put it at; PoseWindow band_dx, band_dy): a repeat off that line that won
+// the gate's ratio test by chance is refused. Gate matches never take a feature of the second
+// set that a window match took. So the result is the window matches plus a subset of the
+// matches without windows.
 #pragma once
 
 #include <cstdint>
@@ -69,6 +71,8 @@ class Matcher {
   void scan_grid(const Feature* fa, int na, const Feature* fb, int nb, float radius_px, const PoseWindow* windows);
   // Whether fa[i]'s best candidate inside its pose window passes the limit, ratio and mutual tests.
   bool window_accepts(int i) const;
+  // Whether b lies within the window's radius of its epipolar line (true without a band).
+  static bool on_band(const PoseWindow& w, const Feature& b);
   void build_grid(const Feature* fb, int nb, float radius_px);
 
   MatcherParams p_;

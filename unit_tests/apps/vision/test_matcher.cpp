@@ -188,8 +188,8 @@ struct RefBest {
 };
 
 // Pose windows, written from matcher.hpp's rules: inside the window first (ratio and mutual
-// among the window's candidates), else the gate restricted to the band about the epipolar
-// line; a gate match never takes a feature of b a window match took.
+// among the window's candidates), else the gate's match if it lies on the band about the
+// epipolar line; a gate match never takes a feature of b a window match took.
 std::vector<vision::Match> brute_force_windows(const std::vector<vision::Feature>& a,
                                                const std::vector<vision::Feature>& b,
                                                const std::vector<vision::PoseWindow>& w,
@@ -213,8 +213,6 @@ std::vector<vision::Match> brute_force_windows(const std::vector<vision::Feature
         in_window[static_cast<std::size_t>(i)].note(d, j);
         if (d < wb[j]) { wb[j] = d; wbi[j] = i; }
       }
-      const bool band = has_window && (wi.band_dx != 0.f || wi.band_dy != 0.f);
-      if (band && std::fabs(ex * wi.band_dy - ey * wi.band_dx) > wi.radius_px) continue;
       in_gate[static_cast<std::size_t>(i)].note(d, j);
       if (d < gb[j]) { gb[j] = d; gbi[j] = i; }
     }
@@ -234,6 +232,10 @@ std::vector<vision::Match> brute_force_windows(const std::vector<vision::Feature
     }
     const RefBest& r = in_gate[static_cast<std::size_t>(i)];
     if (!r.passes(p) || (p.mutual && gbi[r.bi] != i) || taken[r.bi]) continue;
+    const vision::PoseWindow& wi = w[static_cast<std::size_t>(i)];
+    const vision::Feature& fb = b[static_cast<std::size_t>(r.bi)];
+    const bool band = wi.radius_px > 0.f && (wi.band_dx != 0.f || wi.band_dy != 0.f);
+    if (band && std::fabs((fb.x - wi.x) * wi.band_dy - (fb.y - wi.y) * wi.band_dx) > wi.radius_px) continue;
     out.push_back(vision::Match{i, r.bi, r.b1});
   }
   return out;
@@ -319,14 +321,13 @@ TEST(VisionMatcher, TheWindowPicksTheTwinTheGateCannot) {
   win.radius_px = 4.f;
   CHECK_EQUAL(1, m.match(&f, 1, cur, 2, 144.f, &win, out, 2));
   CHECK_EQUAL(1, out[0].b);
-  // A window that holds neither (a wrong depth), with a band along y: twin1 and twin2 lie
-  // off the band, so the gate has no candidate either.
+  // A window that holds neither (a wrong depth): the gate decides, and its ratio test fails.
   win.x = 120.f;
+  win.band_dx = 1.f;
+  CHECK_EQUAL(0, m.match(&f, 1, cur, 2, 144.f, &win, out, 2));
+  // One twin only (the gate's match is unique): it stands on the band along x, not along y.
+  CHECK_EQUAL(1, m.match(&f, 1, cur + 1, 1, 144.f, &win, out, 2));
   win.band_dx = 0.f;
   win.band_dy = 1.f;
-  CHECK_EQUAL(0, m.match(&f, 1, cur, 2, 144.f, &win, out, 2));
-  // Along x the band holds both: the ratio test among them fails.
-  win.band_dx = 1.f;
-  win.band_dy = 0.f;
-  CHECK_EQUAL(0, m.match(&f, 1, cur, 2, 144.f, &win, out, 2));
+  CHECK_EQUAL(0, m.match(&f, 1, cur + 1, 1, 144.f, &win, out, 2));
 }
