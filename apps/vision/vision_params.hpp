@@ -57,9 +57,9 @@ constexpr unsigned kSizesBuffers = fsw::kStartupOnly;
   I(matcher, max_scale_diff, int, "", 0, 5, 1, fsw::kTunable, "scale levels a match may jump")            \
   B(matcher, predict_motion, true, fsw::kTunable,                                                         \
     "track around the pose-predicted position (floor homography down, rotation forward)")                \
-  B(matcher, pose_window, true, fsw::kTunable,                                                            \
-    "landing: match each feature first inside the window its pose prediction and depth allow, else "     \
-    "along its epipolar line (repeated textures; needs predict_motion)")                                 \
+  B(matcher, pose_window, false, fsw::kTunable,                                                           \
+    "landing: match each feature first inside the window its pose prediction and depth allow, a gate "   \
+    "match only on its epipolar line (repeated textures; needs predict_motion; off: the gate alone)")    \
   F(matcher, pose_sigma_m, "m", 0.0, 0.1, 0.001, fsw::kTunable,                                           \
     "pose source: position noise at one exposure, per axis (sizes the pose window)")                     \
   F(matcher, pose_sigma_rad, "rad", 0.0, 0.1, 0.002, fsw::kTunable,                                       \

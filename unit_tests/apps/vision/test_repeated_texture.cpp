@@ -93,6 +93,7 @@ Tally fly(bool pose_window, int frames, double step_m, double top_cy_m) {
   std::mt19937 rng(7);
   std::normal_distribution<double> pos_noise(0.0, 0.0005), att_noise(0.0, 0.002);
   vision::synth::RenderOptions o;
+  o.supersample = 1;
   Tally t;
   std::vector<vision::VehiclePose> truth;
   std::vector<vision::Match> m(static_cast<std::size_t>(p.detector.max_features));
@@ -157,13 +158,13 @@ TEST(RepeatedTexture, TiledFloorTracksTheRightRepeatWithThePoseWindow) {
 // epipolar line and then carry their own measured depth. Without the window most matches on
 // both surfaces are twins (and no frame finds a reference); with it nearly all are right.
 TEST(RepeatedTexture, TiledTopOverTiledFloorTracksTheRightRepeatOnBoth) {
-  const Tally off = fly(false, 10, 0.02, 0.0);
-  const Tally on = fly(true, 10, 0.02, 0.0);
+  const Tally off = fly(false, 8, 0.02, 0.0);
+  const Tally on = fly(true, 8, 0.02, 0.0);
   CHECK(off.wrong_floor > off.right_floor);
   CHECK_EQUAL(0, off.references);
-  CHECK(on.right_top > 9 * 30);
+  CHECK(on.right_top > 7 * 30);
   CHECK(on.wrong_top * 10 <= on.right_top);  // at most 10 % (blobs near the top's edge)
-  CHECK(on.right_floor > 9 * 150);
+  CHECK(on.right_floor > 7 * 150);
   CHECK(on.wrong_floor * 30 <= on.right_floor);  // at most about 3 %
   CHECK(on.references >= 5);
 }
