@@ -1,4 +1,5 @@
-# Entry point. Everything builds through CMake into build/ (or build-san/ for sanitizer runs).
+# Entry point. Everything builds through CMake into build/ (or build-san-<sanitizers>/ for
+# sanitizer runs, e.g. build-san-thread/ for SANITIZE=thread).
 #   make deps   install the Debian packages the product needs (idempotent; needs root)
 #   make        release build
 #   make test   build and run every CppUTest suite through CTest
@@ -20,7 +21,10 @@ BUILD_TYPE ?= Release
 ifeq ($(strip $(SANITIZE)),)
 BUILD_DIR := build
 else
-BUILD_DIR := build-san
+# One tree per sanitizer set (build-san-thread, build-san-address-undefined): the instrumented
+# objects of two sets cannot share a tree, and each set's suite can then be re-run alone.
+comma := ,
+BUILD_DIR := build-san-$(subst $(comma),-,$(strip $(SANITIZE)))
 # Optimised with debug info: the sanitizers still see every access, and the vision and SIL
 # suites stay within their time limits (an -O0 build runs them about ten times slower).
 BUILD_TYPE := RelWithDebInfo
@@ -102,6 +106,8 @@ bench: build
 	mkdir -p $(BUILD_DIR)/bench
 	cmake --build $(BUILD_DIR) --target run_benchmarks
 
+# Debug keeps NDEBUG undefined (assertions on); cmake/fsw_helpers.cmake compiles the fuzz tree
+# with -O2 -g, coverage and ASan + UBSan on every library.
 fuzz: deps
 	cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DFSW_FUZZ=ON
 	cmake --build build-fuzz -j $(JOBS) --target fuzz_targets
@@ -159,4 +165,4 @@ package-check: package
 endif
 
 clean:
-	rm -rf build build-san build-fuzz build-flight build-arm64 build-flight-arm64
+	rm -rf build build-san build-san-* build-fuzz build-flight build-arm64 build-flight-arm64

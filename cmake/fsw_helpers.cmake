@@ -36,6 +36,31 @@ function(_fsw_reaches_non_flight out)
   set(${out} ${result} PARENT_SCOPE)
 endfunction()
 
+# Sanitizer builds: instrumented code runs slower than the release build the time limits are
+# set for (ASan + UBSan about 2-4 times; ThreadSanitizer 5-15 times: shadow memory and
+# happens-before bookkeeping on every access), so every test's limit is multiplied by this
+# factor, and ThreadSanitizer gets its options (the documented suppressions for uninstrumented
+# libraries only, cmake/sanitizers/tsan.supp) in every test's environment, scripts included:
+# a SIL run reaches libgdal through cv::imread whether a CppUTest suite or a script starts it.
+if(FSW_SANITIZE MATCHES "thread")
+  set(FSW_SANITIZE_TIMEOUT_FACTOR 10)
+elseif(FSW_SANITIZE)
+  set(FSW_SANITIZE_TIMEOUT_FACTOR 4)
+else()
+  set(FSW_SANITIZE_TIMEOUT_FACTOR 1)
+endif()
+set(FSW_TSAN_OPTIONS "suppressions=${CMAKE_SOURCE_DIR}/cmake/sanitizers/tsan.supp:second_deadlock_stack=1:halt_on_error=1")
+
+# fsw_test_timeout(<test> <seconds>): the one way a test gets its time limit (seconds as in the
+# release build), scaled for sanitizer builds, with the sanitizer options in its environment.
+function(fsw_test_timeout test seconds)
+  math(EXPR _limit "${seconds} * ${FSW_SANITIZE_TIMEOUT_FACTOR}")
+  set_tests_properties(${test} PROPERTIES TIMEOUT ${_limit})
+  if(FSW_SANITIZE MATCHES "thread")
+    set_property(TEST ${test} APPEND PROPERTY ENVIRONMENT "TSAN_OPTIONS=${FSW_TSAN_OPTIONS}")
+  endif()
+endfunction()
+
 # fsw_add_cpputest(NAME <name> SOURCES <files...> LIBS <targets...> [TIMEOUT s] [LABELS l...])
 # Builds a CppUTest executable (with the shared main in unit_tests/support) and registers it
 # with CTest. Tests run from the source root so relative paths to tables/ resolve.
@@ -72,18 +97,11 @@ function(fsw_add_cpputest)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
-  if(FSW_SANITIZE)
-    math(EXPR T_TIMEOUT "${T_TIMEOUT} * 4")  # instrumented code runs 2-4 times slower
-  endif()
   if(CMAKE_CROSSCOMPILING_EMULATOR)
     math(EXPR T_TIMEOUT "${T_TIMEOUT} * ${FSW_EMULATED_TIMEOUT_FACTOR}")
   endif()
-  set(T_ENV "FSW_SOURCE_ROOT=${CMAKE_SOURCE_DIR};FSW_BUILD_DIR=${CMAKE_BINARY_DIR}")
-  if(FSW_SANITIZE MATCHES "thread")
-    # Documented suppressions for uninstrumented libraries only (cmake/sanitizers/tsan.supp).
-    list(APPEND T_ENV "TSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/cmake/sanitizers/tsan.supp:second_deadlock_stack=1:halt_on_error=1")
-  endif()
-  set_tests_properties(${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT} ENVIRONMENT "${T_ENV}")
+  set_tests_properties(${T_NAME} PROPERTIES ENVIRONMENT "FSW_SOURCE_ROOT=${CMAKE_SOURCE_DIR};FSW_BUILD_DIR=${CMAKE_BINARY_DIR}")
+  fsw_test_timeout(${T_NAME} ${T_TIMEOUT})
   file(RELATIVE_PATH _rel "${CMAKE_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}")
   _fsw_reaches_non_flight(_non_flight ${T_LIBS})
   if(NOT _non_flight AND NOT _rel MATCHES "^unit_tests/(platform/sim|ground)(/|$)")
@@ -108,8 +126,13 @@ endfunction()
 # The fuzz build (make fuzz, build-fuzz/, clang): every library is compiled with coverage
 # feedback and ASan+UBSan, not only the harness, so libFuzzer sees the code under test.
 # Executables link the sanitizer runtimes; fuzzers add libFuzzer's main (fsw_add_fuzzer).
+# Optimised with debug info whatever the build type: -O2 comes after the build type's flags on
+# the command line, so it wins over Debug's default -O0, and make fuzz's Debug build type keeps
+# NDEBUG undefined (every assertion of a library stays on). The sanitizers and the coverage
+# instrumentation see every access and edge the optimiser keeps; an -O0 tree runs the parsers
+# several times slower for no extra finding.
 if(FSW_FUZZ)
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_compile_options(-O2 -g -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -139,5 +162,6 @@ function(fsw_add_fuzzer)
   target_include_directories(${F_NAME}_replay PRIVATE ${CMAKE_SOURCE_DIR}/fsw/fuzz ${F_INCLUDES})
   set_target_properties(${F_NAME}_replay PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   add_test(NAME fuzz_replay_${F_NAME} COMMAND ${F_NAME}_replay ${corpus} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-  set_tests_properties(fuzz_replay_${F_NAME} PROPERTIES TIMEOUT 120 LABELS fuzz)
+  set_tests_properties(fuzz_replay_${F_NAME} PROPERTIES LABELS fuzz)
+  fsw_test_timeout(fuzz_replay_${F_NAME} 120)
 endfunction()

@@ -14,7 +14,8 @@ fsw_add_cpputest(NAME fsw_command_ref_tests SOURCES test_command_ref.cpp LIBS fs
 add_test(NAME fsw_exec_smoke
   COMMAND fsw --lockstep-seconds 3 --startup ../unit_tests/fsw/data/startup_heartbeat.toml
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-set_tests_properties(fsw_exec_smoke PROPERTIES TIMEOUT 60
+fsw_test_timeout(fsw_exec_smoke 60)
+set_tests_properties(fsw_exec_smoke PROPERTIES
   PASS_REGULAR_EXPRESSION "heartbeat beat 3.*lockstep run complete: 600 minor frames")
 
 # Executive table service end to end with the heartbeat app (EXEC.TABLE_*).
@@ -23,5 +24,5 @@ fsw_add_cpputest(NAME fsw_table_service_tests SOURCES test_table_service.cpp LIB
 # The generated docs (ICD, tables reference) must match what the code describes.
 add_test(NAME docs_match_the_code
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_generated_docs.sh ${CMAKE_SOURCE_DIR} $<TARGET_FILE:fsw_dict>)
-set_tests_properties(docs_match_the_code PROPERTIES TIMEOUT 60)
+fsw_test_timeout(docs_match_the_code 60)
 fsw_add_cpputest(NAME fsw_standard_app_tests SOURCES test_standard_app.cpp LIBS fsw_core TIMEOUT 60)

@@ -9,5 +9,6 @@ if(TARGET gnd AND TARGET fsw)
   add_test(NAME console_browser_test
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/console_browser_test.py ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
   # A real-time flight: never next to another test on a 2-core machine.
-  set_tests_properties(console_browser_test PROPERTIES TIMEOUT 240 LABELS "browser;console" RUN_SERIAL TRUE)
+  set_tests_properties(console_browser_test PROPERTIES LABELS "browser;console" RUN_SERIAL TRUE)
+  fsw_test_timeout(console_browser_test 240)
 endif()

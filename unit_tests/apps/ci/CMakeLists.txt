@@ -15,5 +15,6 @@ find_program(FSW_CLANGXX clang++)
 if(FSW_CLANGXX)
   add_test(NAME ci_ingest_fuzz_bounded
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_ci_fuzz.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/fuzz-ci 20)
-  set_tests_properties(ci_ingest_fuzz_bounded PROPERTIES TIMEOUT 180 LABELS fuzz)
+  set_tests_properties(ci_ingest_fuzz_bounded PROPERTIES LABELS fuzz)
+  fsw_test_timeout(ci_ingest_fuzz_bounded 180)
 endif()

@@ -19,11 +19,13 @@ if(TARGET bench_sim AND TARGET fsw)
   add_test(NAME hil_kill_bench_test
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_kill_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
   # Real time with two processes at 1 kHz: never next to another test on a 2-core CI machine.
-  set_tests_properties(hil_kill_bench_test PROPERTIES TIMEOUT 180 LABELS hil RUN_SERIAL TRUE)
+  set_tests_properties(hil_kill_bench_test PROPERTIES LABELS hil RUN_SERIAL TRUE)
+  fsw_test_timeout(hil_kill_bench_test 180)
   # The bench cuts its link on a schedule ([[faults]] link_loss) and restores it: two flights.
   add_test(NAME hil_link_cut_test
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_link_cut_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
-  set_tests_properties(hil_link_cut_test PROPERTIES TIMEOUT 400 LABELS hil RUN_SERIAL TRUE)
+  set_tests_properties(hil_link_cut_test PROPERTIES LABELS hil RUN_SERIAL TRUE)
+  fsw_test_timeout(hil_link_cut_test 400)
 endif()
 # The bench ground's telemetry reading (touchdown edges, cut path, sequence gaps).
 if(TARGET platform_linux_hil)
