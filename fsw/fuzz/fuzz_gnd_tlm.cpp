@@ -1,13 +1,10 @@
 // libFuzzer: the ground tool's telemetry decoder and recording reader. Input byte 0 picks the
 // path: even, a telemetry packet decoded against every telemetry description of ci and to
 // (fields, arrays, text; the dictionary's sizes and offsets against a packet of any length);
-// odd, the rest is written as a recording file and read back record by record, each record
-// decoded as gnd replay --print does.
-#include <unistd.h>
-
-#include <cstdio>
-#include <cstdlib>
+// odd, the rest is read as a recording, record by record (the reader's memory stream, the same
+// fread parsing as on a file), each record decoded as gnd replay --print does.
 #include <string>
+#include <vector>
 
 #include "ci_app.hpp"
 #include "gnd_codec.hpp"
@@ -17,17 +14,11 @@
 namespace {
 struct Rig {
   fsw::MessageDictionary dict;
-  std::string path;
   Rig() {
     ci::CiApp ci_app;
     to::ToApp to_app;
     ci_app.register_messages(dict);
     to_app.register_messages(dict);
-    char tmpl[] = "/tmp/gnd_tlm_fuzz_XXXXXX";
-    const int fd = ::mkstemp(tmpl);
-    if (fd < 0) std::abort();
-    ::close(fd);
-    path = tmpl;
   }
 };
 
@@ -52,13 +43,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     decode_any(rig.dict, body.data(), body.size());
     return 0;
   }
-  std::FILE* f = std::fopen(rig.path.c_str(), "wb");
-  if (f == nullptr) std::abort();
-  if (!body.empty() && std::fwrite(body.data(), 1, body.size(), f) != body.size()) std::abort();
-  std::fclose(f);
   gnd::RecordReader r;
   std::string error;
-  if (!r.open(rig.path, &error)) return 0;
+  if (!r.open_memory(body.data(), body.size(), &error)) {
+    if (error.empty()) __builtin_trap();  // a refusal must say why
+    return 0;
+  }
   gnd::Record rec;
   bool truncated = false;
   for (int i = 0; i < 4096 && r.next(rec, &truncated); ++i) decode_any(rig.dict, rec.bytes.data(), rec.bytes.size());

@@ -1,5 +1,8 @@
 #include "tlm_record.hpp"
 
+#include <stdio.h>  // fmemopen (POSIX)
+
+#include <cerrno>
 #include <chrono>
 #include <cstring>
 
@@ -42,21 +45,45 @@ void Writer::close() {
   f_ = nullptr;
 }
 
-Reader::~Reader() {
+Reader::~Reader() { close(); }
+
+void Reader::close() {
   if (f_ != nullptr) std::fclose(f_);
+  f_ = nullptr;
 }
 
 bool Reader::open(const std::string& path, std::string* error) {
+  close();
   f_ = std::fopen(path.c_str(), "rb");
-  char magic[8];
   if (f_ == nullptr) {
     if (error) *error = "cannot read " + path + ": " + std::strerror(errno);
     return false;
   }
+  return check_magic(path, error);
+}
+
+bool Reader::open_memory(const std::uint8_t* data, std::size_t size, std::string* error) {
+  close();
+  // Shorter than the magic is not a recording; it also keeps fmemopen away from a zero size,
+  // which POSIX lets it refuse.
+  if (data == nullptr || size < sizeof kMagic) {
+    if (error) *error = "the data is not a gnd recording (made by 'gnd record')";
+    return false;
+  }
+  // Opened for reading only, so the stream never writes through the pointer.
+  f_ = ::fmemopen(const_cast<std::uint8_t*>(data), size, "rb");
+  if (f_ == nullptr) {
+    if (error) *error = std::string("cannot read the recording in memory: ") + std::strerror(errno);
+    return false;
+  }
+  return check_magic("the data", error);
+}
+
+bool Reader::check_magic(const std::string& name, std::string* error) {
+  char magic[8];
   if (std::fread(magic, 1, sizeof magic, f_) != sizeof magic || std::memcmp(magic, kMagic, sizeof magic) != 0) {
-    if (error) *error = path + " is not a gnd recording (made by 'gnd record')";
-    std::fclose(f_);
-    f_ = nullptr;
+    if (error) *error = name + " is not a gnd recording (made by 'gnd record')";
+    close();
     return false;
   }
   return true;

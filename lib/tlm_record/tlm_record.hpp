@@ -33,10 +33,16 @@ class Reader {
  public:
   ~Reader();
   bool open(const std::string& path, std::string* error);
+  // The same reader over a recording already in memory (POSIX fmemopen): the bytes must stay
+  // alive and unchanged until the reader is closed or destroyed. What the fuzzer and a caller
+  // holding a received file use; next() behaves exactly as on a file.
+  bool open_memory(const std::uint8_t* data, std::size_t size, std::string* error);
+  void close();
   // False at end of file; sets *truncated if the last record was cut short.
   bool next(Record& r, bool* truncated = nullptr);
 
  private:
+  bool check_magic(const std::string& name, std::string* error);
   std::FILE* f_ = nullptr;
 };
 

@@ -249,6 +249,51 @@ TEST(GndTool, NotARecordingIsRefused) {
   STRCMP_CONTAINS("not a gnd recording", err.c_str());
 }
 
+TEST(GndTool, RecordingInMemoryReadsAsTheFileDoes) {
+  const std::string rec = dir + "/mem.rec";
+  {
+    gnd::RecordWriter w;
+    CHECK_TRUE(w.open(rec, nullptr));
+    for (std::uint32_t i = 0; i < 5; ++i) {
+      ci::CiHkPkt hk{};
+      fsw::init_tlm(hk, ci::kCiHkMid);
+      hk.commands_accepted = 10 + i;
+      CHECK_TRUE(w.write(1000u * i, reinterpret_cast<const std::uint8_t*>(&hk), sizeof hk));
+    }
+  }
+  std::ifstream in(rec, std::ios::binary);
+  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  gnd::RecordReader r;
+  std::string err;
+  CHECK_TRUE(r.open_memory(bytes.data(), bytes.size(), &err));
+  gnd::Record one;
+  std::uint32_t n = 0;
+  while (r.next(one)) {
+    CHECK_EQUAL(1000u * n, one.rx_unix_us);
+    CHECK_EQUAL(sizeof(ci::CiHkPkt), one.bytes.size());
+    ci::CiHkPkt hk{};
+    std::memcpy(&hk, one.bytes.data(), sizeof hk);
+    CHECK_EQUAL(10u + n, hk.commands_accepted);
+    ++n;
+  }
+  CHECK_EQUAL(5u, n);
+  // The last record cut short: four whole records, then the cut is reported.
+  CHECK_TRUE(r.open_memory(bytes.data(), bytes.size() - 3, &err));
+  bool truncated = false;
+  n = 0;
+  while (r.next(one, &truncated)) ++n;
+  CHECK_EQUAL(4u, n);
+  CHECK_TRUE(truncated);
+  // Too short for the magic, or the wrong magic: refused with the reason.
+  CHECK_FALSE(r.open_memory(bytes.data(), 4, &err));
+  STRCMP_CONTAINS("not a gnd recording", err.c_str());
+  const std::uint8_t junk[16] = {'h', 'e', 'l', 'l', 'o'};
+  err.clear();
+  CHECK_FALSE(r.open_memory(junk, sizeof junk, &err));
+  STRCMP_CONTAINS("not a gnd recording", err.c_str());
+  CHECK_FALSE(r.next(one));
+}
+
 TEST(GndTool, ImagesFromRecordingLoseOnlyTheDamagedOne) {
   cv::Mat img(120, 160, CV_8UC1);
   cv::randu(img, 0, 255);
