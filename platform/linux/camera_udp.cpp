@@ -11,6 +11,10 @@ using fsw::dev::DevStatus;
 
 namespace {
 constexpr std::uint8_t kMagic[4] = {'Q', 'C', 'A', 'M'};
+// Exposure and send times (us on the sender's clock) at or above 2^62 us (about 146,000 years)
+// can only be corrupt; refusing them, and holding the receive time below the same bound, keeps
+// the clock-offset and exposure arithmetic in on_datagram inside int64_t.
+constexpr std::uint64_t kMaxLinkTimeUs = std::uint64_t{1} << 62;
 std::uint16_t chunks_for(std::size_t bytes) {
   return static_cast<std::uint16_t>((bytes + kCameraChunkPayload - 1) / kCameraChunkPayload);
 }
@@ -54,12 +58,16 @@ void UdpCameraSource::on_datagram(const std::uint8_t* d, std::size_t n, std::uin
   const std::uint16_t h = fsw::load_le16(d + 12);
   const std::uint16_t pay = fsw::load_le16(d + 14);
   const std::uint32_t seq = fsw::load_le32(d + 16);
+  const std::uint64_t exp_mid = fsw::load_le64(d + 24);
+  const std::uint64_t sent = fsw::load_le64(d + 32);
   const std::size_t frame_bytes = assembling_.size();
   const std::size_t off = static_cast<std::size_t>(idx) * kCameraChunkPayload;
-  // Geometry must match the configured camera exactly: anything else is a misconfigured bench.
+  // Geometry must match the configured camera exactly (anything else is a misconfigured bench)
+  // and the sender's times must be below kMaxLinkTimeUs (anything else is corrupt).
   if (w != cfg_.width || h != cfg_.height || count != got_chunk_.size() || idx >= count ||
       n != kCameraChunkHeader + pay || off + pay > frame_bytes ||
-      (idx + 1u < count && pay != kCameraChunkPayload) || (idx + 1u == count && off + pay != frame_bytes)) {
+      (idx + 1u < count && pay != kCameraChunkPayload) || (idx + 1u == count && off + pay != frame_bytes) ||
+      exp_mid >= kMaxLinkTimeUs || sent >= kMaxLinkTimeUs) {
     ++counters_.bad_datagrams;
     return;
   }
@@ -70,9 +78,8 @@ void UdpCameraSource::on_datagram(const std::uint8_t* d, std::size_t n, std::uin
     asm_meta_.width = w;
     asm_meta_.height = h;
     asm_meta_.exposure_us = fsw::load_le32(d + 20);
-    const std::uint64_t exp_mid = fsw::load_le64(d + 24);
-    const std::uint64_t sent = fsw::load_le64(d + 32);
-    const std::int64_t off_now = static_cast<std::int64_t>(rx_us) - static_cast<std::int64_t>(sent);
+    const std::uint64_t rx_held_us = rx_us < kMaxLinkTimeUs ? rx_us : kMaxLinkTimeUs - 1;
+    const std::int64_t off_now = static_cast<std::int64_t>(rx_held_us) - static_cast<std::int64_t>(sent);
     if (!have_offset_ || off_now < offset_us_) offset_us_ = off_now;  // smallest delay = offset
     have_offset_ = true;
     const std::int64_t t = static_cast<std::int64_t>(exp_mid) + offset_us_;

@@ -10,6 +10,7 @@
 #include "plat/bench_can.hpp"
 #include "plat/camera_udp.hpp"
 #include "plat/can_bus.hpp"
+#include "fsw/byte_order.hpp"
 #include "plat/quadfsw_can.hpp"
 #include "wait_until.hpp"
 
@@ -157,4 +158,49 @@ TEST(CameraUdp, FramesAreReassembledAndIncompleteOnesDropped) {
   CHECK_EQUAL(3u, m.sequence);
   CHECK_EQUAL(1u, src.counters().frames_incomplete);
   CHECK(src.counters().bad_datagrams >= 1u);
+}
+
+// One 10 x 10 frame in one chunk, built by hand as the sender lays it out.
+static std::vector<std::uint8_t> one_chunk_frame(std::uint32_t seq, std::uint64_t exposure_mid_us,
+                                                 std::uint64_t send_time_us) {
+  std::vector<std::uint8_t> d(kCameraChunkHeader + 100, 0x5A);
+  const std::uint8_t magic[4] = {'Q', 'C', 'A', 'M'};
+  std::memcpy(d.data(), magic, 4);
+  fsw::store_le16(d.data() + 4, 1);
+  fsw::store_le16(d.data() + 6, 0);
+  fsw::store_le16(d.data() + 8, 1);
+  fsw::store_le16(d.data() + 10, 10);
+  fsw::store_le16(d.data() + 12, 10);
+  fsw::store_le16(d.data() + 14, 100);
+  fsw::store_le32(d.data() + 16, seq);
+  fsw::store_le32(d.data() + 20, 500);
+  fsw::store_le64(d.data() + 24, exposure_mid_us);
+  fsw::store_le64(d.data() + 32, send_time_us);
+  return d;
+}
+
+TEST(CameraUdp, ImplausibleSenderTimesAreCountedBadNotOverflowed) {
+  UdpCameraConfig cfg;
+  cfg.width = 10;
+  cfg.height = 10;
+  UdpCameraSource src(clock, cfg);
+  CHECK(src.open() == NetStatus::kOk);
+  std::vector<std::uint8_t> out(100);
+  fsw::dev::CameraFrameMeta m{};
+  // Times no clock can reach: refused and counted. Accepted, the first one's exposure time
+  // plus the clock offset (5000 - 0) would overflow int64 and deliver a wrapped exposure time.
+  const std::vector<std::uint8_t> huge_mid = one_chunk_frame(1, 0x7FFFFFFFFFFFFF00ull, 0);
+  const std::vector<std::uint8_t> huge_sent = one_chunk_frame(2, 1000, 0x9000000000000000ull);
+  src.on_datagram(huge_mid.data(), huge_mid.size(), 5000);
+  src.on_datagram(huge_sent.data(), huge_sent.size(), 5000);
+  CHECK_EQUAL(2u, src.counters().bad_datagrams);
+  CHECK(src.grab(out.data(), out.size(), m) == DevStatus::kNoData);
+  // The same chunk with plausible times is a frame: offset 5000 - 1200, exposure 1000 + 3800.
+  const std::vector<std::uint8_t> good = one_chunk_frame(3, 1000, 1200);
+  src.on_datagram(good.data(), good.size(), 5000);
+  CHECK(src.grab(out.data(), out.size(), m) == DevStatus::kOk);
+  CHECK_EQUAL(3u, m.sequence);
+  CHECK_EQUAL(4800u, m.exposure_mid_us);
+  CHECK_EQUAL(0x5A, out[99]);
+  CHECK_EQUAL(2u, src.counters().bad_datagrams);
 }

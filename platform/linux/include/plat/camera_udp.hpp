@@ -14,7 +14,8 @@
 //   24   8  exposure_mid_us (sender's clock)
 //   32   8  send_time_us   (sender's clock, used to learn the clock offset)
 //   40   -  payload: bytes [chunk_index * kCameraChunkPayload, + payload_bytes) of the frame
-// A frame is delivered only when every chunk arrived; a frame missing chunks when the next
+// Both times must be below 2^62 us, or the datagram is counted bad. A frame is delivered only
+// when every chunk arrived; a frame missing chunks when the next
 // sequence starts is dropped and counted.
 #pragma once
 
@@ -58,9 +59,12 @@ class UdpCameraSource final : public fsw::dev::CameraSource {
   fsw::dev::DevStatus grab(std::uint8_t* pixels, std::size_t capacity_bytes,
                            fsw::dev::CameraFrameMeta& meta) override;
   const UdpCameraCounters& counters() const { return counters_; }
+  // What grab() does with each datagram it receives (checks, counts, reassembles; rx_us is the
+  // receive time on the flight clock). Public so the reassembly can be driven without a socket
+  // (the camera_udp fuzzer); a frame it completes is delivered by the next grab().
+  void on_datagram(const std::uint8_t* d, std::size_t n, std::uint64_t rx_us);
 
  private:
-  void on_datagram(const std::uint8_t* d, std::size_t n, std::uint64_t rx_us);
   void start_frame(std::uint32_t seq, std::uint16_t chunks);
 
   const TimeSource& clock_;
