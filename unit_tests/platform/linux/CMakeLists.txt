@@ -26,6 +26,13 @@ if(TARGET bench_sim AND TARGET fsw)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_link_cut_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
   set_tests_properties(hil_link_cut_test PROPERTIES LABELS hil RUN_SERIAL TRUE)
   fsw_test_timeout(hil_link_cut_test 400)
+  if(FSW_SANITIZE)
+    # An instrumented bench_sim rarely holds real time (the renderer alone runs several times
+    # slower), and it says so: "REAL TIME NOT HELD", with its lateness figures, in the bench
+    # log that a failing run prints. Such a failure says nothing about the flight software, so
+    # ctest reports it skipped (a run that passes is still a pass).
+    set_tests_properties(hil_kill_bench_test hil_link_cut_test PROPERTIES SKIP_REGULAR_EXPRESSION "REAL TIME NOT HELD")
+  endif()
 endif()
 # The bench ground's telemetry reading (touchdown edges, cut path, sequence gaps).
 if(TARGET platform_linux_hil)
