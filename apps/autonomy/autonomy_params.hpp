@@ -160,8 +160,8 @@ constexpr std::uint32_t kMaxSearchPoints = 16;
       "the one the gear fits nearest the search pattern's centre; a refused top sends the search on to the next "   \
       "(false: the first waypoint starts refinement)")                                                            \
   F(landing, min_platform_height_m, "m", 0, 2, 0.0, fsw::kTunable,                                                 \
-      "landing detection with choose_target: a top seen lower than this above the take-off ground is floor, not "  \
-      "a candidate")                                                                                               \
+      "landing detection with choose_target: a top lower than this above the floor plane vision fits in the same " \
+      "view is floor, not a candidate")                                                                            \
   F(landing, gear_fit_margin_m, "m", 0, 0.2, 0.0, fsw::kTunable,                                                    \
       "landing: at the stable estimate the top must be at least gear_width_m + 2 x this across its shorter side, "  \
       "as its near views agree; else it is refused (with choose_target: the search goes on; 0 = no check)")

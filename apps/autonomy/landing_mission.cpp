@@ -60,7 +60,7 @@ WaypointUse LandingMission::screen(const VisionWaypoint& w, Mode m) {
   if (choosing) {
     // Every top any view shows is a candidate; a view of none starts one (min_join_m: a top
     // the gear can land on is at least the gear wide).
-    if (w.position_m[2] - ground_z_m() >= cfg_.min_platform_height_m) (void)candidates_.add(w, cfg_.gear_width_m);
+    if (w.platform_height_m >= cfg_.min_platform_height_m) (void)candidates_.add(w, cfg_.gear_width_m);
     return WaypointUse::kCandidate;
   }
   if (m != Mode::kRefinement) return WaypointUse::kUse;

@@ -40,7 +40,6 @@ void Mission::abort_climb(const AutonomyInput& in, const char* why) { core_.abor
 void Mission::hold_here(const AutonomyInput& in, const char* why) { core_.hold_here(in, why); }
 void Mission::resume_search(const AutonomyInput& in, const char* why) { core_.resume_search(in, why); }
 const double* Mission::search_center_m() const { return core_.search_center_m_; }
-double Mission::ground_z_m() const { return core_.ground_z_m_; }
 void Mission::phase_timeout(const AutonomyInput& in, std::uint8_t sev, const char* text, SafeResponse r,
                             const char* why) {
   core_.emit(kEvTimeout, sev, "%s", text);

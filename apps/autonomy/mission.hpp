@@ -111,8 +111,6 @@ class Mission {
   // Back to detection from where the vehicle is: the search goes on from its next point (the
   // refined target was refused); the statistics and the final estimate are dropped.
   void resume_search(const AutonomyInput& in, const char* why);
-  // Height of the ground the vehicle took off from (its z at the take-off command), m.
-  double ground_z_m() const;
   // Centre of the search pattern's points (the search hint), m.
   const double* search_center_m() const;
   // A phase of this mission timed out: the timeout event (severity, text), outcome timeout,

@@ -211,7 +211,6 @@ bool MissionCore::command(Command c, const AutonomyInput& in) {
         outcome_ = Outcome::kNone;
         have_final_ = false;
         stats_.reset();
-        ground_z_m_ = in.position_m[2];
         active_->on_takeoff();
         set_sp(in.position_m[0], in.position_m[1], in.position_m[2] + cfg_.takeoff_alt_m, in.yaw_rad);
         enter(Mode::kTakeoff, in, "takeoff command");

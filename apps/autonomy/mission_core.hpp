@@ -152,7 +152,6 @@ class MissionCore {
   std::uint32_t search_idx_ = 0;
   std::uint32_t search_points_reached_ = 0;  // since the start command (a lap: search_count)
   double search_center_m_[3] = {0, 0, 0};     // centre of the search points' bounding box
-  double ground_z_m_ = 0;                     // the vehicle's z at the take-off command
   // Sighting detours of the search (on_sighting): the target, and the places flown to.
   static constexpr std::uint32_t kMaxSightings = 8;
   bool detour_ = false;

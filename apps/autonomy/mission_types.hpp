@@ -77,6 +77,8 @@ struct VisionWaypoint {
   // short). A view that tracked only part of the top gives shorter sides, and its aim point is
   // off the top's centre by up to half of what is missing.
   double footprint_long_m = 0, footprint_short_m = 0;
+  // Landing: the top's height above the floor plane vision fitted in the same view (0: none).
+  double platform_height_m = 0;
   // Ingress: the measured wall plane's unit normal (world, from the wall toward the camera).
   bool has_wall_normal = false;
   double wall_normal[3] = {0, 0, 0};

@@ -43,6 +43,8 @@ bool decode_vision_waypoint(const void* pkt, std::size_t len, VisionWaypoint& ou
   out.footprint_long_m = sides ? w.footprint_long_m : 0.0;
   out.footprint_short_m = sides ? w.footprint_short_m : 0.0;
   out.height_m = out.has_size ? w.opening_height_m : 0.0;
+  out.platform_height_m =
+      w.mode == vision::kModeLanding && std::isfinite(w.platform_height_m) && w.platform_height_m > 0 ? w.platform_height_m : 0.0;
   // Ingress: the wall's normal, used only as a unit vector (a zero or non-finite one is none).
   const double nn = std::sqrt(static_cast<double>(w.wall_normal[0]) * w.wall_normal[0] +
                               static_cast<double>(w.wall_normal[1]) * w.wall_normal[1] +

@@ -22,6 +22,7 @@ VisionWaypoint view(double x, double y, double z, double long_m, double short_m)
   w.has_platform_yaw = long_m > 0;
   w.footprint_long_m = long_m;
   w.footprint_short_m = short_m;
+  w.platform_height_m = z;  // the world's floor is at z = 0
   return w;
 }
 
@@ -300,7 +301,7 @@ TEST(TargetChoice, NamingATargetNeedsChooseTargetAndAFinitePoint) {
   CHECK_FALSE(off.sm.select_target(p, false));
 }
 
-// Floor texture read as a "top" a centimetre above the take-off ground is not a candidate.
+// Floor texture read as a "top" a centimetre above the floor plane is not a candidate.
 TEST(TargetChoice, ATopAtFloorLevelIsNotACandidate) {
   AutonomyConfig c = choice_cfg();
   c.landing.min_platform_height_m = 0.03;

@@ -42,9 +42,9 @@ TEST(MessageLayout, EveryMessageComesFromItsDeclarationAndMatchesItsStruct) {
     const std::size_t hdr = m.kind == fsw::MsgKind::kCommand ? fsw::kCmdHeaderSize : fsw::kTlmHeaderSize;
     CHECK_EQUAL(hdr, m.members[0].size);
   }
-  // The framework's 12, platform/linux's drivers' 3 and the ten apps' 52: a registry that lost
+  // The framework's 12, platform/linux's drivers' 3 and the ten apps' 53: a registry that lost
   // an app would pass the loop above vacuously.
-  CHECK_EQUAL(67u, messages);
+  CHECK_EQUAL(68u, messages);
 }
 
 TEST(MessageLayout, HeartbeatRowsAreTheStructsOffsetsAndSizes) {
