@@ -8,13 +8,67 @@ namespace {
 double footprint_area(double long_m, double short_m) {
   return (long_m > 0 && short_m > 0) ? long_m * short_m : 0.0;
 }
+// Median of n values (sorts v in place; n <= TargetCandidates::kViews).
+double median_of(double* v, std::uint32_t n) {
+  for (std::uint32_t i = 1; i < n; ++i) {  // insertion sort: n is at most kViews
+    const double x = v[i];
+    std::uint32_t j = i;
+    for (; j > 0 && v[j - 1] > x; --j) v[j] = v[j - 1];
+    v[j] = x;
+  }
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
 }  // namespace
+
+void TargetCandidates::update(Candidate& c) {
+  const std::uint32_t n = c.n_kept;
+  // The largest footprint kConfirmViews views agree on (the view itself among them).
+  int best = -1;
+  double best_area = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const View& a = c.views_kept[i];
+    const double area = footprint_area(a.long_m, a.short_m);
+    if (!(area > best_area)) continue;
+    std::uint32_t agree = 0;
+    for (std::uint32_t j = 0; j < n; ++j) {
+      const View& b = c.views_kept[j];
+      agree += (std::fabs(a.long_m - b.long_m) <= kSameSizeM && std::fabs(a.short_m - b.short_m) <= kSameSizeM) ? 1u : 0u;
+    }
+    if (agree >= kConfirmViews) {
+      best = static_cast<int>(i);
+      best_area = area;
+    }
+  }
+  if (best >= 0) {
+    const View& a = c.views_kept[best];
+    double sum[3] = {0, 0, 0};
+    std::uint32_t k = 0;
+    for (std::uint32_t j = 0; j < n; ++j) {
+      const View& b = c.views_kept[j];
+      if (std::fabs(a.long_m - b.long_m) > kSameSizeM || std::fabs(a.short_m - b.short_m) > kSameSizeM) continue;
+      for (int d = 0; d < 3; ++d) sum[d] += b.pos_m[d];
+      ++k;
+    }
+    for (int d = 0; d < 3; ++d) c.pos_m[d] = sum[d] / k;
+    c.long_m = a.long_m;
+    c.short_m = a.short_m;
+    return;
+  }
+  double v[kViews];
+  for (int d = 0; d < 3; ++d) {
+    for (std::uint32_t j = 0; j < n; ++j) v[j] = c.views_kept[j].pos_m[d];
+    c.pos_m[d] = median_of(v, n);
+  }
+  c.long_m = c.short_m = 0;
+}
 
 int TargetCandidates::add(const VisionWaypoint& w, double min_join_m) {
   const double* p = w.position_m;
   if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) return -1;
-  const double w_long_m = std::isfinite(w.footprint_long_m) && w.footprint_long_m > 0 ? w.footprint_long_m : 0.0;
-  const double w_short_m = std::isfinite(w.footprint_short_m) && w.footprint_short_m > 0 ? w.footprint_short_m : 0.0;
+  const bool sides = std::isfinite(w.footprint_long_m) && std::isfinite(w.footprint_short_m) &&
+                     w.footprint_long_m > 0 && w.footprint_short_m > 0;
+  const double w_long_m = sides ? std::fmax(w.footprint_long_m, w.footprint_short_m) : 0.0;
+  const double w_short_m = sides ? std::fmin(w.footprint_long_m, w.footprint_short_m) : 0.0;
   int best = -1;
   double best_d = 0;
   for (std::uint32_t i = 0; i < n_; ++i) {  // bounded: kCap
@@ -36,22 +90,13 @@ int TargetCandidates::add(const VisionWaypoint& w, double min_join_m) {
   }
   Candidate& c = c_[best];
   ++c.views;
-  const double area = footprint_area(w_long_m, w_short_m);
-  const double best_area = footprint_area(c.long_m, c.short_m);
-  if (area > best_area) {
-    c.long_m = std::fmax(w_long_m, w_short_m);
-    c.short_m = std::fmin(w_long_m, w_short_m);
-    if (best_area < kCompleteShare * area) {  // the earlier complete views are partial now
-      c.complete = 0;
-      for (int k = 0; k < 3; ++k) c.sum_m[k] = 0;
-    }
-  }
-  if (c.complete == 0 || area >= kCompleteShare * footprint_area(c.long_m, c.short_m)) {
-    if (area <= 0) c.complete = 0;  // no footprint yet: the newest view stands for the top
-    for (int k = 0; k < 3; ++k) c.sum_m[k] = (c.complete == 0 ? 0.0 : c.sum_m[k]) + p[k];
-    ++c.complete;
-    for (int k = 0; k < 3; ++k) c.pos_m[k] = c.sum_m[k] / c.complete;
-  }
+  View& slot = c.views_kept[c.head];
+  for (int k = 0; k < 3; ++k) slot.pos_m[k] = p[k];
+  slot.long_m = w_long_m;
+  slot.short_m = w_short_m;
+  c.head = (c.head + 1) % kViews;
+  if (c.n_kept < kViews) ++c.n_kept;
+  update(c);
   return best;
 }
 

@@ -3,15 +3,20 @@
 // A detection waypoint is the centre of the top it saw; views of the same top lie within half
 // that top's long side of each other (a view of part of it is off by at most that), while two
 // different tops a gear can land on stand at least their half sides apart. So a waypoint joins
-// the nearest candidate within half the longer of the two footprints' long sides (at least
-// min_join_m: a view without a footprint), or starts a new one.
+// the nearest candidate within half the longer of the candidate's size and the view's
+// footprint (at least min_join_m: a view without a footprint), or starts a new one.
+//
+// A candidate's size is the largest footprint kConfirmViews of its views agree on (within
+// kSameSizeM in both sides: one view with stray matches does not make a top larger), and its
+// aim the mean of those views; until views agree, the median of its views' aims and no size.
 //
 // The choice rule (docs/landing.md "Choosing the target"): among the candidates not refused,
 // one whose views show a top the gear fits comes before one whose views do not; then the one
 // nearest the search centre. A view of part of a top reads it smaller, so "fits" here ranks;
 // the refusal is refinement's, on the size near views agree on.
 //
-// Pure logic, fixed memory: kCap candidates; a top seen after that is counted, not kept.
+// Pure logic, fixed memory: kCap candidates of their last kViews views each; a top seen after
+// that is counted, not kept.
 #pragma once
 
 #include <cstdint>
@@ -23,6 +28,9 @@ namespace autonomy {
 class TargetCandidates {
  public:
   static constexpr std::uint32_t kCap = 8;
+  static constexpr std::uint32_t kViews = 16;        // per candidate, the newest kept
+  static constexpr std::uint32_t kConfirmViews = 3;  // views that must agree on a size
+  static constexpr double kSameSizeM = 0.02;         // footprints this close in both sides agree
 
   void reset() { n_ = 0; dropped_ = 0; }
   // Index of the candidate the waypoint joined or started; -1 if it had no finite position or
@@ -42,23 +50,26 @@ class TargetCandidates {
   std::uint32_t refused_count() const;
   bool refused(int i) const { return valid(i) && c_[i].refused; }
   std::uint32_t views(int i) const { return valid(i) ? c_[i].views : 0; }
-  // The mean aim of the candidate's most complete views: those whose footprint is at least
-  // kCompleteShare of the largest one's area (the newest view while none had a footprint).
+  // The candidate's aim and size (above); 0 x 0 while no kConfirmViews views agree.
   const double* position_m(int i) const { return valid(i) ? c_[i].pos_m : kZero; }
-  // The largest footprint its views showed (0 x 0 if none had one).
   double long_m(int i) const { return valid(i) ? c_[i].long_m : 0.0; }
   double short_m(int i) const { return valid(i) ? c_[i].short_m : 0.0; }
 
  private:
-  static constexpr double kCompleteShare = 0.8;
+  struct View {
+    double pos_m[3];
+    double long_m, short_m;
+  };
   struct Candidate {
+    View views_kept[kViews];
+    std::uint32_t n_kept = 0, head = 0;
     double pos_m[3] = {0, 0, 0};
-    double sum_m[3] = {0, 0, 0};  // of the complete views' aims
-    std::uint32_t complete = 0;   // complete views in sum_m
     double long_m = 0, short_m = 0;
     std::uint32_t views = 0;
     bool refused = false;
   };
+  // Recomputes c's aim and size from its kept views: O(kViews^2).
+  static void update(Candidate& c);
   static constexpr double kZero[3] = {0, 0, 0};
   bool valid(int i) const { return i >= 0 && static_cast<std::uint32_t>(i) < n_; }
   Candidate c_[kCap];

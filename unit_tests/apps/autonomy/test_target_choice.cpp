@@ -37,28 +37,31 @@ TEST(TargetCandidates, ViewsOfOneTopJoinAndTwoTopsStaySeparate) {
   CHECK_EQUAL(1, c.add(view(1.60, 0.00, 0.3, 0.30, 0.20), 0.15));  // another top beyond half a side
   CHECK_EQUAL(2u, c.count());
   CHECK_EQUAL(2u, c.views(0));
-  DOUBLES_EQUAL(0.40, c.long_m(0), 1e-12);
-  DOUBLES_EQUAL(0.30, c.short_m(0), 1e-12);
-  // The aim is the complete view's, not the partial one's.
-  DOUBLES_EQUAL(1.00, c.position_m(0)[0], 1e-12);
+  DOUBLES_EQUAL(0.0, c.long_m(0), 0);  // no three views agree on a size yet
   CHECK_EQUAL(-1, c.add(view(NAN, 0, 0, 0, 0), 0.15));
 }
 
-TEST(TargetCandidates, TheAimIsTheMeanOfTheCompleteViewsOnly) {
+TEST(TargetCandidates, SizeAndAimAreWhatThreeViewsAgreeOnNotOneLargeView) {
   TargetCandidates c;
-  c.add(view(1.10, 0.0, 0.2, 0.20, 0.20), 0.15);  // partial: replaced once a larger view comes
   c.add(view(1.00, 0.0, 0.2, 0.40, 0.30), 0.15);
   c.add(view(1.02, 0.0, 0.2, 0.39, 0.30), 0.15);
-  c.add(view(1.15, 0.0, 0.2, 0.25, 0.20), 0.15);  // partial again: not in the mean
+  c.add(view(1.15, 0.0, 0.2, 0.25, 0.20), 0.15);  // part of the top
+  c.add(view(1.01, 0.0, 0.2, 0.41, 0.29), 0.15);
+  DOUBLES_EQUAL(0.40, c.long_m(0), 1e-12);  // the largest area of the three
+  DOUBLES_EQUAL(1.01, c.position_m(0)[0], 1e-12);  // the mean of the three that agree
+  c.add(view(1.30, 0.0, 0.0, 0.94, 0.19), 0.15);  // one view taking in the floor
+  DOUBLES_EQUAL(0.40, c.long_m(0), 1e-12);  // the largest area of the three
   DOUBLES_EQUAL(1.01, c.position_m(0)[0], 1e-12);
 }
 
 TEST(TargetCandidates, ChoiceIsAFittingTopFirstThenTheNearestToTheSearchCentre) {
   TargetCandidates c;
   const double centre[2] = {0, 0};
-  c.add(view(0.3, 0.0, 0.2, 0.30, 0.16), 0.15);  // nearest, but too narrow for 0.174
-  c.add(view(1.5, 0.0, 0.2, 0.40, 0.30), 0.15);
-  c.add(view(-1.0, 0.0, 0.2, 0.30, 0.20), 0.15);
+  for (int k = 0; k < 3; ++k) {
+    c.add(view(0.3, 0.0, 0.2, 0.30, 0.16), 0.15);  // nearest, but too narrow for 0.174
+    c.add(view(1.5, 0.0, 0.2, 0.40, 0.30), 0.15);
+    c.add(view(-1.0, 0.0, 0.2, 0.30, 0.20), 0.15);
+  }
   CHECK_EQUAL(2, c.choose(centre, 0.174));
   c.refuse(2);
   CHECK_EQUAL(1, c.choose(centre, 0.174));
