@@ -107,7 +107,8 @@ int TargetCandidates::choose(const double center_xy_m[2], double min_short_m) co
   for (std::uint32_t i = 0; i < n_; ++i) {  // bounded: kCap
     const Candidate& c = c_[i];
     if (c.refused) continue;
-    const bool fits = c.short_m >= min_short_m;
+    // Only a size views agree on demotes a top: one not yet sized may well fit.
+    const bool fits = !(c.short_m > 0) || c.short_m >= min_short_m;
     const double d = std::hypot(c.pos_m[0] - center_xy_m[0], c.pos_m[1] - center_xy_m[1]);
     const bool better = best < 0 || (fits && !best_fits) || (fits == best_fits && d < best_d);
     if (better) {

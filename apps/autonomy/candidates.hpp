@@ -11,8 +11,8 @@
 // aim the mean of those views; until views agree, the median of its views' aims and no size.
 //
 // The choice rule (docs/landing.md "Choosing the target"): among the candidates not refused,
-// one whose views show a top the gear fits comes before one whose views do not; then the one
-// nearest the search centre. A view of part of a top reads it smaller, so "fits" here ranks;
+// one whose agreed size is narrower than the gear needs comes after the others (a top not yet
+// sized may fit); then the one nearest the search centre. A view of part of a top reads it smaller, so "fits" here ranks;
 // the refusal is refinement's, on the size near views agree on.
 //
 // Pure logic, fixed memory: kCap candidates of their last kViews views each; a top seen after
