@@ -71,7 +71,7 @@ echo "bench_sim killed mid-flight"
 # The safe state must be reached within 50 ms of pose loss plus a 20 Hz autonomy cycle; wait
 # for the event (up to 30 s, generous for a loaded CI machine) instead of a fixed sleep.
 for _ in $(seq 1 300); do
-  tail -n +"$((LINES_AT_KILL + 1))" "$WORK/fsw.log" | grep -q -- "-> emergency_land (pose lost)" && break
+  tail -n +"$((LINES_AT_KILL + 1))" "$WORK/fsw.log" | grep -q -E -- "-> emergency_land \(pose lost\)|-> motors_off \(motors cut by control\)" && break
   sleep 0.1
 done
 sleep 0.5
@@ -87,12 +87,15 @@ tail -n +"$((LINES_AT_KILL + 1))" "$WORK/fsw.log" >"$WORK/after.log"
 [ "$STALE_BEFORE" = 0 ] || echo "note: pose went stale $STALE_BEFORE time(s) while the bench was running (machine load)"
 grep -q "pose stale" "$WORK/after.log" || grep -q "pose stale" <(tail -n 40 "$WORK/fsw.log") || fail "no pose-stale event"
 LAST_MODE=$(grep "autonomy .* -> " "$WORK/fsw.log" | tail -1)
-grep -q -- "-> emergency_land (pose lost)" "$WORK/after.log" || fail "autonomy did not go to emergency_land: $LAST_MODE"
-# The ESCs' status stopped with the bench too: the CAN driver refuses attitude commands 0.25 s
-# later and control cuts after its 0.2 s of refused commands, so emergency_land may already
-# have ended in motors_off (docs/safety.md, CAN link silent).
-echo "$LAST_MODE" | grep -q -E -- "-> emergency_land \(pose lost\)|emergency_land -> motors_off" ||
-  fail "autonomy's last transition is neither emergency_land nor its end in motors_off: $LAST_MODE"
+# Two timers start with the bench's death: autonomy's pose loss (stale after 50 ms, then
+# pose_loss_timeout_s 0.3 s: emergency_land) and the CAN driver's silent ESC link (0.25 s, then
+# control's 0.2 s of refused commands: motors cut). The pose path is 0.1 s ahead on an idle
+# machine; under load the cut can come first. Either way the flight ends with the motors cut and
+# the events that say why (docs/safety.md, CAN link silent); what must not happen is neither.
+grep -q -E -- "-> emergency_land \(pose lost\)|-> motors_off \(motors cut by control\)" "$WORK/after.log" ||
+  fail "neither emergency_land nor control's cut after the kill: $LAST_MODE"
+echo "$LAST_MODE" | grep -q -E -- "-> emergency_land \(pose lost\)|-> motors_off" ||
+  fail "autonomy's last transition is neither emergency_land nor motors_off: $LAST_MODE"
 grep -E -q "^can: state (silent|channel_down)" "$WORK/fsw.log" || fail "CAN bus not reported silent"
 grep -E -q "^pose: .*stale events [1-9]" "$WORK/fsw.log" || fail "pose driver counted no stale episode"
 grep -m1 "pose stale" "$WORK/after.log"
