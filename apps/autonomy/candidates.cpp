@@ -1,5 +1,6 @@
 #include "candidates.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace autonomy {
@@ -10,19 +11,14 @@ double footprint_area(double long_m, double short_m) {
 }
 // Median of n values (sorts v in place; n <= TargetCandidates::kViews).
 double median_of(double* v, std::uint32_t n) {
-  for (std::uint32_t i = 1; i < n; ++i) {  // insertion sort: n is at most kViews
-    const double x = v[i];
-    std::uint32_t j = i;
-    for (; j > 0 && v[j - 1] > x; --j) v[j] = v[j - 1];
-    v[j] = x;
-  }
+  std::sort(v, v + n);
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 }  // namespace
 
 void TargetCandidates::update(Candidate& c) {
   const std::uint32_t n = c.n_kept;
-  // The largest footprint kConfirmViews views agree on (the view itself among them).
+  // The largest footprint TopSize::kConfirmViews views agree on (the view itself among them).
   int best = -1;
   double best_area = 0;
   for (std::uint32_t i = 0; i < n; ++i) {
@@ -32,9 +28,9 @@ void TargetCandidates::update(Candidate& c) {
     std::uint32_t agree = 0;
     for (std::uint32_t j = 0; j < n; ++j) {
       const View& b = c.views_kept[j];
-      agree += (std::fabs(a.long_m - b.long_m) <= kSameSizeM && std::fabs(a.short_m - b.short_m) <= kSameSizeM) ? 1u : 0u;
+      agree += TopSize::same_size(a.long_m, a.short_m, b.long_m, b.short_m) ? 1u : 0u;
     }
-    if (agree >= kConfirmViews) {
+    if (agree >= TopSize::kConfirmViews) {
       best = static_cast<int>(i);
       best_area = area;
     }
@@ -45,7 +41,7 @@ void TargetCandidates::update(Candidate& c) {
     std::uint32_t k = 0;
     for (std::uint32_t j = 0; j < n; ++j) {
       const View& b = c.views_kept[j];
-      if (std::fabs(a.long_m - b.long_m) > kSameSizeM || std::fabs(a.short_m - b.short_m) > kSameSizeM) continue;
+      if (!TopSize::same_size(a.long_m, a.short_m, b.long_m, b.short_m)) continue;
       for (int d = 0; d < 3; ++d) sum[d] += b.pos_m[d];
       ++k;
     }

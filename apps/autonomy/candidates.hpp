@@ -6,8 +6,8 @@
 // the nearest candidate within half the longer of the candidate's size and the view's
 // footprint (at least min_join_m: a view without a footprint), or starts a new one.
 //
-// A candidate's size is the largest footprint kConfirmViews of its views agree on (within
-// kSameSizeM in both sides: one view with stray matches does not make a top larger), and its
+// A candidate's size is the largest footprint TopSize::kConfirmViews of its views agree on
+// (TopSize::same_size: one view with stray matches does not make a top larger), and its
 // aim the mean of those views; until views agree, the median of its views' aims and no size.
 //
 // The choice rule (docs/landing.md "Choosing the target"): among the candidates not refused,
@@ -21,6 +21,7 @@
 
 #include <cstdint>
 
+#include "estimators.hpp"
 #include "mission_types.hpp"
 
 namespace autonomy {
@@ -29,8 +30,6 @@ class TargetCandidates {
  public:
   static constexpr std::uint32_t kCap = 8;
   static constexpr std::uint32_t kViews = 16;        // per candidate, the newest kept
-  static constexpr std::uint32_t kConfirmViews = 3;  // views that must agree on a size
-  static constexpr double kSameSizeM = 0.02;         // footprints this close in both sides agree
 
   void reset() { n_ = 0; dropped_ = 0; }
   // Index of the candidate the waypoint joined or started; -1 if it had no finite position or
@@ -50,7 +49,7 @@ class TargetCandidates {
   std::uint32_t refused_count() const;
   bool refused(int i) const { return valid(i) && c_[i].refused; }
   std::uint32_t views(int i) const { return valid(i) ? c_[i].views : 0; }
-  // The candidate's aim and size (above); 0 x 0 while no kConfirmViews views agree.
+  // The candidate's aim and size (above); 0 x 0 while too few views agree.
   const double* position_m(int i) const { return valid(i) ? c_[i].pos_m : kZero; }
   double long_m(int i) const { return valid(i) ? c_[i].long_m : 0.0; }
   double short_m(int i) const { return valid(i) ? c_[i].short_m : 0.0; }

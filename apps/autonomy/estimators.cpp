@@ -229,7 +229,7 @@ void TopSize::update_size() {
     std::uint32_t agree = 0;
     std::uint64_t t0 = time_us_[i], t1 = time_us_[i];
     for (std::uint32_t j = 0; j < n_; ++j) {
-      if (std::fabs(long_[j] - long_[i]) > kSameSizeM || std::fabs(short_[j] - short_[i]) > kSameSizeM) continue;
+      if (!same_size(long_[i], short_[i], long_[j], short_[j])) continue;
       ++agree;
       t0 = std::min(t0, time_us_[j]);
       t1 = std::max(t1, time_us_[j]);

@@ -3,6 +3,7 @@
 // the platform's yaw from the views (landing) and the opening's edges (ingress).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 #include "mission_types.hpp"
@@ -97,6 +98,10 @@ class TopSize {
   static constexpr std::uint32_t kConfirmViews = 3;   // views that must agree on a size
   static constexpr double kSameSizeM = 0.02;          // footprints this close in both sides agree
   static constexpr std::uint64_t kConfirmSpanUs = 2000000;  // ... over at least this long
+  // Two footprints agree: both sides within kSameSizeM (each given long side first).
+  static bool same_size(double long_a_m, double short_a_m, double long_b_m, double short_b_m) {
+    return std::fabs(long_a_m - long_b_m) <= kSameSizeM && std::fabs(short_a_m - short_b_m) <= kSameSizeM;
+  }
   void reset() { n_ = head_ = 0; known_ = false; }
   // A view's footprint sides (either order) at its exposure time; ignored unless both are
   // finite and positive. Recomputes the size: O(kCap^2), once per view.

@@ -33,16 +33,20 @@ void LandingMission::on_takeoff() {
 }
 
 void LandingMission::on_start() {
+  candidates_.reset();
+  forget_target();
+}
+
+void LandingMission::forget_target() {
   reset_medians();
   top_size_.reset();
-  candidates_.reset();
+  yaw_.reset();
   chosen_ = -1;
   cut_views_ = 0;
   climb_scale_ = 1.0;
   size_wait_ = false;
   seed_only_ = false;
   ring_idx_ = kSeedRingPoints;
-  yaw_.reset();
 }
 
 WaypointUse LandingMission::screen(const VisionWaypoint& w, Mode m) {
@@ -326,15 +330,7 @@ bool LandingMission::gear_fits(const AutonomyInput& in) {
        min_top_short_m());
   if (cfg_.choose_target) {
     candidates_.refuse(chosen_);
-    chosen_ = -1;
-    cut_views_ = 0;
-    climb_scale_ = 1.0;
-    size_wait_ = false;
-    reset_medians();
-    top_size_.reset();
-    yaw_.reset();
-    seed_only_ = false;
-    ring_idx_ = kSeedRingPoints;
+    forget_target();
     resume_search(in, "top refused");
   } else {
     finish(Outcome::kRefused);

@@ -67,6 +67,9 @@ class LandingMission final : public Mission {
 
  private:
   void reset_medians();
+  // Forgets what the target being refined taught (estimate, size, yaw, climbs, seed state);
+  // the candidates stay.
+  void forget_target();
   // Refinement with choose_target: the view is of the chosen top (near the running mean, or the
   // seed before one), not of another in the frame.
   bool of_chosen_top(const VisionWaypoint& w) const;

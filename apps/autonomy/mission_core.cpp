@@ -428,14 +428,20 @@ void MissionCore::enter_refinement(const AutonomyInput& in) {
   next_vantage(in);
 }
 
+bool MissionCore::search_step_to(const AutonomyInput& in, const double target_m[3]) {
+  // The vehicle trails the moving setpoint by less than arrive_tol_m, so a point is reached
+  // only when the setpoint is on it and the vehicle has caught up.
+  double sp[3] = {out_.setpoint_m[0], out_.setpoint_m[1], out_.setpoint_m[2]};
+  const bool at_point = step_toward(sp, target_m, search_speed_mps() * std::fmin(tick_dt_s(in), 0.2));
+  set_sp(sp[0], sp[1], sp[2], out_.yaw_rad);
+  return at_point && arrived(in, cfg_.arrive_tol_m);
+}
+
 bool MissionCore::fly_to_chosen(const AutonomyInput& in) {
   double seed_m[3];
   if (!active_->choose_target(in, search_points_reached_ >= cfg_.search_count, seed_m)) return false;
-  double sp[3] = {out_.setpoint_m[0], out_.setpoint_m[1], out_.setpoint_m[2]};
-  const double over_m[3] = {seed_m[0], seed_m[1], sp[2]};  // at the altitude the search flies
-  const bool at_point = step_toward(sp, over_m, search_speed_mps() * std::fmin(tick_dt_s(in), 0.2));
-  set_sp(sp[0], sp[1], sp[2], out_.yaw_rad);
-  if (at_point && arrived(in, cfg_.arrive_tol_m)) {
+  const double over_m[3] = {seed_m[0], seed_m[1], out_.setpoint_m[2]};  // at the altitude the search flies
+  if (search_step_to(in, over_m)) {
     stats_.reset();
     (void)stats_.add(seed_m, cfg_.refine);  // the first waypoint is never gated
     last_waypoint_us_ = in.now_us;  // the vision-loss clock starts over the chosen top
@@ -456,15 +462,9 @@ void MissionCore::run_detection(const AutonomyInput& in) {
     return;
   }
   if (fly_to_chosen(in)) return;
-  // The vehicle trails the moving setpoint by less than arrive_tol_m, so a search point is
-  // reached only when the setpoint is on it and the vehicle has caught up.
-  double sp[3] = {out_.setpoint_m[0], out_.setpoint_m[1], out_.setpoint_m[2]};
-  const double step_m = search_speed_mps() * std::fmin(tick_dt_s(in), 0.2);
   const double* point = cfg_.search_m[search_idx_];
   const double detour[3] = {detour_m_[0], detour_m_[1], point[2]};
-  const bool at_point = step_toward(sp, detour_ ? detour : point, step_m);
-  set_sp(sp[0], sp[1], sp[2], out_.yaw_rad);
-  if (!at_point || !arrived(in, cfg_.arrive_tol_m)) return;
+  if (!search_step_to(in, detour_ ? detour : point)) return;
   if (detour_) {
     detour_ = false;  // over the sighting without a detection: the pattern goes on from here
     emit(kEvSighting, 0, "sighting at %.2f %.2f flown over: search resumes", detour_m_[0], detour_m_[1]);

@@ -122,6 +122,9 @@ class MissionCore {
   // The mission's chosen target (Mission::choose_target): fly to it at the search altitude,
   // then refine from over it. True while it does.
   bool fly_to_chosen(const AutonomyInput& in);
+  // Detection moves the setpoint toward target_m at the search speed; true once the setpoint is
+  // on it and the vehicle has caught up (within arrive_tol_m).
+  bool search_step_to(const AutonomyInput& in, const double target_m[3]);
   void enter_refinement(const AutonomyInput& in);
   bool check_pose(const AutonomyInput& in);
   void count_unused(WaypointUse use, std::uint64_t now_us);
